@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(imp VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Runtime for interactive mixed prototyping stations")
+
+# C++23 mode for std::expected (GCC 12 has it only with -std=c++2b).
+set(CMAKE_CXX_STANDARD 23)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(IMP_BUILD_TESTS "Build the gtest suite" ON)
+option(IMP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(IMP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+# --- Dependencies: Debian 12 packages (scripts/setup installs them) -------------
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(apriltag REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+
+
+
+
+add_subdirectory(hal)
+add_subdirectory(runtime)
+add_subdirectory(sim_devices)
+add_subdirectory(drivers)
+add_subdirectory(runtime/app)
+
+if(IMP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,49 @@
+# The hot mixer of dissertation 4.3: its rapid prototype on the desk, the controls
+# on its top panel and the output elements the compositor draws.
+# Prototype frame: origin at the centre of the top panel, x right, y away from the
+# participant, z up out of the panel. Metres.
+name: hot-mixer
+pose_on_board: {position: [0.0, 0.06, 0.10], rpy_deg: [0, 0, 0]}
+body:
+  size: [0.30, 0.20, 0.10]     # the box below the panel: z from -0.10 to 0
+  color_rgb: [225, 225, 228]
+tags:                            # on the panel, so the prototype is tracked on its own too
+  - {id: 10, size: 0.03, position: [-0.125, 0.075, 0.0], rpy_deg: [0, 0, 0]}
+  - {id: 11, size: 0.03, position: [ 0.125, 0.075, 0.0], rpy_deg: [0, 0, 0]}
+controls:
+  buttons:
+    - {id: power,       center: [-0.115, -0.070, 0], size: [0.022, 0.022], shape: circle, normal: [0, 0, 1]}
+    - {id: timer_minus, center: [-0.060, -0.045, 0], size: [0.020, 0.014], shape: rect, normal: [0, 0, 1]}
+    - {id: timer_plus,  center: [-0.035, -0.045, 0], size: [0.020, 0.014], shape: rect, normal: [0, 0, 1]}
+    - {id: turbo,       center: [ 0.000, -0.045, 0], size: [0.020, 0.014], shape: rect, normal: [0, 0, 1]}
+    - {id: weigh,       center: [ 0.025, -0.045, 0], size: [0.020, 0.014], shape: rect, normal: [0, 0, 1]}
+    - {id: knead,       center: [ 0.050, -0.045, 0], size: [0.020, 0.014], shape: rect, normal: [0, 0, 1]}
+    - {id: reverse,     center: [ 0.075, -0.045, 0], size: [0.020, 0.014], shape: rect, normal: [0, 0, 1]}
+    - {id: temp_37,     center: [-0.0875, -0.005, 0], size: [0.020, 0.012], shape: rect, normal: [0, 0, 1]}
+    - {id: temp_40,     center: [-0.0625, -0.005, 0], size: [0.020, 0.012], shape: rect, normal: [0, 0, 1]}
+    - {id: temp_50,     center: [-0.0375, -0.005, 0], size: [0.020, 0.012], shape: rect, normal: [0, 0, 1]}
+    - {id: temp_60,     center: [-0.0125, -0.005, 0], size: [0.020, 0.012], shape: rect, normal: [0, 0, 1]}
+    - {id: temp_70,     center: [ 0.0125, -0.005, 0], size: [0.020, 0.012], shape: rect, normal: [0, 0, 1]}
+    - {id: temp_80,     center: [ 0.0375, -0.005, 0], size: [0.020, 0.012], shape: rect, normal: [0, 0, 1]}
+    - {id: temp_90,     center: [ 0.0625, -0.005, 0], size: [0.020, 0.012], shape: rect, normal: [0, 0, 1]}
+    - {id: temp_100,    center: [ 0.0875, -0.005, 0], size: [0.020, 0.012], shape: rect, normal: [0, 0, 1]}
+  knobs:
+    - {id: speed, center: [0.110, -0.060, 0], axis: [0, 0, 1], radius: 0.025,
+       counts_per_detent: 4, angle_range_deg: [0, 300]}
+outputs:
+  lcd:
+    center: [0.0, 0.045, 0]
+    size: [0.090, 0.032]
+    digits: [md, mu, sd, su]
+    colon: colon
+    icons: [icon_timer, icon_weigh, icon_knead, icon_reverse]
+  leds:
+    - {id: "led[1]", center: [-0.0875, 0.013, 0], radius: 0.003}
+    - {id: "led[2]", center: [-0.0625, 0.013, 0], radius: 0.003}
+    - {id: "led[3]", center: [-0.0375, 0.013, 0], radius: 0.003}
+    - {id: "led[4]", center: [-0.0125, 0.013, 0], radius: 0.003}
+    - {id: "led[5]", center: [ 0.0125, 0.013, 0], radius: 0.003}
+    - {id: "led[6]", center: [ 0.0375, 0.013, 0], radius: 0.003}
+    - {id: "led[7]", center: [ 0.0625, 0.013, 0], radius: 0.003}
+    - {id: "led[8]", center: [ 0.0875, 0.013, 0], radius: 0.003}
+  knob_orientation: {knob: speed, state: OR}

@@ -1,0 +1,9 @@
+# The embedded default run: the simulated rig with the hot-mixer prototype.
+# `imp run` with no --config runs this; each part is its own readable file.
+rig: !include rig.yaml
+board: !include ../boards/hot-mixer-desk.yaml
+prototype: !include ../prototypes/hot-mixer.yaml
+scenario: !include scenarios/hot-mixer-press.yaml
+run:
+  frames: 150          # 5 s at 30 Hz: power on, timer +, 70 degC, knob
+  out: out

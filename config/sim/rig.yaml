@@ -1,0 +1,25 @@
+# Which backend drives each device of the station. Here: everything simulated.
+devices:
+  camera:
+    backend: sim
+    required: true
+    calibration: ../calibration/sim-stereo.yaml
+    fps: 30
+    buffers: 4
+    noise_sigma: 2.0       # grey levels, Gaussian per pixel
+    blur_sigma: 0.6        # px
+    exposure: 1.0          # gain on scene radiance
+    supersample: 2         # render at 2x and average: anti-aliased edges
+  switch:
+    backend: sim
+    debounce_ms: 5
+  encoder:
+    backend: sim
+    counts_per_revolution: 96
+  haptic:
+    backend: sim
+    required: false
+  display:
+    backend: file
+    dir: frames           # under the run's --out directory
+    every: 5              # every 5th frame as PNG

@@ -1,0 +1,99 @@
+#include "drivers/file/file_display.hpp"
+
+#include <filesystem>
+#include <optional>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "runtime/config/config_files.hpp"
+
+namespace imp::drivers {
+namespace {
+
+class FileDisplay final : public Display {
+ public:
+  FileDisplay(std::string name, std::string dir, int every, bool sideBySide)
+      : life_(std::move(name)), dir_(std::move(dir)), every_(every), sideBySide_(sideBySide) {}
+
+  DeviceState state() const override { return life_.state(); }
+  Status start() override {
+    std::error_code ec;
+    std::filesystem::create_directories(dir_, ec);
+    if (ec) return fail(ErrorCode::Io, "display '" + life_.name() + "': cannot create " + dir_ + ": " + ec.message());
+    return life_.toRunning();
+  }
+  Status stop() override { return life_.toStopped(); }
+  std::string describe() const override {
+    return "PNG files in " + dir_ + (sideBySide_ ? " (side by side" : " (one per eye") +
+           (every_ > 1 ? ", every " + std::to_string(every_) + "th frame)" : ")");
+  }
+
+  Status present(const CompositedFrame& frame) override {
+    if (auto s = life_.require(DeviceState::Running, "present"); !s) return s;
+    if (presented_++ % static_cast<std::uint64_t>(every_) != 0) return {};
+    auto left = asMat(frame.left), right = asMat(frame.right);
+    if (!left || !right) return fail(ErrorCode::InvalidArgument, "display '" + life_.name() + "': unsupported pixel format");
+    char name[64];
+    std::snprintf(name, sizeof name, "frame_%06llu", static_cast<unsigned long long>(frame.sequence));
+    if (sideBySide_) {
+      cv::hconcat(*left, *right, joined_);
+      return write(dir_ + "/" + name + ".png", joined_);
+    }
+    if (auto s = write(dir_ + "/" + name + "_left.png", *left); !s) return s;
+    return write(dir_ + "/" + name + "_right.png", *right);
+  }
+
+ private:
+  static std::optional<cv::Mat> asMat(const ImageView& v) {
+    if (v.empty()) return std::nullopt;
+    switch (v.format) {
+      case PixelFormat::Bgr8: return cv::Mat(v.height, v.width, CV_8UC3, v.data, v.stride);
+      case PixelFormat::Gray8: return cv::Mat(v.height, v.width, CV_8UC1, v.data, v.stride);
+      case PixelFormat::Rgba8: {
+        cv::Mat bgr;
+        cv::cvtColor(cv::Mat(v.height, v.width, CV_8UC4, v.data, v.stride), bgr, cv::COLOR_RGBA2BGR);
+        return bgr;
+      }
+      default: return std::nullopt;
+    }
+  }
+
+  Status write(const std::string& path, const cv::Mat& image) {
+    try {
+      if (cv::imwrite(path, image)) return {};
+    } catch (const cv::Exception& e) {
+      return fail(ErrorCode::Io, path + ": " + e.msg);
+    }
+    return fail(ErrorCode::Io, path + ": cannot write PNG");
+  }
+
+  Lifecycle life_;
+  std::string dir_;
+  int every_;
+  bool sideBySide_;
+  std::uint64_t presented_ = 0;
+  cv::Mat joined_;
+};
+
+Result<std::unique_ptr<Display>> createFileDisplay(const DeviceRequest& request) {
+  const ParamNode& p = request.params;
+  if (auto s = p.checkKeys({"backend", "required", "dir", "every", "layout"}); !s) return std::unexpected(s.error());
+  auto dir = p.getOr<std::string>("dir", "frames");
+  auto every = p.getOr<int>("every", 1);
+  auto layout = p.getOr<std::string>("layout", "side_by_side");
+  if (!dir) return std::unexpected(dir.error());
+  if (!every) return std::unexpected(every.error());
+  if (!layout) return std::unexpected(layout.error());
+  if (*every < 1) return p.at("every").value()->error("must be >= 1");
+  if (*layout != "side_by_side" && *layout != "per_eye")
+    return p.at("layout").value()->error("expected 'side_by_side' or 'per_eye'");
+  const std::filesystem::path path(*dir);
+  const std::string resolved = path.is_absolute() ? *dir : (std::filesystem::path(request.context.outputDir) / path).string();
+  return std::make_unique<FileDisplay>(request.name, resolved, *every, *layout == "side_by_side");
+}
+
+}  // namespace
+
+void registerFileDisplay(DeviceRegistry& registry) { registry.add<Display>("file", &createFileDisplay); }
+
+}  // namespace imp::drivers

@@ -1,0 +1,43 @@
+#pragma once
+// What a simulated frame really shows. Real cameras attach none (StereoFrame::truth
+// is null); tests and benchmarks compare the pipeline's answers with it.
+//
+// Frames: the board frame is the desk's (z up). A tag's own frame has x right,
+// y up (as its bitmap is seen), z out of the tag towards the viewer; its corners
+// are listed in AprilTag's order: bottom-left, bottom-right, top-right, top-left
+// of the bitmap - (-s/2,-s/2), (s/2,-s/2), (s/2,s/2), (-s/2,s/2) in the tag frame.
+#include <Eigen/Geometry>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "hal/image.hpp"
+
+namespace imp {
+
+struct TagTruth {
+  int id = 0;
+  std::array<Eigen::Vector2d, 4> cornersPx;  // distorted pixel coordinates
+  bool inView = false;   // all four corners inside the image and in front of the camera
+  double sidePx = 0;     // longest projected edge, for "tags that span >= N px"
+};
+
+struct EyeTruth {
+  Eigen::Isometry3d T_cam_board = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_cam_prototype = Eigen::Isometry3d::Identity();
+  std::vector<TagTruth> tags;  // every tag of the scene, in scene order
+  bool fingertipInView = false;
+  Eigen::Vector2d fingertipPx = Eigen::Vector2d::Zero();
+  double fingertipDepthM = 0;  // z of the fingertip in this camera's frame
+  ImageView handMask;          // Gray8, 255 where the hand is visible
+};
+
+struct FrameTruth {
+  double simTimeS = 0;
+  EyeTruth left;
+  EyeTruth right;
+  Eigen::Vector3d fingertipBoard = Eigen::Vector3d::Zero();
+  std::string hoveredControl;  // id of the control the left-eye ray through the fingertip hits; empty if none
+};
+
+}  // namespace imp

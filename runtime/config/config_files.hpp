@@ -1,0 +1,20 @@
+#pragma once
+// Where config text comes from: the disk, or the copy of config/ compiled into the
+// binary ("embedded:sim/hot-mixer.yaml"), so `imp run` works from any directory.
+#include <string>
+#include <vector>
+
+#include "hal/result.hpp"
+
+namespace imp::config {
+
+inline constexpr const char* kEmbeddedPrefix = "embedded:";
+inline constexpr const char* kDefaultConfig = "embedded:sim/hot-mixer.yaml";
+
+Result<std::string> readTextFile(const std::string& path);
+// `relative` as seen from the file `base` (an embedded base gives an embedded path).
+std::string resolveRelative(const std::string& base, const std::string& relative);
+// Paths of the embedded files, e.g. "sim/hot-mixer.yaml".
+std::vector<std::string> embeddedFiles();
+
+}  // namespace imp::config

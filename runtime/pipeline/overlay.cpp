@@ -1,0 +1,43 @@
+#include "runtime/pipeline/overlay.hpp"
+
+#include <cstdio>
+#include <opencv2/imgproc.hpp>
+
+namespace imp::pipeline {
+namespace {
+
+cv::Point2d pt(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
+
+void text(cv::Mat& img, const std::string& s, cv::Point at, const cv::Scalar& colour) {
+  cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+  cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, 0.5, colour, 1, cv::LINE_AA);
+}
+
+}  // namespace
+
+void drawOverlay(cv::Mat& img, const OverlayInfo& info) {
+  const cv::Scalar green(60, 220, 60), yellow(0, 220, 255), magenta(255, 0, 255), white(255, 255, 255);
+  std::size_t tagCount = 0;
+  if (info.tags != nullptr) {
+    tagCount = info.tags->size();
+    for (const auto& d : *info.tags) {
+      for (int c = 0; c < 4; ++c)
+        cv::line(img, pt(d.cornersPx[c]), pt(d.cornersPx[(c + 1) % 4]), green, 2, cv::LINE_AA);
+      cv::circle(img, pt(d.cornersPx[0]), 4, magenta, cv::FILLED, cv::LINE_AA);  // corner 0: order check
+      const Eigen::Vector2d centre = (d.cornersPx[0] + d.cornersPx[2]) / 2;
+      text(img, std::to_string(d.id), cv::Point(static_cast<int>(centre.x()) - 6, static_cast<int>(centre.y()) + 5), green);
+    }
+  }
+  if (info.truth != nullptr && info.truth->fingertipInView) {
+    const cv::Point2d tip = pt(info.truth->fingertipPx);
+    cv::drawMarker(img, tip, yellow, cv::MARKER_CROSS, 18, 2, cv::LINE_AA);
+    if (!info.hoveredControl.empty()) text(img, info.hoveredControl, tip + cv::Point2d(12, -10), yellow);
+  }
+  char status[160];
+  std::snprintf(status, sizeof status, "%s  t=%.2f s  tags %zu  switch %s  knob %lld", info.eye, info.timeS,
+                tagCount, info.switchPressed ? "PRESSED" : "open", info.knobCount);
+  cv::rectangle(img, cv::Rect(0, 0, img.cols, 24), cv::Scalar(30, 30, 30), cv::FILLED);
+  text(img, status, cv::Point(8, 17), info.switchPressed ? yellow : white);
+}
+
+}  // namespace imp::pipeline

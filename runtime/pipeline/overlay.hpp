@@ -1,0 +1,27 @@
+#pragma once
+// Until the compositor exists, the picture of a run is the camera image with what
+// the pipeline saw drawn over it: detected tags with their ids, the glove switch
+// and knob state, and - on simulated frames - the true fingertip and the control
+// it hovers over.
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "hal/ground_truth.hpp"
+#include "runtime/tracking/apriltag_detector.hpp"
+
+namespace imp::pipeline {
+
+struct OverlayInfo {
+  const std::vector<tracking::TagDetection>* tags = nullptr;
+  const EyeTruth* truth = nullptr;
+  std::string hoveredControl;
+  bool switchPressed = false;
+  long long knobCount = 0;
+  double timeS = 0;
+  const char* eye = "left";
+};
+
+void drawOverlay(cv::Mat& bgr, const OverlayInfo& info);
+
+}  // namespace imp::pipeline

@@ -1,0 +1,47 @@
+#include "runtime/pipeline/recorder.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+
+#include "runtime/calibration/calibration_io.hpp"
+
+namespace imp::pipeline {
+namespace {
+
+cv::Mat asMat(const ImageView& v) {
+  return cv::Mat(v.height, v.width, v.format == PixelFormat::Gray8 ? CV_8UC1 : CV_8UC3, v.data, v.stride);
+}
+
+}  // namespace
+
+Result<Recorder> Recorder::open(const std::string& dir, const StereoCalibration& calibration) {
+  std::error_code ec;
+  for (const char* sub : {"left", "right"}) std::filesystem::create_directories(dir + "/" + sub, ec);
+  if (ec) return fail(ErrorCode::Io, dir + ": cannot create the recording directory: " + ec.message());
+  if (auto s = calibration::writeStereo(dir + "/calibration.yaml", calibration); !s) return std::unexpected(s.error());
+  Recorder r;
+  r.dir_ = dir;
+  r.index_.open(dir + "/index.csv", std::ios::trunc);
+  if (!r.index_) return fail(ErrorCode::Io, dir + "/index.csv: cannot open for writing");
+  r.index_ << "sequence,timestamp_left_ns,timestamp_right_ns,dropped_total,left,right\n";
+  return r;
+}
+
+Status Recorder::write(const StereoFrame& frame) {
+  if (frame.left.format != PixelFormat::Bgr8 || frame.right.format != PixelFormat::Bgr8)
+    return fail(ErrorCode::Unsupported, "recorder: only BGR8 frames are recorded");
+  char name[32];
+  std::snprintf(name, sizeof name, "%06llu.png", static_cast<unsigned long long>(frame.sequence));
+  const std::string left = std::string("left/") + name, right = std::string("right/") + name;
+  if (!cv::imwrite(dir_ + "/" + left, asMat(frame.left)) || !cv::imwrite(dir_ + "/" + right, asMat(frame.right)))
+    return fail(ErrorCode::Io, dir_ + ": cannot write frame " + name);
+  index_ << frame.sequence << ',' << frame.timestampLeft << ',' << frame.timestampRight << ','
+         << frame.droppedTotal << ',' << left << ',' << right << '\n';
+  index_.flush();  // a crash later in the run keeps what was recorded so far
+  if (!index_) return fail(ErrorCode::Io, dir_ + "/index.csv: write failed");
+  ++count_;
+  return {};
+}
+
+}  // namespace imp::pipeline

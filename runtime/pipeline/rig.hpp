@@ -1,0 +1,24 @@
+#pragma once
+// The devices of one station, as opened from the rig config. Optional peripherals
+// that are absent are null devices, never null pointers.
+#include <memory>
+
+#include "hal/display.hpp"
+#include "hal/encoder.hpp"
+#include "hal/haptic_device.hpp"
+#include "hal/registry.hpp"
+#include "hal/stereo_camera.hpp"
+#include "hal/switch.hpp"
+
+namespace imp::pipeline {
+
+struct Rig {
+  RigContext context;  // declared first: shared resources outlive the devices
+  std::unique_ptr<StereoCamera> camera;
+  std::unique_ptr<Switch> glove;
+  std::unique_ptr<Encoder> knob;
+  std::unique_ptr<HapticDevice> haptic;
+  std::unique_ptr<Display> display;
+};
+
+}  // namespace imp::pipeline

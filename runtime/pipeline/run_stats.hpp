@@ -1,0 +1,35 @@
+#pragma once
+// What a run measured: counts and per-stage times, written as out/stats.json.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "hal/result.hpp"
+
+namespace imp::pipeline {
+
+struct Percentiles {
+  double p50 = 0, p99 = 0, max = 0;
+};
+Percentiles percentiles(std::vector<double> samples);
+
+struct RunStats {
+  std::uint64_t frames = 0;
+  std::uint64_t dropped = 0;
+  std::uint64_t cameraErrors = 0;  // acquire() failures (disconnects, timeouts)
+  double durationS = 0;
+  std::uint64_t switchEvents = 0;
+  std::uint64_t encoderEvents = 0;
+  std::uint64_t tagsDetected = 0;     // summed over frames and eyes
+  std::uint64_t recordedFrames = 0;
+  std::map<std::string, std::vector<double>> stageMs;  // reserved up front: no growth per frame
+  std::vector<double> frameMs;
+
+  std::string toJson() const;
+  std::string summaryLine() const;
+};
+
+Status writeTextFile(const std::string& path, const std::string& text);
+
+}  // namespace imp::pipeline

@@ -1,0 +1,47 @@
+#pragma once
+// AprilTag 3 detection (libapriltag) over a grey image view. Corners come in
+// AprilTag's fixed order (see hal/ground_truth.hpp), which solves correspondence.
+#include <Eigen/Core>
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hal/image.hpp"
+#include "hal/result.hpp"
+
+namespace imp::tracking {
+
+struct DetectorSettings {
+  std::string family = "tag36h11";
+  float decimate = 1.0f;  // quad_decimate: >1 is faster, corners are refined back at full res
+  int threads = 1;
+  double sharpening = 0.25;
+  float blurSigma = 0.0f;
+  bool refineEdges = true;
+};
+
+struct TagDetection {
+  int id = 0;
+  std::array<Eigen::Vector2d, 4> cornersPx;  // pixel centres at integer coordinates
+  int hamming = 0;
+  float decisionMargin = 0;
+};
+
+class AprilTagDetector {
+ public:
+  static Result<std::unique_ptr<AprilTagDetector>> create(const DetectorSettings& settings);
+  ~AprilTagDetector();
+  AprilTagDetector(const AprilTagDetector&) = delete;
+  AprilTagDetector& operator=(const AprilTagDetector&) = delete;
+
+  // `gray` must be Gray8. The returned vector is reused between calls.
+  Result<const std::vector<TagDetection>*> detect(const ImageView& gray);
+
+ private:
+  struct Impl;
+  explicit AprilTagDetector(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace imp::tracking

@@ -1,0 +1,339 @@
+#include "sim_devices/eye_renderer.hpp"
+
+#include <apriltag.h>
+#include <tag16h5.h>
+#include <tag25h9.h>
+#include <tag36h11.h>
+
+#include <algorithm>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace imp::sim {
+namespace {
+
+constexpr double kNearM = 0.02;       // nothing nearer than this to the lens is drawn
+constexpr int kTagUpscale = 8;        // bitmap cells -> pixels before warping
+constexpr int kShiftBits = 4;         // sub-pixel precision of polygon vertices
+constexpr double kShiftScale = 1 << kShiftBits;
+const Eigen::Vector3d kLightDir = Eigen::Vector3d(0.3, -0.4, 1.0).normalized();  // board frame
+
+double shade(const Eigen::Vector3d& normalBoard) {
+  return 0.35 + 0.65 * std::max(0.0, normalBoard.normalized().dot(kLightDir));
+}
+
+cv::Scalar bgr(const Rgb& rgb, double gain = 1.0) {
+  return cv::Scalar(rgb[2] * gain, rgb[1] * gain, rgb[0] * gain);
+}
+
+apriltag_family_t* createFamily(const std::string& name) {
+  if (name == "tag25h9") return tag25h9_create();
+  if (name == "tag16h5") return tag16h5_create();
+  return tag36h11_create();
+}
+
+void destroyFamily(const std::string& name, apriltag_family_t* f) {
+  if (name == "tag25h9") return tag25h9_destroy(f);
+  if (name == "tag16h5") return tag16h5_destroy(f);
+  tag36h11_destroy(f);
+}
+
+}  // namespace
+
+struct EyeRenderer::Canvas {
+  cv::Mat& bgr;
+  cv::Mat& mask;
+};
+
+Eigen::Vector2d projectDistorted(const CameraIntrinsics& intr, const Eigen::Vector3d& p) {
+  const double x = p.x() / p.z(), y = p.y() / p.z();
+  const auto& d = intr.distortion;
+  const double r2 = x * x + y * y;
+  const double radial = 1 + d[0] * r2 + d[1] * r2 * r2 + d[4] * r2 * r2 * r2;
+  const double xd = x * radial + 2 * d[2] * x * y + d[3] * (r2 + 2 * x * x);
+  const double yd = y * radial + d[2] * (r2 + 2 * y * y) + 2 * d[3] * x * y;
+  return {intr.K(0, 0) * xd + intr.K(0, 1) * yd + intr.K(0, 2), intr.K(1, 1) * yd + intr.K(1, 2)};
+}
+
+EyeRenderer::EyeRenderer(const Scene& scene, const CameraIntrinsics& intrinsics,
+                         const RenderSettings& settings)
+    : scene_(scene), intr_(intrinsics), settings_(settings) {
+  settings_.supersample = std::clamp(settings_.supersample, 1, 4);
+  buildDistortionMap();
+  apriltag_family_t* family = createFamily(scene.family);
+  tagWidthAtBorder_ = family->width_at_border;
+  tagTotalCells_ = family->total_width;
+  tagBorderCells_ = (tagTotalCells_ - tagWidthAtBorder_) / 2;
+  for (const SceneTag& tag : scene.tags) {
+    image_u8_t* im = apriltag_to_image(family, tag.id % static_cast<int>(family->ncodes));
+    cv::Mat gray(im->height, im->width, CV_8U, im->buf, im->stride);
+    cv::Mat big, colour;
+    cv::resize(gray, big, {}, kTagUpscale, kTagUpscale, cv::INTER_NEAREST);
+    const double s = shade(tag.T_board_tag.linear().col(2));
+    big.convertTo(big, CV_8U, (235.0 - 25.0) / 255.0 * s, 25.0 * s);
+    cv::cvtColor(big, colour, cv::COLOR_GRAY2BGR);
+    tagBitmaps_[tag.id] = colour;
+    image_u8_destroy(im);
+  }
+  destroyFamily(scene.family, family);
+}
+
+// The output image is distorted; the canvas is an ideal pinhole image with a margin
+// wide enough that every output pixel maps inside it.
+void EyeRenderer::buildDistortionMap() {
+  const int w = intr_.width, h = intr_.height, s = settings_.supersample;
+  cv::Mat K, D;
+  K = cv::Mat(cv::Mat(3, 3, CV_64F, const_cast<double*>(intr_.K.data())).t());
+  cv::Mat(5, 1, CV_64F, const_cast<double*>(intr_.distortion.data())).copyTo(D);
+  const bool distorted = intr_.distortion.cwiseAbs().maxCoeff() > 0;
+  std::vector<cv::Point2f> pixels, ideal;
+  pixels.reserve(static_cast<std::size_t>(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) pixels.emplace_back(static_cast<float>(x), static_cast<float>(y));
+  if (distorted)
+    cv::undistortPoints(pixels, ideal, K, D, cv::noArray(), K,
+                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 1e-6));
+  else
+    ideal = pixels;
+  float minX = 0, minY = 0, maxX = static_cast<float>(w - 1), maxY = static_cast<float>(h - 1);
+  for (const auto& p : ideal) {
+    minX = std::min(minX, p.x), maxX = std::max(maxX, p.x);
+    minY = std::min(minY, p.y), maxY = std::max(maxY, p.y);
+  }
+  const int mx = std::min(w / 2, static_cast<int>(std::ceil(std::max(-minX, maxX - (w - 1)))) + 2);
+  const int my = std::min(h / 2, static_cast<int>(std::ceil(std::max(-minY, maxY - (h - 1)))) + 2);
+  idealSize_ = cv::Size(w + 2 * mx, h + 2 * my);
+  // Canvas pixel centres: ideal coordinate x sits at s*x + (s-1)/2 (area averaging).
+  canvasK_ = intr_.K;
+  canvasK_(0, 2) += mx;
+  canvasK_(1, 2) += my;
+  canvasK_.row(0) *= s;
+  canvasK_.row(1) *= s;
+  canvasK_(0, 2) += (s - 1) / 2.0;
+  canvasK_(1, 2) += (s - 1) / 2.0;
+  cv::Mat mapX(h, w, CV_32F), mapY(h, w, CV_32F);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const cv::Point2f& p = ideal[static_cast<std::size_t>(y) * w + x];
+      mapX.at<float>(y, x) = p.x + mx;
+      mapY.at<float>(y, x) = p.y + my;
+    }
+  cv::convertMaps(mapX, mapY, mapA_, mapB_, CV_16SC2);
+}
+
+cv::Point2d EyeRenderer::toCanvas(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d q = canvasK_ * p;
+  return {q.x() / q.z(), q.y() / q.z()};
+}
+
+void EyeRenderer::render(double t, const Eigen::Isometry3d& T_world_cam, cv::Mat& out,
+                         cv::Mat& mask, EyeTruth& truth, cv::RNG& rng) {
+  const int s = settings_.supersample;
+  const Eigen::Isometry3d T_cam_world = T_world_cam.inverse();
+  canvasBgr_.create(idealSize_.height * s, idealSize_.width * s, CV_8UC3);
+  canvasMask_.create(canvasBgr_.size(), CV_8U);
+  Canvas canvas{canvasBgr_, canvasMask_};
+  drawScene(t, T_cam_world, canvas);
+  if (s > 1) {
+    cv::resize(canvasBgr_, idealBgr_, idealSize_, 0, 0, cv::INTER_AREA);
+    cv::resize(canvasMask_, idealMask_, idealSize_, 0, 0, cv::INTER_AREA);
+  } else {
+    canvasBgr_.copyTo(idealBgr_);
+    canvasMask_.copyTo(idealMask_);
+  }
+  if (settings_.blurSigma > 0) cv::GaussianBlur(idealBgr_, idealBgr_, {0, 0}, settings_.blurSigma);
+  cv::remap(idealBgr_, out, mapA_, mapB_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  cv::remap(idealMask_, mask, mapA_, mapB_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  cv::threshold(mask, mask, 127, 255, cv::THRESH_BINARY);
+  if (settings_.exposure != 1.0) out.convertTo(out, CV_8U, settings_.exposure);
+  if (settings_.noiseSigma > 0) {
+    noise_.create(out.size(), CV_16SC3);
+    rng.fill(noise_, cv::RNG::NORMAL, 0.0, settings_.noiseSigma);
+    cv::add(out, noise_, out, cv::noArray(), CV_8U);
+  }
+  fillTruth(t, T_cam_world, mask, truth);
+}
+
+void EyeRenderer::drawScene(double t, const Eigen::Isometry3d& T_cam_world, Canvas& canvas) const {
+  canvas.bgr.setTo(bgr(scene_.deskColor, shade(Eigen::Vector3d::UnitZ())));
+  canvas.mask.setTo(0);
+  for (const SceneTag& tag : scene_.tags)
+    if (!tag.onPrototype) drawTag(tag, T_cam_world, canvas.bgr);
+  drawPrototype(T_cam_world, canvas.bgr);
+  drawHand(t, T_cam_world, canvas);
+}
+
+void EyeRenderer::drawTag(const SceneTag& tag, const Eigen::Isometry3d& T_cam_world,
+                          cv::Mat& canvas) const {
+  const double h = tag.size / 2;
+  const double cell = tag.size / tagWidthAtBorder_;
+  const double outer = h + tagBorderCells_ * cell;  // half-width including the white border
+  const Eigen::Isometry3d T_cam_tag = T_cam_world * tag.T_board_tag;
+  if (T_cam_tag.linear().col(2).dot(T_cam_tag.translation()) >= 0) return;  // seen from behind
+  // Bitmap coordinates (OpenCV pixel centres) of the bitmap's outer corners and the
+  // matching points in the tag frame: top-left, top-right, bottom-right, bottom-left.
+  const double e = tagTotalCells_ * kTagUpscale - 0.5;
+  const cv::Point2f src[4] = {{-0.5f, -0.5f}, {float(e), -0.5f}, {float(e), float(e)}, {-0.5f, float(e)}};
+  const Eigen::Vector3d obj[4] = {{-outer, outer, 0}, {outer, outer, 0}, {outer, -outer, 0}, {-outer, -outer, 0}};
+  cv::Point2f dst[4];
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d p = T_cam_tag * obj[i];
+    if (p.z() < kNearM) return;
+    const cv::Point2d q = toCanvas(p);
+    dst[i] = cv::Point2f(static_cast<float>(q.x), static_cast<float>(q.y));
+  }
+  cv::Rect roi = cv::boundingRect(std::vector<cv::Point2f>(dst, dst + 4));
+  roi.x -= 1, roi.y -= 1, roi.width += 3, roi.height += 3;
+  roi &= cv::Rect(0, 0, canvas.cols, canvas.rows);
+  if (roi.empty()) return;
+  for (auto& d : dst) d -= cv::Point2f(static_cast<float>(roi.x), static_cast<float>(roi.y));
+  const cv::Mat H = cv::getPerspectiveTransform(src, dst);
+  cv::Mat target = canvas(roi);
+  cv::warpPerspective(tagBitmaps_.at(tag.id), target, H, roi.size(), cv::INTER_LINEAR,
+                      cv::BORDER_TRANSPARENT);
+}
+
+namespace {
+
+cv::Point shifted(const cv::Point2d& p) {
+  return {static_cast<int>(std::lround(p.x * kShiftScale)),
+          static_cast<int>(std::lround(p.y * kShiftScale))};
+}
+
+}  // namespace
+
+void EyeRenderer::drawPrototype(const Eigen::Isometry3d& T_cam_world, cv::Mat& canvas) const {
+  const ScenePrototype& proto = scene_.prototype;
+  const Eigen::Isometry3d T_cam_proto = T_cam_world * proto.T_board_prototype;
+  const Eigen::Vector3d camInProto = T_cam_proto.inverse().translation();
+  const double hx = proto.bodySize.x() / 2, hy = proto.bodySize.y() / 2, z0 = -proto.bodySize.z();
+  struct Face {
+    Eigen::Vector3d normal;
+    std::array<Eigen::Vector3d, 4> corners;
+  };
+  const Face faces[] = {
+      {{0, 0, 1}, {{{-hx, -hy, 0}, {hx, -hy, 0}, {hx, hy, 0}, {-hx, hy, 0}}}},
+      {{0, -1, 0}, {{{-hx, -hy, 0}, {hx, -hy, 0}, {hx, -hy, z0}, {-hx, -hy, z0}}}},
+      {{0, 1, 0}, {{{-hx, hy, 0}, {hx, hy, 0}, {hx, hy, z0}, {-hx, hy, z0}}}},
+      {{-1, 0, 0}, {{{-hx, -hy, 0}, {-hx, hy, 0}, {-hx, hy, z0}, {-hx, -hy, z0}}}},
+      {{1, 0, 0}, {{{hx, -hy, 0}, {hx, hy, 0}, {hx, hy, z0}, {hx, -hy, z0}}}},
+  };
+  auto fill = [&](const std::vector<Eigen::Vector3d>& protoPts, const cv::Scalar& colour) {
+    std::vector<cv::Point> pts;
+    for (const auto& p : protoPts) {
+      const Eigen::Vector3d c = T_cam_proto * p;
+      if (c.z() < kNearM) return;
+      pts.push_back(shifted(toCanvas(c)));
+    }
+    cv::fillConvexPoly(canvas, pts, colour, cv::LINE_AA, kShiftBits);
+  };
+  for (const Face& f : faces) {
+    if ((camInProto - f.corners[0]).dot(f.normal) <= 0) continue;  // back face
+    const double s = shade(proto.T_board_prototype.linear() * f.normal);
+    fill({f.corners.begin(), f.corners.end()}, bgr(proto.color, s));
+  }
+  if ((camInProto.z()) <= 0) return;  // the panel faces away
+  const double panelShade = shade(proto.T_board_prototype.linear() * Eigen::Vector3d::UnitZ());
+  auto outline = [](const SceneControl& c) {
+    std::vector<Eigen::Vector3d> pts;
+    if (c.shape == SceneControl::Shape::Circle) {
+      for (int i = 0; i < 32; ++i) {
+        const double a = 2 * M_PI * i / 32;
+        pts.emplace_back(c.center.x() + c.size.x() / 2 * std::cos(a),
+                         c.center.y() + c.size.x() / 2 * std::sin(a), 0);
+      }
+    } else {
+      const Eigen::Vector2d h = c.size / 2;
+      for (const auto& [sx, sy] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}})
+        pts.emplace_back(c.center.x() + sx * h.x(), c.center.y() + sy * h.y(), 0);
+    }
+    return pts;
+  };
+  for (const SceneControl& m : proto.marks) fill(outline(m), bgr({70, 78, 74}, panelShade));
+  for (const SceneControl& c : proto.controls)
+    fill(outline(c), c.isKnob ? bgr({60, 60, 64}, panelShade) : bgr({185, 186, 192}, panelShade));
+  for (const SceneTag& tag : scene_.tags)
+    if (tag.onPrototype) drawTag(tag, T_cam_world, canvas);
+}
+
+// The gloved hand: index finger (extended, §4.2.5), palm, then the sleeve, as
+// tapered capsules. Only the glove counts as hand in the mask.
+void EyeRenderer::drawHand(double t, const Eigen::Isometry3d& T_cam_world, Canvas& canvas) const {
+  const SceneHand& hand = scene_.hand;
+  const Eigen::Vector3d tip = scene_.fingertipBoard(t);
+  const Eigen::Vector3d d = hand.pointing;
+  const Eigen::Vector3d knuckle = tip - d * hand.fingerLength;
+  const Eigen::Vector3d wrist = knuckle - d * 0.075;
+  // The forearm leaves the wrist backwards and only slightly upwards, so it runs out
+  // of the bottom of the view instead of into the lens.
+  const Eigen::Vector3d armDir = Eigen::Vector3d(-d.x(), -d.y(), 0.3 * std::abs(d.z())).normalized();
+  struct Capsule {
+    Eigen::Vector3d a, b;
+    double radius;
+    cv::Scalar colour;
+    bool glove;
+  };
+  const Capsule parts[] = {
+      {wrist, wrist + armDir * 0.30, 0.032, cv::Scalar(90, 70, 60), false},
+      {knuckle - d * 0.012, wrist, hand.palmRadius, bgr(hand.color, 0.82), true},
+      {knuckle, tip - d * hand.fingerRadius, hand.fingerRadius, bgr(hand.color, 1.0), true},
+  };
+  const double f = canvasK_(0, 0);
+  for (const Capsule& c : parts) {
+    Eigen::Vector3d a = T_cam_world * c.a, b = T_cam_world * c.b;
+    if (a.z() < kNearM && b.z() < kNearM) continue;
+    if (a.z() < kNearM) a = b + (a - b) * ((b.z() - kNearM) / (b.z() - a.z()));
+    if (b.z() < kNearM) b = a + (b - a) * ((a.z() - kNearM) / (a.z() - b.z()));
+    const cv::Point2d pa = toCanvas(a), pb = toCanvas(b);
+    const double ra = f * c.radius / a.z(), rb = f * c.radius / b.z();
+    const cv::Point2d axis = pb - pa;
+    const double len = std::hypot(axis.x, axis.y);
+    const cv::Scalar maskValue = c.glove ? cv::Scalar(255) : cv::Scalar(0);
+    for (cv::Mat* img : {&canvas.bgr, &canvas.mask}) {
+      const cv::Scalar colour = img == &canvas.bgr ? c.colour : maskValue;
+      const auto lt = img == &canvas.bgr ? cv::LINE_AA : cv::LINE_8;
+      cv::circle(*img, shifted(pa), static_cast<int>(ra * kShiftScale), colour, cv::FILLED, lt, kShiftBits);
+      cv::circle(*img, shifted(pb), static_cast<int>(rb * kShiftScale), colour, cv::FILLED, lt, kShiftBits);
+      if (len < 1e-6) continue;
+      const cv::Point2d n(-axis.y / len, axis.x / len);
+      const std::vector<cv::Point> quad = {shifted(pa + n * ra), shifted(pb + n * rb),
+                                           shifted(pb - n * rb), shifted(pa - n * ra)};
+      cv::fillConvexPoly(*img, quad, colour, lt, kShiftBits);
+    }
+  }
+}
+
+void EyeRenderer::fillTruth(double t, const Eigen::Isometry3d& T_cam_world, const cv::Mat& mask,
+                            EyeTruth& truth) const {
+  const int w = intr_.width, h = intr_.height;
+  auto inImage = [&](const Eigen::Vector2d& p) {
+    return p.x() >= 0 && p.y() >= 0 && p.x() <= w - 1 && p.y() <= h - 1;
+  };
+  truth.T_cam_board = T_cam_world;
+  truth.T_cam_prototype = T_cam_world * scene_.prototype.T_board_prototype;
+  truth.tags.resize(scene_.tags.size());
+  for (std::size_t i = 0; i < scene_.tags.size(); ++i) {
+    const SceneTag& tag = scene_.tags[i];
+    TagTruth& out = truth.tags[i];
+    const double s = tag.size / 2;
+    const Eigen::Vector3d corners[4] = {{-s, -s, 0}, {s, -s, 0}, {s, s, 0}, {-s, s, 0}};
+    out.id = tag.id;
+    out.inView = true;
+    for (int c = 0; c < 4; ++c) {
+      const Eigen::Vector3d p = T_cam_world * tag.T_board_tag * corners[c];
+      out.inView = out.inView && p.z() > kNearM;
+      out.cornersPx[c] = p.z() > kNearM ? projectDistorted(intr_, p) : Eigen::Vector2d::Zero();
+      out.inView = out.inView && inImage(out.cornersPx[c]);
+    }
+    out.sidePx = 0;
+    for (int c = 0; c < 4; ++c)
+      out.sidePx = std::max(out.sidePx, (out.cornersPx[c] - out.cornersPx[(c + 1) % 4]).norm());
+  }
+  const Eigen::Vector3d tip = T_cam_world * scene_.fingertipBoard(t);
+  truth.fingertipDepthM = tip.z();
+  truth.fingertipPx = tip.z() > kNearM ? projectDistorted(intr_, tip) : Eigen::Vector2d::Zero();
+  truth.fingertipInView = tip.z() > kNearM && inImage(truth.fingertipPx);
+  truth.handMask = ImageView{mask.cols, mask.rows, mask.step, PixelFormat::Gray8, mask.data};
+}
+
+}  // namespace imp::sim

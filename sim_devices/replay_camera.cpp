@@ -1,0 +1,152 @@
+#include "sim_devices/replay_camera.hpp"
+
+#include <charconv>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <thread>
+
+#include "runtime/calibration/calibration_io.hpp"
+#include "runtime/config/config_files.hpp"
+
+namespace imp::sim {
+namespace {
+
+constexpr const char* kIndexHeader = "sequence,timestamp_left_ns,timestamp_right_ns,dropped_total,left,right";
+
+template <class Int>
+bool parseField(const std::string& text, Int& out) {
+  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
+  return ec == std::errc() && end == text.data() + text.size();
+}
+
+}  // namespace
+
+Result<std::vector<RecordedFrame>> readRecordingIndex(const std::string& dir) {
+  const std::string path = dir + "/index.csv";
+  std::ifstream in(path);
+  if (!in) return fail(ErrorCode::NotFound, path + ": cannot open the recording index");
+  std::string line;
+  if (!std::getline(in, line) || line != kIndexHeader)
+    return fail(ErrorCode::InvalidArgument, path + ":1: expected the header '" + std::string(kIndexHeader) + "'");
+  std::vector<RecordedFrame> frames;
+  for (int lineNo = 2; std::getline(in, line); ++lineNo) {
+    if (line.empty()) continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    RecordedFrame r;
+    if (f.size() != 6 || !parseField(f[0], r.sequence) || !parseField(f[1], r.timestampLeft) ||
+        !parseField(f[2], r.timestampRight) || !parseField(f[3], r.droppedTotal) || f[4].empty() || f[5].empty())
+      return fail(ErrorCode::InvalidArgument, path + ":" + std::to_string(lineNo) +
+                                                  ": expected 4 integers and 2 file names");
+    r.leftFile = f[4];
+    r.rightFile = f[5];
+    frames.push_back(std::move(r));
+  }
+  if (frames.empty()) return fail(ErrorCode::InvalidArgument, path + ": the recording has no frames");
+  return frames;
+}
+
+Result<std::unique_ptr<StereoCamera>> ReplayCamera::create(const DeviceRequest& request) {
+  const ParamNode& p = request.params;
+  if (auto s = p.checkKeys({"backend", "required", "dir", "loop", "pace", "buffers"}); !s)
+    return std::unexpected(s.error());
+  auto dir = p.get<std::string>("dir");
+  if (!dir) return std::unexpected(dir.error());
+  auto loop = p.getOr<bool>("loop", false);
+  if (!loop) return std::unexpected(loop.error());
+  auto pace = p.getOr<std::string>("pace", "fast");
+  if (!pace) return std::unexpected(pace.error());
+  if (*pace != "fast" && *pace != "realtime")
+    return p.at("pace").value()->error("expected 'fast' or 'realtime'");
+  auto buffers = p.getOr<int>("buffers", 4);
+  if (!buffers) return std::unexpected(buffers.error());
+  if (*buffers < 2 || *buffers > 32) return p.at("buffers").value()->error("must be 2..32");
+  auto camera = open(request.name, config::resolveRelative(p.file(), *dir), *loop, *pace == "realtime", *buffers);
+  if (!camera) return withContext(camera.error(), p.at("dir").value()->where() + ": ");
+  return camera;
+}
+
+Result<std::unique_ptr<StereoCamera>> ReplayCamera::open(const std::string& name, const std::string& dir,
+                                                         bool loop, bool realtime, int buffers) {
+  std::unique_ptr<ReplayCamera> cam(new ReplayCamera(name, dir));
+  auto frames = readRecordingIndex(dir);
+  if (!frames) return std::unexpected(frames.error());
+  auto calib = calibration::readStereo(dir + "/calibration.yaml");
+  if (!calib) return std::unexpected(calib.error());
+  cam->frames_ = std::move(*frames);
+  cam->calib_ = *calib;
+  cam->loop_ = loop;
+  cam->realtime_ = realtime;
+  cam->buffers_ = buffers;
+  double fps = 30;
+  if (cam->frames_.size() > 1) {
+    const double span = nsToSeconds(cam->frames_.back().timestampLeft - cam->frames_.front().timestampLeft);
+    const double steps = static_cast<double>(cam->frames_.back().sequence - cam->frames_.front().sequence);
+    if (span > 0 && steps > 0) fps = steps / span;
+  }
+  if (auto s = cam->configure({calib->left.width, calib->left.height, fps, PixelFormat::Bgr8}); !s)
+    return std::unexpected(s.error());
+  return std::unique_ptr<StereoCamera>(std::move(cam));
+}
+
+Status ReplayCamera::configure(const CameraMode& mode) {
+  if (auto s = life_.requireNot(DeviceState::Running, "configure"); !s) return s;
+  if (mode.width != calib_.left.width || mode.height != calib_.left.height)
+    return fail(ErrorCode::InvalidArgument, "camera '" + life_.name() + "': a replay plays at its recorded size " +
+                                                std::to_string(calib_.left.width) + "x" +
+                                                std::to_string(calib_.left.height));
+  mode_ = mode;
+  pool_.allocate(buffers_, cv::Size(mode.width, mode.height), false);
+  return {};
+}
+
+Status ReplayCamera::start() {
+  if (auto s = life_.toRunning(); !s) return s;
+  next_ = 0;
+  playbackStartNs_ = monotonicNowNs();
+  return {};
+}
+
+std::string ReplayCamera::describe() const {
+  return "replay of " + dir_ + ": " + std::to_string(frames_.size()) + " stereo frames " +
+         std::to_string(mode_.width) + "x" + std::to_string(mode_.height) + (loop_ ? ", looping" : "");
+}
+
+Result<FrameLease> ReplayCamera::acquire(TimestampNs timeoutNs) {
+  if (auto s = life_.require(DeviceState::Running, "acquire"); !s) return std::unexpected(s.error());
+  if (next_ >= frames_.size()) {
+    if (!loop_) return fail(ErrorCode::NotFound, "camera '" + life_.name() + "': end of recording " + dir_);
+    next_ = 0;
+    playbackStartNs_ = monotonicNowNs();
+  }
+  const RecordedFrame& r = frames_[next_];
+  if (realtime_) {
+    const TimestampNs due = playbackStartNs_ + (r.timestampLeft - frames_.front().timestampLeft);
+    const TimestampNs wait = due - monotonicNowNs();
+    if (wait > timeoutNs) return fail(ErrorCode::Timeout, "camera '" + life_.name() + "': no frame within the timeout");
+    if (wait > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(wait));
+  }
+  FramePool::Slot* slot = pool_.take();
+  if (slot == nullptr)
+    return fail(ErrorCode::InvalidState, "camera '" + life_.name() + "': all buffers are lent out");
+  for (auto [file, mat] : {std::pair{&r.leftFile, &slot->left}, {&r.rightFile, &slot->right}}) {
+    const std::string path = dir_ + "/" + *file;
+    cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
+    if (img.empty() || img.size() != mat->size()) {
+      pool_.recycle(slot->index);
+      ++next_;
+      return fail(ErrorCode::Io, path + ": " + (img.empty() ? "cannot read the image" : "wrong image size"));
+    }
+    img.copyTo(*mat);
+  }
+  slot->frame.timestampLeft = r.timestampLeft;
+  slot->frame.timestampRight = r.timestampRight;
+  slot->frame.sequence = r.sequence;
+  slot->frame.droppedTotal = r.droppedTotal;
+  ++next_;
+  return pool_.lend(slot);
+}
+
+}  // namespace imp::sim

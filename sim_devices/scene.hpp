@@ -1,0 +1,72 @@
+#pragma once
+// The simulated world: the desk with its tag board, the rapid prototype with its
+// tags and controls, the gloved hand and the participant's head motion. Read from
+// the run config's `board`, `prototype` and `scenario` sections.
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hal/param_tree.hpp"
+#include "sim_devices/trajectory.hpp"
+
+namespace imp::sim {
+
+using Rgb = std::array<std::uint8_t, 3>;
+
+struct SceneTag {
+  int id = 0;
+  double size = 0;                 // edge of the black square, metres
+  Eigen::Isometry3d T_board_tag;   // resolved to the board frame
+  bool onPrototype = false;
+};
+
+// A control on the prototype's panel (z = 0 of the prototype frame).
+struct SceneControl {
+  enum class Shape { Rect, Circle };
+  std::string id;
+  Shape shape = Shape::Rect;
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();
+  Eigen::Vector2d size = Eigen::Vector2d::Zero();  // rect: width, height; circle: diameter
+  bool isKnob = false;
+  bool contains(const Eigen::Vector2d& p) const;
+};
+
+struct ScenePrototype {
+  Eigen::Isometry3d T_board_prototype = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d bodySize = Eigen::Vector3d::Zero();  // the box hangs below the panel
+  Rgb color{220, 220, 220};
+  std::vector<SceneControl> controls;
+  // Panel marks drawn on the physical prototype: LCD window and LEDs.
+  std::vector<SceneControl> marks;
+};
+
+struct SceneHand {
+  Rgb color{40, 170, 70};
+  double fingerRadius = 0.008;
+  double fingerLength = 0.075;
+  double palmRadius = 0.028;
+  Eigen::Vector3d pointing = Eigen::Vector3d(0, 1, -1).normalized();  // board frame
+  PointTrajectory fingertip = PointTrajectory::constant(Eigen::Vector3d(0.1, -0.15, 0.08));
+};
+
+struct Scene {
+  std::string family = "tag36h11";
+  std::vector<SceneTag> tags;  // board tags first, then prototype tags
+  ScenePrototype prototype;
+  SceneHand hand;
+  CameraTrajectory head;
+  Rgb deskColor{96, 84, 72};
+  std::uint64_t seed = 1;
+
+  // Fingertip position at time t, board frame.
+  Eigen::Vector3d fingertipBoard(double t) const;
+  // The control hit by the ray from `origin` through `through` (board frame), or "".
+  std::string controlHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& through) const;
+
+  // Parses `board`, `prototype` and `scenario` of a run config.
+  static Result<Scene> parse(const ParamNode& config);
+};
+
+}  // namespace imp::sim

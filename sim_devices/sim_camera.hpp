@@ -1,0 +1,65 @@
+#pragma once
+// The simulated stereo HMD camera: renders both eyes of the scene from the scripted
+// head trajectory, attaches ground truth to every frame, and injects faults
+// (dropped frames, disconnect/reconnect) on request.
+#include <memory>
+#include <random>
+
+#include "hal/registry.hpp"
+#include "sim_devices/eye_renderer.hpp"
+#include "sim_devices/frame_pool.hpp"
+#include "sim_devices/sim_clock.hpp"
+
+namespace imp::sim {
+
+struct CameraFaults {
+  int dropEvery = 0;             // drop every Nth frame (0 = never)
+  double dropProbability = 0;    // and/or each frame with this probability
+  double disconnectAt = -1;      // sim seconds; < 0 = never
+  double reconnectAt = -1;       // < 0 = stays disconnected
+  std::uint64_t seed = 1;
+};
+
+class SimCamera final : public StereoCamera {
+ public:
+  static Result<std::unique_ptr<StereoCamera>> create(const DeviceRequest& request);
+
+  DeviceState state() const override { return life_.state(); }
+  Status start() override;
+  Status stop() override;
+  std::string describe() const override;
+  std::vector<CameraMode> modes() const override;
+  Status configure(const CameraMode& mode) override;
+  CameraMode mode() const override { return mode_; }
+  int bufferCount() const override { return pool_.size(); }
+  const StereoCalibration& calibration() const override { return calib_; }
+  Result<FrameLease> acquire(TimestampNs timeoutNs) override;
+
+  const Scene& scene() const { return scene_; }
+
+ private:
+  SimCamera(std::string name, Scene scene, StereoCalibration calib, RenderSettings render,
+            CameraFaults faults, int buffers, std::shared_ptr<SimClock> clock);
+  bool dropThisFrame(std::uint64_t index);
+  bool disconnectedAt(double t) const;
+  void renderInto(FramePool::Slot& slot, std::uint64_t index, double t);
+
+  Lifecycle life_;
+  Scene scene_;
+  StereoCalibration calib_;
+  RenderSettings render_;
+  CameraFaults faults_;
+  int buffers_;
+  std::shared_ptr<SimClock> clock_;
+  CameraMode mode_;
+  TimestampNs stereoSkewNs_ = 0;
+  std::unique_ptr<EyeRenderer> leftEye_, rightEye_;
+  FramePool pool_;
+  std::uint64_t nextIndex_ = 0;
+  std::uint64_t dropped_ = 0;
+  std::mt19937_64 faultRng_;
+  cv::RNG noiseRng_;
+
+};
+
+}  // namespace imp::sim

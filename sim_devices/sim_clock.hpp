@@ -1,0 +1,53 @@
+#pragma once
+// Simulated time shared by the sim devices of one rig. In "fast" mode time moves
+// only when the sim camera (or a test) advances it, frame by frame, so a run is
+// deterministic and as fast as the machine; in "realtime" mode it follows
+// CLOCK_MONOTONIC from start. Either way every timestamp a sim device emits is
+// CLOCK_MONOTONIC nanoseconds: base + simulated seconds.
+#include <atomic>
+#include <mutex>
+
+#include "hal/clock.hpp"
+
+namespace imp::sim {
+
+class SimClock {
+ public:
+  explicit SimClock(bool realtime = false) : realtime_(realtime) {}
+
+  bool realtime() const { return realtime_; }
+
+  // The first call fixes the monotonic base (sim time 0); later calls keep it.
+  void start() {
+    std::lock_guard lock(mutex_);
+    if (!started_) {
+      baseNs_ = monotonicNowNs();
+      started_ = true;
+    }
+  }
+
+  // Simulated seconds since start.
+  double now() const {
+    if (realtime_ && started_) return nsToSeconds(monotonicNowNs() - baseNs_);
+    return nowS_.load();
+  }
+
+  // Moves fast-mode time forward (never backwards).
+  void advanceTo(double simS) {
+    double current = nowS_.load();
+    while (simS > current && !nowS_.compare_exchange_weak(current, simS)) {
+    }
+  }
+
+  TimestampNs toMonotonic(double simS) const { return baseNs_ + secondsToNs(simS); }
+  TimestampNs baseNs() const { return baseNs_; }
+
+ private:
+  bool realtime_;
+  std::mutex mutex_;
+  bool started_ = false;
+  TimestampNs baseNs_ = 0;
+  std::atomic<double> nowS_{0.0};
+};
+
+}  // namespace imp::sim

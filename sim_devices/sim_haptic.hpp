@@ -1,0 +1,106 @@
+#pragma once
+// A simulated Phantom Omni-like haptic device: three joints (base yaw, shoulder
+// pitch, elbow pitch) and a fixed stylus. Its tip is a point mass stepped at a fixed
+// 1 ms, pushed by the clamped force command and by a model of the user's hand
+// (a spring-damper towards a scripted target), so force rendering can be tested
+// closed-loop and deterministically in fast mode.
+//
+// Base frame: origin on the table under the yaw axis, x to the user's right,
+// y away from the user, z up; at zero angles the arm reaches towards the user (-y).
+#include <Eigen/Core>
+#include <array>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "hal/haptic_device.hpp"
+#include "hal/registry.hpp"
+#include "sim_devices/sim_clock.hpp"
+#include "sim_devices/sim_switch.hpp"  // DisconnectWindow
+
+namespace imp::sim {
+
+struct SimHapticGeometry {
+  static constexpr double kShoulderHeight = 0.13;  // joint 1 above the base origin
+  static constexpr double kUpperArm = 0.133;
+  static constexpr double kForearm = 0.133;
+  static constexpr double kLinkRadius = 0.012;
+  static constexpr double kStylusLength = 0.06;  // gimbal to pen tip, angled 60 deg down
+  static constexpr double kStylusDownRad = 1.0471975511965976;
+  static constexpr double kStopMargin = 0.02;  // mechanical stops beyond the workspace box
+  // Nominal workspace centre (base frame); every point of the box plus the stop margin
+  // is reachable with the elbow up and inside the joint limits.
+  static Eigen::Vector3d nominalCentre() { return {0.0, -0.17, 0.06}; }
+  static constexpr std::array<double, 3> kJointMin{-1.0, -0.4, -2.3};
+  static constexpr std::array<double, 3> kJointMax{1.0, 1.6, 0.3};
+
+  static KinematicChain chain();
+  // Joint angles that put the stylus tip at `tip` (base frame), clamped to the limits.
+  static std::array<double, kMaxHapticJoints> inverseKinematics(const Eigen::Vector3d& tip);
+  // T_base_tip for the joint angles (the end of the stylus link).
+  static Eigen::Isometry3d forwardKinematics(const std::array<double, kMaxHapticJoints>& q);
+};
+
+struct SimHapticConfig {
+  HapticLimits limits;
+  double massKg = 0.05;
+  double dampingNsPerM = 0.5;  // the device's own friction
+  DisconnectWindow disconnect;
+  struct Target {
+    double t = 0;  // sim seconds
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  };
+  double handStiffness = 200;  // N/m
+  double handDamping = 5;      // N s/m
+  std::vector<Target> handTargets;  // piecewise linear; empty = hold the nominal centre
+  struct Press {
+    double at = 0;
+    double hold = 0;
+  };
+  std::vector<Press> buttonPresses;  // stylus button 0
+};
+
+// params: the device's rig node; scenario: the scenario's `haptic` section.
+Result<SimHapticConfig> parseSimHapticConfig(const ParamNode& params, const ParamNode& scenario);
+
+class SimHaptic : public HapticDevice {
+ public:
+  static constexpr TimestampNs kStepNs = 1'000'000;
+
+  SimHaptic(std::string name, SimHapticConfig config, std::shared_ptr<SimClock> clock);
+
+  DeviceState state() const override;
+  Status start() override;
+  Status stop() override;
+  std::string describe() const override;
+
+  const HapticLimits& limits() const override { return config_.limits; }
+  const KinematicChain& kinematics() const override { return chain_; }
+  Result<HapticState> readState() override;
+  Result<Eigen::Vector3d> commandForce(const Eigen::Vector3d& forceN) override;
+
+  // Where the simulated hand pulls the tip at sim time t (base frame).
+  Eigen::Vector3d handTarget(double t) const;
+
+ private:
+  void advance(TimestampNs nowNs);
+  void step(TimestampNs t);
+  Eigen::Vector3d handTargetVelocity(double t) const;
+  std::uint32_t buttonsAt(double t) const;
+  Status requireConnected(const char* operation, TimestampNs nowNs) const;
+
+  mutable std::mutex mutex_;
+  Lifecycle lifecycle_;
+  SimHapticConfig config_;
+  std::shared_ptr<SimClock> clock_;
+  KinematicChain chain_;
+  TimestampNs simNs_ = 0;  // time of the last step
+  Eigen::Vector3d position_;
+  Eigen::Vector3d velocity_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d commanded_ = Eigen::Vector3d::Zero();  // clamped
+};
+
+Result<std::unique_ptr<HapticDevice>> makeSimHaptic(const DeviceRequest& request);
+
+}  // namespace imp::sim

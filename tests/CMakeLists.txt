@@ -1,0 +1,17 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# imp_test(NAME SOURCES... LIBS ...): one gtest binary, its tests discovered by ctest.
+function(imp_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main ${T_LIBS})
+  target_compile_definitions(${name} PRIVATE IMP_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+                                             IMP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+endfunction()
+
+imp_test(hal_test SOURCES hal_lifecycle_test.cpp hal_registry_test.cpp param_tree_test.cpp
+         switch_debouncer_test.cpp LIBS imp_hal)
+imp_test(sim_inputs_test SOURCES sim_switch_test.cpp sim_encoder_test.cpp sim_haptic_test.cpp
+         null_devices_test.cpp LIBS imp_sim_inputs imp_config)
