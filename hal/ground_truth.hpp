@@ -19,6 +19,7 @@ struct TagTruth {
   int id = 0;
   std::array<Eigen::Vector2d, 4> cornersPx;  // distorted pixel coordinates
   bool inView = false;   // all four corners inside the image and in front of the camera
+  bool occluded = false; // the prototype or the hand covers (or nearly touches) a corner
   double sidePx = 0;     // longest projected edge, for "tags that span >= N px"
 };
 

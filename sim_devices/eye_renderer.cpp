@@ -14,6 +14,8 @@ namespace {
 
 constexpr double kNearM = 0.02;       // nothing nearer than this to the lens is drawn
 constexpr int kTagUpscale = 8;        // bitmap cells -> pixels before warping
+// Mask canvas values: the glove is the hand; the sleeve only occludes.
+constexpr int kGloveMask = 255, kSleeveMask = 100;
 constexpr int kShiftBits = 4;         // sub-pixel precision of polygon vertices
 constexpr double kShiftScale = 1 << kShiftBits;
 const Eigen::Vector3d kLightDir = Eigen::Vector3d(0.3, -0.4, 1.0).normalized();  // board frame
@@ -144,14 +146,14 @@ void EyeRenderer::render(double t, const Eigen::Isometry3d& T_world_cam, cv::Mat
   if (settings_.blurSigma > 0) cv::GaussianBlur(idealBgr_, idealBgr_, {0, 0}, settings_.blurSigma);
   cv::remap(idealBgr_, out, mapA_, mapB_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   cv::remap(idealMask_, mask, mapA_, mapB_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-  cv::threshold(mask, mask, 127, 255, cv::THRESH_BINARY);
   if (settings_.exposure != 1.0) out.convertTo(out, CV_8U, settings_.exposure);
   if (settings_.noiseSigma > 0) {
     noise_.create(out.size(), CV_16SC3);
     rng.fill(noise_, cv::RNG::NORMAL, 0.0, settings_.noiseSigma);
     cv::add(out, noise_, out, cv::noArray(), CV_8U);
   }
-  fillTruth(t, T_cam_world, mask, truth);
+  fillTruth(t, T_cam_world, mask, truth);  // reads the sleeve too, for occlusion
+  cv::threshold(mask, mask, (kGloveMask + kSleeveMask) / 2, 255, cv::THRESH_BINARY);
 }
 
 void EyeRenderer::drawScene(double t, const Eigen::Isometry3d& T_cam_world, Canvas& canvas) const {
@@ -288,7 +290,7 @@ void EyeRenderer::drawHand(double t, const Eigen::Isometry3d& T_cam_world, Canva
     const double ra = f * c.radius / a.z(), rb = f * c.radius / b.z();
     const cv::Point2d axis = pb - pa;
     const double len = std::hypot(axis.x, axis.y);
-    const cv::Scalar maskValue = c.glove ? cv::Scalar(255) : cv::Scalar(0);
+    const cv::Scalar maskValue = c.glove ? cv::Scalar(kGloveMask) : cv::Scalar(kSleeveMask);
     for (cv::Mat* img : {&canvas.bgr, &canvas.mask}) {
       const cv::Scalar colour = img == &canvas.bgr ? c.colour : maskValue;
       const auto lt = img == &canvas.bgr ? cv::LINE_AA : cv::LINE_8;
@@ -303,6 +305,40 @@ void EyeRenderer::drawHand(double t, const Eigen::Isometry3d& T_cam_world, Canva
   }
 }
 
+namespace {
+
+// True when the segment from the camera centre to p (camera frame) passes through
+// the box [lo, hi] (given in the box's frame by T_box_cam).
+bool segmentHitsBox(const Eigen::Isometry3d& T_box_cam, const Eigen::Vector3d& p, const Eigen::Vector3d& lo,
+                    const Eigen::Vector3d& hi) {
+  const Eigen::Vector3d o = T_box_cam.translation();
+  const Eigen::Vector3d d = T_box_cam * p - o;
+  double t0 = 0, t1 = 1;
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(d[a]) < 1e-12) {
+      if (o[a] < lo[a] || o[a] > hi[a]) return false;
+      continue;
+    }
+    double ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  return t1 < 0.999;  // the hit is in front of p, not p itself lying on the box
+}
+
+bool maskNear(const ImageView& mask, const Eigen::Vector2d& p, int radius) {
+  for (int dy = -radius; dy <= radius; ++dy)
+    for (int dx = -radius; dx <= radius; ++dx) {
+      const int x = static_cast<int>(std::lround(p.x())) + dx, y = static_cast<int>(std::lround(p.y())) + dy;
+      if (x >= 0 && y >= 0 && x < mask.width && y < mask.height && mask.row(y)[x] >= kSleeveMask / 2) return true;
+    }
+  return false;
+}
+
+}  // namespace
+
 void EyeRenderer::fillTruth(double t, const Eigen::Isometry3d& T_cam_world, const cv::Mat& mask,
                             EyeTruth& truth) const {
   const int w = intr_.width, h = intr_.height;
@@ -311,6 +347,14 @@ void EyeRenderer::fillTruth(double t, const Eigen::Isometry3d& T_cam_world, cons
   };
   truth.T_cam_board = T_cam_world;
   truth.T_cam_prototype = T_cam_world * scene_.prototype.T_board_prototype;
+  truth.handMask = ImageView{mask.cols, mask.rows, mask.step, PixelFormat::Gray8, mask.data};
+  // Occlusion by the box, grown by a few millimetres so that corners touching its
+  // silhouette count as covered too.
+  const Eigen::Isometry3d T_box_cam = truth.T_cam_prototype.inverse();
+  const Eigen::Vector3d margin = Eigen::Vector3d::Constant(0.004);
+  const Eigen::Vector3d& size = scene_.prototype.bodySize;
+  const Eigen::Vector3d boxLo = Eigen::Vector3d(-size.x() / 2, -size.y() / 2, -size.z()) - margin;
+  const Eigen::Vector3d boxHi = Eigen::Vector3d(size.x() / 2, size.y() / 2, 0) + margin;
   truth.tags.resize(scene_.tags.size());
   for (std::size_t i = 0; i < scene_.tags.size(); ++i) {
     const SceneTag& tag = scene_.tags[i];
@@ -324,6 +368,8 @@ void EyeRenderer::fillTruth(double t, const Eigen::Isometry3d& T_cam_world, cons
       out.inView = out.inView && p.z() > kNearM;
       out.cornersPx[c] = p.z() > kNearM ? projectDistorted(intr_, p) : Eigen::Vector2d::Zero();
       out.inView = out.inView && inImage(out.cornersPx[c]);
+      out.occluded = (c > 0 && out.occluded) || (p.z() > kNearM && !tag.onPrototype && segmentHitsBox(T_box_cam, p, boxLo, boxHi)) ||
+                     maskNear(truth.handMask, out.cornersPx[c], 6);
     }
     out.sidePx = 0;
     for (int c = 0; c < 4; ++c)
@@ -333,7 +379,6 @@ void EyeRenderer::fillTruth(double t, const Eigen::Isometry3d& T_cam_world, cons
   truth.fingertipDepthM = tip.z();
   truth.fingertipPx = tip.z() > kNearM ? projectDistorted(intr_, tip) : Eigen::Vector2d::Zero();
   truth.fingertipInView = tip.z() > kNearM && inImage(truth.fingertipPx);
-  truth.handMask = ImageView{mask.cols, mask.rows, mask.step, PixelFormat::Gray8, mask.data};
 }
 
 }  // namespace imp::sim

@@ -8,8 +8,8 @@ body:
   size: [0.30, 0.20, 0.10]     # the box below the panel: z from -0.10 to 0
   color_rgb: [225, 225, 228]
 tags:                            # on the panel, so the prototype is tracked on its own too
-  - {id: 10, size: 0.03, position: [-0.125, 0.075, 0.0], rpy_deg: [0, 0, 0]}
-  - {id: 11, size: 0.03, position: [ 0.125, 0.075, 0.0], rpy_deg: [0, 0, 0]}
+  - {id: 10, size: 0.04, position: [-0.12, 0.07, 0.0], rpy_deg: [0, 0, 0]}
+  - {id: 11, size: 0.04, position: [ 0.12, 0.07, 0.0], rpy_deg: [0, 0, 0]}
 controls:
   buttons:
     - {id: power,       center: [-0.115, -0.070, 0], size: [0.022, 0.022], shape: circle, normal: [0, 0, 1]}

@@ -1,0 +1,74 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "runtime/config/config_files.hpp"
+#include "runtime/config/yaml_loader.hpp"
+
+namespace imp {
+namespace {
+
+class YamlLoader : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() / ("imp_yaml_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_ / "sub");
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return (dir_ / name).string();
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(YamlLoader, IncludesResolveRelativeToTheIncludingFile) {
+  write("sub/rig.yaml", "devices:\n  camera: {backend: sim}\n");
+  const std::string main = write("main.yaml", "# run\nrig: !include sub/rig.yaml\nrun: {frames: 3}\n");
+  auto config = config::loadYaml(main);
+  ASSERT_TRUE(config) << config.error().message;
+  auto backend = config->atPath({"rig", "devices", "camera"}).value()->at("backend").value();
+  EXPECT_EQ(backend->as<std::string>().value(), "sim");
+  EXPECT_NE(backend->file().find("sub/rig.yaml"), std::string::npos);
+  EXPECT_EQ(backend->line(), 2);
+  EXPECT_EQ(backend->path(), "rig.devices.camera.backend");
+}
+
+TEST_F(YamlLoader, SyntaxErrorsNameFileAndLine) {
+  const std::string bad = write("bad.yaml", "a: 1\nb: [1, 2\n");
+  auto config = config::loadYaml(bad);
+  ASSERT_FALSE(config);
+  EXPECT_NE(config.error().message.find("bad.yaml:"), std::string::npos);
+  EXPECT_NE(config.error().message.find("YAML syntax error"), std::string::npos);
+}
+
+TEST_F(YamlLoader, IncludeCyclesAndMissingFilesAreErrors) {
+  write("a.yaml", "x: !include b.yaml\n");
+  write("b.yaml", "y: !include a.yaml\n");
+  auto cycle = config::loadYaml((dir_ / "a.yaml").string());
+  ASSERT_FALSE(cycle);
+  EXPECT_NE(cycle.error().message.find("cycle"), std::string::npos);
+  const std::string missing = write("m.yaml", "rig: !include nowhere.yaml\n");
+  auto m = config::loadYaml(missing);
+  ASSERT_FALSE(m);
+  EXPECT_NE(m.error().message.find("m.yaml:1: rig"), std::string::npos);
+  EXPECT_NE(m.error().message.find("nowhere.yaml"), std::string::npos);
+}
+
+TEST_F(YamlLoader, DuplicateKeysAreRejected) {
+  auto config = config::parseYaml("a: 1\na: 2\n", "dup.yaml");
+  ASSERT_FALSE(config);
+  EXPECT_NE(config.error().message.find("dup.yaml:2: duplicate key 'a'"), std::string::npos);
+}
+
+TEST(EmbeddedConfig, TheDefaultRunAndItsIncludesAreInTheBinary) {
+  auto config = config::loadYaml(config::kDefaultConfig);
+  ASSERT_TRUE(config) << config.error().message;
+  EXPECT_TRUE(config->atPath({"rig", "devices", "camera"}));
+  EXPECT_TRUE(config->atPath({"prototype", "controls", "buttons"}));
+  EXPECT_TRUE(config->atPath({"scenario", "switch", "presses"}));
+}
+
+}  // namespace
+}  // namespace imp
