@@ -23,3 +23,22 @@ endfunction()
 # file: composited frames as PNG files (OpenCV imgcodecs, a hard dependency anyway).
 set(IMP_HAVE_IMGCODECS ${OpenCV_FOUND})
 imp_driver(file IMP_HAVE_IMGCODECS)
+
+# The hardware drivers (v4l2, hidapi, gpiod, libusb, egl) each get a folder and an
+# imp_driver() line here as they are written; their libraries are looked up now so
+# that a configure run tells what this machine can build.
+include(CheckIncludeFile)
+check_include_file(linux/videodev2.h IMP_HAVE_V4L2_HEADERS)
+pkg_check_modules(IMP_LIBGPIOD QUIET libgpiod)
+pkg_check_modules(IMP_HIDAPI QUIET hidapi-hidraw)
+pkg_check_modules(IMP_LIBUSB QUIET libusb-1.0)
+pkg_check_modules(IMP_EGL QUIET egl glesv2)
+find_package(glm QUIET)
+foreach(lib IMP_HAVE_V4L2_HEADERS IMP_LIBGPIOD_FOUND IMP_HIDAPI_FOUND IMP_LIBUSB_FOUND IMP_EGL_FOUND glm_FOUND)
+  if(${lib})
+    list(APPEND found_libs ${lib})
+  else()
+    list(APPEND missing_libs ${lib})
+  endif()
+endforeach()
+message(STATUS "imp: libraries for the hardware drivers found: ${found_libs}; missing: ${missing_libs}")

@@ -87,12 +87,14 @@ int devicesCommand(const std::string& configPath) {
   imp::DeviceRegistry registry;
   imp::app::registerBackends(registry);
   const auto reports = imp::app::probeDevices(*config, registry, "out");
-  bool requiredFailed = false;
+  bool requiredFailed = false, configFailed = false;
   for (const auto& r : reports) {
-    std::printf("%-18s %-8s %-7s %s\n", r.key.c_str(), r.backend.c_str(), r.opened ? "opened" : "FAILED",
+    std::printf("%-20s %-8s %-7s %s\n", r.key.c_str(), r.backend.c_str(), r.opened ? "opened" : "FAILED",
                 r.detail.c_str());
     requiredFailed = requiredFailed || (!r.opened && r.required);
+    configFailed = configFailed || r.configError;
   }
+  if (configFailed) return kExitUsage;
   return requiredFailed ? kExitFailure : kExitOk;
 }
 

@@ -83,7 +83,7 @@ std::vector<DeviceReport> probeDevices(const ParamNode& config, const DeviceRegi
                                        const std::string& outputDir) {
   std::vector<DeviceReport> reports;
   auto devices = config.atPath({"rig", "devices"});
-  if (!devices) return {{"rig.devices", "", false, true, devices.error().message}};
+  if (!devices) return {{"rig.devices", "", false, true, true, devices.error().message}};
   RigContext context;
   context.outputDir = outputDir;
   for (const auto& [key, node] : (*devices)->members()) {
@@ -105,6 +105,7 @@ std::vector<DeviceReport> probeDevices(const ParamNode& config, const DeviceRegi
     if (key == "haptic") described = describe(registry.create<HapticDevice>(request));
     if (key == "display") described = describe(registry.create<Display>(request));
     r.opened = described.has_value();
+    r.configError = !r.opened && isConfigError(described.error());
     r.detail = described ? *described : described.error().message;
     reports.push_back(std::move(r));
   }

@@ -20,7 +20,8 @@ struct DeviceReport {
   std::string backend;
   bool opened = false;
   bool required = false;
-  std::string detail;   // describe() or the error message
+  bool configError = false;  // the failure is the config's (bad key or value), not the device's
+  std::string detail;        // describe() or the error message
 };
 std::vector<DeviceReport> probeDevices(const ParamNode& config, const DeviceRegistry& registry,
                                        const std::string& outputDir);
