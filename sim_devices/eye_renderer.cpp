@@ -9,6 +9,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "runtime/common/image_mat.hpp"
+
 namespace imp::sim {
 namespace {
 
@@ -339,7 +341,7 @@ bool maskNear(const ImageView& mask, const Eigen::Vector2d& p, int radius) {
 
 }  // namespace
 
-void EyeRenderer::fillTruth(double t, const Eigen::Isometry3d& T_cam_world, const cv::Mat& mask,
+void EyeRenderer::fillTruth(double t, const Eigen::Isometry3d& T_cam_world, cv::Mat& mask,
                             EyeTruth& truth) const {
   const int w = intr_.width, h = intr_.height;
   auto inImage = [&](const Eigen::Vector2d& p) {
@@ -347,7 +349,7 @@ void EyeRenderer::fillTruth(double t, const Eigen::Isometry3d& T_cam_world, cons
   };
   truth.T_cam_board = T_cam_world;
   truth.T_cam_prototype = T_cam_world * scene_.prototype.T_board_prototype;
-  truth.handMask = ImageView{mask.cols, mask.rows, mask.step, PixelFormat::Gray8, mask.data};
+  truth.handMask = toView(mask, PixelFormat::Gray8);
   // Occlusion by the box, grown by a few millimetres so that corners touching its
   // silhouette count as covered too.
   const Eigen::Isometry3d T_box_cam = truth.T_cam_prototype.inverse();

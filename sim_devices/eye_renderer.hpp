@@ -41,7 +41,7 @@ class EyeRenderer {
   void drawTag(const SceneTag& tag, const Eigen::Isometry3d& T_cam_world, cv::Mat& canvas) const;
   void drawPrototype(const Eigen::Isometry3d& T_cam_world, cv::Mat& canvas) const;
   void drawHand(double t, const Eigen::Isometry3d& T_cam_world, Canvas& canvas) const;
-  void fillTruth(double t, const Eigen::Isometry3d& T_cam_world, const cv::Mat& mask,
+  void fillTruth(double t, const Eigen::Isometry3d& T_cam_world, cv::Mat& mask,
                  EyeTruth& truth) const;
   cv::Point2d toCanvas(const Eigen::Vector3d& p_cam) const;
 

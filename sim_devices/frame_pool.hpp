@@ -9,6 +9,7 @@
 
 #include "hal/ground_truth.hpp"
 #include "hal/stereo_camera.hpp"
+#include "runtime/common/image_mat.hpp"
 
 namespace imp::sim {
 
@@ -61,10 +62,7 @@ class FramePool final : public FrameRecycler {
 
   int size() const { return static_cast<int>(slots_.size()); }
 
-  static ImageView view(cv::Mat& m) {
-    return ImageView{m.cols, m.rows, m.step, m.channels() == 3 ? PixelFormat::Bgr8 : PixelFormat::Gray8,
-                     m.data};
-  }
+  static ImageView view(cv::Mat& m) { return toView(m, m.channels() == 3 ? PixelFormat::Bgr8 : PixelFormat::Gray8); }
 
  private:
   std::mutex mutex_;

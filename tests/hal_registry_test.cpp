@@ -66,6 +66,18 @@ TEST(Registry, FactoryErrorsCarryTheDeviceName) {
   EXPECT_EQ(device.error().message, "switch (broken): no such device");
 }
 
+TEST(Registry, BareYamlNullMeansTheNullBackend) {
+  DeviceRegistry registry;
+  registry.add<Switch>("null", [](const DeviceRequest& r) -> Result<std::unique_ptr<Switch>> {
+    return std::make_unique<FakeSwitch>(r.name);
+  });
+  RigContext context;
+  ParamNode node = ParamNode::map("rig.yaml", 7, "devices.switch");
+  node.add("backend", ParamNode::null("rig.yaml", 8, "devices.switch.backend"));
+  const ParamNode config;
+  EXPECT_TRUE(registry.create<Switch>({"switch", node, config, context}));
+}
+
 TEST(RigContext, SharesOneObjectPerKey) {
   RigContext context;
   int made = 0;

@@ -28,6 +28,14 @@ Result<Camera> openCamera(const ParamNode& config) {
   return c;
 }
 
+// The default run with its camera replaced by a sim camera with `extra` settings
+// (YAML lines, indented for the camera map).
+ParamNode configWithCamera(const std::string& extra) {
+  return test::withSection(test::loadDefaultConfig(), "rig",
+                           "devices:\n  camera:\n    backend: sim\n    calibration: " +
+                               test::configPath("calibration/sim-stereo.yaml") + "\n" + extra);
+}
+
 // The rendered tags, detected by libapriltag, sit where the ground truth says: the
 // renderer's projection and lens model are right, in both eyes.
 TEST(SimCamera, DetectedTagCornersMatchGroundTruthInBothEyes) {
@@ -132,16 +140,7 @@ TEST(SimCamera, LifecycleAndBufferPool) {
 }
 
 TEST(SimCamera, DroppedFramesLeaveSequenceGaps) {
-  const ParamNode base = test::loadDefaultConfig();
-  ParamNode config = test::withSection(base, "rig", R"(
-devices:
-  camera:
-    backend: sim
-    calibration: )" + test::configPath("calibration/sim-stereo.yaml") + R"(
-    supersample: 1
-    faults: {drop_every: 3}
-)");
-  auto cam = openCamera(config);
+  auto cam = openCamera(configWithCamera("    supersample: 1\n    faults: {drop_every: 3}\n"));
   ASSERT_TRUE(cam) << cam.error().message;
   ASSERT_TRUE(cam->device->start());
   std::vector<std::uint64_t> sequences;
@@ -157,17 +156,8 @@ devices:
 }
 
 TEST(SimCamera, DisconnectAndReconnect) {
-  const ParamNode base = test::loadDefaultConfig();
-  ParamNode config = test::withSection(base, "rig", R"(
-devices:
-  camera:
-    backend: sim
-    calibration: )" + test::configPath("calibration/sim-stereo.yaml") + R"(
-    supersample: 1
-    fps: 10
-    faults: {disconnect_at: 0.25, reconnect_at: 0.5}
-)");
-  auto cam = openCamera(config);
+  auto cam = openCamera(
+      configWithCamera("    supersample: 1\n    fps: 10\n    faults: {disconnect_at: 0.25, reconnect_at: 0.5}\n"));
   ASSERT_TRUE(cam) << cam.error().message;
   ASSERT_TRUE(cam->device->start());
   std::string pattern;
@@ -182,19 +172,11 @@ devices:
 }
 
 TEST(SimCamera, BadCameraConfigNamesTheKey) {
-  const ParamNode base = test::loadDefaultConfig();
-  ParamNode config = test::withSection(base, "rig", R"(
-devices:
-  camera:
-    backend: sim
-    calibration: )" + test::configPath("calibration/sim-stereo.yaml") + R"(
-    fps: -5
-)");
-  auto cam = openCamera(config);
+  auto cam = openCamera(configWithCamera("    fps: -5\n"));
   ASSERT_FALSE(cam);
-  EXPECT_NE(cam.error().message.find("test:rig:6: devices.camera.fps: must be in (0, 240]"), std::string::npos)
+  EXPECT_NE(cam.error().message.find("test:rig:5: devices.camera.fps: must be in (0, 240]"), std::string::npos)
       << cam.error().message;
-  ParamNode missingCalib = test::withSection(base, "rig", "devices:\n  camera:\n    backend: sim\n    calibration: /nonexistent.yaml\n");
+  ParamNode missingCalib = test::withSection(test::loadDefaultConfig(), "rig", "devices:\n  camera:\n    backend: sim\n    calibration: /nonexistent.yaml\n");
   auto c2 = openCamera(missingCalib);
   ASSERT_FALSE(c2);
   EXPECT_NE(c2.error().message.find("calibration"), std::string::npos) << c2.error().message;

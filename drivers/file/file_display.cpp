@@ -5,7 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "runtime/config/config_files.hpp"
+#include "runtime/common/image_mat.hpp"
 
 namespace imp::drivers {
 namespace {
@@ -47,11 +47,11 @@ class FileDisplay final : public Display {
   static std::optional<cv::Mat> asMat(const ImageView& v) {
     if (v.empty()) return std::nullopt;
     switch (v.format) {
-      case PixelFormat::Bgr8: return cv::Mat(v.height, v.width, CV_8UC3, v.data, v.stride);
-      case PixelFormat::Gray8: return cv::Mat(v.height, v.width, CV_8UC1, v.data, v.stride);
+      case PixelFormat::Bgr8:
+      case PixelFormat::Gray8: return toMat(v);
       case PixelFormat::Rgba8: {
         cv::Mat bgr;
-        cv::cvtColor(cv::Mat(v.height, v.width, CV_8UC4, v.data, v.stride), bgr, cv::COLOR_RGBA2BGR);
+        cv::cvtColor(toMat(v), bgr, cv::COLOR_RGBA2BGR);
         return bgr;
       }
       default: return std::nullopt;

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "hal/ground_truth.hpp"
+#include "runtime/common/image_mat.hpp"
 #include "runtime/common/log.hpp"
 #include "runtime/pipeline/overlay.hpp"
 #include "runtime/pipeline/recorder.hpp"
@@ -13,8 +14,6 @@ namespace {
 
 constexpr TimestampNs kAcquireTimeoutNs = 1'000'000'000;
 
-cv::Mat asMat(const ImageView& v) { return cv::Mat(v.height, v.width, CV_8UC3, v.data, v.stride); }
-ImageView asView(cv::Mat& m) { return ImageView{m.cols, m.rows, m.step, PixelFormat::Bgr8, m.data}; }
 double msSince(TimestampNs t0) { return nsToSeconds(monotonicNowNs() - t0) * 1e3; }
 
 Status startAll(Rig& rig) {
@@ -59,8 +58,18 @@ Result<RunStats> FrameLoop::run() {
 
   RunStats stats;
   const std::size_t expected = options_.frames > 0 ? options_.frames : 1024;
-  for (const char* stage : {"acquire", "input", "detect", "overlay", "record", "present"})
-    stats.stageMs[stage].reserve(expected);
+  // One sample vector per stage, reserved up front so the loop never reallocates.
+  auto stage = [&](const char* name) -> std::vector<double>& {
+    auto& v = stats.stageMs[name];
+    v.reserve(expected);
+    return v;
+  };
+  auto& acquireMs = stage("acquire");
+  auto& inputMs = stage("input");
+  auto& detectMs = stage("detect");
+  auto& overlayMs = stage("overlay");
+  auto& recordMs = stage("record");
+  auto& presentMs = stage("present");
   stats.frameMs.reserve(expected);
   std::vector<SwitchEvent> switchEvents;
   std::vector<EncoderEvent> encoderEvents;
@@ -87,7 +96,7 @@ Result<RunStats> FrameLoop::run() {
     if (consecutiveErrors > 0) log->info("camera is back after {} failed acquires", consecutiveErrors);
     consecutiveErrors = 0;
     const StereoFrame& frame = **lease;
-    stats.stageMs["acquire"].push_back(msSince(frameStart));
+    acquireMs.push_back(msSince(frameStart));
 
     TimestampNs t0 = monotonicNowNs();
     switchEvents.clear();
@@ -101,25 +110,24 @@ Result<RunStats> FrameLoop::run() {
     if (rig_.haptic) (void)rig_.haptic->readState();
     for (const SwitchEvent& e : switchEvents)
       log->info("glove switch {} (#{})", e.pressed ? "pressed" : "released", e.sequence);
-    stats.stageMs["input"].push_back(msSince(t0));
+    inputMs.push_back(msSince(t0));
 
     t0 = monotonicNowNs();
     const std::vector<tracking::TagDetection>* detected[2] = {nullptr, nullptr};
     tracking::AprilTagDetector* detectors[2] = {leftDetector->get(), rightDetector->get()};
     const ImageView* images[2] = {&frame.left, &frame.right};
     for (int e = 0; e < 2; ++e) {
-      cv::cvtColor(asMat(*images[e]), eyes[e].gray, cv::COLOR_BGR2GRAY);
-      ImageView gray{eyes[e].gray.cols, eyes[e].gray.rows, eyes[e].gray.step, PixelFormat::Gray8, eyes[e].gray.data};
-      if (auto d = detectors[e]->detect(gray); d) {
+      cv::cvtColor(toMat(*images[e]), eyes[e].gray, cv::COLOR_BGR2GRAY);
+      if (auto d = detectors[e]->detect(toView(eyes[e].gray, PixelFormat::Gray8)); d) {
         detected[e] = *d;
         stats.tagsDetected += (*d)->size();
       }
     }
-    stats.stageMs["detect"].push_back(msSince(t0));
+    detectMs.push_back(msSince(t0));
 
     t0 = monotonicNowNs();
     for (int e = 0; e < 2; ++e) {
-      asMat(*images[e]).copyTo(eyes[e].composed);
+      toMat(*images[e]).copyTo(eyes[e].composed);
       OverlayInfo info;
       info.tags = detected[e];
       info.eye = e == 0 ? "left" : "right";
@@ -133,7 +141,7 @@ Result<RunStats> FrameLoop::run() {
       info.knobCount = rig_.knob ? rig_.knob->count() : 0;
       drawOverlay(eyes[e].composed, info);
     }
-    stats.stageMs["overlay"].push_back(msSince(t0));
+    overlayMs.push_back(msSince(t0));
 
     t0 = monotonicNowNs();
     if (recorder) {
@@ -142,15 +150,15 @@ Result<RunStats> FrameLoop::run() {
         break;
       }
     }
-    stats.stageMs["record"].push_back(msSince(t0));
+    recordMs.push_back(msSince(t0));
 
     t0 = monotonicNowNs();
-    const CompositedFrame out{asView(eyes[0].composed), asView(eyes[1].composed), frame.timestampLeft, frame.sequence};
+    const CompositedFrame out{toView(eyes[0].composed, PixelFormat::Bgr8), toView(eyes[1].composed, PixelFormat::Bgr8), frame.timestampLeft, frame.sequence};
     if (auto s = rig_.display->present(out); !s) {
       failure = s;
       break;
     }
-    stats.stageMs["present"].push_back(msSince(t0));
+    presentMs.push_back(msSince(t0));
     stats.dropped = frame.droppedTotal;
     ++stats.frames;
     stats.frameMs.push_back(msSince(frameStart));

@@ -5,16 +5,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "runtime/calibration/calibration_io.hpp"
+#include "runtime/common/image_mat.hpp"
 
 namespace imp::pipeline {
-namespace {
-
-cv::Mat asMat(const ImageView& v) {
-  return cv::Mat(v.height, v.width, v.format == PixelFormat::Gray8 ? CV_8UC1 : CV_8UC3, v.data, v.stride);
-}
-
-}  // namespace
-
 Result<Recorder> Recorder::open(const std::string& dir, const StereoCalibration& calibration) {
   std::error_code ec;
   for (const char* sub : {"left", "right"}) std::filesystem::create_directories(dir + "/" + sub, ec);
@@ -34,7 +27,7 @@ Status Recorder::write(const StereoFrame& frame) {
   char name[32];
   std::snprintf(name, sizeof name, "%06llu.png", static_cast<unsigned long long>(frame.sequence));
   const std::string left = std::string("left/") + name, right = std::string("right/") + name;
-  if (!cv::imwrite(dir_ + "/" + left, asMat(frame.left)) || !cv::imwrite(dir_ + "/" + right, asMat(frame.right)))
+  if (!cv::imwrite(dir_ + "/" + left, toMat(frame.left)) || !cv::imwrite(dir_ + "/" + right, toMat(frame.right)))
     return fail(ErrorCode::Io, dir_ + ": cannot write frame " + name);
   index_ << frame.sequence << ',' << frame.timestampLeft << ',' << frame.timestampRight << ','
          << frame.droppedTotal << ',' << left << ',' << right << '\n';
