@@ -14,7 +14,8 @@ add_custom_command(
   DEPENDS ${IMP_CONFIG_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/config/embed_config.cmake
   COMMENT "Embedding config/ into the imp binary")
 
-add_library(imp_config STATIC config/config_files.cpp config/yaml_loader.cpp ${IMP_EMBEDDED_CPP})
+add_library(imp_config STATIC config/config_files.cpp config/yaml_loader.cpp config/geometry_params.cpp
+            ${IMP_EMBEDDED_CPP})
 target_include_directories(imp_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(imp_config PUBLIC imp_hal PRIVATE yaml-cpp)
 target_compile_definitions(imp_config PUBLIC IMP_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
@@ -22,8 +23,9 @@ target_compile_definitions(imp_config PUBLIC IMP_SOURCE_CONFIG_DIR="${PROJECT_SO
 add_library(imp_calibration STATIC calibration/calibration_io.cpp)
 target_link_libraries(imp_calibration PUBLIC imp_hal PRIVATE imp_config opencv_core)
 
-add_library(imp_tracking STATIC tracking/apriltag_detector.cpp)
-target_link_libraries(imp_tracking PUBLIC imp_hal PRIVATE apriltag::apriltag)
+add_library(imp_tracking STATIC tracking/apriltag_detector.cpp tracking/board.cpp tracking/pose_estimator.cpp
+            tracking/stereo_tracker.cpp)
+target_link_libraries(imp_tracking PUBLIC imp_hal PRIVATE imp_config apriltag::apriltag)
 
 add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/overlay.cpp pipeline/recorder.cpp
             pipeline/run_stats.cpp)

@@ -9,6 +9,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "runtime/calibration/lens_model.hpp"
 #include "runtime/common/image_mat.hpp"
 
 namespace imp::sim {
@@ -48,16 +49,6 @@ struct EyeRenderer::Canvas {
   cv::Mat& bgr;
   cv::Mat& mask;
 };
-
-Eigen::Vector2d projectDistorted(const CameraIntrinsics& intr, const Eigen::Vector3d& p) {
-  const double x = p.x() / p.z(), y = p.y() / p.z();
-  const auto& d = intr.distortion;
-  const double r2 = x * x + y * y;
-  const double radial = 1 + d[0] * r2 + d[1] * r2 * r2 + d[4] * r2 * r2 * r2;
-  const double xd = x * radial + 2 * d[2] * x * y + d[3] * (r2 + 2 * x * x);
-  const double yd = y * radial + d[2] * (r2 + 2 * y * y) + 2 * d[3] * x * y;
-  return {intr.K(0, 0) * xd + intr.K(0, 1) * yd + intr.K(0, 2), intr.K(1, 1) * yd + intr.K(1, 2)};
-}
 
 EyeRenderer::EyeRenderer(const Scene& scene, const CameraIntrinsics& intrinsics,
                          const RenderSettings& settings)
@@ -368,7 +359,7 @@ void EyeRenderer::fillTruth(double t, const Eigen::Isometry3d& T_cam_world, cv::
     for (int c = 0; c < 4; ++c) {
       const Eigen::Vector3d p = T_cam_world * tag.T_board_tag * corners[c];
       out.inView = out.inView && p.z() > kNearM;
-      out.cornersPx[c] = p.z() > kNearM ? projectDistorted(intr_, p) : Eigen::Vector2d::Zero();
+      out.cornersPx[c] = p.z() > kNearM ? calibration::projectDistorted(intr_, p) : Eigen::Vector2d::Zero();
       out.inView = out.inView && inImage(out.cornersPx[c]);
       out.occluded = (c > 0 && out.occluded) || (p.z() > kNearM && !tag.onPrototype && segmentHitsBox(T_box_cam, p, boxLo, boxHi)) ||
                      maskNear(truth.handMask, out.cornersPx[c], 6);
@@ -379,7 +370,7 @@ void EyeRenderer::fillTruth(double t, const Eigen::Isometry3d& T_cam_world, cv::
   }
   const Eigen::Vector3d tip = T_cam_world * scene_.fingertipBoard(t);
   truth.fingertipDepthM = tip.z();
-  truth.fingertipPx = tip.z() > kNearM ? projectDistorted(intr_, tip) : Eigen::Vector2d::Zero();
+  truth.fingertipPx = tip.z() > kNearM ? calibration::projectDistorted(intr_, tip) : Eigen::Vector2d::Zero();
   truth.fingertipInView = tip.z() > kNearM && inImage(truth.fingertipPx);
 }
 

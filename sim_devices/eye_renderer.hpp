@@ -22,9 +22,6 @@ struct RenderSettings {
   double exposure = 1.0;    // gain on the rendered radiance
 };
 
-// Projects camera-frame points to distorted pixels (OpenCV's 5-coefficient model).
-Eigen::Vector2d projectDistorted(const CameraIntrinsics& intr, const Eigen::Vector3d& p_cam);
-
 class EyeRenderer {
  public:
   EyeRenderer(const Scene& scene, const CameraIntrinsics& intrinsics, const RenderSettings& settings);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hal/param_tree.hpp"
+#include "runtime/config/geometry_params.hpp"
 
 namespace imp::sim {
 
@@ -44,8 +45,7 @@ class CameraTrajectory {
 // Camera pose looking from `eye` at `target` with world z up.
 Eigen::Isometry3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target);
 
-// A pose from `position: [x,y,z]` and `rpy_deg: [roll, pitch, yaw]` (R = Rz Ry Rx).
-Result<Eigen::Isometry3d> parsePose(const ParamNode& node);
-Result<Eigen::Vector3d> parseVector3(const ParamNode& node, std::string_view key);
+using config::parsePose;
+using config::parseVector3;
 
 }  // namespace imp::sim

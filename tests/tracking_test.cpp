@@ -1,0 +1,184 @@
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "hal/ground_truth.hpp"
+#include "runtime/calibration/calibration_io.hpp"
+#include "runtime/calibration/lens_model.hpp"
+#include "runtime/common/image_mat.hpp"
+#include "runtime/tracking/stereo_tracker.hpp"
+#include "sim_devices/register_cameras.hpp"
+#include "test_config.hpp"
+
+namespace imp {
+namespace {
+
+using tracking::TagDetection;
+using tracking::TrackingMode;
+
+struct Fixture {
+  tracking::Board board;
+  StereoCalibration calib;
+};
+
+Fixture loadFixture() {
+  const ParamNode config = test::loadDefaultConfig();
+  auto board = tracking::Board::parse(*config.at("board").value());
+  EXPECT_TRUE(board) << (board ? "" : board.error().message);
+  EXPECT_TRUE(board->addPrototypeTags(*config.at("prototype").value()));
+  auto calib = calibration::readStereo(test::configPath("calibration/sim-stereo.yaml"));
+  EXPECT_TRUE(calib);
+  return {*board, *calib};
+}
+
+Eigen::Isometry3d viewPose(double distance) {
+  // Looking down at the desk from the participant's side, like the scenario.
+  Eigen::Isometry3d T_board_cam = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d eye(0.02, -0.7 * distance, 0.7 * distance), target(0, 0.05, 0.05);
+  const Eigen::Vector3d z = (target - eye).normalized(), x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  T_board_cam.linear() << x, z.cross(x), z;
+  T_board_cam.translation() = eye;
+  return T_board_cam.inverse();
+}
+
+std::vector<TagDetection> project(const tracking::Board& board, const CameraIntrinsics& intr,
+                                  const Eigen::Isometry3d& T_cam_board) {
+  std::vector<TagDetection> out;
+  for (const auto& tag : board.tags()) {
+    TagDetection d;
+    d.id = tag.id;
+    for (int c = 0; c < 4; ++c) d.cornersPx[c] = calibration::projectDistorted(intr, T_cam_board * tag.corners[c]);
+    out.push_back(d);
+  }
+  return out;
+}
+
+double rotationErrorDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() * 180.0 / M_PI;
+}
+
+TEST(Tracking, ExactRecoveryFromNoiseFreeCornersMonoAndStereo) {
+  Fixture f = loadFixture();
+  const Eigen::Isometry3d T_L_b = viewPose(0.6);
+  const Eigen::Isometry3d T_R_b = f.calib.T_camR_camL() * T_L_b;
+  const auto left = project(f.board, f.calib.left, T_L_b);
+  const auto right = project(f.board, f.calib.right, T_R_b);
+  for (bool refine : {false, true}) {
+    tracking::StereoTracker tracker(f.board, f.calib, {.refine = refine, .lm = {}});
+    struct Case {
+      std::span<const TagDetection> l, r;
+      TrackingMode mode;
+    } cases[] = {{left, right, TrackingMode::Stereo}, {left, {}, TrackingMode::MonoLeft}, {{}, right, TrackingMode::MonoRight}};
+    for (const Case& c : cases) {
+      const auto& res = tracker.track(c.l, c.r);
+      EXPECT_EQ(res.mode, c.mode);
+      EXPECT_FALSE(res.lost);
+      EXPECT_LT((res.T_camL_board.translation() - T_L_b.translation()).norm(), 1e-6)
+          << toString(c.mode) << " refine=" << refine;
+      EXPECT_LT(rotationErrorDeg(res.T_camL_board, T_L_b), 1e-5);
+      EXPECT_LT(res.rmsPx, 1e-4);
+    }
+  }
+}
+
+TEST(Tracking, MultiViewLinearSolvesOneTagSeenTwice) {
+  Fixture f = loadFixture();
+  const Eigen::Isometry3d T_L_tag = viewPose(0.5);
+  const tracking::ViewModel views[2] = {{f.calib.left.K, Eigen::Isometry3d::Identity()},
+                                        {f.calib.right.K, f.calib.T_camR_camL()}};
+  std::vector<tracking::PlanarObservation> obs;
+  const double h = 0.025;
+  for (int v = 0; v < 2; ++v)
+    for (const Eigen::Vector2d& p : {Eigen::Vector2d(-h, -h), Eigen::Vector2d(h, -h), Eigen::Vector2d(h, h), Eigen::Vector2d(-h, h)}) {
+      const Eigen::Vector3d X = views[v].T_view_left * (T_L_tag * Eigen::Vector3d(p.x(), p.y(), 0));
+      const Eigen::Vector3d q = views[v].K * X;
+      obs.push_back({p, q.head<2>() / q.z(), v});
+    }
+  auto pose = tracking::solveMultiViewLinear(views, obs);
+  ASSERT_TRUE(pose) << pose.error().message;
+  EXPECT_LT((pose->translation() - T_L_tag.translation()).norm(), 1e-9);
+  EXPECT_LT(rotationErrorDeg(*pose, T_L_tag), 1e-7);
+}
+
+TEST(Tracking, LostHoldsTheLastPose) {
+  Fixture f = loadFixture();
+  const Eigen::Isometry3d T_L_b = viewPose(0.6);
+  tracking::StereoTracker tracker(f.board, f.calib);
+  const auto left = project(f.board, f.calib.left, T_L_b);
+  EXPECT_TRUE(tracker.track({}, {}).lost);
+  EXPECT_FALSE(tracker.last().everTracked);
+  tracker.track(left, {});
+  const auto& res = tracker.track({}, {});
+  EXPECT_EQ(res.mode, TrackingMode::Lost);
+  EXPECT_TRUE(res.lost);
+  EXPECT_TRUE(res.everTracked);
+  EXPECT_LT((res.T_camL_board.translation() - T_L_b.translation()).norm(), 1e-6);
+  // Tags that are not on the board are ignored, not tracked.
+  std::vector<TagDetection> stranger = {left.front()};
+  stranger.front().id = 99;
+  EXPECT_EQ(tracker.track(stranger, {}).mode, TrackingMode::Lost);
+}
+
+TEST(Tracking, OneBadCornerDoesNotDragThePose) {
+  Fixture f = loadFixture();
+  const Eigen::Isometry3d T_L_b = viewPose(0.6);
+  auto left = project(f.board, f.calib.left, T_L_b);
+  auto right = project(f.board, f.calib.right, f.calib.T_camR_camL() * T_L_b);
+  left[1].cornersPx[2] += Eigen::Vector2d(25, -18);  // a corner pulled by the glove's edge
+  tracking::StereoTracker robust(f.board, f.calib);
+  tracking::StereoTracker plain(f.board, f.calib, {.refine = true, .lm = {.maxIterations = 30, .huberPx = 0}});
+  const double robustErr = (robust.track(left, right).T_camL_board.translation() - T_L_b.translation()).norm();
+  const double plainErr = (plain.track(left, right).T_camL_board.translation() - T_L_b.translation()).norm();
+  EXPECT_LT(robustErr, 0.5e-3);
+  EXPECT_LT(robustErr, plainErr);
+}
+
+TEST(Tracking, PoseFromRenderedSimFrames) {
+  const ParamNode config = test::loadDefaultConfig();
+  Fixture f = loadFixture();
+  DeviceRegistry registry;
+  sim::registerSimCameras(registry);
+  RigContext context;
+  auto cam = registry.create<StereoCamera>({"camera", *config.atPath({"rig", "devices", "camera"}).value(), config, context});
+  ASSERT_TRUE(cam) << cam.error().message;
+  ASSERT_TRUE((*cam)->start());
+  auto detector = tracking::AprilTagDetector::create({});
+  ASSERT_TRUE(detector);
+  tracking::StereoTracker tracker(f.board, (*cam)->calibration());
+  cv::Mat gray[2];
+  for (int i = 0; i < 6; ++i) {
+    auto lease = (*cam)->acquire(1'000'000'000);
+    ASSERT_TRUE(lease);
+    std::vector<TagDetection> found[2];
+    const ImageView* eyes[2] = {&(*lease)->left, &(*lease)->right};
+    for (int e = 0; e < 2; ++e) {
+      cv::cvtColor(toMat(*eyes[e]), gray[e], cv::COLOR_BGR2GRAY);
+      auto d = (*detector)->detect(toView(gray[e], PixelFormat::Gray8));
+      ASSERT_TRUE(d);
+      found[e] = **d;
+    }
+    const auto& res = tracker.track(found[0], found[1]);
+    const Eigen::Isometry3d& truth = (*lease)->truth->left.T_cam_board;
+    ASSERT_EQ(res.mode, TrackingMode::Stereo);
+    EXPECT_NEAR(truth.translation().norm(), 0.55, 0.1);  // the scenario's viewing distance
+    EXPECT_LT((res.T_camL_board.translation() - truth.translation()).norm(), 2e-3) << "frame " << i;
+    EXPECT_LT(rotationErrorDeg(res.T_camL_board, truth), 0.2) << "frame " << i;
+    for (int skip = 0; skip < 20; ++skip) ASSERT_TRUE((*cam)->acquire(1'000'000'000));
+  }
+}
+
+TEST(Tracking, MalformedBoardNamesTheKey) {
+  auto yaml = config::parseYaml("family: tag36h11\ntags:\n  - {id: 3, size: -0.05, position: [0, 0, 0]}\n", "board.yaml");
+  ASSERT_TRUE(yaml);
+  auto board = tracking::Board::parse(*yaml);
+  ASSERT_FALSE(board);
+  EXPECT_NE(board.error().message.find("board.yaml:3: tags[0].size: must be > 0"), std::string::npos) << board.error().message;
+  auto dup = config::parseYaml("tags:\n  - {id: 3, size: 0.05, position: [0, 0, 0]}\n  - {id: 3, size: 0.05, position: [1, 0, 0]}\n", "b.yaml");
+  EXPECT_NE(tracking::Board::parse(*dup).error().message.find("used twice"), std::string::npos);
+  auto typo = config::parseYaml("tags:\n  - {id: 3, sise: 0.05, position: [0, 0, 0]}\n", "b.yaml");
+  EXPECT_NE(tracking::Board::parse(*typo).error().message.find("unknown key 'sise'"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace imp
