@@ -79,3 +79,29 @@ TEST(Cli, RunWritesFramesAndStats) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, TrackPrintsThePoseOfARecordedStereoPair) {
+  const auto out = std::filesystem::temp_directory_path() / ("imp_cli_track_" + std::to_string(::getpid()));
+  ASSERT_EQ(runImp("run --config " + kConfig + " --frames 1 --out " + out.string() + " --record " + (out / "rec").string()).exitCode, 0);
+  const std::string rec = (out / "rec").string();
+  const std::string board = std::string(IMP_TEST_CONFIG_DIR) + "/boards/hot-mixer-desk.yaml";
+  auto r = runImp("track --calib " + rec + "/calibration.yaml --board " + board + " " + rec + "/left/000000.png " + rec +
+                  "/right/000000.png");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("\"mode\": \"stereo\""), std::string::npos) << r.output;
+  for (const char* key : {"\"R\": [", "\"t\": [", "\"tags\": {\"left\": [", "\"rms_px\"", "\"time_us\""})
+    EXPECT_NE(r.output.find(key), std::string::npos) << key << "\n" << r.output;
+  auto mono = runImp("track --calib " + rec + "/calibration.yaml --board " + board + " " + rec + "/left/000000.png");
+  EXPECT_NE(mono.output.find("\"mode\": \"mono-left\""), std::string::npos) << mono.output;
+  auto missing = runImp("track --calib " + rec + "/calibration.yaml --board " + board + " /nonexistent.png");
+  EXPECT_EQ(missing.exitCode, 2);
+  EXPECT_NE(missing.output.find("/nonexistent.png: no such image"), std::string::npos) << missing.output;
+  auto badCalib = runImp("track --calib " + board + " --board " + board + " " + rec + "/left/000000.png");
+  EXPECT_EQ(badCalib.exitCode, 2);
+  EXPECT_NE(badCalib.output.find("hot-mixer-desk.yaml"), std::string::npos) << badCalib.output;
+  std::filesystem::remove_all(out);
+}
+
+}  // namespace

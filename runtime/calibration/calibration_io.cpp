@@ -63,7 +63,9 @@ Result<CameraIntrinsics> readEye(const cv::FileStorage& fs, const std::string& p
 
 }  // namespace
 
-Result<StereoCalibration> readStereo(const std::string& path) {
+namespace {
+
+Result<cv::FileStorage> openStorage(const std::string& path) {
   auto text = config::readTextFile(path);
   if (!text) return std::unexpected(text.error());
   cv::FileStorage fs;
@@ -73,6 +75,35 @@ Result<StereoCalibration> readStereo(const std::string& path) {
     return fail(ErrorCode::InvalidArgument, path + ": not OpenCV FileStorage YAML: " + e.msg);
   }
   if (!fs.isOpened()) return fail(ErrorCode::InvalidArgument, path + ": not OpenCV FileStorage YAML");
+  return fs;
+}
+
+Result<StereoCalibration> readMono(const cv::FileStorage& fs, const std::string& path) {
+  auto width = readPositiveInt(fs, path, "image_width");
+  if (!width) return std::unexpected(width.error());
+  auto height = readPositiveInt(fs, path, "image_height");
+  if (!height) return std::unexpected(height.error());
+  auto eye = readEye(fs, path, "", *width, *height);
+  if (!eye) return std::unexpected(eye.error());
+  StereoCalibration calib;
+  calib.left = calib.right = *eye;
+  return calib;
+}
+
+}  // namespace
+
+Result<StereoCalibration> readStereoOrMono(const std::string& path, bool* isStereo) {
+  auto fs = openStorage(path);
+  if (!fs) return std::unexpected(fs.error());
+  const bool stereo = !(*fs)["camera_matrix_left"].empty() || (*fs)["camera_matrix"].empty();
+  if (isStereo != nullptr) *isStereo = stereo;
+  return stereo ? readStereo(path) : readMono(*fs, path);
+}
+
+Result<StereoCalibration> readStereo(const std::string& path) {
+  auto opened = openStorage(path);
+  if (!opened) return std::unexpected(opened.error());
+  const cv::FileStorage& fs = *opened;
   auto width = readPositiveInt(fs, path, "image_width");
   if (!width) return std::unexpected(width.error());
   auto height = readPositiveInt(fs, path, "image_height");

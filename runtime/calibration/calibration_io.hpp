@@ -9,6 +9,9 @@
 namespace imp::calibration {
 
 Result<StereoCalibration> readStereo(const std::string& path);
+// A stereo file, or a single-camera file (camera_matrix, distortion_coefficients,
+// image_width, image_height): then both eyes are that camera and *isStereo is false.
+Result<StereoCalibration> readStereoOrMono(const std::string& path, bool* isStereo);
 Status writeStereo(const std::string& path, const StereoCalibration& calib,
                    double avgReprojectionErrorPx = -1);
 

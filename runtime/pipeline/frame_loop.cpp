@@ -8,6 +8,7 @@
 #include "runtime/common/log.hpp"
 #include "runtime/pipeline/overlay.hpp"
 #include "runtime/pipeline/recorder.hpp"
+#include "runtime/tracking/stereo_tracker.hpp"
 
 namespace imp::pipeline {
 namespace {
@@ -51,6 +52,8 @@ Result<RunStats> FrameLoop::run() {
     if (!r) return std::unexpected(r.error());
     recorder.emplace(std::move(*r));
   }
+  std::optional<tracking::StereoTracker> tracker;
+  if (options_.board) tracker.emplace(*options_.board, rig_.camera->calibration());
   if (auto s = startAll(rig_); !s) {
     stopAll(rig_);
     return std::unexpected(s.error());
@@ -67,10 +70,13 @@ Result<RunStats> FrameLoop::run() {
   auto& acquireMs = stage("acquire");
   auto& inputMs = stage("input");
   auto& detectMs = stage("detect");
+  auto& trackMs = stage("track");
   auto& overlayMs = stage("overlay");
   auto& recordMs = stage("record");
   auto& presentMs = stage("present");
   stats.frameMs.reserve(expected);
+  stats.poseErrorMm.reserve(expected);
+  stats.poseErrorDeg.reserve(expected);
   std::vector<SwitchEvent> switchEvents;
   std::vector<EncoderEvent> encoderEvents;
   switchEvents.reserve(64);
@@ -126,6 +132,21 @@ Result<RunStats> FrameLoop::run() {
     detectMs.push_back(msSince(t0));
 
     t0 = monotonicNowNs();
+    const tracking::TrackingResult* pose = nullptr;
+    if (tracker) {
+      static const std::vector<tracking::TagDetection> none;
+      pose = &tracker->track(detected[0] ? *detected[0] : none, detected[1] ? *detected[1] : none);
+      ++stats.trackingModes[static_cast<int>(pose->mode)];
+      if (!pose->lost && frame.truth != nullptr) {
+        const Eigen::Isometry3d& truth = frame.truth->left.T_cam_board;
+        stats.poseErrorMm.push_back((pose->T_camL_board.translation() - truth.translation()).norm() * 1e3);
+        stats.poseErrorDeg.push_back(
+            Eigen::AngleAxisd(pose->T_camL_board.linear().transpose() * truth.linear()).angle() * 180.0 / M_PI);
+      }
+    }
+    trackMs.push_back(msSince(t0));
+
+    t0 = monotonicNowNs();
     for (int e = 0; e < 2; ++e) {
       toMat(*images[e]).copyTo(eyes[e].composed);
       OverlayInfo info;
@@ -139,6 +160,12 @@ Result<RunStats> FrameLoop::run() {
       }
       info.switchPressed = rig_.glove && rig_.glove->pressed();
       info.knobCount = rig_.knob ? rig_.knob->count() : 0;
+      if (pose != nullptr && pose->everTracked) {
+        info.trackingMode = tracking::toString(pose->mode);
+        info.poseHeld = pose->lost;
+        info.T_cam_board = e == 0 ? pose->T_camL_board : rig_.camera->calibration().T_camR_camL() * pose->T_camL_board;
+        info.intrinsics = e == 0 ? &rig_.camera->calibration().left : &rig_.camera->calibration().right;
+      }
       drawOverlay(eyes[e].composed, info);
     }
     overlayMs.push_back(msSince(t0));

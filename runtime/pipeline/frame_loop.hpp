@@ -1,15 +1,17 @@
 #pragma once
-// The frame loop of the foundation: one stereo frame at a time - acquire, read the
-// glove switch and knob, detect tags in both eyes, draw what was seen, record,
+// The frame loop: one stereo frame at a time - acquire, read the glove switch and
+// knob, detect tags in both eyes, track the board, draw what was seen, record,
 // present - timing every stage on the monotonic clock. It owns the order; the
 // stages own no devices.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "runtime/pipeline/rig.hpp"
 #include "runtime/pipeline/run_stats.hpp"
 #include "runtime/tracking/apriltag_detector.hpp"
+#include "runtime/tracking/board.hpp"
 
 namespace imp::pipeline {
 
@@ -17,6 +19,7 @@ struct LoopOptions {
   std::uint64_t frames = 0;            // 0 = until the camera ends
   std::string recordDir;               // empty = no recording
   tracking::DetectorSettings detector;
+  std::optional<tracking::Board> board;  // tracked when given (Fig. 3.1 stereo/mono switch)
   int maxConsecutiveCameraErrors = 300;  // then the run fails (the camera is gone)
   std::function<void(std::uint64_t done, std::uint64_t total)> progress;
 };

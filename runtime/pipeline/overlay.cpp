@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
+#include "runtime/calibration/lens_model.hpp"
+
 namespace imp::pipeline {
 namespace {
 
@@ -11,6 +13,18 @@ cv::Point2d pt(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
 void text(cv::Mat& img, const std::string& s, cv::Point at, const cv::Scalar& colour) {
   cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
   cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, 0.5, colour, 1, cv::LINE_AA);
+}
+
+void drawAxes(cv::Mat& img, const OverlayInfo& info) {
+  const Eigen::Vector3d origin = info.T_cam_board.translation();
+  if (origin.z() <= 0.05) return;
+  const cv::Point2d o = pt(calibration::projectDistorted(*info.intrinsics, origin));
+  const cv::Scalar colours[3] = {{40, 40, 255}, {40, 220, 40}, {255, 90, 40}};
+  for (int a = 0; a < 3; ++a) {
+    const Eigen::Vector3d tip = info.T_cam_board * (0.05 * Eigen::Vector3d::Unit(a));
+    if (tip.z() <= 0.05) continue;
+    cv::line(img, o, pt(calibration::projectDistorted(*info.intrinsics, tip)), colours[a], 3, cv::LINE_AA);
+  }
 }
 
 }  // namespace
@@ -33,9 +47,11 @@ void drawOverlay(cv::Mat& img, const OverlayInfo& info) {
     cv::drawMarker(img, tip, yellow, cv::MARKER_CROSS, 18, 2, cv::LINE_AA);
     if (!info.hoveredControl.empty()) text(img, info.hoveredControl, tip + cv::Point2d(12, -10), yellow);
   }
-  char status[160];
-  std::snprintf(status, sizeof status, "%s  t=%.2f s  tags %zu  switch %s  knob %lld", info.eye, info.timeS,
-                tagCount, info.switchPressed ? "PRESSED" : "open", info.knobCount);
+  if (info.trackingMode != nullptr && info.intrinsics != nullptr) drawAxes(img, info);
+  char status[200];
+  std::snprintf(status, sizeof status, "%s  t=%.2f s  tags %zu  %s%s  switch %s  knob %lld", info.eye, info.timeS,
+                tagCount, info.trackingMode ? info.trackingMode : "", info.poseHeld ? " (held)" : "",
+                info.switchPressed ? "PRESSED" : "open", info.knobCount);
   cv::rectangle(img, cv::Rect(0, 0, img.cols, 24), cv::Scalar(30, 30, 30), cv::FILLED);
   text(img, status, cv::Point(8, 17), info.switchPressed ? yellow : white);
 }

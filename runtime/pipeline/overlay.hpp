@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hal/ground_truth.hpp"
+#include "hal/stereo_camera.hpp"
 #include "runtime/tracking/apriltag_detector.hpp"
 
 namespace imp::pipeline {
@@ -20,6 +21,11 @@ struct OverlayInfo {
   long long knobCount = 0;
   double timeS = 0;
   const char* eye = "left";
+  // The tracked board, drawn as its axes (x red, y green, z blue, 5 cm).
+  const char* trackingMode = nullptr;
+  bool poseHeld = false;  // lost: the pose shown is the last one
+  Eigen::Isometry3d T_cam_board = Eigen::Isometry3d::Identity();
+  const CameraIntrinsics* intrinsics = nullptr;
 };
 
 void drawOverlay(cv::Mat& bgr, const OverlayInfo& info);

@@ -39,6 +39,12 @@ std::string RunStats::toJson() const {
   j += "  \"encoder_events\": " + std::to_string(encoderEvents) + ",\n";
   j += "  \"tags_detected\": " + std::to_string(tagsDetected) + ",\n";
   j += "  \"recorded_frames\": " + std::to_string(recordedFrames) + ",\n";
+  j += "  \"tracking\": {\"stereo\": " + std::to_string(trackingModes[0]) +
+       ", \"mono_left\": " + std::to_string(trackingModes[1]) + ", \"mono_right\": " + std::to_string(trackingModes[2]) +
+       ", \"lost\": " + std::to_string(trackingModes[3]);
+  if (!poseErrorMm.empty())
+    j += ", \"trans_err_mm\": " + percentileJson(poseErrorMm) + ", \"rot_err_deg\": " + percentileJson(poseErrorDeg);
+  j += "},\n";
   j += "  \"frame_ms\": " + percentileJson(frameMs) + ",\n";
   j += "  \"stage_ms\": {";
   bool first = true;

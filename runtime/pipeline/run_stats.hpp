@@ -23,6 +23,8 @@ struct RunStats {
   std::uint64_t encoderEvents = 0;
   std::uint64_t tagsDetected = 0;     // summed over frames and eyes
   std::uint64_t recordedFrames = 0;
+  std::uint64_t trackingModes[4] = {0, 0, 0, 0};  // stereo, mono-left, mono-right, lost
+  std::vector<double> poseErrorMm, poseErrorDeg;   // against ground truth, where frames carry it
   std::map<std::string, std::vector<double>> stageMs;  // reserved up front: no growth per frame
   std::vector<double> frameMs;
 

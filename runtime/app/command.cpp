@@ -1,0 +1,25 @@
+#include "runtime/app/command.hpp"
+
+#include <filesystem>
+#include <iostream>
+
+#include "runtime/app/rig_builder.hpp"
+#include "runtime/config/config_files.hpp"
+#include "runtime/config/yaml_loader.hpp"
+
+namespace imp::app {
+
+int reportError(const Error& e, int code) {
+  std::cerr << "imp: " << e.message << "\n";
+  return code;
+}
+
+int exitCodeFor(const Error& e) { return isConfigError(e) ? kExitUsage : kExitFailure; }
+
+Result<ParamNode> loadConfig(const std::string& path) {
+  if (path.rfind(config::kEmbeddedPrefix, 0) != 0 && !std::filesystem::exists(path))
+    return fail(ErrorCode::NotFound, path + ": no such config file");
+  return config::loadYaml(path);
+}
+
+}  // namespace imp::app

@@ -1,0 +1,85 @@
+// `imp run`: opens the rig and runs the frame loop; writes frames and stats.json.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "runtime/app/command.hpp"
+#include "runtime/app/rig_builder.hpp"
+#include "runtime/config/config_files.hpp"
+#include "runtime/pipeline/frame_loop.hpp"
+
+namespace imp::app {
+namespace {
+
+struct RunArgs {
+  std::string config = config::kDefaultConfig;
+  std::uint64_t frames = 0;
+  std::string out;
+  std::string record;
+};
+
+void printProgress(std::uint64_t done, std::uint64_t total) {
+  if (total == 0 || (done % std::max<std::uint64_t>(1, total / 10) != 0 && done != total)) return;
+  std::fprintf(stderr, "\rimp run: %llu/%llu frames (%3.0f%%)%s", static_cast<unsigned long long>(done),
+               static_cast<unsigned long long>(total), 100.0 * done / total, done == total ? "\n" : "");
+}
+
+int runPipeline(const RunArgs& args) {
+  auto config = loadConfig(args.config);
+  if (!config) return reportError(config.error(), kExitUsage);
+  const ParamNode* run = config->find("run");
+  std::uint64_t frames = args.frames;
+  std::string out = args.out;
+  if (run != nullptr) {
+    if (auto s = run->checkKeys({"frames", "out"}); !s) return reportError(s.error(), kExitUsage);
+    auto f = run->getOr<std::int64_t>("frames", 0);
+    auto o = run->getOr<std::string>("out", "out");
+    if (!f) return reportError(f.error(), kExitUsage);
+    if (!o) return reportError(o.error(), kExitUsage);
+    if (frames == 0) frames = static_cast<std::uint64_t>(std::max<std::int64_t>(0, *f));
+    if (out.empty()) out = *o;
+  }
+  if (out.empty()) out = "out";
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) return reportError({ErrorCode::Io, out + ": cannot create the output directory: " + ec.message()}, kExitFailure);
+
+  DeviceRegistry registry;
+  app::registerBackends(registry);
+  auto rig = app::buildRig(*config, registry, out);
+  if (!rig) return reportError(rig.error(), exitCodeFor(rig.error()));
+
+  pipeline::LoopOptions options;
+  if (const ParamNode* boardNode = config->find("board")) {
+    auto board = tracking::Board::parse(*boardNode);
+    if (!board) return reportError(board.error(), kExitUsage);
+    if (const ParamNode* prototype = config->find("prototype")) {
+      if (auto s = board->addPrototypeTags(*prototype); !s) return reportError(s.error(), kExitUsage);
+    }
+    options.board = std::move(*board);
+  }
+  options.frames = frames;
+  options.recordDir = args.record;
+  options.progress = printProgress;
+  pipeline::FrameLoop loop(*rig, options);
+  auto stats = loop.run();
+  if (!stats) return reportError(stats.error(), kExitFailure);
+  const std::string statsPath = out + "/stats.json";
+  if (auto s = pipeline::writeTextFile(statsPath, stats->toJson()); !s) return reportError(s.error(), kExitFailure);
+  std::cout << "imp run: " << stats->summaryLine() << "; stats in " << statsPath << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+Command addRunCommand(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* run = app.add_subcommand("run", "Run the pipeline on a rig config (default: the embedded sim rig)");
+  run->add_option("--config", args->config, "Run config YAML (rig, board, prototype, scenario)")->capture_default_str();
+  run->add_option("--frames", args->frames, "Stop after N frames (default: the config's run.frames)");
+  run->add_option("--out", args->out, "Output directory for frames and stats.json (default: out)");
+  run->add_option("--record", args->record, "Record the camera frames into DIR for the replay backend");
+  return {run, [args] { return runPipeline(*args); }};
+}
+
+}  // namespace imp::app

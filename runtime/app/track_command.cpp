@@ -1,0 +1,96 @@
+// `imp track --calib FILE --board FILE LEFT [RIGHT]`: the pose of a board in one
+// stereo pair (or one image) as a JSON object, for scripts and for checking a rig.
+#include <cstdio>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+
+#include "runtime/app/command.hpp"
+#include "runtime/calibration/calibration_io.hpp"
+#include "runtime/common/image_mat.hpp"
+#include "runtime/config/yaml_loader.hpp"
+#include "runtime/tracking/stereo_tracker.hpp"
+
+namespace imp::app {
+namespace {
+
+struct TrackArgs {
+  std::string calib, board, left, right;
+  float decimate = 1.0f;
+};
+
+std::string idList(const std::vector<int>& ids) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < ids.size(); ++i) s += (i ? ", " : "") + std::to_string(ids[i]);
+  return s + "]";
+}
+
+Result<cv::Mat> readGray(const std::string& path, const CameraIntrinsics& intr) {
+  if (!std::filesystem::exists(path)) return fail(ErrorCode::NotFound, path + ": no such image");
+  cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE);
+  if (img.empty()) return fail(ErrorCode::InvalidArgument, path + ": not an image OpenCV can read");
+  if (img.cols != intr.width || img.rows != intr.height)
+    return fail(ErrorCode::InvalidArgument, path + ": image is " + std::to_string(img.cols) + "x" +
+                                                std::to_string(img.rows) + " but the calibration is for " +
+                                                std::to_string(intr.width) + "x" + std::to_string(intr.height));
+  return img;
+}
+
+int track(const TrackArgs& args) {
+  bool stereoCalib = false;
+  auto calib = calibration::readStereoOrMono(args.calib, &stereoCalib);
+  if (!calib) return reportError(calib.error(), kExitUsage);
+  if (!args.right.empty() && !stereoCalib)
+    return reportError({ErrorCode::InvalidArgument, args.calib + ": a right image needs a stereo calibration"}, kExitUsage);
+  auto boardYaml = loadConfig(args.board);
+  if (!boardYaml) return reportError(boardYaml.error(), kExitUsage);
+  auto board = tracking::Board::parse(*boardYaml);
+  if (!board) return reportError(board.error(), kExitUsage);
+  auto detector = tracking::AprilTagDetector::create({.family = board->family(), .decimate = args.decimate});
+  if (!detector) return reportError(detector.error(), kExitUsage);
+
+  std::vector<tracking::TagDetection> found[2];
+  const std::string* paths[2] = {&args.left, &args.right};
+  const TimestampNs t0 = monotonicNowNs();
+  for (int eye = 0; eye < 2; ++eye) {
+    if (paths[eye]->empty()) continue;
+    auto gray = readGray(*paths[eye], eye == 0 ? calib->left : calib->right);
+    if (!gray) return reportError(gray.error(), kExitUsage);
+    auto d = (*detector)->detect(toView(*gray, PixelFormat::Gray8));
+    if (!d) return reportError(d.error(), kExitFailure);
+    found[eye] = **d;
+  }
+  const TimestampNs t1 = monotonicNowNs();
+  tracking::StereoTracker tracker(*board, *calib);
+  const tracking::TrackingResult& r = tracker.track(found[0], found[1]);
+  const TimestampNs t2 = monotonicNowNs();
+
+  const Eigen::Matrix3d& R = r.T_camL_board.linear();
+  const Eigen::Vector3d& t = r.T_camL_board.translation();
+  std::printf("{\"mode\": \"%s\", ", tracking::toString(r.mode));
+  if (r.lost) {
+    std::printf("\"R\": null, \"t\": null, ");
+  } else {
+    std::printf("\"R\": [%.9f, %.9f, %.9f, %.9f, %.9f, %.9f, %.9f, %.9f, %.9f], ", R(0, 0), R(0, 1), R(0, 2),
+                R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2));
+    std::printf("\"t\": [%.6f, %.6f, %.6f], ", t.x(), t.y(), t.z());
+  }
+  std::printf("\"tags\": {\"left\": %s, \"right\": %s}, ", idList(r.tagsLeft).c_str(), idList(r.tagsRight).c_str());
+  std::printf("\"rms_px\": %.4f, \"time_us\": %.1f, \"detect_us\": %.1f, \"pose_us\": %.1f}\n", r.rmsPx,
+              (t2 - t0) / 1e3, (t1 - t0) / 1e3, (t2 - t1) / 1e3);
+  return kExitOk;
+}
+
+}  // namespace
+
+Command addTrackCommand(CLI::App& app) {
+  auto args = std::make_shared<TrackArgs>();
+  CLI::App* cmd = app.add_subcommand("track", "Board pose (T_camL_board) in one image or a stereo pair, as JSON");
+  cmd->add_option("--calib", args->calib, "Calibration (OpenCV FileStorage YAML, stereo or mono)")->required();
+  cmd->add_option("--board", args->board, "Board YAML (family, tags with id, size, position, rpy_deg)")->required();
+  cmd->add_option("--decimate", args->decimate, "AprilTag quad decimation")->capture_default_str();
+  cmd->add_option("LEFT", args->left, "Left image")->required();
+  cmd->add_option("RIGHT", args->right, "Right image (optional)");
+  return {cmd, [args] { return track(*args); }};
+}
+
+}  // namespace imp::app
