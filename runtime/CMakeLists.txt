@@ -31,3 +31,7 @@ add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/overlay.cpp pip
             pipeline/run_stats.cpp)
 target_link_libraries(imp_pipeline PUBLIC imp_hal imp_tracking imp_log
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+
+add_library(imp_bench STATIC bench/plot.cpp bench/tracking_bench.cpp)
+target_link_libraries(imp_bench PUBLIC imp_hal PRIVATE imp_tracking opencv_core opencv_imgproc opencv_imgcodecs
+                      opencv_calib3d)

@@ -22,3 +22,4 @@ imp_test(cli_test SOURCES cli_test.cpp)
 add_dependencies(cli_test imp)
 imp_test(tracking_test SOURCES tracking_test.cpp
          LIBS imp_tracking imp_sim_camera imp_calibration imp_config opencv_core opencv_imgproc)
+imp_test(tracking_bench_test SOURCES tracking_bench_test.cpp LIBS imp_bench)

@@ -7,8 +7,9 @@ foreach(driver IN LISTS IMP_ENABLED_DRIVERS)
   target_compile_definitions(imp_app PRIVATE IMP_HAVE_DRIVER_${upper})
 endforeach()
 
-add_executable(imp main.cpp command.cpp run_command.cpp devices_command.cpp track_command.cpp)
-target_link_libraries(imp PRIVATE imp_app imp_config imp_log imp_tracking imp_calibration CLI11::CLI11
+add_executable(imp main.cpp command.cpp run_command.cpp devices_command.cpp track_command.cpp
+               bench_command.cpp)
+target_link_libraries(imp PRIVATE imp_app imp_config imp_log imp_tracking imp_calibration imp_bench CLI11::CLI11
                           opencv_core opencv_imgcodecs)
 target_compile_definitions(imp PRIVATE IMP_VERSION="${PROJECT_VERSION}")
 install(TARGETS imp RUNTIME DESTINATION bin)

@@ -27,5 +27,6 @@ Result<ParamNode> loadConfig(const std::string& path);
 Command addRunCommand(CLI::App& app);
 Command addDevicesCommand(CLI::App& app);
 Command addTrackCommand(CLI::App& app);
+Command addBenchCommand(CLI::App& app);
 
 }  // namespace imp::app

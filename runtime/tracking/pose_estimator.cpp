@@ -222,6 +222,7 @@ LmResult refinePose(std::span<const ViewModel> views, std::span<const Observatio
   Matrix6d H;
   Vector6d g;
   out.initialRmsPx = reprojectionRms(views, obs, initial);
+  out.initialCost = cost;
   for (out.iterations = 0; out.iterations < settings.maxIterations; ++out.iterations) {
     normalEquations(views, obs, R, t, k, H, g);
     if (g.lpNorm<Eigen::Infinity>() < 1e-12) {
@@ -244,7 +245,9 @@ LmResult refinePose(std::span<const ViewModel> views, std::span<const Observatio
         R = Rn, t = tn, cost = newCost;
         lambda = std::max(lambda / 10, 1e-9);
         improved = true;
-        if (delta.norm() < 1e-10 || gain < 1e-14 * (1 + cost)) out.converged = true;
+        // Converged when the step is below 1 um / 1 urad or the relative gain below 1e-9:
+        // far below what pixel noise allows, where Gauss-Newton would only creep on.
+        if (delta.norm() < 1e-6 || gain < 1e-9 * cost) out.converged = true;
       } else {
         lambda *= 10;
       }
@@ -258,6 +261,7 @@ LmResult refinePose(std::span<const ViewModel> views, std::span<const Observatio
   out.T_left_board.linear() = R;
   out.T_left_board.translation() = t;
   out.rmsPx = reprojectionRms(views, obs, out.T_left_board);
+  out.finalCost = cost;
   return out;
 }
 

@@ -43,7 +43,7 @@ Result<Eigen::Isometry3d> solveMultiViewLinear(std::span<const ViewModel> views,
                                                std::span<const PlanarObservation> obs);
 
 struct LmSettings {
-  int maxIterations = 30;
+  int maxIterations = 100;
   double huberPx = 4.0;  // residuals beyond this count linearly (0 = plain least squares)
 };
 
@@ -51,6 +51,7 @@ struct LmResult {
   Eigen::Isometry3d T_left_board = Eigen::Isometry3d::Identity();
   double rmsPx = 0;        // root mean square reprojection error over all points
   double initialRmsPx = 0;
+  double initialCost = 0, finalCost = 0;  // the robust (Huber) objective LM minimises
   int iterations = 0;
   bool converged = false;
 };

@@ -1,0 +1,56 @@
+// `imp bench <what>`: benchmarks that print a human table, or figures as JSON with
+// --json, and leave CSV and PNG plots in --out. Targets live here, not in tests.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "runtime/app/command.hpp"
+#include "runtime/bench/tracking_bench.hpp"
+
+namespace imp::app {
+namespace {
+
+struct TrackingArgs {
+  bench::TrackingBenchOptions options;
+  bool json = false;
+  std::string out = "out/bench";
+};
+
+int benchTracking(const TrackingArgs& args) {
+  std::error_code ec;
+  std::filesystem::create_directories(args.out, ec);
+  if (ec) return reportError({ErrorCode::Io, args.out + ": cannot create: " + ec.message()}, kExitFailure);
+  auto result = bench::runTrackingBench(args.options, [](int done, int total) {
+    std::fprintf(stderr, "\rbench tracking: position %d/%d", done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+  });
+  if (!result) return reportError(result.error(), kExitUsage);
+  if (auto s = bench::writeTrackingBenchFiles(*result, args.out); !s) return reportError(s.error(), kExitFailure);
+  std::cout << (args.json ? bench::trackingBenchJson(*result) : bench::trackingBenchTable(*result));
+  if (!args.json)
+    std::cout << "CSV and plots: " << args.out << "/tracking_bench.csv, tracking_translation.png, tracking_rotation.png\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+Command addBenchCommand(CLI::App& app) {
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks (human table, or --json)");
+  bench->require_subcommand(1);
+  auto tracking = std::make_shared<TrackingArgs>();
+  CLI::App* t = bench->add_subcommand("tracking", "Dissertation 3.1.4: mono/stereo x linear/LM pose accuracy and time vs OpenCV");
+  t->add_flag("--json", tracking->json, "Print figures as JSON");
+  t->add_option("--positions", tracking->options.positions, "Positions on the spiral")->capture_default_str();
+  t->add_option("--runs", tracking->options.runs, "Noise draws per position")->capture_default_str();
+  t->add_option("--noise", tracking->options.noisePx, "Corner noise, uniform +- px")->capture_default_str();
+  t->add_option("--marker-size", tracking->options.markerSizeM, "Marker edge in metres")->capture_default_str();
+  t->add_option("--huber", tracking->options.huberPx, "LM Huber threshold in px (0 = least squares)")->capture_default_str();
+  t->add_option("--seed", tracking->options.seed, "Random seed")->capture_default_str();
+  t->add_option("--out", tracking->out, "Directory for the CSV and PNG plots")->capture_default_str();
+  return {bench, [t, tracking] {
+            if (t->parsed()) return benchTracking(*tracking);
+            return kExitUsage;
+          }};
+}
+
+}  // namespace imp::app
