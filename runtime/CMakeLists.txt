@@ -23,7 +23,8 @@ target_compile_definitions(imp_config PUBLIC IMP_SOURCE_CONFIG_DIR="${PROJECT_SO
 add_library(imp_calibration STATIC calibration/calibration_io.cpp)
 target_link_libraries(imp_calibration PUBLIC imp_hal PRIVATE imp_config opencv_core)
 
-add_library(imp_tracking STATIC tracking/apriltag_detector.cpp tracking/board.cpp tracking/pose_estimator.cpp
+add_library(imp_tracking STATIC tracking/apriltag_detector.cpp tracking/roi_tag_detector.cpp tracking/board.cpp
+            tracking/pose_estimator.cpp
             tracking/stereo_tracker.cpp)
 target_link_libraries(imp_tracking PUBLIC imp_hal PRIVATE imp_config apriltag::apriltag)
 

@@ -42,7 +42,8 @@ TEST(SimCamera, DetectedTagCornersMatchGroundTruthInBothEyes) {
   auto cam = openCamera(test::loadDefaultConfig());
   ASSERT_TRUE(cam) << cam.error().message;
   ASSERT_TRUE(cam->device->start());
-  auto detector = tracking::AprilTagDetector::create({});
+  // Full-resolution quads: this checks the renderer, so the detector is at its most exact.
+  auto detector = tracking::AprilTagDetector::create({.decimate = 1.0f});
   ASSERT_TRUE(detector);
   int compared = 0;
   double worst = 0;

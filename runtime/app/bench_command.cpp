@@ -5,7 +5,9 @@
 #include <iostream>
 
 #include "runtime/app/command.hpp"
+#include "runtime/app/bench_detect.hpp"
 #include "runtime/bench/tracking_bench.hpp"
+#include "runtime/config/config_files.hpp"
 
 namespace imp::app {
 namespace {
@@ -32,6 +34,22 @@ int benchTracking(const TrackingArgs& args) {
   return kExitOk;
 }
 
+struct DetectArgs {
+  std::string config = config::kDefaultConfig;
+  int frames = 150;
+  bool json = false;
+  tracking::DetectorSettings detector;
+};
+
+int benchDetect(const DetectArgs& args) {
+  auto config = loadConfig(args.config);
+  if (!config) return reportError(config.error(), kExitUsage);
+  auto result = runDetectBench(*config, args.frames, args.detector);
+  if (!result) return reportError(result.error(), exitCodeFor(result.error()));
+  std::cout << (args.json ? detectBenchJson(*result) : detectBenchTable(*result));
+  return kExitOk;
+}
+
 }  // namespace
 
 Command addBenchCommand(CLI::App& app) {
@@ -47,8 +65,15 @@ Command addBenchCommand(CLI::App& app) {
   t->add_option("--huber", tracking->options.huberPx, "LM Huber threshold in px (0 = least squares)")->capture_default_str();
   t->add_option("--seed", tracking->options.seed, "Random seed")->capture_default_str();
   t->add_option("--out", tracking->out, "Directory for the CSV and PNG plots")->capture_default_str();
-  return {bench, [t, tracking] {
+  auto detect = std::make_shared<DetectArgs>();
+  CLI::App* d = bench->add_subcommand("detect", "Tag detection on sim frames: AprilTag full frame vs ROI vs ArUco");
+  d->add_flag("--json", detect->json, "Print figures as JSON");
+  d->add_option("--frames", detect->frames, "Stereo frames of the scenario")->capture_default_str();
+  d->add_option("--decimate", detect->detector.decimate, "AprilTag quad decimation")->capture_default_str();
+  d->add_option("--config", detect->config, "Run config whose sim camera renders the frames")->capture_default_str();
+  return {bench, [t, tracking, d, detect] {
             if (t->parsed()) return benchTracking(*tracking);
+            if (d->parsed()) return benchDetect(*detect);
             return kExitUsage;
           }};
 }

@@ -8,6 +8,7 @@
 #include "runtime/common/log.hpp"
 #include "runtime/pipeline/overlay.hpp"
 #include "runtime/pipeline/recorder.hpp"
+#include "runtime/tracking/roi_tag_detector.hpp"
 #include "runtime/tracking/stereo_tracker.hpp"
 
 namespace imp::pipeline {
@@ -42,9 +43,10 @@ struct EyeWork {
 Result<RunStats> FrameLoop::run() {
   auto log = log::get("pipeline");
   if (!rig_.camera || !rig_.display) return fail(ErrorCode::InvalidArgument, "the rig needs a camera and a display");
-  auto leftDetector = tracking::AprilTagDetector::create(options_.detector);
+  // One ROI-tracking detector per eye: each follows its own image sequence.
+  auto leftDetector = tracking::RoiTagDetector::create(options_.detector);
   if (!leftDetector) return std::unexpected(leftDetector.error());
-  auto rightDetector = tracking::AprilTagDetector::create(options_.detector);
+  auto rightDetector = tracking::RoiTagDetector::create(options_.detector);
   if (!rightDetector) return std::unexpected(rightDetector.error());
   std::optional<Recorder> recorder;
   if (!options_.recordDir.empty()) {
@@ -120,7 +122,7 @@ Result<RunStats> FrameLoop::run() {
 
     t0 = monotonicNowNs();
     const std::vector<tracking::TagDetection>* detected[2] = {nullptr, nullptr};
-    tracking::AprilTagDetector* detectors[2] = {leftDetector->get(), rightDetector->get()};
+    tracking::RoiTagDetector* detectors[2] = {leftDetector->get(), rightDetector->get()};
     const ImageView* images[2] = {&frame.left, &frame.right};
     for (int e = 0; e < 2; ++e) {
       cv::cvtColor(toMat(*images[e]), eyes[e].gray, cv::COLOR_BGR2GRAY);

@@ -14,7 +14,7 @@ namespace imp::tracking {
 
 struct DetectorSettings {
   std::string family = "tag36h11";
-  float decimate = 1.0f;  // quad_decimate: >1 is faster, corners are refined back at full res
+  float decimate = 2.0f;  // quad_decimate: >1 is faster; edges are refined back at full resolution
   int threads = 1;
   double sharpening = 0.25;
   float blurSigma = 0.0f;

@@ -1,0 +1,177 @@
+// `imp bench detect`: tag detection on simulated 800x600 frames of the hot-mixer
+// scenario - AprilTag on the full frame, AprilTag with ROI tracking, and OpenCV's
+// ArUco (DICT_APRILTAG_36h11, sub-pixel corner refinement) on the same frames,
+// scored against the renderer's ground truth.
+#include "runtime/app/bench_detect.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <opencv2/aruco.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "hal/ground_truth.hpp"
+#include "runtime/common/image_mat.hpp"
+#include "runtime/tracking/roi_tag_detector.hpp"
+#include "sim_devices/register_cameras.hpp"
+
+namespace imp::app {
+namespace {
+
+constexpr double kMatchPx = 3.0;      // a detection farther than this from the truth is a miss
+constexpr double kMinSidePx = 20.0;   // the target's "tags that span >= 20 px"
+
+struct EyeSample {
+  cv::Mat gray;
+  std::vector<TagTruth> tags;
+};
+
+Result<std::vector<EyeSample>> renderFrames(const ParamNode& config, int frames) {
+  DeviceRegistry registry;
+  sim::registerSimCameras(registry);
+  RigContext context;
+  auto node = config.atPath({"rig", "devices", "camera"});
+  if (!node) return std::unexpected(node.error());
+  auto cam = registry.create<StereoCamera>({"camera", **node, config, context});
+  if (!cam) return std::unexpected(cam.error());
+  if (auto s = (*cam)->start(); !s) return std::unexpected(s.error());
+  std::vector<EyeSample> samples;
+  for (int i = 0; i < frames; ++i) {
+    auto lease = (*cam)->acquire(1'000'000'000);
+    if (!lease) return std::unexpected(lease.error());
+    const StereoFrame& f = **lease;
+    for (int e = 0; e < 2; ++e) {
+      EyeSample s;
+      cv::cvtColor(toMat(e == 0 ? f.left : f.right), s.gray, cv::COLOR_BGR2GRAY);
+      s.tags = e == 0 ? f.truth->left.tags : f.truth->right.tags;
+      samples.push_back(std::move(s));
+    }
+    std::fprintf(stderr, "\rbench detect: rendering frame %d/%d", i + 1, frames);
+  }
+  std::fprintf(stderr, "\n");
+  return samples;
+}
+
+struct Score {
+  double totalMs = 0;
+  int eligible = 0, found = 0;
+  std::vector<double> cornerErr;
+};
+
+void score(const std::vector<TagTruth>& truth, const std::vector<tracking::TagDetection>& found, Score& s) {
+  for (const TagTruth& t : truth) {
+    if (!t.inView || t.occluded || t.sidePx < kMinSidePx) continue;
+    ++s.eligible;
+    for (const auto& d : found) {
+      if (d.id != t.id) continue;
+      double worst = 0;
+      for (int c = 0; c < 4; ++c) worst = std::max(worst, (d.cornersPx[c] - t.cornersPx[c]).norm());
+      if (worst > kMatchPx) continue;
+      ++s.found;
+      for (int c = 0; c < 4; ++c) s.cornerErr.push_back((d.cornersPx[c] - t.cornersPx[c]).norm());
+      break;
+    }
+  }
+}
+
+double p95(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(0.95 * (v.size() - 1))];
+}
+
+// ArUco's DICT_APRILTAG_36h11 codes are AprilTag's bitmaps turned by 180 degrees,
+// so its clockwise-from-top-left corners are, in AprilTag's frame, bottom-right,
+// bottom-left, top-left, top-right; AprilTag's order is bottom-left, bottom-right,
+// top-right, top-left (checked against the renderer's ground truth).
+std::vector<tracking::TagDetection> detectAruco(const cv::Mat& gray, const cv::Ptr<cv::aruco::Dictionary>& dict,
+                                               const cv::Ptr<cv::aruco::DetectorParameters>& params) {
+  std::vector<std::vector<cv::Point2f>> corners;
+  std::vector<int> ids;
+  cv::aruco::detectMarkers(gray, dict, corners, ids, params);
+  std::vector<tracking::TagDetection> out(ids.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    out[i].id = ids[i];
+    constexpr int kFromAruco[4] = {1, 0, 3, 2};
+    for (int c = 0; c < 4; ++c) out[i].cornersPx[c] = {corners[i][kFromAruco[c]].x, corners[i][kFromAruco[c]].y};
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<DetectBenchResult> runDetectBench(const ParamNode& config, int frames, const tracking::DetectorSettings& detector) {
+  auto samples = renderFrames(config, frames);
+  if (!samples) return std::unexpected(samples.error());
+  auto full = tracking::AprilTagDetector::create(detector);
+  if (!full) return std::unexpected(full.error());
+  // One ROI tracker per eye: each follows its own image sequence.
+  auto roiLeft = tracking::RoiTagDetector::create(detector);
+  auto roiRight = tracking::RoiTagDetector::create(detector);
+  if (!roiLeft || !roiRight) return fail(ErrorCode::Internal, "cannot create the ROI detector");
+  auto dict = cv::aruco::getPredefinedDictionary(cv::aruco::DICT_APRILTAG_36h11);
+  auto params = cv::aruco::DetectorParameters::create();
+  params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
+
+  Score scores[3];
+  for (std::size_t i = 0; i < samples->size(); ++i) {
+    EyeSample& s = (*samples)[i];
+    const ImageView view = toView(s.gray, PixelFormat::Gray8);
+    tracking::RoiTagDetector& roi = i % 2 == 0 ? **roiLeft : **roiRight;
+    TimestampNs t0 = monotonicNowNs();
+    auto a = (*full)->detect(view);
+    scores[0].totalMs += (monotonicNowNs() - t0) / 1e6;
+    if (!a) return std::unexpected(a.error());
+    score(s.tags, **a, scores[0]);
+    t0 = monotonicNowNs();
+    auto b = roi.detect(view);
+    scores[1].totalMs += (monotonicNowNs() - t0) / 1e6;
+    if (!b) return std::unexpected(b.error());
+    score(s.tags, **b, scores[1]);
+    t0 = monotonicNowNs();
+    const auto c = detectAruco(s.gray, dict, params);
+    scores[2].totalMs += (monotonicNowNs() - t0) / 1e6;
+    score(s.tags, c, scores[2]);
+  }
+  DetectBenchResult r;
+  r.images = static_cast<int>(samples->size());
+  for (int m = 0; m < 3; ++m) {
+    r.msPerFrame[m] = scores[m].totalMs / r.images;
+    r.detectionRate[m] = scores[m].eligible ? static_cast<double>(scores[m].found) / scores[m].eligible : NAN;
+    r.cornerErrP95[m] = p95(scores[m].cornerErr);
+    r.eligible = scores[m].eligible;
+  }
+  r.roiFallbacks = (*roiLeft)->stats().fallbacks + (*roiRight)->stats().fallbacks;
+  r.roiFullFrames = (*roiLeft)->stats().fullFrames + (*roiRight)->stats().fullFrames;
+  return r;
+}
+
+std::string detectBenchJson(const DetectBenchResult& r) {
+  auto obj = [](const std::array<double, 3>& v) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "{\"apriltag_full\": %.4g, \"apriltag_roi\": %.4g, \"aruco\": %.4g}", v[0], v[1], v[2]);
+    return std::string(buf);
+  };
+  return "{\"ms_per_frame\": " + obj(r.msPerFrame) + ",\n \"detection_rate\": " + obj(r.detectionRate) +
+         ",\n \"corner_err_px_p95\": " + obj(r.cornerErrP95) + ",\n \"images\": " + std::to_string(r.images) +
+         ", \"eligible_tags\": " + std::to_string(r.eligible) + "}\n";
+}
+
+std::string detectBenchTable(const DetectBenchResult& r) {
+  std::string s = "method          ms/frame  detection rate  corner err p95 (px)\n";
+  const char* names[3] = {"apriltag_full", "apriltag_roi", "aruco"};
+  for (int m = 0; m < 3; ++m) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "%-15s %8.2f %14.2f%% %20.3f\n", names[m], r.msPerFrame[m], 100 * r.detectionRate[m],
+                  r.cornerErrP95[m]);
+    s += buf;
+  }
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "%d images (800x600, both eyes), %d tags in view, unoccluded and >= 20 px; ROI: %.2fx faster than full "
+                "frame, %llu full-frame searches (%llu fallbacks)\n",
+                r.images, r.eligible, r.msPerFrame[0] / r.msPerFrame[1], static_cast<unsigned long long>(r.roiFullFrames),
+                static_cast<unsigned long long>(r.roiFallbacks));
+  return s + buf;
+}
+
+}  // namespace imp::app

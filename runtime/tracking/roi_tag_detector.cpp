@@ -1,0 +1,83 @@
+#include "runtime/tracking/roi_tag_detector.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace imp::tracking {
+
+Result<std::unique_ptr<RoiTagDetector>> RoiTagDetector::create(const DetectorSettings& detector, const RoiSettings& roi) {
+  auto d = AprilTagDetector::create(detector);
+  if (!d) return std::unexpected(d.error());
+  return std::unique_ptr<RoiTagDetector>(new RoiTagDetector(std::move(*d), roi));
+}
+
+Result<const std::vector<TagDetection>*> RoiTagDetector::fullFrame(const ImageView& gray) {
+  auto found = detector_->detect(gray);
+  if (!found) return found;
+  ++stats_.fullFrames;
+  framesSinceFull_ = 0;
+  previous_ = **found;
+  return &previous_;
+}
+
+// One box per previous tag, grown by the margin; overlapping boxes are merged so a
+// pixel is searched once.
+void RoiTagDetector::buildRegions(int width, int height) {
+  regions_.clear();
+  for (const TagDetection& t : previous_) {
+    double x0 = t.cornersPx[0].x(), x1 = x0, y0 = t.cornersPx[0].y(), y1 = y0;
+    for (const auto& c : t.cornersPx) x0 = std::min(x0, c.x()), x1 = std::max(x1, c.x()), y0 = std::min(y0, c.y()), y1 = std::max(y1, c.y());
+    const double m = std::max<double>(settings_.marginMinPx, settings_.marginFraction * std::max(x1 - x0, y1 - y0));
+    regions_.push_back({std::max(0, static_cast<int>(x0 - m)), std::max(0, static_cast<int>(y0 - m)),
+                        std::min(width, static_cast<int>(std::ceil(x1 + m)) + 1),
+                        std::min(height, static_cast<int>(std::ceil(y1 + m)) + 1)});
+  }
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (std::size_t i = 0; i < regions_.size() && !merged; ++i)
+      for (std::size_t j = i + 1; j < regions_.size() && !merged; ++j) {
+        Region& a = regions_[i];
+        const Region& b = regions_[j];
+        if (a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1) {
+          a = {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
+          regions_.erase(regions_.begin() + static_cast<std::ptrdiff_t>(j));
+          merged = true;
+        }
+      }
+  }
+}
+
+Result<const std::vector<TagDetection>*> RoiTagDetector::detect(const ImageView& gray) {
+  if (gray.format != PixelFormat::Gray8 || gray.empty())
+    return fail(ErrorCode::InvalidArgument, "AprilTag detection needs a non-empty GRAY8 image");
+  const bool periodic = settings_.fullFrameEvery > 0 && framesSinceFull_ + 1 >= settings_.fullFrameEvery;
+  if (previous_.empty() || periodic) return fullFrame(gray);
+  buildRegions(gray.width, gray.height);
+  current_.clear();
+  for (const Region& r : regions_) {
+    const ImageView sub{r.x1 - r.x0, r.y1 - r.y0, gray.stride, PixelFormat::Gray8, gray.row(r.y0) + r.x0};
+    auto found = detector_->detect(sub);
+    if (!found) return found;
+    for (TagDetection d : **found) {
+      for (auto& c : d.cornersPx) c += Eigen::Vector2d(r.x0, r.y0);
+      bool duplicate = false;
+      for (const TagDetection& e : current_) duplicate = duplicate || e.id == d.id;
+      if (!duplicate) current_.push_back(d);
+    }
+  }
+  // A tag of the last frame that its region did not give back: search everything.
+  for (const TagDetection& p : previous_) {
+    bool kept = false;
+    for (const TagDetection& c : current_) kept = kept || c.id == p.id;
+    if (!kept) {
+      ++stats_.fallbacks;
+      return fullFrame(gray);
+    }
+  }
+  ++stats_.roiFrames;
+  ++framesSinceFull_;
+  previous_.swap(current_);
+  return &previous_;
+}
+
+}  // namespace imp::tracking

@@ -1,0 +1,49 @@
+#pragma once
+// Detection that looks where the tags were: around each tag of the previous frame
+// (its corners' box, grown by a margin), merged into few regions, the detector runs
+// on views into the same image - no copy. When a tag seen before is missing from
+// its region, or every `fullFrameEvery` frames (new tags), the whole frame is
+// searched instead. The same idea as the fingertip's 200 px window (§4.2.5); the
+// detector and thus the corner accuracy are the same as full-frame.
+#include <memory>
+#include <vector>
+
+#include "runtime/tracking/apriltag_detector.hpp"
+
+namespace imp::tracking {
+
+struct RoiSettings {
+  double marginFraction = 0.6;  // of the tag's size, on every side
+  int marginMinPx = 16;
+  int fullFrameEvery = 15;      // frames; 0 = only when a tag is lost
+};
+
+struct RoiStats {
+  std::uint64_t roiFrames = 0, fullFrames = 0, fallbacks = 0;
+};
+
+class RoiTagDetector {
+ public:
+  static Result<std::unique_ptr<RoiTagDetector>> create(const DetectorSettings& detector, const RoiSettings& roi = {});
+
+  Result<const std::vector<TagDetection>*> detect(const ImageView& gray);
+  void reset() { previous_.clear(); }
+  const RoiStats& stats() const { return stats_; }
+
+ private:
+  RoiTagDetector(std::unique_ptr<AprilTagDetector> d, RoiSettings s) : detector_(std::move(d)), settings_(s) {}
+  Result<const std::vector<TagDetection>*> fullFrame(const ImageView& gray);
+  struct Region {
+    int x0, y0, x1, y1;  // inclusive-exclusive pixel box
+  };
+  void buildRegions(int width, int height);
+
+  std::unique_ptr<AprilTagDetector> detector_;
+  RoiSettings settings_;
+  std::vector<TagDetection> previous_, current_;
+  std::vector<Region> regions_;
+  int framesSinceFull_ = 0;
+  RoiStats stats_;
+};
+
+}  // namespace imp::tracking
