@@ -7,6 +7,7 @@
 #include "runtime/calibration/calibration_io.hpp"
 #include "runtime/calibration/lens_model.hpp"
 #include "runtime/common/image_mat.hpp"
+#include "runtime/tracking/roi_tag_detector.hpp"
 #include "runtime/tracking/stereo_tracker.hpp"
 #include "sim_devices/register_cameras.hpp"
 #include "test_config.hpp"
@@ -178,6 +179,59 @@ TEST(Tracking, MalformedBoardNamesTheKey) {
   EXPECT_NE(tracking::Board::parse(*dup).error().message.find("used twice"), std::string::npos);
   auto typo = config::parseYaml("tags:\n  - {id: 3, sise: 0.05, position: [0, 0, 0]}\n", "b.yaml");
   EXPECT_NE(tracking::Board::parse(*typo).error().message.find("unknown key 'sise'"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace imp
+
+namespace imp {
+namespace {
+
+// ROI tracking finds what the full-frame search finds, with the same corners, and
+// falls back to the full frame when a tag it followed is gone.
+TEST(RoiTagDetector, MatchesFullFrameDetectionOnSimFrames) {
+  const ParamNode config = test::loadDefaultConfig();
+  DeviceRegistry registry;
+  sim::registerSimCameras(registry);
+  RigContext context;
+  auto cam = registry.create<StereoCamera>({"camera", *config.atPath({"rig", "devices", "camera"}).value(), config, context});
+  ASSERT_TRUE(cam);
+  ASSERT_TRUE((*cam)->start());
+  auto full = tracking::AprilTagDetector::create({});
+  auto roi = tracking::RoiTagDetector::create({}, {.marginFraction = 0.6, .marginMinPx = 16, .fullFrameEvery = 0});
+  ASSERT_TRUE(full && roi);
+  cv::Mat gray;
+  double errFull = 0, errRoi = 0;
+  for (int i = 0; i < 12; ++i) {
+    auto lease = (*cam)->acquire(1'000'000'000);
+    ASSERT_TRUE(lease);
+    cv::cvtColor(toMat((*lease)->left), gray, cv::COLOR_BGR2GRAY);
+    const ImageView view = toView(gray, PixelFormat::Gray8);
+    const std::vector<TagDetection> expected = **(*full)->detect(view);
+    const std::vector<TagDetection> got = **(*roi)->detect(view);
+    ASSERT_EQ(got.size(), expected.size()) << "frame " << i;
+    for (const TagDetection& e : expected) {
+      auto it = std::find_if(got.begin(), got.end(), [&](const TagDetection& g) { return g.id == e.id; });
+      ASSERT_NE(it, got.end()) << "tag " << e.id;
+      // Same detector, same pixels, but a region's border changes the quad fit a little.
+      for (int c = 0; c < 4; ++c) EXPECT_LT((it->cornersPx[c] - e.cornersPx[c]).norm(), 0.2);
+      for (const TagTruth& t : (*lease)->truth->left.tags) {
+        if (t.id != e.id || t.occluded) continue;
+        for (int c = 0; c < 4; ++c) {
+          errFull += (e.cornersPx[c] - t.cornersPx[c]).norm();
+          errRoi += (it->cornersPx[c] - t.cornersPx[c]).norm();
+        }
+      }
+    }
+  }
+  EXPECT_LT(errRoi, errFull * 1.1);  // no loss of corner accuracy against ground truth
+  EXPECT_EQ((*roi)->stats().fullFrames, 1u + (*roi)->stats().fallbacks);  // the first frame, then ROIs
+  EXPECT_GE((*roi)->stats().roiFrames, 9u);
+  // A blank image: every followed tag is missing, so it searches the full frame and finds none.
+  gray.setTo(128);
+  const auto fallbacks = (*roi)->stats().fallbacks;
+  EXPECT_TRUE((**(*roi)->detect(toView(gray, PixelFormat::Gray8))).empty());
+  EXPECT_EQ((*roi)->stats().fallbacks, fallbacks + 1);
 }
 
 }  // namespace

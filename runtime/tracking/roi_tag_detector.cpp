@@ -8,7 +8,9 @@ namespace imp::tracking {
 Result<std::unique_ptr<RoiTagDetector>> RoiTagDetector::create(const DetectorSettings& detector, const RoiSettings& roi) {
   auto d = AprilTagDetector::create(detector);
   if (!d) return std::unexpected(d.error());
-  return std::unique_ptr<RoiTagDetector>(new RoiTagDetector(std::move(*d), roi));
+  auto roiDetector = std::unique_ptr<RoiTagDetector>(new RoiTagDetector(std::move(*d), roi));
+  roiDetector->decimate_ = detector.decimate;
+  return roiDetector;
 }
 
 Result<const std::vector<TagDetection>*> RoiTagDetector::fullFrame(const ImageView& gray) {
@@ -32,6 +34,10 @@ void RoiTagDetector::buildRegions(int width, int height) {
                         std::min(width, static_cast<int>(std::ceil(x1 + m)) + 1),
                         std::min(height, static_cast<int>(std::ceil(y1 + m)) + 1)});
   }
+  // Region origins on the decimation grid, so the decimated pixels are the ones the
+  // full-frame search sees and the corners come out the same.
+  const int grid = std::max(1, static_cast<int>(std::ceil(decimate_)));
+  for (Region& r : regions_) r.x0 -= r.x0 % grid, r.y0 -= r.y0 % grid;
   for (bool merged = true; merged;) {
     merged = false;
     for (std::size_t i = 0; i < regions_.size() && !merged; ++i)

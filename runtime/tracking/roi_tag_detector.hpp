@@ -43,6 +43,7 @@ class RoiTagDetector {
   std::vector<TagDetection> previous_, current_;
   std::vector<Region> regions_;
   int framesSinceFull_ = 0;
+  float decimate_ = 1.0f;
   RoiStats stats_;
 };
 
