@@ -36,3 +36,8 @@ target_link_libraries(imp_pipeline PUBLIC imp_hal imp_tracking imp_log
 add_library(imp_bench STATIC bench/plot.cpp bench/tracking_bench.cpp)
 target_link_libraries(imp_bench PUBLIC imp_hal PRIVATE imp_tracking opencv_core opencv_imgproc opencv_imgcodecs
                       opencv_calib3d)
+
+# Calibration from images (OpenCV calib3d); uses the tag detector for tag boards.
+add_library(imp_calibration_tools STATIC calibration/camera_calibration.cpp)
+target_link_libraries(imp_calibration_tools PUBLIC imp_hal imp_tracking
+                      PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d)

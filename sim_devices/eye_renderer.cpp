@@ -154,8 +154,9 @@ void EyeRenderer::drawScene(double t, const Eigen::Isometry3d& T_cam_world, Canv
   canvas.mask.setTo(0);
   for (const SceneTag& tag : scene_.tags)
     if (!tag.onPrototype) drawTag(tag, T_cam_world, canvas.bgr);
-  drawPrototype(T_cam_world, canvas.bgr);
-  drawHand(t, T_cam_world, canvas);
+  if (scene_.chessboard.present) drawChessboard(T_cam_world, canvas.bgr);
+  if (scene_.prototype.present) drawPrototype(T_cam_world, canvas.bgr);
+  if (scene_.hand.present) drawHand(t, T_cam_world, canvas);
 }
 
 void EyeRenderer::drawTag(const SceneTag& tag, const Eigen::Isometry3d& T_cam_world,
@@ -188,6 +189,7 @@ void EyeRenderer::drawTag(const SceneTag& tag, const Eigen::Isometry3d& T_cam_wo
                       cv::BORDER_TRANSPARENT);
 }
 
+
 namespace {
 
 cv::Point shifted(const cv::Point2d& p) {
@@ -196,6 +198,28 @@ cv::Point shifted(const cv::Point2d& p) {
 }
 
 }  // namespace
+
+// White sheet with a one-square margin, then the black squares, each an exact
+// sub-pixel polygon on the canvas.
+void EyeRenderer::drawChessboard(const Eigen::Isometry3d& T_cam_world, cv::Mat& canvas) const {
+  const SceneChessboard& cb = scene_.chessboard;
+  const Eigen::Isometry3d T_cam_chess = T_cam_world * cb.T_board_chess;
+  const double sq = cb.square;
+  auto fill = [&](double x0, double y0, double x1, double y1, const cv::Scalar& colour) {
+    std::vector<cv::Point> pts;
+    for (const auto& [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}) {
+      const Eigen::Vector3d c = T_cam_chess * Eigen::Vector3d(x, y, 0);
+      if (c.z() < kNearM) return;
+      pts.push_back(shifted(toCanvas(c)));
+    }
+    cv::fillConvexPoly(canvas, pts, colour, cv::LINE_AA, kShiftBits);
+  };
+  const double s = shade(cb.T_board_chess.linear().col(2));
+  fill(-2 * sq, -2 * sq, (cb.cols + 1) * sq, (cb.rows + 1) * sq, cv::Scalar::all(235 * s));
+  for (int r = -1; r <= cb.rows - 1; ++r)
+    for (int c = -1; c <= cb.cols - 1; ++c)
+      if ((r + c) % 2 == 0) fill(c * sq, r * sq, (c + 1) * sq, (r + 1) * sq, cv::Scalar::all(25 * s));
+}
 
 void EyeRenderer::drawPrototype(const Eigen::Isometry3d& T_cam_world, cv::Mat& canvas) const {
   const ScenePrototype& proto = scene_.prototype;
@@ -361,7 +385,8 @@ void EyeRenderer::fillTruth(double t, const Eigen::Isometry3d& T_cam_world, cv::
       out.inView = out.inView && p.z() > kNearM;
       out.cornersPx[c] = p.z() > kNearM ? calibration::projectDistorted(intr_, p) : Eigen::Vector2d::Zero();
       out.inView = out.inView && inImage(out.cornersPx[c]);
-      out.occluded = (c > 0 && out.occluded) || (p.z() > kNearM && !tag.onPrototype && segmentHitsBox(T_box_cam, p, boxLo, boxHi)) ||
+      out.occluded = (c > 0 && out.occluded) || (p.z() > kNearM && !tag.onPrototype && scene_.prototype.present &&
+                      segmentHitsBox(T_box_cam, p, boxLo, boxHi)) ||
                      maskNear(truth.handMask, out.cornersPx[c], 6);
     }
     out.sidePx = 0;
@@ -371,7 +396,7 @@ void EyeRenderer::fillTruth(double t, const Eigen::Isometry3d& T_cam_world, cv::
   const Eigen::Vector3d tip = T_cam_world * scene_.fingertipBoard(t);
   truth.fingertipDepthM = tip.z();
   truth.fingertipPx = tip.z() > kNearM ? calibration::projectDistorted(intr_, tip) : Eigen::Vector2d::Zero();
-  truth.fingertipInView = tip.z() > kNearM && inImage(truth.fingertipPx);
+  truth.fingertipInView = scene_.hand.present && tip.z() > kNearM && inImage(truth.fingertipPx);
 }
 
 }  // namespace imp::sim

@@ -37,6 +37,7 @@ class EyeRenderer {
   void drawScene(double t, const Eigen::Isometry3d& T_cam_world, Canvas& canvas) const;
   void drawTag(const SceneTag& tag, const Eigen::Isometry3d& T_cam_world, cv::Mat& canvas) const;
   void drawPrototype(const Eigen::Isometry3d& T_cam_world, cv::Mat& canvas) const;
+  void drawChessboard(const Eigen::Isometry3d& T_cam_world, cv::Mat& canvas) const;
   void drawHand(double t, const Eigen::Isometry3d& T_cam_world, Canvas& canvas) const;
   void fillTruth(double t, const Eigen::Isometry3d& T_cam_world, cv::Mat& mask,
                  EyeTruth& truth) const;

@@ -122,6 +122,7 @@ Status parseMarks(const ParamNode& proto, ScenePrototype& out) {
 
 Status parsePrototype(const ParamNode& proto, Scene& scene) {
   ScenePrototype& p = scene.prototype;
+  p.present = true;
   auto poseNode = proto.at("pose_on_board");
   if (!poseNode) return std::unexpected(poseNode.error());
   if (auto s = (*poseNode)->checkKeys({"position", "rpy_deg"}); !s) return std::unexpected(s.error());
@@ -144,7 +145,23 @@ Status parsePrototype(const ParamNode& proto, Scene& scene) {
   return parseMarks(proto, p);
 }
 
+Status parseChessboard(const ParamNode& node, SceneChessboard& out) {
+  if (auto s = node.checkKeys({"inner_corners", "square", "position", "rpy_deg"}); !s) return s;
+  auto inner = node.at("inner_corners");
+  if (!inner) return std::unexpected(inner.error());
+  auto n = (*inner)->asNumbers(2);
+  if (!n) return std::unexpected(n.error());
+  if ((*n)[0] < 2 || (*n)[1] < 2) return (*inner)->error("needs at least 2 x 2 inner corners");
+  auto square = positive(node, "square", 0);
+  if (!square) return std::unexpected(square.error());
+  auto pose = parsePose(node);
+  if (!pose) return std::unexpected(pose.error());
+  out = {true, static_cast<int>((*n)[0]), static_cast<int>((*n)[1]), *square, *pose};
+  return {};
+}
+
 Status parseHand(const ParamNode& hand, SceneHand& out) {
+  out.present = true;
   if (auto s = hand.checkKeys({"color_rgb", "finger_radius", "finger_length", "palm_radius",
                                "pointing", "fingertip"});
       !s)
@@ -187,6 +204,7 @@ Eigen::Vector3d Scene::fingertipBoard(double t) const {
 }
 
 std::string Scene::controlHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& through) const {
+  if (!prototype.present || !hand.present) return {};
   const Eigen::Isometry3d T_proto_board = prototype.T_board_prototype.inverse();
   const Eigen::Vector3d o = T_proto_board * origin;
   const Eigen::Vector3d d = T_proto_board.linear() * (through - origin);
@@ -201,20 +219,20 @@ std::string Scene::controlHit(const Eigen::Vector3d& origin, const Eigen::Vector
 
 Result<Scene> Scene::parse(const ParamNode& config) {
   Scene scene;
-  auto board = config.at("board");
-  if (!board) return std::unexpected(board.error());
-  if (auto s = (*board)->checkKeys({"family", "tags"}); !s) return std::unexpected(s.error());
-  auto family = (*board)->getOr<std::string>("family", scene.family);
-  if (!family) return std::unexpected(family.error());
-  scene.family = *family;
-  auto boardTags = (*board)->at("tags");
-  if (!boardTags) return std::unexpected(boardTags.error());
-  if (auto s = parseTags(**boardTags, false, Eigen::Isometry3d::Identity(), scene.tags); !s)
-    return std::unexpected(s.error());
+  if (const ParamNode* board = config.find("board")) {
+    if (auto s = board->checkKeys({"family", "tags"}); !s) return std::unexpected(s.error());
+    auto family = board->getOr<std::string>("family", scene.family);
+    if (!family) return std::unexpected(family.error());
+    scene.family = *family;
+    auto boardTags = board->at("tags");
+    if (!boardTags) return std::unexpected(boardTags.error());
+    if (auto s = parseTags(**boardTags, false, Eigen::Isometry3d::Identity(), scene.tags); !s)
+      return std::unexpected(s.error());
+  }
 
-  auto proto = config.at("prototype");
-  if (!proto) return std::unexpected(proto.error());
-  if (auto s = parsePrototype(**proto, scene); !s) return std::unexpected(s.error());
+  if (const ParamNode* proto = config.find("prototype")) {
+    if (auto s = parsePrototype(*proto, scene); !s) return std::unexpected(s.error());
+  }
 
   auto scenario = config.at("scenario");
   if (!scenario) return std::unexpected(scenario.error());
@@ -231,6 +249,9 @@ Result<Scene> Scene::parse(const ParamNode& config) {
   scene.head = *trajectory;
   if (const ParamNode* hand = (*scenario)->find("hand")) {
     if (auto s = parseHand(*hand, scene.hand); !s) return std::unexpected(s.error());
+  }
+  if (const ParamNode* chess = (*scenario)->find("chessboard")) {
+    if (auto s = parseChessboard(*chess, scene.chessboard); !s) return std::unexpected(s.error());
   }
   return scene;
 }

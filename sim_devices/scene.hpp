@@ -34,6 +34,7 @@ struct SceneControl {
 };
 
 struct ScenePrototype {
+  bool present = false;  // a run config without `prototype:` has no box on the desk
   Eigen::Isometry3d T_board_prototype = Eigen::Isometry3d::Identity();
   Eigen::Vector3d bodySize = Eigen::Vector3d::Zero();  // the box hangs below the panel
   Rgb color{220, 220, 220};
@@ -43,6 +44,7 @@ struct ScenePrototype {
 };
 
 struct SceneHand {
+  bool present = false;  // a scenario without `hand:` shows no hand
   Rgb color{40, 170, 70};
   double fingerRadius = 0.008;
   double fingerLength = 0.075;
@@ -51,11 +53,21 @@ struct SceneHand {
   PointTrajectory fingertip = PointTrajectory::constant(Eigen::Vector3d(0.1, -0.15, 0.08));
 };
 
+// A printed chessboard (calibration target): `inner` corners per row and column,
+// squares of `square` metres; its frame's origin is the first inner corner.
+struct SceneChessboard {
+  bool present = false;
+  int cols = 0, rows = 0;
+  double square = 0;
+  Eigen::Isometry3d T_board_chess = Eigen::Isometry3d::Identity();
+};
+
 struct Scene {
   std::string family = "tag36h11";
   std::vector<SceneTag> tags;  // board tags first, then prototype tags
   ScenePrototype prototype;
   SceneHand hand;
+  SceneChessboard chessboard;
   CameraTrajectory head;
   Rgb deskColor{96, 84, 72};
   std::uint64_t seed = 1;
@@ -65,7 +77,8 @@ struct Scene {
   // The control hit by the ray from `origin` through `through` (board frame), or "".
   std::string controlHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& through) const;
 
-  // Parses `board`, `prototype` and `scenario` of a run config.
+  // Parses `board`, `prototype` (optional) and `scenario` (with optional `hand` and
+  // `chessboard`) of a run config.
   static Result<Scene> parse(const ParamNode& config);
 };
 

@@ -23,3 +23,5 @@ add_dependencies(cli_test imp)
 imp_test(tracking_test SOURCES tracking_test.cpp
          LIBS imp_tracking imp_sim_camera imp_calibration imp_config opencv_core opencv_imgproc)
 imp_test(tracking_bench_test SOURCES tracking_bench_test.cpp LIBS imp_bench)
+imp_test(calibration_test SOURCES calibration_test.cpp
+         LIBS imp_calibration_tools imp_calibration imp_sim_camera imp_config opencv_core opencv_imgcodecs)

@@ -28,5 +28,6 @@ Command addRunCommand(CLI::App& app);
 Command addDevicesCommand(CLI::App& app);
 Command addTrackCommand(CLI::App& app);
 Command addBenchCommand(CLI::App& app);
+Command addCalibrateCommand(CLI::App& app);
 
 }  // namespace imp::app

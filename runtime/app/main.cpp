@@ -12,7 +12,8 @@ int main(int argc, char** argv) {
   CLI::App app{"imp - runtime for interactive mixed prototyping stations"};
   app.set_version_flag("--version", std::string("imp ") + IMP_VERSION);
   app.require_subcommand(1);
-  const Command commands[] = {addRunCommand(app), addDevicesCommand(app), addTrackCommand(app), addBenchCommand(app)};
+  const Command commands[] = {addRunCommand(app), addDevicesCommand(app), addTrackCommand(app), addBenchCommand(app),
+                              addCalibrateCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,101 @@
+// `imp calibrate camera|stereo`: intrinsics (and left->right extrinsics) from images
+// of a chessboard or a planar AprilTag board, written as OpenCV FileStorage YAML.
+#include <cstdio>
+#include <iostream>
+
+#include "runtime/app/command.hpp"
+#include "runtime/calibration/calibration_io.hpp"
+#include "runtime/calibration/camera_calibration.hpp"
+
+namespace imp::app {
+namespace {
+
+struct CalibrateArgs {
+  std::string chessboard;  // "9x6"
+  double square = 0;
+  std::string board;
+  std::string out;
+  std::vector<std::string> images, left, right;
+};
+
+Result<calibration::CalibrationTarget> target(const CalibrateArgs& a) {
+  calibration::CalibrationTarget t;
+  if (!a.board.empty() == !a.chessboard.empty())
+    return fail(ErrorCode::InvalidArgument, "give either --chessboard COLSxROWS --square M or --board FILE");
+  if (!a.board.empty()) {
+    auto yaml = loadConfig(a.board);
+    if (!yaml) return std::unexpected(yaml.error());
+    auto board = tracking::Board::parse(*yaml);
+    if (!board) return std::unexpected(board.error());
+    t.board = std::move(*board);
+  } else if (std::sscanf(a.chessboard.c_str(), "%dx%d", &t.cols, &t.rows) != 2) {
+    return fail(ErrorCode::InvalidArgument, "--chessboard '" + a.chessboard + "': expected COLSxROWS inner corners, e.g. 9x6");
+  }
+  t.square = a.square;
+  if (auto s = calibration::checkTarget(t); !s) return std::unexpected(s.error());
+  return t;
+}
+
+void progress(int done, int total, const std::string& path) {
+  std::fprintf(stderr, "calibrate: [%d/%d] %s\n", done, total, path.c_str());
+}
+
+void listRejected(const std::vector<calibration::RejectedImage>& rejected) {
+  for (const auto& r : rejected) std::cout << "  not used: " << r.path << ": " << r.reason << "\n";
+}
+
+int calibrateCamera(const CalibrateArgs& a) {
+  auto t = target(a);
+  if (!t) return reportError(t.error(), kExitUsage);
+  auto r = calibration::calibrateCamera(a.images, *t, progress);
+  if (!r) return reportError(r.error(), exitCodeFor(r.error()));
+  if (auto s = calibration::writeMono(a.out, r->intrinsics, r->rmsPx); !s) return reportError(s.error(), kExitFailure);
+  const auto& K = r->intrinsics.K;
+  std::printf("calibrated from %d of %zu images: fx %.2f fy %.2f cx %.2f cy %.2f, reprojection RMS %.3f px -> %s\n",
+              r->usedImages, a.images.size(), K(0, 0), K(1, 1), K(0, 2), K(1, 2), r->rmsPx, a.out.c_str());
+  listRejected(r->rejected);
+  return kExitOk;
+}
+
+int calibrateStereo(const CalibrateArgs& a) {
+  auto t = target(a);
+  if (!t) return reportError(t.error(), kExitUsage);
+  auto r = calibration::calibrateStereo(a.left, a.right, *t, progress);
+  if (!r) return reportError(r.error(), exitCodeFor(r.error()));
+  if (auto s = calibration::writeStereo(a.out, r->calibration, r->rmsPx); !s) return reportError(s.error(), kExitFailure);
+  std::printf("calibrated from %d of %zu pairs: baseline %.2f mm, reprojection RMS %.3f px (left %.3f, right %.3f) -> %s\n",
+              r->usedPairs, a.left.size(), r->calibration.T.norm() * 1e3, r->rmsPx, r->leftRmsPx, r->rightRmsPx,
+              a.out.c_str());
+  listRejected(r->rejected);
+  return kExitOk;
+}
+
+void targetOptions(CLI::App* cmd, CalibrateArgs& a) {
+  cmd->add_option("--chessboard", a.chessboard, "Chessboard inner corners, COLSxROWS (e.g. 9x6)");
+  cmd->add_option("--square", a.square, "Chessboard square edge in metres");
+  cmd->add_option("--board", a.board, "Planar AprilTag board YAML instead of a chessboard");
+  cmd->add_option("--out", a.out, "Calibration file to write (OpenCV FileStorage YAML)")->required();
+}
+
+}  // namespace
+
+Command addCalibrateCommand(CLI::App& app) {
+  CLI::App* calibrate = app.add_subcommand("calibrate", "Camera calibration from images");
+  calibrate->require_subcommand(1);
+  auto monoArgs = std::make_shared<CalibrateArgs>();
+  CLI::App* camera = calibrate->add_subcommand("camera", "Intrinsics and distortion of one camera");
+  targetOptions(camera, *monoArgs);
+  camera->add_option("IMAGES", monoArgs->images, "Images of the target")->required();
+  auto stereoArgs = std::make_shared<CalibrateArgs>();
+  CLI::App* stereo = calibrate->add_subcommand("stereo", "Both cameras and the left->right extrinsics (R, T)");
+  targetOptions(stereo, *stereoArgs);
+  stereo->add_option("--left", stereoArgs->left, "Left images")->required();
+  stereo->add_option("--right", stereoArgs->right, "Right images, in the same order")->required();
+  return {calibrate, [camera, stereo, monoArgs, stereoArgs] {
+            if (camera->parsed()) return calibrateCamera(*monoArgs);
+            if (stereo->parsed()) return calibrateStereo(*stereoArgs);
+            return kExitUsage;
+          }};
+}
+
+}  // namespace imp::app
