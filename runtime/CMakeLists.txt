@@ -25,7 +25,7 @@ target_link_libraries(imp_calibration PUBLIC imp_hal PRIVATE imp_config opencv_c
 
 add_library(imp_tracking STATIC tracking/apriltag_detector.cpp tracking/roi_tag_detector.cpp tracking/board.cpp
             tracking/pose_estimator.cpp
-            tracking/stereo_tracker.cpp)
+            tracking/stereo_tracker.cpp tracking/pose_filter.cpp tracking/tracking_config.cpp)
 target_link_libraries(imp_tracking PUBLIC imp_hal PRIVATE imp_config apriltag::apriltag)
 
 add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/overlay.cpp pipeline/recorder.cpp

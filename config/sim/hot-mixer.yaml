@@ -7,3 +7,10 @@ scenario: !include scenarios/hot-mixer-press.yaml
 run:
   frames: 150          # 5 s at 30 Hz: power on, timer +, 70 degC, knob
   out: out
+tracking:              # marker tracking (all optional): detector, ROI, LM, pose filter
+  family: tag36h11
+  decimate: 2
+  threads: 1
+  full_frame_every: 15
+  huber_px: 4
+  filter: {enabled: false, min_cutoff_hz: 1.0, beta: 0.5}

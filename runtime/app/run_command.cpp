@@ -7,6 +7,7 @@
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/config/config_files.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
+#include "runtime/tracking/tracking_config.hpp"
 
 namespace imp::app {
 namespace {
@@ -57,6 +58,11 @@ int runPipeline(const RunArgs& args) {
       if (auto s = board->addPrototypeTags(*prototype); !s) return reportError(s.error(), kExitUsage);
     }
     options.board = std::move(*board);
+  }
+  if (const ParamNode* trackingNode = config->find("tracking")) {
+    auto tracking = tracking::parseTrackingConfig(*trackingNode);
+    if (!tracking) return reportError(tracking.error(), kExitUsage);
+    options.tracking = *tracking;
   }
   options.frames = frames;
   options.recordDir = args.record;

@@ -8,6 +8,7 @@
 #include "runtime/common/log.hpp"
 #include "runtime/pipeline/overlay.hpp"
 #include "runtime/pipeline/recorder.hpp"
+#include "runtime/tracking/pose_filter.hpp"
 #include "runtime/tracking/roi_tag_detector.hpp"
 #include "runtime/tracking/stereo_tracker.hpp"
 
@@ -44,9 +45,10 @@ Result<RunStats> FrameLoop::run() {
   auto log = log::get("pipeline");
   if (!rig_.camera || !rig_.display) return fail(ErrorCode::InvalidArgument, "the rig needs a camera and a display");
   // One ROI-tracking detector per eye: each follows its own image sequence.
-  auto leftDetector = tracking::RoiTagDetector::create(options_.detector);
+  const tracking::TrackingConfig& tc = options_.tracking;
+  auto leftDetector = tracking::RoiTagDetector::create(tc.detector, tc.roi);
   if (!leftDetector) return std::unexpected(leftDetector.error());
-  auto rightDetector = tracking::RoiTagDetector::create(options_.detector);
+  auto rightDetector = tracking::RoiTagDetector::create(tc.detector, tc.roi);
   if (!rightDetector) return std::unexpected(rightDetector.error());
   std::optional<Recorder> recorder;
   if (!options_.recordDir.empty()) {
@@ -55,7 +57,9 @@ Result<RunStats> FrameLoop::run() {
     recorder.emplace(std::move(*r));
   }
   std::optional<tracking::StereoTracker> tracker;
-  if (options_.board) tracker.emplace(*options_.board, rig_.camera->calibration());
+  if (options_.board) tracker.emplace(*options_.board, rig_.camera->calibration(), tc.tracker);
+  tracking::PoseFilter poseFilter(tc.filter);
+  Eigen::Isometry3d shownPose = Eigen::Isometry3d::Identity();  // filtered when the filter is on
   if (auto s = startAll(rig_); !s) {
     stopAll(rig_);
     return std::unexpected(s.error());
@@ -139,6 +143,7 @@ Result<RunStats> FrameLoop::run() {
       static const std::vector<tracking::TagDetection> none;
       pose = &tracker->track(detected[0] ? *detected[0] : none, detected[1] ? *detected[1] : none);
       ++stats.trackingModes[static_cast<int>(pose->mode)];
+      if (!pose->lost) shownPose = poseFilter.filter(pose->T_camL_board, frame.timestampLeft);
       if (!pose->lost && frame.truth != nullptr) {
         const Eigen::Isometry3d& truth = frame.truth->left.T_cam_board;
         stats.poseErrorMm.push_back((pose->T_camL_board.translation() - truth.translation()).norm() * 1e3);
@@ -165,7 +170,7 @@ Result<RunStats> FrameLoop::run() {
       if (pose != nullptr && pose->everTracked) {
         info.trackingMode = tracking::toString(pose->mode);
         info.poseHeld = pose->lost;
-        info.T_cam_board = e == 0 ? pose->T_camL_board : rig_.camera->calibration().T_camR_camL() * pose->T_camL_board;
+        info.T_cam_board = e == 0 ? shownPose : rig_.camera->calibration().T_camR_camL() * shownPose;
         info.intrinsics = e == 0 ? &rig_.camera->calibration().left : &rig_.camera->calibration().right;
       }
       drawOverlay(eyes[e].composed, info);

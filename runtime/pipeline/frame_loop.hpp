@@ -12,13 +12,14 @@
 #include "runtime/pipeline/run_stats.hpp"
 #include "runtime/tracking/apriltag_detector.hpp"
 #include "runtime/tracking/board.hpp"
+#include "runtime/tracking/tracking_config.hpp"
 
 namespace imp::pipeline {
 
 struct LoopOptions {
   std::uint64_t frames = 0;            // 0 = until the camera ends
   std::string recordDir;               // empty = no recording
-  tracking::DetectorSettings detector;
+  tracking::TrackingConfig tracking;   // detector, ROI, LM and pose-filter settings
   std::optional<tracking::Board> board;  // tracked when given (Fig. 3.1 stereo/mono switch)
   int maxConsecutiveCameraErrors = 300;  // then the run fails (the camera is gone)
   std::function<void(std::uint64_t done, std::uint64_t total)> progress;
