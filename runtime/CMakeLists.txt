@@ -5,6 +5,9 @@ add_library(imp_log STATIC common/log.cpp)
 target_include_directories(imp_log PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(imp_log PUBLIC spdlog::spdlog)
 
+add_library(imp_json STATIC common/json_object.cpp)
+target_link_libraries(imp_json PUBLIC imp_hal)
+
 file(GLOB_RECURSE IMP_CONFIG_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/config/*.yaml)
 set(IMP_EMBEDDED_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_files.cpp)
 add_custom_command(

@@ -8,8 +8,9 @@ foreach(driver IN LISTS IMP_ENABLED_DRIVERS)
 endforeach()
 
 add_executable(imp main.cpp command.cpp run_command.cpp devices_command.cpp track_command.cpp
-               bench_command.cpp calibrate_command.cpp)
-target_link_libraries(imp PRIVATE imp_app imp_config imp_log imp_tracking imp_calibration imp_bench imp_calibration_tools CLI11::CLI11
+               bench_command.cpp calibrate_command.cpp
+               daemon_command.cpp control_server.cpp systemd_protocol.cpp)
+target_link_libraries(imp PRIVATE imp_app imp_config imp_log imp_tracking imp_calibration imp_bench imp_calibration_tools imp_json CLI11::CLI11
                           opencv_core opencv_imgcodecs)
 target_compile_definitions(imp PRIVATE IMP_VERSION="${PROJECT_VERSION}")
 install(TARGETS imp RUNTIME DESTINATION bin)

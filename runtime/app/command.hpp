@@ -29,5 +29,6 @@ Command addDevicesCommand(CLI::App& app);
 Command addTrackCommand(CLI::App& app);
 Command addBenchCommand(CLI::App& app);
 Command addCalibrateCommand(CLI::App& app);
+Command addDaemonCommand(CLI::App& app);
 
 }  // namespace imp::app

@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("imp ") + IMP_VERSION);
   app.require_subcommand(1);
   const Command commands[] = {addRunCommand(app), addDevicesCommand(app), addTrackCommand(app), addBenchCommand(app),
-                              addCalibrateCommand(app)};
+                              addCalibrateCommand(app), addDaemonCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

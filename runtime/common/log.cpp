@@ -1,6 +1,8 @@
 #include "runtime/common/log.hpp"
 
+#include <spdlog/pattern_formatter.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/sinks/stdout_sinks.h>
 
 #include <cstdlib>
 #include <map>
@@ -34,7 +36,28 @@ spdlog::level::level_enum levelFor(const Registry& r, const std::string& module)
   return it == r.moduleLevels.end() ? r.defaultLevel : it->second;
 }
 
+// syslog priorities for spdlog's levels: trace, debug -> 7, info -> 6, warn -> 4, error -> 3, critical -> 2.
+class JournaldPriority final : public spdlog::custom_flag_formatter {
+ public:
+  void format(const spdlog::details::log_msg& msg, const std::tm&, spdlog::memory_buf_t& dest) override {
+    static constexpr std::string_view kPrefix[] = {"<7>", "<7>", "<6>", "<4>", "<3>", "<2>", ""};
+    const std::string_view p = kPrefix[static_cast<int>(msg.level)];
+    dest.append(p.data(), p.data() + p.size());
+  }
+  std::unique_ptr<custom_flag_formatter> clone() const override { return std::make_unique<JournaldPriority>(); }
+};
+
 }  // namespace
+
+void useJournaldFormat() {
+  Registry& r = registry();
+  std::lock_guard lock(r.mutex);
+  r.sink = std::make_shared<spdlog::sinks::stderr_sink_mt>();  // no colour codes in the journal
+  auto formatter = std::make_unique<spdlog::pattern_formatter>();
+  formatter->add_flag<JournaldPriority>('*').set_pattern("%*[%n] %v");
+  r.sink->set_formatter(std::move(formatter));
+  for (auto& [name, logger] : r.loggers) logger->sinks() = {r.sink};
+}
 
 std::shared_ptr<spdlog::logger> get(const std::string& module) {
   Registry& r = registry();

@@ -92,7 +92,7 @@ Result<RunStats> FrameLoop::run() {
   const TimestampNs runStart = monotonicNowNs();
   Status failure;
 
-  while (options_.frames == 0 || stats.frames < options_.frames) {
+  while ((options_.frames == 0 || stats.frames < options_.frames) && (!options_.keepGoing || options_.keepGoing())) {
     const TimestampNs frameStart = monotonicNowNs();
     auto lease = rig_.camera->acquire(kAcquireTimeoutNs);
     if (!lease) {
@@ -197,6 +197,7 @@ Result<RunStats> FrameLoop::run() {
     ++stats.frames;
     stats.frameMs.push_back(msSince(frameStart));
     if (options_.progress) options_.progress(stats.frames, options_.frames);
+    if (options_.onFrame) options_.onFrame(stats, pose);
   }
   stats.durationS = nsToSeconds(monotonicNowNs() - runStart);
   stats.recordedFrames = recorder ? recorder->count() : 0;

@@ -12,6 +12,7 @@
 #include "runtime/pipeline/run_stats.hpp"
 #include "runtime/tracking/apriltag_detector.hpp"
 #include "runtime/tracking/board.hpp"
+#include "runtime/tracking/stereo_tracker.hpp"
 #include "runtime/tracking/tracking_config.hpp"
 
 namespace imp::pipeline {
@@ -23,6 +24,10 @@ struct LoopOptions {
   std::optional<tracking::Board> board;  // tracked when given (Fig. 3.1 stereo/mono switch)
   int maxConsecutiveCameraErrors = 300;  // then the run fails (the camera is gone)
   std::function<void(std::uint64_t done, std::uint64_t total)> progress;
+  // Checked before every frame: false ends the run (the daemon's stop and reload).
+  std::function<bool()> keepGoing;
+  // After every frame, with the stats so far and the tracking result (or null).
+  std::function<void(const RunStats&, const tracking::TrackingResult*)> onFrame;
 };
 
 class FrameLoop {

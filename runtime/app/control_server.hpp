@@ -1,0 +1,46 @@
+#pragma once
+// The daemon's control socket: a Unix stream socket speaking JSON lines, one request
+// object per line ({"cmd": "status"}), one reply object per line. It runs in its own
+// thread; a malformed or oversized request gets an error reply, never a crash.
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hal/result.hpp"
+#include "runtime/common/json_object.hpp"
+
+namespace imp::app {
+
+class ControlServer {
+ public:
+  // Returns the reply line (a JSON object, no newline) for one parsed request.
+  using Handler = std::function<std::string(const json::Object& request)>;
+  static constexpr std::size_t kMaxLine = 4096;
+  static constexpr std::size_t kMaxClients = 16;
+
+  // Creates the socket at `path` (mode 0660), replacing a stale one.
+  static Result<std::unique_ptr<ControlServer>> listenAt(const std::string& path, Handler handler);
+  // Serves a listening socket handed over by systemd socket activation.
+  static Result<std::unique_ptr<ControlServer>> adopt(int fd, Handler handler);
+  ~ControlServer();
+  ControlServer(const ControlServer&) = delete;
+  ControlServer& operator=(const ControlServer&) = delete;
+
+  const std::string& path() const { return path_; }
+
+ private:
+  ControlServer(int fd, std::string path, Handler handler);
+  void run();
+  bool serve(int fd, std::string& buffer);  // false: close this client
+
+  int listenFd_;
+  std::string path_;  // empty when adopted (systemd owns the file)
+  Handler handler_;
+  int wakePipe_[2] = {-1, -1};
+  std::thread thread_;
+};
+
+}  // namespace imp::app

@@ -1,0 +1,278 @@
+// `imp daemon --config FILE`: the station as a systemd service. READY=1 once the
+// devices are open, WATCHDOG=1 from the frame loop (a stalled pipeline is restarted
+// by systemd), STATUS= with fps and tracking mode, STOPPING=1 on the way out; a JSON
+// lines control socket (status, load-prototype, start-session, stop-session, reload,
+// shutdown); SIGTERM stops cleanly, SIGHUP reloads the config.
+#include <csignal>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "runtime/app/command.hpp"
+#include "runtime/app/control_server.hpp"
+#include "runtime/app/rig_builder.hpp"
+#include "runtime/app/systemd_protocol.hpp"
+#include "runtime/common/log.hpp"
+#include "runtime/config/yaml_loader.hpp"
+#include "runtime/pipeline/frame_loop.hpp"
+#include "runtime/tracking/tracking_config.hpp"
+
+namespace imp::app {
+namespace {
+
+volatile std::sig_atomic_t gStopSignal = 0, gReloadSignal = 0;
+extern "C" void onSignal(int sig) {
+  if (sig == SIGHUP)
+    gReloadSignal = 1;
+  else
+    gStopSignal = 1;
+}
+
+struct DaemonArgs {
+  std::string config;
+  std::string socket = "/run/imp/control.sock";
+  std::string out = "out";
+};
+
+struct Status {
+  std::string state = "starting";  // starting, running, idle, error
+  std::string error;
+  std::uint64_t frames = 0;
+  double fps = 0;
+  std::string tracking = "none";
+  std::string session;
+  std::uint64_t sessionStartFrames = 0, sessionStartSwitch = 0, sessionStartKnob = 0;
+  std::uint64_t switchEvents = 0, knobEvents = 0;
+  TimestampNs sessionStartNs = 0;
+};
+
+class Daemon {
+ public:
+  explicit Daemon(DaemonArgs args) : args_(std::move(args)) {}
+  int run();
+
+ private:
+  std::string handle(const json::Object& request);
+  std::string statusReply();
+  std::string sessionCommand(bool start, const json::Object& request);
+  Result<ParamNode> loadConfig() const;
+  Status runPipelineOnce(bool first);
+  void idle();  // until stop or reload, pinging the watchdog
+  bool stopping() const { return stop_ || gStopSignal; }
+  bool reloading() const { return reload_ || gReloadSignal; }
+  void pingWatchdog(bool force = false);
+
+  DaemonArgs args_;
+  std::atomic<bool> stop_{false}, reload_{false};
+  mutable std::mutex mutex_;
+  Status status_;
+  std::optional<std::string> prototypeOverride_;
+  TimestampNs watchdogNs_ = watchdogIntervalNs();
+  TimestampNs lastPing_ = 0;
+};
+
+std::string okReply(const std::string& extra = "") { return "{\"ok\": true" + extra + "}"; }
+std::string errReply(const std::string& m) { return "{\"ok\": false, \"error\": " + json::quote(m) + "}"; }
+
+Result<ParamNode> Daemon::loadConfig() const {
+  auto config = app::loadConfig(args_.config);
+  if (!config || !prototypeOverride_) return config;
+  auto prototype = config::loadYaml(*prototypeOverride_);
+  if (!prototype) return std::unexpected(prototype.error());
+  ParamNode merged = ParamNode::map(config->file(), 1, "");
+  bool replaced = false;
+  for (const auto& [key, value] : config->members()) {
+    replaced = replaced || key == "prototype";
+    merged.add(key, key == "prototype" ? *prototype : value);
+  }
+  if (!replaced) merged.add("prototype", *prototype);
+  return merged;
+}
+
+void Daemon::pingWatchdog(bool force) {
+  const TimestampNs now = monotonicNowNs();
+  if (watchdogNs_ == 0 || (!force && now - lastPing_ < watchdogNs_ / 2)) return;
+  lastPing_ = now;
+  std::lock_guard lock(mutex_);
+  char status[160];
+  std::snprintf(status, sizeof status, "WATCHDOG=1\nSTATUS=%s, %.1f fps, tracking %s%s%s", status_.state.c_str(),
+                status_.fps, status_.tracking.c_str(), status_.session.empty() ? "" : ", session ", status_.session.c_str());
+  sdNotify(status);
+}
+
+Status Daemon::runPipelineOnce(bool first) {
+  auto log = log::get("daemon");
+  Status result;
+  auto config = loadConfig();
+  DeviceRegistry registry;
+  registerBackends(registry);
+  Result<pipeline::Rig> rig = config ? buildRig(*config, registry, args_.out) : std::unexpected(config.error());
+  pipeline::LoopOptions options;
+  if (rig && config->find("board")) {
+    auto board = tracking::Board::parse(*config->find("board"));
+    if (board && config->find("prototype")) (void)board->addPrototypeTags(*config->find("prototype"));
+    if (board) options.board = std::move(*board);
+  }
+  if (rig && config->find("tracking")) {
+    if (auto t = tracking::parseTrackingConfig(*config->find("tracking")); t) options.tracking = *t;
+  }
+  if (!rig) {
+    result.state = "error";
+    result.error = rig.error().message;
+    log->error("{}", rig.error().message);
+    return result;
+  }
+  {
+    std::lock_guard lock(mutex_);
+    status_.state = "running";
+    status_.error.clear();
+  }
+  sdNotify(first ? "READY=1\nSTATUS=running" : "READY=1\nSTATUS=running (reloaded)");
+  log->info("devices open, pipeline running ({})", args_.config);
+  const TimestampNs start = monotonicNowNs();
+  options.keepGoing = [this] { return !stopping() && !reloading(); };
+  options.onFrame = [this, start](const pipeline::RunStats& stats, const tracking::TrackingResult* pose) {
+    {
+      std::lock_guard lock(mutex_);
+      status_.frames = stats.frames;
+      status_.switchEvents = stats.switchEvents;
+      status_.knobEvents = stats.encoderEvents;
+      status_.fps = stats.frames / std::max(1e-9, nsToSeconds(monotonicNowNs() - start));
+      status_.tracking = pose ? tracking::toString(pose->mode) : "none";
+    }
+    pingWatchdog();
+  };
+  pipeline::FrameLoop loop(*rig, options);
+  auto stats = loop.run();
+  result.state = stats ? "idle" : "error";
+  if (!stats) result.error = stats.error().message, log->error("pipeline stopped: {}", result.error);
+  return result;
+}
+
+void Daemon::idle() {
+  while (!stopping() && !reloading()) {
+    pingWatchdog();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
+int Daemon::run() {
+  auto log = log::get("daemon");
+  struct sigaction sa{};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);
+  auto handler = [this](const json::Object& r) { return handle(r); };
+  const std::vector<int> passed = listenFds();
+  auto server = passed.empty() ? ControlServer::listenAt(args_.socket, handler) : ControlServer::adopt(passed[0], handler);
+  if (!server) return reportError(server.error(), kExitFailure);
+  log->info("control socket {}", passed.empty() ? args_.socket : "from systemd");
+  for (bool first = true; !stopping(); first = false) {
+    const Status outcome = runPipelineOnce(first);
+    if (first && outcome.state == "error") {
+      sdNotify("STATUS=failed: " + outcome.error);
+      return reportError({ErrorCode::InvalidArgument, outcome.error}, kExitFailure);
+    }
+    if (!reloading()) {
+      {
+        std::lock_guard lock(mutex_);
+        status_.state = outcome.state;
+        status_.error = outcome.error;
+      }
+      idle();  // the camera ended, failed, or a reload failed: wait for a command
+    }
+    if (reloading()) {
+      reload_ = false;
+      gReloadSignal = 0;
+      sdNotify("RELOADING=1");
+      log->info("reloading {}", args_.config);
+    }
+  }
+  sdNotify("STOPPING=1");
+  log->info("stopped");
+  return kExitOk;
+}
+
+std::string Daemon::statusReply() {
+  std::lock_guard lock(mutex_);
+  char buf[160];
+  std::snprintf(buf, sizeof buf, ", \"frames\": %llu, \"fps\": %.2f", static_cast<unsigned long long>(status_.frames),
+                status_.fps);
+  return okReply(", \"state\": " + json::quote(status_.state) + buf + ", \"tracking\": " + json::quote(status_.tracking) +
+                 ", \"session\": " + (status_.session.empty() ? std::string("null") : json::quote(status_.session)) +
+                 ", \"config\": " + json::quote(args_.config) +
+                 (status_.error.empty() ? "" : ", \"error\": " + json::quote(status_.error)));
+}
+
+std::string Daemon::sessionCommand(bool start, const json::Object& request) {
+  std::lock_guard lock(mutex_);
+  if (start) {
+    const auto name = json::getString(request, "name");
+    if (!name || name->empty() || name->find('/') != std::string::npos)
+      return errReply("start-session needs \"name\": a non-empty text without '/'");
+    if (!status_.session.empty()) return errReply("session '" + status_.session + "' is running; stop it first");
+    status_.session = *name;
+    status_.sessionStartFrames = status_.frames;
+    status_.sessionStartSwitch = status_.switchEvents;
+    status_.sessionStartKnob = status_.knobEvents;
+    status_.sessionStartNs = monotonicNowNs();
+    return okReply(", \"session\": " + json::quote(*name));
+  }
+  if (status_.session.empty()) return errReply("no session is running");
+  const std::string dir = args_.out + "/sessions";
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  char summary[256];
+  std::snprintf(summary, sizeof summary,
+                "{\"session\": %s, \"duration_s\": %.3f, \"frames\": %llu, \"switch_events\": %llu, \"knob_events\": %llu}",
+                json::quote(status_.session).c_str(), nsToSeconds(monotonicNowNs() - status_.sessionStartNs),
+                static_cast<unsigned long long>(status_.frames - status_.sessionStartFrames),
+                static_cast<unsigned long long>(status_.switchEvents - status_.sessionStartSwitch),
+                static_cast<unsigned long long>(status_.knobEvents - status_.sessionStartKnob));
+  const std::string path = dir + "/" + status_.session + ".json";
+  if (auto s = pipeline::writeTextFile(path, std::string(summary) + "\n"); !s) return errReply(s.error().message);
+  status_.session.clear();
+  return okReply(", \"summary\": " + json::quote(path));
+}
+
+std::string Daemon::handle(const json::Object& request) {
+  const auto cmd = json::getString(request, "cmd");
+  if (!cmd) return errReply("a request needs \"cmd\" (status, load-prototype, start-session, stop-session, reload, shutdown)");
+  if (*cmd == "status") return statusReply();
+  if (*cmd == "start-session") return sessionCommand(true, request);
+  if (*cmd == "stop-session") return sessionCommand(false, request);
+  if (*cmd == "reload") return reload_ = true, okReply(", \"reloading\": true");
+  if (*cmd == "shutdown") return stop_ = true, okReply(", \"stopping\": true");
+  if (*cmd == "load-prototype") {
+    const auto path = json::getString(request, "path");
+    if (!path) return errReply("load-prototype needs \"path\"");
+    if (auto p = config::loadYaml(*path); !p) return errReply(p.error().message);
+    {
+      std::lock_guard lock(mutex_);
+      prototypeOverride_ = *path;
+    }
+    reload_ = true;
+    return okReply(", \"prototype\": " + json::quote(*path) + ", \"reloading\": true");
+  }
+  return errReply("unknown command '" + *cmd + "' (status, load-prototype, start-session, stop-session, reload, shutdown)");
+}
+
+}  // namespace
+
+Command addDaemonCommand(CLI::App& app) {
+  auto args = std::make_shared<DaemonArgs>();
+  CLI::App* cmd = app.add_subcommand("daemon", "Run as a systemd service with a control socket");
+  cmd->add_option("--config", args->config, "Run config YAML")->required();
+  cmd->add_option("--socket", args->socket, "Control socket path (when not socket-activated)")->capture_default_str();
+  cmd->add_option("--out", args->out, "Output directory (sessions, frames)")->capture_default_str();
+  return {cmd, [args] {
+            log::useJournaldFormat();
+            Daemon daemon(*args);
+            return daemon.run();
+          }};
+}
+
+}  // namespace imp::app

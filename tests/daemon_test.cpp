@@ -1,0 +1,151 @@
+// `imp daemon` under a stand-in service manager: a datagram socket as NOTIFY_SOCKET,
+// the control socket driven like a client would, then SIGTERM.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "hal/clock.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+int unixSocket(int type, const std::string& path, bool bindIt) {
+  const int fd = socket(AF_UNIX, type | SOCK_CLOEXEC, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::strncpy(addr.sun_path, path.c_str(), sizeof addr.sun_path - 1);
+  const int r = bindIt ? bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr)
+                       : connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+  if (r != 0) {
+    close(fd);
+    return -1;
+  }
+  timeval tv{0, 200'000};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  return fd;
+}
+
+class DaemonTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("imp_daemon_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    notify_ = unixSocket(SOCK_DGRAM, (dir_ / "notify").string(), true);
+    ASSERT_GE(notify_, 0);
+  }
+  void TearDown() override {
+    if (child_ > 0) kill(child_, SIGKILL), waitpid(child_, nullptr, 0);
+    close(notify_);
+    fs::remove_all(dir_);
+  }
+
+  void start() {
+    child_ = fork();
+    if (child_ == 0) {
+      setenv("NOTIFY_SOCKET", (dir_ / "notify").c_str(), 1);
+      setenv("WATCHDOG_USEC", "400000", 1);
+      const std::string imp = std::string(IMP_BINARY_DIR) + "/runtime/app/imp";
+      const std::string config = std::string(IMP_TEST_CONFIG_DIR) + "/sim/hot-mixer.yaml";
+      const std::string out = (dir_ / "out").string(), ctl = (dir_ / "ctl.sock").string();
+      const std::string log = (dir_ / "daemon.log").string();
+      freopen(log.c_str(), "w", stderr);
+      execl(imp.c_str(), imp.c_str(), "daemon", "--config", config.c_str(), "--socket", ctl.c_str(), "--out",
+            out.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+  }
+
+  // Waits for a notification containing `what`; everything received is kept in seen_.
+  bool waitNotify(const std::string& what, double seconds) {
+    const auto deadline = imp::monotonicNowNs() + imp::secondsToNs(seconds);
+    char buf[512];
+    while (imp::monotonicNowNs() < deadline) {
+      const ssize_t n = recv(notify_, buf, sizeof buf, 0);
+      if (n <= 0) continue;
+      const std::string msg(buf, static_cast<std::size_t>(n));
+      seen_ += msg + "\n";
+      if (msg.find(what) != std::string::npos) return true;
+    }
+    return false;
+  }
+
+  std::string request(int fd, const std::string& line) {
+    const std::string out = line + "\n";
+    EXPECT_EQ(send(fd, out.data(), out.size(), MSG_NOSIGNAL), static_cast<ssize_t>(out.size()));
+    std::string reply;
+    char c;
+    const auto deadline = imp::monotonicNowNs() + imp::secondsToNs(5);
+    while (imp::monotonicNowNs() < deadline) {
+      const ssize_t n = recv(fd, &c, 1, 0);
+      if (n == 1 && c == '\n') break;
+      if (n == 1) reply += c;
+    }
+    return reply;
+  }
+
+  fs::path dir_;
+  int notify_ = -1;
+  pid_t child_ = -1;
+  std::string seen_;
+};
+
+TEST_F(DaemonTest, NotifiesServesTheControlSocketReloadsAndStopsOnSigterm) {
+  start();
+  ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_;
+  ASSERT_TRUE(waitNotify("WATCHDOG=1", 10)) << seen_;
+  EXPECT_NE(seen_.find("STATUS=running"), std::string::npos) << seen_;
+
+  const int ctl = unixSocket(SOCK_STREAM, (dir_ / "ctl.sock").string(), false);
+  ASSERT_GE(ctl, 0);
+  EXPECT_EQ(fs::status(dir_ / "ctl.sock").permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read | fs::perms::group_write);
+  const std::string status = request(ctl, R"({"cmd": "status"})");
+  EXPECT_NE(status.find("\"ok\": true"), std::string::npos) << status;
+  EXPECT_NE(status.find("\"state\": \"running\""), std::string::npos) << status;
+  EXPECT_NE(request(ctl, "{not json").find("malformed request: JSON at byte 1"), std::string::npos);
+  EXPECT_NE(request(ctl, R"({"cmd": "dance"})").find("unknown command 'dance'"), std::string::npos);
+  EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": "p01"})").find("\"ok\": true"), std::string::npos);
+  EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": "p02"})").find("is running"), std::string::npos);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_NE(request(ctl, R"({"cmd": "stop-session"})").find("p01.json"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "sessions" / "p01.json"));
+  EXPECT_NE(request(ctl, R"({"cmd": "load-prototype", "path": "/nonexistent.yaml"})").find("\"ok\": false"),
+            std::string::npos);
+
+  seen_.clear();
+  EXPECT_NE(request(ctl, R"({"cmd": "reload"})").find("\"reloading\": true"), std::string::npos);
+  ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_;
+  EXPECT_NE(seen_.find("RELOADING=1"), std::string::npos) << seen_;
+  close(ctl);
+
+  ASSERT_EQ(kill(child_, SIGTERM), 0);
+  const auto t0 = imp::monotonicNowNs();
+  int status_ = 0;
+  pid_t done = 0;
+  while (done == 0 && imp::monotonicNowNs() - t0 < imp::secondsToNs(2.0)) {
+    done = waitpid(child_, &status_, WNOHANG);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(done, child_) << "the daemon did not stop within 2 s of SIGTERM";
+  child_ = -1;
+  EXPECT_TRUE(WIFEXITED(status_));
+  EXPECT_EQ(WEXITSTATUS(status_), 0);
+  EXPECT_TRUE(waitNotify("STOPPING=1", 1)) << seen_;
+  EXPECT_FALSE(fs::exists(dir_ / "ctl.sock"));  // removed on the way out
+  std::ifstream log(dir_ / "daemon.log");
+  std::string first;
+  std::getline(log, first);
+  EXPECT_EQ(first.rfind("<6>", 0), 0u) << first;  // journald priority prefix
+}
+
+}  // namespace
