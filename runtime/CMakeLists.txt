@@ -29,3 +29,11 @@ add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/overlay.cpp pip
             pipeline/run_stats.cpp)
 target_link_libraries(imp_pipeline PUBLIC imp_hal imp_tracking imp_log
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+
+# Hand-based interaction (issue 4): key-colour segmentation and fingertip ...
+add_library(imp_vision STATIC vision/hsi_segmenter.cpp vision/fingertip_finder.cpp)
+target_link_libraries(imp_vision PUBLIC imp_hal PRIVATE opencv_core opencv_imgproc)
+# ... and ray casting to the prototype's controls, glove switch and knob events.
+add_library(imp_interaction STATIC interaction/prototype_model.cpp interaction/ray_caster.cpp
+            interaction/interaction.cpp interaction/hand_stage.cpp)
+target_link_libraries(imp_interaction PUBLIC imp_hal imp_vision imp_log)

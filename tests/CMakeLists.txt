@@ -20,3 +20,4 @@ imp_test(sim_camera_test SOURCES sim_camera_test.cpp record_replay_test.cpp
          LIBS imp_sim_camera imp_tracking imp_pipeline imp_config opencv_core opencv_imgproc)
 imp_test(cli_test SOURCES cli_test.cpp)
 add_dependencies(cli_test imp)
+imp_test(vision_test SOURCES vision_test.cpp LIBS imp_vision)

@@ -4,6 +4,7 @@ rig: !include rig.yaml
 board: !include ../boards/hot-mixer-desk.yaml
 prototype: !include ../prototypes/hot-mixer.yaml
 scenario: !include scenarios/hot-mixer-press.yaml
+vision: !include ../vision/green-glove.yaml
 run:
   frames: 150          # 5 s at 30 Hz: power on, timer +, 70 degC, knob
   out: out

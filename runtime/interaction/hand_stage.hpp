@@ -1,0 +1,51 @@
+#pragma once
+// The hand's part of one stereo frame: key-colour mask and fingertip per eye, then
+// the left eye's fingertip ray cast through the prototype pose to the control it
+// points at. Published per frame for the compositor (mask, tip, hovered control).
+// Holds pooled mask buffers and the segmenter's table; no devices.
+#include <memory>
+
+#include "hal/stereo_camera.hpp"
+#include "runtime/interaction/pose_source.hpp"
+#include "runtime/interaction/ray_caster.hpp"
+#include "runtime/vision/fingertip_finder.hpp"
+#include "runtime/vision/hsi_segmenter.hpp"
+
+namespace imp::interaction {
+
+struct HandSettings {
+  vision::KeyColorParams segmentation;
+  vision::FingertipParams fingertip;
+  // Reads a run config's `vision` section: `segmentation` (required) and `fingertip`.
+  static Result<HandSettings> parse(const ParamNode& vision);
+};
+
+struct EyeHand {
+  ImageView mask;  // Gray8, 255 = hand; valid until the next process()
+  vision::Fingertip tip;
+};
+
+struct HandOutput {
+  EyeHand eyes[2];
+  bool poseKnown = false;
+  RayHit hit;  // hit.control: the hovered (enabled) control, or null
+};
+
+class HandStage {
+ public:
+  HandStage(const HandSettings& settings, const PrototypeModel& model, const StereoCalibration& calibration,
+            PoseSource& poses);
+  // Runs both eyes; the returned reference stays valid until the next call.
+  Result<std::reference_wrapper<const HandOutput>> process(const StereoFrame& frame);
+  const vision::HsiSegmenter& segmenter() const { return segmenter_; }
+
+ private:
+  vision::HsiSegmenter segmenter_;
+  vision::FingertipFinder finders_[2];
+  RayCaster caster_;
+  PoseSource& poses_;
+  std::vector<std::uint8_t> masks_[2];
+  HandOutput out_;
+};
+
+}  // namespace imp::interaction

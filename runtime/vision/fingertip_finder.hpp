@@ -1,0 +1,51 @@
+#pragma once
+// The index fingertip (dissertation 4.2.5): the participant points with the index
+// finger extended, up and to the left of the rest of the hand, so the tip is the
+// centre of the first horizontal run of k key pixels met scanning rows from the
+// top-left. Under slow motion the search first covers a 200x200 window centred on
+// the previous tip (10 -> 1.6 ms in the seed) and falls back to the whole frame.
+#include <Eigen/Core>
+
+#include "hal/image.hpp"
+#include "hal/param_tree.hpp"
+
+namespace imp::vision {
+
+struct FingertipParams {
+  int runPx = 6;        // k: finger thickness near the tip, pixels
+  int windowPx = 200;   // side of the tracking window; 0 = always the full frame
+  // Reads `vision.fingertip` (run_px, window_px).
+  static Result<FingertipParams> parse(const ParamNode& node);
+};
+
+struct Fingertip {
+  bool found = false;
+  Eigen::Vector2d px = Eigen::Vector2d::Zero();  // centre of the run
+  bool fromWindow = false;                       // found inside the tracking window
+};
+
+// The scan itself: the first run of `k` key (255) pixels in rows [y0, y1) limited to
+// columns [x0, x1) of a Gray8 mask. Exposed for the benchmark and the tests.
+struct RunHit {
+  bool found = false;
+  int x = 0, y = 0;  // first pixel of the run
+  int length = 0;    // the run's full length inside the columns (>= k)
+};
+RunHit findFirstRun(const ImageView& mask, int k, int x0, int y0, int x1, int y1);
+
+// One per eye: it remembers the previous tip.
+class FingertipFinder {
+ public:
+  explicit FingertipFinder(FingertipParams params) : params_(params) {}
+  Fingertip process(const ImageView& mask);
+  Fingertip searchFull(const ImageView& mask) const;
+  void reset() { hasPrevious_ = false; }
+  const FingertipParams& params() const { return params_; }
+
+ private:
+  FingertipParams params_;
+  bool hasPrevious_ = false;
+  Eigen::Vector2d previous_ = Eigen::Vector2d::Zero();
+};
+
+}  // namespace imp::vision

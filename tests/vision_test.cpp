@@ -1,0 +1,223 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "runtime/vision/fingertip_finder.hpp"
+#include "runtime/vision/hsi_segmenter.hpp"
+
+namespace imp::vision {
+namespace {
+
+// One table for the suite: building it evaluates the formula on the whole RGB cube.
+const HsiSegmenter& defaultSegmenter() {
+  static const HsiSegmenter segmenter{KeyColorParams{}};
+  return segmenter;
+}
+
+TEST(HsiConversion, PrimariesAndGrey) {
+  const Hsi red = rgbToHsi(255, 0, 0), green = rgbToHsi(0, 255, 0), blue = rgbToHsi(0, 0, 255);
+  EXPECT_NEAR(red.h, 0.0, 1e-12);
+  EXPECT_NEAR(green.h, 1.0 / 3, 1e-12);
+  EXPECT_NEAR(blue.h, 2.0 / 3, 1e-12);
+  EXPECT_NEAR(red.s, 1.0, 1e-12);
+  EXPECT_NEAR(red.i, 1.0 / 3, 1e-12);
+  const Hsi grey = rgbToHsi(128, 128, 128);
+  EXPECT_EQ(grey.h, 0.0);
+  EXPECT_EQ(grey.s, 0.0);
+  EXPECT_NEAR(grey.i, 128 / 255.0, 1e-12);
+  const Hsi black = rgbToHsi(0, 0, 0);
+  EXPECT_EQ(black.i, 0.0);
+  EXPECT_EQ(black.s, 0.0);
+  // The sim glove: hue ~ 133 degrees.
+  const Hsi glove = rgbToHsi(40, 170, 70);
+  EXPECT_NEAR(glove.h * 360, 132.7, 0.1);
+  EXPECT_NEAR(glove.s, 0.571, 0.001);
+}
+
+TEST(HsiSegmentation, KeyColourScoresOneAndIsKey) {
+  const KeyColorParams p;
+  EXPECT_GT(keyScore(rgbToHsi(40, 170, 70), p), 0.95);
+  EXPECT_TRUE(isKeyReference(40, 170, 70, p));
+  EXPECT_TRUE(isKeyReference(33, 139, 57, p));    // the shaded palm
+  EXPECT_FALSE(isKeyReference(96, 84, 72, p));    // the desk
+  EXPECT_FALSE(isKeyReference(225, 225, 228, p)); // the prototype's body
+}
+
+TEST(HsiSegmentation, TableEqualsReferenceOnRandomPixels) {
+  const HsiSegmenter& seg = defaultSegmenter();
+  std::mt19937 rng(42);
+  std::uniform_int_distribution<int> byte(0, 255);
+  int keys = 0;
+  for (int i = 0; i < 2'000'000; ++i) {
+    const auto r = static_cast<std::uint8_t>(byte(rng)), g = static_cast<std::uint8_t>(byte(rng)),
+               b = static_cast<std::uint8_t>(byte(rng));
+    const bool ref = isKeyReference(r, g, b, seg.params());
+    ASSERT_EQ(seg.isKey(r, g, b), ref) << int(r) << "," << int(g) << "," << int(b);
+    keys += ref;
+  }
+  EXPECT_GT(keys, 100);  // the test would be vacuous otherwise
+  // Pixels near the key colour, where the decision boundary lies.
+  std::normal_distribution<double> near(0, 25);
+  for (int i = 0; i < 500'000; ++i) {
+    auto c = [&](int v) { return static_cast<std::uint8_t>(std::clamp(static_cast<int>(v + near(rng)), 0, 255)); };
+    const std::uint8_t r = c(40), g = c(170), b = c(70);
+    ASSERT_EQ(seg.isKey(r, g, b), isKeyReference(r, g, b, seg.params())) << int(r) << "," << int(g) << "," << int(b);
+  }
+}
+
+// The strongest form of "bit for bit": every one of the 2^24 colours.
+TEST(HsiSegmentation, TableEqualsReferenceOnEveryColour) {
+  const HsiSegmenter& seg = defaultSegmenter();
+  std::size_t mismatches = 0;
+  for (int r = 0; r < 256; ++r)
+    for (int g = 0; g < 256; ++g)
+      for (int b = 0; b < 256; ++b) {
+        const auto r8 = static_cast<std::uint8_t>(r), g8 = static_cast<std::uint8_t>(g), b8 = static_cast<std::uint8_t>(b);
+        mismatches += seg.isKey(r8, g8, b8) != isKeyReference(r8, g8, b8, seg.params());
+      }
+  EXPECT_EQ(mismatches, 0u);
+}
+
+TEST(HsiSegmentation, HueDistanceWrapsAround) {
+  EXPECT_NEAR(hueDistance(0.95, 0.05), 0.1, 1e-12);
+  EXPECT_NEAR(hueDistance(0.05, 0.95), 0.1, 1e-12);
+  EXPECT_NEAR(hueDistance(0.2, 0.7), 0.5, 1e-12);
+  // A red key colour (hue 0): reds just below and just above the wrap both match.
+  KeyColorParams red;
+  const Hsi pure = rgbToHsi(200, 30, 30);
+  red.hue = pure.h;
+  red.saturation = pure.s;
+  red.intensity = pure.i;
+  const Hsi above = rgbToHsi(200, 40, 30), below = rgbToHsi(200, 30, 40);
+  EXPECT_LT(above.h, 0.1);
+  EXPECT_GT(below.h, 0.9);
+  EXPECT_TRUE(isKeyReference(200, 40, 30, red));
+  EXPECT_TRUE(isKeyReference(200, 30, 40, red));
+  const HsiSegmenter seg(red);
+  EXPECT_TRUE(seg.isKey(200, 40, 30));
+  EXPECT_TRUE(seg.isKey(200, 30, 40));
+  EXPECT_FALSE(seg.isKey(30, 200, 30));
+}
+
+TEST(HsiSegmentation, ImageMaskEqualsReferenceBitForBitInBothChannelOrders) {
+  const HsiSegmenter& seg = defaultSegmenter();
+  const int w = 64, h = 48;
+  std::vector<std::uint8_t> pixels(w * h * 3), a(w * h), b(w * h);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> near(0, 30);
+  for (auto& p : pixels) p = static_cast<std::uint8_t>(std::clamp(static_cast<int>(110 + near(rng)), 0, 255));
+  for (int i = 0; i < w * h; i += 3) {  // a third of the pixels near the glove
+    pixels[i * 3 + 0] = 70;
+    pixels[i * 3 + 1] = static_cast<std::uint8_t>(150 + (i % 40));
+    pixels[i * 3 + 2] = 40;
+  }
+  for (PixelFormat f : {PixelFormat::Bgr8, PixelFormat::Rgb8}) {
+    const ImageView img{w, h, w * 3, f, pixels.data()};
+    ASSERT_TRUE(seg.segment(img, {w, h, w, PixelFormat::Gray8, a.data()}));
+    ASSERT_TRUE(seg.segmentReference(img, {w, h, w, PixelFormat::Gray8, b.data()}));
+    EXPECT_EQ(a, b);
+    EXPECT_GT(std::count(a.begin(), a.end(), 255), 0);
+  }
+  const ImageView gray{w, h, w, PixelFormat::Gray8, a.data()};
+  EXPECT_FALSE(seg.segment(gray, {w, h, w, PixelFormat::Gray8, b.data()}));
+  EXPECT_FALSE(seg.segment({w, h, w * 3, PixelFormat::Bgr8, pixels.data()}, {w - 1, h, w, PixelFormat::Gray8, b.data()}));
+}
+
+// ---- fingertip --------------------------------------------------------------
+
+struct Mask {
+  int w = 800, h = 600;
+  std::vector<std::uint8_t> px = std::vector<std::uint8_t>(800 * 600, 0);
+  ImageView view() { return {w, h, static_cast<std::size_t>(w), PixelFormat::Gray8, px.data()}; }
+  // A finger: a vertical bar `width` wide whose top row is `top`, centred on x.
+  void finger(int x, int top, int width = 16, int length = 120) {
+    for (int y = top; y < std::min(h, top + length); ++y)
+      for (int dx = -width / 2; dx < width - width / 2; ++dx) px[y * w + x + dx] = 255;
+  }
+  void clear() { std::fill(px.begin(), px.end(), 0); }
+};
+
+TEST(Fingertip, FirstRunOfKFromTheTopLeft) {
+  Mask m;
+  m.finger(400, 300);
+  // A speck of noise above: shorter than k, ignored.
+  for (int x = 100; x < 103; ++x) m.px[100 * m.w + x] = 255;
+  FingertipFinder finder({6, 200});
+  const Fingertip tip = finder.process(m.view());
+  ASSERT_TRUE(tip.found);
+  EXPECT_FALSE(tip.fromWindow);  // no previous tip: the whole frame
+  EXPECT_DOUBLE_EQ(tip.px.y(), 300);
+  EXPECT_DOUBLE_EQ(tip.px.x(), 399.5);  // centre of columns 392..407
+}
+
+TEST(Fingertip, WindowHitThenWindowMissFallsBackToFullFrameThenLost) {
+  Mask m;
+  FingertipFinder finder({6, 200});
+  m.finger(400, 300);
+  ASSERT_TRUE(finder.process(m.view()).found);
+  // Small motion: found inside the window around the previous tip.
+  m.clear();
+  m.finger(430, 320);
+  Fingertip tip = finder.process(m.view());
+  ASSERT_TRUE(tip.found);
+  EXPECT_TRUE(tip.fromWindow);
+  EXPECT_DOUBLE_EQ(tip.px.x(), 429.5);
+  EXPECT_DOUBLE_EQ(tip.px.y(), 320);
+  // A jump far away: the window is empty, the full frame finds it.
+  m.clear();
+  m.finger(150, 450);
+  tip = finder.process(m.view());
+  ASSERT_TRUE(tip.found);
+  EXPECT_FALSE(tip.fromWindow);
+  EXPECT_DOUBLE_EQ(tip.px.x(), 149.5);
+  EXPECT_DOUBLE_EQ(tip.px.y(), 450);
+  // The finger moved up past the window's top: the run on the window's top row is
+  // not the tip, so the full frame is searched.
+  m.clear();
+  m.finger(150, 300, 16, 300);
+  tip = finder.process(m.view());
+  ASSERT_TRUE(tip.found);
+  EXPECT_FALSE(tip.fromWindow);
+  EXPECT_DOUBLE_EQ(tip.px.y(), 300);
+  // No finger: lost, and the next search is the full frame.
+  m.clear();
+  EXPECT_FALSE(finder.process(m.view()).found);
+  m.finger(600, 100);
+  tip = finder.process(m.view());
+  ASSERT_TRUE(tip.found);
+  EXPECT_FALSE(tip.fromWindow);
+}
+
+TEST(Fingertip, WindowAndFullFrameAgreeWhenTheTipIsInside) {
+  Mask m;
+  FingertipFinder windowed({6, 200}), full({6, 0});
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> step(-20, 20);
+  int x = 400, y = 300;
+  for (int i = 0; i < 50; ++i) {
+    m.clear();
+    x = std::clamp(x + step(rng), 50, 750);
+    y = std::clamp(y + step(rng), 50, 450);
+    m.finger(x, y);
+    const Fingertip a = windowed.process(m.view()), b = full.process(m.view());
+    ASSERT_TRUE(a.found && b.found);
+    EXPECT_EQ(a.px, b.px);
+    EXPECT_EQ(a.fromWindow, i > 0);
+  }
+}
+
+TEST(Fingertip, RunsAtTheImageBorderAndBadMasks) {
+  Mask m;
+  for (int x = 794; x < 800; ++x) m.px[599 * m.w + x] = 255;  // bottom-right corner, exactly k
+  const RunHit hit = findFirstRun(m.view(), 6, 0, 0, 800, 600);
+  ASSERT_TRUE(hit.found);
+  EXPECT_EQ(hit.x, 794);
+  EXPECT_EQ(hit.y, 599);
+  EXPECT_FALSE(findFirstRun(m.view(), 7, 0, 0, 800, 600).found);
+  EXPECT_FALSE(findFirstRun(m.view(), 6, -50, -50, 10, 10).found);  // clipped to the image
+  FingertipFinder finder({6, 200});
+  EXPECT_FALSE(finder.process(ImageView{}).found);
+}
+
+}  // namespace
+}  // namespace imp::vision
