@@ -21,3 +21,4 @@ imp_test(sim_camera_test SOURCES sim_camera_test.cpp record_replay_test.cpp
 imp_test(cli_test SOURCES cli_test.cpp)
 add_dependencies(cli_test imp)
 imp_test(vision_test SOURCES vision_test.cpp LIBS imp_vision)
+imp_test(interaction_test SOURCES interaction_test.cpp LIBS imp_interaction imp_config Threads::Threads)
