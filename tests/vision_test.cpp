@@ -125,6 +125,9 @@ TEST(HsiSegmentation, ImageMaskEqualsReferenceBitForBitInBothChannelOrders) {
 
 // ---- fingertip --------------------------------------------------------------
 
+// The seed's rule alone: the centre of the first run (no refinement along the finger).
+FingertipParams seedRule(int windowPx = 200) { return FingertipParams{6, windowPx, Eigen::Vector2d(0, -1)}; }
+
 struct Mask {
   int w = 800, h = 600;
   std::vector<std::uint8_t> px = std::vector<std::uint8_t>(800 * 600, 0);
@@ -142,7 +145,7 @@ TEST(Fingertip, FirstRunOfKFromTheTopLeft) {
   m.finger(400, 300);
   // A speck of noise above: shorter than k, ignored.
   for (int x = 100; x < 103; ++x) m.px[100 * m.w + x] = 255;
-  FingertipFinder finder({6, 200});
+  FingertipFinder finder(seedRule());
   const Fingertip tip = finder.process(m.view());
   ASSERT_TRUE(tip.found);
   EXPECT_FALSE(tip.fromWindow);  // no previous tip: the whole frame
@@ -152,7 +155,7 @@ TEST(Fingertip, FirstRunOfKFromTheTopLeft) {
 
 TEST(Fingertip, WindowHitThenWindowMissFallsBackToFullFrameThenLost) {
   Mask m;
-  FingertipFinder finder({6, 200});
+  FingertipFinder finder(seedRule());
   m.finger(400, 300);
   ASSERT_TRUE(finder.process(m.view()).found);
   // Small motion: found inside the window around the previous tip.
@@ -190,7 +193,7 @@ TEST(Fingertip, WindowHitThenWindowMissFallsBackToFullFrameThenLost) {
 
 TEST(Fingertip, WindowAndFullFrameAgreeWhenTheTipIsInside) {
   Mask m;
-  FingertipFinder windowed({6, 200}), full({6, 0});
+  FingertipFinder windowed(seedRule()), full(seedRule(0));
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> step(-20, 20);
   int x = 400, y = 300;
@@ -206,6 +209,34 @@ TEST(Fingertip, WindowAndFullFrameAgreeWhenTheTipIsInside) {
   }
 }
 
+// A finger pointing up and to the left, as in the scripted presses: the first run is
+// on its upper edge, well behind the tip; following the blob to its left-up extreme
+// lands on the tip.
+TEST(Fingertip, RefinementFollowsALeaningFingerToItsTip) {
+  Mask m;
+  const Eigen::Vector2d tip(300, 280), knuckle(420, 330);  // about 23 degrees above horizontal
+  const double radius = 8;
+  const Eigen::Vector2d axisEnd = tip + (knuckle - tip).normalized() * radius;  // capsule: tip on its surface
+  for (int y = 0; y < m.h; ++y)
+    for (int x = 0; x < m.w; ++x) {
+      const Eigen::Vector2d p(x, y), ab = knuckle - axisEnd;
+      const double s = std::clamp((p - axisEnd).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      if ((p - (axisEnd + s * ab)).norm() <= radius) m.px[y * m.w + x] = 255;
+    }
+  FingertipFinder seed(seedRule()), refined(FingertipParams{6, 200, (tip - knuckle).normalized(), 0});
+  const Fingertip a = seed.process(m.view()), b = refined.process(m.view());
+  ASSERT_TRUE(a.found && b.found);
+  EXPECT_GT((a.px - tip).norm(), 5.0);
+  EXPECT_LT((b.px - tip).norm(), 1.5) << b.px.transpose();
+  // A direction a little off the finger's costs a little: the cap is round.
+  FingertipFinder diagonal(FingertipParams{6, 200, Eigen::Vector2d(-1, -1).normalized(), 0});
+  EXPECT_LT((diagonal.process(m.view()).px - tip).norm(), 6.0);
+  // Also from the window, on the next frame.
+  const Fingertip c = refined.process(m.view());
+  EXPECT_TRUE(c.fromWindow);
+  EXPECT_EQ(c.px, b.px);
+}
+
 TEST(Fingertip, RunsAtTheImageBorderAndBadMasks) {
   Mask m;
   for (int x = 794; x < 800; ++x) m.px[599 * m.w + x] = 255;  // bottom-right corner, exactly k
@@ -215,7 +246,7 @@ TEST(Fingertip, RunsAtTheImageBorderAndBadMasks) {
   EXPECT_EQ(hit.y, 599);
   EXPECT_FALSE(findFirstRun(m.view(), 7, 0, 0, 800, 600).found);
   EXPECT_FALSE(findFirstRun(m.view(), 6, -50, -50, 10, 10).found);  // clipped to the image
-  FingertipFinder finder({6, 200});
+  FingertipFinder finder(seedRule());
   EXPECT_FALSE(finder.process(ImageView{}).found);
 }
 

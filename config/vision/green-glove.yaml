@@ -9,3 +9,5 @@ segmentation:
 fingertip:
   run_px: 6                       # k: pixels of finger across, near the tip
   window_px: 200                  # tracking window around the previous tip; 0 = full frame only
+  tip_direction: [-2, -1]         # image direction the finger points in (x right, y down): up-left
+  tip_inset_px: 3                 # the rounded end shows this far beyond the tip (finger leans into the view)

@@ -14,7 +14,15 @@ namespace imp::vision {
 struct FingertipParams {
   int runPx = 6;        // k: finger thickness near the tip, pixels
   int windowPx = 200;   // side of the tracking window; 0 = always the full frame
-  // Reads `vision.fingertip` (run_px, window_px).
+  // The first run lies on the finger's upper edge, which is the tip only for a finger
+  // pointing straight up. From that run the blob is followed down to its extreme
+  // point in this image direction (x right, y down); (0, -1) keeps the seed's answer,
+  // the centre of the first run.
+  Eigen::Vector2d tipDirection = Eigen::Vector2d(-1, -1).normalized();
+  // A finger that also points into the scene shows its rounded end beyond the
+  // projected tip (by r(1 - cos a)): the extreme is moved back this far along it.
+  double tipInsetPx = 0;
+  // Reads `vision.fingertip` (run_px, window_px, tip_direction, tip_inset_px).
   static Result<FingertipParams> parse(const ParamNode& node);
 };
 
@@ -32,6 +40,11 @@ struct RunHit {
   int length = 0;    // the run's full length inside the columns (>= k)
 };
 RunHit findFirstRun(const ImageView& mask, int k, int x0, int y0, int x1, int y1);
+// From the run, follows the connected key pixels down row by row (within the
+// columns [x0, x1) and at most `maxRows` rows) to the point that lies furthest
+// along `direction`; returns it in pixel coordinates.
+Eigen::Vector2d extremeAlong(const ImageView& mask, const RunHit& run, const Eigen::Vector2d& direction, int x0,
+                             int x1, int maxRows);
 
 // One per eye: it remembers the previous tip.
 class FingertipFinder {
@@ -43,6 +56,8 @@ class FingertipFinder {
   const FingertipParams& params() const { return params_; }
 
  private:
+  Fingertip searchAndRemember(const ImageView& mask);
+
   FingertipParams params_;
   bool hasPrevious_ = false;
   Eigen::Vector2d previous_ = Eigen::Vector2d::Zero();

@@ -1,0 +1,179 @@
+// The hand pipeline on the simulated rig: segmentation, fingertip, ray casting and
+// the glove switch/knob events, end to end against the scenario and its ground truth.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "hal/ground_truth.hpp"
+#include "runtime/interaction/hand_stage.hpp"
+#include "runtime/interaction/interaction.hpp"
+#include "sim_devices/register_cameras.hpp"
+#include "sim_devices/register_inputs.hpp"
+#include "test_config.hpp"
+
+namespace imp::interaction {
+namespace {
+
+struct SimRig {
+  RigContext context;
+  std::unique_ptr<StereoCamera> camera;
+  std::unique_ptr<Switch> glove;
+  std::unique_ptr<Encoder> knob;
+};
+
+Result<SimRig> openRig(const ParamNode& config) {
+  DeviceRegistry registry;
+  sim::registerSimCameras(registry);
+  sim::registerSimInputs(registry);
+  SimRig rig;
+  auto devices = config.atPath({"rig", "devices"});
+  if (!devices) return std::unexpected(devices.error());
+  auto camera = registry.create<StereoCamera>({"camera", *(*devices)->at("camera").value(), config, rig.context});
+  if (!camera) return std::unexpected(camera.error());
+  auto glove = registry.create<Switch>({"switch", *(*devices)->at("switch").value(), config, rig.context});
+  if (!glove) return std::unexpected(glove.error());
+  auto knob = registry.create<Encoder>({"encoder", *(*devices)->at("encoder").value(), config, rig.context});
+  if (!knob) return std::unexpected(knob.error());
+  rig.camera = std::move(*camera);
+  rig.glove = std::move(*glove);
+  rig.knob = std::move(*knob);
+  return rig;
+}
+
+struct Observed {
+  std::vector<InteractionEvent> events;
+  std::vector<std::string> hoveredAtPress, truthAtPress;
+  std::vector<double> tipErrorPx;  // left eye, frames where the truth shows the tip
+  int framesCompared = 0, hoverAgrees = 0;
+  InteractionStats stats;
+};
+
+Observed runScenario(const ParamNode& config, int frames) {
+  Observed o;
+  auto rig = openRig(config);
+  EXPECT_TRUE(rig) << (rig ? "" : rig.error().message);
+  if (!rig) return o;
+  auto model = PrototypeModel::parse(*config.at("prototype").value());
+  EXPECT_TRUE(model);
+  auto settings = HandSettings::parse(*config.at("vision").value());
+  EXPECT_TRUE(settings) << (settings ? "" : settings.error().message);
+  if (!model || !settings) return o;
+  TruthPoseSource poses;
+  HandStage hand(*settings, *model, rig->camera->calibration(), poses);
+  Interaction interaction(*model, rig->knob->info().countsPerRevolution);
+  EXPECT_TRUE(rig->glove->start());
+  EXPECT_TRUE(rig->knob->start());
+  EXPECT_TRUE(rig->camera->start());
+  std::vector<SwitchEvent> switchEvents;
+  std::vector<EncoderEvent> encoderEvents;
+  for (int i = 0; i < frames; ++i) {
+    auto lease = rig->camera->acquire(1'000'000'000);
+    EXPECT_TRUE(lease);
+    if (!lease) break;
+    const StereoFrame& frame = **lease;
+    auto out = hand.process(frame);
+    EXPECT_TRUE(out);
+    if (!out) break;
+    const HandOutput& h = out->get();
+    interaction.setHovered(h.hit.control);
+    const FrameTruth& truth = *frame.truth;
+    if (truth.left.fingertipInView && h.eyes[0].tip.found)
+      o.tipErrorPx.push_back((h.eyes[0].tip.px - truth.left.fingertipPx).norm());
+    ++o.framesCompared;
+    o.hoverAgrees += (h.hit.control ? h.hit.control->id : std::string()) == truth.hoveredControl;
+    switchEvents.clear();
+    encoderEvents.clear();
+    (void)rig->glove->poll(switchEvents);
+    (void)rig->knob->poll(encoderEvents);
+    for (const SwitchEvent& e : switchEvents) {
+      if (e.pressed) {
+        o.hoveredAtPress.push_back(h.hit.control ? h.hit.control->id : "");
+        o.truthAtPress.push_back(truth.hoveredControl);
+      }
+      interaction.onSwitch(e);
+    }
+    for (const EncoderEvent& e : encoderEvents) interaction.onEncoder(e);
+    InteractionEvent ev;
+    while (interaction.events().tryPop(ev)) o.events.push_back(ev);
+  }
+  o.stats = interaction.stats();
+  return o;
+}
+
+double p95(std::vector<double> v) {
+  if (v.empty()) return 1e9;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(0.95 * (v.size() - 1))];
+}
+
+TEST(HandOnSimRig, EachScriptedPressGivesTheRightButtonEventAndNothingSpurious) {
+  const Observed o = runScenario(test::loadDefaultConfig(), 150);
+  std::vector<std::string> seen;
+  for (const InteractionEvent& e : o.events) {
+    if (e.type == InteractionEvent::Type::KnobRotated) continue;
+    seen.push_back(std::string(toString(e.type)) + ":" + std::string(e.id()));
+  }
+  const std::vector<std::string> expected = {
+      "button_pressed:power",      "button_released:power",      "button_pressed:timer_plus",
+      "button_released:timer_plus", "button_pressed:timer_plus", "button_released:timer_plus",
+      "button_pressed:temp_70",    "button_released:temp_70"};
+  EXPECT_EQ(seen, expected);
+  EXPECT_EQ(o.hoveredAtPress, o.truthAtPress);  // the ray agrees with the ground truth when it matters
+  EXPECT_EQ(o.hoveredAtPress, (std::vector<std::string>{"power", "timer_plus", "timer_plus", "temp_70"}));
+  EXPECT_EQ(o.stats.pressesWithoutControl, 0u);
+  EXPECT_EQ(o.stats.queueFull, 0u);
+  for (std::size_t i = 0; i < o.events.size(); ++i) EXPECT_EQ(o.events[i].sequence, i + 1);
+  // The knob: 24 counts at 4 per detent = 6 detents of 15 degrees.
+  std::vector<double> angles;
+  for (const InteractionEvent& e : o.events)
+    if (e.type == InteractionEvent::Type::KnobRotated) angles.push_back(e.angleRad * 180 / M_PI);
+  ASSERT_EQ(angles.size(), 6u);
+  EXPECT_NEAR(angles.back(), 90, 1e-9);
+  const double tipP95 = p95(o.tipErrorPx);
+  std::printf("fingertip error p95 %.2f px over %zu frames; hovered control agrees with truth on %d/%d frames\n",
+              tipP95, o.tipErrorPx.size(), o.hoverAgrees, o.framesCompared);
+  EXPECT_GT(o.tipErrorPx.size(), 100u);
+  EXPECT_LT(tipP95, 5.0);  // the target is 3 px: see `imp bench vision`
+  EXPECT_GT(o.hoverAgrees, o.framesCompared * 8 / 10);
+}
+
+TEST(HandOnSimRig, SegmentationMatchesTheTrueHandMask) {
+  auto rig = openRig(test::loadDefaultConfig());
+  ASSERT_TRUE(rig) << rig.error().message;
+  auto settings = HandSettings::parse(*test::loadDefaultConfig().at("vision").value());
+  ASSERT_TRUE(settings);
+  const vision::HsiSegmenter seg(settings->segmentation);
+  ASSERT_TRUE(rig->camera->start());
+  std::vector<std::uint8_t> mask(800 * 600), reference(800 * 600);
+  std::uint64_t hand = 0, hit = 0, background = 0, falsePositive = 0;
+  for (int i = 0; i < 150; ++i) {
+    auto lease = rig->camera->acquire(1'000'000'000);
+    ASSERT_TRUE(lease);
+    if (i % 25 != 0) continue;
+    const StereoFrame& f = **lease;
+    for (int eye = 0; eye < 2; ++eye) {
+      const ImageView& img = eye == 0 ? f.left : f.right;
+      const ImageView& truth = eye == 0 ? f.truth->left.handMask : f.truth->right.handMask;
+      const ImageView m{800, 600, 800, PixelFormat::Gray8, mask.data()};
+      ASSERT_TRUE(seg.segment(img, m));
+      ASSERT_TRUE(seg.segmentReference(img, {800, 600, 800, PixelFormat::Gray8, reference.data()}));
+      ASSERT_EQ(mask, reference) << "frame " << i << " eye " << eye;  // bit for bit on real frames too
+      for (int y = 0; y < 600; ++y)
+        for (int x = 0; x < 800; ++x) {
+          const bool t = truth.row(y)[x] != 0, s = m.row(y)[x] != 0;
+          hand += t;
+          hit += t && s;
+          background += !t;
+          falsePositive += !t && s;
+        }
+    }
+  }
+  ASSERT_GT(hand, 1000u);
+  const double hitRate = double(hit) / hand, fpRate = double(falsePositive) / background;
+  std::printf("hand pixels found %.4f, background marked as hand %.6f\n", hitRate, fpRate);
+  EXPECT_GT(hitRate, 0.95);
+  EXPECT_LT(fpRate, 0.001);
+}
+
+}  // namespace
+}  // namespace imp::interaction
