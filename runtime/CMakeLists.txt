@@ -27,7 +27,7 @@ target_link_libraries(imp_tracking PUBLIC imp_hal PRIVATE apriltag::apriltag)
 
 add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/overlay.cpp pipeline/recorder.cpp
             pipeline/run_stats.cpp)
-target_link_libraries(imp_pipeline PUBLIC imp_hal imp_tracking imp_log
+target_link_libraries(imp_pipeline PUBLIC imp_hal imp_tracking imp_interaction imp_log
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 
 # Hand-based interaction (issue 4): key-colour segmentation and fingertip ...

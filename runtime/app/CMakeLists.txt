@@ -8,6 +8,6 @@ foreach(driver IN LISTS IMP_ENABLED_DRIVERS)
 endforeach()
 
 add_executable(imp main.cpp)
-target_link_libraries(imp PRIVATE imp_app imp_config imp_log CLI11::CLI11)
+target_link_libraries(imp PRIVATE imp_app imp_interaction imp_config imp_log CLI11::CLI11)
 target_compile_definitions(imp PRIVATE IMP_VERSION="${PROJECT_VERSION}")
 install(TARGETS imp RUNTIME DESTINATION bin)

@@ -11,6 +11,7 @@
 #include "runtime/common/log.hpp"
 #include "runtime/config/config_files.hpp"
 #include "runtime/config/yaml_loader.hpp"
+#include "runtime/interaction/hand_stage.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
 
 namespace {
@@ -69,6 +70,23 @@ int runCommand(const RunArgs& args) {
   if (!rig) return reportError(rig.error(), exitCodeFor(rig.error()));
 
   imp::pipeline::LoopOptions options;
+  // Hand interaction runs when the config says how to see the glove (`vision`).
+  std::optional<imp::interaction::PrototypeModel> prototype;
+  std::optional<imp::interaction::HandSettings> hand;
+  imp::interaction::TruthPoseSource poses;  // until marker tracking provides T_cam_prototype
+  if (const imp::ParamNode* vision = config->find("vision")) {
+    auto settings = imp::interaction::HandSettings::parse(*vision);
+    if (!settings) return reportError(settings.error(), kExitUsage);
+    auto protoNode = config->at("prototype");
+    if (!protoNode) return reportError(protoNode.error(), kExitUsage);
+    auto model = imp::interaction::PrototypeModel::parse(**protoNode);
+    if (!model) return reportError(model.error(), kExitUsage);
+    hand = std::move(*settings);
+    prototype = std::move(*model);
+    options.prototype = &*prototype;
+    options.hand = &*hand;
+    options.poses = &poses;
+  }
   options.frames = frames;
   options.recordDir = args.record;
   options.progress = printProgress;

@@ -5,6 +5,7 @@
 
 #include "hal/ground_truth.hpp"
 #include "runtime/common/log.hpp"
+#include "runtime/interaction/interaction.hpp"
 #include "runtime/pipeline/overlay.hpp"
 #include "runtime/pipeline/recorder.hpp"
 
@@ -57,10 +58,18 @@ Result<RunStats> FrameLoop::run() {
     return std::unexpected(s.error());
   }
 
+  std::optional<interaction::HandStage> hand;
+  std::optional<interaction::Interaction> events;
+  if (options_.prototype && options_.hand && options_.poses) {
+    hand.emplace(*options_.hand, *options_.prototype, rig_.camera->calibration(), *options_.poses);
+    events.emplace(*options_.prototype, rig_.knob ? rig_.knob->info().countsPerRevolution : 0);
+  }
+
   RunStats stats;
   const std::size_t expected = options_.frames > 0 ? options_.frames : 1024;
   for (const char* stage : {"acquire", "input", "detect", "overlay", "record", "present"})
     stats.stageMs[stage].reserve(expected);
+  if (hand) stats.stageMs["hand"].reserve(expected);
   stats.frameMs.reserve(expected);
   std::vector<SwitchEvent> switchEvents;
   std::vector<EncoderEvent> encoderEvents;
@@ -118,6 +127,27 @@ Result<RunStats> FrameLoop::run() {
     stats.stageMs["detect"].push_back(msSince(t0));
 
     t0 = monotonicNowNs();
+    const interaction::HandOutput* handOut = nullptr;
+    if (hand) {
+      if (auto h = hand->process(frame); h) handOut = &h->get();
+      if (handOut != nullptr) {
+        stats.fingertipsFound += handOut->eyes[0].tip.found + handOut->eyes[1].tip.found;
+        events->setHovered(handOut->hit.control);
+      }
+      for (const SwitchEvent& e : switchEvents) events->onSwitch(e);
+      for (const EncoderEvent& e : encoderEvents) events->onEncoder(e);
+      // No behaviour link yet: the loop is the queue's consumer and logs what it would send.
+      interaction::InteractionEvent ev;
+      while (events->events().tryPop(ev)) {
+        ++stats.interactionEvents;
+        log->info("{}({}{}) #{}", interaction::toString(ev.type), ev.id(),
+                  ev.type == interaction::InteractionEvent::Type::KnobRotated ? ", " + std::to_string(ev.angleRad) : "",
+                  ev.sequence);
+      }
+      stats.stageMs["hand"].push_back(msSince(t0));
+    }
+
+    t0 = monotonicNowNs();
     for (int e = 0; e < 2; ++e) {
       asMat(*images[e]).copyTo(eyes[e].composed);
       OverlayInfo info;
@@ -131,6 +161,11 @@ Result<RunStats> FrameLoop::run() {
       }
       info.switchPressed = rig_.glove && rig_.glove->pressed();
       info.knobCount = rig_.knob ? rig_.knob->count() : 0;
+      if (handOut != nullptr) {
+        info.tipFound = handOut->eyes[e].tip.found;
+        info.tipPx = handOut->eyes[e].tip.px;
+        if (e == 0 && handOut->hit.control != nullptr) info.pointedControl = handOut->hit.control->id;
+      }
       drawOverlay(eyes[e].composed, info);
     }
     stats.stageMs["overlay"].push_back(msSince(t0));
@@ -158,6 +193,7 @@ Result<RunStats> FrameLoop::run() {
   }
   stats.durationS = nsToSeconds(monotonicNowNs() - runStart);
   stats.recordedFrames = recorder ? recorder->count() : 0;
+  if (events) stats.pressesWithoutControl = events->stats().pressesWithoutControl;
   stopAll(rig_);
   if (!failure) return std::unexpected(failure.error());
   return stats;

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "runtime/interaction/hand_stage.hpp"
 #include "runtime/pipeline/rig.hpp"
 #include "runtime/pipeline/run_stats.hpp"
 #include "runtime/tracking/apriltag_detector.hpp"
@@ -19,6 +20,11 @@ struct LoopOptions {
   tracking::DetectorSettings detector;
   int maxConsecutiveCameraErrors = 300;  // then the run fails (the camera is gone)
   std::function<void(std::uint64_t done, std::uint64_t total)> progress;
+  // Hand interaction (issue 4), on when all three are set: segmentation and
+  // fingertip per eye, ray casting, glove switch and knob events. Owned by the caller.
+  const interaction::PrototypeModel* prototype = nullptr;
+  const interaction::HandSettings* hand = nullptr;
+  interaction::PoseSource* poses = nullptr;
 };
 
 class FrameLoop {

@@ -33,6 +33,12 @@ void drawOverlay(cv::Mat& img, const OverlayInfo& info) {
     cv::drawMarker(img, tip, yellow, cv::MARKER_CROSS, 18, 2, cv::LINE_AA);
     if (!info.hoveredControl.empty()) text(img, info.hoveredControl, tip + cv::Point2d(12, -10), yellow);
   }
+  if (info.tipFound) {
+    const cv::Scalar cyan(255, 255, 0);
+    cv::circle(img, pt(info.tipPx), 7, cyan, 2, cv::LINE_AA);
+    if (!info.pointedControl.empty())
+      text(img, info.pointedControl, pt(info.tipPx) + cv::Point2d(12, 18), cyan);
+  }
   char status[160];
   std::snprintf(status, sizeof status, "%s  t=%.2f s  tags %zu  switch %s  knob %lld", info.eye, info.timeS,
                 tagCount, info.switchPressed ? "PRESSED" : "open", info.knobCount);

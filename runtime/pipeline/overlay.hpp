@@ -20,6 +20,9 @@ struct OverlayInfo {
   long long knobCount = 0;
   double timeS = 0;
   const char* eye = "left";
+  bool tipFound = false;             // the pipeline's own fingertip
+  Eigen::Vector2d tipPx = Eigen::Vector2d::Zero();
+  std::string pointedControl;        // what its ray hits (left eye)
 };
 
 void drawOverlay(cv::Mat& bgr, const OverlayInfo& info);

@@ -39,6 +39,9 @@ std::string RunStats::toJson() const {
   j += "  \"encoder_events\": " + std::to_string(encoderEvents) + ",\n";
   j += "  \"tags_detected\": " + std::to_string(tagsDetected) + ",\n";
   j += "  \"recorded_frames\": " + std::to_string(recordedFrames) + ",\n";
+  j += "  \"fingertips_found\": " + std::to_string(fingertipsFound) + ",\n";
+  j += "  \"interaction_events\": " + std::to_string(interactionEvents) + ",\n";
+  j += "  \"presses_without_control\": " + std::to_string(pressesWithoutControl) + ",\n";
   j += "  \"frame_ms\": " + percentileJson(frameMs) + ",\n";
   j += "  \"stage_ms\": {";
   bool first = true;
