@@ -70,12 +70,41 @@ TEST(Cli, RunWritesFramesAndStats) {
   std::ifstream stats(out / "stats.json");
   std::stringstream text;
   text << stats.rdbuf();
-  for (const char* key : {"\"frames\": 6", "\"dropped\": 0", "\"duration_s\"", "\"stage_ms\"", "\"recorded_frames\": 6"})
+  for (const char* key : {"\"frames\": 6", "\"dropped\": 0", "\"duration_s\"", "\"stage_ms\"", "\"recorded_frames\": 6",
+                          "\"fingertips_found\": 12", "\"interaction_events\": 0", "\"hand\": {"})
     EXPECT_NE(text.str().find(key), std::string::npos) << key << "\n" << text.str();
   EXPECT_TRUE(std::filesystem::exists(out / "frames" / "frame_000000.png"));
   EXPECT_TRUE(std::filesystem::exists(out / "frames" / "frame_000005.png"));
   EXPECT_TRUE(std::filesystem::exists(out / "rec" / "index.csv"));
   std::filesystem::remove_all(out);
+}
+
+TEST(Cli, BenchVisionPrintsTheFiguresAsJson) {
+  // 35 frames reach the first scripted press (power, at 1.0 s).
+  auto r = runImp("bench vision --json --frames 35 --config " + kConfig);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  for (const char* key : {"\"seg_ms\": {\"lut\": ", "\"naive\": ", "\"opencv\": ", "\"seg_bit_equal\": true",
+                          "\"tip_us\": {\"window\": ", "\"full\": ", "\"tip_speedup\": ", "\"tip_err_px_p95\": ",
+                          "\"presses\": 1,", "\"correct_events\": 1,", "\"spurious_events\": 0"})
+    EXPECT_NE(r.output.find(key), std::string::npos) << key << "\n" << r.output;
+}
+
+TEST(Cli, BadVisionConfigExitsTwoNamingTheKey) {
+  const auto dir = std::filesystem::temp_directory_path() / ("imp_cli_vis_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string cfgDir = IMP_TEST_CONFIG_DIR;
+  std::ofstream(dir / "bad.yaml") << "rig: !include " << cfgDir << "/sim/rig.yaml\n"
+                                  << "board: !include " << cfgDir << "/boards/hot-mixer-desk.yaml\n"
+                                  << "prototype: !include " << cfgDir << "/prototypes/hot-mixer.yaml\n"
+                                  << "scenario: !include " << cfgDir << "/sim/scenarios/hot-mixer-press.yaml\n"
+                                  << "vision:\n  segmentation:\n    key_hsi: [0.37, 0.57, 0.34]\n"
+                                  << "    weights: [0.002, 0.04, 0.03]\n    threshold: 1.5\n";
+  for (const std::string& cmd : {"run --frames 1 --out " + (dir / "out").string() + " --config ", std::string("bench vision --config ")}) {
+    auto r = runImp(cmd + (dir / "bad.yaml").string());
+    EXPECT_EQ(r.exitCode, 2) << cmd << r.output;
+    EXPECT_NE(r.output.find("bad.yaml:9: vision.segmentation.threshold: must be in (0, 1]"), std::string::npos) << r.output;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

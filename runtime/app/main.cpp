@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "runtime/app/bench_vision.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/common/log.hpp"
 #include "runtime/config/config_files.hpp"
@@ -136,6 +137,11 @@ int main(int argc, char** argv) {
   CLI::App* devices = app.add_subcommand("devices", "Open each configured device and report it");
   devices->add_option("--config", devicesConfig, "Run config YAML")->capture_default_str();
 
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks: human tables, or figures with --json");
+  bench->require_subcommand(1);
+  imp::app::BenchVisionArgs benchVisionArgs;
+  CLI::App* benchVision = imp::app::addBenchVision(*bench, benchVisionArgs);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -150,5 +156,6 @@ int main(int argc, char** argv) {
   }
   if (run->parsed()) return runCommand(runArgs);
   if (devices->parsed()) return devicesCommand(devicesConfig);
+  if (benchVision->parsed()) return imp::app::benchVision(benchVisionArgs);
   return kExitUsage;
 }

@@ -1,0 +1,203 @@
+#include "runtime/app/bench_vision.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "hal/ground_truth.hpp"
+#include "runtime/app/rig_builder.hpp"
+#include "runtime/config/config_files.hpp"
+#include "runtime/config/yaml_loader.hpp"
+#include "runtime/interaction/hand_stage.hpp"
+#include "runtime/interaction/interaction.hpp"
+
+namespace imp::app {
+namespace {
+
+constexpr int kNaiveEvery = 10;  // the formula costs ~100x the table: time it on every 10th frame
+constexpr int kTipRepeats = 20;  // one search takes microseconds: repeat for the clock's sake
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * (v.size() - 1) + 0.5)];
+}
+
+template <class F>
+double timeMs(F&& f, int repeats = 1) {
+  const TimestampNs t0 = monotonicNowNs();
+  for (int i = 0; i < repeats; ++i) f();
+  return nsToSeconds(monotonicNowNs() - t0) * 1e3 / repeats;
+}
+
+// The usual alternative: OpenCV's HSV and a box in it around the key colour, as wide
+// as the Gaussian's threshold allows on each axis alone.
+struct OpenCvBaseline {
+  cv::Scalar lo, hi;
+  cv::Mat hsv, mask;
+  explicit OpenCvBaseline(const vision::KeyColorParams& p) {
+    const double r = -std::log(p.threshold);
+    const double dh = std::sqrt(p.kh * r) * 180, ds = std::sqrt(p.ks * r) * 255, di = std::sqrt(p.ki * r) * 255;
+    const double h = p.hue * 180;
+    lo = cv::Scalar(std::max(0.0, h - dh), std::max(0.0, p.saturation * 255 - ds), std::max(0.0, p.intensity * 255 - di));
+    hi = cv::Scalar(std::min(180.0, h + dh), std::min(255.0, p.saturation * 255 + ds), std::min(255.0, p.intensity * 255 * 1.5 + di));
+  }
+  void run(const ImageView& img) {
+    const cv::Mat bgr(img.height, img.width, CV_8UC3, img.data, img.stride);
+    cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+    cv::inRange(hsv, lo, hi, mask);
+  }
+};
+
+Result<ParamNode> load(const std::string& path) {
+  if (path.rfind(config::kEmbeddedPrefix, 0) != 0 && !std::filesystem::exists(path))
+    return fail(ErrorCode::NotFound, path + ": no such config file");
+  return config::loadYaml(path);
+}
+
+struct Figures {
+  std::vector<double> segLut, segNaive, segOpenCv, tipWindow, tipFull, tipErr;
+  bool bitEqual = true;
+  int presses = 0, correct = 0, spurious = 0, framesRun = 0;
+};
+
+}  // namespace
+
+CLI::App* addBenchVision(CLI::App& bench, BenchVisionArgs& args) {
+  CLI::App* cmd = bench.add_subcommand("vision", "Segmentation, fingertip and press figures on the simulated rig");
+  args.config = config::kDefaultConfig;
+  cmd->add_option("--config", args.config, "Run config YAML with a sim camera, `vision` and `prototype`")
+      ->capture_default_str();
+  cmd->add_option("--frames", args.frames, "Frames of the scenario (default: the config's run.frames)");
+  cmd->add_flag("--json", args.json, "Print machine-readable figures");
+  return cmd;
+}
+
+int benchVision(const BenchVisionArgs& args) {
+  auto config = load(args.config);
+  if (!config) return std::cerr << "imp: " << config.error().message << "\n", 2;
+  auto visionNode = config->at("vision");
+  if (!visionNode) return std::cerr << "imp: " << visionNode.error().message << "\n", 2;
+  auto settings = interaction::HandSettings::parse(**visionNode);
+  if (!settings) return std::cerr << "imp: " << settings.error().message << "\n", 2;
+  auto model = interaction::PrototypeModel::parse(*config->at("prototype").value_or(&*config));
+  if (!model) return std::cerr << "imp: " << model.error().message << "\n", 2;
+  std::uint64_t frames = args.frames;
+  if (frames == 0) {
+    const ParamNode* run = config->find("run");
+    frames = static_cast<std::uint64_t>(run ? run->getOr<std::int64_t>("frames", 150).value_or(150) : 150);
+  }
+  DeviceRegistry registry;
+  registerBackends(registry);
+  auto rig = buildRig(*config, registry, (std::filesystem::temp_directory_path() / "imp-bench").string());
+  if (!rig) return std::cerr << "imp: " << rig.error().message << "\n", isConfigError(rig.error()) ? 2 : 1;
+  for (Device* d : std::initializer_list<Device*>{rig->glove.get(), rig->knob.get(), rig->camera.get()})
+    if (auto s = d->start(); !s) return std::cerr << "imp: " << s.error().message << "\n", 1;
+
+  cv::setNumThreads(1);  // the targets are per core; OpenCV would otherwise use them all
+  interaction::TruthPoseSource poses;
+  std::fprintf(stderr, "imp bench vision: building the RGB table...\n");
+  interaction::HandStage hand(*settings, *model, rig->camera->calibration(), poses);
+  interaction::Interaction events(*model, rig->knob->info().countsPerRevolution);
+  const vision::HsiSegmenter& seg = hand.segmenter();
+  OpenCvBaseline opencv(settings->segmentation);
+  vision::FingertipFinder tracked(settings->fingertip);
+  Figures fig;
+  std::vector<std::uint8_t> lutMask, refMask;
+  std::vector<SwitchEvent> switchEvents;
+  std::vector<EncoderEvent> encoderEvents;
+  std::string expectedPress;  // what the truth pointed at when the switch closed
+  for (std::uint64_t i = 0; i < frames; ++i) {
+    auto lease = rig->camera->acquire(1'000'000'000);
+    if (!lease) {
+      if (lease.error().code == ErrorCode::NotFound) break;
+      return std::cerr << "imp: " << lease.error().message << "\n", 1;
+    }
+    const StereoFrame& f = **lease;
+    const ImageView& img = f.left;
+    lutMask.resize(static_cast<std::size_t>(img.width) * img.height);
+    refMask.resize(lutMask.size());
+    const ImageView lut{img.width, img.height, static_cast<std::size_t>(img.width), PixelFormat::Gray8, lutMask.data()};
+    const ImageView ref{img.width, img.height, static_cast<std::size_t>(img.width), PixelFormat::Gray8, refMask.data()};
+    fig.segLut.push_back(timeMs([&] { (void)seg.segment(img, lut); }));
+    fig.segOpenCv.push_back(timeMs([&] { opencv.run(img); }));
+    if (i % kNaiveEvery == 0) {
+      fig.segNaive.push_back(timeMs([&] { (void)seg.segmentReference(img, ref); }));
+      fig.bitEqual = fig.bitEqual && lutMask == refMask;
+    }
+    // Fingertip: the window search from the tracker's state, and the full frame, on the same mask.
+    vision::Fingertip tip;
+    const vision::FingertipFinder before = tracked;
+    const double windowMs = timeMs([&] {
+      vision::FingertipFinder probe = before;
+      tip = probe.process(lut);
+    }, kTipRepeats);
+    tracked.process(lut);
+    if (tip.found && tip.fromWindow) fig.tipWindow.push_back(windowMs * 1e3);
+    fig.tipFull.push_back(timeMs([&] { (void)tracked.searchFull(lut); }, kTipRepeats) * 1e3);
+    if (f.truth != nullptr && f.truth->left.fingertipInView && tip.found)
+      fig.tipErr.push_back((tip.px - f.truth->left.fingertipPx).norm());
+
+    // The whole stage and the events, as the frame loop runs them.
+    auto out = hand.process(f);
+    if (!out) return std::cerr << "imp: " << out.error().message << "\n", 1;
+    events.setHovered(out->get().hit.control);
+    switchEvents.clear();
+    encoderEvents.clear();
+    (void)rig->glove->poll(switchEvents);
+    (void)rig->knob->poll(encoderEvents);
+    for (const SwitchEvent& e : switchEvents) {
+      if (e.pressed) {
+        ++fig.presses;
+        expectedPress = f.truth ? f.truth->hoveredControl : "";
+      }
+      events.onSwitch(e);
+    }
+    for (const EncoderEvent& e : encoderEvents) events.onEncoder(e);
+    interaction::InteractionEvent ev;
+    while (events.events().tryPop(ev)) {
+      if (ev.type == interaction::InteractionEvent::Type::KnobRotated) continue;
+      const bool right = !expectedPress.empty() && ev.id() == expectedPress;
+      if (ev.type == interaction::InteractionEvent::Type::ButtonPressed && right) ++fig.correct;
+      else if (!right) ++fig.spurious;
+    }
+    ++fig.framesRun;
+    if (fig.framesRun % 30 == 0) std::fprintf(stderr, "\rimp bench vision: %d/%llu frames", fig.framesRun, static_cast<unsigned long long>(frames));
+  }
+  std::fprintf(stderr, "\n");
+  const double lutMs = median(fig.segLut), naiveMs = median(fig.segNaive), cvMs = median(fig.segOpenCv);
+  const double windowUs = median(fig.tipWindow), fullUs = median(fig.tipFull);
+  const double p95 = quantile(fig.tipErr, 0.95);
+  const int w = rig->camera->mode().width, h = rig->camera->mode().height;
+  if (args.json) {
+    std::printf(
+        "{\n  \"frames\": %d,\n  \"image\": [%d, %d],\n  \"seg_ms\": {\"lut\": %.4f, \"naive\": %.3f, \"opencv\": %.4f},\n"
+        "  \"seg_speedup_vs_naive\": %.1f,\n  \"seg_bit_equal\": %s,\n  \"tip_us\": {\"window\": %.2f, \"full\": %.2f},\n"
+        "  \"tip_speedup\": %.2f,\n  \"tip_err_px_p95\": %.2f,\n  \"presses\": %d,\n  \"correct_events\": %d,\n"
+        "  \"spurious_events\": %d\n}\n",
+        fig.framesRun, w, h, lutMs, naiveMs, cvMs, lutMs > 0 ? naiveMs / lutMs : 0, fig.bitEqual ? "true" : "false",
+        windowUs, fullUs, windowUs > 0 ? fullUs / windowUs : 0, p95, fig.presses, fig.correct, fig.spurious);
+  } else {
+    std::printf("imp bench vision: %d frames %dx%d, left eye, one core (medians)\n", fig.framesRun, w, h);
+    std::printf("  segmentation  table %8.3f ms   naive formula %8.3f ms (%.0fx)   OpenCV HSV+inRange %8.3f ms   mask %s\n",
+                lutMs, naiveMs, lutMs > 0 ? naiveMs / lutMs : 0, cvMs, fig.bitEqual ? "bit-equal" : "DIFFERS");
+    std::printf("  fingertip     window %7.2f us   full frame %7.2f us (%.1fx)   error p95 %.2f px over %zu frames\n",
+                windowUs, fullUs, windowUs > 0 ? fullUs / windowUs : 0, p95, fig.tipErr.size());
+    std::printf("  presses       %d scripted, %d right button events, %d spurious\n", fig.presses, fig.correct,
+                fig.spurious);
+    std::printf("  targets: table <= 0.7 ms and >= 10x naive; window <= 30 us and >= 6.25x full; p95 <= 3 px\n");
+  }
+  return 0;
+}
+
+}  // namespace imp::app
