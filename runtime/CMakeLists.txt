@@ -37,3 +37,6 @@ target_link_libraries(imp_vision PUBLIC imp_hal PRIVATE opencv_core opencv_imgpr
 add_library(imp_interaction STATIC interaction/prototype_model.cpp interaction/ray_caster.cpp
             interaction/interaction.cpp interaction/hand_stage.cpp)
 target_link_libraries(imp_interaction PUBLIC imp_hal imp_vision imp_log)
+# Key-colour calibration (imp calibrate color).
+add_library(imp_color_calibration STATIC calibration/color_calibration.cpp)
+target_link_libraries(imp_color_calibration PUBLIC imp_hal imp_vision)

@@ -23,4 +23,4 @@ add_dependencies(cli_test imp)
 imp_test(vision_test SOURCES vision_test.cpp LIBS imp_vision)
 imp_test(interaction_test SOURCES interaction_test.cpp LIBS imp_interaction imp_config Threads::Threads)
 imp_test(hand_sim_test SOURCES hand_sim_test.cpp
-         LIBS imp_interaction imp_sim_camera imp_sim_inputs imp_config)
+         LIBS imp_interaction imp_color_calibration imp_sim_camera imp_sim_inputs imp_config)

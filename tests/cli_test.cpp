@@ -89,6 +89,48 @@ TEST(Cli, BenchVisionPrintsTheFiguresAsJson) {
     EXPECT_NE(r.output.find(key), std::string::npos) << key << "\n" << r.output;
 }
 
+double jsonNumber(const std::string& text, const std::string& key) {
+  const auto at = text.find("\"" + key + "\": ");
+  return at == std::string::npos ? -1 : std::atof(text.c_str() + at + key.size() + 4);
+}
+
+TEST(Cli, CalibrateColorFromARecordedFrameAndARectangle) {
+  const auto dir = std::filesystem::temp_directory_path() / ("imp_cli_cal_" + std::to_string(::getpid()));
+  // Frame 30 of the scripted scenario: the gloved palm covers (300..350, 345..385).
+  auto rec = runImp("run --config " + kConfig + " --frames 31 --out " + (dir / "out").string() + " --record " +
+                    (dir / "rec").string());
+  ASSERT_EQ(rec.exitCode, 0) << rec.output;
+  const std::string image = (dir / "rec" / "left" / "000030.png").string();
+  auto r = runImp("calibrate color --json --image " + image + " --rect 300 345 50 40 --write " +
+                  (dir / "vision.yaml").string() + " --preview " + (dir / "preview.png").string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_GT(jsonNumber(r.output, "hit_rate"), 0.95) << r.output;
+  EXPECT_LT(jsonNumber(r.output, "false_positive_rate"), 0.005) << r.output;  // the rest of the glove, mostly
+  EXPECT_NEAR(jsonNumber(r.output, "glove_pixels"), 2000, 0.5);
+  EXPECT_TRUE(std::filesystem::exists(dir / "preview.png"));
+  std::ifstream written(dir / "vision.yaml");
+  std::stringstream text;
+  text << written.rdbuf();
+  EXPECT_NE(text.str().find("segmentation:\n  key_hsi: [0.36"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("fingertip:\n  run_px: 6"), std::string::npos) << text.str();
+  // The written file is a valid `vision` section: a run with it presses the buttons.
+  std::ofstream(dir / "run.yaml") << "rig: !include " << IMP_TEST_CONFIG_DIR << "/sim/rig.yaml\n"
+                                  << "board: !include " << IMP_TEST_CONFIG_DIR << "/boards/hot-mixer-desk.yaml\n"
+                                  << "prototype: !include " << IMP_TEST_CONFIG_DIR << "/prototypes/hot-mixer.yaml\n"
+                                  << "scenario: !include " << IMP_TEST_CONFIG_DIR << "/sim/scenarios/hot-mixer-press.yaml\n"
+                                  << "vision: !include vision.yaml\n";
+  auto bench = runImp("bench vision --json --frames 2 --config " + (dir / "run.yaml").string());
+  EXPECT_EQ(bench.exitCode, 0) << bench.output;
+  // Usage errors name what is wrong.
+  auto none = runImp("calibrate color --rect 1 1 5 5");
+  EXPECT_EQ(none.exitCode, 2);
+  EXPECT_NE(none.output.find("--image"), std::string::npos) << none.output;
+  auto outside = runImp("calibrate color --image " + image + " --rect 790 590 50 40");
+  EXPECT_EQ(outside.exitCode, 2);
+  EXPECT_NE(outside.output.find("is not inside"), std::string::npos) << outside.output;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, BadVisionConfigExitsTwoNamingTheKey) {
   const auto dir = std::filesystem::temp_directory_path() / ("imp_cli_vis_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "hal/ground_truth.hpp"
+#include "runtime/calibration/color_calibration.hpp"
 #include "runtime/interaction/hand_stage.hpp"
 #include "runtime/interaction/interaction.hpp"
 #include "sim_devices/register_cameras.hpp"
@@ -173,6 +174,49 @@ TEST(HandOnSimRig, SegmentationMatchesTheTrueHandMask) {
   std::printf("hand pixels found %.4f, background marked as hand %.6f\n", hitRate, fpRate);
   EXPECT_GT(hitRate, 0.95);
   EXPECT_LT(fpRate, 0.001);
+}
+
+// `imp calibrate color` without the user: the true hand mask of two sim frames is
+// the marked glove; the estimate must find the glove and leave the scene alone on
+// other frames, and land near the key colour the scenario renders.
+TEST(HandOnSimRig, ColourCalibrationFromMarkedFramesSegmentsOtherFrames) {
+  auto rig = openRig(test::loadDefaultConfig());
+  ASSERT_TRUE(rig) << rig.error().message;
+  ASSERT_TRUE(rig->camera->start());
+  calibration::ColorSample sample, check;
+  for (int i = 0; i < 100; ++i) {
+    auto lease = rig->camera->acquire(1'000'000'000);
+    ASSERT_TRUE(lease);
+    if (i != 10 && i != 60 && i != 95) continue;
+    ASSERT_TRUE((i == 95 ? check : sample).add((*lease)->left, (*lease)->truth->left.handMask));
+  }
+  auto result = calibration::calibrateColor(sample);
+  ASSERT_TRUE(result) << result.error().message;
+  const vision::KeyColorParams& p = result->params;
+  std::printf("calibrated H %.4f S %.3f I %.3f  kh %.5f ks %.5f ki %.5f  hit %.4f fp %.6f (%d shrink steps)\n", p.hue,
+              p.saturation, p.intensity, p.kh, p.ks, p.ki, result->hitRate, result->falsePositiveRate,
+              result->shrinkSteps);
+  const vision::Hsi glove = vision::rgbToHsi(40, 170, 70);
+  EXPECT_LT(vision::hueDistance(p.hue, glove.h), 0.01);
+  EXPECT_NEAR(p.saturation, glove.s, 0.05);
+  EXPECT_GT(result->hitRate, 0.95);
+  EXPECT_LT(result->falsePositiveRate, 0.001);
+  // A frame it did not see.
+  std::size_t hits = 0, fp = 0;
+  for (std::size_t i = 0; i < check.glove.size(); i += 3)
+    hits += vision::isKeyReference(check.glove[i], check.glove[i + 1], check.glove[i + 2], p);
+  for (std::size_t i = 0; i < check.background.size(); i += 3)
+    fp += vision::isKeyReference(check.background[i], check.background[i + 1], check.background[i + 2], p);
+  EXPECT_GT(double(hits) / (check.glove.size() / 3), 0.95);
+  EXPECT_LT(double(fp) / (check.background.size() / 3), 0.001);
+}
+
+TEST(ColourCalibration, TooFewGlovePixelsIsAnError) {
+  calibration::ColorSample sample;
+  sample.glove = {40, 170, 70};
+  auto r = calibration::calibrateColor(sample);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("fewer than 50"), std::string::npos);
 }
 
 }  // namespace

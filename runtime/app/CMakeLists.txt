@@ -7,7 +7,8 @@ foreach(driver IN LISTS IMP_ENABLED_DRIVERS)
   target_compile_definitions(imp_app PRIVATE IMP_HAVE_DRIVER_${upper})
 endforeach()
 
-add_executable(imp main.cpp bench_vision.cpp)
-target_link_libraries(imp PRIVATE imp_app imp_interaction imp_config imp_log CLI11::CLI11 opencv_core opencv_imgproc)
+add_executable(imp main.cpp bench_vision.cpp calibrate_color.cpp)
+target_link_libraries(imp PRIVATE imp_app imp_interaction imp_color_calibration imp_config imp_log CLI11::CLI11
+                          opencv_core opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(imp PRIVATE IMP_VERSION="${PROJECT_VERSION}")
 install(TARGETS imp RUNTIME DESTINATION bin)

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "runtime/app/bench_vision.hpp"
+#include "runtime/app/calibrate_color.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/common/log.hpp"
 #include "runtime/config/config_files.hpp"
@@ -142,6 +143,11 @@ int main(int argc, char** argv) {
   imp::app::BenchVisionArgs benchVisionArgs;
   CLI::App* benchVision = imp::app::addBenchVision(*bench, benchVisionArgs);
 
+  CLI::App* calibrate = app.add_subcommand("calibrate", "Calibrations: writes what it estimates into config files");
+  calibrate->require_subcommand(1);
+  imp::app::CalibrateColorArgs calibrateColorArgs;
+  CLI::App* calibrateColor = imp::app::addCalibrateColor(*calibrate, calibrateColorArgs);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -157,5 +163,6 @@ int main(int argc, char** argv) {
   if (run->parsed()) return runCommand(runArgs);
   if (devices->parsed()) return devicesCommand(devicesConfig);
   if (benchVision->parsed()) return imp::app::benchVision(benchVisionArgs);
+  if (calibrateColor->parsed()) return imp::app::calibrateColor(calibrateColorArgs);
   return kExitUsage;
 }
