@@ -134,8 +134,55 @@ TEST(HandOnSimRig, EachScriptedPressGivesTheRightButtonEventAndNothingSpurious) 
   std::printf("fingertip error p95 %.2f px over %zu frames; hovered control agrees with truth on %d/%d frames\n",
               tipP95, o.tipErrorPx.size(), o.hoverAgrees, o.framesCompared);
   EXPECT_GT(o.tipErrorPx.size(), 100u);
-  EXPECT_LT(tipP95, 5.0);  // the issue's target is 3 px: see `imp bench vision`
+  EXPECT_LT(tipP95, 4.5);  // the issue's target is 3 px: see `imp bench vision`
   EXPECT_GT(o.hoverAgrees, o.framesCompared * 8 / 10);
+}
+
+// Every button of the hot mixer, pressed once in turn by a generated scenario.
+TEST(HandOnSimRig, EveryButtonOfTheHotMixerPressedOnce) {
+  const ParamNode base = test::loadDefaultConfig();
+  auto model = PrototypeModel::parse(*base.at("prototype").value());
+  ASSERT_TRUE(model);
+  std::string tips = "    - {t: 0.0, position: [0.100, -0.160, 0.080]}\n", presses;
+  std::vector<std::string> buttons;
+  double t = 0.5;
+  char line[160];
+  for (const Control& c : model->controls) {
+    if (c.kind != Control::Kind::Button) continue;
+    buttons.push_back(c.id);
+    for (auto [dt, z] : {std::pair{-0.25, 0.02}, std::pair{0.0, 0.002}, std::pair{0.25, 0.02}}) {
+      std::snprintf(line, sizeof line, "    - {t: %.2f, position: [%.4f, %.4f, %.3f]}\n", t + dt, c.center.x(),
+                    c.center.y(), z);
+      tips += line;
+    }
+    std::snprintf(line, sizeof line, "    - {at: %.2f, hold: 0.10}\n", t);
+    presses += line;
+    t += 0.6;
+  }
+  const std::string scenario = "pace: fast\nseed: 7\ndesk_color_rgb: [96, 84, 72]\n"
+                               "head:\n  keyframes:\n"
+                               "    - {t: 0.0, position: [0.00, -0.38, 0.50], look_at: [0.0, 0.05, 0.08]}\n"
+                               "    - {t: 10.0, position: [0.03, -0.37, 0.49], look_at: [0.0, 0.05, 0.08]}\n"
+                               "hand:\n  color_rgb: [40, 170, 70]\n  pointing: [-0.50, 0.75, -0.40]\n  fingertip:\n" +
+                               tips + "switch:\n  presses:\n" + presses;
+  ParamNode config = test::withSection(base, "scenario", scenario);
+  config = test::withSection(config, "rig", R"(
+devices:
+  camera: {backend: sim, calibration: )" + test::configPath("calibration/sim-stereo.yaml") +
+                                                R"(, supersample: 1, noise_sigma: 2.0, blur_sigma: 0.6}
+  switch: {backend: sim, debounce_ms: 5}
+  encoder: {backend: sim, counts_per_revolution: 96}
+)");
+  const Observed o = runScenario(config, static_cast<int>(t * 30) + 5);
+  std::vector<std::string> pressed, released;
+  for (const InteractionEvent& e : o.events) {
+    if (e.type == InteractionEvent::Type::ButtonPressed) pressed.emplace_back(e.id());
+    if (e.type == InteractionEvent::Type::ButtonReleased) released.emplace_back(e.id());
+  }
+  EXPECT_EQ(pressed, buttons);
+  EXPECT_EQ(released, buttons);
+  EXPECT_EQ(o.hoveredAtPress, o.truthAtPress);
+  EXPECT_EQ(o.stats.pressesWithoutControl, 0u);
 }
 
 TEST(HandOnSimRig, SegmentationMatchesTheTrueHandMask) {

@@ -9,5 +9,6 @@ segmentation:
 fingertip:
   run_px: 6                       # k: pixels of finger across, near the tip
   window_px: 200                  # tracking window around the previous tip; 0 = full frame only
-  tip_direction: [-2, -1]         # image direction the finger points in (x right, y down): up-left
+  tip_direction: [-1, 0]          # image direction the finger points in (x right, y down): left, as
+                                  # the scripted presses show it (it leans into the view, so the tip is its left end)
   tip_inset_px: 3                 # the rounded end shows this far beyond the tip (finger leans into the view)

@@ -111,8 +111,7 @@ Fingertip tipAt(const Eigen::Vector2d& px, bool fromWindow, const FingertipParam
 Fingertip FingertipFinder::searchFull(const ImageView& mask) const {
   const RunHit hit = findFirstRun(mask, params_.runPx, 0, 0, mask.width, mask.height);
   if (!hit.found) return {};
-  const int reach = params_.windowPx > 0 ? params_.windowPx / 2 : mask.height;
-  return tipAt(extremeAlong(mask, hit, params_.tipDirection, 0, mask.width, reach), false, params_);
+  return tipAt(extremeAlong(mask, hit, params_.tipDirection, 0, mask.width, reachRows()), false, params_);
 }
 
 Fingertip FingertipFinder::process(const ImageView& mask) {
@@ -125,7 +124,7 @@ Fingertip FingertipFinder::process(const ImageView& mask) {
     // that continues outside: then the window cannot tell where the tip is.
     const bool clipped = hit.found && ((hit.y == y0 && y0 > 0) || (hit.x == x0 && x0 > 0));
     if (hit.found && !clipped) {
-      Fingertip tip = tipAt(extremeAlong(mask, hit, params_.tipDirection, x0, x0 + params_.windowPx, half), true, params_);
+      Fingertip tip = tipAt(extremeAlong(mask, hit, params_.tipDirection, x0, x0 + params_.windowPx, reachRows()), true, params_);
       const int x1 = x0 + params_.windowPx - 1;
       if ((tip.px.x() <= x0 && x0 > 0) || (tip.px.x() >= x1 && x1 < mask.width - 1)) return searchAndRemember(mask);
       previous_ = tip.px;

@@ -57,6 +57,9 @@ class FingertipFinder {
 
  private:
   Fingertip searchAndRemember(const ImageView& mask);
+  // The tip lies within a few finger widths below the first run; the palm further
+  // down is not the finger, and tracing it would cost more than the search.
+  int reachRows() const { return 4 * params_.runPx; }
 
   FingertipParams params_;
   bool hasPrevious_ = false;
