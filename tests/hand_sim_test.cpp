@@ -45,6 +45,7 @@ struct Observed {
   std::vector<InteractionEvent> events;
   std::vector<std::string> hoveredAtPress, truthAtPress;
   std::vector<double> tipErrorPx;  // left eye, frames where the truth shows the tip
+  std::vector<double> tip3dErrorM;
   int framesCompared = 0, hoverAgrees = 0;
   InteractionStats stats;
 };
@@ -80,6 +81,8 @@ Observed runScenario(const ParamNode& config, int frames) {
     const FrameTruth& truth = *frame.truth;
     if (truth.left.fingertipInView && h.eyes[0].tip.found)
       o.tipErrorPx.push_back((h.eyes[0].tip.px - truth.left.fingertipPx).norm());
+    if (h.tip3dFound && truth.left.fingertipInView && truth.right.fingertipInView)
+      o.tip3dErrorM.push_back((h.tipLeftCam - truth.left.T_cam_board * truth.fingertipBoard).norm());
     ++o.framesCompared;
     o.hoverAgrees += (h.hit.control ? h.hit.control->id : std::string()) == truth.hoveredControl;
     switchEvents.clear();
@@ -134,6 +137,13 @@ TEST(HandOnSimRig, EachScriptedPressGivesTheRightButtonEventAndNothingSpurious) 
   std::printf("fingertip error p95 %.2f px over %zu frames; hovered control agrees with truth on %d/%d frames\n",
               tipP95, o.tipErrorPx.size(), o.hoverAgrees, o.framesCompared);
   EXPECT_GT(o.tipErrorPx.size(), 100u);
+  // The welcome extra: both tips triangulated. Depth from a 64 mm baseline at ~0.45 m
+  // turns a pixel of disparity into ~6 mm, so this is centimetre-grade.
+  std::vector<double> e3 = o.tip3dErrorM;
+  std::sort(e3.begin(), e3.end());
+  ASSERT_GT(e3.size(), 100u);
+  std::printf("3-D fingertip error median %.1f mm, p95 %.1f mm\n", e3[e3.size() / 2] * 1e3, e3[e3.size() * 95 / 100] * 1e3);
+  EXPECT_LT(e3[e3.size() / 2], 0.015);
   EXPECT_LT(tipP95, 4.5);  // the target is 3 px: see `imp bench vision`
   EXPECT_GT(o.hoverAgrees, o.framesCompared * 8 / 10);
 }

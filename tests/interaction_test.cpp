@@ -3,6 +3,7 @@
 #include <thread>
 
 #include "hal/switch_debouncer.hpp"
+#include "runtime/interaction/hand_stage.hpp"
 #include "runtime/interaction/interaction.hpp"
 #include "runtime/interaction/prototype_model.hpp"
 #include "runtime/interaction/ray_caster.hpp"
@@ -154,6 +155,23 @@ TEST(RayCaster, EdgesOfRectAndCircle) {
   };
   EXPECT_EQ(atPower(r - eps, r - eps), "power");
   EXPECT_EQ(atPower(r + eps, r + eps), "-");  // inside the bounding square, outside the circle
+}
+
+TEST(Triangulation, RecoversAPointSeenByBothEyes) {
+  StereoCalibration c;
+  c.left = simLeft();
+  c.right = simLeft();
+  c.right.K(0, 2) = 398;
+  c.R = Eigen::AngleAxisd(-2 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  c.T = Eigen::Vector3d(-0.064, 0, 0);
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.05, -0.02, 0.45), Eigen::Vector3d(-0.15, 0.1, 0.3)}) {
+    const Eigen::Vector2d l = projectPoint(c.left, p), r = projectPoint(c.right, c.R * p + c.T);
+    auto q = triangulate(c, l, r);
+    ASSERT_TRUE(q);
+    EXPECT_LT((*q - p).norm(), 1e-7);
+  }
+  // Rays that diverge (a right pixel far to the right of the left one) meet behind the cameras.
+  EXPECT_FALSE(triangulate(c, {100, 300}, {700, 300}));
 }
 
 // ---- events -----------------------------------------------------------------

@@ -18,11 +18,26 @@ Result<HandSettings> HandSettings::parse(const ParamNode& vision) {
   return out;
 }
 
+std::optional<Eigen::Vector3d> triangulate(const StereoCalibration& c, const Eigen::Vector2d& leftPx,
+                                           const Eigen::Vector2d& rightPx) {
+  const Eigen::Vector2d nl = undistortPixel(c.left, leftPx), nr = undistortPixel(c.right, rightPx);
+  // Both rays in the left camera's frame: the right camera sits at -R^T T.
+  const Eigen::Vector3d o1 = Eigen::Vector3d::Zero(), d1 = Eigen::Vector3d(nl.x(), nl.y(), 1).normalized();
+  const Eigen::Vector3d o2 = -c.R.transpose() * c.T, d2 = (c.R.transpose() * Eigen::Vector3d(nr.x(), nr.y(), 1)).normalized();
+  const Eigen::Vector3d w = o1 - o2;
+  const double b = d1.dot(d2), d = d1.dot(w), e = d2.dot(w), denom = 1 - b * b;
+  if (denom < 1e-12) return std::nullopt;
+  const double s = (b * e - d) / denom, t = (e - b * d) / denom;
+  if (s <= 0 || t <= 0) return std::nullopt;
+  return ((o1 + s * d1) + (o2 + t * d2)) / 2;
+}
+
 HandStage::HandStage(const HandSettings& settings, const PrototypeModel& model, const StereoCalibration& calibration,
                      PoseSource& poses)
     : segmenter_(settings.segmentation),
       finders_{vision::FingertipFinder(settings.fingertip), vision::FingertipFinder(settings.fingertip)},
       caster_(model, calibration.left),
+      calibration_(calibration),
       poses_(poses) {}
 
 Result<std::reference_wrapper<const HandOutput>> HandStage::process(const StereoFrame& frame) {
@@ -35,6 +50,13 @@ Result<std::reference_wrapper<const HandOutput>> HandStage::process(const Stereo
     if (auto s = segmenter_.segment(img, mask); !s) return std::unexpected(s.error());
     out_.eyes[e].mask = mask;
     out_.eyes[e].tip = finders_[e].process(mask);
+  }
+  out_.tip3dFound = false;
+  if (out_.eyes[0].tip.found && out_.eyes[1].tip.found) {
+    if (auto p = triangulate(calibration_, out_.eyes[0].tip.px, out_.eyes[1].tip.px)) {
+      out_.tip3dFound = true;
+      out_.tipLeftCam = *p;
+    }
   }
   out_.hit = RayHit{};
   auto pose = poses_.cameraFromPrototype(frame, 0);

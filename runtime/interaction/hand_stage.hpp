@@ -27,9 +27,17 @@ struct EyeHand {
 
 struct HandOutput {
   EyeHand eyes[2];
+  // Both tips triangulated (midpoint of the two rays), left camera frame, metres.
+  bool tip3dFound = false;
+  Eigen::Vector3d tipLeftCam = Eigen::Vector3d::Zero();
   bool poseKnown = false;
   RayHit hit;  // hit.control: the hovered (enabled) control, or null
 };
+
+// The point nearest to both rays through the left and right pixels (x_R = R x_L + T);
+// nothing when the rays are parallel or meet behind the cameras.
+std::optional<Eigen::Vector3d> triangulate(const StereoCalibration& calibration, const Eigen::Vector2d& leftPx,
+                                           const Eigen::Vector2d& rightPx);
 
 class HandStage {
  public:
@@ -43,6 +51,7 @@ class HandStage {
   vision::HsiSegmenter segmenter_;
   vision::FingertipFinder finders_[2];
   RayCaster caster_;
+  StereoCalibration calibration_;
   PoseSource& poses_;
   std::vector<std::uint8_t> masks_[2];
   HandOutput out_;
