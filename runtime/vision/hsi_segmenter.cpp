@@ -111,8 +111,11 @@ void HsiSegmenter::close(const ImageView& mask) const {
   cv::morphologyEx(m, m, cv::MORPH_CLOSE, kernel);
 }
 
-Status HsiSegmenter::segment(const ImageView& image, const ImageView& mask) const {
-  if (auto s = check(image, mask); !s) return s;
+namespace {
+
+// One pixel loop for the table and the formula, so the two differ in the decision only.
+template <class IsKey>
+void classify(const ImageView& image, const ImageView& mask, IsKey&& isKey) {
   const bool bgr = image.format == PixelFormat::Bgr8;
   const int ri = bgr ? 2 : 0, bi = bgr ? 0 : 2;
   for (int y = 0; y < image.height; ++y) {
@@ -121,20 +124,20 @@ Status HsiSegmenter::segment(const ImageView& image, const ImageView& mask) cons
     for (int x = 0; x < image.width; ++x, p += 3)
       out[x] = static_cast<std::uint8_t>(-static_cast<int>(isKey(p[ri], p[1], p[bi])));
   }
+}
+
+}  // namespace
+
+Status HsiSegmenter::segment(const ImageView& image, const ImageView& mask) const {
+  if (auto s = check(image, mask); !s) return s;
+  classify(image, mask, [this](std::uint8_t r, std::uint8_t g, std::uint8_t b) { return isKey(r, g, b); });
   close(mask);
   return {};
 }
 
 Status HsiSegmenter::segmentReference(const ImageView& image, const ImageView& mask) const {
   if (auto s = check(image, mask); !s) return s;
-  const bool bgr = image.format == PixelFormat::Bgr8;
-  const int ri = bgr ? 2 : 0, bi = bgr ? 0 : 2;
-  for (int y = 0; y < image.height; ++y) {
-    const std::uint8_t* p = image.row(y);
-    std::uint8_t* out = mask.row(y);
-    for (int x = 0; x < image.width; ++x, p += 3)
-      out[x] = isKeyReference(p[ri], p[1], p[bi], params_) ? 255 : 0;
-  }
+  classify(image, mask, [this](std::uint8_t r, std::uint8_t g, std::uint8_t b) { return isKeyReference(r, g, b, params_); });
   close(mask);
   return {};
 }
