@@ -129,7 +129,11 @@ Result<RunStats> FrameLoop::run() {
     t0 = monotonicNowNs();
     const interaction::HandOutput* handOut = nullptr;
     if (hand) {
-      if (auto h = hand->process(frame); h) handOut = &h->get();
+      if (auto h = hand->process(frame); h) {
+        handOut = &h->get();
+      } else if (stats.handErrors++ == 0) {
+        log->warn("hand stage: {} (further failures are counted in stats.json)", h.error().message);
+      }
       if (handOut != nullptr) {
         stats.fingertipsFound += handOut->eyes[0].tip.found + handOut->eyes[1].tip.found;
         events->setHovered(handOut->hit.control);

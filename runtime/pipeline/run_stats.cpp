@@ -42,6 +42,7 @@ std::string RunStats::toJson() const {
   j += "  \"fingertips_found\": " + std::to_string(fingertipsFound) + ",\n";
   j += "  \"interaction_events\": " + std::to_string(interactionEvents) + ",\n";
   j += "  \"presses_without_control\": " + std::to_string(pressesWithoutControl) + ",\n";
+  j += "  \"hand_errors\": " + std::to_string(handErrors) + ",\n";
   j += "  \"frame_ms\": " + percentileJson(frameMs) + ",\n";
   j += "  \"stage_ms\": {";
   bool first = true;

@@ -26,6 +26,7 @@ struct RunStats {
   std::uint64_t fingertipsFound = 0;        // summed over frames and eyes
   std::uint64_t interactionEvents = 0;      // button/knob events sent towards the behaviour model
   std::uint64_t pressesWithoutControl = 0;  // glove presses that pointed at no button
+  std::uint64_t handErrors = 0;             // frames the hand stage could not process (e.g. a YUYV camera)
   std::map<std::string, std::vector<double>> stageMs;  // reserved up front: no growth per frame
   std::vector<double> frameMs;
 
