@@ -134,10 +134,9 @@ Result<RunStats> FrameLoop::run() {
       } else if (stats.handErrors++ == 0) {
         log->warn("hand stage: {} (further failures are counted in stats.json)", h.error().message);
       }
-      if (handOut != nullptr) {
-        stats.fingertipsFound += handOut->eyes[0].tip.found + handOut->eyes[1].tip.found;
-        events->setHovered(handOut->hit.control);
-      }
+      if (handOut != nullptr) stats.fingertipsFound += handOut->eyes[0].tip.found + handOut->eyes[1].tip.found;
+      // A frame the stage could not see enables nothing: no press may go to a stale control.
+      events->setHovered(handOut != nullptr ? handOut->hit.control : nullptr);
       for (const SwitchEvent& e : switchEvents) events->onSwitch(e);
       for (const EncoderEvent& e : encoderEvents) events->onEncoder(e);
       // No behaviour link yet: the loop is the queue's consumer and logs what it would send.
