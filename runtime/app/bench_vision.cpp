@@ -33,11 +33,28 @@ double quantile(std::vector<double> v, double q) {
   return v[static_cast<std::size_t>(q * (v.size() - 1) + 0.5)];
 }
 
+TimestampNs threadCpuNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<TimestampNs>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+// Wall time, and this thread's CPU time beside it: on a shared machine the wall
+// clock also counts the time other processes held the core.
+struct Sample {
+  std::vector<double> wall, cpu;
+};
+
 template <class F>
-double timeMs(F&& f, int repeats = 1) {
-  const TimestampNs t0 = monotonicNowNs();
+double timeMs(F&& f, int repeats = 1, Sample* sample = nullptr) {
+  const TimestampNs c0 = threadCpuNs(), t0 = monotonicNowNs();
   for (int i = 0; i < repeats; ++i) f();
-  return nsToSeconds(monotonicNowNs() - t0) * 1e3 / repeats;
+  const double wall = nsToSeconds(monotonicNowNs() - t0) * 1e3 / repeats;
+  if (sample != nullptr) {
+    sample->wall.push_back(wall);
+    sample->cpu.push_back(nsToSeconds(threadCpuNs() - c0) * 1e3 / repeats);
+  }
+  return wall;
 }
 
 // The usual alternative: OpenCV's HSV and a box in it around the key colour, as wide
@@ -66,7 +83,8 @@ Result<ParamNode> load(const std::string& path) {
 }
 
 struct Figures {
-  std::vector<double> segLut, segNaive, segOpenCv, tipWindow, tipFull, tipErr;
+  Sample segLut, segNaive, segOpenCv;
+  std::vector<double> tipWindow, tipFull, tipErr;
   bool bitEqual = true;
   int presses = 0, correct = 0, spurious = 0, framesRun = 0;
 };
@@ -129,10 +147,10 @@ int benchVision(const BenchVisionArgs& args) {
     refMask.resize(lutMask.size());
     const ImageView lut{img.width, img.height, static_cast<std::size_t>(img.width), PixelFormat::Gray8, lutMask.data()};
     const ImageView ref{img.width, img.height, static_cast<std::size_t>(img.width), PixelFormat::Gray8, refMask.data()};
-    fig.segLut.push_back(timeMs([&] { (void)seg.segment(img, lut); }));
-    fig.segOpenCv.push_back(timeMs([&] { opencv.run(img); }));
+    timeMs([&] { (void)seg.segment(img, lut); }, 1, &fig.segLut);
+    timeMs([&] { opencv.run(img); }, 1, &fig.segOpenCv);
     if (i % kNaiveEvery == 0) {
-      fig.segNaive.push_back(timeMs([&] { (void)seg.segmentReference(img, ref); }));
+      timeMs([&] { (void)seg.segmentReference(img, ref); }, 1, &fig.segNaive);
       fig.bitEqual = fig.bitEqual && lutMask == refMask;
     }
     // Fingertip: the window search from the tracker's state, and the full frame, on the same mask.
@@ -175,22 +193,26 @@ int benchVision(const BenchVisionArgs& args) {
     if (fig.framesRun % 30 == 0) std::fprintf(stderr, "\rimp bench vision: %d/%llu frames", fig.framesRun, static_cast<unsigned long long>(frames));
   }
   std::fprintf(stderr, "\n");
-  const double lutMs = median(fig.segLut), naiveMs = median(fig.segNaive), cvMs = median(fig.segOpenCv);
+  const double lutMs = median(fig.segLut.wall), naiveMs = median(fig.segNaive.wall), cvMs = median(fig.segOpenCv.wall);
+  const double lutCpu = median(fig.segLut.cpu), naiveCpu = median(fig.segNaive.cpu), cvCpu = median(fig.segOpenCv.cpu);
   const double windowUs = median(fig.tipWindow), fullUs = median(fig.tipFull);
   const double p95 = quantile(fig.tipErr, 0.95);
   const int w = rig->camera->mode().width, h = rig->camera->mode().height;
   if (args.json) {
     std::printf(
         "{\n  \"frames\": %d,\n  \"image\": [%d, %d],\n  \"seg_ms\": {\"lut\": %.4f, \"naive\": %.3f, \"opencv\": %.4f},\n"
+        "  \"seg_cpu_ms\": {\"lut\": %.4f, \"naive\": %.3f, \"opencv\": %.4f},\n"
         "  \"seg_speedup_vs_naive\": %.1f,\n  \"seg_bit_equal\": %s,\n  \"tip_us\": {\"window\": %.2f, \"full\": %.2f},\n"
         "  \"tip_speedup\": %.2f,\n  \"tip_err_px_p95\": %.2f,\n  \"presses\": %d,\n  \"correct_events\": %d,\n"
         "  \"spurious_events\": %d\n}\n",
-        fig.framesRun, w, h, lutMs, naiveMs, cvMs, lutMs > 0 ? naiveMs / lutMs : 0, fig.bitEqual ? "true" : "false",
+        fig.framesRun, w, h, lutMs, naiveMs, cvMs, lutCpu, naiveCpu, cvCpu, lutMs > 0 ? naiveMs / lutMs : 0, fig.bitEqual ? "true" : "false",
         windowUs, fullUs, windowUs > 0 ? fullUs / windowUs : 0, p95, fig.presses, fig.correct, fig.spurious);
   } else {
     std::printf("imp bench vision: %d frames %dx%d, left eye, one core (medians)\n", fig.framesRun, w, h);
     std::printf("  segmentation  table %8.3f ms   naive formula %8.3f ms (%.0fx)   OpenCV HSV+inRange %8.3f ms   mask %s\n",
                 lutMs, naiveMs, lutMs > 0 ? naiveMs / lutMs : 0, cvMs, fig.bitEqual ? "bit-equal" : "DIFFERS");
+    std::printf("    (CPU time)  table %8.3f ms   naive formula %8.3f ms         OpenCV HSV+inRange %8.3f ms\n", lutCpu,
+                naiveCpu, cvCpu);
     std::printf("  fingertip     window %7.2f us   full frame %7.2f us (%.1fx)   error p95 %.2f px over %zu frames\n",
                 windowUs, fullUs, windowUs > 0 ? fullUs / windowUs : 0, p95, fig.tipErr.size());
     std::printf("  presses       %d scripted, %d right button events, %d spurious\n", fig.presses, fig.correct,
