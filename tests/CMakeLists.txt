@@ -28,3 +28,7 @@ imp_test(calibration_test SOURCES calibration_test.cpp
 imp_test(pose_filter_test SOURCES pose_filter_test.cpp LIBS imp_tracking imp_config)
 imp_test(daemon_test SOURCES daemon_test.cpp LIBS imp_hal)
 add_dependencies(daemon_test imp)
+imp_test(vision_test SOURCES vision_test.cpp LIBS imp_vision)
+imp_test(interaction_test SOURCES interaction_test.cpp LIBS imp_interaction imp_config Threads::Threads)
+imp_test(hand_sim_test SOURCES hand_sim_test.cpp
+         LIBS imp_interaction imp_color_calibration imp_sim_camera imp_sim_inputs imp_config)

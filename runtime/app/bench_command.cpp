@@ -6,6 +6,7 @@
 
 #include "runtime/app/command.hpp"
 #include "runtime/app/bench_detect.hpp"
+#include "runtime/app/bench_vision.hpp"
 #include "runtime/bench/tracking_bench.hpp"
 #include "runtime/config/config_files.hpp"
 
@@ -71,9 +72,12 @@ Command addBenchCommand(CLI::App& app) {
   d->add_option("--frames", detect->frames, "Stereo frames of the scenario")->capture_default_str();
   d->add_option("--decimate", detect->detector.decimate, "AprilTag quad decimation")->capture_default_str();
   d->add_option("--config", detect->config, "Run config whose sim camera renders the frames")->capture_default_str();
-  return {bench, [t, tracking, d, detect] {
+  auto vision = std::make_shared<BenchVisionArgs>();
+  CLI::App* v = addBenchVision(*bench, *vision);
+  return {bench, [t, tracking, d, detect, v, vision] {
             if (t->parsed()) return benchTracking(*tracking);
             if (d->parsed()) return benchDetect(*detect);
+            if (v->parsed()) return benchVision(*vision);
             return kExitUsage;
           }};
 }

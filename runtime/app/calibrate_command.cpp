@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "runtime/app/calibrate_color.hpp"
 #include "runtime/app/command.hpp"
 #include "runtime/calibration/calibration_io.hpp"
 #include "runtime/calibration/camera_calibration.hpp"
@@ -91,7 +92,10 @@ Command addCalibrateCommand(CLI::App& app) {
   targetOptions(stereo, *stereoArgs);
   stereo->add_option("--left", stereoArgs->left, "Left images")->required();
   stereo->add_option("--right", stereoArgs->right, "Right images, in the same order")->required();
-  return {calibrate, [camera, stereo, monoArgs, stereoArgs] {
+  auto colorArgs = std::make_shared<CalibrateColorArgs>();
+  CLI::App* color = addCalibrateColor(*calibrate, *colorArgs);
+  return {calibrate, [camera, stereo, color, monoArgs, stereoArgs, colorArgs] {
+            if (color->parsed()) return calibrateColor(*colorArgs);
             if (camera->parsed()) return calibrateCamera(*monoArgs);
             if (stereo->parsed()) return calibrateStereo(*stereoArgs);
             return kExitUsage;

@@ -11,12 +11,12 @@
 
 #include "runtime/app/command.hpp"
 #include "runtime/app/control_server.hpp"
+#include "runtime/app/loop_setup.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/app/systemd_protocol.hpp"
 #include "runtime/common/log.hpp"
 #include "runtime/config/yaml_loader.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
-#include "runtime/tracking/tracking_config.hpp"
 
 namespace imp::app {
 namespace {
@@ -109,13 +109,9 @@ Status Daemon::runPipelineOnce(bool first) {
   registerBackends(registry);
   Result<pipeline::Rig> rig = config ? buildRig(*config, registry, args_.out) : std::unexpected(config.error());
   pipeline::LoopOptions options;
-  if (rig && config->find("board")) {
-    auto board = tracking::Board::parse(*config->find("board"));
-    if (board && config->find("prototype")) (void)board->addPrototypeTags(*config->find("prototype"));
-    if (board) options.board = std::move(*board);
-  }
-  if (rig && config->find("tracking")) {
-    if (auto t = tracking::parseTrackingConfig(*config->find("tracking")); t) options.tracking = *t;
+  LoopResources resources;
+  if (rig) {
+    if (auto s = configureLoop(*config, resources, options); !s) rig = std::unexpected(s.error());
   }
   if (!rig) {
     result.state = "error";

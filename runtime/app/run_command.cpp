@@ -4,10 +4,10 @@
 #include <iostream>
 
 #include "runtime/app/command.hpp"
+#include "runtime/app/loop_setup.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/config/config_files.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
-#include "runtime/tracking/tracking_config.hpp"
 
 namespace imp::app {
 namespace {
@@ -51,19 +51,8 @@ int runPipeline(const RunArgs& args) {
   if (!rig) return reportError(rig.error(), exitCodeFor(rig.error()));
 
   pipeline::LoopOptions options;
-  if (const ParamNode* boardNode = config->find("board")) {
-    auto board = tracking::Board::parse(*boardNode);
-    if (!board) return reportError(board.error(), kExitUsage);
-    if (const ParamNode* prototype = config->find("prototype")) {
-      if (auto s = board->addPrototypeTags(*prototype); !s) return reportError(s.error(), kExitUsage);
-    }
-    options.board = std::move(*board);
-  }
-  if (const ParamNode* trackingNode = config->find("tracking")) {
-    auto tracking = tracking::parseTrackingConfig(*trackingNode);
-    if (!tracking) return reportError(tracking.error(), kExitUsage);
-    options.tracking = *tracking;
-  }
+  LoopResources resources;
+  if (auto s = configureLoop(*config, resources, options); !s) return reportError(s.error(), kExitUsage);
   options.frames = frames;
   options.recordDir = args.record;
   options.progress = printProgress;

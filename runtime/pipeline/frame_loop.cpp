@@ -6,6 +6,7 @@
 #include "hal/ground_truth.hpp"
 #include "runtime/common/image_mat.hpp"
 #include "runtime/common/log.hpp"
+#include "runtime/interaction/interaction.hpp"
 #include "runtime/pipeline/overlay.hpp"
 #include "runtime/pipeline/recorder.hpp"
 #include "runtime/tracking/pose_filter.hpp"
@@ -65,6 +66,13 @@ Result<RunStats> FrameLoop::run() {
     return std::unexpected(s.error());
   }
 
+  std::optional<interaction::HandStage> hand;
+  std::optional<interaction::Interaction> events;
+  if (options_.prototype && options_.hand && options_.poses) {
+    hand.emplace(*options_.hand, *options_.prototype, rig_.camera->calibration(), *options_.poses);
+    events.emplace(*options_.prototype, rig_.knob ? rig_.knob->info().countsPerRevolution : 0);
+  }
+
   RunStats stats;
   const std::size_t expected = options_.frames > 0 ? options_.frames : 1024;
   // One sample vector per stage, reserved up front so the loop never reallocates.
@@ -80,6 +88,7 @@ Result<RunStats> FrameLoop::run() {
   auto& overlayMs = stage("overlay");
   auto& recordMs = stage("record");
   auto& presentMs = stage("present");
+  std::vector<double>* handMs = hand ? &stage("hand") : nullptr;
   stats.frameMs.reserve(expected);
   stats.poseErrorMm.reserve(expected);
   stats.poseErrorDeg.reserve(expected);
@@ -154,6 +163,30 @@ Result<RunStats> FrameLoop::run() {
     trackMs.push_back(msSince(t0));
 
     t0 = monotonicNowNs();
+    const interaction::HandOutput* handOut = nullptr;
+    if (hand) {
+      if (auto h = hand->process(frame); h) {
+        handOut = &h->get();
+      } else if (stats.handErrors++ == 0) {
+        log->warn("hand stage: {} (further failures are counted in stats.json)", h.error().message);
+      }
+      if (handOut != nullptr) stats.fingertipsFound += handOut->eyes[0].tip.found + handOut->eyes[1].tip.found;
+      // A frame the stage could not see enables nothing: no press may go to a stale control.
+      events->setHovered(handOut != nullptr ? handOut->hit.control : nullptr);
+      for (const SwitchEvent& e : switchEvents) events->onSwitch(e);
+      for (const EncoderEvent& e : encoderEvents) events->onEncoder(e);
+      // No behaviour link yet: the loop is the queue's consumer and logs what it would send.
+      interaction::InteractionEvent ev;
+      while (events->events().tryPop(ev)) {
+        ++stats.interactionEvents;
+        log->info("{}({}{}) #{}", interaction::toString(ev.type), ev.id(),
+                  ev.type == interaction::InteractionEvent::Type::KnobRotated ? ", " + std::to_string(ev.angleRad) : "",
+                  ev.sequence);
+      }
+      handMs->push_back(msSince(t0));
+    }
+
+    t0 = monotonicNowNs();
     for (int e = 0; e < 2; ++e) {
       toMat(*images[e]).copyTo(eyes[e].composed);
       OverlayInfo info;
@@ -172,6 +205,11 @@ Result<RunStats> FrameLoop::run() {
         info.poseHeld = pose->lost;
         info.T_cam_board = e == 0 ? shownPose : rig_.camera->calibration().T_camR_camL() * shownPose;
         info.intrinsics = e == 0 ? &rig_.camera->calibration().left : &rig_.camera->calibration().right;
+      }
+      if (handOut != nullptr) {
+        info.tipFound = handOut->eyes[e].tip.found;
+        info.tipPx = handOut->eyes[e].tip.px;
+        if (e == 0 && handOut->hit.control != nullptr) info.pointedControl = handOut->hit.control->id;
       }
       drawOverlay(eyes[e].composed, info);
     }
@@ -201,6 +239,7 @@ Result<RunStats> FrameLoop::run() {
   }
   stats.durationS = nsToSeconds(monotonicNowNs() - runStart);
   stats.recordedFrames = recorder ? recorder->count() : 0;
+  if (events) stats.pressesWithoutControl = events->stats().pressesWithoutControl;
   stopAll(rig_);
   if (!failure) return std::unexpected(failure.error());
   return stats;

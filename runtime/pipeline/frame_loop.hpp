@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "runtime/interaction/hand_stage.hpp"
 #include "runtime/pipeline/rig.hpp"
 #include "runtime/pipeline/run_stats.hpp"
 #include "runtime/tracking/apriltag_detector.hpp"
@@ -28,6 +29,11 @@ struct LoopOptions {
   std::function<bool()> keepGoing;
   // After every frame, with the stats so far and the tracking result (or null).
   std::function<void(const RunStats&, const tracking::TrackingResult*)> onFrame;
+  // Hand interaction (issue 4), on when all three are set: segmentation and
+  // fingertip per eye, ray casting, glove switch and knob events. Owned by the caller.
+  const interaction::PrototypeModel* prototype = nullptr;
+  const interaction::HandSettings* hand = nullptr;
+  interaction::PoseSource* poses = nullptr;
 };
 
 class FrameLoop {

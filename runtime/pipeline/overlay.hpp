@@ -26,6 +26,9 @@ struct OverlayInfo {
   bool poseHeld = false;  // lost: the pose shown is the last one
   Eigen::Isometry3d T_cam_board = Eigen::Isometry3d::Identity();
   const CameraIntrinsics* intrinsics = nullptr;
+  bool tipFound = false;             // the pipeline's own fingertip
+  Eigen::Vector2d tipPx = Eigen::Vector2d::Zero();
+  std::string pointedControl;        // what its ray hits (left eye)
 };
 
 void drawOverlay(cv::Mat& bgr, const OverlayInfo& info);

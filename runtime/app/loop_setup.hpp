@@ -1,0 +1,22 @@
+#pragma once
+// What a run config says about the stages of the frame loop - the board to track
+// and its `tracking:` settings, and, with a `vision:` section, hand interaction on
+// the prototype - turned into LoopOptions. Shared by `imp run` and `imp daemon`.
+#include <optional>
+
+#include "hal/param_tree.hpp"
+#include "runtime/interaction/hand_stage.hpp"
+#include "runtime/pipeline/frame_loop.hpp"
+
+namespace imp::app {
+
+// Objects the loop options point to; they must outlive the loop.
+struct LoopResources {
+  std::optional<interaction::PrototypeModel> prototype;
+  std::optional<interaction::HandSettings> hand;
+  interaction::TruthPoseSource poses;  // until the tracker feeds T_cam_prototype to the hand stage
+};
+
+Status configureLoop(const ParamNode& config, LoopResources& resources, pipeline::LoopOptions& options);
+
+}  // namespace imp::app
