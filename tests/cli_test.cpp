@@ -176,3 +176,25 @@ TEST(Cli, TrackPrintsThePoseOfARecordedStereoPair) {
 }
 
 }  // namespace
+
+namespace {
+
+// The whole default job: the tracked pose (not ground truth) carries the glove's
+// presses to the right buttons, in order, each once.
+TEST(Cli, DefaultRunPressesTheScriptedButtonsThroughTheTrackedPose) {
+  const auto out = std::filesystem::temp_directory_path() / ("imp_cli_full_" + std::to_string(::getpid()));
+  auto r = runImp("run --out " + out.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  std::string presses;
+  for (std::size_t at = 0; (at = r.output.find("button_pressed(", at)) != std::string::npos; ++at)
+    presses += r.output.substr(at + 15, r.output.find(')', at) - at - 15) + " ";
+  EXPECT_EQ(presses, "power timer_plus timer_plus temp_70 ");
+  std::ifstream stats(out / "stats.json");
+  std::stringstream text;
+  text << stats.rdbuf();
+  EXPECT_NE(text.str().find("\"presses_without_control\": 0"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("\"lost\": 0"), std::string::npos) << text.str();
+  std::filesystem::remove_all(out);
+}
+
+}  // namespace

@@ -30,7 +30,8 @@ Status configureLoop(const ParamNode& config, LoopResources& res, pipeline::Loop
     res.prototype = std::move(*model);
     options.prototype = &*res.prototype;
     options.hand = &*res.hand;
-    options.poses = &res.poses;
+    // The tracked pose when there is a board; the sim's ground truth otherwise.
+    options.poses = options.board ? nullptr : &res.truthPoses;
   }
   return {};
 }

@@ -14,7 +14,7 @@ namespace imp::app {
 struct LoopResources {
   std::optional<interaction::PrototypeModel> prototype;
   std::optional<interaction::HandSettings> hand;
-  interaction::TruthPoseSource poses;  // until the tracker feeds T_cam_prototype to the hand stage
+  interaction::TruthPoseSource truthPoses;  // only without a board to track
 };
 
 Status configureLoop(const ParamNode& config, LoopResources& resources, pipeline::LoopOptions& options);

@@ -9,6 +9,7 @@
 #include "runtime/interaction/interaction.hpp"
 #include "runtime/pipeline/overlay.hpp"
 #include "runtime/pipeline/recorder.hpp"
+#include "runtime/pipeline/tracked_pose_source.hpp"
 #include "runtime/tracking/pose_filter.hpp"
 #include "runtime/tracking/roi_tag_detector.hpp"
 #include "runtime/tracking/stereo_tracker.hpp"
@@ -68,8 +69,12 @@ Result<RunStats> FrameLoop::run() {
 
   std::optional<interaction::HandStage> hand;
   std::optional<interaction::Interaction> events;
-  if (options_.prototype && options_.hand && options_.poses) {
-    hand.emplace(*options_.hand, *options_.prototype, rig_.camera->calibration(), *options_.poses);
+  std::optional<TrackedPoseSource> trackedPoses;
+  if (options_.prototype && tracker)
+    trackedPoses.emplace(options_.prototype->T_board_prototype, rig_.camera->calibration().T_camR_camL());
+  interaction::PoseSource* poses = options_.poses ? options_.poses : (trackedPoses ? &*trackedPoses : nullptr);
+  if (options_.prototype && options_.hand && poses) {
+    hand.emplace(*options_.hand, *options_.prototype, rig_.camera->calibration(), *poses);
     events.emplace(*options_.prototype, rig_.knob ? rig_.knob->info().countsPerRevolution : 0);
   }
 
@@ -160,6 +165,7 @@ Result<RunStats> FrameLoop::run() {
             Eigen::AngleAxisd(pose->T_camL_board.linear().transpose() * truth.linear()).angle() * 180.0 / M_PI);
       }
     }
+    if (trackedPoses) trackedPoses->update(pose);
     trackMs.push_back(msSince(t0));
 
     t0 = monotonicNowNs();

@@ -29,11 +29,12 @@ struct LoopOptions {
   std::function<bool()> keepGoing;
   // After every frame, with the stats so far and the tracking result (or null).
   std::function<void(const RunStats&, const tracking::TrackingResult*)> onFrame;
-  // Hand interaction (issue 4), on when all three are set: segmentation and
+  // Hand interaction (issue 4), on when prototype and hand are set and a pose source
+  // exists (given, or the tracker's): segmentation and
   // fingertip per eye, ray casting, glove switch and knob events. Owned by the caller.
   const interaction::PrototypeModel* prototype = nullptr;
   const interaction::HandSettings* hand = nullptr;
-  interaction::PoseSource* poses = nullptr;
+  interaction::PoseSource* poses = nullptr;  // null: the marker tracker's pose (needs `board`)
 };
 
 class FrameLoop {
