@@ -42,3 +42,6 @@ if(IMP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+install(FILES systemd/imp.service systemd/imp.socket DESTINATION lib/systemd/system)
+install(FILES systemd/70-imp.rules DESTINATION lib/udev/rules.d)

@@ -32,3 +32,5 @@ imp_test(vision_test SOURCES vision_test.cpp LIBS imp_vision)
 imp_test(interaction_test SOURCES interaction_test.cpp LIBS imp_interaction imp_config Threads::Threads)
 imp_test(hand_sim_test SOURCES hand_sim_test.cpp
          LIBS imp_interaction imp_color_calibration imp_sim_camera imp_sim_inputs imp_config)
+add_test(NAME systemd_units COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_units_check.sh ${PROJECT_SOURCE_DIR}
+         $<TARGET_FILE:imp>)
