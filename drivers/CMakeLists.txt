@@ -24,12 +24,15 @@ endfunction()
 set(IMP_HAVE_IMGCODECS ${OpenCV_FOUND})
 imp_driver(file IMP_HAVE_IMGCODECS)
 
-# The hardware drivers (v4l2, hidapi, gpiod, libusb, egl) each get a folder and an
+# gpiod: glove switch and knob encoder on GPIO lines (libgpiod 1.6).
+pkg_check_modules(IMP_LIBGPIOD QUIET libgpiod)
+imp_driver(gpiod IMP_LIBGPIOD_FOUND)
+
+# The other hardware drivers (v4l2, hidapi, libusb, egl) each get a folder and an
 # imp_driver() line here as they are written; their libraries are looked up now so
 # that a configure run tells what this machine can build.
 include(CheckIncludeFile)
 check_include_file(linux/videodev2.h IMP_HAVE_V4L2_HEADERS)
-pkg_check_modules(IMP_LIBGPIOD QUIET libgpiod)
 pkg_check_modules(IMP_HIDAPI QUIET hidapi-hidraw)
 pkg_check_modules(IMP_LIBUSB QUIET libusb-1.0)
 pkg_check_modules(IMP_EGL QUIET egl glesv2)

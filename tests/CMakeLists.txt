@@ -34,3 +34,6 @@ imp_test(hand_sim_test SOURCES hand_sim_test.cpp
          LIBS imp_interaction imp_color_calibration imp_sim_camera imp_sim_inputs imp_config)
 add_test(NAME systemd_units COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_units_check.sh ${PROJECT_SOURCE_DIR}
          $<TARGET_FILE:imp>)
+if(TARGET imp_driver_gpiod)
+  imp_test(gpiod_driver_test SOURCES gpiod_driver_test.cpp LIBS imp_driver_gpiod imp_config)
+endif()

@@ -7,6 +7,9 @@
 #ifdef IMP_HAVE_DRIVER_FILE
 #include "drivers/file/file_display.hpp"
 #endif
+#ifdef IMP_HAVE_DRIVER_GPIOD
+#include "drivers/gpiod/gpio_devices.hpp"
+#endif
 
 namespace imp::app {
 namespace {
@@ -46,6 +49,9 @@ void registerBackends(DeviceRegistry& registry) {
   sim::registerSimInputs(registry);
 #ifdef IMP_HAVE_DRIVER_FILE
   drivers::registerFileDisplay(registry);
+#endif
+#ifdef IMP_HAVE_DRIVER_GPIOD
+  drivers::registerGpiodDevices(registry);
 #endif
 }
 

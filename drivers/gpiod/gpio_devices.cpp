@@ -1,0 +1,163 @@
+#include "drivers/gpiod/gpio_devices.hpp"
+
+#include <cmath>
+
+#include "drivers/gpiod/quadrature_decoder.hpp"
+#include "hal/switch_debouncer.hpp"
+
+namespace imp::drivers {
+namespace {
+
+class GpioSwitch final : public Switch {
+ public:
+  GpioSwitch(std::string name, std::unique_ptr<GpioLines> lines, TimestampNs debounceNs)
+      : life_(std::move(name)), lines_(std::move(lines)), debounceNs_(debounceNs), debouncer_(debounceNs) {}
+  DeviceState state() const override { return life_.state(); }
+  Status start() override { return life_.toRunning(); }
+  Status stop() override { return life_.toStopped(); }
+  std::string describe() const override {
+    return "GPIO switch on " + lines_->describe() + ", debounce " + std::to_string(debounceNs_ / 1'000'000) + " ms";
+  }
+  SwitchInfo info() const override { return {debounceNs_}; }
+  bool pressed() const override { return debouncer_.pressed(); }
+
+  Result<std::size_t> poll(std::vector<SwitchEvent>& out) override {
+    if (auto s = life_.require(DeviceState::Running, "poll"); !s) return std::unexpected(s.error());
+    edges_.clear();
+    auto n = lines_->readEdges(edges_);
+    if (!n) return std::unexpected(n.error());
+    std::size_t added = 0;
+    for (const GpioEdge& e : edges_)
+      if (auto ev = debouncer_.onRawEdge(e.timestamp, e.high)) out.push_back(*ev), ++added;
+    if (auto ev = debouncer_.settle(monotonicNowNs())) out.push_back(*ev), ++added;
+    return added;
+  }
+
+ private:
+  Lifecycle life_;
+  std::unique_ptr<GpioLines> lines_;
+  TimestampNs debounceNs_;
+  SwitchDebouncer debouncer_;
+  std::vector<GpioEdge> edges_;
+};
+
+class GpioEncoder final : public Encoder {
+ public:
+  GpioEncoder(std::string name, std::unique_ptr<GpioLines> lines, int countsPerRevolution, int transitionsPerCount,
+              int initialState)
+      : life_(std::move(name)), lines_(std::move(lines)), cpr_(countsPerRevolution),
+        decoder_(transitionsPerCount, initialState), state_(initialState) {}
+  DeviceState state() const override { return life_.state(); }
+  Status start() override { return life_.toRunning(); }
+  Status stop() override { return life_.toStopped(); }
+  std::string describe() const override {
+    return "GPIO quadrature encoder on " + lines_->describe() + ", " + std::to_string(cpr_) + " counts/rev, " +
+           std::to_string(decoder_.invalidTransitions()) + " invalid transitions";
+  }
+  EncoderInfo info() const override { return {cpr_}; }
+  std::int64_t count() const override { return count_; }
+
+  Result<std::size_t> poll(std::vector<EncoderEvent>& out) override {
+    if (auto s = life_.require(DeviceState::Running, "poll"); !s) return std::unexpected(s.error());
+    edges_.clear();
+    auto n = lines_->readEdges(edges_);
+    if (!n) return std::unexpected(n.error());
+    std::size_t added = 0;
+    for (const GpioEdge& e : edges_) {
+      const int bit = e.line == 0 ? 2 : 1;  // A is the high bit
+      state_ = e.high ? (state_ | bit) : (state_ & ~bit);
+      const int delta = decoder_.update(state_);
+      if (delta == 0) continue;
+      count_ += delta;
+      out.push_back({e.timestamp, delta, count_, 2 * M_PI * static_cast<double>(count_) / cpr_, ++sequence_});
+      ++added;
+    }
+    return added;
+  }
+
+ private:
+  Lifecycle life_;
+  std::unique_ptr<GpioLines> lines_;
+  int cpr_;
+  QuadratureDecoder decoder_;
+  int state_;
+  std::int64_t count_ = 0;
+  std::uint64_t sequence_ = 0;
+  std::vector<GpioEdge> edges_;
+};
+
+Result<GpioRequest> baseRequest(const ParamNode& p) {
+  GpioRequest r;
+  auto chip = p.get<std::string>("chip");
+  if (!chip) return std::unexpected(chip.error());
+  auto activeLow = p.getOr<bool>("active_low", false);
+  if (!activeLow) return std::unexpected(activeLow.error());
+  auto bias = p.getOr<std::string>("bias", "none");
+  if (!bias) return std::unexpected(bias.error());
+  if (*bias != "none" && *bias != "pull-up") return p.at("bias").value()->error("expected 'none' or 'pull-up'");
+  r.chip = *chip;
+  r.activeLow = *activeLow;
+  r.pullUp = *bias == "pull-up";
+  return r;
+}
+
+Result<unsigned> lineOffset(const ParamNode& n) {
+  auto v = n.as<int>();
+  if (!v) return std::unexpected(v.error());
+  if (*v < 0) return n.error("a line offset must be >= 0");
+  return static_cast<unsigned>(*v);
+}
+
+}  // namespace
+
+void registerGpiodDevices(DeviceRegistry& registry, GpioOpener opener) {
+  registry.add<Switch>("gpiod", [opener](const DeviceRequest& req) -> Result<std::unique_ptr<Switch>> {
+    const ParamNode& p = req.params;
+    if (auto s = p.checkKeys({"backend", "required", "chip", "line", "active_low", "bias", "debounce_ms"}); !s)
+      return std::unexpected(s.error());
+    auto r = baseRequest(p);
+    if (!r) return std::unexpected(r.error());
+    auto lineNode = p.at("line");
+    if (!lineNode) return std::unexpected(lineNode.error());
+    auto line = lineOffset(**lineNode);
+    if (!line) return std::unexpected(line.error());
+    auto debounce = p.getOr<double>("debounce_ms", 5.0);
+    if (!debounce) return std::unexpected(debounce.error());
+    if (*debounce < 0 || *debounce > 1000) return p.at("debounce_ms").value()->error("must be 0..1000");
+    r->offsets = {*line};
+    auto lines = opener(*r);
+    if (!lines) return withContext(lines.error(), p.where() + ": ");
+    return std::make_unique<GpioSwitch>(req.name, std::move(*lines), static_cast<TimestampNs>(*debounce * 1e6));
+  });
+  registry.add<Encoder>("gpiod", [opener](const DeviceRequest& req) -> Result<std::unique_ptr<Encoder>> {
+    const ParamNode& p = req.params;
+    if (auto s = p.checkKeys({"backend", "required", "chip", "lines", "active_low", "bias", "counts_per_revolution",
+                              "transitions_per_count"});
+        !s)
+      return std::unexpected(s.error());
+    auto r = baseRequest(p);
+    if (!r) return std::unexpected(r.error());
+    auto lines = p.at("lines");
+    if (!lines) return std::unexpected(lines.error());
+    if (!(*lines)->isList() || (*lines)->size() != 2) return (*lines)->error("expected two line offsets [A, B]");
+    for (const ParamNode& n : (*lines)->items()) {
+      auto o = lineOffset(n);
+      if (!o) return std::unexpected(o.error());
+      r->offsets.push_back(*o);
+    }
+    auto cpr = p.getOr<int>("counts_per_revolution", 24);
+    auto tpc = p.getOr<int>("transitions_per_count", 4);
+    if (!cpr) return std::unexpected(cpr.error());
+    if (!tpc) return std::unexpected(tpc.error());
+    if (*cpr <= 0) return p.at("counts_per_revolution").value()->error("must be > 0");
+    if (*tpc < 1 || *tpc > 4) return p.at("transitions_per_count").value()->error("must be 1..4");
+    auto opened = opener(*r);
+    if (!opened) return withContext(opened.error(), p.where() + ": ");
+    auto levels = (*opened)->levels();
+    if (!levels) return withContext(levels.error(), p.where() + ": ");
+    const int initial = ((*levels)[0] ? 2 : 0) | ((*levels)[1] ? 1 : 0);
+    return std::make_unique<GpioEncoder>(req.name, std::move(*opened), *cpr, *tpc, initial);
+  });
+}
+
+}  // namespace imp::drivers
