@@ -28,12 +28,15 @@ imp_driver(file IMP_HAVE_IMGCODECS)
 pkg_check_modules(IMP_LIBGPIOD QUIET libgpiod)
 imp_driver(gpiod IMP_LIBGPIOD_FOUND)
 
-# The other hardware drivers (v4l2, hidapi, libusb, egl) each get a folder and an
+# hidapi: glove switch and knob as HID devices (hidraw backend of hidapi).
+pkg_check_modules(IMP_HIDAPI QUIET hidapi-hidraw)
+imp_driver(hidapi IMP_HIDAPI_FOUND)
+
+# The other hardware drivers (v4l2, libusb, egl) each get a folder and an
 # imp_driver() line here as they are written; their libraries are looked up now so
 # that a configure run tells what this machine can build.
 include(CheckIncludeFile)
 check_include_file(linux/videodev2.h IMP_HAVE_V4L2_HEADERS)
-pkg_check_modules(IMP_HIDAPI QUIET hidapi-hidraw)
 pkg_check_modules(IMP_LIBUSB QUIET libusb-1.0)
 pkg_check_modules(IMP_EGL QUIET egl glesv2)
 find_package(glm QUIET)

@@ -37,3 +37,6 @@ add_test(NAME systemd_units COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_units_ch
 if(TARGET imp_driver_gpiod)
   imp_test(gpiod_driver_test SOURCES gpiod_driver_test.cpp LIBS imp_driver_gpiod imp_config)
 endif()
+if(TARGET imp_driver_hidapi)
+  imp_test(hidapi_driver_test SOURCES hidapi_driver_test.cpp LIBS imp_driver_hidapi imp_config)
+endif()

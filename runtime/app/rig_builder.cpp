@@ -10,6 +10,9 @@
 #ifdef IMP_HAVE_DRIVER_GPIOD
 #include "drivers/gpiod/gpio_devices.hpp"
 #endif
+#ifdef IMP_HAVE_DRIVER_HIDAPI
+#include "drivers/hidapi/hid_devices.hpp"
+#endif
 
 namespace imp::app {
 namespace {
@@ -52,6 +55,9 @@ void registerBackends(DeviceRegistry& registry) {
 #endif
 #ifdef IMP_HAVE_DRIVER_GPIOD
   drivers::registerGpiodDevices(registry);
+#endif
+#ifdef IMP_HAVE_DRIVER_HIDAPI
+  drivers::registerHidapiDevices(registry);
 #endif
 }
 

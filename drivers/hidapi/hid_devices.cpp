@@ -1,0 +1,198 @@
+#include "drivers/hidapi/hid_devices.hpp"
+
+#include <charconv>
+#include <cmath>
+
+#include "drivers/hidapi/hid_report.hpp"
+#include "hal/switch_debouncer.hpp"
+
+namespace imp::drivers {
+namespace {
+
+// Reads the device's reports once and hands each reader its own copy.
+class HidReportPump {
+ public:
+  explicit HidReportPump(std::unique_ptr<HidSource> source) : source_(std::move(source)) {}
+  int subscribe() {
+    queues_.emplace_back();
+    return static_cast<int>(queues_.size()) - 1;
+  }
+  Status take(int reader, std::vector<HidInputReport>& out) {
+    incoming_.clear();
+    auto n = source_->read(incoming_);
+    if (!n) return std::unexpected(n.error());
+    for (auto& q : queues_) q.insert(q.end(), incoming_.begin(), incoming_.end());
+    out.swap(queues_[static_cast<std::size_t>(reader)]);
+    queues_[static_cast<std::size_t>(reader)].clear();
+    return {};
+  }
+  std::string describe() const { return source_->describe(); }
+
+ private:
+  std::unique_ptr<HidSource> source_;
+  std::vector<std::vector<HidInputReport>> queues_;
+  std::vector<HidInputReport> incoming_;
+};
+
+class HidSwitch final : public Switch {
+ public:
+  HidSwitch(std::string name, std::shared_ptr<HidReportPump> pump, HidReportLayout layout, TimestampNs debounceNs)
+      : life_(std::move(name)), pump_(std::move(pump)), reader_(pump_->subscribe()), layout_(layout),
+        debounceNs_(debounceNs), debouncer_(debounceNs) {}
+  DeviceState state() const override { return life_.state(); }
+  Status start() override { return life_.toRunning(); }
+  Status stop() override { return life_.toStopped(); }
+  std::string describe() const override { return "HID switch (byte " + std::to_string(layout_.switchByte) + " bit " + std::to_string(layout_.switchBit) + ") on " + pump_->describe(); }
+  SwitchInfo info() const override { return {debounceNs_}; }
+  bool pressed() const override { return debouncer_.pressed(); }
+  Result<std::size_t> poll(std::vector<SwitchEvent>& out) override {
+    if (auto s = life_.require(DeviceState::Running, "poll"); !s) return std::unexpected(s.error());
+    if (auto s = pump_->take(reader_, reports_); !s) return std::unexpected(s.error());
+    std::size_t added = 0;
+    for (const HidInputReport& r : reports_) {
+      const auto reading = parseHidReport(r.bytes, layout_);
+      if (!reading || !reading->pressed) continue;
+      if (auto ev = debouncer_.onRawEdge(r.timestamp, *reading->pressed)) out.push_back(*ev), ++added;
+    }
+    if (auto ev = debouncer_.settle(monotonicNowNs())) out.push_back(*ev), ++added;
+    return added;
+  }
+
+ private:
+  Lifecycle life_;
+  std::shared_ptr<HidReportPump> pump_;
+  int reader_;
+  HidReportLayout layout_;
+  TimestampNs debounceNs_;
+  SwitchDebouncer debouncer_;
+  std::vector<HidInputReport> reports_;
+};
+
+class HidKnob final : public Encoder {
+ public:
+  HidKnob(std::string name, std::shared_ptr<HidReportPump> pump, HidReportLayout layout, int cpr)
+      : life_(std::move(name)), pump_(std::move(pump)), reader_(pump_->subscribe()), layout_(layout), cpr_(cpr) {}
+  DeviceState state() const override { return life_.state(); }
+  Status start() override { return life_.toRunning(); }
+  Status stop() override { return life_.toStopped(); }
+  std::string describe() const override { return "HID knob (dial byte " + std::to_string(layout_.dialByte) + ", " + std::to_string(cpr_) + " counts/rev) on " + pump_->describe(); }
+  EncoderInfo info() const override { return {cpr_}; }
+  std::int64_t count() const override { return count_; }
+  Result<std::size_t> poll(std::vector<EncoderEvent>& out) override {
+    if (auto s = life_.require(DeviceState::Running, "poll"); !s) return std::unexpected(s.error());
+    if (auto s = pump_->take(reader_, reports_); !s) return std::unexpected(s.error());
+    std::size_t added = 0;
+    for (const HidInputReport& r : reports_) {
+      const auto reading = parseHidReport(r.bytes, layout_);
+      if (!reading || reading->dialDelta == 0) continue;
+      count_ += reading->dialDelta;
+      out.push_back({r.timestamp, reading->dialDelta, count_, 2 * M_PI * static_cast<double>(count_) / cpr_, ++sequence_});
+      ++added;
+    }
+    return added;
+  }
+
+ private:
+  Lifecycle life_;
+  std::shared_ptr<HidReportPump> pump_;
+  int reader_;
+  HidReportLayout layout_;
+  int cpr_;
+  std::int64_t count_ = 0;
+  std::uint64_t sequence_ = 0;
+  std::vector<HidInputReport> reports_;
+};
+
+// A USB id, always hexadecimal as lsusb prints it: 077d, 0x077d or "077d".
+Result<std::uint16_t> usbId(const ParamNode& p, std::string_view key) {
+  auto node = p.at(key);
+  if (!node) return std::unexpected(node.error());
+  std::string text = (*node)->scalarText();
+  if (text.rfind("0x", 0) == 0 || text.rfind("0X", 0) == 0) text = text.substr(2);
+  unsigned v = 0;
+  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v, 16);
+  if (ec != std::errc() || end != text.data() + text.size() || v > 0xffff)
+    return (*node)->error("expected a USB id, e.g. 0x077d");
+  return static_cast<std::uint16_t>(v);
+}
+
+Result<HidSpec> spec(const ParamNode& p) {
+  HidSpec s;
+  auto vid = usbId(p, "vid");
+  if (!vid) return std::unexpected(vid.error());
+  auto pid = usbId(p, "pid");
+  if (!pid) return std::unexpected(pid.error());
+  auto serial = p.getOr<std::string>("serial", "");
+  auto page = p.getOr<int>("usage_page", -1);
+  auto usage = p.getOr<int>("usage", -1);
+  for (const Error* e : {serial ? nullptr : &serial.error(), page ? nullptr : &page.error(), usage ? nullptr : &usage.error()})
+    if (e) return std::unexpected(*e);
+  s.vendorId = *vid, s.productId = *pid, s.serial = *serial, s.usagePage = *page, s.usage = *usage;
+  return s;
+}
+
+Result<HidReportLayout> layout(const ParamNode& p, bool wantSwitch) {
+  HidReportLayout l;
+  auto node = p.at("report");
+  if (!node) return std::unexpected(node.error());
+  const ParamNode& r = **node;
+  if (auto s = r.checkKeys({"id", "switch_byte", "switch_bit", "dial_byte"}); !s) return std::unexpected(s.error());
+  auto id = r.getOr<int>("id", -1);
+  auto sb = r.getOr<int>("switch_byte", -1);
+  auto bit = r.getOr<int>("switch_bit", 0);
+  auto db = r.getOr<int>("dial_byte", -1);
+  for (const Error* e : {id ? nullptr : &id.error(), sb ? nullptr : &sb.error(), bit ? nullptr : &bit.error(), db ? nullptr : &db.error()})
+    if (e) return std::unexpected(*e);
+  if (*bit < 0 || *bit > 7) return r.at("switch_bit").value()->error("must be 0..7");
+  if (wantSwitch && *sb < 0) return r.error("a HID switch needs report.switch_byte");
+  if (!wantSwitch && *db < 0) return r.error("a HID knob needs report.dial_byte");
+  if (*sb > 63 || *db > 63) return r.error("report bytes must be < 64");
+  l.reportId = *id, l.switchByte = *sb, l.switchBit = *bit, l.dialByte = *db;
+  l.minLength = std::max(wantSwitch ? *sb : *db, 0) + 1;
+  return l;
+}
+
+Result<std::shared_ptr<HidReportPump>> sharedPump(const DeviceRequest& req, const HidSpec& s, const HidOpener& opener) {
+  const std::string key = "hidapi." + std::to_string(s.vendorId) + ":" + std::to_string(s.productId) + ":" + s.serial;
+  return req.context.shared<HidReportPump>(key, [&]() -> Result<std::shared_ptr<HidReportPump>> {
+    auto source = opener(s);
+    if (!source) return withContext(source.error(), req.params.where() + ": ");
+    return std::make_shared<HidReportPump>(std::move(*source));
+  });
+}
+
+}  // namespace
+
+void registerHidapiDevices(DeviceRegistry& registry, HidOpener opener) {
+  registry.add<Switch>("hidapi", [opener](const DeviceRequest& req) -> Result<std::unique_ptr<Switch>> {
+    const ParamNode& p = req.params;
+    if (auto s = p.checkKeys({"backend", "required", "vid", "pid", "serial", "usage_page", "usage", "report", "debounce_ms"}); !s)
+      return std::unexpected(s.error());
+    auto sp = spec(p);
+    if (!sp) return std::unexpected(sp.error());
+    auto l = layout(p, true);
+    if (!l) return std::unexpected(l.error());
+    auto debounce = p.getOr<double>("debounce_ms", 5.0);
+    if (!debounce) return std::unexpected(debounce.error());
+    auto pump = sharedPump(req, *sp, opener);
+    if (!pump) return std::unexpected(pump.error());
+    return std::make_unique<HidSwitch>(req.name, *pump, *l, static_cast<TimestampNs>(*debounce * 1e6));
+  });
+  registry.add<Encoder>("hidapi", [opener](const DeviceRequest& req) -> Result<std::unique_ptr<Encoder>> {
+    const ParamNode& p = req.params;
+    if (auto s = p.checkKeys({"backend", "required", "vid", "pid", "serial", "usage_page", "usage", "report", "counts_per_revolution"}); !s)
+      return std::unexpected(s.error());
+    auto sp = spec(p);
+    if (!sp) return std::unexpected(sp.error());
+    auto l = layout(p, false);
+    if (!l) return std::unexpected(l.error());
+    auto cpr = p.getOr<int>("counts_per_revolution", 96);
+    if (!cpr) return std::unexpected(cpr.error());
+    if (*cpr <= 0) return p.at("counts_per_revolution").value()->error("must be > 0");
+    auto pump = sharedPump(req, *sp, opener);
+    if (!pump) return std::unexpected(pump.error());
+    return std::make_unique<HidKnob>(req.name, *pump, *l, *cpr);
+  });
+}
+
+}  // namespace imp::drivers
