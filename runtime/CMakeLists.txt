@@ -29,3 +29,5 @@ add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/overlay.cpp pip
             pipeline/run_stats.cpp)
 target_link_libraries(imp_pipeline PUBLIC imp_hal imp_tracking imp_log
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+
+add_subdirectory(behavior)

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "runtime/app/fmu_command.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/common/log.hpp"
 #include "runtime/config/config_files.hpp"
@@ -118,6 +119,8 @@ int main(int argc, char** argv) {
   CLI::App* devices = app.add_subcommand("devices", "Open each configured device and report it");
   devices->add_option("--config", devicesConfig, "Run config YAML")->capture_default_str();
 
+  const auto fmuCommand = imp::app::addFmuCommand(app);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -132,5 +135,6 @@ int main(int argc, char** argv) {
   }
   if (run->parsed()) return runCommand(runArgs);
   if (devices->parsed()) return devicesCommand(devicesConfig);
+  if (app.got_subcommand("fmu")) return fmuCommand();
   return kExitUsage;
 }

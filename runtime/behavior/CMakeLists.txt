@@ -1,0 +1,16 @@
+# The behaviour link: FMI 2.0 co-simulation host (libzip + tinyxml2 + dlopen) and the models.
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+find_package(tinyxml2 REQUIRED)
+
+# Where the FMUs built from models/ land; the default prototype config finds them there.
+set(IMP_FMU_OUTPUT_DIR ${PROJECT_BINARY_DIR}/fmus)
+add_subdirectory(models)
+
+add_library(imp_behavior STATIC behavior_config.cpp fmu_archive.cpp fmu_behavior.cpp fmu_run.cpp
+            fmu_simulation.cpp model_description.cpp)
+target_include_directories(imp_behavior PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(imp_behavior PUBLIC imp_hal PRIVATE imp_log PkgConfig::LIBZIP tinyxml2::tinyxml2
+                      ${CMAKE_DL_LIBS} Threads::Threads)
+target_compile_definitions(imp_behavior PRIVATE IMP_BUILD_FMU_DIR="${IMP_FMU_OUTPUT_DIR}"
+                           IMP_INSTALL_FMU_DIR="${CMAKE_INSTALL_PREFIX}/share/imp/fmus")
+add_dependencies(imp_behavior imp_fmus)

@@ -1,0 +1,53 @@
+#pragma once
+// The prototype config's `behavior:` section: which model runs the product and how the MR
+// side's event and state names map onto the model's variables.
+//
+//   behavior:
+//     kind: fmu                  # fmu (the only kind so far)
+//     fmu: hot_mixer.fmu         # relative: next to the config file, then $IMP_FMU_PATH, then the build's fmus/
+//     step: 0.01                 # communication step [s], real time
+//     catch_up_steps: 10         # steps run back to back when late; beyond that real time is dropped
+//     events:                    # event name -> variable; `add` adds the event's value (press counters),
+//       power: power             #   `set` sets it (knob angle). A bare name means add for Integer inputs,
+//       speed: {variable: knob_angle, mode: set}   # set for any other type.
+//     states:                    # state name -> variable (optional: default = every output, own name)
+//       OR: OR
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hal/param_tree.hpp"
+
+namespace imp::behavior {
+
+enum class EventMode { Auto, Add, Set };
+
+struct EventBinding {
+  std::string event, variable;
+  EventMode mode = EventMode::Auto;
+  std::string where;  // "file:line: prototype.behavior.events.power", for errors found against the FMU
+};
+
+struct StateBinding {
+  std::string state, variable;
+  std::string where;
+};
+
+struct BehaviorConfig {
+  std::string kind = "fmu";
+  std::string fmuPath;  // resolved to an existing file
+  std::string where;    // of the section
+  double step = 0.01;
+  int catchUpSteps = 10;
+  std::vector<EventBinding> events;
+  std::vector<StateBinding> states;  // empty: every output under its own name
+};
+
+// `section` is the `behavior:` map; relative FMU paths resolve against its file.
+Result<BehaviorConfig> parseBehaviorConfig(const ParamNode& section);
+
+// Where a relative FMU path is looked for, in order (for messages and `imp fmu` too).
+std::vector<std::string> fmuSearchDirs(const std::string& configFile);
+Result<std::string> resolveFmuPath(const std::string& path, const std::string& configFile);
+
+}  // namespace imp::behavior

@@ -1,0 +1,123 @@
+#include "runtime/behavior/fmu_archive.hpp"
+
+#include <zip.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace imp::behavior {
+
+namespace {
+
+// A member name that would land outside the unpack dir is refused (zip-slip).
+bool safeMemberName(const std::string& name) {
+  if (name.empty() || name.front() == '/' || name.find('\\') != std::string::npos) return false;
+  for (const auto& part : fs::path(name))
+    if (part == "..") return false;
+  return true;
+}
+
+struct ZipCloser {
+  void operator()(zip_t* z) const { zip_discard(z); }
+};
+
+Result<std::string> readMember(zip_t* zip, zip_uint64_t index, const zip_stat_t& st, const std::string& label) {
+  zip_file_t* f = zip_fopen_index(zip, index, 0);
+  if (f == nullptr)
+    return fail(ErrorCode::InvalidArgument, label + ": cannot read '" + st.name + "': " + zip_strerror(zip));
+  std::string data(static_cast<std::size_t>(st.size), '\0');
+  zip_int64_t got = data.empty() ? 0 : zip_fread(f, data.data(), data.size());
+  zip_fclose(f);
+  if (got < 0 || static_cast<zip_uint64_t>(got) != st.size)
+    return fail(ErrorCode::InvalidArgument, label + ": '" + st.name + "' is truncated or corrupt in the archive");
+  return data;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<FmuArchive>> FmuArchive::open(const std::string& fmuPath) {
+  const std::string label = fs::path(fmuPath).filename().string();
+  std::error_code ec;
+  if (!fs::is_regular_file(fmuPath, ec)) return fail(ErrorCode::NotFound, fmuPath + ": no such FMU file");
+  const auto size = fs::file_size(fmuPath, ec);
+  if (ec || size == 0) return fail(ErrorCode::InvalidArgument, fmuPath + ": zero-byte file, not an FMU (zip archive)");
+
+  int zerr = 0;
+  std::unique_ptr<zip_t, ZipCloser> zip(zip_open(fmuPath.c_str(), ZIP_RDONLY, &zerr));
+  if (!zip) {
+    zip_error_t error;
+    zip_error_init_with_code(&error, zerr);
+    std::string why = zip_error_strerror(&error);
+    zip_error_fini(&error);
+    return fail(ErrorCode::InvalidArgument, fmuPath + ": not a valid FMU zip archive (" + why + ")");
+  }
+
+  std::unique_ptr<FmuArchive> fmu(new FmuArchive());
+  fmu->fmuPath_ = fmuPath;
+  fmu->label_ = label;
+  std::string tmpl = (fs::temp_directory_path() / "imp-fmu-XXXXXX").string();
+  if (mkdtemp(tmpl.data()) == nullptr)
+    return fail(ErrorCode::Io, fmuPath + ": cannot create a temp dir to unpack into");
+  fmu->dir_ = tmpl;  // from here on the destructor removes it
+
+  std::string xml;
+  bool haveXml = false;
+  std::set<std::string> platforms;
+  const zip_int64_t count = zip_get_num_entries(zip.get(), 0);
+  for (zip_int64_t i = 0; i < count; ++i) {
+    zip_stat_t st;
+    if (zip_stat_index(zip.get(), static_cast<zip_uint64_t>(i), 0, &st) != 0 || st.name == nullptr)
+      return fail(ErrorCode::InvalidArgument, fmuPath + ": entry " + std::to_string(i) + " is unreadable");
+    const std::string name = st.name;
+    if (!safeMemberName(name))
+      return fail(ErrorCode::InvalidArgument, fmuPath + ": member '" + name + "' points outside the archive");
+    const fs::path target = fs::path(fmu->dir_) / name;
+    if (name.back() == '/') {
+      fs::create_directories(target, ec);
+      continue;
+    }
+    auto data = readMember(zip.get(), static_cast<zip_uint64_t>(i), st, fmuPath);
+    if (!data) return std::unexpected(data.error());
+    fs::create_directories(target.parent_path(), ec);
+    std::ofstream out(target, std::ios::binary);
+    out.write(data->data(), static_cast<std::streamsize>(data->size()));
+    if (!out) return fail(ErrorCode::Io, fmuPath + ": cannot unpack '" + name + "' into " + fmu->dir_);
+    if (name == "modelDescription.xml") {
+      xml = std::move(*data);
+      haveXml = true;
+    }
+    const fs::path p(name);
+    auto it = p.begin();
+    if (it != p.end() && *it == "binaries" && ++it != p.end() && std::next(it) != p.end()) platforms.insert(it->string());
+  }
+  if (!haveXml) return fail(ErrorCode::InvalidArgument, fmuPath + ": no modelDescription.xml in the archive");
+
+  auto model = parseModelDescription(xml, fmuPath);
+  if (!model) return std::unexpected(model.error());
+  fmu->model_ = std::move(*model);
+
+  const std::string rel = std::string("binaries/") + kFmuPlatform + "/" + fmu->model_.modelIdentifier + ".so";
+  fmu->binary_ = (fs::path(fmu->dir_) / rel).string();
+  if (!fs::is_regular_file(fmu->binary_, ec)) {
+    std::string have;
+    for (const auto& p : platforms) have += (have.empty() ? "" : ", ") + p;
+    return fail(ErrorCode::Unsupported, fmuPath + ": no " + rel + " in the archive: wrong platform (binaries for: " +
+                                            (have.empty() ? "none" : have) + ")");
+  }
+  return fmu;
+}
+
+FmuArchive::~FmuArchive() {
+  if (dir_.empty()) return;
+  std::error_code ec;
+  fs::remove_all(dir_, ec);
+}
+
+std::string FmuArchive::resourceUri() const { return "file://" + (fs::path(dir_) / "resources").string() + "/"; }
+
+}  // namespace imp::behavior

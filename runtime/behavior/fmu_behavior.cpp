@@ -1,0 +1,212 @@
+#include "runtime/behavior/fmu_behavior.hpp"
+
+#include <cmath>
+#include <ctime>
+
+#include "runtime/common/log.hpp"
+
+namespace imp::behavior {
+
+const char* toString(HealthState state) {
+  switch (state) {
+    case HealthState::Stopped: return "stopped";
+    case HealthState::Running: return "running";
+    case HealthState::Disconnected: return "disconnected";
+    case HealthState::Failed: return "failed";
+  }
+  return "?";
+}
+
+std::optional<int> Behavior::eventId(std::string_view name) const {
+  for (std::size_t i = 0; i < eventNames_.size(); ++i)
+    if (eventNames_[i] == name) return static_cast<int>(i);
+  return std::nullopt;
+}
+
+std::optional<int> Behavior::stateIndex(std::string_view name) const {
+  for (std::size_t i = 0; i < stateNames_.size(); ++i)
+    if (stateNames_[i] == name) return static_cast<int>(i);
+  return std::nullopt;
+}
+
+Result<std::uint64_t> Behavior::send(std::string_view eventName, double value) {
+  auto id = eventId(eventName);
+  if (!id) return fail(ErrorCode::NotFound, "unknown behaviour event '" + std::string(eventName) + "'");
+  return send(*id, value, monotonicNowNs());
+}
+
+namespace {
+
+bool writable(const ScalarVariable& v) {
+  return v.causality == Causality::Input ||
+         (v.causality == Causality::Parameter && v.variability == Variability::Tunable);
+}
+
+}  // namespace
+
+Result<std::unique_ptr<FmuBehavior>> FmuBehavior::create(const BehaviorConfig& config) {
+  std::unique_ptr<FmuBehavior> b(new FmuBehavior());
+  b->config_ = config;
+  FmuOptions options;
+  options.instanceName = "behavior";
+  auto fmu = FmuSimulation::open(config.fmuPath, options);
+  if (!fmu) return fail(fmu.error().code, config.where + ": " + fmu.error().message);
+  b->fmu_ = std::move(*fmu);
+  const std::string& label = b->fmu_->label();
+
+  for (const auto& e : config.events) {
+    const ScalarVariable* var = b->fmu_->model().find(e.variable);
+    if (var == nullptr)
+      return fail(ErrorCode::NotFound, e.where + ": FMU '" + label + "' has no variable '" + e.variable + "'");
+    if (!writable(*var))
+      return fail(ErrorCode::InvalidArgument, e.where + ": variable '" + e.variable + "' of FMU '" + label +
+                                                  "' is " + toString(var->causality) + ", not an input");
+    if (var->type == VarType::String)
+      return fail(ErrorCode::InvalidArgument, e.where + ": variable '" + e.variable + "' is a String");
+    EventMode mode = e.mode;
+    if (mode == EventMode::Auto) mode = var->type == VarType::Integer ? EventMode::Add : EventMode::Set;
+    auto current = b->fmu_->get(*var);
+    if (!current) return std::unexpected(current.error());
+    b->events_.push_back({var, mode, *current});
+    b->eventNames_.push_back(e.event);
+  }
+
+  std::vector<const ScalarVariable*> stateVars;
+  if (config.states.empty()) {
+    for (const auto* v : b->fmu_->model().outputs())
+      if (v->type != VarType::String) {
+        stateVars.push_back(v);
+        b->stateNames_.push_back(v->name);
+      }
+  }
+  for (const auto& s : config.states) {
+    const ScalarVariable* var = b->fmu_->model().find(s.variable);
+    if (var == nullptr)
+      return fail(ErrorCode::NotFound, s.where + ": FMU '" + label + "' has no variable '" + s.variable + "'");
+    if (var->type == VarType::String)
+      return fail(ErrorCode::InvalidArgument, s.where + ": variable '" + s.variable + "' is a String, not a state value");
+    stateVars.push_back(var);
+    b->stateNames_.push_back(s.state);
+  }
+  b->fmu_->bindOutputs(stateVars);
+  StateSnapshot empty;
+  empty.values.assign(stateVars.size(), std::nan(""));
+  b->state_.reset(empty);
+  return b;
+}
+
+FmuBehavior::~FmuBehavior() { stop(); }
+
+Status FmuBehavior::start() {
+  if (thread_.joinable()) return fail(ErrorCode::InvalidState, "behaviour already running");
+  if (healthState_.load() == HealthState::Failed) return fail(ErrorCode::InvalidState, health().reason);
+  // The initial state (after initialization) is visible before the first step.
+  StateSnapshot& s = state_.back();
+  if (auto r = fmu_->readOutputs(s.values); !r) {
+    setHealth(HealthState::Failed, r.error().message);
+    return r;
+  }
+  s.simTime = fmu_->time();
+  s.publishedNs = monotonicNowNs();
+  state_.publish();
+  stopRequested_ = false;
+  setHealth(HealthState::Running, "");
+  thread_ = std::thread([this] { run(); });
+  return {};
+}
+
+void FmuBehavior::stop() {
+  stopRequested_ = true;
+  if (thread_.joinable()) thread_.join();
+  if (healthState_.load() == HealthState::Running) setHealth(HealthState::Stopped, "");
+}
+
+Result<std::uint64_t> FmuBehavior::send(int eventId, double value, TimestampNs timestampNs) {
+  if (eventId < 0 || static_cast<std::size_t>(eventId) >= events_.size())
+    return fail(ErrorCode::InvalidArgument, "behaviour event id " + std::to_string(eventId) + " is not mapped");
+  if (healthState_.load(std::memory_order_relaxed) == HealthState::Failed)
+    return fail(ErrorCode::Disconnected, "behaviour failed: " + health().reason);
+  const std::uint64_t seq = nextSeq_.fetch_add(1, std::memory_order_relaxed);
+  if (!queue_.tryPush({eventId, value, timestampNs != 0 ? timestampNs : monotonicNowNs(), seq})) {
+    lost_.fetch_add(1, std::memory_order_relaxed);
+    return fail(ErrorCode::Timeout, "behaviour event queue full (" + std::to_string(kQueueCapacity) +
+                                        "): event '" + eventNames_[static_cast<std::size_t>(eventId)] + "' dropped");
+  }
+  sent_.fetch_add(1, std::memory_order_relaxed);
+  return seq;
+}
+
+bool FmuBehavior::latest(StateSnapshot& out) {
+  state_.refresh();
+  const StateSnapshot& front = state_.front();
+  out.step = front.step;
+  out.simTime = front.simTime;
+  out.publishedNs = front.publishedNs;
+  out.lastEventSeq = front.lastEventSeq;
+  out.values.assign(front.values.begin(), front.values.end());  // no allocation once `out` is sized
+  return front.publishedNs != 0;
+}
+
+Health FmuBehavior::health() const {
+  std::lock_guard lock(reasonMutex_);
+  return {healthState_.load(), reason_};
+}
+
+BehaviorStats FmuBehavior::stats() const {
+  return {sent_.load(), delivered_.load(), lost_.load(), steps_.load(), skipped_.load()};
+}
+
+void FmuBehavior::setHealth(HealthState state, std::string reason) {
+  std::lock_guard lock(reasonMutex_);
+  reason_ = std::move(reason);
+  healthState_.store(state);
+}
+
+Status FmuBehavior::stepOnce(double h) {
+  Event e;
+  while (queue_.tryPop(e)) {
+    Binding& b = events_[static_cast<std::size_t>(e.id)];
+    b.value = b.mode == EventMode::Add ? b.value + e.value : e.value;
+    if (auto s = fmu_->set(*b.var, b.value); !s) return s;
+    lastApplied_ = e.seq;
+    delivered_.fetch_add(1, std::memory_order_relaxed);
+  }
+  if (auto s = fmu_->step(h); !s) return s;
+  StateSnapshot& snap = state_.back();
+  if (auto s = fmu_->readOutputs(snap.values); !s) return s;
+  snap.step = steps_.fetch_add(1, std::memory_order_relaxed) + 1;
+  snap.simTime = fmu_->time();
+  snap.lastEventSeq = lastApplied_;
+  snap.publishedNs = monotonicNowNs();
+  state_.publish();
+  return {};
+}
+
+void FmuBehavior::run() {
+  static auto log = imp::log::get("behavior");
+  const TimestampNs stepNs = secondsToNs(config_.step);
+  const TimestampNs maxLag = stepNs * std::max(1, config_.catchUpSteps);
+  TimestampNs next = monotonicNowNs() + stepNs;  // step k ends at real time start + k*h
+  while (!stopRequested_.load(std::memory_order_relaxed)) {
+    timespec ts{static_cast<time_t>(next / 1'000'000'000), static_cast<long>(next % 1'000'000'000)};
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    }
+    if (stopRequested_.load(std::memory_order_relaxed)) break;
+    if (auto s = stepOnce(config_.step); !s) {
+      log->error("behaviour failed: {}", s.error().message);
+      setHealth(HealthState::Failed, s.error().message);
+      return;
+    }
+    next += stepNs;
+    const TimestampNs lag = monotonicNowNs() - next;
+    if (lag > maxLag) {
+      // Too far behind to catch up without freezing the picture: drop the backlog, count it.
+      const auto dropped = static_cast<std::uint64_t>(lag / stepNs);
+      skipped_.fetch_add(dropped, std::memory_order_relaxed);
+      next += static_cast<TimestampNs>(dropped) * stepNs;
+      log->warn("behaviour stepper {} steps late; skipped them", dropped);
+    }
+  }
+}
+
+}  // namespace imp::behavior
