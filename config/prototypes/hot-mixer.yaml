@@ -47,3 +47,52 @@ outputs:
     - {id: "led[7]", center: [ 0.0625, 0.013, 0], radius: 0.003}
     - {id: "led[8]", center: [ 0.0875, 0.013, 0], radius: 0.003}
   knob_orientation: {knob: speed, state: OR}
+# The product's behaviour runs in its own model (dissertation 4.2.1), here the hot-mixer FMU
+# built from runtime/behavior/models/hot_mixer (its README lists every variable). Event names
+# are the control ids above; state names are what the outputs above draw.
+behavior:
+  kind: fmu
+  fmu: hot_mixer.fmu           # next to this file, else $IMP_FMU_PATH, else the build's fmus/
+  step: 0.01                   # s, real time
+  catch_up_steps: 10
+  events:                      # Integer inputs are press counters: each event adds 1
+    power: power
+    timer_minus: timer_minus
+    timer_plus: timer_plus
+    turbo: turbo
+    weigh: weigh
+    knead: knead
+    reverse: reverse
+    temp_37: temp_37
+    temp_40: temp_40
+    temp_50: temp_50
+    temp_60: temp_60
+    temp_70: temp_70
+    temp_80: temp_80
+    temp_90: temp_90
+    temp_100: temp_100
+    speed: {variable: knob_angle, mode: set}   # the knob's angle in degrees
+  states:
+    mode: mode
+    OR: OR
+    md: md
+    mu: mu
+    sd: sd
+    su: su
+    colon: colon
+    icon_timer: icon_timer
+    icon_weigh: icon_weigh
+    icon_knead: icon_knead
+    icon_reverse: icon_reverse
+    VEL_desired: VEL_desired
+    motor_speed: motor_speed
+    "led[1]": "led[1]"
+    "led[2]": "led[2]"
+    "led[3]": "led[3]"
+    "led[4]": "led[4]"
+    "led[5]": "led[5]"
+    "led[6]": "led[6]"
+    "led[7]": "led[7]"
+    "led[8]": "led[8]"
+    temperature: temperature
+    timer: timer

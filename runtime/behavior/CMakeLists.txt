@@ -1,5 +1,5 @@
 # The behaviour link: FMI 2.0 co-simulation host (libzip + tinyxml2 + dlopen) and the models.
-pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET GLOBAL libzip)
 find_package(tinyxml2 REQUIRED)
 
 # Where the FMUs built from models/ land; the default prototype config finds them there.

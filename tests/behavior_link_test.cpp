@@ -1,0 +1,173 @@
+// The Behavior interface over the FMU host in real time, its config mapping, and the two
+// thread-crossing primitives it rests on (never a torn state, never a silently lost event).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "runtime/behavior/behavior_config.hpp"
+#include "runtime/behavior/fmu_behavior.hpp"
+#include "runtime/behavior/spsc_queue.hpp"
+#include "runtime/behavior/triple_buffer.hpp"
+#include "tests/behavior_test_util.hpp"
+#include "tests/test_config.hpp"
+
+namespace {
+
+using namespace imp::behavior;
+
+imp::Result<BehaviorConfig> configFromText(const std::string& yaml) {
+  auto node = imp::config::parseYaml(yaml, "test:behavior.yaml");
+  if (!node) return std::unexpected(node.error());
+  return parseBehaviorConfig(**node->at("behavior"));
+}
+
+std::string mixerSection(const std::string& extra = "") {
+  return "behavior:\n  fmu: " + imp::test::hotMixerFmu() + "\n  step: 0.005\n" + extra;
+}
+
+// Polls the latest state until `pred` holds or `timeout` passes, as a frame loop would.
+template <class Pred>
+bool waitFor(Behavior& b, StateSnapshot& s, Pred pred, std::chrono::milliseconds timeout = std::chrono::seconds(5)) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (b.latest(s) && pred(s)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return false;
+}
+
+TEST(BehaviorConfig, DefaultPrototypeMapsEveryControlAndOutput) {
+  const auto config = imp::test::loadDefaultConfig();
+  auto section = config.atPath({"prototype", "behavior"});
+  ASSERT_TRUE(section) << section.error().message;
+  auto cfg = parseBehaviorConfig(**section);
+  ASSERT_TRUE(cfg) << cfg.error().message;
+  EXPECT_EQ(cfg->kind, "fmu");
+  EXPECT_NE(cfg->fmuPath.find("hot_mixer.fmu"), std::string::npos);
+  EXPECT_EQ(cfg->events.size(), 16u);
+  auto b = FmuBehavior::create(*cfg);
+  ASSERT_TRUE(b) << b.error().message;
+  EXPECT_TRUE((*b)->eventId("power"));
+  EXPECT_TRUE((*b)->eventId("speed"));
+  EXPECT_TRUE((*b)->stateIndex("led[8]"));
+  EXPECT_TRUE((*b)->stateIndex("OR"));
+}
+
+TEST(BehaviorConfig, BadMappingsNameTheKeyAndTheVariable) {
+  auto cfg = configFromText(mixerSection("  events:\n    power: powr\n"));
+  ASSERT_TRUE(cfg) << cfg.error().message;
+  auto b = FmuBehavior::create(*cfg);
+  ASSERT_FALSE(b);
+  EXPECT_NE(b.error().message.find("test:behavior.yaml:5: behavior.events.power"), std::string::npos)
+      << b.error().message;
+  EXPECT_NE(b.error().message.find("has no variable 'powr'"), std::string::npos) << b.error().message;
+
+  auto out = configFromText(mixerSection("  events:\n    press: mode\n"));
+  ASSERT_TRUE(out);
+  auto b2 = FmuBehavior::create(*out);
+  ASSERT_FALSE(b2);
+  EXPECT_NE(b2.error().message.find("'mode'"), std::string::npos) << b2.error().message;
+  EXPECT_NE(b2.error().message.find("not an input"), std::string::npos) << b2.error().message;
+
+  auto typo = configFromText(mixerSection("  stepsize: 0.1\n"));
+  ASSERT_FALSE(typo);
+  EXPECT_NE(typo.error().message.find("stepsize"), std::string::npos) << typo.error().message;
+
+  auto missing = configFromText("behavior:\n  fmu: no_such_model.fmu\n");
+  ASSERT_FALSE(missing);
+  EXPECT_NE(missing.error().message.find("behavior.fmu: FMU 'no_such_model.fmu' not found"), std::string::npos)
+      << missing.error().message;
+}
+
+TEST(FmuBehavior, PowerEventReachesTestThenOnInRealTime) {
+  auto cfg = configFromText(mixerSection("  events:\n    power: power\n    speed: {variable: knob_angle, mode: set}\n"
+                                         "  states:\n    mode: mode\n    speed: VEL_desired\n"));
+  ASSERT_TRUE(cfg) << cfg.error().message;
+  auto created = FmuBehavior::create(*cfg);
+  ASSERT_TRUE(created) << created.error().message;
+  FmuBehavior& b = **created;
+  ASSERT_TRUE(b.start());
+  EXPECT_EQ(b.health().state, HealthState::Running);
+  StateSnapshot s;
+  ASSERT_TRUE(waitFor(b, s, [](const StateSnapshot& x) { return x.step > 0; }));
+  const int mode = *b.stateIndex("mode");
+  EXPECT_EQ(s.values[mode], 0.0);
+
+  auto seq = b.send("power");
+  ASSERT_TRUE(seq) << seq.error().message;
+  ASSERT_TRUE(waitFor(b, s, [&](const StateSnapshot& x) { return x.lastEventSeq >= *seq; }));
+  EXPECT_EQ(s.values[mode], 1.0) << "the step that applied the event already shows TEST";
+  ASSERT_TRUE(waitFor(b, s, [&](const StateSnapshot& x) { return x.values[mode] == 2.0; }));
+  EXPECT_GE(s.simTime, 1.5);
+
+  ASSERT_TRUE(b.send("speed", 120.0));
+  ASSERT_TRUE(waitFor(b, s, [&](const StateSnapshot& x) { return x.values[*b.stateIndex("speed")] == 1000.0; }));
+  const auto st = b.stats();
+  EXPECT_EQ(st.eventsSent, 2u);
+  EXPECT_EQ(st.eventsDelivered, 2u);
+  EXPECT_EQ(st.eventsLost, 0u);
+  EXPECT_FALSE(b.send("nope"));
+  b.stop();
+  EXPECT_EQ(b.health().state, HealthState::Stopped);
+}
+
+TEST(FmuBehavior, AFullQueueIsReportedAndCountedNeverSilent) {
+  auto cfg = configFromText(mixerSection("  events:\n    power: power\n"));
+  ASSERT_TRUE(cfg);
+  auto b = FmuBehavior::create(*cfg);
+  ASSERT_TRUE(b) << b.error().message;
+  for (std::size_t k = 0; k < FmuBehavior::kQueueCapacity; ++k) ASSERT_TRUE((*b)->send("power")) << k;
+  auto overflow = (*b)->send("power");  // not started: nobody drains the queue
+  ASSERT_FALSE(overflow);
+  EXPECT_NE(overflow.error().message.find("queue full"), std::string::npos);
+  EXPECT_EQ((*b)->stats().eventsLost, 1u);
+}
+
+TEST(TripleBuffer, TheReaderNeverSeesATornValue) {
+  TripleBuffer<std::vector<long>> buf;
+  buf.reset(std::vector<long>(64, 0));
+  std::atomic<bool> done{false};
+  std::thread writer([&] {
+    for (long k = 1; k <= 200000; ++k) {
+      auto& v = buf.back();
+      for (auto& x : v) x = k;
+      buf.publish();
+    }
+    done = true;
+  });
+  long last = 0, torn = 0, reads = 0;
+  while (!done.load()) {
+    if (!buf.refresh()) continue;
+    const auto& v = buf.front();
+    for (long x : v) torn += x != v[0];
+    EXPECT_GE(v[0], last) << "values only move forward";
+    last = v[0];
+    ++reads;
+  }
+  writer.join();
+  buf.refresh();
+  EXPECT_EQ(buf.front()[0], 200000);
+  EXPECT_EQ(torn, 0);
+  EXPECT_GT(reads, 0);
+}
+
+TEST(SpscQueue, EveryEventArrivesInOrder) {
+  SpscQueue<std::uint64_t, 256> q;
+  constexpr std::uint64_t kCount = 200000;
+  std::thread producer([&] {
+    for (std::uint64_t k = 1; k <= kCount;)
+      if (q.tryPush(k)) ++k;
+  });
+  std::uint64_t expect = 1, v = 0;
+  while (expect <= kCount)
+    if (q.tryPop(v)) {
+      ASSERT_EQ(v, expect);
+      ++expect;
+    }
+  producer.join();
+  EXPECT_FALSE(q.tryPop(v));
+}
+
+}  // namespace

@@ -1,0 +1,91 @@
+// `imp fmu info` and `imp fmu run` as a user runs them: exit codes and the fmusim CSV shape.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+namespace {
+
+struct Outcome {
+  int exitCode;
+  std::string output;
+};
+
+Outcome runImp(const std::string& args) {
+  const std::string log =
+      (std::filesystem::temp_directory_path() / ("imp_fmu_cli_" + std::to_string(::getpid()) + ".log")).string();
+  const std::string cmd = std::string(IMP_BINARY_DIR) + "/runtime/app/imp " + args + " > " + log + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::filesystem::remove(log);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+}
+
+const std::string kFmu = std::string(IMP_BINARY_DIR) + "/fmus/hot_mixer.fmu";
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream s(line);
+  for (std::string f; std::getline(s, f, ',');) out.push_back(f);
+  return out;
+}
+
+TEST(FmuCli, InfoListsVariablesAndDefaultExperiment) {
+  auto r = runImp("fmu info " + kFmu);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  for (const char* text : {"hot_mixer (FMI 2.0, co-simulation)", "start 0  stop 10  step 0.01", "knob_angle",
+                           "VEL_desired", "led[8]", "input", "output", "parameter"})
+    EXPECT_NE(r.output.find(text), std::string::npos) << text << "\n" << r.output;
+}
+
+TEST(FmuCli, RunWritesFmusimShapedCsv) {
+  const auto csv = std::filesystem::temp_directory_path() / ("imp_fmu_run_" + std::to_string(::getpid()) + ".csv");
+  auto r = runImp("fmu run " + kFmu + " --stop-time 2 --step 0.1 --set power=1@0.3 --set knob_angle=60 --output " +
+                  csv.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  std::ifstream in(csv);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) rows.push_back(split(line));
+  std::filesystem::remove(csv);
+  ASSERT_EQ(rows.size(), 1u + 21u) << "a header, then one row per step including t0";
+  const auto& header = rows[0];
+  ASSERT_GE(header.size(), 2u);
+  EXPECT_EQ(header[0], "time");
+  EXPECT_EQ(header[1], "mode") << "outputs in modelDescription order";
+  EXPECT_EQ(header.back(), "job_done");
+  EXPECT_EQ(std::find(header.begin(), header.end(), "knob_angle"), header.end()) << "inputs are not columns";
+  for (const auto& row : rows) EXPECT_EQ(row.size(), header.size());
+  EXPECT_EQ(rows[1][0], "0");
+  EXPECT_EQ(rows[21][0], "2");
+  const auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  EXPECT_EQ(rows[1][col("OR")], "60") << "an untimed --set is a start value";
+  EXPECT_EQ(rows[4][col("mode")], "0");  // t = 0.3: the set applies to the step from 0.3
+  EXPECT_EQ(rows[5][col("mode")], "1");
+  EXPECT_EQ(rows[21][col("mode")], "2") << "TEST lasts 1.5 s, then ON";
+}
+
+TEST(FmuCli, BadFmuOrArgumentsExitTwoWithTheReason) {
+  const auto bad = std::filesystem::temp_directory_path() / ("imp_fmu_bad_" + std::to_string(::getpid()) + ".fmu");
+  std::ofstream(bad) << "not a zip";
+  auto r = runImp("fmu run " + bad.string());
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("not a valid FMU zip archive"), std::string::npos) << r.output;
+  auto i = runImp("fmu info " + bad.string());
+  EXPECT_EQ(i.exitCode, 2);
+  std::filesystem::remove(bad);
+  auto v = runImp("fmu run " + kFmu + " --set nope=1");
+  EXPECT_EQ(v.exitCode, 2);
+  EXPECT_NE(v.output.find("has no variable 'nope'"), std::string::npos) << v.output;
+  auto s = runImp("fmu run " + kFmu + " --set power");
+  EXPECT_EQ(s.exitCode, 2);
+  EXPECT_NE(s.output.find("expected NAME=VALUE[@TIME]"), std::string::npos) << s.output;
+}
+
+}  // namespace
