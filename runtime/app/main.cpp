@@ -9,6 +9,7 @@
 
 #include "runtime/app/fmu_command.hpp"
 #include "runtime/app/rig_builder.hpp"
+#include "runtime/app/sim_peer_command.hpp"
 #include "runtime/common/log.hpp"
 #include "runtime/config/config_files.hpp"
 #include "runtime/config/yaml_loader.hpp"
@@ -120,6 +121,7 @@ int main(int argc, char** argv) {
   devices->add_option("--config", devicesConfig, "Run config YAML")->capture_default_str();
 
   const auto fmuCommand = imp::app::addFmuCommand(app);
+  const auto simPeerCommand = imp::app::addSimPeerCommand(app);
 
   try {
     app.parse(argc, argv);
@@ -136,5 +138,6 @@ int main(int argc, char** argv) {
   if (run->parsed()) return runCommand(runArgs);
   if (devices->parsed()) return devicesCommand(devicesConfig);
   if (app.got_subcommand("fmu")) return fmuCommand();
+  if (app.got_subcommand("sim-peer")) return simPeerCommand();
   return kExitUsage;
 }

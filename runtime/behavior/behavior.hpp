@@ -33,7 +33,7 @@ struct Event {
 // All mapped state variables of one model step, in stateNames() order.
 struct StateSnapshot {
   std::uint64_t step = 0;          // model steps done; 0 = no step yet
-  double simTime = 0.0;            // model time at the end of that step [s]
+  double simTime = 0.0;            // model time at the end of that step [s] (TCP: receive time)
   TimestampNs publishedNs = 0;     // CLOCK_MONOTONIC when it was published
   std::uint64_t lastEventSeq = 0;  // the newest event applied before that step (0 = none)
   std::vector<double> values;
@@ -42,6 +42,7 @@ struct StateSnapshot {
 struct BehaviorStats {
   std::uint64_t eventsSent = 0, eventsDelivered = 0, eventsLost = 0;
   std::uint64_t steps = 0, stepsSkipped = 0;  // skipped: real time lost beyond the catch-up limit
+  std::uint64_t framesRejected = 0;           // TCP: malformed frames (their connection was closed)
 };
 
 class Behavior {

@@ -41,24 +41,69 @@ Result<std::string> resolveFmuPath(const std::string& path, const std::string& c
   return fail(ErrorCode::NotFound, "FMU '" + path + "' not found (looked in: " + (tried.empty() ? "-" : tried) + ")");
 }
 
+namespace {
+
+Status parseTcpConfig(const ParamNode& node, TcpConfig& out) {
+  if (!node.isMap()) return node.error("expected a map (bind, port, format, element, byte_order, seq_element, queue)");
+  if (auto s = node.checkKeys({"bind", "port", "format", "element", "byte_order", "seq_element", "queue"}); !s) return s;
+  out.where = node.where();
+  auto bind = node.getOr<std::string>("bind", out.bind);
+  auto port = node.getOr<int>("port", out.port);
+  auto format = node.getOr<std::string>("format", "raw");
+  auto element = node.getOr<std::string>("element", "double");
+  auto order = node.getOr<std::string>("byte_order", "little");
+  auto seq = node.getOr<bool>("seq_element", false);
+  auto queue = node.getOr<int>("queue", out.queue);
+  for (const auto* r : {&bind, &format, &element, &order})
+    if (!*r) return std::unexpected(r->error());
+  if (!port) return std::unexpected(port.error());
+  if (!seq) return std::unexpected(seq.error());
+  if (!queue) return std::unexpected(queue.error());
+  if (*port < 0 || *port > 65535) return (*node.at("port"))->error("port must be within [0, 65535]");
+  if (*format != "raw") return (*node.at("format"))->error("unknown format '" + *format + "' (raw)");
+  auto type = parseElementType(*element);
+  if (!type) return (*node.at("element"))->error(type.error().message);
+  auto byteOrder = parseByteOrder(*order);
+  if (!byteOrder) return (*node.at("byte_order"))->error(byteOrder.error().message);
+  if (*seq && *type == ElementType::Uint8)
+    return (*node.at("seq_element"))->error("a uint8 element cannot carry sequence numbers; use int32 or double");
+  if (*queue < 1 || *queue > 1 << 20) return (*node.at("queue"))->error("queue must be within [1, 1048576]");
+  out.bind = *bind;
+  out.port = *port;
+  out.raw = {*type, *byteOrder};
+  out.seqElement = *seq;
+  out.queue = *queue;
+  return {};
+}
+
+}  // namespace
+
 Result<BehaviorConfig> parseBehaviorConfig(const ParamNode& section) {
   if (!section.isMap()) return section.error("expected a map (kind, fmu, step, events, states)");
-  if (auto s = section.checkKeys({"kind", "fmu", "step", "catch_up_steps", "events", "states"}); !s)
+  if (auto s = section.checkKeys({"kind", "fmu", "step", "catch_up_steps", "events", "states", "tcp"}); !s)
     return std::unexpected(s.error());
   BehaviorConfig cfg;
   cfg.where = section.where();
   auto kind = section.getOr<std::string>("kind", "fmu");
   if (!kind) return std::unexpected(kind.error());
   cfg.kind = *kind;
-  if (cfg.kind != "fmu") return (*section.at("kind"))->error("unknown behavior kind '" + cfg.kind + "' (known: fmu)");
+  if (cfg.kind != "fmu" && cfg.kind != "tcp")
+    return (*section.at("kind"))->error("unknown behavior kind '" + cfg.kind + "' (known: fmu, tcp)");
 
-  auto fmuNode = section.at("fmu");
-  if (!fmuNode) return std::unexpected(fmuNode.error());
-  auto fmu = (*fmuNode)->as<std::string>();
-  if (!fmu) return std::unexpected(fmu.error());
-  auto resolved = resolveFmuPath(*fmu, section.file());
-  if (!resolved) return (*fmuNode)->error(resolved.error().message, ErrorCode::NotFound);
-  cfg.fmuPath = *resolved;
+  if (cfg.kind == "fmu" || section.has("fmu")) {
+    auto fmuNode = section.at("fmu");
+    if (!fmuNode) return std::unexpected(fmuNode.error());
+    auto fmu = (*fmuNode)->as<std::string>();
+    if (!fmu) return std::unexpected(fmu.error());
+    auto resolved = resolveFmuPath(*fmu, section.file());
+    if (!resolved) return (*fmuNode)->error(resolved.error().message, ErrorCode::NotFound);
+    cfg.fmuPath = *resolved;
+  }
+  if (const ParamNode* tcp = section.find("tcp")) {
+    if (auto s = parseTcpConfig(*tcp, cfg.tcp); !s) return std::unexpected(s.error());
+  } else {
+    cfg.tcp.where = section.where() + ".tcp";
+  }
 
   auto step = section.getOr<double>("step", 0.01);
   if (!step) return std::unexpected(step.error());

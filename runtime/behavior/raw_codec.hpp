@@ -1,0 +1,33 @@
+#pragma once
+// The "raw" wire format of Simulink's Instrument Control TCP/IP Send/Receive blocks: a frame is
+// a fixed number of numeric elements with no header. Element type and byte order come from the
+// config on both ends (the toolbox's blocks default to big-endian; we default to little).
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "hal/result.hpp"
+
+namespace imp::behavior {
+
+enum class ElementType { Double, Single, Int32, Uint8 };
+enum class ByteOrder { Little, Big };
+
+Result<ElementType> parseElementType(const std::string& text);
+Result<ByteOrder> parseByteOrder(const std::string& text);
+std::size_t elementSize(ElementType type);
+
+struct RawFormat {
+  ElementType type = ElementType::Double;
+  ByteOrder order = ByteOrder::Little;
+  std::size_t frameBytes(std::size_t elements) const { return elements * elementSize(type); }
+};
+
+// Values out of an integer type's range are clamped (a uint8 counter saturates at 255).
+void encodeFrame(const RawFormat& format, std::span<const double> values, std::uint8_t* out);
+// Fails on a non-finite element: raw frames cannot be checked otherwise, and a NaN/Inf where
+// the model sends numbers means the two ends disagree on type, order or element count.
+Status decodeFrame(const RawFormat& format, const std::uint8_t* in, std::span<double> values);
+
+}  // namespace imp::behavior

@@ -1,0 +1,79 @@
+#pragma once
+// Behavior over TCP for a live model (dissertation 4.2.1's SimLib link, today Simulink's own
+// TCP/IP Send/Receive blocks, so no custom S-function). The runtime is the server; one thread
+// multiplexes the listening socket and the clients with poll(), so the frame loop never waits.
+//
+// Events are applied to a vector of element values (press counters add, `set` events replace)
+// and the whole vector goes out as one frame per batch, and again to every client that connects:
+// after a reconnect the peer sees every press made meanwhile (cumulative counters), none lost.
+#include <atomic>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "runtime/behavior/behavior.hpp"
+#include "runtime/behavior/behavior_config.hpp"
+#include "runtime/behavior/spsc_queue.hpp"
+#include "runtime/behavior/triple_buffer.hpp"
+
+namespace imp::behavior {
+
+class TcpBehavior final : public Behavior {
+ public:
+  static Result<std::unique_ptr<TcpBehavior>> create(const BehaviorConfig& config);
+  ~TcpBehavior() override;
+
+  // Binds and listens (an error names the config key and the address), then starts the thread.
+  Status start() override;
+  void stop() override;
+  int port() const { return boundPort_; }  // the port actually bound (config port 0 = any)
+  // Drops every connection now, as a network failure would (tests and `imp bench behavior`).
+  void forceDisconnect();
+
+  Result<std::uint64_t> send(int eventId, double value = 1.0, TimestampNs timestampNs = 0) override;
+  using Behavior::send;
+  bool latest(StateSnapshot& out) override;
+  Health health() const override;
+  BehaviorStats stats() const override;
+
+  static constexpr std::size_t kQueueCapacity = 1024;
+  static constexpr std::size_t kMaxClients = 4;  // Simulink's Send and Receive blocks are two clients
+
+ private:
+  struct Client {
+    int fd = -1;
+    std::vector<std::uint8_t> rx, tx;
+  };
+  TcpBehavior() = default;
+  void run();
+  void acceptClient();
+  void readClient(Client& c);
+  void closeClient(Client& c, const std::string& why);
+  void flushEvents(bool force);
+  void queueFrame(Client& c);
+  void writeClient(Client& c);
+  void setHealth(HealthState state, std::string reason);
+  void wake();
+  std::string address() const;
+
+  BehaviorConfig config_;
+  std::vector<bool> addMode_;
+  std::vector<double> eventValues_;  // element values of the events frame
+  std::vector<std::uint8_t> frame_;
+  std::vector<double> decoded_;
+  SpscQueue<Event, kQueueCapacity> queue_;
+  std::deque<Event> pending_;  // link thread only
+  TripleBuffer<StateSnapshot> state_;
+  std::vector<Client> clients_;
+  int listenFd_ = -1, wakeFd_ = -1, boundPort_ = 0;
+  std::thread thread_;
+  std::atomic<bool> stopRequested_{false}, dropRequested_{false};
+  std::atomic<HealthState> healthState_{HealthState::Stopped};
+  mutable std::mutex reasonMutex_;
+  std::string reason_;
+  std::uint64_t lastSeq_ = 0;
+  std::atomic<std::uint64_t> nextSeq_{1}, sent_{0}, delivered_{0}, lost_{0}, frames_{0}, rejected_{0};
+};
+
+}  // namespace imp::behavior

@@ -1,0 +1,258 @@
+// The TCP behaviour link end to end with the simulator peer playing the hot mixer: both byte
+// orders, disconnect/reconnect with no event lost, malformed frames rejected, the raw codec.
+#include <gtest/gtest.h>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <thread>
+
+#include "runtime/behavior/raw_codec.hpp"
+#include "runtime/behavior/sim_peer.hpp"
+#include "runtime/behavior/tcp_behavior.hpp"
+#include "runtime/config/yaml_loader.hpp"
+#include "tests/behavior_test_util.hpp"
+
+namespace {
+
+using namespace imp::behavior;
+using namespace std::chrono_literals;
+
+BehaviorConfig tcpConfig(const std::string& wire, int queue = 256) {
+  const std::string yaml = "behavior:\n  kind: tcp\n  fmu: " + imp::test::hotMixerFmu() +
+                           "\n  step: 0.005\n  tcp: {port: 0, queue: " + std::to_string(queue) + ", " + wire +
+                           "}\n  events:\n    power: power\n    timer_plus: timer_plus\n"
+                           "    speed: {variable: knob_angle, mode: set}\n"
+                           "  states:\n    mode: mode\n    timer: timer\n    OR: OR\n    VEL_desired: VEL_desired\n";
+  auto node = imp::config::parseYaml(yaml, "test:tcp.yaml");
+  EXPECT_TRUE(node) << (node ? "" : node.error().message);
+  auto cfg = parseBehaviorConfig(**node->at("behavior"));
+  EXPECT_TRUE(cfg) << (cfg ? "" : cfg.error().message);
+  return cfg ? *cfg : BehaviorConfig{};
+}
+
+template <class Pred>
+bool waitUntil(Pred pred, std::chrono::milliseconds timeout = 5s) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(1ms);
+  }
+  return false;
+}
+
+double stateOf(Behavior& b, const std::string& name) {
+  StateSnapshot s;
+  if (!b.latest(s)) return std::nan("");
+  return s.values[static_cast<std::size_t>(*b.stateIndex(name))];
+}
+
+// The peer on its own thread, as a separate process would run it.
+struct Peer {
+  Peer(const BehaviorConfig& cfg, int port, double reconnectDelay = 0.05) {
+    SimPeerOptions o;
+    o.port = port;
+    o.reconnectDelay = reconnectDelay;
+    thread = std::thread([this, cfg, o] { result = runSimPeer(cfg, o, stop); });
+  }
+  ~Peer() {
+    stop = true;
+    thread.join();
+  }
+  std::atomic<bool> stop{false};
+  imp::Result<SimPeerStats> result = SimPeerStats{};
+  std::thread thread;
+};
+
+class TcpLink : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(TcpLink, MixerThroughThePeer) {
+  const auto cfg = tcpConfig(GetParam());
+  auto link = TcpBehavior::create(cfg);
+  ASSERT_TRUE(link) << link.error().message;
+  TcpBehavior& b = **link;
+  ASSERT_TRUE(b.start());
+  EXPECT_EQ(b.health().state, HealthState::Disconnected);
+  EXPECT_NE(b.health().reason.find("127.0.0.1:" + std::to_string(b.port())), std::string::npos);
+  {
+    Peer peer(cfg, b.port());
+    ASSERT_TRUE(waitUntil([&] { return b.health().state == HealthState::Running && stateOf(b, "mode") == 0.0; }));
+    ASSERT_TRUE(b.send("power"));
+    ASSERT_TRUE(waitUntil([&] { return stateOf(b, "mode") == 1.0; }));
+    ASSERT_TRUE(waitUntil([&] { return stateOf(b, "mode") == 2.0; }));
+    for (int k = 0; k < 3; ++k) ASSERT_TRUE(b.send("timer_plus"));
+    ASSERT_TRUE(b.send("speed", 120.0));
+    ASSERT_TRUE(waitUntil([&] { return stateOf(b, "timer") == 3.0 && stateOf(b, "VEL_desired") == 1000.0; }))
+        << stateOf(b, "timer") << " " << stateOf(b, "VEL_desired");
+    EXPECT_EQ(stateOf(b, "OR"), 120.0);
+  }
+  EXPECT_EQ(b.stats().eventsLost, 0u);
+  EXPECT_EQ(b.stats().framesRejected, 0u);
+  b.stop();
+}
+
+INSTANTIATE_TEST_SUITE_P(ByteOrders, TcpLink,
+                         ::testing::Values("element: double, byte_order: little", "element: double, byte_order: big",
+                                           "element: int32, byte_order: big, seq_element: true",
+                                           "element: single, byte_order: little"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           const char* names[] = {"DoubleLittle", "DoubleBig", "Int32BigWithSeq", "SingleLittle"};
+                           return std::string(names[info.index]);
+                         });
+
+TEST(TcpLinkReconnect, EventsRaisedWhileDisconnectedAreDeliveredOnReconnect) {
+  const auto cfg = tcpConfig("element: double, seq_element: true");
+  auto link = TcpBehavior::create(cfg);
+  ASSERT_TRUE(link) << link.error().message;
+  TcpBehavior& b = **link;
+  ASSERT_TRUE(b.start());
+  Peer peer(cfg, b.port(), 0.5);  // a slow reconnect leaves time to press while disconnected
+  ASSERT_TRUE(waitUntil([&] { return b.health().state == HealthState::Running; }));
+  ASSERT_TRUE(b.send("power"));
+  ASSERT_TRUE(waitUntil([&] { return stateOf(b, "mode") == 2.0; }));
+  b.forceDisconnect();
+  ASSERT_TRUE(waitUntil([&] { return b.health().state == HealthState::Disconnected; }));
+  std::uint64_t lastSeq = 0;
+  for (int k = 0; k < 5; ++k) lastSeq = *b.send("timer_plus");
+  ASSERT_TRUE(waitUntil([&] { return b.health().state == HealthState::Running; }));
+  ASSERT_TRUE(waitUntil([&] { return stateOf(b, "timer") == 5.0; })) << stateOf(b, "timer");
+  StateSnapshot s;
+  ASSERT_TRUE(b.latest(s));
+  EXPECT_EQ(s.lastEventSeq, lastSeq) << "the peer echoes the newest event it applied";
+  const auto st = b.stats();
+  EXPECT_EQ(st.eventsLost, 0u);
+  EXPECT_EQ(st.eventsSent, 6u);
+  EXPECT_EQ(st.eventsDelivered, 6u);
+}
+
+int connectRaw(int port) {
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  EXPECT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  return fd;
+}
+
+// Reads until the server closes (true) or the timeout passes (false).
+bool closedByServer(int fd, int timeoutMs = 3000) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeoutMs);
+  std::uint8_t buf[256];
+  while (std::chrono::steady_clock::now() < end) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 50) <= 0) continue;
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    if (n <= 0) return true;
+  }
+  return false;
+}
+
+TEST(TcpLinkFrames, MalformedFramesCloseThatConnectionOnly) {
+  const auto cfg = tcpConfig("element: double");
+  auto link = TcpBehavior::create(cfg);
+  ASSERT_TRUE(link);
+  TcpBehavior& b = **link;
+  ASSERT_TRUE(b.start());
+  const RawFormat raw = cfg.tcp.raw;
+
+  const int bad = connectRaw(b.port());
+  std::vector<double> nanFrame{0, std::nan(""), 0, 0};
+  std::vector<std::uint8_t> bytes(raw.frameBytes(4));
+  std::memcpy(bytes.data(), nanFrame.data(), bytes.size());  // raw NaN bytes: encodeFrame would zero them
+  ASSERT_EQ(::send(bad, bytes.data(), bytes.size(), 0), static_cast<ssize_t>(bytes.size()));
+  EXPECT_TRUE(closedByServer(bad)) << "a malformed frame closes its connection";
+  ::close(bad);
+  ASSERT_TRUE(waitUntil([&] { return b.stats().framesRejected == 1; }));
+
+  const int partial = connectRaw(b.port());
+  ASSERT_EQ(::send(partial, "abc", 3, 0), 3);
+  ::close(partial);  // mid-frame close: logged, nothing published
+
+  const int good = connectRaw(b.port());
+  std::vector<double> frame{2, 42, 90, 500};
+  encodeFrame(raw, frame, bytes.data());
+  ASSERT_EQ(::send(good, bytes.data(), bytes.size(), 0), static_cast<ssize_t>(bytes.size()));
+  ASSERT_TRUE(waitUntil([&] { return stateOf(b, "timer") == 42.0; }));
+  EXPECT_EQ(stateOf(b, "mode"), 2.0);
+  EXPECT_EQ(b.health().state, HealthState::Running);
+  ::close(good);
+  b.stop();
+}
+
+TEST(TcpLinkFrames, OverflowWhileDisconnectedDropsTheOldestCounted) {
+  const auto cfg = tcpConfig("element: double", 4);
+  auto link = TcpBehavior::create(cfg);
+  ASSERT_TRUE(link);
+  TcpBehavior& b = **link;
+  ASSERT_TRUE(b.start());
+  for (int k = 0; k < 10; ++k) ASSERT_TRUE(b.send("power"));
+  ASSERT_TRUE(waitUntil([&] { return b.stats().eventsLost == 6; })) << b.stats().eventsLost;
+  const int fd = connectRaw(b.port());
+  std::vector<std::uint8_t> bytes(cfg.tcp.raw.frameBytes(3));
+  std::size_t got = 0;
+  while (got < bytes.size()) {
+    const ssize_t n = ::recv(fd, bytes.data() + got, bytes.size() - got, 0);
+    ASSERT_GT(n, 0);
+    got += static_cast<std::size_t>(n);
+  }
+  std::vector<double> events(3);
+  ASSERT_TRUE(decodeFrame(cfg.tcp.raw, bytes.data(), events));
+  EXPECT_EQ(events[0], 4.0) << "the four newest presses of the bounded queue";
+  ::close(fd);
+  b.stop();
+}
+
+TEST(RawCodec, ByteOrdersTypesAndClamping) {
+  std::uint8_t out[8];
+  const double one[] = {1.0};
+  encodeFrame({ElementType::Double, ByteOrder::Big}, one, out);
+  EXPECT_EQ(out[0], 0x3F);
+  EXPECT_EQ(out[1], 0xF0);
+  EXPECT_EQ(out[7], 0x00);
+  encodeFrame({ElementType::Double, ByteOrder::Little}, one, out);
+  EXPECT_EQ(out[7], 0x3F);
+  EXPECT_EQ(out[6], 0xF0);
+  const double v258[] = {258.0};
+  encodeFrame({ElementType::Int32, ByteOrder::Big}, v258, out);
+  EXPECT_EQ((std::vector<int>{out[0], out[1], out[2], out[3]}), (std::vector<int>{0, 0, 1, 2}));
+  const double big[] = {300.0, -5.0};
+  encodeFrame({ElementType::Uint8, ByteOrder::Little}, big, out);
+  EXPECT_EQ(out[0], 255);
+  EXPECT_EQ(out[1], 0);
+  double back[1];
+  encodeFrame({ElementType::Single, ByteOrder::Big}, one, out);
+  ASSERT_TRUE(decodeFrame({ElementType::Single, ByteOrder::Big}, out, back));
+  EXPECT_EQ(back[0], 1.0);
+  const std::uint8_t nanBig[8] = {0x7F, 0xF8, 0, 0, 0, 0, 0, 0};
+  auto bad = decodeFrame({ElementType::Double, ByteOrder::Big}, nanBig, back);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("element 0 is not a finite number"), std::string::npos);
+}
+
+TEST(TcpLinkConfig, BadWireSettingsNameTheKey) {
+  auto node = imp::config::parseYaml("behavior:\n  kind: tcp\n  tcp: {element: float64}\n  states: {mode: mode}\n",
+                                     "test:tcp.yaml");
+  ASSERT_TRUE(node);
+  auto cfg = parseBehaviorConfig(**node->at("behavior"));
+  ASSERT_FALSE(cfg);
+  EXPECT_NE(cfg.error().message.find("behavior.tcp.element: unknown element type 'float64'"), std::string::npos)
+      << cfg.error().message;
+  auto node2 = imp::config::parseYaml("behavior:\n  kind: tcp\n  tcp: {bind: localhost}\n  states: {mode: mode}\n",
+                                      "test:tcp.yaml");
+  auto cfg2 = parseBehaviorConfig(**node2->at("behavior"));
+  ASSERT_TRUE(cfg2);
+  auto link = TcpBehavior::create(*cfg2);
+  ASSERT_TRUE(link);
+  auto started = (*link)->start();
+  ASSERT_FALSE(started);
+  EXPECT_NE(started.error().message.find("'localhost' is not an IPv4 address"), std::string::npos);
+}
+
+}  // namespace
