@@ -97,14 +97,16 @@ TEST_P(TcpLink, MixerThroughThePeer) {
   b.stop();
 }
 
+std::string wireName(const ::testing::TestParamInfo<const char*>& info) {
+  static const char* const kNames[] = {"DoubleLittle", "DoubleBig", "Int32BigWithSeq", "SingleLittle"};
+  return kNames[info.index];
+}
+
 INSTANTIATE_TEST_SUITE_P(ByteOrders, TcpLink,
                          ::testing::Values("element: double, byte_order: little", "element: double, byte_order: big",
                                            "element: int32, byte_order: big, seq_element: true",
                                            "element: single, byte_order: little"),
-                         [](const ::testing::TestParamInfo<const char*>& info) {
-                           const char* names[] = {"DoubleLittle", "DoubleBig", "Int32BigWithSeq", "SingleLittle"};
-                           return std::string(names[info.index]);
-                         });
+                         wireName);
 
 TEST(TcpLinkReconnect, EventsRaisedWhileDisconnectedAreDeliveredOnReconnect) {
   const auto cfg = tcpConfig("element: double, seq_element: true");
