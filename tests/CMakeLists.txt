@@ -21,7 +21,7 @@ imp_test(sim_camera_test SOURCES sim_camera_test.cpp record_replay_test.cpp
 imp_test(cli_test SOURCES cli_test.cpp)
 add_dependencies(cli_test imp)
 imp_test(behavior_test SOURCES hot_mixer_fmu_test.cpp behavior_link_test.cpp fmu_errors_test.cpp
-         tcp_link_test.cpp
+         tcp_link_test.cpp oven_fmu_test.cpp
          LIBS imp_behavior imp_config PkgConfig::LIBZIP)
 target_include_directories(behavior_test PRIVATE ${PROJECT_SOURCE_DIR})
 imp_test(fmu_cli_test SOURCES fmu_cli_test.cpp)

@@ -10,13 +10,14 @@
 namespace imp::test {
 
 inline std::string hotMixerFmu() { return std::string(IMP_BINARY_DIR) + "/fmus/hot_mixer.fmu"; }
+inline std::string ovenFmu() { return std::string(IMP_BINARY_DIR) + "/fmus/oven.fmu"; }
 
-// The mixer through the host, as fast as it goes: press() adds to a press counter as the
+// A model FMU through the host, as fast as it goes: press() adds to a press counter as the
 // FmuBehavior does for an `add` event.
-class MixerRig {
+class FmuRig {
  public:
-  explicit MixerRig(behavior::FmuOptions options = {}) {
-    auto fmu = behavior::FmuSimulation::open(hotMixerFmu(), options);
+  explicit FmuRig(const std::string& path, behavior::FmuOptions options = {}) {
+    auto fmu = behavior::FmuSimulation::open(path, options);
     if (!fmu) {
       ADD_FAILURE() << fmu.error().message;
       return;
@@ -42,18 +43,23 @@ class MixerRig {
     return v ? *v : -999.0;
   }
   int geti(const std::string& name) { return static_cast<int>(get(name)); }
-  // Power on and wait through TEST into ON.
-  void powerOn() {
-    press("power");
-    run(1.6);
-    ASSERT_EQ(geti("mode"), 2);
-  }
   behavior::FmuSimulation& fmu() { return *fmu_; }
 
   double h = 0.01;
 
  private:
   std::unique_ptr<behavior::FmuSimulation> fmu_;
+};
+
+class MixerRig : public FmuRig {
+ public:
+  explicit MixerRig(behavior::FmuOptions options = {}) : FmuRig(hotMixerFmu(), std::move(options)) {}
+  // Power on and wait through TEST into ON.
+  void powerOn() {
+    press("power");
+    run(1.6);
+    ASSERT_EQ(geti("mode"), 2);
+  }
 };
 
 }  // namespace imp::test

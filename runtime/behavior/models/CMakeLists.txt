@@ -4,7 +4,7 @@ add_custom_target(imp_fmus ALL)
 
 function(imp_fmu id)
   cmake_parse_arguments(F "" "DESCRIPTION" "SOURCES" ${ARGN})
-  add_library(${id} MODULE ${F_SOURCES})
+  add_library(${id} MODULE ${F_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/common/fmi2_unsupported.c)
   set_target_properties(${id} PROPERTIES PREFIX "" OUTPUT_NAME ${id} C_VISIBILITY_PRESET hidden
                         LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${id}_lib)
   target_include_directories(${id} PRIVATE ${PROJECT_SOURCE_DIR})
@@ -27,3 +27,4 @@ function(imp_fmu id)
 endfunction()
 
 imp_fmu(hot_mixer SOURCES hot_mixer/hot_mixer.c DESCRIPTION ${CMAKE_CURRENT_SOURCE_DIR}/hot_mixer/modelDescription.xml)
+imp_fmu(oven SOURCES oven/oven.c DESCRIPTION ${CMAKE_CURRENT_SOURCE_DIR}/oven/modelDescription.xml)
