@@ -55,6 +55,9 @@ behavior:
   fmu: hot_mixer.fmu           # next to this file, else $IMP_FMU_PATH, else the build's fmus/
   step: 0.01                   # s, real time
   catch_up_steps: 10
+  # With `kind: tcp` a live Simulink model connects here instead (TCP/IP Send/Receive blocks, raw
+  # frames: one element per event, one per state, in the order below); `imp sim-peer` plays it.
+  tcp: {bind: 127.0.0.1, port: 25000, format: raw, element: double, byte_order: little}
   events:                      # Integer inputs are press counters: each event adds 1
     power: power
     timer_minus: timer_minus

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "runtime/app/bench_command.hpp"
 #include "runtime/app/fmu_command.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/app/sim_peer_command.hpp"
@@ -122,6 +123,7 @@ int main(int argc, char** argv) {
 
   const auto fmuCommand = imp::app::addFmuCommand(app);
   const auto simPeerCommand = imp::app::addSimPeerCommand(app);
+  const auto benchCommand = imp::app::addBenchCommand(app);
 
   try {
     app.parse(argc, argv);
@@ -139,5 +141,6 @@ int main(int argc, char** argv) {
   if (devices->parsed()) return devicesCommand(devicesConfig);
   if (app.got_subcommand("fmu")) return fmuCommand();
   if (app.got_subcommand("sim-peer")) return simPeerCommand();
+  if (app.got_subcommand("bench")) return benchCommand();
   return kExitUsage;
 }

@@ -243,13 +243,12 @@ void TcpBehavior::writeClient(Client& c) {
 void TcpBehavior::readClient(Client& c) {
   const std::size_t frameBytes = config_.tcp.raw.frameBytes(decoded_.size());
   std::uint8_t buf[8192];
+  bool peerClosed = false;
   for (;;) {
     const ssize_t n = ::recv(c.fd, buf, sizeof buf, 0);
     if (n == 0) {
-      closeClient(c, c.rx.empty() ? "the simulator closed the connection"
-                                  : "the simulator closed the connection mid-frame (" + std::to_string(c.rx.size()) +
-                                        " of " + std::to_string(frameBytes) + " bytes)");
-      return;
+      peerClosed = true;
+      break;
     }
     if (n < 0) {
       if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) break;
@@ -275,6 +274,10 @@ void TcpBehavior::readClient(Client& c) {
     state_.publish();
   }
   c.rx.erase(c.rx.begin(), c.rx.begin() + static_cast<std::ptrdiff_t>(at));
+  if (peerClosed)
+    closeClient(c, c.rx.empty() ? "the simulator closed the connection"
+                                : "the simulator closed the connection mid-frame (" + std::to_string(c.rx.size()) +
+                                      " of " + std::to_string(frameBytes) + " bytes)");
 }
 
 void TcpBehavior::closeClient(Client& c, const std::string& why) {
