@@ -13,6 +13,7 @@
 #include <cstring>
 #include <thread>
 
+#include "runtime/behavior/json_lines.hpp"
 #include "runtime/behavior/raw_codec.hpp"
 #include "runtime/behavior/sim_peer.hpp"
 #include "runtime/behavior/tcp_behavior.hpp"
@@ -98,14 +99,14 @@ TEST_P(TcpLink, MixerThroughThePeer) {
 }
 
 std::string wireName(const ::testing::TestParamInfo<const char*>& info) {
-  static const char* const kNames[] = {"DoubleLittle", "DoubleBig", "Int32BigWithSeq", "SingleLittle"};
+  static const char* const kNames[] = {"DoubleLittle", "DoubleBig", "Int32BigWithSeq", "SingleLittle", "JsonLines"};
   return kNames[info.index];
 }
 
 INSTANTIATE_TEST_SUITE_P(ByteOrders, TcpLink,
                          ::testing::Values("element: double, byte_order: little", "element: double, byte_order: big",
                                            "element: int32, byte_order: big, seq_element: true",
-                                           "element: single, byte_order: little"),
+                                           "element: single, byte_order: little", "format: jsonl"),
                          wireName);
 
 TEST(TcpLinkReconnect, EventsRaisedWhileDisconnectedAreDeliveredOnReconnect) {
@@ -209,6 +210,51 @@ TEST(TcpLinkFrames, OverflowWhileDisconnectedDropsTheOldestCounted) {
   EXPECT_EQ(events[0], 4.0) << "the four newest presses of the bounded queue";
   ::close(fd);
   b.stop();
+}
+
+TEST(TcpLinkFrames, JsonLinesMalformedAndOversizedLinesAreRejected) {
+  const auto cfg = tcpConfig("format: jsonl");
+  auto link = TcpBehavior::create(cfg);
+  ASSERT_TRUE(link);
+  TcpBehavior& b = **link;
+  ASSERT_TRUE(b.start());
+  const int good = connectRaw(b.port());
+  const std::string line = "{\"seq\": 7, \"state\": {\"mode\": 2, \"timer\": 42, \"unknown\": 1}}\n";
+  ASSERT_EQ(::send(good, line.data(), line.size(), 0), static_cast<ssize_t>(line.size()));
+  ASSERT_TRUE(waitUntil([&] { return stateOf(b, "timer") == 42.0; }));
+  StateSnapshot s;
+  ASSERT_TRUE(b.latest(s));
+  EXPECT_EQ(s.lastEventSeq, 7u);
+  EXPECT_TRUE(std::isnan(stateOf(b, "OR"))) << "a state no line named yet";
+  const std::string bad = "{\"state\": {\"mode\": oops}}\n";
+  ASSERT_EQ(::send(good, bad.data(), bad.size(), 0), static_cast<ssize_t>(bad.size()));
+  EXPECT_TRUE(closedByServer(good));
+  ::close(good);
+  const int big = connectRaw(b.port());
+  const std::string endless(kMaxJsonLine + 100, ' ');
+  ::send(big, endless.data(), endless.size(), MSG_NOSIGNAL);
+  EXPECT_TRUE(closedByServer(big)) << "a line over the limit closes the connection";
+  ::close(big);
+  ASSERT_TRUE(waitUntil([&] { return b.stats().framesRejected == 2; })) << b.stats().framesRejected;
+  b.stop();
+}
+
+TEST(JsonLines, EncodeAndParse) {
+  const std::vector<std::string> names{"power", "a\"b"};
+  const double values[] = {3, 0.5};
+  const std::string line = encodeJsonLine("events", 12, names, values);
+  EXPECT_EQ(line, "{\"seq\":12,\"events\":{\"power\":3,\"a\\\"b\":0.5}}\n");
+  auto back = parseJsonLine(line, "events");
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(back->seq, 12.0);
+  ASSERT_EQ(back->values.size(), 2u);
+  EXPECT_EQ(back->values[1].first, "a\"b");
+  EXPECT_EQ(back->values[1].second, 0.5);
+  auto bad = parseJsonLine("{\"state\": {\"x\": [1]}}", "state");
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("byte 16: expected a number"), std::string::npos) << bad.error().message;
+  EXPECT_FALSE(parseJsonLine("{\"seq\": 1}", "state"));
+  EXPECT_FALSE(parseJsonLine("{} trailing", "state"));
 }
 
 TEST(RawCodec, ByteOrdersTypesAndClamping) {

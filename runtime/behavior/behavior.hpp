@@ -58,10 +58,12 @@ class Behavior {
   std::optional<int> stateIndex(std::string_view name) const;
 
   // Queues an event; returns its sequence number. Never blocks; a full queue is an error.
+  // One producer thread (the frame loop): the queue behind it is single-producer.
   virtual Result<std::uint64_t> send(int eventId, double value = 1.0, TimestampNs timestampNs = 0) = 0;
   Result<std::uint64_t> send(std::string_view eventName, double value = 1.0);
 
-  // Copies the newest whole snapshot into `out`; false while the model has not stepped yet.
+  // Copies the newest whole snapshot into `out` (allocation-free once `out` is sized); false
+  // while there is none yet (FMU: before start(); TCP: before the first state frame).
   // Call from one reader thread (the frame loop).
   virtual bool latest(StateSnapshot& out) = 0;
   virtual Health health() const = 0;

@@ -60,7 +60,9 @@ Status parseTcpConfig(const ParamNode& node, TcpConfig& out) {
   if (!seq) return std::unexpected(seq.error());
   if (!queue) return std::unexpected(queue.error());
   if (*port < 0 || *port > 65535) return (*node.at("port"))->error("port must be within [0, 65535]");
-  if (*format != "raw") return (*node.at("format"))->error("unknown format '" + *format + "' (raw)");
+  if (*format != "raw" && *format != "jsonl")
+    return (*node.at("format"))->error("unknown format '" + *format + "' (raw, jsonl)");
+  out.format = *format == "jsonl" ? WireFormat::JsonLines : WireFormat::Raw;
   auto type = parseElementType(*element);
   if (!type) return (*node.at("element"))->error(type.error().message);
   auto byteOrder = parseByteOrder(*order);

@@ -6,7 +6,7 @@
 //     kind: fmu                  # fmu: run the FMU here; tcp: a live model (Simulink) connects to us
 //     fmu: hot_mixer.fmu         # relative: next to the config file, then $IMP_FMU_PATH, then the build's fmus/
 //                                #   (with kind tcp: optional, the model `imp sim-peer` plays)
-//     tcp: {bind: 127.0.0.1, port: 25000, format: raw, element: double, byte_order: little,
+//     tcp: {bind: 127.0.0.1, port: 25000, format: raw|jsonl, element: double, byte_order: little,
 //           seq_element: false, queue: 256}
 //     step: 0.01                 # communication step [s], real time
 //     catch_up_steps: 10         # steps run back to back when late; beyond that real time is dropped
@@ -41,9 +41,12 @@ struct StateBinding {
 // events out = one element per event (config order), states in = one per state; with
 // seq_element an extra last element carries the newest event's sequence number, which the peer
 // echoes in its state frames so the runtime knows which events a state reflects.
+enum class WireFormat { Raw, JsonLines };
+
 struct TcpConfig {
   std::string bind = "127.0.0.1";  // loopback unless configured
   int port = 25000;                // 0: any free port (tests)
+  WireFormat format = WireFormat::Raw;  // raw (Simulink) or jsonl (json_lines.hpp; always carries seq)
   RawFormat raw;
   bool seqElement = false;
   int queue = 256;  // events held while disconnected; overflow drops the oldest, counted

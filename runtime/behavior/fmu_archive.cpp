@@ -26,7 +26,14 @@ struct ZipCloser {
   void operator()(zip_t* z) const { zip_discard(z); }
 };
 
+// A model's files are kilobytes to a few hundred megabytes; a bigger claim is a broken or
+// hostile archive, refused before allocating for it.
+constexpr zip_uint64_t kMaxMemberBytes = 1ull << 30;
+
 Result<std::string> readMember(zip_t* zip, zip_uint64_t index, const zip_stat_t& st, const std::string& label) {
+  if ((st.valid & ZIP_STAT_SIZE) == 0 || st.size > kMaxMemberBytes)
+    return fail(ErrorCode::InvalidArgument, label + ": '" + st.name + "' claims " + std::to_string(st.size) +
+                                                " bytes, more than an FMU member may hold");
   zip_file_t* f = zip_fopen_index(zip, index, 0);
   if (f == nullptr)
     return fail(ErrorCode::InvalidArgument, label + ": cannot read '" + st.name + "': " + zip_strerror(zip));

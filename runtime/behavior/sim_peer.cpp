@@ -9,12 +9,14 @@
 
 #include <cerrno>
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <ctime>
 #include <vector>
 
 #include "hal/clock.hpp"
 #include "runtime/behavior/fmu_simulation.hpp"
+#include "runtime/behavior/json_lines.hpp"
 #include "runtime/behavior/raw_codec.hpp"
 #include "runtime/common/log.hpp"
 
@@ -84,7 +86,11 @@ Result<SimPeerStats> runSimPeer(const BehaviorConfig& config, const SimPeerOptio
   fmu.bindOutputs(outputs);
 
   const RawFormat raw = config.tcp.raw;
-  const bool seq = config.tcp.seqElement;
+  const bool json = config.tcp.format == WireFormat::JsonLines;
+  const bool seq = config.tcp.seqElement && !json;
+  std::vector<std::string> eventNames, stateNames;
+  for (const auto& e : config.events) eventNames.push_back(e.event);
+  for (const auto& s : config.states) stateNames.push_back(s.state);
   std::vector<double> events(inputs.size() + (seq ? 1 : 0)), state(outputs.size() + (seq ? 1 : 0), 0.0);
   std::vector<std::uint8_t> rx, tx(raw.frameBytes(state.size()));
   const std::size_t eventBytes = raw.frameBytes(events.size());
@@ -96,10 +102,56 @@ Result<SimPeerStats> runSimPeer(const BehaviorConfig& config, const SimPeerOptio
   SimPeerStats stats;
 
   auto sendState = [&](int fd) {
+    ++stats.stateFrames;
+    if (json) {
+      const std::string line = encodeJsonLine("state", static_cast<std::uint64_t>(lastSeq), stateNames,
+                                              std::span<const double>(state.data(), outputs.size()));
+      return sendAll(fd, std::vector<std::uint8_t>(line.begin(), line.end()));
+    }
     if (seq) state.back() = lastSeq;
     encodeFrame(raw, state, tx.data());
-    ++stats.stateFrames;
     return sendAll(fd, tx);
+  };
+  // jsonl: every complete line sets the named inputs; raw: every complete frame sets them all.
+  auto applyEvents = [&](bool& gotFrame) -> Status {
+    if (json) {
+      std::size_t at = 0;
+      for (;;) {
+        const auto nl = std::find(rx.begin() + static_cast<std::ptrdiff_t>(at), rx.end(), '\n');
+        if (nl == rx.end()) break;
+        const auto end = static_cast<std::size_t>(nl - rx.begin());
+        const std::string_view line(reinterpret_cast<const char*>(rx.data() + at), end - at);
+        at = end + 1;
+        auto frame = parseJsonLine(line, "events");
+        if (!frame) {
+          log->warn("sim-peer: malformed events line: {}", frame.error().message);
+          continue;
+        }
+        ++stats.eventFrames;
+        for (const auto& [name, value] : frame->values)
+          for (std::size_t k = 0; k < inputs.size(); ++k)
+            if (eventNames[k] == name)
+              if (auto s = fmu.set(*inputs[k], value); !s) return s;
+        lastSeq = frame->seq.value_or(lastSeq);
+        gotFrame = true;
+      }
+      rx.erase(rx.begin(), rx.begin() + static_cast<std::ptrdiff_t>(at));
+      return {};
+    }
+    std::size_t at = 0;
+    for (; rx.size() - at >= eventBytes; at += eventBytes) {
+      if (auto s = decodeFrame(raw, rx.data() + at, events); !s) {
+        log->warn("sim-peer: malformed events frame: {}", s.error().message);
+        continue;
+      }
+      ++stats.eventFrames;
+      for (std::size_t k = 0; k < inputs.size(); ++k)
+        if (auto s = fmu.set(*inputs[k], events[k]); !s) return s;
+      if (seq) lastSeq = events.back();
+      gotFrame = true;
+    }
+    rx.erase(rx.begin(), rx.begin() + static_cast<std::ptrdiff_t>(at));
+    return {};
   };
   auto expired = [&] { return stop.load() || (endNs != 0 && monotonicNowNs() >= endNs); };
 
@@ -130,20 +182,12 @@ Result<SimPeerStats> runSimPeer(const BehaviorConfig& config, const SimPeerOptio
           break;
         }
         rx.insert(rx.end(), buf, buf + n);
-        std::size_t at = 0;
         bool gotFrame = false;
-        for (; rx.size() - at >= eventBytes; at += eventBytes) {
-          if (auto s = decodeFrame(raw, rx.data() + at, events); !s) {
-            log->warn("sim-peer: malformed events frame: {}", s.error().message);
-            continue;
-          }
-          ++stats.eventFrames;
-          for (std::size_t k = 0; k < inputs.size(); ++k)
-            if (auto s = fmu.set(*inputs[k], events[k]); !s) return std::unexpected(s.error());
-          if (seq) lastSeq = events.back();
-          gotFrame = true;
+        if (auto s = applyEvents(gotFrame); !s) {
+          ::close(fd);
+          return std::unexpected(s.error());
         }
-        rx.erase(rx.begin(), rx.begin() + static_cast<std::ptrdiff_t>(at));
+        if (json && rx.size() > kMaxJsonLine) rx.clear();  // an endless line: drop it
         if (gotFrame && options.echo && !sendState(fd)) connected = false;
         if (monotonicNowNs() >= next) break;
       }

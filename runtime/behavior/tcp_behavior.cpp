@@ -8,10 +8,12 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 
+#include "runtime/behavior/json_lines.hpp"
 #include "runtime/common/log.hpp"
 
 namespace imp::behavior {
@@ -40,7 +42,7 @@ Result<std::unique_ptr<TcpBehavior>> TcpBehavior::create(const BehaviorConfig& c
   b->eventValues_.assign(b->eventNames_.size(), 0.0);
   const std::size_t outElems = b->eventNames_.size() + (config.tcp.seqElement ? 1 : 0);
   b->frame_.resize(config.tcp.raw.frameBytes(outElems));
-  b->decoded_.resize(b->stateNames_.size() + (config.tcp.seqElement ? 1 : 0));
+  b->decoded_.assign(b->stateNames_.size() + (config.tcp.seqElement ? 1 : 0), std::nan(""));
   StateSnapshot empty;
   empty.values.assign(b->stateNames_.size(), std::nan(""));
   b->state_.reset(empty);
@@ -211,9 +213,14 @@ void TcpBehavior::flushEvents(bool force) {
     lastSeq_ = e.seq;
   }
   pending_.clear();
-  std::vector<double> elements(eventValues_);
-  if (config_.tcp.seqElement) elements.push_back(static_cast<double>(lastSeq_));
-  encodeFrame(config_.tcp.raw, elements, frame_.data());
+  if (config_.tcp.format == WireFormat::JsonLines) {
+    const std::string line = encodeJsonLine("events", lastSeq_, eventNames_, eventValues_);
+    frame_.assign(line.begin(), line.end());
+  } else {
+    std::vector<double> elements(eventValues_);
+    if (config_.tcp.seqElement) elements.push_back(static_cast<double>(lastSeq_));
+    encodeFrame(config_.tcp.raw, elements, frame_.data());
+  }
   for (auto& c : clients_) queueFrame(c);
   delivered_.fetch_add(batch);
 }
@@ -257,27 +264,69 @@ void TcpBehavior::readClient(Client& c) {
     }
     c.rx.insert(c.rx.end(), buf, buf + n);
   }
+  const bool open = config_.tcp.format == WireFormat::JsonLines ? consumeJson(c) : consumeRaw(c);
+  if (!open) return;
+  if (!peerClosed) return;
+  if (c.rx.empty()) closeClient(c, "the simulator closed the connection");
+  else if (config_.tcp.format == WireFormat::JsonLines)
+    closeClient(c, "the simulator closed the connection mid-line (" + std::to_string(c.rx.size()) + " bytes)");
+  else
+    closeClient(c, "the simulator closed the connection mid-frame (" + std::to_string(c.rx.size()) + " of " +
+                       std::to_string(frameBytes) + " bytes)");
+}
+
+bool TcpBehavior::consumeRaw(Client& c) {
+  const std::size_t frameBytes = config_.tcp.raw.frameBytes(decoded_.size());
   std::size_t at = 0;
   for (; c.rx.size() - at >= frameBytes; at += frameBytes) {
     if (auto s = decodeFrame(config_.tcp.raw, c.rx.data() + at, decoded_); !s) {
       rejected_.fetch_add(1);
       closeClient(c, "malformed state frame " + std::to_string(frames_.load() + 1) + ": " + s.error().message +
                          " (check element type, byte order and count: " + std::to_string(decoded_.size()) + ")");
-      return;
+      return false;
     }
-    StateSnapshot& snap = state_.back();
-    std::copy(decoded_.begin(), decoded_.begin() + static_cast<std::ptrdiff_t>(snap.values.size()), snap.values.begin());
-    snap.step = frames_.fetch_add(1) + 1;
-    snap.lastEventSeq = config_.tcp.seqElement ? static_cast<std::uint64_t>(std::max(0.0, decoded_.back())) : 0;
-    snap.publishedNs = monotonicNowNs();
-    snap.simTime = nsToSeconds(snap.publishedNs);
-    state_.publish();
+    publish(config_.tcp.seqElement ? decoded_.back() : 0.0);
   }
   c.rx.erase(c.rx.begin(), c.rx.begin() + static_cast<std::ptrdiff_t>(at));
-  if (peerClosed)
-    closeClient(c, c.rx.empty() ? "the simulator closed the connection"
-                                : "the simulator closed the connection mid-frame (" + std::to_string(c.rx.size()) +
-                                      " of " + std::to_string(frameBytes) + " bytes)");
+  return true;
+}
+
+bool TcpBehavior::consumeJson(Client& c) {
+  std::size_t at = 0;
+  for (;;) {
+    const auto begin = c.rx.begin() + static_cast<std::ptrdiff_t>(at);
+    const auto nl = std::find(begin, c.rx.end(), static_cast<std::uint8_t>('\n'));
+    if (nl == c.rx.end()) break;
+    const std::string_view line(reinterpret_cast<const char*>(&*begin), static_cast<std::size_t>(nl - begin));
+    at += line.size() + 1;
+    if (line.find_first_not_of(" \t\r") == std::string_view::npos) continue;
+    auto frame = parseJsonLine(line, "state");
+    if (!frame) {
+      rejected_.fetch_add(1);
+      closeClient(c, "malformed state line " + std::to_string(frames_.load() + 1) + ": " + frame.error().message);
+      return false;
+    }
+    for (const auto& [name, value] : frame->values)
+      if (auto k = stateIndex(name)) decoded_[static_cast<std::size_t>(*k)] = value;  // unknown names: ignored
+    publish(frame->seq.value_or(0.0));
+  }
+  c.rx.erase(c.rx.begin(), c.rx.begin() + static_cast<std::ptrdiff_t>(at));
+  if (c.rx.size() > kMaxJsonLine) {
+    rejected_.fetch_add(1);
+    closeClient(c, "oversized state line (over " + std::to_string(kMaxJsonLine) + " bytes without a newline)");
+    return false;
+  }
+  return true;
+}
+
+void TcpBehavior::publish(double seq) {
+  StateSnapshot& snap = state_.back();
+  std::copy(decoded_.begin(), decoded_.begin() + static_cast<std::ptrdiff_t>(snap.values.size()), snap.values.begin());
+  snap.step = frames_.fetch_add(1) + 1;
+  snap.lastEventSeq = static_cast<std::uint64_t>(std::max(0.0, seq));
+  snap.publishedNs = monotonicNowNs();
+  snap.simTime = nsToSeconds(snap.publishedNs);
+  state_.publish();
 }
 
 void TcpBehavior::closeClient(Client& c, const std::string& why) {

@@ -49,6 +49,9 @@ class TcpBehavior final : public Behavior {
   void run();
   void acceptClient();
   void readClient(Client& c);
+  bool consumeRaw(Client& c);   // false: the connection was closed
+  bool consumeJson(Client& c);
+  void publish(double seq);
   void closeClient(Client& c, const std::string& why);
   void flushEvents(bool force);
   void queueFrame(Client& c);
@@ -61,7 +64,7 @@ class TcpBehavior final : public Behavior {
   std::vector<bool> addMode_;
   std::vector<double> eventValues_;  // element values of the events frame
   std::vector<std::uint8_t> frame_;
-  std::vector<double> decoded_;
+  std::vector<double> decoded_;  // raw: the last frame; jsonl: the state values so far (+ seq)
   SpscQueue<Event, kQueueCapacity> queue_;
   std::deque<Event> pending_;  // link thread only
   TripleBuffer<StateSnapshot> state_;
