@@ -171,3 +171,33 @@ TEST(SpscQueue, EveryEventArrivesInOrder) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(FmuBehavior, AnFmuErrorMarksTheBehaviourFailedAndTheCallerGoesOn) {
+  const std::string fmu = std::string(IMP_BINARY_DIR) + "/fmus/faulty.fmu";
+  auto cfg = configFromText("behavior:\n  fmu: " + fmu + "\n  step: 0.01\n  events:\n    poke: poke\n");
+  ASSERT_TRUE(cfg) << cfg.error().message;
+  auto created = FmuBehavior::create(*cfg);
+  ASSERT_TRUE(created) << created.error().message;
+  FmuBehavior& b = **created;
+  ASSERT_TRUE(b.start());
+  ASSERT_TRUE(b.send("poke"));
+  StateSnapshot s;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (b.health().state == HealthState::Running && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  const Health h = b.health();
+  ASSERT_EQ(h.state, HealthState::Failed);
+  EXPECT_NE(h.reason.find("faulty.fmu: fmi2DoStep(t=0.05"), std::string::npos) << h.reason;
+  EXPECT_NE(h.reason.find("returned fmi2Error: simulated fault at t=0.050"), std::string::npos) << h.reason;
+  EXPECT_TRUE(b.latest(s)) << "the last good state stays readable";
+  EXPECT_EQ(s.values[*b.stateIndex("count")], 1.0);
+  auto after = b.send("poke");
+  ASSERT_FALSE(after);
+  EXPECT_NE(after.error().message.find("behaviour failed"), std::string::npos);
+  b.stop();
+  EXPECT_EQ(b.health().state, HealthState::Failed) << "stop() keeps the failure visible";
+}
+
+}  // namespace

@@ -1,29 +1,33 @@
 # Behaviour models written in C against ../fmi2.h, each packaged at build time into
-# ${IMP_FMU_OUTPUT_DIR}/<id>.fmu: a zip of modelDescription.xml + binaries/linux64/<id>.so.
+# ${PROJECT_BINARY_DIR}/fmus/<id>.fmu (= IMP_FMU_OUTPUT_DIR): a zip of modelDescription.xml + binaries/linux64/<id>.so.
 add_custom_target(imp_fmus ALL)
 
+# imp_fmu(id SOURCES ... DESCRIPTION xml [TEST_ONLY]): TEST_ONLY models are neither installed
+# nor part of the default FMU set.
 function(imp_fmu id)
-  cmake_parse_arguments(F "" "DESCRIPTION" "SOURCES" ${ARGN})
-  add_library(${id} MODULE ${F_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/common/fmi2_unsupported.c)
+  cmake_parse_arguments(F "TEST_ONLY" "DESCRIPTION" "SOURCES" ${ARGN})
+  add_library(${id} MODULE ${F_SOURCES} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common/fmi2_unsupported.c)
   set_target_properties(${id} PROPERTIES PREFIX "" OUTPUT_NAME ${id} C_VISIBILITY_PRESET hidden
                         LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${id}_lib)
   target_include_directories(${id} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${id} PRIVATE m)
   set(stage ${CMAKE_CURRENT_BINARY_DIR}/${id}_fmu)
-  set(fmu ${IMP_FMU_OUTPUT_DIR}/${id}.fmu)
+  set(fmu ${PROJECT_BINARY_DIR}/fmus/${id}.fmu)
   add_custom_command(
     OUTPUT ${fmu}
     COMMAND ${CMAKE_COMMAND} -E rm -rf ${stage}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${stage}/binaries/linux64 ${IMP_FMU_OUTPUT_DIR}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${stage}/binaries/linux64 ${PROJECT_BINARY_DIR}/fmus
     COMMAND ${CMAKE_COMMAND} -E copy ${F_DESCRIPTION} ${stage}/modelDescription.xml
     COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:${id}> ${stage}/binaries/linux64/${id}.so
     COMMAND ${CMAKE_COMMAND} -E chdir ${stage} ${CMAKE_COMMAND} -E tar cf ${fmu} --format=zip
             modelDescription.xml binaries
     DEPENDS ${id} ${F_DESCRIPTION}
     COMMENT "Packaging ${id}.fmu")
-  add_custom_target(${id}_fmu DEPENDS ${fmu})
-  add_dependencies(imp_fmus ${id}_fmu)
-  install(FILES ${fmu} DESTINATION share/imp/fmus)
+  add_custom_target(${id}_fmu ALL DEPENDS ${fmu})
+  if(NOT F_TEST_ONLY)
+    add_dependencies(imp_fmus ${id}_fmu)
+    install(FILES ${fmu} DESTINATION share/imp/fmus)
+  endif()
 endfunction()
 
 imp_fmu(hot_mixer SOURCES hot_mixer/hot_mixer.c DESCRIPTION ${CMAKE_CURRENT_SOURCE_DIR}/hot_mixer/modelDescription.xml)
