@@ -6,7 +6,7 @@ add_custom_target(imp_fmus ALL)
 # nor part of the default FMU set.
 function(imp_fmu id)
   cmake_parse_arguments(F "TEST_ONLY" "DESCRIPTION" "SOURCES" ${ARGN})
-  add_library(${id} MODULE ${F_SOURCES} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common/fmi2_unsupported.c)
+  add_library(${id} MODULE ${F_SOURCES} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common/fmi2_model.c)
   set_target_properties(${id} PROPERTIES PREFIX "" OUTPUT_NAME ${id} C_VISIBILITY_PRESET hidden
                         LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${id}_lib)
   target_include_directories(${id} PRIVATE ${PROJECT_SOURCE_DIR})

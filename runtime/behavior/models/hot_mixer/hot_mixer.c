@@ -7,8 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define FMI2_DECLARE_EXPORTS
-#include "runtime/behavior/fmi2.h"
+#include "runtime/behavior/models/common/fmi2_model.h"
 
 #define GUID "{4f1b7c2e-9d3a-4e61-a8c5-0b6d2f9e3a71}"
 
@@ -27,8 +26,6 @@ enum {
 #define N_COUNTERS 15
 #define N_TEMPS 8
 
-typedef enum { T_NONE, T_REAL, T_INTEGER, T_BOOLEAN } VarType;
-
 enum { MODE_OFF = 0, MODE_TEST = 1, MODE_ON = 2 };
 enum { LED_OFF = 0, LED_ON = 1, LED_FLASHING = 2 };
 
@@ -41,12 +38,7 @@ static const double kTurboSpeed = 10200, kKneadSpeed = 100, kMaxTimer = 3600;
 static const double kMotorSubstep = 0.001; /* the PID runs at 1 kHz whatever the communication step */
 
 typedef struct {
-  fmi2CallbackFunctions cb;
-  char name[128];
-  int loggingOn;
-  double time;
-  double r[VR_COUNT];
-  int i[VR_COUNT];
+  ImpModel base; /* first: the common code sees a Mixer as an ImpModel */
   int lastCount[N_COUNTERS];
   /* Internal state of the chart. */
   double testLeft, timerAccum;
@@ -54,39 +46,33 @@ typedef struct {
   double integ, prevError;
 } Mixer;
 
-static VarType typeOf(fmi2ValueReference vr) {
-  if (vr < N_COUNTERS) return T_INTEGER;
-  if (vr >= VR_KNOB_ANGLE && vr <= VR_TAU) return T_REAL;
-  if (vr == VR_MODE || vr == VR_OFF_STATE || (vr >= VR_MD && vr <= VR_SU) || vr == VR_TIMER) return T_INTEGER;
-  if (vr >= VR_LED_FIRST && vr < VR_LED_FIRST + N_TEMPS) return T_INTEGER;
-  if (vr == VR_COLON || (vr >= VR_ICON_TIMER && vr <= VR_ICON_TURBO) || vr == VR_JOB_DONE) return T_BOOLEAN;
+static ImpVarType typeOf(fmi2ValueReference vr) {
+  if (vr < N_COUNTERS) return IMP_T_INTEGER;
+  if (vr >= VR_KNOB_ANGLE && vr <= VR_TAU) return IMP_T_REAL;
+  if (vr == VR_MODE || vr == VR_OFF_STATE || (vr >= VR_MD && vr <= VR_SU) || vr == VR_TIMER) return IMP_T_INTEGER;
+  if (vr >= VR_LED_FIRST && vr < VR_LED_FIRST + N_TEMPS) return IMP_T_INTEGER;
+  if (vr == VR_COLON || (vr >= VR_ICON_TIMER && vr <= VR_ICON_TURBO) || vr == VR_JOB_DONE) return IMP_T_BOOLEAN;
   if (vr == VR_OR || vr == VR_VEL_DESIRED || vr == VR_MOTOR_SPEED || vr == VR_TEMPERATURE ||
       vr == VR_TARGET_TEMPERATURE)
-    return T_REAL;
-  return T_NONE;
+    return IMP_T_REAL;
+  return IMP_T_NONE;
 }
 
 static int isSettable(fmi2ValueReference vr) { return vr <= VR_TAU; }
 
-static void logMsg(Mixer* m, fmi2Status status, const char* category, const char* message) {
-  if (m->cb.logger != NULL && (m->loggingOn || status >= fmi2Warning))
-    m->cb.logger(m->cb.componentEnvironment, m->name, status, category, "%s", message);
-}
-
-static void setDefaults(Mixer* m) {
-  memset(m->r, 0, sizeof(m->r));
-  memset(m->i, 0, sizeof(m->i));
-  memset(m->lastCount, 0, sizeof(m->lastCount));
-  m->r[VR_TEST_DURATION] = 1.5;
-  m->r[VR_HEAT_RATE] = 1.0;
-  m->r[VR_COOL_RATE] = 0.2;
-  m->r[VR_AMBIENT] = 20.0;
-  m->r[VR_KP] = 1.0;
-  m->r[VR_KI] = 5.0;
-  m->r[VR_KD] = 0.0;
-  m->r[VR_TAU] = 0.2;
-  m->r[VR_TEMPERATURE] = 20.0;
-  m->i[VR_MD] = m->i[VR_MU] = m->i[VR_SD] = m->i[VR_SU] = -1;
+/* Start values; the common code zeroed the instance before. */
+static void setDefaults(ImpModel* base) {
+  Mixer* m = (Mixer*)base;
+  m->base.r[VR_TEST_DURATION] = 1.5;
+  m->base.r[VR_HEAT_RATE] = 1.0;
+  m->base.r[VR_COOL_RATE] = 0.2;
+  m->base.r[VR_AMBIENT] = 20.0;
+  m->base.r[VR_KP] = 1.0;
+  m->base.r[VR_KI] = 5.0;
+  m->base.r[VR_KD] = 0.0;
+  m->base.r[VR_TAU] = 0.2;
+  m->base.r[VR_TEMPERATURE] = 20.0;
+  m->base.i[VR_MD] = m->base.i[VR_MU] = m->base.i[VR_SD] = m->base.i[VR_SU] = -1;
   m->testLeft = m->timerAccum = 0;
   m->targetIndex = -1;
   m->turbo = m->weigh = m->knead = m->reverse = 0;
@@ -98,39 +84,39 @@ static int timerIncrement(int t) { return t < 60 ? 1 : (t < 600 ? 30 : 60); }
 static int timerDecrement(int t) { return t <= 60 ? 1 : (t <= 600 ? 30 : 60); }
 
 static void enterOn(Mixer* m) {
-  m->i[VR_MODE] = MODE_ON;
-  m->i[VR_TIMER] = 0;
+  m->base.i[VR_MODE] = MODE_ON;
+  m->base.i[VR_TIMER] = 0;
   m->timerAccum = 0;
   m->targetIndex = -1;
   m->turbo = m->weigh = m->knead = m->reverse = 0;
-  m->i[VR_JOB_DONE] = 0;
+  m->base.i[VR_JOB_DONE] = 0;
 }
 
 static void enterOff(Mixer* m) {
-  m->i[VR_MODE] = MODE_OFF;
-  m->i[VR_TIMER] = 0;
+  m->base.i[VR_MODE] = MODE_OFF;
+  m->base.i[VR_TIMER] = 0;
   m->targetIndex = -1;
   m->turbo = m->weigh = m->knead = m->reverse = 0;
 }
 
 static void onPress(Mixer* m, int counter) {
-  const int mode = m->i[VR_MODE];
+  const int mode = m->base.i[VR_MODE];
   if (counter == VR_POWER) {
     if (mode == MODE_OFF) {
-      m->i[VR_MODE] = MODE_TEST;
-      m->testLeft = m->r[VR_TEST_DURATION];
+      m->base.i[VR_MODE] = MODE_TEST;
+      m->testLeft = m->base.r[VR_TEST_DURATION];
     } else if (mode == MODE_ON) {
       enterOff(m);
     }
     return;
   }
   if (mode != MODE_ON) return; /* the panel is dead while off or self-testing */
-  int* timer = &m->i[VR_TIMER];
+  int* timer = &m->base.i[VR_TIMER];
   switch (counter) {
     case VR_TIMER_PLUS:
       *timer += timerIncrement(*timer);
       if (*timer > kMaxTimer) *timer = (int)kMaxTimer;
-      m->i[VR_JOB_DONE] = 0;
+      m->base.i[VR_JOB_DONE] = 0;
       break;
     case VR_TIMER_MINUS:
       *timer -= timerDecrement(*timer);
@@ -144,7 +130,7 @@ static void onPress(Mixer* m, int counter) {
       const int k = counter - VR_TEMP_FIRST;
       if (k < 0 || k >= N_TEMPS) break;
       if (*timer <= 0) {
-        logMsg(m, fmi2OK, "logEvents", "temperature ignored: no timer set");
+        impLog(&m->base, fmi2OK, "temperature ignored: no timer set");
         break;
       }
       m->targetIndex = k;
@@ -160,13 +146,13 @@ static int nearestDetent(double angle) {
 }
 
 static void stepMotor(Mixer* m, double h) {
-  const double kp = m->r[VR_KP], ki = m->r[VR_KI], kd = m->r[VR_KD];
-  const double tau = m->r[VR_TAU] > 1e-4 ? m->r[VR_TAU] : 1e-4;
-  double speed = m->r[VR_MOTOR_SPEED];
+  const double kp = m->base.r[VR_KP], ki = m->base.r[VR_KI], kd = m->base.r[VR_KD];
+  const double tau = m->base.r[VR_TAU] > 1e-4 ? m->base.r[VR_TAU] : 1e-4;
+  double speed = m->base.r[VR_MOTOR_SPEED];
   const double limit = 1.5 * kTurboSpeed;
   for (double done = 0; done < h - 1e-12; done += kMotorSubstep) {
     const double dt = (h - done) < kMotorSubstep ? (h - done) : kMotorSubstep;
-    const double e = m->r[VR_VEL_DESIRED] - speed;
+    const double e = m->base.r[VR_VEL_DESIRED] - speed;
     const double deriv = (e - m->prevError) / dt;
     double u = kp * e + ki * (m->integ + e * dt) + kd * deriv;
     if (u > limit) u = limit;
@@ -175,82 +161,82 @@ static void stepMotor(Mixer* m, double h) {
     m->prevError = e;
     speed += (u - speed) / tau * dt;
   }
-  m->r[VR_MOTOR_SPEED] = speed;
+  m->base.r[VR_MOTOR_SPEED] = speed;
 }
 
 static void updateDisplay(Mixer* m) {
-  int* d = &m->i[VR_MD];
-  const int mode = m->i[VR_MODE];
+  int* d = &m->base.i[VR_MD];
+  const int mode = m->base.i[VR_MODE];
   if (mode == MODE_OFF) {
     d[0] = d[1] = d[2] = d[3] = -1;
-    m->i[VR_COLON] = 0;
+    m->base.i[VR_COLON] = 0;
   } else if (mode == MODE_TEST) {
     d[0] = d[1] = d[2] = d[3] = 8;
-    m->i[VR_COLON] = 1;
+    m->base.i[VR_COLON] = 1;
   } else if (m->weigh) {
     d[0] = d[1] = d[2] = d[3] = 0; /* tared scale: 0000 g */
-    m->i[VR_COLON] = 0;
+    m->base.i[VR_COLON] = 0;
   } else {
-    const int t = m->i[VR_TIMER], min = t / 60, sec = t % 60;
+    const int t = m->base.i[VR_TIMER], min = t / 60, sec = t % 60;
     d[0] = min / 10;
     d[1] = min % 10;
     d[2] = sec / 10;
     d[3] = sec % 10;
-    m->i[VR_COLON] = 1;
+    m->base.i[VR_COLON] = 1;
   }
   const int test = mode == MODE_TEST, on = mode == MODE_ON;
-  m->i[VR_ICON_TIMER] = test || (on && m->i[VR_TIMER] > 0);
-  m->i[VR_ICON_WEIGH] = test || (on && m->weigh);
-  m->i[VR_ICON_KNEAD] = test || (on && m->knead);
-  m->i[VR_ICON_REVERSE] = test || (on && m->reverse);
-  m->i[VR_ICON_TURBO] = test || (on && m->turbo);
+  m->base.i[VR_ICON_TIMER] = test || (on && m->base.i[VR_TIMER] > 0);
+  m->base.i[VR_ICON_WEIGH] = test || (on && m->weigh);
+  m->base.i[VR_ICON_KNEAD] = test || (on && m->knead);
+  m->base.i[VR_ICON_REVERSE] = test || (on && m->reverse);
+  m->base.i[VR_ICON_TURBO] = test || (on && m->turbo);
 }
 
 static void updateLeds(Mixer* m) {
-  const double temp = m->r[VR_TEMPERATURE];
-  const int mode = m->i[VR_MODE];
+  const double temp = m->base.r[VR_TEMPERATURE];
+  const int mode = m->base.i[VR_MODE];
   for (int k = 0; k < N_TEMPS; ++k) {
     int led = temp >= kTempLevels[k] ? LED_ON : LED_OFF;
     if (mode == MODE_TEST) led = LED_ON;
     else if (mode == MODE_ON && k == m->targetIndex && temp < kTempLevels[k]) led = LED_FLASHING;
-    else if (mode == MODE_OFF && m->i[VR_OFF_STATE] == 0) led = LED_OFF;
-    m->i[VR_LED_FIRST + k] = led;
+    else if (mode == MODE_OFF && m->base.i[VR_OFF_STATE] == 0) led = LED_OFF;
+    m->base.i[VR_LED_FIRST + k] = led;
   }
 }
 
 static void stepChart(Mixer* m, double h) {
   for (int c = 0; c < N_COUNTERS; ++c) {
-    int presses = m->i[c] - m->lastCount[c];
-    m->lastCount[c] = m->i[c];
+    int presses = m->base.i[c] - m->lastCount[c];
+    m->lastCount[c] = m->base.i[c];
     if (presses < 0 || presses > 1000) {
-      logMsg(m, fmi2Warning, "logStatusWarning", "press counter went backwards or jumped; ignored");
+      impLog(&m->base, fmi2Warning, "press counter went backwards or jumped; ignored");
       continue;
     }
     while (presses-- > 0) onPress(m, c);
   }
-  const int detent = nearestDetent(m->r[VR_KNOB_ANGLE]);
-  m->r[VR_OR] = kORs[detent];
+  const int detent = nearestDetent(m->base.r[VR_KNOB_ANGLE]);
+  m->base.r[VR_OR] = kORs[detent];
 
-  if (m->i[VR_MODE] == MODE_TEST) {
+  if (m->base.i[VR_MODE] == MODE_TEST) {
     m->testLeft -= h;
     if (m->testLeft <= 1e-9) enterOn(m);
   }
-  const int on = m->i[VR_MODE] == MODE_ON;
+  const int on = m->base.i[VR_MODE] == MODE_ON;
   double vel = 0;
   if (on) {
-    if (m->i[VR_JOB_DONE] && detent == 0) m->i[VR_JOB_DONE] = 0; /* knob back to 0 re-arms the motor */
-    if (!m->i[VR_JOB_DONE]) {
+    if (m->base.i[VR_JOB_DONE] && detent == 0) m->base.i[VR_JOB_DONE] = 0; /* knob back to 0 re-arms the motor */
+    if (!m->base.i[VR_JOB_DONE]) {
       vel = m->knead ? kKneadSpeed : (m->turbo ? kTurboSpeed : kVELs[detent]);
       if (m->reverse) vel = -vel;
     }
     /* main subchart: the timer runs while the job (motor or heating) runs; at 0 the job ends. */
     const int heating = m->targetIndex >= 0;
-    if (m->i[VR_TIMER] > 0 && (vel != 0 || heating)) {
+    if (m->base.i[VR_TIMER] > 0 && (vel != 0 || heating)) {
       m->timerAccum += h;
-      while (m->timerAccum >= 1.0 - 1e-9 && m->i[VR_TIMER] > 0) {
+      while (m->timerAccum >= 1.0 - 1e-9 && m->base.i[VR_TIMER] > 0) {
         m->timerAccum -= 1.0;
-        if (--m->i[VR_TIMER] == 0) {
-          m->i[VR_JOB_DONE] = 1;
+        if (--m->base.i[VR_TIMER] == 0) {
+          m->base.i[VR_JOB_DONE] = 1;
           m->targetIndex = -1;
           m->turbo = 0;
           vel = 0;
@@ -259,173 +245,40 @@ static void stepChart(Mixer* m, double h) {
       }
     }
   }
-  m->r[VR_VEL_DESIRED] = vel;
-  m->r[VR_TARGET_TEMPERATURE] = (on && m->targetIndex >= 0) ? kTempLevels[m->targetIndex] : 0.0;
+  m->base.r[VR_VEL_DESIRED] = vel;
+  m->base.r[VR_TARGET_TEMPERATURE] = (on && m->targetIndex >= 0) ? kTempLevels[m->targetIndex] : 0.0;
 
   /* temperature subchart: heat towards the target, otherwise dissipate towards ambient. */
-  double temp = m->r[VR_TEMPERATURE];
-  const double target = m->r[VR_TARGET_TEMPERATURE];
+  double temp = m->base.r[VR_TEMPERATURE];
+  const double target = m->base.r[VR_TARGET_TEMPERATURE];
   if (target > 0 && temp < target) {
-    temp += m->r[VR_HEAT_RATE] * h;
+    temp += m->base.r[VR_HEAT_RATE] * h;
     if (temp > target) temp = target;
   } else if (target <= 0 || temp > target) {
-    temp -= m->r[VR_COOL_RATE] * h;
-    const double floor = target > 0 ? target : m->r[VR_AMBIENT];
+    temp -= m->base.r[VR_COOL_RATE] * h;
+    const double floor = target > 0 ? target : m->base.r[VR_AMBIENT];
     if (temp < floor) temp = floor;
   }
-  m->r[VR_TEMPERATURE] = temp;
-  m->i[VR_OFF_STATE] = m->i[VR_MODE] != MODE_OFF ? -1 : (temp >= kTempLevels[0] ? 1 : 0);
+  m->base.r[VR_TEMPERATURE] = temp;
+  m->base.i[VR_OFF_STATE] = m->base.i[VR_MODE] != MODE_OFF ? -1 : (temp >= kTempLevels[0] ? 1 : 0);
 
   stepMotor(m, h);
   updateDisplay(m);
   updateLeds(m);
 }
 
-/* ---- FMI 2.0 functions ------------------------------------------------------------------ */
 
-
-fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t n, const fmi2String cats[]) {
-  (void)n;
-  (void)cats;
-  if (c == NULL) return fmi2Error;
-  ((Mixer*)c)->loggingOn = loggingOn;
-  return fmi2OK;
-}
-
-fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String guid, fmi2String resources,
-                              const fmi2CallbackFunctions* functions, fmi2Boolean visible, fmi2Boolean loggingOn) {
-  (void)resources;
-  (void)visible;
-  if (functions == NULL) return NULL;
-  Mixer probe;
-  memset(&probe, 0, sizeof probe);
-  probe.cb = *functions;
-  snprintf(probe.name, sizeof probe.name, "%s", instanceName ? instanceName : "hot_mixer");
-  if (fmuType != fmi2CoSimulation) {
-    logMsg(&probe, fmi2Error, "logStatusError", "hot_mixer supports co-simulation only");
-    return NULL;
-  }
-  if (guid == NULL || strcmp(guid, GUID) != 0) {
-    logMsg(&probe, fmi2Error, "logStatusError", "GUID does not match modelDescription.xml");
-    return NULL;
-  }
-  Mixer* m = (Mixer*)calloc(1, sizeof(Mixer));
-  if (m == NULL) return NULL;
-  *m = probe;
-  m->loggingOn = loggingOn;
-  setDefaults(m);
-  return m;
-}
-
-void fmi2FreeInstance(fmi2Component c) { free(c); }
-
-fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tolDef, fmi2Real tol, fmi2Real start,
-                               fmi2Boolean stopDef, fmi2Real stop) {
-  (void)tolDef;
-  (void)tol;
-  (void)stopDef;
-  (void)stop;
-  if (c == NULL) return fmi2Error;
-  ((Mixer*)c)->time = start;
-  return fmi2OK;
-}
-
-fmi2Status fmi2EnterInitializationMode(fmi2Component c) { return c ? fmi2OK : fmi2Error; }
-
-fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
-  if (c == NULL) return fmi2Error;
-  Mixer* m = (Mixer*)c;
-  for (int k = 0; k < N_COUNTERS; ++k) m->lastCount[k] = m->i[k]; /* start values are not presses */
+static void exitInitialization(ImpModel* base) {
+  Mixer* m = (Mixer*)base;
+  for (int k = 0; k < N_COUNTERS; ++k) m->lastCount[k] = m->base.i[k]; /* start values are not presses */
   stepChart(m, 0.0);
+}
+
+static fmi2Status step(ImpModel* base, double h) {
+  stepChart((Mixer*)base, h);
   return fmi2OK;
 }
 
-fmi2Status fmi2Terminate(fmi2Component c) { return c ? fmi2OK : fmi2Error; }
+_Static_assert(VR_COUNT <= IMP_MAX_VARS, "value references must fit the common store");
 
-fmi2Status fmi2Reset(fmi2Component c) {
-  if (c == NULL) return fmi2Error;
-  setDefaults((Mixer*)c);
-  return fmi2OK;
-}
-
-static fmi2Status checkVr(Mixer* m, fmi2ValueReference vr, VarType want, int forSet) {
-  if (vr >= VR_COUNT || typeOf(vr) != want || (forSet && !isSettable(vr))) {
-    char text[96];
-    snprintf(text, sizeof text, "value reference %u: wrong type or not %s", vr, forSet ? "settable" : "known");
-    logMsg(m, fmi2Error, "logStatusError", text);
-    return fmi2Error;
-  }
-  return fmi2OK;
-}
-
-fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real v[]) {
-  if (c == NULL) return fmi2Error;
-  Mixer* m = (Mixer*)c;
-  for (size_t k = 0; k < n; ++k) {
-    if (checkVr(m, vr[k], T_REAL, 0) != fmi2OK) return fmi2Error;
-    v[k] = m->r[vr[k]];
-  }
-  return fmi2OK;
-}
-
-static fmi2Status getInts(fmi2Component c, const fmi2ValueReference vr[], size_t n, int v[], VarType t) {
-  if (c == NULL) return fmi2Error;
-  Mixer* m = (Mixer*)c;
-  for (size_t k = 0; k < n; ++k) {
-    if (checkVr(m, vr[k], t, 0) != fmi2OK) return fmi2Error;
-    v[k] = m->i[vr[k]];
-  }
-  return fmi2OK;
-}
-
-fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer v[]) {
-  return getInts(c, vr, n, v, T_INTEGER);
-}
-fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[]) {
-  return getInts(c, vr, n, v, T_BOOLEAN);
-}
-
-fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real v[]) {
-  if (c == NULL) return fmi2Error;
-  Mixer* m = (Mixer*)c;
-  for (size_t k = 0; k < n; ++k) {
-    if (checkVr(m, vr[k], T_REAL, 1) != fmi2OK) return fmi2Error;
-    m->r[vr[k]] = v[k];
-  }
-  return fmi2OK;
-}
-
-fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[]) {
-  if (c == NULL) return fmi2Error;
-  Mixer* m = (Mixer*)c;
-  for (size_t k = 0; k < n; ++k) {
-    if (checkVr(m, vr[k], T_INTEGER, 1) != fmi2OK) return fmi2Error;
-    m->i[vr[k]] = v[k];
-  }
-  return fmi2OK;
-}
-
-fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Boolean v[]) {
-  (void)vr;
-  (void)v;
-  return (c != NULL && n == 0) ? fmi2OK : fmi2Error; /* no Boolean inputs */
-}
-
-fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noPrior) {
-  (void)noPrior;
-  if (c == NULL || h < 0) return fmi2Error;
-  Mixer* m = (Mixer*)c;
-  if (fabs(t - m->time) > 1e-6 * (1.0 + fabs(t))) {
-    logMsg(m, fmi2Error, "logStatusError", "communication point does not continue the last step");
-    return fmi2Error;
-  }
-  stepChart(m, h);
-  m->time = t + h;
-  return fmi2OK;
-}
-
-fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real* v) {
-  if (c == NULL || s != fmi2LastSuccessfulTime) return fmi2Discard;
-  *v = ((Mixer*)c)->time;
-  return fmi2OK;
-}
+const ImpModelClass kImpModelClass = {GUID, sizeof(Mixer), typeOf, isSettable, setDefaults, exitInitialization, step};
