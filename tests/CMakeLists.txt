@@ -6,6 +6,7 @@ function(imp_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest_main ${T_LIBS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE IMP_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                                              IMP_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
@@ -23,7 +24,6 @@ add_dependencies(cli_test imp)
 imp_test(behavior_test SOURCES hot_mixer_fmu_test.cpp behavior_link_test.cpp fmu_errors_test.cpp
          tcp_link_test.cpp oven_fmu_test.cpp
          LIBS imp_behavior imp_config PkgConfig::LIBZIP)
-target_include_directories(behavior_test PRIVATE ${PROJECT_SOURCE_DIR})
 imp_fmu(faulty SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fmus/faulty.c DESCRIPTION ${CMAKE_CURRENT_SOURCE_DIR}/fmus/faulty.xml
         TEST_ONLY)
 add_dependencies(behavior_test faulty_fmu)

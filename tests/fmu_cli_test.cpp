@@ -7,24 +7,11 @@
 #include <sstream>
 #include <vector>
 
+#include "tests/run_imp.hpp"
+
 namespace {
 
-struct Outcome {
-  int exitCode;
-  std::string output;
-};
-
-Outcome runImp(const std::string& args) {
-  const std::string log =
-      (std::filesystem::temp_directory_path() / ("imp_fmu_cli_" + std::to_string(::getpid()) + ".log")).string();
-  const std::string cmd = std::string(IMP_BINARY_DIR) + "/runtime/app/imp " + args + " > " + log + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  std::filesystem::remove(log);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
-}
+using imp::test::runImp;
 
 const std::string kFmu = std::string(IMP_BINARY_DIR) + "/fmus/hot_mixer.fmu";
 

@@ -7,34 +7,6 @@
 
 namespace imp::behavior {
 
-const char* toString(HealthState state) {
-  switch (state) {
-    case HealthState::Stopped: return "stopped";
-    case HealthState::Running: return "running";
-    case HealthState::Disconnected: return "disconnected";
-    case HealthState::Failed: return "failed";
-  }
-  return "?";
-}
-
-std::optional<int> Behavior::eventId(std::string_view name) const {
-  for (std::size_t i = 0; i < eventNames_.size(); ++i)
-    if (eventNames_[i] == name) return static_cast<int>(i);
-  return std::nullopt;
-}
-
-std::optional<int> Behavior::stateIndex(std::string_view name) const {
-  for (std::size_t i = 0; i < stateNames_.size(); ++i)
-    if (stateNames_[i] == name) return static_cast<int>(i);
-  return std::nullopt;
-}
-
-Result<std::uint64_t> Behavior::send(std::string_view eventName, double value) {
-  auto id = eventId(eventName);
-  if (!id) return fail(ErrorCode::NotFound, "unknown behaviour event '" + std::string(eventName) + "'");
-  return send(*id, value, monotonicNowNs());
-}
-
 namespace {
 
 bool writable(const ScalarVariable& v) {
@@ -89,9 +61,7 @@ Result<std::unique_ptr<FmuBehavior>> FmuBehavior::create(const BehaviorConfig& c
     b->stateNames_.push_back(s.state);
   }
   b->fmu_->bindOutputs(stateVars);
-  StateSnapshot empty;
-  empty.values.assign(stateVars.size(), std::nan(""));
-  b->state_.reset(empty);
+  b->resetState(stateVars.size());
   return b;
 }
 
@@ -121,45 +91,8 @@ void FmuBehavior::stop() {
   if (healthState_.load() == HealthState::Running) setHealth(HealthState::Stopped, "");
 }
 
-Result<std::uint64_t> FmuBehavior::send(int eventId, double value, TimestampNs timestampNs) {
-  if (eventId < 0 || static_cast<std::size_t>(eventId) >= events_.size())
-    return fail(ErrorCode::InvalidArgument, "behaviour event id " + std::to_string(eventId) + " is not mapped");
-  if (healthState_.load(std::memory_order_relaxed) == HealthState::Failed)
-    return fail(ErrorCode::Disconnected, "behaviour failed: " + health().reason);
-  const std::uint64_t seq = nextSeq_.fetch_add(1, std::memory_order_relaxed);
-  if (!queue_.tryPush({eventId, value, timestampNs != 0 ? timestampNs : monotonicNowNs(), seq})) {
-    lost_.fetch_add(1, std::memory_order_relaxed);
-    return fail(ErrorCode::Timeout, "behaviour event queue full (" + std::to_string(kQueueCapacity) +
-                                        "): event '" + eventNames_[static_cast<std::size_t>(eventId)] + "' dropped");
-  }
-  sent_.fetch_add(1, std::memory_order_relaxed);
-  return seq;
-}
-
-bool FmuBehavior::latest(StateSnapshot& out) {
-  state_.refresh();
-  const StateSnapshot& front = state_.front();
-  out.step = front.step;
-  out.simTime = front.simTime;
-  out.publishedNs = front.publishedNs;
-  out.lastEventSeq = front.lastEventSeq;
-  out.values.assign(front.values.begin(), front.values.end());  // no allocation once `out` is sized
-  return front.publishedNs != 0;
-}
-
-Health FmuBehavior::health() const {
-  std::lock_guard lock(reasonMutex_);
-  return {healthState_.load(), reason_};
-}
-
 BehaviorStats FmuBehavior::stats() const {
   return {sent_.load(), delivered_.load(), lost_.load(), steps_.load(), skipped_.load()};
-}
-
-void FmuBehavior::setHealth(HealthState state, std::string reason) {
-  std::lock_guard lock(reasonMutex_);
-  reason_ = std::move(reason);
-  healthState_.store(state);
 }
 
 Status FmuBehavior::stepOnce(double h) {

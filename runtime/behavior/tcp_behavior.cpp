@@ -43,9 +43,7 @@ Result<std::unique_ptr<TcpBehavior>> TcpBehavior::create(const BehaviorConfig& c
   const std::size_t outElems = b->eventNames_.size() + (config.tcp.seqElement ? 1 : 0);
   b->frame_.resize(config.tcp.raw.frameBytes(outElems));
   b->decoded_.assign(b->stateNames_.size() + (config.tcp.seqElement ? 1 : 0), std::nan(""));
-  StateSnapshot empty;
-  empty.values.assign(b->stateNames_.size(), std::nan(""));
-  b->state_.reset(empty);
+  b->resetState(b->stateNames_.size());
   return b;
 }
 
@@ -105,46 +103,10 @@ void TcpBehavior::stop() {
   if (healthState_.load() != HealthState::Failed) setHealth(HealthState::Stopped, "");
 }
 
-Result<std::uint64_t> TcpBehavior::send(int eventId, double value, TimestampNs timestampNs) {
-  if (eventId < 0 || static_cast<std::size_t>(eventId) >= eventNames_.size())
-    return fail(ErrorCode::InvalidArgument, "behaviour event id " + std::to_string(eventId) + " is not mapped");
-  const std::uint64_t seq = nextSeq_.fetch_add(1, std::memory_order_relaxed);
-  if (!queue_.tryPush({eventId, value, timestampNs != 0 ? timestampNs : monotonicNowNs(), seq})) {
-    lost_.fetch_add(1, std::memory_order_relaxed);
-    return fail(ErrorCode::Timeout, "behaviour event queue full: event '" + eventNames_[static_cast<std::size_t>(eventId)] +
-                                        "' dropped");
-  }
-  sent_.fetch_add(1, std::memory_order_relaxed);
-  wake();
-  return seq;
-}
-
-bool TcpBehavior::latest(StateSnapshot& out) {
-  state_.refresh();
-  const StateSnapshot& front = state_.front();
-  out.step = front.step;
-  out.simTime = front.simTime;
-  out.publishedNs = front.publishedNs;
-  out.lastEventSeq = front.lastEventSeq;
-  out.values.assign(front.values.begin(), front.values.end());
-  return front.step != 0;
-}
-
-Health TcpBehavior::health() const {
-  std::lock_guard lock(reasonMutex_);
-  return {healthState_.load(), reason_};
-}
-
 BehaviorStats TcpBehavior::stats() const {
   BehaviorStats s{sent_.load(), delivered_.load(), lost_.load(), frames_.load(), 0};
   s.framesRejected = rejected_.load();
   return s;
-}
-
-void TcpBehavior::setHealth(HealthState state, std::string reason) {
-  std::lock_guard lock(reasonMutex_);
-  reason_ = std::move(reason);
-  healthState_.store(state);
 }
 
 void TcpBehavior::run() {

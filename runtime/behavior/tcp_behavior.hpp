@@ -9,17 +9,14 @@
 #include <atomic>
 #include <deque>
 #include <memory>
-#include <mutex>
 #include <thread>
 
-#include "runtime/behavior/behavior.hpp"
+#include "runtime/behavior/behavior_base.hpp"
 #include "runtime/behavior/behavior_config.hpp"
-#include "runtime/behavior/spsc_queue.hpp"
-#include "runtime/behavior/triple_buffer.hpp"
 
 namespace imp::behavior {
 
-class TcpBehavior final : public Behavior {
+class TcpBehavior final : public BehaviorBase {
  public:
   static Result<std::unique_ptr<TcpBehavior>> create(const BehaviorConfig& config);
   ~TcpBehavior() override;
@@ -31,13 +28,8 @@ class TcpBehavior final : public Behavior {
   // Drops every connection now, as a network failure would (tests and `imp bench behavior`).
   void forceDisconnect();
 
-  Result<std::uint64_t> send(int eventId, double value = 1.0, TimestampNs timestampNs = 0) override;
-  using Behavior::send;
-  bool latest(StateSnapshot& out) override;
-  Health health() const override;
   BehaviorStats stats() const override;
 
-  static constexpr std::size_t kQueueCapacity = 1024;
   static constexpr std::size_t kMaxClients = 4;  // Simulink's Send and Receive blocks are two clients
 
  private:
@@ -56,7 +48,7 @@ class TcpBehavior final : public Behavior {
   void flushEvents(bool force);
   void queueFrame(Client& c);
   void writeClient(Client& c);
-  void setHealth(HealthState state, std::string reason);
+  void onQueued() override { wake(); }
   void wake();
   std::string address() const;
 
@@ -65,18 +57,13 @@ class TcpBehavior final : public Behavior {
   std::vector<double> eventValues_;  // element values of the events frame
   std::vector<std::uint8_t> frame_;
   std::vector<double> decoded_;  // raw: the last frame; jsonl: the state values so far (+ seq)
-  SpscQueue<Event, kQueueCapacity> queue_;
   std::deque<Event> pending_;  // link thread only
-  TripleBuffer<StateSnapshot> state_;
   std::vector<Client> clients_;
   int listenFd_ = -1, wakeFd_ = -1, boundPort_ = 0;
   std::thread thread_;
   std::atomic<bool> stopRequested_{false}, dropRequested_{false};
-  std::atomic<HealthState> healthState_{HealthState::Stopped};
-  mutable std::mutex reasonMutex_;
-  std::string reason_;
   std::uint64_t lastSeq_ = 0;
-  std::atomic<std::uint64_t> nextSeq_{1}, sent_{0}, delivered_{0}, lost_{0}, frames_{0}, rejected_{0};
+  std::atomic<std::uint64_t> frames_{0}, rejected_{0};
 };
 
 }  // namespace imp::behavior
