@@ -27,5 +27,5 @@ imp_test(behavior_test SOURCES hot_mixer_fmu_test.cpp behavior_link_test.cpp fmu
 imp_fmu(faulty SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fmus/faulty.c DESCRIPTION ${CMAKE_CURRENT_SOURCE_DIR}/fmus/faulty.xml
         TEST_ONLY)
 add_dependencies(behavior_test faulty_fmu)
-imp_test(fmu_cli_test SOURCES fmu_cli_test.cpp)
+imp_test(fmu_cli_test SOURCES fmu_cli_test.cpp LIBS imp_behavior imp_config)
 add_dependencies(fmu_cli_test imp imp_fmus)

@@ -5,8 +5,11 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 #include <vector>
 
+#include "runtime/behavior/tcp_behavior.hpp"
+#include "runtime/config/yaml_loader.hpp"
 #include "tests/run_imp.hpp"
 
 namespace {
@@ -85,6 +88,51 @@ TEST(BenchCli, BehaviorJsonHasTheIssueFiguresAndLosesNoEvent) {
   for (const char* key : {"\"fmu_step_ms\": 10.000", "\"fmu_event_to_state_ms\": {\"p50\"", "\"p99\"",
                           "\"tcp_rtt_ms\": {\"p50\"", "\"events_sent\": ", "\"events_lost\": 0,"})
     EXPECT_NE(r.output.find(key), std::string::npos) << key << "\n" << r.output;
+}
+
+}  // namespace
+
+namespace {
+
+// `imp sim-peer` as its own process against a runtime-side TCP link in this one.
+TEST(SimPeerCli, PlaysTheMixerOverTheLink) {
+  auto cfgNode = imp::config::parseYaml(
+      "behavior:\n  kind: tcp\n  tcp: {port: 0}\n  events: {power: power}\n  states: {mode: mode, timer: timer}\n",
+      "test:peer.yaml");
+  ASSERT_TRUE(cfgNode);
+  auto cfg = imp::behavior::parseBehaviorConfig(**cfgNode->at("behavior"));
+  ASSERT_TRUE(cfg) << cfg.error().message;
+  auto link = imp::behavior::TcpBehavior::create(*cfg);
+  ASSERT_TRUE(link);
+  auto& b = **link;
+  ASSERT_TRUE(b.start());
+  // Raw frames are positional: the peer gets the same event and state lists as this link.
+  const auto dir = std::filesystem::temp_directory_path() / ("imp_peer_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "run.yaml") << "prototype:\n  behavior:\n    fmu: " << kFmu
+                                  << "\n    events: {power: power}\n    states: {mode: mode, timer: timer}\n";
+  imp::test::Outcome peer{-1, ""};
+  std::thread t([&] {
+    peer = runImp("sim-peer --config " + (dir / "run.yaml").string() + " --port " + std::to_string(b.port()) +
+                  " --duration 4");
+  });
+  auto waitFor = [&](auto pred) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(4);
+    imp::behavior::StateSnapshot s;
+    while (std::chrono::steady_clock::now() < end) {
+      if (b.latest(s) && pred(s)) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return false;
+  };
+  EXPECT_TRUE(waitFor([](const auto& s) { return s.values[0] == 0.0; })) << "connected, OFF";
+  ASSERT_TRUE(b.send("power"));
+  EXPECT_TRUE(waitFor([](const auto& s) { return s.values[0] == 2.0; })) << "TEST then ON";
+  t.join();
+  b.stop();
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(peer.exitCode, 0) << peer.output;
+  EXPECT_NE(peer.output.find("1 connections"), std::string::npos) << peer.output;
 }
 
 }  // namespace

@@ -4,9 +4,9 @@
 #include <iostream>
 #include <memory>
 
+#include "runtime/app/behavior_setup.hpp"
 #include "runtime/behavior/behavior_bench.hpp"
 #include "runtime/config/config_files.hpp"
-#include "runtime/config/yaml_loader.hpp"
 
 namespace imp::app {
 
@@ -19,17 +19,7 @@ struct BenchArgs {
 };
 
 int benchBehavior(BenchArgs& args) {
-  auto cfg = config::loadYaml(args.config);
-  if (!cfg) {
-    std::cerr << "imp bench behavior: " << cfg.error().message << "\n";
-    return 2;
-  }
-  auto section = cfg->atPath({"prototype", "behavior"});
-  if (!section) {
-    std::cerr << "imp bench behavior: " << section.error().message << "\n";
-    return 2;
-  }
-  auto bc = behavior::parseBehaviorConfig(**section);
+  auto bc = loadPrototypeBehavior(args.config);
   if (!bc) {
     std::cerr << "imp bench behavior: " << bc.error().message << "\n";
     return 2;

@@ -4,9 +4,9 @@
 #include <iostream>
 #include <memory>
 
+#include "runtime/app/behavior_setup.hpp"
 #include "runtime/behavior/sim_peer.hpp"
 #include "runtime/config/config_files.hpp"
-#include "runtime/config/yaml_loader.hpp"
 
 namespace imp::app {
 
@@ -21,17 +21,7 @@ struct PeerArgs {
 };
 
 int runPeer(const PeerArgs& args) {
-  auto cfg = config::loadYaml(args.config);
-  if (!cfg) {
-    std::cerr << "imp sim-peer: " << cfg.error().message << "\n";
-    return 2;
-  }
-  auto section = cfg->atPath({"prototype", "behavior"});
-  if (!section) {
-    std::cerr << "imp sim-peer: " << section.error().message << "\n";
-    return 2;
-  }
-  auto bc = behavior::parseBehaviorConfig(**section);
+  auto bc = loadPrototypeBehavior(args.config);
   if (!bc) {
     std::cerr << "imp sim-peer: " << bc.error().message << "\n";
     return 2;

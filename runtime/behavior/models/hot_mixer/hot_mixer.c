@@ -267,7 +267,6 @@ static void stepChart(Mixer* m, double h) {
   updateLeds(m);
 }
 
-
 static void exitInitialization(ImpModel* base) {
   Mixer* m = (Mixer*)base;
   for (int k = 0; k < N_COUNTERS; ++k) m->lastCount[k] = m->base.i[k]; /* start values are not presses */

@@ -226,7 +226,6 @@ static void stepOven(Oven* o, double h) {
   updateOutputs(o);
 }
 
-
 static void exitInitialization(ImpModel* base) {
   Oven* o = (Oven*)base;
   for (int k = 0; k < N_COUNTERS; ++k) o->last[k] = o->base.i[k]; /* start values are not presses */
