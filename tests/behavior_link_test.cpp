@@ -201,3 +201,29 @@ TEST(FmuBehavior, AnFmuErrorMarksTheBehaviourFailedAndTheCallerGoesOn) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(FmuBehavior, ALateStepperCatchesUpWithinTheLimitThenDropsTheBacklog) {
+  const std::string fmu = std::string(IMP_BINARY_DIR) + "/fmus/faulty.fmu";
+  auto cfg = configFromText("behavior:\n  fmu: " + fmu + "\n  step: 0.01\n  catch_up_steps: 2\n  events:\n"
+                            "    delay: {variable: step_delay, mode: set}\n    fail: {variable: fail_time, mode: set}\n");
+  ASSERT_TRUE(cfg) << cfg.error().message;
+  auto created = FmuBehavior::create(*cfg);
+  ASSERT_TRUE(created) << created.error().message;
+  FmuBehavior& b = **created;
+  ASSERT_TRUE(b.send("fail", 1e9));    // never fail here
+  ASSERT_TRUE(b.send("delay", 0.03));  // each step takes three steps of real time
+  ASSERT_TRUE(b.start());
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  const auto st = b.stats();
+  EXPECT_EQ(b.health().state, HealthState::Running);
+  EXPECT_GT(st.stepsSkipped, 0u) << "beyond the catch-up limit real time is dropped, counted";
+  EXPECT_LT(st.steps, 30u) << "not racing to make up every lost step";
+  StateSnapshot s;
+  ASSERT_TRUE(b.latest(s));
+  EXPECT_NEAR(s.simTime, 0.01 * static_cast<double>(s.step), 1e-9) << "model time advances by whole steps only";
+  b.stop();
+}
+
+}  // namespace

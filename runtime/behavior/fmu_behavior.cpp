@@ -120,6 +120,7 @@ void FmuBehavior::run() {
   const TimestampNs stepNs = secondsToNs(config_.step);
   const TimestampNs maxLag = stepNs * std::max(1, config_.catchUpSteps);
   TimestampNs next = monotonicNowNs() + stepNs;  // step k ends at real time start + k*h
+  TimestampNs lastWarnNs = 0;
   while (!stopRequested_.load(std::memory_order_relaxed)) {
     timespec ts{static_cast<time_t>(next / 1'000'000'000), static_cast<long>(next % 1'000'000'000)};
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
@@ -137,7 +138,11 @@ void FmuBehavior::run() {
       const auto dropped = static_cast<std::uint64_t>(lag / stepNs);
       skipped_.fetch_add(dropped, std::memory_order_relaxed);
       next += static_cast<TimestampNs>(dropped) * stepNs;
-      log->warn("behaviour stepper {} steps late; skipped them", dropped);
+      if (const TimestampNs now = monotonicNowNs(); now - lastWarnNs >= 1'000'000'000) {  // once a second at most
+        log->warn("behaviour stepper is late: {} steps skipped so far (the FMU is slower than real time?)",
+                  skipped_.load());
+        lastWarnNs = now;
+      }
     }
   }
 }
