@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "runtime/behavior/behavior_config.hpp"
+#include "runtime/behavior/create_behavior.hpp"
 #include "runtime/behavior/fmu_behavior.hpp"
 #include "runtime/behavior/spsc_queue.hpp"
 #include "runtime/behavior/triple_buffer.hpp"
@@ -47,12 +48,13 @@ TEST(BehaviorConfig, DefaultPrototypeMapsEveryControlAndOutput) {
   EXPECT_EQ(cfg->kind, "fmu");
   EXPECT_NE(cfg->fmuPath.find("hot_mixer.fmu"), std::string::npos);
   EXPECT_EQ(cfg->events.size(), 16u);
-  auto b = FmuBehavior::create(*cfg);
+  auto b = createBehavior(*cfg);  // as the composition root does
   ASSERT_TRUE(b) << b.error().message;
   EXPECT_TRUE((*b)->eventId("power"));
   EXPECT_TRUE((*b)->eventId("speed"));
   EXPECT_TRUE((*b)->stateIndex("led[8]"));
   EXPECT_TRUE((*b)->stateIndex("OR"));
+  EXPECT_EQ((*b)->health().state, HealthState::Stopped) << "created, not started";
 }
 
 TEST(BehaviorConfig, BadMappingsNameTheKeyAndTheVariable) {
