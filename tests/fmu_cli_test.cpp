@@ -136,3 +136,37 @@ TEST(SimPeerCli, PlaysTheMixerOverTheLink) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(RunCli, TheDefaultRunStartsTheMixerBehaviourAndABrokenOneDoesNotStopTheRun) {
+  const auto dir = std::filesystem::temp_directory_path() / ("imp_run_beh_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  auto ok = runImp("run --frames 3 --out " + (dir / "ok").string());
+  ASSERT_EQ(ok.exitCode, 0) << ok.output;
+  EXPECT_NE(ok.output.find("imp run: behaviour: stopped, "), std::string::npos) << ok.output;
+
+  // The same run with a prototype whose behaviour maps a variable the FMU lacks.
+  const std::string cfg = IMP_TEST_CONFIG_DIR;
+  std::ifstream protoIn(cfg + "/prototypes/hot-mixer.yaml");
+  std::stringstream proto;
+  proto << protoIn.rdbuf();
+  std::string text = proto.str();
+  const auto at = text.find("    power: power\n");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 16, "    power: powr\n");
+  std::ofstream(dir / "proto.yaml") << text;
+  std::ofstream(dir / "run.yaml") << "rig: !include " << cfg << "/sim/rig.yaml\n"
+                                  << "board: !include " << cfg << "/boards/hot-mixer-desk.yaml\n"
+                                  << "prototype: !include " << (dir / "proto.yaml").string() << "\n"
+                                  << "scenario: !include " << cfg << "/sim/scenarios/hot-mixer-press.yaml\n";
+  auto broken = runImp("run --config " + (dir / "run.yaml").string() + " --frames 3 --out " + (dir / "b").string());
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(broken.exitCode, 0) << "the run goes on without behaviour\n" << broken.output;
+  EXPECT_NE(broken.output.find("behaviour failed: "), std::string::npos) << broken.output;
+  EXPECT_NE(broken.output.find("proto.yaml:"), std::string::npos) << broken.output;
+  EXPECT_NE(broken.output.find("prototype.behavior.events.power: FMU"), std::string::npos) << broken.output;
+  EXPECT_NE(broken.output.find("has no variable 'powr'"), std::string::npos) << broken.output;
+}
+
+}  // namespace

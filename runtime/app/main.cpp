@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "runtime/app/behavior_setup.hpp"
 #include "runtime/app/bench_command.hpp"
 #include "runtime/app/fmu_command.hpp"
 #include "runtime/app/rig_builder.hpp"
@@ -75,8 +76,16 @@ int runCommand(const RunArgs& args) {
   options.frames = frames;
   options.recordDir = args.record;
   options.progress = printProgress;
+  // The product's behaviour runs beside the loop (FMU thread or TCP link); a failure to start it
+  // is reported and the run goes on without it.
+  auto behavior = imp::app::startPrototypeBehavior(*config);
+  if (!behavior) std::cerr << "imp run: behaviour failed: " << behavior.error().message << "\n";
   imp::pipeline::FrameLoop loop(*rig, options);
   auto stats = loop.run();
+  if (behavior && *behavior) {
+    (*behavior)->stop();
+    std::cout << "imp run: " << imp::app::behaviorSummary(**behavior) << "\n";
+  }
   if (!stats) return reportError(stats.error(), kExitFailure);
   const std::string statsPath = out + "/stats.json";
   if (auto s = imp::pipeline::writeTextFile(statsPath, stats->toJson()); !s) return reportError(s.error(), kExitFailure);
