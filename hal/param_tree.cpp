@@ -153,6 +153,12 @@ ParamNode& ParamNode::add(std::string key, ParamNode value) {
   return members_.back().second;
 }
 
+ParamNode& ParamNode::set(const std::string& key, ParamNode value) {
+  for (auto& [k, v] : members_)
+    if (k == key) return v = std::move(value);
+  return add(key, std::move(value));
+}
+
 ParamNode& ParamNode::push(ParamNode value) {
   items_.push_back(std::move(value));
   return items_.back();

@@ -73,6 +73,8 @@ class ParamNode {
 
   // Building (used by the loader and by tests).
   ParamNode& add(std::string key, ParamNode value);
+  // Replaces the member `key` (or adds it): overrides from the command line or a control request.
+  ParamNode& set(const std::string& key, ParamNode value);
   ParamNode& push(ParamNode value);
   const std::string& scalarText() const { return scalar_; }
 

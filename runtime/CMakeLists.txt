@@ -32,8 +32,8 @@ add_library(imp_tracking STATIC tracking/apriltag_detector.cpp tracking/roi_tag_
 target_link_libraries(imp_tracking PUBLIC imp_hal PRIVATE imp_config apriltag::apriltag)
 
 add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/overlay.cpp pipeline/recorder.cpp
-            pipeline/run_stats.cpp)
-target_link_libraries(imp_pipeline PUBLIC imp_hal imp_tracking imp_interaction imp_log
+            pipeline/run_stats.cpp pipeline/behavior_bridge.cpp)
+target_link_libraries(imp_pipeline PUBLIC imp_hal imp_tracking imp_interaction imp_behavior imp_log
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 
 # Hand-based interaction (issue 4): key-colour segmentation and fingertip ...
@@ -55,3 +55,5 @@ target_link_libraries(imp_bench PUBLIC imp_hal PRIVATE imp_tracking opencv_core 
 add_library(imp_calibration_tools STATIC calibration/camera_calibration.cpp)
 target_link_libraries(imp_calibration_tools PUBLIC imp_hal imp_tracking
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d)
+
+add_subdirectory(behavior)

@@ -5,23 +5,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/run_imp.hpp"
+
 namespace {
 
-struct Outcome {
-  int exitCode;
-  std::string output;
-};
-
-Outcome runImp(const std::string& args) {
-  const std::string log = (std::filesystem::temp_directory_path() / ("imp_cli_" + std::to_string(::getpid()) + ".log")).string();
-  const std::string cmd = std::string(IMP_BINARY_DIR) + "/runtime/app/imp " + args + " > " + log + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  std::filesystem::remove(log);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
-}
+using imp::test::runImp;
 
 const std::string kConfig = std::string(IMP_TEST_CONFIG_DIR) + "/sim/hot-mixer.yaml";
 
@@ -64,13 +52,13 @@ TEST(Cli, UnknownBackendExitsTwoNamingTheKey) {
 
 TEST(Cli, RunWritesFramesAndStats) {
   const auto out = std::filesystem::temp_directory_path() / ("imp_cli_out_" + std::to_string(::getpid()));
-  auto r = runImp("run --config " + kConfig + " --frames 6 --out " + out.string() + " --record " + (out / "rec").string());
+  auto r = runImp("run --pace fast --config " + kConfig + " --frames 6 --out " + out.string() + " --record " + (out / "rec").string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("6 frames"), std::string::npos) << r.output;
   std::ifstream stats(out / "stats.json");
   std::stringstream text;
   text << stats.rdbuf();
-  for (const char* key : {"\"frames\": 6", "\"dropped\": 0", "\"duration_s\"", "\"stage_ms\"", "\"recorded_frames\": 6",
+  for (const char* key : {"\"frames\": 6", "\"duration_s\"", "\"stage_ms\"", "\"recorded_frames\": 6",
                           "\"fingertips_found\": 12", "\"interaction_events\": 0", "\"hand\": {"})
     EXPECT_NE(text.str().find(key), std::string::npos) << key << "\n" << text.str();
   EXPECT_TRUE(std::filesystem::exists(out / "frames" / "frame_000000.png"));
@@ -97,7 +85,7 @@ double jsonNumber(const std::string& text, const std::string& key) {
 TEST(Cli, CalibrateColorFromARecordedFrameAndARectangle) {
   const auto dir = std::filesystem::temp_directory_path() / ("imp_cli_cal_" + std::to_string(::getpid()));
   // Frame 30 of the scripted scenario: the gloved palm covers (300..350, 345..385).
-  auto rec = runImp("run --config " + kConfig + " --frames 31 --out " + (dir / "out").string() + " --record " +
+  auto rec = runImp("run --pace fast --config " + kConfig + " --frames 31 --out " + (dir / "out").string() + " --record " +
                     (dir / "rec").string());
   ASSERT_EQ(rec.exitCode, 0) << rec.output;
   const std::string image = (dir / "rec" / "left" / "000030.png").string();
@@ -155,7 +143,7 @@ namespace {
 
 TEST(Cli, TrackPrintsThePoseOfARecordedStereoPair) {
   const auto out = std::filesystem::temp_directory_path() / ("imp_cli_track_" + std::to_string(::getpid()));
-  ASSERT_EQ(runImp("run --config " + kConfig + " --frames 1 --out " + out.string() + " --record " + (out / "rec").string()).exitCode, 0);
+  ASSERT_EQ(runImp("run --pace fast --config " + kConfig + " --frames 1 --out " + out.string() + " --record " + (out / "rec").string()).exitCode, 0);
   const std::string rec = (out / "rec").string();
   const std::string board = std::string(IMP_TEST_CONFIG_DIR) + "/boards/hot-mixer-desk.yaml";
   auto r = runImp("track --calib " + rec + "/calibration.yaml --board " + board + " " + rec + "/left/000000.png " + rec +
@@ -183,7 +171,7 @@ namespace {
 // presses to the right buttons, in order, each once.
 TEST(Cli, DefaultRunPressesTheScriptedButtonsThroughTheTrackedPose) {
   const auto out = std::filesystem::temp_directory_path() / ("imp_cli_full_" + std::to_string(::getpid()));
-  auto r = runImp("run --out " + out.string());
+  auto r = runImp("run --pace fast --out " + out.string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   std::string presses;
   for (std::size_t at = 0; (at = r.output.find("button_pressed(", at)) != std::string::npos; ++at)

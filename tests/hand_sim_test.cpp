@@ -111,7 +111,7 @@ double p95(std::vector<double> v) {
 }
 
 TEST(HandOnSimRig, EachScriptedPressGivesTheRightButtonEventAndNothingSpurious) {
-  const Observed o = runScenario(test::loadDefaultConfig(), 150);
+  const Observed o = runScenario(test::loadDefaultConfig(), 195);
   std::vector<std::string> seen;
   for (const InteractionEvent& e : o.events) {
     if (e.type == InteractionEvent::Type::KnobRotated) continue;

@@ -10,10 +10,16 @@ namespace imp::test {
 
 inline std::string configPath(const std::string& relative) { return std::string(IMP_TEST_CONFIG_DIR) + "/" + relative; }
 
+// The default run in fast pace: tests step simulated time frame by frame, whatever
+// the machine's speed (the default run itself is paced in real time).
 inline ParamNode loadDefaultConfig() {
   auto config = config::loadYaml(configPath("sim/hot-mixer.yaml"));
   EXPECT_TRUE(config) << (config ? "" : config.error().message);
-  return config ? *config : ParamNode{};
+  if (!config) return ParamNode{};
+  ParamNode scenario = *config->at("scenario").value();
+  scenario.set("pace", ParamNode::scalar("fast", "test", 0, "scenario.pace"));
+  config->set("scenario", scenario);
+  return *config;
 }
 
 // A copy of `config` with `text` (YAML) replacing the top-level key `key`.

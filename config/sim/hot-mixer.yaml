@@ -6,7 +6,7 @@ prototype: !include ../prototypes/hot-mixer.yaml
 scenario: !include scenarios/hot-mixer-press.yaml
 vision: !include ../vision/green-glove.yaml
 run:
-  frames: 150          # 5 s at 30 Hz: power on, timer +, 70 degC, knob
+  frames: 195          # 6.5 s at 30 Hz: power on, self-test, timer + twice, 70 degC, knob
   out: out
 tracking:              # marker tracking (all optional): detector, ROI, LM, pose filter
   family: tag36h11

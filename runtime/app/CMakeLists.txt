@@ -9,9 +9,10 @@ endforeach()
 
 add_executable(imp main.cpp command.cpp run_command.cpp devices_command.cpp track_command.cpp
                bench_command.cpp calibrate_command.cpp bench_vision.cpp calibrate_color.cpp
-               daemon_command.cpp control_server.cpp systemd_protocol.cpp loop_setup.cpp)
+               daemon_command.cpp control_server.cpp systemd_protocol.cpp loop_setup.cpp
+               behavior_setup.cpp bench_behavior.cpp fmu_command.cpp sim_peer_command.cpp)
 target_link_libraries(imp PRIVATE imp_app imp_config imp_log imp_tracking imp_calibration imp_bench
-                          imp_calibration_tools imp_interaction imp_color_calibration imp_json CLI11::CLI11
-                          opencv_core opencv_imgproc opencv_imgcodecs)
+                          imp_calibration_tools imp_interaction imp_color_calibration imp_json imp_behavior
+                          CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(imp PRIVATE IMP_VERSION="${PROJECT_VERSION}")
 install(TARGETS imp RUNTIME DESTINATION bin)

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "runtime/app/command.hpp"
+#include "runtime/app/bench_behavior.hpp"
 #include "runtime/app/bench_detect.hpp"
 #include "runtime/app/bench_vision.hpp"
 #include "runtime/bench/tracking_bench.hpp"
@@ -45,6 +46,7 @@ struct DetectArgs {
 int benchDetect(const DetectArgs& args) {
   auto config = loadConfig(args.config);
   if (!config) return reportError(config.error(), kExitUsage);
+  setPace(*config, "fast");  // the bench times detection, not the camera's rate
   auto result = runDetectBench(*config, args.frames, args.detector);
   if (!result) return reportError(result.error(), exitCodeFor(result.error()));
   std::cout << (args.json ? detectBenchJson(*result) : detectBenchTable(*result));
@@ -74,7 +76,10 @@ Command addBenchCommand(CLI::App& app) {
   d->add_option("--config", detect->config, "Run config whose sim camera renders the frames")->capture_default_str();
   auto vision = std::make_shared<BenchVisionArgs>();
   CLI::App* v = addBenchVision(*bench, *vision);
-  return {bench, [t, tracking, d, detect, v, vision] {
+  auto behaviorArgs = std::make_shared<BenchBehaviorArgs>();
+  CLI::App* b = addBenchBehavior(*bench, *behaviorArgs);
+  return {bench, [t, tracking, d, detect, v, vision, b, behaviorArgs] {
+            if (b->parsed()) return benchBehavior(*behaviorArgs);
             if (t->parsed()) return benchTracking(*tracking);
             if (d->parsed()) return benchDetect(*detect);
             if (v->parsed()) return benchVision(*vision);

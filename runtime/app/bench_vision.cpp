@@ -1,4 +1,5 @@
 #include "runtime/app/bench_vision.hpp"
+#include "runtime/app/command.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -76,10 +77,11 @@ struct OpenCvBaseline {
   }
 };
 
+// The run config in fast pace: the bench times the stages, not the camera's rate.
 Result<ParamNode> load(const std::string& path) {
-  if (path.rfind(config::kEmbeddedPrefix, 0) != 0 && !std::filesystem::exists(path))
-    return fail(ErrorCode::NotFound, path + ": no such config file");
-  return config::loadYaml(path);
+  auto config = loadConfig(path);
+  if (config) setPace(*config, "fast");
+  return config;
 }
 
 struct Figures {

@@ -22,4 +22,10 @@ Result<ParamNode> loadConfig(const std::string& path) {
   return config::loadYaml(path);
 }
 
+void setPace(ParamNode& config, const std::string& pace) {
+  ParamNode scenario = config.has("scenario") ? *config.find("scenario") : ParamNode::map("--pace", 0, "scenario");
+  scenario.set("pace", ParamNode::scalar(pace, "--pace", 0, "scenario.pace"));
+  config.set("scenario", scenario);
+}
+
 }  // namespace imp::app

@@ -23,6 +23,8 @@ int reportError(const Error& e, int code);
 int exitCodeFor(const Error& e);
 // A run config from disk or the embedded copy ("embedded:...").
 Result<ParamNode> loadConfig(const std::string& path);
+// Sets scenario.pace ("fast" or "realtime") of a run config: the simulated rig's clock.
+void setPace(ParamNode& config, const std::string& pace);
 
 Command addRunCommand(CLI::App& app);
 Command addDevicesCommand(CLI::App& app);
@@ -30,5 +32,7 @@ Command addTrackCommand(CLI::App& app);
 Command addBenchCommand(CLI::App& app);
 Command addCalibrateCommand(CLI::App& app);
 Command addDaemonCommand(CLI::App& app);
+Command addFmuCommand(CLI::App& app);
+Command addSimPeerCommand(CLI::App& app);
 
 }  // namespace imp::app

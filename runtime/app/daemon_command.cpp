@@ -9,6 +9,7 @@
 #include <optional>
 #include <thread>
 
+#include "runtime/app/behavior_setup.hpp"
 #include "runtime/app/command.hpp"
 #include "runtime/app/control_server.hpp"
 #include "runtime/app/loop_setup.hpp"
@@ -22,7 +23,7 @@ namespace imp::app {
 namespace {
 
 volatile std::sig_atomic_t gStopSignal = 0, gReloadSignal = 0;
-extern "C" void onSignal(int sig) {
+extern "C" void onDaemonSignal(int sig) {
   if (sig == SIGHUP)
     gReloadSignal = 1;
   else
@@ -126,6 +127,10 @@ Status Daemon::runPipelineOnce(bool first) {
   }
   sdNotify(first ? "READY=1\nSTATUS=running" : "READY=1\nSTATUS=running (reloaded)");
   log->info("devices open, pipeline running ({})", args_.config);
+  // The behaviour model is (re)started with the rig, so a reload picks up a changed model.
+  auto behavior = startPrototypeBehavior(*config);
+  if (!behavior) log->error("behaviour failed: {}", behavior.error().message);
+  if (behavior && *behavior) options.behavior = behavior->get();
   const TimestampNs start = monotonicNowNs();
   options.keepGoing = [this] { return !stopping() && !reloading(); };
   options.onFrame = [this, start](const pipeline::RunStats& stats, const tracking::TrackingResult* pose) {
@@ -141,6 +146,7 @@ Status Daemon::runPipelineOnce(bool first) {
   };
   pipeline::FrameLoop loop(*rig, options);
   auto stats = loop.run();
+  if (behavior && *behavior) (*behavior)->stop();
   result.state = stats ? "idle" : "error";
   if (!stats) result.error = stats.error().message, log->error("pipeline stopped: {}", result.error);
   return result;
@@ -156,7 +162,7 @@ void Daemon::idle() {
 int Daemon::run() {
   auto log = log::get("daemon");
   struct sigaction sa{};
-  sa.sa_handler = onSignal;
+  sa.sa_handler = onDaemonSignal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGTERM, &sa, nullptr);
   sigaction(SIGINT, &sa, nullptr);

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "runtime/app/behavior_setup.hpp"
 #include "runtime/app/command.hpp"
 #include "runtime/app/loop_setup.hpp"
 #include "runtime/app/rig_builder.hpp"
@@ -17,6 +18,7 @@ struct RunArgs {
   std::uint64_t frames = 0;
   std::string out;
   std::string record;
+  std::string pace;  // overrides scenario.pace when set
 };
 
 void printProgress(std::uint64_t done, std::uint64_t total) {
@@ -28,6 +30,7 @@ void printProgress(std::uint64_t done, std::uint64_t total) {
 int runPipeline(const RunArgs& args) {
   auto config = loadConfig(args.config);
   if (!config) return reportError(config.error(), kExitUsage);
+  if (!args.pace.empty()) setPace(*config, args.pace);
   const ParamNode* run = config->find("run");
   std::uint64_t frames = args.frames;
   std::string out = args.out;
@@ -56,8 +59,17 @@ int runPipeline(const RunArgs& args) {
   options.frames = frames;
   options.recordDir = args.record;
   options.progress = printProgress;
+  // The product's behaviour runs beside the loop (FMU thread or TCP link); a failure to start it
+  // is reported and the run goes on without it.
+  auto behavior = startPrototypeBehavior(*config);
+  if (!behavior) std::cerr << "imp run: behaviour failed: " << behavior.error().message << "\n";
+  if (behavior && *behavior) options.behavior = behavior->get();
   pipeline::FrameLoop loop(*rig, options);
   auto stats = loop.run();
+  if (behavior && *behavior) {
+    (*behavior)->stop();
+    std::cout << "imp run: " << behaviorSummary(**behavior) << "\n";
+  }
   if (!stats) return reportError(stats.error(), kExitFailure);
   const std::string statsPath = out + "/stats.json";
   if (auto s = pipeline::writeTextFile(statsPath, stats->toJson()); !s) return reportError(s.error(), kExitFailure);
@@ -74,6 +86,8 @@ Command addRunCommand(CLI::App& app) {
   run->add_option("--frames", args->frames, "Stop after N frames (default: the config's run.frames)");
   run->add_option("--out", args->out, "Output directory for frames and stats.json (default: out)");
   run->add_option("--record", args->record, "Record the camera frames into DIR for the replay backend");
+  run->add_option("--pace", args->pace, "Simulated rig: realtime (camera rate) or fast (as quick as the machine)")
+      ->check(CLI::IsMember({"fast", "realtime"}));
   return {run, [args] { return runPipeline(*args); }};
 }
 

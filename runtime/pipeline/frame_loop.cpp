@@ -8,6 +8,7 @@
 #include "runtime/common/log.hpp"
 #include "runtime/interaction/interaction.hpp"
 #include "runtime/pipeline/overlay.hpp"
+#include "runtime/pipeline/behavior_bridge.hpp"
 #include "runtime/pipeline/recorder.hpp"
 #include "runtime/pipeline/tracked_pose_source.hpp"
 #include "runtime/tracking/pose_filter.hpp"
@@ -62,13 +63,11 @@ Result<RunStats> FrameLoop::run() {
   if (options_.board) tracker.emplace(*options_.board, rig_.camera->calibration(), tc.tracker);
   tracking::PoseFilter poseFilter(tc.filter);
   Eigen::Isometry3d shownPose = Eigen::Isometry3d::Identity();  // filtered when the filter is on
-  if (auto s = startAll(rig_); !s) {
-    stopAll(rig_);
-    return std::unexpected(s.error());
-  }
 
   std::optional<interaction::HandStage> hand;
   std::optional<interaction::Interaction> events;
+  std::optional<BehaviorBridge> bridge;
+  if (options_.behavior) bridge.emplace(*options_.behavior);
   std::optional<TrackedPoseSource> trackedPoses;
   if (options_.prototype && tracker)
     trackedPoses.emplace(options_.prototype->T_board_prototype, rig_.camera->calibration().T_camR_camL());
@@ -103,6 +102,12 @@ Result<RunStats> FrameLoop::run() {
   encoderEvents.reserve(256);
   EyeWork eyes[2];
   int consecutiveErrors = 0;
+  // Devices start last: every stage is built (the hand stage's colour table takes a
+  // while), so a real-time camera does not drop its first frames waiting for them.
+  if (auto s = startAll(rig_); !s) {
+    stopAll(rig_);
+    return std::unexpected(s.error());
+  }
   const TimestampNs runStart = monotonicNowNs();
   Status failure;
 
@@ -188,6 +193,8 @@ Result<RunStats> FrameLoop::run() {
         log->info("{}({}{}) #{}", interaction::toString(ev.type), ev.id(),
                   ev.type == interaction::InteractionEvent::Type::KnobRotated ? ", " + std::to_string(ev.angleRad) : "",
                   ev.sequence);
+        if (bridge && !bridge->forward(ev) && stats.behaviorEventsRefused++ == 0)
+          log->warn("the behaviour model took no event '{}' (not in prototype.behavior.events, or its queue is full)", ev.id());
       }
       handMs->push_back(msSince(t0));
     }
@@ -217,6 +224,7 @@ Result<RunStats> FrameLoop::run() {
         info.tipPx = handOut->eyes[e].tip.px;
         if (e == 0 && handOut->hit.control != nullptr) info.pointedControl = handOut->hit.control->id;
       }
+      if (bridge) info.behaviorLine = bridge->refresh();
       drawOverlay(eyes[e].composed, info);
     }
     overlayMs.push_back(msSince(t0));
@@ -245,6 +253,7 @@ Result<RunStats> FrameLoop::run() {
   }
   stats.durationS = nsToSeconds(monotonicNowNs() - runStart);
   stats.recordedFrames = recorder ? recorder->count() : 0;
+  stats.behaviorEventsSent = bridge ? bridge->sent() : 0;
   if (events) stats.pressesWithoutControl = events->stats().pressesWithoutControl;
   stopAll(rig_);
   if (!failure) return std::unexpected(failure.error());

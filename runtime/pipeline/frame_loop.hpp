@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "runtime/behavior/behavior.hpp"
 #include "runtime/interaction/hand_stage.hpp"
 #include "runtime/pipeline/rig.hpp"
 #include "runtime/pipeline/run_stats.hpp"
@@ -35,6 +36,9 @@ struct LoopOptions {
   const interaction::PrototypeModel* prototype = nullptr;
   const interaction::HandSettings* hand = nullptr;
   interaction::PoseSource* poses = nullptr;  // null: the marker tracker's pose (needs `board`)
+  // The product's behaviour model (owned by the caller): presses and knob turns go to
+  // it, its latest state is read every frame. Never waited on.
+  behavior::Behavior* behavior = nullptr;
 };
 
 class FrameLoop {

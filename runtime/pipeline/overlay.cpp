@@ -60,6 +60,10 @@ void drawOverlay(cv::Mat& img, const OverlayInfo& info) {
                 info.switchPressed ? "PRESSED" : "open", info.knobCount);
   cv::rectangle(img, cv::Rect(0, 0, img.cols, 24), cv::Scalar(30, 30, 30), cv::FILLED);
   text(img, status, cv::Point(8, 17), info.switchPressed ? yellow : white);
+  if (!info.behaviorLine.empty()) {
+    cv::rectangle(img, cv::Rect(0, img.rows - 26, 220, 26), cv::Scalar(30, 30, 30), cv::FILLED);
+    text(img, "model: " + info.behaviorLine, cv::Point(8, img.rows - 8), cv::Scalar(80, 255, 160));
+  }
 }
 
 }  // namespace imp::pipeline

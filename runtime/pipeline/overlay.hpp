@@ -28,7 +28,8 @@ struct OverlayInfo {
   const CameraIntrinsics* intrinsics = nullptr;
   bool tipFound = false;             // the pipeline's own fingertip
   Eigen::Vector2d tipPx = Eigen::Vector2d::Zero();
-  std::string pointedControl;        // what its ray hits (left eye)
+  std::string pointedControl;
+  std::string behaviorLine;          // the model's LCD, e.g. "ON 01:30"        // what its ray hits (left eye)
 };
 
 void drawOverlay(cv::Mat& bgr, const OverlayInfo& info);

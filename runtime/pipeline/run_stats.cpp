@@ -49,6 +49,8 @@ std::string RunStats::toJson() const {
   j += "  \"interaction_events\": " + std::to_string(interactionEvents) + ",\n";
   j += "  \"presses_without_control\": " + std::to_string(pressesWithoutControl) + ",\n";
   j += "  \"hand_errors\": " + std::to_string(handErrors) + ",\n";
+  j += "  \"behavior_events_sent\": " + std::to_string(behaviorEventsSent) + ",\n";
+  j += "  \"behavior_events_refused\": " + std::to_string(behaviorEventsRefused) + ",\n";
   j += "  \"frame_ms\": " + percentileJson(frameMs) + ",\n";
   j += "  \"stage_ms\": {";
   bool first = true;
