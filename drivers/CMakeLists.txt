@@ -32,11 +32,14 @@ imp_driver(gpiod IMP_LIBGPIOD_FOUND)
 pkg_check_modules(IMP_HIDAPI QUIET hidapi-hidraw)
 imp_driver(hidapi IMP_HIDAPI_FOUND)
 
-# The other hardware drivers (v4l2, libusb, egl) each get a folder and an
-# imp_driver() line here as they are written; their libraries are looked up now so
-# that a configure run tells what this machine can build.
+# v4l2: the HMD's stereo USB cameras (kernel headers from linux-libc-dev).
 include(CheckIncludeFile)
 check_include_file(linux/videodev2.h IMP_HAVE_V4L2_HEADERS)
+imp_driver(v4l2 IMP_HAVE_V4L2_HEADERS)
+
+# The other hardware drivers (libusb, egl) each get a folder and an imp_driver()
+# line here as they are written; their libraries are looked up now so that a
+# configure run tells what this machine can build.
 pkg_check_modules(IMP_LIBUSB QUIET libusb-1.0)
 pkg_check_modules(IMP_EGL QUIET egl glesv2)
 find_package(glm QUIET)

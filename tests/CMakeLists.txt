@@ -49,3 +49,6 @@ imp_fmu(faulty SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fmus/faulty.c DESCRIPTION ${C
 add_dependencies(behavior_test faulty_fmu)
 imp_test(fmu_cli_test SOURCES fmu_cli_test.cpp LIBS imp_behavior imp_config)
 add_dependencies(fmu_cli_test imp imp_fmus)
+if(TARGET imp_driver_v4l2)
+  imp_test(v4l2_driver_test SOURCES v4l2_driver_test.cpp LIBS imp_driver_v4l2 imp_config)
+endif()

@@ -13,6 +13,9 @@
 #ifdef IMP_HAVE_DRIVER_HIDAPI
 #include "drivers/hidapi/hid_devices.hpp"
 #endif
+#ifdef IMP_HAVE_DRIVER_V4L2
+#include "drivers/v4l2/v4l2_stereo_camera.hpp"
+#endif
 
 namespace imp::app {
 namespace {
@@ -58,6 +61,9 @@ void registerBackends(DeviceRegistry& registry) {
 #endif
 #ifdef IMP_HAVE_DRIVER_HIDAPI
   drivers::registerHidapiDevices(registry);
+#endif
+#ifdef IMP_HAVE_DRIVER_V4L2
+  drivers::registerV4l2Camera(registry);
 #endif
 }
 

@@ -1,0 +1,197 @@
+// The V4L2 backend against a fake device that implements the ioctls: the
+// negotiation and mmap streaming sequence, YUYV conversion, stereo pairing by
+// timestamp and buffers queued back after use - no camera needed.
+#include <gtest/gtest.h>
+#include <linux/videodev2.h>
+#include <sys/mman.h>
+
+#include <cerrno>
+#include <deque>
+#include <map>
+
+#include "drivers/v4l2/stereo_pairer.hpp"
+#include "drivers/v4l2/v4l2_stereo_camera.hpp"
+#include "runtime/config/yaml_loader.hpp"
+
+namespace imp {
+namespace {
+
+struct FakeCamera {
+  int width = 800, height = 600;
+  TimestampNs offsetNs = 0;  // when this camera's frame n is taken: n * period + offset
+  std::uint32_t pixfmt = 0;
+  std::vector<std::vector<std::uint8_t>> buffers;
+  std::deque<int> queued;
+  bool streaming = false;
+  std::uint32_t sequence = 0;
+  std::vector<std::uint32_t> ioctls;
+  std::map<std::uint32_t, std::int32_t> controls;
+};
+
+class FakeV4l2 final : public drivers::V4l2Io {
+ public:
+  std::map<std::string, int> paths = {{"/dev/video0", 10}, {"/dev/video2", 11}};
+  std::map<int, FakeCamera> cams;
+  int open(const char* path) override {
+    auto it = paths.find(path);
+    if (it == paths.end()) return errno = ENOENT, -1;
+    cams[it->second];
+    return it->second;
+  }
+  int close(int) override { return 0; }
+  void* mmap(std::size_t length, int fd, off_t offset) override {
+    FakeCamera& c = cams.at(fd);
+    const std::size_t index = static_cast<std::size_t>(offset) / length;
+    return index < c.buffers.size() ? c.buffers[index].data() : MAP_FAILED;
+  }
+  int munmap(void*, std::size_t) override { return 0; }
+  int poll(int fd, int) override { return cams.at(fd).streaming && !cams.at(fd).queued.empty() ? 1 : 0; }
+  int ioctl(int fd, unsigned long req, void* arg) override {
+    FakeCamera& c = cams.at(fd);
+    c.ioctls.push_back(static_cast<std::uint32_t>(req));
+    switch (req) {
+      case VIDIOC_QUERYCAP: {
+        auto* cap = static_cast<v4l2_capability*>(arg);
+        cap->capabilities = V4L2_CAP_VIDEO_CAPTURE | V4L2_CAP_STREAMING;
+        return 0;
+      }
+      case VIDIOC_S_FMT: {
+        auto* f = static_cast<v4l2_format*>(arg);
+        if (f->fmt.pix.pixelformat != V4L2_PIX_FMT_YUYV) f->fmt.pix.pixelformat = V4L2_PIX_FMT_YUYV;  // all it has
+        f->fmt.pix.width = static_cast<std::uint32_t>(c.width);
+        f->fmt.pix.height = static_cast<std::uint32_t>(c.height);
+        f->fmt.pix.bytesperline = static_cast<std::uint32_t>(c.width * 2);
+        c.pixfmt = f->fmt.pix.pixelformat;
+        return 0;
+      }
+      case VIDIOC_S_PARM: return 0;
+      case VIDIOC_S_CTRL: {
+        auto* ctl = static_cast<v4l2_control*>(arg);
+        c.controls[ctl->id] = ctl->value;
+        return 0;
+      }
+      case VIDIOC_REQBUFS: {
+        auto* r = static_cast<v4l2_requestbuffers*>(arg);
+        c.buffers.assign(r->count, std::vector<std::uint8_t>(static_cast<std::size_t>(c.width * c.height * 2)));
+        return 0;
+      }
+      case VIDIOC_QUERYBUF: {
+        auto* b = static_cast<v4l2_buffer*>(arg);
+        b->length = static_cast<std::uint32_t>(c.buffers[b->index].size());
+        b->m.offset = b->index * b->length;
+        return 0;
+      }
+      case VIDIOC_QBUF: c.queued.push_back(static_cast<int>(static_cast<v4l2_buffer*>(arg)->index)); return 0;
+      case VIDIOC_STREAMON: c.streaming = true; return 0;
+      case VIDIOC_STREAMOFF: c.streaming = false; return 0;
+      case VIDIOC_DQBUF: {
+        if (c.queued.empty()) return errno = EAGAIN, -1;
+        auto* b = static_cast<v4l2_buffer*>(arg);
+        b->index = static_cast<std::uint32_t>(c.queued.front());
+        c.queued.pop_front();
+        auto& px = c.buffers[b->index];
+        for (std::size_t i = 0; i < px.size(); i += 2) px[i] = 120, px[i + 1] = 128;  // grey: Y 120, U = V = 128
+        const TimestampNs t = static_cast<TimestampNs>(c.sequence) * 33'333'333 + c.offsetNs;
+        b->timestamp = {static_cast<time_t>(t / 1'000'000'000), static_cast<suseconds_t>(t % 1'000'000'000 / 1000)};
+        b->flags = V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
+        b->bytesused = static_cast<std::uint32_t>(px.size());
+        b->sequence = c.sequence++;
+        return 0;
+      }
+      default: return errno = EINVAL, -1;
+    }
+  }
+};
+
+struct Opened {
+  std::shared_ptr<FakeV4l2> fake = std::make_shared<FakeV4l2>();
+  Result<std::unique_ptr<StereoCamera>> camera = fail(ErrorCode::Internal, "not opened");
+};
+
+void open(Opened& o, const std::string& extra = "") {
+  DeviceRegistry registry;
+  auto fake = o.fake;
+  drivers::registerV4l2Camera(registry, [fake] { return fake; });
+  const std::string yaml = "backend: v4l2\nleft: {device: /dev/video0}\nright: {device: /dev/video2}\n"
+                           "calibration: " + std::string(IMP_TEST_CONFIG_DIR) + "/calibration/sim-stereo.yaml\n" +
+                           "controls: {saturation: 180, exposure: 150}\n" + extra;
+  static ParamNode node;
+  node = *config::parseYaml(yaml, "rig.yaml");
+  static const ParamNode root;
+  static RigContext context;
+  o.camera = registry.create<StereoCamera>({"camera", node, root, context});
+}
+
+TEST(V4l2Camera, NegotiatesStreamsPairsAndQueuesBuffersBack) {
+  Opened o;
+  open(o);
+  ASSERT_TRUE(o.camera) << o.camera.error().message;
+  FakeCamera& left = o.fake->cams.at(10);
+  EXPECT_EQ(left.pixfmt, V4L2_PIX_FMT_YUYV);
+  EXPECT_EQ(left.buffers.size(), 4u);
+  EXPECT_EQ(left.controls.at(V4L2_CID_SATURATION), 180);  // §6.5.2: saturation up for the glove
+  EXPECT_EQ(left.ioctls.front(), static_cast<std::uint32_t>(VIDIOC_QUERYCAP));
+  o.fake->cams.at(11).offsetNs = 2'000'000;  // the right camera runs 2 ms late: within tolerance
+  ASSERT_TRUE((*o.camera)->start());
+  EXPECT_EQ(left.queued.size(), 4u);  // every buffer queued at start
+  for (int i = 0; i < 5; ++i) {
+    auto lease = (*o.camera)->acquire(1'000'000'000);
+    ASSERT_TRUE(lease) << lease.error().message;
+    EXPECT_EQ((*lease)->timestampRight - (*lease)->timestampLeft, 2'000'000);
+    EXPECT_EQ((*lease)->sequence, static_cast<std::uint64_t>(i));
+    EXPECT_EQ((*lease)->left.format, PixelFormat::Bgr8);
+    const std::uint8_t* px = (*lease)->left.data;
+    EXPECT_NEAR(px[0], 121, 3);  // YUYV grey 120 -> BGR ~121 each
+    EXPECT_EQ(left.queued.size(), 4u);  // converted and queued back at once
+  }
+  ASSERT_TRUE((*o.camera)->stop());
+}
+
+TEST(V4l2Camera, FramesTooFarApartAreCountedUnpaired) {
+  Opened o;
+  open(o, "pair_tolerance_ms: 1\n");
+  ASSERT_TRUE(o.camera);
+  o.fake->cams.at(11).offsetNs = 20'000'000;  // 20 ms apart: never a pair within 1 ms
+  ASSERT_TRUE((*o.camera)->start());
+  auto lease = (*o.camera)->acquire(50'000'000);
+  ASSERT_FALSE(lease);
+  EXPECT_EQ(lease.error().code, ErrorCode::Timeout);
+}
+
+TEST(V4l2Camera, BadDeviceOrConfigNamesTheKey) {
+  Opened missing;
+  open(missing, "");
+  missing.fake->paths.erase("/dev/video2");
+  open(missing);
+  ASSERT_FALSE(missing.camera);
+  EXPECT_NE(missing.camera.error().message.find("right"), std::string::npos) << missing.camera.error().message;
+  EXPECT_NE(missing.camera.error().message.find("/dev/video2: cannot open"), std::string::npos);
+  Opened badFormat;
+  open(badFormat, "format: H264\n");
+  ASSERT_FALSE(badFormat.camera);
+  EXPECT_NE(badFormat.camera.error().message.find("format: expected YUYV or MJPG"), std::string::npos);
+  Opened mjpeg;
+  open(mjpeg, "format: MJPG\n");
+  ASSERT_FALSE(mjpeg.camera);  // the fake offers only YUYV: the negotiation says so
+  EXPECT_NE(mjpeg.camera.error().message.find("asked for MJPG"), std::string::npos) << mjpeg.camera.error().message;
+}
+
+TEST(StereoPairer, PairsNearestAndDropsStaleFrames) {
+  drivers::StereoPairer p(5'000'000);
+  EXPECT_FALSE(p.offer({0, 0, 100'000'000}).pair);
+  auto r = p.offer({1, 0, 102'000'000});
+  ASSERT_TRUE(r.pair);
+  EXPECT_EQ(r.pair->first.eye, 0);
+  EXPECT_EQ(p.offer({0, 1, 200'000'000}).unpaired.size(), 0u);
+  r = p.offer({0, 2, 233'000'000});  // a newer left frame supersedes the waiting one
+  ASSERT_EQ(r.unpaired.size(), 1u);
+  EXPECT_EQ(r.unpaired[0].index, 1);
+  r = p.offer({1, 1, 250'000'000});  // 17 ms after the left one: the older (left) is stale
+  EXPECT_FALSE(r.pair);
+  ASSERT_EQ(r.unpaired.size(), 1u);
+  EXPECT_EQ(r.unpaired[0].eye, 0);
+  EXPECT_EQ(p.unpairedCount(), 2u);
+}
+
+}  // namespace
+}  // namespace imp
