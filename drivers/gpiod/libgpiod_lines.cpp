@@ -66,7 +66,7 @@ class LibgpiodLines final : public GpioLines {
 
 Result<std::unique_ptr<GpioLines>> openLibgpiodLines(const GpioRequest& r) {
   gpiod_chip* chip = gpiod_chip_open_lookup(r.chip.c_str());
-  if (chip == nullptr) return fail(ErrorCode::NotFound, "GPIO chip '" + r.chip + "': " + std::strerror(errno));
+  if (chip == nullptr) return fail(ErrorCode::Disconnected, "GPIO chip '" + r.chip + "': " + std::strerror(errno));
   std::vector<gpiod_line*> lines;
   int flags = 0;
   if (r.activeLow) flags |= GPIOD_LINE_REQUEST_FLAG_ACTIVE_LOW;

@@ -40,7 +40,7 @@ class HidapiSource final : public HidSource {
           (spec_.usage < 0 || d->usage == spec_.usage))
         path = d->path;
     hid_free_enumeration(list);
-    if (path.empty()) return fail(ErrorCode::NotFound, "HID device " + hexId(spec_) + " is not plugged in");
+    if (path.empty()) return fail(ErrorCode::Disconnected, "HID device " + hexId(spec_) + " is not plugged in");
     dev_ = hid_open_path(path.c_str());
     if (dev_ == nullptr) return fail(ErrorCode::Io, "HID device " + hexId(spec_) + " at " + path + ": cannot open (permissions? see systemd/70-imp.rules)");
     hid_set_nonblocking(dev_, 1);

@@ -27,7 +27,7 @@ Result<int> V4l2Capture::xioctl(unsigned long request, void* arg, const char* na
 Result<std::unique_ptr<V4l2Capture>> V4l2Capture::open(std::shared_ptr<V4l2Io> io, const CaptureConfig& c) {
   const int fd = io->open(c.device.c_str());
   if (fd < 0)
-    return fail(errno == ENOENT ? ErrorCode::NotFound : ErrorCode::Io, c.device + ": cannot open: " + std::strerror(errno));
+    return fail(errno == ENOENT ? ErrorCode::Disconnected : ErrorCode::Io, c.device + ": cannot open: " + std::strerror(errno));
   std::unique_ptr<V4l2Capture> cap(new V4l2Capture(io, fd, c.device));
   v4l2_capability caps{};
   if (auto r = cap->xioctl(VIDIOC_QUERYCAP, &caps, "VIDIOC_QUERYCAP"); !r) return std::unexpected(r.error());

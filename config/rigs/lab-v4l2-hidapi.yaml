@@ -1,0 +1,35 @@
+# A lab rig: the HMD's two USB cameras (V4L2), a PowerMate-style HID knob with its
+# push button as the glove switch stand-in, or a HID glove; PNG output until the
+# compositor's display backends exist. Use with a run config like sim/hot-mixer.yaml
+# whose `rig:` includes this file (see README: "Wiring a real rig").
+devices:
+  camera:
+    backend: v4l2
+    left: {device: /dev/v4l/by-id/usb-Vuzix_CamAR_left-video-index0}
+    right: {device: /dev/v4l/by-id/usb-Vuzix_CamAR_right-video-index0}
+    width: 800
+    height: 600
+    fps: 30
+    format: YUYV              # or MJPG
+    buffers: 4
+    pair_tolerance_ms: 8
+    calibration: ../calibration/sim-stereo.yaml   # replace with `imp calibrate stereo` output
+    controls: {saturation: 180}                   # a saturated glove segments better (§6.5.2)
+  switch:
+    backend: hidapi
+    vid: 077d
+    pid: 0410
+    report: {switch_byte: 0, switch_bit: 0}
+    debounce_ms: 5
+  encoder:
+    backend: hidapi
+    vid: 077d
+    pid: 0410
+    report: {dial_byte: 1}
+    counts_per_revolution: 96
+  haptic:
+    backend: "null"
+  display:
+    backend: file
+    dir: frames
+    every: 30
