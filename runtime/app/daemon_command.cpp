@@ -81,14 +81,8 @@ Result<ParamNode> Daemon::loadConfig() const {
   if (!config || !prototypeOverride_) return config;
   auto prototype = config::loadYaml(*prototypeOverride_);
   if (!prototype) return std::unexpected(prototype.error());
-  ParamNode merged = ParamNode::map(config->file(), 1, "");
-  bool replaced = false;
-  for (const auto& [key, value] : config->members()) {
-    replaced = replaced || key == "prototype";
-    merged.add(key, key == "prototype" ? *prototype : value);
-  }
-  if (!replaced) merged.add("prototype", *prototype);
-  return merged;
+  config->set("prototype", *prototype);
+  return config;
 }
 
 void Daemon::pingWatchdog(bool force) {

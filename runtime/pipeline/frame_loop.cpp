@@ -200,6 +200,9 @@ Result<RunStats> FrameLoop::run() {
     }
 
     t0 = monotonicNowNs();
+    // The model's latest state, read once for both eyes.
+    static const std::string kNoModel;
+    const std::string& behaviorLine = bridge ? bridge->refresh() : kNoModel;
     for (int e = 0; e < 2; ++e) {
       toMat(*images[e]).copyTo(eyes[e].composed);
       OverlayInfo info;
@@ -224,7 +227,7 @@ Result<RunStats> FrameLoop::run() {
         info.tipPx = handOut->eyes[e].tip.px;
         if (e == 0 && handOut->hit.control != nullptr) info.pointedControl = handOut->hit.control->id;
       }
-      if (bridge) info.behaviorLine = bridge->refresh();
+      if (bridge) info.behaviorLine = behaviorLine;
       drawOverlay(eyes[e].composed, info);
     }
     overlayMs.push_back(msSince(t0));
