@@ -131,15 +131,20 @@ TEST(TripleBuffer, TheReaderNeverSeesATornValue) {
   TripleBuffer<std::vector<long>> buf;
   buf.reset(std::vector<long>(64, 0));
   std::atomic<bool> done{false};
+  std::atomic<long> reads{0};
+  long lastPublished = 0;
+  // The writer goes on until the reader has read at least once: on a loaded machine the
+  // reader thread may otherwise not run before 200000 values are through.
   std::thread writer([&] {
-    for (long k = 1; k <= 200000; ++k) {
+    for (long k = 1; k <= 200000 || reads.load() == 0; ++k) {
       auto& v = buf.back();
       for (auto& x : v) x = k;
       buf.publish();
+      lastPublished = k;
     }
     done = true;
   });
-  long last = 0, torn = 0, reads = 0;
+  long last = 0, torn = 0;
   while (!done.load()) {
     if (!buf.refresh()) continue;
     const auto& v = buf.front();
@@ -150,9 +155,10 @@ TEST(TripleBuffer, TheReaderNeverSeesATornValue) {
   }
   writer.join();
   buf.refresh();
-  EXPECT_EQ(buf.front()[0], 200000);
+  EXPECT_EQ(buf.front()[0], lastPublished);
+  EXPECT_GE(lastPublished, 200000);
   EXPECT_EQ(torn, 0);
-  EXPECT_GT(reads, 0);
+  EXPECT_GT(reads.load(), 0);
 }
 
 TEST(SpscQueue, EveryEventArrivesInOrder) {
