@@ -28,9 +28,10 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
-
-
-
+# The compositor (runtime/render) draws with OpenGL ES 3; EGL stays in drivers/egl.
+pkg_check_modules(IMP_GLES REQUIRED IMPORTED_TARGET glesv2)
+find_package(glm REQUIRED)
+find_package(TinyGLTF REQUIRED)
 
 add_subdirectory(hal)
 add_subdirectory(runtime)

@@ -37,13 +37,14 @@ include(CheckIncludeFile)
 check_include_file(linux/videodev2.h IMP_HAVE_V4L2_HEADERS)
 imp_driver(v4l2 IMP_HAVE_V4L2_HEADERS)
 
-# The other hardware drivers (libusb, egl) each get a folder and an imp_driver()
-# line here as they are written; their libraries are looked up now so that a
-# configure run tells what this machine can build.
+# egl: the compositor's GL context - headless, an X11 window, or the HMD via DRM/KMS.
+pkg_check_modules(IMP_EGL QUIET IMPORTED_TARGET egl)
+imp_driver(egl IMP_EGL_FOUND)
+
+# The libusb driver (haptic devices) gets a folder and an imp_driver() line here when
+# it is written; its library is looked up now so that a configure run tells.
 pkg_check_modules(IMP_LIBUSB QUIET libusb-1.0)
-pkg_check_modules(IMP_EGL QUIET egl glesv2)
-find_package(glm QUIET)
-foreach(lib IMP_HAVE_V4L2_HEADERS IMP_LIBGPIOD_FOUND IMP_HIDAPI_FOUND IMP_LIBUSB_FOUND IMP_EGL_FOUND glm_FOUND)
+foreach(lib IMP_HAVE_V4L2_HEADERS IMP_LIBGPIOD_FOUND IMP_HIDAPI_FOUND IMP_LIBUSB_FOUND IMP_EGL_FOUND)
   if(${lib})
     list(APPEND found_libs ${lib})
   else()
