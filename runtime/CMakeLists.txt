@@ -57,3 +57,10 @@ target_link_libraries(imp_calibration_tools PUBLIC imp_hal imp_tracking
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d)
 
 add_subdirectory(behavior)
+
+# The compositor (issue 6): OpenGL ES 3 through whatever GpuSurface it is given, GLM
+# for the matrices, tinygltf for product bodies, OpenCV only to draw the LCD atlas.
+add_library(imp_render STATIC render/gl_program.cpp render/lcd_atlas.cpp render/output_state.cpp render/mesh.cpp
+            render/product_mesh.cpp render/gltf_mesh.cpp render/compositor.cpp render/render_config.cpp)
+target_link_libraries(imp_render PUBLIC imp_hal imp_interaction imp_behavior PkgConfig::IMP_GLES
+                      PRIVATE imp_config glm::glm TinyGLTF::TinyGLTF opencv_core opencv_imgproc)

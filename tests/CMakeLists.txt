@@ -55,3 +55,7 @@ endif()
 if(TARGET imp_driver_egl)
   imp_test(egl_driver_test SOURCES egl_headless_test.cpp LIBS imp_driver_egl PkgConfig::IMP_GLES)
 endif()
+if(TARGET imp_driver_egl)
+  imp_test(compositor_test SOURCES compositor_test.cpp
+           LIBS imp_render imp_driver_egl imp_calibration imp_config opencv_core opencv_imgproc opencv_imgcodecs)
+endif()

@@ -224,6 +224,20 @@ Result<PrototypeModel> PrototypeModel::parse(const ParamNode& proto) {
     }
     model.T_board_prototype = poseOf(*position, rpy);
   }
+  if (const ParamNode* body = proto.find("body")) {
+    if (auto s = body->checkKeys({"size", "color_rgb"}); !s) return std::unexpected(s.error());
+    auto size = vector3(*body, "size");
+    if (!size) return std::unexpected(size.error());
+    if (size->minCoeff() <= 0) return body->at("size").value()->error("every side must be > 0");
+    model.bodySize = *size;
+    if (body->has("color_rgb")) {
+      auto colour = vector3(*body, "color_rgb");
+      if (!colour) return std::unexpected(colour.error());
+      if (colour->minCoeff() < 0 || colour->maxCoeff() > 255)
+        return body->at("color_rgb").value()->error("components must be in 0..255");
+      model.bodyColorRgb = *colour;
+    }
+  }
   if (const ParamNode* controls = proto.find("controls")) {
     if (auto s = controls->checkKeys({"buttons", "knobs"}); !s) return std::unexpected(s.error());
     for (const char* kind : {"buttons", "knobs"}) {

@@ -50,6 +50,9 @@ struct Outputs {
 struct PrototypeModel {
   std::string name;
   Eigen::Isometry3d T_board_prototype = Eigen::Isometry3d::Identity();
+  // The rapid prototype's box below the panel (z from -size.z to 0); zero when the file has no `body`.
+  Eigen::Vector3d bodySize = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bodyColorRgb = Eigen::Vector3d(225, 225, 228);  // 0..255
   std::vector<Control> controls;  // buttons first, then knobs, in file order
   Outputs outputs;
 

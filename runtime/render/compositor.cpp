@@ -1,0 +1,281 @@
+#include "runtime/render/compositor.hpp"
+
+#include <glm/glm.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "runtime/render/gl_program.hpp"
+#include "runtime/render/gltf_mesh.hpp"
+#include "runtime/render/lcd_atlas.hpp"
+#include "runtime/render/product_mesh.hpp"
+#include "runtime/render/shaders.hpp"
+
+namespace imp::render {
+namespace {
+
+glm::mat4 toGlm(const Eigen::Isometry3d& t) {
+  glm::mat4 m(1.0f);
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) m[c][r] = static_cast<float>(t.matrix()(r, c));
+  return m;
+}
+
+// r^2 of the image corner furthest from the principal point, undistorted, with margin:
+// beyond it the distortion polynomial is not the lens any more and may fold back.
+float maxRadiusSquared(const CameraIntrinsics& intr) {
+  const double fx = intr.K(0, 0), fy = intr.K(1, 1), cx = intr.K(0, 2), cy = intr.K(1, 2);
+  double r2 = 0;
+  for (double x : {0.0, static_cast<double>(intr.width)})
+    for (double y : {0.0, static_cast<double>(intr.height)}) r2 = std::max(r2, std::pow((x - cx) / fx, 2) + std::pow((y - cy) / fy, 2));
+  return static_cast<float>(r2 * 2.0);
+}
+
+}  // namespace
+
+struct Compositor::Gl {
+  GlProgram product, image;
+  GLuint vao = 0, vbo = 0, ibo = 0, emptyVao = 0;
+  GLuint atlas = 0, camera[2] = {0, 0}, mask[2] = {0, 0};
+  GLuint fbo = 0, colour = 0, depth = 0;
+  ~Gl() {
+    glDeleteVertexArrays(1, &vao);
+    glDeleteVertexArrays(1, &emptyVao);
+    glDeleteBuffers(1, &vbo);
+    glDeleteBuffers(1, &ibo);
+    glDeleteTextures(1, &atlas);
+    glDeleteTextures(2, camera);
+    glDeleteTextures(2, mask);
+    glDeleteFramebuffers(1, &fbo);
+    glDeleteTextures(1, &colour);
+    glDeleteRenderbuffers(1, &depth);
+  }
+};
+
+Compositor::Compositor(GpuSurface& surface, bool onScreen, const StereoCalibration& calibration,
+                       const interaction::PrototypeModel& model, const CompositorSettings& settings)
+    : surface_(surface), onScreen_(onScreen), calibration_(calibration), settings_(settings), gl_(std::make_unique<Gl>()) {
+  (void)model;
+}
+
+Compositor::~Compositor() = default;
+
+Result<std::unique_ptr<Compositor>> Compositor::create(GpuSurface& surface, bool onScreen,
+                                                       const StereoCalibration& calibration,
+                                                       const interaction::PrototypeModel& model,
+                                                       const CompositorSettings& settings) {
+  if (calibration.left.width <= 0 || calibration.left.height <= 0 || calibration.right.width != calibration.left.width ||
+      calibration.right.height != calibration.left.height)
+    return fail(ErrorCode::InvalidArgument, "compositor: both eyes need the same, non-zero image size");
+  if (lcdLayout(model.outputs).size() > 15) return fail(ErrorCode::InvalidArgument, "compositor: at most 15 LCD patches are drawn");
+  if (model.outputs.leds.size() > 16) return fail(ErrorCode::InvalidArgument, "compositor: at most 16 LEDs are drawn");
+  if (auto s = surface.makeCurrent(); !s) return std::unexpected(s.error());
+  std::unique_ptr<Compositor> c(new Compositor(surface, onScreen, calibration, model, settings));
+  if (auto s = c->init(model); !s) return std::unexpected(s.error());
+  return c;
+}
+
+Status Compositor::init(const interaction::PrototypeModel& model) {
+  auto product = GlProgram::build("product", shaders::kProductVertex, shaders::kProductFragment);
+  if (!product) return std::unexpected(product.error());
+  auto image = GlProgram::build("image", shaders::kImageVertex, shaders::kImageFragment);
+  if (!image) return std::unexpected(image.error());
+  gl_->product = std::move(*product);
+  gl_->image = std::move(*image);
+
+  Mesh body;
+  if (!settings_.modelFile.empty()) {
+    auto loaded = loadGltfMesh(settings_.modelFile);
+    if (!loaded) return std::unexpected(loaded.error());
+    body.append(*loaded, settings_.T_prototype_model);
+  }
+  const Mesh mesh = buildProductMesh(model, settings_.modelFile.empty() ? nullptr : &body);
+  indexCount_ = mesh.indices.size();
+  if (const interaction::Control* knob = model.find(model.outputs.orientedKnob)) {
+    knobIndex_ = static_cast<int>(knob - model.controls.data());
+    knobCenter_ = knob->center;
+    knobAxis_ = knob->normal.normalized();
+  }
+
+  glGenVertexArrays(1, &gl_->vao);
+  glGenVertexArrays(1, &gl_->emptyVao);
+  glBindVertexArray(gl_->vao);
+  glGenBuffers(1, &gl_->vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, gl_->vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(Vertex)), mesh.vertices.data(), GL_STATIC_DRAW);
+  glGenBuffers(1, &gl_->ibo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gl_->ibo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.indices.size() * 4), mesh.indices.data(), GL_STATIC_DRAW);
+  const std::size_t offsets[5] = {offsetof(Vertex, pos), offsetof(Vertex, normal), offsetof(Vertex, uv),
+                                  offsetof(Vertex, color), offsetof(Vertex, kind)};
+  const GLint sizes[5] = {3, 3, 2, 3, 2};
+  for (GLuint a = 0; a < 5; ++a) {
+    glEnableVertexAttribArray(a);
+    glVertexAttribPointer(a, sizes[a], GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(offsets[a]));
+  }
+  glBindVertexArray(0);
+
+  auto texture = [](GLuint& id, GLenum internal, int w, int h, GLint filter) {
+    glGenTextures(1, &id);
+    glBindTexture(GL_TEXTURE_2D, id);
+    glTexStorage2D(GL_TEXTURE_2D, 1, internal, w, h);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  };
+  const LcdAtlas atlas;
+  texture(gl_->atlas, GL_R8, atlas.width(), atlas.height(), GL_LINEAR);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, atlas.width(), atlas.height(), GL_RED, GL_UNSIGNED_BYTE, atlas.coverage().data());
+  const int w = calibration_.left.width, h = calibration_.left.height;
+  for (int e = 0; e < 2; ++e) {
+    // Nearest: the background is the camera's pixels, one to one.
+    texture(gl_->camera[e], GL_RGB8, w, h, GL_NEAREST);
+    texture(gl_->mask[e], GL_R8, w, h, GL_NEAREST);
+  }
+  if (!onScreen_) {
+    texture(gl_->colour, GL_RGBA8, 2 * w, h, GL_NEAREST);
+    glGenRenderbuffers(1, &gl_->depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, gl_->depth);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, 2 * w, h);
+    glGenFramebuffers(1, &gl_->fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, gl_->colour, 0);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, gl_->depth);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      return fail(ErrorCode::Unsupported, "compositor: the offscreen framebuffer (RGBA8 + depth 24) is not complete");
+    readback_.resize(static_cast<std::size_t>(2 * w) * h * 4);
+  }
+
+  glUseProgram(gl_->product.id());
+  glUniform1i(gl_->product.uniform("uAtlas"), 0);
+  glUniform1f(gl_->product.uniform("uAtlasCells"), static_cast<float>(LcdAtlas::kCellCount));
+  glUniform3f(gl_->product.uniform("uLcdBackground"), 0.55f, 0.66f, 0.55f);
+  glUniform3f(gl_->product.uniform("uLcdInk"), 0.06f, 0.08f, 0.06f);
+  glUniform3f(gl_->product.uniform("uLedOn"), 1.0f, 0.55f, 0.05f);
+  glUniform3f(gl_->product.uniform("uLedOff"), 0.22f, 0.12f, 0.08f);
+  glUniform3f(gl_->product.uniform("uHighlight"), 1.0f, 0.85f, 0.15f);
+  glUniform2f(gl_->product.uniform("uNearFar"), static_cast<float>(settings_.nearM), static_cast<float>(settings_.farM));
+  glUniform3f(gl_->product.uniform("uKnobCenter"), static_cast<float>(knobCenter_.x()), static_cast<float>(knobCenter_.y()),
+              static_cast<float>(knobCenter_.z()));
+  glUniform3f(gl_->product.uniform("uKnobAxis"), static_cast<float>(knobAxis_.x()), static_cast<float>(knobAxis_.y()),
+              static_cast<float>(knobAxis_.z()));
+  glUseProgram(gl_->image.id());
+  glUniform1i(gl_->image.uniform("uCamera"), 1);
+  glUniform1i(gl_->image.uniform("uMask"), 2);
+  glUseProgram(0);
+  return glCheck("compositor: setting up");
+}
+
+Status Compositor::upload(int eye, const EyeScene& scene) {
+  const int w = calibration_.left.width, h = calibration_.left.height;
+  if (scene.camera.format != PixelFormat::Bgr8 || scene.camera.width != w || scene.camera.height != h)
+    return fail(ErrorCode::InvalidArgument, "compositor: the " + std::string(eye == 0 ? "left" : "right") +
+                                                " camera image must be BGR " + std::to_string(w) + "x" + std::to_string(h));
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glBindTexture(GL_TEXTURE_2D, gl_->camera[eye]);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, static_cast<GLint>(scene.camera.stride / 3));
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, scene.camera.data);
+  hasMask_[eye] = settings_.handInFront && !scene.handMask.empty();
+  if (hasMask_[eye]) {
+    if (scene.handMask.format != PixelFormat::Gray8 || scene.handMask.width != w || scene.handMask.height != h)
+      return fail(ErrorCode::InvalidArgument, "compositor: the hand mask must be Gray8 at the camera's size");
+    glBindTexture(GL_TEXTURE_2D, gl_->mask[eye]);
+    glPixelStorei(GL_UNPACK_ROW_LENGTH, static_cast<GLint>(scene.handMask.stride));
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RED, GL_UNSIGNED_BYTE, scene.handMask.data);
+  }
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+  return {};
+}
+
+void Compositor::drawEye(int eye, const SceneState& scene, int x, int y, int w, int h) {
+  const float flip = onScreen_ ? 0.0f : 1.0f;
+  glViewport(x, y, w, h);
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_2D, gl_->camera[eye]);
+  glActiveTexture(GL_TEXTURE2);
+  glBindTexture(GL_TEXTURE_2D, gl_->mask[eye]);
+  glUseProgram(gl_->image.id());
+  glUniform4f(gl_->image.uniform("uViewport"), static_cast<float>(x), static_cast<float>(y), static_cast<float>(w),
+              static_cast<float>(h));
+  glUniform1f(gl_->image.uniform("uFlipY"), flip);
+  glUniform1i(gl_->image.uniform("uMode"), 0);
+  glDisable(GL_DEPTH_TEST);
+  glBindVertexArray(gl_->emptyVao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+
+  const EyeScene& s = scene.eyes[eye];
+  if (s.productVisible && indexCount_ > 0) {
+    const CameraIntrinsics& intr = eye == 0 ? calibration_.left : calibration_.right;
+    glUseProgram(gl_->product.id());
+    glUniformMatrix4fv(gl_->product.uniform("uCamFromProto"), 1, GL_FALSE, glm::value_ptr(toGlm(s.T_cam_prototype)));
+    glUniform4f(gl_->product.uniform("uK"), static_cast<float>(intr.K(0, 0)), static_cast<float>(intr.K(1, 1)),
+                static_cast<float>(intr.K(0, 2)), static_cast<float>(intr.K(1, 2)));
+    glUniform1f(gl_->product.uniform("uSkew"), static_cast<float>(intr.K(0, 1)));
+    float dist[5];
+    for (int i = 0; i < 5; ++i) dist[i] = static_cast<float>(intr.distortion[i]);
+    glUniform1fv(gl_->product.uniform("uDist"), 5, dist);
+    glUniform1f(gl_->product.uniform("uMaxR2"), maxRadiusSquared(intr));
+    glUniform2f(gl_->product.uniform("uImage"), static_cast<float>(intr.width), static_cast<float>(intr.height));
+    glUniform1f(gl_->product.uniform("uFlipY"), flip);
+    glUniform1i(gl_->product.uniform("uHovered"), settings_.highlightHovered ? scene.hoveredControl : -1);
+    GLint cells[16], leds[16] = {};
+    std::fill(std::begin(cells), std::end(cells), LcdAtlas::kBlank);  // cell 15 is the LCD's glass
+    float knob = 0;
+    if (scene.outputs != nullptr) {
+      for (std::size_t i = 0; i < scene.outputs->lcdCells.size() && i < 15; ++i) cells[i] = scene.outputs->lcdCells[i];
+      for (std::size_t i = 0; i < scene.outputs->ledsLit.size() && i < 16; ++i) leds[i] = scene.outputs->ledsLit[i];
+      knob = static_cast<float>(scene.outputs->knobAngleRad);
+    }
+    glUniform1iv(gl_->product.uniform("uLcdCells"), 16, cells);
+    glUniform1iv(gl_->product.uniform("uLedLit"), 16, leds);
+    glUniform1f(gl_->product.uniform("uKnobAngle"), knob);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, gl_->atlas);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glBindVertexArray(gl_->vao);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indexCount_), GL_UNSIGNED_INT, nullptr);
+    glDisable(GL_DEPTH_TEST);
+  }
+  if (hasMask_[eye]) {
+    glUseProgram(gl_->image.id());
+    glUniform1i(gl_->image.uniform("uMode"), 1);
+    glBindVertexArray(gl_->emptyVao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
+  glBindVertexArray(0);
+}
+
+Result<CompositedFrame> Compositor::compose(const SceneState& scene, TimestampNs captureTimestamp, std::uint64_t sequence) {
+  for (int e = 0; e < 2; ++e)
+    if (auto s = upload(e, scene.eyes[e]); !s) return std::unexpected(s.error());
+  const int w = calibration_.left.width, h = calibration_.left.height;
+  CompositedFrame frame;
+  frame.captureTimestamp = captureTimestamp;
+  frame.sequence = sequence;
+  if (onScreen_) {
+    const SurfaceSize size = surface_.size();
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glClearColor(0, 0, 0, 1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    drawEye(0, scene, 0, 0, size.width / 2, size.height);
+    drawEye(1, scene, size.width / 2, 0, size.width - size.width / 2, size.height);
+    frame.drawnOnSurface = true;
+  } else {
+    glBindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    drawEye(0, scene, 0, 0, w, h);
+    drawEye(1, scene, w, 0, w, h);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, 2 * w, h, GL_RGBA, GL_UNSIGNED_BYTE, readback_.data());
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    const std::size_t stride = static_cast<std::size_t>(2 * w) * 4;
+    frame.left = ImageView{w, h, stride, PixelFormat::Rgba8, readback_.data()};
+    frame.right = ImageView{w, h, stride, PixelFormat::Rgba8, readback_.data() + static_cast<std::size_t>(w) * 4};
+  }
+  if (auto s = glCheck("compositor: drawing frame " + std::to_string(sequence)); !s) return std::unexpected(s.error());
+  return frame;
+}
+
+}  // namespace imp::render

@@ -1,0 +1,80 @@
+#pragma once
+// The compositor (dissertation 4.2.3): per eye, the camera image as background, the
+// virtual product registered by the tracked pose with its display, LEDs and knob driven
+// by the model's state and the hovered control lit, then the hand region in front
+// where the hand mask is set (4.2.4). All compositing is done in shaders, on whatever
+// GL context the surface gives: a window or the HMD (drawn in place, then swapped), or
+// a headless one (drawn into a framebuffer object and read back for file/null displays).
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hal/display.hpp"
+#include "hal/gpu_surface.hpp"
+#include "hal/stereo_camera.hpp"
+#include "runtime/interaction/prototype_model.hpp"
+#include "runtime/render/output_state.hpp"
+
+namespace imp::render {
+
+struct CompositorSettings {
+  double nearM = 0.02, farM = 20.0;
+  bool highlightHovered = true;
+  bool handInFront = true;            // the occlusion pass; off shows the product over the hand
+  std::string modelFile;              // a glTF body instead of the parametric box; empty = box
+  Eigen::Isometry3d T_prototype_model = Eigen::Isometry3d::Identity();  // the glTF's frame
+};
+
+struct EyeScene {
+  ImageView camera;        // Bgr8, the calibrated eye's size
+  ImageView handMask;      // Gray8 (255 = hand), same size; empty = nothing in front
+  bool productVisible = false;
+  Eigen::Isometry3d T_cam_prototype = Eigen::Isometry3d::Identity();
+};
+
+struct SceneState {
+  EyeScene eyes[2];
+  const OutputState* outputs = nullptr;  // null = all off
+  int hoveredControl = -1;               // index into PrototypeModel::controls
+};
+
+class Compositor {
+ public:
+  // `onScreen`: draw into the surface's default framebuffer (a window/KMS display);
+  // else into an offscreen framebuffer whose pixels compose() reads back. The surface
+  // must be current on the calling thread, now and for every compose().
+  static Result<std::unique_ptr<Compositor>> create(GpuSurface& surface, bool onScreen,
+                                                    const StereoCalibration& calibration,
+                                                    const interaction::PrototypeModel& model,
+                                                    const CompositorSettings& settings);
+  ~Compositor();
+  Compositor(const Compositor&) = delete;
+  Compositor& operator=(const Compositor&) = delete;
+
+  // Draws both eyes. Read back: the frame's views are valid until the next compose()
+  // (RGBA, row 0 at the top). On screen: the frame says drawnOnSurface.
+  Result<CompositedFrame> compose(const SceneState& scene, TimestampNs captureTimestamp, std::uint64_t sequence);
+  std::size_t triangleCount() const { return indexCount_ / 3; }
+
+ private:
+  struct Gl;
+  Compositor(GpuSurface& surface, bool onScreen, const StereoCalibration& calibration,
+             const interaction::PrototypeModel& model, const CompositorSettings& settings);
+  Status init(const interaction::PrototypeModel& model);
+  Status upload(int eye, const EyeScene& scene);
+  void drawEye(int eye, const SceneState& scene, int x, int y, int w, int h);
+
+  GpuSurface& surface_;
+  bool onScreen_;
+  StereoCalibration calibration_;
+  CompositorSettings settings_;
+  std::unique_ptr<Gl> gl_;
+  std::size_t indexCount_ = 0;
+  int knobIndex_ = -1;
+  Eigen::Vector3d knobCenter_ = Eigen::Vector3d::Zero(), knobAxis_ = Eigen::Vector3d::UnitZ();
+  std::vector<std::uint8_t> readback_;
+  bool hasMask_[2] = {false, false};
+};
+
+}  // namespace imp::render

@@ -1,0 +1,51 @@
+#include "runtime/render/render_config.hpp"
+
+#include <filesystem>
+
+#include "runtime/config/geometry_params.hpp"
+
+namespace imp::render {
+
+Result<RenderConfig> RenderConfig::parse(const ParamNode& n) {
+  RenderConfig c;
+  if (auto s = n.checkKeys({"enabled", "headless_platform", "debug_overlay", "highlight_hovered", "hand_in_front",
+                            "near_m", "far_m", "model"});
+      !s)
+    return std::unexpected(s.error());
+  auto enabled = n.getOr<bool>("enabled", true);
+  auto platform = n.getOr<std::string>("headless_platform", "auto");
+  auto overlay = n.getOr<bool>("debug_overlay", false);
+  auto highlight = n.getOr<bool>("highlight_hovered", true);
+  auto hand = n.getOr<bool>("hand_in_front", true);
+  auto nearM = n.getOr<double>("near_m", 0.02);
+  auto farM = n.getOr<double>("far_m", 20.0);
+  for (const Error* e : {enabled ? nullptr : &enabled.error(), platform ? nullptr : &platform.error(),
+                         overlay ? nullptr : &overlay.error(), highlight ? nullptr : &highlight.error(),
+                         hand ? nullptr : &hand.error(), nearM ? nullptr : &nearM.error(), farM ? nullptr : &farM.error()})
+    if (e != nullptr) return std::unexpected(*e);
+  if (*nearM <= 0 || *farM <= *nearM) return n.error("needs 0 < near_m < far_m");
+  c.enabled = *enabled;
+  c.headlessPlatform = *platform;
+  c.debugOverlay = *overlay;
+  c.compositor.highlightHovered = *highlight;
+  c.compositor.handInFront = *hand;
+  c.compositor.nearM = *nearM;
+  c.compositor.farM = *farM;
+  if (const ParamNode* model = n.find("model")) {
+    if (auto s = model->checkKeys({"file", "position", "rpy_deg"}); !s) return std::unexpected(s.error());
+    auto file = model->get<std::string>("file");
+    if (!file) return std::unexpected(file.error());
+    std::filesystem::path path(*file);
+    if (path.is_relative() && !model->file().empty() && model->file().rfind("embedded:", 0) != 0)
+      path = std::filesystem::path(model->file()).parent_path() / path;
+    c.compositor.modelFile = path.string();
+    if (model->has("position")) {
+      auto pose = config::parsePose(*model);
+      if (!pose) return std::unexpected(pose.error());
+      c.compositor.T_prototype_model = *pose;
+    }
+  }
+  return c;
+}
+
+}  // namespace imp::render

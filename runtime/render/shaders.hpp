@@ -1,0 +1,122 @@
+#pragma once
+// GLSL ES 3.00 sources of the compositor's two programs.
+namespace imp::render::shaders {
+
+// The product, projected exactly as the camera does: pinhole plus OpenCV's 5-coefficient
+// lens model per vertex (meshes are subdivided so edges bend), into the camera image's
+// pixel grid (pixel centres at integer coordinates, as OpenCV has them).
+inline constexpr const char* kProductVertex = R"(#version 300 es
+layout(location = 0) in vec3 aPos;
+layout(location = 1) in vec3 aNormal;
+layout(location = 2) in vec2 aUv;
+layout(location = 3) in vec3 aColor;
+layout(location = 4) in vec2 aKindPart;
+uniform mat4 uCamFromProto;   // T_cam_prototype
+uniform vec4 uK;              // fx, fy, cx, cy
+uniform float uSkew;
+uniform float uDist[5];       // k1 k2 p1 p2 k3
+uniform float uMaxR2;         // beyond the image the polynomial folds back: clamp
+uniform vec2 uImage;          // width, height of the camera image
+uniform float uFlipY;         // 1: image row 0 at framebuffer row 0 (read back); 0: on screen
+uniform vec2 uNearFar;
+uniform vec3 uKnobCenter;
+uniform vec3 uKnobAxis;
+uniform float uKnobAngle;
+out vec3 vNormal;
+out vec2 vUv;
+out vec3 vColor;
+flat out int vKind;
+flat out int vPart;
+vec3 rotateAbout(vec3 v, vec3 k, float a) {
+  return v * cos(a) + cross(k, v) * sin(a) + k * dot(k, v) * (1.0 - cos(a));
+}
+void main() {
+  vec3 p = aPos;
+  vec3 n = aNormal;
+  vKind = int(aKindPart.x + 0.5);
+  vPart = int(aKindPart.y + 0.5);
+  if (vKind == 4) {
+    p = uKnobCenter + rotateAbout(p - uKnobCenter, uKnobAxis, uKnobAngle);
+    n = rotateAbout(n, uKnobAxis, uKnobAngle);
+  }
+  vec4 c = uCamFromProto * vec4(p, 1.0);
+  vNormal = mat3(uCamFromProto) * n;
+  float z = max(c.z, 1e-5);
+  vec2 xn = c.xy / z;
+  float r2 = min(dot(xn, xn), uMaxR2);
+  float radial = 1.0 + uDist[0] * r2 + uDist[1] * r2 * r2 + uDist[4] * r2 * r2 * r2;
+  vec2 d = vec2(xn.x * radial + 2.0 * uDist[2] * xn.x * xn.y + uDist[3] * (r2 + 2.0 * xn.x * xn.x),
+                xn.y * radial + uDist[2] * (r2 + 2.0 * xn.y * xn.y) + 2.0 * uDist[3] * xn.x * xn.y);
+  vec2 px = vec2(uK.x * d.x + uSkew * d.y + uK.z, uK.y * d.y + uK.w);
+  vec2 ndc = (px + 0.5) / uImage * 2.0 - 1.0;
+  if (uFlipY < 0.5) ndc.y = -ndc.y;
+  float nearM = uNearFar.x, farM = uNearFar.y;
+  float zc = (c.z * (farM + nearM) - 2.0 * farM * nearM) / (farM - nearM);
+  gl_Position = vec4(ndc * c.z, zc, c.z);
+  vUv = aUv;
+  vColor = aColor;
+}
+)";
+
+inline constexpr const char* kProductFragment = R"(#version 300 es
+precision highp float;
+precision highp int;
+in vec3 vNormal;
+in vec2 vUv;
+in vec3 vColor;
+flat in int vKind;
+flat in int vPart;
+uniform sampler2D uAtlas;      // LCD cells side by side, coverage in .r
+uniform float uAtlasCells;
+uniform int uLcdCells[16];
+uniform int uLedLit[16];
+uniform int uHovered;          // control index, -1 = none
+uniform vec3 uLcdBackground;
+uniform vec3 uLcdInk;
+uniform vec3 uLedOn;
+uniform vec3 uLedOff;
+uniform vec3 uHighlight;
+out vec4 fragColor;
+void main() {
+  // Lit from the camera: faces turned to the viewer are brightest.
+  float shade = 0.45 + 0.55 * abs(normalize(vNormal).z);
+  vec3 colour = vColor * shade;
+  if (vKind == 2) {
+    float u = (float(uLcdCells[vPart]) + clamp(vUv.x, 0.02, 0.98)) / uAtlasCells;
+    float ink = texture(uAtlas, vec2(u, vUv.y)).r;
+    colour = mix(uLcdBackground, uLcdInk, ink);
+  } else if (vKind == 3) {
+    colour = uLedLit[vPart] != 0 ? uLedOn : uLedOff;
+  } else if ((vKind == 1 || vKind == 4) && vPart == uHovered) {
+    colour = mix(colour, uHighlight, 0.75);
+  }
+  fragColor = vec4(colour, 1.0);
+}
+)";
+
+// Full-viewport passes over the camera image: the background (uMode 0) and, after the
+// product, the hand region in front of it where the hand mask is set (uMode 1, §4.2.4).
+inline constexpr const char* kImageVertex = R"(#version 300 es
+void main() {
+  vec2 p = vec2(float((gl_VertexID & 1) * 4 - 1), float((gl_VertexID & 2) * 2 - 1));
+  gl_Position = vec4(p, 0.0, 1.0);
+}
+)";
+
+inline constexpr const char* kImageFragment = R"(#version 300 es
+precision highp float;
+uniform sampler2D uCamera;   // RGB8 holding BGR bytes
+uniform sampler2D uMask;     // R8, 1 = hand
+uniform vec4 uViewport;      // x, y, width, height in framebuffer pixels
+uniform float uFlipY;
+uniform int uMode;
+out vec4 fragColor;
+void main() {
+  vec2 uv = (gl_FragCoord.xy - uViewport.xy) / uViewport.zw;
+  if (uFlipY < 0.5) uv.y = 1.0 - uv.y;
+  if (uMode == 1 && texture(uMask, uv).r < 0.5) discard;
+  fragColor = vec4(texture(uCamera, uv).bgr, 1.0);
+}
+)";
+
+}  // namespace imp::render::shaders
