@@ -31,9 +31,9 @@ add_library(imp_tracking STATIC tracking/apriltag_detector.cpp tracking/roi_tag_
             tracking/stereo_tracker.cpp tracking/pose_filter.cpp tracking/tracking_config.cpp)
 target_link_libraries(imp_tracking PUBLIC imp_hal PRIVATE imp_config apriltag::apriltag)
 
-add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/overlay.cpp pipeline/recorder.cpp
+add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/degrade_policy.cpp pipeline/overlay.cpp pipeline/recorder.cpp
             pipeline/run_stats.cpp pipeline/behavior_bridge.cpp)
-target_link_libraries(imp_pipeline PUBLIC imp_hal imp_tracking imp_interaction imp_behavior imp_log
+target_link_libraries(imp_pipeline PUBLIC imp_hal imp_tracking imp_interaction imp_behavior imp_render imp_log
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 
 # Hand-based interaction (issue 4): key-colour segmentation and fingertip ...

@@ -59,3 +59,5 @@ if(TARGET imp_driver_egl)
   imp_test(compositor_test SOURCES compositor_test.cpp
            LIBS imp_render imp_driver_egl imp_calibration imp_config opencv_core opencv_imgproc opencv_imgcodecs)
 endif()
+imp_test(frame_loop_test SOURCES frame_loop_test.cpp LIBS imp_app imp_behavior imp_config)
+add_dependencies(frame_loop_test faulty_fmu)

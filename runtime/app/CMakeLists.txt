@@ -1,6 +1,7 @@
 # The composition root: the only place that knows drivers/ and sim_devices/.
-add_library(imp_app STATIC rig_builder.cpp bench_detect.cpp)
-target_link_libraries(imp_app PUBLIC imp_hal imp_pipeline PRIVATE imp_sim imp_log imp_tracking opencv_aruco opencv_imgproc)
+add_library(imp_app STATIC rig_builder.cpp bench_detect.cpp loop_setup.cpp behavior_setup.cpp)
+target_link_libraries(imp_app PUBLIC imp_hal imp_pipeline PRIVATE imp_sim imp_log imp_tracking imp_behavior imp_config
+                      opencv_aruco opencv_imgproc)
 foreach(driver IN LISTS IMP_ENABLED_DRIVERS)
   string(TOUPPER ${driver} upper)
   target_link_libraries(imp_app PRIVATE imp_driver_${driver})
@@ -9,8 +10,8 @@ endforeach()
 
 add_executable(imp main.cpp command.cpp run_command.cpp devices_command.cpp track_command.cpp
                bench_command.cpp calibrate_command.cpp bench_vision.cpp calibrate_color.cpp
-               daemon_command.cpp control_server.cpp systemd_protocol.cpp loop_setup.cpp
-               behavior_setup.cpp bench_behavior.cpp fmu_command.cpp sim_peer_command.cpp)
+               daemon_command.cpp control_server.cpp systemd_protocol.cpp
+               bench_behavior.cpp fmu_command.cpp sim_peer_command.cpp)
 target_link_libraries(imp PRIVATE imp_app imp_config imp_log imp_tracking imp_calibration imp_bench
                           imp_calibration_tools imp_interaction imp_color_calibration imp_json imp_behavior
                           CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)

@@ -106,7 +106,7 @@ Status Daemon::runPipelineOnce(bool first) {
   pipeline::LoopOptions options;
   LoopResources resources;
   if (rig) {
-    if (auto s = configureLoop(*config, resources, options); !s) rig = std::unexpected(s.error());
+    if (auto s = configureLoop(*config, *rig, resources, options); !s) rig = std::unexpected(s.error());
   }
   if (!rig) {
     result.state = "error";

@@ -7,6 +7,8 @@
 #include "hal/param_tree.hpp"
 #include "runtime/interaction/hand_stage.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
+#include "runtime/pipeline/rig.hpp"
+#include "runtime/render/render_config.hpp"
 
 namespace imp::app {
 
@@ -15,8 +17,12 @@ struct LoopResources {
   std::optional<interaction::PrototypeModel> prototype;
   std::optional<interaction::HandSettings> hand;
   interaction::TruthPoseSource truthPoses;  // only without a board to track
+  std::optional<render::RenderConfig> render;
+  std::unique_ptr<GpuSurface> headlessGpu;  // when the display has no GPU surface of its own
 };
 
-Status configureLoop(const ParamNode& config, LoopResources& resources, pipeline::LoopOptions& options);
+// `rig`: its display decides whether the compositor needs a headless GL context.
+Status configureLoop(const ParamNode& config, pipeline::Rig& rig, LoopResources& resources,
+                     pipeline::LoopOptions& options);
 
 }  // namespace imp::app

@@ -16,6 +16,9 @@
 #ifdef IMP_HAVE_DRIVER_V4L2
 #include "drivers/v4l2/v4l2_stereo_camera.hpp"
 #endif
+#ifdef IMP_HAVE_DRIVER_EGL
+#include "drivers/egl/egl_headless.hpp"
+#endif
 
 namespace imp::app {
 namespace {
@@ -128,6 +131,17 @@ std::vector<DeviceReport> probeDevices(const ParamNode& config, const DeviceRegi
     reports.push_back(std::move(r));
   }
   return reports;
+}
+
+Result<std::unique_ptr<GpuSurface>> createHeadlessGpu(const std::string& platform) {
+#ifdef IMP_HAVE_DRIVER_EGL
+  auto surface = drivers::createHeadlessSurface(platform);
+  if (surface) (*surface)->releaseCurrent();
+  return surface;
+#else
+  return fail(ErrorCode::Unsupported, "this imp was built without the egl driver (IMP_DRIVER_EGL=OFF): no GL context for '" +
+                                          platform + "'");
+#endif
 }
 
 }  // namespace imp::app

@@ -35,7 +35,7 @@ int runPipeline(const RunArgs& args) {
   std::uint64_t frames = args.frames;
   std::string out = args.out;
   if (run != nullptr) {
-    if (auto s = run->checkKeys({"frames", "out"}); !s) return reportError(s.error(), kExitUsage);
+    if (auto s = run->checkKeys({"frames", "out", "budget_hz"}); !s) return reportError(s.error(), kExitUsage);
     auto f = run->getOr<std::int64_t>("frames", 0);
     auto o = run->getOr<std::string>("out", "out");
     if (!f) return reportError(f.error(), kExitUsage);
@@ -55,7 +55,7 @@ int runPipeline(const RunArgs& args) {
 
   pipeline::LoopOptions options;
   LoopResources resources;
-  if (auto s = configureLoop(*config, resources, options); !s) return reportError(s.error(), kExitUsage);
+  if (auto s = configureLoop(*config, *rig, resources, options); !s) return reportError(s.error(), kExitUsage);
   options.frames = frames;
   options.recordDir = args.record;
   options.progress = printProgress;

@@ -1,16 +1,20 @@
 #pragma once
 // The frame loop: one stereo frame at a time - acquire, read the glove switch and
-// knob, detect tags in both eyes, track the board, draw what was seen, record,
-// present - timing every stage on the monotonic clock. It owns the order; the
-// stages own no devices.
+// knob, detect tags in both eyes, track the board, the hand, the model's state,
+// composite, record, present - timing every stage on the monotonic clock against the
+// frame's deadline, degrading stages that would overrun. It owns the order and the
+// deadline; the stages own no devices, and nothing here waits on the behaviour model.
 #include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 
+#include "hal/gpu_surface.hpp"
 #include "runtime/behavior/behavior.hpp"
 #include "runtime/interaction/hand_stage.hpp"
+#include "runtime/pipeline/degrade_policy.hpp"
 #include "runtime/pipeline/rig.hpp"
+#include "runtime/render/render_config.hpp"
 #include "runtime/pipeline/run_stats.hpp"
 #include "runtime/tracking/apriltag_detector.hpp"
 #include "runtime/tracking/board.hpp"
@@ -39,6 +43,16 @@ struct LoopOptions {
   // The product's behaviour model (owned by the caller): presses and knob turns go to
   // it, its latest state is read every frame. Never waited on.
   behavior::Behavior* behavior = nullptr;
+  // Compositing (issue 6): with `render` set and enabled, frames are composited with
+  // OpenGL ES on the display's own GPU surface, else on `gpu` (a headless context the
+  // caller made and released from its thread); without either, the CPU overlay.
+  const render::RenderConfig* render = nullptr;
+  GpuSurface* gpu = nullptr;
+  // The CPU stages' budget per frame; 0 = the camera's frame interval.
+  double budgetMs = 0;
+  bool degrade = true;  // degrade stages that would overrun (DegradePolicy) rather than be late
+  // Tests: called as each stage starts ("detect", "hand", ...), e.g. to make one slow.
+  std::function<void(const char* stage)> stageHook;
 };
 
 class FrameLoop {

@@ -51,6 +51,18 @@ std::string RunStats::toJson() const {
   j += "  \"hand_errors\": " + std::to_string(handErrors) + ",\n";
   j += "  \"behavior_events_sent\": " + std::to_string(behaviorEventsSent) + ",\n";
   j += "  \"behavior_events_refused\": " + std::to_string(behaviorEventsRefused) + ",\n";
+  j += "  \"renderer\": \"" + renderer + "\",\n";
+  j += "  \"budget_ms\": " + number(budgetMs) + ",\n";
+  j += "  \"deadline_misses\": " + std::to_string(deadlineMisses) + ",\n";
+  j += "  \"frame_deadline_misses\": " + std::to_string(frameDeadlineMisses) + ",\n";
+  j += "  \"degraded\": {\"roi_only\": " + std::to_string(degraded.roiOnly) + ", \"pose_reused\": " +
+       std::to_string(degraded.poseReused) + ", \"hand_reused\": " + std::to_string(degraded.handReused) + "},\n";
+  j += "  \"cpu_frame_ms\": " + percentileJson(cpuFrameMs) + ",\n";
+  {
+    const Percentiles l = percentiles(latencyMs);
+    j += "  \"latency_ms\": {\"p50\": " + number(l.p50) + ", \"p99\": " + number(l.p99) + ", \"from\": \"" +
+         (latencyFromCameraTimestamp ? "camera_timestamp" : "acquire") + "\"},\n";
+  }
   j += "  \"frame_ms\": " + percentileJson(frameMs) + ",\n";
   j += "  \"stage_ms\": {";
   bool first = true;
@@ -64,13 +76,14 @@ std::string RunStats::toJson() const {
 
 std::string RunStats::summaryLine() const {
   const Percentiles f = percentiles(frameMs);
-  char buf[256];
+  char buf[384];
   std::snprintf(buf, sizeof buf,
                 "%llu frames in %.2f s (%.1f fps), %llu dropped, %llu camera errors, frame p50 %.1f ms "
-                "p99 %.1f ms, %llu switch + %llu knob events",
+                "p99 %.1f ms, cpu p99 %.2f ms, %llu deadline misses (%.1f ms), %llu switch + %llu knob events",
                 static_cast<unsigned long long>(frames), durationS, durationS > 0 ? frames / durationS : 0.0,
                 static_cast<unsigned long long>(dropped), static_cast<unsigned long long>(cameraErrors), f.p50,
-                f.p99, static_cast<unsigned long long>(switchEvents), static_cast<unsigned long long>(encoderEvents));
+                f.p99, percentiles(cpuFrameMs).p99, static_cast<unsigned long long>(deadlineMisses), budgetMs,
+                static_cast<unsigned long long>(switchEvents), static_cast<unsigned long long>(encoderEvents));
   return buf;
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hal/result.hpp"
+#include "runtime/pipeline/degrade_policy.hpp"
 
 namespace imp::pipeline {
 
@@ -32,6 +33,18 @@ struct RunStats {
   std::uint64_t behaviorEventsSent = 0, behaviorEventsRefused = 0;             // frames the hand stage could not process (e.g. a YUYV camera)
   std::map<std::string, std::vector<double>> stageMs;  // reserved up front: no growth per frame
   std::vector<double> frameMs;
+  // The deadline (issue 6): CPU stages (input, detect, track, hand, state, overlay) per
+  // frame against budgetMs; the whole frame (with rendering and present) separately.
+  double budgetMs = 0;
+  std::vector<double> cpuFrameMs;
+  std::uint64_t deadlineMisses = 0;       // CPU stages over budget
+  std::uint64_t frameDeadlineMisses = 0;  // whole frame over budget (rendering included)
+  DegradeCounts degraded;
+  // Camera timestamp -> frame presented; from the acquire instead where the camera's
+  // clock is not the monotonic one of this process (the fast-paced sim).
+  std::vector<double> latencyMs;
+  bool latencyFromCameraTimestamp = true;
+  std::string renderer;  // the GL renderer, or "cpu overlay"
 
   std::string toJson() const;
   std::string summaryLine() const;

@@ -191,19 +191,7 @@ Status Compositor::upload(int eye, const EyeScene& scene) {
 void Compositor::drawEye(int eye, const SceneState& scene, int x, int y, int w, int h) {
   const float flip = onScreen_ ? 0.0f : 1.0f;
   glViewport(x, y, w, h);
-  glActiveTexture(GL_TEXTURE1);
-  glBindTexture(GL_TEXTURE_2D, gl_->camera[eye]);
-  glActiveTexture(GL_TEXTURE2);
-  glBindTexture(GL_TEXTURE_2D, gl_->mask[eye]);
-  glUseProgram(gl_->image.id());
-  glUniform4f(gl_->image.uniform("uViewport"), static_cast<float>(x), static_cast<float>(y), static_cast<float>(w),
-              static_cast<float>(h));
-  glUniform1f(gl_->image.uniform("uFlipY"), flip);
-  glUniform1i(gl_->image.uniform("uMode"), 0);
-  glDisable(GL_DEPTH_TEST);
-  glBindVertexArray(gl_->emptyVao);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-
+  glEnable(GL_DEPTH_TEST);
   const EyeScene& s = scene.eyes[eye];
   if (s.productVisible && indexCount_ > 0) {
     const CameraIntrinsics& intr = eye == 0 ? calibration_.left : calibration_.right;
@@ -232,18 +220,23 @@ void Compositor::drawEye(int eye, const SceneState& scene, int x, int y, int w, 
     glUniform1f(gl_->product.uniform("uKnobAngle"), knob);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, gl_->atlas);
-    glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glBindVertexArray(gl_->vao);
     glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indexCount_), GL_UNSIGNED_INT, nullptr);
-    glDisable(GL_DEPTH_TEST);
   }
-  if (hasMask_[eye]) {
-    glUseProgram(gl_->image.id());
-    glUniform1i(gl_->image.uniform("uMode"), 1);
-    glBindVertexArray(gl_->emptyVao);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-  }
+  // The camera image: behind the product, and in front of it where the hand is.
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_2D, gl_->camera[eye]);
+  glActiveTexture(GL_TEXTURE2);
+  glBindTexture(GL_TEXTURE_2D, gl_->mask[eye]);
+  glUseProgram(gl_->image.id());
+  glUniform4i(gl_->image.uniform("uViewport"), x, y, w, h);
+  glUniform1i(gl_->image.uniform("uFlipY"), onScreen_ ? 0 : 1);
+  glUniform1i(gl_->image.uniform("uUseMask"), hasMask_[eye] ? 1 : 0);
+  glDepthFunc(GL_LEQUAL);
+  glBindVertexArray(gl_->emptyVao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glDisable(GL_DEPTH_TEST);
   glBindVertexArray(0);
 }
 
@@ -264,6 +257,7 @@ Result<CompositedFrame> Compositor::compose(const SceneState& scene, TimestampNs
     frame.drawnOnSurface = true;
   } else {
     glBindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
+    glClearDepthf(1.0f);
     glClear(GL_DEPTH_BUFFER_BIT);
     drawEye(0, scene, 0, 0, w, h);
     drawEye(1, scene, w, 0, w, h);

@@ -94,28 +94,31 @@ void main() {
 }
 )";
 
-// Full-viewport passes over the camera image: the background (uMode 0) and, after the
-// product, the hand region in front of it where the hand mask is set (uMode 1, §4.2.4).
+// One full-viewport pass over the camera image, after the product: the camera's pixel
+// goes behind the product (depth 1, kept only where no product was drawn) or, where the
+// hand mask is set, in front of it (depth 0: the hand occludes the product, §4.2.4).
+// texelFetch: one camera pixel per framebuffer pixel, no filtering to pay for.
 inline constexpr const char* kImageVertex = R"(#version 300 es
 void main() {
   vec2 p = vec2(float((gl_VertexID & 1) * 4 - 1), float((gl_VertexID & 2) * 2 - 1));
-  gl_Position = vec4(p, 0.0, 1.0);
+  gl_Position = vec4(p, 1.0, 1.0);
 }
 )";
 
 inline constexpr const char* kImageFragment = R"(#version 300 es
-precision highp float;
-uniform sampler2D uCamera;   // RGB8 holding BGR bytes
-uniform sampler2D uMask;     // R8, 1 = hand
-uniform vec4 uViewport;      // x, y, width, height in framebuffer pixels
-uniform float uFlipY;
-uniform int uMode;
+precision mediump float;
+uniform mediump sampler2D uCamera;   // RGB8 holding BGR bytes
+uniform mediump sampler2D uMask;     // R8, 1 = hand
+uniform ivec4 uViewport;             // x, y, width, height in framebuffer pixels
+uniform int uFlipY;
+uniform int uUseMask;
 out vec4 fragColor;
 void main() {
-  vec2 uv = (gl_FragCoord.xy - uViewport.xy) / uViewport.zw;
-  if (uFlipY < 0.5) uv.y = 1.0 - uv.y;
-  if (uMode == 1 && texture(uMask, uv).r < 0.5) discard;
-  fragColor = vec4(texture(uCamera, uv).bgr, 1.0);
+  ivec2 p = ivec2(gl_FragCoord.xy) - uViewport.xy;
+  if (uFlipY == 0) p.y = uViewport.w - 1 - p.y;
+  bool hand = uUseMask != 0 && texelFetch(uMask, p, 0).r > 0.5;
+  gl_FragDepth = hand ? 0.0 : 1.0;
+  fragColor = vec4(texelFetch(uCamera, p, 0).bgr, 1.0);
 }
 )";
 

@@ -53,11 +53,15 @@ void RoiTagDetector::buildRegions(int width, int height) {
   }
 }
 
-Result<const std::vector<TagDetection>*> RoiTagDetector::detect(const ImageView& gray) {
+Result<const std::vector<TagDetection>*> RoiTagDetector::detect(const ImageView& gray, bool allowFullFrame) {
   if (gray.format != PixelFormat::Gray8 || gray.empty())
     return fail(ErrorCode::InvalidArgument, "AprilTag detection needs a non-empty GRAY8 image");
   const bool periodic = settings_.fullFrameEvery > 0 && framesSinceFull_ + 1 >= settings_.fullFrameEvery;
-  if (previous_.empty() || periodic) return fullFrame(gray);
+  if (previous_.empty() && !allowFullFrame) {
+    ++stats_.fullFramesDeferred;
+    return &previous_;  // nothing to look around: no tags this frame
+  }
+  if (previous_.empty() || (periodic && allowFullFrame)) return fullFrame(gray);
   buildRegions(gray.width, gray.height);
   current_.clear();
   for (const Region& r : regions_) {
@@ -75,10 +79,11 @@ Result<const std::vector<TagDetection>*> RoiTagDetector::detect(const ImageView&
   for (const TagDetection& p : previous_) {
     bool kept = false;
     for (const TagDetection& c : current_) kept = kept || c.id == p.id;
-    if (!kept) {
+    if (!kept && allowFullFrame) {
       ++stats_.fallbacks;
       return fullFrame(gray);
     }
+    if (!kept) ++stats_.fullFramesDeferred;
   }
   ++stats_.roiFrames;
   ++framesSinceFull_;

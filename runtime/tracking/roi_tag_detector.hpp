@@ -20,13 +20,17 @@ struct RoiSettings {
 
 struct RoiStats {
   std::uint64_t roiFrames = 0, fullFrames = 0, fallbacks = 0;
+  std::uint64_t fullFramesDeferred = 0;  // full searches the caller did not allow
 };
 
 class RoiTagDetector {
  public:
   static Result<std::unique_ptr<RoiTagDetector>> create(const DetectorSettings& detector, const RoiSettings& roi = {});
 
-  Result<const std::vector<TagDetection>*> detect(const ImageView& gray);
+  // `allowFullFrame` false (the frame loop's degrade policy, when a full-frame search
+  // would overrun the frame's deadline): only the regions are searched; tags lost from
+  // them stay lost until a frame that allows the full search.
+  Result<const std::vector<TagDetection>*> detect(const ImageView& gray, bool allowFullFrame = true);
   void reset() { previous_.clear(); }
   const RoiStats& stats() const { return stats_; }
 

@@ -1,0 +1,139 @@
+// The frame loop on the simulated rig with the compositor: the stats the issue asks
+// for, the degrade policy engaging when a stage is made slow, and a behaviour model
+// stuck inside its step leaving the frames to run on with its last state.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "runtime/app/loop_setup.hpp"
+#include "runtime/app/rig_builder.hpp"
+#include "runtime/behavior/behavior_config.hpp"
+#include "runtime/behavior/fmu_behavior.hpp"
+#include "runtime/config/yaml_loader.hpp"
+#include "test_config.hpp"
+
+namespace imp::pipeline {
+namespace {
+
+// The default sim config with the null display: frames are composited, not written.
+ParamNode simConfig() {
+  ParamNode config = test::loadDefaultConfig();
+  ParamNode rig = *config.at("rig").value();
+  ParamNode devices = *rig.at("devices").value();
+  auto display = config::parseYaml("backend: null", "test:display");
+  EXPECT_TRUE(display) << display.error().message;
+  devices.set("display", *display);
+  rig.set("devices", devices);
+  config.set("rig", rig);
+  return config;
+}
+
+struct LoopFixture {
+  explicit LoopFixture(const ParamNode& config) {
+    app::registerBackends(registry);
+    auto built = app::buildRig(config, registry, ::testing::TempDir());
+    EXPECT_TRUE(built) << built.error().message;
+    if (!built) return;
+    rig.emplace(std::move(*built));
+    auto s = app::configureLoop(config, *rig, resources, options);
+    EXPECT_TRUE(s) << s.error().message;
+  }
+  Result<RunStats> run(std::uint64_t frames) {
+    options.frames = frames;
+    FrameLoop loop(*rig, options);
+    return loop.run();
+  }
+  DeviceRegistry registry;
+  std::optional<Rig> rig;
+  app::LoopResources resources;
+  LoopOptions options;
+};
+
+TEST(FrameLoop, CompositesWithOpenGlEsAndReportsTheDeadlineStats) {
+  LoopFixture f(simConfig());
+  ASSERT_TRUE(f.rig);
+  auto stats = f.run(12);
+  ASSERT_TRUE(stats) << stats.error().message;
+  EXPECT_EQ(stats->frames, 12u);
+  EXPECT_NE(stats->renderer.find("OpenGL ES"), std::string::npos) << stats->renderer;
+  EXPECT_EQ(stats->cpuFrameMs.size(), 12u);
+  EXPECT_EQ(stats->latencyMs.size(), 12u);
+  EXPECT_NEAR(stats->budgetMs, 1000.0 / 30, 1e-6) << "the default budget is the camera's frame interval";
+  EXPECT_EQ(stats->stageMs.at("render").size(), 12u);
+  const std::string json = stats->toJson();
+  for (const char* key : {"\"deadline_misses\"", "\"cpu_frame_ms\"", "\"latency_ms\"", "\"stage_ms\"", "\"frame_ms\"",
+                          "\"dropped\"", "\"degraded\""})
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  for (std::size_t i = 0; i < stats->cpuFrameMs.size(); ++i)
+    EXPECT_LE(stats->cpuFrameMs[i], stats->frameMs[i]) << "the CPU stages are part of the frame";
+}
+
+TEST(FrameLoop, ASlowDetectionStageIsDegradedInsteadOfMakingFramesLate) {
+  LoopFixture f(simConfig());
+  ASSERT_TRUE(f.rig);
+  f.options.budgetMs = 20;
+  f.options.stageHook = [](const char* stage) {
+    if (std::string_view(stage) == "detect") std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  };
+  auto stats = f.run(30);
+  ASSERT_TRUE(stats) << stats.error().message;
+  EXPECT_EQ(stats->frames, 30u);
+  EXPECT_GT(stats->degraded.poseReused, 15u) << "frames went on with the last pose";
+  EXPECT_GT(stats->trackingModes[0], 0u) << "detection is retried as its estimate decays";
+  EXPECT_LT(stats->deadlineMisses, 15u) << "only the frames that retried detection are late";
+
+  LoopFixture undegraded(simConfig());
+  undegraded.options.budgetMs = 20;
+  undegraded.options.degrade = false;
+  undegraded.options.stageHook = f.options.stageHook;
+  auto late = undegraded.run(10);
+  ASSERT_TRUE(late) << late.error().message;
+  EXPECT_EQ(late->deadlineMisses, 10u) << "without the policy every frame waits for the slow stage";
+  EXPECT_EQ(late->degraded.poseReused, 0u);
+}
+
+TEST(FrameLoop, ASlowHandStageReusesTheLastHand) {
+  LoopFixture f(simConfig());
+  ASSERT_TRUE(f.rig);
+  f.options.budgetMs = 20;
+  f.options.stageHook = [](const char* stage) {
+    if (std::string_view(stage) == "hand") std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  };
+  auto stats = f.run(20);
+  ASSERT_TRUE(stats) << stats.error().message;
+  EXPECT_GT(stats->degraded.handReused, 10u);
+  EXPECT_GT(stats->fingertipsFound, 0u);
+}
+
+TEST(FrameLoop, AStalledBehaviourModelDoesNotStallFrames) {
+  // The test FMU sleeps inside fmi2DoStep for `step_delay`: its thread is stuck 5 s a step.
+  const std::string fmu = std::string(IMP_BINARY_DIR) + "/fmus/faulty.fmu";
+  auto node = config::parseYaml("fmu: " + fmu + "\nstep: 0.01\nevents:\n  delay: {variable: step_delay, mode: set}\n"
+                                "  fail: {variable: fail_time, mode: set}\nstates:\n  count: count\n",
+                                "test:behavior");
+  ASSERT_TRUE(node) << node.error().message;
+  auto cfg = behavior::parseBehaviorConfig(*node);
+  ASSERT_TRUE(cfg) << cfg.error().message;
+  auto model = behavior::FmuBehavior::create(*cfg);
+  ASSERT_TRUE(model) << model.error().message;
+  ASSERT_TRUE((*model)->send("fail", 1e9));
+  ASSERT_TRUE((*model)->send("delay", 5.0));
+  ASSERT_TRUE((*model)->start());
+
+  LoopFixture f(simConfig());
+  ASSERT_TRUE(f.rig);
+  f.options.behavior = model->get();
+  const auto t0 = std::chrono::steady_clock::now();
+  auto stats = f.run(20);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(stats) << stats.error().message;
+  EXPECT_EQ(stats->frames, 20u);
+  EXPECT_LE((*model)->stats().steps, 1u) << "the model hardly stepped while the frames ran";
+  // Waiting for the model at each frame would take 5 s per frame: 100 s.
+  EXPECT_LT(seconds, 30.0);
+  (*model)->stop();
+}
+
+}  // namespace
+}  // namespace imp::pipeline
