@@ -59,11 +59,24 @@ TEST(Cli, RunWritesFramesAndStats) {
   std::stringstream text;
   text << stats.rdbuf();
   for (const char* key : {"\"frames\": 6", "\"duration_s\"", "\"stage_ms\"", "\"recorded_frames\": 6",
-                          "\"fingertips_found\": 12", "\"interaction_events\": 0", "\"hand\": {"})
+                          "\"fingertips_found\": 12", "\"interaction_events\": 0", "\"hand\": {", "\"renderer\": \"EGL",
+                          "\"cpu_frame_ms\": {\"p50\"", "\"latency_ms\": {\"p50\"", "\"deadline_misses\": "})
     EXPECT_NE(text.str().find(key), std::string::npos) << key << "\n" << text.str();
   EXPECT_TRUE(std::filesystem::exists(out / "frames" / "frame_000000.png"));
   EXPECT_TRUE(std::filesystem::exists(out / "frames" / "frame_000005.png"));
   EXPECT_TRUE(std::filesystem::exists(out / "rec" / "index.csv"));
+  EXPECT_TRUE(std::filesystem::exists(out / "contact_sheet.png"));
+  std::filesystem::remove_all(out);
+}
+
+TEST(Cli, BenchPipelinePrintsTheDeadlineFiguresAsJson) {
+  const auto out = std::filesystem::temp_directory_path() / ("imp_bench_pipeline_" + std::to_string(::getpid()));
+  auto r = runImp("bench pipeline --json --frames 8 --budget-hz 90 --config " + kConfig + " --out " + out.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  for (const char* key : {"\"frames\": 8,", "\"budget_ms\": 11.11", "\"deadline_misses\": ", "\"cpu_frame_ms\": {",
+                          "\"latency_ms\": {", "\"render\": {\"p50\"", "OpenGL ES"})
+    EXPECT_NE(r.output.find(key), std::string::npos) << key << "\n" << r.output;
+  EXPECT_TRUE(std::filesystem::exists(out / "pipeline_frame_times.png"));
   std::filesystem::remove_all(out);
 }
 

@@ -7,6 +7,7 @@
 #include "runtime/app/command.hpp"
 #include "runtime/app/bench_behavior.hpp"
 #include "runtime/app/bench_detect.hpp"
+#include "runtime/app/bench_pipeline.hpp"
 #include "runtime/app/bench_vision.hpp"
 #include "runtime/bench/tracking_bench.hpp"
 #include "runtime/config/config_files.hpp"
@@ -78,7 +79,10 @@ Command addBenchCommand(CLI::App& app) {
   CLI::App* v = addBenchVision(*bench, *vision);
   auto behaviorArgs = std::make_shared<BenchBehaviorArgs>();
   CLI::App* b = addBenchBehavior(*bench, *behaviorArgs);
-  return {bench, [t, tracking, d, detect, v, vision, b, behaviorArgs] {
+  auto pipelineArgs = std::make_shared<BenchPipelineArgs>();
+  CLI::App* p = addBenchPipeline(*bench, *pipelineArgs);
+  return {bench, [t, tracking, d, detect, v, vision, b, behaviorArgs, p, pipelineArgs] {
+            if (p->parsed()) return benchPipeline(*pipelineArgs);
             if (b->parsed()) return benchBehavior(*behaviorArgs);
             if (t->parsed()) return benchTracking(*tracking);
             if (d->parsed()) return benchDetect(*detect);

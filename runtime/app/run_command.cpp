@@ -5,6 +5,7 @@
 
 #include "runtime/app/behavior_setup.hpp"
 #include "runtime/app/command.hpp"
+#include "runtime/app/contact_sheet.hpp"
 #include "runtime/app/loop_setup.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/config/config_files.hpp"
@@ -64,6 +65,8 @@ int runPipeline(const RunArgs& args) {
   auto behavior = startPrototypeBehavior(*config);
   if (!behavior) std::cerr << "imp run: behaviour failed: " << behavior.error().message << "\n";
   if (behavior && *behavior) options.behavior = behavior->get();
+  ContactSheet sheet(frames);
+  options.onPresented = [&sheet](const CompositedFrame& f, std::uint64_t i, double t) { sheet.offer(f, i, t); };
   pipeline::FrameLoop loop(*rig, options);
   auto stats = loop.run();
   if (behavior && *behavior) {
@@ -74,6 +77,11 @@ int runPipeline(const RunArgs& args) {
   const std::string statsPath = out + "/stats.json";
   if (auto s = pipeline::writeTextFile(statsPath, stats->toJson()); !s) return reportError(s.error(), kExitFailure);
   std::cout << "imp run: " << stats->summaryLine() << "; stats in " << statsPath << "\n";
+  if (sheet.size() > 0) {
+    const std::string sheetPath = out + "/contact_sheet.png";
+    if (auto s = sheet.write(sheetPath); !s) return reportError(s.error(), kExitFailure);
+    std::cout << "imp run: " << sheet.size() << " composited frames in " << sheetPath << "\n";
+  }
   return kExitOk;
 }
 

@@ -395,6 +395,8 @@ Result<RunStats> LoopRun::run() {
       break;
     }
     const TimestampNs presented = monotonicNowNs();
+    if (o_.onPresented)
+      o_.onPresented(out, stats_.frames, frame.truth != nullptr ? frame.truth->simTimeS : nsToSeconds(frame.timestampLeft - runStart_));
     presentMs.push_back(nsToSeconds(presented - t0) * 1e3);
     // The camera's timestamp is on this process's monotonic clock unless it lies ahead
     // of the acquire or far behind it (a fast-paced simulation's virtual clock).

@@ -51,6 +51,9 @@ struct LoopOptions {
   // The CPU stages' budget per frame; 0 = the camera's frame interval.
   double budgetMs = 0;
   bool degrade = true;  // degrade stages that would overrun (DegradePolicy) rather than be late
+  // After each present, with the frame shown (views valid only during the call) and its
+  // index: `imp run` keeps a few for its contact sheet.
+  std::function<void(const CompositedFrame&, std::uint64_t index, double timeS)> onPresented;
   // Tests: called as each stage starts ("detect", "hand", ...), e.g. to make one slow.
   std::function<void(const char* stage)> stageHook;
 };

@@ -1,0 +1,133 @@
+#include "runtime/app/bench_pipeline.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <opencv2/core/utility.hpp>
+
+#include "runtime/app/behavior_setup.hpp"
+#include "runtime/app/command.hpp"
+#include "runtime/app/loop_setup.hpp"
+#include "runtime/app/rig_builder.hpp"
+#include "runtime/bench/plot.hpp"
+#include "runtime/config/yaml_loader.hpp"
+
+namespace imp::app {
+namespace {
+
+constexpr double kCpuTargetMs = 5.0;
+
+// The run config with the null display: frames are composited and then dropped.
+Status useNullDisplay(ParamNode& config) {
+  auto rigNode = config.at("rig");
+  if (!rigNode) return std::unexpected(rigNode.error());
+  ParamNode rig = **rigNode;
+  auto devicesNode = rig.at("devices");
+  if (!devicesNode) return std::unexpected(devicesNode.error());
+  ParamNode devices = **devicesNode;
+  auto display = config::parseYaml("backend: null", "bench:devices.display");
+  if (!display) return std::unexpected(display.error());
+  devices.set("display", *display);
+  rig.set("devices", devices);
+  config.set("rig", rig);
+  return {};
+}
+
+std::string table(const pipeline::RunStats& s) {
+  char line[256];
+  std::string t;
+  auto row = [&](const char* name, const pipeline::Percentiles& p) {
+    std::snprintf(line, sizeof line, "  %-14s %9.3f %9.3f %9.3f\n", name, p.p50, p.p99, p.max);
+    t += line;
+  };
+  std::snprintf(line, sizeof line, "imp bench pipeline: %llu stereo frames, budget %.2f ms, renderer %s\n",
+                static_cast<unsigned long long>(s.frames), s.budgetMs, s.renderer.c_str());
+  t += line;
+  t += "  stage [ms]           p50       p99       max\n";
+  for (const auto& [name, samples] : s.stageMs) row(name.c_str(), pipeline::percentiles(samples));
+  row("cpu_frame", pipeline::percentiles(s.cpuFrameMs));
+  row("frame", pipeline::percentiles(s.frameMs));
+  const pipeline::Percentiles cpu = pipeline::percentiles(s.cpuFrameMs), lat = pipeline::percentiles(s.latencyMs);
+  std::snprintf(line, sizeof line,
+                "cpu_frame_ms.p99 %.3f ms (target <= %.1f: %s); deadline misses %llu of %llu (CPU stages), %llu with "
+                "rendering\n",
+                cpu.p99, kCpuTargetMs, cpu.p99 <= kCpuTargetMs ? "met" : "MISSED",
+                static_cast<unsigned long long>(s.deadlineMisses), static_cast<unsigned long long>(s.frames),
+                static_cast<unsigned long long>(s.frameDeadlineMisses));
+  t += line;
+  std::snprintf(line, sizeof line, "degraded: %llu roi-only, %llu pose reused, %llu hand reused; latency p50 %.2f p99 %.2f ms (from %s)\n",
+                static_cast<unsigned long long>(s.degraded.roiOnly), static_cast<unsigned long long>(s.degraded.poseReused),
+                static_cast<unsigned long long>(s.degraded.handReused), lat.p50, lat.p99,
+                s.latencyFromCameraTimestamp ? "camera timestamp" : "acquire: the fast sim's clock is virtual");
+  t += line;
+  return t;
+}
+
+Status writePlot(const pipeline::RunStats& s, const std::string& path) {
+  bench::PlotSpec plot;
+  plot.title = "Frame times (" + std::to_string(s.frames) + " sim frames)";
+  plot.xLabel = "frame";
+  plot.yLabel = "ms";
+  for (std::size_t i = 0; i < s.cpuFrameMs.size(); ++i) plot.x.push_back(static_cast<double>(i));
+  plot.series.push_back({"cpu stages", s.cpuFrameMs, 0x2060ff});
+  const auto& render = s.stageMs.at("render");
+  plot.series.push_back({"render (llvmpipe)", std::vector<double>(render.begin(), render.end()), 0x20a040});
+  plot.series.push_back({"budget", std::vector<double>(s.cpuFrameMs.size(), s.budgetMs), 0x303030});
+  plot.logY = true;
+  return bench::writePlots(path, {plot});
+}
+
+}  // namespace
+
+int benchPipeline(const BenchPipelineArgs& args) {
+  auto config = loadConfig(args.config);
+  if (!config) return reportError(config.error(), kExitUsage);
+  setPace(*config, "fast");  // the bench times the loop, not the camera's rate
+  if (auto s = useNullDisplay(*config); !s) return reportError(s.error(), kExitUsage);
+  std::error_code ec;
+  std::filesystem::create_directories(args.out, ec);
+  if (ec) return reportError({ErrorCode::Io, args.out + ": cannot create: " + ec.message()}, kExitFailure);
+  cv::setNumThreads(1);  // the CPU stages on one core, as the target says
+  DeviceRegistry registry;
+  registerBackends(registry);
+  auto rig = buildRig(*config, registry, args.out);
+  if (!rig) return reportError(rig.error(), exitCodeFor(rig.error()));
+  pipeline::LoopOptions options;
+  LoopResources resources;
+  if (auto s = configureLoop(*config, *rig, resources, options); !s) return reportError(s.error(), kExitUsage);
+  if (!args.render) options.render = nullptr;
+  if (args.budgetHz > 0) options.budgetMs = 1000.0 / args.budgetHz;
+  options.frames = args.frames;
+  options.progress = [](std::uint64_t done, std::uint64_t total) {
+    if (done % 100 == 0 || done == total)
+      std::fprintf(stderr, "\rimp bench pipeline: %llu/%llu frames%s", static_cast<unsigned long long>(done),
+                   static_cast<unsigned long long>(total), done == total ? "\n" : "");
+  };
+  // The product's model runs beside the loop, as in `imp run`: its state is read every frame.
+  auto behavior = startPrototypeBehavior(*config);
+  if (!behavior) std::cerr << "imp bench pipeline: behaviour failed: " << behavior.error().message << "\n";
+  if (behavior && *behavior) options.behavior = behavior->get();
+  pipeline::FrameLoop loop(*rig, options);
+  auto stats = loop.run();
+  if (behavior && *behavior) (*behavior)->stop();
+  if (!stats) return reportError(stats.error(), kExitFailure);
+  const std::string png = args.out + "/pipeline_frame_times.png";
+  if (auto s = writePlot(*stats, png); !s) return reportError(s.error(), kExitFailure);
+  if (auto s = pipeline::writeTextFile(args.out + "/pipeline_stats.json", stats->toJson()); !s)
+    return reportError(s.error(), kExitFailure);
+  std::cout << (args.json ? stats->toJson() : table(*stats) + "plot: " + png + "\n");
+  return kExitOk;
+}
+
+CLI::App* addBenchPipeline(CLI::App& bench, BenchPipelineArgs& args) {
+  CLI::App* p = bench.add_subcommand("pipeline", "The frame loop on the sim rig: CPU stages vs budget, rendering, latency");
+  p->add_option("--config", args.config, "Run config (its display is replaced by the null one)")->capture_default_str();
+  p->add_option("--frames", args.frames, "Stereo frames")->capture_default_str();
+  p->add_option("--budget-hz", args.budgetHz, "Frame budget as a rate (default: the camera's)");
+  p->add_flag("--json", args.json, "Print the stats as JSON");
+  p->add_flag("!--no-render", args.render, "Skip compositing (CPU overlay only)");
+  p->add_option("--out", args.out, "Directory for the plot and the JSON")->capture_default_str();
+  return p;
+}
+
+}  // namespace imp::app
