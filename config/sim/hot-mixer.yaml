@@ -8,6 +8,14 @@ vision: !include ../vision/green-glove.yaml
 run:
   frames: 195          # 6.5 s at 30 Hz: power on, self-test, timer + twice, 70 degC, knob
   out: out
+  # budget_hz: 90      # the CPU stages' deadline per frame; default: the camera's rate
+render:                # the compositor (OpenGL ES 3): camera, product, model state, hand in front
+  enabled: true        # false: the camera image with what the pipeline saw drawn on it (CPU)
+  headless_platform: auto   # EGL for file/null displays: auto, surfaceless, device, default
+  debug_overlay: false # also draw detected tags, fingertips and the status line
+  highlight_hovered: true
+  hand_in_front: true
+  # model: {file: mixer-body.glb, position: [0, 0, 0], rpy_deg: [90, 0, 0]}  # glTF body
 tracking:              # marker tracking (all optional): detector, ROI, LM, pose filter
   family: tag36h11
   decimate: 2
