@@ -54,6 +54,8 @@ if(TARGET imp_driver_v4l2)
 endif()
 if(TARGET imp_driver_egl)
   imp_test(egl_driver_test SOURCES egl_headless_test.cpp LIBS imp_driver_egl PkgConfig::IMP_GLES)
+  # egl-kms's output selection and flip sequence against a fake KmsIo.
+  imp_test(egl_display_test SOURCES egl_kms_test.cpp LIBS imp_driver_egl imp_config)
 endif()
 if(TARGET imp_driver_egl)
   imp_test(compositor_test SOURCES compositor_test.cpp
