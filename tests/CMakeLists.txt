@@ -54,8 +54,15 @@ if(TARGET imp_driver_v4l2)
 endif()
 if(TARGET imp_driver_egl)
   imp_test(egl_driver_test SOURCES egl_headless_test.cpp LIBS imp_driver_egl PkgConfig::IMP_GLES)
-  # egl-kms's output selection and flip sequence against a fake KmsIo.
-  imp_test(egl_display_test SOURCES egl_kms_test.cpp LIBS imp_driver_egl imp_config)
+  # The displays: egl-kms against a fake KmsIo always; egl-window on Xvfb where the
+  # driver has X11 (the tests skip when Xvfb is not installed).
+  set(egl_display_sources egl_kms_test.cpp)
+  set(egl_display_libs imp_driver_egl imp_config)
+  if(TARGET PkgConfig::IMP_X11)
+    list(APPEND egl_display_sources egl_display_test.cpp x11_probe.cpp)
+    list(APPEND egl_display_libs PkgConfig::IMP_X11 PkgConfig::IMP_GLES)
+  endif()
+  imp_test(egl_display_test SOURCES ${egl_display_sources} LIBS ${egl_display_libs})
 endif()
 if(TARGET imp_driver_egl)
   imp_test(compositor_test SOURCES compositor_test.cpp

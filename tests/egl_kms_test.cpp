@@ -9,6 +9,7 @@
 
 #include "drivers/egl/kms_scanout.hpp"
 #include "drivers/egl/kms_select.hpp"
+#include "drivers/egl/register_egl.hpp"
 #include "runtime/config/yaml_loader.hpp"
 
 namespace imp {
@@ -237,6 +238,86 @@ TEST(KmsScanout, WithoutVsyncFlipsAsyncAndFallsBackWhereTheDriverCannot) {
   EXPECT_EQ(io.log, (Log{"lock bo0", "addFB fb100", "setCrtc 41 fb100 connector 7 800x600@60",                       //
                          "lock bo1", "addFB fb101", "asyncFlip 41 fb101", "flip 41 fb101", "flipped", "release bo0",  //
                          "lock bo2", "addFB fb102", "flip 41 fb102", "flipped", "release bo1"}));
+}
+
+// Through the registry, as a rig config opens it.
+Result<std::unique_ptr<Display>> openKms(FakeKms& fake, const std::string& body) {
+  DeviceRegistry registry;
+  drivers::registerEglDisplays(registry, [&fake] {
+    auto io = std::make_unique<FakeKms>();
+    io->devices = fake.devices;
+    io->res = fake.res;
+    return io;
+  });
+  const ParamNode node = displayNode("    backend: egl-kms\n" + body);
+  static const ParamNode config;
+  static RigContext context;
+  return registry.create<Display>({"display", node, config, context});
+}
+
+TEST(KmsDisplay, AMissingDeviceIsDisconnectedAndNamesIt) {
+  FakeKms fake;
+  auto d = openKms(fake, "    device: /dev/dri/card9\n");
+  ASSERT_FALSE(d);
+  EXPECT_EQ(d.error().code, ErrorCode::Disconnected);
+  EXPECT_TRUE(mentions(d.error(), "devices.display.device: cannot open /dev/dri/card9")) << d.error().message;
+}
+
+TEST(KmsDisplay, ConfigErrorsNameTheKey) {
+  FakeKms fake;
+  auto typo = openKms(fake, "    conector: HDMI-A-1\n");
+  ASSERT_FALSE(typo);
+  EXPECT_TRUE(mentions(typo.error(), "unknown key 'conector'")) << typo.error().message;
+  auto vsync = openKms(fake, "    vsync: sometimes\n");
+  ASSERT_FALSE(vsync);
+  EXPECT_TRUE(mentions(vsync.error(), "devices.display.vsync")) << vsync.error().message;
+  auto connector = openKms(fake, "    connector: HDMI-A-3\n");
+  ASSERT_FALSE(connector);
+  EXPECT_EQ(connector.error().code, ErrorCode::NotFound);
+  EXPECT_TRUE(mentions(connector.error(), "display (egl-kms): rig.yaml:4: devices.display.connector")) << connector.error().message;
+  auto mode = openKms(fake, "    mode: 1080p\n");
+  ASSERT_FALSE(mode);
+  EXPECT_TRUE(mentions(mode.error(), "devices.display.mode")) << mode.error().message;
+}
+
+TEST(KmsDisplay, OpensTheChosenOutputUpToTheGbmSurface) {
+  // The fake stops at GBM; what it was asked until then is the selection at work.
+  DeviceRegistry registry;
+  Log log;
+  drivers::registerEglDisplays(registry, [&log] {
+    struct Logging final : drivers::egl::KmsIo {
+      explicit Logging(Log& l) : log(l) {}
+      Log& log;
+      FakeKms fake;
+      Status open(const std::string& p) override { return fake.open(p); }
+      Result<KmsResources> resources() override { return fake.resources(); }
+      Status createSurface(int w, int h) override {
+        auto s = fake.createSurface(w, h);
+        log = fake.log;
+        return s;
+      }
+      void* gbmDevice() override { return nullptr; }
+      void* gbmSurface() override { return nullptr; }
+      KmsBuffer lockFrontBuffer() override { return nullptr; }
+      void releaseBuffer(KmsBuffer) override {}
+      std::uint32_t cachedFramebuffer(KmsBuffer) override { return 0; }
+      void cacheFramebuffer(KmsBuffer, std::uint32_t) override {}
+      Result<std::uint32_t> addFramebuffer(KmsBuffer) override { return 0u; }
+      Status saveCrtc(std::uint32_t c) override { return fake.saveCrtc(c); }
+      Status setCrtc(std::uint32_t, std::uint32_t, std::uint32_t, const KmsMode&) override { return {}; }
+      Status pageFlip(std::uint32_t, std::uint32_t, bool) override { return {}; }
+      Result<bool> waitForFlip(int) override { return true; }
+      void restoreCrtc() override {}
+    };
+    return std::make_unique<Logging>(log);
+  });
+  const ParamNode node = displayNode("    backend: egl-kms\n    connector: HDMI-A-1\n    mode: 800x600@60\n");
+  const ParamNode config;
+  RigContext context;
+  auto d = registry.create<Display>({"display", node, config, context});
+  ASSERT_FALSE(d);
+  EXPECT_TRUE(mentions(d.error(), "the fake has no GBM")) << d.error().message;
+  EXPECT_EQ(log, (Log{"open /dev/dri/card0", "saveCrtc 41", "createSurface 800x600"}));
 }
 
 }  // namespace
