@@ -18,6 +18,7 @@
 #endif
 #ifdef IMP_HAVE_DRIVER_EGL
 #include "drivers/egl/egl_headless.hpp"
+#include "drivers/egl/register_egl.hpp"
 #endif
 
 namespace imp::app {
@@ -56,6 +57,9 @@ Result<std::unique_ptr<D>> openDevice(const ParamNode& devices, const ParamNode&
 void registerBackends(DeviceRegistry& registry) {
   sim::registerSimCameras(registry);
   sim::registerSimInputs(registry);
+#ifdef IMP_HAVE_DRIVER_EGL
+  drivers::registerEglDisplays(registry);
+#endif
 #ifdef IMP_HAVE_DRIVER_FILE
   drivers::registerFileDisplay(registry);
 #endif
