@@ -73,20 +73,26 @@ TEST(FrameLoop, ASlowDetectionStageIsDegradedInsteadOfMakingFramesLate) {
   LoopFixture f(simConfig());
   ASSERT_TRUE(f.rig);
   f.options.budgetMs = 20;
-  f.options.stageHook = [](const char* stage) {
-    if (std::string_view(stage) == "detect") std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  int detections = 0;
+  f.options.stageHook = [&detections](const char* stage) {
+    if (std::string_view(stage) != "detect") return;
+    ++detections;
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
   };
-  auto stats = f.run(30);
+  auto stats = f.run(60);
   ASSERT_TRUE(stats) << stats.error().message;
-  EXPECT_EQ(stats->frames, 30u);
-  EXPECT_GT(stats->degraded.poseReused, 15u) << "frames went on with the last pose";
-  EXPECT_GT(stats->trackingModes[0], 0u) << "detection is retried as its estimate decays";
-  EXPECT_LT(stats->deadlineMisses, 15u) << "only the frames that retried detection are late";
+  EXPECT_EQ(stats->frames, 60u);
+  EXPECT_GT(stats->degraded.poseReused, 30u) << "frames went on with the last pose";
+  EXPECT_GT(detections, 1) << "detection is retried as its estimate decays";
+  EXPECT_LT(detections, 30);
+  EXPECT_LT(stats->deadlineMisses, 30u) << "only the frames that retried detection are late";
 
   LoopFixture undegraded(simConfig());
   undegraded.options.budgetMs = 20;
   undegraded.options.degrade = false;
-  undegraded.options.stageHook = f.options.stageHook;
+  undegraded.options.stageHook = [](const char* stage) {
+    if (std::string_view(stage) == "detect") std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  };
   auto late = undegraded.run(10);
   ASSERT_TRUE(late) << late.error().message;
   EXPECT_EQ(late->deadlineMisses, 10u) << "without the policy every frame waits for the slow stage";

@@ -5,7 +5,8 @@
 // detection in the tag regions only, then no detection at all (the last pose is
 // reused), the hand of the last frame reused - instead of making the frame late.
 // A stage's estimate is its worst recent run; a stage that was skipped has its
-// estimate decay, so it is tried again a few frames later.
+// estimate decay, so it is tried again a few frames later - except the full-frame
+// search, whose cost is predicted from the partial searches' cost per pixel.
 #include <array>
 #include <cstdint>
 
@@ -22,13 +23,20 @@ struct DegradeCounts {
 class DegradePolicy {
  public:
   // `budgetMs` for the CPU stages of one frame; disabled: everything always runs.
-  DegradePolicy(double budgetMs, bool enabled) : budgetMs_(budgetMs), enabled_(enabled) {}
+  // Until a partial search predicts it, the full-frame search is taken not to fit: a
+  // first frame must not be late for a cost nobody has measured.
+  DegradePolicy(double budgetMs, bool enabled) : budgetMs_(budgetMs), enabled_(enabled) {
+    estimate_[static_cast<int>(CostlyStage::DetectFull)] = 2 * budgetMs;
+  }
 
   void record(CostlyStage stage, double ms);
   // Whether `stage` fits after `elapsedMs` of the frame, reserving the estimates of `later`.
   bool fits(CostlyStage stage, double elapsedMs, std::initializer_list<CostlyStage> later = {}) const;
   // Called for a stage that did not run this frame.
   void skipped(CostlyStage stage);
+  // A stage's cost known without running it (a full-frame search from a partial one's
+  // cost per pixel): replaces the estimate, so it neither decays nor is retried blindly.
+  void predict(CostlyStage stage, double ms) { estimate_[static_cast<int>(stage)] = ms; }
   double estimateMs(CostlyStage stage) const { return estimate_[static_cast<int>(stage)]; }
   double budgetMs() const { return budgetMs_; }
 

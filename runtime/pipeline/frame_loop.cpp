@@ -164,26 +164,33 @@ void LoopRun::detect(const StereoFrame& frame, double cpuMs) {
   if (!roi) {  // not even the regions fit: the last pose stands this frame
     ++policy_.counts.poseReused;
     policy_.skipped(S::DetectRoi);
-    policy_.skipped(S::DetectFull);
     return;
   }
-  if (!full) {
-    ++policy_.counts.roiOnly;
-    policy_.skipped(S::DetectFull);
-  }
+  if (!full) ++policy_.counts.roiOnly;
   const TimestampNs t0 = monotonicNowNs();
   hook("detect");
   const std::uint64_t fullBefore = detectors_[0]->stats().fullFrames + detectors_[1]->stats().fullFrames;
   const ImageView* images[2] = {&frame.left, &frame.right};
+  std::size_t searched = 0, pixels = 0;
   for (int e = 0; e < 2; ++e) {
     cv::cvtColor(toMat(*images[e]), eyes_[e].gray, cv::COLOR_BGR2GRAY);
     if (auto d = detectors_[e]->detect(toView(eyes_[e].gray, PixelFormat::Gray8), full); d) {
       detected_[e] = *d;
       stats_.tagsDetected += (*d)->size();
     }
+    searched += detectors_[e]->searchedPixels();
+    pixels += static_cast<std::size_t>(images[e]->width) * static_cast<std::size_t>(images[e]->height);
   }
-  const bool ranFull = detectors_[0]->stats().fullFrames + detectors_[1]->stats().fullFrames > fullBefore;
-  policy_.record(ranFull ? S::DetectFull : S::DetectRoi, msSince(t0));
+  const double ms = msSince(t0);
+  if (detectors_[0]->stats().fullFrames + detectors_[1]->stats().fullFrames > fullBefore) {
+    policy_.record(S::DetectFull, ms);
+  } else {
+    policy_.record(S::DetectRoi, ms);
+    // What the whole frame would cost at this cost per pixel (an overestimate: the
+    // detector's fixed cost per call is scaled too), so full searches resume only
+    // when the machine is fast enough for them.
+    if (!full && searched > 0) policy_.predict(S::DetectFull, ms * static_cast<double>(pixels) / static_cast<double>(searched));
+  }
 }
 
 void LoopRun::track(const StereoFrame& frame) {

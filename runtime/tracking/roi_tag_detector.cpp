@@ -18,14 +18,22 @@ Result<const std::vector<TagDetection>*> RoiTagDetector::fullFrame(const ImageVi
   if (!found) return found;
   ++stats_.fullFrames;
   framesSinceFull_ = 0;
+  searchedPixels_ = static_cast<std::size_t>(gray.width) * static_cast<std::size_t>(gray.height);
   previous_ = **found;
   return &previous_;
 }
 
 // One box per previous tag, grown by the margin; overlapping boxes are merged so a
 // pixel is searched once.
-void RoiTagDetector::buildRegions(int width, int height) {
+void RoiTagDetector::buildRegions(int width, int height, bool withScanTile) {
   regions_.clear();
+  if (withScanTile) {
+    const int cols = std::max(1, settings_.scanCols), rows = std::max(1, settings_.scanRows);
+    const int k = nextTile_++ % (cols * rows), cx = k % cols, cy = k / cols, o = settings_.scanOverlapPx;
+    regions_.push_back({std::max(0, cx * width / cols - o), std::max(0, cy * height / rows - o),
+                        std::min(width, (cx + 1) * width / cols + o), std::min(height, (cy + 1) * height / rows + o)});
+    ++stats_.tilesScanned;
+  }
   for (const TagDetection& t : previous_) {
     double x0 = t.cornersPx[0].x(), x1 = x0, y0 = t.cornersPx[0].y(), y1 = y0;
     for (const auto& c : t.cornersPx) x0 = std::min(x0, c.x()), x1 = std::max(x1, c.x()), y0 = std::min(y0, c.y()), y1 = std::max(y1, c.y());
@@ -57,15 +65,14 @@ Result<const std::vector<TagDetection>*> RoiTagDetector::detect(const ImageView&
   if (gray.format != PixelFormat::Gray8 || gray.empty())
     return fail(ErrorCode::InvalidArgument, "AprilTag detection needs a non-empty GRAY8 image");
   const bool periodic = settings_.fullFrameEvery > 0 && framesSinceFull_ + 1 >= settings_.fullFrameEvery;
-  if (previous_.empty() && !allowFullFrame) {
-    ++stats_.fullFramesDeferred;
-    return &previous_;  // nothing to look around: no tags this frame
-  }
-  if (previous_.empty() || (periodic && allowFullFrame)) return fullFrame(gray);
-  buildRegions(gray.width, gray.height);
+  if (allowFullFrame && (previous_.empty() || periodic)) return fullFrame(gray);
+  if (!allowFullFrame && (previous_.empty() || periodic)) ++stats_.fullFramesDeferred;
+  buildRegions(gray.width, gray.height, !allowFullFrame);
   current_.clear();
+  searchedPixels_ = 0;
   for (const Region& r : regions_) {
     const ImageView sub{r.x1 - r.x0, r.y1 - r.y0, gray.stride, PixelFormat::Gray8, gray.row(r.y0) + r.x0};
+    searchedPixels_ += static_cast<std::size_t>(sub.width) * static_cast<std::size_t>(sub.height);
     auto found = detector_->detect(sub);
     if (!found) return found;
     for (TagDetection d : **found) {
@@ -83,7 +90,6 @@ Result<const std::vector<TagDetection>*> RoiTagDetector::detect(const ImageView&
       ++stats_.fallbacks;
       return fullFrame(gray);
     }
-    if (!kept) ++stats_.fullFramesDeferred;
   }
   ++stats_.roiFrames;
   ++framesSinceFull_;

@@ -16,11 +16,17 @@ struct RoiSettings {
   double marginFraction = 0.6;  // of the tag's size, on every side
   int marginMinPx = 16;
   int fullFrameEvery = 15;      // frames; 0 = only when a tag is lost
+  // When the full frame may not be searched (the frame loop's deadline), one tile of a
+  // cols x rows grid is searched each frame beside the regions, in turn, so new and
+  // lost tags are still found within cols*rows frames. Tags up to 2*overlap px fit a tile.
+  int scanCols = 6, scanRows = 4;
+  int scanOverlapPx = 48;
 };
 
 struct RoiStats {
   std::uint64_t roiFrames = 0, fullFrames = 0, fallbacks = 0;
   std::uint64_t fullFramesDeferred = 0;  // full searches the caller did not allow
+  std::uint64_t tilesScanned = 0;        // scan tiles searched instead
 };
 
 class RoiTagDetector {
@@ -32,6 +38,9 @@ class RoiTagDetector {
   // them stay lost until a frame that allows the full search.
   Result<const std::vector<TagDetection>*> detect(const ImageView& gray, bool allowFullFrame = true);
   void reset() { previous_.clear(); }
+  // Pixels the last detect() searched (regions, tile or the whole frame): the frame loop
+  // scales the cost of a partial search up to predict a full one.
+  std::size_t searchedPixels() const { return searchedPixels_; }
   const RoiStats& stats() const { return stats_; }
 
  private:
@@ -40,13 +49,15 @@ class RoiTagDetector {
   struct Region {
     int x0, y0, x1, y1;  // inclusive-exclusive pixel box
   };
-  void buildRegions(int width, int height);
+  void buildRegions(int width, int height, bool withScanTile);
 
   std::unique_ptr<AprilTagDetector> detector_;
   RoiSettings settings_;
   std::vector<TagDetection> previous_, current_;
   std::vector<Region> regions_;
   int framesSinceFull_ = 0;
+  int nextTile_ = 0;
+  std::size_t searchedPixels_ = 0;
   float decimate_ = 1.0f;
   RoiStats stats_;
 };
