@@ -234,5 +234,38 @@ TEST(RoiTagDetector, MatchesFullFrameDetectionOnSimFrames) {
   EXPECT_EQ((*roi)->stats().fallbacks, fallbacks + 1);
 }
 
+// Without the full-frame search (the frame loop's deadline) the tiles find every tag
+// the full search finds, one tile per frame, and the regions keep them after that.
+TEST(RoiTagDetector, TileScanFindsTheTagsWithoutAFullFrameSearch) {
+  const ParamNode config = test::loadDefaultConfig();
+  DeviceRegistry registry;
+  sim::registerSimCameras(registry);
+  RigContext context;
+  auto cam = registry.create<StereoCamera>({"camera", *config.atPath({"rig", "devices", "camera"}).value(), config, context});
+  ASSERT_TRUE(cam);
+  ASSERT_TRUE((*cam)->start());
+  auto full = tracking::AprilTagDetector::create({});
+  tracking::RoiSettings settings;
+  auto roi = tracking::RoiTagDetector::create({}, settings);
+  ASSERT_TRUE(full && roi);
+  auto lease = (*cam)->acquire(1'000'000'000);
+  ASSERT_TRUE(lease);
+  cv::Mat gray;
+  cv::cvtColor(toMat((*lease)->left), gray, cv::COLOR_BGR2GRAY);
+  const ImageView view = toView(gray, PixelFormat::Gray8);
+  const std::vector<TagDetection> expected = **(*full)->detect(view);
+  ASSERT_GE(expected.size(), 4u);
+  std::size_t found = 0, searched = 0;
+  const int tiles = settings.scanCols * settings.scanRows;
+  for (int i = 0; i < tiles; ++i) {
+    found = (**(*roi)->detect(view, false)).size();
+    searched = std::max(searched, (*roi)->searchedPixels());
+  }
+  EXPECT_EQ(found, expected.size()) << "after one pass over the tiles";
+  EXPECT_EQ((*roi)->stats().fullFrames, 0u);
+  EXPECT_EQ((*roi)->stats().tilesScanned, static_cast<std::uint64_t>(tiles));
+  EXPECT_LT(searched, static_cast<std::size_t>(gray.total()) / 2) << "never near a full frame per call";
+}
+
 }  // namespace
 }  // namespace imp
