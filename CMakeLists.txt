@@ -21,7 +21,7 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 
 # --- Dependencies: Debian 12 packages (scripts/setup installs them) -------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
 find_package(apriltag REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)

@@ -66,6 +66,8 @@ TEST(Cli, RunWritesFramesAndStats) {
   EXPECT_TRUE(std::filesystem::exists(out / "frames" / "frame_000005.png"));
   EXPECT_TRUE(std::filesystem::exists(out / "rec" / "index.csv"));
   EXPECT_TRUE(std::filesystem::exists(out / "contact_sheet.png"));
+  ASSERT_TRUE(std::filesystem::exists(out / "frames.avi")) << "every frame goes into the video";
+  EXPECT_GT(std::filesystem::file_size(out / "frames.avi"), 6u * 10000u);
   std::filesystem::remove_all(out);
 }
 

@@ -23,3 +23,4 @@ devices:
     backend: file
     dir: frames           # under the run's --out directory
     every: 5              # every 5th frame as PNG
+    video: frames.avi     # and every frame into one Motion-JPEG AVI (under --out); "" = none

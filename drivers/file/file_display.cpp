@@ -4,6 +4,7 @@
 #include <optional>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "runtime/common/image_mat.hpp"
 
@@ -12,8 +13,9 @@ namespace {
 
 class FileDisplay final : public Display {
  public:
-  FileDisplay(std::string name, std::string dir, int every, bool sideBySide)
-      : life_(std::move(name)), dir_(std::move(dir)), every_(every), sideBySide_(sideBySide) {}
+  FileDisplay(std::string name, std::string dir, int every, bool sideBySide, std::string video, double videoFps)
+      : life_(std::move(name)), dir_(std::move(dir)), every_(every), sideBySide_(sideBySide), video_(std::move(video)),
+        videoFps_(videoFps) {}
 
   DeviceState state() const override { return life_.state(); }
   Status start() override {
@@ -22,17 +24,25 @@ class FileDisplay final : public Display {
     if (ec) return fail(ErrorCode::Io, "display '" + life_.name() + "': cannot create " + dir_ + ": " + ec.message());
     return life_.toRunning();
   }
-  Status stop() override { return life_.toStopped(); }
+  Status stop() override {
+    writer_.release();
+    return life_.toStopped();
+  }
   std::string describe() const override {
     return "PNG files in " + dir_ + (sideBySide_ ? " (side by side" : " (one per eye") +
-           (every_ > 1 ? ", every " + std::to_string(every_) + "th frame)" : ")");
+           (every_ > 1 ? ", every " + std::to_string(every_) + "th frame)" : ")") +
+           (video_.empty() ? "" : ", every frame into " + video_);
   }
 
   Status present(const CompositedFrame& frame) override {
     if (auto s = life_.require(DeviceState::Running, "present"); !s) return s;
-    if (presented_++ % static_cast<std::uint64_t>(every_) != 0) return {};
+    const bool png = presented_++ % static_cast<std::uint64_t>(every_) == 0;
+    if (!png && video_.empty()) return {};
     auto left = asMat(frame.left), right = asMat(frame.right);
     if (!left || !right) return fail(ErrorCode::InvalidArgument, "display '" + life_.name() + "': unsupported pixel format");
+    if (!video_.empty())
+      if (auto s = writeVideo(*left, *right); !s) return s;
+    if (!png) return {};
     char name[64];
     std::snprintf(name, sizeof name, "frame_%06llu", static_cast<unsigned long long>(frame.sequence));
     if (sideBySide_) {
@@ -58,6 +68,23 @@ class FileDisplay final : public Display {
     }
   }
 
+  // Both eyes side by side, every frame, as Motion-JPEG in AVI: OpenCV writes it without
+  // any codec library, and every player reads it.
+  Status writeVideo(const cv::Mat& left, const cv::Mat& right) {
+    cv::hconcat(left, right, videoFrame_);
+    if (videoFrame_.channels() == 1) cv::cvtColor(videoFrame_, videoFrame_, cv::COLOR_GRAY2BGR);
+    if (!writer_.isOpened()) {
+      try {
+        writer_.open(video_, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), videoFps_, videoFrame_.size(), true);
+      } catch (const cv::Exception& e) {
+        return fail(ErrorCode::Io, video_ + ": " + e.msg);
+      }
+      if (!writer_.isOpened()) return fail(ErrorCode::Io, video_ + ": cannot open for writing (Motion-JPEG AVI)");
+    }
+    writer_.write(videoFrame_);
+    return {};
+  }
+
   Status write(const std::string& path, const cv::Mat& image) {
     try {
       if (cv::imwrite(path, image)) return {};
@@ -72,24 +99,39 @@ class FileDisplay final : public Display {
   int every_;
   bool sideBySide_;
   std::uint64_t presented_ = 0;
-  cv::Mat joined_;
+  cv::Mat joined_, videoFrame_;
+  std::string video_;
+  double videoFps_;
+  cv::VideoWriter writer_;
 };
 
 Result<std::unique_ptr<Display>> createFileDisplay(const DeviceRequest& request) {
   const ParamNode& p = request.params;
-  if (auto s = p.checkKeys({"backend", "required", "dir", "every", "layout"}); !s) return std::unexpected(s.error());
+  if (auto s = p.checkKeys({"backend", "required", "dir", "every", "layout", "video", "video_fps"}); !s)
+    return std::unexpected(s.error());
   auto dir = p.getOr<std::string>("dir", "frames");
   auto every = p.getOr<int>("every", 1);
   auto layout = p.getOr<std::string>("layout", "side_by_side");
   if (!dir) return std::unexpected(dir.error());
   if (!every) return std::unexpected(every.error());
   if (!layout) return std::unexpected(layout.error());
+  auto video = p.getOr<std::string>("video", "");
+  auto fps = p.getOr<double>("video_fps", 30.0);
+  if (!video) return std::unexpected(video.error());
+  if (!fps) return std::unexpected(fps.error());
+  if (*fps <= 0) return p.at("video_fps").value()->error("must be > 0");
+  if (!video->empty() && std::filesystem::path(*video).extension() != ".avi")
+    return p.at("video").value()->error("the video is Motion-JPEG in AVI: give a .avi file name");
   if (*every < 1) return p.at("every").value()->error("must be >= 1");
   if (*layout != "side_by_side" && *layout != "per_eye")
     return p.at("layout").value()->error("expected 'side_by_side' or 'per_eye'");
   const std::filesystem::path path(*dir);
   const std::string resolved = path.is_absolute() ? *dir : (std::filesystem::path(request.context.outputDir) / path).string();
-  return std::make_unique<FileDisplay>(request.name, resolved, *every, *layout == "side_by_side");
+  std::string videoPath;
+  if (!video->empty())
+    videoPath = std::filesystem::path(*video).is_absolute() ? *video
+                                                            : (std::filesystem::path(request.context.outputDir) / *video).string();
+  return std::make_unique<FileDisplay>(request.name, resolved, *every, *layout == "side_by_side", videoPath, *fps);
 }
 
 }  // namespace
