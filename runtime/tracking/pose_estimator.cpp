@@ -235,19 +235,36 @@ LmResult refinePose(std::span<const ViewModel> views, std::span<const Observatio
       damped.diagonal() += lambda * (H.diagonal().array() + 1e-12).matrix();
       const Vector6d delta = damped.ldlt().solve(-g);
       if (!delta.allFinite()) break;
-      const double angle = delta.head<3>().norm();
-      const Eigen::Matrix3d Rn =
-          (angle > 0 ? Eigen::AngleAxisd(angle, delta.head<3>() / angle).toRotationMatrix() : Eigen::Matrix3d::Identity()) * R;
-      const Eigen::Vector3d tn = t + delta.tail<3>();
-      const double newCost = totalCost(views, obs, Rn, tn, k);
+      auto stepped = [&](double scale, Eigen::Matrix3d& Rs, Eigen::Vector3d& ts) {
+        const Vector6d d = scale * delta;
+        const double angle = d.head<3>().norm();
+        Rs = (angle > 0 ? Eigen::AngleAxisd(angle, d.head<3>() / angle).toRotationMatrix() : Eigen::Matrix3d::Identity()) * R;
+        ts = t + d.tail<3>();
+        return totalCost(views, obs, Rs, ts, k);
+      };
+      Eigen::Matrix3d Rn;
+      Eigen::Vector3d tn;
+      double newCost = stepped(1.0, Rn, tn);
       if (newCost < cost) {
+        // Huber weights understate the curvature of residuals past the threshold, so the
+        // step falls short and LM would crawl at a linear rate: try longer steps along it.
+        for (double scale = 2; scale <= 16; scale *= 2) {
+          Eigen::Matrix3d Rl;
+          Eigen::Vector3d tl;
+          const double longer = stepped(scale, Rl, tl);
+          if (!(longer < newCost)) break;
+          newCost = longer, Rn = Rl, tn = tl;
+        }
         const double gain = cost - newCost;
         R = Rn, t = tn, cost = newCost;
         lambda = std::max(lambda / 10, 1e-9);
         improved = true;
-        // Converged when the step is below 1 um / 1 urad or the relative gain below 1e-9:
-        // far below what pixel noise allows, where Gauss-Newton would only creep on.
-        if (delta.norm() < 1e-6 || gain < 1e-9 * cost) out.converged = true;
+        // Converged by Ceres' default tolerances: the cost changed by less than a millionth
+        // (function tolerance 1e-6), or the step is below 1e-8 of the parameters. With pixel
+        // noise in the residuals Gauss-Newton converges only linearly near the minimum; the
+        // old 1e-9 cost tolerance let it creep through 100 iterations of micro-radian steps.
+        const double parameterNorm = std::sqrt(t.squaredNorm() + 3.0);  // rotation: O(1) radians
+        if (gain < 1e-6 * cost || delta.norm() < 1e-8 * parameterNorm) out.converged = true;
       } else {
         lambda *= 10;
       }

@@ -43,7 +43,7 @@ Result<Eigen::Isometry3d> solveMultiViewLinear(std::span<const ViewModel> views,
                                                std::span<const PlanarObservation> obs);
 
 struct LmSettings {
-  int maxIterations = 100;
+  int maxIterations = 500;  // rare far starts (mono, near the flip ambiguity) need a few hundred
   double huberPx = 4.0;  // residuals beyond this count linearly (0 = plain least squares)
 };
 
