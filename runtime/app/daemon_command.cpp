@@ -119,7 +119,9 @@ Status Daemon::runPipelineOnce(bool first) {
     status_.state = "running";
     status_.error.clear();
   }
-  sdNotify(first ? "READY=1\nSTATUS=running" : "READY=1\nSTATUS=running (reloaded)");
+  // READY=1 comes with the first frame: the devices are open and the stages built (the
+  // colour table and the compositor take a while), so a stop right after READY is quick.
+  bool ready = false;
   log->info("devices open, pipeline running ({})", args_.config);
   // The behaviour model is (re)started with the rig, so a reload picks up a changed model.
   auto behavior = startPrototypeBehavior(*config);
@@ -127,7 +129,11 @@ Status Daemon::runPipelineOnce(bool first) {
   if (behavior && *behavior) options.behavior = behavior->get();
   const TimestampNs start = monotonicNowNs();
   options.keepGoing = [this] { return !stopping() && !reloading(); };
-  options.onFrame = [this, start](const pipeline::RunStats& stats, const tracking::TrackingResult* pose) {
+  options.onFrame = [this, start, first, &ready](const pipeline::RunStats& stats, const tracking::TrackingResult* pose) {
+    if (!ready) {
+      sdNotify(first ? "READY=1\nSTATUS=running" : "READY=1\nSTATUS=running (reloaded)");
+      ready = true;
+    }
     {
       std::lock_guard lock(mutex_);
       status_.frames = stats.frames;
@@ -143,6 +149,8 @@ Status Daemon::runPipelineOnce(bool first) {
   if (behavior && *behavior) (*behavior)->stop();
   result.state = stats ? "idle" : "error";
   if (!stats) result.error = stats.error().message, log->error("pipeline stopped: {}", result.error);
+  // A reload whose pipeline never ran still ends the reload for the service manager.
+  if (!ready && !first) sdNotify("READY=1\nSTATUS=" + (stats ? std::string("idle") : "failed: " + result.error));
   return result;
 }
 

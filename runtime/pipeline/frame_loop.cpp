@@ -327,6 +327,11 @@ Result<RunStats> LoopRun::run() {
   int consecutiveErrors = 0;
   // Devices start last: every stage is built (the hand stage's colour table takes a
   // while), so a real-time camera does not drop its first frames waiting for them.
+  if (o_.keepGoing && !o_.keepGoing()) {  // stopped while the stages were built
+    compositor_.reset();
+    if (surface_ != nullptr) surface_->releaseCurrent();
+    return stats_;
+  }
   if (auto s = startAll(rig_); !s) {
     stopAll(rig_);
     return std::unexpected(s.error());
@@ -427,7 +432,7 @@ Result<RunStats> LoopRun::run() {
   if (!stats_.latencyFromCameraTimestamp) stats_.latencyMs = std::move(latencyFromAcquireMs);
   if (events_) stats_.pressesWithoutControl = events_->stats().pressesWithoutControl;
   compositor_.reset();
-  if (surface_ != nullptr && o_.render != nullptr) surface_->releaseCurrent();
+  if (surface_ != nullptr) surface_->releaseCurrent();
   stopAll(rig_);
   if (!failure) return std::unexpected(failure.error());
   return stats_;
