@@ -95,7 +95,7 @@ int benchPipeline(const BenchPipelineArgs& args) {
   pipeline::LoopOptions options;
   LoopResources resources;
   if (auto s = configureLoop(*config, *rig, resources, options); !s) return reportError(s.error(), kExitUsage);
-  if (!args.render) options.render = nullptr;
+  options.drawFrames = args.render;
   if (args.budgetHz > 0) options.budgetMs = 1000.0 / args.budgetHz;
   options.frames = args.frames;
   options.progress = [](std::uint64_t done, std::uint64_t total) {
@@ -125,7 +125,7 @@ CLI::App* addBenchPipeline(CLI::App& bench, BenchPipelineArgs& args) {
   p->add_option("--frames", args.frames, "Stereo frames")->capture_default_str();
   p->add_option("--budget-hz", args.budgetHz, "Frame budget as a rate (default: the camera's)");
   p->add_flag("--json", args.json, "Print the stats as JSON");
-  p->add_flag("!--no-render", args.render, "Skip compositing (CPU overlay only)");
+  p->add_flag("!--no-render", args.render, "No picture at all: the CPU stages alone");
   p->add_option("--out", args.out, "Directory for the plot and the JSON")->capture_default_str();
   return p;
 }

@@ -125,10 +125,10 @@ Status LoopRun::setUp() {
   const double fps = rig_.camera->mode().fps;
   stats_.budgetMs = o_.budgetMs > 0 ? o_.budgetMs : (fps > 0 ? 1000.0 / fps : 1000.0 / 30);
   policy_ = DegradePolicy(stats_.budgetMs, o_.degrade);
-  stats_.renderer = "cpu overlay";
+  stats_.renderer = o_.drawFrames ? "cpu overlay" : "none";
   GpuSurface* own = rig_.display->gpuSurface();
   surface_ = own != nullptr ? own : o_.gpu;
-  if (o_.render != nullptr && o_.render->enabled && surface_ != nullptr && o_.prototype != nullptr) {
+  if (o_.drawFrames && o_.render != nullptr && o_.render->enabled && surface_ != nullptr && o_.prototype != nullptr) {
     auto compositor = render::Compositor::create(*surface_, own != nullptr, calibration, *o_.prototype, o_.render->compositor);
     if (!compositor) return std::unexpected(compositor.error());
     compositor_ = std::move(*compositor);
@@ -338,7 +338,7 @@ Result<RunStats> LoopRun::run() {
   }
   runStart_ = monotonicNowNs();
   Status failure;
-  const bool annotate = !compositor_ || o_.render->debugOverlay;
+  const bool annotate = o_.drawFrames && (!compositor_ || o_.render->debugOverlay);
 
   while ((o_.frames == 0 || stats_.frames < o_.frames) && (!o_.keepGoing || o_.keepGoing())) {
     const TimestampNs frameStart = monotonicNowNs();
@@ -379,7 +379,9 @@ Result<RunStats> LoopRun::run() {
 
     TimestampNs t0 = monotonicNowNs();
     CompositedFrame out{};
-    if (compositor_) {
+    if (!o_.drawFrames) {
+      out = CompositedFrame{{}, {}, false, frame.timestampLeft, frame.sequence};
+    } else if (compositor_) {
       auto composed = composite(frame);
       if (!composed) {
         failure = std::unexpected(composed.error());

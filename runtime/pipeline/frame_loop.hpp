@@ -48,6 +48,9 @@ struct LoopOptions {
   // caller made and released from its thread); without either, the CPU overlay.
   const render::RenderConfig* render = nullptr;
   GpuSurface* gpu = nullptr;
+  // False: no picture at all (neither compositor nor overlay); the display gets empty
+  // frames. For benchmarks of the CPU stages alone, with the null display.
+  bool drawFrames = true;
   // The CPU stages' budget per frame; 0 = the camera's frame interval.
   double budgetMs = 0;
   bool degrade = true;  // degrade stages that would overrun (DegradePolicy) rather than be late
