@@ -196,7 +196,10 @@ TEST(Cli, DefaultRunPressesTheScriptedButtonsThroughTheTrackedPose) {
   std::stringstream text;
   text << stats.rdbuf();
   EXPECT_NE(text.str().find("\"presses_without_control\": 0"), std::string::npos) << text.str();
-  EXPECT_NE(text.str().find("\"lost\": 0"), std::string::npos) << text.str();
+  // Lost only while the first frames acquire the board: the loop does not risk an
+  // unmeasured full-frame search on its first frame but scans tiles until it has tags.
+  EXPECT_LE(jsonNumber(text.str(), "lost"), 3) << text.str();
+  EXPECT_GE(jsonNumber(text.str(), "stereo"), 180) << text.str();
   std::filesystem::remove_all(out);
 }
 
