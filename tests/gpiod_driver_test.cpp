@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "drivers/gpiod/gpio_devices.hpp"
+#include "drivers/gpiod/gpio_probe.hpp"
 #include "drivers/gpiod/quadrature_decoder.hpp"
 #include "runtime/config/yaml_loader.hpp"
 
@@ -106,6 +107,31 @@ TEST_F(GpiodDevices, BadConfigNamesTheKey) {
       << badBias.error().message;
   auto oneLine = open<Encoder>("backend: gpiod\nchip: c\nlines: [3]\n", {false, false});
   EXPECT_NE(oneLine.error().message.find("expected two line offsets"), std::string::npos);
+}
+
+struct FakeChips final : drivers::GpioChips {
+  std::vector<std::string> names() override { return {"gpiochip10", "gpiochip2", "gpiochip0"}; }
+  Result<drivers::GpioChipInfo> read(const std::string& name) override {
+    if (name == "gpiochip10") return fail(ErrorCode::Io, "cannot open: Permission denied");
+    drivers::GpioChipInfo c{name, name == "gpiochip0" ? "pinctrl-bcm2711" : "gpio-mockup-A", 3, {}, ""};
+    c.lines = {{0, "ID_SDA", "", false, false, false}, {1, "", "imp", true, false, true}, {2, "", "", false, true, false}};
+    return c;
+  }
+};
+
+TEST(GpioProbe, ListsChipsInNumberOrderWithTheirLines) {
+  FakeChips chips;
+  const auto found = drivers::probeGpioChips(chips);
+  ASSERT_EQ(found.size(), 3u);
+  EXPECT_EQ(found[0].name, "gpiochip0");
+  EXPECT_EQ(found[0].label, "pinctrl-bcm2711");
+  EXPECT_EQ(found[0].lineCount, 3u);
+  EXPECT_EQ(found[0].lines[0].name, "ID_SDA");
+  EXPECT_EQ(found[0].lines[1].consumer, "imp");
+  EXPECT_EQ(found[1].name, "gpiochip2");  // before gpiochip10
+  EXPECT_EQ(found[2].name, "gpiochip10");
+  EXPECT_NE(found[2].error.find("Permission denied"), std::string::npos);
+  EXPECT_TRUE(found[2].lines.empty());
 }
 
 }  // namespace

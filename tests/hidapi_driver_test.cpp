@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "drivers/hidapi/hid_devices.hpp"
+#include "drivers/hidapi/hid_probe.hpp"
 #include "drivers/hidapi/hid_report.hpp"
 #include "runtime/config/yaml_loader.hpp"
 
@@ -95,6 +96,37 @@ TEST(HidDevices, BadConfigNamesTheKey) {
   EXPECT_NE(tryConfig("backend: hidapi\nvid: 1\npid: 1\nreport: {dial_byte: 1}\n").find("needs report.switch_byte"), std::string::npos);
   EXPECT_NE(tryConfig("backend: hidapi\nvid: 1\npid: 1\nreport: {switch_byte: 0, switch_bit: 9}\n").find("switch_bit: must be 0..7"),
             std::string::npos);
+}
+
+TEST(HidProbe, MergesUsagesPerNodeConvertsNamesAndSortsById) {
+  using drivers::HidEnumEntry;
+  // A PowerMate and a two-usage keyboard node, as hid_enumerate(0, 0) lists them on hidraw.
+  const std::vector<HidEnumEntry> entries = {
+      {"/dev/hidraw3", 0x046d, 0xc52b, 0x1201, L"", L"Logitech", L"USB Receiver", 0x01, 0x06, 2, "usb"},
+      {"/dev/hidraw1", 0x077d, 0x0410, 0x0400, L"PM-0042", L"Griffin Technology, Inc.", L"Griffin PowerMate", 0x01,
+       0x01, 0, "usb"},
+      {"/dev/hidraw3", 0x046d, 0xc52b, 0x1201, L"", L"Logitech", L"USB Receiver", 0x0c, 0x01, 2, "usb"},
+      {"/dev/hidraw3", 0x046d, 0xc52b, 0x1201, L"", L"Logitech", L"USB Receiver", 0x0c, 0x01, 2, "usb"},
+      {"/dev/hidraw0", 0x046d, 0xc52b, 0x1201, L"", L"Logitech", L"Gl\u00f6ve \u2022 switch", 0xff00, 0x01, 1, ""},
+  };
+  auto found = drivers::probeHidDevices([&] { return Result<std::vector<HidEnumEntry>>(entries); });
+  ASSERT_TRUE(found) << found.error().message;
+  ASSERT_EQ(found->size(), 3u);
+  EXPECT_EQ((*found)[0].path, "/dev/hidraw0");  // 046d:c52b before 077d:0410, then by path
+  EXPECT_EQ((*found)[0].product, "Gl\xc3\xb6ve \xe2\x80\xa2 switch");  // UTF-8
+  EXPECT_EQ((*found)[1].path, "/dev/hidraw3");
+  EXPECT_EQ((*found)[1].usages, (std::vector<std::pair<int, int>>{{0x01, 0x06}, {0x0c, 0x01}}));
+  const drivers::HidDeviceInfo& knob = (*found)[2];
+  EXPECT_EQ(drivers::hexUsbId(knob.vendorId, knob.productId), "077d:0410");
+  EXPECT_EQ(knob.serial, "PM-0042");
+  EXPECT_EQ(knob.manufacturer, "Griffin Technology, Inc.");
+  EXPECT_EQ(knob.interfaceNumber, 0);
+  EXPECT_EQ(knob.bus, "usb");
+  auto none = drivers::probeHidDevices([] { return Result<std::vector<HidEnumEntry>>(std::vector<HidEnumEntry>{}); });
+  ASSERT_TRUE(none);
+  EXPECT_TRUE(none->empty());
+  auto broken = drivers::probeHidDevices([] { return Result<std::vector<HidEnumEntry>>(fail(ErrorCode::Io, "hid_init failed")); });
+  EXPECT_FALSE(broken);
 }
 
 }  // namespace

@@ -6,10 +6,12 @@
 #include <sys/mman.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <deque>
 #include <map>
 
 #include "drivers/v4l2/stereo_pairer.hpp"
+#include "drivers/v4l2/v4l2_probe.hpp"
 #include "drivers/v4l2/v4l2_stereo_camera.hpp"
 #include "runtime/config/yaml_loader.hpp"
 
@@ -26,35 +28,103 @@ struct FakeCamera {
   std::uint32_t sequence = 0;
   std::vector<std::uint32_t> ioctls;
   std::map<std::uint32_t, std::int32_t> controls;
+  bool metadata = false;  // UVC's second node per camera: no video formats
+  bool unplugged = false;
+  int opens = 0;  // open() calls, failed ones too
 };
+
+// What the fake's capture nodes offer, for the probe: YUYV in two discrete sizes (one
+// with a continuous rate range), MJPG in a stepwise size range.
+int enumerate(unsigned long req, void* arg) {
+  switch (req) {
+    case VIDIOC_ENUM_FMT: {
+      auto* d = static_cast<v4l2_fmtdesc*>(arg);
+      if (d->type != V4L2_BUF_TYPE_VIDEO_CAPTURE || d->index > 1) return errno = EINVAL, -1;
+      d->pixelformat = d->index == 0 ? V4L2_PIX_FMT_YUYV : V4L2_PIX_FMT_MJPEG;
+      d->flags = d->index == 0 ? 0 : V4L2_FMT_FLAG_COMPRESSED;
+      std::snprintf(reinterpret_cast<char*>(d->description), sizeof d->description, "%s",
+                    d->index == 0 ? "YUYV 4:2:2" : "Motion-JPEG");
+      return 0;
+    }
+    case VIDIOC_ENUM_FRAMESIZES: {
+      auto* f = static_cast<v4l2_frmsizeenum*>(arg);
+      if (f->pixel_format == V4L2_PIX_FMT_MJPEG && f->index == 0) {
+        f->type = V4L2_FRMSIZE_TYPE_STEPWISE;
+        f->stepwise = {160, 1920, 16, 120, 1080, 8};
+        return 0;
+      }
+      if (f->pixel_format != V4L2_PIX_FMT_YUYV || f->index > 1) return errno = EINVAL, -1;
+      f->type = V4L2_FRMSIZE_TYPE_DISCRETE;
+      f->discrete = f->index == 0 ? v4l2_frmsize_discrete{800, 600} : v4l2_frmsize_discrete{640, 480};
+      return 0;
+    }
+    case VIDIOC_ENUM_FRAMEINTERVALS: {
+      auto* i = static_cast<v4l2_frmivalenum*>(arg);
+      if (i->width == 800 && i->index < 2) {
+        i->type = V4L2_FRMIVAL_TYPE_DISCRETE;
+        i->discrete = {1, i->index == 0 ? 30u : 15u};
+        return 0;
+      }
+      if (i->width != 640 || i->index > 0) return errno = EINVAL, -1;
+      i->type = V4L2_FRMIVAL_TYPE_CONTINUOUS;
+      i->stepwise = {{1, 60}, {1, 5}, {1, 1}};
+      return 0;
+    }
+    default: return errno = EINVAL, -1;
+  }
+}
 
 class FakeV4l2 final : public drivers::V4l2Io {
  public:
   std::map<std::string, int> paths = {{"/dev/video0", 10}, {"/dev/video2", 11}};
   std::map<int, FakeCamera> cams;
+  std::map<std::string, int> denied;  // path -> errno of its open()
+  drivers::V4l2Nodes nodes;
   int open(const char* path) override {
+    if (auto d = denied.find(path); d != denied.end()) return errno = d->second, -1;
     auto it = paths.find(path);
     if (it == paths.end()) return errno = ENOENT, -1;
-    cams[it->second];
+    FakeCamera& c = cams[it->second];
+    ++c.opens;
+    if (c.unplugged) return errno = ENOENT, -1;  // its node is gone until it is plugged back
+    c.queued.clear();
+    c.streaming = false;
     return it->second;
   }
   int close(int) override { return 0; }
+  drivers::V4l2Nodes listNodes() override { return nodes; }
+  FakeCamera& at(const std::string& path) { return cams.at(paths.at(path)); }
   void* mmap(std::size_t length, int fd, off_t offset) override {
     FakeCamera& c = cams.at(fd);
     const std::size_t index = static_cast<std::size_t>(offset) / length;
     return index < c.buffers.size() ? c.buffers[index].data() : MAP_FAILED;
   }
   int munmap(void*, std::size_t) override { return 0; }
-  int poll(int fd, int) override { return cams.at(fd).streaming && !cams.at(fd).queued.empty() ? 1 : 0; }
+  // An unplugged device polls ready (POLLERR) and then fails every ioctl with ENODEV, as UVC does.
+  int poll(int fd, int) override {
+    const FakeCamera& c = cams.at(fd);
+    return c.unplugged || (c.streaming && !c.queued.empty()) ? 1 : 0;
+  }
   int ioctl(int fd, unsigned long req, void* arg) override {
     FakeCamera& c = cams.at(fd);
     c.ioctls.push_back(static_cast<std::uint32_t>(req));
+    if (c.unplugged) return errno = ENODEV, -1;
     switch (req) {
       case VIDIOC_QUERYCAP: {
         auto* cap = static_cast<v4l2_capability*>(arg);
-        cap->capabilities = V4L2_CAP_VIDEO_CAPTURE | V4L2_CAP_STREAMING;
+        const std::uint32_t caps = (c.metadata ? V4L2_CAP_META_CAPTURE : V4L2_CAP_VIDEO_CAPTURE) | V4L2_CAP_STREAMING;
+        cap->capabilities = caps | V4L2_CAP_DEVICE_CAPS;
+        cap->device_caps = caps;
+        std::snprintf(reinterpret_cast<char*>(cap->driver), sizeof cap->driver, "uvcvideo");
+        std::snprintf(reinterpret_cast<char*>(cap->card), sizeof cap->card, "HMD Camera %d", fd);
+        std::snprintf(reinterpret_cast<char*>(cap->bus_info), sizeof cap->bus_info, "usb-0000:00:14.0-%d", fd - 9);
         return 0;
       }
+      case VIDIOC_ENUM_FMT:
+        if (c.metadata) return errno = EINVAL, -1;
+        [[fallthrough]];
+      case VIDIOC_ENUM_FRAMESIZES:
+      case VIDIOC_ENUM_FRAMEINTERVALS: return enumerate(req, arg);
       case VIDIOC_S_FMT: {
         auto* f = static_cast<v4l2_format*>(arg);
         if (f->fmt.pix.pixelformat != V4L2_PIX_FMT_YUYV) f->fmt.pix.pixelformat = V4L2_PIX_FMT_YUYV;  // all it has
@@ -174,6 +244,61 @@ TEST(V4l2Camera, BadDeviceOrConfigNamesTheKey) {
   open(mjpeg, "format: MJPG\n");
   ASSERT_FALSE(mjpeg.camera);  // the fake offers only YUYV: the negotiation says so
   EXPECT_NE(mjpeg.camera.error().message.find("asked for MJPG"), std::string::npos) << mjpeg.camera.error().message;
+}
+
+TEST(V4l2Probe, ListsNodesWithLinksFormatsSizesAndRates) {
+  FakeV4l2 fake;
+  fake.paths["/dev/video1"] = 12;
+  fake.cams[12].metadata = true;
+  fake.paths["/dev/video10"] = 13;
+  fake.denied["/dev/video3"] = EACCES;
+  fake.nodes.devices = {"/dev/video10", "/dev/video2", "/dev/video0", "/dev/video1", "/dev/video3"};
+  fake.nodes.links = {{"/dev/v4l/by-path/pci-0000:00:14.0-usb-0:1:1.0-video-index0", "/dev/video0"},
+                      {"/dev/v4l/by-id/usb-HMD_Left-video-index0", "/dev/video0"},
+                      {"/dev/v4l/by-id/usb-HMD_Right-video-index0", "/dev/video2"}};
+  const auto found = drivers::probeVideoDevices(fake);
+  ASSERT_EQ(found.size(), 5u);
+  const char* order[] = {"/dev/video0", "/dev/video1", "/dev/video2", "/dev/video3", "/dev/video10"};
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(found[i].path, order[i]);
+  const drivers::VideoDeviceInfo& left = found[0];
+  EXPECT_EQ(left.links, (std::vector<std::string>{"/dev/v4l/by-id/usb-HMD_Left-video-index0",
+                                                  "/dev/v4l/by-path/pci-0000:00:14.0-usb-0:1:1.0-video-index0"}));
+  EXPECT_EQ(left.driver, "uvcvideo");
+  EXPECT_EQ(left.card, "HMD Camera 10");
+  EXPECT_EQ(left.bus, "usb-0000:00:14.0-1");
+  EXPECT_TRUE(left.capture);
+  EXPECT_EQ(left.kind, "video capture");
+  ASSERT_EQ(left.formats.size(), 2u);
+  const drivers::VideoFormat& yuyv = left.formats[0];
+  EXPECT_EQ(yuyv.fourcc, "YUYV");
+  EXPECT_EQ(yuyv.description, "YUYV 4:2:2");
+  EXPECT_FALSE(yuyv.compressed);
+  ASSERT_EQ(yuyv.sizes.size(), 2u);
+  EXPECT_TRUE(yuyv.sizes[0].discrete());
+  EXPECT_EQ(yuyv.sizes[0].width, 800u);
+  EXPECT_EQ(yuyv.sizes[0].fps, (std::vector<double>{30, 15}));
+  EXPECT_EQ(yuyv.sizes[1].height, 480u);
+  EXPECT_TRUE(yuyv.sizes[1].fps.empty());
+  EXPECT_DOUBLE_EQ(yuyv.sizes[1].minFps, 5);
+  EXPECT_DOUBLE_EQ(yuyv.sizes[1].maxFps, 60);
+  const drivers::VideoFormat& mjpg = left.formats[1];
+  EXPECT_EQ(mjpg.fourcc, "MJPG");
+  EXPECT_TRUE(mjpg.compressed);
+  ASSERT_EQ(mjpg.sizes.size(), 1u);
+  EXPECT_FALSE(mjpg.sizes[0].discrete());
+  EXPECT_EQ(mjpg.sizes[0].maxWidth, 1920u);
+  EXPECT_EQ(mjpg.sizes[0].stepHeight, 8u);
+  EXPECT_FALSE(found[1].capture);  // the UVC metadata node
+  EXPECT_EQ(found[1].kind, "metadata capture");
+  EXPECT_TRUE(found[1].formats.empty());
+  EXPECT_EQ(found[2].links.size(), 1u);
+  EXPECT_NE(found[3].error.find("Permission denied"), std::string::npos) << found[3].error;
+  EXPECT_TRUE(found[4].error.empty());
+  for (std::uint32_t req : fake.cams.at(10).ioctls)  // probing sets no format and maps nothing
+    EXPECT_TRUE(req == VIDIOC_QUERYCAP || req == VIDIOC_ENUM_FMT || req == VIDIOC_ENUM_FRAMESIZES ||
+                req == VIDIOC_ENUM_FRAMEINTERVALS)
+        << std::hex << req;
+  EXPECT_TRUE(drivers::probeVideoDevices(*std::make_shared<FakeV4l2>()).empty());  // nothing plugged in
 }
 
 TEST(StereoPairer, PairsNearestAndDropsStaleFrames) {

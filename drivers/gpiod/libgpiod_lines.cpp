@@ -1,10 +1,13 @@
-// The only code that includes libgpiod (1.6 API, Debian 12).
+// The only code that includes libgpiod (1.6 API, Debian 12): the lines a device
+// requests, and the chips `imp devices` lists.
 #include <gpiod.h>
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 
 #include "drivers/gpiod/gpio_lines.hpp"
+#include "drivers/gpiod/gpio_probe.hpp"
 
 namespace imp::drivers {
 namespace {
@@ -62,7 +65,42 @@ class LibgpiodLines final : public GpioLines {
   GpioRequest request_;
 };
 
+std::string orEmpty(const char* s) { return s != nullptr ? s : ""; }
+
+class LibgpiodChips final : public GpioChips {
+ public:
+  std::vector<std::string> names() override {
+    std::vector<std::string> out;
+    std::error_code ec;
+    for (std::filesystem::directory_iterator it("/dev", ec), end; !ec && it != end; it.increment(ec))
+      if (const std::string n = it->path().filename().string(); n.starts_with("gpiochip")) out.push_back(n);
+    return out;
+  }
+
+  Result<GpioChipInfo> read(const std::string& name) override {
+    gpiod_chip* chip = gpiod_chip_open_by_name(name.c_str());
+    if (chip == nullptr)
+      return fail(ErrorCode::Io, "cannot open: " + std::string(std::strerror(errno)) +
+                                     (errno == EACCES ? " (not in group plugdev? see systemd/70-imp.rules)" : ""));
+    GpioChipInfo info;
+    info.name = orEmpty(gpiod_chip_name(chip));
+    info.label = orEmpty(gpiod_chip_label(chip));
+    info.lineCount = gpiod_chip_num_lines(chip);
+    for (unsigned i = 0; i < info.lineCount; ++i) {  // one line-info ioctl each: cheap
+      gpiod_line* line = gpiod_chip_get_line(chip, i);
+      if (line == nullptr) continue;
+      info.lines.push_back({i, orEmpty(gpiod_line_name(line)), orEmpty(gpiod_line_consumer(line)),
+                            gpiod_line_is_used(line), gpiod_line_direction(line) == GPIOD_LINE_DIRECTION_OUTPUT,
+                            gpiod_line_active_state(line) == GPIOD_LINE_ACTIVE_STATE_LOW});
+    }
+    gpiod_chip_close(chip);
+    return info;
+  }
+};
+
 }  // namespace
+
+std::unique_ptr<GpioChips> libgpiodChips() { return std::make_unique<LibgpiodChips>(); }
 
 Result<std::unique_ptr<GpioLines>> openLibgpiodLines(const GpioRequest& r) {
   gpiod_chip* chip = gpiod_chip_open_lookup(r.chip.c_str());

@@ -1,9 +1,9 @@
 // The only code that includes hidapi.
 #include <hidapi/hidapi.h>
 
-#include <cstdio>
 #include <cwchar>
 
+#include "drivers/hidapi/hid_probe.hpp"
 #include "drivers/hidapi/hid_source.hpp"
 
 namespace imp::drivers {
@@ -11,11 +11,24 @@ namespace {
 
 constexpr TimestampNs kReopenEveryNs = 1'000'000'000;
 
-std::string hexId(const HidSpec& s) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%04x:%04x", s.vendorId, s.productId);
-  return buf;
+std::string hexId(const HidSpec& s) { return hexUsbId(s.vendorId, s.productId); }
+
+const char* busName(const hid_device_info& d) {
+#if HID_API_VERSION >= HID_API_MAKE_VERSION(0, 13, 0)
+  switch (d.bus_type) {
+    case HID_API_BUS_USB: return "usb";
+    case HID_API_BUS_BLUETOOTH: return "bluetooth";
+    case HID_API_BUS_I2C: return "i2c";
+    case HID_API_BUS_SPI: return "spi";
+    default: return "";
+  }
+#else
+  (void)d;
+  return "";
+#endif
 }
+
+std::wstring wide(const wchar_t* s) { return s != nullptr ? std::wstring(s) : std::wstring(); }
 
 bool serialMatches(const wchar_t* serial, const std::string& wanted) {
   if (wanted.empty()) return true;
@@ -82,6 +95,18 @@ class HidapiSource final : public HidSource {
 };
 
 }  // namespace
+
+Result<std::vector<HidEnumEntry>> enumerateHidapi() {
+  if (hid_init() != 0) return fail(ErrorCode::Io, "hidapi: hid_init failed");
+  std::vector<HidEnumEntry> out;
+  hid_device_info* list = hid_enumerate(0, 0);
+  for (const hid_device_info* d = list; d != nullptr; d = d->next)
+    out.push_back({d->path != nullptr ? d->path : "", d->vendor_id, d->product_id, d->release_number,
+                   wide(d->serial_number), wide(d->manufacturer_string), wide(d->product_string), d->usage_page,
+                   d->usage, d->interface_number, busName(*d)});
+  hid_free_enumeration(list);
+  return out;
+}
 
 Result<std::unique_ptr<HidSource>> openHidapiSource(const HidSpec& spec) {
   if (hid_init() != 0) return fail(ErrorCode::Io, "hidapi: hid_init failed");

@@ -7,9 +7,20 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <filesystem>
 
 namespace imp::drivers {
 namespace {
+
+namespace fs = std::filesystem;
+
+// A folder's entries; none when it is absent (no camera ever plugged in: no /dev/v4l).
+std::vector<fs::path> entries(const fs::path& dir) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) out.push_back(it->path());
+  return out;
+}
 
 class SystemV4l2Io final : public V4l2Io {
  public:
@@ -31,6 +42,19 @@ class SystemV4l2Io final : public V4l2Io {
     do r = ::poll(&p, 1, timeoutMs);
     while (r == -1 && errno == EINTR);
     return r;
+  }
+  V4l2Nodes listNodes() override {
+    V4l2Nodes out;
+    for (const fs::path& p : entries("/dev"))
+      if (p.filename().string().starts_with("video")) out.devices.push_back(p.string());
+    // udev's stable names: the ones a rig config should use (they survive replugging).
+    for (const char* dir : {"/dev/v4l/by-id", "/dev/v4l/by-path"})
+      for (const fs::path& link : entries(dir)) {
+        std::error_code ec;
+        const fs::path target = fs::weakly_canonical(link, ec);
+        if (!ec) out.links.emplace_back(link.string(), target.string());
+      }
+    return out;
   }
 };
 

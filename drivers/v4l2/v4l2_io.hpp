@@ -6,8 +6,17 @@
 
 #include <cstddef>
 #include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace imp::drivers {
+
+// What /dev holds for `imp devices`: the video nodes, and the stable links to them.
+struct V4l2Nodes {
+  std::vector<std::string> devices;                         // /dev/video*
+  std::vector<std::pair<std::string, std::string>> links;  // /dev/v4l/by-{id,path}/... -> /dev/videoN
+};
 
 class V4l2Io {
  public:
@@ -18,6 +27,7 @@ class V4l2Io {
   virtual void* mmap(std::size_t length, int fd, off_t offset) = 0;  // MAP_FAILED on error
   virtual int munmap(void* addr, std::size_t length) = 0;
   virtual int poll(int fd, int timeoutMs) = 0;  // > 0: a buffer is ready
+  virtual V4l2Nodes listNodes() = 0;
 };
 
 std::shared_ptr<V4l2Io> systemV4l2Io();

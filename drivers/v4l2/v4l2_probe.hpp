@@ -1,0 +1,44 @@
+#pragma once
+// What video devices are plugged in, for `imp devices` (like `v4l2-ctl --list-devices
+// --list-formats-ext`): every /dev/video* node with its stable links, what the driver
+// says it is, and for capture nodes the formats, frame sizes and rates a rig config can
+// ask for. Plain structs: the app includes this header without the V4L2 headers.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "drivers/v4l2/v4l2_io.hpp"
+
+namespace imp::drivers {
+
+struct VideoFrameSize {
+  std::uint32_t width = 0, height = 0;  // the size, or the smallest of a range
+  // A stepwise or continuous range (0 for a discrete size): up to max in steps.
+  std::uint32_t maxWidth = 0, maxHeight = 0, stepWidth = 0, stepHeight = 0;
+  std::vector<double> fps;        // discrete frame rates, as the driver lists them
+  double minFps = 0, maxFps = 0;  // a stepwise or continuous interval range instead
+  bool discrete() const { return maxWidth == 0; }
+};
+
+struct VideoFormat {
+  std::string fourcc;       // "YUYV", "MJPG"
+  std::string description;  // the driver's words
+  bool compressed = false;
+  std::vector<VideoFrameSize> sizes;
+};
+
+struct VideoDeviceInfo {
+  std::string path;                // /dev/videoN
+  std::vector<std::string> links;  // /dev/v4l/by-id/..., /dev/v4l/by-path/... that point at it
+  std::string driver, card, bus;   // VIDIOC_QUERYCAP
+  bool capture = false;            // single-planar streaming capture: what the v4l2 backend opens
+  std::string kind;                // "video capture", "metadata capture", "video output", ...
+  std::string error;               // why it could not be opened or queried; empty when it was
+  std::vector<VideoFormat> formats;
+};
+
+// Opens each node read-only in effect (no format is set, nothing streams), in the
+// nodes' numeric order. A node that cannot be opened is listed with its error.
+std::vector<VideoDeviceInfo> probeVideoDevices(V4l2Io& io);
+
+}  // namespace imp::drivers
