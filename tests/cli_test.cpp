@@ -32,6 +32,19 @@ TEST(Cli, DevicesListsEveryDeviceOfTheSimRigAsOpened) {
   EXPECT_EQ(r.output.find("FAILED"), std::string::npos) << r.output;
 }
 
+// No camera, HID device or GPIO chip on a CI machine: the probe says so and exits 0.
+TEST(Cli, DevicesProbeListsWhatIsPluggedInAndExitsZero) {
+  auto r = runImp("devices --probe-only");
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  for (const char* section : {"Video devices (V4L2)", "HID devices (hidapi)", "GPIO chips (libgpiod)"})
+    EXPECT_NE(r.output.find(section), std::string::npos) << section << "\n" << r.output;
+  EXPECT_EQ(r.output.find("rig.devices"), std::string::npos) << "--probe-only skips the configured devices";
+  auto j = runImp("devices --json --config " + kConfig);
+  EXPECT_EQ(j.exitCode, 0) << j.output;
+  EXPECT_EQ(j.output.rfind("{\"configured\": [{\"key\": \"rig.devices.camera\"", 0), 0u) << j.output;
+  EXPECT_NE(j.output.find("\"plugged_in\": {\"video\": {\"built\": "), std::string::npos) << j.output;
+}
+
 TEST(Cli, UnknownBackendExitsTwoNamingTheKey) {
   const auto dir = std::filesystem::temp_directory_path() / ("imp_cli_cfg_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);

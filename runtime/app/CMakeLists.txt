@@ -1,6 +1,6 @@
 # The composition root: the only place that knows drivers/ and sim_devices/.
-add_library(imp_app STATIC rig_builder.cpp bench_detect.cpp loop_setup.cpp behavior_setup.cpp)
-target_link_libraries(imp_app PUBLIC imp_hal imp_pipeline PRIVATE imp_sim imp_log imp_tracking imp_behavior imp_config
+add_library(imp_app STATIC rig_builder.cpp bench_detect.cpp loop_setup.cpp behavior_setup.cpp hardware_probe.cpp)
+target_link_libraries(imp_app PUBLIC imp_hal imp_pipeline PRIVATE imp_sim imp_log imp_json imp_tracking imp_behavior imp_config
                       opencv_aruco opencv_imgproc)
 foreach(driver IN LISTS IMP_ENABLED_DRIVERS)
   string(TOUPPER ${driver} upper)

@@ -1,23 +1,33 @@
-// `imp devices`: opens each configured device and reports it.
+// `imp devices`: opens each configured device and reports it, then probes what is
+// plugged in (video devices, HID devices, GPIO chips) so that a rig config can be
+// filled in. Exit codes are the configured devices': 0 all opened, 2 a config error,
+// 1 a required device failed. The probe only informs: `--probe-only` exits 0.
 #include <cstdio>
 
 #include "runtime/app/command.hpp"
+#include "runtime/app/hardware_probe.hpp"
 #include "runtime/app/rig_builder.hpp"
+#include "runtime/common/json_object.hpp"
 #include "runtime/config/config_files.hpp"
 
 namespace imp::app {
 namespace {
 
-int devicesCommand(const std::string& configPath) {
-  auto config = loadConfig(configPath);
-  if (!config) return reportError(config.error(), kExitUsage);
-  DeviceRegistry registry;
-  app::registerBackends(registry);
-  const auto reports = app::probeDevices(*config, registry, "out");
+struct DevicesOptions {
+  std::string config = config::kDefaultConfig;
+  bool probeOnly = false;
+  bool json = false;
+};
+
+std::string reportJson(const DeviceReport& r) {
+  return "{\"key\": " + json::quote(r.key) + ", \"backend\": " + json::quote(r.backend) +
+         ", \"opened\": " + (r.opened ? "true" : "false") + ", \"required\": " + (r.required ? "true" : "false") +
+         ", \"detail\": " + json::quote(r.detail) + "}";
+}
+
+int exitCodeOf(const std::vector<DeviceReport>& reports) {
   bool requiredFailed = false, configFailed = false;
   for (const auto& r : reports) {
-    std::printf("%-20s %-8s %-7s %s\n", r.key.c_str(), r.backend.c_str(), r.opened ? "opened" : "FAILED",
-                r.detail.c_str());
     requiredFailed = requiredFailed || (!r.opened && r.required);
     configFailed = configFailed || r.configError;
   }
@@ -25,13 +35,38 @@ int devicesCommand(const std::string& configPath) {
   return requiredFailed ? kExitFailure : kExitOk;
 }
 
+int devicesCommand(const DevicesOptions& o) {
+  std::vector<DeviceReport> reports;
+  if (!o.probeOnly) {
+    auto config = loadConfig(o.config);
+    if (!config) return reportError(config.error(), kExitUsage);
+    DeviceRegistry registry;
+    app::registerBackends(registry);
+    reports = app::probeDevices(*config, registry, "out");
+  }
+  const HardwareProbe probe = probeHardware();
+  if (o.json) {
+    std::string configured = "[";
+    for (const auto& r : reports) configured.append(configured.size() > 1 ? ", " : "").append(reportJson(r));
+    std::printf("{\"configured\": %s], \"plugged_in\": %s}\n", configured.c_str(), probeJson(probe).c_str());
+    return exitCodeOf(reports);
+  }
+  if (!o.probeOnly) std::printf("Configured (%s):\n", o.config.c_str());
+  for (const auto& r : reports)
+    std::printf("  %-20s %-8s %-7s %s\n", r.key.c_str(), r.backend.c_str(), r.opened ? "opened" : "FAILED", r.detail.c_str());
+  std::printf("%sPlugged in:\n%s", o.probeOnly ? "" : "\n", probeText(probe).c_str());
+  return exitCodeOf(reports);
+}
+
 }  // namespace
 
 Command addDevicesCommand(CLI::App& app) {
-  auto config = std::make_shared<std::string>(config::kDefaultConfig);
-  CLI::App* devices = app.add_subcommand("devices", "Open each configured device and report it");
-  devices->add_option("--config", *config, "Run config YAML")->capture_default_str();
-  return {devices, [config] { return devicesCommand(*config); }};
+  auto o = std::make_shared<DevicesOptions>();
+  CLI::App* devices = app.add_subcommand("devices", "Open each configured device and list what is plugged in");
+  devices->add_option("--config", o->config, "Run config YAML")->capture_default_str();
+  devices->add_flag("--probe-only", o->probeOnly, "Only list the plugged-in video, HID and GPIO devices");
+  devices->add_flag("--json", o->json, "Machine-readable output");
+  return {devices, [o] { return devicesCommand(*o); }};
 }
 
 }  // namespace imp::app

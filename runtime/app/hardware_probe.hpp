@@ -1,0 +1,36 @@
+#pragma once
+// `imp devices`' probe: what is plugged in, whatever the rig config says - the video
+// devices with their formats, HID devices, GPIO chips - through each driver built into
+// this binary, so that a user can fill in a rig config (like `v4l2-ctl --list-devices`).
+// The drivers' probe headers are plain structs, so this compiles with any driver off.
+#include <string>
+#include <vector>
+
+#include "drivers/gpiod/gpio_probe.hpp"
+#include "drivers/hidapi/hid_probe.hpp"
+#include "drivers/v4l2/v4l2_probe.hpp"
+
+namespace imp::app {
+
+template <class T>
+struct ProbeSection {
+  bool built = false;  // the driver is in this binary (IMP_DRIVER_<NAME>)
+  std::string error;   // the listing itself failed (one device's failure is in its entry)
+  std::vector<T> found;
+};
+
+struct HardwareProbe {
+  ProbeSection<drivers::VideoDeviceInfo> video;
+  ProbeSection<drivers::HidDeviceInfo> hid;
+  ProbeSection<drivers::GpioChipInfo> gpio;
+};
+
+// Probes the real devices through every driver built in.
+HardwareProbe probeHardware();
+
+// Human lines, grouped per camera like v4l2-ctl; "none plugged in" for an empty section.
+std::string probeText(const HardwareProbe& probe);
+// {"video": {"built": true, "devices": [...]}, "hid": {...}, "gpio": {...}}
+std::string probeJson(const HardwareProbe& probe);
+
+}  // namespace imp::app

@@ -1,0 +1,68 @@
+// `imp devices`' probe output from made-up findings: the text groups a camera's nodes
+// like v4l2-ctl and shows what a rig config needs; the JSON carries the same.
+#include <gtest/gtest.h>
+
+#include "runtime/app/hardware_probe.hpp"
+
+namespace imp::app {
+namespace {
+
+HardwareProbe sample() {
+  HardwareProbe p;
+  p.video.built = p.hid.built = p.gpio.built = true;
+  drivers::VideoDeviceInfo cam{"/dev/video0", {"/dev/v4l/by-id/usb-HMD_Left-video-index0"}, "uvcvideo", "HMD Left",
+                               "usb-0000:00:14.0-1", true, "video capture", "", {}};
+  drivers::VideoFrameSize discrete{800, 600, 0, 0, 0, 0, {30, 7.5}, 0, 0};
+  drivers::VideoFrameSize stepwise{160, 120, 1920, 1080, 16, 8, {}, 0, 0};
+  cam.formats = {{"YUYV", "YUYV 4:2:2", false, {discrete}}, {"MJPG", "Motion-JPEG", true, {stepwise}}};
+  drivers::VideoDeviceInfo meta{"/dev/video1", {}, "uvcvideo", "HMD Left", "usb-0000:00:14.0-1", false,
+                                "metadata capture", "", {}};
+  drivers::VideoDeviceInfo denied{"/dev/video2", {}, "", "", "", false, "", "cannot open: Permission denied", {}};
+  p.video.found = {cam, meta, denied};
+  drivers::HidDeviceInfo knob{"/dev/hidraw1", 0x077d, 0x0410, 0x0400, "PM-0042", "Griffin", "PowerMate", {{1, 1}}, 0, "usb"};
+  p.hid.found = {knob};
+  drivers::GpioChipInfo chip{"gpiochip0", "pinctrl-bcm2711", 2, {{0, "GPIO17", "", false, false, false}, {1, "", "", false, false, false}}, ""};
+  p.gpio.found = {chip};
+  return p;
+}
+
+TEST(DevicesProbe, TextGroupsNodesPerCameraAndShowsWhatARigConfigNeeds) {
+  const std::string text = probeText(sample());
+  for (const char* line : {"Video devices (V4L2):\n  HMD Left (usb-0000:00:14.0-1), uvcvideo:\n    /dev/video0  video capture\n",
+                           "      /dev/v4l/by-id/usb-HMD_Left-video-index0\n", "      YUYV  YUYV 4:2:2\n        800x600  30, 7.5 fps\n",
+                           "      MJPG  Motion-JPEG (compressed)\n        160x120 - 1920x1080 step 16x8\n",
+                           "    /dev/video1  metadata capture (not a camera the v4l2 backend opens)\n",
+                           "  /dev/video2: cannot open: Permission denied\n",
+                           "  077d:0410  Griffin PowerMate  serial PM-0042\n    /dev/hidraw1  usage 0x0001:0x0001  interface 0  usb\n",
+                           "  gpiochip0  [pinctrl-bcm2711]  2 lines\n    line 0  \"GPIO17\"  input\n"})
+    EXPECT_NE(text.find(line), std::string::npos) << line << "\n---\n" << text;
+  EXPECT_EQ(text.find("line 1"), std::string::npos) << "unnamed free lines are left out";
+  EXPECT_EQ(text.find("HMD Left (usb-0000:00:14.0-1), uvcvideo:", text.find("/dev/video0")), std::string::npos)
+      << "the metadata node is in its camera's group";
+}
+
+TEST(DevicesProbe, EmptyAndMissingSectionsSaySo) {
+  HardwareProbe p;
+  p.video.built = true;
+  p.hid.built = true;
+  p.hid.error = "hidapi: hid_init failed";
+  const std::string text = probeText(p);
+  EXPECT_NE(text.find("Video devices (V4L2): none plugged in\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("HID devices (hidapi): hidapi: hid_init failed\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("GPIO chips (libgpiod): not probed (this imp was built without the gpiod driver)"), std::string::npos);
+  EXPECT_EQ(probeJson(p), "{\"video\": {\"built\": true, \"devices\": []}, \"hid\": {\"built\": true, \"error\": "
+                          "\"hidapi: hid_init failed\"}, \"gpio\": {\"built\": false}}");
+}
+
+TEST(DevicesProbe, JsonCarriesTheSameFindings) {
+  const std::string json = probeJson(sample());
+  for (const char* part : {"\"path\": \"/dev/video0\", \"links\": [\"/dev/v4l/by-id/usb-HMD_Left-video-index0\"]",
+                           "\"fourcc\": \"YUYV\"", "{\"width\": 800, \"height\": 600, \"fps\": [30, 7.5]}",
+                           "\"max_width\": 1920", "\"error\": \"cannot open: Permission denied\"", "\"id\": \"077d:0410\"",
+                           "\"usages\": [{\"usage_page\": 1, \"usage\": 1}]", "\"name\": \"gpiochip0\"", "\"lines\": 2",
+                           "\"name\": \"GPIO17\""})
+    EXPECT_NE(json.find(part), std::string::npos) << part << "\n---\n" << json;
+}
+
+}  // namespace
+}  // namespace imp::app
