@@ -49,6 +49,9 @@ struct StereoCalibration {
   }
 };
 
+// One eye may be empty (data == nullptr) while its camera is gone and being reopened:
+// the other eye's frames keep coming (the Fig. 3.1 switch to mono tracking). The empty
+// eye's timestamp is then the present eye's. Never both empty.
 struct StereoFrame {
   ImageView left;
   ImageView right;
@@ -56,6 +59,7 @@ struct StereoFrame {
   TimestampNs timestampRight = 0;
   std::uint64_t sequence = 0;      // camera frame counter; gaps are dropped frames
   std::uint64_t droppedTotal = 0;  // frames dropped since start()
+  std::uint64_t monoTotal = 0;     // frames delivered with one eye empty since start()
   const FrameTruth* truth = nullptr;
 };
 

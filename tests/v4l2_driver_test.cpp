@@ -175,13 +175,14 @@ class FakeV4l2 final : public drivers::V4l2Io {
 
 struct Opened {
   std::shared_ptr<FakeV4l2> fake = std::make_shared<FakeV4l2>();
+  TimestampNs now = 0;  // the clock the reopening back-off reads
   Result<std::unique_ptr<StereoCamera>> camera = fail(ErrorCode::Internal, "not opened");
 };
 
 void open(Opened& o, const std::string& extra = "") {
   DeviceRegistry registry;
   auto fake = o.fake;
-  drivers::registerV4l2Camera(registry, [fake] { return fake; });
+  drivers::registerV4l2Camera(registry, [fake] { return fake; }, [&o] { return o.now; });
   const std::string yaml = "backend: v4l2\nleft: {device: /dev/video0}\nright: {device: /dev/video2}\n"
                            "calibration: " + std::string(IMP_TEST_CONFIG_DIR) + "/calibration/sim-stereo.yaml\n" +
                            "controls: {saturation: 180, exposure: 150}\n" + extra;
@@ -244,6 +245,92 @@ TEST(V4l2Camera, BadDeviceOrConfigNamesTheKey) {
   open(mjpeg, "format: MJPG\n");
   ASSERT_FALSE(mjpeg.camera);  // the fake offers only YUYV: the negotiation says so
   EXPECT_NE(mjpeg.camera.error().message.find("asked for MJPG"), std::string::npos) << mjpeg.camera.error().message;
+}
+
+// Acquires one frame; `stereo` says whether both eyes must be there, else the left alone.
+void expectFrame(StereoCamera& camera, bool stereo, std::uint64_t monoTotal) {
+  auto lease = camera.acquire(1'000'000'000);
+  ASSERT_TRUE(lease) << lease.error().message;
+  EXPECT_NE((*lease)->left.data, nullptr);
+  EXPECT_EQ((*lease)->right.empty(), !stereo);
+  EXPECT_EQ((*lease)->right.data == nullptr, !stereo);
+  EXPECT_EQ((*lease)->monoTotal, monoTotal);
+  if (!stereo) {
+    EXPECT_EQ((*lease)->timestampRight, (*lease)->timestampLeft);  // the present eye's
+  }
+}
+
+TEST(V4l2Camera, AVanishedEyeIsReopenedWithBackoffWhileTheOtherGoesOnMono) {
+  Opened o;
+  open(o, "reopen_backoff_s: [0.25, 1]\n");
+  ASSERT_TRUE(o.camera) << o.camera.error().message;
+  StereoCamera& camera = **o.camera;
+  FakeCamera& right = o.fake->at("/dev/video2");
+  ASSERT_TRUE(camera.start());
+  expectFrame(camera, true, 0);
+  right.unplugged = true;  // the right camera's USB cable comes out
+  for (std::uint64_t i = 1; i <= 3; ++i) expectFrame(camera, false, i);
+  EXPECT_EQ(right.opens, 1);  // not retried before the first back-off (0.25 s) has passed
+  // The tries come at 0.25 s, then 0.5 s later, then capped at 1 s apart: 0.25, 0.75, 1.75, 2.75.
+  const std::pair<double, int> schedule[] = {{0.24, 1}, {0.25, 2}, {0.5, 2}, {0.74, 2}, {0.75, 3},
+                                             {1.5, 3},  {1.75, 4}, {2.7, 4}};
+  std::uint64_t mono = 3;
+  for (auto [t, opens] : schedule) {
+    o.now = secondsToNs(t);
+    expectFrame(camera, false, ++mono);
+    EXPECT_EQ(right.opens, opens) << "at t = " << t << " s";
+  }
+  right.unplugged = false;  // plugged back: reopened at the next due try, same mode, streaming
+  right.sequence = o.fake->at("/dev/video0").sequence;  // its timestamps: the same monotonic clock
+  o.now = secondsToNs(2.75);
+  expectFrame(camera, true, mono);
+  EXPECT_EQ(right.opens, 5);
+  EXPECT_EQ(right.pixfmt, V4L2_PIX_FMT_YUYV);
+  EXPECT_TRUE(right.streaming);
+  EXPECT_EQ(right.controls.at(V4L2_CID_SATURATION), 180);
+  for (int i = 0; i < 3; ++i) expectFrame(camera, true, mono);  // stereo again
+  EXPECT_EQ(right.queued.size(), 4u);
+  ASSERT_TRUE(camera.stop());
+}
+
+TEST(V4l2Camera, BothEyesGoneIsDisconnectedUntilOneComesBack) {
+  Opened o;
+  open(o);
+  ASSERT_TRUE(o.camera);
+  StereoCamera& camera = **o.camera;
+  ASSERT_TRUE(camera.start());
+  o.fake->at("/dev/video0").unplugged = o.fake->at("/dev/video2").unplugged = true;
+  auto lease = camera.acquire(20'000'000);
+  ASSERT_FALSE(lease);
+  EXPECT_EQ(lease.error().code, ErrorCode::Disconnected);
+  EXPECT_NE(lease.error().message.find("both cameras are gone"), std::string::npos) << lease.error().message;
+  o.fake->at("/dev/video0").unplugged = false;
+  o.now = secondsToNs(0.25);  // the default back-off: first try after 0.25 s
+  auto left = camera.acquire(1'000'000'000);
+  ASSERT_TRUE(left) << left.error().message;
+  EXPECT_FALSE((*left)->left.empty());
+  EXPECT_TRUE((*left)->right.empty());
+}
+
+TEST(V4l2Camera, BadReopenBackoffNamesTheKey) {
+  Opened o;
+  open(o, "reopen_backoff_s: [2, 1]\n");
+  ASSERT_FALSE(o.camera);
+  EXPECT_NE(o.camera.error().message.find("reopen_backoff_s: expected [first, max]"), std::string::npos)
+      << o.camera.error().message;
+}
+
+TEST(ReopenBackoff, DoublesUpToTheMaximum) {
+  drivers::ReopenBackoff b(100, 350);
+  b.lost(1000);
+  EXPECT_FALSE(b.due(1099));
+  EXPECT_TRUE(b.due(1100));
+  for (TimestampNs delay : {200, 350, 350}) {
+    b.failed(b.nextTryAt());
+    EXPECT_EQ(b.delay(), delay);
+  }
+  b.lost(5000);  // a new loss starts from the first delay again
+  EXPECT_EQ(b.nextTryAt(), 5100);
 }
 
 TEST(V4l2Probe, ListsNodesWithLinksFormatsSizesAndRates) {

@@ -15,6 +15,7 @@ devices:
     pair_tolerance_ms: 8
     calibration: ../calibration/sim-stereo.yaml   # replace with `imp calibrate stereo` output
     controls: {saturation: 180}                   # a saturated glove segments better (§6.5.2)
+    reopen_backoff_s: [0.25, 4]                   # an unplugged camera: retried after 0.25 s, doubling to 4 s
   switch:
     backend: hidapi
     vid: 077d

@@ -2,12 +2,16 @@
 
 #include <linux/videodev2.h>
 
+#include <chrono>
 #include <mutex>
+#include <optional>
+#include <thread>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "drivers/v4l2/stereo_pairer.hpp"
 #include "drivers/v4l2/v4l2_capture.hpp"
+#include "drivers/v4l2/v4l2_eye.hpp"
 #include "runtime/calibration/calibration_io.hpp"
 #include "runtime/config/config_files.hpp"
 
@@ -18,36 +22,34 @@ constexpr int kPollSliceMs = 5;
 
 class V4l2StereoCamera final : public StereoCamera, private FrameRecycler {
  public:
-  V4l2StereoCamera(std::string name, std::unique_ptr<V4l2Capture> left, std::unique_ptr<V4l2Capture> right,
-                   StereoCalibration calib, CameraMode mode, TimestampNs toleranceNs, int buffers)
-      : life_(std::move(name)), calib_(calib), mode_(mode), pairer_(toleranceNs) {
-    eyes_[0] = std::move(left);
-    eyes_[1] = std::move(right);
+  V4l2StereoCamera(std::string name, V4l2Eye left, V4l2Eye right, StereoCalibration calib, CameraMode mode,
+                   TimestampNs toleranceNs, int buffers, V4l2Clock clock)
+      : life_(std::move(name)), calib_(calib), mode_(mode), eyes_{std::move(left), std::move(right)},
+        pairer_(toleranceNs), clock_(std::move(clock)) {
     slots_.resize(static_cast<std::size_t>(buffers));
-    for (std::size_t i = 0; i < slots_.size(); ++i) {
-      Slot& s = slots_[i];
-      s.left.create(mode.height, mode.width, CV_8UC3);
-      s.right.create(mode.height, mode.width, CV_8UC3);
-      s.frame.left = {s.left.cols, s.left.rows, s.left.step, PixelFormat::Bgr8, s.left.data};
-      s.frame.right = {s.right.cols, s.right.rows, s.right.step, PixelFormat::Bgr8, s.right.data};
-    }
+    for (Slot& s : slots_)
+      for (cv::Mat& m : s.image) m.create(mode.height, mode.width, CV_8UC3);
   }
 
   DeviceState state() const override { return life_.state(); }
   Status start() override {
     if (auto s = life_.requireNot(DeviceState::Running, "start"); !s) return s;
-    for (auto& e : eyes_)
-      if (auto s = e->start(); !s) return s;
+    for (auto& e : eyes_)  // an eye that went away while stopped is reopened by acquire()
+      if (e.present())
+        if (auto s = e.capture().start(); !s) return s;
+    mono_ = 0;
     return life_.toRunning();
   }
   Status stop() override {
     if (auto s = life_.toStopped(); !s) return s;
-    for (const PairCandidate& c : pairer_.drain()) (void)eyes_[c.eye]->requeue(c.index);
-    for (auto& e : eyes_) (void)e->stop();
+    for (const PairCandidate& c : pairer_.drain())
+      if (eyes_[c.eye].present()) (void)eyes_[c.eye].capture().requeue(c.index);
+    for (auto& e : eyes_)
+      if (e.present()) (void)e.capture().stop();
     return {};
   }
   std::string describe() const override {
-    return "V4L2 stereo camera " + eyes_[0]->device() + " + " + eyes_[1]->device() + ", " + std::to_string(mode_.width) +
+    return "V4L2 stereo camera " + eyes_[0].device() + " + " + eyes_[1].device() + ", " + std::to_string(mode_.width) +
            "x" + std::to_string(mode_.height) + " @ " + std::to_string(static_cast<int>(mode_.fps)) + " Hz";
   }
   std::vector<CameraMode> modes() const override { return {mode_}; }
@@ -60,58 +62,101 @@ class V4l2StereoCamera final : public StereoCamera, private FrameRecycler {
   int bufferCount() const override { return static_cast<int>(slots_.size()); }
   const StereoCalibration& calibration() const override { return calib_; }
 
+  // Pairs the eyes' frames; with one eye gone, the other's frames come alone (mono),
+  // and the gone eye is reopened when its back-off is due.
   Result<FrameLease> acquire(TimestampNs timeoutNs) override {
     if (auto s = life_.require(DeviceState::Running, "acquire"); !s) return std::unexpected(s.error());
     const TimestampNs deadline = monotonicNowNs() + timeoutNs;
     for (int turn = 0; monotonicNowNs() < deadline; turn ^= 1) {
-      auto buf = eyes_[turn]->dequeue(kPollSliceMs);
+      reopenDue();
+      if (!eyes_[0].present() && !eyes_[1].present()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(kPollSliceMs));
+        continue;
+      }
+      if (!eyes_[turn].present()) continue;
+      auto buf = eyes_[turn].capture().dequeue(kPollSliceMs);
       if (!buf) {
         if (buf.error().code == ErrorCode::Timeout) continue;
-        return std::unexpected(buf.error());
+        if (buf.error().code != ErrorCode::Disconnected) return std::unexpected(buf.error());
+        lose(turn, buf.error());
+        continue;
       }
-      const PairResult r = pairer_.offer({turn, buf->index, buf->timestamp});
-      for (const PairCandidate& c : r.unpaired) (void)eyes_[c.eye]->requeue(c.index);
       pending_[turn] = *buf;
-      if (r.pair) return deliver(r.pair->first, r.pair->second);
+      if (!eyes_[turn ^ 1].present()) return deliver(turn, PairCandidate{turn, buf->index, buf->timestamp}, std::nullopt);
+      const PairResult r = pairer_.offer({turn, buf->index, buf->timestamp});
+      for (const PairCandidate& c : r.unpaired) (void)eyes_[c.eye].capture().requeue(c.index);
+      if (r.pair) return deliver(0, r.pair->first, r.pair->second);
     }
+    if (!eyes_[0].present() && !eyes_[1].present())
+      return fail(ErrorCode::Disconnected, "camera '" + life_.name() + "': both cameras are gone (" + eyes_[0].device() +
+                                               ", " + eyes_[1].device() + "); reopening them with back-off");
     return fail(ErrorCode::Timeout, "camera '" + life_.name() + "': no stereo pair within the timeout");
   }
 
  private:
   struct Slot {
-    cv::Mat left, right;
+    cv::Mat image[2];
     StereoFrame frame;
     bool lent = false;
   };
 
-  Result<FrameLease> deliver(const PairCandidate& l, const PairCandidate& r) {
-    Slot* slot = nullptr;
-    {
-      std::lock_guard lock(mutex_);
-      for (Slot& s : slots_)
-        if (!s.lent && slot == nullptr) slot = &s, s.lent = true;
-    }
-    if (slot == nullptr) {  // the caller holds every buffer: drop the pair, as a driver would
-      (void)eyes_[0]->requeue(l.index), (void)eyes_[1]->requeue(r.index);
+  void reopenDue() {
+    const bool streaming = life_.state() == DeviceState::Running;
+    for (V4l2Eye& e : eyes_)
+      if (!e.present()) (void)e.reopenIfDue(clock_(), streaming);
+  }
+
+  // The pairer's waiting frames: the lost eye's buffer went with its device, the other's goes back.
+  void lose(int eye, const Error& why) {
+    for (const PairCandidate& c : pairer_.drain())
+      if (c.eye != eye) (void)eyes_[c.eye].capture().requeue(c.index);
+    eyes_[eye].lost(clock_(), why, eyes_[eye ^ 1].present());
+  }
+
+  void requeue(const std::optional<PairCandidate> (&c)[2]) {
+    for (int e = 0; e < 2; ++e)
+      if (c[e] && eyes_[e].present()) (void)eyes_[e].capture().requeue(c[e]->index);
+  }
+
+  Slot* takeSlot() {
+    std::lock_guard lock(mutex_);
+    for (Slot& s : slots_)
+      if (!s.lent) return s.lent = true, &s;
+    return nullptr;
+  }
+
+  // One frame per eye given (a pair, or one eye alone while the other is gone).
+  Result<FrameLease> deliver(int firstEye, const PairCandidate& a, std::optional<PairCandidate> b) {
+    std::optional<PairCandidate> c[2];
+    c[firstEye] = a;
+    c[firstEye ^ 1] = b;
+    Slot* slot = takeSlot();
+    if (slot == nullptr) {  // the caller holds every buffer: drop the frame, as a driver would
+      requeue(c);
       ++dropped_;
       return fail(ErrorCode::InvalidState, "camera '" + life_.name() + "': all buffers are lent out; release a frame first");
     }
-    Status converted = convert(*eyes_[0], lastBuffer(0, l.index), slot->left);
-    if (converted) converted = convert(*eyes_[1], lastBuffer(1, r.index), slot->right);
-    (void)eyes_[0]->requeue(l.index), (void)eyes_[1]->requeue(r.index);
+    Status converted;
+    for (int e = 0; e < 2 && converted; ++e)
+      if (c[e]) converted = convert(eyes_[e].capture(), pending_[e], slot->image[e]);
+    requeue(c);
     if (!converted) {
       recycle(static_cast<int>(slot - slots_.data()));
       return std::unexpected(converted.error());
     }
-    slot->frame.timestampLeft = l.timestamp;
-    slot->frame.timestampRight = r.timestamp;
-    slot->frame.sequence = sequence_++;
-    slot->frame.droppedTotal = dropped_ + pairer_.unpairedCount();
-    return FrameLease(this, static_cast<int>(slot - slots_.data()), &slot->frame);
+    StereoFrame& f = slot->frame;
+    ImageView* views[2] = {&f.left, &f.right};
+    for (int e = 0; e < 2; ++e)
+      *views[e] = c[e] ? ImageView{mode_.width, mode_.height, slot->image[e].step, PixelFormat::Bgr8, slot->image[e].data}
+                       : ImageView{};
+    f.timestampLeft = c[0] ? c[0]->timestamp : c[1]->timestamp;
+    f.timestampRight = c[1] ? c[1]->timestamp : c[0]->timestamp;
+    if (!c[0] || !c[1]) ++mono_;
+    f.sequence = sequence_++;
+    f.droppedTotal = dropped_ + pairer_.unpairedCount();
+    f.monoTotal = mono_;
+    return FrameLease(this, static_cast<int>(slot - slots_.data()), &f);
   }
-
-  // The pairer holds at most one frame per eye, always that eye's latest dequeued buffer.
-  const CapturedBuffer& lastBuffer(int eye, int /*index*/) const { return pending_[eye]; }
 
   static Status convert(const V4l2Capture& eye, const CapturedBuffer& b, cv::Mat& out) {
     if (eye.pixelFormat() == V4L2_PIX_FMT_YUYV) {
@@ -138,12 +183,13 @@ class V4l2StereoCamera final : public StereoCamera, private FrameRecycler {
   Lifecycle life_;
   StereoCalibration calib_;
   CameraMode mode_;
-  std::unique_ptr<V4l2Capture> eyes_[2];
+  V4l2Eye eyes_[2];
   StereoPairer pairer_;
-  CapturedBuffer pending_[2];
+  V4l2Clock clock_;
+  CapturedBuffer pending_[2];  // each eye's latest dequeued buffer: the one the pairer holds
   std::vector<Slot> slots_;
   std::mutex mutex_;
-  std::uint64_t sequence_ = 0, dropped_ = 0;
+  std::uint64_t sequence_ = 0, dropped_ = 0, mono_ = 0;
 };
 
 Result<std::pair<std::uint32_t, std::int32_t>> control(const ParamNode& c, const char* key, std::uint32_t id) {
@@ -183,13 +229,24 @@ Result<CaptureConfig> captureConfig(const ParamNode& p, const char* eye) {
   return c;
 }
 
+// `reopen_backoff_s: [first, max]`: how soon a vanished camera is first tried again, and
+// the longest wait between tries (each failed try doubles the wait).
+Result<ReopenBackoff> reopenBackoff(const ParamNode& p) {
+  const ParamNode* node = p.find("reopen_backoff_s");
+  if (node == nullptr) return ReopenBackoff(secondsToNs(0.25), secondsToNs(4));
+  auto v = node->asNumbers(2);
+  if (!v) return std::unexpected(v.error());
+  if (!((*v)[0] > 0) || (*v)[1] < (*v)[0]) return node->error("expected [first, max] seconds with 0 < first <= max");
+  return ReopenBackoff(secondsToNs((*v)[0]), secondsToNs((*v)[1]));
+}
+
 }  // namespace
 
-void registerV4l2Camera(DeviceRegistry& registry, std::function<std::shared_ptr<V4l2Io>()> io) {
-  registry.add<StereoCamera>("v4l2", [io](const DeviceRequest& req) -> Result<std::unique_ptr<StereoCamera>> {
+void registerV4l2Camera(DeviceRegistry& registry, std::function<std::shared_ptr<V4l2Io>()> io, V4l2Clock clock) {
+  registry.add<StereoCamera>("v4l2", [io, clock](const DeviceRequest& req) -> Result<std::unique_ptr<StereoCamera>> {
     const ParamNode& p = req.params;
     if (auto s = p.checkKeys({"backend", "required", "left", "right", "width", "height", "fps", "format", "buffers",
-                              "pair_tolerance_ms", "calibration", "controls"});
+                              "pair_tolerance_ms", "calibration", "controls", "reopen_backoff_s"});
         !s)
       return std::unexpected(s.error());
     auto calibPath = p.get<std::string>("calibration");
@@ -198,6 +255,8 @@ void registerV4l2Camera(DeviceRegistry& registry, std::function<std::shared_ptr<
     if (!calib) return withContext(calib.error(), p.at("calibration").value()->where() + ": ");
     auto tol = p.getOr<double>("pair_tolerance_ms", 8.0);
     if (!tol) return std::unexpected(tol.error());
+    auto backoff = reopenBackoff(p);
+    if (!backoff) return std::unexpected(backoff.error());
     auto left = captureConfig(p, "left");
     if (!left) return std::unexpected(left.error());
     auto right = captureConfig(p, "right");
@@ -212,8 +271,9 @@ void registerV4l2Camera(DeviceRegistry& registry, std::function<std::shared_ptr<
     auto r = V4l2Capture::open(sys, *right);
     if (!r) return withContext(r.error(), p.at("right").value()->where() + ": ");
     const CameraMode mode{left->width, left->height, left->fps, PixelFormat::Bgr8};
-    return std::make_unique<V4l2StereoCamera>(req.name, std::move(*l), std::move(*r), *calib, mode,
-                                              static_cast<TimestampNs>(*tol * 1e6), left->buffers);
+    return std::make_unique<V4l2StereoCamera>(req.name, V4l2Eye("left", sys, *left, std::move(*l), *backoff),
+                                              V4l2Eye("right", sys, *right, std::move(*r), *backoff), *calib, mode,
+                                              static_cast<TimestampNs>(*tol * 1e6), left->buffers, clock);
   });
 }
 
