@@ -14,8 +14,15 @@ Result<CameraFaults> parseFaults(const ParamNode& params) {
   CameraFaults f;
   const ParamNode* node = params.find("faults");
   if (node == nullptr) return f;
-  if (auto s = node->checkKeys({"drop_every", "drop_probability", "disconnect_at", "reconnect_at", "seed"}); !s)
+  if (auto s = node->checkKeys({"drop_every", "drop_probability", "disconnect_at", "reconnect_at", "drop_eye", "seed"}); !s)
     return std::unexpected(s.error());
+  auto eye = node->getOr<std::string>("drop_eye", "");
+  if (!eye) return std::unexpected(eye.error());
+  if (!eye->empty() && *eye != "left" && *eye != "right")
+    return node->at("drop_eye").value()->error("expected left or right");
+  if (!eye->empty() && !node->has("disconnect_at"))
+    return node->at("drop_eye").value()->error("needs disconnect_at (when the eye goes)");
+  f.dropEye = eye->empty() ? -1 : (*eye == "left" ? 0 : 1);
   auto every = node->getOr<int>("drop_every", 0);
   auto prob = node->getOr<double>("drop_probability", 0.0);
   auto disc = node->getOr<double>("disconnect_at", -1.0);
@@ -137,6 +144,7 @@ Status SimCamera::start() {
   clock_->start();
   nextIndex_ = static_cast<std::uint64_t>(std::ceil(clock_->now() * mode_.fps - 1e-9));
   dropped_ = 0;
+  mono_ = 0;
   return {};
 }
 
@@ -178,7 +186,7 @@ Result<FrameLease> SimCamera::acquire(TimestampNs timeoutNs) {
   for (;; ++index) {
     const double t = index / mode_.fps;
     clock_->advanceTo(t);
-    if (disconnectedAt(t)) {
+    if (disconnectedAt(t) && faults_.dropEye < 0) {
       nextIndex_ = index + 1;
       return fail(ErrorCode::Disconnected, "camera '" + life_.name() + "': disconnected (simulated) at t=" +
                                                std::to_string(faults_.disconnectAt) + " s");
@@ -195,7 +203,22 @@ Result<FrameLease> SimCamera::acquire(TimestampNs timeoutNs) {
                                              " buffers are lent out; release a frame first");
   }
   renderInto(*slot, index, index / mode_.fps);
+  dropEyeIfGone(*slot, index / mode_.fps);
   return pool_.lend(slot);
+}
+
+// The eye's camera is unplugged: its view is empty (its truth is kept for the error
+// statistics), the other eye's frames go on, as the v4l2 backend delivers them.
+void SimCamera::dropEyeIfGone(FramePool::Slot& slot, double t) {
+  StereoFrame& f = slot.frame;
+  f.left = FramePool::view(slot.left);
+  f.right = FramePool::view(slot.right);
+  if (faults_.dropEye >= 0 && disconnectedAt(t)) {
+    (faults_.dropEye == 0 ? f.left : f.right) = ImageView{};
+    (faults_.dropEye == 0 ? f.timestampLeft : f.timestampRight) = faults_.dropEye == 0 ? f.timestampRight : f.timestampLeft;
+    ++mono_;
+  }
+  f.monoTotal = mono_;
 }
 
 void SimCamera::renderInto(FramePool::Slot& slot, std::uint64_t index, double t) {

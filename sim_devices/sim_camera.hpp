@@ -17,6 +17,7 @@ struct CameraFaults {
   double dropProbability = 0;    // and/or each frame with this probability
   double disconnectAt = -1;      // sim seconds; < 0 = never
   double reconnectAt = -1;       // < 0 = stays disconnected
+  int dropEye = -1;              // 0 left, 1 right: the disconnect takes only this eye (frames go on mono)
   std::uint64_t seed = 1;
 };
 
@@ -43,6 +44,7 @@ class SimCamera final : public StereoCamera {
   bool dropThisFrame(std::uint64_t index);
   bool disconnectedAt(double t) const;
   void renderInto(FramePool::Slot& slot, std::uint64_t index, double t);
+  void dropEyeIfGone(FramePool::Slot& slot, double t);
 
   Lifecycle life_;
   Scene scene_;
@@ -57,6 +59,7 @@ class SimCamera final : public StereoCamera {
   FramePool pool_;
   std::uint64_t nextIndex_ = 0;
   std::uint64_t dropped_ = 0;
+  std::uint64_t mono_ = 0;
   std::mt19937_64 faultRng_;
   cv::RNG noiseRng_;
 

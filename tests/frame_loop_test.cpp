@@ -50,6 +50,21 @@ struct LoopFixture {
   LoopOptions options;
 };
 
+// simConfig() with the camera's `faults` set to `yaml`.
+ParamNode withCameraFaults(const std::string& yaml) {
+  ParamNode config = simConfig();
+  ParamNode rig = *config.at("rig").value();
+  ParamNode devices = *rig.at("devices").value();
+  ParamNode camera = *devices.at("camera").value();
+  auto faults = config::parseYaml(yaml, "test:faults");
+  EXPECT_TRUE(faults) << faults.error().message;
+  camera.set("faults", *faults);
+  devices.set("camera", camera);
+  rig.set("devices", devices);
+  config.set("rig", rig);
+  return config;
+}
+
 TEST(FrameLoop, CompositesWithOpenGlEsAndReportsTheDeadlineStats) {
   LoopFixture f(simConfig());
   ASSERT_TRUE(f.rig);
@@ -110,6 +125,54 @@ TEST(FrameLoop, ASlowHandStageReusesTheLastHand) {
   ASSERT_TRUE(stats) << stats.error().message;
   EXPECT_GT(stats->degraded.handReused, 10u);
   EXPECT_GT(stats->fingertipsFound, 0u);
+}
+
+// Fig. 3.1's switch when a camera is unplugged: the loop runs on with the other eye,
+// tracking mono, the gone eye composited black; stereo again when it is back.
+TEST(FrameLoop, OneCameraGoneLeavesTheLoopRunningMono) {
+  // Frames 7..18 (t = 0.233 .. 0.6 s at 30 Hz) lack the right eye.
+  LoopFixture f(withCameraFaults("{drop_eye: right, disconnect_at: 0.21, reconnect_at: 0.61}"));
+  ASSERT_TRUE(f.rig);
+  int blackRight = 0, litRight = 0;
+  f.options.onPresented = [&](const CompositedFrame& out, std::uint64_t, double t) {
+    std::uint64_t sum = 0;  // the right eye's composited pixels, every 8th of each row
+    for (int y = 0; y < out.right.height; y += 8)
+      for (int x = 0; x < out.right.width; x += 8)
+        for (int c = 0; c < 3; ++c) sum += out.right.row(y)[x * 4 + c];
+    const bool gone = t > 0.21 && t < 0.61;
+    if (gone && sum == 0) ++blackRight;
+    if (!gone && sum > 0) ++litRight;
+  };
+  auto stats = f.run(30);
+  ASSERT_TRUE(stats) << stats.error().message;
+  EXPECT_EQ(stats->frames, 30u);
+  EXPECT_EQ(stats->cameraErrors, 0u);
+  EXPECT_EQ(stats->eyeMissing[0], 0u);
+  EXPECT_EQ(stats->eyeMissing[1], 12u);
+  EXPECT_GE(stats->trackingModes[1], 10u) << "mono from the left eye while the right is gone";
+  EXPECT_GE(stats->trackingModes[0], 10u) << "stereo before and after";
+  EXPECT_EQ(stats->handErrors, 0u);
+  EXPECT_EQ(blackRight, 12) << "the gone eye is drawn black";
+  EXPECT_EQ(litRight, 18) << "the camera image is back when the eye is";
+  EXPECT_NE(stats->toJson().find("\"eye_missing\": {\"left\": 0, \"right\": 12}"), std::string::npos);
+}
+
+TEST(FrameLoop, OneCameraGoneOnTheCpuOverlayGoesOnAndIsNotRecorded) {
+  LoopFixture f(withCameraFaults("{drop_eye: left, disconnect_at: 0.21, reconnect_at: 0.61}"));
+  ASSERT_TRUE(f.rig);
+  f.options.render = nullptr;  // the CPU overlay instead of the compositor
+  f.options.recordDir = ::testing::TempDir() + "/imp_mono_record";
+  int blackLeft = 0;
+  f.options.onPresented = [&](const CompositedFrame& out, std::uint64_t, double t) {
+    if (t > 0.21 && t < 0.61 && out.left.row(out.left.height / 2)[0] == 0) ++blackLeft;
+  };
+  auto stats = f.run(30);
+  ASSERT_TRUE(stats) << stats.error().message;
+  EXPECT_EQ(stats->frames, 30u);
+  EXPECT_EQ(stats->eyeMissing[0], 12u);
+  EXPECT_GE(stats->trackingModes[2], 10u) << "mono from the right eye";
+  EXPECT_EQ(stats->recordedFrames, 18u) << "a replay needs both eyes: one-eyed frames are not recorded";
+  EXPECT_EQ(blackLeft, 12);
 }
 
 TEST(FrameLoop, AStalledBehaviourModelDoesNotStallFrames) {

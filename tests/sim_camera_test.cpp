@@ -172,6 +172,32 @@ TEST(SimCamera, DisconnectAndReconnect) {
   EXPECT_EQ(lastSeq, 7u);
 }
 
+TEST(SimCamera, ADroppedEyeGoesOnMonoUntilItIsBack) {
+  auto cam = openCamera(configWithCamera(
+      "    supersample: 1\n    fps: 10\n    faults: {drop_eye: right, disconnect_at: 0.25, reconnect_at: 0.5}\n"));
+  ASSERT_TRUE(cam) << cam.error().message;
+  ASSERT_TRUE(cam->device->start());
+  std::string pattern;
+  std::uint64_t mono = 0;
+  for (int i = 0; i < 8; ++i) {
+    auto lease = cam->device->acquire(1'000'000'000);
+    ASSERT_TRUE(lease) << lease.error().message;  // never Disconnected: the left eye goes on
+    const StereoFrame& f = **lease;
+    ASSERT_FALSE(f.left.empty());
+    pattern += f.right.empty() ? 'L' : 'S';
+    if (f.right.empty()) {
+      EXPECT_EQ(f.timestampRight, f.timestampLeft);
+    }
+    ASSERT_NE(f.truth, nullptr);  // the truth stays whole: the gone eye's pose is still known
+    mono = f.monoTotal;
+  }
+  EXPECT_EQ(pattern, "SSSLLSSS");  // the frames at 0.3 and 0.4 s fall in the window
+  EXPECT_EQ(mono, 2u);
+  auto bad = openCamera(configWithCamera("    faults: {drop_eye: middle, disconnect_at: 1}\n"));
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("drop_eye: expected left or right"), std::string::npos) << bad.error().message;
+}
+
 TEST(SimCamera, BadCameraConfigNamesTheKey) {
   auto cam = openCamera(configWithCamera("    fps: -5\n"));
   ASSERT_FALSE(cam);

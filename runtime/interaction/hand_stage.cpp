@@ -44,6 +44,10 @@ Result<std::reference_wrapper<const HandOutput>> HandStage::process(const Stereo
   const ImageView* images[2] = {&frame.left, &frame.right};
   for (int e = 0; e < 2; ++e) {
     const ImageView& img = *images[e];
+    if (img.empty()) {  // that eye's camera is gone: no mask, no tip (the other eye still points)
+      out_.eyes[e] = EyeHand{};
+      continue;
+    }
     const std::size_t bytes = static_cast<std::size_t>(img.width) * std::max(0, img.height);
     if (masks_[e].size() != bytes) masks_[e].assign(bytes, 0);  // first frame or a mode change only
     const ImageView mask{img.width, img.height, static_cast<std::size_t>(img.width), PixelFormat::Gray8, masks_[e].data()};

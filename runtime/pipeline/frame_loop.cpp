@@ -173,6 +173,7 @@ void LoopRun::detect(const StereoFrame& frame, double cpuMs) {
   const ImageView* images[2] = {&frame.left, &frame.right};
   std::size_t searched = 0, pixels = 0;
   for (int e = 0; e < 2; ++e) {
+    if (images[e]->empty()) continue;  // that eye's camera is gone: the tracker goes mono on the other
     cv::cvtColor(toMat(*images[e]), eyes_[e].gray, cv::COLOR_BGR2GRAY);
     if (auto d = detectors_[e]->detect(toView(eyes_[e].gray, PixelFormat::Gray8), full); d) {
       detected_[e] = *d;
@@ -255,8 +256,12 @@ void LoopRun::modelState(const StereoFrame& frame) {
 
 void LoopRun::overlay(const StereoFrame& frame) {
   const ImageView* images[2] = {&frame.left, &frame.right};
+  const CameraIntrinsics& size = rig_.camera->calibration().left;
   for (int e = 0; e < 2; ++e) {
-    toMat(*images[e]).copyTo(eyes_[e].composed);
+    if (images[e]->empty())  // a gone camera's eye is drawn black, with what is known drawn on it
+      eyes_[e].composed.create(size.height, size.width, CV_8UC3), eyes_[e].composed.setTo(cv::Scalar::all(0));
+    else
+      toMat(*images[e]).copyTo(eyes_[e].composed);
     OverlayInfo info;
     info.tags = detected_[e];
     info.eye = e == 0 ? "left" : "right";
@@ -388,7 +393,11 @@ Result<RunStats> LoopRun::run() {
     renderMs.push_back(msSince(t0));
 
     t0 = monotonicNowNs();
-    if (recorder_) {
+    const bool mono = frame.left.empty() || frame.right.empty();
+    if (mono) ++stats_.eyeMissing[frame.left.empty() ? 0 : 1];
+    if (recorder_ && mono && stats_.eyeMissing[0] + stats_.eyeMissing[1] == 1)
+      log_->warn("frames with one camera gone are not recorded (a replay needs both eyes); counted in stats.json");
+    if (recorder_ && !mono) {
       if (auto s = recorder_->write(frame); !s) {
         failure = s;
         break;

@@ -45,6 +45,7 @@ std::string RunStats::toJson() const {
   if (!poseErrorMm.empty())
     j += ", \"trans_err_mm\": " + percentileJson(poseErrorMm) + ", \"rot_err_deg\": " + percentileJson(poseErrorDeg);
   j += "},\n";
+  j += "  \"eye_missing\": {\"left\": " + std::to_string(eyeMissing[0]) + ", \"right\": " + std::to_string(eyeMissing[1]) + "},\n";
   j += "  \"fingertips_found\": " + std::to_string(fingertipsFound) + ",\n";
   j += "  \"interaction_events\": " + std::to_string(interactionEvents) + ",\n";
   j += "  \"presses_without_control\": " + std::to_string(pressesWithoutControl) + ",\n";

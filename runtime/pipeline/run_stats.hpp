@@ -25,6 +25,7 @@ struct RunStats {
   std::uint64_t tagsDetected = 0;     // summed over frames and eyes
   std::uint64_t recordedFrames = 0;
   std::uint64_t trackingModes[4] = {0, 0, 0, 0};  // stereo, mono-left, mono-right, lost
+  std::uint64_t eyeMissing[2] = {0, 0};  // frames without the left / right image (that camera gone)
   std::vector<double> poseErrorMm, poseErrorDeg;   // against ground truth, where frames carry it
   std::uint64_t fingertipsFound = 0;        // summed over frames and eyes
   std::uint64_t interactionEvents = 0;      // button/knob events sent towards the behaviour model

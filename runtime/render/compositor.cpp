@@ -169,6 +169,7 @@ Status Compositor::init(const interaction::PrototypeModel& model) {
 
 Status Compositor::upload(int eye, const EyeScene& scene) {
   const int w = calibration_.left.width, h = calibration_.left.height;
+  if (scene.camera.empty()) return {};  // that eye's camera is gone: drawEye() blacks it out
   if (scene.camera.format != PixelFormat::Bgr8 || scene.camera.width != w || scene.camera.height != h)
     return fail(ErrorCode::InvalidArgument, "compositor: the " + std::string(eye == 0 ? "left" : "right") +
                                                 " camera image must be BGR " + std::to_string(w) + "x" + std::to_string(h));
@@ -191,8 +192,16 @@ Status Compositor::upload(int eye, const EyeScene& scene) {
 void Compositor::drawEye(int eye, const SceneState& scene, int x, int y, int w, int h) {
   const float flip = onScreen_ ? 0.0f : 1.0f;
   glViewport(x, y, w, h);
-  glEnable(GL_DEPTH_TEST);
   const EyeScene& s = scene.eyes[eye];
+  if (s.camera.empty()) {  // black rather than the other eye's image: a wrong view would mislead more
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(x, y, w, h);
+    glClearColor(0, 0, 0, 1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glDisable(GL_SCISSOR_TEST);
+    return;
+  }
+  glEnable(GL_DEPTH_TEST);
   if (s.productVisible && indexCount_ > 0) {
     const CameraIntrinsics& intr = eye == 0 ? calibration_.left : calibration_.right;
     glUseProgram(gl_->product.id());

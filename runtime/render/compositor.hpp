@@ -27,7 +27,7 @@ struct CompositorSettings {
 };
 
 struct EyeScene {
-  ImageView camera;        // Bgr8, the calibrated eye's size
+  ImageView camera;        // Bgr8, the calibrated eye's size; empty (camera gone) = the eye drawn black
   ImageView handMask;      // Gray8 (255 = hand), same size; empty = nothing in front
   bool productVisible = false;
   Eigen::Isometry3d T_cam_prototype = Eigen::Isometry3d::Identity();
