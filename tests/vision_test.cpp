@@ -123,6 +123,31 @@ TEST(HsiSegmentation, ImageMaskEqualsReferenceBitForBitInBothChannelOrders) {
   EXPECT_FALSE(seg.segment({w, h, w * 3, PixelFormat::Bgr8, pixels.data()}, {w - 1, h, w, PixelFormat::Gray8, b.data()}));
 }
 
+// The table loop takes eight pixels at a time: widths that are not a multiple of
+// eight, rows with padding and an image that ends at its buffer's last byte (ASan
+// would see a read past it) must still give the reference mask.
+TEST(HsiSegmentation, OddWidthsAndPaddedRowsEqualTheReference) {
+  const HsiSegmenter& seg = defaultSegmenter();
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> byte(0, 255);
+  for (int w : {1, 7, 8, 9, 61, 803}) {
+    const int h = 5;
+    for (std::size_t pad : {std::size_t{0}, std::size_t{5}}) {
+      const std::size_t stride = static_cast<std::size_t>(w) * 3 + pad;
+      std::vector<std::uint8_t> pixels(stride * (h - 1) + static_cast<std::size_t>(w) * 3);
+      for (std::size_t i = 0; i < pixels.size(); ++i)
+        pixels[i] = i % 4 == 0 ? static_cast<std::uint8_t>(byte(rng)) : static_cast<std::uint8_t>(i % 3 == 1 ? 165 : 55);
+      std::vector<std::uint8_t> a(static_cast<std::size_t>(w) * h), b(a.size());
+      for (PixelFormat f : {PixelFormat::Bgr8, PixelFormat::Rgb8}) {
+        const ImageView img{w, h, stride, f, pixels.data()};
+        ASSERT_TRUE(seg.segment(img, {w, h, static_cast<std::size_t>(w), PixelFormat::Gray8, a.data()}));
+        ASSERT_TRUE(seg.segmentReference(img, {w, h, static_cast<std::size_t>(w), PixelFormat::Gray8, b.data()}));
+        ASSERT_EQ(a, b) << "width " << w << " pad " << pad << " " << toString(f);
+      }
+    }
+  }
+}
+
 // ---- fingertip --------------------------------------------------------------
 
 // The seed's rule alone: the centre of the first run (no refinement along the finger).

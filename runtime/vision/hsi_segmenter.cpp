@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
@@ -94,7 +95,9 @@ HsiSegmenter::HsiSegmenter(const KeyColorParams& params) : params_(params), tabl
       }
 }
 
-Status HsiSegmenter::check(const ImageView& image, const ImageView& mask) const {
+namespace {
+
+Status checkImages(const ImageView& image, const ImageView& mask) {
   if (image.empty()) return fail(ErrorCode::InvalidArgument, "segmenter: empty image");
   if (image.format != PixelFormat::Bgr8 && image.format != PixelFormat::Rgb8)
     return fail(ErrorCode::Unsupported, std::string("segmenter: needs Bgr8 or Rgb8, got ") + toString(image.format));
@@ -102,6 +105,8 @@ Status HsiSegmenter::check(const ImageView& image, const ImageView& mask) const 
     return fail(ErrorCode::InvalidArgument, "segmenter: the mask must be Gray8 of the image's size");
   return {};
 }
+
+}  // namespace
 
 void HsiSegmenter::close(const ImageView& mask) const {
   if (params_.closingPx <= 0) return;
@@ -113,7 +118,7 @@ void HsiSegmenter::close(const ImageView& mask) const {
 
 namespace {
 
-// One pixel loop for the table and the formula, so the two differ in the decision only.
+// The reference loop: one decision per pixel through the float formula.
 template <class IsKey>
 void classify(const ImageView& image, const ImageView& mask, IsKey&& isKey) {
   const bool bgr = image.format == PixelFormat::Bgr8;
@@ -126,18 +131,69 @@ void classify(const ImageView& image, const ImageView& mask, IsKey&& isKey) {
   }
 }
 
+std::uint64_t load64(const std::uint8_t* p) {
+  std::uint64_t v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+// Bgr8 bytes b, g, r read little-endian are r<<16 | g<<8 | b, the table's index
+// as it stands; Rgb8 reads the other way round and is swapped.
+template <bool Bgr>
+std::uint32_t tableIndex(std::uint64_t bits24) {
+  const auto v = static_cast<std::uint32_t>(bits24 & 0xFFFFFF);
+  if constexpr (Bgr) return v;
+  return ((v & 0xFF) << 16) | (v & 0xFF00) | (v >> 16);
+}
+
+template <bool Bgr>
+std::uint64_t lookup(const std::uint64_t* table, std::uint64_t bits24) {
+  const std::uint32_t i = tableIndex<Bgr>(bits24);
+  return (table[i >> 6] >> (i & 63)) & 1u;
+}
+
+// Eight pixels are three 64-bit loads and one 64-bit store: the byte-wise loop
+// spent most of its time on the 24 loads and 8 stores. The eight bits land in the
+// low bit of each byte lane, and * 0xFF turns each lane into 0 or 255 (no carries).
+template <bool Bgr>
+void classifyRow(const std::uint64_t* table, const std::uint8_t* p, std::uint8_t* out, int width) {
+  int x = 0;
+  for (; x + 8 <= width; x += 8, p += 24) {
+    const std::uint64_t w0 = load64(p), w1 = load64(p + 8), w2 = load64(p + 16);
+    const std::uint64_t lanes = lookup<Bgr>(table, w0) | lookup<Bgr>(table, w0 >> 24) << 8 |
+                                lookup<Bgr>(table, (w0 >> 48) | (w1 << 16)) << 16 | lookup<Bgr>(table, w1 >> 8) << 24 |
+                                lookup<Bgr>(table, w1 >> 32) << 32 | lookup<Bgr>(table, (w1 >> 56) | (w2 << 8)) << 40 |
+                                lookup<Bgr>(table, w2 >> 16) << 48 | lookup<Bgr>(table, w2 >> 40) << 56;
+    const std::uint64_t bytes = lanes * 0xFF;
+    std::memcpy(out + x, &bytes, sizeof bytes);
+  }
+  for (; x < width; ++x, p += 3) {  // the row's last width % 8 pixels, without reading past them
+    const std::uint64_t v = std::uint64_t{p[0]} | std::uint64_t{p[1]} << 8 | std::uint64_t{p[2]} << 16;
+    out[x] = static_cast<std::uint8_t>(-static_cast<int>(lookup<Bgr>(table, v)));
+  }
+}
+
 }  // namespace
 
 Status HsiSegmenter::segment(const ImageView& image, const ImageView& mask) const {
-  if (auto s = check(image, mask); !s) return s;
-  classify(image, mask, [this](std::uint8_t r, std::uint8_t g, std::uint8_t b) { return isKey(r, g, b); });
+  if (auto s = checkImages(image, mask); !s) return s;
+  const bool bgr = image.format == PixelFormat::Bgr8;
+  for (int y = 0; y < image.height; ++y) {
+    if (bgr) classifyRow<true>(table_.data(), image.row(y), mask.row(y), image.width);
+    else classifyRow<false>(table_.data(), image.row(y), mask.row(y), image.width);
+  }
   close(mask);
   return {};
 }
 
+Status segmentWithFormula(const ImageView& image, const ImageView& mask, const KeyColorParams& p) {
+  if (auto s = checkImages(image, mask); !s) return s;
+  classify(image, mask, [&p](std::uint8_t r, std::uint8_t g, std::uint8_t b) { return isKeyReference(r, g, b, p); });
+  return {};
+}
+
 Status HsiSegmenter::segmentReference(const ImageView& image, const ImageView& mask) const {
-  if (auto s = check(image, mask); !s) return s;
-  classify(image, mask, [this](std::uint8_t r, std::uint8_t g, std::uint8_t b) { return isKeyReference(r, g, b, params_); });
+  if (auto s = segmentWithFormula(image, mask, params_); !s) return s;
   close(mask);
   return {};
 }

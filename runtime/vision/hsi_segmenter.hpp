@@ -35,6 +35,9 @@ struct KeyColorParams {
 double hueDistance(double a, double b);
 double keyScore(const Hsi& hsi, const KeyColorParams& p);
 bool isKeyReference(std::uint8_t r, std::uint8_t g, std::uint8_t b, const KeyColorParams& p);
+// A whole mask through the formula, without building a table (no closing): for a
+// live preview whose parameters change every frame, and the segmenter's reference.
+Status segmentWithFormula(const ImageView& image, const ImageView& mask, const KeyColorParams& p);
 
 // Bgr8/Rgb8 image -> Gray8 mask (255 = key) of the same size, written into the
 // caller's buffer (pooled, one per eye): the segmenter holds only the table, so
@@ -53,7 +56,6 @@ class HsiSegmenter {
   Status segmentReference(const ImageView& image, const ImageView& mask) const;
 
  private:
-  Status check(const ImageView& image, const ImageView& mask) const;
   void close(const ImageView& mask) const;
 
   KeyColorParams params_;
