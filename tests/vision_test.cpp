@@ -262,6 +262,55 @@ TEST(Fingertip, RefinementFollowsALeaningFingerToItsTip) {
   EXPECT_EQ(c.px, b.px);
 }
 
+// The knuckles can stand higher in the image than the finger near its tip: the first
+// run of k then lies on them, and the finger joins them only further down. The tip
+// is still found, by following the blob up again from where it reaches furthest.
+TEST(Fingertip, TipBelowAHigherKnuckleIsFollowedUpFromTheFurthestRow) {
+  Mask m;
+  const Eigen::Vector2d tip(300, 310), knuckle(450, 330), palm(450, 330);
+  const double radius = 8, palmRadius = 30;
+  const Eigen::Vector2d axisEnd = tip + (knuckle - tip).normalized() * radius;
+  for (int y = 0; y < m.h; ++y)
+    for (int x = 0; x < m.w; ++x) {
+      const Eigen::Vector2d p(x, y), ab = knuckle - axisEnd;
+      const double s = std::clamp((p - axisEnd).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      if ((p - (axisEnd + s * ab)).norm() <= radius || (p - palm).norm() <= palmRadius) m.px[y * m.w + x] = 255;
+    }
+  const RunHit first = findFirstRun(m.view(), 6, 0, 0, 800, 600);
+  ASSERT_TRUE(first.found);
+  EXPECT_GT(first.x, 400);  // on the knuckles, not the finger
+  FingertipFinder finder(FingertipParams{6, 200, (tip - knuckle).normalized(), 0});
+  const Fingertip found = finder.process(m.view());
+  ASSERT_TRUE(found.found);
+  EXPECT_LT((found.px - tip).norm(), 1.5) << found.px.transpose();
+}
+
+// k from the fingertip's width: it follows the distance, and run_px stands in
+// without a distance or without a width.
+ParamNode tipNode(std::initializer_list<std::pair<const char*, const char*>> keys) {
+  ParamNode node = ParamNode::map("tip.yaml", 1, "fingertip");
+  int line = 1;
+  for (auto [k, v] : keys) node.add(k, ParamNode::scalar(v, "tip.yaml", ++line, std::string("fingertip.") + k));
+  return node;
+}
+
+TEST(Fingertip, RunLengthFollowsThePrototypeDistance) {
+  auto p = FingertipParams::parse(tipNode({{"width_m", "0.016"}, {"run_fraction", "0.4"}, {"run_px", "9"}}));
+  ASSERT_TRUE(p) << p.error().message;
+  EXPECT_EQ(p->runPxAt(560, 0.6), 6);   // 0.4 * 0.016 m * 560 px / 0.6 m = 5.97
+  EXPECT_EQ(p->runPxAt(560, 0.3), 12);  // twice as near, twice as wide
+  EXPECT_EQ(p->runPxAt(560, 5.0), 2);   // never below 2: one pixel of noise is no finger
+  EXPECT_EQ(p->runPxAt(560, 0), 9);     // no distance: run_px
+  FingertipParams fixed;
+  fixed.runPx = 7;
+  EXPECT_EQ(fixed.runPxAt(560, 0.3), 7);  // no width: run_px
+  for (auto [key, value] : {std::pair{"width_m", "-0.01"}, std::pair{"run_fraction", "0"}, std::pair{"run_fraction", "1.5"}}) {
+    auto r = FingertipParams::parse(tipNode({{key, value}}));
+    ASSERT_FALSE(r) << key << ": " << value;
+    EXPECT_NE(r.error().message.find(std::string("fingertip.") + key), std::string::npos) << r.error().message;
+  }
+}
+
 TEST(Fingertip, RunsAtTheImageBorderAndBadMasks) {
   Mask m;
   for (int x = 794; x < 800; ++x) m.px[599 * m.w + x] = 255;  // bottom-right corner, exactly k

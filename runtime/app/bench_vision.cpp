@@ -46,8 +46,12 @@ struct Sample {
   std::vector<double> wall, cpu;
 };
 
+// Repeated timings (the microsecond ones) start with one untimed call, so each
+// figure is the warm-cache cost whichever step ran before it: otherwise the first
+// step timed after segment() also paid for the mask's trip into the cache.
 template <class F>
 double timeMs(F&& f, int repeats = 1, Sample* sample = nullptr) {
+  if (repeats > 1) f();
   const TimestampNs c0 = threadCpuNs(), t0 = monotonicNowNs();
   for (int i = 0; i < repeats; ++i) f();
   const double wall = nsToSeconds(monotonicNowNs() - t0) * 1e3 / repeats;
@@ -86,7 +90,8 @@ Result<ParamNode> load(const std::string& path) {
 
 struct Figures {
   Sample segLut, segNaive, segOpenCv;
-  std::vector<double> tipWindow, tipFull, tipErr;
+  std::vector<double> tipWindow, tipFull, tipErr;        // the search alone, microseconds; error, pixels
+  std::vector<double> tipRefine, tipWindowStep, tipFullStep;  // refinement; search + refinement
   bool bitEqual = true;
   int presses = 0, correct = 0, spurious = 0, framesRun = 0;
 };
@@ -150,21 +155,40 @@ int benchVision(const BenchVisionArgs& args) {
     const ImageView lut{img.width, img.height, static_cast<std::size_t>(img.width), PixelFormat::Gray8, lutMask.data()};
     const ImageView ref{img.width, img.height, static_cast<std::size_t>(img.width), PixelFormat::Gray8, refMask.data()};
     timeMs([&] { (void)seg.segment(img, lut); }, 1, &fig.segLut);
+    // Fingertip. The search proper (4.2.5's row scan for the first run of k) in the
+    // tracker's window and over the whole frame from the top-left, on the same mask;
+    // then the refinement along the finger that both share, and the whole step each
+    // way (search + refinement) as the frame loop pays it.
+    if (f.truth != nullptr)  // k from the distance, as the hand stage derives it
+      tracked.setRunPx(settings->fingertip.runPxAt(rig->camera->calibration().left.K(0, 0),
+                                                   f.truth->left.T_cam_prototype.translation().z()));
+    vision::Fingertip tip;
+    const vision::FingertipFinder before = tracked;
+    const int k = tracked.params().runPx;
+    const double stepMs = timeMs([&] {
+      vision::FingertipFinder probe = before;
+      tip = probe.process(lut);
+    }, kTipRepeats);
+    if (const auto win = before.window(); win && tip.found && tip.fromWindow) {
+      vision::RunHit hit;
+      fig.tipWindow.push_back(timeMs([&] {
+        hit = vision::findFirstRun(lut, k, win->x0, win->y0, win->x1, win->y1);
+      }, kTipRepeats) * 1e3);
+      fig.tipWindowStep.push_back(stepMs * 1e3);
+      fig.tipRefine.push_back(timeMs([&] {
+        (void)vision::extremeAlong(lut, hit, tracked.params().tipDirection, win->x0, win->x1, tracked.reachRows());
+      }, kTipRepeats) * 1e3);
+    }
+    tracked.process(lut);
+    fig.tipFull.push_back(timeMs([&] { (void)vision::findFirstRun(lut, k, 0, 0, lut.width, lut.height); }, kTipRepeats) * 1e3);
+    fig.tipFullStep.push_back(timeMs([&] { (void)tracked.searchFull(lut); }, kTipRepeats) * 1e3);
+    // The baselines of the segmentation last: their buffers would push the mask out
+    // of the cache it sits in when the frame loop searches it, right after segment().
     timeMs([&] { opencv.run(img); }, 1, &fig.segOpenCv);
     if (i % kNaiveEvery == 0) {
       timeMs([&] { (void)seg.segmentReference(img, ref); }, 1, &fig.segNaive);
       fig.bitEqual = fig.bitEqual && lutMask == refMask;
     }
-    // Fingertip: the window search from the tracker's state, and the full frame, on the same mask.
-    vision::Fingertip tip;
-    const vision::FingertipFinder before = tracked;
-    const double windowMs = timeMs([&] {
-      vision::FingertipFinder probe = before;
-      tip = probe.process(lut);
-    }, kTipRepeats);
-    tracked.process(lut);
-    if (tip.found && tip.fromWindow) fig.tipWindow.push_back(windowMs * 1e3);
-    fig.tipFull.push_back(timeMs([&] { (void)tracked.searchFull(lut); }, kTipRepeats) * 1e3);
     if (f.truth != nullptr && f.truth->left.fingertipInView && tip.found)
       fig.tipErr.push_back((tip.px - f.truth->left.fingertipPx).norm());
 
@@ -197,7 +221,8 @@ int benchVision(const BenchVisionArgs& args) {
   std::fprintf(stderr, "\n");
   const double lutMs = median(fig.segLut.wall), naiveMs = median(fig.segNaive.wall), cvMs = median(fig.segOpenCv.wall);
   const double lutCpu = median(fig.segLut.cpu), naiveCpu = median(fig.segNaive.cpu), cvCpu = median(fig.segOpenCv.cpu);
-  const double windowUs = median(fig.tipWindow), fullUs = median(fig.tipFull);
+  const double windowUs = median(fig.tipWindow), fullUs = median(fig.tipFull), refineUs = median(fig.tipRefine);
+  const double windowStepUs = median(fig.tipWindowStep), fullStepUs = median(fig.tipFullStep);
   const double p95 = quantile(fig.tipErr, 0.95);
   const int w = rig->camera->mode().width, h = rig->camera->mode().height;
   if (args.json) {
@@ -205,21 +230,25 @@ int benchVision(const BenchVisionArgs& args) {
         "{\n  \"frames\": %d,\n  \"image\": [%d, %d],\n  \"seg_ms\": {\"lut\": %.4f, \"naive\": %.3f, \"opencv\": %.4f},\n"
         "  \"seg_cpu_ms\": {\"lut\": %.4f, \"naive\": %.3f, \"opencv\": %.4f},\n"
         "  \"seg_speedup_vs_naive\": %.1f,\n  \"seg_bit_equal\": %s,\n  \"tip_us\": {\"window\": %.2f, \"full\": %.2f},\n"
-        "  \"tip_speedup\": %.2f,\n  \"tip_err_px_p95\": %.2f,\n  \"presses\": %d,\n  \"correct_events\": %d,\n"
+        "  \"tip_speedup\": %.2f,\n  \"tip_refine_us\": %.2f,\n"
+        "  \"tip_step_us\": {\"window\": %.2f, \"full\": %.2f},\n  \"tip_step_speedup\": %.2f,\n  \"tip_err_px_p95\": %.2f,\n  \"presses\": %d,\n  \"correct_events\": %d,\n"
         "  \"spurious_events\": %d\n}\n",
         fig.framesRun, w, h, lutMs, naiveMs, cvMs, lutCpu, naiveCpu, cvCpu, lutMs > 0 ? naiveMs / lutMs : 0, fig.bitEqual ? "true" : "false",
-        windowUs, fullUs, windowUs > 0 ? fullUs / windowUs : 0, p95, fig.presses, fig.correct, fig.spurious);
+        windowUs, fullUs, windowUs > 0 ? fullUs / windowUs : 0, refineUs, windowStepUs, fullStepUs,
+        windowStepUs > 0 ? fullStepUs / windowStepUs : 0, p95, fig.presses, fig.correct, fig.spurious);
   } else {
     std::printf("imp bench vision: %d frames %dx%d, left eye, one core (medians)\n", fig.framesRun, w, h);
     std::printf("  segmentation  table %8.3f ms   naive formula %8.3f ms (%.0fx)   OpenCV HSV+inRange %8.3f ms   mask %s\n",
                 lutMs, naiveMs, lutMs > 0 ? naiveMs / lutMs : 0, cvMs, fig.bitEqual ? "bit-equal" : "DIFFERS");
     std::printf("    (CPU time)  table %8.3f ms   naive formula %8.3f ms         OpenCV HSV+inRange %8.3f ms\n", lutCpu,
                 naiveCpu, cvCpu);
-    std::printf("  fingertip     window %7.2f us   full frame %7.2f us (%.1fx)   error p95 %.2f px over %zu frames\n",
+    std::printf("  fingertip     search: window %7.2f us   full frame %7.2f us (%.1fx)   error p95 %.2f px over %zu frames\n",
                 windowUs, fullUs, windowUs > 0 ? fullUs / windowUs : 0, p95, fig.tipErr.size());
+    std::printf("                + refinement %.2f us: window %.2f us   full frame %.2f us (%.1fx)\n", refineUs, windowStepUs,
+                fullStepUs, windowStepUs > 0 ? fullStepUs / windowStepUs : 0);
     std::printf("  presses       %d scripted, %d right button events, %d spurious\n", fig.presses, fig.correct,
                 fig.spurious);
-    std::printf("  targets: table <= 0.7 ms and >= 10x naive; window <= 30 us and >= 6.25x full; p95 <= 3 px\n");
+    std::printf("  targets: table <= 0.7 ms and >= 10x naive; window search <= 30 us and >= 6.25x full; p95 <= 3 px\n");
   }
   return 0;
 }
