@@ -144,7 +144,7 @@ TEST(HandOnSimRig, EachScriptedPressGivesTheRightButtonEventAndNothingSpurious) 
   ASSERT_GT(e3.size(), 100u);
   std::printf("3-D fingertip error median %.1f mm, p95 %.1f mm\n", e3[e3.size() / 2] * 1e3, e3[e3.size() * 95 / 100] * 1e3);
   EXPECT_LT(e3[e3.size() / 2], 0.015);
-  EXPECT_LT(tipP95, 4.5);  // the target is 3 px: see `imp bench vision`
+  EXPECT_LT(tipP95, 3.0);  // the target (accuracy, not time: safe on a busy machine)
   EXPECT_GT(o.hoverAgrees, o.framesCompared * 8 / 10);
 }
 
@@ -278,3 +278,4 @@ TEST(ColourCalibration, TooFewGlovePixelsIsAnError) {
 
 }  // namespace
 }  // namespace imp::interaction
+

@@ -36,18 +36,24 @@ HandStage::HandStage(const HandSettings& settings, const PrototypeModel& model, 
                      PoseSource& poses)
     : segmenter_(settings.segmentation),
       finders_{vision::FingertipFinder(settings.fingertip), vision::FingertipFinder(settings.fingertip)},
+      fingertip_(settings.fingertip),
       caster_(model, calibration.left),
       calibration_(calibration),
       poses_(poses) {}
 
 Result<std::reference_wrapper<const HandOutput>> HandStage::process(const StereoFrame& frame) {
   const ImageView* images[2] = {&frame.left, &frame.right};
+  const CameraIntrinsics* intrinsics[2] = {&calibration_.left, &calibration_.right};
+  std::optional<Eigen::Isometry3d> poses[2];
   for (int e = 0; e < 2; ++e) {
     const ImageView& img = *images[e];
     const std::size_t bytes = static_cast<std::size_t>(img.width) * std::max(0, img.height);
     if (masks_[e].size() != bytes) masks_[e].assign(bytes, 0);  // first frame or a mode change only
     const ImageView mask{img.width, img.height, static_cast<std::size_t>(img.width), PixelFormat::Gray8, masks_[e].data()};
     if (auto s = segmenter_.segment(img, mask); !s) return std::unexpected(s.error());
+    // k follows the prototype's distance; without a pose the last k stands.
+    poses[e] = poses_.cameraFromPrototype(frame, e);
+    if (poses[e]) finders_[e].setRunPx(fingertip_.runPxAt(intrinsics[e]->K(0, 0), poses[e]->translation().z()));
     out_.eyes[e].mask = mask;
     out_.eyes[e].tip = finders_[e].process(mask);
   }
@@ -59,9 +65,8 @@ Result<std::reference_wrapper<const HandOutput>> HandStage::process(const Stereo
     }
   }
   out_.hit = RayHit{};
-  auto pose = poses_.cameraFromPrototype(frame, 0);
-  out_.poseKnown = pose.has_value();
-  if (pose && out_.eyes[0].tip.found) out_.hit = caster_.cast(out_.eyes[0].tip.px, *pose);
+  out_.poseKnown = poses[0].has_value();
+  if (poses[0] && out_.eyes[0].tip.found) out_.hit = caster_.cast(out_.eyes[0].tip.px, *poses[0]);
   return std::cref(out_);
 }
 

@@ -50,6 +50,7 @@ class HandStage {
  private:
   vision::HsiSegmenter segmenter_;
   vision::FingertipFinder finders_[2];
+  vision::FingertipParams fingertip_;  // as configured: finders_ carry the current k
   RayCaster caster_;
   StereoCalibration calibration_;
   PoseSource& poses_;
