@@ -44,7 +44,7 @@ add_library(imp_interaction STATIC interaction/prototype_model.cpp interaction/r
             interaction/interaction.cpp interaction/hand_stage.cpp)
 target_link_libraries(imp_interaction PUBLIC imp_hal imp_vision imp_log)
 # Key-colour calibration (imp calibrate color).
-add_library(imp_color_calibration STATIC calibration/color_calibration.cpp)
+add_library(imp_color_calibration STATIC calibration/color_calibration.cpp calibration/color_calibration_live.cpp)
 target_link_libraries(imp_color_calibration PUBLIC imp_hal imp_vision)
 
 add_library(imp_bench STATIC bench/plot.cpp bench/tracking_bench.cpp)

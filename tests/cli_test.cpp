@@ -1,5 +1,8 @@
 // The `imp` binary as a user runs it: exit codes, messages, outputs.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -196,6 +199,106 @@ TEST(Cli, DefaultRunPressesTheScriptedButtonsThroughTheTrackedPose) {
   EXPECT_NE(text.str().find("\"presses_without_control\": 0"), std::string::npos) << text.str();
   EXPECT_NE(text.str().find("\"lost\": 0"), std::string::npos) << text.str();
   std::filesystem::remove_all(out);
+}
+
+// ---- `imp calibrate color --live` ---------------------------------------------
+
+// Sets (or, with nullptr, removes) an environment variable for the imp runs of a
+// scope: they inherit this process's environment.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    if (const char* old = std::getenv(name)) saved_ = old;
+    had_ = std::getenv(name) != nullptr;
+    if (value != nullptr) setenv(name, value, 1);
+    else unsetenv(name);
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+  ~ScopedEnv() {
+    if (had_) setenv(name_.c_str(), saved_.c_str(), 1);
+    else unsetenv(name_.c_str());
+  }
+
+ private:
+  std::string name_, saved_;
+  bool had_ = false;
+};
+
+TEST(Cli, CalibrateColorLiveWithoutADisplaySaysSoAndPointsAtTheHeadlessMode) {
+  {
+    ScopedEnv noDisplay("DISPLAY", nullptr);
+    auto none = runImp("calibrate color --live");
+    EXPECT_EQ(none.exitCode, 1) << none.output;
+    EXPECT_NE(none.output.find("no display ($DISPLAY is not set)"), std::string::npos) << none.output;
+    EXPECT_NE(none.output.find("imp calibrate color --image FILE... --rect"), std::string::npos) << none.output;
+  }
+  {
+    ScopedEnv deadDisplay("DISPLAY", ":4711");  // no server there: said, not Qt's abort
+    auto gone = runImp("calibrate color --live");
+    EXPECT_EQ(gone.exitCode, 1) << gone.output;
+    EXPECT_NE(gone.output.find("the display :4711 does not answer"), std::string::npos) << gone.output;
+  }
+  auto mixed = runImp("calibrate color --live --image x.png");
+  EXPECT_EQ(mixed.exitCode, 2) << mixed.output;
+  EXPECT_NE(mixed.output.find("--live reads the camera"), std::string::npos) << mixed.output;
+}
+
+// A private X server that picks its own free display number (-displayfd).
+class PrivateXvfb {
+ public:
+  PrivateXvfb() {
+    int fds[2];
+    if (std::system("command -v Xvfb > /dev/null 2>&1") != 0 || pipe(fds) != 0) return;
+    pid_ = fork();
+    if (pid_ == 0) {
+      close(fds[0]);
+      const std::string fd = std::to_string(fds[1]);
+      freopen("/dev/null", "w", stderr);
+      execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1280x800x24", "-nolisten", "tcp", nullptr);
+      _exit(127);
+    }
+    close(fds[1]);
+    char buf[16] = {};
+    const ssize_t n = read(fds[0], buf, sizeof buf - 1);  // the number, once the server listens
+    close(fds[0]);
+    if (n > 0) display_.append(":").append(std::to_string(std::atoi(buf)));  // append(): GCC 12 -Wrestrict
+  }
+  PrivateXvfb(const PrivateXvfb&) = delete;
+  PrivateXvfb& operator=(const PrivateXvfb&) = delete;
+  ~PrivateXvfb() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGTERM);
+    waitpid(pid_, nullptr, 0);
+  }
+  const std::string& display() const { return display_; }  // empty: no server
+
+ private:
+  pid_t pid_ = -1;
+  std::string display_;
+};
+
+// The preview window for real, on the sim rig: a few frames, then space (sample),
+// s (save) and q (quit) as scripted keys.
+TEST(Cli, CalibrateColorLiveOpensThePreviewSamplesSavesAndQuits) {
+  if (std::system("command -v Xvfb > /dev/null 2>&1") != 0) GTEST_SKIP() << "Xvfb is not installed (apt-get install xvfb)";
+  PrivateXvfb x;
+  ASSERT_FALSE(x.display().empty()) << "Xvfb did not start";
+  const auto dir = std::filesystem::temp_directory_path() / ("imp_cli_live_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string out = (dir / "vision.yaml").string();
+  ScopedEnv display("DISPLAY", x.display().c_str());
+  ScopedEnv qt("QT_QPA_PLATFORM", "xcb");
+  auto r = runImp("calibrate color --live --keys ' sq' --rect 520 350 10 10 --write " + out);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("1 sample(s)"), std::string::npos) << r.output;
+  std::ifstream written(out);
+  std::stringstream text;
+  text << written.rdbuf();
+  EXPECT_NE(text.str().find("from 1 live sample(s)"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("segmentation:\n  key_hsi: ["), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("fingertip:\n  run_px: "), std::string::npos) << text.str();
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

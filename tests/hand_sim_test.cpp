@@ -6,6 +6,7 @@
 
 #include "hal/ground_truth.hpp"
 #include "runtime/calibration/color_calibration.hpp"
+#include "runtime/calibration/color_calibration_live.hpp"
 #include "runtime/interaction/hand_stage.hpp"
 #include "runtime/interaction/interaction.hpp"
 #include "sim_devices/register_cameras.hpp"
@@ -276,6 +277,90 @@ TEST(ColourCalibration, TooFewGlovePixelsIsAnError) {
   EXPECT_NE(r.error().message.find("fewer than 50"), std::string::npos);
 }
 
+// ---- `imp calibrate color --live` without its window ------------------------
+
+TEST(LiveColourCalibration, TrackbarsRoundTripWithinAStep) {
+  for (double k : {1e-5, 3e-4, 0.002, 0.04, 1.0}) {
+    const double back = calibration::trackbarToWeight(calibration::weightToTrackbar(k));
+    EXPECT_NEAR(std::log(back / k), 0, std::log(1e5) / calibration::kTrackbarSteps) << k;  // half a step, log scale
+  }
+  EXPECT_EQ(calibration::weightToTrackbar(1e-9), 0);  // clamped to the bar
+  EXPECT_EQ(calibration::weightToTrackbar(5.0), calibration::kTrackbarSteps);
+  EXPECT_DOUBLE_EQ(calibration::trackbarToThreshold(300), 0.3);
+  EXPECT_DOUBLE_EQ(calibration::trackbarToThreshold(0), 0.001);  // t = 0 would mark every pixel
+  const vision::KeyColorParams p;
+  const vision::KeyColorParams q = calibration::fromTrackbars(p, calibration::toTrackbars(p));
+  EXPECT_EQ(q.hue, p.hue);  // the key colour is not on a bar
+  EXPECT_NEAR(q.kh / p.kh, 1, 0.01);
+  EXPECT_NEAR(q.threshold, p.threshold, 1e-9);
+}
+
+TEST(LiveColourCalibration, RectangleMaskHasGloveBandAndScene) {
+  std::vector<std::uint8_t> px(40 * 30, 7);
+  const ImageView mask{40, 30, 40, PixelFormat::Gray8, px.data()};
+  calibration::markRectangle(mask, {10, 10, 8, 6});
+  EXPECT_EQ(px[12 * 40 + 12], 255);  // inside
+  EXPECT_EQ(px[8 * 40 + 7], 64);     // the band around it: neither glove nor scene
+  EXPECT_EQ(px[2 * 40 + 2], 0);      // the scene
+  EXPECT_EQ(std::count(px.begin(), px.end(), 255), 8 * 6);
+  EXPECT_TRUE(calibration::checkRect({10, 10, 8, 6}, 40, 30));
+  auto outside = calibration::checkRect({35, 10, 8, 6}, 40, 30);
+  ASSERT_FALSE(outside);
+  EXPECT_NE(outside.error().message.find("not inside the 40x30 image"), std::string::npos) << outside.error().message;
+}
+
+// A sim frame, the rectangle on glove pixels (from the true hand mask), the keys as
+// the preview window would pass them.
+TEST(LiveColourCalibration, SpaceSamplesTheRectangleSSavesQQuits) {
+  auto rig = openRig(test::loadDefaultConfig());
+  ASSERT_TRUE(rig) << rig.error().message;
+  ASSERT_TRUE(rig->camera->start());
+  auto lease = rig->camera->acquire(1'000'000'000);
+  ASSERT_TRUE(lease);
+  for (int i = 0; i < 20; ++i) lease = rig->camera->acquire(1'000'000'000);  // the hand well in view
+  ASSERT_TRUE(lease);
+  const ImageView& frame = (*lease)->left;
+  const ImageView& truth = (*lease)->truth->left.handMask;
+  calibration::PixelRect rect{-1, -1, 10, 10};
+  for (int y = 0; y + 10 <= truth.height && rect.x < 0; y += 2)
+    for (int x = 0; x + 10 <= truth.width && rect.x < 0; x += 2) {
+      bool all = true;
+      for (int dy = 0; dy < 10 && all; ++dy)
+        for (int dx = 0; dx < 10 && all; ++dx) all = truth.row(y + dy)[x + dx] == 255;
+      if (all) rect = {x, y, 10, 10};
+    }
+  ASSERT_GE(rect.x, 0) << "no 10x10 block of glove in the frame";
+  vision::KeyColorParams wrong;  // a start far from the glove: red
+  wrong.hue = 0.0;
+  calibration::LiveColorCalibration session(wrong, rect);
+  using Action = calibration::LiveColorCalibration::Action;
+  EXPECT_EQ(session.onKey('x', frame), Action::None);
+  EXPECT_NE(session.statusLine().find("space: sample"), std::string::npos);
+  ASSERT_EQ(session.onKey(' ', frame), Action::Sampled) << session.statusLine();
+  EXPECT_EQ(session.samples(), 1);
+  EXPECT_LT(vision::hueDistance(session.params().hue, vision::rgbToHsi(40, 170, 70).h), 0.02);
+  const calibration::ColorCalibrationResult e = session.evaluation();
+  EXPECT_GT(e.hitRate, 0.9);
+  EXPECT_LT(e.falsePositiveRate, 0.01);
+  EXPECT_NE(session.statusLine().find("1 sample(s)"), std::string::npos) << session.statusLine();
+  // A trackbar moves one weight; the same positions again change nothing.
+  const vision::KeyColorParams estimated = session.params();
+  session.onTrackbars(calibration::toTrackbars(estimated));
+  EXPECT_EQ(session.params().kh, estimated.kh);
+  calibration::TrackbarPositions wider = calibration::toTrackbars(estimated);
+  wider.kh += 100;
+  session.onTrackbars(wider);
+  EXPECT_GT(session.params().kh, estimated.kh * 2);
+  EXPECT_EQ(session.params().hue, estimated.hue);
+  EXPECT_EQ(session.onKey('s', frame), Action::Save);
+  EXPECT_EQ(session.onKey('q', frame), Action::Quit);
+  EXPECT_EQ(session.onKey(27, frame), Action::Quit);  // Esc
+  // A rectangle off the frame: the sample fails, says why, and the pool stays.
+  calibration::LiveColorCalibration off(wrong, {790, 590, 20, 20});
+  EXPECT_EQ(off.onKey(' ', frame), Action::SampleFailed);
+  EXPECT_NE(off.statusLine().find("not inside"), std::string::npos) << off.statusLine();
+  EXPECT_EQ(off.samples(), 0);
+}
+
 }  // namespace
 }  // namespace imp::interaction
-

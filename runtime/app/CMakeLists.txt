@@ -9,11 +9,20 @@ foreach(driver IN LISTS IMP_ENABLED_DRIVERS)
 endforeach()
 
 add_executable(imp main.cpp command.cpp run_command.cpp devices_command.cpp track_command.cpp
-               bench_command.cpp calibrate_command.cpp bench_vision.cpp calibrate_color.cpp
+               bench_command.cpp calibrate_command.cpp bench_vision.cpp calibrate_color.cpp calibrate_color_live.cpp
                daemon_command.cpp control_server.cpp systemd_protocol.cpp
                bench_behavior.cpp bench_pipeline.cpp contact_sheet.cpp fmu_command.cpp sim_peer_command.cpp)
 target_link_libraries(imp PRIVATE imp_app imp_config imp_log imp_tracking imp_calibration imp_bench
                           imp_calibration_tools imp_interaction imp_color_calibration imp_json imp_behavior
                           CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(imp PRIVATE IMP_VERSION="${PROJECT_VERSION}")
+# The live preview of `imp calibrate color --live` (a window with trackbars): only
+# this binary links highgui; without it --live says so and points at the headless mode.
+find_package(OpenCV 4 QUIET COMPONENTS highgui)
+if(TARGET opencv_highgui)
+  target_link_libraries(imp PRIVATE opencv_highgui)
+  target_compile_definitions(imp PRIVATE IMP_HAVE_HIGHGUI)
+else()
+  message(STATUS "imp: no OpenCV highgui - `imp calibrate color --live` is not available")
+endif()
 install(TARGETS imp RUNTIME DESTINATION bin)

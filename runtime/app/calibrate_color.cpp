@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "runtime/calibration/color_calibration.hpp"
+#include "runtime/calibration/color_calibration_live.hpp"
 #include "runtime/config/yaml_loader.hpp"
 #include "runtime/vision/fingertip_finder.hpp"
 
@@ -33,12 +34,15 @@ vision::FingertipParams existingFingertip(const std::string& path) {
   return vision::FingertipParams::parse(*tip).value_or(vision::FingertipParams{});
 }
 
-std::string visionYaml(const calibration::ColorCalibrationResult& r, const vision::FingertipParams& tip,
-                       std::size_t images) {
+}  // namespace
+
+std::string visionYaml(const calibration::ColorCalibrationResult& r, const std::string& keepFingertipOf,
+                       const std::string& source) {
   const vision::KeyColorParams& p = r.params;
-  char buf[1200];
+  const vision::FingertipParams tip = existingFingertip(keepFingertipOf);
+  char buf[1400];
   std::snprintf(buf, sizeof buf,
-                "# Written by `imp calibrate color` from %zu image(s): %zu glove and %zu background pixels,\n"
+                "# Written by `imp calibrate color` from %s: %zu glove and %zu background pixels,\n"
                 "# hit rate %.4f on the glove, false-positive rate %.6f on the background.\n"
                 "segmentation:\n"
                 "  key_hsi: [%.4f, %.4f, %.4f]  # hue (fraction of a turn), saturation, intensity\n"
@@ -47,16 +51,16 @@ std::string visionYaml(const calibration::ColorCalibrationResult& r, const visio
                 "  closing_px: %d\n"
                 "fingertip:\n"
                 "  run_px: %d\n"
+                "  width_m: %.4f\n"
+                "  run_fraction: %.2f\n"
                 "  window_px: %d\n"
                 "  tip_direction: [%.4f, %.4f]\n"
                 "  tip_inset_px: %.2f\n",
-                images, r.glovePixels, r.backgroundPixels, r.hitRate, r.falsePositiveRate, p.hue, p.saturation,
-                p.intensity, p.kh, p.ks, p.ki, p.threshold, p.closingPx, tip.runPx, tip.windowPx, tip.tipDirection.x(),
-                tip.tipDirection.y(), tip.tipInsetPx);
+                source.c_str(), r.glovePixels, r.backgroundPixels, r.hitRate, r.falsePositiveRate, p.hue, p.saturation,
+                p.intensity, p.kh, p.ks, p.ki, p.threshold, p.closingPx, tip.runPx, tip.widthM, tip.runFraction, tip.windowPx,
+                tip.tipDirection.x(), tip.tipDirection.y(), tip.tipInsetPx);
   return buf;
 }
-
-}  // namespace
 
 CLI::App* addCalibrateColor(CLI::App& calibrate, CalibrateColorArgs& args) {
   CLI::App* cmd = calibrate.add_subcommand("color", "Estimate the glove's key colour from marked images");
@@ -67,13 +71,22 @@ CLI::App* addCalibrateColor(CLI::App& calibrate, CalibrateColorArgs& args) {
   cmd->add_option("--write", args.write, "Write the result as a vision YAML file (keeps its fingertip section)");
   cmd->add_option("--preview", args.preview, "Write the first image with the key region tinted (PNG)");
   cmd->add_flag("--json", args.json, "Print machine-readable figures");
+  cmd->add_flag("--live", args.live,
+                "From the rig's camera with a preview window (needs a display): trackbars kh ks ki t; "
+                "space samples --rect, s saves to --write (or the config's vision file), q/Esc quits");
+  cmd->add_option("--config", args.config, "--live: run config whose rig camera to open (default: the sim rig)");
+  cmd->add_option("--keys", args.keys, "--live: press these keys, one every few frames, instead of the keyboard");
   return cmd;
 }
 
 int calibrateColor(const CalibrateColorArgs& args) {
+  if (args.live) {
+    if (!args.images.empty() || !args.masks.empty()) return usage("--live reads the camera: drop --image/--mask");
+    return calibrateColorLive(args);
+  }
+  if (!args.config.empty() || !args.keys.empty()) return usage("--config and --keys go with --live");
   if (args.images.empty())
-    return usage("pass --image FILE... with --rect or --mask (live calibration from a camera with a preview "
-                 "window is not implemented yet)");
+    return usage("pass --image FILE... with --rect or --mask, or --live for the camera with a preview window");
   if (args.rect.empty() == args.masks.empty()) return usage("pass exactly one of --rect and --mask");
   if (!args.masks.empty() && args.masks.size() != args.images.size())
     return usage("--mask needs one mask per --image (" + std::to_string(args.images.size()) + " images, " +
@@ -89,18 +102,10 @@ int calibrateColor(const CalibrateColorArgs& args) {
       if (mask.empty()) return usage(args.masks[i] + ": cannot read the mask");
       if (mask.size() != img.size()) return usage(args.masks[i] + ": the mask's size differs from " + args.images[i]);
     } else {
-      const cv::Rect r(args.rect[0], args.rect[1], args.rect[2], args.rect[3]);
-      if (r.width <= 0 || r.height <= 0 || r.x < 0 || r.y < 0 || r.x + r.width > img.cols || r.y + r.height > img.rows)
-        return usage("--rect " + std::to_string(r.x) + " " + std::to_string(r.y) + " " + std::to_string(r.width) + " " +
-                     std::to_string(r.height) + " is not inside " + args.images[i] + " (" + std::to_string(img.cols) +
-                     "x" + std::to_string(img.rows) + ")");
-      mask = cv::Mat::zeros(img.size(), CV_8U);
-      // The glove goes on outside the rectangle: a band around it (half its size)
-      // is neither glove nor background, so the false-positive rate means the scene.
-      const cv::Rect band = cv::Rect(r.x - r.width / 2, r.y - r.height / 2, 2 * r.width, 2 * r.height) &
-                            cv::Rect(0, 0, img.cols, img.rows);
-      mask(band).setTo(64);
-      mask(r).setTo(255);
+      const calibration::PixelRect r{args.rect[0], args.rect[1], args.rect[2], args.rect[3]};
+      if (auto s = calibration::checkRect(r, img.cols, img.rows); !s) return usage("--rect: " + args.images[i] + ": " + s.error().message);
+      mask = cv::Mat(img.size(), CV_8U);
+      calibration::markRectangle(viewOf(mask, PixelFormat::Gray8), r);
     }
     if (auto s = sample.add(viewOf(img, PixelFormat::Bgr8), viewOf(mask, PixelFormat::Gray8)); !s)
       return usage(args.images[i] + ": " + s.error().message);
@@ -122,7 +127,7 @@ int calibrateColor(const CalibrateColorArgs& args) {
       }
     if (!cv::imwrite(args.preview, shown)) return std::cerr << "imp: " << args.preview << ": cannot write\n", kExitFailure;
   }
-  const std::string yaml = visionYaml(*result, existingFingertip(args.write), args.images.size());
+  const std::string yaml = visionYaml(*result, args.write, std::to_string(args.images.size()) + " image(s)");
   if (!args.write.empty()) {
     std::ofstream out(args.write, std::ios::trunc);
     out << yaml;

@@ -1,11 +1,14 @@
 #pragma once
 // `imp calibrate color`: key-colour calibration (dissertation 3.3.1), headless from
-// images plus a rectangle or masks of glove pixels. Prints the estimate, its hit rate
-// on the glove and false-positive rate on the background, and can write it as the
-// run config's `vision` file and a mask preview PNG.
+// images plus a rectangle or masks of glove pixels, or live (--live) from the rig's
+// camera with a preview window: the mask over the camera image, trackbars for kh,
+// ks, ki and t. Prints the estimate, its hit rate on the glove and false-positive
+// rate on the background, and can write it as the run config's `vision` file.
 #include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
+
+#include "runtime/calibration/color_calibration.hpp"
 
 namespace imp::app {
 
@@ -17,9 +20,19 @@ struct CalibrateColorArgs {
   std::string write;               // vision YAML to (over)write
   std::string preview;             // PNG: the first image with the key region tinted
   bool json = false;
+  bool live = false;
+  std::string config;              // live: the run config whose rig camera to open
+  std::string keys;                // live: scripted keys instead of the keyboard
 };
 
 CLI::App* addCalibrateColor(CLI::App& calibrate, CalibrateColorArgs& args);
 int calibrateColor(const CalibrateColorArgs& args);
+int calibrateColorLive(const CalibrateColorArgs& args);
+
+// Shared by both modes. The vision YAML for an estimate; `source` says what it came
+// from ("3 image(s)", "2 live sample(s)"). The fingertip section of the file at
+// `keepFingertipOf`, if any, is carried over.
+std::string visionYaml(const calibration::ColorCalibrationResult& r, const std::string& keepFingertipOf,
+                       const std::string& source);
 
 }  // namespace imp::app

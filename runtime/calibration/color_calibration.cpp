@@ -127,4 +127,14 @@ Result<ColorCalibrationResult> calibrateColor(const ColorSample& sample, const C
   return result;
 }
 
+ColorCalibrationResult evaluateColor(const ColorSample& sample, const vision::KeyColorParams& params) {
+  ColorCalibrationResult result;
+  result.params = params;
+  result.glovePixels = sample.glove.size() / 3;
+  result.backgroundPixels = sample.background.size() / 3;
+  result.hitRate = rate(sample.glove, params);
+  result.falsePositiveRate = rate(sample.background, params);
+  return result;
+}
+
 }  // namespace imp::calibration

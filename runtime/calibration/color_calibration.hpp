@@ -37,5 +37,7 @@ struct ColorCalibrationResult {
 };
 
 Result<ColorCalibrationResult> calibrateColor(const ColorSample& sample, const ColorCalibrationOptions& options = {});
+// The rates of given parameters on a sample (after the user tuned them by hand).
+ColorCalibrationResult evaluateColor(const ColorSample& sample, const vision::KeyColorParams& params);
 
 }  // namespace imp::calibration
