@@ -175,7 +175,9 @@ void LoopRun::detect(const StereoFrame& frame, double cpuMs) {
   for (int e = 0; e < 2; ++e) {
     if (images[e]->empty()) continue;  // that eye's camera is gone: the tracker goes mono on the other
     cv::cvtColor(toMat(*images[e]), eyes_[e].gray, cv::COLOR_BGR2GRAY);
-    if (auto d = detectors_[e]->detect(toView(eyes_[e].gray, PixelFormat::Gray8), full); d) {
+    // Degraded, the eyes take turns at scanning a tile: half the cost, new tags a frame later.
+    const bool tile = stats_.frames % 2 == static_cast<std::uint64_t>(e) || images[1 - e]->empty();
+    if (auto d = detectors_[e]->detect(toView(eyes_[e].gray, PixelFormat::Gray8), full, tile); d) {
       detected_[e] = *d;
       stats_.tagsDetected += (*d)->size();
     }

@@ -61,13 +61,14 @@ void RoiTagDetector::buildRegions(int width, int height, bool withScanTile) {
   }
 }
 
-Result<const std::vector<TagDetection>*> RoiTagDetector::detect(const ImageView& gray, bool allowFullFrame) {
+Result<const std::vector<TagDetection>*> RoiTagDetector::detect(const ImageView& gray, bool allowFullFrame,
+                                                                bool scanTile) {
   if (gray.format != PixelFormat::Gray8 || gray.empty())
     return fail(ErrorCode::InvalidArgument, "AprilTag detection needs a non-empty GRAY8 image");
   const bool periodic = settings_.fullFrameEvery > 0 && framesSinceFull_ + 1 >= settings_.fullFrameEvery;
   if (allowFullFrame && (previous_.empty() || periodic)) return fullFrame(gray);
   if (!allowFullFrame && (previous_.empty() || periodic)) ++stats_.fullFramesDeferred;
-  buildRegions(gray.width, gray.height, !allowFullFrame);
+  buildRegions(gray.width, gray.height, !allowFullFrame && scanTile);
   current_.clear();
   searchedPixels_ = 0;
   for (const Region& r : regions_) {

@@ -19,7 +19,7 @@ struct RoiSettings {
   // When the full frame may not be searched (the frame loop's deadline), one tile of a
   // cols x rows grid is searched each frame beside the regions, in turn, so new and
   // lost tags are still found within cols*rows frames. Tags up to 2*overlap px fit a tile.
-  int scanCols = 6, scanRows = 4;
+  int scanCols = 8, scanRows = 6;
   int scanOverlapPx = 48;
 };
 
@@ -36,7 +36,9 @@ class RoiTagDetector {
   // `allowFullFrame` false (the frame loop's degrade policy, when a full-frame search
   // would overrun the frame's deadline): only the regions are searched; tags lost from
   // them stay lost until a frame that allows the full search.
-  Result<const std::vector<TagDetection>*> detect(const ImageView& gray, bool allowFullFrame = true);
+  // `scanTile` false (with allowFullFrame false): the regions only, no scan tile this
+  // frame - the frame loop scans the two eyes' tiles on alternate frames.
+  Result<const std::vector<TagDetection>*> detect(const ImageView& gray, bool allowFullFrame = true, bool scanTile = true);
   void reset() { previous_.clear(); }
   // Pixels the last detect() searched (regions, tile or the whole frame): the frame loop
   // scales the cost of a partial search up to predict a full one.
