@@ -4,9 +4,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "tests/run_imp.hpp"
 
@@ -265,22 +267,31 @@ TEST(Cli, CalibrateColorLiveWithoutADisplaySaysSoAndPointsAtTheHeadlessMode) {
 // A private X server that picks its own free display number (-displayfd).
 class PrivateXvfb {
  public:
+  // A display number of its own (not -displayfd: beside the egl display tests' servers
+  // that picked :0 and then found no socket), ready once its socket exists.
   PrivateXvfb() {
-    int fds[2];
-    if (std::system("command -v Xvfb > /dev/null 2>&1") != 0 || pipe(fds) != 0) return;
-    pid_ = fork();
-    if (pid_ == 0) {
-      close(fds[0]);
-      const std::string fd = std::to_string(fds[1]);
-      freopen("/dev/null", "w", stderr);
-      execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1280x800x24", "-nolisten", "tcp", nullptr);
-      _exit(127);
+    if (std::system("command -v Xvfb > /dev/null 2>&1") != 0) return;
+    for (int n = 200 + static_cast<int>(getpid() % 100); n < 400; ++n) {
+      const std::string socket = "/tmp/.X11-unix/X" + std::to_string(n);
+      if (std::filesystem::exists(socket) || std::filesystem::exists("/tmp/.X" + std::to_string(n) + "-lock")) continue;
+      std::string name(":");
+      name.append(std::to_string(n));  // append(): GCC 12 -Wrestrict
+      pid_ = fork();
+      if (pid_ == 0) {
+        freopen("/dev/null", "w", stderr);
+        execlp("Xvfb", "Xvfb", name.c_str(), "-screen", "0", "1280x800x24", "-nolisten", "tcp", nullptr);
+        _exit(127);
+      }
+      for (int i = 0; i < 1000 && !std::filesystem::exists(socket) && waitpid(pid_, nullptr, WNOHANG) == 0; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (std::filesystem::exists(socket)) {
+        display_ = name;
+        return;
+      }
+      kill(pid_, SIGTERM);  // lost a race for that number, or failed: try the next
+      waitpid(pid_, nullptr, 0);
+      pid_ = -1;
     }
-    close(fds[1]);
-    char buf[16] = {};
-    const ssize_t n = read(fds[0], buf, sizeof buf - 1);  // the number, once the server listens
-    close(fds[0]);
-    if (n > 0) display_.append(":").append(std::to_string(std::atoi(buf)));  // append(): GCC 12 -Wrestrict
   }
   PrivateXvfb(const PrivateXvfb&) = delete;
   PrivateXvfb& operator=(const PrivateXvfb&) = delete;
