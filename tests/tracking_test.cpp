@@ -256,15 +256,15 @@ TEST(RoiTagDetector, TileScanFindsTheTagsWithoutAFullFrameSearch) {
   const std::vector<TagDetection> expected = **(*full)->detect(view);
   ASSERT_GE(expected.size(), 4u);
   std::size_t found = 0, searched = 0;
-  const int tiles = settings.scanCols * settings.scanRows;
+  const int tiles = settings.acquireCols * settings.acquireRows + settings.scanCols * settings.scanRows;
   for (int i = 0; i < tiles; ++i) {
     found = (**(*roi)->detect(view, false)).size();
     searched = std::max(searched, (*roi)->searchedPixels());
   }
-  EXPECT_EQ(found, expected.size()) << "after one pass over the tiles";
+  EXPECT_EQ(found, expected.size()) << "after one pass over the coarse and the fine tiles";
   EXPECT_EQ((*roi)->stats().fullFrames, 0u);
   EXPECT_EQ((*roi)->stats().tilesScanned, static_cast<std::uint64_t>(tiles));
-  EXPECT_LT(searched, static_cast<std::size_t>(gray.total()) / 2) << "never near a full frame per call";
+  EXPECT_LT(searched, static_cast<std::size_t>(gray.total()) * 6 / 10) << "never near a full frame per call";
 }
 
 }  // namespace

@@ -172,15 +172,18 @@ void LoopRun::detect(const StereoFrame& frame, double cpuMs) {
   const std::uint64_t fullBefore = detectors_[0]->stats().fullFrames + detectors_[1]->stats().fullFrames;
   const ImageView* images[2] = {&frame.left, &frame.right};
   std::size_t searched = 0, pixels = 0;
+  double detectorMs = 0;  // the tag search alone: the grey conversion does not grow with the area searched
   for (int e = 0; e < 2; ++e) {
     if (images[e]->empty()) continue;  // that eye's camera is gone: the tracker goes mono on the other
     cv::cvtColor(toMat(*images[e]), eyes_[e].gray, cv::COLOR_BGR2GRAY);
     // Degraded, the eyes take turns at scanning a tile: half the cost, new tags a frame later.
     const bool tile = stats_.frames % 2 == static_cast<std::uint64_t>(e) || images[1 - e]->empty();
+    const TimestampNs d0 = monotonicNowNs();
     if (auto d = detectors_[e]->detect(toView(eyes_[e].gray, PixelFormat::Gray8), full, tile); d) {
       detected_[e] = *d;
       stats_.tagsDetected += (*d)->size();
     }
+    detectorMs += msSince(d0);
     searched += detectors_[e]->searchedPixels();
     pixels += static_cast<std::size_t>(images[e]->width) * static_cast<std::size_t>(images[e]->height);
   }
@@ -192,7 +195,8 @@ void LoopRun::detect(const StereoFrame& frame, double cpuMs) {
     // What the whole frame would cost at this cost per pixel (an overestimate: the
     // detector's fixed cost per call is scaled too), so full searches resume only
     // when the machine is fast enough for them.
-    if (!full && searched > 0) policy_.predict(S::DetectFull, ms * static_cast<double>(pixels) / static_cast<double>(searched));
+    if (!full && searched > 0)
+      policy_.predict(S::DetectFull, ms - detectorMs + detectorMs * static_cast<double>(pixels) / static_cast<double>(searched));
   }
 }
 

@@ -28,7 +28,9 @@ Result<const std::vector<TagDetection>*> RoiTagDetector::fullFrame(const ImageVi
 void RoiTagDetector::buildRegions(int width, int height, bool withScanTile) {
   regions_.clear();
   if (withScanTile) {
-    const int cols = std::max(1, settings_.scanCols), rows = std::max(1, settings_.scanRows);
+    const bool acquiring = previous_.empty();
+    const int cols = std::max(1, acquiring ? settings_.acquireCols : settings_.scanCols);
+    const int rows = std::max(1, acquiring ? settings_.acquireRows : settings_.scanRows);
     const int k = nextTile_++ % (cols * rows), cx = k % cols, cy = k / cols, o = settings_.scanOverlapPx;
     regions_.push_back({std::max(0, cx * width / cols - o), std::max(0, cy * height / rows - o),
                         std::min(width, (cx + 1) * width / cols + o), std::min(height, (cy + 1) * height / rows + o)});

@@ -21,6 +21,9 @@ struct RoiSettings {
   // lost tags are still found within cols*rows frames. Tags up to 2*overlap px fit a tile.
   int scanCols = 8, scanRows = 6;
   int scanOverlapPx = 48;
+  // While no tag is known (acquiring), coarser tiles: a quarter of the frame each, so the
+  // board is found within a few frames rather than a sweep of the fine grid.
+  int acquireCols = 2, acquireRows = 2;
 };
 
 struct RoiStats {
