@@ -51,10 +51,8 @@ struct Compositor::Gl {
 };
 
 Compositor::Compositor(GpuSurface& surface, bool onScreen, const StereoCalibration& calibration,
-                       const interaction::PrototypeModel& model, const CompositorSettings& settings)
-    : surface_(surface), onScreen_(onScreen), calibration_(calibration), settings_(settings), gl_(std::make_unique<Gl>()) {
-  (void)model;
-}
+                       const CompositorSettings& settings)
+    : surface_(surface), onScreen_(onScreen), calibration_(calibration), settings_(settings), gl_(std::make_unique<Gl>()) {}
 
 Compositor::~Compositor() = default;
 
@@ -68,7 +66,7 @@ Result<std::unique_ptr<Compositor>> Compositor::create(GpuSurface& surface, bool
   if (lcdLayout(model.outputs).size() > 15) return fail(ErrorCode::InvalidArgument, "compositor: at most 15 LCD patches are drawn");
   if (model.outputs.leds.size() > 16) return fail(ErrorCode::InvalidArgument, "compositor: at most 16 LEDs are drawn");
   if (auto s = surface.makeCurrent(); !s) return std::unexpected(s.error());
-  std::unique_ptr<Compositor> c(new Compositor(surface, onScreen, calibration, model, settings));
+  std::unique_ptr<Compositor> c(new Compositor(surface, onScreen, calibration, settings));
   if (auto s = c->init(model); !s) return std::unexpected(s.error());
   return c;
 }

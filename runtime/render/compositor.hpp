@@ -60,7 +60,7 @@ class Compositor {
  private:
   struct Gl;
   Compositor(GpuSurface& surface, bool onScreen, const StereoCalibration& calibration,
-             const interaction::PrototypeModel& model, const CompositorSettings& settings);
+             const CompositorSettings& settings);
   Status init(const interaction::PrototypeModel& model);
   Status upload(int eye, const EyeScene& scene);
   void drawEye(int eye, const SceneState& scene, int x, int y, int w, int h);
