@@ -42,12 +42,13 @@ TEST(PoseFilter, SmoothsJitterAtRestAndFollowsAMove) {
 }
 
 TEST(TrackingConfig, ParsesAndRejectsBadValuesByKey) {
-  auto ok = config::parseYaml("decimate: 3\nthreads: 2\nhuber_px: 0\nfilter: {enabled: true, beta: 1.5}\n", "run.yaml");
+  auto ok = config::parseYaml("decimate: 3\nthreads: 2\nmin_white_black_diff: 30\nhuber_px: 0\nfilter: {enabled: true, beta: 1.5}\n", "run.yaml");
   ASSERT_TRUE(ok);
   auto c = tracking::parseTrackingConfig(*ok);
   ASSERT_TRUE(c) << c.error().message;
   EXPECT_FLOAT_EQ(c->detector.decimate, 3.0f);
   EXPECT_EQ(c->detector.threads, 2);
+  EXPECT_EQ(c->detector.minWhiteBlackDiff, 30);
   EXPECT_DOUBLE_EQ(c->tracker.lm.huberPx, 0.0);
   EXPECT_TRUE(c->filter.enabled);
   EXPECT_DOUBLE_EQ(c->filter.beta, 1.5);
@@ -55,6 +56,8 @@ TEST(TrackingConfig, ParsesAndRejectsBadValuesByKey) {
   auto e = tracking::parseTrackingConfig(*bad);
   ASSERT_FALSE(e);
   EXPECT_NE(e.error().message.find("run.yaml:1: decimate: must be 1..8"), std::string::npos) << e.error().message;
+  auto dim = config::parseYaml("min_white_black_diff: 300\n", "run.yaml");
+  EXPECT_NE(tracking::parseTrackingConfig(*dim).error().message.find("min_white_black_diff: must be 0..255"), std::string::npos);
   auto typo = config::parseYaml("decimte: 2\n", "run.yaml");
   EXPECT_NE(tracking::parseTrackingConfig(*typo).error().message.find("unknown key 'decimte'"), std::string::npos);
 }

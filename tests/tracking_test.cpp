@@ -187,16 +187,23 @@ TEST(Tracking, MalformedBoardNamesTheKey) {
 namespace imp {
 namespace {
 
-// ROI tracking finds what the full-frame search finds, with the same corners, and
-// falls back to the full frame when a tag it followed is gone.
-TEST(RoiTagDetector, MatchesFullFrameDetectionOnSimFrames) {
+// The default config's simulated stereo camera, started.
+Result<std::unique_ptr<StereoCamera>> startSimCamera() {
   const ParamNode config = test::loadDefaultConfig();
   DeviceRegistry registry;
   sim::registerSimCameras(registry);
   RigContext context;
   auto cam = registry.create<StereoCamera>({"camera", *config.atPath({"rig", "devices", "camera"}).value(), config, context});
+  if (!cam) return std::unexpected(cam.error());
+  if (auto s = (*cam)->start(); !s) return std::unexpected(s.error());
+  return cam;
+}
+
+// ROI tracking finds what the full-frame search finds, with the same corners, and
+// falls back to the full frame when a tag it followed is gone.
+TEST(RoiTagDetector, MatchesFullFrameDetectionOnSimFrames) {
+  auto cam = startSimCamera();
   ASSERT_TRUE(cam);
-  ASSERT_TRUE((*cam)->start());
   auto full = tracking::AprilTagDetector::create({});
   auto roi = tracking::RoiTagDetector::create({}, {.marginFraction = 0.6, .marginMinPx = 16, .fullFrameEvery = 0});
   ASSERT_TRUE(full && roi);
@@ -237,13 +244,8 @@ TEST(RoiTagDetector, MatchesFullFrameDetectionOnSimFrames) {
 // Without the full-frame search (the frame loop's deadline) the tiles find every tag
 // the full search finds, one tile per frame, and the regions keep them after that.
 TEST(RoiTagDetector, TileScanFindsTheTagsWithoutAFullFrameSearch) {
-  const ParamNode config = test::loadDefaultConfig();
-  DeviceRegistry registry;
-  sim::registerSimCameras(registry);
-  RigContext context;
-  auto cam = registry.create<StereoCamera>({"camera", *config.atPath({"rig", "devices", "camera"}).value(), config, context});
+  auto cam = startSimCamera();
   ASSERT_TRUE(cam);
-  ASSERT_TRUE((*cam)->start());
   auto full = tracking::AprilTagDetector::create({});
   tracking::RoiSettings settings;
   auto roi = tracking::RoiTagDetector::create({}, settings);
@@ -265,6 +267,34 @@ TEST(RoiTagDetector, TileScanFindsTheTagsWithoutAFullFrameSearch) {
   EXPECT_EQ((*roi)->stats().fullFrames, 0u);
   EXPECT_EQ((*roi)->stats().tilesScanned, static_cast<std::uint64_t>(tiles));
   EXPECT_LT(searched, static_cast<std::size_t>(gray.total()) * 6 / 10) << "never near a full frame per call";
+}
+
+// The contrast floor (min_white_black_diff 20, libapriltag's own is 5) skips the noise
+// but no tag of the sim frames, with the same corners; a faint tag below it is skipped.
+TEST(AprilTagDetector, ContrastFloorKeepsTheTagsAndSkipsFaintOnes) {
+  auto cam = startSimCamera();
+  ASSERT_TRUE(cam);
+  auto floor20 = tracking::AprilTagDetector::create({});
+  auto floor5 = tracking::AprilTagDetector::create({.minWhiteBlackDiff = 5});
+  ASSERT_TRUE(floor20 && floor5);
+  auto lease = (*cam)->acquire(1'000'000'000);
+  ASSERT_TRUE(lease);
+  cv::Mat gray;
+  cv::cvtColor(toMat((*lease)->left), gray, cv::COLOR_BGR2GRAY);
+  const std::vector<TagDetection> a = **(*floor20)->detect(toView(gray, PixelFormat::Gray8));
+  const std::vector<TagDetection> b = **(*floor5)->detect(toView(gray, PixelFormat::Gray8));
+  ASSERT_GE(a.size(), 4u);
+  ASSERT_EQ(a.size(), b.size());
+  for (const TagDetection& t : a) {
+    auto it = std::find_if(b.begin(), b.end(), [&](const TagDetection& o) { return o.id == t.id; });
+    ASSERT_NE(it, b.end()) << "tag " << t.id;
+    for (int c = 0; c < 4; ++c) EXPECT_LT((it->cornersPx[c] - t.cornersPx[c]).norm(), 0.05);
+  }
+  // The same frame at 6 % of its contrast: a tag's black and white now differ by ~12 grey levels.
+  cv::Mat faint;
+  gray.convertTo(faint, CV_8U, 0.06, 120);
+  EXPECT_TRUE((**(*floor20)->detect(toView(faint, PixelFormat::Gray8))).empty());
+  EXPECT_FALSE((**(*floor5)->detect(toView(faint, PixelFormat::Gray8))).empty());
 }
 
 }  // namespace

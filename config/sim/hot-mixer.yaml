@@ -20,6 +20,7 @@ tracking:              # marker tracking (all optional): detector, ROI, LM, pose
   family: tag36h11
   decimate: 2
   threads: 1
+  min_white_black_diff: 20   # grey levels of local contrast: above the cameras' noise
   full_frame_every: 15
   huber_px: 4
   filter: {enabled: false, min_cutoff_hz: 1.0, beta: 0.5}

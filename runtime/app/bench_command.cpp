@@ -74,6 +74,8 @@ Command addBenchCommand(CLI::App& app) {
   d->add_flag("--json", detect->json, "Print figures as JSON");
   d->add_option("--frames", detect->frames, "Stereo frames of the scenario")->capture_default_str();
   d->add_option("--decimate", detect->detector.decimate, "AprilTag quad decimation")->capture_default_str();
+  d->add_option("--min-white-black-diff", detect->detector.minWhiteBlackDiff,
+                "AprilTag: least local contrast (grey levels) thresholded")->capture_default_str();
   d->add_option("--config", detect->config, "Run config whose sim camera renders the frames")->capture_default_str();
   auto vision = std::make_shared<BenchVisionArgs>();
   CLI::App* v = addBenchVision(*bench, *vision);

@@ -19,6 +19,7 @@ namespace {
 
 constexpr double kMatchPx = 3.0;      // a detection farther than this from the truth is a miss
 constexpr double kMinSidePx = 20.0;   // the target's "tags that span >= 20 px"
+constexpr int kLibraryMinWhiteBlackDiff = 5;  // apriltag_detector_create()'s default
 
 struct EyeSample {
   cv::Mat gray;
@@ -104,6 +105,10 @@ Result<DetectBenchResult> runDetectBench(const ParamNode& config, int frames, co
   if (!samples) return std::unexpected(samples.error());
   auto full = tracking::AprilTagDetector::create(detector);
   if (!full) return std::unexpected(full.error());
+  tracking::DetectorSettings libraryDefaults = detector;
+  libraryDefaults.minWhiteBlackDiff = kLibraryMinWhiteBlackDiff;
+  auto baseline = tracking::AprilTagDetector::create(libraryDefaults);
+  if (!baseline) return std::unexpected(baseline.error());
   // One ROI tracker per eye: each follows its own image sequence.
   auto roiLeft = tracking::RoiTagDetector::create(detector);
   auto roiRight = tracking::RoiTagDetector::create(detector);
@@ -112,7 +117,7 @@ Result<DetectBenchResult> runDetectBench(const ParamNode& config, int frames, co
   auto params = cv::aruco::DetectorParameters::create();
   params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
 
-  Score scores[3];
+  Score scores[kDetectMethods];
   for (std::size_t i = 0; i < samples->size(); ++i) {
     EyeSample& s = (*samples)[i];
     const ImageView view = toView(s.gray, PixelFormat::Gray8);
@@ -131,10 +136,15 @@ Result<DetectBenchResult> runDetectBench(const ParamNode& config, int frames, co
     const auto c = detectAruco(s.gray, dict, params);
     scores[2].totalMs += (monotonicNowNs() - t0) / 1e6;
     score(s.tags, c, scores[2]);
+    t0 = monotonicNowNs();
+    auto d = (*baseline)->detect(view);
+    scores[3].totalMs += (monotonicNowNs() - t0) / 1e6;
+    if (!d) return std::unexpected(d.error());
+    score(s.tags, **d, scores[3]);
   }
   DetectBenchResult r;
   r.images = static_cast<int>(samples->size());
-  for (int m = 0; m < 3; ++m) {
+  for (int m = 0; m < kDetectMethods; ++m) {
     r.msPerFrame[m] = scores[m].totalMs / r.images;
     r.detectionRate[m] = scores[m].eligible ? static_cast<double>(scores[m].found) / scores[m].eligible : NAN;
     r.cornerErrP95[m] = p95(scores[m].cornerErr);
@@ -146,9 +156,11 @@ Result<DetectBenchResult> runDetectBench(const ParamNode& config, int frames, co
 }
 
 std::string detectBenchJson(const DetectBenchResult& r) {
-  auto obj = [](const std::array<double, 3>& v) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "{\"apriltag_full\": %.4g, \"apriltag_roi\": %.4g, \"aruco\": %.4g}", v[0], v[1], v[2]);
+  auto obj = [](const std::array<double, kDetectMethods>& v) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "{\"apriltag_full\": %.4g, \"apriltag_roi\": %.4g, \"aruco\": %.4g, \"apriltag_full_library_defaults\": %.4g}",
+                  v[0], v[1], v[2], v[3]);
     return std::string(buf);
   };
   return "{\"ms_per_frame\": " + obj(r.msPerFrame) + ",\n \"detection_rate\": " + obj(r.detectionRate) +
@@ -157,20 +169,21 @@ std::string detectBenchJson(const DetectBenchResult& r) {
 }
 
 std::string detectBenchTable(const DetectBenchResult& r) {
-  std::string s = "method          ms/frame  detection rate  corner err p95 (px)\n";
-  const char* names[3] = {"apriltag_full", "apriltag_roi", "aruco"};
-  for (int m = 0; m < 3; ++m) {
+  std::string s = "method            ms/frame  detection rate  corner err p95 (px)\n";
+  const char* names[kDetectMethods] = {"apriltag_full", "apriltag_roi", "aruco", "full_lib_default"};
+  for (int m = 0; m < kDetectMethods; ++m) {
     char buf[128];
-    std::snprintf(buf, sizeof buf, "%-15s %8.2f %14.2f%% %20.3f\n", names[m], r.msPerFrame[m], 100 * r.detectionRate[m],
+    std::snprintf(buf, sizeof buf, "%-17s %8.2f %14.2f%% %20.3f\n", names[m], r.msPerFrame[m], 100 * r.detectionRate[m],
                   r.cornerErrP95[m]);
     s += buf;
   }
-  char buf[200];
+  char buf[320];
   std::snprintf(buf, sizeof buf,
                 "%d images (800x600, both eyes), %d tags in view, unoccluded and >= 20 px; ROI: %.2fx faster than full "
-                "frame, %llu full-frame searches (%llu fallbacks)\n",
+                "frame, %llu full-frame searches (%llu fallbacks); full frame %.2fx faster than with libapriltag's "
+                "min_white_black_diff of %d\n",
                 r.images, r.eligible, r.msPerFrame[0] / r.msPerFrame[1], static_cast<unsigned long long>(r.roiFullFrames),
-                static_cast<unsigned long long>(r.roiFallbacks));
+                static_cast<unsigned long long>(r.roiFallbacks), r.msPerFrame[3] / r.msPerFrame[0], kLibraryMinWhiteBlackDiff);
   return s + buf;
 }
 

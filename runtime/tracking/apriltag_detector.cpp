@@ -39,8 +39,9 @@ Result<std::unique_ptr<AprilTagDetector>> AprilTagDetector::create(const Detecto
     return fail(ErrorCode::InvalidArgument,
                 "unknown AprilTag family '" + s.family + "' (known: tag36h11, tag25h9, tag16h5)");
   }
-  if (s.decimate < 1.0f || s.threads < 1)
-    return fail(ErrorCode::InvalidArgument, "AprilTag decimate must be >= 1 and threads >= 1");
+  if (s.decimate < 1.0f || s.threads < 1 || s.minWhiteBlackDiff < 0 || s.minWhiteBlackDiff > 255)
+    return fail(ErrorCode::InvalidArgument,
+                "AprilTag decimate must be >= 1, threads >= 1 and min_white_black_diff 0..255");
   impl->detector = apriltag_detector_create();
   apriltag_detector_add_family(impl->detector, impl->family);
   impl->detector->quad_decimate = s.decimate;
@@ -48,6 +49,7 @@ Result<std::unique_ptr<AprilTagDetector>> AprilTagDetector::create(const Detecto
   impl->detector->decode_sharpening = s.sharpening;
   impl->detector->quad_sigma = s.blurSigma;
   impl->detector->refine_edges = s.refineEdges;
+  impl->detector->qtp.min_white_black_diff = s.minWhiteBlackDiff;
   return std::unique_ptr<AprilTagDetector>(new AprilTagDetector(std::move(impl)));
 }
 

@@ -19,6 +19,10 @@ struct DetectorSettings {
   double sharpening = 0.25;
   float blurSigma = 0.0f;
   bool refineEdges = true;
+  // Grey levels: image tiles whose local contrast is below this are not thresholded.
+  // libapriltag's default of 5 lets sensor noise (sigma ~2 grey levels) through as
+  // thousands of spurious components - 7x the time on the sim frames, same tags found.
+  int minWhiteBlackDiff = 20;
 };
 
 struct TagDetection {

@@ -1,6 +1,6 @@
 #pragma once
 // The run config's `tracking:` section: detector (family, decimate, threads,
-// sharpening, blur, refine_edges), ROI tracking, LM (huber_px, max_iterations)
+// sharpening, blur, refine_edges, min_white_black_diff), ROI tracking, LM (huber_px, max_iterations)
 // and the optional pose filter. Every key is optional; unknown keys are errors.
 #include "hal/param_tree.hpp"
 #include "runtime/tracking/apriltag_detector.hpp"
