@@ -2,6 +2,9 @@
 
 #include <filesystem>
 
+#include <random>
+
+#include "runtime/bench/pose_bound.hpp"
 #include "runtime/bench/tracking_bench.hpp"
 
 namespace imp {
@@ -42,6 +45,46 @@ TEST(TrackingBench, NoiseGrowsWithDistanceAndStereoLmBeatsMonoLm) {
   EXPECT_GT(std::filesystem::file_size(dir / "tracking_translation.png"), 1000u);
   EXPECT_TRUE(std::filesystem::exists(dir / "tracking_bench.csv"));
   std::filesystem::remove_all(dir);
+}
+
+// The bound is what plain least squares reaches: LM without the Huber loss, on
+// Gaussian corner noise, scatters as sigma^2 (J^T J)^-1 predicts, mono and stereo.
+TEST(PoseBound, LeastSquaresLmScattersAsTheBoundPredicts) {
+  Eigen::Matrix3d K;
+  K << 800, 0, 400, 0, 800, 300, 0, 0, 1;
+  tracking::ViewModel views[2] = {{K, Eigen::Isometry3d::Identity()}, {K, Eigen::Isometry3d::Identity()}};
+  views[1].T_view_left.translation() = Eigen::Vector3d(-0.06, 0, 0);
+  const double h = 0.04;
+  const Eigen::Vector3d corners[4] = {{-h, -h, 0}, {h, -h, 0}, {h, h, 0}, {-h, h, 0}};
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+  truth.linear() = Eigen::AngleAxisd(M_PI + 0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  truth.translation() = Eigen::Vector3d(0.03, -0.02, 0.8);
+  const double sigma = 1.0;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0, sigma);
+  for (int nViews : {1, 2}) {
+    const auto v = std::span<const tracking::ViewModel>(views, static_cast<std::size_t>(nViews));
+    const Eigen::Matrix3d predicted = bench::translationCovariance(v, corners, truth, sigma * sigma);
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    constexpr int kDraws = 2000;
+    for (int i = 0; i < kDraws; ++i) {
+      std::vector<tracking::Observation> obs;
+      for (int k = 0; k < nViews; ++k)
+        for (const Eigen::Vector3d& c : corners) {
+          const Eigen::Vector3d q = K * (views[k].T_view_left * (truth * c));
+          obs.push_back({c, q.head<2>() / q.z() + Eigen::Vector2d(noise(rng), noise(rng)), k});
+        }
+      const auto lm = tracking::refinePose(v, obs, truth, {.huberPx = 0});
+      const Eigen::Vector3d e = lm.T_left_board.translation() - truth.translation();
+      scatter += e * e.transpose() / kDraws;
+    }
+    EXPECT_NEAR(std::sqrt(scatter.trace()), std::sqrt(predicted.trace()), 0.1 * std::sqrt(predicted.trace()))
+        << nViews << " view(s)";
+    EXPECT_NEAR(std::sqrt(scatter(2, 2)), std::sqrt(predicted(2, 2)), 0.1 * std::sqrt(predicted(2, 2)));
+  }
+  // Stereo adds the baseline's information: a smaller bound.
+  EXPECT_LT(bench::translationCovariance(views, corners, truth, 1).trace(),
+            bench::translationCovariance(std::span(views, 1), corners, truth, 1).trace());
 }
 
 }  // namespace

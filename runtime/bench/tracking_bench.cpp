@@ -8,6 +8,7 @@
 
 #include "hal/clock.hpp"
 #include "runtime/bench/plot.hpp"
+#include "runtime/bench/pose_bound.hpp"
 #include "runtime/tracking/pose_estimator.hpp"
 
 namespace imp::bench {
@@ -68,7 +69,8 @@ double rotErrDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
 struct Accumulator {
   std::vector<DistanceBin> bins;
   std::array<double, kMethods> sum2mT{}, sum2mR{}, timeNs{};
-  int count2m = 0;
+  std::array<double, 2> sum2mBound{};
+  int count2m = 0, bound2m = 0;
   double binWidth = 0.1, start = 0;
 
   void add(double distance, int method, double transMm, double rotDeg) {
@@ -76,6 +78,11 @@ struct Accumulator {
     bins[b].transErrMm[method] += transMm;
     bins[b].rotErrDeg[method] += rotDeg;
     if (std::abs(distance - 2.0) <= 0.1) sum2mT[method] += transMm, sum2mR[method] += rotDeg;
+  }
+  void addBound(double distance, double monoMm, double stereoMm) {
+    DistanceBin& bin = bins[std::clamp(static_cast<int>((distance - start) / binWidth), 0, static_cast<int>(bins.size()) - 1)];
+    bin.boundTransMm[0] += monoMm, bin.boundTransMm[1] += stereoMm, ++bin.boundPositions;
+    if (std::abs(distance - 2.0) <= 0.1) sum2mBound[0] += monoMm, sum2mBound[1] += stereoMm, ++bound2m;
   }
 };
 
@@ -108,7 +115,7 @@ Result<TrackingBenchResult> runTrackingBench(const TrackingBenchOptions& o,
   Accumulator acc;
   acc.start = o.minDistanceM;
   acc.bins.resize(static_cast<std::size_t>(std::ceil((o.maxDistanceM - o.minDistanceM) / acc.binWidth)) + 1);
-  std::mt19937_64 rng(o.seed);
+  std::mt19937_64 rng(o.seed), boundRng(o.seed + 1);  // the bound's draws leave the corner noise as it was
   std::uniform_real_distribution<double> noise(-o.noisePx, o.noisePx);
   TrackingBenchResult result;
   std::vector<PlanarObservation> planar;
@@ -128,6 +135,10 @@ Result<TrackingBenchResult> runTrackingBench(const TrackingBenchOptions& o,
       ++result.skippedPositions;
       continue;
     }
+    // Uniform noise in +-a has variance a^2 / 3.
+    const double variance = o.noisePx * o.noisePx / 3;
+    acc.addBound(distance, 1e3 * meanErrorLength(translationCovariance(std::span(rig.views, 1), corners, T_L_m, variance), boundRng),
+                 1e3 * meanErrorLength(translationCovariance(rig.views, corners, T_L_m, variance), boundRng));
     for (int run = 0; run < o.runs; ++run) {
       planar.clear();
       points.clear();
@@ -209,6 +220,7 @@ Result<TrackingBenchResult> runTrackingBench(const TrackingBenchOptions& o,
     bin.distanceM = acc.start + (static_cast<double>(b) + 0.5) * acc.binWidth;
     if (bin.samples == 0) continue;
     for (int m = 0; m < kMethods; ++m) bin.transErrMm[m] /= bin.samples, bin.rotErrDeg[m] /= bin.samples;
+    for (double& b : bin.boundTransMm) b /= bin.boundPositions;
     result.bins.push_back(bin);
   }
   for (int m = 0; m < kMethods; ++m) {
@@ -216,6 +228,7 @@ Result<TrackingBenchResult> runTrackingBench(const TrackingBenchOptions& o,
     result.rotErrDegAt2m[m] = acc.count2m ? acc.sum2mR[m] / acc.count2m : NAN;
     result.timeUs[m] = result.poses ? acc.timeNs[m] / 1e3 / result.poses : 0;
   }
+  for (int k = 0; k < 2; ++k) result.boundTransMmAt2m[k] = acc.bound2m ? acc.sum2mBound[k] / acc.bound2m : NAN;
   if (result.poses == 0) return fail(ErrorCode::InvalidArgument, "bench tracking: the marker never was in both views");
   return result;
 }
@@ -237,6 +250,8 @@ std::string methodObject(const std::array<double, kMethods>& v) {
 std::string trackingBenchJson(const TrackingBenchResult& r) {
   return "{\"trans_err_mm_at_2m\": " + methodObject(r.transErrMmAt2m) + ",\n \"rot_err_deg_at_2m\": " +
          methodObject(r.rotErrDegAt2m) + ",\n \"time_us\": " + methodObject(r.timeUs) +
+         ",\n \"ls_bound_trans_mm_at_2m\": {\"mono\": " + std::to_string(r.boundTransMmAt2m[0]) +
+         ", \"stereo\": " + std::to_string(r.boundTransMmAt2m[1]) + "}" +
          ",\n \"divergences\": " + std::to_string(r.divergences) + ", \"poses\": " + std::to_string(r.poses) + "}\n";
 }
 
@@ -248,12 +263,15 @@ std::string trackingBenchTable(const TrackingBenchResult& r) {
                   r.rotErrDegAt2m[m], r.timeUs[m]);
     s += buf;
   }
-  char buf[320];
+  char buf[640];
   std::snprintf(buf, sizeof buf,
                 "stereo LM / mono LM translation error at 2 m: %.3f (target <= 0.2)\n"
+                "least-squares bound at 2 m (first-order, same corners): mono %.2f mm, stereo %.2f mm, ratio %.3f - the "
+                "gain this marker and baseline allow\n"
                 "stereo LM vs OpenCV time: %.2fx, mono LM vs OpenCV time: %.2fx\n"
                 "%d poses per method, %d LM divergences (%d not converged, %d ended farther from the truth)\n",
-                r.transErrMmAt2m[3] / r.transErrMmAt2m[1], r.timeUs[4] / r.timeUs[3], r.timeUs[4] / r.timeUs[1],
+                r.transErrMmAt2m[3] / r.transErrMmAt2m[1], r.boundTransMmAt2m[0], r.boundTransMmAt2m[1],
+                r.boundTransMmAt2m[1] / r.boundTransMmAt2m[0], r.timeUs[4] / r.timeUs[3], r.timeUs[4] / r.timeUs[1],
                 r.poses, r.divergences, r.notConverged, r.endedFarther);
   return s + buf;
 }
@@ -264,15 +282,16 @@ Status writeTrackingBenchFiles(const TrackingBenchResult& r, const std::string& 
   if (!out) return fail(ErrorCode::Io, csv + ": cannot open for writing");
   out << "distance_m,samples";
   for (const char* name : kMethodNames) out << ",trans_err_mm_" << name << ",rot_err_deg_" << name;
-  out << "\n";
+  out << ",ls_bound_trans_mm_mono,ls_bound_trans_mm_stereo\n";
   for (const DistanceBin& b : r.bins) {
     out << b.distanceM << "," << b.samples;
     for (int m = 0; m < kMethods; ++m) out << "," << b.transErrMm[m] << "," << b.rotErrDeg[m];
-    out << "\n";
+    out << "," << b.boundTransMm[0] << "," << b.boundTransMm[1] << "\n";
   }
   if (!out) return fail(ErrorCode::Io, csv + ": write failed");
   const unsigned colours[kMethods] = {0x3030e0, 0x0090ff, 0xe06020, 0x20a020, 0x909090};
-  auto plot = [&](const char* title, const char* yLabel, bool rotation, std::initializer_list<int> methods) {
+  auto plot = [&](const char* title, const char* yLabel, bool rotation, std::initializer_list<int> methods,
+                  bool withBounds = false) {
     PlotSpec p{title, "distance (m)", yLabel, {}, {}, true};
     for (const DistanceBin& b : r.bins) p.x.push_back(b.distanceM);
     for (int m : methods) {
@@ -280,11 +299,16 @@ Status writeTrackingBenchFiles(const TrackingBenchResult& r, const std::string& 
       for (const DistanceBin& b : r.bins) s.y.push_back(rotation ? b.rotErrDeg[m] : b.transErrMm[m]);
       p.series.push_back(s);
     }
+    for (int k = 0; withBounds && k < 2; ++k) {
+      Series s{k ? "stereo LS bound" : "mono LS bound", {}, k ? 0x104010u : 0x003070u};
+      for (const DistanceBin& b : r.bins) s.y.push_back(b.boundTransMm[k]);
+      p.series.push_back(s);
+    }
     return p;
   };
   if (auto s = writePlots(dir + "/tracking_translation.png",
                           {plot("Translation error, linear (Fig. 3.4 up)", "mm", false, {0, 2}),
-                           plot("Translation error, optimised (Fig. 3.4 down)", "mm", false, {1, 3, 4})});
+                           plot("Translation error, optimised (Fig. 3.4 down)", "mm", false, {1, 3, 4}, true)});
       !s)
     return s;
   return writePlots(dir + "/tracking_rotation.png",

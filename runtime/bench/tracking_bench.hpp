@@ -32,11 +32,15 @@ struct DistanceBin {
   double distanceM = 0;
   int samples = 0;
   std::array<double, kMethods> transErrMm{}, rotErrDeg{};  // means
+  // The least-squares bound's mean translation error (pose_bound.hpp): mono, stereo.
+  std::array<double, 2> boundTransMm{};
+  int boundPositions = 0;
 };
 
 struct TrackingBenchResult {
   std::vector<DistanceBin> bins;
   std::array<double, kMethods> transErrMmAt2m{}, rotErrDegAt2m{}, timeUs{};
+  std::array<double, 2> boundTransMmAt2m{};  // mono, stereo: what any least-squares pose can reach
   // LM runs that did not converge, raised their objective, or ended farther from the
   // truth than their linear start by more than 10 % of the distance.
   int divergences = 0;
