@@ -102,10 +102,12 @@ std::vector<double>& LoopRun::stage(const char* name) {
 Status LoopRun::setUp() {
   if (!rig_.camera || !rig_.display) return fail(ErrorCode::InvalidArgument, "the rig needs a camera and a display");
   const tracking::TrackingConfig& tc = o_.tracking;
-  for (auto& d : detectors_) {  // one ROI-tracking detector per eye: each follows its own images
-    auto made = tracking::RoiTagDetector::create(tc.detector, tc.roi);
+  for (int e = 0; e < 2; ++e) {  // one ROI-tracking detector per eye: each follows its own images
+    tracking::RoiSettings roi = tc.roi;
+    roi.fullFramePhase = e * roi.fullFrameEvery / 2;  // the eyes' periodic full searches half a period apart
+    auto made = tracking::RoiTagDetector::create(tc.detector, roi);
     if (!made) return std::unexpected(made.error());
-    d = std::move(*made);
+    detectors_[e] = std::move(*made);
   }
   if (!o_.recordDir.empty()) {
     auto r = Recorder::open(o_.recordDir, rig_.camera->calibration());

@@ -17,7 +17,6 @@ Result<const std::vector<TagDetection>*> RoiTagDetector::fullFrame(const ImageVi
   auto found = detector_->detect(gray);
   if (!found) return found;
   ++stats_.fullFrames;
-  framesSinceFull_ = 0;
   searchedPixels_ = static_cast<std::size_t>(gray.width) * static_cast<std::size_t>(gray.height);
   previous_ = **found;
   return &previous_;
@@ -67,7 +66,8 @@ Result<const std::vector<TagDetection>*> RoiTagDetector::detect(const ImageView&
                                                                 bool scanTile) {
   if (gray.format != PixelFormat::Gray8 || gray.empty())
     return fail(ErrorCode::InvalidArgument, "AprilTag detection needs a non-empty GRAY8 image");
-  const bool periodic = settings_.fullFrameEvery > 0 && framesSinceFull_ + 1 >= settings_.fullFrameEvery;
+  const auto every = static_cast<std::uint64_t>(std::max(0, settings_.fullFrameEvery));
+  const bool periodic = every > 0 && ++calls_ % every == static_cast<std::uint64_t>(std::max(0, settings_.fullFramePhase)) % every;
   if (allowFullFrame && (previous_.empty() || periodic)) return fullFrame(gray);
   if (!allowFullFrame && (previous_.empty() || periodic)) ++stats_.fullFramesDeferred;
   buildRegions(gray.width, gray.height, !allowFullFrame && scanTile);
@@ -95,7 +95,6 @@ Result<const std::vector<TagDetection>*> RoiTagDetector::detect(const ImageView&
     }
   }
   ++stats_.roiFrames;
-  ++framesSinceFull_;
   previous_.swap(current_);
   return &previous_;
 }

@@ -16,6 +16,9 @@ struct RoiSettings {
   double marginFraction = 0.6;  // of the tag's size, on every side
   int marginMinPx = 16;
   int fullFrameEvery = 15;      // frames; 0 = only when a tag is lost
+  // Which frame of that period: the frame loop gives the two eyes different phases so
+  // that their full searches do not fall on the same frame (the frame's cost peak).
+  int fullFramePhase = 0;
   // When the full frame may not be searched (the frame loop's deadline), one tile of a
   // cols x rows grid is searched each frame beside the regions, in turn, so new and
   // lost tags are still found within cols*rows frames. Tags up to 2*overlap px fit a tile.
@@ -60,7 +63,7 @@ class RoiTagDetector {
   RoiSettings settings_;
   std::vector<TagDetection> previous_, current_;
   std::vector<Region> regions_;
-  int framesSinceFull_ = 0;
+  std::uint64_t calls_ = 0;
   int nextTile_ = 0;
   std::size_t searchedPixels_ = 0;
   float decimate_ = 1.0f;
