@@ -52,7 +52,7 @@ target_link_libraries(imp_bench PUBLIC imp_hal PRIVATE imp_tracking opencv_core 
                       opencv_calib3d)
 
 # Calibration from images (OpenCV calib3d); uses the tag detector for tag boards.
-add_library(imp_calibration_tools STATIC calibration/camera_calibration.cpp)
+add_library(imp_calibration_tools STATIC calibration/camera_calibration.cpp calibration/ros_camera_info.cpp)
 target_link_libraries(imp_calibration_tools PUBLIC imp_hal imp_tracking
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d)
 

@@ -26,6 +26,8 @@ imp_test(tracking_test SOURCES tracking_test.cpp
 imp_test(tracking_bench_test SOURCES tracking_bench_test.cpp LIBS imp_bench)
 imp_test(calibration_test SOURCES calibration_test.cpp
          LIBS imp_calibration_tools imp_calibration imp_sim_camera imp_config opencv_core opencv_imgcodecs)
+imp_test(ros_camera_info_test SOURCES ros_camera_info_test.cpp LIBS imp_calibration_tools imp_calibration imp_config)
+add_dependencies(ros_camera_info_test imp)
 imp_test(pose_filter_test SOURCES pose_filter_test.cpp LIBS imp_tracking imp_config)
 imp_test(daemon_test SOURCES daemon_test.cpp LIBS imp_hal)
 add_dependencies(daemon_test imp)

@@ -1,5 +1,7 @@
 // `imp calibrate camera|stereo`: intrinsics (and left->right extrinsics) from images
-// of a chessboard or a planar AprilTag board, written as OpenCV FileStorage YAML.
+// of a chessboard or a planar AprilTag board, written as OpenCV FileStorage YAML and,
+// with --ros-camera-info, as ROS camera_info YAML; `imp calibrate export-ros` converts
+// an existing calibration file.
 #include <cstdio>
 #include <iostream>
 
@@ -7,6 +9,7 @@
 #include "runtime/app/command.hpp"
 #include "runtime/calibration/calibration_io.hpp"
 #include "runtime/calibration/camera_calibration.hpp"
+#include "runtime/calibration/ros_camera_info.hpp"
 
 namespace imp::app {
 namespace {
@@ -16,7 +19,12 @@ struct CalibrateArgs {
   double square = 0;
   std::string board;
   std::string out;
+  std::string rosDir;  // also write ROS camera_info YAML here
   std::vector<std::string> images, left, right;
+};
+
+struct ExportRosArgs {
+  std::string calib, out;
 };
 
 Result<calibration::CalibrationTarget> target(const CalibrateArgs& a) {
@@ -45,6 +53,13 @@ void listRejected(const std::vector<calibration::RejectedImage>& rejected) {
   for (const auto& r : rejected) std::cout << "  not used: " << r.path << ": " << r.reason << "\n";
 }
 
+int exportRos(const std::string& dir, const StereoCalibration& calib, bool stereo) {
+  auto files = calibration::exportRosCameraInfo(dir, calib, stereo);
+  if (!files) return reportError(files.error(), kExitFailure);
+  for (const std::string& f : *files) std::printf("ROS camera_info -> %s\n", f.c_str());
+  return kExitOk;
+}
+
 int calibrateCamera(const CalibrateArgs& a) {
   auto t = target(a);
   if (!t) return reportError(t.error(), kExitUsage);
@@ -55,6 +70,7 @@ int calibrateCamera(const CalibrateArgs& a) {
   std::printf("calibrated from %d of %zu images: fx %.2f fy %.2f cx %.2f cy %.2f, reprojection RMS %.3f px -> %s\n",
               r->usedImages, a.images.size(), K(0, 0), K(1, 1), K(0, 2), K(1, 2), r->rmsPx, a.out.c_str());
   listRejected(r->rejected);
+  if (!a.rosDir.empty()) return exportRos(a.rosDir, {r->intrinsics, r->intrinsics}, false);
   return kExitOk;
 }
 
@@ -68,7 +84,15 @@ int calibrateStereo(const CalibrateArgs& a) {
               r->usedPairs, a.left.size(), r->calibration.T.norm() * 1e3, r->rmsPx, r->leftRmsPx, r->rightRmsPx,
               a.out.c_str());
   listRejected(r->rejected);
+  if (!a.rosDir.empty()) return exportRos(a.rosDir, r->calibration, true);
   return kExitOk;
+}
+
+int exportRosFile(const ExportRosArgs& a) {
+  bool stereo = false;
+  auto calib = calibration::readStereoOrMono(a.calib, &stereo);
+  if (!calib) return reportError(calib.error(), kExitUsage);
+  return exportRos(a.out, *calib, stereo);
 }
 
 void targetOptions(CLI::App* cmd, CalibrateArgs& a) {
@@ -76,6 +100,7 @@ void targetOptions(CLI::App* cmd, CalibrateArgs& a) {
   cmd->add_option("--square", a.square, "Chessboard square edge in metres");
   cmd->add_option("--board", a.board, "Planar AprilTag board YAML instead of a chessboard");
   cmd->add_option("--out", a.out, "Calibration file to write (OpenCV FileStorage YAML)")->required();
+  cmd->add_option("--ros-camera-info", a.rosDir, "Also write ROS camera_info YAML into this directory");
 }
 
 }  // namespace
@@ -92,10 +117,15 @@ Command addCalibrateCommand(CLI::App& app) {
   targetOptions(stereo, *stereoArgs);
   stereo->add_option("--left", stereoArgs->left, "Left images")->required();
   stereo->add_option("--right", stereoArgs->right, "Right images, in the same order")->required();
+  auto rosArgs = std::make_shared<ExportRosArgs>();
+  CLI::App* ros = calibrate->add_subcommand("export-ros", "A calibration file as ROS camera_info YAML");
+  ros->add_option("--calib", rosArgs->calib, "Stereo or one-camera calibration (OpenCV FileStorage YAML)")->required();
+  ros->add_option("--out", rosArgs->out, "Directory for left.yaml/right.yaml (stereo) or camera.yaml")->required();
   auto colorArgs = std::make_shared<CalibrateColorArgs>();
   CLI::App* color = addCalibrateColor(*calibrate, *colorArgs);
-  return {calibrate, [camera, stereo, color, monoArgs, stereoArgs, colorArgs] {
+  return {calibrate, [camera, stereo, color, ros, monoArgs, stereoArgs, colorArgs, rosArgs] {
             if (color->parsed()) return calibrateColor(*colorArgs);
+            if (ros->parsed()) return exportRosFile(*rosArgs);
             if (camera->parsed()) return calibrateCamera(*monoArgs);
             if (stereo->parsed()) return calibrateStereo(*stereoArgs);
             return kExitUsage;
