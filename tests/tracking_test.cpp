@@ -110,9 +110,14 @@ TEST(Tracking, LostHoldsTheLastPose) {
   EXPECT_TRUE(tracker.track({}, {}).lost);
   EXPECT_FALSE(tracker.last().everTracked);
   tracker.track(left, {});
+  std::vector<TagDetection> predicted;
+  tracker.predictTags(0, predicted);
+  EXPECT_EQ(predicted.size(), left.size()) << "every board tag is in view at this pose";
   const auto& res = tracker.track({}, {});
   EXPECT_EQ(res.mode, TrackingMode::Lost);
   EXPECT_TRUE(res.lost);
+  tracker.predictTags(0, predicted);
+  EXPECT_TRUE(predicted.empty()) << "no prediction while lost";
   EXPECT_TRUE(res.everTracked);
   EXPECT_LT((res.T_camL_board.translation() - T_L_b.translation()).norm(), 1e-6);
   // Tags that are not on the board are ignored, not tracked.
@@ -165,6 +170,17 @@ TEST(Tracking, PoseFromRenderedSimFrames) {
     EXPECT_NEAR(truth.translation().norm(), 0.55, 0.1);  // the scenario's viewing distance
     EXPECT_LT((res.T_camL_board.translation() - truth.translation()).norm(), 2e-3) << "frame " << i;
     EXPECT_LT(rotationErrorDeg(res.T_camL_board, truth), 0.2) << "frame " << i;
+    // The pose predicts where each tag is, through the lens, in both eyes - to a few
+    // pixels (the pose is within 2 mm), well inside the ROI margin of >= 16 px.
+    for (int e = 0; e < 2; ++e) {
+      std::vector<TagDetection> predicted;
+      tracker.predictTags(e, predicted);
+      for (const TagDetection& d : found[e]) {
+        auto it = std::find_if(predicted.begin(), predicted.end(), [&](const TagDetection& p) { return p.id == d.id; });
+        ASSERT_NE(it, predicted.end()) << "tag " << d.id << " eye " << e;
+        for (int c = 0; c < 4; ++c) EXPECT_LT((it->cornersPx[c] - d.cornersPx[c]).norm(), 3.0);
+      }
+    }
     for (int skip = 0; skip < 20; ++skip) ASSERT_TRUE((*cam)->acquire(1'000'000'000));
   }
 }
@@ -267,6 +283,37 @@ TEST(RoiTagDetector, TileScanFindsTheTagsWithoutAFullFrameSearch) {
   EXPECT_EQ((*roi)->stats().fullFrames, 0u);
   EXPECT_EQ((*roi)->stats().tilesScanned, static_cast<std::uint64_t>(tiles));
   EXPECT_LT(searched, static_cast<std::size_t>(gray.total()) * 6 / 10) << "never near a full frame per call";
+}
+
+// A tag the hand covered when the frame was searched is found the frame it is
+// uncovered, in its predicted box, without a full search.
+TEST(RoiTagDetector, ExpectedTagsAreSearchedWhereTheyShouldBe) {
+  auto cam = startSimCamera();
+  ASSERT_TRUE(cam);
+  auto lease = (*cam)->acquire(1'000'000'000);
+  ASSERT_TRUE(lease);
+  cv::Mat gray;
+  cv::cvtColor(toMat((*lease)->left), gray, cv::COLOR_BGR2GRAY);
+  auto full = tracking::AprilTagDetector::create({});
+  ASSERT_TRUE(full);
+  const std::vector<TagDetection> all = **(*full)->detect(toView(gray, PixelFormat::Gray8));
+  ASSERT_GE(all.size(), 4u);
+  const TagDetection& hidden = all.front();
+  cv::Mat covered = gray.clone();
+  std::vector<cv::Point> quad;
+  for (const auto& c : hidden.cornersPx) quad.emplace_back(static_cast<int>(c.x()), static_cast<int>(c.y()));
+  cv::fillConvexPoly(covered, quad, cv::Scalar(128));
+  for (bool withExpected : {false, true}) {
+    auto roi = tracking::RoiTagDetector::create({}, {.fullFrameEvery = 0});
+    ASSERT_TRUE(roi);
+    const auto first = **(*roi)->detect(toView(covered, PixelFormat::Gray8));
+    ASSERT_TRUE(std::none_of(first.begin(), first.end(), [&](const TagDetection& d) { return d.id == hidden.id; }));
+    const auto next = **(*roi)->detect(toView(gray, PixelFormat::Gray8), true, true,
+                                       withExpected ? std::span(all) : std::span<const TagDetection>());
+    const bool found = std::any_of(next.begin(), next.end(), [&](const TagDetection& d) { return d.id == hidden.id; });
+    EXPECT_EQ(found, withExpected) << (withExpected ? "searched in its predicted box" : "nobody looked there");
+    EXPECT_EQ((*roi)->stats().fullFrames, 1u) << "only the first frame was searched whole";
+  }
 }
 
 // The contrast floor (min_white_black_diff 20, libapriltag's own is 5) skips the noise

@@ -1,17 +1,20 @@
 // `imp bench detect`: tag detection on simulated 800x600 frames of the hot-mixer
-// scenario - AprilTag on the full frame, AprilTag with ROI tracking, and OpenCV's
-// ArUco (DICT_APRILTAG_36h11, sub-pixel corner refinement) on the same frames,
-// scored against the renderer's ground truth.
+// scenario - AprilTag on the full frame, AprilTag with ROI tracking (regions from the
+// last frame's tags and the tracked board's predicted ones), and OpenCV's ArUco
+// (DICT_APRILTAG_36h11, sub-pixel corner refinement) on the same frames, scored
+// against the renderer's ground truth.
 #include "runtime/app/bench_detect.hpp"
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <opencv2/aruco.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "hal/ground_truth.hpp"
 #include "runtime/common/image_mat.hpp"
 #include "runtime/tracking/roi_tag_detector.hpp"
+#include "runtime/tracking/stereo_tracker.hpp"
 #include "sim_devices/register_cameras.hpp"
 
 namespace imp::app {
@@ -26,7 +29,7 @@ struct EyeSample {
   std::vector<TagTruth> tags;
 };
 
-Result<std::vector<EyeSample>> renderFrames(const ParamNode& config, int frames) {
+Result<std::vector<EyeSample>> renderFrames(const ParamNode& config, int frames, StereoCalibration& calibration) {
   DeviceRegistry registry;
   sim::registerSimCameras(registry);
   RigContext context;
@@ -35,6 +38,7 @@ Result<std::vector<EyeSample>> renderFrames(const ParamNode& config, int frames)
   auto cam = registry.create<StereoCamera>({"camera", **node, config, context});
   if (!cam) return std::unexpected(cam.error());
   if (auto s = (*cam)->start(); !s) return std::unexpected(s.error());
+  calibration = (*cam)->calibration();
   std::vector<EyeSample> samples;
   for (int i = 0; i < frames; ++i) {
     auto lease = (*cam)->acquire(1'000'000'000);
@@ -101,8 +105,20 @@ std::vector<tracking::TagDetection> detectAruco(const cv::Mat& gray, const cv::P
 }  // namespace
 
 Result<DetectBenchResult> runDetectBench(const ParamNode& config, int frames, const tracking::DetectorSettings& detector) {
-  auto samples = renderFrames(config, frames);
+  StereoCalibration calibration;
+  auto samples = renderFrames(config, frames, calibration);
   if (!samples) return std::unexpected(samples.error());
+  // ROI tracking as the frame loop runs it: the tracker's pose predicts where the board's
+  // tags not seen in the last frame should be (tracking itself is not timed here).
+  std::optional<tracking::StereoTracker> tracker;
+  if (const ParamNode* boardNode = config.find("board")) {
+    auto board = tracking::Board::parse(*boardNode);
+    if (!board) return std::unexpected(board.error());
+    if (const ParamNode* prototype = config.find("prototype"))
+      if (auto s = board->addPrototypeTags(*prototype); !s) return std::unexpected(s.error());
+    tracker.emplace(std::move(*board), calibration);
+  }
+  std::vector<tracking::TagDetection> roiFound[2], expected[2];
   auto full = tracking::AprilTagDetector::create(detector);
   if (!full) return std::unexpected(full.error());
   tracking::DetectorSettings libraryDefaults = detector;
@@ -121,17 +137,21 @@ Result<DetectBenchResult> runDetectBench(const ParamNode& config, int frames, co
   for (std::size_t i = 0; i < samples->size(); ++i) {
     EyeSample& s = (*samples)[i];
     const ImageView view = toView(s.gray, PixelFormat::Gray8);
-    tracking::RoiTagDetector& roi = i % 2 == 0 ? **roiLeft : **roiRight;
+    const int eye = static_cast<int>(i % 2);
+    tracking::RoiTagDetector& roi = eye == 0 ? **roiLeft : **roiRight;
     TimestampNs t0 = monotonicNowNs();
     auto a = (*full)->detect(view);
     scores[0].totalMs += (monotonicNowNs() - t0) / 1e6;
     if (!a) return std::unexpected(a.error());
     score(s.tags, **a, scores[0]);
     t0 = monotonicNowNs();
-    auto b = roi.detect(view);
+    if (tracker) tracker->predictTags(eye, expected[eye]);
+    auto b = roi.detect(view, true, true, expected[eye]);
     scores[1].totalMs += (monotonicNowNs() - t0) / 1e6;
     if (!b) return std::unexpected(b.error());
     score(s.tags, **b, scores[1]);
+    roiFound[eye] = **b;
+    if (tracker && eye == 1) tracker->track(roiFound[0], roiFound[1]);
     t0 = monotonicNowNs();
     const auto c = detectAruco(s.gray, dict, params);
     scores[2].totalMs += (monotonicNowNs() - t0) / 1e6;

@@ -87,6 +87,7 @@ class LoopRun {
   std::vector<EncoderEvent> encoderEvents_;
   EyeWork eyes_[2];
   const std::vector<tracking::TagDetection>* detected_[2] = {nullptr, nullptr};
+  std::vector<tracking::TagDetection> expected_[2];  // the board's tags where the last pose puts them
   const tracking::TrackingResult* pose_ = nullptr;
   const interaction::HandOutput* handOut_ = nullptr;
   const std::string* behaviorLine_ = nullptr;
@@ -181,7 +182,8 @@ void LoopRun::detect(const StereoFrame& frame, double cpuMs) {
     // Degraded, the eyes take turns at scanning a tile: half the cost, new tags a frame later.
     const bool tile = stats_.frames % 2 == static_cast<std::uint64_t>(e) || images[1 - e]->empty();
     const TimestampNs d0 = monotonicNowNs();
-    if (auto d = detectors_[e]->detect(toView(eyes_[e].gray, PixelFormat::Gray8), full, tile); d) {
+    if (tracker_) tracker_->predictTags(e, expected_[e]);
+    if (auto d = detectors_[e]->detect(toView(eyes_[e].gray, PixelFormat::Gray8), full, tile, expected_[e]); d) {
       detected_[e] = *d;
       stats_.tagsDetected += (*d)->size();
     }

@@ -22,9 +22,19 @@ Result<const std::vector<TagDetection>*> RoiTagDetector::fullFrame(const ImageVi
   return &previous_;
 }
 
-// One box per previous tag, grown by the margin; overlapping boxes are merged so a
-// pixel is searched once.
-void RoiTagDetector::buildRegions(int width, int height, bool withScanTile) {
+// The tag's corners' box, grown by the margin.
+void RoiTagDetector::addRegion(const TagDetection& t, int width, int height) {
+  double x0 = t.cornersPx[0].x(), x1 = x0, y0 = t.cornersPx[0].y(), y1 = y0;
+  for (const auto& c : t.cornersPx) x0 = std::min(x0, c.x()), x1 = std::max(x1, c.x()), y0 = std::min(y0, c.y()), y1 = std::max(y1, c.y());
+  const double m = std::max<double>(settings_.marginMinPx, settings_.marginFraction * std::max(x1 - x0, y1 - y0));
+  regions_.push_back({std::max(0, static_cast<int>(x0 - m)), std::max(0, static_cast<int>(y0 - m)),
+                      std::min(width, static_cast<int>(std::ceil(x1 + m)) + 1),
+                      std::min(height, static_cast<int>(std::ceil(y1 + m)) + 1)});
+}
+
+// One box per previous tag and per expected tag not among them; overlapping boxes are
+// merged so a pixel is searched once.
+void RoiTagDetector::buildRegions(int width, int height, bool withScanTile, std::span<const TagDetection> expected) {
   regions_.clear();
   if (withScanTile) {
     const bool acquiring = previous_.empty();
@@ -35,14 +45,10 @@ void RoiTagDetector::buildRegions(int width, int height, bool withScanTile) {
                         std::min(width, (cx + 1) * width / cols + o), std::min(height, (cy + 1) * height / rows + o)});
     ++stats_.tilesScanned;
   }
-  for (const TagDetection& t : previous_) {
-    double x0 = t.cornersPx[0].x(), x1 = x0, y0 = t.cornersPx[0].y(), y1 = y0;
-    for (const auto& c : t.cornersPx) x0 = std::min(x0, c.x()), x1 = std::max(x1, c.x()), y0 = std::min(y0, c.y()), y1 = std::max(y1, c.y());
-    const double m = std::max<double>(settings_.marginMinPx, settings_.marginFraction * std::max(x1 - x0, y1 - y0));
-    regions_.push_back({std::max(0, static_cast<int>(x0 - m)), std::max(0, static_cast<int>(y0 - m)),
-                        std::min(width, static_cast<int>(std::ceil(x1 + m)) + 1),
-                        std::min(height, static_cast<int>(std::ceil(y1 + m)) + 1)});
-  }
+  for (const TagDetection& t : previous_) addRegion(t, width, height);
+  for (const TagDetection& t : expected)
+    if (std::none_of(previous_.begin(), previous_.end(), [&](const TagDetection& p) { return p.id == t.id; }))
+      addRegion(t, width, height);
   // Region origins on the decimation grid, so the decimated pixels are the ones the
   // full-frame search sees and the corners come out the same.
   const int grid = std::max(1, static_cast<int>(std::ceil(decimate_)));
@@ -63,14 +69,14 @@ void RoiTagDetector::buildRegions(int width, int height, bool withScanTile) {
 }
 
 Result<const std::vector<TagDetection>*> RoiTagDetector::detect(const ImageView& gray, bool allowFullFrame,
-                                                                bool scanTile) {
+                                                                bool scanTile, std::span<const TagDetection> expected) {
   if (gray.format != PixelFormat::Gray8 || gray.empty())
     return fail(ErrorCode::InvalidArgument, "AprilTag detection needs a non-empty GRAY8 image");
   const auto every = static_cast<std::uint64_t>(std::max(0, settings_.fullFrameEvery));
   const bool periodic = every > 0 && ++calls_ % every == static_cast<std::uint64_t>(std::max(0, settings_.fullFramePhase)) % every;
   if (allowFullFrame && (previous_.empty() || periodic)) return fullFrame(gray);
   if (!allowFullFrame && (previous_.empty() || periodic)) ++stats_.fullFramesDeferred;
-  buildRegions(gray.width, gray.height, !allowFullFrame && scanTile);
+  buildRegions(gray.width, gray.height, !allowFullFrame && scanTile, expected);
   current_.clear();
   searchedPixels_ = 0;
   for (const Region& r : regions_) {

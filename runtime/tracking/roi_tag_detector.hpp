@@ -3,9 +3,12 @@
 // (its corners' box, grown by a margin), merged into few regions, the detector runs
 // on views into the same image - no copy. When a tag seen before is missing from
 // its region, or every `fullFrameEvery` frames (new tags), the whole frame is
-// searched instead. The same idea as the fingertip's 200 px window (§4.2.5); the
-// detector and thus the corner accuracy are the same as full-frame.
+// searched instead. Tags the tracker expects but the last frame did not show (the
+// hand moved off them) are searched around their predicted corners too. The same idea
+// as the fingertip's 200 px window (§4.2.5); the detector and thus the corner accuracy
+// are the same as full-frame.
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "runtime/tracking/apriltag_detector.hpp"
@@ -44,7 +47,11 @@ class RoiTagDetector {
   // them stay lost until a frame that allows the full search.
   // `scanTile` false (with allowFullFrame false): the regions only, no scan tile this
   // frame - the frame loop scans the two eyes' tiles on alternate frames.
-  Result<const std::vector<TagDetection>*> detect(const ImageView& gray, bool allowFullFrame = true, bool scanTile = true);
+  // `expected` (StereoTracker::predictTags): tags predicted in view; those the last
+  // frame did not have are searched in their predicted boxes as well. Not finding them
+  // there is no reason for a full search - they may still be covered.
+  Result<const std::vector<TagDetection>*> detect(const ImageView& gray, bool allowFullFrame = true, bool scanTile = true,
+                                                  std::span<const TagDetection> expected = {});
   void reset() { previous_.clear(); }
   // Pixels the last detect() searched (regions, tile or the whole frame): the frame loop
   // scales the cost of a partial search up to predict a full one.
@@ -57,7 +64,8 @@ class RoiTagDetector {
   struct Region {
     int x0, y0, x1, y1;  // inclusive-exclusive pixel box
   };
-  void buildRegions(int width, int height, bool withScanTile);
+  void buildRegions(int width, int height, bool withScanTile, std::span<const TagDetection> expected);
+  void addRegion(const TagDetection& t, int width, int height);
 
   std::unique_ptr<AprilTagDetector> detector_;
   RoiSettings settings_;

@@ -22,6 +22,29 @@ StereoTracker::StereoTracker(Board board, const StereoCalibration& calibration, 
   sightings_.reserve(board_.tags().size() * 2);
 }
 
+void StereoTracker::predictTags(int view, std::vector<TagDetection>& out) const {
+  out.clear();
+  if (result_.lost) return;
+  const CameraIntrinsics& intr = view == 0 ? calibration_.left : calibration_.right;
+  const Eigen::Isometry3d T_cam_board = views_[view].T_view_left * result_.T_camL_board;
+  for (const BoardTag& tag : board_.tags()) {
+    const Eigen::Isometry3d T_cam_tag = T_cam_board * tag.T_board_tag;
+    // Tag z points out of its face: seen from the front when it points back at the camera.
+    if (T_cam_tag.linear().col(2).dot(T_cam_tag.translation()) >= 0) continue;
+    TagDetection d;
+    d.id = tag.id;
+    bool inside = true;
+    for (int c = 0; c < 4 && inside; ++c) {
+      const Eigen::Vector3d p = T_cam_board * tag.corners[c];
+      inside = p.z() > 0;
+      if (inside) d.cornersPx[c] = calibration::projectDistorted(intr, p);
+      inside = inside && d.cornersPx[c].x() >= 0 && d.cornersPx[c].y() >= 0 && d.cornersPx[c].x() < intr.width &&
+               d.cornersPx[c].y() < intr.height;
+    }
+    if (inside) out.push_back(d);
+  }
+}
+
 void StereoTracker::collect(std::span<const TagDetection> detections, int view, std::vector<int>& ids) {
   const CameraIntrinsics& intr = view == 0 ? calibration_.left : calibration_.right;
   for (const TagDetection& d : detections) {

@@ -39,6 +39,11 @@ class StereoTracker {
   // Detections of the left and right images (either may be empty).
   const TrackingResult& track(std::span<const TagDetection> left, std::span<const TagDetection> right);
   const TrackingResult& last() const { return result_; }
+  // Where the board's tags should be in `view` (0 left, 1 right) if the board stays
+  // where it was last tracked: corners projected through the lens, for the tags that
+  // face the camera and lie inside its image. Empty while lost. The ROI detector
+  // searches there for tags it has not seen (uncovered by the hand, entering view).
+  void predictTags(int view, std::vector<TagDetection>& out) const;
   const Board& board() const { return board_; }
 
  private:
