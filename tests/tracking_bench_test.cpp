@@ -39,6 +39,10 @@ TEST(TrackingBench, NoiseGrowsWithDistanceAndStereoLmBeatsMonoLm) {
   EXPECT_LT(nearBin.transErrMm[1], farBin.transErrMm[1]);  // mono LM
   EXPECT_LT(r->transErrMmAt2m[3], r->transErrMmAt2m[1]);    // stereo LM < mono LM
   EXPECT_LT(r->transErrMmAt2m[1], r->transErrMmAt2m[0]);    // LM < linear
+  // Smaller markers against the same baseline: stereo gains more over mono.
+  ASSERT_GE(r->boundRatioByMarkerSize.size(), 3u);
+  for (std::size_t k = 1; k < r->boundRatioByMarkerSize.size(); ++k)
+    EXPECT_LT(r->boundRatioByMarkerSize[k - 1].second, r->boundRatioByMarkerSize[k].second);
   const auto dir = std::filesystem::temp_directory_path() / ("imp_tb_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   ASSERT_TRUE(bench::writeTrackingBenchFiles(*r, dir.string()));

@@ -97,6 +97,22 @@ Eigen::Isometry3d fromCv(const cv::Mat& rvec, const cv::Mat& tvec) {
   return T;
 }
 
+// sqrt(trace) of the stereo bound over that of the mono bound, over the spiral's
+// positions within 0.1 m of 2 m (independent of the noise level).
+double boundRatioAt2m(const TrackingBenchOptions& o, const Rig& rig, double markerSize) {
+  const double h = markerSize / 2;
+  const Eigen::Vector3d corners[4] = {{-h, -h, 0}, {h, -h, 0}, {h, h, 0}, {-h, h, 0}};
+  double mono = 0, stereo = 0;
+  for (int i = 0; i < o.positions; ++i) {
+    const Eigen::Isometry3d T_G_m = spiralPose(o, i);
+    if (std::abs(T_G_m.translation().norm() - 2.0) > 0.1) continue;
+    const Eigen::Isometry3d T_L_m = rig.T_L_G * T_G_m;
+    mono += std::sqrt(translationCovariance(std::span(rig.views, 1), corners, T_L_m, 1).trace());
+    stereo += std::sqrt(translationCovariance(rig.views, corners, T_L_m, 1).trace());
+  }
+  return mono > 0 ? stereo / mono : NAN;
+}
+
 }  // namespace
 
 Result<TrackingBenchResult> runTrackingBench(const TrackingBenchOptions& o,
@@ -229,6 +245,8 @@ Result<TrackingBenchResult> runTrackingBench(const TrackingBenchOptions& o,
     result.timeUs[m] = result.poses ? acc.timeNs[m] / 1e3 / result.poses : 0;
   }
   for (int k = 0; k < 2; ++k) result.boundTransMmAt2m[k] = acc.bound2m ? acc.sum2mBound[k] / acc.bound2m : NAN;
+  for (double size : {0.01, 0.015, 0.02, 0.04, 0.08, 0.16})
+    result.boundRatioByMarkerSize.emplace_back(size, boundRatioAt2m(o, rig, size));
   if (result.poses == 0) return fail(ErrorCode::InvalidArgument, "bench tracking: the marker never was in both views");
   return result;
 }
@@ -245,6 +263,16 @@ std::string methodObject(const std::array<double, kMethods>& v) {
   return s + "}";
 }
 
+std::string ratioBySizeObject(const std::vector<std::pair<double, double>>& ratios) {
+  std::string s = "{";
+  for (const auto& [size, ratio] : ratios) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%s\"%g\": %.3f", s.size() > 1 ? ", " : "", size, ratio);
+    s += buf;
+  }
+  return s + "}";
+}
+
 }  // namespace
 
 std::string trackingBenchJson(const TrackingBenchResult& r) {
@@ -252,6 +280,7 @@ std::string trackingBenchJson(const TrackingBenchResult& r) {
          methodObject(r.rotErrDegAt2m) + ",\n \"time_us\": " + methodObject(r.timeUs) +
          ",\n \"ls_bound_trans_mm_at_2m\": {\"mono\": " + std::to_string(r.boundTransMmAt2m[0]) +
          ", \"stereo\": " + std::to_string(r.boundTransMmAt2m[1]) + "}" +
+         ",\n \"ls_bound_ratio_at_2m_by_marker_m\": " + ratioBySizeObject(r.boundRatioByMarkerSize) +
          ",\n \"divergences\": " + std::to_string(r.divergences) + ", \"poses\": " + std::to_string(r.poses) + "}\n";
 }
 
@@ -273,7 +302,14 @@ std::string trackingBenchTable(const TrackingBenchResult& r) {
                 r.transErrMmAt2m[3] / r.transErrMmAt2m[1], r.boundTransMmAt2m[0], r.boundTransMmAt2m[1],
                 r.boundTransMmAt2m[1] / r.boundTransMmAt2m[0], r.timeUs[4] / r.timeUs[3], r.timeUs[4] / r.timeUs[1],
                 r.poses, r.divergences, r.notConverged, r.endedFarther);
-  return s + buf;
+  s += buf;
+  s += "least-squares stereo/mono ratio at 2 m by marker edge:";
+  for (std::size_t k = 0; k < r.boundRatioByMarkerSize.size(); ++k) {
+    std::snprintf(buf, sizeof buf, "%s %g m: %.3f", k ? "," : "", r.boundRatioByMarkerSize[k].first,
+                  r.boundRatioByMarkerSize[k].second);
+    s += buf;
+  }
+  return s + "\n";
 }
 
 Status writeTrackingBenchFiles(const TrackingBenchResult& r, const std::string& dir) {

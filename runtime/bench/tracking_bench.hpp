@@ -41,6 +41,9 @@ struct TrackingBenchResult {
   std::vector<DistanceBin> bins;
   std::array<double, kMethods> transErrMmAt2m{}, rotErrDegAt2m{}, timeUs{};
   std::array<double, 2> boundTransMmAt2m{};  // mono, stereo: what any least-squares pose can reach
+  // The bound's stereo/mono ratio at 2 m for other marker edges (metres, ratio): the
+  // gain grows as the marker shrinks against the 60 mm baseline.
+  std::vector<std::pair<double, double>> boundRatioByMarkerSize;
   // LM runs that did not converge, raised their objective, or ended farther from the
   // truth than their linear start by more than 10 % of the distance.
   int divergences = 0;
