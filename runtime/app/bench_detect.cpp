@@ -110,14 +110,10 @@ Result<DetectBenchResult> runDetectBench(const ParamNode& config, int frames, co
   if (!samples) return std::unexpected(samples.error());
   // ROI tracking as the frame loop runs it: the tracker's pose predicts where the board's
   // tags not seen in the last frame should be (tracking itself is not timed here).
+  auto board = tracking::Board::fromRunConfig(config);
+  if (!board) return std::unexpected(board.error());
   std::optional<tracking::StereoTracker> tracker;
-  if (const ParamNode* boardNode = config.find("board")) {
-    auto board = tracking::Board::parse(*boardNode);
-    if (!board) return std::unexpected(board.error());
-    if (const ParamNode* prototype = config.find("prototype"))
-      if (auto s = board->addPrototypeTags(*prototype); !s) return std::unexpected(s.error());
-    tracker.emplace(std::move(*board), calibration);
-  }
+  if (*board) tracker.emplace(std::move(**board), calibration);
   std::vector<tracking::TagDetection> roiFound[2], expected[2];
   auto full = tracking::AprilTagDetector::create(detector);
   if (!full) return std::unexpected(full.error());

@@ -40,14 +40,9 @@ Status configureRender(const ParamNode& config, pipeline::Rig& rig, LoopResource
 }  // namespace
 
 Status configureLoop(const ParamNode& config, pipeline::Rig& rig, LoopResources& res, pipeline::LoopOptions& options) {
-  if (const ParamNode* boardNode = config.find("board")) {
-    auto board = tracking::Board::parse(*boardNode);
-    if (!board) return std::unexpected(board.error());
-    if (const ParamNode* prototype = config.find("prototype")) {
-      if (auto s = board->addPrototypeTags(*prototype); !s) return s;
-    }
-    options.board = std::move(*board);
-  }
+  auto board = tracking::Board::fromRunConfig(config);
+  if (!board) return std::unexpected(board.error());
+  options.board = std::move(*board);
   if (const ParamNode* trackingNode = config.find("tracking")) {
     auto tracking = tracking::parseTrackingConfig(*trackingNode);
     if (!tracking) return std::unexpected(tracking.error());

@@ -16,6 +16,16 @@ Result<Board> Board::parse(const ParamNode& node) {
   return board;
 }
 
+Result<std::optional<Board>> Board::fromRunConfig(const ParamNode& config) {
+  const ParamNode* node = config.find("board");
+  if (node == nullptr) return std::optional<Board>();
+  auto board = parse(*node);
+  if (!board) return std::unexpected(board.error());
+  if (const ParamNode* prototype = config.find("prototype"))
+    if (auto s = board->addPrototypeTags(*prototype); !s) return std::unexpected(s.error());
+  return std::optional<Board>(std::move(*board));
+}
+
 Status Board::addPrototypeTags(const ParamNode& prototype) {
   const ParamNode* tags = prototype.find("tags");
   if (tags == nullptr) return {};

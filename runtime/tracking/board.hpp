@@ -4,6 +4,7 @@
 // optionally joined by the prototype's own tags (placed by its pose on the board).
 #include <Eigen/Geometry>
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,8 @@ class Board {
   static Result<Board> parse(const ParamNode& node);
   // Adds the prototype's `tags` (in its frame), placed by its `pose_on_board`.
   Status addPrototypeTags(const ParamNode& prototype);
+  // A run config's `board`, joined by its `prototype`'s tags; nullopt without a board.
+  static Result<std::optional<Board>> fromRunConfig(const ParamNode& config);
 
   const std::string& family() const { return family_; }
   const std::vector<BoardTag>& tags() const { return tags_; }
