@@ -73,16 +73,20 @@ struct Accumulator {
   int count2m = 0, bound2m = 0;
   double binWidth = 0.1, start = 0;
 
+  DistanceBin& binAt(double distance) {
+    return bins[std::clamp(static_cast<int>((distance - start) / binWidth), 0, static_cast<int>(bins.size()) - 1)];
+  }
+  static bool at2m(double distance) { return std::abs(distance - 2.0) <= 0.1; }
   void add(double distance, int method, double transMm, double rotDeg) {
-    const int b = std::clamp(static_cast<int>((distance - start) / binWidth), 0, static_cast<int>(bins.size()) - 1);
-    bins[b].transErrMm[method] += transMm;
-    bins[b].rotErrDeg[method] += rotDeg;
-    if (std::abs(distance - 2.0) <= 0.1) sum2mT[method] += transMm, sum2mR[method] += rotDeg;
+    DistanceBin& bin = binAt(distance);
+    bin.transErrMm[method] += transMm;
+    bin.rotErrDeg[method] += rotDeg;
+    if (at2m(distance)) sum2mT[method] += transMm, sum2mR[method] += rotDeg;
   }
   void addBound(double distance, double monoMm, double stereoMm) {
-    DistanceBin& bin = bins[std::clamp(static_cast<int>((distance - start) / binWidth), 0, static_cast<int>(bins.size()) - 1)];
+    DistanceBin& bin = binAt(distance);
     bin.boundTransMm[0] += monoMm, bin.boundTransMm[1] += stereoMm, ++bin.boundPositions;
-    if (std::abs(distance - 2.0) <= 0.1) sum2mBound[0] += monoMm, sum2mBound[1] += stereoMm, ++bound2m;
+    if (at2m(distance)) sum2mBound[0] += monoMm, sum2mBound[1] += stereoMm, ++bound2m;
   }
 };
 
@@ -105,7 +109,7 @@ double boundRatioAt2m(const TrackingBenchOptions& o, const Rig& rig, double mark
   double mono = 0, stereo = 0;
   for (int i = 0; i < o.positions; ++i) {
     const Eigen::Isometry3d T_G_m = spiralPose(o, i);
-    if (std::abs(T_G_m.translation().norm() - 2.0) > 0.1) continue;
+    if (!Accumulator::at2m(T_G_m.translation().norm())) continue;
     const Eigen::Isometry3d T_L_m = rig.T_L_G * T_G_m;
     mono += std::sqrt(translationCovariance(std::span(rig.views, 1), corners, T_L_m, 1).trace());
     stereo += std::sqrt(translationCovariance(rig.views, corners, T_L_m, 1).trace());
@@ -224,10 +228,8 @@ Result<TrackingBenchResult> runTrackingBench(const TrackingBenchOptions& o,
           result.endedFarther += farther;
         }
       }
-      const int b = std::clamp(static_cast<int>((distance - acc.start) / acc.binWidth), 0,
-                               static_cast<int>(acc.bins.size()) - 1);
-      ++acc.bins[b].samples;
-      if (std::abs(distance - 2.0) <= 0.1) ++acc.count2m;
+      ++acc.binAt(distance).samples;
+      if (Accumulator::at2m(distance)) ++acc.count2m;
       ++result.poses;
     }
   }
