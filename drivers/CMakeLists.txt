@@ -1,7 +1,8 @@
 # Real backends, one folder each; each is the only code that includes and links its
 # library. Every driver is behind IMP_DRIVER_<NAME>, ON by default when its library
-# is found. The composition root (runtime/app) links the enabled ones and gets
-# IMP_HAVE_DRIVER_<NAME> to register them.
+# is found, and its imp_driver() line below is its one registration: the composition
+# root (runtime/app) links the enabled ones and calls each one's
+# imp::drivers::<name>::registerBackends() (drivers/<name>/register.hpp).
 set(IMP_ENABLED_DRIVERS "" CACHE INTERNAL "drivers built into imp")
 
 # imp_driver(NAME FOUND_VAR): declares the option and adds the folder when it is ON.
@@ -19,6 +20,14 @@ function(imp_driver name found)
     message(STATUS "imp: driver ${name} OFF")
   endif()
 endfunction()
+
+# sample: the backend to copy (drivers/sample/sample_switch.hpp) - a switch fed from a
+# FIFO or stdin. Always built, so that it stays valid; registered only when asked for.
+add_subdirectory(sample)
+option(IMP_DRIVER_SAMPLE "Register the sample driver (backend: sample, a switch read from a FIFO)" OFF)
+if(IMP_DRIVER_SAMPLE)
+  set(IMP_ENABLED_DRIVERS ${IMP_ENABLED_DRIVERS} sample CACHE INTERNAL "drivers built into imp")
+endif()
 
 # file: composited frames as PNG files (OpenCV imgcodecs, a hard dependency anyway).
 set(IMP_HAVE_IMGCODECS ${OpenCV_FOUND})

@@ -1,7 +1,7 @@
 #pragma once
 // A configuration tree with its origin (file, line, key path) on every node, so
 // every consumer can reject bad input with a message that names file and key.
-// The YAML loader in runtime/config builds it; backends read it through here,
+// The YAML loader in runtime/core builds it; backends read it through here,
 // which keeps yaml-cpp out of the HAL and out of every driver.
 #include <cstdint>
 #include <initializer_list>

@@ -19,13 +19,29 @@
 
 namespace imp {
 
-// Resources that several backends of one rig share: the simulated world behind the
-// sim camera, switch and knob; one HID handle behind a glove's switch and knob.
+// What the backends of one rig share. Two kinds of entries, both by key:
+// - provided by the composition root before any device opens: what several backends
+//   read but none owns, e.g. the product model ("product") and the simulated rig's
+//   scenario ("scenario"), so that no backend needs (or re-parses) the run config;
+// - made on first use by the first backend that asks (`shared`): the simulated world
+//   behind the sim camera, switch and knob; one HID handle behind a glove's switch and knob.
 class RigContext {
  public:
   // Where a run writes its results (`imp run --out`); file-writing backends put
   // relative paths under it.
   std::string outputDir = "out";
+
+  template <class T>
+  void provide(const std::string& key, std::shared_ptr<const T> value) {
+    entries_[key] = Entry{std::const_pointer_cast<T>(std::move(value)), &typeid(T)};
+  }
+  // What `provide` put under `key`, or null (absent, or of another type).
+  template <class T>
+  const T* find(const std::string& key) const {
+    auto it = entries_.find(key);
+    if (it == entries_.end() || it->second.type != &typeid(T)) return nullptr;
+    return static_cast<const T*>(it->second.object.get());
+  }
 
   template <class T, class Make>
   Result<std::shared_ptr<T>> shared(const std::string& key, Make&& make) {
@@ -48,13 +64,12 @@ class RigContext {
   std::map<std::string, Entry> entries_;
 };
 
-// What a factory gets: the device's config node (its `where()` names file and key),
-// its name in the rig, the whole run config (simulated devices read the scenario,
-// board and prototype from it) and the rig's shared resources.
+// What a factory gets: the device's own config node (its `where()` names file and
+// key), its name in the rig, and the rig's shared resources. Never the whole run
+// config: what a backend needs beyond its own node comes through the context.
 struct DeviceRequest {
   std::string name;  // e.g. "camera"
   const ParamNode& params;
-  const ParamNode& config;
   RigContext& context;
 };
 

@@ -9,8 +9,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "runtime/calibration/lens_model.hpp"
-#include "runtime/common/image_mat.hpp"
+#include "runtime/core/lens_model.hpp"
+#include "runtime/core/image_mat.hpp"
 
 namespace imp::sim {
 namespace {

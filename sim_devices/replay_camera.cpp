@@ -6,8 +6,8 @@
 #include <sstream>
 #include <thread>
 
-#include "runtime/calibration/calibration_io.hpp"
-#include "runtime/config/config_files.hpp"
+#include "runtime/core/calibration_io.hpp"
+#include "runtime/core/config_files.hpp"
 
 namespace imp::sim {
 namespace {

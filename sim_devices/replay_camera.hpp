@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "hal/registry.hpp"
-#include "sim_devices/frame_pool.hpp"
+#include "runtime/core/frame_pool.hpp"
 
 namespace imp::sim {
 

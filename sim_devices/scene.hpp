@@ -1,7 +1,8 @@
 #pragma once
 // The simulated world: the desk with its tag board, the rapid prototype with its
-// tags and controls, the gloved hand and the participant's head motion. Read from
-// the run config's `board`, `prototype` and `scenario` sections.
+// tags and controls, the gloved hand and the participant's head motion. Built from
+// the product model (board and prototype, parsed once in runtime/core) and the
+// run config's `scenario` section.
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "hal/param_tree.hpp"
+#include "runtime/core/product/product_model.hpp"
 #include "sim_devices/trajectory.hpp"
 
 namespace imp::sim {
@@ -77,9 +79,11 @@ struct Scene {
   // The control hit by the ray from `origin` through `through` (board frame), or "".
   std::string controlHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& through) const;
 
-  // Parses `board`, `prototype` (optional) and `scenario` (with optional `hand` and
-  // `chessboard`) of a run config.
-  static Result<Scene> parse(const ParamNode& config);
+  // The product's board and prototype (either may be absent) and the `scenario` map
+  // (with optional `hand` and `chessboard`).
+  static Result<Scene> build(const product::ProductModel& product, const ParamNode& scenario);
+
+  std::vector<product::Control> panelControls;  // the prototype's, in 3-D, for controlHit
 };
 
 }  // namespace imp::sim

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <thread>
 
-#include "runtime/calibration/calibration_io.hpp"
-#include "runtime/config/config_files.hpp"
+#include "runtime/core/calibration_io.hpp"
+#include "runtime/core/config_files.hpp"
 #include "sim_devices/sim_context.hpp"
 
 namespace imp::sim {
@@ -90,7 +90,11 @@ Result<std::unique_ptr<StereoCamera>> SimCamera::create(const DeviceRequest& req
   if (*buffers < 2 || *buffers > 32) return p.at("buffers").value()->error("must be 2..32");
   auto skew = p.getOr<double>("stereo_skew_us", 0.0);
   if (!skew) return std::unexpected(skew.error());
-  auto scene = Scene::parse(request.config);
+  const ParamNode* scenarioNode = request.context.find<ParamNode>(kScenarioKey);
+  if (scenarioNode == nullptr)
+    return request.params.error("the sim camera films the run config's `scenario:` (head keyframes), and it has none",
+                                ErrorCode::NotFound);
+  auto scene = Scene::build(productModel(request), *scenarioNode);
   if (!scene) return std::unexpected(scene.error());
   auto clock = sharedClock(request);
   if (!clock) return std::unexpected(clock.error());

@@ -7,7 +7,7 @@
 
 #include "hal/registry.hpp"
 #include "sim_devices/eye_renderer.hpp"
-#include "sim_devices/frame_pool.hpp"
+#include "runtime/core/frame_pool.hpp"
 #include "sim_devices/sim_clock.hpp"
 
 namespace imp::sim {

@@ -1,35 +1,56 @@
 #pragma once
-// How the sim devices of one rig find their shared clock and their part of the
-// scenario (the run config's `scenario:` map).
+// How the sim devices of one rig find their shared clock, their part of the scenario
+// and the product on the desk: all through the RigContext, which the composition root
+// fills from the run config (`scenario:` under kScenarioKey, the ProductModel under
+// product::kRigContextKey) before any device opens.
 #include <memory>
 
 #include "hal/registry.hpp"
+#include "runtime/core/product/product_model.hpp"
 #include "sim_devices/sim_clock.hpp"
 
 namespace imp::sim {
 
+inline constexpr const char* kScenarioKey = "scenario";
+
+// For the composition root (and tests): makes `scenario` (a run config's `scenario:`
+// map) what the rig's sim devices read.
+inline void provideScenario(RigContext& context, const ParamNode& scenario) {
+  context.provide<ParamNode>(kScenarioKey, std::make_shared<const ParamNode>(scenario));
+}
+
+// The run config's `scenario:` map, or an empty map when it has none.
+inline const ParamNode& scenario(const DeviceRequest& request) {
+  static const ParamNode empty = ParamNode::map("", 0, "scenario");
+  const ParamNode* node = request.context.find<ParamNode>(kScenarioKey);
+  return node != nullptr ? *node : empty;
+}
+
 // The rig's one SimClock; `scenario.pace` is "fast" (default) or "realtime".
 inline Result<std::shared_ptr<SimClock>> sharedClock(const DeviceRequest& request) {
   return request.context.shared<SimClock>("sim.clock", [&]() -> Result<std::shared_ptr<SimClock>> {
-    std::string pace = "fast";
-    if (const ParamNode* scenario = request.config.find("scenario")) {
-      auto p = scenario->getOr<std::string>("pace", "fast");
-      if (!p) return std::unexpected(p.error());
-      if (*p != "fast" && *p != "realtime")
-        return scenario->at("pace").value()->error("expected 'fast' or 'realtime', got '" + *p + "'");
-      pace = *p;
-    }
-    return std::make_shared<SimClock>(pace == "realtime");
+    const ParamNode& s = scenario(request);
+    auto pace = s.getOr<std::string>("pace", "fast");
+    if (!pace) return std::unexpected(pace.error());
+    if (*pace != "fast" && *pace != "realtime")
+      return s.at("pace").value()->error("expected 'fast' or 'realtime', got '" + *pace + "'");
+    return std::make_shared<SimClock>(*pace == "realtime");
   });
 }
 
 // The scenario's section for one device kind (e.g. "switch"), or an empty map.
 inline const ParamNode& scenarioSection(const DeviceRequest& request, std::string_view key) {
   static const ParamNode empty = ParamNode::map("", 0, "");
-  const ParamNode* scenario = request.config.find("scenario");
-  if (scenario == nullptr) return empty;
-  const ParamNode* section = scenario->find(key);
+  const ParamNode* section = scenario(request).find(key);
   return section != nullptr ? *section : empty;
+}
+
+// The product model the composition root provided; an empty one (no board, no
+// prototype) when it provided none.
+inline const product::ProductModel& productModel(const DeviceRequest& request) {
+  static const product::ProductModel none;
+  const auto* model = request.context.find<product::ProductModel>(product::kRigContextKey);
+  return model != nullptr ? *model : none;
 }
 
 }  // namespace imp::sim

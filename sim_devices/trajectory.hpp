@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "hal/param_tree.hpp"
-#include "runtime/config/geometry_params.hpp"
+#include "runtime/core/geometry_params.hpp"
 
 namespace imp::sim {
 

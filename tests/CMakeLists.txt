@@ -15,51 +15,51 @@ endfunction()
 imp_test(hal_test SOURCES hal_lifecycle_test.cpp hal_registry_test.cpp param_tree_test.cpp
          switch_debouncer_test.cpp LIBS imp_hal)
 imp_test(sim_inputs_test SOURCES sim_switch_test.cpp sim_encoder_test.cpp sim_haptic_test.cpp
-         null_devices_test.cpp LIBS imp_sim_inputs imp_config)
-imp_test(config_test SOURCES yaml_loader_test.cpp LIBS imp_config)
+         null_devices_test.cpp LIBS imp_sim_inputs imp_core)
+imp_test(config_test SOURCES yaml_loader_test.cpp LIBS imp_core)
 imp_test(sim_camera_test SOURCES sim_camera_test.cpp record_replay_test.cpp
-         LIBS imp_sim_camera imp_tracking imp_pipeline imp_config opencv_core opencv_imgproc)
+         LIBS imp_sim_camera imp_tracking imp_pipeline imp_core opencv_core opencv_imgproc)
 imp_test(cli_test SOURCES cli_test.cpp)
 add_dependencies(cli_test imp)
 imp_test(tracking_test SOURCES tracking_test.cpp
-         LIBS imp_tracking imp_sim_camera imp_calibration imp_config opencv_core opencv_imgproc)
+         LIBS imp_tracking imp_sim_camera imp_core opencv_core opencv_imgproc)
 imp_test(tracking_bench_test SOURCES tracking_bench_test.cpp LIBS imp_bench)
 imp_test(calibration_test SOURCES calibration_test.cpp
-         LIBS imp_calibration_tools imp_calibration imp_sim_camera imp_config opencv_core opencv_imgcodecs)
-imp_test(ros_camera_info_test SOURCES ros_camera_info_test.cpp LIBS imp_calibration_tools imp_calibration imp_config)
+         LIBS imp_calibration_tools imp_core imp_sim_camera imp_core opencv_core opencv_imgcodecs)
+imp_test(ros_camera_info_test SOURCES ros_camera_info_test.cpp LIBS imp_calibration_tools imp_core)
 add_dependencies(ros_camera_info_test imp)
-imp_test(pose_filter_test SOURCES pose_filter_test.cpp LIBS imp_tracking imp_config)
+imp_test(pose_filter_test SOURCES pose_filter_test.cpp LIBS imp_tracking imp_core)
 imp_test(daemon_test SOURCES daemon_test.cpp LIBS imp_hal)
 add_dependencies(daemon_test imp)
 imp_test(vision_test SOURCES vision_test.cpp LIBS imp_vision)
-imp_test(interaction_test SOURCES interaction_test.cpp LIBS imp_interaction imp_config Threads::Threads)
+imp_test(interaction_test SOURCES interaction_test.cpp LIBS imp_interaction imp_core Threads::Threads)
 imp_test(hand_sim_test SOURCES hand_sim_test.cpp
-         LIBS imp_interaction imp_color_calibration imp_sim_camera imp_sim_inputs imp_config)
+         LIBS imp_interaction imp_color_calibration imp_sim_camera imp_sim_inputs imp_core)
 add_test(NAME systemd_units COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_units_check.sh ${PROJECT_SOURCE_DIR}
          $<TARGET_FILE:imp>)
 if(TARGET imp_driver_gpiod)
-  imp_test(gpiod_driver_test SOURCES gpiod_driver_test.cpp LIBS imp_driver_gpiod imp_config)
+  imp_test(gpiod_driver_test SOURCES gpiod_driver_test.cpp LIBS imp_driver_gpiod imp_core)
 endif()
 if(TARGET imp_driver_hidapi)
-  imp_test(hidapi_driver_test SOURCES hidapi_driver_test.cpp LIBS imp_driver_hidapi imp_config)
+  imp_test(hidapi_driver_test SOURCES hidapi_driver_test.cpp LIBS imp_driver_hidapi imp_core)
 endif()
 imp_test(behavior_test SOURCES hot_mixer_fmu_test.cpp behavior_link_test.cpp fmu_errors_test.cpp
          tcp_link_test.cpp oven_fmu_test.cpp
-         LIBS imp_behavior imp_config PkgConfig::LIBZIP)
+         LIBS imp_behavior imp_core PkgConfig::LIBZIP)
 imp_fmu(faulty SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fmus/faulty.c DESCRIPTION ${CMAKE_CURRENT_SOURCE_DIR}/fmus/faulty.xml
         TEST_ONLY)
 add_dependencies(behavior_test faulty_fmu)
-imp_test(fmu_cli_test SOURCES fmu_cli_test.cpp LIBS imp_behavior imp_config)
+imp_test(fmu_cli_test SOURCES fmu_cli_test.cpp LIBS imp_behavior imp_core)
 add_dependencies(fmu_cli_test imp imp_fmus)
 if(TARGET imp_driver_v4l2)
-  imp_test(v4l2_driver_test SOURCES v4l2_driver_test.cpp LIBS imp_driver_v4l2 imp_config)
+  imp_test(v4l2_driver_test SOURCES v4l2_driver_test.cpp LIBS imp_driver_v4l2 imp_core)
 endif()
 if(TARGET imp_driver_egl)
   imp_test(egl_driver_test SOURCES egl_headless_test.cpp LIBS imp_driver_egl PkgConfig::IMP_GLES)
   # The displays: egl-kms against a fake KmsIo always; egl-window on Xvfb where the
   # driver has X11 (the tests skip when Xvfb is not installed).
   set(egl_display_sources egl_kms_test.cpp)
-  set(egl_display_libs imp_driver_egl imp_config)
+  set(egl_display_libs imp_driver_egl imp_core)
   if(TARGET PkgConfig::IMP_X11)
     list(APPEND egl_display_sources egl_display_test.cpp x11_probe.cpp)
     list(APPEND egl_display_libs PkgConfig::IMP_X11 PkgConfig::IMP_GLES)
@@ -68,9 +68,21 @@ if(TARGET imp_driver_egl)
 endif()
 if(TARGET imp_driver_egl)
   imp_test(compositor_test SOURCES compositor_test.cpp
-           LIBS imp_render imp_driver_egl imp_calibration imp_config opencv_core opencv_imgproc opencv_imgcodecs)
+           LIBS imp_render imp_driver_egl imp_core opencv_core opencv_imgproc opencv_imgcodecs)
 endif()
-imp_test(frame_loop_test SOURCES frame_loop_test.cpp LIBS imp_app imp_behavior imp_config)
+imp_test(frame_loop_test SOURCES frame_loop_test.cpp LIBS imp_app imp_behavior imp_core)
 imp_test(devices_probe_test SOURCES devices_probe_test.cpp LIBS imp_app)
 add_dependencies(frame_loop_test faulty_fmu)
 imp_test(render_parts_test SOURCES render_parts_test.cpp LIBS imp_render)
+imp_test(product_model_test SOURCES product_model_test.cpp LIBS imp_core)
+imp_test(sample_driver_test SOURCES sample_driver_test.cpp LIBS imp_driver_sample imp_core)
+
+# The layering of DESIGN.md, read off the #include lines; and the check itself, which
+# must fail on a planted violation and name its file and line.
+add_test(NAME include_rules COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/include_rules/check.cmake)
+add_test(NAME include_rules_catches_a_planted_violation
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/include_rules/planted
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/include_rules/check.cmake)
+set_tests_properties(include_rules_catches_a_planted_violation PROPERTIES PASS_REGULAR_EXPRESSION
+  "drivers/bad/bad_driver.cpp:3: #include \"runtime/pipeline/frame_loop.hpp\": drivers/bad/ includes hal/, runtime/core/ and its own folder only")

@@ -6,17 +6,19 @@
 #include <chrono>
 #include <thread>
 
-#include "runtime/behavior/behavior_config.hpp"
+#include "runtime/core/behavior_config.hpp"
 #include "runtime/behavior/create_behavior.hpp"
 #include "runtime/behavior/fmu_behavior.hpp"
-#include "runtime/behavior/spsc_queue.hpp"
-#include "runtime/behavior/triple_buffer.hpp"
+#include "runtime/core/spsc_queue.hpp"
+#include "runtime/core/triple_buffer.hpp"
 #include "tests/behavior_test_util.hpp"
 #include "tests/test_config.hpp"
 
 namespace {
 
 using namespace imp::behavior;
+using imp::SpscQueue;
+using imp::TripleBuffer;
 
 imp::Result<BehaviorConfig> configFromText(const std::string& yaml) {
   auto node = imp::config::parseYaml(yaml, "test:behavior.yaml");
@@ -162,7 +164,7 @@ TEST(TripleBuffer, TheReaderNeverSeesATornValue) {
 }
 
 TEST(SpscQueue, EveryEventArrivesInOrder) {
-  SpscQueue<std::uint64_t, 256> q;
+  SpscQueue<std::uint64_t> q(256);
   constexpr std::uint64_t kCount = 200000;
   std::thread producer([&] {
     for (std::uint64_t k = 1; k <= kCount;)

@@ -4,9 +4,9 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
-#include "runtime/calibration/calibration_io.hpp"
+#include "runtime/core/calibration_io.hpp"
 #include "runtime/calibration/camera_calibration.hpp"
-#include "runtime/common/image_mat.hpp"
+#include "runtime/core/image_mat.hpp"
 #include "sim_devices/register_cameras.hpp"
 #include "test_config.hpp"
 
@@ -30,7 +30,7 @@ void render(const std::string& configName, Session& s) {
   DeviceRegistry registry;
   sim::registerSimCameras(registry);
   RigContext context;
-  auto cam = registry.create<StereoCamera>({"camera", *config.atPath({"rig", "devices", "camera"}).value(), config, context});
+  auto cam = registry.create<StereoCamera>({"camera", *config.atPath({"rig", "devices", "camera"}).value(), test::withRunConfig(context, config)});
   ASSERT_TRUE(cam) << cam.error().message;
   ASSERT_TRUE((*cam)->start());
   s.truth = (*cam)->calibration();
@@ -81,7 +81,7 @@ TEST(Calibration, TagBoardRecoversIntrinsicsAndBaseline) {
   auto boardYaml = config::loadYaml(test::configPath("boards/calibration-grid.yaml"));
   ASSERT_TRUE(boardYaml);
   calibration::CalibrationTarget target;
-  target.board = *tracking::Board::parse(*boardYaml);
+  target.board = *product::Board::parse(*boardYaml);
   auto stereo = calibration::calibrateStereo(s.left, s.right, target);
   ASSERT_TRUE(stereo) << stereo.error().message;
   expectStereoNear(*stereo, s.truth);

@@ -7,10 +7,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "drivers/egl/egl_headless.hpp"
-#include "runtime/calibration/calibration_io.hpp"
-#include "runtime/calibration/lens_model.hpp"
-#include "runtime/common/image_mat.hpp"
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/calibration_io.hpp"
+#include "runtime/core/lens_model.hpp"
+#include "runtime/core/image_mat.hpp"
+#include "runtime/core/yaml_loader.hpp"
 #include "runtime/render/compositor.hpp"
 #include "runtime/render/lcd_atlas.hpp"
 #include "runtime/render/product_mesh.hpp"
@@ -40,7 +40,7 @@ class CompositorTest : public ::testing::Test {
     calibration_ = *calibration;
     auto file = config::loadYaml(test::configPath("prototypes/hot-mixer.yaml"));
     ASSERT_TRUE(file) << file.error().message;
-    auto model = interaction::PrototypeModel::parse(*file);
+    auto model = product::Prototype::parse(*file);
     ASSERT_TRUE(model) << model.error().message;
     model_ = *model;
     for (int e = 0; e < 2; ++e) {
@@ -49,7 +49,7 @@ class CompositorTest : public ::testing::Test {
     }
   }
 
-  cv::Mat render(const interaction::PrototypeModel& model, const Eigen::Isometry3d& T_camL_proto, const OutputState* outputs,
+  cv::Mat render(const product::Prototype& model, const Eigen::Isometry3d& T_camL_proto, const OutputState* outputs,
                  int hovered, bool withMask, const std::string& png) {
     auto compositor = Compositor::create(*surface_, false, calibration_, model, {});
     EXPECT_TRUE(compositor) << compositor.error().message;
@@ -63,7 +63,7 @@ class CompositorTest : public ::testing::Test {
     }
     scene.outputs = outputs;
     scene.hoveredControl = hovered;
-    auto frame = (*compositor)->compose(scene, 0, 1);
+    auto frame = (*compositor)->process(scene, 0, 1);
     EXPECT_TRUE(frame) << frame.error().message;
     if (!frame) return {};
     cv::Mat left;
@@ -78,12 +78,12 @@ class CompositorTest : public ::testing::Test {
 
   std::unique_ptr<GpuSurface> surface_;
   StereoCalibration calibration_;
-  interaction::PrototypeModel model_;
+  product::Prototype model_;
   cv::Mat camera_[2], mask_[2];
 };
 
 TEST_F(CompositorTest, ProductCornersLandWithinOnePixelOfTheirProjection) {
-  interaction::PrototypeModel bodyOnly;
+  product::Prototype bodyOnly;
   bodyOnly.bodySize = model_.bodySize;
   for (auto [height, yaw, offset] : {std::tuple{0.45, 0.0, Eigen::Vector2d(0, 0)}, std::tuple{0.40, 17.0, Eigen::Vector2d(0.08, -0.05)},
                                      std::tuple{0.55, -32.0, Eigen::Vector2d(-0.12, 0.09)}}) {
@@ -195,14 +195,14 @@ TEST_F(CompositorTest, TheHandIsInFrontExactlyWhereItsMaskIsSet) {
 
 TEST_F(CompositorTest, OnlyTheHoveredControlIsHighlighted) {
   const Eigen::Isometry3d pose = lookingDown(0.30);
-  const interaction::Control* hovered = model_.find("timer_plus");
+  const product::Control* hovered = model_.find("timer_plus");
   ASSERT_NE(hovered, nullptr);
   const int index = static_cast<int>(hovered - model_.controls.data());
   cv::Mat image = render(model_, pose, nullptr, index, false, "compositor_hover.png");
   ASSERT_FALSE(image.empty());
   for (std::size_t i = 0; i < model_.controls.size(); ++i) {
-    const interaction::Control& c = model_.controls[i];
-    const double top = c.kind == interaction::Control::Kind::Knob ? kKnobHeight : kButtonHeight;
+    const product::Control& c = model_.controls[i];
+    const double top = c.kind == product::Control::Kind::Knob ? kKnobHeight : kButtonHeight;
     // Beside the knob's pointer, so the sample is on the knob's own surface.
     const Eigen::Vector3d at = c.center + c.normal * top - c.v * c.size.y() * 0.25;
     const Eigen::Vector2d px = project(pose, at);

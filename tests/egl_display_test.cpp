@@ -18,7 +18,7 @@
 
 #include "drivers/egl/egl_headless.hpp"
 #include "drivers/egl/register_egl.hpp"
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/yaml_loader.hpp"
 #include "tests/x11_probe.hpp"
 
 namespace imp {
@@ -95,7 +95,7 @@ Result<std::unique_ptr<Display>> openWindow(const std::string& body) {
   root = *config::parseYaml("devices:\n  display:\n    backend: egl-window\n" + body, "rig.yaml");
   const ParamNode config;
   RigContext context;
-  return registry.create<Display>({"display", **root.atPath({"devices", "display"}), config, context});
+  return registry.create<Display>({"display", **root.atPath({"devices", "display"}), context});
 }
 
 std::string windowAt(const Xvfb& x, const std::string& title, int w = 320, int h = 120) {

@@ -10,7 +10,7 @@
 #include "drivers/egl/kms_scanout.hpp"
 #include "drivers/egl/kms_select.hpp"
 #include "drivers/egl/register_egl.hpp"
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/yaml_loader.hpp"
 
 namespace imp {
 namespace {
@@ -252,7 +252,7 @@ Result<std::unique_ptr<Display>> openKms(FakeKms& fake, const std::string& body)
   const ParamNode node = displayNode("    backend: egl-kms\n" + body);
   static const ParamNode config;
   static RigContext context;
-  return registry.create<Display>({"display", node, config, context});
+  return registry.create<Display>({"display", node, context});
 }
 
 TEST(KmsDisplay, AMissingDeviceIsDisconnectedAndNamesIt) {
@@ -314,7 +314,7 @@ TEST(KmsDisplay, OpensTheChosenOutputUpToTheGbmSurface) {
   const ParamNode node = displayNode("    backend: egl-kms\n    connector: HDMI-A-1\n    mode: 800x600@60\n");
   const ParamNode config;
   RigContext context;
-  auto d = registry.create<Display>({"display", node, config, context});
+  auto d = registry.create<Display>({"display", node, context});
   ASSERT_FALSE(d);
   EXPECT_TRUE(mentions(d.error(), "the fake has no GBM")) << d.error().message;
   EXPECT_EQ(log, (Log{"open /dev/dri/card0", "saveCrtc 41", "createSurface 800x600"}));

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "runtime/behavior/tcp_behavior.hpp"
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/yaml_loader.hpp"
 #include "tests/run_imp.hpp"
 
 namespace {

@@ -6,11 +6,11 @@
 #include <chrono>
 #include <thread>
 
-#include "runtime/app/loop_setup.hpp"
 #include "runtime/app/rig_builder.hpp"
-#include "runtime/behavior/behavior_config.hpp"
+#include "runtime/app/run_setup.hpp"
+#include "runtime/core/behavior_config.hpp"
 #include "runtime/behavior/fmu_behavior.hpp"
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/yaml_loader.hpp"
 #include "test_config.hpp"
 
 namespace imp::pipeline {
@@ -32,21 +32,24 @@ ParamNode simConfig() {
 struct LoopFixture {
   explicit LoopFixture(const ParamNode& config) {
     app::registerBackends(registry);
-    auto built = app::buildRig(config, registry, ::testing::TempDir());
+    auto product = app::loadProduct(config);
+    EXPECT_TRUE(product) << product.error().message;
+    if (!product) return;
+    auto built = app::buildRig(config, *product, registry, ::testing::TempDir());
     EXPECT_TRUE(built) << built.error().message;
     if (!built) return;
     rig.emplace(std::move(*built));
-    auto s = app::configureLoop(config, *rig, resources, options);
+    auto s = app::configureStages(config, *product, options);
     EXPECT_TRUE(s) << s.error().message;
+    app::prepareGpu(options, *rig);
   }
   Result<RunStats> run(std::uint64_t frames) {
-    options.frames = frames;
+    options.limits.frames = frames;
     FrameLoop loop(*rig, options);
     return loop.run();
   }
   DeviceRegistry registry;
   std::optional<Rig> rig;
-  app::LoopResources resources;
   LoopOptions options;
 };
 
@@ -87,9 +90,9 @@ TEST(FrameLoop, CompositesWithOpenGlEsAndReportsTheDeadlineStats) {
 TEST(FrameLoop, ASlowDetectionStageIsDegradedInsteadOfMakingFramesLate) {
   LoopFixture f(simConfig());
   ASSERT_TRUE(f.rig);
-  f.options.budgetMs = 20;
+  f.options.limits.budgetMs = 20;
   int detections = 0;
-  f.options.stageHook = [&detections](const char* stage) {
+  f.options.hooks.stageHook = [&detections](const char* stage) {
     if (std::string_view(stage) != "detect") return;
     ++detections;
     std::this_thread::sleep_for(std::chrono::milliseconds(25));
@@ -103,9 +106,9 @@ TEST(FrameLoop, ASlowDetectionStageIsDegradedInsteadOfMakingFramesLate) {
   EXPECT_LT(stats->deadlineMisses, 30u) << "only the frames that retried detection are late";
 
   LoopFixture undegraded(simConfig());
-  undegraded.options.budgetMs = 20;
-  undegraded.options.degrade = false;
-  undegraded.options.stageHook = [](const char* stage) {
+  undegraded.options.limits.budgetMs = 20;
+  undegraded.options.limits.degrade = false;
+  undegraded.options.hooks.stageHook = [](const char* stage) {
     if (std::string_view(stage) == "detect") std::this_thread::sleep_for(std::chrono::milliseconds(25));
   };
   auto late = undegraded.run(10);
@@ -117,8 +120,8 @@ TEST(FrameLoop, ASlowDetectionStageIsDegradedInsteadOfMakingFramesLate) {
 TEST(FrameLoop, ASlowHandStageReusesTheLastHand) {
   LoopFixture f(simConfig());
   ASSERT_TRUE(f.rig);
-  f.options.budgetMs = 20;
-  f.options.stageHook = [](const char* stage) {
+  f.options.limits.budgetMs = 20;
+  f.options.hooks.stageHook = [](const char* stage) {
     if (std::string_view(stage) == "hand") std::this_thread::sleep_for(std::chrono::milliseconds(25));
   };
   auto stats = f.run(20);
@@ -134,7 +137,7 @@ TEST(FrameLoop, OneCameraGoneLeavesTheLoopRunningMono) {
   LoopFixture f(withCameraFaults("{drop_eye: right, disconnect_at: 0.21, reconnect_at: 0.61}"));
   ASSERT_TRUE(f.rig);
   int blackRight = 0, litRight = 0;
-  f.options.onPresented = [&](const CompositedFrame& out, std::uint64_t, double t) {
+  f.options.hooks.onPresented = [&](const CompositedFrame& out, std::uint64_t, double t) {
     std::uint64_t sum = 0;  // the right eye's composited pixels, every 8th of each row
     for (int y = 0; y < out.right.height; y += 8)
       for (int x = 0; x < out.right.width; x += 8)
@@ -160,10 +163,10 @@ TEST(FrameLoop, OneCameraGoneLeavesTheLoopRunningMono) {
 TEST(FrameLoop, OneCameraGoneOnTheCpuOverlayGoesOnAndIsNotRecorded) {
   LoopFixture f(withCameraFaults("{drop_eye: left, disconnect_at: 0.21, reconnect_at: 0.61}"));
   ASSERT_TRUE(f.rig);
-  f.options.render = nullptr;  // the CPU overlay instead of the compositor
-  f.options.recordDir = ::testing::TempDir() + "/imp_mono_record";
+  f.options.stages.render.enabled = false;  // the CPU overlay instead of the compositor
+  f.options.stages.recordDir = ::testing::TempDir() + "/imp_mono_record";
   int blackLeft = 0;
-  f.options.onPresented = [&](const CompositedFrame& out, std::uint64_t, double t) {
+  f.options.hooks.onPresented = [&](const CompositedFrame& out, std::uint64_t, double t) {
     if (t > 0.21 && t < 0.61 && out.left.row(out.left.height / 2)[0] == 0) ++blackLeft;
   };
   auto stats = f.run(30);
@@ -184,24 +187,25 @@ TEST(FrameLoop, AStalledBehaviourModelDoesNotStallFrames) {
   ASSERT_TRUE(node) << node.error().message;
   auto cfg = behavior::parseBehaviorConfig(*node);
   ASSERT_TRUE(cfg) << cfg.error().message;
-  auto model = behavior::FmuBehavior::create(*cfg);
-  ASSERT_TRUE(model) << model.error().message;
-  ASSERT_TRUE((*model)->send("fail", 1e9));
-  ASSERT_TRUE((*model)->send("delay", 5.0));
-  ASSERT_TRUE((*model)->start());
+  auto created = behavior::FmuBehavior::create(*cfg);
+  ASSERT_TRUE(created) << created.error().message;
+  std::shared_ptr<behavior::FmuBehavior> model = std::move(*created);
+  ASSERT_TRUE(model->send("fail", 1e9));
+  ASSERT_TRUE(model->send("delay", 5.0));
+  ASSERT_TRUE(model->start());
 
   LoopFixture f(simConfig());
   ASSERT_TRUE(f.rig);
-  f.options.behavior = model->get();
+  f.options.behavior = model;
   const auto t0 = std::chrono::steady_clock::now();
   auto stats = f.run(20);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_TRUE(stats) << stats.error().message;
   EXPECT_EQ(stats->frames, 20u);
-  EXPECT_LE((*model)->stats().steps, 1u) << "the model hardly stepped while the frames ran";
+  EXPECT_LE(model->stats().steps, 1u) << "the model hardly stepped while the frames ran";
   // Waiting for the model at each frame would take 5 s per frame: 100 s.
   EXPECT_LT(seconds, 30.0);
-  (*model)->stop();
+  model->stop();
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 #include "drivers/gpiod/gpio_devices.hpp"
 #include "drivers/gpiod/gpio_probe.hpp"
 #include "drivers/gpiod/quadrature_decoder.hpp"
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/yaml_loader.hpp"
 
 namespace imp {
 namespace {
@@ -54,7 +54,7 @@ class GpiodDevices : public ::testing::Test {
       return std::unique_ptr<drivers::GpioLines>(std::move(lines));
     });
     node = *config::parseYaml(yaml, "rig.yaml");
-    return registry.create<D>({"dev", node, root, context});
+    return registry.create<D>({"dev", node, context});
   }
   ParamNode node, root;
   RigContext context;

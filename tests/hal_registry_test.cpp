@@ -33,7 +33,7 @@ TEST(Registry, CreatesTheNamedBackend) {
   });
   RigContext context;
   const ParamNode config, node = deviceNode("fake");
-  auto device = registry.create<Switch>({"switch", node, config, context});
+  auto device = registry.create<Switch>({"switch", node, context});
   ASSERT_TRUE(device);
   EXPECT_EQ((*device)->describe(), "fake");
   EXPECT_EQ(registry.backends<Switch>(), std::vector<std::string>{"fake"});
@@ -47,7 +47,7 @@ TEST(Registry, UnknownBackendNamesTheKeyAndTheKnownOnes) {
   });
   RigContext context;
   const ParamNode config, node = deviceNode("gpoid");
-  auto device = registry.create<Switch>({"switch", node, config, context});
+  auto device = registry.create<Switch>({"switch", node, context});
   ASSERT_FALSE(device);
   EXPECT_EQ(device.error().code, ErrorCode::NotFound);
   EXPECT_EQ(device.error().message,
@@ -61,7 +61,7 @@ TEST(Registry, FactoryErrorsCarryTheDeviceName) {
   });
   RigContext context;
   const ParamNode config, node = deviceNode("broken");
-  auto device = registry.create<Switch>({"switch", node, config, context});
+  auto device = registry.create<Switch>({"switch", node, context});
   ASSERT_FALSE(device);
   EXPECT_EQ(device.error().message, "switch (broken): no such device");
 }
@@ -75,7 +75,7 @@ TEST(Registry, BareYamlNullMeansTheNullBackend) {
   ParamNode node = ParamNode::map("rig.yaml", 7, "devices.switch");
   node.add("backend", ParamNode::null("rig.yaml", 8, "devices.switch.backend"));
   const ParamNode config;
-  EXPECT_TRUE(registry.create<Switch>({"switch", node, config, context}));
+  EXPECT_TRUE(registry.create<Switch>({"switch", node, context}));
 }
 
 TEST(RigContext, SharesOneObjectPerKey) {

@@ -12,6 +12,7 @@
 #include "sim_devices/register_cameras.hpp"
 #include "sim_devices/register_inputs.hpp"
 #include "test_config.hpp"
+#include "runtime/bench/truth_pose_source.hpp"
 
 namespace imp::interaction {
 namespace {
@@ -30,11 +31,11 @@ Result<SimRig> openRig(const ParamNode& config) {
   SimRig rig;
   auto devices = config.atPath({"rig", "devices"});
   if (!devices) return std::unexpected(devices.error());
-  auto camera = registry.create<StereoCamera>({"camera", *(*devices)->at("camera").value(), config, rig.context});
+  auto camera = registry.create<StereoCamera>({"camera", *(*devices)->at("camera").value(), test::withRunConfig(rig.context, config)});
   if (!camera) return std::unexpected(camera.error());
-  auto glove = registry.create<Switch>({"switch", *(*devices)->at("switch").value(), config, rig.context});
+  auto glove = registry.create<Switch>({"switch", *(*devices)->at("switch").value(), test::withRunConfig(rig.context, config)});
   if (!glove) return std::unexpected(glove.error());
-  auto knob = registry.create<Encoder>({"encoder", *(*devices)->at("encoder").value(), config, rig.context});
+  auto knob = registry.create<Encoder>({"encoder", *(*devices)->at("encoder").value(), test::withRunConfig(rig.context, config)});
   if (!knob) return std::unexpected(knob.error());
   rig.camera = std::move(*camera);
   rig.glove = std::move(*glove);
@@ -56,12 +57,12 @@ Observed runScenario(const ParamNode& config, int frames) {
   auto rig = openRig(config);
   EXPECT_TRUE(rig) << (rig ? "" : rig.error().message);
   if (!rig) return o;
-  auto model = PrototypeModel::parse(*config.at("prototype").value());
+  auto model = product::Prototype::parse(*config.at("prototype").value());
   EXPECT_TRUE(model);
   auto settings = HandSettings::parse(*config.at("vision").value());
   EXPECT_TRUE(settings) << (settings ? "" : settings.error().message);
   if (!model || !settings) return o;
-  TruthPoseSource poses;
+  bench::TruthPoseSource poses;
   HandStage hand(*settings, *model, rig->camera->calibration(), poses);
   Interaction interaction(*model, rig->knob->info().countsPerRevolution);
   EXPECT_TRUE(rig->glove->start());
@@ -152,14 +153,14 @@ TEST(HandOnSimRig, EachScriptedPressGivesTheRightButtonEventAndNothingSpurious) 
 // Every button of the hot mixer, pressed once in turn by a generated scenario.
 TEST(HandOnSimRig, EveryButtonOfTheHotMixerPressedOnce) {
   const ParamNode base = test::loadDefaultConfig();
-  auto model = PrototypeModel::parse(*base.at("prototype").value());
+  auto model = product::Prototype::parse(*base.at("prototype").value());
   ASSERT_TRUE(model);
   std::string tips = "    - {t: 0.0, position: [0.100, -0.160, 0.080]}\n", presses;
   std::vector<std::string> buttons;
   double t = 0.5;
   char line[160];
-  for (const Control& c : model->controls) {
-    if (c.kind != Control::Kind::Button) continue;
+  for (const product::Control& c : model->controls) {
+    if (c.kind != product::Control::Kind::Button) continue;
     buttons.push_back(c.id);
     for (auto [dt, z] : {std::pair{-0.25, 0.02}, std::pair{0.0, 0.002}, std::pair{0.25, 0.02}}) {
       std::snprintf(line, sizeof line, "    - {t: %.2f, position: [%.4f, %.4f, %.3f]}\n", t + dt, c.center.x(),

@@ -5,7 +5,7 @@
 #include "drivers/hidapi/hid_devices.hpp"
 #include "drivers/hidapi/hid_probe.hpp"
 #include "drivers/hidapi/hid_report.hpp"
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/yaml_loader.hpp"
 
 namespace imp {
 namespace {
@@ -57,8 +57,8 @@ TEST(HidDevices, SwitchAndKnobOfOneDeviceShareItsReports) {
   const ParamNode sw = *config::parseYaml(
       "backend: hidapi\nvid: 0x077d\npid: \"0410\"\nreport: {switch_byte: 0, switch_bit: 0}\ndebounce_ms: 0\n", "rig.yaml");
   const ParamNode knob = *config::parseYaml("backend: hidapi\nvid: 0x077d\npid: 0x0410\nreport: {dial_byte: 1}\ncounts_per_revolution: 48\n", "rig.yaml");
-  auto glove = registry.create<Switch>({"switch", sw, root, context});
-  auto encoder = registry.create<Encoder>({"encoder", knob, root, context});
+  auto glove = registry.create<Switch>({"switch", sw, context});
+  auto encoder = registry.create<Encoder>({"encoder", knob, context});
   ASSERT_TRUE(glove) << glove.error().message;
   ASSERT_TRUE(encoder) << encoder.error().message;
   EXPECT_EQ(opened, 1);  // one reader for both
@@ -88,7 +88,7 @@ TEST(HidDevices, BadConfigNamesTheKey) {
   const ParamNode root;
   auto tryConfig = [&](const std::string& yaml) {
     const ParamNode n = *config::parseYaml(yaml, "rig.yaml");
-    auto d = registry.create<Switch>({"switch", n, root, context});
+    auto d = registry.create<Switch>({"switch", n, context});
     return d ? std::string() : d.error().message;
   };
   EXPECT_NE(tryConfig("backend: hidapi\nvid: 0xzz\npid: 1\nreport: {switch_byte: 0}\n").find("rig.yaml:2: vid: expected a USB id"),

@@ -5,20 +5,23 @@
 #include "hal/switch_debouncer.hpp"
 #include "runtime/interaction/hand_stage.hpp"
 #include "runtime/interaction/interaction.hpp"
-#include "runtime/interaction/prototype_model.hpp"
+#include "runtime/core/product/prototype.hpp"
 #include "runtime/interaction/ray_caster.hpp"
+#include "runtime/core/lens_model.hpp"
 #include "test_config.hpp"
 
 namespace imp::interaction {
 namespace {
 
-PrototypeModel hotMixer() {
+using product::Control;
+
+product::Prototype hotMixer() {
   const ParamNode config = test::loadDefaultConfig();
   auto proto = config.at("prototype");
   EXPECT_TRUE(proto);
-  auto model = PrototypeModel::parse(**proto);
+  auto model = product::Prototype::parse(**proto);
   EXPECT_TRUE(model) << (model ? "" : model.error().message);
-  return model ? *model : PrototypeModel{};
+  return model ? *model : product::Prototype{};
 }
 
 CameraIntrinsics simLeft() {
@@ -44,70 +47,22 @@ Eigen::Isometry3d cameraLookingAt(const Eigen::Vector3d& eye, const Eigen::Vecto
 }
 
 Eigen::Vector2d pixelOf(const Eigen::Isometry3d& T_cam_proto, const Eigen::Vector3d& pProto) {
-  return projectPoint(simLeft(), T_cam_proto * pProto);
-}
-
-TEST(PrototypeModel, ParsesTheHotMixer) {
-  const PrototypeModel m = hotMixer();
-  EXPECT_EQ(m.name, "hot-mixer");
-  ASSERT_EQ(m.controls.size(), 16u);
-  const Control* power = m.find("power");
-  ASSERT_NE(power, nullptr);
-  EXPECT_EQ(power->shape, Control::Shape::Circle);
-  EXPECT_EQ(power->kind, Control::Kind::Button);
-  EXPECT_TRUE(power->center.isApprox(Eigen::Vector3d(-0.115, -0.070, 0)));
-  const Control* knob = m.firstKnob();
-  ASSERT_NE(knob, nullptr);
-  EXPECT_EQ(knob->id, "speed");
-  EXPECT_EQ(knob->countsPerDetent, 4);
-  EXPECT_NEAR(knob->angleMaxRad, 300 * M_PI / 180, 1e-12);
-  EXPECT_FALSE(knob->endless);
-  EXPECT_TRUE(m.outputs.hasLcd);
-  EXPECT_EQ(m.outputs.lcdDigits, (std::vector<std::string>{"md", "mu", "sd", "su"}));
-  EXPECT_EQ(m.outputs.leds.size(), 8u);
-  EXPECT_EQ(m.outputs.leds[0].id, "led[1]");
-  EXPECT_EQ(m.outputs.orientedKnob, "speed");
-  EXPECT_TRUE(m.T_board_prototype.translation().isApprox(Eigen::Vector3d(0, 0.06, 0.10)));
-}
-
-TEST(PrototypeModel, BadInputNamesFileAndKey) {
-  auto bad = [](const std::string& yaml) {
-    auto node = config::parseYaml(yaml, "proto.yaml");
-    EXPECT_TRUE(node);
-    auto m = PrototypeModel::parse(*node);
-    EXPECT_FALSE(m);
-    return m ? std::string() : m.error().message;
-  };
-  EXPECT_NE(bad("controls:\n  buttons:\n    - {id: a, center: [0, 0], size: [0.01, 0.01]}\n").find("proto.yaml:3"),
-            std::string::npos);
-  EXPECT_NE(bad("controls:\n  buttons:\n    - {id: a, center: [0, 0, 0], size: [0.01, 0.01], shape: hex}\n").find("shape"),
-            std::string::npos);
-  EXPECT_NE(bad("controls:\n  buttons:\n    - {id: a, center: [0, 0, 0], size: [0.01, 0.01]}\n"
-                "    - {id: a, center: [0, 0, 0], size: [0.01, 0.01]}\n")
-                .find("used twice"),
-            std::string::npos);
-  EXPECT_NE(bad("controls:\n  knobs:\n    - {id: k, center: [0, 0, 0], radius: 0.01, angle_range_deg: [10, 5]}\n")
-                .find("max > min"),
-            std::string::npos);
-  EXPECT_NE(bad("controls:\n  buttons:\n    - {id: a, center: [0, 0, 0], size: [0.01, 0.01], colour: red}\n")
-                .find("colour"),
-            std::string::npos);
-  EXPECT_NE(bad("outputs:\n  knob_orientation: {knob: nope, state: OR}\n").find("nope"), std::string::npos);
+  return calibration::projectDistorted(simLeft(), T_cam_proto * pProto);
 }
 
 TEST(RayCaster, UndistortInvertsTheLensModel) {
   const CameraIntrinsics c = simLeft();
   for (const Eigen::Vector3d& p : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0.6, 0.45, 1), Eigen::Vector3d(-0.7, 0.5, 1),
                                   Eigen::Vector3d(0.1, -0.3, 2)}) {
-    const Eigen::Vector2d px = projectPoint(c, p);
-    const Eigen::Vector2d n = undistortPixel(c, px);
+    const Eigen::Vector2d px = calibration::projectDistorted(c, p);
+    const Eigen::Vector2d n = calibration::undistortNormalized(c, px);
     EXPECT_NEAR(n.x(), p.x() / p.z(), 1e-9);
     EXPECT_NEAR(n.y(), p.y() / p.z(), 1e-9);
   }
 }
 
 TEST(RayCaster, HitsEachControlAtItsCentreFromAnObliqueView) {
-  const PrototypeModel m = hotMixer();
+  const product::Prototype m = hotMixer();
   const RayCaster caster(m, simLeft());
   const Eigen::Isometry3d T = cameraLookingAt({0.03, -0.42, 0.38}, {0, -0.02, 0});
   for (const Control& c : m.controls) {
@@ -120,7 +75,7 @@ TEST(RayCaster, HitsEachControlAtItsCentreFromAnObliqueView) {
 }
 
 TEST(RayCaster, MissesBetweenControlsAndOffThePanel) {
-  const PrototypeModel m = hotMixer();
+  const product::Prototype m = hotMixer();
   const RayCaster caster(m, simLeft());
   const Eigen::Isometry3d T = cameraLookingAt({0.0, -0.40, 0.40}, {0, 0, 0});
   // Between timer_minus (x = -0.060) and timer_plus (x = -0.035), 20 mm wide: the gap is 5 mm.
@@ -133,7 +88,7 @@ TEST(RayCaster, MissesBetweenControlsAndOffThePanel) {
 }
 
 TEST(RayCaster, EdgesOfRectAndCircle) {
-  const PrototypeModel m = hotMixer();
+  const product::Prototype m = hotMixer();
   const RayCaster caster(m, simLeft());
   const Eigen::Isometry3d T = cameraLookingAt({0.0, -0.05, 0.35}, {0, -0.03, 0});
   const Control& plus = *m.find("timer_plus");  // 20 x 14 mm
@@ -165,7 +120,7 @@ TEST(Triangulation, RecoversAPointSeenByBothEyes) {
   c.R = Eigen::AngleAxisd(-2 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
   c.T = Eigen::Vector3d(-0.064, 0, 0);
   for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.05, -0.02, 0.45), Eigen::Vector3d(-0.15, 0.1, 0.3)}) {
-    const Eigen::Vector2d l = projectPoint(c.left, p), r = projectPoint(c.right, c.R * p + c.T);
+    const Eigen::Vector2d l = calibration::projectDistorted(c.left, p), r = calibration::projectDistorted(c.right, c.R * p + c.T);
     auto q = triangulate(c, l, r);
     ASSERT_TRUE(q);
     EXPECT_LT((*q - p).norm(), 1e-7);
@@ -186,7 +141,7 @@ std::vector<InteractionEvent> drain(Interaction& in) {
 SwitchEvent sw(double t, bool pressed) { return SwitchEvent{secondsToNs(t), pressed, 0}; }
 
 TEST(Interaction, PressAndReleaseGoToTheEnabledButton) {
-  const PrototypeModel m = hotMixer();
+  const product::Prototype m = hotMixer();
   Interaction in(m, 96);
   in.setHovered(m.find("power"));
   in.onSwitch(sw(1.0, true));
@@ -204,7 +159,7 @@ TEST(Interaction, PressAndReleaseGoToTheEnabledButton) {
 }
 
 TEST(Interaction, PressWithNoEnabledButtonIsNotSent) {
-  const PrototypeModel m = hotMixer();
+  const product::Prototype m = hotMixer();
   Interaction in(m, 96);
   in.setHovered(nullptr);
   in.onSwitch(sw(1.0, true));
@@ -219,7 +174,7 @@ TEST(Interaction, PressWithNoEnabledButtonIsNotSent) {
 }
 
 TEST(Interaction, SwitchBounceDoesNotDoublePress) {
-  const PrototypeModel m = hotMixer();
+  const product::Prototype m = hotMixer();
   Interaction in(m, 96);
   in.setHovered(m.find("temp_70"));
   // What a backend without debouncing might deliver: repeated edges in one state.
@@ -246,7 +201,7 @@ TEST(Interaction, SwitchBounceDoesNotDoublePress) {
 EncoderEvent turn(int delta) { return EncoderEvent{0, delta, 0, 0, 0}; }
 
 TEST(Interaction, KnobQuantisesToDetentsClampsAtItsStopsAndIgnoresCounterWrap) {
-  const PrototypeModel m = hotMixer();  // speed: 4 counts per detent, 0..300 degrees
+  const product::Prototype m = hotMixer();  // speed: 4 counts per detent, 0..300 degrees
   Interaction in(m, 96);                // 3.75 degrees per count, 15 per detent
   in.onEncoder(turn(3));                // less than a detent: no event
   EXPECT_TRUE(drain(in).empty());
@@ -278,7 +233,7 @@ TEST(Interaction, EndlessKnobWrapsAroundAFullTurn) {
   auto node = config::parseYaml("controls:\n  knobs:\n    - {id: dial, center: [0, 0, 0], radius: 0.02, counts_per_detent: 2}\n",
                                 "proto.yaml");
   ASSERT_TRUE(node);
-  auto m = PrototypeModel::parse(*node);
+  auto m = product::Prototype::parse(*node);
   ASSERT_TRUE(m) << m.error().message;
   Interaction in(*m, 24);  // 15 degrees per count, 30 per detent
   in.onEncoder(turn(22));  // 330 degrees
@@ -296,7 +251,7 @@ TEST(Interaction, EndlessKnobWrapsAroundAFullTurn) {
 }
 
 TEST(Interaction, QueueAcrossThreadsLosesAndDuplicatesNothing) {
-  const PrototypeModel m = hotMixer();
+  const product::Prototype m = hotMixer();
   Interaction in(m, 96, 64);
   constexpr int kPresses = 5000;
   std::vector<InteractionEvent> received;
@@ -328,7 +283,7 @@ TEST(Interaction, QueueAcrossThreadsLosesAndDuplicatesNothing) {
 }
 
 TEST(Interaction, AFullQueueIsCountedNotSilent) {
-  const PrototypeModel m = hotMixer();
+  const product::Prototype m = hotMixer();
   Interaction in(m, 96, 4);
   in.setHovered(m.find("knead"));
   for (int i = 0; i < 4; ++i) {

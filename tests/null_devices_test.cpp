@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/yaml_loader.hpp"
 #include "sim_devices/null_devices.hpp"
 #include "sim_devices/register_inputs.hpp"
 
@@ -43,7 +43,7 @@ devices:
   RigContext context;
   const ParamNode& devices = *config->find("devices");
   auto request = [&](const char* name) {
-    return DeviceRequest{name, *devices.find(name), *config, context};
+    return DeviceRequest{name, *devices.find(name), context};
   };
   auto sw = registry.create<Switch>(request("switch"));
   ASSERT_TRUE(sw.has_value()) << sw.error().message;

@@ -2,7 +2,7 @@
 
 #include <random>
 
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/yaml_loader.hpp"
 #include "runtime/tracking/pose_filter.hpp"
 #include "runtime/tracking/tracking_config.hpp"
 

@@ -34,7 +34,7 @@ TEST_F(RecordReplay, RoundTripKeepsPixelsTimestampsAndSequences) {
   DeviceRegistry registry;
   sim::registerSimCameras(registry);
   RigContext context;
-  auto sim = registry.create<StereoCamera>({"camera", *config.atPath({"rig", "devices", "camera"}).value(), config, context});
+  auto sim = registry.create<StereoCamera>({"camera", *config.atPath({"rig", "devices", "camera"}).value(), test::withRunConfig(context, config)});
   ASSERT_TRUE(sim) << sim.error().message;
   ASSERT_TRUE((*sim)->start());
   auto recorder = pipeline::Recorder::open(dir_, (*sim)->calibration());

@@ -49,8 +49,8 @@ TEST(GltfMesh, BadFilesNameTheFileAndWhatIsWrong) {
   EXPECT_NE(bad.error().message.find("garbage.gltf"), std::string::npos);
 }
 
-interaction::Outputs mixerOutputs() {
-  interaction::Outputs o;
+product::Outputs mixerOutputs() {
+  product::Outputs o;
   o.hasLcd = true;
   o.lcd.size = {0.09, 0.032};
   o.lcdDigits = {"md", "mu", "sd", "su"};

@@ -2,9 +2,9 @@
 
 #include <filesystem>
 
-#include "runtime/calibration/calibration_io.hpp"
+#include "runtime/core/calibration_io.hpp"
 #include "runtime/calibration/ros_camera_info.hpp"
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/yaml_loader.hpp"
 #include "run_imp.hpp"
 #include "test_config.hpp"
 

@@ -22,7 +22,7 @@ Result<Camera> openCamera(const ParamNode& config) {
   Camera c;
   auto node = config.atPath({"rig", "devices", "camera"});
   if (!node) return std::unexpected(node.error());
-  auto device = registry.create<StereoCamera>({"camera", **node, config, c.context});
+  auto device = registry.create<StereoCamera>({"camera", **node, test::withRunConfig(c.context, config)});
   if (!device) return std::unexpected(device.error());
   c.device = std::move(*device);
   return c;

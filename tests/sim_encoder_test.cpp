@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/yaml_loader.hpp"
 #include "sim_devices/register_inputs.hpp"
 #include "sim_devices/sim_context.hpp"
 #include "sim_devices/sim_encoder.hpp"
@@ -28,7 +28,8 @@ struct EncoderRig {
     registerSimInputs(registry);
   }
   DeviceRequest request() {
-    return DeviceRequest{"knob", *config.find("devices")->find("knob"), config, context};
+    if (const ParamNode* scenario = config.find("scenario")) provideScenario(context, *scenario);
+    return DeviceRequest{"knob", *config.find("devices")->find("knob"), context};
   }
   Result<std::unique_ptr<Encoder>> create() { return registry.create<Encoder>(request()); }
   std::shared_ptr<SimClock> clock() { return *sharedClock(request()); }

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/yaml_loader.hpp"
 #include "sim_devices/register_inputs.hpp"
 #include "sim_devices/sim_context.hpp"
 #include "sim_devices/sim_haptic.hpp"
@@ -27,7 +27,8 @@ struct HapticRig {
     registerSimInputs(registry);
   }
   DeviceRequest request() {
-    return DeviceRequest{"haptic", *config.find("devices")->find("haptic"), config, context};
+    if (const ParamNode* scenario = config.find("scenario")) provideScenario(context, *scenario);
+    return DeviceRequest{"haptic", *config.find("devices")->find("haptic"), context};
   }
   Result<std::unique_ptr<HapticDevice>> create() {
     return registry.create<HapticDevice>(request());

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/yaml_loader.hpp"
 #include "sim_devices/register_inputs.hpp"
 #include "sim_devices/sim_context.hpp"
 
@@ -26,7 +26,8 @@ struct SwitchRig {
     registerSimInputs(registry);
   }
   DeviceRequest request() {
-    return DeviceRequest{"switch", *config.find("devices")->find("switch"), config, context};
+    if (const ParamNode* scenario = config.find("scenario")) provideScenario(context, *scenario);
+    return DeviceRequest{"switch", *config.find("devices")->find("switch"), context};
   }
   Result<std::unique_ptr<Switch>> create() { return registry.create<Switch>(request()); }
   std::shared_ptr<SimClock> clock() { return *sharedClock(request()); }

@@ -17,7 +17,7 @@
 #include "runtime/behavior/raw_codec.hpp"
 #include "runtime/behavior/sim_peer.hpp"
 #include "runtime/behavior/tcp_behavior.hpp"
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/yaml_loader.hpp"
 #include "tests/behavior_test_util.hpp"
 
 namespace {

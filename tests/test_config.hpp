@@ -4,7 +4,10 @@
 
 #include <string>
 
-#include "runtime/config/yaml_loader.hpp"
+#include "hal/registry.hpp"
+#include "runtime/core/product/product_model.hpp"
+#include "runtime/core/yaml_loader.hpp"
+#include "sim_devices/sim_context.hpp"
 
 namespace imp::test {
 
@@ -29,6 +32,17 @@ inline ParamNode withSection(const ParamNode& config, const std::string& key, co
   EXPECT_TRUE(replacement) << (replacement ? "" : replacement.error().message);
   for (const auto& [k, v] : config.members()) out.add(k, k == key ? *replacement : v);
   return out;
+}
+
+// `context` given what the composition root gives a rig built from `config`: its
+// product model and its scenario (for the sim devices). Returns `context`.
+inline RigContext& withRunConfig(RigContext& context, const ParamNode& config) {
+  auto product = product::ProductModel::parse(config);
+  EXPECT_TRUE(product) << (product ? "" : product.error().message);
+  if (product) context.provide<product::ProductModel>(product::kRigContextKey,
+                                                      std::make_shared<const product::ProductModel>(*product));
+  if (const ParamNode* scenario = config.find("scenario")) sim::provideScenario(context, *scenario);
+  return context;
 }
 
 }  // namespace imp::test

@@ -4,12 +4,13 @@
 #include <random>
 
 #include "hal/ground_truth.hpp"
-#include "runtime/calibration/calibration_io.hpp"
-#include "runtime/calibration/lens_model.hpp"
-#include "runtime/common/image_mat.hpp"
+#include "runtime/core/calibration_io.hpp"
+#include "runtime/core/lens_model.hpp"
+#include "runtime/core/image_mat.hpp"
 #include "runtime/tracking/roi_tag_detector.hpp"
 #include "runtime/tracking/stereo_tracker.hpp"
 #include "sim_devices/register_cameras.hpp"
+#include "runtime/core/product/product_model.hpp"
 #include "test_config.hpp"
 
 namespace imp {
@@ -19,18 +20,17 @@ using tracking::TagDetection;
 using tracking::TrackingMode;
 
 struct Fixture {
-  tracking::Board board;
+  product::Board board;
   StereoCalibration calib;
 };
 
 Fixture loadFixture() {
   const ParamNode config = test::loadDefaultConfig();
-  auto board = tracking::Board::parse(*config.at("board").value());
-  EXPECT_TRUE(board) << (board ? "" : board.error().message);
-  EXPECT_TRUE(board->addPrototypeTags(*config.at("prototype").value()));
+  auto product = product::ProductModel::parse(config);  // the desk's tags joined by the prototype's
+  EXPECT_TRUE(product && product->board) << (product ? "" : product.error().message);
   auto calib = calibration::readStereo(test::configPath("calibration/sim-stereo.yaml"));
   EXPECT_TRUE(calib);
-  return {*board, *calib};
+  return {*product->board, *calib};
 }
 
 Eigen::Isometry3d viewPose(double distance) {
@@ -43,7 +43,7 @@ Eigen::Isometry3d viewPose(double distance) {
   return T_board_cam.inverse();
 }
 
-std::vector<TagDetection> project(const tracking::Board& board, const CameraIntrinsics& intr,
+std::vector<TagDetection> project(const product::Board& board, const CameraIntrinsics& intr,
                                   const Eigen::Isometry3d& T_cam_board) {
   std::vector<TagDetection> out;
   for (const auto& tag : board.tags()) {
@@ -146,7 +146,7 @@ TEST(Tracking, PoseFromRenderedSimFrames) {
   DeviceRegistry registry;
   sim::registerSimCameras(registry);
   RigContext context;
-  auto cam = registry.create<StereoCamera>({"camera", *config.atPath({"rig", "devices", "camera"}).value(), config, context});
+  auto cam = registry.create<StereoCamera>({"camera", *config.atPath({"rig", "devices", "camera"}).value(), test::withRunConfig(context, config)});
   ASSERT_TRUE(cam) << cam.error().message;
   ASSERT_TRUE((*cam)->start());
   auto detector = tracking::AprilTagDetector::create({});
@@ -188,13 +188,13 @@ TEST(Tracking, PoseFromRenderedSimFrames) {
 TEST(Tracking, MalformedBoardNamesTheKey) {
   auto yaml = config::parseYaml("family: tag36h11\ntags:\n  - {id: 3, size: -0.05, position: [0, 0, 0]}\n", "board.yaml");
   ASSERT_TRUE(yaml);
-  auto board = tracking::Board::parse(*yaml);
+  auto board = product::Board::parse(*yaml);
   ASSERT_FALSE(board);
   EXPECT_NE(board.error().message.find("board.yaml:3: tags[0].size: must be > 0"), std::string::npos) << board.error().message;
   auto dup = config::parseYaml("tags:\n  - {id: 3, size: 0.05, position: [0, 0, 0]}\n  - {id: 3, size: 0.05, position: [1, 0, 0]}\n", "b.yaml");
-  EXPECT_NE(tracking::Board::parse(*dup).error().message.find("used twice"), std::string::npos);
+  EXPECT_NE(product::Board::parse(*dup).error().message.find("used twice"), std::string::npos);
   auto typo = config::parseYaml("tags:\n  - {id: 3, sise: 0.05, position: [0, 0, 0]}\n", "b.yaml");
-  EXPECT_NE(tracking::Board::parse(*typo).error().message.find("unknown key 'sise'"), std::string::npos);
+  EXPECT_NE(product::Board::parse(*typo).error().message.find("unknown key 'sise'"), std::string::npos);
 }
 
 }  // namespace
@@ -209,7 +209,7 @@ Result<std::unique_ptr<StereoCamera>> startSimCamera() {
   DeviceRegistry registry;
   sim::registerSimCameras(registry);
   RigContext context;
-  auto cam = registry.create<StereoCamera>({"camera", *config.atPath({"rig", "devices", "camera"}).value(), config, context});
+  auto cam = registry.create<StereoCamera>({"camera", *config.atPath({"rig", "devices", "camera"}).value(), test::withRunConfig(context, config)});
   if (!cam) return std::unexpected(cam.error());
   if (auto s = (*cam)->start(); !s) return std::unexpected(s.error());
   return cam;

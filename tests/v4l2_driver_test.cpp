@@ -13,7 +13,7 @@
 #include "drivers/v4l2/stereo_pairer.hpp"
 #include "drivers/v4l2/v4l2_probe.hpp"
 #include "drivers/v4l2/v4l2_stereo_camera.hpp"
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/yaml_loader.hpp"
 
 namespace imp {
 namespace {
@@ -190,7 +190,7 @@ void open(Opened& o, const std::string& extra = "") {
   node = *config::parseYaml(yaml, "rig.yaml");
   static const ParamNode root;
   static RigContext context;
-  o.camera = registry.create<StereoCamera>({"camera", node, root, context});
+  o.camera = registry.create<StereoCamera>({"camera", node, context});
 }
 
 TEST(V4l2Camera, NegotiatesStreamsPairsAndQueuesBuffersBack) {

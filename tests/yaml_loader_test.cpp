@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "runtime/config/config_files.hpp"
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/config_files.hpp"
+#include "runtime/core/yaml_loader.hpp"
 
 namespace imp {
 namespace {

@@ -6,7 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "runtime/common/image_mat.hpp"
+#include "runtime/core/image_mat.hpp"
 
 namespace imp::drivers {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "runtime/common/device_order.hpp"
+#include "runtime/core/device_order.hpp"
 
 namespace imp::drivers {
 

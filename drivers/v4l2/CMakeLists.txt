@@ -2,5 +2,5 @@
 add_library(imp_driver_v4l2 STATIC v4l2_io.cpp v4l2_capture.cpp stereo_pairer.cpp v4l2_stereo_camera.cpp
             v4l2_probe.cpp v4l2_eye.cpp)
 target_include_directories(imp_driver_v4l2 PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(imp_driver_v4l2 PUBLIC imp_hal PRIVATE imp_config imp_calibration imp_log opencv_core opencv_imgproc
+target_link_libraries(imp_driver_v4l2 PUBLIC imp_hal imp_core PRIVATE opencv_core opencv_imgproc
                       opencv_imgcodecs)

@@ -1,6 +1,6 @@
 #include "drivers/v4l2/v4l2_eye.hpp"
 
-#include "runtime/common/log.hpp"
+#include "runtime/core/log.hpp"
 
 namespace imp::drivers {
 

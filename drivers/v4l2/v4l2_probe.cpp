@@ -6,7 +6,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "runtime/common/device_order.hpp"
+#include "runtime/core/device_order.hpp"
 
 namespace imp::drivers {
 namespace {

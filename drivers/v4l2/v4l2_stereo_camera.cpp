@@ -12,23 +12,22 @@
 #include "drivers/v4l2/stereo_pairer.hpp"
 #include "drivers/v4l2/v4l2_capture.hpp"
 #include "drivers/v4l2/v4l2_eye.hpp"
-#include "runtime/calibration/calibration_io.hpp"
-#include "runtime/config/config_files.hpp"
+#include "runtime/core/calibration_io.hpp"
+#include "runtime/core/config_files.hpp"
+#include "runtime/core/frame_pool.hpp"
 
 namespace imp::drivers {
 namespace {
 
 constexpr int kPollSliceMs = 5;
 
-class V4l2StereoCamera final : public StereoCamera, private FrameRecycler {
+class V4l2StereoCamera final : public StereoCamera {
  public:
   V4l2StereoCamera(std::string name, V4l2Eye left, V4l2Eye right, StereoCalibration calib, CameraMode mode,
                    TimestampNs toleranceNs, int buffers, V4l2Clock clock)
       : life_(std::move(name)), calib_(calib), mode_(mode), eyes_{std::move(left), std::move(right)},
         pairer_(toleranceNs), clock_(std::move(clock)) {
-    slots_.resize(static_cast<std::size_t>(buffers));
-    for (Slot& s : slots_)
-      for (cv::Mat& m : s.image) m.create(mode.height, mode.width, CV_8UC3);
+    pool_.allocate(buffers, cv::Size(mode.width, mode.height), false);
   }
 
   DeviceState state() const override { return life_.state(); }
@@ -59,7 +58,7 @@ class V4l2StereoCamera final : public StereoCamera, private FrameRecycler {
     return fail(ErrorCode::Unsupported, "camera '" + life_.name() + "': the V4L2 mode is set in the rig config");
   }
   CameraMode mode() const override { return mode_; }
-  int bufferCount() const override { return static_cast<int>(slots_.size()); }
+  int bufferCount() const override { return pool_.size(); }
   const StereoCalibration& calibration() const override { return calib_; }
 
   // Pairs the eyes' frames; with one eye gone, the other's frames come alone (mono),
@@ -94,12 +93,6 @@ class V4l2StereoCamera final : public StereoCamera, private FrameRecycler {
   }
 
  private:
-  struct Slot {
-    cv::Mat image[2];
-    StereoFrame frame;
-    bool lent = false;
-  };
-
   void reopenDue() {
     const bool streaming = life_.state() == DeviceState::Running;
     for (V4l2Eye& e : eyes_)
@@ -118,44 +111,37 @@ class V4l2StereoCamera final : public StereoCamera, private FrameRecycler {
       if (c[e] && eyes_[e].present()) (void)eyes_[e].capture().requeue(c[e]->index);
   }
 
-  Slot* takeSlot() {
-    std::lock_guard lock(mutex_);
-    for (Slot& s : slots_)
-      if (!s.lent) return s.lent = true, &s;
-    return nullptr;
-  }
-
   // One frame per eye given (a pair, or one eye alone while the other is gone).
   Result<FrameLease> deliver(int firstEye, const PairCandidate& a, std::optional<PairCandidate> b) {
     std::optional<PairCandidate> c[2];
     c[firstEye] = a;
     c[firstEye ^ 1] = b;
-    Slot* slot = takeSlot();
+    FramePool::Slot* slot = pool_.take();
     if (slot == nullptr) {  // the caller holds every buffer: drop the frame, as a driver would
       requeue(c);
       ++dropped_;
       return fail(ErrorCode::InvalidState, "camera '" + life_.name() + "': all buffers are lent out; release a frame first");
     }
     Status converted;
+    cv::Mat* images[2] = {&slot->left, &slot->right};
     for (int e = 0; e < 2 && converted; ++e)
-      if (c[e]) converted = convert(eyes_[e].capture(), pending_[e], slot->image[e]);
+      if (c[e]) converted = convert(eyes_[e].capture(), pending_[e], *images[e]);
     requeue(c);
     if (!converted) {
-      recycle(static_cast<int>(slot - slots_.data()));
+      pool_.recycle(slot->index);
       return std::unexpected(converted.error());
     }
     StereoFrame& f = slot->frame;
     ImageView* views[2] = {&f.left, &f.right};
     for (int e = 0; e < 2; ++e)
-      *views[e] = c[e] ? ImageView{mode_.width, mode_.height, slot->image[e].step, PixelFormat::Bgr8, slot->image[e].data}
-                       : ImageView{};
+      *views[e] = c[e] ? FramePool::view(*images[e]) : ImageView{};
     f.timestampLeft = c[0] ? c[0]->timestamp : c[1]->timestamp;
     f.timestampRight = c[1] ? c[1]->timestamp : c[0]->timestamp;
     if (!c[0] || !c[1]) ++mono_;
     f.sequence = sequence_++;
     f.droppedTotal = dropped_ + pairer_.unpairedCount();
     f.monoTotal = mono_;
-    return FrameLease(this, static_cast<int>(slot - slots_.data()), &f);
+    return pool_.lend(slot);
   }
 
   static Status convert(const V4l2Capture& eye, const CapturedBuffer& b, cv::Mat& out) {
@@ -175,11 +161,6 @@ class V4l2StereoCamera final : public StereoCamera, private FrameRecycler {
     return {};
   }
 
-  void recycle(int slot) override {
-    std::lock_guard lock(mutex_);
-    if (slot >= 0 && static_cast<std::size_t>(slot) < slots_.size()) slots_[static_cast<std::size_t>(slot)].lent = false;
-  }
-
   Lifecycle life_;
   StereoCalibration calib_;
   CameraMode mode_;
@@ -187,8 +168,7 @@ class V4l2StereoCamera final : public StereoCamera, private FrameRecycler {
   StereoPairer pairer_;
   V4l2Clock clock_;
   CapturedBuffer pending_[2];  // each eye's latest dequeued buffer: the one the pairer holds
-  std::vector<Slot> slots_;
-  std::mutex mutex_;
+  FramePool pool_;
   std::uint64_t sequence_ = 0, dropped_ = 0, mono_ = 0;
 };
 

@@ -1,6 +1,13 @@
-# The composition root: the only place that knows drivers/ and sim_devices/.
-add_library(imp_app STATIC rig_builder.cpp bench_detect.cpp loop_setup.cpp behavior_setup.cpp hardware_probe.cpp)
-target_link_libraries(imp_app PUBLIC imp_hal imp_pipeline PRIVATE imp_sim imp_log imp_json imp_tracking imp_behavior imp_config
+# The composition root: the only place that knows drivers/ and sim_devices/. The
+# drivers it registers are the ones drivers/CMakeLists.txt enabled; the calls are
+# generated (registered_drivers.cmake), so adding a driver does not touch this folder.
+set(IMP_REGISTERED_DRIVERS_CPP ${CMAKE_CURRENT_BINARY_DIR}/registered_drivers.cpp)
+execute_process(COMMAND ${CMAKE_COMMAND} "-DDRIVERS=${IMP_ENABLED_DRIVERS}" -DOUTPUT=${IMP_REGISTERED_DRIVERS_CPP}
+                -P ${CMAKE_CURRENT_SOURCE_DIR}/registered_drivers.cmake)
+
+add_library(imp_app STATIC rig_builder.cpp bench_detect.cpp run_setup.cpp hardware_probe.cpp
+            ${IMP_REGISTERED_DRIVERS_CPP})
+target_link_libraries(imp_app PUBLIC imp_hal imp_pipeline PRIVATE imp_sim imp_core imp_tracking imp_behavior
                       opencv_aruco opencv_imgproc)
 foreach(driver IN LISTS IMP_ENABLED_DRIVERS)
   string(TOUPPER ${driver} upper)
@@ -12,8 +19,8 @@ add_executable(imp main.cpp command.cpp run_command.cpp devices_command.cpp trac
                bench_command.cpp calibrate_command.cpp bench_vision.cpp calibrate_color.cpp calibrate_color_live.cpp
                daemon_command.cpp control_server.cpp systemd_protocol.cpp
                bench_behavior.cpp bench_pipeline.cpp contact_sheet.cpp fmu_command.cpp sim_peer_command.cpp)
-target_link_libraries(imp PRIVATE imp_app imp_config imp_log imp_tracking imp_calibration imp_bench
-                          imp_calibration_tools imp_interaction imp_color_calibration imp_json imp_behavior
+target_link_libraries(imp PRIVATE imp_app imp_core imp_tracking imp_bench
+                          imp_calibration_tools imp_interaction imp_color_calibration imp_behavior
                           CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(imp PRIVATE IMP_VERSION="${PROJECT_VERSION}")
 # The live preview of `imp calibrate color --live` (a window with trackbars): only

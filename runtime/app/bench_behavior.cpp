@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "runtime/app/behavior_setup.hpp"
+#include "runtime/app/run_setup.hpp"
 
 namespace imp::app {
 

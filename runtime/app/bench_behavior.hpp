@@ -3,7 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "runtime/behavior/behavior_bench.hpp"
-#include "runtime/config/config_files.hpp"
+#include "runtime/core/config_files.hpp"
 
 namespace imp::app {
 

@@ -10,7 +10,7 @@
 #include "runtime/app/bench_pipeline.hpp"
 #include "runtime/app/bench_vision.hpp"
 #include "runtime/bench/tracking_bench.hpp"
-#include "runtime/config/config_files.hpp"
+#include "runtime/core/config_files.hpp"
 
 namespace imp::app {
 namespace {

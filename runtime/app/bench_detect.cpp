@@ -12,9 +12,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "hal/ground_truth.hpp"
-#include "runtime/common/image_mat.hpp"
+#include "runtime/core/image_mat.hpp"
 #include "runtime/tracking/roi_tag_detector.hpp"
 #include "runtime/tracking/stereo_tracker.hpp"
+#include "runtime/app/rig_builder.hpp"
 #include "sim_devices/register_cameras.hpp"
 
 namespace imp::app {
@@ -29,13 +30,15 @@ struct EyeSample {
   std::vector<TagTruth> tags;
 };
 
-Result<std::vector<EyeSample>> renderFrames(const ParamNode& config, int frames, StereoCalibration& calibration) {
+Result<std::vector<EyeSample>> renderFrames(const ParamNode& config, const product::ProductModel& product, int frames,
+                                            StereoCalibration& calibration) {
   DeviceRegistry registry;
   sim::registerSimCameras(registry);
   RigContext context;
+  provideRigContext(context, config, std::make_shared<const product::ProductModel>(product));
   auto node = config.atPath({"rig", "devices", "camera"});
   if (!node) return std::unexpected(node.error());
-  auto cam = registry.create<StereoCamera>({"camera", **node, config, context});
+  auto cam = registry.create<StereoCamera>({"camera", **node, context});
   if (!cam) return std::unexpected(cam.error());
   if (auto s = (*cam)->start(); !s) return std::unexpected(s.error());
   calibration = (*cam)->calibration();
@@ -105,15 +108,15 @@ std::vector<tracking::TagDetection> detectAruco(const cv::Mat& gray, const cv::P
 }  // namespace
 
 Result<DetectBenchResult> runDetectBench(const ParamNode& config, int frames, const tracking::DetectorSettings& detector) {
+  auto product = product::ProductModel::parse(config);
+  if (!product) return std::unexpected(product.error());
   StereoCalibration calibration;
-  auto samples = renderFrames(config, frames, calibration);
+  auto samples = renderFrames(config, *product, frames, calibration);
   if (!samples) return std::unexpected(samples.error());
   // ROI tracking as the frame loop runs it: the tracker's pose predicts where the board's
   // tags not seen in the last frame should be (tracking itself is not timed here).
-  auto board = tracking::Board::fromRunConfig(config);
-  if (!board) return std::unexpected(board.error());
   std::optional<tracking::StereoTracker> tracker;
-  if (*board) tracker.emplace(std::move(**board), calibration);
+  if (product->board) tracker.emplace(std::move(*product->board), calibration);
   std::vector<tracking::TagDetection> roiFound[2], expected[2];
   auto full = tracking::AprilTagDetector::create(detector);
   if (!full) return std::unexpected(full.error());

@@ -5,12 +5,11 @@
 #include <iostream>
 #include <opencv2/core/utility.hpp>
 
-#include "runtime/app/behavior_setup.hpp"
 #include "runtime/app/command.hpp"
-#include "runtime/app/loop_setup.hpp"
+#include "runtime/app/run_setup.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/bench/plot.hpp"
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/yaml_loader.hpp"
 
 namespace imp::app {
 namespace {
@@ -91,28 +90,23 @@ int benchPipeline(const BenchPipelineArgs& args) {
   std::filesystem::create_directories(args.out, ec);
   if (ec) return reportError({ErrorCode::Io, args.out + ": cannot create: " + ec.message()}, kExitFailure);
   cv::setNumThreads(1);  // the CPU stages on one core, as the target says
-  DeviceRegistry registry;
-  registerBackends(registry);
-  auto rig = buildRig(*config, registry, args.out);
-  if (!rig) return reportError(rig.error(), exitCodeFor(rig.error()));
-  pipeline::LoopOptions options;
-  LoopResources resources;
-  if (auto s = configureLoop(*config, *rig, resources, options); !s) return reportError(s.error(), kExitUsage);
-  options.drawFrames = args.render;
-  if (args.budgetHz > 0) options.budgetMs = 1000.0 / args.budgetHz;
-  options.frames = args.frames;
-  options.progress = [](std::uint64_t done, std::uint64_t total) {
+  auto prepared = prepareRun(*config, args.out);
+  if (!prepared) return reportError(prepared.error(), exitCodeFor(prepared.error()));
+  pipeline::LoopOptions& options = (*prepared)->options;
+  options.stages.drawFrames = args.render;
+  if (args.budgetHz > 0) options.limits.budgetMs = 1000.0 / args.budgetHz;
+  options.limits.frames = args.frames;
+  options.hooks.progress = [](std::uint64_t done, std::uint64_t total) {
     if (done % 100 == 0 || done == total)
       std::fprintf(stderr, "\rimp bench pipeline: %llu/%llu frames%s", static_cast<unsigned long long>(done),
                    static_cast<unsigned long long>(total), done == total ? "\n" : "");
   };
   // The product's model runs beside the loop, as in `imp run`: its state is read every frame.
-  auto behavior = startPrototypeBehavior(*config);
-  if (!behavior) std::cerr << "imp bench pipeline: behaviour failed: " << behavior.error().message << "\n";
-  if (behavior && *behavior) options.behavior = behavior->get();
-  pipeline::FrameLoop loop(*rig, options);
+  if ((*prepared)->behaviorError)
+    std::cerr << "imp bench pipeline: behaviour failed: " << (*prepared)->behaviorError->message << "\n";
+  pipeline::FrameLoop loop((*prepared)->rig, options);
   auto stats = loop.run();
-  if (behavior && *behavior) (*behavior)->stop();
+  if (options.behavior) options.behavior->stop();
   if (!stats) return reportError(stats.error(), kExitFailure);
   const std::string png = args.out + "/pipeline_frame_times.png";
   if (auto s = writePlot(*stats, png); !s) return reportError(s.error(), kExitFailure);

@@ -4,7 +4,7 @@
 // CPU stages against the budget, rendering (software on llvmpipe) reported beside them.
 #include <CLI/CLI.hpp>
 
-#include "runtime/config/config_files.hpp"
+#include "runtime/core/config_files.hpp"
 
 namespace imp::app {
 

@@ -11,8 +11,9 @@
 
 #include "hal/ground_truth.hpp"
 #include "runtime/app/rig_builder.hpp"
-#include "runtime/config/config_files.hpp"
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/bench/truth_pose_source.hpp"
+#include "runtime/core/config_files.hpp"
+#include "runtime/core/yaml_loader.hpp"
 #include "runtime/interaction/hand_stage.hpp"
 #include "runtime/interaction/interaction.hpp"
 
@@ -115,22 +116,22 @@ int benchVision(const BenchVisionArgs& args) {
   if (!visionNode) return std::cerr << "imp: " << visionNode.error().message << "\n", 2;
   auto settings = interaction::HandSettings::parse(**visionNode);
   if (!settings) return std::cerr << "imp: " << settings.error().message << "\n", 2;
-  auto model = interaction::PrototypeModel::parse(*config->at("prototype").value_or(&*config));
-  if (!model) return std::cerr << "imp: " << model.error().message << "\n", 2;
   std::uint64_t frames = args.frames;
   if (frames == 0) {
     const ParamNode* run = config->find("run");
     frames = static_cast<std::uint64_t>(run ? run->getOr<std::int64_t>("frames", 150).value_or(150) : 150);
   }
-  DeviceRegistry registry;
-  registerBackends(registry);
-  auto rig = buildRig(*config, registry, (std::filesystem::temp_directory_path() / "imp-bench").string());
+  auto rig = buildRig(*config, (std::filesystem::temp_directory_path() / "imp-bench").string());
   if (!rig) return std::cerr << "imp: " << rig.error().message << "\n", isConfigError(rig.error()) ? 2 : 1;
+  const auto* product = rig->context.find<product::ProductModel>(product::kRigContextKey);
+  if (product == nullptr || !product->prototype)
+    return std::cerr << "imp: " << config->at("prototype").error().message << "\n", 2;
+  const product::Prototype* model = &*product->prototype;
   for (Device* d : std::initializer_list<Device*>{rig->glove.get(), rig->knob.get(), rig->camera.get()})
     if (auto s = d->start(); !s) return std::cerr << "imp: " << s.error().message << "\n", 1;
 
   cv::setNumThreads(1);  // the targets are per core; OpenCV would otherwise use them all
-  interaction::TruthPoseSource poses;
+  bench::TruthPoseSource poses;
   std::fprintf(stderr, "imp bench vision: building the RGB table...\n");
   interaction::HandStage hand(*settings, *model, rig->camera->calibration(), poses);
   interaction::Interaction events(*model, rig->knob->info().countsPerRevolution);

@@ -9,7 +9,7 @@
 
 #include "runtime/calibration/color_calibration.hpp"
 #include "runtime/calibration/color_calibration_live.hpp"
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/yaml_loader.hpp"
 #include "runtime/vision/fingertip_finder.hpp"
 
 namespace imp::app {

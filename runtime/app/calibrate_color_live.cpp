@@ -18,7 +18,7 @@
 #include "runtime/app/command.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/calibration/color_calibration_live.hpp"
-#include "runtime/config/config_files.hpp"
+#include "runtime/core/config_files.hpp"
 
 #ifdef IMP_HAVE_HIGHGUI
 #include <opencv2/highgui.hpp>
@@ -193,9 +193,7 @@ int calibrateColorLive(const CalibrateColorArgs& args) {
   if (!config) return reportError(config.error(), exitCodeFor(config.error()));
   auto target = saveTarget(args, *config);
   if (!target) return std::cerr << "imp calibrate color --live: " << target.error().message << "\n", kExitUsage;
-  DeviceRegistry registry;
-  registerBackends(registry);
-  auto rig = buildRig(*config, registry, (std::filesystem::temp_directory_path() / "imp-calibrate").string());
+  auto rig = buildRig(*config, (std::filesystem::temp_directory_path() / "imp-calibrate").string());
   if (!rig) return reportError(rig.error(), exitCodeFor(rig.error()));
   if (auto s = rig->camera->start(); !s) return reportError(s.error(), kExitFailure);
   const calibration::PixelRect rect = startRect(args, rig->camera->mode());

@@ -7,7 +7,7 @@
 
 #include "runtime/app/calibrate_color.hpp"
 #include "runtime/app/command.hpp"
-#include "runtime/calibration/calibration_io.hpp"
+#include "runtime/core/calibration_io.hpp"
 #include "runtime/calibration/camera_calibration.hpp"
 #include "runtime/calibration/ros_camera_info.hpp"
 
@@ -34,7 +34,7 @@ Result<calibration::CalibrationTarget> target(const CalibrateArgs& a) {
   if (!a.board.empty()) {
     auto yaml = loadConfig(a.board);
     if (!yaml) return std::unexpected(yaml.error());
-    auto board = tracking::Board::parse(*yaml);
+    auto board = product::Board::parse(*yaml);
     if (!board) return std::unexpected(board.error());
     t.board = std::move(*board);
   } else if (std::sscanf(a.chessboard.c_str(), "%dx%d", &t.cols, &t.rows) != 2) {

@@ -4,8 +4,8 @@
 #include <iostream>
 
 #include "runtime/app/rig_builder.hpp"
-#include "runtime/config/config_files.hpp"
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/config_files.hpp"
+#include "runtime/core/yaml_loader.hpp"
 
 namespace imp::app {
 

@@ -3,7 +3,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "runtime/common/image_mat.hpp"
+#include "runtime/core/image_mat.hpp"
 
 namespace imp::app {
 

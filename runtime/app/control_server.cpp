@@ -11,7 +11,7 @@
 #include <cstddef>
 #include <cstring>
 
-#include "runtime/common/log.hpp"
+#include "runtime/core/log.hpp"
 
 namespace imp::app {
 namespace {

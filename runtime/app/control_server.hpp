@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "hal/result.hpp"
-#include "runtime/common/json_object.hpp"
+#include "runtime/core/json_object.hpp"
 
 namespace imp::app {
 

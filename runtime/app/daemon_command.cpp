@@ -9,14 +9,13 @@
 #include <optional>
 #include <thread>
 
-#include "runtime/app/behavior_setup.hpp"
 #include "runtime/app/command.hpp"
 #include "runtime/app/control_server.hpp"
-#include "runtime/app/loop_setup.hpp"
+#include "runtime/app/run_setup.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/app/systemd_protocol.hpp"
-#include "runtime/common/log.hpp"
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/log.hpp"
+#include "runtime/core/yaml_loader.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
 
 namespace imp::app {
@@ -100,18 +99,12 @@ Status Daemon::runPipelineOnce(bool first) {
   auto log = log::get("daemon");
   Status result;
   auto config = loadConfig();
-  DeviceRegistry registry;
-  registerBackends(registry);
-  Result<pipeline::Rig> rig = config ? buildRig(*config, registry, args_.out) : std::unexpected(config.error());
-  pipeline::LoopOptions options;
-  LoopResources resources;
-  if (rig) {
-    if (auto s = configureLoop(*config, *rig, resources, options); !s) rig = std::unexpected(s.error());
-  }
-  if (!rig) {
+  Result<std::unique_ptr<PreparedRun>> prepared =
+      config ? prepareRun(*config, args_.out) : Result<std::unique_ptr<PreparedRun>>(std::unexpected(config.error()));
+  if (!prepared) {
     result.state = "error";
-    result.error = rig.error().message;
-    log->error("{}", rig.error().message);
+    result.error = prepared.error().message;
+    log->error("{}", prepared.error().message);
     return result;
   }
   {
@@ -124,12 +117,11 @@ Status Daemon::runPipelineOnce(bool first) {
   bool ready = false;
   log->info("devices open, pipeline running ({})", args_.config);
   // The behaviour model is (re)started with the rig, so a reload picks up a changed model.
-  auto behavior = startPrototypeBehavior(*config);
-  if (!behavior) log->error("behaviour failed: {}", behavior.error().message);
-  if (behavior && *behavior) options.behavior = behavior->get();
+  if ((*prepared)->behaviorError) log->error("behaviour failed: {}", (*prepared)->behaviorError->message);
+  pipeline::LoopOptions& options = (*prepared)->options;
   const TimestampNs start = monotonicNowNs();
-  options.keepGoing = [this] { return !stopping() && !reloading(); };
-  options.onFrame = [this, start, first, &ready](const pipeline::RunStats& stats, const tracking::TrackingResult* pose) {
+  options.hooks.keepGoing = [this] { return !stopping() && !reloading(); };
+  options.hooks.onFrame = [this, start, first, &ready](const pipeline::RunStats& stats, const tracking::TrackingResult* pose) {
     if (!ready) {
       sdNotify(first ? "READY=1\nSTATUS=running" : "READY=1\nSTATUS=running (reloaded)");
       ready = true;
@@ -144,9 +136,9 @@ Status Daemon::runPipelineOnce(bool first) {
     }
     pingWatchdog();
   };
-  pipeline::FrameLoop loop(*rig, options);
+  pipeline::FrameLoop loop((*prepared)->rig, options);
   auto stats = loop.run();
-  if (behavior && *behavior) (*behavior)->stop();
+  if (options.behavior) options.behavior->stop();
   result.state = stats ? "idle" : "error";
   if (!stats) result.error = stats.error().message, log->error("pipeline stopped: {}", result.error);
   // A reload whose pipeline never ran still ends the reload for the service manager.

@@ -7,8 +7,8 @@
 #include "runtime/app/command.hpp"
 #include "runtime/app/hardware_probe.hpp"
 #include "runtime/app/rig_builder.hpp"
-#include "runtime/common/json_object.hpp"
-#include "runtime/config/config_files.hpp"
+#include "runtime/core/json_object.hpp"
+#include "runtime/core/config_files.hpp"
 
 namespace imp::app {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "runtime/common/json_object.hpp"
+#include "runtime/core/json_object.hpp"
 
 namespace imp::app {
 namespace {

@@ -6,7 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "runtime/app/command.hpp"
-#include "runtime/common/log.hpp"
+#include "runtime/core/log.hpp"
 
 namespace {
 

@@ -1,18 +1,35 @@
 #pragma once
-// Opens the devices a run config names under `devices:`, through the registry.
+// Opens the devices a run config names under `rig.devices:`, through the registry.
+// Every backend gets its own config node and the rig's context, which the composition
+// root fills first with what backends share: the product model and the scenario.
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "hal/registry.hpp"
+#include "runtime/core/product/product_model.hpp"
 #include "runtime/pipeline/rig.hpp"
 
 namespace imp::app {
 
-// Fills the registry with every backend built into this binary.
+// Fills the registry with every backend built into this binary: the simulated ones and
+// the drivers that drivers/CMakeLists.txt enabled (registered_drivers.cpp, generated).
 void registerBackends(DeviceRegistry& registry);
+// The drivers built in, in registration order ("file", "gpiod", ...).
+std::vector<std::string> builtDrivers();
 
-Result<pipeline::Rig> buildRig(const ParamNode& config, const DeviceRegistry& registry,
-                               const std::string& outputDir);
+// What a rig built from `config` shares with its backends: the product model (under
+// product::kRigContextKey) and the run config's `scenario` (for the simulated devices).
+void provideRigContext(RigContext& context, const ParamNode& config,
+                       std::shared_ptr<const product::ProductModel> product);
+
+Result<pipeline::Rig> buildRig(const ParamNode& config, std::shared_ptr<const product::ProductModel> product,
+                               const DeviceRegistry& registry, const std::string& outputDir);
+
+// The same with the product model parsed from `config` and every backend built in: for
+// the commands that open a rig without a frame loop (bench vision, calibrate color
+// --live). The product model is then in the rig's context (product::kRigContextKey).
+Result<pipeline::Rig> buildRig(const ParamNode& config, const std::string& outputDir);
 
 // For `imp devices`: every configured device, opened or with its error.
 struct DeviceReport {

@@ -3,12 +3,10 @@
 #include <filesystem>
 #include <iostream>
 
-#include "runtime/app/behavior_setup.hpp"
 #include "runtime/app/command.hpp"
 #include "runtime/app/contact_sheet.hpp"
-#include "runtime/app/loop_setup.hpp"
-#include "runtime/app/rig_builder.hpp"
-#include "runtime/config/config_files.hpp"
+#include "runtime/app/run_setup.hpp"
+#include "runtime/core/config_files.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
 
 namespace imp::app {
@@ -49,29 +47,21 @@ int runPipeline(const RunArgs& args) {
   std::filesystem::create_directories(out, ec);
   if (ec) return reportError({ErrorCode::Io, out + ": cannot create the output directory: " + ec.message()}, kExitFailure);
 
-  DeviceRegistry registry;
-  app::registerBackends(registry);
-  auto rig = app::buildRig(*config, registry, out);
-  if (!rig) return reportError(rig.error(), exitCodeFor(rig.error()));
-
-  pipeline::LoopOptions options;
-  LoopResources resources;
-  if (auto s = configureLoop(*config, *rig, resources, options); !s) return reportError(s.error(), kExitUsage);
-  options.frames = frames;
-  options.recordDir = args.record;
-  options.progress = printProgress;
-  // The product's behaviour runs beside the loop (FMU thread or TCP link); a failure to start it
-  // is reported and the run goes on without it.
-  auto behavior = startPrototypeBehavior(*config);
-  if (!behavior) std::cerr << "imp run: behaviour failed: " << behavior.error().message << "\n";
-  if (behavior && *behavior) options.behavior = behavior->get();
+  auto prepared = prepareRun(*config, out);
+  if (!prepared) return reportError(prepared.error(), exitCodeFor(prepared.error()));
+  PreparedRun& setup = **prepared;
+  pipeline::LoopOptions& options = setup.options;
+  options.limits.frames = frames;
+  options.stages.recordDir = args.record;
+  options.hooks.progress = printProgress;
+  if (setup.behaviorError) std::cerr << "imp run: behaviour failed: " << setup.behaviorError->message << "\n";
   ContactSheet sheet(frames);
-  options.onPresented = [&sheet](const CompositedFrame& f, std::uint64_t i, double t) { sheet.offer(f, i, t); };
-  pipeline::FrameLoop loop(*rig, options);
+  options.hooks.onPresented = [&sheet](const CompositedFrame& f, std::uint64_t i, double t) { sheet.offer(f, i, t); };
+  pipeline::FrameLoop loop(setup.rig, options);
   auto stats = loop.run();
-  if (behavior && *behavior) {
-    (*behavior)->stop();
-    std::cout << "imp run: " << behaviorSummary(**behavior) << "\n";
+  if (options.behavior) {
+    options.behavior->stop();
+    std::cout << "imp run: " << behaviorSummary(*options.behavior) << "\n";
   }
   if (!stats) return reportError(stats.error(), kExitFailure);
   const std::string statsPath = out + "/stats.json";

@@ -4,9 +4,9 @@
 #include <iostream>
 #include <memory>
 
-#include "runtime/app/behavior_setup.hpp"
+#include "runtime/app/run_setup.hpp"
 #include "runtime/behavior/sim_peer.hpp"
-#include "runtime/config/config_files.hpp"
+#include "runtime/core/config_files.hpp"
 
 namespace imp::app {
 

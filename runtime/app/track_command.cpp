@@ -5,9 +5,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "runtime/app/command.hpp"
-#include "runtime/calibration/calibration_io.hpp"
-#include "runtime/common/image_mat.hpp"
-#include "runtime/config/yaml_loader.hpp"
+#include "runtime/core/calibration_io.hpp"
+#include "runtime/core/image_mat.hpp"
+#include "runtime/core/yaml_loader.hpp"
 #include "runtime/tracking/stereo_tracker.hpp"
 
 namespace imp::app {
@@ -43,7 +43,7 @@ int track(const TrackArgs& args) {
     return reportError({ErrorCode::InvalidArgument, args.calib + ": a right image needs a stereo calibration"}, kExitUsage);
   auto boardYaml = loadConfig(args.board);
   if (!boardYaml) return reportError(boardYaml.error(), kExitUsage);
-  auto board = tracking::Board::parse(*boardYaml);
+  auto board = product::Board::parse(*boardYaml);
   if (!board) return reportError(board.error(), kExitUsage);
   auto detector = tracking::AprilTagDetector::create({.family = board->family(), .decimate = args.decimate});
   if (!detector) return reportError(detector.error(), kExitUsage);

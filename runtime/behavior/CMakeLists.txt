@@ -6,12 +6,10 @@ find_package(tinyxml2 REQUIRED)
 set(IMP_FMU_OUTPUT_DIR ${PROJECT_BINARY_DIR}/fmus)
 add_subdirectory(models)
 
-add_library(imp_behavior STATIC behavior_base.cpp behavior_config.cpp create_behavior.cpp fmu_archive.cpp fmu_behavior.cpp fmu_run.cpp raw_codec.cpp tcp_behavior.cpp sim_peer.cpp
+add_library(imp_behavior STATIC behavior_base.cpp create_behavior.cpp fmu_archive.cpp fmu_behavior.cpp fmu_run.cpp raw_codec.cpp tcp_behavior.cpp sim_peer.cpp
             behavior_bench.cpp json_lines.cpp
             fmu_simulation.cpp model_description.cpp)
 target_include_directories(imp_behavior PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(imp_behavior PUBLIC imp_hal PRIVATE imp_log PkgConfig::LIBZIP tinyxml2::tinyxml2
+target_link_libraries(imp_behavior PUBLIC imp_hal imp_core PRIVATE PkgConfig::LIBZIP tinyxml2::tinyxml2
                       ${CMAKE_DL_LIBS} Threads::Threads)
-target_compile_definitions(imp_behavior PRIVATE IMP_BUILD_FMU_DIR="${IMP_FMU_OUTPUT_DIR}"
-                           IMP_INSTALL_FMU_DIR="${CMAKE_INSTALL_PREFIX}/share/imp/fmus")
 add_dependencies(imp_behavior imp_fmus)

@@ -5,8 +5,8 @@
 #include <mutex>
 
 #include "runtime/behavior/behavior.hpp"
-#include "runtime/behavior/spsc_queue.hpp"
-#include "runtime/behavior/triple_buffer.hpp"
+#include "runtime/core/spsc_queue.hpp"
+#include "runtime/core/triple_buffer.hpp"
 
 namespace imp::behavior {
 
@@ -26,7 +26,7 @@ class BehaviorBase : public Behavior {
   // The slots sized for `states` values (NaN until the model says otherwise).
   void resetState(std::size_t states);
 
-  SpscQueue<Event, kQueueCapacity> queue_;
+  SpscQueue<Event> queue_{kQueueCapacity};
   TripleBuffer<StateSnapshot> state_;
   std::atomic<HealthState> healthState_{HealthState::Stopped};
   std::atomic<std::uint64_t> nextSeq_{1}, sent_{0}, delivered_{0}, lost_{0};

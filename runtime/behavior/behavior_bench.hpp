@@ -6,7 +6,7 @@
 #include <functional>
 #include <string>
 
-#include "runtime/behavior/behavior_config.hpp"
+#include "runtime/core/behavior_config.hpp"
 
 namespace imp::behavior {
 

@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "runtime/behavior/behavior.hpp"
-#include "runtime/behavior/behavior_config.hpp"
+#include "runtime/core/behavior_config.hpp"
 
 namespace imp::behavior {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <ctime>
 
-#include "runtime/common/log.hpp"
+#include "runtime/core/log.hpp"
 
 namespace imp::behavior {
 

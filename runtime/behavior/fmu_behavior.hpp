@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "runtime/behavior/behavior_base.hpp"
-#include "runtime/behavior/behavior_config.hpp"
+#include "runtime/core/behavior_config.hpp"
 #include "runtime/behavior/fmu_simulation.hpp"
 
 namespace imp::behavior {

@@ -8,7 +8,7 @@
 #include <mutex>
 
 #include "runtime/behavior/fmi2.h"
-#include "runtime/common/log.hpp"
+#include "runtime/core/log.hpp"
 
 namespace imp::behavior {
 

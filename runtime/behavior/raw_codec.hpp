@@ -8,21 +8,9 @@
 #include <string>
 
 #include "hal/result.hpp"
+#include "runtime/core/raw_format.hpp"
 
 namespace imp::behavior {
-
-enum class ElementType { Double, Single, Int32, Uint8 };
-enum class ByteOrder { Little, Big };
-
-Result<ElementType> parseElementType(const std::string& text);
-Result<ByteOrder> parseByteOrder(const std::string& text);
-std::size_t elementSize(ElementType type);
-
-struct RawFormat {
-  ElementType type = ElementType::Double;
-  ByteOrder order = ByteOrder::Little;
-  std::size_t frameBytes(std::size_t elements) const { return elements * elementSize(type); }
-};
 
 // Values out of an integer type's range are clamped (a uint8 counter saturates at 255).
 void encodeFrame(const RawFormat& format, std::span<const double> values, std::uint8_t* out);

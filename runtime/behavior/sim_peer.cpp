@@ -18,7 +18,7 @@
 #include "runtime/behavior/fmu_simulation.hpp"
 #include "runtime/behavior/json_lines.hpp"
 #include "runtime/behavior/raw_codec.hpp"
-#include "runtime/common/log.hpp"
+#include "runtime/core/log.hpp"
 
 namespace imp::behavior {
 

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <functional>
 
-#include "runtime/behavior/behavior_config.hpp"
+#include "runtime/core/behavior_config.hpp"
 
 namespace imp::behavior {
 

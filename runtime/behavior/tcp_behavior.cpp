@@ -1,5 +1,7 @@
 #include "runtime/behavior/tcp_behavior.hpp"
 
+#include "runtime/behavior/raw_codec.hpp"
+
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
@@ -14,7 +16,7 @@
 #include <cstring>
 
 #include "runtime/behavior/json_lines.hpp"
-#include "runtime/common/log.hpp"
+#include "runtime/core/log.hpp"
 
 namespace imp::behavior {
 

@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "runtime/behavior/behavior_base.hpp"
-#include "runtime/behavior/behavior_config.hpp"
+#include "runtime/core/behavior_config.hpp"
 
 namespace imp::behavior {
 

@@ -7,7 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "runtime/common/image_mat.hpp"
+#include "runtime/core/image_mat.hpp"
 #include "runtime/tracking/apriltag_detector.hpp"
 
 namespace imp::calibration {
@@ -46,14 +46,14 @@ Result<TargetView> findChessboard(const cv::Mat& gray, const CalibrationTarget& 
   return v;
 }
 
-Result<TargetView> findTags(const cv::Mat& gray, const tracking::Board& board, tracking::AprilTagDetector& detector) {
+Result<TargetView> findTags(const cv::Mat& gray, const product::Board& board, tracking::AprilTagDetector& detector) {
   cv::Mat copy = gray.clone();
   auto found = detector.detect(toView(copy, PixelFormat::Gray8));
   if (!found) return std::unexpected(found.error());
   TargetView v;
   int tags = 0;
   for (const auto& d : **found) {
-    const tracking::BoardTag* tag = board.find(d.id);
+    const product::BoardTag* tag = board.find(d.id);
     if (tag == nullptr) continue;
     ++tags;
     for (int c = 0; c < 4; ++c)

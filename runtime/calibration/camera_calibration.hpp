@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "hal/stereo_camera.hpp"
-#include "runtime/tracking/board.hpp"
+#include "runtime/core/product/board.hpp"
 
 namespace imp::calibration {
 
@@ -17,7 +17,7 @@ struct CalibrationTarget {
   int cols = 0, rows = 0;
   double square = 0;
   // Or a planar tag board (all tags in its z = 0 plane).
-  std::optional<tracking::Board> board;
+  std::optional<product::Board> board;
 };
 
 struct RejectedImage {

@@ -1,5 +1,7 @@
 #include "runtime/interaction/hand_stage.hpp"
 
+#include "runtime/core/lens_model.hpp"
+
 namespace imp::interaction {
 
 Result<HandSettings> HandSettings::parse(const ParamNode& vision) {
@@ -20,7 +22,7 @@ Result<HandSettings> HandSettings::parse(const ParamNode& vision) {
 
 std::optional<Eigen::Vector3d> triangulate(const StereoCalibration& c, const Eigen::Vector2d& leftPx,
                                            const Eigen::Vector2d& rightPx) {
-  const Eigen::Vector2d nl = undistortPixel(c.left, leftPx), nr = undistortPixel(c.right, rightPx);
+  const Eigen::Vector2d nl = calibration::undistortNormalized(c.left, leftPx), nr = calibration::undistortNormalized(c.right, rightPx);
   // Both rays in the left camera's frame: the right camera sits at -R^T T.
   const Eigen::Vector3d o1 = Eigen::Vector3d::Zero(), d1 = Eigen::Vector3d(nl.x(), nl.y(), 1).normalized();
   const Eigen::Vector3d o2 = -c.R.transpose() * c.T, d2 = (c.R.transpose() * Eigen::Vector3d(nr.x(), nr.y(), 1)).normalized();
@@ -32,7 +34,7 @@ std::optional<Eigen::Vector3d> triangulate(const StereoCalibration& c, const Eig
   return ((o1 + s * d1) + (o2 + t * d2)) / 2;
 }
 
-HandStage::HandStage(const HandSettings& settings, const PrototypeModel& model, const StereoCalibration& calibration,
+HandStage::HandStage(const HandSettings& settings, const product::Prototype& model, const StereoCalibration& calibration,
                      PoseSource& poses)
     : segmenter_(settings.segmentation),
       finders_{vision::FingertipFinder(settings.fingertip), vision::FingertipFinder(settings.fingertip)},

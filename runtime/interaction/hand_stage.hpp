@@ -41,7 +41,7 @@ std::optional<Eigen::Vector3d> triangulate(const StereoCalibration& calibration,
 
 class HandStage {
  public:
-  HandStage(const HandSettings& settings, const PrototypeModel& model, const StereoCalibration& calibration,
+  HandStage(const HandSettings& settings, const product::Prototype& model, const StereoCalibration& calibration,
             PoseSource& poses);
   // Runs both eyes; the returned reference stays valid until the next call.
   Result<std::reference_wrapper<const HandOutput>> process(const StereoFrame& frame);

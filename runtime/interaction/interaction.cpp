@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "runtime/common/log.hpp"
+#include "runtime/core/log.hpp"
 
 namespace imp::interaction {
 
@@ -17,8 +17,9 @@ const char* toString(InteractionEvent::Type type) {
   return "?";
 }
 
-Interaction::Interaction(const PrototypeModel& model, int countsPerRevolution, std::size_t queueCapacity)
+Interaction::Interaction(const product::Prototype& model, int countsPerRevolution, std::size_t queueCapacity)
     : knob_(model.firstKnob()), queue_(queueCapacity) {
+  drained_.reserve(queue_.capacity());  // process() never allocates
   if (knob_ != nullptr && countsPerRevolution > 0) {
     radPerCount_ = 2 * M_PI / countsPerRevolution;
     rangeCounts_ = knob_->endless ? countsPerRevolution
@@ -26,7 +27,7 @@ Interaction::Interaction(const PrototypeModel& model, int countsPerRevolution, s
   }
 }
 
-void Interaction::send(InteractionEvent::Type type, const Control& control, TimestampNs t, double angle) {
+void Interaction::send(InteractionEvent::Type type, const product::Control& control, TimestampNs t, double angle) {
   InteractionEvent e;
   e.type = type;
   const std::size_t n = std::min(control.id.size(), e.control.size() - 1);
@@ -53,7 +54,7 @@ void Interaction::onSwitch(const SwitchEvent& event) {
   }
   switchDown_ = event.pressed;
   if (event.pressed) {
-    if (hovered_ != nullptr && hovered_->kind == Control::Kind::Button) {
+    if (hovered_ != nullptr && hovered_->kind == product::Control::Kind::Button) {
       pressed_ = hovered_;
       send(InteractionEvent::Type::ButtonPressed, *pressed_, event.timestamp);
     } else {
@@ -85,6 +86,16 @@ void Interaction::onEncoder(const EncoderEvent& event) {
 double Interaction::knobAngleRad() const {
   if (knob_ == nullptr) return 0;
   return knob_->angleMinRad + static_cast<double>(detent_ * knob_->countsPerDetent) * radPerCount_;
+}
+
+std::span<const InteractionEvent> Interaction::process(const InteractionInput& input) {
+  setHovered(input.hovered);
+  for (const SwitchEvent& e : input.switchEvents) onSwitch(e);
+  for (const EncoderEvent& e : input.encoderEvents) onEncoder(e);
+  drained_.clear();
+  InteractionEvent ev;
+  while (queue_.tryPop(ev)) drained_.push_back(ev);
+  return drained_;
 }
 
 }  // namespace imp::interaction

@@ -7,12 +7,14 @@
 // A press with no enabled button is logged, not sent.
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string_view>
+#include <vector>
 
 #include "hal/encoder.hpp"
 #include "hal/switch.hpp"
-#include "runtime/common/spsc_queue.hpp"
-#include "runtime/interaction/prototype_model.hpp"
+#include "runtime/core/spsc_queue.hpp"
+#include "runtime/core/product/prototype.hpp"
 
 namespace imp::interaction {
 
@@ -35,28 +37,41 @@ struct InteractionStats {
   std::uint64_t queueFull = 0;              // events the consumer did not drain in time (logged)
 };
 
+// One frame's input to the stage: what the fingertip ray hovers (null: none, or a frame
+// the hand stage could not see - no press may go to a stale control) and the glove
+// switch's and knob's events since the last frame.
+struct InteractionInput {
+  const product::Control* hovered = nullptr;
+  std::span<const SwitchEvent> switchEvents;
+  std::span<const EncoderEvent> encoderEvents;
+};
+
 class Interaction {
  public:
   // countsPerRevolution: the encoder's; the first knob of the model is the tangible one.
-  Interaction(const PrototypeModel& model, int countsPerRevolution, std::size_t queueCapacity = 1024);
+  Interaction(const product::Prototype& model, int countsPerRevolution, std::size_t queueCapacity = 1024);
 
   // The control the fingertip ray hits in this frame (null: none). Only buttons enable a press.
-  void setHovered(const Control* control) { hovered_ = control; }
-  const Control* hovered() const { return hovered_; }
+  void setHovered(const product::Control* control) { hovered_ = control; }
+  const product::Control* hovered() const { return hovered_; }
   void onSwitch(const SwitchEvent& event);
   void onEncoder(const EncoderEvent& event);
 
-  // The consumer (behaviour link) drains this from its own thread.
+  // The stage's shape: the frame's hover and input events in, the events they make out
+  // (valid until the next call), in order.
+  std::span<const InteractionEvent> process(const InteractionInput& input);
+
+  // Where onSwitch/onEncoder put their events (process() drains it).
   SpscQueue<InteractionEvent>& events() { return queue_; }
   const InteractionStats& stats() const { return stats_; }
   double knobAngleRad() const;
 
  private:
-  void send(InteractionEvent::Type type, const Control& control, TimestampNs t, double angle = 0);
+  void send(InteractionEvent::Type type, const product::Control& control, TimestampNs t, double angle = 0);
 
-  const Control* knob_ = nullptr;
-  const Control* hovered_ = nullptr;
-  const Control* pressed_ = nullptr;  // the button a press went to: its release goes there too
+  const product::Control* knob_ = nullptr;
+  const product::Control* hovered_ = nullptr;
+  const product::Control* pressed_ = nullptr;  // the button a press went to: its release goes there too
   bool switchDown_ = false;
   double radPerCount_ = 0;
   std::int64_t knobCounts_ = 0;  // from the range's start: clamped to the range, or wrapped if endless
@@ -65,6 +80,7 @@ class Interaction {
   std::uint64_t sequence_ = 0;
   InteractionStats stats_;
   SpscQueue<InteractionEvent> queue_;
+  std::vector<InteractionEvent> drained_;
 };
 
 }  // namespace imp::interaction

@@ -3,7 +3,8 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
-#include "runtime/calibration/lens_model.hpp"
+#include "runtime/core/image_mat.hpp"
+#include "runtime/core/lens_model.hpp"
 
 namespace imp::pipeline {
 namespace {
@@ -42,11 +43,6 @@ void drawOverlay(cv::Mat& img, const OverlayInfo& info) {
       text(img, std::to_string(d.id), cv::Point(static_cast<int>(centre.x()) - 6, static_cast<int>(centre.y()) + 5), green);
     }
   }
-  if (info.truth != nullptr && info.truth->fingertipInView) {
-    const cv::Point2d tip = pt(info.truth->fingertipPx);
-    cv::drawMarker(img, tip, yellow, cv::MARKER_CROSS, 18, 2, cv::LINE_AA);
-    if (!info.hoveredControl.empty()) text(img, info.hoveredControl, tip + cv::Point2d(12, -10), yellow);
-  }
   if (info.tipFound) {
     const cv::Scalar cyan(255, 255, 0);
     cv::circle(img, pt(info.tipPx), 7, cyan, 2, cv::LINE_AA);
@@ -64,6 +60,43 @@ void drawOverlay(cv::Mat& img, const OverlayInfo& info) {
     cv::rectangle(img, cv::Rect(0, img.rows - 26, 220, 26), cv::Scalar(30, 30, 30), cv::FILLED);
     text(img, "model: " + info.behaviorLine, cv::Point(8, img.rows - 8), cv::Scalar(80, 255, 160));
   }
+}
+
+OverlayInfo OverlayStage::eyeInfo(const OverlayInput& in, int e) const {
+  OverlayInfo info;
+  info.tags = in.detect != nullptr ? in.detect->tags[e] : nullptr;
+  info.eye = e == 0 ? "left" : "right";
+  info.timeS = in.timeS;
+  info.switchPressed = in.switchPressed;
+  info.knobCount = in.knobCount;
+  if (in.pose != nullptr && in.pose->result != nullptr && in.pose->result->everTracked) {
+    info.trackingMode = tracking::toString(in.pose->result->mode);
+    info.poseHeld = in.pose->result->lost;
+    info.T_cam_board = e == 0 ? in.pose->shown : calibration_.T_camR_camL() * in.pose->shown;
+    info.intrinsics = e == 0 ? &calibration_.left : &calibration_.right;
+  }
+  if (in.hand != nullptr) {
+    info.tipFound = in.hand->eyes[e].tip.found;
+    info.tipPx = in.hand->eyes[e].tip.px;
+    if (e == 0 && in.hand->hit.control != nullptr) info.pointedControl = in.hand->hit.control->id;
+  }
+  if (in.behaviorLine != nullptr) info.behaviorLine = *in.behaviorLine;
+  return info;
+}
+
+std::array<ImageView, 2> OverlayStage::process(const OverlayInput& in) {
+  const ImageView* images[2] = {&in.frame.left, &in.frame.right};
+  std::array<ImageView, 2> out;
+  for (int e = 0; e < 2; ++e) {
+    cv::Mat& img = composed_[e];
+    if (images[e]->empty())  // a gone camera's eye is drawn black, with what is known drawn on it
+      img.create(calibration_.left.height, calibration_.left.width, CV_8UC3), img.setTo(cv::Scalar::all(0));
+    else
+      toMat(*images[e]).copyTo(img);
+    drawOverlay(img, eyeInfo(in, e));
+    out[e] = toView(img, PixelFormat::Bgr8);
+  }
+  return out;
 }
 
 }  // namespace imp::pipeline

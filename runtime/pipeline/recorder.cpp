@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
-#include "runtime/calibration/calibration_io.hpp"
-#include "runtime/common/image_mat.hpp"
+#include "runtime/core/calibration_io.hpp"
+#include "runtime/core/image_mat.hpp"
 
 namespace imp::pipeline {
 Result<Recorder> Recorder::open(const std::string& dir, const StereoCalibration& calibration) {

@@ -58,7 +58,7 @@ Compositor::~Compositor() = default;
 
 Result<std::unique_ptr<Compositor>> Compositor::create(GpuSurface& surface, bool onScreen,
                                                        const StereoCalibration& calibration,
-                                                       const interaction::PrototypeModel& model,
+                                                       const product::Prototype& model,
                                                        const CompositorSettings& settings) {
   if (calibration.left.width <= 0 || calibration.left.height <= 0 || calibration.right.width != calibration.left.width ||
       calibration.right.height != calibration.left.height)
@@ -71,7 +71,7 @@ Result<std::unique_ptr<Compositor>> Compositor::create(GpuSurface& surface, bool
   return c;
 }
 
-Status Compositor::init(const interaction::PrototypeModel& model) {
+Status Compositor::init(const product::Prototype& model) {
   auto product = GlProgram::build("product", shaders::kProductVertex, shaders::kProductFragment);
   if (!product) return std::unexpected(product.error());
   auto image = GlProgram::build("image", shaders::kImageVertex, shaders::kImageFragment);
@@ -87,7 +87,7 @@ Status Compositor::init(const interaction::PrototypeModel& model) {
   }
   const Mesh mesh = buildProductMesh(model, settings_.modelFile.empty() ? nullptr : &body);
   indexCount_ = mesh.indices.size();
-  if (const interaction::Control* knob = model.find(model.outputs.orientedKnob)) {
+  if (const product::Control* knob = model.find(model.outputs.orientedKnob)) {
     knobIndex_ = static_cast<int>(knob - model.controls.data());
     knobCenter_ = knob->center;
     knobAxis_ = knob->normal.normalized();
@@ -247,7 +247,7 @@ void Compositor::drawEye(int eye, const SceneState& scene, int x, int y, int w, 
   glBindVertexArray(0);
 }
 
-Result<CompositedFrame> Compositor::compose(const SceneState& scene, TimestampNs captureTimestamp, std::uint64_t sequence) {
+Result<CompositedFrame> Compositor::process(const SceneState& scene, TimestampNs captureTimestamp, std::uint64_t sequence) {
   for (int e = 0; e < 2; ++e)
     if (auto s = upload(e, scene.eyes[e]); !s) return std::unexpected(s.error());
   const int w = calibration_.left.width, h = calibration_.left.height;

@@ -13,7 +13,7 @@
 #include "hal/display.hpp"
 #include "hal/gpu_surface.hpp"
 #include "hal/stereo_camera.hpp"
-#include "runtime/interaction/prototype_model.hpp"
+#include "runtime/core/product/prototype.hpp"
 #include "runtime/render/output_state.hpp"
 
 namespace imp::render {
@@ -36,32 +36,32 @@ struct EyeScene {
 struct SceneState {
   EyeScene eyes[2];
   const OutputState* outputs = nullptr;  // null = all off
-  int hoveredControl = -1;               // index into PrototypeModel::controls
+  int hoveredControl = -1;               // index into product::Prototype::controls
 };
 
 class Compositor {
  public:
   // `onScreen`: draw into the surface's default framebuffer (a window/KMS display);
-  // else into an offscreen framebuffer whose pixels compose() reads back. The surface
-  // must be current on the calling thread, now and for every compose().
+  // else into an offscreen framebuffer whose pixels process() reads back. The surface
+  // must be current on the calling thread, now and for every process().
   static Result<std::unique_ptr<Compositor>> create(GpuSurface& surface, bool onScreen,
                                                     const StereoCalibration& calibration,
-                                                    const interaction::PrototypeModel& model,
+                                                    const product::Prototype& model,
                                                     const CompositorSettings& settings);
   ~Compositor();
   Compositor(const Compositor&) = delete;
   Compositor& operator=(const Compositor&) = delete;
 
-  // Draws both eyes. Read back: the frame's views are valid until the next compose()
+  // Draws both eyes. Read back: the frame's views are valid until the next process()
   // (RGBA, row 0 at the top). On screen: the frame says drawnOnSurface.
-  Result<CompositedFrame> compose(const SceneState& scene, TimestampNs captureTimestamp, std::uint64_t sequence);
+  Result<CompositedFrame> process(const SceneState& scene, TimestampNs captureTimestamp, std::uint64_t sequence);
   std::size_t triangleCount() const { return indexCount_ / 3; }
 
  private:
   struct Gl;
   Compositor(GpuSurface& surface, bool onScreen, const StereoCalibration& calibration,
              const CompositorSettings& settings);
-  Status init(const interaction::PrototypeModel& model);
+  Status init(const product::Prototype& model);
   Status upload(int eye, const EyeScene& scene);
   void drawEye(int eye, const SceneState& scene, int x, int y, int w, int h);
 

@@ -6,7 +6,7 @@
 
 namespace imp::render {
 
-std::vector<LcdPatch> lcdLayout(const interaction::Outputs& outputs) {
+std::vector<LcdPatch> lcdLayout(const product::Outputs& outputs) {
   std::vector<LcdPatch> patches;
   if (!outputs.hasLcd) return patches;
   // Top row: digits (1 unit wide each) with the colon (half a unit) after the first half.
@@ -41,10 +41,10 @@ int OutputMapper::index(const std::string& name, const std::vector<std::string>&
   return -1;
 }
 
-OutputMapper::OutputMapper(const interaction::Outputs& outputs, const std::vector<std::string>& stateNames)
+OutputMapper::OutputMapper(const product::Outputs& outputs, const std::vector<std::string>& stateNames)
     : patches_(lcdLayout(outputs)) {
   for (const LcdPatch& p : patches_) patchState_.push_back(index(p.state, stateNames));
-  for (const interaction::OutputPatch& led : outputs.leds) ledState_.push_back(index(led.id, stateNames));
+  for (const product::OutputPatch& led : outputs.leds) ledState_.push_back(index(led.id, stateNames));
   if (!outputs.knobState.empty()) knobState_ = index(outputs.knobState, stateNames);
 }
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "runtime/behavior/behavior.hpp"
-#include "runtime/interaction/prototype_model.hpp"
+#include "runtime/core/product/prototype.hpp"
 
 namespace imp::render {
 
@@ -24,13 +24,13 @@ struct LcdPatch {
   int iconIndex = 0;   // icons: position in outputs.lcd.icons
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // in the LCD's rectangle, 0..1 (x right, y down)
 };
-std::vector<LcdPatch> lcdLayout(const interaction::Outputs& outputs);
+std::vector<LcdPatch> lcdLayout(const product::Outputs& outputs);
 
 class OutputMapper {
  public:
   // Resolves the output elements' state variables among the model's state names; a
   // variable the model does not publish shows as blank / off, and is listed in missing().
-  OutputMapper(const interaction::Outputs& outputs, const std::vector<std::string>& stateNames);
+  OutputMapper(const product::Outputs& outputs, const std::vector<std::string>& stateNames);
   // `timeS` clocks the flashing LEDs.
   void map(const behavior::StateSnapshot& state, double timeS, OutputState& out) const;
   void blank(OutputState& out) const;

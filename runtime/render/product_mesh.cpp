@@ -5,7 +5,7 @@
 namespace imp::render {
 namespace {
 
-using interaction::Control;
+using product::Control;
 
 const Eigen::Vector3f kButtonColour(0.24f, 0.24f, 0.27f);
 const Eigen::Vector3f kKnobColour(0.16f, 0.16f, 0.18f);
@@ -13,8 +13,8 @@ const Eigen::Vector3f kPointerColour(0.95f, 0.95f, 0.95f);
 const Eigen::Vector3f kLcdFrameColour(0.10f, 0.11f, 0.10f);
 constexpr int kLcdGlassPart = 15;  // the last LCD cell uniform, always blank
 
-void addControl(MeshBuilder& b, const Control& c, int index) {
-  if (c.kind == Control::Kind::Knob) {
+void addControl(MeshBuilder& b, const product::Control& c, int index) {
+  if (c.kind == product::Control::Kind::Knob) {
     const double radius = c.size.x() > 0 ? c.size.x() / 2 : 0.02;
     b.cylinder(c.center, c.normal, radius, kKnobHeight, {PartKind::Knob, index, kKnobColour});
     // The pointer shows the knob's angle: it lies along u at angle 0.
@@ -23,15 +23,15 @@ void addControl(MeshBuilder& b, const Control& c, int index) {
     return;
   }
   const PartTag tag{PartKind::Control, index, kButtonColour};
-  if (c.shape == Control::Shape::Circle) {
+  if (c.shape == product::Control::Shape::Circle) {
     b.cylinder(c.center, c.normal, c.size.x() / 2, kButtonHeight, tag);
   } else {
     b.box(c.center + c.normal * kButtonHeight, c.u, c.v, {c.size.x(), c.size.y(), kButtonHeight}, tag);
   }
 }
 
-void addLcd(MeshBuilder& b, const interaction::Outputs& outputs) {
-  const interaction::OutputPatch& lcd = outputs.lcd;
+void addLcd(MeshBuilder& b, const product::Outputs& outputs) {
+  const product::OutputPatch& lcd = outputs.lcd;
   const Eigen::Vector3d u = Eigen::Vector3d::UnitX(), v = Eigen::Vector3d::UnitY(), n = Eigen::Vector3d::UnitZ();
   b.rect(lcd.center + n * kLcdLift, u, v, lcd.size * 1.08, {PartKind::Plain, 0, kLcdFrameColour});
   // The glass between the patches: the blank cell, so it has the LCD's own colour.
@@ -46,8 +46,8 @@ void addLcd(MeshBuilder& b, const interaction::Outputs& outputs) {
 
 }  // namespace
 
-std::array<Eigen::Vector3d, 4> lcdPatchCorners(const interaction::Outputs& outputs, const LcdPatch& patch) {
-  const interaction::OutputPatch& lcd = outputs.lcd;
+std::array<Eigen::Vector3d, 4> lcdPatchCorners(const product::Outputs& outputs, const LcdPatch& patch) {
+  const product::OutputPatch& lcd = outputs.lcd;
   // Patch rectangle (x right, y down in the LCD) on the panel (y away from the participant).
   auto at = [&](double x, double y) {
     return Eigen::Vector3d(lcd.center.x() + (x - 0.5) * lcd.size.x(), lcd.center.y() - (y - 0.5) * lcd.size.y(),
@@ -56,7 +56,7 @@ std::array<Eigen::Vector3d, 4> lcdPatchCorners(const interaction::Outputs& outpu
   return {at(patch.x0, patch.y0), at(patch.x1, patch.y0), at(patch.x1, patch.y1), at(patch.x0, patch.y1)};
 }
 
-Mesh buildProductMesh(const interaction::PrototypeModel& model, const Mesh* body) {
+Mesh buildProductMesh(const product::Prototype& model, const Mesh* body) {
   Mesh mesh;
   MeshBuilder b(mesh);
   if (body != nullptr) {
@@ -69,7 +69,7 @@ Mesh buildProductMesh(const interaction::PrototypeModel& model, const Mesh* body
   for (std::size_t i = 0; i < model.controls.size(); ++i) addControl(b, model.controls[i], static_cast<int>(i));
   if (model.outputs.hasLcd) addLcd(b, model.outputs);
   for (std::size_t l = 0; l < model.outputs.leds.size(); ++l) {
-    const interaction::OutputPatch& led = model.outputs.leds[l];
+    const product::OutputPatch& led = model.outputs.leds[l];
     b.disc(led.center + Eigen::Vector3d::UnitZ() * (2 * kLcdLift), Eigen::Vector3d::UnitZ(), led.size.x() / 2,
            {PartKind::Led, static_cast<int>(l), Eigen::Vector3f::Ones()});
   }

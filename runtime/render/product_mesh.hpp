@@ -6,7 +6,7 @@
 // caster and the model's state find them.
 #include <array>
 
-#include "runtime/interaction/prototype_model.hpp"
+#include "runtime/core/product/prototype.hpp"
 #include "runtime/render/output_state.hpp"
 #include "runtime/render/mesh.hpp"
 
@@ -19,9 +19,9 @@ constexpr double kLcdLift = 0.0004;  // LCD and LEDs lie just above the panel, n
 
 // Corners of an LCD patch in the prototype frame - top left, top right, bottom right,
 // bottom left as the participant reads it - where the mesh puts them.
-std::array<Eigen::Vector3d, 4> lcdPatchCorners(const interaction::Outputs& outputs, const LcdPatch& patch);
+std::array<Eigen::Vector3d, 4> lcdPatchCorners(const product::Outputs& outputs, const LcdPatch& patch);
 
 // `body`: replaces the box when not null (a glTF model, already in the prototype frame).
-Mesh buildProductMesh(const interaction::PrototypeModel& model, const Mesh* body = nullptr);
+Mesh buildProductMesh(const product::Prototype& model, const Mesh* body = nullptr);
 
 }  // namespace imp::render

@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-#include "runtime/config/geometry_params.hpp"
+#include "runtime/core/geometry_params.hpp"
 
 namespace imp::render {
 

@@ -1,6 +1,6 @@
 #include "runtime/tracking/stereo_tracker.hpp"
 
-#include "runtime/calibration/lens_model.hpp"
+#include "runtime/core/lens_model.hpp"
 
 namespace imp::tracking {
 
@@ -14,7 +14,7 @@ const char* toString(TrackingMode mode) {
   return "?";
 }
 
-StereoTracker::StereoTracker(Board board, const StereoCalibration& calibration, TrackerSettings settings)
+StereoTracker::StereoTracker(product::Board board, const StereoCalibration& calibration, TrackerSettings settings)
     : board_(std::move(board)), calibration_(calibration), settings_(settings) {
   views_[0] = {calibration.left.K, Eigen::Isometry3d::Identity()};
   views_[1] = {calibration.right.K, calibration.T_camR_camL()};
@@ -27,7 +27,7 @@ void StereoTracker::predictTags(int view, std::vector<TagDetection>& out) const 
   if (result_.lost) return;
   const CameraIntrinsics& intr = view == 0 ? calibration_.left : calibration_.right;
   const Eigen::Isometry3d T_cam_board = views_[view].T_view_left * result_.T_camL_board;
-  for (const BoardTag& tag : board_.tags()) {
+  for (const product::BoardTag& tag : board_.tags()) {
     const Eigen::Isometry3d T_cam_tag = T_cam_board * tag.T_board_tag;
     // Tag z points out of its face: seen from the front when it points back at the camera.
     if (T_cam_tag.linear().col(2).dot(T_cam_tag.translation()) >= 0) continue;
@@ -48,7 +48,7 @@ void StereoTracker::predictTags(int view, std::vector<TagDetection>& out) const 
 void StereoTracker::collect(std::span<const TagDetection> detections, int view, std::vector<int>& ids) {
   const CameraIntrinsics& intr = view == 0 ? calibration_.left : calibration_.right;
   for (const TagDetection& d : detections) {
-    const BoardTag* tag = board_.find(d.id);
+    const product::BoardTag* tag = board_.find(d.id);
     if (tag == nullptr) continue;  // not part of this board
     TagSighting s{tag, view, {}, 0};
     for (int c = 0; c < 4; ++c) {

@@ -9,7 +9,7 @@
 
 #include "hal/stereo_camera.hpp"
 #include "runtime/tracking/apriltag_detector.hpp"
-#include "runtime/tracking/board.hpp"
+#include "runtime/core/product/board.hpp"
 #include "runtime/tracking/pose_estimator.hpp"
 
 namespace imp::tracking {
@@ -34,7 +34,7 @@ struct TrackingResult {
 
 class StereoTracker {
  public:
-  StereoTracker(Board board, const StereoCalibration& calibration, TrackerSettings settings = {});
+  StereoTracker(product::Board board, const StereoCalibration& calibration, TrackerSettings settings = {});
 
   // Detections of the left and right images (either may be empty).
   const TrackingResult& track(std::span<const TagDetection> left, std::span<const TagDetection> right);
@@ -44,19 +44,19 @@ class StereoTracker {
   // face the camera and lie inside its image. Empty while lost. The ROI detector
   // searches there for tags it has not seen (uncovered by the hand, entering view).
   void predictTags(int view, std::vector<TagDetection>& out) const;
-  const Board& board() const { return board_; }
+  const product::Board& board() const { return board_; }
 
  private:
   void collect(std::span<const TagDetection> detections, int view, std::vector<int>& ids);
   Result<Eigen::Isometry3d> linearStart(bool stereo, int monoView);
 
-  Board board_;
+  product::Board board_;
   StereoCalibration calibration_;
   TrackerSettings settings_;
   ViewModel views_[2];
   std::vector<Observation> observations_;
   struct TagSighting {
-    const BoardTag* tag;
+    const product::BoardTag* tag;
     int view;
     std::array<Eigen::Vector2d, 4> pixels;
     double areaPx;

@@ -1,0 +1,120 @@
+#include "runtime/app/run_setup.hpp"
+
+#include "runtime/core/yaml_loader.hpp"
+#include "runtime/app/rig_builder.hpp"
+#include "runtime/behavior/create_behavior.hpp"
+#include "runtime/core/log.hpp"
+
+namespace imp::app {
+namespace {
+
+Status configureBudget(const ParamNode& config, pipeline::RunLimits& limits) {
+  const ParamNode* run = config.find("run");
+  if (run == nullptr || !run->has("budget_hz")) return {};
+  auto hz = run->get<double>("budget_hz");
+  if (!hz) return std::unexpected(hz.error());
+  if (!(*hz > 0)) return run->at("budget_hz").value()->error("must be > 0");
+  limits.budgetMs = 1000.0 / *hz;
+  return {};
+}
+
+}  // namespace
+
+void prepareGpu(const pipeline::LoopOptions& options, pipeline::Rig& rig) {
+  const render::RenderConfig& render = options.stages.render;
+  if (!render.enabled || !options.product || !options.product->prototype) return;
+  if (rig.display && rig.display->gpuSurface() != nullptr) return;
+  auto gpu = createHeadlessGpu(render.headlessPlatform);
+  if (!gpu) {
+    log::get("render")->warn("no GL context ({}); frames get the CPU overlay instead of the compositor",
+                             gpu.error().message);
+    return;
+  }
+  rig.headlessGpu = std::move(*gpu);
+}
+
+namespace {
+
+Result<std::shared_ptr<behavior::Behavior>> startBehavior(const product::ProductModel& product) {
+  if (!product.prototype || !product.prototype->behavior) return std::shared_ptr<behavior::Behavior>();
+  auto b = behavior::createBehavior(*product.prototype->behavior);
+  if (!b) return std::unexpected(b.error());
+  if (auto s = (*b)->start(); !s) return std::unexpected(s.error());
+  return std::shared_ptr<behavior::Behavior>(std::move(*b));
+}
+
+}  // namespace
+
+Result<std::shared_ptr<const product::ProductModel>> loadProduct(const ParamNode& config) {
+  auto product = product::ProductModel::parse(config);
+  if (!product) return std::unexpected(product.error());
+  return std::make_shared<const product::ProductModel>(std::move(*product));
+}
+
+Status configureStages(const ParamNode& config, std::shared_ptr<const product::ProductModel> product,
+                       pipeline::LoopOptions& options) {
+  options.product = std::move(product);
+  pipeline::StageSettings& stages = options.stages;
+  if (const ParamNode* node = config.find("tracking")) {
+    auto tracking = tracking::parseTrackingConfig(*node);
+    if (!tracking) return std::unexpected(tracking.error());
+    stages.tracking = *tracking;
+  }
+  // Hand interaction runs when the config says how to see the glove (`vision`); it
+  // needs a prototype to point at.
+  if (const ParamNode* vision = config.find("vision")) {
+    auto settings = interaction::HandSettings::parse(*vision);
+    if (!settings) return std::unexpected(settings.error());
+    if (!options.product->prototype) return std::unexpected(config.at("prototype").error());
+    stages.hand = std::move(*settings);
+  }
+  if (const ParamNode* node = config.find("render")) {
+    auto parsed = render::RenderConfig::parse(*node);
+    if (!parsed) return std::unexpected(parsed.error());
+    stages.render = *parsed;
+  }
+  return configureBudget(config, options.limits);
+}
+
+PreparedRun::~PreparedRun() {
+  if (options.behavior) options.behavior->stop();
+}
+
+Result<std::unique_ptr<PreparedRun>> prepareRun(const ParamNode& config, const std::string& outputDir) {
+  auto product = loadProduct(config);
+  if (!product) return std::unexpected(product.error());
+  DeviceRegistry registry;
+  registerBackends(registry);
+  auto rig = buildRig(config, *product, registry, outputDir);
+  if (!rig) return std::unexpected(rig.error());
+  auto run = std::make_unique<PreparedRun>();
+  run->rig = std::move(*rig);
+  if (auto s = configureStages(config, *product, run->options); !s) return std::unexpected(s.error());
+  prepareGpu(run->options, run->rig);
+  // The product's behaviour runs beside the loop (FMU thread or TCP link); a failure to
+  // start it is reported by the caller and the run goes on without it.
+  auto behavior = startBehavior(**product);
+  if (behavior) run->options.behavior = std::move(*behavior);
+  else run->behaviorError = behavior.error();
+  return run;
+}
+
+Result<behavior::BehaviorConfig> loadPrototypeBehavior(const std::string& configPath) {
+  auto config = config::loadYaml(configPath);
+  if (!config) return std::unexpected(config.error());
+  auto section = config->atPath({"prototype", "behavior"});
+  if (!section) return std::unexpected(section.error());
+  return behavior::parseBehaviorConfig(**section);
+}
+
+std::string behaviorSummary(const behavior::Behavior& b) {
+  const auto h = b.health();
+  const auto st = b.stats();
+  std::string line = std::string("behaviour: ") + behavior::toString(h.state);
+  if (!h.reason.empty()) line += " (" + h.reason + ")";
+  line += ", " + std::to_string(st.steps) + " steps, " + std::to_string(st.eventsSent) + " events sent, " +
+          std::to_string(st.eventsLost) + " lost";
+  return line;
+}
+
+}  // namespace imp::app

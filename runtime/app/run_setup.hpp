@@ -1,0 +1,49 @@
+#pragma once
+// What `imp run`, `imp daemon` and `imp bench pipeline` share between a run config and
+// a frame loop: the product model parsed once, the rig's devices opened with it, the
+// stages configured (`tracking`, `vision`, `render`, `run.budget_hz`), a headless GL
+// context where the display has none, and the product's behaviour model started.
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "hal/param_tree.hpp"
+#include "runtime/core/product/product_model.hpp"
+#include "runtime/pipeline/frame_loop.hpp"
+#include "runtime/pipeline/rig.hpp"
+
+namespace imp::app {
+
+// A run config's product model (board + prototype), parsed once and shared by the
+// stages and - through the rig's context - the simulated devices.
+Result<std::shared_ptr<const product::ProductModel>> loadProduct(const ParamNode& config);
+
+// The stages' settings of a run config: `tracking`, `vision` (hand interaction, needs a
+// prototype), `render` and `run.budget_hz`. `options.product` is set to `product`.
+Status configureStages(const ParamNode& config, std::shared_ptr<const product::ProductModel> product,
+                       pipeline::LoopOptions& options);
+
+// A headless GL context into `rig.headlessGpu` when the compositor will run and the
+// display has no GPU surface of its own; without one (no EGL) a warning, and frames
+// get the CPU overlay.
+void prepareGpu(const pipeline::LoopOptions& options, pipeline::Rig& rig);
+
+struct PreparedRun {
+  pipeline::Rig rig;
+  pipeline::LoopOptions options;
+  // The behaviour model did not start (bad mapping, missing or broken FMU): the run
+  // goes on without it, and the caller reports why.
+  std::optional<Error> behaviorError;
+  ~PreparedRun();  // stops the behaviour model
+};
+
+Result<std::unique_ptr<PreparedRun>> prepareRun(const ParamNode& config, const std::string& outputDir);
+
+// The `prototype.behavior` section of the run config at `configPath` (disk or
+// embedded:), for the commands that run the model alone (bench behavior, sim-peer).
+Result<behavior::BehaviorConfig> loadPrototypeBehavior(const std::string& configPath);
+
+// "behaviour: running, 512 steps, 3 events sent, 0 lost" (or failed/stopped + reason).
+std::string behaviorSummary(const behavior::Behavior& b);
+
+}  // namespace imp::app

@@ -1,0 +1,74 @@
+#pragma once
+// The prototype config's `behavior:` section: which model runs the product and how the MR
+// side's event and state names map onto the model's variables.
+//
+//   behavior:
+//     kind: fmu                  # fmu: run the FMU here; tcp: a live model (Simulink) connects to us
+//     fmu: hot_mixer.fmu         # relative: next to the config file, then $IMP_FMU_PATH, then the build's fmus/
+//                                #   (with kind tcp: optional, the model `imp sim-peer` plays)
+//     tcp: {bind: 127.0.0.1, port: 25000, format: raw|jsonl, element: double, byte_order: little,
+//           seq_element: false, queue: 256}
+//     step: 0.01                 # communication step [s], real time
+//     catch_up_steps: 10         # steps run back to back when late; beyond that real time is dropped
+//     events:                    # event name -> variable; `add` adds the event's value (press counters),
+//       power: power             #   `set` sets it (knob angle). A bare name means add for Integer inputs,
+//       speed: {variable: knob_angle, mode: set}   # set for any other type.
+//     states:                    # state name -> variable (optional: default = every output, own name)
+//       OR: OR
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hal/param_tree.hpp"
+#include "runtime/core/raw_format.hpp"
+
+namespace imp::behavior {
+
+enum class EventMode { Auto, Add, Set };
+
+struct EventBinding {
+  std::string event, variable;
+  EventMode mode = EventMode::Auto;
+  std::string where;  // "file:line: prototype.behavior.events.power", for errors found against the FMU
+};
+
+struct StateBinding {
+  std::string state, variable;
+  std::string where;
+};
+
+// The TCP link. The runtime is the server (Simulink's TCP/IP blocks are clients). Raw frames:
+// events out = one element per event (config order), states in = one per state; with
+// seq_element an extra last element carries the newest event's sequence number, which the peer
+// echoes in its state frames so the runtime knows which events a state reflects.
+enum class WireFormat { Raw, JsonLines };
+
+struct TcpConfig {
+  std::string bind = "127.0.0.1";  // loopback unless configured
+  int port = 25000;                // 0: any free port (tests)
+  WireFormat format = WireFormat::Raw;  // raw (Simulink) or jsonl (json_lines.hpp; always carries seq)
+  RawFormat raw;
+  bool seqElement = false;
+  int queue = 256;  // events held while disconnected; overflow drops the oldest, counted
+  std::string where;
+};
+
+struct BehaviorConfig {
+  std::string kind = "fmu";
+  std::string fmuPath;  // resolved to an existing file (may be empty with kind tcp)
+  std::string where;    // of the section
+  double step = 0.01;
+  int catchUpSteps = 10;
+  std::vector<EventBinding> events;
+  std::vector<StateBinding> states;  // empty: every output under its own name (fmu only)
+  TcpConfig tcp;
+};
+
+// `section` is the `behavior:` map; relative FMU paths resolve against its file.
+Result<BehaviorConfig> parseBehaviorConfig(const ParamNode& section);
+
+// Where a relative FMU path is looked for, in order (for messages and `imp fmu` too).
+std::vector<std::string> fmuSearchDirs(const std::string& configFile);
+Result<std::string> resolveFmuPath(const std::string& path, const std::string& configFile);
+
+}  // namespace imp::behavior

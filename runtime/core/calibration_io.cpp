@@ -1,0 +1,154 @@
+#include "runtime/core/calibration_io.hpp"
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/eigen.hpp>
+
+#include "runtime/core/config_files.hpp"
+
+namespace imp::calibration {
+namespace {
+
+// Reads a rows x cols matrix from `key`, with an error naming file and key.
+template <int Rows, int Cols>
+Result<Eigen::Matrix<double, Rows, Cols>> readMatrix(const cv::FileStorage& fs,
+                                                     const std::string& path,
+                                                     const std::string& key) {
+  const cv::FileNode node = fs[key];
+  if (node.empty()) return fail(ErrorCode::NotFound, path + ": missing key '" + key + "'");
+  cv::Mat m;
+  try {
+    node >> m;
+  } catch (const cv::Exception& e) {
+    return fail(ErrorCode::InvalidArgument, path + ": " + key + ": not an OpenCV matrix");
+  }
+  if (m.total() != static_cast<std::size_t>(Rows * Cols) || m.channels() != 1)
+    return fail(ErrorCode::InvalidArgument, path + ": " + key + ": expected " +
+                                                std::to_string(Rows) + "x" + std::to_string(Cols) +
+                                                " values, got " + std::to_string(m.rows) + "x" +
+                                                std::to_string(m.cols));
+  m = m.reshape(1, Rows);
+  m.convertTo(m, CV_64F);
+  Eigen::Matrix<double, Rows, Cols> out;
+  cv::cv2eigen(m, out);
+  if (!out.allFinite())
+    return fail(ErrorCode::InvalidArgument, path + ": " + key + ": contains a non-finite value");
+  return out;
+}
+
+Result<int> readPositiveInt(const cv::FileStorage& fs, const std::string& path,
+                            const std::string& key) {
+  const cv::FileNode node = fs[key];
+  if (node.empty()) return fail(ErrorCode::NotFound, path + ": missing key '" + key + "'");
+  if (!node.isInt() || static_cast<int>(node) <= 0)
+    return fail(ErrorCode::InvalidArgument, path + ": " + key + ": expected a positive integer");
+  return static_cast<int>(node);
+}
+
+Result<CameraIntrinsics> readEye(const cv::FileStorage& fs, const std::string& path,
+                                 const std::string& suffix, int width, int height) {
+  CameraIntrinsics eye;
+  eye.width = width;
+  eye.height = height;
+  auto K = readMatrix<3, 3>(fs, path, "camera_matrix" + suffix);
+  if (!K) return std::unexpected(K.error());
+  if ((*K)(0, 0) <= 0 || (*K)(1, 1) <= 0 || (*K)(2, 2) != 1.0)
+    return fail(ErrorCode::InvalidArgument,
+                path + ": camera_matrix" + suffix + ": needs fx, fy > 0 and K(2,2) = 1");
+  eye.K = *K;
+  auto D = readMatrix<5, 1>(fs, path, "distortion_coefficients" + suffix);
+  if (!D) return std::unexpected(D.error());
+  eye.distortion = *D;
+  return eye;
+}
+
+}  // namespace
+
+namespace {
+
+Result<cv::FileStorage> openStorage(const std::string& path) {
+  auto text = config::readTextFile(path);
+  if (!text) return std::unexpected(text.error());
+  cv::FileStorage fs;
+  try {
+    fs.open(*text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
+  } catch (const cv::Exception& e) {
+    return fail(ErrorCode::InvalidArgument, path + ": not OpenCV FileStorage YAML: " + e.msg);
+  }
+  if (!fs.isOpened()) return fail(ErrorCode::InvalidArgument, path + ": not OpenCV FileStorage YAML");
+  return fs;
+}
+
+Result<StereoCalibration> readMono(const cv::FileStorage& fs, const std::string& path) {
+  auto width = readPositiveInt(fs, path, "image_width");
+  if (!width) return std::unexpected(width.error());
+  auto height = readPositiveInt(fs, path, "image_height");
+  if (!height) return std::unexpected(height.error());
+  auto eye = readEye(fs, path, "", *width, *height);
+  if (!eye) return std::unexpected(eye.error());
+  StereoCalibration calib;
+  calib.left = calib.right = *eye;
+  return calib;
+}
+
+}  // namespace
+
+Result<StereoCalibration> readStereoOrMono(const std::string& path, bool* isStereo) {
+  auto fs = openStorage(path);
+  if (!fs) return std::unexpected(fs.error());
+  const bool stereo = !(*fs)["camera_matrix_left"].empty() || (*fs)["camera_matrix"].empty();
+  if (isStereo != nullptr) *isStereo = stereo;
+  return stereo ? readStereo(path) : readMono(*fs, path);
+}
+
+Result<StereoCalibration> readStereo(const std::string& path) {
+  auto opened = openStorage(path);
+  if (!opened) return std::unexpected(opened.error());
+  const cv::FileStorage& fs = *opened;
+  auto width = readPositiveInt(fs, path, "image_width");
+  if (!width) return std::unexpected(width.error());
+  auto height = readPositiveInt(fs, path, "image_height");
+  if (!height) return std::unexpected(height.error());
+  StereoCalibration calib;
+  auto left = readEye(fs, path, "_left", *width, *height);
+  if (!left) return std::unexpected(left.error());
+  auto right = readEye(fs, path, "_right", *width, *height);
+  if (!right) return std::unexpected(right.error());
+  calib.left = *left;
+  calib.right = *right;
+  auto R = readMatrix<3, 3>(fs, path, "R");
+  if (!R) return std::unexpected(R.error());
+  if (((*R) * R->transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R->determinant() < 0)
+    return fail(ErrorCode::InvalidArgument, path + ": R: not a rotation matrix");
+  auto T = readMatrix<3, 1>(fs, path, "T");
+  if (!T) return std::unexpected(T.error());
+  calib.R = *R;
+  calib.T = *T;
+  return calib;
+}
+
+Status writeStereo(const std::string& path, const StereoCalibration& calib,
+                   double avgReprojectionErrorPx) {
+  cv::FileStorage fs;
+  try {
+    if (!fs.open(path, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML))
+      return fail(ErrorCode::Io, path + ": cannot open for writing");
+    auto put = [&fs](const std::string& key, const auto& eigenMatrix) {
+      cv::Mat m;
+      cv::eigen2cv(eigenMatrix, m);
+      fs << key << m;
+    };
+    fs << "image_width" << calib.left.width << "image_height" << calib.left.height;
+    put("camera_matrix_left", calib.left.K);
+    put("distortion_coefficients_left", calib.left.distortion);
+    put("camera_matrix_right", calib.right.K);
+    put("distortion_coefficients_right", calib.right.distortion);
+    put("R", calib.R);
+    put("T", calib.T);
+    if (avgReprojectionErrorPx >= 0) fs << "avg_reprojection_error" << avgReprojectionErrorPx;
+  } catch (const cv::Exception& e) {
+    return fail(ErrorCode::Io, path + ": " + e.msg);
+  }
+  return {};
+}
+
+}  // namespace imp::calibration

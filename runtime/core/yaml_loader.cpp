@@ -1,0 +1,102 @@
+#include "runtime/core/yaml_loader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <vector>
+
+#include "runtime/core/config_files.hpp"
+
+namespace imp::config {
+namespace {
+
+constexpr int kMaxIncludeDepth = 16;
+
+struct Converter {
+  std::vector<std::string> includeStack;
+
+  Result<ParamNode> convert(const YAML::Node& node, const std::string& file,
+                            const std::string& path) {
+    const int line = node.Mark().line + 1;
+    if (node.Tag() == "!include") return include(node, file, line, path);
+    switch (node.Type()) {
+      case YAML::NodeType::Null:
+      case YAML::NodeType::Undefined:
+        return ParamNode::null(file, line, path);
+      case YAML::NodeType::Scalar:
+        return ParamNode::scalar(node.Scalar(), file, line, path);
+      case YAML::NodeType::Sequence: {
+        ParamNode list = ParamNode::list(file, line, path);
+        for (std::size_t i = 0; i < node.size(); ++i) {
+          auto item = convert(node[i], file, path + "[" + std::to_string(i) + "]");
+          if (!item) return item;
+          list.push(std::move(*item));
+        }
+        return list;
+      }
+      case YAML::NodeType::Map: {
+        ParamNode map = ParamNode::map(file, line, path);
+        for (const auto& kv : node) {
+          const std::string key = kv.first.as<std::string>();
+          if (map.has(key))
+            return fail(ErrorCode::InvalidArgument, file + ":" +
+                                                        std::to_string(kv.first.Mark().line + 1) +
+                                                        ": duplicate key '" + key + "'");
+          auto value = convert(kv.second, file, path.empty() ? key : path + "." + key);
+          if (!value) return value;
+          map.add(key, std::move(*value));
+        }
+        return map;
+      }
+    }
+    return fail(ErrorCode::Internal, file + ": unexpected YAML node");
+  }
+
+  Result<ParamNode> include(const YAML::Node& node, const std::string& file, int line,
+                            const std::string& path) {
+    const std::string where = file + ":" + std::to_string(line) + ": " + path;
+    if (!node.IsScalar()) return fail(ErrorCode::InvalidArgument, where + ": !include needs a path");
+    if (includeStack.size() >= kMaxIncludeDepth)
+      return fail(ErrorCode::InvalidArgument, where + ": !include nested too deeply (a cycle?)");
+    const std::string target = resolveRelative(file, node.Scalar());
+    for (const auto& open : includeStack)
+      if (open == target)
+        return fail(ErrorCode::InvalidArgument, where + ": !include cycle through " + target);
+    auto loaded = load(target, path);
+    if (!loaded) return withContext(loaded.error(), where + ": in !include: ");
+    return loaded;
+  }
+
+  Result<ParamNode> load(const std::string& file, const std::string& path) {
+    auto text = readTextFile(file);
+    if (!text) return std::unexpected(text.error());
+    YAML::Node root;
+    try {
+      root = YAML::Load(*text);
+    } catch (const YAML::Exception& e) {
+      return fail(ErrorCode::InvalidArgument, file + ":" + std::to_string(e.mark.line + 1) + ":" +
+                                                  std::to_string(e.mark.column + 1) +
+                                                  ": YAML syntax error: " + e.msg);
+    }
+    includeStack.push_back(file);
+    auto converted = convert(root, file, path);
+    includeStack.pop_back();
+    return converted;
+  }
+};
+
+}  // namespace
+
+Result<ParamNode> loadYaml(const std::string& path) { return Converter{}.load(path, ""); }
+
+Result<ParamNode> parseYaml(const std::string& text, const std::string& fileLabel) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    return fail(ErrorCode::InvalidArgument,
+                fileLabel + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+  return Converter{{fileLabel}}.convert(root, fileLabel, "");
+}
+
+}  // namespace imp::config

@@ -1,0 +1,65 @@
+// Building a run's stages from its options, once, before any device starts: what
+// runs follows from what the product model, the settings and the rig provide.
+#include "runtime/pipeline/loop_run.hpp"
+
+namespace imp::pipeline {
+
+Status LoopRun::setUp() {
+  if (!rig_.camera || !rig_.display) return fail(ErrorCode::InvalidArgument, "the rig needs a camera and a display");
+  const StereoCalibration& calibration = rig_.camera->calibration();
+  const product::ProductModel* product = o_.product.get();
+  prototype_ = product != nullptr && product->prototype ? &*product->prototype : nullptr;
+  auto detect = tracking::DetectStage::create(o_.stages.tracking);
+  if (!detect) return std::unexpected(detect.error());
+  stages_.detect.emplace(std::move(*detect));
+  if (!o_.stages.recordDir.empty()) {
+    auto r = Recorder::open(o_.stages.recordDir, calibration);
+    if (!r) return std::unexpected(r.error());
+    recorder_.emplace(std::move(*r));
+  }
+  if (product != nullptr && product->board) {  // Fig. 3.1: the board's pose, stereo or mono
+    stages_.pose.emplace(*product->board, calibration, o_.stages.tracking);
+    if (prototype_ != nullptr) stages_.poses.emplace(prototype_->T_board_prototype, calibration.T_camR_camL());
+  }
+  if (prototype_ != nullptr && o_.stages.hand && stages_.poses) {
+    stages_.hand.emplace(*o_.stages.hand, *prototype_, calibration, *stages_.poses);
+    stages_.events.emplace(*prototype_, rig_.knob ? rig_.knob->info().countsPerRevolution : 0);
+  }
+  stages_.state.emplace(o_.behavior, prototype_);
+  const double fps = rig_.camera->mode().fps;
+  const double budget = o_.limits.budgetMs;
+  stats_.budgetMs = budget > 0 ? budget : (fps > 0 ? 1000.0 / fps : 1000.0 / 30);
+  policy_ = DegradePolicy(stats_.budgetMs, o_.limits.degrade);
+  stats_.renderer = o_.stages.drawFrames ? "cpu overlay" : "none";
+  const render::RenderConfig& render = o_.stages.render;
+  if (o_.stages.drawFrames && render.enabled && prototype_ != nullptr && rig_.gpu() != nullptr)
+    if (auto s = setUpCompositor(); !s) return s;
+  annotate_ = o_.stages.drawFrames && (!stages_.compositor || render.debugOverlay);
+  if (annotate_) stages_.overlay.emplace(calibration);
+  const std::size_t reserve = o_.limits.frames > 0 ? o_.limits.frames : 1024;
+  timer_.bind(stats_, reserve);
+  for (auto* v : {&stats_.frameMs, &stats_.cpuFrameMs, &stats_.latencyMs, &stats_.poseErrorMm, &stats_.poseErrorDeg,
+                  &latencyFromAcquireMs_})
+    v->reserve(reserve);
+  now_.switchEvents.reserve(64);
+  now_.encoderEvents.reserve(256);
+  return {};
+}
+
+// Compositing on the display's own GPU surface (drawn in place), else on the rig's
+// headless one (drawn offscreen and read back).
+Status LoopRun::setUpCompositor() {
+  GpuSurface* own = rig_.display->gpuSurface();
+  surface_ = rig_.gpu();
+  auto compositor = render::Compositor::create(*surface_, own != nullptr, rig_.camera->calibration(), *prototype_,
+                                               o_.stages.render.compositor);
+  if (!compositor) return std::unexpected(compositor.error());
+  stages_.compositor = std::move(*compositor);
+  stats_.renderer = surface_->describe();
+  if (stages_.state->hasModel() && !stages_.state->missingOutputs().empty())
+    log_->warn("the behaviour model publishes no '{}' that the prototype's outputs show; drawn blank",
+               stages_.state->missingOutputs().front());
+  return {};
+}
+
+}  // namespace imp::pipeline
