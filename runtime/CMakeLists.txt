@@ -37,7 +37,7 @@ add_subdirectory(behavior)
 
 # The compositor (issue 6): OpenGL ES 3 through whatever GpuSurface it is given, GLM
 # for the matrices, tinygltf for product bodies, OpenCV only to draw the LCD atlas.
-add_library(imp_render STATIC render/gl_program.cpp render/lcd_atlas.cpp render/output_state.cpp render/mesh.cpp
+add_library(imp_render STATIC render/lcd_atlas.cpp render/output_state.cpp render/mesh.cpp
             render/product_mesh.cpp render/gltf_mesh.cpp render/compositor.cpp render/render_config.cpp)
-target_link_libraries(imp_render PUBLIC imp_hal imp_core imp_behavior PkgConfig::IMP_GLES
+target_link_libraries(imp_render PUBLIC imp_hal imp_core imp_core_gl imp_behavior PkgConfig::IMP_GLES
                       PRIVATE glm::glm TinyGLTF::TinyGLTF opencv_core opencv_imgproc)

@@ -45,6 +45,18 @@ inline const ParamNode& scenarioSection(const DeviceRequest& request, std::strin
   return section != nullptr ? *section : empty;
 }
 
+// The factory every scripted sim device shares: the rig's one clock, and the device's
+// params with its scenario section (`scenarioKey`) parsed by `parse` into its config.
+template <class Base, class Device, class Parse>
+Result<std::unique_ptr<Base>> makeScriptedDevice(const DeviceRequest& request, std::string_view scenarioKey,
+                                                  Parse parse) {
+  auto clock = sharedClock(request);
+  if (!clock) return std::unexpected(clock.error());
+  auto config = parse(request.params, scenarioSection(request, scenarioKey));
+  if (!config) return std::unexpected(config.error());
+  return std::make_unique<Device>(request.name, std::move(*config), std::move(*clock));
+}
+
 // The product model the composition root provided; an empty one (no board, no
 // prototype) when it provided none.
 inline const product::ProductModel& productModel(const DeviceRequest& request) {

@@ -79,7 +79,8 @@ Result<SimEncoderConfig> parseSimEncoderConfig(const ParamNode& params, const Pa
 }
 
 SimEncoder::SimEncoder(std::string name, SimEncoderConfig config, std::shared_ptr<SimClock> clock)
-    : lifecycle_(std::move(name)), config_(std::move(config)), clock_(std::move(clock)) {
+    : lifecycle_(std::move(name)), config_(std::move(config)), clock_(std::move(clock)),
+      counter_(config_.countsPerRevolution) {
   transitions_ = timeline();
 }
 
@@ -132,24 +133,17 @@ Result<std::size_t> SimEncoder::poll(std::vector<EncoderEvent>& out) {
   if (config_.disconnect.contains(nowNs))
     return fail(ErrorCode::Disconnected,
                 "device '" + lifecycle_.name() + "': simulated disconnect (faults.disconnect_at)");
-  const double radPerCount = 2 * std::numbers::pi / config_.countsPerRevolution;
   std::size_t emitted = 0;
   for (; next_ < transitions_.size() && transitions_[next_].simNs <= nowNs; ++next_) {
     const Transition& t = transitions_[next_];
-    count_ += t.step;
-    out.push_back(EncoderEvent{clock_->baseNs() + t.simNs, t.step, count_,
-                               static_cast<double>(count_) * radPerCount, ++sequence_});
+    out.push_back(counter_.step(clock_->baseNs() + t.simNs, t.step));
     ++emitted;
   }
   return emitted;
 }
 
 Result<std::unique_ptr<Encoder>> makeSimEncoder(const DeviceRequest& request) {
-  auto clock = sharedClock(request);
-  if (!clock) return std::unexpected(clock.error());
-  auto config = parseSimEncoderConfig(request.params, scenarioSection(request, "encoder"));
-  if (!config) return std::unexpected(config.error());
-  return std::make_unique<SimEncoder>(request.name, std::move(*config), std::move(*clock));
+  return makeScriptedDevice<Encoder, SimEncoder>(request, "encoder", parseSimEncoderConfig);
 }
 
 }  // namespace imp::sim

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hal/encoder.hpp"
+#include "hal/encoder_counter.hpp"
 #include "hal/registry.hpp"
 #include "sim_devices/sim_clock.hpp"
 #include "sim_devices/sim_switch.hpp"  // DisconnectWindow
@@ -43,7 +44,7 @@ class SimEncoder : public Encoder {
 
   EncoderInfo info() const override { return EncoderInfo{config_.countsPerRevolution}; }
   Result<std::size_t> poll(std::vector<EncoderEvent>& out) override;
-  std::int64_t count() const override { return count_; }
+  std::int64_t count() const override { return counter_.count(); }
 
   // Transitions the faults swallowed (missed or during a disconnect), for tests and logs.
   std::size_t droppedTransitions() const { return dropped_; }
@@ -61,8 +62,7 @@ class SimEncoder : public Encoder {
   std::size_t dropped_ = 0;
   std::vector<Transition> transitions_;  // those that reach the counter, in time order
   std::size_t next_ = 0;
-  std::int64_t count_ = 0;
-  std::uint64_t sequence_ = 0;
+  EncoderCounter counter_;
 };
 
 Result<std::unique_ptr<Encoder>> makeSimEncoder(const DeviceRequest& request);

@@ -318,11 +318,7 @@ Result<Eigen::Vector3d> SimHaptic::commandForce(const Eigen::Vector3d& forceN) {
 }
 
 Result<std::unique_ptr<HapticDevice>> makeSimHaptic(const DeviceRequest& request) {
-  auto clock = sharedClock(request);
-  if (!clock) return std::unexpected(clock.error());
-  auto config = parseSimHapticConfig(request.params, scenarioSection(request, "haptic"));
-  if (!config) return std::unexpected(config.error());
-  return std::make_unique<SimHaptic>(request.name, std::move(*config), std::move(*clock));
+  return makeScriptedDevice<HapticDevice, SimHaptic>(request, "haptic", parseSimHapticConfig);
 }
 
 }  // namespace imp::sim

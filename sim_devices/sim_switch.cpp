@@ -205,11 +205,7 @@ Result<std::size_t> SimSwitch::poll(std::vector<SwitchEvent>& out) {
 }
 
 Result<std::unique_ptr<Switch>> makeSimSwitch(const DeviceRequest& request) {
-  auto clock = sharedClock(request);
-  if (!clock) return std::unexpected(clock.error());
-  auto config = parseSimSwitchConfig(request.params, scenarioSection(request, "switch"));
-  if (!config) return std::unexpected(config.error());
-  return std::make_unique<SimSwitch>(request.name, std::move(*config), std::move(*clock));
+  return makeScriptedDevice<Switch, SimSwitch>(request, "switch", parseSimSwitchConfig);
 }
 
 }  // namespace imp::sim

@@ -11,7 +11,7 @@ add_library(imp_driver_egl STATIC egl_context.cpp egl_headless.cpp image_quads.c
             kms_select.cpp kms_scanout.cpp egl_kms.cpp register_egl.cpp)
 target_include_directories(imp_driver_egl PUBLIC ${PROJECT_SOURCE_DIR})
 # EGL PUBLIC: egl_context.hpp speaks EGL types, and the tests check which context is current.
-target_link_libraries(imp_driver_egl PUBLIC imp_hal imp_core PkgConfig::IMP_EGL PRIVATE PkgConfig::IMP_GLES)
+target_link_libraries(imp_driver_egl PUBLIC imp_hal imp_core imp_core_gl PkgConfig::IMP_EGL PRIVATE PkgConfig::IMP_GLES)
 
 if(IMP_X11_FOUND)
   target_sources(imp_driver_egl PRIVATE egl_window.cpp)

@@ -22,19 +22,6 @@ in vec2 uv;
 out vec4 colour;
 void main() { colour = vec4(texture(image, uv).rgb, 1.0); })";
 
-Result<GLuint> compile(GLenum type, const char* source) {
-  const GLuint shader = glCreateShader(type);
-  glShaderSource(shader, 1, &source, nullptr);
-  glCompileShader(shader);
-  GLint ok = GL_FALSE;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (ok == GL_TRUE) return shader;
-  char log[512] = {};
-  glGetShaderInfoLog(shader, sizeof log, nullptr, log);
-  glDeleteShader(shader);
-  return fail(ErrorCode::Internal, std::string("image quad shader does not compile: ") + log);
-}
-
 struct TextureFormat {
   GLint internal;
   GLenum format;
@@ -57,23 +44,10 @@ bool textureFormat(PixelFormat f, TextureFormat& out) {
 }  // namespace
 
 Result<std::unique_ptr<ImageQuads>> ImageQuads::create() {
-  auto vs = compile(GL_VERTEX_SHADER, kVertexShader);
-  if (!vs) return std::unexpected(vs.error());
-  auto fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
-  if (!fs) {
-    glDeleteShader(*vs);
-    return std::unexpected(fs.error());
-  }
+  auto program = GlProgram::build("image_quad", kVertexShader, kFragmentShader);
+  if (!program) return std::unexpected(program.error());
   std::unique_ptr<ImageQuads> quads(new ImageQuads());
-  quads->program_ = glCreateProgram();
-  glAttachShader(quads->program_, *vs);
-  glAttachShader(quads->program_, *fs);
-  glLinkProgram(quads->program_);
-  glDeleteShader(*vs);
-  glDeleteShader(*fs);
-  GLint ok = GL_FALSE;
-  glGetProgramiv(quads->program_, GL_LINK_STATUS, &ok);
-  if (ok != GL_TRUE) return fail(ErrorCode::Internal, "image quad shader does not link");
+  quads->program_ = std::move(*program);
   glGenVertexArrays(1, &quads->vertexArray_);
   for (Eye& eye : quads->eyes_) glGenTextures(1, &eye.texture);
   return quads;
@@ -83,13 +57,12 @@ ImageQuads::~ImageQuads() {
   for (Eye& eye : eyes_)
     if (eye.texture != 0) glDeleteTextures(1, &eye.texture);
   if (vertexArray_ != 0) glDeleteVertexArrays(1, &vertexArray_);
-  if (program_ != 0) glDeleteProgram(program_);
 }
 
 void ImageQuads::forget() {
   for (Eye& eye : eyes_) eye.texture = 0;
   vertexArray_ = 0;
-  program_ = 0;
+  program_.forget();
 }
 
 Status ImageQuads::upload(Eye& eye, const ImageView& image) {
@@ -141,8 +114,8 @@ Status ImageQuads::draw(const ImageView& left, const ImageView& right, SurfaceSi
   glDisable(GL_CULL_FACE);
   glDisable(GL_STENCIL_TEST);
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  glUseProgram(program_);
-  glUniform1i(glGetUniformLocation(program_, "image"), 0);
+  glUseProgram(program_.id());
+  glUniform1i(program_.uniform("image"), 0);
   glActiveTexture(GL_TEXTURE0);
   glBindVertexArray(vertexArray_);
   const int half = target.width / 2;

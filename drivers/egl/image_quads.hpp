@@ -8,6 +8,7 @@
 
 #include "hal/gpu_surface.hpp"
 #include "hal/image.hpp"
+#include "runtime/core/gl_program.hpp"
 
 namespace imp::drivers::egl {
 
@@ -36,7 +37,7 @@ class ImageQuads {
   };
   Status upload(Eye& eye, const ImageView& image);
 
-  GLuint program_ = 0;
+  GlProgram program_;
   GLuint vertexArray_ = 0;
   Eye eyes_[2];
 };

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "drivers/gpiod/quadrature_decoder.hpp"
+#include "hal/encoder_counter.hpp"
 #include "hal/switch_debouncer.hpp"
 
 namespace imp::drivers {
@@ -46,7 +47,7 @@ class GpioEncoder final : public Encoder {
   GpioEncoder(std::string name, std::unique_ptr<GpioLines> lines, int countsPerRevolution, int transitionsPerCount,
               int initialState)
       : life_(std::move(name)), lines_(std::move(lines)), cpr_(countsPerRevolution),
-        decoder_(transitionsPerCount, initialState), state_(initialState) {}
+        decoder_(transitionsPerCount, initialState), state_(initialState), counter_(countsPerRevolution) {}
   DeviceState state() const override { return life_.state(); }
   Status start() override { return life_.toRunning(); }
   Status stop() override { return life_.toStopped(); }
@@ -55,7 +56,7 @@ class GpioEncoder final : public Encoder {
            std::to_string(decoder_.invalidTransitions()) + " invalid transitions";
   }
   EncoderInfo info() const override { return {cpr_}; }
-  std::int64_t count() const override { return count_; }
+  std::int64_t count() const override { return counter_.count(); }
 
   Result<std::size_t> poll(std::vector<EncoderEvent>& out) override {
     if (auto s = life_.require(DeviceState::Running, "poll"); !s) return std::unexpected(s.error());
@@ -68,8 +69,7 @@ class GpioEncoder final : public Encoder {
       state_ = e.high ? (state_ | bit) : (state_ & ~bit);
       const int delta = decoder_.update(state_);
       if (delta == 0) continue;
-      count_ += delta;
-      out.push_back({e.timestamp, delta, count_, 2 * M_PI * static_cast<double>(count_) / cpr_, ++sequence_});
+      out.push_back(counter_.step(e.timestamp, delta));
       ++added;
     }
     return added;
@@ -81,8 +81,7 @@ class GpioEncoder final : public Encoder {
   int cpr_;
   QuadratureDecoder decoder_;
   int state_;
-  std::int64_t count_ = 0;
-  std::uint64_t sequence_ = 0;
+  EncoderCounter counter_;
   std::vector<GpioEdge> edges_;
 };
 

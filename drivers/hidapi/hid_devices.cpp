@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "drivers/hidapi/hid_report.hpp"
+#include "hal/encoder_counter.hpp"
 #include "hal/switch_debouncer.hpp"
 
 namespace imp::drivers {
@@ -71,13 +72,13 @@ class HidSwitch final : public Switch {
 class HidKnob final : public Encoder {
  public:
   HidKnob(std::string name, std::shared_ptr<HidReportPump> pump, HidReportLayout layout, int cpr)
-      : life_(std::move(name)), pump_(std::move(pump)), reader_(pump_->subscribe()), layout_(layout), cpr_(cpr) {}
+      : life_(std::move(name)), pump_(std::move(pump)), reader_(pump_->subscribe()), layout_(layout), cpr_(cpr), counter_(cpr) {}
   DeviceState state() const override { return life_.state(); }
   Status start() override { return life_.toRunning(); }
   Status stop() override { return life_.toStopped(); }
   std::string describe() const override { return "HID knob (dial byte " + std::to_string(layout_.dialByte) + ", " + std::to_string(cpr_) + " counts/rev) on " + pump_->describe(); }
   EncoderInfo info() const override { return {cpr_}; }
-  std::int64_t count() const override { return count_; }
+  std::int64_t count() const override { return counter_.count(); }
   Result<std::size_t> poll(std::vector<EncoderEvent>& out) override {
     if (auto s = life_.require(DeviceState::Running, "poll"); !s) return std::unexpected(s.error());
     if (auto s = pump_->take(reader_, reports_); !s) return std::unexpected(s.error());
@@ -85,8 +86,7 @@ class HidKnob final : public Encoder {
     for (const HidInputReport& r : reports_) {
       const auto reading = parseHidReport(r.bytes, layout_);
       if (!reading || reading->dialDelta == 0) continue;
-      count_ += reading->dialDelta;
-      out.push_back({r.timestamp, reading->dialDelta, count_, 2 * M_PI * static_cast<double>(count_) / cpr_, ++sequence_});
+      out.push_back(counter_.step(r.timestamp, reading->dialDelta));
       ++added;
     }
     return added;
@@ -98,8 +98,7 @@ class HidKnob final : public Encoder {
   int reader_;
   HidReportLayout layout_;
   int cpr_;
-  std::int64_t count_ = 0;
-  std::uint64_t sequence_ = 0;
+  EncoderCounter counter_;
   std::vector<HidInputReport> reports_;
 };
 
@@ -161,37 +160,45 @@ Result<std::shared_ptr<HidReportPump>> sharedPump(const DeviceRequest& req, cons
   });
 }
 
+// What the switch and the knob share: the same keys but one (`extraKey`), the device
+// spec, the report layout, and the one report pump per physical device.
+struct OpenedReport {
+  std::shared_ptr<HidReportPump> pump;
+  HidReportLayout layout;
+};
+
+Result<OpenedReport> openReport(const DeviceRequest& req, const HidOpener& opener, bool wantSwitch,
+                                std::string_view extraKey) {
+  const ParamNode& p = req.params;
+  if (auto s = p.checkKeys({"backend", "required", "vid", "pid", "serial", "usage_page", "usage", "report", extraKey}); !s)
+    return std::unexpected(s.error());
+  auto sp = spec(p);
+  if (!sp) return std::unexpected(sp.error());
+  auto l = layout(p, wantSwitch);
+  if (!l) return std::unexpected(l.error());
+  auto pump = sharedPump(req, *sp, opener);
+  if (!pump) return std::unexpected(pump.error());
+  return OpenedReport{*pump, *l};
+}
+
 }  // namespace
 
 void registerHidapiDevices(DeviceRegistry& registry, HidOpener opener) {
   registry.add<Switch>("hidapi", [opener](const DeviceRequest& req) -> Result<std::unique_ptr<Switch>> {
-    const ParamNode& p = req.params;
-    if (auto s = p.checkKeys({"backend", "required", "vid", "pid", "serial", "usage_page", "usage", "report", "debounce_ms"}); !s)
-      return std::unexpected(s.error());
-    auto sp = spec(p);
-    if (!sp) return std::unexpected(sp.error());
-    auto l = layout(p, true);
-    if (!l) return std::unexpected(l.error());
-    auto debounce = p.getOr<double>("debounce_ms", 5.0);
+    auto opened = openReport(req, opener, true, "debounce_ms");
+    if (!opened) return std::unexpected(opened.error());
+    auto debounce = req.params.getOr<double>("debounce_ms", 5.0);
     if (!debounce) return std::unexpected(debounce.error());
-    auto pump = sharedPump(req, *sp, opener);
-    if (!pump) return std::unexpected(pump.error());
-    return std::make_unique<HidSwitch>(req.name, *pump, *l, static_cast<TimestampNs>(*debounce * 1e6));
+    return std::make_unique<HidSwitch>(req.name, opened->pump, opened->layout, static_cast<TimestampNs>(*debounce * 1e6));
   });
   registry.add<Encoder>("hidapi", [opener](const DeviceRequest& req) -> Result<std::unique_ptr<Encoder>> {
+    auto opened = openReport(req, opener, false, "counts_per_revolution");
+    if (!opened) return std::unexpected(opened.error());
     const ParamNode& p = req.params;
-    if (auto s = p.checkKeys({"backend", "required", "vid", "pid", "serial", "usage_page", "usage", "report", "counts_per_revolution"}); !s)
-      return std::unexpected(s.error());
-    auto sp = spec(p);
-    if (!sp) return std::unexpected(sp.error());
-    auto l = layout(p, false);
-    if (!l) return std::unexpected(l.error());
     auto cpr = p.getOr<int>("counts_per_revolution", 96);
     if (!cpr) return std::unexpected(cpr.error());
     if (*cpr <= 0) return p.at("counts_per_revolution").value()->error("must be > 0");
-    auto pump = sharedPump(req, *sp, opener);
-    if (!pump) return std::unexpected(pump.error());
-    return std::make_unique<HidKnob>(req.name, *pump, *l, *cpr);
+    return std::make_unique<HidKnob>(req.name, opened->pump, opened->layout, *cpr);
   });
 }
 

@@ -22,3 +22,8 @@ target_link_libraries(imp_core PUBLIC imp_hal spdlog::spdlog opencv_core PRIVATE
 target_compile_definitions(imp_core PUBLIC IMP_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                            PRIVATE IMP_BUILD_FMU_DIR="${PROJECT_BINARY_DIR}/fmus"
                                    IMP_INSTALL_FMU_DIR="${CMAKE_INSTALL_PREFIX}/share/imp/fmus")
+
+# GL programs for what draws with OpenGL ES (the compositor, the egl displays): apart,
+# so that only they link GLES.
+add_library(imp_core_gl STATIC gl_program.cpp)
+target_link_libraries(imp_core_gl PUBLIC imp_hal PkgConfig::IMP_GLES)

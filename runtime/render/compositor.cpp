@@ -3,7 +3,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
-#include "runtime/render/gl_program.hpp"
+#include "runtime/core/gl_program.hpp"
 #include "runtime/render/gltf_mesh.hpp"
 #include "runtime/render/lcd_atlas.hpp"
 #include "runtime/render/product_mesh.hpp"
@@ -71,6 +71,20 @@ Result<std::unique_ptr<Compositor>> Compositor::create(GpuSurface& surface, bool
   return c;
 }
 
+namespace {
+
+void makeTexture(GLuint& id, GLenum internal, int w, int h, GLint filter) {
+  glGenTextures(1, &id);
+  glBindTexture(GL_TEXTURE_2D, id);
+  glTexStorage2D(GL_TEXTURE_2D, 1, internal, w, h);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+}
+
+}  // namespace
+
 Status Compositor::init(const product::Prototype& model) {
   auto product = GlProgram::build("product", shaders::kProductVertex, shaders::kProductFragment);
   if (!product) return std::unexpected(product.error());
@@ -78,7 +92,17 @@ Status Compositor::init(const product::Prototype& model) {
   if (!image) return std::unexpected(image.error());
   gl_->product = std::move(*product);
   gl_->image = std::move(*image);
+  if (auto s = uploadMesh(model); !s) return s;
+  createTextures();
+  if (!onScreen_)
+    if (auto s = createOffscreen(); !s) return s;
+  setUniforms();
+  return glCheck("compositor: setting up");
+}
 
+// The product's mesh (the parametric box, or the glTF body with the panel) into one
+// vertex and index buffer; the oriented knob's place for the shader.
+Status Compositor::uploadMesh(const product::Prototype& model) {
   Mesh body;
   if (!settings_.modelFile.empty()) {
     auto loaded = loadGltfMesh(settings_.modelFile);
@@ -92,7 +116,6 @@ Status Compositor::init(const product::Prototype& model) {
     knobCenter_ = knob->center;
     knobAxis_ = knob->normal.normalized();
   }
-
   glGenVertexArrays(1, &gl_->vao);
   glGenVertexArrays(1, &gl_->emptyVao);
   glBindVertexArray(gl_->vao);
@@ -110,41 +133,42 @@ Status Compositor::init(const product::Prototype& model) {
     glVertexAttribPointer(a, sizes[a], GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(offsets[a]));
   }
   glBindVertexArray(0);
+  return {};
+}
 
-  auto texture = [](GLuint& id, GLenum internal, int w, int h, GLint filter) {
-    glGenTextures(1, &id);
-    glBindTexture(GL_TEXTURE_2D, id);
-    glTexStorage2D(GL_TEXTURE_2D, 1, internal, w, h);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  };
+// The LCD atlas, and per eye the camera image and the hand mask, allocated once.
+void Compositor::createTextures() {
   const LcdAtlas atlas;
-  texture(gl_->atlas, GL_R8, atlas.width(), atlas.height(), GL_LINEAR);
+  makeTexture(gl_->atlas, GL_R8, atlas.width(), atlas.height(), GL_LINEAR);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
   glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, atlas.width(), atlas.height(), GL_RED, GL_UNSIGNED_BYTE, atlas.coverage().data());
   const int w = calibration_.left.width, h = calibration_.left.height;
   for (int e = 0; e < 2; ++e) {
     // Nearest: the background is the camera's pixels, one to one.
-    texture(gl_->camera[e], GL_RGB8, w, h, GL_NEAREST);
-    texture(gl_->mask[e], GL_R8, w, h, GL_NEAREST);
+    makeTexture(gl_->camera[e], GL_RGB8, w, h, GL_NEAREST);
+    makeTexture(gl_->mask[e], GL_R8, w, h, GL_NEAREST);
   }
-  if (!onScreen_) {
-    texture(gl_->colour, GL_RGBA8, 2 * w, h, GL_NEAREST);
-    glGenRenderbuffers(1, &gl_->depth);
-    glBindRenderbuffer(GL_RENDERBUFFER, gl_->depth);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, 2 * w, h);
-    glGenFramebuffers(1, &gl_->fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, gl_->colour, 0);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, gl_->depth);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      return fail(ErrorCode::Unsupported, "compositor: the offscreen framebuffer (RGBA8 + depth 24) is not complete");
-    readback_.resize(static_cast<std::size_t>(2 * w) * h * 4);
-  }
+}
 
+// Drawn offscreen (file and null displays): both eyes side by side, read back per frame.
+Status Compositor::createOffscreen() {
+  const int w = calibration_.left.width, h = calibration_.left.height;
+  makeTexture(gl_->colour, GL_RGBA8, 2 * w, h, GL_NEAREST);
+  glGenRenderbuffers(1, &gl_->depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, gl_->depth);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, 2 * w, h);
+  glGenFramebuffers(1, &gl_->fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, gl_->colour, 0);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, gl_->depth);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    return fail(ErrorCode::Unsupported, "compositor: the offscreen framebuffer (RGBA8 + depth 24) is not complete");
+  readback_.resize(static_cast<std::size_t>(2 * w) * h * 4);
+  return {};
+}
+
+void Compositor::setUniforms() {
   glUseProgram(gl_->product.id());
   glUniform1i(gl_->product.uniform("uAtlas"), 0);
   glUniform1f(gl_->product.uniform("uAtlasCells"), static_cast<float>(LcdAtlas::kCellCount));
@@ -162,7 +186,6 @@ Status Compositor::init(const product::Prototype& model) {
   glUniform1i(gl_->image.uniform("uCamera"), 1);
   glUniform1i(gl_->image.uniform("uMask"), 2);
   glUseProgram(0);
-  return glCheck("compositor: setting up");
 }
 
 Status Compositor::upload(int eye, const EyeScene& scene) {

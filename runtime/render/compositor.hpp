@@ -62,6 +62,10 @@ class Compositor {
   Compositor(GpuSurface& surface, bool onScreen, const StereoCalibration& calibration,
              const CompositorSettings& settings);
   Status init(const product::Prototype& model);
+  Status uploadMesh(const product::Prototype& model);
+  void createTextures();
+  Status createOffscreen();
+  void setUniforms();
   Status upload(int eye, const EyeScene& scene);
   void drawEye(int eye, const SceneState& scene, int x, int y, int w, int h);
 

@@ -226,3 +226,13 @@ fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boo
 fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String* v) {
   (void)c; (void)s; (void)v; return fmi2Discard;
 }
+
+int impInputDelta(ImpModel* m, int vr) {
+  const int delta = m->i[vr] - m->seen[vr];
+  m->seen[vr] = m->i[vr];
+  return delta;
+}
+
+void impAcceptInputs(ImpModel* m, int n) {
+  for (int k = 0; k < n && k < IMP_MAX_VARS; ++k) m->seen[k] = m->i[k];
+}

@@ -17,6 +17,7 @@ typedef struct {
   double time;
   double r[IMP_MAX_VARS]; /* Real values by value reference */
   int i[IMP_MAX_VARS];    /* Integer and Boolean values by value reference */
+  int seen[IMP_MAX_VARS]; /* counter inputs as last taken by impInputDelta */
 } ImpModel;
 
 typedef struct {
@@ -32,3 +33,9 @@ typedef struct {
 extern const ImpModelClass kImpModelClass;
 
 void impLog(ImpModel* m, fmi2Status status, const char* message);
+
+/* Counter inputs: Integer inputs the MR side adds 1 to per press (or sets, as a knob's
+   angle). impInputDelta() is the change of input `vr` since it was last taken;
+   impAcceptInputs() takes inputs 0..n-1 as they are (start values are not presses). */
+int impInputDelta(ImpModel* m, int vr);
+void impAcceptInputs(ImpModel* m, int n);

@@ -23,6 +23,7 @@ enum {
   VR_TEMPERATURE = 53, VR_TARGET_TEMPERATURE, VR_TIMER, VR_JOB_DONE,
   VR_COUNT
 };
+_Static_assert(VR_COUNT <= IMP_MAX_VARS, "value references must fit the common store");
 #define N_COUNTERS 15
 #define N_TEMPS 8
 
@@ -39,7 +40,6 @@ static const double kMotorSubstep = 0.001; /* the PID runs at 1 kHz whatever the
 
 typedef struct {
   ImpModel base; /* first: the common code sees a Mixer as an ImpModel */
-  int lastCount[N_COUNTERS];
   /* Internal state of the chart. */
   double testLeft, timerAccum;
   int targetIndex, turbo, weigh, knead, reverse;
@@ -204,10 +204,10 @@ static void updateLeds(Mixer* m) {
   }
 }
 
-static void stepChart(Mixer* m, double h) {
+static fmi2Status stepChart(ImpModel* base, double h) {
+  Mixer* m = (Mixer*)base;
   for (int c = 0; c < N_COUNTERS; ++c) {
-    int presses = m->base.i[c] - m->lastCount[c];
-    m->lastCount[c] = m->base.i[c];
+    int presses = impInputDelta(base, c);
     if (presses < 0 || presses > 1000) {
       impLog(&m->base, fmi2Warning, "press counter went backwards or jumped; ignored");
       continue;
@@ -265,19 +265,12 @@ static void stepChart(Mixer* m, double h) {
   stepMotor(m, h);
   updateDisplay(m);
   updateLeds(m);
-}
-
-static void exitInitialization(ImpModel* base) {
-  Mixer* m = (Mixer*)base;
-  for (int k = 0; k < N_COUNTERS; ++k) m->lastCount[k] = m->base.i[k]; /* start values are not presses */
-  stepChart(m, 0.0);
-}
-
-static fmi2Status step(ImpModel* base, double h) {
-  stepChart((Mixer*)base, h);
   return fmi2OK;
 }
 
-_Static_assert(VR_COUNT <= IMP_MAX_VARS, "value references must fit the common store");
+static void exitInitialization(ImpModel* base) {
+  impAcceptInputs(base, N_COUNTERS);
+  stepChart(base, 0.0);
+}
 
-const ImpModelClass kImpModelClass = {GUID, sizeof(Mixer), typeOf, isSettable, setDefaults, exitInitialization, step};
+const ImpModelClass kImpModelClass = {GUID, sizeof(Mixer), typeOf, isSettable, setDefaults, exitInitialization, stepChart};

@@ -21,6 +21,7 @@ enum {
   VR_CAVITY_TEMPERATURE, VR_TIMER, VR_SETPOINT, VR_POWER_W,
   VR_COUNT
 };
+_Static_assert(VR_COUNT <= IMP_MAX_VARS, "value references must fit the common store");
 
 enum { MODE_IDLE = 0, MODE_SETTING, MODE_COOKING, MODE_PAUSED, MODE_DONE };
 enum { FN_NONE = 0, FN_MICROWAVE, FN_GRILL, FN_CONVECTION, FN_COMBI_GRILL, FN_COMBI_CONVECTION, FN_DEFROST };
@@ -32,7 +33,6 @@ static const int kGrillTemp = 230, kMinTemp = 100, kMaxTemp = 230, kDefrostPower
 
 typedef struct {
   ImpModel base; /* first: the common code sees an Oven as an ImpModel */
-  int last[N_COUNTERS];
   int powerIndex, showClock, lightOn;
   double secondAccum;
 } Oven;
@@ -189,10 +189,10 @@ static void updateOutputs(Oven* o) {
   o->base.i[VR_LAMP] = mode == MODE_COOKING || o->base.i[VR_DOOR_OPEN] || o->lightOn;
 }
 
-static void stepOven(Oven* o, double h) {
+static fmi2Status stepOven(ImpModel* base, double h) {
+  Oven* o = (Oven*)base;
   for (int c = 0; c < N_COUNTERS; ++c) {
-    int delta = o->base.i[c] - o->last[c];
-    o->last[c] = o->base.i[c];
+    int delta = impInputDelta(base, c);
     if (c != VR_KNOB && delta < 0) {
       impLog(&o->base, fmi2Warning, "a press counter went backwards; ignored");
       continue;
@@ -224,19 +224,12 @@ static void stepOven(Oven* o, double h) {
   else temp = fmax(target, temp - o->base.r[VR_COOL_RATE] * h);
   o->base.r[VR_CAVITY_TEMPERATURE] = temp;
   updateOutputs(o);
-}
-
-static void exitInitialization(ImpModel* base) {
-  Oven* o = (Oven*)base;
-  for (int k = 0; k < N_COUNTERS; ++k) o->last[k] = o->base.i[k]; /* start values are not presses */
-  stepOven(o, 0.0);
-}
-
-static fmi2Status step(ImpModel* base, double h) {
-  stepOven((Oven*)base, h);
   return fmi2OK;
 }
 
-_Static_assert(VR_COUNT <= IMP_MAX_VARS, "value references must fit the common store");
+static void exitInitialization(ImpModel* base) {
+  impAcceptInputs(base, N_COUNTERS); /* the knob's start angle is not a turn */
+  stepOven(base, 0.0);
+}
 
-const ImpModelClass kImpModelClass = {GUID, sizeof(Oven), typeOf, isSettable, setDefaults, exitInitialization, step};
+const ImpModelClass kImpModelClass = {GUID, sizeof(Oven), typeOf, isSettable, setDefaults, exitInitialization, stepOven};

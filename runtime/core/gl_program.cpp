@@ -1,8 +1,8 @@
-#include "runtime/render/gl_program.hpp"
+#include "runtime/core/gl_program.hpp"
 
 #include <vector>
 
-namespace imp::render {
+namespace imp {
 namespace {
 
 const char* glErrorName(GLenum e) {
@@ -78,4 +78,4 @@ Result<GlProgram> GlProgram::build(const std::string& name, const char* vertexSo
   return fail(ErrorCode::Internal, "program '" + name + "' does not link: " + log);
 }
 
-}  // namespace imp::render
+}  // namespace imp
