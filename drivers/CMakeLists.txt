@@ -5,12 +5,18 @@
 # imp::drivers::<name>::registerBackends() (drivers/<name>/register.hpp).
 set(IMP_ENABLED_DRIVERS "" CACHE INTERNAL "drivers built into imp")
 
-# imp_driver(NAME FOUND_VAR): declares the option and adds the folder when it is ON.
-function(imp_driver name found)
+# imp_driver(NAME [FOUND_VAR]): declares the option IMP_DRIVER_<NAME> (ON by default when
+# FOUND_VAR is true; a driver that needs no library leaves it out) and adds the folder
+# when it is ON. This line is a driver's whole registration.
+function(imp_driver name)
   string(TOUPPER ${name} upper)
-  option(IMP_DRIVER_${upper} "Build the ${name} driver" ${${found}})
+  set(found TRUE)
+  if(ARGC GREATER 1)
+    set(found ${${ARGV1}})
+  endif()
+  option(IMP_DRIVER_${upper} "Build the ${name} driver" ${found})
   if(IMP_DRIVER_${upper})
-    if(NOT ${found})
+    if(NOT found)
       message(FATAL_ERROR "IMP_DRIVER_${upper}=ON but its library was not found")
     endif()
     add_subdirectory(${name})

@@ -8,8 +8,9 @@
 //   1. cp -r drivers/sample drivers/<name>; rename the files, the namespace
 //      imp::drivers::sample, the CMake target imp_driver_sample and the backend name
 //      "sample" in register.hpp.
-//   2. Add one line to drivers/CMakeLists.txt: imp_driver(<name> <FOUND_VARIABLE>)
-//      (after a find_package/pkg_check_modules for its library, if it has one).
+//   2. Add one line to drivers/CMakeLists.txt: imp_driver(<name>), or
+//      imp_driver(<name> <FOUND_VARIABLE>) after a find_package/pkg_check_modules for
+//      its library.
 // That is all: the composition root calls imp::drivers::<name>::registerBackends()
 // for every driver built in (runtime/app/registered_drivers.cmake), and a rig config
 // selects it with `backend: <name>`. Include hal/ and runtime/core/ only; link your
