@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# systemd/imp.service must verify clean and keep an exposure of at most 3.0 in
-# `systemd-analyze security` (the unit's ExecStart points at the installed binary,
-# so it is checked with the freshly built one instead).
+# systemd/imp.service must verify clean and keep the exposure the README states, 1.6,
+# in `systemd-analyze security` (the unit's ExecStart points at the installed binary,
+# so it is checked with the freshly built one instead). scripts/setup installs
+# systemd-analyze (package systemd); without it this check fails rather than pass
+# having checked nothing.
 set -euo pipefail
 src="$1" imp="$2"
 if ! command -v systemd-analyze >/dev/null; then
-  echo "systemd-analyze not installed; nothing checked"
-  exit 0
+  echo "systemd-analyze is not installed (Debian package systemd; scripts/setup installs it)"
+  exit 1
 fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -15,5 +17,6 @@ cp "$src/systemd/imp.socket" "$tmp/imp.socket"
 out=$(systemd-analyze verify "$tmp/imp.service" "$tmp/imp.socket" 2>&1) || { echo "$out"; exit 1; }
 [ -z "$out" ] || { echo "systemd-analyze verify is not clean:"; echo "$out"; exit 1; }
 exposure=$(systemd-analyze security --offline=yes "$tmp/imp.service" 2>/dev/null | sed -n 's/.*Overall exposure level for imp.service: \([0-9.]*\).*/\1/p')
-echo "systemd-analyze security: exposure $exposure"
-awk -v e="$exposure" 'BEGIN { exit !(e != "" && e <= 3.0) }'
+max=1.6
+echo "systemd-analyze security: exposure ${exposure:-unknown} (at most $max)"
+awk -v e="$exposure" -v m="$max" 'BEGIN { exit !(e != "" && e + 0 <= m + 0) }'

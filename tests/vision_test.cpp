@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "runtime/vision/fingertip_finder.hpp"
@@ -66,6 +68,50 @@ TEST(HsiSegmentation, TableEqualsReferenceOnRandomPixels) {
 }
 
 // The strongest form of "bit for bit": every one of the 2^24 colours.
+// The table against the dissertation's formula written out here, independently of
+// rgbToHsi/keyScore (hue from atan2 rather than acos, the score's exponent summed in
+// one line): on a grid over the RGB cube and around the key colour. Colours whose
+// score lies within 1e-9 of the threshold are skipped - there the two roundings may
+// honestly differ.
+double independentScore(int r8, int g8, int b8, const KeyColorParams& p) {
+  const double r = r8 / 255.0, g = g8 / 255.0, b = b8 / 255.0, sum = r + g + b;
+  const double i = sum / 3, s = sum > 0 ? 1 - 3 * std::min({r, g, b}) / sum : 0;
+  double h = 0;
+  if (!(r == g && g == b)) h = std::atan2(std::sqrt(3.0) * (g - b), 2 * r - g - b) / (2 * M_PI);
+  if (h < 0) h += 1;
+  const double dh = std::min(std::abs(h - p.hue), 1 - std::abs(h - p.hue));
+  return std::exp(-(dh * dh / p.kh + (s - p.saturation) * (s - p.saturation) / p.ks +
+                    (i - p.intensity) * (i - p.intensity) / p.ki));
+}
+
+TEST(HsiSegmentation, TableAgreesWithTheFormulaWrittenOutIndependently) {
+  const HsiSegmenter& seg = defaultSegmenter();
+  const KeyColorParams& p = seg.params();
+  int compared = 0, keys = 0;
+  auto check = [&](int r, int g, int b) {
+    const double score = independentScore(r, g, b, p);
+    if (std::abs(score - p.threshold) < 1e-9) return;
+    const bool expected = score >= p.threshold;
+    ASSERT_EQ(seg.isKey(static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(g), static_cast<std::uint8_t>(b)),
+              expected)
+        << r << "," << g << "," << b << " scores " << score;
+    ++compared;
+    keys += expected;
+  };
+  for (int r = 0; r < 256; r += 5)
+    for (int g = 0; g < 256; g += 5)
+      for (int b = 0; b < 256; b += 5) check(r, g, b);
+  for (int dr = -40; dr <= 40; dr += 2)
+    for (int dg = -40; dg <= 40; dg += 2)
+      for (int db = -40; db <= 40; db += 2) check(40 + dr, 170 + dg, 70 + db);
+  EXPECT_GT(compared, 200000);  // of 52^3 grid + 41^3 near-key colours
+  EXPECT_GT(keys, 1000);  // the boundary was crossed, not only far-off colours compared
+  // One colour by hand: the glove [40, 170, 70] has i = 280/765 = 0.366, s = 1 - 3*40/280 = 0.571
+  // and hue atan2(sqrt3 * (170 - 70), 2*40 - 170 - 70) = atan2(173.2, -160) = 132.7 degrees
+  // = 0.3686 turns: the key colour itself, so it scores close to 1.
+  EXPECT_GT(independentScore(40, 170, 70, p), 0.9);
+}
+
 TEST(HsiSegmentation, TableEqualsReferenceOnEveryColour) {
   const HsiSegmenter& seg = defaultSegmenter();
   std::size_t mismatches = 0;
