@@ -330,4 +330,17 @@ TEST(Cli, CalibrateColorLiveOpensThePreviewSamplesSavesAndQuits) {
   std::filesystem::remove_all(dir);
 }
 
+// The frame tables a person wiring Simulink's TCP/IP blocks needs, from the prototype file.
+TEST(Cli, BehaviorLayoutPrintsBothFramesFromElementOne) {
+  auto r = runImp("behavior layout " + std::string(IMP_TEST_CONFIG_DIR) + "/prototypes/hot-mixer.yaml");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("wire format: raw: double, big-endian"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(16 elements, 128 bytes)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(23 elements, 184 bytes)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1    mode "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("23   timer "), std::string::npos) << r.output;
+  auto missing = runImp("behavior layout /nonexistent.yaml");
+  EXPECT_EQ(missing.exitCode, 2) << missing.output;
+}
+
 }  // namespace

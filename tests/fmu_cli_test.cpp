@@ -97,7 +97,7 @@ namespace {
 // `imp sim-peer` as its own process against a runtime-side TCP link in this one.
 TEST(SimPeerCli, PlaysTheMixerOverTheLink) {
   auto cfgNode = imp::config::parseYaml(
-      "behavior:\n  kind: tcp\n  tcp: {port: 0}\n  events: {power: power}\n  states: {mode: mode, timer: timer}\n",
+      "behavior:\n  kind: tcp\n  tcp: {port: 0, byte_order: big}\n  events: {power: power}\n  states: {mode: mode, timer: timer}\n",
       "test:peer.yaml");
   ASSERT_TRUE(cfgNode);
   auto cfg = imp::behavior::parseBehaviorConfig(**cfgNode->at("behavior"));
@@ -110,7 +110,7 @@ TEST(SimPeerCli, PlaysTheMixerOverTheLink) {
   const auto dir = std::filesystem::temp_directory_path() / ("imp_peer_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "run.yaml") << "prototype:\n  behavior:\n    fmu: " << kFmu
-                                  << "\n    events: {power: power}\n    states: {mode: mode, timer: timer}\n";
+                                  << "\n    tcp: {byte_order: big}\n    events: {power: power}\n    states: {mode: mode, timer: timer}\n";
   imp::test::Outcome peer{-1, ""};
   std::thread t([&] {
     peer = runImp("sim-peer --config " + (dir / "run.yaml").string() + " --port " + std::to_string(b.port()) +

@@ -17,6 +17,7 @@
 #include "runtime/behavior/raw_codec.hpp"
 #include "runtime/behavior/sim_peer.hpp"
 #include "runtime/behavior/tcp_behavior.hpp"
+#include "runtime/behavior/wire_layout.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "tests/behavior_test_util.hpp"
 
@@ -110,7 +111,7 @@ INSTANTIATE_TEST_SUITE_P(ByteOrders, TcpLink,
                          wireName);
 
 TEST(TcpLinkReconnect, EventsRaisedWhileDisconnectedAreDeliveredOnReconnect) {
-  const auto cfg = tcpConfig("element: double, seq_element: true");
+  const auto cfg = tcpConfig("element: double, byte_order: little, seq_element: true");
   auto link = TcpBehavior::create(cfg);
   ASSERT_TRUE(link) << link.error().message;
   TcpBehavior& b = **link;
@@ -158,7 +159,7 @@ bool closedByServer(int fd, int timeoutMs = 3000) {
 }
 
 TEST(TcpLinkFrames, MalformedFramesCloseThatConnectionOnly) {
-  const auto cfg = tcpConfig("element: double");
+  const auto cfg = tcpConfig("element: double, byte_order: little");
   auto link = TcpBehavior::create(cfg);
   ASSERT_TRUE(link);
   TcpBehavior& b = **link;
@@ -190,7 +191,7 @@ TEST(TcpLinkFrames, MalformedFramesCloseThatConnectionOnly) {
 }
 
 TEST(TcpLinkFrames, OverflowWhileDisconnectedDropsTheOldestCounted) {
-  const auto cfg = tcpConfig("element: double", 4);
+  const auto cfg = tcpConfig("element: double, byte_order: little", 4);
   auto link = TcpBehavior::create(cfg);
   ASSERT_TRUE(link);
   TcpBehavior& b = **link;
@@ -281,7 +282,8 @@ TEST(RawCodec, ByteOrdersTypesAndClamping) {
   const std::uint8_t nanBig[8] = {0x7F, 0xF8, 0, 0, 0, 0, 0, 0};
   auto bad = decodeFrame({ElementType::Double, ByteOrder::Big}, nanBig, back);
   ASSERT_FALSE(bad);
-  EXPECT_NE(bad.error().message.find("element 0 is not a finite number"), std::string::npos);
+  EXPECT_NE(bad.error().message.find("element 1 of 1 (counted from 1) is not a finite number"), std::string::npos)
+      << bad.error().message;
 }
 
 TEST(TcpLinkConfig, BadWireSettingsNameTheKey) {
@@ -292,7 +294,7 @@ TEST(TcpLinkConfig, BadWireSettingsNameTheKey) {
   ASSERT_FALSE(cfg);
   EXPECT_NE(cfg.error().message.find("behavior.tcp.element: unknown element type 'float64'"), std::string::npos)
       << cfg.error().message;
-  auto node2 = imp::config::parseYaml("behavior:\n  kind: tcp\n  tcp: {bind: localhost}\n  states: {mode: mode}\n",
+  auto node2 = imp::config::parseYaml("behavior:\n  kind: tcp\n  tcp: {bind: localhost, byte_order: big}\n  states: {mode: mode}\n",
                                       "test:tcp.yaml");
   auto cfg2 = parseBehaviorConfig(**node2->at("behavior"));
   ASSERT_TRUE(cfg2);
@@ -301,6 +303,131 @@ TEST(TcpLinkConfig, BadWireSettingsNameTheKey) {
   auto started = (*link)->start();
   ASSERT_FALSE(started);
   EXPECT_NE(started.error().message.find("'localhost' is not an IPv4 address"), std::string::npos);
+}
+
+// The traps a model built with the Instrument Control Toolbox defaults fell into.
+BehaviorConfig declaredConfig(const std::string& wire) {
+  const std::string yaml = "behavior:\n  kind: tcp\n  tcp: {port: 0, " + wire +
+                           "}\n  events: {power: power}\n  states:\n"
+                           "    mode: {variable: mode, type: integer, range: [0, 2]}\n"
+                           "    md: {variable: md, type: integer, range: [-1, 9]}\n"
+                           "    colon: {variable: colon, type: boolean}\n"
+                           "    OR: {variable: OR, type: real, range: [0, 300], unit: deg}\n";
+  auto node = imp::config::parseYaml(yaml, "test:link.yaml");
+  EXPECT_TRUE(node);
+  auto cfg = parseBehaviorConfig(**node->at("behavior"));
+  EXPECT_TRUE(cfg) << (cfg ? "" : cfg.error().message);
+  return cfg ? *cfg : BehaviorConfig{};
+}
+
+std::unique_ptr<TcpBehavior> startedLink(const BehaviorConfig& cfg) {
+  auto link = TcpBehavior::create(cfg);
+  EXPECT_TRUE(link) << (link ? "" : link.error().message);
+  if (!link || !(*link)->start()) return nullptr;
+  return std::move(*link);
+}
+
+void sendFrame(int fd, const RawFormat& raw, const std::vector<double>& values) {
+  std::vector<std::uint8_t> bytes(raw.frameBytes(values.size()));
+  encodeFrame(raw, values, bytes.data());
+  ASSERT_EQ(::send(fd, bytes.data(), bytes.size(), 0), static_cast<ssize_t>(bytes.size()));
+}
+
+TEST(SimulinkTraps, TheByteOrderMustBeSaid) {
+  auto node = imp::config::parseYaml("behavior:\n  kind: tcp\n  tcp: {port: 25000}\n  states: {mode: mode}\n",
+                                     "test:link.yaml");
+  ASSERT_TRUE(node);
+  auto cfg = parseBehaviorConfig(**node->at("behavior"));
+  ASSERT_FALSE(cfg);
+  EXPECT_NE(cfg.error().message.find("behavior.tcp: byte_order is required for raw frames: 'big' (the default of "
+                                     "Simulink's TCP/IP Send and Receive blocks)"),
+            std::string::npos)
+      << cfg.error().message;
+  auto none = imp::config::parseYaml("behavior:\n  kind: tcp\n  states: {mode: mode}\n", "test:link.yaml");
+  ASSERT_FALSE(parseBehaviorConfig(**none->at("behavior")));
+}
+
+TEST(SimulinkTraps, AWrongByteOrderIsReportedNamingTheLayout) {
+  const auto cfg = declaredConfig("element: double, byte_order: big");
+  auto link = startedLink(cfg);
+  ASSERT_TRUE(link);
+  TcpBehavior& b = *link;
+  const int fd = connectRaw(b.port());
+  sendFrame(fd, {ElementType::Double, ByteOrder::Little}, {2, 3, 1, 120});  // the model's blocks set to little
+  ASSERT_TRUE(waitUntil([&] { return b.stats().framesImplausible == 1; })) << b.stats().framesImplausible;
+  sendFrame(fd, cfg.tcp.raw, {2, 3, 1, 120});  // now as the prototype says
+  ASSERT_TRUE(waitUntil([&] { return stateOf(b, "OR") == 120.0; }));
+  EXPECT_EQ(b.stats().framesImplausible, 1u) << "a right frame is not counted";
+  ::close(fd);
+  b.stop();
+}
+
+TEST(SimulinkTraps, ValuesOutsideTheirDeclarationAreCounted) {
+  const auto cfg = declaredConfig("element: double, byte_order: big");
+  auto link = startedLink(cfg);
+  ASSERT_TRUE(link);
+  TcpBehavior& b = *link;
+  const int fd = connectRaw(b.port());
+  sendFrame(fd, cfg.tcp.raw, {2, 12, 1, 0});    // a digit of 12
+  sendFrame(fd, cfg.tcp.raw, {1, 3, 0.5, 0});   // a boolean of 0.5
+  sendFrame(fd, cfg.tcp.raw, {1.5, 3, 1, 0});   // a mode of 1.5
+  ASSERT_TRUE(waitUntil([&] { return b.stats().framesImplausible == 3; })) << b.stats().framesImplausible;
+  ::close(fd);
+  b.stop();
+}
+
+TEST(SimulinkTraps, AFrameOneElementTooLongIsSuspected) {
+  const auto cfg = declaredConfig("element: double, byte_order: big");
+  auto link = startedLink(cfg);
+  ASSERT_TRUE(link);
+  TcpBehavior& b = *link;
+  const int fd = connectRaw(b.port());
+  for (int k = 0; k < 4; ++k) {  // five elements where the prototype declares four, one send each
+    sendFrame(fd, cfg.tcp.raw, {1, 3, 1, 0, 7});
+    std::this_thread::sleep_for(30ms);  // each its own burst, as a model sends one frame a step
+  }
+  ASSERT_TRUE(waitUntil([&] { return b.stats().suspectedElements != 0; }));
+  EXPECT_EQ(b.stats().suspectedElements, 5u);
+  ::close(fd);
+  b.stop();
+}
+
+TEST(SimulinkTraps, AnElementTypeThatCannotCarryTheRangeIsRefusedAtLoad) {
+  auto node = imp::config::parseYaml("behavior:\n  kind: tcp\n  tcp: {element: uint8, byte_order: big}\n"
+                                     "  states:\n    md: {variable: md, type: integer, range: [-1, 9]}\n",
+                                     "test:link.yaml");
+  ASSERT_TRUE(node);
+  auto cfg = parseBehaviorConfig(**node->at("behavior"));
+  ASSERT_FALSE(cfg);
+  EXPECT_NE(cfg.error().message.find("test:link.yaml:5: behavior.states.md: the range [-1, 9] does not fit uint8 "
+                                     "(0..255); use a wider `tcp.element`"),
+            std::string::npos)
+      << cfg.error().message;
+  auto counter = imp::config::parseYaml("behavior:\n  kind: tcp\n  tcp: {element: uint8, byte_order: big}\n"
+                                        "  events: {power: {variable: power, mode: add}}\n  states: {mode: mode}\n",
+                                        "test:link.yaml");
+  auto c = parseBehaviorConfig(**counter->at("behavior"));
+  ASSERT_FALSE(c);
+  EXPECT_NE(c.error().message.find("a uint8 element stops at 255"), std::string::npos) << c.error().message;
+  auto angle = imp::config::parseYaml("behavior:\n  kind: tcp\n  tcp: {element: int32, byte_order: big}\n"
+                                      "  states: {OR: {variable: OR, type: real, range: [0, 300]}}\n",
+                                      "test:link.yaml");
+  EXPECT_FALSE(parseBehaviorConfig(**angle->at("behavior")));  // a real value in int32
+}
+
+TEST(SimulinkTraps, TheLayoutNumbersElementsFromOne) {
+  const auto cfg = declaredConfig("element: double, byte_order: big");
+  const WireLayout layout = wireLayout(cfg);
+  ASSERT_EQ(layout.states.rows.size(), 4u);
+  EXPECT_EQ(layout.states.rows[0].element, 1);
+  EXPECT_EQ(layout.states.frameBytes, 32u);
+  EXPECT_EQ(layout.events.frameBytes, 8u);
+  const std::string table = layoutTable(layout);
+  EXPECT_NE(table.find("raw: double, big-endian"), std::string::npos) << table;
+  EXPECT_NE(table.find("4    OR"), std::string::npos) << table;
+  EXPECT_NE(table.find("[0, 300]"), std::string::npos) << table;
+  EXPECT_NE(table.find("24-31"), std::string::npos) << table;
+  EXPECT_EQ(frameSummary(cfg, layout.states), "4 elements of double, big-endian, 32 bytes per frame");
 }
 
 }  // namespace

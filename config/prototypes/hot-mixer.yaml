@@ -56,8 +56,9 @@ behavior:
   step: 0.01                   # s, real time
   catch_up_steps: 10
   # With `kind: tcp` a live Simulink model connects here instead (TCP/IP Send/Receive blocks, raw
-  # frames: one element per event, one per state, in the order below); `imp sim-peer` plays it.
-  tcp: {bind: 127.0.0.1, port: 25000, format: raw, element: double, byte_order: little}
+  # frames: one element per event, one per state, in the order below; `imp behavior layout` prints
+  # both tables); `imp sim-peer` plays it. Big-endian: the blocks' default.
+  tcp: {bind: 127.0.0.1, port: 25000, format: raw, element: double, byte_order: big}
   events:                      # Integer inputs are press counters: each event adds 1
     power: power
     timer_minus: timer_minus
@@ -74,28 +75,28 @@ behavior:
     temp_80: temp_80
     temp_90: temp_90
     temp_100: temp_100
-    speed: {variable: knob_angle, mode: set}   # the knob's angle in degrees
-  states:
-    mode: mode
-    OR: OR
-    md: md
-    mu: mu
-    sd: sd
-    su: su
-    colon: colon
-    icon_timer: icon_timer
-    icon_weigh: icon_weigh
-    icon_knead: icon_knead
-    icon_reverse: icon_reverse
-    VEL_desired: VEL_desired
-    motor_speed: motor_speed
-    "led[1]": "led[1]"
-    "led[2]": "led[2]"
-    "led[3]": "led[3]"
-    "led[4]": "led[4]"
-    "led[5]": "led[5]"
-    "led[6]": "led[6]"
-    "led[7]": "led[7]"
-    "led[8]": "led[8]"
-    temperature: temperature
-    timer: timer
+    speed: {variable: knob_angle, mode: set, type: real, range: [0, 300], unit: deg}   # the knob's angle
+  states:                      # what each value may be: the link checks every state frame against it
+    mode: {variable: mode, type: integer, range: [0, 2]}            # 0 OFF, 1 TEST, 2 ON
+    OR: {variable: OR, type: real, range: [0, 300], unit: deg}      # knob orientation, snapped
+    md: {variable: md, type: integer, range: [-1, 9]}               # LCD digits, -1 = blank
+    mu: {variable: mu, type: integer, range: [-1, 9]}
+    sd: {variable: sd, type: integer, range: [-1, 9]}
+    su: {variable: su, type: integer, range: [-1, 9]}
+    colon: {variable: colon, type: boolean}
+    icon_timer: {variable: icon_timer, type: boolean}
+    icon_weigh: {variable: icon_weigh, type: boolean}
+    icon_knead: {variable: icon_knead, type: boolean}
+    icon_reverse: {variable: icon_reverse, type: boolean}
+    VEL_desired: {variable: VEL_desired, type: real, range: [-10200, 10200], unit: rpm}
+    motor_speed: {variable: motor_speed, type: real, range: [-12000, 12000], unit: rpm}
+    "led[1]": {variable: "led[1]", type: integer, range: [0, 2]}    # 0 off, 1 on, 2 flashing
+    "led[2]": {variable: "led[2]", type: integer, range: [0, 2]}
+    "led[3]": {variable: "led[3]", type: integer, range: [0, 2]}
+    "led[4]": {variable: "led[4]", type: integer, range: [0, 2]}
+    "led[5]": {variable: "led[5]", type: integer, range: [0, 2]}
+    "led[6]": {variable: "led[6]", type: integer, range: [0, 2]}
+    "led[7]": {variable: "led[7]", type: integer, range: [0, 2]}
+    "led[8]": {variable: "led[8]", type: integer, range: [0, 2]}
+    temperature: {variable: temperature, type: real, range: [-50, 150], unit: degC}
+    timer: {variable: timer, type: integer, range: [0, 3600], unit: s}

@@ -34,5 +34,6 @@ Command addCalibrateCommand(CLI::App& app);
 Command addDaemonCommand(CLI::App& app);
 Command addFmuCommand(CLI::App& app);
 Command addSimPeerCommand(CLI::App& app);
+Command addBehaviorCommand(CLI::App& app);
 
 }  // namespace imp::app

@@ -43,6 +43,9 @@ struct BehaviorStats {
   std::uint64_t eventsSent = 0, eventsDelivered = 0, eventsLost = 0;
   std::uint64_t steps = 0, stepsSkipped = 0;  // skipped: real time lost beyond the catch-up limit
   std::uint64_t framesRejected = 0;           // TCP: malformed frames (their connection was closed)
+  std::uint64_t framesImplausible = 0;        // TCP: frames whose values cannot be what the model meant
+  std::uint64_t connections = 0;              // TCP: simulator connections accepted (0: no model ever came)
+  std::uint64_t suspectedElements = 0;        // TCP: the element count the model's reads suggest (0: none)
 };
 
 class Behavior {

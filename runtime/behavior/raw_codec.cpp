@@ -70,7 +70,7 @@ Status decodeFrame(const RawFormat& format, const std::uint8_t* in, std::span<do
       case ElementType::Uint8: values[k] = *in; break;
     }
     if (!std::isfinite(values[k]))
-      return fail(ErrorCode::InvalidArgument, "element " + std::to_string(k) + " is not a finite number");
+      return fail(ErrorCode::InvalidArgument, "element " + std::to_string(k + 1) + " of " + std::to_string(values.size()) + " (counted from 1) is not a finite number");
   }
   return {};
 }

@@ -14,8 +14,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <utility>
 
 #include "runtime/behavior/json_lines.hpp"
+#include "runtime/behavior/state_plausibility.hpp"
+#include "runtime/behavior/wire_layout.hpp"
 #include "runtime/core/log.hpp"
 
 namespace imp::behavior {
@@ -93,6 +96,10 @@ void TcpBehavior::forceDisconnect() {
 }
 
 void TcpBehavior::stop() {
+  if (thread_.joinable() && frames_.load() == 0)
+    linkLog()->warn("behaviour link: no model {} on {} during the run (start the runtime first, then the model: "
+                    "Simulink's TCP/IP blocks do not retry)",
+                    connections_.load() == 0 ? "connected" : "sent a state frame", address());
   stopRequested_ = true;
   wake();
   if (thread_.joinable()) thread_.join();
@@ -108,6 +115,9 @@ void TcpBehavior::stop() {
 BehaviorStats TcpBehavior::stats() const {
   BehaviorStats s{sent_.load(), delivered_.load(), lost_.load(), frames_.load(), 0};
   s.framesRejected = rejected_.load();
+  s.framesImplausible = implausible_.load();
+  s.connections = connections_.load();
+  s.suspectedElements = warnedCount_ ? oddBurstElements_.load() : 0;
   return s;
 }
 
@@ -163,6 +173,7 @@ void TcpBehavior::acceptClient() {
   const int one = 1;
   setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);  // small frames: no Nagle delay
   clients_.push_back({fd, {}, {}});
+  connections_.fetch_add(1);
   linkLog()->info("behaviour link: simulator connected on {}", address());
   setHealth(HealthState::Running, "");
   flushEvents(true);  // the newcomer gets the current event vector at once
@@ -227,6 +238,7 @@ void TcpBehavior::readClient(Client& c) {
       return;
     }
     c.rx.insert(c.rx.end(), buf, buf + n);
+    checkBurst(static_cast<std::size_t>(n));
   }
   const bool open = config_.tcp.format == WireFormat::JsonLines ? consumeJson(c) : consumeRaw(c);
   if (!open) return;
@@ -246,9 +258,11 @@ bool TcpBehavior::consumeRaw(Client& c) {
     if (auto s = decodeFrame(config_.tcp.raw, c.rx.data() + at, decoded_); !s) {
       rejected_.fetch_add(1);
       closeClient(c, "malformed state frame " + std::to_string(frames_.load() + 1) + ": " + s.error().message +
-                         " (check element type, byte order and count: " + std::to_string(decoded_.size()) + ")");
+                         " (check element type, byte order and count: the prototype expects " +
+                         frameSummary(config_, wireLayout(config_).states) + ")");
       return false;
     }
+    checkPlausible();
     publish(config_.tcp.seqElement ? decoded_.back() : 0.0);
   }
   c.rx.erase(c.rx.begin(), c.rx.begin() + static_cast<std::ptrdiff_t>(at));
@@ -272,6 +286,7 @@ bool TcpBehavior::consumeJson(Client& c) {
     }
     for (const auto& [name, value] : frame->values)
       if (auto k = stateIndex(name)) decoded_[static_cast<std::size_t>(*k)] = value;  // unknown names: ignored
+    checkPlausible();
     publish(frame->seq.value_or(0.0));
   }
   c.rx.erase(c.rx.begin(), c.rx.begin() + static_cast<std::ptrdiff_t>(at));
@@ -291,6 +306,34 @@ void TcpBehavior::publish(double seq) {
   snap.publishedNs = monotonicNowNs();
   snap.simTime = nsToSeconds(snap.publishedNs);
   state_.publish();
+}
+
+void TcpBehavior::checkPlausible() {
+  const std::span<const double> values(decoded_.data(), stateNames_.size());
+  const ElementType type = config_.tcp.format == WireFormat::Raw ? config_.tcp.raw.type : ElementType::Double;
+  const std::string why = implausibleState(values, config_.states, type);
+  if (why.empty()) return;
+  implausible_.fetch_add(1);
+  if (std::exchange(warnedImplausible_, true)) return;
+  linkLog()->warn("behaviour link: state frame {} looks wrong: {}. Likely the byte order or the element count "
+                  "differ between the model and the prototype, which expects {} (`imp behavior layout` prints "
+                  "the table); further such frames are counted (framesImplausible)",
+                  frames_.load() + 1, why, frameSummary(config_, wireLayout(config_).states));
+}
+
+void TcpBehavior::checkBurst(std::size_t bytes) {
+  if (config_.tcp.format != WireFormat::Raw || warnedCount_) return;
+  const std::size_t element = elementSize(config_.tcp.raw.type);
+  const std::size_t frameBytes = config_.tcp.raw.frameBytes(decoded_.size());
+  if (bytes % frameBytes == 0 || bytes % element != 0 || bytes >= 8192) return;  // whole frames, or a full buffer
+  const std::size_t elements = bytes / element;
+  oddBurstElements_ = oddBurstElements_ == 0 ? elements : std::min(oddBurstElements_.load(), elements);
+  if (++oddBursts_ < 3) return;
+  warnedCount_.store(true);
+  linkLog()->warn("behaviour link: the model sends {} bytes at a time ({} elements), not whole frames of {}: it "
+                  "probably sends {} elements per frame where the prototype expects {} (`imp behavior layout`)",
+                  bytes, elements, frameSummary(config_, wireLayout(config_).states), oddBurstElements_.load(),
+                  decoded_.size());
 }
 
 void TcpBehavior::closeClient(Client& c, const std::string& why) {

@@ -44,6 +44,10 @@ class TcpBehavior final : public BehaviorBase {
   bool consumeRaw(Client& c);   // false: the connection was closed
   bool consumeJson(Client& c);
   void publish(double seq);
+  // The state frame just decoded, against what the prototype declares (warned once).
+  void checkPlausible();
+  // Reads of a size no whole number of frames makes suggest another element count.
+  void checkBurst(std::size_t bytes);
   void closeClient(Client& c, const std::string& why);
   void flushEvents(bool force);
   void queueFrame(Client& c);
@@ -63,7 +67,11 @@ class TcpBehavior final : public BehaviorBase {
   std::thread thread_;
   std::atomic<bool> stopRequested_{false}, dropRequested_{false};
   std::uint64_t lastSeq_ = 0;
-  std::atomic<std::uint64_t> frames_{0}, rejected_{0};
+  std::atomic<std::uint64_t> frames_{0}, rejected_{0}, implausible_{0}, connections_{0};
+  bool warnedImplausible_ = false;  // link thread only
+  std::atomic<bool> warnedCount_{false};
+  int oddBursts_ = 0;
+  std::atomic<std::size_t> oddBurstElements_{0};  // the fewest elements an odd burst held
 };
 
 }  // namespace imp::behavior

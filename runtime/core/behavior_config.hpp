@@ -6,8 +6,9 @@
 //     kind: fmu                  # fmu: run the FMU here; tcp: a live model (Simulink) connects to us
 //     fmu: hot_mixer.fmu         # relative: next to the config file, then $IMP_FMU_PATH, then the build's fmus/
 //                                #   (with kind tcp: optional, the model `imp sim-peer` plays)
-//     tcp: {bind: 127.0.0.1, port: 25000, format: raw|jsonl, element: double, byte_order: little,
-//           seq_element: false, queue: 256}
+//     tcp: {bind: 127.0.0.1, port: 25000, format: raw|jsonl, element: double, byte_order: big,
+//           seq_element: false, queue: 256}   # byte_order is required for raw frames
+//                                #   (Simulink's TCP/IP blocks default to big-endian)
 //     step: 0.01                 # communication step [s], real time
 //     catch_up_steps: 10         # steps run back to back when late; beyond that real time is dropped
 //     events:                    # event name -> variable; `add` adds the event's value (press counters),
@@ -15,6 +16,10 @@
 //       speed: {variable: knob_angle, mode: set}   # set for any other type.
 //     states:                    # state name -> variable (optional: default = every output, own name)
 //       OR: OR
+//       md: {variable: md, type: integer, range: [-1, 9]}   # what a value may be: the link checks
+//                                #   each state frame against it, and refuses an element type
+//                                #   that cannot carry the range (type: real|integer|boolean,
+//                                #   range: [min, max], unit: a label for `imp behavior layout`)
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,14 +31,27 @@ namespace imp::behavior {
 
 enum class EventMode { Auto, Add, Set };
 
+// What a bound value may be, where the config says: the TCP link checks state frames
+// against it and element types for whether they can carry it.
+enum class ValueType { Unspecified, Real, Integer, Boolean };
+const char* toString(ValueType t);
+
+struct ValueDeclaration {
+  ValueType type = ValueType::Unspecified;
+  std::optional<double> min, max;
+  std::string unit;
+};
+
 struct EventBinding {
   std::string event, variable;
   EventMode mode = EventMode::Auto;
+  ValueDeclaration value;
   std::string where;  // "file:line: prototype.behavior.events.power", for errors found against the FMU
 };
 
 struct StateBinding {
   std::string state, variable;
+  ValueDeclaration value;
   std::string where;
 };
 

@@ -18,7 +18,7 @@ std::size_t elementSize(ElementType type);
 
 struct RawFormat {
   ElementType type = ElementType::Double;
-  ByteOrder order = ByteOrder::Little;
+  ByteOrder order = ByteOrder::Big;  // the Simulink blocks' default; a config must say it anyway
   std::size_t frameBytes(std::size_t elements) const { return elements * elementSize(type); }
 };
 

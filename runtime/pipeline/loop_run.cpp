@@ -206,9 +206,12 @@ void LoopRun::interact() {
   now_.events = stages_.events->process({hovered, now_.switchEvents, now_.encoderEvents});
   for (const interaction::InteractionEvent& ev : now_.events) {
     ++stats_.interactionEvents;
-    log_->info("{}({}{}) #{}", interaction::toString(ev.type), ev.id(),
-               ev.type == interaction::InteractionEvent::Type::KnobRotated ? ", " + std::to_string(ev.angleRad) : "",
-               ev.sequence);
+    // Degrees, as the model and the wire carry the knob's angle.
+    if (ev.type == interaction::InteractionEvent::Type::KnobRotated)
+      log_->info("{}({}, {:.1f} deg) #{}", interaction::toString(ev.type), ev.id(), ev.angleRad * 180.0 / M_PI,
+                 ev.sequence);
+    else
+      log_->info("{}({}) #{}", interaction::toString(ev.type), ev.id(), ev.sequence);
   }
 }
 
