@@ -26,6 +26,8 @@ find_package(apriltag REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
+# JSON in and out: the control socket, the JSON-lines link, stats and --json figures.
+find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 # The compositor (runtime/render) draws with OpenGL ES 3; EGL stays in drivers/egl.

@@ -17,6 +17,7 @@ imp_test(hal_test SOURCES hal_lifecycle_test.cpp hal_registry_test.cpp param_tre
 imp_test(sim_inputs_test SOURCES sim_switch_test.cpp sim_encoder_test.cpp sim_haptic_test.cpp
          null_devices_test.cpp LIBS imp_sim_inputs imp_core)
 imp_test(config_test SOURCES yaml_loader_test.cpp LIBS imp_core)
+imp_test(json_test SOURCES json_test.cpp LIBS imp_core)
 imp_test(sim_camera_test SOURCES sim_camera_test.cpp record_replay_test.cpp
          LIBS imp_sim_camera imp_tracking imp_pipeline imp_core opencv_core opencv_imgproc)
 imp_test(cli_test SOURCES cli_test.cpp)

@@ -112,7 +112,7 @@ TEST_F(DaemonTest, NotifiesServesTheControlSocketReloadsAndStopsOnSigterm) {
   const std::string status = request(ctl, R"({"cmd": "status"})");
   EXPECT_NE(status.find("\"ok\": true"), std::string::npos) << status;
   EXPECT_NE(status.find("\"state\": \"running\""), std::string::npos) << status;
-  EXPECT_NE(request(ctl, "{not json").find("malformed request: JSON at byte 1"), std::string::npos);
+  EXPECT_NE(request(ctl, "{not json").find("malformed request: byte 2: syntax error"), std::string::npos);
   EXPECT_NE(request(ctl, R"({"cmd": "dance"})").find("unknown command 'dance'"), std::string::npos);
   EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": "p01"})").find("\"ok\": true"), std::string::npos);
   EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": "p02"})").find("is running"), std::string::npos);

@@ -50,18 +50,19 @@ TEST(DevicesProbe, EmptyAndMissingSectionsSaySo) {
   EXPECT_NE(text.find("Video devices (V4L2): none plugged in\n"), std::string::npos) << text;
   EXPECT_NE(text.find("HID devices (hidapi): hidapi: hid_init failed\n"), std::string::npos) << text;
   EXPECT_NE(text.find("GPIO chips (libgpiod): not probed (this imp was built without the gpiod driver)"), std::string::npos);
-  EXPECT_EQ(probeJson(p), "{\"video\": {\"built\": true, \"devices\": []}, \"hid\": {\"built\": true, \"error\": "
-                          "\"hidapi: hid_init failed\"}, \"gpio\": {\"built\": false}}");
+  EXPECT_EQ(json::formatJson(probeJson(p)),
+            "{\"video\": {\"built\": true, \"devices\": []}, \"hid\": {\"built\": true, \"error\": "
+            "\"hidapi: hid_init failed\"}, \"gpio\": {\"built\": false}}");
 }
 
 TEST(DevicesProbe, JsonCarriesTheSameFindings) {
-  const std::string json = probeJson(sample());
+  const std::string text = json::formatJson(probeJson(sample()));
   for (const char* part : {"\"path\": \"/dev/video0\", \"links\": [\"/dev/v4l/by-id/usb-HMD_Left-video-index0\"]",
                            "\"fourcc\": \"YUYV\"", "{\"width\": 800, \"height\": 600, \"fps\": [30, 7.5]}",
                            "\"max_width\": 1920", "\"error\": \"cannot open: Permission denied\"", "\"id\": \"077d:0410\"",
                            "\"usages\": [{\"usage_page\": 1, \"usage\": 1}]", "\"name\": \"gpiochip0\"", "\"lines\": 2",
                            "\"name\": \"GPIO17\""})
-    EXPECT_NE(json.find(part), std::string::npos) << part << "\n---\n" << json;
+    EXPECT_NE(text.find(part), std::string::npos) << part << "\n---\n" << text;
 }
 
 }  // namespace

@@ -250,9 +250,23 @@ TEST(JsonLines, EncodeAndParse) {
   ASSERT_EQ(back->values.size(), 2u);
   EXPECT_EQ(back->values[1].first, "a\"b");
   EXPECT_EQ(back->values[1].second, 0.5);
-  auto bad = parseJsonLine("{\"state\": {\"x\": [1]}}", "state");
+  auto bad = parseJsonLine("{\"state\": {\"x\": oops}}", "state");
   ASSERT_FALSE(bad);
-  EXPECT_NE(bad.error().message.find("byte 16: expected a number"), std::string::npos) << bad.error().message;
+  EXPECT_NE(bad.error().message.find("JSON line: byte 16: "), std::string::npos) << bad.error().message;
+  // Well-formed JSON of the wrong type has no offset worth giving: the key says where.
+  auto wrongType = parseJsonLine("{\"state\": {\"x\": [1]}}", "state");
+  ASSERT_FALSE(wrongType);
+  EXPECT_NE(wrongType.error().message.find("state.x: expected a number, true, false or null, not an array"),
+            std::string::npos)
+      << wrongType.error().message;
+  auto mixed = parseJsonLine(R"({"note": ["any", {"thing": 1}], "state": {"z": true, "a": null, "m": 2}})", "state");
+  ASSERT_TRUE(mixed) << mixed.error().message;
+  ASSERT_EQ(mixed->values.size(), 2u) << "null leaves a state unchanged";
+  EXPECT_EQ(mixed->values[0], (std::pair<std::string, double>("z", 1.0))) << "in line order, true as 1";
+  EXPECT_EQ(mixed->values[1], (std::pair<std::string, double>("m", 2.0)));
+  EXPECT_FALSE(mixed->seq);
+  EXPECT_FALSE(parseJsonLine("{\"state\": 3}", "state"));
+  EXPECT_FALSE(parseJsonLine("[1, 2]", "state"));
   EXPECT_FALSE(parseJsonLine("{\"seq\": 1}", "state"));
   EXPECT_FALSE(parseJsonLine("{} trailing", "state"));
 }

@@ -13,6 +13,7 @@
 
 #include "hal/ground_truth.hpp"
 #include "runtime/core/image_mat.hpp"
+#include "runtime/core/json.hpp"
 #include "runtime/tracking/roi_tag_detector.hpp"
 #include "runtime/tracking/stereo_tracker.hpp"
 #include "runtime/app/rig_builder.hpp"
@@ -176,15 +177,15 @@ Result<DetectBenchResult> runDetectBench(const ParamNode& config, int frames, co
 
 std::string detectBenchJson(const DetectBenchResult& r) {
   auto obj = [](const std::array<double, kDetectMethods>& v) {
-    char buf[200];
-    std::snprintf(buf, sizeof buf,
-                  "{\"apriltag_full\": %.4g, \"apriltag_roi\": %.4g, \"aruco\": %.4g, \"apriltag_full_library_defaults\": %.4g}",
-                  v[0], v[1], v[2], v[3]);
-    return std::string(buf);
+    json::Json o = json::Json::object();
+    const char* names[kDetectMethods] = {"apriltag_full", "apriltag_roi", "aruco", "apriltag_full_library_defaults"};
+    for (int m = 0; m < kDetectMethods; ++m) o[names[m]] = json::significant(v[m], 4);
+    return o;
   };
-  return "{\"ms_per_frame\": " + obj(r.msPerFrame) + ",\n \"detection_rate\": " + obj(r.detectionRate) +
-         ",\n \"corner_err_px_p95\": " + obj(r.cornerErrP95) + ",\n \"images\": " + std::to_string(r.images) +
-         ", \"eligible_tags\": " + std::to_string(r.eligible) + "}\n";
+  const json::Json j = {{"ms_per_frame", obj(r.msPerFrame)}, {"detection_rate", obj(r.detectionRate)},
+                        {"corner_err_px_p95", obj(r.cornerErrP95)}, {"images", r.images},
+                        {"eligible_tags", r.eligible}};
+  return json::formatJson(j, json::Layout::Block) + "\n";
 }
 
 std::string detectBenchTable(const DetectBenchResult& r) {

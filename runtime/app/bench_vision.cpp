@@ -13,6 +13,7 @@
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/bench/truth_pose_source.hpp"
 #include "runtime/core/config_files.hpp"
+#include "runtime/core/json.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/interaction/hand_stage.hpp"
 #include "runtime/interaction/interaction.hpp"
@@ -96,6 +97,33 @@ struct Figures {
   bool bitEqual = true;
   int presses = 0, correct = 0, spurious = 0, framesRun = 0;
 };
+
+// The figures for --json: times in milliseconds (segmentation) and microseconds
+// (fingertip), medians over the frames; ratios are full-frame (or naive) over ours.
+std::string figuresJson(const Figures& fig, int w, int h) {
+  using json::fixed;
+  const double lutMs = median(fig.segLut.wall), naiveMs = median(fig.segNaive.wall), cvMs = median(fig.segOpenCv.wall);
+  const double windowUs = median(fig.tipWindow), fullUs = median(fig.tipFull);
+  const double windowStepUs = median(fig.tipWindowStep), fullStepUs = median(fig.tipFullStep);
+  const json::Json j = {
+      {"frames", fig.framesRun},
+      {"image", {w, h}},
+      {"seg_ms", {{"lut", fixed(lutMs, 4)}, {"naive", fixed(naiveMs, 3)}, {"opencv", fixed(cvMs, 4)}}},
+      {"seg_cpu_ms", {{"lut", fixed(median(fig.segLut.cpu), 4)}, {"naive", fixed(median(fig.segNaive.cpu), 3)},
+                      {"opencv", fixed(median(fig.segOpenCv.cpu), 4)}}},
+      {"seg_speedup_vs_naive", fixed(lutMs > 0 ? naiveMs / lutMs : 0, 1)},
+      {"seg_bit_equal", fig.bitEqual},
+      {"tip_us", {{"window", fixed(windowUs, 2)}, {"full", fixed(fullUs, 2)}}},
+      {"tip_speedup", fixed(windowUs > 0 ? fullUs / windowUs : 0, 2)},
+      {"tip_refine_us", fixed(median(fig.tipRefine), 2)},
+      {"tip_step_us", {{"window", fixed(windowStepUs, 2)}, {"full", fixed(fullStepUs, 2)}}},
+      {"tip_step_speedup", fixed(windowStepUs > 0 ? fullStepUs / windowStepUs : 0, 2)},
+      {"tip_err_px_p95", fixed(quantile(fig.tipErr, 0.95), 2)},
+      {"presses", fig.presses},
+      {"correct_events", fig.correct},
+      {"spurious_events", fig.spurious}};
+  return json::formatJson(j, json::Layout::Block);
+}
 
 }  // namespace
 
@@ -227,16 +255,7 @@ int benchVision(const BenchVisionArgs& args) {
   const double p95 = quantile(fig.tipErr, 0.95);
   const int w = rig->camera->mode().width, h = rig->camera->mode().height;
   if (args.json) {
-    std::printf(
-        "{\n  \"frames\": %d,\n  \"image\": [%d, %d],\n  \"seg_ms\": {\"lut\": %.4f, \"naive\": %.3f, \"opencv\": %.4f},\n"
-        "  \"seg_cpu_ms\": {\"lut\": %.4f, \"naive\": %.3f, \"opencv\": %.4f},\n"
-        "  \"seg_speedup_vs_naive\": %.1f,\n  \"seg_bit_equal\": %s,\n  \"tip_us\": {\"window\": %.2f, \"full\": %.2f},\n"
-        "  \"tip_speedup\": %.2f,\n  \"tip_refine_us\": %.2f,\n"
-        "  \"tip_step_us\": {\"window\": %.2f, \"full\": %.2f},\n  \"tip_step_speedup\": %.2f,\n  \"tip_err_px_p95\": %.2f,\n  \"presses\": %d,\n  \"correct_events\": %d,\n"
-        "  \"spurious_events\": %d\n}\n",
-        fig.framesRun, w, h, lutMs, naiveMs, cvMs, lutCpu, naiveCpu, cvCpu, lutMs > 0 ? naiveMs / lutMs : 0, fig.bitEqual ? "true" : "false",
-        windowUs, fullUs, windowUs > 0 ? fullUs / windowUs : 0, refineUs, windowStepUs, fullStepUs,
-        windowStepUs > 0 ? fullStepUs / windowStepUs : 0, p95, fig.presses, fig.correct, fig.spurious);
+    std::printf("%s\n", figuresJson(fig, w, h).c_str());
   } else {
     std::printf("imp bench vision: %d frames %dx%d, left eye, one core (medians)\n", fig.framesRun, w, h);
     std::printf("  segmentation  table %8.3f ms   naive formula %8.3f ms (%.0fx)   OpenCV HSV+inRange %8.3f ms   mask %s\n",

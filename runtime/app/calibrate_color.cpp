@@ -9,6 +9,7 @@
 
 #include "runtime/calibration/color_calibration.hpp"
 #include "runtime/calibration/color_calibration_live.hpp"
+#include "runtime/core/json.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/vision/fingertip_finder.hpp"
 
@@ -134,11 +135,15 @@ int calibrateColor(const CalibrateColorArgs& args) {
     if (!out) return std::cerr << "imp: " << args.write << ": cannot write\n", kExitFailure;
   }
   if (args.json) {
-    std::printf("{\n  \"key_hsi\": [%.4f, %.4f, %.4f],\n  \"weights\": [%.6f, %.6f, %.6f],\n  \"threshold\": %.4f,\n"
-                "  \"hit_rate\": %.4f,\n  \"false_positive_rate\": %.6f,\n  \"glove_pixels\": %zu,\n"
-                "  \"background_pixels\": %zu\n}\n",
-                p.hue, p.saturation, p.intensity, p.kh, p.ks, p.ki, p.threshold, result->hitRate,
-                result->falsePositiveRate, result->glovePixels, result->backgroundPixels);
+    using json::fixed;
+    const json::Json j = {{"key_hsi", {fixed(p.hue, 4), fixed(p.saturation, 4), fixed(p.intensity, 4)}},
+                          {"weights", {fixed(p.kh, 6), fixed(p.ks, 6), fixed(p.ki, 6)}},
+                          {"threshold", fixed(p.threshold, 4)},
+                          {"hit_rate", fixed(result->hitRate, 4)},
+                          {"false_positive_rate", fixed(result->falsePositiveRate, 6)},
+                          {"glove_pixels", result->glovePixels},
+                          {"background_pixels", result->backgroundPixels}};
+    std::printf("%s\n", json::formatJson(j, json::Layout::Block).c_str());
   } else {
     std::printf("%s", yaml.c_str());
     if (!args.write.empty()) std::printf("# written to %s\n", args.write.c_str());

@@ -26,9 +26,25 @@ void sendLine(int fd, const std::string& line) {
   }
 }
 
-std::string errorReply(const std::string& message) { return "{\"ok\": false, \"error\": " + json::quote(message) + "}"; }
+// The handler sees objects only; anything else is answered here.
+std::string replyTo(const std::string& line, const ControlServer::Handler& handler) {
+  auto request = json::parseJson(line, "malformed request");
+  if (!request) return errorReply(request.error().message);
+  if (!request->is_object()) return errorReply("malformed request: expected an object, not " + json::kindOf(*request));
+  return handler(*request);
+}
 
 }  // namespace
+
+std::string okReply(const json::Json& fields) {
+  json::Json reply = {{"ok", true}};
+  reply.update(fields);
+  return json::formatJson(reply);
+}
+
+std::string errorReply(std::string_view message) {
+  return json::formatJson({{"ok", false}, {"error", std::string(message)}});
+}
 
 Result<std::unique_ptr<ControlServer>> ControlServer::listenAt(const std::string& path, Handler handler) {
   sockaddr_un addr{};
@@ -121,8 +137,7 @@ bool ControlServer::serve(int fd, std::string& buffer) {
     buffer.erase(0, nl + 1);
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
-    auto request = json::parseObject(line);
-    sendLine(fd, request ? handler_(*request) : errorReply("malformed request: " + request.error().message));
+    sendLine(fd, replyTo(line, handler_));
   }
   if (buffer.size() > kMaxLine) {
     sendLine(fd, errorReply("request longer than " + std::to_string(kMaxLine) + " bytes; closing"));

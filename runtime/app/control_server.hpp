@@ -6,18 +6,23 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
 #include "hal/result.hpp"
-#include "runtime/core/json_object.hpp"
+#include "runtime/core/json.hpp"
 
 namespace imp::app {
 
+// The two reply shapes, one line each: {"ok": true, <fields>} and {"ok": false, "error": ...}.
+std::string okReply(const json::Json& fields = json::Json::object());
+std::string errorReply(std::string_view message);
+
 class ControlServer {
  public:
-  // Returns the reply line (a JSON object, no newline) for one parsed request.
-  using Handler = std::function<std::string(const json::Object& request)>;
+  // Returns the reply line (a JSON object, no newline) for one request, a JSON object.
+  using Handler = std::function<std::string(const json::Json& request)>;
   static constexpr std::size_t kMaxLine = 4096;
   static constexpr std::size_t kMaxClients = 16;
 

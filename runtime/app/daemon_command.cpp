@@ -14,6 +14,7 @@
 #include "runtime/app/run_setup.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/app/systemd_protocol.hpp"
+#include "runtime/core/json.hpp"
 #include "runtime/core/log.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
@@ -53,9 +54,9 @@ class Daemon {
   int run();
 
  private:
-  std::string handle(const json::Object& request);
+  std::string handle(const json::Json& request);
   std::string statusReply();
-  std::string sessionCommand(bool start, const json::Object& request);
+  std::string sessionCommand(bool start, const json::Json& request);
   Result<ParamNode> loadConfig() const;
   Status runPipelineOnce(bool first);
   void idle();  // until stop or reload, pinging the watchdog
@@ -71,9 +72,6 @@ class Daemon {
   TimestampNs watchdogNs_ = watchdogIntervalNs();
   TimestampNs lastPing_ = 0;
 };
-
-std::string okReply(const std::string& extra = "") { return "{\"ok\": true" + extra + "}"; }
-std::string errReply(const std::string& m) { return "{\"ok\": false, \"error\": " + json::quote(m) + "}"; }
 
 Result<ParamNode> Daemon::loadConfig() const {
   auto config = app::loadConfig(args_.config);
@@ -161,7 +159,7 @@ int Daemon::run() {
   sigaction(SIGTERM, &sa, nullptr);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGHUP, &sa, nullptr);
-  auto handler = [this](const json::Object& r) { return handle(r); };
+  auto handler = [this](const json::Json& r) { return handle(r); };
   const std::vector<int> passed = listenFds();
   auto server = passed.empty() ? ControlServer::listenAt(args_.socket, handler) : ControlServer::adopt(passed[0], handler);
   if (!server) return reportError(server.error(), kExitFailure);
@@ -194,66 +192,65 @@ int Daemon::run() {
 
 std::string Daemon::statusReply() {
   std::lock_guard lock(mutex_);
-  char buf[160];
-  std::snprintf(buf, sizeof buf, ", \"frames\": %llu, \"fps\": %.2f", static_cast<unsigned long long>(status_.frames),
-                status_.fps);
-  return okReply(", \"state\": " + json::quote(status_.state) + buf + ", \"tracking\": " + json::quote(status_.tracking) +
-                 ", \"session\": " + (status_.session.empty() ? std::string("null") : json::quote(status_.session)) +
-                 ", \"config\": " + json::quote(args_.config) +
-                 (status_.error.empty() ? "" : ", \"error\": " + json::quote(status_.error)));
+  json::Json fields = {{"state", status_.state},
+                       {"frames", status_.frames},
+                       {"fps", json::fixed(status_.fps, 2)},
+                       {"tracking", status_.tracking},
+                       {"session", status_.session.empty() ? json::Json(nullptr) : json::Json(status_.session)},
+                       {"config", args_.config}};
+  if (!status_.error.empty()) fields["error"] = status_.error;
+  return okReply(fields);
 }
 
-std::string Daemon::sessionCommand(bool start, const json::Object& request) {
+std::string Daemon::sessionCommand(bool start, const json::Json& request) {
   std::lock_guard lock(mutex_);
   if (start) {
     const auto name = json::getString(request, "name");
     if (!name || name->empty() || name->find('/') != std::string::npos)
-      return errReply("start-session needs \"name\": a non-empty text without '/'");
-    if (!status_.session.empty()) return errReply("session '" + status_.session + "' is running; stop it first");
+      return errorReply("start-session needs \"name\": a non-empty text without '/'");
+    if (!status_.session.empty()) return errorReply("session '" + status_.session + "' is running; stop it first");
     status_.session = *name;
     status_.sessionStartFrames = status_.frames;
     status_.sessionStartSwitch = status_.switchEvents;
     status_.sessionStartKnob = status_.knobEvents;
     status_.sessionStartNs = monotonicNowNs();
-    return okReply(", \"session\": " + json::quote(*name));
+    return okReply({{"session", *name}});
   }
-  if (status_.session.empty()) return errReply("no session is running");
+  if (status_.session.empty()) return errorReply("no session is running");
   const std::string dir = args_.out + "/sessions";
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  char summary[256];
-  std::snprintf(summary, sizeof summary,
-                "{\"session\": %s, \"duration_s\": %.3f, \"frames\": %llu, \"switch_events\": %llu, \"knob_events\": %llu}",
-                json::quote(status_.session).c_str(), nsToSeconds(monotonicNowNs() - status_.sessionStartNs),
-                static_cast<unsigned long long>(status_.frames - status_.sessionStartFrames),
-                static_cast<unsigned long long>(status_.switchEvents - status_.sessionStartSwitch),
-                static_cast<unsigned long long>(status_.knobEvents - status_.sessionStartKnob));
+  const json::Json summary = {{"session", status_.session},
+                              {"duration_s", json::fixed(nsToSeconds(monotonicNowNs() - status_.sessionStartNs), 3)},
+                              {"frames", status_.frames - status_.sessionStartFrames},
+                              {"switch_events", status_.switchEvents - status_.sessionStartSwitch},
+                              {"knob_events", status_.knobEvents - status_.sessionStartKnob}};
   const std::string path = dir + "/" + status_.session + ".json";
-  if (auto s = pipeline::writeTextFile(path, std::string(summary) + "\n"); !s) return errReply(s.error().message);
+  if (auto s = pipeline::writeTextFile(path, json::formatJson(summary) + "\n"); !s) return errorReply(s.error().message);
   status_.session.clear();
-  return okReply(", \"summary\": " + json::quote(path));
+  return okReply({{"summary", path}});
 }
 
-std::string Daemon::handle(const json::Object& request) {
+std::string Daemon::handle(const json::Json& request) {
   const auto cmd = json::getString(request, "cmd");
-  if (!cmd) return errReply("a request needs \"cmd\" (status, load-prototype, start-session, stop-session, reload, shutdown)");
+  if (!cmd) return errorReply("a request needs \"cmd\" (status, load-prototype, start-session, stop-session, reload, shutdown)");
   if (*cmd == "status") return statusReply();
   if (*cmd == "start-session") return sessionCommand(true, request);
   if (*cmd == "stop-session") return sessionCommand(false, request);
-  if (*cmd == "reload") return reload_ = true, okReply(", \"reloading\": true");
-  if (*cmd == "shutdown") return stop_ = true, okReply(", \"stopping\": true");
+  if (*cmd == "reload") return reload_ = true, okReply({{"reloading", true}});
+  if (*cmd == "shutdown") return stop_ = true, okReply({{"stopping", true}});
   if (*cmd == "load-prototype") {
     const auto path = json::getString(request, "path");
-    if (!path) return errReply("load-prototype needs \"path\"");
-    if (auto p = config::loadYaml(*path); !p) return errReply(p.error().message);
+    if (!path) return errorReply("load-prototype needs \"path\"");
+    if (auto p = config::loadYaml(*path); !p) return errorReply(p.error().message);
     {
       std::lock_guard lock(mutex_);
       prototypeOverride_ = *path;
     }
     reload_ = true;
-    return okReply(", \"prototype\": " + json::quote(*path) + ", \"reloading\": true");
+    return okReply({{"prototype", *path}, {"reloading", true}});
   }
-  return errReply("unknown command '" + *cmd + "' (status, load-prototype, start-session, stop-session, reload, shutdown)");
+  return errorReply("unknown command '" + *cmd + "' (status, load-prototype, start-session, stop-session, reload, shutdown)");
 }
 
 }  // namespace

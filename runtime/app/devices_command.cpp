@@ -7,7 +7,7 @@
 #include "runtime/app/command.hpp"
 #include "runtime/app/hardware_probe.hpp"
 #include "runtime/app/rig_builder.hpp"
-#include "runtime/core/json_object.hpp"
+#include "runtime/core/json.hpp"
 #include "runtime/core/config_files.hpp"
 
 namespace imp::app {
@@ -19,10 +19,8 @@ struct DevicesOptions {
   bool json = false;
 };
 
-std::string reportJson(const DeviceReport& r) {
-  return "{\"key\": " + json::quote(r.key) + ", \"backend\": " + json::quote(r.backend) +
-         ", \"opened\": " + (r.opened ? "true" : "false") + ", \"required\": " + (r.required ? "true" : "false") +
-         ", \"detail\": " + json::quote(r.detail) + "}";
+json::Json reportJson(const DeviceReport& r) {
+  return {{"key", r.key}, {"backend", r.backend}, {"opened", r.opened}, {"required", r.required}, {"detail", r.detail}};
 }
 
 int exitCodeOf(const std::vector<DeviceReport>& reports) {
@@ -46,9 +44,10 @@ int devicesCommand(const DevicesOptions& o) {
   }
   const HardwareProbe probe = probeHardware();
   if (o.json) {
-    std::string configured = "[";
-    for (const auto& r : reports) configured.append(configured.size() > 1 ? ", " : "").append(reportJson(r));
-    std::printf("{\"configured\": %s], \"plugged_in\": %s}\n", configured.c_str(), probeJson(probe).c_str());
+    json::Json configured = json::Json::array();
+    for (const auto& r : reports) configured.push_back(reportJson(r));
+    const json::Json all = {{"configured", std::move(configured)}, {"plugged_in", probeJson(probe)}};
+    std::printf("%s\n", json::formatJson(all).c_str());
     return exitCodeOf(reports);
   }
   if (!o.probeOnly) std::printf("Configured (%s):\n", o.config.c_str());

@@ -2,12 +2,8 @@
 
 #include <cstdio>
 
-#include "runtime/core/json_object.hpp"
-
 namespace imp::app {
 namespace {
-
-using json::quote;
 
 std::string number(double x) {
   char b[32];
@@ -107,66 +103,84 @@ void gpioText(const ProbeSection<drivers::GpioChipInfo>& s, std::string& out) {
 
 // --- JSON -------------------------------------------------------------------------
 
-template <class T, class F>
-std::string array(const std::vector<T>& items, F&& each) {
-  std::string out = "[";
-  for (const T& item : items) out.append(out.size() > 1 ? ", " : "").append(each(item));
-  return out.append("]");
-}
+using json::Json;
 
 template <class T, class F>
-std::string sectionJson(const ProbeSection<T>& s, const char* key, F&& each) {
-  std::string out = std::string("{\"built\": ") + (s.built ? "true" : "false");
-  if (!s.error.empty()) out.append(", \"error\": ").append(quote(s.error));
-  if (s.built && s.error.empty()) out.append(", \"").append(key).append("\": ").append(array(s.found, each));
-  return out.append("}");
+Json array(const std::vector<T>& items, F&& each) {
+  Json out = Json::array();
+  for (const T& item : items) out.push_back(each(item));
+  return out;
 }
 
-std::string sizeJson(const drivers::VideoFrameSize& z) {
-  std::string out = "{\"width\": " + std::to_string(z.width) + ", \"height\": " + std::to_string(z.height);
-  if (!z.discrete())
-    out.append(", \"max_width\": ").append(std::to_string(z.maxWidth)).append(", \"max_height\": ")
-        .append(std::to_string(z.maxHeight)).append(", \"step_width\": ").append(std::to_string(z.stepWidth))
-        .append(", \"step_height\": ").append(std::to_string(z.stepHeight));
-  out.append(", \"fps\": ").append(array(z.fps, number));
-  if (z.maxFps > 0) out.append(", \"min_fps\": ").append(number(z.minFps)).append(", \"max_fps\": ").append(number(z.maxFps));
-  return out.append("}");
+template <class T, class F>
+Json sectionJson(const ProbeSection<T>& s, const char* key, F&& each) {
+  Json out = {{"built", s.built}};
+  if (!s.error.empty()) out["error"] = s.error;
+  if (s.built && s.error.empty()) out[key] = array(s.found, each);
+  return out;
 }
 
-std::string videoJson(const drivers::VideoDeviceInfo& d) {
-  std::string out = "{\"path\": " + quote(d.path) + ", \"links\": " + array(d.links, [](const std::string& l) { return quote(l); });
-  if (!d.error.empty()) return out.append(", \"error\": ").append(quote(d.error)).append("}");
-  out.append(", \"driver\": ").append(quote(d.driver)).append(", \"card\": ").append(quote(d.card));
-  out.append(", \"bus\": ").append(quote(d.bus)).append(", \"kind\": ").append(quote(d.kind));
-  out.append(", \"capture\": ").append(d.capture ? "true" : "false").append(", \"formats\": ");
-  out.append(array(d.formats, [](const drivers::VideoFormat& f) {
-    return "{\"fourcc\": " + quote(f.fourcc) + ", \"description\": " + quote(f.description) +
-           ", \"compressed\": " + (f.compressed ? "true" : "false") + ", \"sizes\": " + array(f.sizes, sizeJson) + "}";
-  }));
-  return out.append("}");
+// Six digits, as the text shows them: V4L2 gives intervals like 1001/30000 s.
+Json rate(double fps) { return json::significant(fps, 6); }
+
+Json sizeJson(const drivers::VideoFrameSize& z) {
+  Json out = {{"width", z.width}, {"height", z.height}};
+  if (!z.discrete()) {
+    out["max_width"] = z.maxWidth;
+    out["max_height"] = z.maxHeight;
+    out["step_width"] = z.stepWidth;
+    out["step_height"] = z.stepHeight;
+  }
+  out["fps"] = array(z.fps, rate);
+  if (z.maxFps > 0) {
+    out["min_fps"] = rate(z.minFps);
+    out["max_fps"] = rate(z.maxFps);
+  }
+  return out;
 }
 
-std::string hidJson(const drivers::HidDeviceInfo& d) {
-  std::string out = "{\"path\": " + quote(d.path) + ", \"id\": " + quote(drivers::hexUsbId(d.vendorId, d.productId));
-  out.append(", \"manufacturer\": ").append(quote(d.manufacturer)).append(", \"product\": ").append(quote(d.product));
-  out.append(", \"serial\": ").append(quote(d.serial)).append(", \"interface\": ").append(std::to_string(d.interfaceNumber));
-  out.append(", \"bus\": ").append(quote(d.bus)).append(", \"usages\": ");
-  out.append(array(d.usages, [](const std::pair<int, int>& u) {
-    return "{\"usage_page\": " + std::to_string(u.first) + ", \"usage\": " + std::to_string(u.second) + "}";
-  }));
-  return out.append("}");
+Json videoFormatJson(const drivers::VideoFormat& f) {
+  return {{"fourcc", f.fourcc}, {"description", f.description}, {"compressed", f.compressed},
+          {"sizes", array(f.sizes, sizeJson)}};
 }
 
-std::string gpioJson(const drivers::GpioChipInfo& c) {
-  std::string out = "{\"name\": " + quote(c.name);
-  if (!c.error.empty()) return out.append(", \"error\": ").append(quote(c.error)).append("}");
-  out.append(", \"label\": ").append(quote(c.label)).append(", \"lines\": ").append(std::to_string(c.lineCount));
-  out.append(", \"line_info\": ").append(array(c.lines, [](const drivers::GpioLineInfo& l) {
-    return "{\"offset\": " + std::to_string(l.offset) + ", \"name\": " + quote(l.name) + ", \"consumer\": " +
-           quote(l.consumer) + ", \"used\": " + (l.used ? "true" : "false") + ", \"output\": " +
-           (l.output ? "true" : "false") + ", \"active_low\": " + (l.activeLow ? "true" : "false") + "}";
-  }));
-  return out.append("}");
+Json videoJson(const drivers::VideoDeviceInfo& d) {
+  Json out = {{"path", d.path}, {"links", d.links}};
+  if (!d.error.empty()) {
+    out["error"] = d.error;
+    return out;
+  }
+  out.update({{"driver", d.driver}, {"card", d.card}, {"bus", d.bus}, {"kind", d.kind}, {"capture", d.capture},
+              {"formats", array(d.formats, videoFormatJson)}});
+  return out;
+}
+
+Json hidJson(const drivers::HidDeviceInfo& d) {
+  return {{"path", d.path},
+          {"id", drivers::hexUsbId(d.vendorId, d.productId)},
+          {"manufacturer", d.manufacturer},
+          {"product", d.product},
+          {"serial", d.serial},
+          {"interface", d.interfaceNumber},
+          {"bus", d.bus},
+          {"usages", array(d.usages, [](const std::pair<int, int>& u) -> Json {
+             return {{"usage_page", u.first}, {"usage", u.second}};
+           })}};
+}
+
+Json gpioJson(const drivers::GpioChipInfo& c) {
+  Json out = {{"name", c.name}};
+  if (!c.error.empty()) {
+    out["error"] = c.error;
+    return out;
+  }
+  out["label"] = c.label;
+  out["lines"] = c.lineCount;
+  out["line_info"] = array(c.lines, [](const drivers::GpioLineInfo& l) -> Json {
+    return {{"offset", l.offset}, {"name", l.name},     {"consumer", l.consumer},
+            {"used", l.used},     {"output", l.output}, {"active_low", l.activeLow}};
+  });
+  return out;
 }
 
 }  // namespace
@@ -199,9 +213,10 @@ std::string probeText(const HardwareProbe& probe) {
   return out;
 }
 
-std::string probeJson(const HardwareProbe& probe) {
-  return "{\"video\": " + sectionJson(probe.video, "devices", videoJson) + ", \"hid\": " +
-         sectionJson(probe.hid, "devices", hidJson) + ", \"gpio\": " + sectionJson(probe.gpio, "chips", gpioJson) + "}";
+json::Json probeJson(const HardwareProbe& probe) {
+  return {{"video", sectionJson(probe.video, "devices", videoJson)},
+          {"hid", sectionJson(probe.hid, "devices", hidJson)},
+          {"gpio", sectionJson(probe.gpio, "chips", gpioJson)}};
 }
 
 }  // namespace imp::app

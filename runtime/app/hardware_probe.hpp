@@ -9,6 +9,7 @@
 #include "drivers/gpiod/gpio_probe.hpp"
 #include "drivers/hidapi/hid_probe.hpp"
 #include "drivers/v4l2/v4l2_probe.hpp"
+#include "runtime/core/json.hpp"
 
 namespace imp::app {
 
@@ -31,6 +32,6 @@ HardwareProbe probeHardware();
 // Human lines, grouped per camera like v4l2-ctl; "none plugged in" for an empty section.
 std::string probeText(const HardwareProbe& probe);
 // {"video": {"built": true, "devices": [...]}, "hid": {...}, "gpio": {...}}
-std::string probeJson(const HardwareProbe& probe);
+json::Json probeJson(const HardwareProbe& probe);
 
 }  // namespace imp::app

@@ -11,6 +11,7 @@
 #include "runtime/behavior/fmu_behavior.hpp"
 #include "runtime/behavior/sim_peer.hpp"
 #include "runtime/behavior/tcp_behavior.hpp"
+#include "runtime/core/json.hpp"
 
 namespace imp::behavior {
 
@@ -47,23 +48,19 @@ int benchEvent(const BehaviorConfig& config) {
   return 0;
 }
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
-  return buf;
-}
+// Milliseconds to the microsecond: finer would be timer noise.
+json::Json ms(double v) { return json::fixed(v, 3); }
 
 }  // namespace
 
 std::string BehaviorBenchResult::toJson() const {
-  auto pct = [](const Percentiles& p) {
-    return "{\"p50\": " + fmt(p.p50) + ", \"p99\": " + fmt(p.p99) + ", \"max\": " + fmt(p.max) +
-           ", \"samples\": " + std::to_string(p.samples) + "}";
+  auto pct = [](const Percentiles& p) -> json::Json {
+    return {{"p50", ms(p.p50)}, {"p99", ms(p.p99)}, {"max", ms(p.max)}, {"samples", p.samples}};
   };
-  return "{\n  \"fmu_step_ms\": " + fmt(fmuStepMs) + ",\n  \"fmu_event_to_state_ms\": " + pct(eventToStateMs) +
-         ",\n  \"tcp_rtt_ms\": " + pct(tcpRttMs) + ",\n  \"events_sent\": " + std::to_string(eventsSent) +
-         ",\n  \"events_lost\": " + std::to_string(eventsLost) + ",\n  \"reconnects\": " + std::to_string(reconnects) +
-         "\n}\n";
+  const json::Json j = {{"fmu_step_ms", ms(fmuStepMs)}, {"fmu_event_to_state_ms", pct(eventToStateMs)},
+                        {"tcp_rtt_ms", pct(tcpRttMs)},  {"events_sent", eventsSent},
+                        {"events_lost", eventsLost},    {"reconnects", reconnects}};
+  return json::formatJson(j, json::Layout::Block) + "\n";
 }
 
 std::string BehaviorBenchResult::table() const {

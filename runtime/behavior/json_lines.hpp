@@ -3,7 +3,7 @@
 // line, values by name rather than by position.
 //   runtime -> model: {"seq":12,"events":{"power":3,"speed":120}}   (every event, cumulative)
 //   model -> runtime: {"seq":12,"state":{"mode":1,"timer":3}}       (names missing: unchanged)
-// Only what those lines need is parsed: objects, strings, numbers, true/false/null.
+// nlohmann-json parses them; other members of a line are ignored, whatever they hold.
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -25,7 +25,7 @@ struct JsonFrame {
   std::optional<double> seq;
   std::vector<std::pair<std::string, double>> values;  // of the `key` object, in line order
 };
-// Errors give the byte offset in the line.
+// Malformed JSON gives the byte offset in the line; a value of the wrong type names its key.
 Result<JsonFrame> parseJsonLine(std::string_view line, std::string_view key);
 
 }  // namespace imp::behavior

@@ -9,6 +9,7 @@
 #include "hal/clock.hpp"
 #include "runtime/bench/plot.hpp"
 #include "runtime/bench/pose_bound.hpp"
+#include "runtime/core/json.hpp"
 #include "runtime/tracking/pose_estimator.hpp"
 
 namespace imp::bench {
@@ -255,35 +256,37 @@ Result<TrackingBenchResult> runTrackingBench(const TrackingBenchOptions& o,
 
 namespace {
 
-std::string methodObject(const std::array<double, kMethods>& v) {
-  std::string s = "{";
-  for (int m = 0; m < kMethods; ++m) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%s\"%s\": %.5g", m ? ", " : "", kMethodNames[m], v[m]);
-    s += buf;
-  }
-  return s + "}";
+using json::Json;
+
+Json methodObject(const std::array<double, kMethods>& v) {
+  Json o = Json::object();
+  for (int m = 0; m < kMethods; ++m) o[kMethodNames[m]] = json::significant(v[m], 5);
+  return o;
 }
 
-std::string ratioBySizeObject(const std::vector<std::pair<double, double>>& ratios) {
-  std::string s = "{";
+// Keyed by the marker edge in metres ("0.015"), as the table prints it.
+Json ratioBySizeObject(const std::vector<std::pair<double, double>>& ratios) {
+  Json o = Json::object();
   for (const auto& [size, ratio] : ratios) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%s\"%g\": %.3f", s.size() > 1 ? ", " : "", size, ratio);
-    s += buf;
+    char key[32];
+    std::snprintf(key, sizeof key, "%g", size);
+    o[key] = json::fixed(ratio, 3);
   }
-  return s + "}";
+  return o;
 }
 
 }  // namespace
 
 std::string trackingBenchJson(const TrackingBenchResult& r) {
-  return "{\"trans_err_mm_at_2m\": " + methodObject(r.transErrMmAt2m) + ",\n \"rot_err_deg_at_2m\": " +
-         methodObject(r.rotErrDegAt2m) + ",\n \"time_us\": " + methodObject(r.timeUs) +
-         ",\n \"ls_bound_trans_mm_at_2m\": {\"mono\": " + std::to_string(r.boundTransMmAt2m[0]) +
-         ", \"stereo\": " + std::to_string(r.boundTransMmAt2m[1]) + "}" +
-         ",\n \"ls_bound_ratio_at_2m_by_marker_m\": " + ratioBySizeObject(r.boundRatioByMarkerSize) +
-         ",\n \"divergences\": " + std::to_string(r.divergences) + ", \"poses\": " + std::to_string(r.poses) + "}\n";
+  const Json j = {{"trans_err_mm_at_2m", methodObject(r.transErrMmAt2m)},
+                  {"rot_err_deg_at_2m", methodObject(r.rotErrDegAt2m)},
+                  {"time_us", methodObject(r.timeUs)},
+                  {"ls_bound_trans_mm_at_2m", {{"mono", json::significant(r.boundTransMmAt2m[0], 5)},
+                                               {"stereo", json::significant(r.boundTransMmAt2m[1], 5)}}},
+                  {"ls_bound_ratio_at_2m_by_marker_m", ratioBySizeObject(r.boundRatioByMarkerSize)},
+                  {"divergences", r.divergences},
+                  {"poses", r.poses}};
+  return json::formatJson(j, json::Layout::Block) + "\n";
 }
 
 std::string trackingBenchTable(const TrackingBenchResult& r) {

@@ -11,14 +11,15 @@ add_custom_command(
   COMMENT "Embedding config/ into the imp binary")
 
 add_library(imp_core STATIC
-  log.cpp json_object.cpp
+  log.cpp json.cpp
   config_files.cpp yaml_loader.cpp geometry_params.cpp ${IMP_EMBEDDED_CPP}
   calibration_io.cpp
   raw_format.cpp behavior_config.cpp
   product/board.cpp product/prototype.cpp product/control_hit.cpp product/product_model.cpp)
 target_include_directories(imp_core PUBLIC ${PROJECT_SOURCE_DIR})
-# OpenCV core PUBLIC: image_mat.hpp and frame_pool.hpp wrap cv::Mat.
-target_link_libraries(imp_core PUBLIC imp_hal spdlog::spdlog opencv_core PRIVATE yaml-cpp Threads::Threads)
+# OpenCV core PUBLIC: image_mat.hpp and frame_pool.hpp wrap cv::Mat; nlohmann-json
+# PUBLIC: json.hpp hands out its values.
+target_link_libraries(imp_core PUBLIC imp_hal spdlog::spdlog opencv_core nlohmann_json::nlohmann_json PRIVATE yaml-cpp Threads::Threads)
 target_compile_definitions(imp_core PUBLIC IMP_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                            PRIVATE IMP_BUILD_FMU_DIR="${PROJECT_BINARY_DIR}/fmus"
                                    IMP_INSTALL_FMU_DIR="${CMAKE_INSTALL_PREFIX}/share/imp/fmus")

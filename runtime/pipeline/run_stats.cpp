@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <fstream>
 
+#include "runtime/core/json.hpp"
+
 namespace imp::pipeline {
 
 Percentiles percentiles(std::vector<double> v) {
@@ -15,64 +17,61 @@ Percentiles percentiles(std::vector<double> v) {
 
 namespace {
 
-std::string number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", x);
-  return buf;
+using json::Json;
+
+// Four significant digits: a time or rate is read, not compared to the last bit.
+Json number(double x) { return json::significant(x, 4); }
+
+Json percentileJson(const std::vector<double>& samples) {
+  const Percentiles p = percentiles(samples);
+  return {{"p50", number(p.p50)}, {"p99", number(p.p99)}, {"max", number(p.max)}};
 }
 
-std::string percentileJson(const std::vector<double>& samples) {
-  const Percentiles p = percentiles(samples);
-  return "{\"p50\": " + number(p.p50) + ", \"p99\": " + number(p.p99) + ", \"max\": " + number(p.max) + "}";
+Json trackingJson(const RunStats& s) {
+  Json t = {{"stereo", s.trackingModes[0]}, {"mono_left", s.trackingModes[1]}, {"mono_right", s.trackingModes[2]},
+            {"lost", s.trackingModes[3]}};
+  if (!s.poseErrorMm.empty()) {
+    t["trans_err_mm"] = percentileJson(s.poseErrorMm);
+    t["rot_err_deg"] = percentileJson(s.poseErrorDeg);
+  }
+  return t;
+}
+
+// The deadline (issue 6) and what the loop gave up to keep it.
+void addDeadlineJson(const RunStats& s, Json& j) {
+  j["budget_ms"] = number(s.budgetMs);
+  j["deadline_misses"] = s.deadlineMisses;
+  j["frame_deadline_misses"] = s.frameDeadlineMisses;
+  j["degraded"] = {{"roi_only", s.degraded.roiOnly}, {"pose_reused", s.degraded.poseReused},
+                   {"hand_reused", s.degraded.handReused}};
+  j["cpu_frame_ms"] = percentileJson(s.cpuFrameMs);
+  const Percentiles l = percentiles(s.latencyMs);
+  j["latency_ms"] = {{"p50", number(l.p50)}, {"p99", number(l.p99)},
+                     {"from", s.latencyFromCameraTimestamp ? "camera_timestamp" : "acquire"}};
 }
 
 }  // namespace
 
 std::string RunStats::toJson() const {
-  std::string j = "{\n";
-  j += "  \"frames\": " + std::to_string(frames) + ",\n";
-  j += "  \"dropped\": " + std::to_string(dropped) + ",\n";
-  j += "  \"camera_errors\": " + std::to_string(cameraErrors) + ",\n";
-  j += "  \"duration_s\": " + number(durationS) + ",\n";
-  j += "  \"fps\": " + number(durationS > 0 ? frames / durationS : 0) + ",\n";
-  j += "  \"switch_events\": " + std::to_string(switchEvents) + ",\n";
-  j += "  \"encoder_events\": " + std::to_string(encoderEvents) + ",\n";
-  j += "  \"tags_detected\": " + std::to_string(tagsDetected) + ",\n";
-  j += "  \"recorded_frames\": " + std::to_string(recordedFrames) + ",\n";
-  j += "  \"tracking\": {\"stereo\": " + std::to_string(trackingModes[0]) +
-       ", \"mono_left\": " + std::to_string(trackingModes[1]) + ", \"mono_right\": " + std::to_string(trackingModes[2]) +
-       ", \"lost\": " + std::to_string(trackingModes[3]);
-  if (!poseErrorMm.empty())
-    j += ", \"trans_err_mm\": " + percentileJson(poseErrorMm) + ", \"rot_err_deg\": " + percentileJson(poseErrorDeg);
-  j += "},\n";
-  j += "  \"eye_missing\": {\"left\": " + std::to_string(eyeMissing[0]) + ", \"right\": " + std::to_string(eyeMissing[1]) + "},\n";
-  j += "  \"fingertips_found\": " + std::to_string(fingertipsFound) + ",\n";
-  j += "  \"interaction_events\": " + std::to_string(interactionEvents) + ",\n";
-  j += "  \"presses_without_control\": " + std::to_string(pressesWithoutControl) + ",\n";
-  j += "  \"hand_errors\": " + std::to_string(handErrors) + ",\n";
-  j += "  \"behavior_events_sent\": " + std::to_string(behaviorEventsSent) + ",\n";
-  j += "  \"behavior_events_refused\": " + std::to_string(behaviorEventsRefused) + ",\n";
-  j += "  \"renderer\": \"" + renderer + "\",\n";
-  j += "  \"budget_ms\": " + number(budgetMs) + ",\n";
-  j += "  \"deadline_misses\": " + std::to_string(deadlineMisses) + ",\n";
-  j += "  \"frame_deadline_misses\": " + std::to_string(frameDeadlineMisses) + ",\n";
-  j += "  \"degraded\": {\"roi_only\": " + std::to_string(degraded.roiOnly) + ", \"pose_reused\": " +
-       std::to_string(degraded.poseReused) + ", \"hand_reused\": " + std::to_string(degraded.handReused) + "},\n";
-  j += "  \"cpu_frame_ms\": " + percentileJson(cpuFrameMs) + ",\n";
-  {
-    const Percentiles l = percentiles(latencyMs);
-    j += "  \"latency_ms\": {\"p50\": " + number(l.p50) + ", \"p99\": " + number(l.p99) + ", \"from\": \"" +
-         (latencyFromCameraTimestamp ? "camera_timestamp" : "acquire") + "\"},\n";
-  }
-  j += "  \"frame_ms\": " + percentileJson(frameMs) + ",\n";
-  j += "  \"stage_ms\": {";
-  bool first = true;
-  for (const auto& [stage, samples] : stageMs) {
-    j += std::string(first ? "\n" : ",\n") + "    \"" + stage + "\": " + percentileJson(samples);
-    first = false;
-  }
-  j += "\n  }\n}\n";
-  return j;
+  Json j = {{"frames", frames}, {"dropped", dropped}, {"camera_errors", cameraErrors},
+            {"duration_s", number(durationS)}, {"fps", number(durationS > 0 ? frames / durationS : 0)},
+            {"switch_events", switchEvents}, {"encoder_events", encoderEvents}, {"tags_detected", tagsDetected},
+            {"recorded_frames", recordedFrames}};
+  j["tracking"] = trackingJson(*this);
+  j["eye_missing"] = {{"left", eyeMissing[0]}, {"right", eyeMissing[1]}};
+  j["fingertips_found"] = fingertipsFound;
+  j["interaction_events"] = interactionEvents;
+  j["presses_without_control"] = pressesWithoutControl;
+  j["hand_errors"] = handErrors;
+  j["behavior_events_sent"] = behaviorEventsSent;
+  j["behavior_events_refused"] = behaviorEventsRefused;
+  j["renderer"] = renderer;
+  addDeadlineJson(*this, j);
+  j["frame_ms"] = percentileJson(frameMs);
+  Json stages = Json::object();
+  for (const auto& [stage, samples] : stageMs) stages[stage] = percentileJson(samples);
+  j["stage_ms"] = std::move(stages);
+  return json::formatJson(j, json::Layout::Block) + "\n";
 }
 
 std::string RunStats::summaryLine() const {
