@@ -32,6 +32,8 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 # The compositor (runtime/render) draws with OpenGL ES 3; EGL stays in drivers/egl.
 pkg_check_modules(IMP_GLES REQUIRED IMPORTED_TARGET glesv2)
+# sd_notify, the watchdog and socket activation for `imp daemon` (runtime/app only).
+pkg_check_modules(IMP_SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
 

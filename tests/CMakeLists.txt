@@ -30,7 +30,7 @@ imp_test(calibration_test SOURCES calibration_test.cpp
 imp_test(ros_camera_info_test SOURCES ros_camera_info_test.cpp LIBS imp_calibration_tools imp_core)
 add_dependencies(ros_camera_info_test imp)
 imp_test(pose_filter_test SOURCES pose_filter_test.cpp LIBS imp_tracking imp_core)
-imp_test(daemon_test SOURCES daemon_test.cpp LIBS imp_hal)
+imp_test(daemon_test SOURCES daemon_test.cpp LIBS imp_hal imp_core)
 add_dependencies(daemon_test imp)
 imp_test(vision_test SOURCES vision_test.cpp LIBS imp_vision)
 imp_test(interaction_test SOURCES interaction_test.cpp LIBS imp_interaction imp_core Threads::Threads)

@@ -5,15 +5,19 @@
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <sys/wait.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <thread>
+#include <vector>
 
 #include "hal/clock.hpp"
+#include "runtime/core/json.hpp"
 
 namespace {
 
@@ -35,6 +39,15 @@ int unixSocket(int type, const std::string& path, bool bindIt) {
   return fd;
 }
 
+// How the daemon is started: with --socket (the default), socket-activated (a listening
+// socket passed as descriptor 3, as systemd does), and with or without XDG_RUNTIME_DIR
+// (unset when empty).
+struct Launch {
+  bool socketOption = true;
+  int activatedFd = -1;
+  std::string xdgRuntimeDir;
+};
+
 class DaemonTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -49,20 +62,51 @@ class DaemonTest : public ::testing::Test {
     fs::remove_all(dir_);
   }
 
-  void start() {
+  void start(const Launch& how = {}) {
     child_ = fork();
     if (child_ == 0) {
       setenv("NOTIFY_SOCKET", (dir_ / "notify").c_str(), 1);
       setenv("WATCHDOG_USEC", "400000", 1);
+      if (how.xdgRuntimeDir.empty())
+        unsetenv("XDG_RUNTIME_DIR");
+      else
+        setenv("XDG_RUNTIME_DIR", how.xdgRuntimeDir.c_str(), 1);
+      if (how.activatedFd >= 0) {
+        if (how.activatedFd == 3 ? fcntl(3, F_SETFD, 0) != 0 : dup2(how.activatedFd, 3) != 3) _exit(126);
+        setenv("LISTEN_FDS", "1", 1);
+        setenv("LISTEN_PID", std::to_string(getpid()).c_str(), 1);
+      }
       const std::string imp = std::string(IMP_BINARY_DIR) + "/runtime/app/imp";
       const std::string config = std::string(IMP_TEST_CONFIG_DIR) + "/sim/hot-mixer.yaml";
       const std::string out = (dir_ / "out").string(), ctl = (dir_ / "ctl.sock").string();
       const std::string log = (dir_ / "daemon.log").string();
       freopen(log.c_str(), "w", stderr);
-      execl(imp.c_str(), imp.c_str(), "daemon", "--config", config.c_str(), "--socket", ctl.c_str(), "--out",
-            out.c_str(), static_cast<char*>(nullptr));
+      std::vector<const char*> argv{imp.c_str(), "daemon", "--config", config.c_str(), "--out", out.c_str()};
+      if (how.socketOption) argv.insert(argv.end(), {"--socket", ctl.c_str()});
+      argv.push_back(nullptr);
+      execv(imp.c_str(), const_cast<char* const*>(argv.data()));
       _exit(127);
     }
+  }
+
+  // SIGTERM, then the exit status (-1 when it did not stop within `seconds`).
+  int stop(double seconds = 2.0) {
+    if (kill(child_, SIGTERM) != 0) return -1;
+    const auto t0 = imp::monotonicNowNs();
+    int status = 0;
+    pid_t done = 0;
+    while (done == 0 && imp::monotonicNowNs() - t0 < imp::secondsToNs(seconds)) {
+      done = waitpid(child_, &status, WNOHANG);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (done != child_) return -1;
+    child_ = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  std::string daemonLog() const {
+    std::ifstream in(dir_ / "daemon.log");
+    return std::string(std::istreambuf_iterator<char>(in), {});
   }
 
   // Waits for a notification containing `what`; everything received is kept in seen_.
@@ -118,7 +162,12 @@ TEST_F(DaemonTest, NotifiesServesTheControlSocketReloadsAndStopsOnSigterm) {
   EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": "p02"})").find("is running"), std::string::npos);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_NE(request(ctl, R"({"cmd": "stop-session"})").find("p01.json"), std::string::npos);
-  EXPECT_TRUE(fs::exists(dir_ / "out" / "sessions" / "p01.json"));
+  std::ifstream summaryFile(dir_ / "out" / "sessions" / "p01.json");
+  auto summary = imp::json::parseJson(std::string(std::istreambuf_iterator<char>(summaryFile), {}), "p01.json");
+  ASSERT_TRUE(summary) << summary.error().message;
+  EXPECT_EQ(imp::json::getString(*summary, "session"), "p01");
+  EXPECT_GT((*summary)["frames"].get<int>(), 0) << summary->dump();
+  EXPECT_GT((*summary)["duration_s"].get<double>(), 0.2) << summary->dump();
   EXPECT_NE(request(ctl, R"({"cmd": "load-prototype", "path": "/nonexistent.yaml"})").find("\"ok\": false"),
             std::string::npos);
 
@@ -128,24 +177,32 @@ TEST_F(DaemonTest, NotifiesServesTheControlSocketReloadsAndStopsOnSigterm) {
   EXPECT_NE(seen_.find("RELOADING=1"), std::string::npos) << seen_;
   close(ctl);
 
-  ASSERT_EQ(kill(child_, SIGTERM), 0);
-  const auto t0 = imp::monotonicNowNs();
-  int status_ = 0;
-  pid_t done = 0;
-  while (done == 0 && imp::monotonicNowNs() - t0 < imp::secondsToNs(2.0)) {
-    done = waitpid(child_, &status_, WNOHANG);
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  ASSERT_EQ(done, child_) << "the daemon did not stop within 2 s of SIGTERM";
-  child_ = -1;
-  EXPECT_TRUE(WIFEXITED(status_));
-  EXPECT_EQ(WEXITSTATUS(status_), 0);
+  ASSERT_EQ(stop(), 0) << "the daemon did not stop cleanly within 2 s of SIGTERM";
   EXPECT_TRUE(waitNotify("STOPPING=1", 1)) << seen_;
   EXPECT_FALSE(fs::exists(dir_ / "ctl.sock"));  // removed on the way out
   std::ifstream log(dir_ / "daemon.log");
   std::string first;
   std::getline(log, first);
   EXPECT_EQ(first.rfind("<6>", 0), 0u) << first;  // journald priority prefix
+}
+
+TEST_F(DaemonTest, ServesASocketPassedBySocketActivation) {
+  const fs::path activated = dir_ / "activated.sock";
+  const int listening = unixSocket(SOCK_STREAM, activated.string(), true);
+  ASSERT_GE(listening, 0);
+  ASSERT_EQ(listen(listening, 8), 0);
+  start({.socketOption = false, .activatedFd = listening, .xdgRuntimeDir = (dir_ / "xdg").string()});
+  close(listening);
+  ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_ << daemonLog();
+  const int ctl = unixSocket(SOCK_STREAM, activated.string(), false);
+  ASSERT_GE(ctl, 0);
+  const std::string status = request(ctl, R"({"cmd": "status"})");
+  EXPECT_NE(status.find("\"ok\": true"), std::string::npos) << status;
+  close(ctl);
+  EXPECT_EQ(stop(), 0);
+  EXPECT_FALSE(fs::exists(dir_ / "xdg" / "imp")) << "socket-activated: no socket of its own";
+  EXPECT_TRUE(fs::exists(activated)) << "the socket file is the service manager's to remove";
+  EXPECT_NE(daemonLog().find("control socket from systemd"), std::string::npos) << daemonLog();
 }
 
 }  // namespace

@@ -21,7 +21,7 @@ add_executable(imp main.cpp command.cpp run_command.cpp devices_command.cpp trac
                bench_behavior.cpp bench_pipeline.cpp contact_sheet.cpp fmu_command.cpp sim_peer_command.cpp)
 target_link_libraries(imp PRIVATE imp_app imp_core imp_tracking imp_bench
                           imp_calibration_tools imp_interaction imp_color_calibration imp_behavior
-                          CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
+                          CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs PkgConfig::IMP_SYSTEMD)
 target_compile_definitions(imp PRIVATE IMP_VERSION="${PROJECT_VERSION}")
 # The live preview of `imp calibrate color --live` (a window with trackbars): only
 # this binary links highgui; without it --live says so and points at the headless mode.
