@@ -40,12 +40,13 @@ int unixSocket(int type, const std::string& path, bool bindIt) {
 }
 
 // How the daemon is started: with --socket (the default), socket-activated (a listening
-// socket passed as descriptor 3, as systemd does), and with or without XDG_RUNTIME_DIR
-// (unset when empty).
+// socket passed as descriptor 3, as systemd does), with or without XDG_RUNTIME_DIR (unset
+// when empty), and as user nobody when the test runs as root.
 struct Launch {
   bool socketOption = true;
   int activatedFd = -1;
   std::string xdgRuntimeDir;
+  bool notRoot = false;
 };
 
 class DaemonTest : public ::testing::Test {
@@ -81,6 +82,7 @@ class DaemonTest : public ::testing::Test {
       const std::string out = (dir_ / "out").string(), ctl = (dir_ / "ctl.sock").string();
       const std::string log = (dir_ / "daemon.log").string();
       freopen(log.c_str(), "w", stderr);
+      if (how.notRoot && geteuid() == 0 && (setgid(65534) != 0 || setuid(65534) != 0)) _exit(125);
       std::vector<const char*> argv{imp.c_str(), "daemon", "--config", config.c_str(), "--out", out.c_str()};
       if (how.socketOption) argv.insert(argv.end(), {"--socket", ctl.c_str()});
       argv.push_back(nullptr);
@@ -203,6 +205,38 @@ TEST_F(DaemonTest, ServesASocketPassedBySocketActivation) {
   EXPECT_FALSE(fs::exists(dir_ / "xdg" / "imp")) << "socket-activated: no socket of its own";
   EXPECT_TRUE(fs::exists(activated)) << "the socket file is the service manager's to remove";
   EXPECT_NE(daemonLog().find("control socket from systemd"), std::string::npos) << daemonLog();
+}
+
+// Typed by hand outside systemd: no --socket, the socket goes into the user's runtime
+// directory, in an `imp` folder only that user can enter.
+TEST_F(DaemonTest, WithoutSocketOptionListensInXdgRuntimeDir) {
+  const fs::path xdg = dir_ / "xdg";
+  fs::create_directories(xdg);
+  start({.socketOption = false, .xdgRuntimeDir = xdg.string()});
+  ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_ << daemonLog();
+  const fs::path sock = xdg / "imp" / "control.sock";
+  EXPECT_EQ(fs::status(xdg / "imp").permissions() & fs::perms::all, fs::perms::owner_all);
+  const int ctl = unixSocket(SOCK_STREAM, sock.string(), false);
+  ASSERT_GE(ctl, 0) << daemonLog();
+  const std::string status = request(ctl, R"({"cmd": "status"})");
+  EXPECT_NE(status.find("\"ok\": true"), std::string::npos) << status;
+  close(ctl);
+  EXPECT_NE(daemonLog().find("control socket " + sock.string()), std::string::npos) << daemonLog();
+  EXPECT_EQ(stop(), 0);
+  EXPECT_FALSE(fs::exists(sock));
+}
+
+TEST_F(DaemonTest, WithoutSocketOptionOrXdgRuntimeDirANonRootUserIsToldToPassOne) {
+  start({.socketOption = false, .notRoot = true});
+  int status = 0;
+  const auto t0 = imp::monotonicNowNs();
+  while (waitpid(child_, &status, WNOHANG) == 0 && imp::monotonicNowNs() - t0 < imp::secondsToNs(30))
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(WIFEXITED(status)) << daemonLog();
+  child_ = -1;
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_NE(daemonLog().find("XDG_RUNTIME_DIR is not set and this is not root; pass --socket PATH"), std::string::npos)
+      << daemonLog();
 }
 
 }  // namespace

@@ -2,8 +2,15 @@
 // devices are open, WATCHDOG=1 from the frame loop (a stalled pipeline is restarted
 // by systemd), STATUS= with fps and tracking mode, STOPPING=1 on the way out; a JSON
 // lines control socket (status, load-prototype, start-session, stop-session, reload,
-// shutdown); SIGTERM stops cleanly, SIGHUP reloads the config.
+// shutdown), passed by systemd or else at --socket, $XDG_RUNTIME_DIR/imp/control.sock or
+// (as root) /run/imp/control.sock; SIGTERM stops cleanly, SIGHUP reloads the config.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <csignal>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <mutex>
 #include <optional>
@@ -32,7 +39,7 @@ extern "C" void onDaemonSignal(int sig) {
 
 struct DaemonArgs {
   std::string config;
-  std::string socket = "/run/imp/control.sock";
+  std::string socket;  // empty: defaultSocketPath()
   std::string out = "out";
 };
 
@@ -72,6 +79,23 @@ class Daemon {
   TimestampNs watchdogNs_ = watchdogIntervalNs();
   TimestampNs lastPing_ = 0;
 };
+
+// Where the control socket goes when systemd passes none and --socket is not given: the
+// user's runtime directory, or /run/imp for root (a user may not create folders there).
+Result<std::string> defaultSocketPath() {
+  std::string dir;
+  if (const char* xdg = std::getenv("XDG_RUNTIME_DIR"); xdg != nullptr && xdg[0] != '\0')
+    dir = std::string(xdg) + "/imp";
+  else if (geteuid() == 0)
+    dir = "/run/imp";
+  else
+    return fail(ErrorCode::InvalidArgument,
+                "no place for the control socket: XDG_RUNTIME_DIR is not set and this is not root; pass --socket PATH");
+  // 0700: only this user reaches the socket through the folder.
+  if (mkdir(dir.c_str(), 0700) != 0 && errno != EEXIST)
+    return fail(ErrorCode::Io, dir + ": cannot create the control socket's folder: " + std::strerror(errno));
+  return dir + "/control.sock";
+}
 
 Result<ParamNode> Daemon::loadConfig() const {
   auto config = app::loadConfig(args_.config);
@@ -161,9 +185,11 @@ int Daemon::run() {
   sigaction(SIGHUP, &sa, nullptr);
   auto handler = [this](const json::Json& r) { return handle(r); };
   const std::vector<int> passed = listenFds();
-  auto server = passed.empty() ? ControlServer::listenAt(args_.socket, handler) : ControlServer::adopt(passed[0], handler);
+  auto path = !passed.empty() || !args_.socket.empty() ? Result<std::string>(args_.socket) : defaultSocketPath();
+  if (!path) return reportError(path.error(), kExitUsage);
+  auto server = passed.empty() ? ControlServer::listenAt(*path, handler) : ControlServer::adopt(passed[0], handler);
   if (!server) return reportError(server.error(), kExitFailure);
-  log->info("control socket {}", passed.empty() ? args_.socket : "from systemd");
+  log->info("control socket {}", passed.empty() ? *path : "from systemd");
   for (bool first = true; !stopping(); first = false) {
     const Status outcome = runPipelineOnce(first);
     if (first && outcome.state == "error") {
@@ -259,7 +285,9 @@ Command addDaemonCommand(CLI::App& app) {
   auto args = std::make_shared<DaemonArgs>();
   CLI::App* cmd = app.add_subcommand("daemon", "Run as a systemd service with a control socket");
   cmd->add_option("--config", args->config, "Run config YAML")->required();
-  cmd->add_option("--socket", args->socket, "Control socket path (when not socket-activated)")->capture_default_str();
+  cmd->add_option("--socket", args->socket,
+                  "Control socket path when not socket-activated (default: $XDG_RUNTIME_DIR/imp/control.sock, "
+                  "or /run/imp/control.sock as root)");
   cmd->add_option("--out", args->out, "Output directory (sessions, frames)")->capture_default_str();
   return {cmd, [args] {
             log::useJournaldFormat();
