@@ -54,43 +54,39 @@ int benchDetect(const DetectArgs& args) {
   return kExitOk;
 }
 
+CLI::App* trackingOptions(CLI::App& bench, TrackingArgs& a) {
+  CLI::App* t = bench.add_subcommand("tracking", "Dissertation 3.1.4: mono/stereo x linear/LM pose accuracy and time vs OpenCV");
+  t->add_flag("--json", a.json, "Print figures as JSON");
+  t->add_option("--positions", a.options.positions, "Positions on the spiral")->capture_default_str();
+  t->add_option("--runs", a.options.runs, "Noise draws per position")->capture_default_str();
+  t->add_option("--noise", a.options.noisePx, "Corner noise, uniform +- px")->capture_default_str();
+  t->add_option("--marker-size", a.options.markerSizeM, "Marker edge in metres")->capture_default_str();
+  t->add_option("--huber", a.options.huberPx, "LM Huber threshold in px (0 = least squares)")->capture_default_str();
+  t->add_option("--seed", a.options.seed, "Random seed")->capture_default_str();
+  t->add_option("--out", a.out, "Directory for the CSV and PNG plots")->capture_default_str();
+  return t;
+}
+
+CLI::App* detectOptions(CLI::App& bench, DetectArgs& a) {
+  CLI::App* d = bench.add_subcommand("detect", "Tag detection on sim frames: AprilTag full frame vs ROI vs ArUco");
+  d->add_flag("--json", a.json, "Print figures as JSON");
+  d->add_option("--frames", a.frames, "Stereo frames of the scenario")->capture_default_str();
+  d->add_option("--decimate", a.detector.decimate, "AprilTag quad decimation")->capture_default_str();
+  d->add_option("--min-white-black-diff", a.detector.minWhiteBlackDiff,
+                "AprilTag: least local contrast (grey levels) thresholded")->capture_default_str();
+  d->add_option("--config", a.config, "Run config whose sim camera renders the frames")->capture_default_str();
+  return d;
+}
+
 }  // namespace
 
 Command addBenchCommand(CLI::App& app) {
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks (human table, or --json)");
-  bench->require_subcommand(1);
-  auto tracking = std::make_shared<TrackingArgs>();
-  CLI::App* t = bench->add_subcommand("tracking", "Dissertation 3.1.4: mono/stereo x linear/LM pose accuracy and time vs OpenCV");
-  t->add_flag("--json", tracking->json, "Print figures as JSON");
-  t->add_option("--positions", tracking->options.positions, "Positions on the spiral")->capture_default_str();
-  t->add_option("--runs", tracking->options.runs, "Noise draws per position")->capture_default_str();
-  t->add_option("--noise", tracking->options.noisePx, "Corner noise, uniform +- px")->capture_default_str();
-  t->add_option("--marker-size", tracking->options.markerSizeM, "Marker edge in metres")->capture_default_str();
-  t->add_option("--huber", tracking->options.huberPx, "LM Huber threshold in px (0 = least squares)")->capture_default_str();
-  t->add_option("--seed", tracking->options.seed, "Random seed")->capture_default_str();
-  t->add_option("--out", tracking->out, "Directory for the CSV and PNG plots")->capture_default_str();
-  auto detect = std::make_shared<DetectArgs>();
-  CLI::App* d = bench->add_subcommand("detect", "Tag detection on sim frames: AprilTag full frame vs ROI vs ArUco");
-  d->add_flag("--json", detect->json, "Print figures as JSON");
-  d->add_option("--frames", detect->frames, "Stereo frames of the scenario")->capture_default_str();
-  d->add_option("--decimate", detect->detector.decimate, "AprilTag quad decimation")->capture_default_str();
-  d->add_option("--min-white-black-diff", detect->detector.minWhiteBlackDiff,
-                "AprilTag: least local contrast (grey levels) thresholded")->capture_default_str();
-  d->add_option("--config", detect->config, "Run config whose sim camera renders the frames")->capture_default_str();
-  auto vision = std::make_shared<BenchVisionArgs>();
-  CLI::App* v = addBenchVision(*bench, *vision);
-  auto behaviorArgs = std::make_shared<BenchBehaviorArgs>();
-  CLI::App* b = addBenchBehavior(*bench, *behaviorArgs);
-  auto pipelineArgs = std::make_shared<BenchPipelineArgs>();
-  CLI::App* p = addBenchPipeline(*bench, *pipelineArgs);
-  return {bench, [t, tracking, d, detect, v, vision, b, behaviorArgs, p, pipelineArgs] {
-            if (p->parsed()) return benchPipeline(*pipelineArgs);
-            if (b->parsed()) return benchBehavior(*behaviorArgs);
-            if (t->parsed()) return benchTracking(*tracking);
-            if (d->parsed()) return benchDetect(*detect);
-            if (v->parsed()) return benchVision(*vision);
-            return kExitUsage;
-          }};
+  return commandGroup(bench, {addCommand<TrackingArgs>(*bench, trackingOptions, benchTracking),
+                              addCommand<DetectArgs>(*bench, detectOptions, benchDetect),
+                              addCommand<BenchVisionArgs>(*bench, addBenchVision, benchVision),
+                              addCommand<BenchBehaviorArgs>(*bench, addBenchBehavior, benchBehavior),
+                              addCommand<BenchPipelineArgs>(*bench, addBenchPipeline, benchPipeline)});
 }
 
 }  // namespace imp::app

@@ -103,33 +103,36 @@ void targetOptions(CLI::App* cmd, CalibrateArgs& a) {
   cmd->add_option("--ros-camera-info", a.rosDir, "Also write ROS camera_info YAML into this directory");
 }
 
+CLI::App* cameraOptions(CLI::App& calibrate, CalibrateArgs& a) {
+  CLI::App* camera = calibrate.add_subcommand("camera", "Intrinsics and distortion of one camera");
+  targetOptions(camera, a);
+  camera->add_option("IMAGES", a.images, "Images of the target")->required();
+  return camera;
+}
+
+CLI::App* stereoOptions(CLI::App& calibrate, CalibrateArgs& a) {
+  CLI::App* stereo = calibrate.add_subcommand("stereo", "Both cameras and the left->right extrinsics (R, T)");
+  targetOptions(stereo, a);
+  stereo->add_option("--left", a.left, "Left images")->required();
+  stereo->add_option("--right", a.right, "Right images, in the same order")->required();
+  return stereo;
+}
+
+CLI::App* exportRosOptions(CLI::App& calibrate, ExportRosArgs& a) {
+  CLI::App* ros = calibrate.add_subcommand("export-ros", "A calibration file as ROS camera_info YAML");
+  ros->add_option("--calib", a.calib, "Stereo or one-camera calibration (OpenCV FileStorage YAML)")->required();
+  ros->add_option("--out", a.out, "Directory for left.yaml/right.yaml (stereo) or camera.yaml")->required();
+  return ros;
+}
+
 }  // namespace
 
 Command addCalibrateCommand(CLI::App& app) {
   CLI::App* calibrate = app.add_subcommand("calibrate", "Camera calibration from images");
-  calibrate->require_subcommand(1);
-  auto monoArgs = std::make_shared<CalibrateArgs>();
-  CLI::App* camera = calibrate->add_subcommand("camera", "Intrinsics and distortion of one camera");
-  targetOptions(camera, *monoArgs);
-  camera->add_option("IMAGES", monoArgs->images, "Images of the target")->required();
-  auto stereoArgs = std::make_shared<CalibrateArgs>();
-  CLI::App* stereo = calibrate->add_subcommand("stereo", "Both cameras and the left->right extrinsics (R, T)");
-  targetOptions(stereo, *stereoArgs);
-  stereo->add_option("--left", stereoArgs->left, "Left images")->required();
-  stereo->add_option("--right", stereoArgs->right, "Right images, in the same order")->required();
-  auto rosArgs = std::make_shared<ExportRosArgs>();
-  CLI::App* ros = calibrate->add_subcommand("export-ros", "A calibration file as ROS camera_info YAML");
-  ros->add_option("--calib", rosArgs->calib, "Stereo or one-camera calibration (OpenCV FileStorage YAML)")->required();
-  ros->add_option("--out", rosArgs->out, "Directory for left.yaml/right.yaml (stereo) or camera.yaml")->required();
-  auto colorArgs = std::make_shared<CalibrateColorArgs>();
-  CLI::App* color = addCalibrateColor(*calibrate, *colorArgs);
-  return {calibrate, [camera, stereo, color, ros, monoArgs, stereoArgs, colorArgs, rosArgs] {
-            if (color->parsed()) return calibrateColor(*colorArgs);
-            if (ros->parsed()) return exportRosFile(*rosArgs);
-            if (camera->parsed()) return calibrateCamera(*monoArgs);
-            if (stereo->parsed()) return calibrateStereo(*stereoArgs);
-            return kExitUsage;
-          }};
+  return commandGroup(calibrate, {addCommand<CalibrateArgs>(*calibrate, cameraOptions, calibrateCamera),
+                                  addCommand<CalibrateArgs>(*calibrate, stereoOptions, calibrateStereo),
+                                  addCommand<ExportRosArgs>(*calibrate, exportRosOptions, exportRosFile),
+                                  addCommand<CalibrateColorArgs>(*calibrate, addCalibrateColor, calibrateColor)});
 }
 
 }  // namespace imp::app

@@ -22,6 +22,15 @@ Result<ParamNode> loadConfig(const std::string& path) {
   return config::loadYaml(path);
 }
 
+Command commandGroup(CLI::App* group, std::vector<Command> children) {
+  group->require_subcommand(1);
+  return {group, [children = std::move(children)] {
+            for (const Command& child : children)
+              if (child.parser->parsed()) return child.run();
+            return kExitUsage;
+          }};
+}
+
 void setPace(ParamNode& config, const std::string& pace) {
   ParamNode scenario = config.has("scenario") ? *config.find("scenario") : ParamNode::map("--pace", 0, "scenario");
   scenario.set("pace", ParamNode::scalar(pace, "--pace", 0, "scenario.pace"));

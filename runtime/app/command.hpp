@@ -4,7 +4,9 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "hal/param_tree.hpp"
 
@@ -16,6 +18,20 @@ struct Command {
   CLI::App* parser = nullptr;
   std::function<int()> run;
 };
+
+// One subcommand over an `Args` that its parser fills and its action reads: both hold
+// it, so it outlives the parse. `declare(parent, args)` adds the subcommand with its
+// options and returns it; `action(args)` runs it.
+template <class Args, class Declare, class Action>
+Command addCommand(CLI::App& parent, Declare declare, Action action) {
+  auto args = std::make_shared<Args>();
+  CLI::App* parser = declare(parent, *args);
+  return {parser, [args, action] { return action(*args); }};
+}
+
+// A subcommand of subcommands (`imp bench tracking`, `imp calibrate camera`): one of
+// `children` must be given, and that one runs.
+Command commandGroup(CLI::App* group, std::vector<Command> children);
 
 // Prints "imp: <message>" on stderr and returns `code`.
 int reportError(const Error& e, int code);

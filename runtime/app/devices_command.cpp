@@ -57,15 +57,16 @@ int devicesCommand(const DevicesOptions& o) {
   return exitCodeOf(reports);
 }
 
+CLI::App* devicesOptions(CLI::App& app, DevicesOptions& o) {
+  CLI::App* devices = app.add_subcommand("devices", "Open each configured device and list what is plugged in");
+  devices->add_option("--config", o.config, "Run config YAML")->capture_default_str();
+  devices->add_flag("--probe-only", o.probeOnly, "Only list the plugged-in video, HID and GPIO devices");
+  devices->add_flag("--json", o.json, "Machine-readable output");
+  return devices;
+}
+
 }  // namespace
 
-Command addDevicesCommand(CLI::App& app) {
-  auto o = std::make_shared<DevicesOptions>();
-  CLI::App* devices = app.add_subcommand("devices", "Open each configured device and list what is plugged in");
-  devices->add_option("--config", o->config, "Run config YAML")->capture_default_str();
-  devices->add_flag("--probe-only", o->probeOnly, "Only list the plugged-in video, HID and GPIO devices");
-  devices->add_flag("--json", o->json, "Machine-readable output");
-  return {devices, [o] { return devicesCommand(*o); }};
-}
+Command addDevicesCommand(CLI::App& app) { return addCommand<DevicesOptions>(app, devicesOptions, devicesCommand); }
 
 }  // namespace imp::app

@@ -75,18 +75,19 @@ int runPipeline(const RunArgs& args) {
   return kExitOk;
 }
 
+CLI::App* runOptions(CLI::App& app, RunArgs& a) {
+  CLI::App* run = app.add_subcommand("run", "Run the pipeline on a rig config (default: the embedded sim rig)");
+  run->add_option("--config", a.config, "Run config YAML (rig, board, prototype, scenario)")->capture_default_str();
+  run->add_option("--frames", a.frames, "Stop after N frames (default: the config's run.frames)");
+  run->add_option("--out", a.out, "Output directory for frames and stats.json (default: out)");
+  run->add_option("--record", a.record, "Record the camera frames into DIR for the replay backend");
+  run->add_option("--pace", a.pace, "Simulated rig: realtime (camera rate) or fast (as quick as the machine)")
+      ->check(CLI::IsMember({"fast", "realtime"}));
+  return run;
+}
+
 }  // namespace
 
-Command addRunCommand(CLI::App& app) {
-  auto args = std::make_shared<RunArgs>();
-  CLI::App* run = app.add_subcommand("run", "Run the pipeline on a rig config (default: the embedded sim rig)");
-  run->add_option("--config", args->config, "Run config YAML (rig, board, prototype, scenario)")->capture_default_str();
-  run->add_option("--frames", args->frames, "Stop after N frames (default: the config's run.frames)");
-  run->add_option("--out", args->out, "Output directory for frames and stats.json (default: out)");
-  run->add_option("--record", args->record, "Record the camera frames into DIR for the replay backend");
-  run->add_option("--pace", args->pace, "Simulated rig: realtime (camera rate) or fast (as quick as the machine)")
-      ->check(CLI::IsMember({"fast", "realtime"}));
-  return {run, [args] { return runPipeline(*args); }};
-}
+Command addRunCommand(CLI::App& app) { return addCommand<RunArgs>(app, runOptions, runPipeline); }
 
 }  // namespace imp::app
