@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include <random>
 
 #include "runtime/bench/pose_bound.hpp"
 #include "runtime/bench/tracking_bench.hpp"
+#include "runtime/core/json.hpp"
 
 namespace imp {
 namespace {
@@ -89,6 +91,25 @@ TEST(PoseBound, LeastSquaresLmScattersAsTheBoundPredicts) {
   // Stereo adds the baseline's information: a smaller bound.
   EXPECT_LT(bench::translationCovariance(views, corners, truth, 1).trace(),
             bench::translationCovariance(std::span(views, 1), corners, truth, 1).trace());
+}
+
+// A run where the marker never came near 2 m has no figures there: JSON null, not the
+// "nan" printf wrote, which no JSON reader accepts.
+TEST(TrackingBench, JsonReadsBackWithNullForMissingFigures) {
+  bench::TrackingBenchResult r;
+  r.transErrMmAt2m.fill(NAN);
+  r.rotErrDegAt2m.fill(0.123456789);
+  r.timeUs.fill(12.5);
+  r.boundTransMmAt2m = {NAN, 2.5};
+  r.boundRatioByMarkerSize = {{0.015, 0.17251}};
+  r.poses = 7;
+  auto j = json::parseJson(bench::trackingBenchJson(r), "tracking bench");
+  ASSERT_TRUE(j) << j.error().message;
+  EXPECT_TRUE((*j)["trans_err_mm_at_2m"]["stereo_lm"].is_null());
+  EXPECT_DOUBLE_EQ((*j)["rot_err_deg_at_2m"]["opencv"].get<double>(), 0.12346);
+  EXPECT_TRUE((*j)["ls_bound_trans_mm_at_2m"]["mono"].is_null());
+  EXPECT_DOUBLE_EQ((*j)["ls_bound_ratio_at_2m_by_marker_m"]["0.015"].get<double>(), 0.173);
+  EXPECT_EQ((*j)["poses"], 7);
 }
 
 }  // namespace
