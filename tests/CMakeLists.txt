@@ -17,6 +17,7 @@ imp_test(hal_test SOURCES hal_lifecycle_test.cpp hal_registry_test.cpp param_tre
 imp_test(sim_inputs_test SOURCES sim_switch_test.cpp sim_encoder_test.cpp sim_haptic_test.cpp
          null_devices_test.cpp LIBS imp_sim_inputs imp_core)
 imp_test(config_test SOURCES yaml_loader_test.cpp LIBS imp_core)
+imp_test(json_test SOURCES json_test.cpp LIBS imp_core)
 imp_test(sim_camera_test SOURCES sim_camera_test.cpp record_replay_test.cpp
          LIBS imp_sim_camera imp_tracking imp_pipeline imp_core opencv_core opencv_imgproc)
 imp_test(cli_test SOURCES cli_test.cpp)
@@ -29,7 +30,7 @@ imp_test(calibration_test SOURCES calibration_test.cpp
 imp_test(ros_camera_info_test SOURCES ros_camera_info_test.cpp LIBS imp_calibration_tools imp_core)
 add_dependencies(ros_camera_info_test imp)
 imp_test(pose_filter_test SOURCES pose_filter_test.cpp LIBS imp_tracking imp_core)
-imp_test(daemon_test SOURCES daemon_test.cpp LIBS imp_hal)
+imp_test(daemon_test SOURCES daemon_test.cpp LIBS imp_hal imp_core)
 add_dependencies(daemon_test imp)
 imp_test(vision_test SOURCES vision_test.cpp LIBS imp_vision)
 imp_test(interaction_test SOURCES interaction_test.cpp LIBS imp_interaction imp_core Threads::Threads)
