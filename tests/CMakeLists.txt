@@ -86,3 +86,4 @@ add_test(NAME include_rules_catches_a_planted_violation
          -P ${CMAKE_CURRENT_SOURCE_DIR}/include_rules/check.cmake)
 set_tests_properties(include_rules_catches_a_planted_violation PROPERTIES PASS_REGULAR_EXPRESSION
   "drivers/bad/bad_driver.cpp:3: #include \"runtime/pipeline/frame_loop.hpp\": drivers/bad/ includes hal/, runtime/core/ and its own folder only")
+add_dependencies(behavior_test imp)  # FmuErrors runs `imp fmu` on corrupt archives

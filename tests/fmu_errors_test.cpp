@@ -11,6 +11,7 @@
 #include "runtime/behavior/fmu_archive.hpp"
 #include "runtime/behavior/fmu_simulation.hpp"
 #include "tests/behavior_test_util.hpp"
+#include "tests/run_imp.hpp"
 
 namespace fs = std::filesystem;
 using imp::behavior::FmuArchive;
@@ -43,7 +44,8 @@ class FmuErrors : public ::testing::Test {
   }
   std::string mixerSo() { return read(unpacked_->binaryPath()); }
 
-  std::string makeZip(const std::string& name, const std::vector<std::pair<std::string, std::string>>& members) {
+  std::string makeZip(const std::string& name, const std::vector<std::pair<std::string, std::string>>& members,
+                      zip_int32_t method = ZIP_CM_DEFAULT) {
     const std::string p = path(name);
     int err = 0;
     zip_t* z = zip_open(p.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &err);
@@ -52,7 +54,9 @@ class FmuErrors : public ::testing::Test {
     for (const auto& [member, data] : members) {
       keep_.push_back(data);
       zip_source_t* src = zip_source_buffer(z, keep_.back().data(), keep_.back().size(), 0);
-      EXPECT_GE(zip_file_add(z, member.c_str(), src, ZIP_FL_OVERWRITE), 0);
+      const zip_int64_t index = zip_file_add(z, member.c_str(), src, ZIP_FL_OVERWRITE);
+      EXPECT_GE(index, 0);
+      EXPECT_EQ(zip_set_file_compression(z, static_cast<zip_uint64_t>(index), method, 0), 0);
     }
     EXPECT_EQ(zip_close(z), 0);
     return p;
@@ -75,6 +79,29 @@ TEST_F(FmuErrors, MissingAndZeroByteFiles) {
   EXPECT_NE(openError(path("empty.fmu")).find("empty.fmu: zero-byte file, not an FMU"), std::string::npos);
 }
 
+// Where a member's data starts in the archive: after its local header (PK\3\4, 30 bytes), its
+// name and its extra field; and how many compressed bytes it has.
+std::pair<std::size_t, std::size_t> memberData(const std::string& zipPath, const std::string& bytes,
+                                               const std::string& member) {
+  int err = 0;
+  zip_t* z = zip_open(zipPath.c_str(), ZIP_RDONLY, &err);
+  zip_stat_t st;
+  const bool found = z != nullptr && zip_stat(z, member.c_str(), 0, &st) == 0;
+  if (z != nullptr) zip_discard(z);
+  if (!found) return {std::string::npos, 0};
+  const std::string signature("PK\x03\x04", 4);
+  for (std::size_t at = bytes.find(signature); at != std::string::npos && at + 30 < bytes.size();
+       at = bytes.find(signature, at + 1)) {
+    const auto u16 = [&](std::size_t off) {
+      return static_cast<std::size_t>(static_cast<unsigned char>(bytes[at + off]) |
+                                      static_cast<unsigned char>(bytes[at + off + 1]) << 8);
+    };
+    if (u16(26) == member.size() && bytes.compare(at + 30, member.size(), member) == 0)
+      return {at + 30 + u16(26) + u16(28), static_cast<std::size_t>(st.comp_size)};
+  }
+  return {std::string::npos, 0};
+}
+
 TEST_F(FmuErrors, CorruptAndTruncatedArchives) {
   std::ofstream(path("garbage.fmu")) << "this is not a zip file at all, just text";
   EXPECT_NE(openError(path("garbage.fmu")).find("garbage.fmu: not a valid FMU zip archive"), std::string::npos);
@@ -82,13 +109,37 @@ TEST_F(FmuErrors, CorruptAndTruncatedArchives) {
   std::ofstream(path("half.fmu"), std::ios::binary) << whole.substr(0, whole.size() / 2);
   const std::string e = openError(path("half.fmu"));
   EXPECT_NE(e.find("half.fmu"), std::string::npos) << e;
-  // Flipped bytes inside the compressed binary: a CRC or inflate error, reported, not a crash.
-  std::string flipped = whole;
-  for (std::size_t k = 200; k < 400 && k < flipped.size(); ++k) flipped[k] = static_cast<char>(~flipped[k]);
-  std::ofstream(path("flipped.fmu"), std::ios::binary) << flipped;
-  auto f = FmuSimulation::open(path("flipped.fmu"));
-  if (!f) {
-    EXPECT_NE(f.error().message.find("flipped.fmu"), std::string::npos) << f.error().message;
+
+  // One flipped byte inside the binary's data, deflated (inflate or CRC catches it) and stored
+  // (only the CRC can): refused before dlopen sees the file, its unpack folder removed, and
+  // `imp fmu run/info` exit 2 (it was a crash in dlopen, exit 139).
+  const std::string so = "binaries/linux64/hot_mixer.so";
+  const std::string stored = makeZip("stored.fmu", {{"modelDescription.xml", mixerXml()}, {so, mixerSo()}}, ZIP_CM_STORE);
+  unpacked_.reset();
+  const fs::path tmp = dir_ / "tmp";
+  fs::create_directories(tmp);
+  const char* oldTmp = std::getenv("TMPDIR");
+  const std::string savedTmp = oldTmp != nullptr ? oldTmp : "";
+  for (const std::string& source : {imp::test::hotMixerFmu(), stored}) {
+    std::string bytes = read(source);
+    const auto [offset, compressed] = memberData(source, bytes, so);
+    ASSERT_NE(offset, std::string::npos) << source;
+    ASSERT_GT(compressed, 1000u);
+    bytes[offset + compressed / 2] = static_cast<char>(bytes[offset + compressed / 2] ^ 0x10);
+    std::ofstream(path("flipped.fmu"), std::ios::binary) << bytes;
+    ::setenv("TMPDIR", tmp.c_str(), 1);  // the unpack folder lands here, where it can be looked for
+    const std::string message = openError(path("flipped.fmu"));
+    EXPECT_NE(message.find("flipped.fmu: '" + so + "'"), std::string::npos) << message;
+    EXPECT_NE(message.find("corrupt"), std::string::npos) << message;
+    EXPECT_TRUE(fs::is_empty(tmp)) << source << ": no unpack folder is left behind";
+    for (const char* cmd : {"fmu run ", "fmu info "}) {
+      auto r = imp::test::runImp(cmd + path("flipped.fmu"));
+      EXPECT_EQ(r.exitCode, 2) << cmd << r.output;
+      EXPECT_NE(r.output.find("corrupt"), std::string::npos) << r.output;
+      EXPECT_TRUE(fs::is_empty(tmp)) << cmd;
+    }
+    if (oldTmp != nullptr) ::setenv("TMPDIR", savedTmp.c_str(), 1);
+    else ::unsetenv("TMPDIR");
   }
 }
 

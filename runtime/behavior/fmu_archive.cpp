@@ -2,6 +2,7 @@
 
 #include <zip.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -30,19 +31,50 @@ struct ZipCloser {
 // hostile archive, refused before allocating for it.
 constexpr zip_uint64_t kMaxMemberBytes = 1ull << 30;
 
-Result<std::string> readMember(zip_t* zip, zip_uint64_t index, const zip_stat_t& st, const std::string& label) {
+// The whole member, checked against what the central directory says of it: its size (no byte
+// short, none over) and its CRC-32, so a corrupt member is refused before anything is unpacked
+// further, parsed or loaded.
+Result<std::string> readMember(zip_t* zip, zip_uint64_t index, const zip_stat_t& st, const std::string& label,
+                               std::uintmax_t archiveBytes) {
+  const std::string who = label + ": '" + st.name + "'";
   if ((st.valid & ZIP_STAT_SIZE) == 0 || st.size > kMaxMemberBytes)
-    return fail(ErrorCode::InvalidArgument, label + ": '" + st.name + "' claims " + std::to_string(st.size) +
+    return fail(ErrorCode::InvalidArgument, who + " claims " + std::to_string(st.size) +
                                                 " bytes, more than an FMU member may hold");
+  if ((st.valid & ZIP_STAT_COMP_SIZE) != 0 && st.comp_size > archiveBytes)
+    return fail(ErrorCode::InvalidArgument, who + " claims " + std::to_string(st.comp_size) +
+                                                " compressed bytes, more than the archive holds: the archive is corrupt");
   zip_file_t* f = zip_fopen_index(zip, index, 0);
-  if (f == nullptr)
-    return fail(ErrorCode::InvalidArgument, label + ": cannot read '" + st.name + "': " + zip_strerror(zip));
+  if (f == nullptr) return fail(ErrorCode::InvalidArgument, who + " cannot be read: " + zip_strerror(zip));
   std::string data(static_cast<std::size_t>(st.size), '\0');
-  zip_int64_t got = data.empty() ? 0 : zip_fread(f, data.data(), data.size());
+  const zip_int64_t got = data.empty() ? 0 : zip_fread(f, data.data(), data.size());
+  // Reading on to the end is what makes libzip compare the member's CRC-32 and length with the
+  // central directory: a read that stops at the declared size checks neither.
+  char extra = 0;
+  const zip_int64_t more = got < 0 ? 0 : zip_fread(f, &extra, 1);
+  std::string why;
+  if (got < 0 || more < 0) why = std::string(": ") + zip_file_strerror(f);
+  else if (static_cast<zip_uint64_t>(got) != st.size) why = ": " + std::to_string(got) + " of " + std::to_string(st.size) + " bytes";
+  else if (more != 0) why = ": longer than the " + std::to_string(st.size) + " bytes the archive says";
   zip_fclose(f);
-  if (got < 0 || static_cast<zip_uint64_t>(got) != st.size)
-    return fail(ErrorCode::InvalidArgument, label + ": '" + st.name + "' is truncated or corrupt in the archive");
+  if (!why.empty()) return fail(ErrorCode::InvalidArgument, who + " is corrupt in the archive" + why);
   return data;
+}
+
+// RFC 3986 file URI: every byte but the unreserved ones and '/' percent-encoded, so a path
+// with '%', ' ' or '#' reaches the FMU as the same path.
+std::string fileUri(const std::string& absolutePath) {
+  std::string uri = "file://";
+  for (const unsigned char c : absolutePath) {
+    if ((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '.' ||
+        c == '_' || c == '~' || c == '/') {
+      uri += static_cast<char>(c);
+    } else {
+      char buf[4];
+      std::snprintf(buf, sizeof buf, "%%%02X", c);
+      uri += buf;
+    }
+  }
+  return uri;
 }
 
 }  // namespace
@@ -67,9 +99,12 @@ Result<std::unique_ptr<FmuArchive>> FmuArchive::open(const std::string& fmuPath)
   std::unique_ptr<FmuArchive> fmu(new FmuArchive());
   fmu->fmuPath_ = fmuPath;
   fmu->label_ = label;
-  std::string tmpl = (fs::temp_directory_path() / "imp-fmu-XXXXXX").string();
+  const fs::path tmp = fs::temp_directory_path(ec);
+  if (ec) return fail(ErrorCode::Io, fmuPath + ": no temp dir to unpack into (" + ec.message() + "; check TMPDIR)");
+  // Absolute, as the resource URI must be (TMPDIR may be relative).
+  std::string tmpl = fs::absolute(tmp / "imp-fmu-XXXXXX").string();
   if (mkdtemp(tmpl.data()) == nullptr)
-    return fail(ErrorCode::Io, fmuPath + ": cannot create a temp dir to unpack into");
+    return fail(ErrorCode::Io, fmuPath + ": cannot create a temp dir to unpack into in " + tmp.string());
   fmu->dir_ = tmpl;  // from here on the destructor removes it
 
   std::string xml;
@@ -88,7 +123,7 @@ Result<std::unique_ptr<FmuArchive>> FmuArchive::open(const std::string& fmuPath)
       fs::create_directories(target, ec);
       continue;
     }
-    auto data = readMember(zip.get(), static_cast<zip_uint64_t>(i), st, fmuPath);
+    auto data = readMember(zip.get(), static_cast<zip_uint64_t>(i), st, fmuPath, size);
     if (!data) return std::unexpected(data.error());
     fs::create_directories(target.parent_path(), ec);
     std::ofstream out(target, std::ios::binary);
@@ -125,6 +160,6 @@ FmuArchive::~FmuArchive() {
   fs::remove_all(dir_, ec);
 }
 
-std::string FmuArchive::resourceUri() const { return "file://" + (fs::path(dir_) / "resources").string() + "/"; }
+std::string FmuArchive::resourceUri() const { return fileUri((fs::path(dir_) / "resources").string()) + "/"; }
 
 }  // namespace imp::behavior

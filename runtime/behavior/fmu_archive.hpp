@@ -1,6 +1,8 @@
 #pragma once
-// An .fmu opened for use: unpacked into a private temp dir (removed with this object), its
-// modelDescription.xml parsed, the linux64 binary located. Every error names the FMU file.
+// An .fmu opened for use: every member read whole and checked against the size and CRC-32 the
+// archive gives for it, unpacked into a private temp dir (removed with this object, and on any
+// error), its modelDescription.xml parsed, the linux64 binary located. Every error names the
+// FMU file.
 #include <memory>
 #include <string>
 
@@ -19,7 +21,9 @@ class FmuArchive {
   const std::string& label() const { return label_; }  // the FMU's file name, for messages
   const std::string& unpackDir() const { return dir_; }
   const std::string& binaryPath() const { return binary_; }
-  std::string resourceUri() const;  // file:// URI of resources/, as fmi2Instantiate wants it
+  // file:// URI of resources/ as fmi2Instantiate wants it: absolute, percent-encoded (RFC 3986),
+  // so a temp dir with '%', ' ' or '#' reaches the FMU as the same path.
+  std::string resourceUri() const;
   const ModelDescription& model() const { return model_; }
 
  private:
