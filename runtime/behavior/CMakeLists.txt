@@ -6,7 +6,7 @@ find_package(tinyxml2 REQUIRED)
 set(IMP_FMU_OUTPUT_DIR ${PROJECT_BINARY_DIR}/fmus)
 add_subdirectory(models)
 
-add_library(imp_behavior STATIC behavior_base.cpp create_behavior.cpp fmu_archive.cpp fmu_behavior.cpp fmu_run.cpp raw_codec.cpp tcp_behavior.cpp sim_peer.cpp
+add_library(imp_behavior STATIC behavior_base.cpp create_behavior.cpp fmu_archive.cpp fmu_behavior.cpp fmu_run.cpp fmu_values.cpp raw_codec.cpp tcp_behavior.cpp sim_peer.cpp
             behavior_bench.cpp json_lines.cpp
             fmu_simulation.cpp model_description.cpp)
 target_include_directories(imp_behavior PUBLIC ${PROJECT_SOURCE_DIR})

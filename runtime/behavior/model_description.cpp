@@ -3,7 +3,9 @@
 #include <tinyxml2.h>
 
 #include <charconv>
+#include <cmath>
 #include <cstdlib>
+#include <map>
 #include <unordered_set>
 
 namespace imp::behavior {
@@ -93,6 +95,10 @@ std::optional<double> parseDouble(const char* text) {
   return v;
 }
 
+struct Range {
+  std::optional<double> min, max;
+};
+
 class Parser {
  public:
   explicit Parser(const std::string& label) : label_(label) {}
@@ -116,8 +122,60 @@ class Parser {
       const char* text = e->Attribute(f.name);
       if (text == nullptr) continue;
       *f.slot = parseDouble(text);
-      if (!*f.slot) return error(e, std::string("DefaultExperiment ") + f.name + "='" + text + "' is not a number");
+      if (!*f.slot || !std::isfinite(**f.slot))
+        return error(e, std::string("DefaultExperiment ") + f.name + "='" + text + "' is not a finite number");
     }
+    return {};
+  }
+
+  // min/max of a type element (a variable's or a SimpleType's), as numbers, min <= max.
+  Status parseRange(const tinyxml2::XMLElement* type, const std::string& who, Range& out) const {
+    for (auto [attr, slot] : {std::pair{"min", &out.min}, std::pair{"max", &out.max}}) {
+      const char* text = type->Attribute(attr);
+      if (text == nullptr) continue;
+      *slot = parseDouble(text);
+      if (!*slot) return error(type, who + attr + " '" + text + "' is not a number");
+    }
+    if (out.min && out.max && *out.min > *out.max) return error(type, who + "min is above max");
+    return {};
+  }
+
+  // TypeDefinitions: the declared ranges of SimpleTypes; an Enumeration without min/max ranges
+  // over its items' values.
+  Status parseTypeDefinitions(const tinyxml2::XMLElement* defs) {
+    for (auto* t = defs->FirstChildElement("SimpleType"); t != nullptr; t = t->NextSiblingElement("SimpleType")) {
+      const char* name = t->Attribute("name");
+      if (name == nullptr || *name == '\0') return error(t, "SimpleType without a name");
+      const std::string who = std::string("SimpleType '") + name + "': ";
+      const tinyxml2::XMLElement* type = t->FirstChildElement();
+      if (type == nullptr) return error(t, who + "no type element");
+      Range range;
+      if (auto s = parseRange(type, who, range); !s) return s;
+      if (std::string_view(type->Name()) == "Enumeration" && !range.min && !range.max)
+        for (auto* item = type->FirstChildElement("Item"); item != nullptr; item = item->NextSiblingElement("Item")) {
+          const auto value = parseDouble(item->Attribute("value"));
+          if (!value) return error(item, who + "an Item without a numeric value");
+          range.min = std::min(range.min.value_or(*value), *value);
+          range.max = std::max(range.max.value_or(*value), *value);
+        }
+      types_[name] = range;
+    }
+    return {};
+  }
+
+  // A number variable's range: its declaredType's, overridden by its own min/max.
+  Status parseDeclaredRange(const tinyxml2::XMLElement* type, const std::string& who, ScalarVariable& v) const {
+    if (v.type == VarType::String || v.type == VarType::Boolean) return {};
+    Range range;
+    if (const char* declared = type->Attribute("declaredType")) {
+      v.declaredType = declared;
+      const auto it = types_.find(declared);
+      if (it == types_.end()) return error(type, who + "declaredType '" + declared + "' is not in TypeDefinitions");
+      range = it->second;
+    }
+    if (auto s = parseRange(type, who, range); !s) return s;
+    v.min = range.min;
+    v.max = range.max;
     return {};
   }
 
@@ -145,6 +203,12 @@ class Parser {
       v.variability = *parsed;
     }
     if (const char* d = e->Attribute("description")) v.description = d;
+    if (const char* i = e->Attribute("initial")) {
+      const std::string_view initial(i);
+      if (initial != "exact" && initial != "approx" && initial != "calculated")
+        return error(e, who + "unknown initial '" + i + "'");
+      v.initial = i;
+    }
     const tinyxml2::XMLElement* type = nullptr;
     for (auto* child = e->FirstChildElement(); child != nullptr; child = child->NextSiblingElement()) {
       if (!parseType(child->Name())) continue;
@@ -153,6 +217,7 @@ class Parser {
     }
     if (type == nullptr) return error(e, who + "no type element (Real, Integer, Boolean, String, Enumeration)");
     v.type = *parseType(type->Name());
+    if (auto s = parseDeclaredRange(type, who, v); !s) return std::unexpected(s.error());
     if (const char* start = type->Attribute("start")) {
       v.start = start;
       if (v.type != VarType::String && v.type != VarType::Boolean && !parseDouble(start))
@@ -166,6 +231,7 @@ class Parser {
 
  private:
   std::string label_;
+  std::map<std::string, Range, std::less<>> types_;
 };
 
 }  // namespace
@@ -203,6 +269,9 @@ Result<ModelDescription> parseModelDescription(std::string_view xml, const std::
 
   if (const auto* de = root->FirstChildElement("DefaultExperiment"))
     if (auto s = p.parseExperiment(de, md.defaultExperiment); !s) return std::unexpected(s.error());
+
+  if (const auto* defs = root->FirstChildElement("TypeDefinitions"))
+    if (auto s = p.parseTypeDefinitions(defs); !s) return std::unexpected(s.error());
 
   const tinyxml2::XMLElement* vars = root->FirstChildElement("ModelVariables");
   if (vars == nullptr) return p.error(root, "no ModelVariables element");

@@ -24,6 +24,9 @@ struct ScalarVariable {
   Variability variability = Variability::Continuous;
   VarType type = VarType::Real;
   std::optional<std::string> start;
+  std::optional<std::string> initial;   // "exact", "approx" or "calculated" where the file says
+  std::optional<double> min, max;       // declared range (Integer, Enumeration, Real), own or of its type
+  std::string declaredType;             // a SimpleType of TypeDefinitions, or ""
   std::string description;
   int line = 0;  // in modelDescription.xml, for error messages
 };
