@@ -2,10 +2,10 @@
 # ${PROJECT_BINARY_DIR}/fmus/<id>.fmu (= IMP_FMU_OUTPUT_DIR): a zip of modelDescription.xml + binaries/linux64/<id>.so.
 add_custom_target(imp_fmus ALL)
 
-# imp_fmu(id SOURCES ... DESCRIPTION xml [TEST_ONLY]): TEST_ONLY models are neither installed
-# nor part of the default FMU set.
+# imp_fmu(id SOURCES ... DESCRIPTION xml [RESOURCES file...] [TEST_ONLY]): RESOURCES land in the
+# FMU's resources/ folder; TEST_ONLY models are neither installed nor part of the default FMU set.
 function(imp_fmu id)
-  cmake_parse_arguments(F "TEST_ONLY" "DESCRIPTION" "SOURCES" ${ARGN})
+  cmake_parse_arguments(F "TEST_ONLY" "DESCRIPTION" "SOURCES;RESOURCES" ${ARGN})
   add_library(${id} MODULE ${F_SOURCES} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common/fmi2_model.c)
   set_target_properties(${id} PROPERTIES PREFIX "" OUTPUT_NAME ${id} C_VISIBILITY_PRESET hidden
                         LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${id}_lib)
@@ -13,15 +13,22 @@ function(imp_fmu id)
   target_link_libraries(${id} PRIVATE m)
   set(stage ${CMAKE_CURRENT_BINARY_DIR}/${id}_fmu)
   set(fmu ${PROJECT_BINARY_DIR}/fmus/${id}.fmu)
+  set(members modelDescription.xml binaries)
+  set(copy_resources "")
+  if(F_RESOURCES)
+    list(APPEND members resources)
+    set(copy_resources COMMAND ${CMAKE_COMMAND} -E make_directory ${stage}/resources
+                       COMMAND ${CMAKE_COMMAND} -E copy ${F_RESOURCES} ${stage}/resources/)
+  endif()
   add_custom_command(
     OUTPUT ${fmu}
     COMMAND ${CMAKE_COMMAND} -E rm -rf ${stage}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${stage}/binaries/linux64 ${PROJECT_BINARY_DIR}/fmus
     COMMAND ${CMAKE_COMMAND} -E copy ${F_DESCRIPTION} ${stage}/modelDescription.xml
     COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:${id}> ${stage}/binaries/linux64/${id}.so
-    COMMAND ${CMAKE_COMMAND} -E chdir ${stage} ${CMAKE_COMMAND} -E tar cf ${fmu} --format=zip
-            modelDescription.xml binaries
-    DEPENDS ${id} ${F_DESCRIPTION}
+    ${copy_resources}
+    COMMAND ${CMAKE_COMMAND} -E chdir ${stage} ${CMAKE_COMMAND} -E tar cf ${fmu} --format=zip ${members}
+    DEPENDS ${id} ${F_DESCRIPTION} ${F_RESOURCES}
     COMMENT "Packaging ${id}.fmu")
   add_custom_target(${id}_fmu ALL DEPENDS ${fmu})
   if(NOT F_TEST_ONLY)
