@@ -3,18 +3,10 @@
 #include <cmath>
 #include <ctime>
 
+#include "runtime/behavior/fmu_values.hpp"
 #include "runtime/core/log.hpp"
 
 namespace imp::behavior {
-
-namespace {
-
-bool writable(const ScalarVariable& v) {
-  return v.causality == Causality::Input ||
-         (v.causality == Causality::Parameter && v.variability == Variability::Tunable);
-}
-
-}  // namespace
 
 Result<std::unique_ptr<FmuBehavior>> FmuBehavior::create(const BehaviorConfig& config) {
   std::unique_ptr<FmuBehavior> b(new FmuBehavior());
@@ -30,9 +22,9 @@ Result<std::unique_ptr<FmuBehavior>> FmuBehavior::create(const BehaviorConfig& c
     const ScalarVariable* var = b->fmu_->model().find(e.variable);
     if (var == nullptr)
       return fail(ErrorCode::NotFound, e.where + ": FMU '" + label + "' has no variable '" + e.variable + "'");
-    if (!writable(*var))
-      return fail(ErrorCode::InvalidArgument, e.where + ": variable '" + e.variable + "' of FMU '" + label +
-                                                  "' is " + toString(var->causality) + ", not an input");
+    if (auto s = checkSettable(*var, true); !s)
+      return fail(ErrorCode::InvalidArgument, e.where + ": FMU '" + label + "': " + s.error().message +
+                                                  ", so events cannot set it");
     if (var->type == VarType::String)
       return fail(ErrorCode::InvalidArgument, e.where + ": variable '" + e.variable + "' is a String");
     EventMode mode = e.mode;
@@ -62,6 +54,7 @@ Result<std::unique_ptr<FmuBehavior>> FmuBehavior::create(const BehaviorConfig& c
   }
   b->fmu_->bindOutputs(stateVars);
   b->resetState(stateVars.size());
+  b->startTime_ = b->fmu_->time();
   return b;
 }
 
@@ -69,7 +62,8 @@ FmuBehavior::~FmuBehavior() { stop(); }
 
 Status FmuBehavior::start() {
   if (thread_.joinable()) return fail(ErrorCode::InvalidState, "behaviour already running");
-  if (healthState_.load() == HealthState::Failed) return fail(ErrorCode::InvalidState, health().reason);
+  if (healthState_.load() == HealthState::Failed || ended_.load())
+    return fail(ErrorCode::InvalidState, health().reason);
   // The initial state (after initialization) is visible before the first step.
   StateSnapshot& s = state_.back();
   if (auto r = fmu_->readOutputs(s.values); !r) {
@@ -88,6 +82,10 @@ Status FmuBehavior::start() {
 void FmuBehavior::stop() {
   stopRequested_ = true;
   if (thread_.joinable()) thread_.join();
+  if (ended_.load()) {  // an event sent while the model was ending: this thread is the only consumer now
+    Event e;
+    while (queue_.tryPop(e)) lost_.fetch_add(1, std::memory_order_relaxed);
+  }
   if (healthState_.load() == HealthState::Running) setHealth(HealthState::Stopped, "");
 }
 
@@ -95,24 +93,51 @@ BehaviorStats FmuBehavior::stats() const {
   return {sent_.load(), delivered_.load(), lost_.load(), steps_.load(), skipped_.load()};
 }
 
-Status FmuBehavior::stepOnce(double h) {
+Result<std::uint64_t> FmuBehavior::send(int eventId, double value, TimestampNs timestampNs) {
+  if (ended_.load(std::memory_order_relaxed))
+    return fail(ErrorCode::InvalidState, "behaviour stopped: " + health().reason);
+  return BehaviorBase::send(eventId, value, timestampNs);
+}
+
+Result<StepEnd> FmuBehavior::stepOnce(double h) {
   Event e;
   while (queue_.tryPop(e)) {
     Binding& b = events_[static_cast<std::size_t>(e.id)];
     b.value = b.mode == EventMode::Add ? b.value + e.value : e.value;
-    if (auto s = fmu_->set(*b.var, b.value); !s) return s;
+    if (auto s = fmu_->set(*b.var, b.value); !s) return std::unexpected(s.error());
     lastApplied_ = e.seq;
     delivered_.fetch_add(1, std::memory_order_relaxed);
   }
-  if (auto s = fmu_->step(h); !s) return s;
+  const std::uint64_t k = steps_.load(std::memory_order_relaxed) + 1;
+  auto end = fmu_->doStep(h, startTime_ + static_cast<double>(k) * h);
+  if (!end) return end;
+  // A discarded step's values hold at the last successful time, if the FMU can say which.
+  if (end->kind != StepEnd::Kind::Completed && !end->timeKnown) return end;
   StateSnapshot& snap = state_.back();
-  if (auto s = fmu_->readOutputs(snap.values); !s) return s;
-  snap.step = steps_.fetch_add(1, std::memory_order_relaxed) + 1;
+  if (auto s = fmu_->readOutputs(snap.values); !s) return std::unexpected(s.error());
+  snap.step = k;
+  steps_.store(k, std::memory_order_relaxed);
   snap.simTime = fmu_->time();
   snap.lastEventSeq = lastApplied_;
   snap.publishedNs = monotonicNowNs();
   state_.publish();
-  return {};
+  return end;
+}
+
+// Events still queued will never be applied: counted as lost, not dropped silently.
+void FmuBehavior::endedByModel(const StepEnd& end) {
+  static auto log = imp::log::get("behavior");
+  ended_ = true;
+  Event e;
+  std::uint64_t dropped = 0;
+  while (queue_.tryPop(e)) ++dropped;
+  lost_.fetch_add(dropped, std::memory_order_relaxed);
+  if (end.kind == StepEnd::Kind::Terminated)
+    log->info("behaviour stopped by the model: {}", end.reason);
+  else
+    log->warn("behaviour stopped: {}", end.reason);
+  if (dropped > 0) log->warn("{} queued events were not applied (the model had ended)", dropped);
+  setHealth(HealthState::Stopped, end.reason);
 }
 
 void FmuBehavior::run() {
@@ -126,9 +151,14 @@ void FmuBehavior::run() {
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
     }
     if (stopRequested_.load(std::memory_order_relaxed)) break;
-    if (auto s = stepOnce(config_.step); !s) {
-      log->error("behaviour failed: {}", s.error().message);
-      setHealth(HealthState::Failed, s.error().message);
+    auto end = stepOnce(config_.step);
+    if (!end) {
+      log->error("behaviour failed: {}", end.error().message);
+      setHealth(HealthState::Failed, end.error().message);
+      return;
+    }
+    if (end->kind != StepEnd::Kind::Completed) {
+      endedByModel(*end);
       return;
     }
     next += stepNs;

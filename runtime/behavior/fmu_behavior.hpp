@@ -2,7 +2,8 @@
 // Behavior backed by an FMU on its own thread, stepping at a fixed step locked to
 // CLOCK_MONOTONIC (real time). Per step: apply pending events (Set*), fmi2DoStep, read every
 // mapped state (Get*), publish the snapshot. An FMU error marks the behaviour Failed with the
-// reason; the rest of the runtime keeps running.
+// reason; a model that ends the run itself (fmi2Discard, FMI 2.0 4.2.3) marks it Stopped with
+// the reason, its last state published; the rest of the runtime keeps running either way.
 #include <atomic>
 #include <memory>
 #include <thread>
@@ -23,6 +24,9 @@ class FmuBehavior final : public BehaviorBase {
   Status start() override;
   void stop() override;
   BehaviorStats stats() const override;
+  using BehaviorBase::send;
+  // Refused once the model has ended the run: nothing would ever apply the event.
+  Result<std::uint64_t> send(int eventId, double value = 1.0, TimestampNs timestampNs = 0) override;
 
  private:
   struct Binding {
@@ -32,13 +36,16 @@ class FmuBehavior final : public BehaviorBase {
   };
   FmuBehavior() = default;
   void run();
-  Status stepOnce(double h);
+  Result<StepEnd> stepOnce(double h);
+  void endedByModel(const StepEnd& end);
 
   BehaviorConfig config_;
   std::unique_ptr<FmuSimulation> fmu_;
   std::vector<Binding> events_;
   std::thread thread_;
   std::atomic<bool> stopRequested_{false};
+  std::atomic<bool> ended_{false};  // the model ended the run (fmi2Discard): it takes no more steps
+  double startTime_ = 0.0;          // model time at start: step k ends at startTime_ + k*h
   std::atomic<std::uint64_t> steps_{0}, skipped_{0};
   std::uint64_t lastApplied_ = 0;
 };
