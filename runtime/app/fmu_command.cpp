@@ -12,7 +12,6 @@ namespace imp::app {
 
 namespace {
 
-
 struct FmuArgs {
   std::string file;
   std::optional<double> startTime, stopTime, step;
@@ -66,25 +65,31 @@ int runCommand(const FmuArgs& args) {
     }
     options.sets.push_back(*spec);
   }
+  // `--output -` is stdout, as for most tools; no file named "-".
+  const bool toFile = !args.output.empty() && args.output != "-";
   std::ofstream file;
-  if (!args.output.empty()) {
+  if (toFile) {
     file.open(args.output);
     if (!file) {
       std::cerr << "imp fmu run: " << args.output << ": cannot open for writing\n";
       return kExitFailure;
     }
   }
-  std::ostream& out = args.output.empty() ? std::cout : file;
+  std::ostream& out = toFile ? file : std::cout;
   auto summary = behavior::runFmuToCsv(args.file, options, out);
+  out.flush();
   if (!summary) {
     std::cerr << "imp fmu run: " << summary.error().message << "\n";
     const auto code = summary.error().code;
     // A bad FMU, file or argument is a usage error; an FMU failing mid-run is a runtime one.
-    return code == ErrorCode::Internal ? kExitFailure : kExitUsage;
+    return code == ErrorCode::Internal || code == ErrorCode::Io ? kExitFailure : kExitUsage;
   }
-  if (!args.output.empty())
+  if (!summary->stoppedEarly.empty())
+    std::cerr << "imp fmu run: stopped at t = " << summary->endTime << " s, before the stop time "
+              << summary->stopTime << " s: " << summary->stoppedEarly << "\n";
+  if (toFile)
     std::cerr << "imp fmu run: " << summary->rows << " rows x " << summary->columns << " columns, t = "
-              << summary->startTime << " .. " << summary->stopTime << " s, step " << summary->stepSize << " s -> "
+              << summary->startTime << " .. " << summary->endTime << " s, step " << summary->stepSize << " s -> "
               << args.output << "\n";
   return kExitOk;
 }
@@ -102,9 +107,10 @@ Command addFmuCommand(CLI::App& app) {
   run->add_option("--start-time", args->startTime, "Start time [s] (default: the FMU's DefaultExperiment, else 0)");
   run->add_option("--stop-time", args->stopTime, "Stop time [s] (default: the FMU's DefaultExperiment, else start+1)");
   run->add_option("--step", args->step, "Communication step [s] (default: the FMU's DefaultExperiment, else 0.01)");
-  run->add_option("--set", args->sets, "NAME=VALUE[@TIME]: set in initialization, or before the step at TIME")
+  run->add_option("--set", args->sets,
+                  "NAME=VALUE[@TIME]: set in initialization, or before the step at TIME (inputs and tunable parameters)")
       ->take_all();
-  run->add_option("--output", args->output, "CSV file (default: stdout)");
+  run->add_option("--output", args->output, "CSV file (default or '-': stdout)");
   return {fmu, [args, info, run]() {
             if (info->parsed()) return infoCommand(*args);
             if (run->parsed()) return runCommand(*args);
