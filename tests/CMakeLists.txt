@@ -86,4 +86,26 @@ add_test(NAME include_rules_catches_a_planted_violation
          -P ${CMAKE_CURRENT_SOURCE_DIR}/include_rules/check.cmake)
 set_tests_properties(include_rules_catches_a_planted_violation PROPERTIES PASS_REGULAR_EXPRESSION
   "drivers/bad/bad_driver.cpp:3: #include \"runtime/pipeline/frame_loop.hpp\": drivers/bad/ includes hal/, runtime/core/ and its own folder only")
+
+# FMI 2.0 host conformance: one test model (tests/fmus/conformance.c), three builds of it —
+# variable communication step; fixed step only; and without the status functions.
+foreach(variant conformance conformance_fixed conformance_nostatus)
+  set(FMU_ID ${variant})
+  set(FMU_GUID "{${variant}-test-only}")
+  set(VARIABLE_STEP true)
+  if(variant STREQUAL "conformance_fixed")
+    set(VARIABLE_STEP false)
+  endif()
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/fmus/conformance.xml.in ${CMAKE_CURRENT_BINARY_DIR}/fmus/${variant}.xml
+                 @ONLY)
+  imp_fmu(${variant} SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fmus/conformance.c
+          DESCRIPTION ${CMAKE_CURRENT_BINARY_DIR}/fmus/${variant}.xml
+          RESOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fmus/conformance_resources/greeting.txt TEST_ONLY)
+  target_compile_definitions(${variant} PRIVATE CONFORMANCE_GUID="${FMU_GUID}")
+endforeach()
+target_compile_definitions(conformance_fixed PRIVATE CONFORMANCE_FIXED_STEP)
+target_link_options(conformance_nostatus PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/fmus/nostatus.map)
+set_property(TARGET conformance_nostatus APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fmus/nostatus.map)
+imp_test(fmi_conformance_test SOURCES fmi_conformance_test.cpp LIBS imp_behavior imp_core PkgConfig::LIBZIP)
+add_dependencies(fmi_conformance_test imp conformance_fmu conformance_fixed_fmu conformance_nostatus_fmu)
 add_dependencies(behavior_test imp)  # FmuErrors runs `imp fmu` on corrupt archives
