@@ -85,7 +85,7 @@ namespace {
 TEST(BenchCli, BehaviorJsonHasTheIssueFiguresAndLosesNoEvent) {
   auto r = runImp("bench behavior --json --events 20 --round-trips 50 2>/dev/null");
   ASSERT_EQ(r.exitCode, 0) << r.output;
-  for (const char* key : {"\"fmu_step_ms\": 10,", "\"fmu_event_to_state_ms\": {\"p50\"", "\"p99\"",
+  for (const char* key : {"\"step_size_ms\": 10,", "\"fmu_step_ms\": {\"p50\"", "\"fmu_event_to_state_ms\": {\"p50\"", "\"p99\"",
                           "\"tcp_rtt_ms\": {\"p50\"", "\"events_sent\": ", "\"events_lost\": 0,"})
     EXPECT_NE(r.output.find(key), std::string::npos) << key << "\n" << r.output;
 }

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <cstdio>
 #include <random>
 #include <thread>
 #include <vector>
 
 #include "runtime/behavior/fmu_behavior.hpp"
+#include "runtime/behavior/fmu_simulation.hpp"
 #include "runtime/behavior/sim_peer.hpp"
 #include "runtime/behavior/tcp_behavior.hpp"
 #include "runtime/core/json.hpp"
@@ -57,7 +59,12 @@ std::string BehaviorBenchResult::toJson() const {
   auto pct = [](const Percentiles& p) -> json::Json {
     return {{"p50", ms(p.p50)}, {"p99", ms(p.p99)}, {"max", ms(p.max)}, {"samples", p.samples}};
   };
-  const json::Json j = {{"fmu_step_ms", ms(fmuStepMs)}, {"fmu_event_to_state_ms", pct(eventToStateMs)},
+  // A step of these models takes microseconds: three significant digits, not three decimals.
+  const Percentiles& st = fmuStepMs;
+  const json::Json step = {{"p50", json::significant(st.p50, 3)}, {"p99", json::significant(st.p99, 3)},
+                           {"max", json::significant(st.max, 3)}, {"samples", st.samples}};
+  const json::Json j = {{"step_size_ms", ms(stepSizeMs)}, {"fmu_step_ms", step},
+                        {"fmu_event_to_state_ms", pct(eventToStateMs)},
                         {"tcp_rtt_ms", pct(tcpRttMs)},  {"events_sent", eventsSent},
                         {"events_lost", eventsLost},    {"reconnects", reconnects}};
   return json::formatJson(j, json::Layout::Block) + "\n";
@@ -67,120 +74,185 @@ std::string BehaviorBenchResult::table() const {
   char buf[1024];
   std::snprintf(buf, sizeof buf,
                 "%-28s %10s %10s %10s   %s\n"
+                "%-28s %10.5f %10.5f %10.5f   (fmi2DoStep alone, measured)\n"
                 "%-28s %10.3f %10.3f %10.3f   p99 <= %.3f ms (one step + 1 ms)\n"
                 "%-28s %10.3f %10.3f %10.3f   p99 <= 2 ms\n"
                 "%-28s %10llu %21s   = 0 across a forced disconnect (%llu reconnects)\n"
-                "(step %.3f ms; %llu events sent)\n",
-                "measure [ms]", "p50", "p99", "max", "target", "FMU event -> state", eventToStateMs.p50,
-                eventToStateMs.p99, eventToStateMs.max, fmuStepMs + 1.0, "TCP raw round trip", tcpRttMs.p50,
+                "(configured step %.3f ms; %llu events sent)\n",
+                "measure [ms]", "p50", "p99", "max", "target", "FMU step computation", fmuStepMs.p50, fmuStepMs.p99,
+                fmuStepMs.max, "FMU event -> state", eventToStateMs.p50,
+                eventToStateMs.p99, eventToStateMs.max, stepSizeMs + 1.0, "TCP raw round trip", tcpRttMs.p50,
                 tcpRttMs.p99, tcpRttMs.max, "events lost", static_cast<unsigned long long>(eventsLost), "",
-                static_cast<unsigned long long>(reconnects), fmuStepMs, static_cast<unsigned long long>(eventsSent));
+                static_cast<unsigned long long>(reconnects), stepSizeMs, static_cast<unsigned long long>(eventsSent));
   return buf;
 }
+
+namespace {
+
+using Say = std::function<void(const std::string&)>;
+
+// fmi2DoStep alone, one configured step at a time, as fast as it goes.
+Result<Percentiles> timeFmuSteps(const BehaviorConfig& cfg, int steps) {
+  FmuOptions fo;
+  fo.instanceName = "bench";
+  auto fmu = FmuSimulation::open(cfg.fmuPath, fo);
+  if (!fmu) return std::unexpected(fmu.error());
+  std::vector<double> ms;
+  ms.reserve(static_cast<std::size_t>(steps));
+  for (int k = 0; k < steps; ++k) {
+    const TimestampNs t0 = monotonicNowNs();
+    if (auto s = (*fmu)->step(cfg.step); !s) return std::unexpected(s.error());
+    ms.push_back(nsToSeconds(monotonicNowNs() - t0) * 1e3);
+  }
+  return percentiles(std::move(ms));
+}
+
+// The FMU host in real time: events at random phases of the step, each timed until the
+// state reflects it.
+Status benchFmuHost(const BehaviorConfig& base, const BehaviorBenchOptions& options, int event, const Say& say,
+                    BehaviorBenchResult& result) {
+  BehaviorConfig cfg = base;
+  cfg.kind = "fmu";
+  auto b = FmuBehavior::create(cfg);
+  if (!b) return std::unexpected(b.error());
+  if (auto s = (*b)->start(); !s) return std::unexpected(s.error());
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<long> phase(0, secondsToNs(cfg.step));
+  StateSnapshot snap;
+  std::vector<double> ms;
+  for (int k = 0; k < options.fmuEvents; ++k) {
+    std::this_thread::sleep_for(std::chrono::nanoseconds(phase(rng)));
+    const TimestampNs t = monotonicNowNs();
+    auto seq = (*b)->send(event, 30.0 * (k % 2), t);
+    if (!seq) return std::unexpected(seq.error());
+    auto lat = waitForSeq(**b, *seq, t, snap);
+    if (!lat) return std::unexpected(lat.error());
+    ms.push_back(*lat);
+    if ((k + 1) % 50 == 0) say("fmu: " + std::to_string(k + 1) + "/" + std::to_string(options.fmuEvents) + " events");
+  }
+  result.eventToStateMs = percentiles(std::move(ms));
+  const auto st = (*b)->stats();
+  result.eventsSent += st.eventsSent;
+  result.eventsLost += st.eventsLost;
+  (*b)->stop();
+  return {};
+}
+
+// The TCP link with the peer on loopback (it answers each events frame at once), then
+// a forced disconnect with events raised while it lasts.
+class TcpBench {
+ public:
+  TcpBench(const BehaviorConfig& base, const BehaviorBenchOptions& options, int event, const Say& say)
+      : cfg_(base), options_(options), event_(event), say_(say) {
+    cfg_.kind = "tcp";
+    cfg_.tcp.bind = "127.0.0.1";
+    cfg_.tcp.port = 0;
+    cfg_.tcp.seqElement = true;
+    if (cfg_.tcp.raw.type == ElementType::Uint8) cfg_.tcp.raw.type = ElementType::Double;
+  }
+  Status run(BehaviorBenchResult& result);
+
+ private:
+  Status connect();
+  Status roundTrips(BehaviorBenchResult& result);
+  void disconnectAndDeliver(BehaviorBenchResult& result);
+  void finish() {
+    stop_ = true;
+    if (peer_.joinable()) peer_.join();
+    if (link_) link_->stop();
+  }
+
+  BehaviorConfig cfg_;
+  const BehaviorBenchOptions& options_;
+  int event_;
+  const Say& say_;
+  std::unique_ptr<TcpBehavior> link_;
+  std::atomic<bool> stop_{false};
+  Result<SimPeerStats> peerResult_ = SimPeerStats{};
+  std::thread peer_;
+  StateSnapshot snap_;
+};
+
+Status TcpBench::connect() {
+  auto link = TcpBehavior::create(cfg_);
+  if (!link) return std::unexpected(link.error());
+  link_ = std::move(*link);
+  if (auto s = link_->start(); !s) return s;
+  SimPeerOptions po;
+  po.port = link_->port();
+  po.echo = true;
+  po.reconnectDelay = 0.2;
+  peer_ = std::thread([this, po] { peerResult_ = runSimPeer(cfg_, po, stop_); });
+  const TimestampNs waitStart = monotonicNowNs();
+  while (link_->health().state != HealthState::Running && monotonicNowNs() - waitStart < 5'000'000'000)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  if (link_->health().state == HealthState::Running) return {};
+  finish();
+  if (!peerResult_) return std::unexpected(peerResult_.error());
+  return fail(ErrorCode::Timeout, "the simulator peer did not connect within 5 s");
+}
+
+Status TcpBench::roundTrips(BehaviorBenchResult& result) {
+  std::vector<double> ms;
+  for (int k = 0; k < options_.tcpEvents; ++k) {
+    const TimestampNs t = monotonicNowNs();
+    auto seq = link_->send(event_, 30.0 * (k % 2), t);
+    auto lat = seq ? waitForSeq(*link_, *seq, t, snap_) : Result<double>(std::unexpected(seq.error()));
+    if (!lat) return std::unexpected(lat.error());
+    ms.push_back(*lat);
+    if ((k + 1) % 250 == 0)
+      say_("tcp: " + std::to_string(k + 1) + "/" + std::to_string(options_.tcpEvents) + " round trips");
+  }
+  result.tcpRttMs = percentiles(std::move(ms));
+  return {};
+}
+
+void TcpBench::disconnectAndDeliver(BehaviorBenchResult& result) {
+  say_("tcp: forced disconnect, " + std::to_string(options_.disconnectEvents) + " events while it lasts");
+  link_->forceDisconnect();
+  const TimestampNs dropStart = monotonicNowNs();
+  while (link_->health().state == HealthState::Running && monotonicNowNs() - dropStart < 2'000'000'000)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::uint64_t last = 0;
+  for (int k = 0; k < options_.disconnectEvents; ++k)
+    if (auto seq = link_->send(event_, 30.0 * (k % 2))) last = *seq;
+  auto lat = waitForSeq(*link_, last, monotonicNowNs(), snap_, 5'000'000'000);
+  const auto st = link_->stats();
+  result.eventsSent += st.eventsSent;
+  result.eventsLost += st.eventsLost + (lat ? 0 : static_cast<std::uint64_t>(options_.disconnectEvents));
+}
+
+Status TcpBench::run(BehaviorBenchResult& result) {
+  if (auto s = connect(); !s) return s;
+  if (auto s = roundTrips(result); !s) {
+    finish();
+    return s;
+  }
+  disconnectAndDeliver(result);
+  finish();
+  if (peerResult_) result.reconnects = peerResult_->connections > 0 ? peerResult_->connections - 1 : 0;
+  return {};
+}
+
+}  // namespace
 
 Result<BehaviorBenchResult> runBehaviorBench(const BehaviorConfig& base, const BehaviorBenchOptions& options) {
   if (base.events.empty()) return fail(ErrorCode::InvalidArgument, base.where + ": the benchmark needs `events`");
   if (base.states.empty()) return fail(ErrorCode::InvalidArgument, base.where + ": the benchmark needs `states`");
   if (base.fmuPath.empty()) return fail(ErrorCode::InvalidArgument, base.where + ": the benchmark needs `fmu`");
-  auto say = [&](const std::string& s) {
+  const Say say = [&](const std::string& s) {
     if (options.progress) options.progress(s);
   };
   BehaviorBenchResult result;
-  result.fmuStepMs = base.step * 1e3;
+  result.stepSizeMs = base.step * 1e3;
+  say("fmu: " + std::to_string(options.fmuSteps) + " steps timed alone");
+  auto steps = timeFmuSteps(base, options.fmuSteps);
+  if (!steps) return std::unexpected(steps.error());
+  result.fmuStepMs = *steps;
   const int event = benchEvent(base);
-  std::mt19937 rng(5);
-  StateSnapshot snap;
-
-  // 1. The FMU host in real time: events at random phases of the step.
-  {
-    BehaviorConfig cfg = base;
-    cfg.kind = "fmu";
-    auto b = FmuBehavior::create(cfg);
-    if (!b) return std::unexpected(b.error());
-    if (auto s = (*b)->start(); !s) return std::unexpected(s.error());
-    std::uniform_int_distribution<long> phase(0, secondsToNs(cfg.step));
-    std::vector<double> ms;
-    for (int k = 0; k < options.fmuEvents; ++k) {
-      std::this_thread::sleep_for(std::chrono::nanoseconds(phase(rng)));
-      const TimestampNs t = monotonicNowNs();
-      auto seq = (*b)->send(event, 30.0 * (k % 2), t);
-      if (!seq) return std::unexpected(seq.error());
-      auto lat = waitForSeq(**b, *seq, t, snap);
-      if (!lat) return std::unexpected(lat.error());
-      ms.push_back(*lat);
-      if ((k + 1) % 50 == 0) say("fmu: " + std::to_string(k + 1) + "/" + std::to_string(options.fmuEvents) + " events");
-    }
-    result.eventToStateMs = percentiles(std::move(ms));
-    const auto st = (*b)->stats();
-    result.eventsSent += st.eventsSent;
-    result.eventsLost += st.eventsLost;
-    (*b)->stop();
-  }
-
-  // 2. The TCP link with the peer answering each events frame at once (echo), then a forced
-  // disconnect with events raised while it lasts.
-  {
-    BehaviorConfig cfg = base;
-    cfg.kind = "tcp";
-    cfg.tcp.bind = "127.0.0.1";
-    cfg.tcp.port = 0;
-    cfg.tcp.seqElement = true;
-    if (cfg.tcp.raw.type == ElementType::Uint8) cfg.tcp.raw.type = ElementType::Double;
-    auto link = TcpBehavior::create(cfg);
-    if (!link) return std::unexpected(link.error());
-    TcpBehavior& b = **link;
-    if (auto s = b.start(); !s) return std::unexpected(s.error());
-    std::atomic<bool> stop{false};
-    SimPeerOptions po;
-    po.port = b.port();
-    po.echo = true;
-    po.reconnectDelay = 0.2;
-    Result<SimPeerStats> peerResult = SimPeerStats{};
-    std::thread peer([&] { peerResult = runSimPeer(cfg, po, stop); });
-    auto finish = [&]() {
-      stop = true;
-      peer.join();
-      b.stop();
-    };
-    const TimestampNs waitStart = monotonicNowNs();
-    while (b.health().state != HealthState::Running && monotonicNowNs() - waitStart < 5'000'000'000)
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    if (b.health().state != HealthState::Running) {
-      finish();
-      if (!peerResult) return std::unexpected(peerResult.error());
-      return fail(ErrorCode::Timeout, "the simulator peer did not connect within 5 s");
-    }
-    std::vector<double> ms;
-    for (int k = 0; k < options.tcpEvents; ++k) {
-      const TimestampNs t = monotonicNowNs();
-      auto seq = b.send(event, 30.0 * (k % 2), t);
-      auto lat = seq ? waitForSeq(b, *seq, t, snap) : Result<double>(std::unexpected(seq.error()));
-      if (!lat) {
-        finish();
-        return std::unexpected(lat.error());
-      }
-      ms.push_back(*lat);
-      if ((k + 1) % 250 == 0) say("tcp: " + std::to_string(k + 1) + "/" + std::to_string(options.tcpEvents) + " round trips");
-    }
-    result.tcpRttMs = percentiles(std::move(ms));
-
-    say("tcp: forced disconnect, " + std::to_string(options.disconnectEvents) + " events while it lasts");
-    b.forceDisconnect();
-    const TimestampNs dropStart = monotonicNowNs();
-    while (b.health().state == HealthState::Running && monotonicNowNs() - dropStart < 2'000'000'000)
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    std::uint64_t last = 0;
-    for (int k = 0; k < options.disconnectEvents; ++k) {
-      auto seq = b.send(event, 30.0 * (k % 2));
-      if (seq) last = *seq;
-    }
-    auto lat = waitForSeq(b, last, monotonicNowNs(), snap, 5'000'000'000);
-    const auto st = b.stats();
-    result.eventsSent += st.eventsSent;
-    result.eventsLost += st.eventsLost + (lat ? 0 : static_cast<std::uint64_t>(options.disconnectEvents));
-    finish();
-    if (peerResult) result.reconnects = peerResult->connections > 0 ? peerResult->connections - 1 : 0;
-  }
+  if (auto s = benchFmuHost(base, options, event, say, result); !s) return std::unexpected(s.error());
+  TcpBench tcp(base, options, event, say);
+  if (auto s = tcp.run(result); !s) return std::unexpected(s.error());
   return result;
 }
 

@@ -16,7 +16,8 @@ struct Percentiles {
 };
 
 struct BehaviorBenchResult {
-  double fmuStepMs = 0;
+  double stepSizeMs = 0;  // the configured communication step
+  Percentiles fmuStepMs;  // measured: the time fmi2DoStep takes for one such step
   Percentiles eventToStateMs, tcpRttMs;
   std::uint64_t eventsSent = 0, eventsLost = 0, reconnects = 0;
   std::string toJson() const;
@@ -25,6 +26,7 @@ struct BehaviorBenchResult {
 
 struct BehaviorBenchOptions {
   int fmuEvents = 200;   // events timed through the FMU host
+  int fmuSteps = 2000;   // fmi2DoStep calls timed on their own
   int tcpEvents = 1000;  // round trips timed over the link
   int disconnectEvents = 20;
   std::function<void(const std::string&)> progress;

@@ -118,6 +118,108 @@ double boundRatioAt2m(const TrackingBenchOptions& o, const Rig& rig, double mark
   return mono > 0 ? stereo / mono : NAN;
 }
 
+// What one noise draw's five solvers gave, with the LM runs' start points.
+struct RunSolutions {
+  std::array<Eigen::Isometry3d, kMethods> est;
+  std::array<bool, kMethods> ok{};
+  tracking::LmResult monoLm, stereoLm;
+  Eigen::Isometry3d monoStart, stereoStart;
+};
+
+// The five methods on the same corners, each timed: mono/stereo x linear/LM, and OpenCV
+// solvePnP(IPPE_SQUARE) + solvePnPRefineLM as the baseline.
+struct Solvers {
+  const Rig& rig;
+  tracking::LmSettings lm;
+  std::vector<cv::Point3d> cvObject;  // IPPE_SQUARE's order (-h, h), (h, h), (h, -h), (-h, -h): our 3, 2, 1, 0
+  cv::Mat cvK;
+
+  Solvers(const Rig& r, const TrackingBenchOptions& o) : rig(r) {
+    const double h = o.markerSizeM / 2;
+    lm.huberPx = o.huberPx;
+    cvObject = {{-h, h, 0}, {h, h, 0}, {h, -h, 0}, {-h, -h, 0}};
+    cvK = (cv::Mat_<double>(3, 3) << 3200, 0, 512, 0, 3200, 376, 0, 0, 1);
+  }
+
+  RunSolutions solve(std::span<const PlanarObservation> planar, std::span<const Observation> points,
+                     Accumulator& acc) const {
+    RunSolutions r;
+    const auto planarLeft = planar.first(4);
+    const auto pointsLeft = points.first(4);
+    TimestampNs t = monotonicNowNs();
+    auto mono = tracking::solveMonoLinear(rig.K, planarLeft);
+    acc.timeNs[0] += monotonicNowNs() - t;
+    if ((r.ok[0] = mono.has_value())) r.est[0] = *mono;
+    t = monotonicNowNs();
+    auto monoInit = tracking::solveMonoLinear(rig.K, planarLeft);
+    if (monoInit) r.monoStart = *monoInit, r.monoLm = tracking::refinePose(std::span(rig.views, 1), pointsLeft, *monoInit, lm);
+    acc.timeNs[1] += monotonicNowNs() - t;
+    r.ok[1] = monoInit.has_value();
+    r.est[1] = r.monoLm.T_left_board;
+    t = monotonicNowNs();
+    auto stereo = tracking::solveMultiViewLinear(rig.views, planar);
+    acc.timeNs[2] += monotonicNowNs() - t;
+    if ((r.ok[2] = stereo.has_value())) r.est[2] = *stereo;
+    t = monotonicNowNs();
+    auto stereoInit = tracking::solveMultiViewLinear(rig.views, planar);
+    if (stereoInit) r.stereoStart = *stereoInit, r.stereoLm = tracking::refinePose(rig.views, points, *stereoInit, lm);
+    acc.timeNs[3] += monotonicNowNs() - t;
+    r.ok[3] = stereoInit.has_value();
+    r.est[3] = r.stereoLm.T_left_board;
+    solveOpenCv(points, acc, r);
+    return r;
+  }
+
+  void solveOpenCv(std::span<const Observation> points, Accumulator& acc, RunSolutions& r) const {
+    std::vector<cv::Point2d> image(4);
+    for (int c = 0; c < 4; ++c) image[c] = {points[3 - c].pixel.x(), points[3 - c].pixel.y()};
+    cv::Mat rvec, tvec;
+    const TimestampNs t = monotonicNowNs();
+    r.ok[4] = cv::solvePnP(cvObject, image, cvK, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_IPPE_SQUARE);
+    if (r.ok[4]) cv::solvePnPRefineLM(cvObject, image, cvK, cv::noArray(), rvec, tvec);
+    acc.timeNs[4] += monotonicNowNs() - t;
+    if (r.ok[4]) r.est[4] = fromCv(rvec, tvec);
+  }
+};
+
+// An LM run diverged when it did not converge, ended costlier than it began, or moved
+// farther from the truth than a tenth of the distance.
+void countDivergences(const RunSolutions& r, const Eigen::Isometry3d& T_L_m, double distance,
+                      TrackingBenchResult& result) {
+  for (auto [lmResult, start, good] : {std::tuple{&r.monoLm, &r.monoStart, r.ok[1]}, {&r.stereoLm, &r.stereoStart, r.ok[3]}}) {
+    if (!good) continue;
+    const double startErr = (start->translation() - T_L_m.translation()).norm();
+    const double endErr = (lmResult->T_left_board.translation() - T_L_m.translation()).norm();
+    const bool notConverged = !lmResult->converged;
+    const bool worse = lmResult->finalCost > lmResult->initialCost * (1 + 1e-12);
+    const bool farther = endErr > startErr + 0.1 * distance;
+    if (notConverged || worse || farther) {
+      ++result.divergences;
+      result.notConverged += notConverged;
+      result.endedFarther += farther;
+    }
+  }
+}
+
+void summarize(const Accumulator& acc, const TrackingBenchOptions& o, const Rig& rig, TrackingBenchResult& result) {
+  for (std::size_t b = 0; b < acc.bins.size(); ++b) {
+    DistanceBin bin = acc.bins[b];
+    bin.distanceM = acc.start + (static_cast<double>(b) + 0.5) * acc.binWidth;
+    if (bin.samples == 0) continue;
+    for (int m = 0; m < kMethods; ++m) bin.transErrMm[m] /= bin.samples, bin.rotErrDeg[m] /= bin.samples;
+    for (double& v : bin.boundTransMm) v /= bin.boundPositions;
+    result.bins.push_back(bin);
+  }
+  for (int m = 0; m < kMethods; ++m) {
+    result.transErrMmAt2m[m] = acc.count2m ? acc.sum2mT[m] / acc.count2m : NAN;
+    result.rotErrDegAt2m[m] = acc.count2m ? acc.sum2mR[m] / acc.count2m : NAN;
+    result.timeUs[m] = result.poses ? acc.timeNs[m] / 1e3 / result.poses : 0;
+  }
+  for (int k = 0; k < 2; ++k) result.boundTransMmAt2m[k] = acc.bound2m ? acc.sum2mBound[k] / acc.bound2m : NAN;
+  for (double size : {0.01, 0.015, 0.02, 0.04, 0.08, 0.16})
+    result.boundRatioByMarkerSize.emplace_back(size, boundRatioAt2m(o, rig, size));
+}
+
 }  // namespace
 
 Result<TrackingBenchResult> runTrackingBench(const TrackingBenchOptions& o,
@@ -125,14 +227,9 @@ Result<TrackingBenchResult> runTrackingBench(const TrackingBenchOptions& o,
   if (o.positions < 2 || o.runs < 1 || o.noisePx < 0 || o.markerSizeM <= 0 || o.minDistanceM >= o.maxDistanceM)
     return fail(ErrorCode::InvalidArgument, "bench tracking: bad options (positions >= 2, runs >= 1, min < max distance)");
   const Rig rig = seedRig();
+  const Solvers solvers(rig, o);
   const double h = o.markerSizeM / 2;
   const Eigen::Vector3d corners[4] = {{-h, -h, 0}, {h, -h, 0}, {h, h, 0}, {-h, h, 0}};
-  // OpenCV's IPPE_SQUARE wants (-h, h), (h, h), (h, -h), (-h, -h): our corners 3, 2, 1, 0.
-  const std::vector<cv::Point3d> cvObject = {{-h, h, 0}, {h, h, 0}, {h, -h, 0}, {-h, -h, 0}};
-  const cv::Mat cvK = (cv::Mat_<double>(3, 3) << 3200, 0, 512, 0, 3200, 376, 0, 0, 1);
-  tracking::LmSettings lm;
-  lm.huberPx = o.huberPx;
-
   Accumulator acc;
   acc.start = o.minDistanceM;
   acc.bins.resize(static_cast<std::size_t>(std::ceil((o.maxDistanceM - o.minDistanceM) / acc.binWidth)) + 1);
@@ -141,8 +238,6 @@ Result<TrackingBenchResult> runTrackingBench(const TrackingBenchOptions& o,
   TrackingBenchResult result;
   std::vector<PlanarObservation> planar;
   std::vector<Observation> points;
-  std::vector<cv::Point2d> cvImage(4);
-
   for (int i = 0; i < o.positions; ++i) {
     if (progress && (i % 50 == 0 || i == o.positions - 1)) progress(i + 1, o.positions);
     const Eigen::Isometry3d T_G_m = spiralPose(o, i);
@@ -156,8 +251,7 @@ Result<TrackingBenchResult> runTrackingBench(const TrackingBenchOptions& o,
       ++result.skippedPositions;
       continue;
     }
-    // Uniform noise in +-a has variance a^2 / 3.
-    const double variance = o.noisePx * o.noisePx / 3;
+    const double variance = o.noisePx * o.noisePx / 3;  // uniform noise in +-a has variance a^2 / 3
     acc.addBound(distance, 1e3 * meanErrorLength(translationCovariance(std::span(rig.views, 1), corners, T_L_m, variance), boundRng),
                  1e3 * meanErrorLength(translationCovariance(rig.views, corners, T_L_m, variance), boundRng));
     for (int run = 0; run < o.runs; ++run) {
@@ -169,88 +263,20 @@ Result<TrackingBenchResult> runTrackingBench(const TrackingBenchOptions& o,
           planar.push_back({corners[c].head<2>(), px, v});
           points.push_back({corners[c], px, v});
         }
-      const std::span<const PlanarObservation> planarLeft(planar.data(), 4);
-      const std::span<const Observation> pointsLeft(points.data(), 4);
-      std::array<Eigen::Isometry3d, kMethods> est;
-      std::array<bool, kMethods> ok{};
-      tracking::LmResult monoLm, stereoLm;
-      Eigen::Isometry3d monoStart, stereoStart;
-
-      TimestampNs t = monotonicNowNs();
-      auto mono = tracking::solveMonoLinear(rig.K, planarLeft);
-      acc.timeNs[0] += monotonicNowNs() - t;
-      ok[0] = mono.has_value();
-      if (ok[0]) est[0] = *mono;
-
-      t = monotonicNowNs();
-      auto monoInit = tracking::solveMonoLinear(rig.K, planarLeft);
-      if (monoInit) monoStart = *monoInit, monoLm = tracking::refinePose(std::span(rig.views, 1), pointsLeft, *monoInit, lm);
-      acc.timeNs[1] += monotonicNowNs() - t;
-      ok[1] = monoInit.has_value();
-      est[1] = monoLm.T_left_board;
-
-      t = monotonicNowNs();
-      auto stereo = tracking::solveMultiViewLinear(rig.views, planar);
-      acc.timeNs[2] += monotonicNowNs() - t;
-      ok[2] = stereo.has_value();
-      if (ok[2]) est[2] = *stereo;
-
-      t = monotonicNowNs();
-      auto stereoInit = tracking::solveMultiViewLinear(rig.views, planar);
-      if (stereoInit) stereoStart = *stereoInit, stereoLm = tracking::refinePose(rig.views, points, *stereoInit, lm);
-      acc.timeNs[3] += monotonicNowNs() - t;
-      ok[3] = stereoInit.has_value();
-      est[3] = stereoLm.T_left_board;
-
-      for (int c = 0; c < 4; ++c) cvImage[c] = {points[3 - c].pixel.x(), points[3 - c].pixel.y()};
-      cv::Mat rvec, tvec;
-      t = monotonicNowNs();
-      ok[4] = cv::solvePnP(cvObject, cvImage, cvK, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_IPPE_SQUARE);
-      if (ok[4]) cv::solvePnPRefineLM(cvObject, cvImage, cvK, cv::noArray(), rvec, tvec);
-      acc.timeNs[4] += monotonicNowNs() - t;
-      if (ok[4]) est[4] = fromCv(rvec, tvec);
-
+      const RunSolutions r = solvers.solve(planar, points, acc);
       for (int m = 0; m < kMethods; ++m) {
         // A failed solve counts as a full-distance error rather than vanishing from the mean.
-        const double transMm = ok[m] ? (est[m].translation() - T_L_m.translation()).norm() * 1e3 : distance * 1e3;
-        const double rotDeg = ok[m] ? rotErrDeg(est[m], T_L_m) : 180.0;
-        acc.add(distance, m, transMm, rotDeg);
+        const double transMm = r.ok[m] ? (r.est[m].translation() - T_L_m.translation()).norm() * 1e3 : distance * 1e3;
+        acc.add(distance, m, transMm, r.ok[m] ? rotErrDeg(r.est[m], T_L_m) : 180.0);
       }
-      for (auto [lmResult, start, good] : {std::tuple{&monoLm, &monoStart, ok[1]}, {&stereoLm, &stereoStart, ok[3]}}) {
-        if (!good) continue;
-        const double startErr = (start->translation() - T_L_m.translation()).norm();
-        const double endErr = (lmResult->T_left_board.translation() - T_L_m.translation()).norm();
-        const bool notConverged = !lmResult->converged;
-        const bool worse = lmResult->finalCost > lmResult->initialCost * (1 + 1e-12);
-        const bool farther = endErr > startErr + 0.1 * distance;
-        if (notConverged || worse || farther) {
-          ++result.divergences;
-          result.notConverged += notConverged;
-          result.endedFarther += farther;
-        }
-      }
+      countDivergences(r, T_L_m, distance, result);
       ++acc.binAt(distance).samples;
       if (Accumulator::at2m(distance)) ++acc.count2m;
       ++result.poses;
     }
   }
-  for (std::size_t b = 0; b < acc.bins.size(); ++b) {
-    DistanceBin& bin = acc.bins[b];
-    bin.distanceM = acc.start + (static_cast<double>(b) + 0.5) * acc.binWidth;
-    if (bin.samples == 0) continue;
-    for (int m = 0; m < kMethods; ++m) bin.transErrMm[m] /= bin.samples, bin.rotErrDeg[m] /= bin.samples;
-    for (double& b : bin.boundTransMm) b /= bin.boundPositions;
-    result.bins.push_back(bin);
-  }
-  for (int m = 0; m < kMethods; ++m) {
-    result.transErrMmAt2m[m] = acc.count2m ? acc.sum2mT[m] / acc.count2m : NAN;
-    result.rotErrDegAt2m[m] = acc.count2m ? acc.sum2mR[m] / acc.count2m : NAN;
-    result.timeUs[m] = result.poses ? acc.timeNs[m] / 1e3 / result.poses : 0;
-  }
-  for (int k = 0; k < 2; ++k) result.boundTransMmAt2m[k] = acc.bound2m ? acc.sum2mBound[k] / acc.bound2m : NAN;
-  for (double size : {0.01, 0.015, 0.02, 0.04, 0.08, 0.16})
-    result.boundRatioByMarkerSize.emplace_back(size, boundRatioAt2m(o, rig, size));
   if (result.poses == 0) return fail(ErrorCode::InvalidArgument, "bench tracking: the marker never was in both views");
+  summarize(acc, o, rig, result);
   return result;
 }
 
