@@ -7,6 +7,7 @@
 #include "runtime/app/command.hpp"
 #include "runtime/core/calibration_io.hpp"
 #include "runtime/core/image_mat.hpp"
+#include "runtime/core/json.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/tracking/stereo_tracker.hpp"
 
@@ -18,10 +19,24 @@ struct TrackArgs {
   float decimate = 1.0f;
 };
 
-std::string idList(const std::vector<int>& ids) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < ids.size(); ++i) s += (i ? ", " : "") + std::to_string(ids[i]);
-  return s + "]";
+// The pose as one JSON line: the mode, R (row-major) and t of T_camL_board (null when
+// lost), the tags used per image and the timings.
+json::Json poseJson(const tracking::TrackingResult& r, TimestampNs t0, TimestampNs t1, TimestampNs t2) {
+  json::Json j = {{"mode", tracking::toString(r.mode)}, {"R", nullptr}, {"t", nullptr}};
+  if (!r.lost) {
+    const Eigen::Matrix3d& R = r.T_camL_board.linear();
+    const Eigen::Vector3d& t = r.T_camL_board.translation();
+    j["R"] = json::Json::array();
+    for (int row = 0; row < 3; ++row)
+      for (int col = 0; col < 3; ++col) j["R"].push_back(json::fixed(R(row, col), 9));
+    j["t"] = {json::fixed(t.x(), 6), json::fixed(t.y(), 6), json::fixed(t.z(), 6)};
+  }
+  j["tags"] = {{"left", r.tagsLeft}, {"right", r.tagsRight}};
+  j["rms_px"] = json::fixed(r.rmsPx, 4);
+  j["time_us"] = json::fixed((t2 - t0) / 1e3, 1);
+  j["detect_us"] = json::fixed((t1 - t0) / 1e3, 1);
+  j["pose_us"] = json::fixed((t2 - t1) / 1e3, 1);
+  return j;
 }
 
 Result<cv::Mat> readGray(const std::string& path, const CameraIntrinsics& intr) {
@@ -64,19 +79,7 @@ int track(const TrackArgs& args) {
   const tracking::TrackingResult& r = tracker.track(found[0], found[1]);
   const TimestampNs t2 = monotonicNowNs();
 
-  const Eigen::Matrix3d& R = r.T_camL_board.linear();
-  const Eigen::Vector3d& t = r.T_camL_board.translation();
-  std::printf("{\"mode\": \"%s\", ", tracking::toString(r.mode));
-  if (r.lost) {
-    std::printf("\"R\": null, \"t\": null, ");
-  } else {
-    std::printf("\"R\": [%.9f, %.9f, %.9f, %.9f, %.9f, %.9f, %.9f, %.9f, %.9f], ", R(0, 0), R(0, 1), R(0, 2),
-                R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2));
-    std::printf("\"t\": [%.6f, %.6f, %.6f], ", t.x(), t.y(), t.z());
-  }
-  std::printf("\"tags\": {\"left\": %s, \"right\": %s}, ", idList(r.tagsLeft).c_str(), idList(r.tagsRight).c_str());
-  std::printf("\"rms_px\": %.4f, \"time_us\": %.1f, \"detect_us\": %.1f, \"pose_us\": %.1f}\n", r.rmsPx,
-              (t2 - t0) / 1e3, (t1 - t0) / 1e3, (t2 - t1) / 1e3);
+  std::printf("%s\n", json::formatJson(poseJson(r, t0, t1, t2)).c_str());
   return kExitOk;
 }
 
