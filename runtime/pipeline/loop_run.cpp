@@ -287,6 +287,13 @@ void LoopRun::finish() {
   stats_.durationS = nsToSeconds(monotonicNowNs() - runStart_);
   stats_.recordedFrames = recorder_ ? recorder_->count() : 0;
   stats_.behaviorEventsSent = stages_.state->sent();
+  if (o_.behavior) {
+    const behavior::Health health = o_.behavior->health();
+    const behavior::BehaviorStats b = o_.behavior->stats();
+    const auto& section = prototype_ != nullptr ? prototype_->behavior : std::nullopt;
+    stats_.behavior = {section ? section->kind : std::string("?"), behavior::toString(health.state), health.reason,
+                       b.steps, b.connections, b.framesRejected, b.framesImplausible};
+  }
   stats_.degraded = policy_.counts;
   // One origin for the whole run: the camera's clock only if every frame's timestamp was on ours.
   if (!stats_.latencyFromCameraTimestamp) stats_.latencyMs = std::move(latencyFromAcquireMs_);

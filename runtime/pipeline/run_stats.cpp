@@ -65,6 +65,16 @@ std::string RunStats::toJson() const {
   j["hand_errors"] = handErrors;
   j["behavior_events_sent"] = behaviorEventsSent;
   j["behavior_events_refused"] = behaviorEventsRefused;
+  if (!behavior.kind.empty()) {
+    j["behavior"] = {{"kind", behavior.kind}, {"state", behavior.state}, {"steps", behavior.steps}};
+    if (!behavior.reason.empty()) j["behavior"]["reason"] = behavior.reason;
+    if (behavior.kind == "tcp") {
+      j["behavior"]["connections"] = behavior.connections;
+      j["behavior"]["model_connected"] = behavior.connections > 0;
+      j["behavior"]["frames_rejected"] = behavior.framesRejected;
+      j["behavior"]["frames_implausible"] = behavior.framesImplausible;
+    }
+  }
   j["renderer"] = renderer;
   addDeadlineJson(*this, j);
   j["frame_ms"] = percentileJson(frameMs);

@@ -30,8 +30,14 @@ struct RunStats {
   std::uint64_t fingertipsFound = 0;        // summed over frames and eyes
   std::uint64_t interactionEvents = 0;      // button/knob events sent towards the behaviour model
   std::uint64_t pressesWithoutControl = 0;  // glove presses that pointed at no button
-  std::uint64_t handErrors = 0;
-  std::uint64_t behaviorEventsSent = 0, behaviorEventsRefused = 0;             // frames the hand stage could not process (e.g. a YUYV camera)
+  std::uint64_t handErrors = 0;  // frames the hand stage could not process (e.g. a YUYV camera)
+  std::uint64_t behaviorEventsSent = 0, behaviorEventsRefused = 0;
+  // The behaviour model as the run ended (empty kind: none). For a TCP link, `connections`
+  // 0 means no model ever connected: the run is not silent about it.
+  struct BehaviorReport {
+    std::string kind, state, reason;
+    std::uint64_t steps = 0, connections = 0, framesRejected = 0, framesImplausible = 0;
+  } behavior;
   std::map<std::string, std::vector<double>> stageMs;  // reserved up front: no growth per frame
   std::vector<double> frameMs;
   // The deadline (issue 6): CPU stages (input, detect, track, hand, state, overlay) per
