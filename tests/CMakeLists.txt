@@ -110,3 +110,10 @@ set_property(TARGET conformance_nostatus APPEND PROPERTY LINK_DEPENDS ${CMAKE_CU
 imp_test(fmi_conformance_test SOURCES fmi_conformance_test.cpp LIBS imp_behavior imp_core PkgConfig::LIBZIP)
 add_dependencies(fmi_conformance_test imp conformance_fmu conformance_fixed_fmu conformance_nostatus_fmu)
 add_dependencies(behavior_test imp)  # FmuErrors runs `imp fmu` on corrupt archives
+
+# The benchmark command lines on small inputs (the default tier) and on their full runs
+# (the long tier: `ctest --preset long`, about 8 minutes on a 2-core machine).
+imp_test(bench_cli_test SOURCES bench_cli_test.cpp LIBS imp_core)
+add_dependencies(bench_cli_test imp)
+imp_test(long_tier_test SOURCES long_tier_test.cpp LIBS imp_core LABELS long)
+add_dependencies(long_tier_test imp imp_fmus)

@@ -188,6 +188,32 @@ TEST_F(DaemonTest, NotifiesServesTheControlSocketReloadsAndStopsOnSigterm) {
   EXPECT_EQ(first.rfind("<6>", 0), 0u) << first;  // journald priority prefix
 }
 
+// SIGHUP reloads as the control socket's reload does, and a valid load-prototype swaps
+// the prototype in with a reload (the service manager hears RELOADING=1, then READY=1).
+TEST_F(DaemonTest, ReloadsOnSighupAndLoadsAValidPrototype) {
+  start();
+  ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_;
+  seen_.clear();
+  ASSERT_EQ(kill(child_, SIGHUP), 0);
+  ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_;
+  EXPECT_NE(seen_.find("RELOADING=1"), std::string::npos) << seen_;
+  EXPECT_NE(seen_.find("STATUS=running (reloaded)"), std::string::npos) << seen_;
+
+  const fs::path prototype = dir_ / "mixer-copy.yaml";
+  fs::copy_file(std::string(IMP_TEST_CONFIG_DIR) + "/prototypes/hot-mixer.yaml", prototype);
+  const int ctl = unixSocket(SOCK_STREAM, (dir_ / "ctl.sock").string(), false);
+  ASSERT_GE(ctl, 0);
+  seen_.clear();
+  const std::string loaded = request(ctl, R"({"cmd": "load-prototype", "path": ")" + prototype.string() + "\"}");
+  EXPECT_NE(loaded.find("\"ok\": true"), std::string::npos) << loaded;
+  EXPECT_NE(loaded.find("\"reloading\": true"), std::string::npos) << loaded;
+  ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_ << daemonLog();
+  const std::string status = request(ctl, R"({"cmd": "status"})");
+  EXPECT_NE(status.find("\"state\": \"running\""), std::string::npos) << status << daemonLog();
+  close(ctl);
+  EXPECT_EQ(stop(), 0);
+}
+
 TEST_F(DaemonTest, ServesASocketPassedBySocketActivation) {
   const fs::path activated = dir_ / "activated.sock";
   const int listening = unixSocket(SOCK_STREAM, activated.string(), true);

@@ -1,0 +1,57 @@
+// The benchmark command lines as a user types them, on small inputs: they run, their
+// --json reads back as JSON with the figures the README names, and the baselines are
+// measured beside our methods on the same input.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "runtime/core/json.hpp"
+#include "tests/run_imp.hpp"
+
+namespace imp::test {
+namespace {
+
+json::Json parsed(const Outcome& r) {
+  // Progress goes to stderr, which runImp folds in: the JSON is the output's first '{' on.
+  const auto at = r.output.find('{');
+  EXPECT_NE(at, std::string::npos) << r.output;
+  auto j = json::parseJson(at == std::string::npos ? "" : r.output.substr(at), "bench --json");
+  EXPECT_TRUE(j) << (j ? "" : j.error().message) << "\n" << r.output;
+  return j ? *j : json::Json{};
+}
+
+TEST(BenchCli, DetectComparesTheDetectorsOnTheSameFrames) {
+  auto r = runImp("bench detect --json --frames 12");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const json::Json j = parsed(r);
+  for (const char* method : {"apriltag_full", "apriltag_roi", "aruco", "apriltag_full_library_defaults"}) {
+    ASSERT_TRUE(j["ms_per_frame"].contains(method)) << method << " " << j.dump();
+    EXPECT_GT(j["ms_per_frame"][method].get<double>(), 0) << method;
+  }
+  EXPECT_EQ(j["images"].get<int>(), 24);  // 12 stereo frames, both eyes
+  EXPECT_GT(j["eligible_tags"].get<int>(), 0);
+  EXPECT_GE(j["detection_rate"]["apriltag_full"].get<double>(), 0.9) << j.dump();
+  // The ArUco corner remap: its corners land on the same tags (within a few px at p95).
+  EXPECT_LT(j["corner_err_px_p95"]["aruco"].get<double>(), 5.0) << j.dump();
+  auto bad = runImp("bench detect --frames 2 --config /nonexistent.yaml");
+  EXPECT_EQ(bad.exitCode, 2) << bad.output;
+}
+
+TEST(BenchCli, TrackingWritesItsTableAndPlotsAndReadsBackAsJson) {
+  const auto out = std::filesystem::temp_directory_path() / ("imp_bench_tracking_" + std::to_string(::getpid()));
+  auto r = runImp("bench tracking --json --positions 40 --runs 2 --out " + out.string() + "");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const json::Json j = parsed(r);
+  EXPECT_EQ(j["poses"].get<int>() % 2, 0) << j.dump();
+  EXPECT_GT(j["poses"].get<int>(), 0) << j.dump();
+  EXPECT_TRUE(j.contains("ls_bound_trans_mm_at_2m")) << j.dump();
+  for (const char* file : {"tracking_bench.csv", "tracking_translation.png", "tracking_rotation.png"})
+    EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
+  std::filesystem::remove_all(out);
+  auto bad = runImp("bench tracking --positions 1");
+  EXPECT_EQ(bad.exitCode, 2) << bad.output;
+  EXPECT_NE(bad.output.find("positions >= 2"), std::string::npos) << bad.output;
+}
+
+}  // namespace
+}  // namespace imp::test

@@ -1,0 +1,58 @@
+// The long tier (`ctest --preset long`): the benchmarks' full runs, which take minutes.
+// They assert what a run must deliver - every frame, the tracking kept, no event lost -
+// never a speed (the figures are the benchmarks' to print, the machines are shared).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "runtime/core/json.hpp"
+#include "tests/run_imp.hpp"
+
+namespace imp::test {
+namespace {
+
+json::Json readJson(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  auto j = json::parseJson(std::string(std::istreambuf_iterator<char>(in), {}), file.string());
+  EXPECT_TRUE(j) << (j ? "" : j.error().message);
+  return j ? *j : json::Json{};
+}
+
+TEST(LongTier, BenchPipelineRunsTenThousandFramesKeepingTheBoard) {
+  const auto out = std::filesystem::temp_directory_path() / ("imp_long_pipeline_" + std::to_string(::getpid()));
+  auto r = runImp("bench pipeline --frames 10000 --budget-hz 90 --no-render --json --out " + out.string() +
+                  "");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const json::Json j = readJson(out / "pipeline_stats.json");
+  EXPECT_EQ(j["frames"].get<int>(), 10000);
+  EXPECT_EQ(j["camera_errors"].get<int>(), 0);
+  EXPECT_LT(j["tracking"]["lost"].get<int>(), 100) << j["tracking"].dump();
+  EXPECT_EQ(j["hand_errors"].get<int>(), 0);
+  EXPECT_EQ(j["behavior_events_refused"].get<int>(), 0);
+  EXPECT_GT(j["behavior_events_sent"].get<int>(), 0);
+  EXPECT_TRUE(std::filesystem::exists(out / "pipeline_frame_times.png"));
+  std::filesystem::remove_all(out);
+}
+
+TEST(LongTier, BenchTrackingFullSpiral) {
+  const auto out = std::filesystem::temp_directory_path() / ("imp_long_tracking_" + std::to_string(::getpid()));
+  auto r = runImp("bench tracking --json --out " + out.string() + "");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  auto j = json::parseJson(r.output.substr(r.output.find('{')), "bench tracking --json");
+  ASSERT_TRUE(j) << r.output;
+  EXPECT_EQ((*j)["divergences"].get<int>(), 0) << j->dump();
+  std::filesystem::remove_all(out);
+}
+
+TEST(LongTier, BenchBehaviorLosesNoEventAcrossADisconnect) {
+  auto r = runImp("bench behavior --json");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  auto j = json::parseJson(r.output.substr(r.output.find('{')), "bench behavior --json");
+  ASSERT_TRUE(j) << r.output;
+  EXPECT_EQ((*j)["events_lost"].get<int>(), 0) << j->dump();
+  EXPECT_GT((*j)["fmu_step_ms"]["samples"].get<int>(), 0);
+}
+
+}  // namespace
+}  // namespace imp::test
