@@ -343,4 +343,27 @@ TEST(Cli, BehaviorLayoutPrintsBothFramesFromElementOne) {
   EXPECT_EQ(missing.exitCode, 2) << missing.output;
 }
 
+// A bad behaviour section stops the run before it starts (exit 2, naming the key), rather
+// than letting it go on without a model.
+TEST(Cli, ABadTcpSectionIsAUsageErrorNamingTheKey) {
+  const auto dir = std::filesystem::temp_directory_path() / ("imp_cli_tcp_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ifstream in(std::string(IMP_TEST_CONFIG_DIR) + "/prototypes/hot-mixer.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const auto at = text.find("element: double");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 15, "element: int16");
+  std::ofstream(dir / "proto.yaml") << text;
+  std::ofstream(dir / "run.yaml") << "rig: !include " << IMP_TEST_CONFIG_DIR << "/sim/rig.yaml\n"
+                                  << "board: !include " << IMP_TEST_CONFIG_DIR << "/boards/hot-mixer-desk.yaml\n"
+                                  << "prototype: !include " << (dir / "proto.yaml").string() << "\n"
+                                  << "scenario: !include " << IMP_TEST_CONFIG_DIR << "/sim/scenarios/hot-mixer-press.yaml\n";
+  auto r = runImp("run --frames 2 --config " + (dir / "run.yaml").string() + " --out " + (dir / "out").string());
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("proto.yaml:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("prototype.behavior.tcp.element: unknown element type 'int16'"), std::string::npos)
+      << r.output;
+}
+
 }  // namespace
