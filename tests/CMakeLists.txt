@@ -112,7 +112,7 @@ add_dependencies(fmi_conformance_test imp conformance_fmu conformance_fixed_fmu 
 add_dependencies(behavior_test imp)  # FmuErrors runs `imp fmu` on corrupt archives
 
 # The benchmark command lines on small inputs (the default tier) and on their full runs
-# (the long tier: `ctest --preset long`, about 8 minutes on a 2-core machine).
+# (the long tier: `ctest --preset long`, about 5 minutes on a 2-core machine).
 imp_test(bench_cli_test SOURCES bench_cli_test.cpp LIBS imp_core)
 add_dependencies(bench_cli_test imp)
 imp_test(long_tier_test SOURCES long_tier_test.cpp LIBS imp_core LABELS long)
