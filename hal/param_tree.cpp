@@ -71,7 +71,12 @@ Result<const ParamNode*> ParamNode::atPath(std::initializer_list<std::string_vie
 }
 
 Status ParamNode::checkKeys(std::initializer_list<std::string_view> allowed) const {
-  if (kind_ != Kind::Map) return {};
+  if (kind_ == Kind::Null) return {};  // an empty section: every key takes its default
+  if (kind_ != Kind::Map) {
+    std::string list;
+    for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+    return error(std::string("expected a map (keys: ") + list + "), not " + (kind_ == Kind::List ? "a list" : "a value"));
+  }
   for (const auto& [k, v] : members_) {
     bool known = false;
     for (auto a : allowed) known = known || (a == k);

@@ -117,3 +117,7 @@ imp_test(bench_cli_test SOURCES bench_cli_test.cpp LIBS imp_core)
 add_dependencies(bench_cli_test imp)
 imp_test(long_tier_test SOURCES long_tier_test.cpp LIBS imp_core LABELS long)
 add_dependencies(long_tier_test imp imp_fmus)
+
+# Issue 17's bad inputs, each once: exit 2 naming the key, or the right result.
+imp_test(hostile_input_test SOURCES hostile_input_test.cpp)
+add_dependencies(hostile_input_test imp imp_fmus)

@@ -119,8 +119,9 @@ int benchPipeline(const BenchPipelineArgs& args) {
 CLI::App* addBenchPipeline(CLI::App& bench, BenchPipelineArgs& args) {
   CLI::App* p = bench.add_subcommand("pipeline", "The frame loop on the sim rig: CPU stages vs budget, rendering, latency");
   p->add_option("--config", args.config, "Run config (its display is replaced by the null one)")->capture_default_str();
-  p->add_option("--frames", args.frames, "Stereo frames")->capture_default_str();
-  p->add_option("--budget-hz", args.budgetHz, "Frame budget as a rate (default: the camera's)");
+  p->add_option("--frames", args.frames, "Stereo frames")->capture_default_str()->check(CLI::Range(std::uint64_t{1}, kMaxFrames));
+  p->add_option("--budget-hz", args.budgetHz, "Frame budget as a rate (default: the camera's)")
+      ->check(finiteWithin(1, 1000));
   p->add_flag("--json", args.json, "Print the stats as JSON");
   p->add_flag("!--no-render", args.render, "No picture at all: the CPU stages alone");
   p->add_option("--out", args.out, "Directory for the plot and the JSON")->capture_default_str();

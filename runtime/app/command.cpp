@@ -1,5 +1,8 @@
 #include "runtime/app/command.hpp"
 
+#include <cmath>
+#include <cstdlib>
+
 #include <filesystem>
 #include <iostream>
 
@@ -12,6 +15,19 @@ namespace imp::app {
 int reportError(const Error& e, int code) {
   std::cerr << "imp: " << e.message << "\n";
   return code;
+}
+
+CLI::Validator finiteWithin(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0') return "'" + text + "' is not a number";
+        if (!std::isfinite(v) || v < lo || v > hi)
+          return "'" + text + "' is not within [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]";
+        return {};
+      },
+      "FINITE in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]");
 }
 
 int exitCodeFor(const Error& e) { return isConfigError(e) ? kExitUsage : kExitFailure; }

@@ -14,6 +14,12 @@ namespace imp::app {
 
 inline constexpr int kExitOk = 0, kExitFailure = 1, kExitUsage = 2;
 
+// The most frames a run may ask for (about 4 months at 90 Hz): beyond is a typo.
+inline constexpr std::uint64_t kMaxFrames = 1'000'000'000;
+
+// A number option within [lo, hi] and finite (CLI::Range lets NaN through).
+CLI::Validator finiteWithin(double lo, double hi);
+
 struct Command {
   CLI::App* parser = nullptr;
   std::function<int()> run;

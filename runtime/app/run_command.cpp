@@ -1,4 +1,6 @@
 // `imp run`: opens the rig and runs the frame loop; writes frames and stats.json.
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -20,6 +22,19 @@ struct RunArgs {
   std::string pace;  // overrides scenario.pace when set
 };
 
+// Ctrl-C or SIGTERM: the run ends as if it reached its last frame - stats.json written,
+// the video finalized, the model stopped and its unpack folder removed.
+std::atomic<bool> gStopRequested{false};
+extern "C" void onStopSignal(int) { gStopRequested = true; }
+
+void stopOnSignals() {
+  struct sigaction sa {};
+  sa.sa_handler = onStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
 void printProgress(std::uint64_t done, std::uint64_t total) {
   if (total == 0 || (done % std::max<std::uint64_t>(1, total / 10) != 0 && done != total)) return;
   std::fprintf(stderr, "\rimp run: %llu/%llu frames (%3.0f%%)%s", static_cast<unsigned long long>(done),
@@ -39,6 +54,10 @@ int runPipeline(const RunArgs& args) {
     auto o = run->getOr<std::string>("out", "out");
     if (!f) return reportError(f.error(), kExitUsage);
     if (!o) return reportError(o.error(), kExitUsage);
+    if (run->has("frames") && (*f < 1 || static_cast<std::uint64_t>(*f) > kMaxFrames))
+      return reportError(run->at("frames").value()->error("must be within [1, " + std::to_string(kMaxFrames) +
+                                                              "] (leave it out to run until the camera ends)").error(),
+                         kExitUsage);
     if (frames == 0) frames = static_cast<std::uint64_t>(std::max<std::int64_t>(0, *f));
     if (out.empty()) out = *o;
   }
@@ -55,6 +74,9 @@ int runPipeline(const RunArgs& args) {
   options.stages.recordDir = args.record;
   options.hooks.progress = printProgress;
   if (setup.behaviorError) std::cerr << "imp run: behaviour failed: " << setup.behaviorError->message << "\n";
+  stopOnSignals();
+  options.hooks.keepGoing = [] { return !gStopRequested.load(); };
+  if (frames == 0) std::cerr << "imp run: running until the camera ends or Ctrl-C\n";
   ContactSheet sheet(frames);
   options.hooks.onPresented = [&sheet](const CompositedFrame& f, std::uint64_t i, double t) { sheet.offer(f, i, t); };
   pipeline::FrameLoop loop(setup.rig, options);
@@ -64,6 +86,7 @@ int runPipeline(const RunArgs& args) {
     std::cout << "imp run: " << behaviorSummary(*options.behavior) << "\n";
   }
   if (!stats) return reportError(stats.error(), kExitFailure);
+  if (gStopRequested) std::cerr << "\nimp run: stopped by a signal after " << stats->frames << " frames\n";
   const std::string statsPath = out + "/stats.json";
   if (auto s = pipeline::writeTextFile(statsPath, stats->toJson()); !s) return reportError(s.error(), kExitFailure);
   std::cout << "imp run: " << stats->summaryLine() << "; stats in " << statsPath << "\n";
@@ -78,7 +101,8 @@ int runPipeline(const RunArgs& args) {
 CLI::App* runOptions(CLI::App& app, RunArgs& a) {
   CLI::App* run = app.add_subcommand("run", "Run the pipeline on a rig config (default: the embedded sim rig)");
   run->add_option("--config", a.config, "Run config YAML (rig, board, prototype, scenario)")->capture_default_str();
-  run->add_option("--frames", a.frames, "Stop after N frames (default: the config's run.frames)");
+  run->add_option("--frames", a.frames, "Stop after N frames (default: the config's run.frames)")
+      ->check(CLI::Range(std::uint64_t{1}, kMaxFrames));
   run->add_option("--out", a.out, "Output directory for frames and stats.json (default: out)");
   run->add_option("--record", a.record, "Record the camera frames into DIR for the replay backend");
   run->add_option("--pace", a.pace, "Simulated rig: realtime (camera rate) or fast (as quick as the machine)")

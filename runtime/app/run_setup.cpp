@@ -13,7 +13,8 @@ Status configureBudget(const ParamNode& config, pipeline::RunLimits& limits) {
   if (run == nullptr || !run->has("budget_hz")) return {};
   auto hz = run->get<double>("budget_hz");
   if (!hz) return std::unexpected(hz.error());
-  if (!(*hz > 0)) return run->at("budget_hz").value()->error("must be > 0");
+  // 1e308 Hz would be a 0 ms budget, where every stage is late and every press skipped.
+  if (!(*hz >= 1 && *hz <= 1000)) return run->at("budget_hz").value()->error("must be within [1, 1000] Hz");
   limits.budgetMs = 1000.0 / *hz;
   return {};
 }
@@ -45,6 +46,16 @@ Result<std::shared_ptr<behavior::Behavior>> startBehavior(const product::Product
 
 }  // namespace
 
+Status checkRunConfig(const ParamNode& config) {
+  if (!config.isMap()) return config.error("a run config is a map (rig, board, prototype, scenario, ...)");
+  if (auto s = config.checkKeys({"rig", "board", "prototype", "scenario", "vision", "run", "render", "tracking"}); !s)
+    return s;
+  for (const char* section : {"rig", "board", "prototype", "scenario", "vision", "run", "render", "tracking"})
+    if (const ParamNode* node = config.find(section); node != nullptr && !node->isMap())
+      return node->error(std::string("`") + section + ":` must be a map");
+  return {};
+}
+
 Result<std::shared_ptr<const product::ProductModel>> loadProduct(const ParamNode& config) {
   auto product = product::ProductModel::parse(config);
   if (!product) return std::unexpected(product.error());
@@ -59,6 +70,10 @@ Status configureStages(const ParamNode& config, std::shared_ptr<const product::P
     auto tracking = tracking::parseTrackingConfig(*node);
     if (!tracking) return std::unexpected(tracking.error());
     stages.tracking = *tracking;
+    // The detector must look for the board's tags, not another family's.
+    if (options.product->board && node->has("family") && tracking->detector.family != options.product->board->family())
+      return node->at("family").value()->error("'" + tracking->detector.family + "' differs from the board's family '" +
+                                               options.product->board->family() + "'");
   }
   // Hand interaction runs when the config says how to see the glove (`vision`); it
   // needs a prototype to point at.
@@ -81,6 +96,7 @@ PreparedRun::~PreparedRun() {
 }
 
 Result<std::unique_ptr<PreparedRun>> prepareRun(const ParamNode& config, const std::string& outputDir) {
+  if (auto s = checkRunConfig(config); !s) return std::unexpected(s.error());
   auto product = loadProduct(config);
   if (!product) return std::unexpected(product.error());
   DeviceRegistry registry;

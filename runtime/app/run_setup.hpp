@@ -14,6 +14,11 @@
 
 namespace imp::app {
 
+// The sections a run config may have (rig, board, prototype, scenario, vision, run,
+// render, tracking), each a map: a typo at the top of a run config is an error naming
+// it, not a section silently left out.
+Status checkRunConfig(const ParamNode& config);
+
 // A run config's product model (board + prototype), parsed once and shared by the
 // stages and - through the rig's context - the simulated devices.
 Result<std::shared_ptr<const product::ProductModel>> loadProduct(const ParamNode& config);

@@ -35,12 +35,17 @@ Result<Eigen::Matrix<double, Rows, Cols>> readMatrix(const cv::FileStorage& fs,
   return out;
 }
 
+constexpr int kMaxImageSide = 16384;
+
 Result<int> readPositiveInt(const cv::FileStorage& fs, const std::string& path,
                             const std::string& key) {
   const cv::FileNode node = fs[key];
   if (node.empty()) return fail(ErrorCode::NotFound, path + ": missing key '" + key + "'");
-  if (!node.isInt() || static_cast<int>(node) <= 0)
-    return fail(ErrorCode::InvalidArgument, path + ": " + key + ": expected a positive integer");
+  // Cameras are a few thousand pixels wide: a size beyond 16384 is a typo that would
+  // otherwise ask OpenCV for gigabytes.
+  if (!node.isInt() || static_cast<int>(node) <= 0 || static_cast<int>(node) > kMaxImageSide)
+    return fail(ErrorCode::InvalidArgument,
+                path + ": " + key + ": expected an integer within [1, " + std::to_string(kMaxImageSide) + "]");
   return static_cast<int>(node);
 }
 
@@ -121,6 +126,10 @@ Result<StereoCalibration> readStereo(const std::string& path) {
     return fail(ErrorCode::InvalidArgument, path + ": R: not a rotation matrix");
   auto T = readMatrix<3, 1>(fs, path, "T");
   if (!T) return std::unexpected(T.error());
+  // A zero baseline makes every stereo solve singular: the tracker would call each frame lost.
+  if (!(T->norm() > 1e-4))
+    return fail(ErrorCode::InvalidArgument, path + ": T: the baseline between the cameras is " +
+                                                std::to_string(T->norm() * 1e3) + " mm; a stereo rig needs one");
   calib.R = *R;
   calib.T = *T;
   return calib;

@@ -20,15 +20,24 @@ Result<std::string> readTextFile(const std::string& path) {
       if (file.path == key) return std::string(file.text);
     return fail(ErrorCode::NotFound, path + ": no such embedded config file");
   }
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) return fail(ErrorCode::NotFound, path + ": no such file");
+  // A directory, /dev/zero or a FIFO would be read forever: config is a regular file.
+  if (!std::filesystem::is_regular_file(status))
+    return fail(ErrorCode::InvalidArgument, path + ": not a regular file (a directory or a device?)");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxTextFileBytes)
+    return fail(ErrorCode::InvalidArgument, path + ": " + std::to_string(size / 1024) + " KiB, over the " +
+                                                std::to_string(kMaxTextFileBytes / 1024 / 1024) +
+                                                " MiB a config file may have");
   std::ifstream in(path, std::ios::binary);
-  if (!in) return fail(ErrorCode::NotFound, path + ": cannot open (" +
-                                                (std::filesystem::exists(path) ? "permission denied"
-                                                                               : "no such file") +
-                                                ")");
-  std::ostringstream text;
-  text << in.rdbuf();
+  if (!in) return fail(ErrorCode::NotFound, path + ": cannot open (permission denied)");
+  std::string text(static_cast<std::size_t>(size), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) return fail(ErrorCode::Io, path + ": read error");
-  return text.str();
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  return text;
 }
 
 std::string resolveRelative(const std::string& base, const std::string& relative) {

@@ -1,6 +1,7 @@
 #pragma once
 // Where config text comes from: the disk, or the copy of config/ compiled into the
 // binary ("embedded:sim/hot-mixer.yaml"), so `imp run` works from any directory.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,10 @@ namespace imp::config {
 inline constexpr const char* kEmbeddedPrefix = "embedded:";
 inline constexpr const char* kDefaultConfig = "embedded:sim/hot-mixer.yaml";
 
+// Config files are small: anything larger is a mistake (or an attack on the daemon).
+inline constexpr std::uintmax_t kMaxTextFileBytes = 4u << 20;
+
+// A regular file of at most kMaxTextFileBytes, or an embedded one; errors name the path.
 Result<std::string> readTextFile(const std::string& path);
 // `relative` as seen from the file `base` (an embedded base gives an embedded path).
 std::string resolveRelative(const std::string& base, const std::string& relative);

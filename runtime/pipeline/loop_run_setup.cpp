@@ -36,7 +36,8 @@ Status LoopRun::setUp() {
     if (auto s = setUpCompositor(); !s) return s;
   annotate_ = o_.stages.drawFrames && (!stages_.compositor || render.debugOverlay);
   if (annotate_) stages_.overlay.emplace(calibration);
-  const std::size_t reserve = o_.limits.frames > 0 ? o_.limits.frames : 1024;
+  // Reserved up front for a run of known length (at most ~1M frames: longer runs grow).
+  const std::size_t reserve = o_.limits.frames > 0 ? std::min<std::uint64_t>(o_.limits.frames, 1u << 20) : 1024;
   timer_.bind(stats_, reserve);
   for (auto* v : {&stats_.frameMs, &stats_.cpuFrameMs, &stats_.latencyMs, &stats_.poseErrorMm, &stats_.poseErrorDeg,
                   &latencyFromAcquireMs_})

@@ -6,6 +6,10 @@
 
 namespace imp::render {
 
+namespace {
+constexpr std::uintmax_t kMaxModelBytes = 256u << 20;
+}  // namespace
+
 Result<RenderConfig> RenderConfig::parse(const ParamNode& n) {
   RenderConfig c;
   if (auto s = n.checkKeys({"enabled", "headless_platform", "debug_overlay", "highlight_hovered", "hand_in_front",
@@ -38,6 +42,12 @@ Result<RenderConfig> RenderConfig::parse(const ParamNode& n) {
     std::filesystem::path path(*file);
     if (path.is_relative() && !model->file().empty() && model->file().rfind("embedded:", 0) != 0)
       path = std::filesystem::path(model->file()).parent_path() / path;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+      return model->at("file").value()->error("'" + path.string() + "' is not a glTF file (missing, or a directory)");
+    if (std::filesystem::file_size(path, ec) > kMaxModelBytes)
+      return model->at("file").value()->error("'" + path.string() + "' is over " +
+                                              std::to_string(kMaxModelBytes >> 20) + " MiB, more than a product body needs");
     c.compositor.modelFile = path.string();
     if (model->has("position")) {
       auto pose = config::parsePose(*model);

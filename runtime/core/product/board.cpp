@@ -3,12 +3,30 @@
 #include "runtime/core/geometry_params.hpp"
 
 namespace imp::product {
+namespace {
+
+// The AprilTag families the detector has, and how many codes each one has (ids 0..n-1).
+struct Family {
+  const char* name;
+  int codes;
+};
+constexpr Family kFamilies[] = {{"tag36h11", 587}, {"tag25h9", 35}, {"tag16h5", 30}};
+
+const Family* familyNamed(const std::string& name) {
+  for (const Family& f : kFamilies)
+    if (name == f.name) return &f;
+  return nullptr;
+}
+
+}  // namespace
 
 Result<Board> Board::parse(const ParamNode& node) {
   if (auto s = node.checkKeys({"family", "tags"}); !s) return std::unexpected(s.error());
   Board board;
   auto family = node.getOr<std::string>("family", board.family_);
   if (!family) return std::unexpected(family.error());
+  if (familyNamed(*family) == nullptr)
+    return node.at("family").value()->error("unknown AprilTag family '" + *family + "' (known: tag36h11, tag25h9, tag16h5)");
   board.family_ = *family;
   auto tags = node.at("tags");
   if (!tags) return std::unexpected(tags.error());
@@ -23,7 +41,10 @@ Status Board::addTags(const ParamNode& list, const Eigen::Isometry3d& T_board_pa
     if (auto s = t.checkKeys({"id", "size", "position", "rpy_deg"}); !s) return s;
     auto id = t.get<int>("id");
     if (!id) return std::unexpected(id.error());
-    if (*id < 0) return t.at("id").value()->error("tag id must be >= 0");
+    const Family* family = familyNamed(family_);
+    if (*id < 0 || (family != nullptr && *id >= family->codes))
+      return t.at("id").value()->error("tag id must be within [0, " + std::to_string(family ? family->codes - 1 : 0) +
+                                       "] for " + family_);
     if (find(*id) != nullptr) return t.at("id").value()->error("tag id " + std::to_string(*id) + " is used twice");
     auto size = t.get<double>("size");
     if (!size) return std::unexpected(size.error());

@@ -246,6 +246,10 @@ Result<Prototype> Prototype::parse(const ParamNode& proto) {
   if (const ParamNode* section = proto.find("behavior")) {
     auto bc = behavior::parseBehaviorConfig(*section);
     if (!bc) return std::unexpected(bc.error());
+    // Events are the controls' ids: an event no control can raise is a typo.
+    for (const behavior::EventBinding& e : bc->events)
+      if (model.find(e.event) == nullptr)
+        return fail(ErrorCode::InvalidArgument, e.where + ": no control '" + e.event + "' in controls (buttons, knobs)");
     model.behavior = std::move(*bc);
   }
   return model;
