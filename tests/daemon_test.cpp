@@ -18,6 +18,7 @@
 
 #include "hal/clock.hpp"
 #include "runtime/core/json.hpp"
+#include "tests/run_imp.hpp"
 
 namespace {
 
@@ -263,6 +264,111 @@ TEST_F(DaemonTest, WithoutSocketOptionOrXdgRuntimeDirANonRootUserIsToldToPassOne
   EXPECT_EQ(WEXITSTATUS(status), 2);
   EXPECT_NE(daemonLog().find("XDG_RUNTIME_DIR is not set and this is not root; pass --socket PATH"), std::string::npos)
       << daemonLog();
+}
+
+// Issue 17's daemon defects, each once.
+TEST_F(DaemonTest, AClientThatNeverReadsIsDroppedAndBlocksNobody) {
+  start();
+  ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_;
+  const int greedy = unixSocket(SOCK_STREAM, (dir_ / "ctl.sock").string(), false);
+  ASSERT_GE(greedy, 0);
+  const std::string line = "{\"cmd\": \"status\"}\n";
+  std::string burst;
+  for (int i = 0; i < 2000; ++i) burst += line;
+  (void)send(greedy, burst.data(), burst.size(), MSG_NOSIGNAL | MSG_DONTWAIT);  // and never read
+  const int polite = unixSocket(SOCK_STREAM, (dir_ / "ctl.sock").string(), false);
+  ASSERT_GE(polite, 0);
+  const auto t0 = imp::monotonicNowNs();
+  EXPECT_NE(request(polite, R"({"cmd": "status"})").find("\"ok\": true"), std::string::npos);
+  EXPECT_LT(imp::nsToSeconds(imp::monotonicNowNs() - t0), 2.0) << "another client's replies held this one up";
+  close(polite);
+  EXPECT_EQ(stop(), 0) << "SIGTERM must stop the daemon within 2 s whatever a client does";
+  close(greedy);
+  EXPECT_NE(daemonLog().find("dropping a client"), std::string::npos) << daemonLog();
+}
+
+TEST_F(DaemonTest, ASocketPathThatIsAFileIsLeftAloneAndASecondDaemonIsRefused) {
+  const fs::path file = dir_ / "notes.txt";
+  std::ofstream(file) << "precious\n";
+  const std::string config = std::string(IMP_TEST_CONFIG_DIR) + "/sim/hot-mixer.yaml";
+  auto onFile = imp::test::runImp("daemon --config " + config + " --socket " + file.string() + " --out " +
+                                  (dir_ / "o1").string());
+  EXPECT_EQ(onFile.exitCode, 2) << onFile.output;
+  EXPECT_NE(onFile.output.find("exists and is not a socket"), std::string::npos) << onFile.output;
+  std::ifstream in(file);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "precious\n");
+
+  start();
+  ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_;
+  auto second = imp::test::runImp("daemon --config " + config + " --socket " + (dir_ / "ctl.sock").string() +
+                                  " --out " + (dir_ / "o2").string());
+  EXPECT_EQ(second.exitCode, 1) << second.output;
+  EXPECT_NE(second.output.find("another imp daemon serves this socket"), std::string::npos) << second.output;
+  const int ctl = unixSocket(SOCK_STREAM, (dir_ / "ctl.sock").string(), false);
+  EXPECT_NE(request(ctl, R"({"cmd": "status"})").find("\"ok\": true"), std::string::npos) << "the first still serves";
+  close(ctl);
+  EXPECT_EQ(stop(), 0);
+}
+
+TEST_F(DaemonTest, SessionsSurviveReloadsAndSigtermAndRefuseBadNames) {
+  start();
+  ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_;
+  const int ctl = unixSocket(SOCK_STREAM, (dir_ / "ctl.sock").string(), false);
+  ASSERT_GE(ctl, 0);
+  EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": ")" + std::string(300, 'x') + "\"}").find("64 bytes"),
+            std::string::npos);
+  EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": "../etc"})").find("\"ok\": false"), std::string::npos);
+  // Python's json.dumps writes "J\u00fcrgen": the escape is read, the name kept.
+  EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": "J\u00fcrgen"})").find("\"ok\": true"), std::string::npos);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  seen_.clear();
+  ASSERT_EQ(kill(child_, SIGHUP), 0);  // the pipeline restarts with its counts from zero
+  ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_;
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  close(ctl);
+  EXPECT_EQ(stop(), 0);  // a session still running is ended and written
+  std::ifstream file(dir_ / "out" / "sessions" / "Jürgen.json");
+  auto summary = imp::json::parseJson(std::string(std::istreambuf_iterator<char>(file), {}), "session");
+  ASSERT_TRUE(summary) << summary.error().message;
+  const auto frames = (*summary)["frames"].get<std::uint64_t>();
+  EXPECT_GT(frames, 0u);
+  EXPECT_LT(frames, 100000u) << "a counter wrapped across the reload";
+  EXPECT_EQ(imp::json::getString(*summary, "ended"), "the daemon stopped");
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "run-1")) << "each pipeline run writes into its own folder";
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "run-2"));
+}
+
+TEST_F(DaemonTest, AnInvalidPrototypeIsRefusedAndThePipelineGoesOn) {
+  start();
+  ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_;
+  std::ifstream in(std::string(IMP_TEST_CONFIG_DIR) + "/prototypes/hot-mixer.yaml");
+  std::string text(std::istreambuf_iterator<char>(in), {});
+  const auto at = text.find("size: [0.022, 0.022]");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 20, "size: [0, 0]");
+  std::ofstream(dir_ / "bad.yaml") << text;
+  const int ctl = unixSocket(SOCK_STREAM, (dir_ / "ctl.sock").string(), false);
+  const std::string bad = request(ctl, R"({"cmd": "load-prototype", "path": ")" + (dir_ / "bad.yaml").string() + "\"}");
+  EXPECT_NE(bad.find("\"ok\": false"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("sizes must be > 0"), std::string::npos) << bad;
+  const std::string dir = request(ctl, R"({"cmd": "load-prototype", "path": ")" + dir_.string() + "\"}");
+  EXPECT_NE(dir.find("not a regular file"), std::string::npos) << dir;
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::string status = request(ctl, R"({"cmd": "status"})");
+  EXPECT_NE(status.find("\"state\": \"running\""), std::string::npos) << status;
+  close(ctl);
+  EXPECT_EQ(stop(), 0);
+}
+
+TEST(DaemonCli, ABadConfigIsExitTwo) {
+  const auto dir = fs::temp_directory_path() / ("imp_daemon_bad_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "bad.yaml") << "rig: {devices: {camera: {backend: v4l3}}}\n";
+  auto r = imp::test::runImp("daemon --config " + (dir / "bad.yaml").string() + " --socket " +
+                             (dir / "ctl.sock").string() + " --out " + (dir / "out").string());
+  fs::remove_all(dir);
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown camera backend 'v4l3'"), std::string::npos) << r.output;
 }
 
 }  // namespace

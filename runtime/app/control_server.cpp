@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/un.h>
 #include <unistd.h>
@@ -11,19 +12,37 @@
 #include <cstddef>
 #include <cstring>
 
+#include "hal/clock.hpp"
 #include "runtime/core/log.hpp"
 
 namespace imp::app {
 namespace {
 
+// Best effort, for the one line to a client refused at accept.
 void sendLine(int fd, const std::string& line) {
   const std::string out = line + "\n";
-  std::size_t sent = 0;
-  while (sent < out.size()) {
-    const ssize_t n = send(fd, out.data() + sent, out.size() - sent, MSG_NOSIGNAL);
-    if (n <= 0) return;  // the client went away; nothing to do
-    sent += static_cast<std::size_t>(n);
+  (void)!send(fd, out.data(), out.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+}
+
+// The path may be absent or a (stale) socket; anything else is not ours to delete.
+Status checkSocketPath(const std::string& path) {
+  struct stat st {};
+  if (lstat(path.c_str(), &st) != 0) return {};
+  if (S_ISSOCK(st.st_mode)) return {};
+  return fail(ErrorCode::InvalidArgument, path + ": exists and is not a socket; refusing to replace it (give --socket "
+                                                 "a path of its own)");
+}
+
+// One daemon per socket: the lock is held until the process ends or the server goes.
+Result<int> lockSocketPath(const std::string& path) {
+  const std::string lock = path + ".lock";
+  const int fd = open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
+  if (fd < 0) return fail(ErrorCode::Io, lock + ": cannot create the lock file: " + std::strerror(errno));
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    close(fd);
+    return fail(ErrorCode::InvalidState, path + ": another imp daemon serves this socket (" + lock + " is locked)");
   }
+  return fd;
 }
 
 // The handler sees objects only; anything else is answered here.
@@ -52,19 +71,28 @@ Result<std::unique_ptr<ControlServer>> ControlServer::listenAt(const std::string
   if (path.empty() || path.size() >= sizeof addr.sun_path)
     return fail(ErrorCode::InvalidArgument, "control socket path '" + path + "' is empty or too long");
   std::memcpy(addr.sun_path, path.c_str(), path.size());
+  if (auto s = checkSocketPath(path); !s) return std::unexpected(s.error());
+  auto lock = lockSocketPath(path);
+  if (!lock) return std::unexpected(lock.error());
   const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  if (fd < 0) return fail(ErrorCode::Io, "socket(): " + std::string(std::strerror(errno)));
-  unlink(path.c_str());  // a stale socket of an earlier run
+  if (fd < 0) {
+    close(*lock);
+    return fail(ErrorCode::Io, "socket(): " + std::string(std::strerror(errno)));
+  }
+  unlink(path.c_str());  // a stale socket of an earlier run: we hold the lock
   const mode_t old = umask(0117);  // -> mode 0660
   const int bound = bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
   umask(old);
   if (bound != 0 || listen(fd, 8) != 0) {
     const std::string why = std::strerror(errno);
     close(fd);
+    close(*lock);
     return fail(ErrorCode::Io, path + ": cannot listen: " + why);
   }
   chmod(path.c_str(), 0660);
-  return std::unique_ptr<ControlServer>(new ControlServer(fd, path, std::move(handler)));
+  std::unique_ptr<ControlServer> server(new ControlServer(fd, path, std::move(handler)));
+  server->lockFd_ = *lock;
+  return server;
 }
 
 Result<std::unique_ptr<ControlServer>> ControlServer::adopt(int fd, Handler handler) {
@@ -88,62 +116,96 @@ ControlServer::~ControlServer() {
     if (fd >= 0) close(fd);
   close(listenFd_);
   if (!path_.empty()) unlink(path_.c_str());
+  if (lockFd_ >= 0) close(lockFd_);  // the lock file stays: removing it would race a new daemon
 }
+
+struct ControlServer::Client {
+  int fd = -1;
+  std::string in, out;       // bytes after the last request line; replies not yet sent
+  TimestampNs stalledSince = 0;  // when `out` last failed to drain fully (0: it did)
+};
 
 void ControlServer::run() {
   auto log = log::get("control");
-  struct Client {
-    int fd;
-    std::string buffer;
-  };
   std::vector<Client> clients;
   std::vector<pollfd> fds;
   for (;;) {
     fds.assign({{wakePipe_[0], POLLIN, 0}, {listenFd_, POLLIN, 0}});
-    for (const Client& c : clients) fds.push_back({c.fd, POLLIN, 0});
-    if (poll(fds.data(), fds.size(), -1) < 0) {
+    for (const Client& c : clients) fds.push_back({c.fd, static_cast<short>(POLLIN | (c.out.empty() ? 0 : POLLOUT)), 0});
+    if (poll(fds.data(), fds.size(), 200) < 0) {
       if (errno == EINTR) continue;
       log->error("control socket: poll failed: {}", std::strerror(errno));
       break;
     }
     if (fds[0].revents != 0) break;  // asked to stop
     for (std::size_t i = clients.size(); i-- > 0;) {
-      if (fds[i + 2].revents == 0) continue;
-      if (!serve(clients[i].fd, clients[i].buffer)) {
-        close(clients[i].fd);
+      Client& c = clients[i];
+      const short re = fds[i + 2].revents;
+      bool keep = true;
+      if (re & (POLLIN | POLLHUP | POLLERR)) keep = serve(c);
+      if (keep) keep = flush(c);
+      if (!keep) {
+        close(c.fd);
         clients.erase(clients.begin() + static_cast<std::ptrdiff_t>(i));
       }
     }
     if (fds[1].revents & POLLIN) {
-      const int fd = accept4(listenFd_, nullptr, nullptr, SOCK_CLOEXEC);
+      const int fd = accept4(listenFd_, nullptr, nullptr, SOCK_CLOEXEC | SOCK_NONBLOCK);
       if (fd >= 0 && clients.size() >= kMaxClients) {
         sendLine(fd, errorReply("too many control connections"));
         close(fd);
       } else if (fd >= 0) {
-        clients.push_back({fd, {}});
+        clients.push_back({fd, {}, {}, 0});
       }
     }
   }
   for (const Client& c : clients) close(c.fd);
 }
 
-bool ControlServer::serve(int fd, std::string& buffer) {
+bool ControlServer::serve(Client& c) {
   char chunk[1024];
-  const ssize_t n = recv(fd, chunk, sizeof chunk, 0);
+  const ssize_t n = recv(c.fd, chunk, sizeof chunk, 0);
+  if (n < 0 && (errno == EAGAIN || errno == EINTR)) return true;
   if (n <= 0) return false;
-  buffer.append(chunk, static_cast<std::size_t>(n));
-  for (std::size_t nl; (nl = buffer.find('\n')) != std::string::npos;) {
-    std::string line = buffer.substr(0, nl);
-    buffer.erase(0, nl + 1);
+  c.in.append(chunk, static_cast<std::size_t>(n));
+  for (std::size_t nl; (nl = c.in.find('\n')) != std::string::npos;) {
+    std::string line = c.in.substr(0, nl);
+    c.in.erase(0, nl + 1);
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
-    sendLine(fd, replyTo(line, handler_));
+    c.out += replyTo(line, handler_) + "\n";
+    if (c.out.size() > kMaxPending) {
+      log::get("control")->warn("control socket: dropping a client that does not read its replies");
+      return false;
+    }
   }
-  if (buffer.size() > kMaxLine) {
-    sendLine(fd, errorReply("request longer than " + std::to_string(kMaxLine) + " bytes; closing"));
+  if (c.in.size() > kMaxLine) {
+    c.out += errorReply("request longer than " + std::to_string(kMaxLine) + " bytes; closing") + "\n";
+    (void)flush(c);
     return false;
   }
   return true;
+}
+
+bool ControlServer::flush(Client& c) {
+  while (!c.out.empty()) {
+    const ssize_t n = send(c.fd, c.out.data(), c.out.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (n > 0) {
+      c.out.erase(0, static_cast<std::size_t>(n));
+      continue;
+    }
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) break;
+    return false;  // the client went away
+  }
+  if (c.out.empty()) {
+    c.stalledSince = 0;
+    return true;
+  }
+  const TimestampNs now = monotonicNowNs();
+  if (c.stalledSince == 0) c.stalledSince = now;
+  if (now - c.stalledSince < static_cast<TimestampNs>(kWriteTimeoutMs) * 1'000'000) return true;
+  log::get("control")->warn("control socket: dropping a client whose replies did not drain for {} ms", kWriteTimeoutMs);
+  return false;
 }
 
 }  // namespace imp::app

@@ -1,7 +1,10 @@
 #pragma once
 // The daemon's control socket: a Unix stream socket speaking JSON lines, one request
 // object per line ({"cmd": "status"}), one reply object per line. It runs in its own
-// thread; a malformed or oversized request gets an error reply, never a crash.
+// thread; a malformed or oversized request gets an error reply, never a crash. Each
+// client has its own output buffer and is written without blocking: a client that does
+// not read its replies is dropped (its buffer over kMaxPending, or nothing drained for
+// kWriteTimeoutMs), and never holds up other clients or a shutdown.
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -25,8 +28,12 @@ class ControlServer {
   using Handler = std::function<std::string(const json::Json& request)>;
   static constexpr std::size_t kMaxLine = 4096;
   static constexpr std::size_t kMaxClients = 16;
+  static constexpr std::size_t kMaxPending = 64 * 1024;
+  static constexpr int kWriteTimeoutMs = 2000;
 
-  // Creates the socket at `path` (mode 0660), replacing a stale one.
+  // Creates the socket at `path` (mode 0660), replacing a stale one. Refuses a path that
+  // is something else than a socket (it would be deleted) and one that another daemon
+  // serves (a lock file `path`.lock is held while the server lives).
   static Result<std::unique_ptr<ControlServer>> listenAt(const std::string& path, Handler handler);
   // Serves a listening socket handed over by systemd socket activation.
   static Result<std::unique_ptr<ControlServer>> adopt(int fd, Handler handler);
@@ -38,10 +45,13 @@ class ControlServer {
 
  private:
   ControlServer(int fd, std::string path, Handler handler);
+  struct Client;
   void run();
-  bool serve(int fd, std::string& buffer);  // false: close this client
+  bool serve(Client& c);  // false: close this client
+  bool flush(Client& c);  // false: close this client
 
   int listenFd_;
+  int lockFd_ = -1;
   std::string path_;  // empty when adopted (systemd owns the file)
   Handler handler_;
   int wakePipe_[2] = {-1, -1};

@@ -46,6 +46,9 @@ struct DaemonArgs {
 struct Status {
   std::string state = "starting";  // starting, running, idle, error
   std::string error;
+  int exitCode = kExitFailure;  // of a failed first start: 2 for a config error
+  // Counted over the daemon's life, across reloads, so a session's differences never
+  // wrap when a reload restarts the pipeline's own counts.
   std::uint64_t frames = 0;
   double fps = 0;
   std::string tracking = "none";
@@ -64,6 +67,10 @@ class Daemon {
   std::string handle(const json::Json& request);
   std::string statusReply();
   std::string sessionCommand(bool start, const json::Json& request);
+  std::string startSession(const json::Json& request);
+  std::string stopSession(const std::string& ending);
+  std::string loadPrototype(const json::Json& request);
+  std::string nextRunDir();
   Result<ParamNode> loadConfig() const;
   Status runPipelineOnce(bool first);
   void idle();  // until stop or reload, pinging the watchdog
@@ -76,6 +83,7 @@ class Daemon {
   mutable std::mutex mutex_;
   Status status_;
   std::optional<std::string> prototypeOverride_;
+  int runs_ = 0;  // pipeline runs so far: each writes into a folder of its own
   TimestampNs watchdogNs_ = watchdogIntervalNs();
   TimestampNs lastPing_ = 0;
 };
@@ -122,17 +130,20 @@ Status Daemon::runPipelineOnce(bool first) {
   Status result;
   auto config = loadConfig();
   Result<std::unique_ptr<PreparedRun>> prepared =
-      config ? prepareRun(*config, args_.out) : Result<std::unique_ptr<PreparedRun>>(std::unexpected(config.error()));
+      config ? prepareRun(*config, nextRunDir()) : Result<std::unique_ptr<PreparedRun>>(std::unexpected(config.error()));
   if (!prepared) {
     result.state = "error";
     result.error = prepared.error().message;
+    result.exitCode = exitCodeFor(prepared.error());
     log->error("{}", prepared.error().message);
     return result;
   }
+  std::uint64_t baseFrames = 0, baseSwitch = 0, baseKnob = 0;
   {
     std::lock_guard lock(mutex_);
     status_.state = "running";
     status_.error.clear();
+    baseFrames = status_.frames, baseSwitch = status_.switchEvents, baseKnob = status_.knobEvents;
   }
   // READY=1 comes with the first frame: the devices are open and the stages built (the
   // colour table and the compositor take a while), so a stop right after READY is quick.
@@ -143,16 +154,17 @@ Status Daemon::runPipelineOnce(bool first) {
   pipeline::LoopOptions& options = (*prepared)->options;
   const TimestampNs start = monotonicNowNs();
   options.hooks.keepGoing = [this] { return !stopping() && !reloading(); };
-  options.hooks.onFrame = [this, start, first, &ready](const pipeline::RunStats& stats, const tracking::TrackingResult* pose) {
+  options.hooks.onFrame = [this, start, first, &ready, baseFrames, baseSwitch, baseKnob](
+                              const pipeline::RunStats& stats, const tracking::TrackingResult* pose) {
     if (!ready) {
       sdNotify(first ? "READY=1\nSTATUS=running" : "READY=1\nSTATUS=running (reloaded)");
       ready = true;
     }
     {
       std::lock_guard lock(mutex_);
-      status_.frames = stats.frames;
-      status_.switchEvents = stats.switchEvents;
-      status_.knobEvents = stats.encoderEvents;
+      status_.frames = baseFrames + stats.frames;
+      status_.switchEvents = baseSwitch + stats.switchEvents;
+      status_.knobEvents = baseKnob + stats.encoderEvents;
       status_.fps = stats.frames / std::max(1e-9, nsToSeconds(monotonicNowNs() - start));
       status_.tracking = pose ? tracking::toString(pose->mode) : "none";
     }
@@ -188,13 +200,13 @@ int Daemon::run() {
   auto path = !passed.empty() || !args_.socket.empty() ? Result<std::string>(args_.socket) : defaultSocketPath();
   if (!path) return reportError(path.error(), kExitUsage);
   auto server = passed.empty() ? ControlServer::listenAt(*path, handler) : ControlServer::adopt(passed[0], handler);
-  if (!server) return reportError(server.error(), kExitFailure);
+  if (!server) return reportError(server.error(), exitCodeFor(server.error()));
   log->info("control socket {}", passed.empty() ? *path : "from systemd");
   for (bool first = true; !stopping(); first = false) {
     const Status outcome = runPipelineOnce(first);
     if (first && outcome.state == "error") {
       sdNotify("STATUS=failed: " + outcome.error);
-      return reportError({ErrorCode::InvalidArgument, outcome.error}, kExitFailure);
+      return reportError({ErrorCode::InvalidArgument, outcome.error}, outcome.exitCode);
     }
     if (!reloading()) {
       {
@@ -212,6 +224,10 @@ int Daemon::run() {
     }
   }
   sdNotify("STOPPING=1");
+  {
+    std::lock_guard lock(mutex_);
+    if (!status_.session.empty()) log->info("{}", stopSession("the daemon stopped"));
+  }
   log->info("stopped");
   return kExitOk;
 }
@@ -228,33 +244,87 @@ std::string Daemon::statusReply() {
   return okReply(fields);
 }
 
-std::string Daemon::sessionCommand(bool start, const json::Json& request) {
-  std::lock_guard lock(mutex_);
-  if (start) {
-    const auto name = json::getString(request, "name");
-    if (!name || name->empty() || name->find('/') != std::string::npos)
-      return errorReply("start-session needs \"name\": a non-empty text without '/'");
-    if (!status_.session.empty()) return errorReply("session '" + status_.session + "' is running; stop it first");
-    status_.session = *name;
-    status_.sessionStartFrames = status_.frames;
-    status_.sessionStartSwitch = status_.switchEvents;
-    status_.sessionStartKnob = status_.knobEvents;
-    status_.sessionStartNs = monotonicNowNs();
-    return okReply({{"session", *name}});
+// out/run-N, the first N not taken: a reload or a restart never overwrites the frames
+// and video of an earlier run.
+std::string Daemon::nextRunDir() {
+  std::error_code ec;
+  std::string dir;
+  do dir = args_.out + "/run-" + std::to_string(++runs_);
+  while (std::filesystem::exists(dir, ec));
+  std::filesystem::create_directories(dir, ec);
+  return dir;
+}
+
+// A session name becomes a file name: at most 64 bytes (UTF-8 welcome: "Jürgen"), no
+// '/', no control characters, not hidden.
+bool validSessionName(const std::string& name) {
+  if (name.empty() || name.size() > 64 || name.front() == '.') return false;
+  for (char c : name) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '/' || c == '\\' || u < 0x20 || u == 0x7f) return false;
   }
-  if (status_.session.empty()) return errorReply("no session is running");
+  return true;
+}
+
+std::string Daemon::startSession(const json::Json& request) {
+  const auto name = json::getString(request, "name");
+  if (!name || !validSessionName(*name))
+    return errorReply("start-session needs \"name\": 1 to 64 bytes, no '/', no control characters, not starting "
+                      "with '.' (it names a file)");
+  if (!status_.session.empty()) return errorReply("session '" + status_.session + "' is running; stop it first");
+  status_.session = *name;
+  status_.sessionStartFrames = status_.frames;
+  status_.sessionStartSwitch = status_.switchEvents;
+  status_.sessionStartKnob = status_.knobEvents;
+  status_.sessionStartNs = monotonicNowNs();
+  return okReply({{"session", *name}});
+}
+
+// With the lock held. `ending` says why it ended when not by stop-session.
+std::string Daemon::stopSession(const std::string& ending) {
   const std::string dir = args_.out + "/sessions";
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  const json::Json summary = {{"session", status_.session},
-                              {"duration_s", json::fixed(nsToSeconds(monotonicNowNs() - status_.sessionStartNs), 3)},
-                              {"frames", status_.frames - status_.sessionStartFrames},
-                              {"switch_events", status_.switchEvents - status_.sessionStartSwitch},
-                              {"knob_events", status_.knobEvents - status_.sessionStartKnob}};
+  json::Json summary = {{"session", status_.session},
+                        {"duration_s", json::fixed(nsToSeconds(monotonicNowNs() - status_.sessionStartNs), 3)},
+                        {"frames", status_.frames - status_.sessionStartFrames},
+                        {"switch_events", status_.switchEvents - status_.sessionStartSwitch},
+                        {"knob_events", status_.knobEvents - status_.sessionStartKnob}};
+  if (!ending.empty()) summary["ended"] = ending;
   const std::string path = dir + "/" + status_.session + ".json";
   if (auto s = pipeline::writeTextFile(path, json::formatJson(summary) + "\n"); !s) return errorReply(s.error().message);
   status_.session.clear();
   return okReply({{"summary", path}});
+}
+
+std::string Daemon::sessionCommand(bool start, const json::Json& request) {
+  std::lock_guard lock(mutex_);
+  if (start) return startSession(request);
+  if (status_.session.empty()) return errorReply("no session is running");
+  return stopSession("");
+}
+
+// The new prototype is checked as the run would read it before anything is torn down:
+// an invalid one is refused and the running pipeline goes on.
+std::string Daemon::loadPrototype(const json::Json& request) {
+  const auto path = json::getString(request, "path");
+  if (!path) return errorReply("load-prototype needs \"path\"");
+  auto config = app::loadConfig(args_.config);
+  if (!config) return errorReply(config.error().message);
+  auto prototype = config::loadYaml(*path);
+  if (!prototype) return errorReply(prototype.error().message);
+  config->set("prototype", *prototype);
+  if (auto s = checkRunConfig(*config); !s) return errorReply(s.error().message);
+  auto product = loadProduct(*config);
+  if (!product) return errorReply(product.error().message);
+  pipeline::LoopOptions probe;
+  if (auto s = configureStages(*config, *product, probe); !s) return errorReply(s.error().message);
+  {
+    std::lock_guard lock(mutex_);
+    prototypeOverride_ = *path;
+  }
+  reload_ = true;
+  return okReply({{"prototype", *path}, {"reloading", true}});
 }
 
 std::string Daemon::handle(const json::Json& request) {
@@ -265,17 +335,7 @@ std::string Daemon::handle(const json::Json& request) {
   if (*cmd == "stop-session") return sessionCommand(false, request);
   if (*cmd == "reload") return reload_ = true, okReply({{"reloading", true}});
   if (*cmd == "shutdown") return stop_ = true, okReply({{"stopping", true}});
-  if (*cmd == "load-prototype") {
-    const auto path = json::getString(request, "path");
-    if (!path) return errorReply("load-prototype needs \"path\"");
-    if (auto p = config::loadYaml(*path); !p) return errorReply(p.error().message);
-    {
-      std::lock_guard lock(mutex_);
-      prototypeOverride_ = *path;
-    }
-    reload_ = true;
-    return okReply({{"prototype", *path}, {"reloading", true}});
-  }
+  if (*cmd == "load-prototype") return loadPrototype(request);
   return errorReply("unknown command '" + *cmd + "' (status, load-prototype, start-session, stop-session, reload, shutdown)");
 }
 
