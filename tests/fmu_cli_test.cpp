@@ -139,7 +139,7 @@ TEST(SimPeerCli, PlaysTheMixerOverTheLink) {
 
 namespace {
 
-TEST(RunCli, TheDefaultRunStartsTheMixerBehaviourAndABrokenOneDoesNotStopTheRun) {
+TEST(RunCli, TheDefaultRunStartsTheMixerBehaviourAndABrokenOneStopsTheRunNamingTheKey) {
   const auto dir = std::filesystem::temp_directory_path() / ("imp_run_beh_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   auto ok = runImp("run --pace fast --frames 3 --out " + (dir / "ok").string());
@@ -162,7 +162,9 @@ TEST(RunCli, TheDefaultRunStartsTheMixerBehaviourAndABrokenOneDoesNotStopTheRun)
                                   << "scenario: !include " << cfg << "/sim/scenarios/hot-mixer-press.yaml\n";
   auto broken = runImp("run --config " + (dir / "run.yaml").string() + " --frames 3 --out " + (dir / "b").string());
   std::filesystem::remove_all(dir);
-  EXPECT_EQ(broken.exitCode, 0) << "the run goes on without behaviour\n" << broken.output;
+  // A run without the model it asks for would count presses nobody receives: it stops
+  // before it starts, naming the key (a mapping error: exit 2).
+  EXPECT_EQ(broken.exitCode, 2) << broken.output;
   EXPECT_NE(broken.output.find("behaviour failed: "), std::string::npos) << broken.output;
   EXPECT_NE(broken.output.find("proto.yaml:"), std::string::npos) << broken.output;
   EXPECT_NE(broken.output.find("prototype.behavior.events.power: FMU"), std::string::npos) << broken.output;

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <random>
 #include <thread>
 
 #include "runtime/behavior/json_lines.hpp"
@@ -442,6 +443,40 @@ TEST(SimulinkTraps, TheLayoutNumbersElementsFromOne) {
   EXPECT_NE(table.find("[0, 300]"), std::string::npos) << table;
   EXPECT_NE(table.find("24-31"), std::string::npos) << table;
   EXPECT_EQ(frameSummary(cfg, layout.states), "4 elements of double, big-endian, 32 bytes per frame");
+}
+
+TEST(TcpLinkRobustness, IdleConnectionsDoNotLockTheModelOut) {
+  const auto cfg = declaredConfig("element: double, byte_order: big");
+  auto link = startedLink(cfg);
+  ASSERT_TRUE(link);
+  TcpBehavior& b = *link;
+  std::vector<int> idle;
+  for (std::size_t k = 0; k < TcpBehavior::kMaxClients; ++k) idle.push_back(connectRaw(b.port()));
+  ASSERT_TRUE(waitUntil([&] { return b.stats().connections == TcpBehavior::kMaxClients; }));
+  const int model = connectRaw(b.port());  // the real peer, after every slot was taken
+  sendFrame(model, cfg.tcp.raw, {2, 3, 1, 120});
+  ASSERT_TRUE(waitUntil([&] { return stateOf(b, "OR") == 120.0; })) << "the model was locked out";
+  EXPECT_TRUE(closedByServer(idle.front())) << "the oldest idle connection made room";
+  for (int fd : idle) ::close(fd);
+  ::close(model);
+  b.stop();
+}
+
+TEST(TcpLinkRobustness, RandomBytesAreNotTakenAsProductState) {
+  const auto cfg = declaredConfig("element: double, byte_order: big");
+  auto link = startedLink(cfg);
+  ASSERT_TRUE(link);
+  TcpBehavior& b = *link;
+  const int stray = connectRaw(b.port());
+  std::mt19937 rng(3);
+  std::vector<std::uint8_t> noise(100 * 1024);
+  for (auto& byte : noise) byte = static_cast<std::uint8_t>(rng());
+  (void)::send(stray, noise.data(), noise.size(), MSG_NOSIGNAL);
+  EXPECT_TRUE(closedByServer(stray)) << "a client sending noise is dropped";
+  ::close(stray);
+  EXPECT_TRUE(std::isnan(stateOf(b, "mode"))) << "no noise frame was shown as state";
+  EXPECT_GE(b.stats().framesImplausible + b.stats().framesRejected, 1u);
+  b.stop();
 }
 
 }  // namespace

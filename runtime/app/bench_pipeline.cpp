@@ -101,9 +101,6 @@ int benchPipeline(const BenchPipelineArgs& args) {
       std::fprintf(stderr, "\rimp bench pipeline: %llu/%llu frames%s", static_cast<unsigned long long>(done),
                    static_cast<unsigned long long>(total), done == total ? "\n" : "");
   };
-  // The product's model runs beside the loop, as in `imp run`: its state is read every frame.
-  if ((*prepared)->behaviorError)
-    std::cerr << "imp bench pipeline: behaviour failed: " << (*prepared)->behaviorError->message << "\n";
   pipeline::FrameLoop loop((*prepared)->rig, options);
   auto stats = loop.run();
   if (options.behavior) options.behavior->stop();

@@ -150,7 +150,6 @@ Status Daemon::runPipelineOnce(bool first) {
   bool ready = false;
   log->info("devices open, pipeline running ({})", args_.config);
   // The behaviour model is (re)started with the rig, so a reload picks up a changed model.
-  if ((*prepared)->behaviorError) log->error("behaviour failed: {}", (*prepared)->behaviorError->message);
   pipeline::LoopOptions& options = (*prepared)->options;
   const TimestampNs start = monotonicNowNs();
   options.hooks.keepGoing = [this] { return !stopping() && !reloading(); };

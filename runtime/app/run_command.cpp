@@ -73,7 +73,6 @@ int runPipeline(const RunArgs& args) {
   options.limits.frames = frames;
   options.stages.recordDir = args.record;
   options.hooks.progress = printProgress;
-  if (setup.behaviorError) std::cerr << "imp run: behaviour failed: " << setup.behaviorError->message << "\n";
   stopOnSignals();
   options.hooks.keepGoing = [] { return !gStopRequested.load(); };
   if (frames == 0) std::cerr << "imp run: running until the camera ends or Ctrl-C\n";

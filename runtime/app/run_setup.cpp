@@ -107,11 +107,12 @@ Result<std::unique_ptr<PreparedRun>> prepareRun(const ParamNode& config, const s
   run->rig = std::move(*rig);
   if (auto s = configureStages(config, *product, run->options); !s) return std::unexpected(s.error());
   prepareGpu(run->options, run->rig);
-  // The product's behaviour runs beside the loop (FMU thread or TCP link); a failure to
-  // start it is reported by the caller and the run goes on without it.
+  // The product's behaviour runs beside the loop (FMU thread or TCP link). The prototype
+  // asks for it, so a model that does not start ends the run before it begins: a run
+  // without it would count presses nobody receives.
   auto behavior = startBehavior(**product);
-  if (behavior) run->options.behavior = std::move(*behavior);
-  else run->behaviorError = behavior.error();
+  if (!behavior) return withContext(behavior.error(), "behaviour failed: ");
+  run->options.behavior = std::move(*behavior);
   return run;
 }
 

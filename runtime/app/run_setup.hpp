@@ -28,6 +28,9 @@ Result<std::shared_ptr<const product::ProductModel>> loadProduct(const ParamNode
 Status configureStages(const ParamNode& config, std::shared_ptr<const product::ProductModel> product,
                        pipeline::LoopOptions& options);
 
+// (A behaviour model that does not start - a bad mapping, a missing, truncated or broken
+// FMU, a port in use - fails the whole preparation, with the reason.)
+
 // A headless GL context into `rig.headlessGpu` when the compositor will run and the
 // display has no GPU surface of its own; without one (no EGL) a warning, and frames
 // get the CPU overlay.
@@ -36,9 +39,6 @@ void prepareGpu(const pipeline::LoopOptions& options, pipeline::Rig& rig);
 struct PreparedRun {
   pipeline::Rig rig;
   pipeline::LoopOptions options;
-  // The behaviour model did not start (bad mapping, missing or broken FMU): the run
-  // goes on without it, and the caller reports why.
-  std::optional<Error> behaviorError;
   ~PreparedRun();  // stops the behaviour model
 };
 

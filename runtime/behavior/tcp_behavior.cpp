@@ -48,6 +48,7 @@ Result<std::unique_ptr<TcpBehavior>> TcpBehavior::create(const BehaviorConfig& c
   const std::size_t outElems = b->eventNames_.size() + (config.tcp.seqElement ? 1 : 0);
   b->frame_.resize(config.tcp.raw.frameBytes(outElems));
   b->decoded_.assign(b->stateNames_.size() + (config.tcp.seqElement ? 1 : 0), std::nan(""));
+  b->lastGood_ = b->decoded_;
   b->resetState(b->stateNames_.size());
   return b;
 }
@@ -165,18 +166,28 @@ void TcpBehavior::run() {
 void TcpBehavior::acceptClient() {
   const int fd = ::accept4(listenFd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
   if (fd < 0) return;
-  if (clients_.size() >= kMaxClients) {
+  if (clients_.size() >= kMaxClients && !makeRoom()) {
     linkLog()->warn("behaviour link: refused a client on {}: {} already connected", address(), kMaxClients);
     ::close(fd);
     return;
   }
   const int one = 1;
   setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);  // small frames: no Nagle delay
-  clients_.push_back({fd, {}, {}});
+  clients_.push_back({fd, {}, {}, monotonicNowNs(), 0, 0});
   connections_.fetch_add(1);
   linkLog()->info("behaviour link: simulator connected on {}", address());
   setHealth(HealthState::Running, "");
   flushEvents(true);  // the newcomer gets the current event vector at once
+}
+
+bool TcpBehavior::makeRoom() {
+  Client* oldest = nullptr;
+  for (Client& c : clients_)
+    if (c.fd >= 0 && c.bytesIn == 0 && (oldest == nullptr || c.acceptedNs < oldest->acceptedNs)) oldest = &c;
+  if (oldest == nullptr) return false;
+  closeClient(*oldest, "an idle connection made room for a new one");
+  std::erase_if(clients_, [](const Client& c) { return c.fd < 0; });
+  return true;
 }
 
 void TcpBehavior::flushEvents(bool force) {
@@ -238,6 +249,7 @@ void TcpBehavior::readClient(Client& c) {
       return;
     }
     c.rx.insert(c.rx.end(), buf, buf + n);
+    c.bytesIn += static_cast<std::uint64_t>(n);
     checkBurst(static_cast<std::size_t>(n));
   }
   const bool open = config_.tcp.format == WireFormat::JsonLines ? consumeJson(c) : consumeRaw(c);
@@ -262,7 +274,12 @@ bool TcpBehavior::consumeRaw(Client& c) {
                          frameSummary(config_, wireLayout(config_).states) + ")");
       return false;
     }
-    checkPlausible();
+    if (!checkPlausible(c)) {
+      if (c.implausibleInARow < kMaxImplausibleInARow) continue;
+      closeClient(c, std::to_string(kMaxImplausibleInARow) + " state frames in a row that cannot be the model's: it "
+                     "does not send the prototype's layout (" + frameSummary(config_, wireLayout(config_).states) + ")");
+      return false;
+    }
     publish(config_.tcp.seqElement ? decoded_.back() : 0.0);
   }
   c.rx.erase(c.rx.begin(), c.rx.begin() + static_cast<std::ptrdiff_t>(at));
@@ -286,7 +303,7 @@ bool TcpBehavior::consumeJson(Client& c) {
     }
     for (const auto& [name, value] : frame->values)
       if (auto k = stateIndex(name)) decoded_[static_cast<std::size_t>(*k)] = value;  // unknown names: ignored
-    checkPlausible();
+    if (!checkPlausible(c)) continue;
     publish(frame->seq.value_or(0.0));
   }
   c.rx.erase(c.rx.begin(), c.rx.begin() + static_cast<std::ptrdiff_t>(at));
@@ -308,17 +325,24 @@ void TcpBehavior::publish(double seq) {
   state_.publish();
 }
 
-void TcpBehavior::checkPlausible() {
+bool TcpBehavior::checkPlausible(Client& c) {
   const std::span<const double> values(decoded_.data(), stateNames_.size());
   const ElementType type = config_.tcp.format == WireFormat::Raw ? config_.tcp.raw.type : ElementType::Double;
   const std::string why = implausibleState(values, config_.states, type);
-  if (why.empty()) return;
+  if (why.empty()) {
+    c.implausibleInARow = 0;
+    std::copy(decoded_.begin(), decoded_.end(), lastGood_.begin());
+    return true;
+  }
+  std::copy(lastGood_.begin(), lastGood_.end(), decoded_.begin());  // a JSON line's bad values must not linger
   implausible_.fetch_add(1);
-  if (std::exchange(warnedImplausible_, true)) return;
+  ++c.implausibleInARow;
+  if (std::exchange(warnedImplausible_, true)) return false;
   linkLog()->warn("behaviour link: state frame {} looks wrong: {}. Likely the byte order or the element count "
                   "differ between the model and the prototype, which expects {} (`imp behavior layout` prints "
-                  "the table); further such frames are counted (framesImplausible)",
+                  "the table); such frames are not shown and counted (framesImplausible)",
                   frames_.load() + 1, why, frameSummary(config_, wireLayout(config_).states));
+  return false;
 }
 
 void TcpBehavior::checkBurst(std::size_t bytes) {

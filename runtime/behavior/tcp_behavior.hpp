@@ -30,12 +30,21 @@ class TcpBehavior final : public BehaviorBase {
 
   BehaviorStats stats() const override;
 
-  static constexpr std::size_t kMaxClients = 4;  // Simulink's Send and Receive blocks are two clients
+  // Simulink's Send and Receive blocks are two clients; room for strays, and when it is
+  // full the oldest client that never sent a byte makes room (idle connections must not
+  // lock the model out).
+  static constexpr std::size_t kMaxClients = 16;
+  // State frames from one client that cannot be what the model means, in a row, before
+  // that client is dropped: random bytes are not product state.
+  static constexpr int kMaxImplausibleInARow = 3;
 
  private:
   struct Client {
     int fd = -1;
     std::vector<std::uint8_t> rx, tx;
+    TimestampNs acceptedNs = 0;
+    std::uint64_t bytesIn = 0;
+    int implausibleInARow = 0;
   };
   TcpBehavior() = default;
   void run();
@@ -45,7 +54,8 @@ class TcpBehavior final : public BehaviorBase {
   bool consumeJson(Client& c);
   void publish(double seq);
   // The state frame just decoded, against what the prototype declares (warned once).
-  void checkPlausible();
+  bool checkPlausible(Client& c);  // false: do not publish this frame
+  bool makeRoom();                 // closes the oldest silent client; false when there is none
   // Reads of a size no whole number of frames makes suggest another element count.
   void checkBurst(std::size_t bytes);
   void closeClient(Client& c, const std::string& why);
@@ -61,6 +71,7 @@ class TcpBehavior final : public BehaviorBase {
   std::vector<double> eventValues_;  // element values of the events frame
   std::vector<std::uint8_t> frame_;
   std::vector<double> decoded_;  // raw: the last frame; jsonl: the state values so far (+ seq)
+  std::vector<double> lastGood_;  // decoded_ as of the last plausible frame
   std::deque<Event> pending_;  // link thread only
   std::vector<Client> clients_;
   int listenFd_ = -1, wakeFd_ = -1, boundPort_ = 0;
