@@ -121,3 +121,4 @@ add_dependencies(long_tier_test imp imp_fmus)
 # Issue 17's bad inputs, each once: exit 2 naming the key, or the right result.
 imp_test(hostile_input_test SOURCES hostile_input_test.cpp)
 add_dependencies(hostile_input_test imp imp_fmus)
+imp_test(sample_series_test SOURCES sample_series_test.cpp)

@@ -67,14 +67,15 @@ Status writePlot(const pipeline::RunStats& s, const std::string& path) {
   plot.title = "Frame times (" + std::to_string(s.frames) + " sim frames)";
   plot.xLabel = "frame";
   plot.yLabel = "ms";
-  for (std::size_t i = 0; i < s.cpuFrameMs.size(); ++i) plot.x.push_back(static_cast<double>(i));
-  plot.series.push_back({"cpu stages", s.cpuFrameMs, 0x2060ff});
+  const std::vector<double>& cpu = s.cpuFrameMs.series();  // the first SampleSeries::kKeep frames
+  for (std::size_t i = 0; i < cpu.size(); ++i) plot.x.push_back(static_cast<double>(i));
+  plot.series.push_back({"cpu stages", cpu, 0x2060ff});
   if (s.renderer != "none") {  // --no-render: no render line (it would plot the loop's bookkeeping)
     const auto& render = s.stageMs.at("render");
     const char* label = s.renderer.find("llvmpipe") != std::string::npos ? "render (llvmpipe)" : "render";
-    plot.series.push_back({label, std::vector<double>(render.begin(), render.end()), 0x20a040});
+    plot.series.push_back({label, render.series(), 0x20a040});
   }
-  plot.series.push_back({"budget", std::vector<double>(s.cpuFrameMs.size(), s.budgetMs), 0x303030});
+  plot.series.push_back({"budget", std::vector<double>(cpu.size(), s.budgetMs), 0x303030});
   plot.logY = true;
   return bench::writePlots(path, {plot});
 }

@@ -96,7 +96,7 @@ class LoopRun {
   int consecutiveErrors_ = 0;
   TimestampNs runStart_ = 0;
   std::optional<TimestampNs> firstTimestamp_;
-  std::vector<double> latencyFromAcquireMs_;
+  SampleSeries latencyFromAcquireMs_;
 };
 
 }  // namespace imp::pipeline

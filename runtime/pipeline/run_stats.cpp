@@ -15,6 +15,11 @@ Percentiles percentiles(std::vector<double> v) {
   return {at(0.50), at(0.99), v.back()};
 }
 
+Percentiles percentiles(const SampleSeries& s) {
+  if (s.empty()) return {};
+  return {s.quantile(0.50), s.quantile(0.99), s.max()};
+}
+
 namespace {
 
 using json::Json;
@@ -22,7 +27,7 @@ using json::Json;
 // Four significant digits: a time or rate is read, not compared to the last bit.
 Json number(double x) { return json::significant(x, 4); }
 
-Json percentileJson(const std::vector<double>& samples) {
+Json percentileJson(const SampleSeries& samples) {
   const Percentiles p = percentiles(samples);
   return {{"p50", number(p.p50)}, {"p99", number(p.p99)}, {"max", number(p.max)}};
 }

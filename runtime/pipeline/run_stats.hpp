@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hal/result.hpp"
+#include "runtime/core/sample_series.hpp"
 #include "runtime/pipeline/degrade_policy.hpp"
 
 namespace imp::pipeline {
@@ -14,6 +15,7 @@ struct Percentiles {
   double p50 = 0, p99 = 0, max = 0;
 };
 Percentiles percentiles(std::vector<double> samples);
+Percentiles percentiles(const SampleSeries& samples);
 
 struct RunStats {
   std::uint64_t frames = 0;
@@ -26,7 +28,7 @@ struct RunStats {
   std::uint64_t recordedFrames = 0;
   std::uint64_t trackingModes[4] = {0, 0, 0, 0};  // stereo, mono-left, mono-right, lost
   std::uint64_t eyeMissing[2] = {0, 0};  // frames without the left / right image (that camera gone)
-  std::vector<double> poseErrorMm, poseErrorDeg;   // against ground truth, where frames carry it
+  SampleSeries poseErrorMm, poseErrorDeg;   // against ground truth, where frames carry it
   std::uint64_t fingertipsFound = 0;        // summed over frames and eyes
   std::uint64_t interactionEvents = 0;      // button/knob events sent towards the behaviour model
   std::uint64_t pressesWithoutControl = 0;  // glove presses that pointed at no button
@@ -38,18 +40,19 @@ struct RunStats {
     std::string kind, state, reason;
     std::uint64_t steps = 0, connections = 0, framesRejected = 0, framesImplausible = 0;
   } behavior;
-  std::map<std::string, std::vector<double>> stageMs;  // reserved up front: no growth per frame
-  std::vector<double> frameMs;
+  // Fixed memory whatever the run's length (SampleSeries): a daemon runs for days.
+  std::map<std::string, SampleSeries> stageMs;
+  SampleSeries frameMs;
   // The deadline (issue 6): CPU stages (input, detect, track, hand, state, overlay) per
   // frame against budgetMs; the whole frame (with rendering and present) separately.
   double budgetMs = 0;
-  std::vector<double> cpuFrameMs;
+  SampleSeries cpuFrameMs;
   std::uint64_t deadlineMisses = 0;       // CPU stages over budget
   std::uint64_t frameDeadlineMisses = 0;  // whole frame over budget (rendering included)
   DegradeCounts degraded;
   // Camera timestamp -> frame presented; from the acquire instead where the camera's
   // clock is not the monotonic one of this process (the fast-paced sim).
-  std::vector<double> latencyMs;
+  SampleSeries latencyMs;
   bool latencyFromCameraTimestamp = true;
   std::string renderer;  // the GL renderer, or "cpu overlay"
 

@@ -41,7 +41,7 @@ class StageTimer {
   double last(Stage stage) const { return series_[stage]->back(); }
 
  private:
-  std::array<std::vector<double>*, kStageCount> series_{};
+  std::array<SampleSeries*, kStageCount> series_{};
   double cpuMs_ = 0;
 };
 
