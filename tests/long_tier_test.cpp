@@ -54,5 +54,20 @@ TEST(LongTier, BenchBehaviorLosesNoEventAcrossADisconnect) {
   EXPECT_GT((*j)["fmu_step_ms"]["samples"].get<int>(), 0);
 }
 
+// The daemon's configuration for 20k frames (the 100k is `imp bench soak`'s
+// default): nothing grows after the warm-up and no event is lost.
+TEST(LongTier, SoakHoldsMemoryDescriptorsAndThreads) {
+  auto r = runImp("bench soak --json --frames 20000");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  auto j = json::parseJson(r.output.substr(r.output.find('{')), "bench soak --json");
+  ASSERT_TRUE(j) << r.output;
+  EXPECT_EQ((*j)["frames"].get<int>(), 20000);
+  EXPECT_LE((*j)["rss_growth_mb"].get<double>(), 1.0) << j->dump();
+  EXPECT_EQ((*j)["fd_growth"].get<int>(), 0) << j->dump();
+  EXPECT_EQ((*j)["threads_growth"].get<int>(), 0) << j->dump();
+  EXPECT_EQ((*j)["events_lost"].get<int>(), 0) << j->dump();
+  EXPECT_GT((*j)["model_presses"].get<int>(), 100) << j->dump();
+}
+
 }  // namespace
 }  // namespace imp::test

@@ -8,6 +8,7 @@
 #include "runtime/app/bench_behavior.hpp"
 #include "runtime/app/bench_detect.hpp"
 #include "runtime/app/bench_pipeline.hpp"
+#include "runtime/app/bench_soak.hpp"
 #include "runtime/app/bench_vision.hpp"
 #include "runtime/bench/tracking_bench.hpp"
 #include "runtime/core/config_files.hpp"
@@ -86,7 +87,8 @@ Command addBenchCommand(CLI::App& app) {
                               addCommand<DetectArgs>(*bench, detectOptions, benchDetect),
                               addCommand<BenchVisionArgs>(*bench, addBenchVision, benchVision),
                               addCommand<BenchBehaviorArgs>(*bench, addBenchBehavior, benchBehavior),
-                              addCommand<BenchPipelineArgs>(*bench, addBenchPipeline, benchPipeline)});
+                              addCommand<BenchPipelineArgs>(*bench, addBenchPipeline, benchPipeline),
+                              addCommand<BenchSoakArgs>(*bench, addBenchSoak, benchSoak)});
 }
 
 }  // namespace imp::app

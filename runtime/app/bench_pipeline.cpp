@@ -17,20 +17,6 @@ namespace {
 constexpr double kCpuTargetMs = 5.0;
 
 // The run config with the null display: frames are composited and then dropped.
-Status useNullDisplay(ParamNode& config) {
-  auto rigNode = config.at("rig");
-  if (!rigNode) return std::unexpected(rigNode.error());
-  ParamNode rig = **rigNode;
-  auto devicesNode = rig.at("devices");
-  if (!devicesNode) return std::unexpected(devicesNode.error());
-  ParamNode devices = **devicesNode;
-  auto display = config::parseYaml("backend: null", "bench:devices.display");
-  if (!display) return std::unexpected(display.error());
-  devices.set("display", *display);
-  rig.set("devices", devices);
-  config.set("rig", rig);
-  return {};
-}
 
 std::string table(const pipeline::RunStats& s) {
   char line[256];

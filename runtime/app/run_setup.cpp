@@ -116,6 +116,21 @@ Result<std::unique_ptr<PreparedRun>> prepareRun(const ParamNode& config, const s
   return run;
 }
 
+Status useNullDisplay(ParamNode& config) {
+  auto rigNode = config.at("rig");
+  if (!rigNode) return std::unexpected(rigNode.error());
+  ParamNode rig = **rigNode;
+  auto devicesNode = rig.at("devices");
+  if (!devicesNode) return std::unexpected(devicesNode.error());
+  ParamNode devices = **devicesNode;
+  auto display = config::parseYaml("backend: null", "bench:devices.display");
+  if (!display) return std::unexpected(display.error());
+  devices.set("display", *display);
+  rig.set("devices", devices);
+  config.set("rig", rig);
+  return {};
+}
+
 Result<behavior::BehaviorConfig> loadPrototypeBehavior(const std::string& configPath) {
   auto config = config::loadYaml(configPath);
   if (!config) return std::unexpected(config.error());

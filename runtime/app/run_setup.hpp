@@ -44,6 +44,10 @@ struct PreparedRun {
 
 Result<std::unique_ptr<PreparedRun>> prepareRun(const ParamNode& config, const std::string& outputDir);
 
+// For the benchmarks: the run config's display replaced by the null one (frames are
+// made and dropped).
+Status useNullDisplay(ParamNode& config);
+
 // The `prototype.behavior` section of the run config at `configPath` (disk or
 // embedded:), for the commands that run the model alone (bench behavior, sim-peer).
 Result<behavior::BehaviorConfig> loadPrototypeBehavior(const std::string& configPath);

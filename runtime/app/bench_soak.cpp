@@ -1,0 +1,122 @@
+#include "runtime/app/bench_soak.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "runtime/app/command.hpp"
+#include "runtime/app/run_setup.hpp"
+#include "runtime/core/json.hpp"
+#include "runtime/pipeline/frame_loop.hpp"
+
+namespace imp::app {
+namespace {
+
+// What the process holds now, from /proc/self.
+struct Footprint {
+  double rssMb = 0;
+  long fds = 0, threads = 0;
+};
+
+Footprint footprint() {
+  Footprint f;
+  std::ifstream statm("/proc/self/statm");
+  long pages = 0, resident = 0;
+  if (statm >> pages >> resident) f.rssMb = static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1 << 20);
+  std::error_code ec;
+  for (auto it = std::filesystem::directory_iterator("/proc/self/fd", ec); !ec && it != std::filesystem::directory_iterator();
+       it.increment(ec))
+    ++f.fds;
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("Threads:", 0) == 0) f.threads = std::stol(line.substr(8));
+  return f;
+}
+
+struct SoakResult {
+  std::uint64_t frames = 0, presses = 0, deadlineMisses = 0, eventsLost = 0, eventsSent = 0;
+  Footprint warm, end;
+};
+
+std::string soakJson(const SoakResult& r) {
+  const json::Json j = {{"frames", r.frames},
+                        {"rss_mb", {{"after_warmup", json::fixed(r.warm.rssMb, 2)}, {"end", json::fixed(r.end.rssMb, 2)}}},
+                        {"rss_growth_mb", json::fixed(r.end.rssMb - r.warm.rssMb, 2)},
+                        {"fd_growth", r.end.fds - r.warm.fds},
+                        {"threads_growth", r.end.threads - r.warm.threads},
+                        {"deadline_misses", r.deadlineMisses},
+                        {"model_presses", r.presses},
+                        {"events_sent", r.eventsSent},
+                        {"events_lost", r.eventsLost}};
+  return json::formatJson(j, json::Layout::Block);
+}
+
+void printTable(const SoakResult& r) {
+  std::printf("imp bench soak: %llu frames, daemon configuration (no frame count, model running, %llu presses)\n",
+              static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(r.presses));
+  std::printf("  resident memory  %.2f MB after warm-up -> %.2f MB (%+.2f MB; target <= 1 MB)\n", r.warm.rssMb,
+              r.end.rssMb, r.end.rssMb - r.warm.rssMb);
+  std::printf("  descriptors      %ld -> %ld   threads %ld -> %ld\n", r.warm.fds, r.end.fds, r.warm.threads,
+              r.end.threads);
+  std::printf("  deadline misses  %llu   events sent %llu, lost %llu (target 0)\n",
+              static_cast<unsigned long long>(r.deadlineMisses), static_cast<unsigned long long>(r.eventsSent),
+              static_cast<unsigned long long>(r.eventsLost));
+}
+
+}  // namespace
+
+CLI::App* addBenchSoak(CLI::App& bench, BenchSoakArgs& args) {
+  CLI::App* s = bench.add_subcommand("soak", "A long run in the daemon's configuration: what grows (memory, fds, threads)");
+  s->add_option("--frames", args.frames, "Frames to run")->capture_default_str()->check(CLI::Range(std::uint64_t{1}, kMaxFrames));
+  s->add_option("--warmup", args.warmupFrames, "Frames before the baseline is taken")->capture_default_str();
+  s->add_option("--config", args.config, "Run config")->capture_default_str();
+  s->add_flag("--render", args.render, "Composite every frame (llvmpipe: slow)");
+  s->add_flag("--json", args.json, "Print the figures as JSON");
+  return s;
+}
+
+int benchSoak(const BenchSoakArgs& args) {
+  auto config = loadConfig(args.config);
+  if (!config) return reportError(config.error(), kExitUsage);
+  setPace(*config, "fast");
+  if (auto s = useNullDisplay(*config); !s) return reportError(s.error(), kExitUsage);
+  const std::string out = (std::filesystem::temp_directory_path() / ("imp-soak-" + std::to_string(getpid()))).string();
+  auto prepared = prepareRun(*config, out);
+  if (!prepared) return reportError(prepared.error(), exitCodeFor(prepared.error()));
+  pipeline::LoopOptions& options = (*prepared)->options;
+  options.stages.drawFrames = args.render;
+  options.limits.frames = 0;  // as the daemon runs: the loop is ended from outside
+  SoakResult r;
+  const int press = options.behavior ? options.behavior->eventId("power").value_or(0) : -1;
+  options.hooks.keepGoing = [&] { return r.frames < args.frames; };
+  options.hooks.onFrame = [&](const pipeline::RunStats& stats, const tracking::TrackingResult*) {
+    r.frames = stats.frames;
+    if (r.frames == args.warmupFrames) r.warm = footprint();
+    if (press >= 0 && r.frames % 45 == 0 && options.behavior->send(press)) ++r.presses;  // a press every 1.5 s
+    if (r.frames % 5000 == 0)
+      std::fprintf(stderr, "\rimp bench soak: %llu/%llu frames", static_cast<unsigned long long>(r.frames),
+                   static_cast<unsigned long long>(args.frames));
+  };
+  pipeline::FrameLoop loop((*prepared)->rig, options);
+  auto stats = loop.run();
+  std::fprintf(stderr, "\n");
+  if (!stats) return reportError(stats.error(), kExitFailure);
+  r.end = footprint();
+  if (r.frames < args.warmupFrames) r.warm = r.end;
+  r.deadlineMisses = stats->deadlineMisses;
+  if (options.behavior) {
+    const auto b = options.behavior->stats();
+    r.eventsSent = b.eventsSent, r.eventsLost = b.eventsLost;
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(out, ec);
+  if (args.json) std::printf("%s\n", soakJson(r).c_str());
+  else printTable(r);
+  return kExitOk;
+}
+
+}  // namespace imp::app
