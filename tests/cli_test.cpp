@@ -204,7 +204,9 @@ namespace {
 // presses to the right buttons, in order, each once.
 TEST(Cli, DefaultRunPressesTheScriptedButtonsThroughTheTrackedPose) {
   const auto out = std::filesystem::temp_directory_path() / ("imp_cli_full_" + std::to_string(::getpid()));
-  auto r = runImp("run --pace fast --out " + out.string());
+  // Every stage on every frame: on a loaded machine the degrade policy would skip the
+  // hand stage when it runs late, and a skipped frame may be a press's.
+  auto r = runImp("run --pace fast --no-degrade --out " + out.string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   std::string presses;
   for (std::size_t at = 0; (at = r.output.find("button_pressed(", at)) != std::string::npos; ++at)

@@ -20,6 +20,7 @@ struct RunArgs {
   std::string out;
   std::string record;
   std::string pace;  // overrides scenario.pace when set
+  bool noDegrade = false;
 };
 
 // Ctrl-C or SIGTERM: the run ends as if it reached its last frame - stats.json written,
@@ -71,6 +72,7 @@ int runPipeline(const RunArgs& args) {
   PreparedRun& setup = **prepared;
   pipeline::LoopOptions& options = setup.options;
   options.limits.frames = frames;
+  if (args.noDegrade) options.limits.degrade = false;
   options.stages.recordDir = args.record;
   options.hooks.progress = printProgress;
   stopOnSignals();
@@ -106,6 +108,9 @@ CLI::App* runOptions(CLI::App& app, RunArgs& a) {
   run->add_option("--record", a.record, "Record the camera frames into DIR for the replay backend");
   run->add_option("--pace", a.pace, "Simulated rig: realtime (camera rate) or fast (as quick as the machine)")
       ->check(CLI::IsMember({"fast", "realtime"}));
+  run->add_flag("--no-degrade", a.noDegrade,
+                "Run every stage on every frame, late or not (tests on a loaded machine; the degrade policy "
+                "otherwise skips stages that would overrun the budget)");
   return run;
 }
 
