@@ -282,9 +282,12 @@ TEST_F(DaemonTest, AClientThatNeverReadsIsDroppedAndBlocksNobody) {
   EXPECT_NE(request(polite, R"({"cmd": "status"})").find("\"ok\": true"), std::string::npos);
   EXPECT_LT(imp::nsToSeconds(imp::monotonicNowNs() - t0), 2.0) << "another client's replies held this one up";
   close(polite);
+  // Its replies fill its socket buffer, then its pending output: it is dropped.
+  for (int i = 0; i < 100 && daemonLog().find("dropping a client") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_NE(daemonLog().find("dropping a client"), std::string::npos) << daemonLog();
   EXPECT_EQ(stop(), 0) << "SIGTERM must stop the daemon within 2 s whatever a client does";
   close(greedy);
-  EXPECT_NE(daemonLog().find("dropping a client"), std::string::npos) << daemonLog();
 }
 
 TEST_F(DaemonTest, ASocketPathThatIsAFileIsLeftAloneAndASecondDaemonIsRefused) {
