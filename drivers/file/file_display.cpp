@@ -1,11 +1,14 @@
 #include "drivers/file/file_display.hpp"
 
+#include <cerrno>
+
 #include <filesystem>
 #include <optional>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "runtime/core/file_write.hpp"
 #include "runtime/core/image_mat.hpp"
 
 namespace imp::drivers {
@@ -68,14 +71,15 @@ class FileDisplay final : public Display {
     }
   }
 
-  // Both eyes side by side, every frame, as Motion-JPEG in AVI: OpenCV writes it without
-  // any codec library, and every player reads it.
+  // Both eyes side by side, every frame, as Motion-JPEG in AVI. OpenCV's own writer, not
+  // FFmpeg's: it hands every 32 KiB to the disk (FFmpeg's kept 40 frames in memory), and it is
+  // the layout `imp recover-video` mends after a killed run.
   Status writeVideo(const cv::Mat& left, const cv::Mat& right) {
     cv::hconcat(left, right, videoFrame_);
     if (videoFrame_.channels() == 1) cv::cvtColor(videoFrame_, videoFrame_, cv::COLOR_GRAY2BGR);
     if (!writer_.isOpened()) {
       try {
-        writer_.open(video_, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), videoFps_, videoFrame_.size(), true);
+        writer_.open(video_, cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), videoFps_, videoFrame_.size(), true);
       } catch (const cv::Exception& e) {
         return fail(ErrorCode::Io, video_ + ": " + e.msg);
       }
@@ -86,12 +90,13 @@ class FileDisplay final : public Display {
   }
 
   Status write(const std::string& path, const cv::Mat& image) {
+    errno = 0;
     try {
       if (cv::imwrite(path, image)) return {};
     } catch (const cv::Exception& e) {
       return fail(ErrorCode::Io, path + ": " + e.msg);
     }
-    return fail(ErrorCode::Io, path + ": cannot write PNG");
+    return fail(ErrorCode::Io, path + ": cannot write PNG: " + files::writeFailureReason(path, errno));
   }
 
   Lifecycle life_;

@@ -12,13 +12,14 @@ target_link_libraries(imp_app PUBLIC imp_hal imp_pipeline PRIVATE imp_sim imp_co
 foreach(driver IN LISTS IMP_ENABLED_DRIVERS)
   string(TOUPPER ${driver} upper)
   target_link_libraries(imp_app PRIVATE imp_driver_${driver})
-  target_compile_definitions(imp_app PRIVATE IMP_HAVE_DRIVER_${upper})
+  target_compile_definitions(imp_app PUBLIC IMP_HAVE_DRIVER_${upper})
 endforeach()
 
 add_executable(imp main.cpp command.cpp run_command.cpp devices_command.cpp track_command.cpp
                bench_command.cpp calibrate_command.cpp bench_vision.cpp calibrate_color.cpp calibrate_color_live.cpp
                daemon_command.cpp control_server.cpp systemd_protocol.cpp
-               bench_behavior.cpp bench_pipeline.cpp bench_soak.cpp contact_sheet.cpp fmu_command.cpp sim_peer_command.cpp behavior_command.cpp)
+               bench_behavior.cpp bench_pipeline.cpp bench_soak.cpp contact_sheet.cpp fmu_command.cpp sim_peer_command.cpp behavior_command.cpp
+               recover_command.cpp)
 target_link_libraries(imp PRIVATE imp_app imp_core imp_tracking imp_bench
                           imp_calibration_tools imp_interaction imp_color_calibration imp_behavior
                           CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs PkgConfig::IMP_SYSTEMD)

@@ -57,5 +57,6 @@ Command addDaemonCommand(CLI::App& app);
 Command addFmuCommand(CLI::App& app);
 Command addSimPeerCommand(CLI::App& app);
 Command addBehaviorCommand(CLI::App& app);
+Command addRecoverCommand(CLI::App& app);
 
 }  // namespace imp::app

@@ -256,7 +256,16 @@ Status LoopRun::record(const StereoFrame& frame) {
   const bool mono = frame.left.empty() || frame.right.empty();
   if (mono) ++stats_.eyeMissing[frame.left.empty() ? 0 : 1];
   if (!recorder_) return {};
-  if (!mono) return recorder_->write(frame);
+  if (!mono) {
+    // A recording that cannot go on (a full disk) stops with its error; the run goes on.
+    if (auto s = recorder_->write(frame); !s) {
+      log_->error("recording stopped after {} frames: {}", recorder_->count(), s.error().message);
+      stats_.recordingError = s.error().message;
+      stats_.recordedFrames = recorder_->count();
+      recorder_.reset();
+    }
+    return {};
+  }
   if (stats_.eyeMissing[0] + stats_.eyeMissing[1] == 1)
     log_->warn("frames with one camera gone are not recorded (a replay needs both eyes); counted in stats.json");
   return {};
@@ -285,7 +294,7 @@ void LoopRun::releaseGpu() {
 
 void LoopRun::finish() {
   stats_.durationS = nsToSeconds(monotonicNowNs() - runStart_);
-  stats_.recordedFrames = recorder_ ? recorder_->count() : 0;
+  if (recorder_) stats_.recordedFrames = recorder_->count();
   stats_.behaviorEventsSent = stages_.state->sent();
   if (o_.behavior) {
     const behavior::Health health = o_.behavior->health();

@@ -1,10 +1,12 @@
 #include "runtime/pipeline/recorder.hpp"
 
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
 #include "runtime/core/calibration_io.hpp"
+#include "runtime/core/file_write.hpp"
 #include "runtime/core/image_mat.hpp"
 
 namespace imp::pipeline {
@@ -27,12 +29,13 @@ Status Recorder::write(const StereoFrame& frame) {
   char name[32];
   std::snprintf(name, sizeof name, "%06llu.png", static_cast<unsigned long long>(frame.sequence));
   const std::string left = std::string("left/") + name, right = std::string("right/") + name;
+  errno = 0;
   if (!cv::imwrite(dir_ + "/" + left, toMat(frame.left)) || !cv::imwrite(dir_ + "/" + right, toMat(frame.right)))
-    return fail(ErrorCode::Io, dir_ + ": cannot write frame " + name);
+    return fail(ErrorCode::Io, dir_ + ": cannot write frame " + name + ": " + files::writeFailureReason(dir_ + "/" + left, errno));
   index_ << frame.sequence << ',' << frame.timestampLeft << ',' << frame.timestampRight << ','
          << frame.droppedTotal << ',' << left << ',' << right << '\n';
   index_.flush();  // a crash later in the run keeps what was recorded so far
-  if (!index_) return fail(ErrorCode::Io, dir_ + "/index.csv: write failed");
+  if (!index_) return fail(ErrorCode::Io, dir_ + "/index.csv: write failed: " + files::writeFailureReason(dir_ + "/" + left, errno));
   ++count_;
   return {};
 }

@@ -1,5 +1,7 @@
 #include "runtime/pipeline/run_stats.hpp"
 
+#include "runtime/core/file_write.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -62,6 +64,7 @@ std::string RunStats::toJson() const {
             {"duration_s", number(durationS)}, {"fps", number(durationS > 0 ? frames / durationS : 0)},
             {"switch_events", switchEvents}, {"encoder_events", encoderEvents}, {"tags_detected", tagsDetected},
             {"recorded_frames", recordedFrames}};
+  if (!recordingError.empty()) j["recording_error"] = recordingError;
   j["tracking"] = trackingJson(*this);
   j["eye_missing"] = {{"left", eyeMissing[0]}, {"right", eyeMissing[1]}};
   j["fingertips_found"] = fingertipsFound;
@@ -102,13 +105,6 @@ std::string RunStats::summaryLine() const {
   return buf;
 }
 
-Status writeTextFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return fail(ErrorCode::Io, path + ": cannot open for writing");
-  out << text;
-  out.close();
-  if (!out) return fail(ErrorCode::Io, path + ": write failed");
-  return {};
-}
+Status writeTextFile(const std::string& path, const std::string& text) { return files::writeAtomically(path, text); }
 
 }  // namespace imp::pipeline

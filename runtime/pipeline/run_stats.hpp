@@ -26,6 +26,7 @@ struct RunStats {
   std::uint64_t encoderEvents = 0;
   std::uint64_t tagsDetected = 0;     // summed over frames and eyes
   std::uint64_t recordedFrames = 0;
+  std::string recordingError;  // why the recording stopped early (the run went on); empty: it did not
   std::uint64_t trackingModes[4] = {0, 0, 0, 0};  // stereo, mono-left, mono-right, lost
   std::uint64_t eyeMissing[2] = {0, 0};  // frames without the left / right image (that camera gone)
   SampleSeries poseErrorMm, poseErrorDeg;   // against ground truth, where frames carry it
