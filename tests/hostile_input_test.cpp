@@ -144,13 +144,24 @@ TEST(HostileInput, AModelFileThatIsADirectoryNamesTheKey) {
   expectUsageError(d.run(), "render.model.file: '");
 }
 
-// Ctrl-C and SIGTERM end the run as its last frame would: stats.json is written.
+TEST(HostileInput, ABrokenGltfBodyNamesTheKey) {
+  RunDir d;
+  std::ofstream(d.dir / "bad.glb") << "glTF but not really";
+  d.writeRun("render: {model: {file: " + (d.dir / "bad.glb").string() + "}}\n");
+  expectUsageError(d.run(), "render.model.file: ");
+  expectUsageError(d.run(), "not a valid glTF 2.0 file");
+}
+
+// Ctrl-C and SIGTERM end the run as its last frame would: stats.json is written, the video
+// is closed with its index, and the FMU's unpacked folder is removed.
 TEST(HostileInput, SigtermEndsARunCleanlyWithItsStats) {
   RunDir d;
   const std::string imp = std::string(IMP_BINARY_DIR) + "/runtime/app/imp";
   const std::string out = (d.dir / "out").string(), cfg = (d.dir / "run.yaml").string();
   const pid_t child = fork();
+  fs::create_directories(d.dir / "tmp");
   if (child == 0) {
+    setenv("TMPDIR", (d.dir / "tmp").c_str(), 1);
     freopen((d.dir / "log").c_str(), "w", stderr);
     freopen((d.dir / "stdout").c_str(), "w", stdout);
     execl(imp.c_str(), imp.c_str(), "run", "--config", cfg.c_str(), "--out", out.c_str(), "--frames", "100000",
@@ -158,7 +169,13 @@ TEST(HostileInput, SigtermEndsARunCleanlyWithItsStats) {
     _exit(127);
   }
   // Wait until frames are being written, then stop it.
-  for (int i = 0; i < 600 && !fs::exists(d.dir / "out" / "frames" / "frame_000010.png"); ++i)
+  // (Frames are named by camera sequence, which skips dropped frames: count them.)
+  const auto written = [&] {
+    std::error_code ec;
+    const fs::directory_iterator it(d.dir / "out" / "frames", ec);
+    return ec ? 0 : std::distance(fs::begin(it), fs::end(it));
+  };
+  for (int i = 0; i < 600 && written() < 10; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   ASSERT_EQ(kill(child, SIGTERM), 0);
   int status = 0;
@@ -167,6 +184,9 @@ TEST(HostileInput, SigtermEndsARunCleanlyWithItsStats) {
   EXPECT_TRUE(fs::exists(d.dir / "out" / "stats.json")) << readFile(d.dir / "log");
   EXPECT_NE(readFile(d.dir / "log").find("stopped by a signal after"), std::string::npos) << readFile(d.dir / "log");
   EXPECT_NE(readFile(d.dir / "out" / "stats.json").find("\"frames\""), std::string::npos);
+  EXPECT_TRUE(fs::is_empty(d.dir / "tmp")) << "the FMU's temp folder is left behind";
+  const Outcome video = runImp("recover-video " + (d.dir / "out" / "frames.avi").string());
+  EXPECT_NE(video.output.find("was closed properly"), std::string::npos) << video.output;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "runtime/core/geometry_params.hpp"
+#include "runtime/render/gltf_mesh.hpp"
 
 namespace imp::render {
 
@@ -48,6 +49,9 @@ Result<RenderConfig> RenderConfig::parse(const ParamNode& n) {
     if (std::filesystem::file_size(path, ec) > kMaxModelBytes)
       return model->at("file").value()->error("'" + path.string() + "' is over " +
                                               std::to_string(kMaxModelBytes >> 20) + " MiB, more than a product body needs");
+    // Read once here so that a broken body is a config error naming the key (exit 2), not
+    // a failure of the compositor after the devices are open.
+    if (auto mesh = loadGltfMesh(path.string()); !mesh) return model->at("file").value()->error(mesh.error().message);
     c.compositor.modelFile = path.string();
     if (model->has("position")) {
       auto pose = config::parsePose(*model);
