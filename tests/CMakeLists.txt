@@ -45,7 +45,7 @@ if(TARGET imp_driver_hidapi)
   imp_test(hidapi_driver_test SOURCES hidapi_driver_test.cpp LIBS imp_driver_hidapi imp_core)
 endif()
 imp_test(behavior_test SOURCES hot_mixer_fmu_test.cpp behavior_link_test.cpp fmu_errors_test.cpp
-         tcp_link_test.cpp oven_fmu_test.cpp
+         tcp_link_test.cpp oven_fmu_test.cpp model_crash_test.cpp
          LIBS imp_behavior imp_core PkgConfig::LIBZIP)
 imp_fmu(faulty SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fmus/faulty.c DESCRIPTION ${CMAKE_CURRENT_SOURCE_DIR}/fmus/faulty.xml
         TEST_ONLY)
@@ -53,7 +53,7 @@ add_dependencies(behavior_test faulty_fmu)
 imp_test(fmu_cli_test SOURCES fmu_cli_test.cpp LIBS imp_behavior imp_core)
 add_dependencies(fmu_cli_test imp imp_fmus)
 if(TARGET imp_driver_v4l2)
-  imp_test(v4l2_driver_test SOURCES v4l2_driver_test.cpp LIBS imp_driver_v4l2 imp_core)
+  imp_test(v4l2_driver_test SOURCES v4l2_driver_test.cpp LIBS imp_driver_v4l2 imp_core opencv_core opencv_imgcodecs)
 endif()
 if(TARGET imp_driver_egl)
   imp_test(egl_driver_test SOURCES egl_headless_test.cpp LIBS imp_driver_egl PkgConfig::IMP_GLES)

@@ -9,7 +9,9 @@
 #include <cstdio>
 #include <deque>
 #include <map>
+#include <opencv2/imgcodecs.hpp>
 
+#include "drivers/v4l2/mjpeg_frame.hpp"
 #include "drivers/v4l2/stereo_pairer.hpp"
 #include "drivers/v4l2/v4l2_probe.hpp"
 #include "drivers/v4l2/v4l2_stereo_camera.hpp"
@@ -318,6 +320,29 @@ TEST(V4l2Camera, BadReopenBackoffNamesTheKey) {
   ASSERT_FALSE(o.camera);
   EXPECT_NE(o.camera.error().message.find("reopen_backoff_s: expected [first, max]"), std::string::npos)
       << o.camera.error().message;
+}
+
+// A UVC transfer cut short still "decodes" in libjpeg (grey below the cut): without its
+// end marker the frame is refused; zero padding after the marker is fine.
+TEST(MjpegFrame, ACutOrForeignFrameIsRefusedAndAPaddedOneDecodes) {
+  cv::Mat image(48, 64, CV_8UC3, cv::Scalar(30, 120, 200));
+  std::vector<std::uint8_t> jpeg;
+  ASSERT_TRUE(cv::imencode(".jpg", image, jpeg));
+  cv::Mat out(48, 64, CV_8UC3);
+  EXPECT_TRUE(drivers::decodeMjpegFrame(jpeg.data(), jpeg.size(), out, "/dev/video0"));
+  std::vector<std::uint8_t> padded = jpeg;
+  padded.resize(jpeg.size() + 300, 0);
+  EXPECT_TRUE(drivers::decodeMjpegFrame(padded.data(), padded.size(), out, "/dev/video0"));
+  auto cut = drivers::decodeMjpegFrame(jpeg.data(), jpeg.size() / 2, out, "/dev/video0");
+  ASSERT_FALSE(cut);
+  EXPECT_NE(cut.error().message.find("/dev/video0: MJPEG frame of"), std::string::npos) << cut.error().message;
+  EXPECT_NE(cut.error().message.find("cut short"), std::string::npos) << cut.error().message;
+  const std::uint8_t text[] = "hello, not a jpeg";
+  auto foreign = drivers::decodeMjpegFrame(text, sizeof text, out, "/dev/video0");
+  ASSERT_FALSE(foreign);
+  EXPECT_NE(foreign.error().message.find("no start marker"), std::string::npos);
+  cv::Mat wrongSize(10, 10, CV_8UC3);
+  EXPECT_FALSE(drivers::decodeMjpegFrame(jpeg.data(), jpeg.size(), wrongSize, "/dev/video0"));
 }
 
 TEST(ReopenBackoff, DoublesUpToTheMaximum) {

@@ -6,9 +6,9 @@
 #include <mutex>
 #include <optional>
 #include <thread>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "drivers/v4l2/mjpeg_frame.hpp"
 #include "drivers/v4l2/stereo_pairer.hpp"
 #include "drivers/v4l2/v4l2_capture.hpp"
 #include "drivers/v4l2/v4l2_eye.hpp"
@@ -152,13 +152,7 @@ class V4l2StereoCamera final : public StereoCamera {
       cv::cvtColor(yuyv, out, cv::COLOR_YUV2BGR_YUYV);
       return {};
     }
-    const cv::Mat jpeg(1, static_cast<int>(b.bytes), CV_8UC1, const_cast<std::uint8_t*>(b.data));
-    cv::Mat decoded = cv::imdecode(jpeg, cv::IMREAD_COLOR);
-    if (decoded.empty() || decoded.size() != out.size())
-      return fail(ErrorCode::Io, eye.device() + ": MJPEG frame does not decode to " + std::to_string(out.cols) + "x" +
-                                     std::to_string(out.rows));
-    decoded.copyTo(out);
-    return {};
+    return decodeMjpegFrame(b.data, b.bytes, out, eye.device());
   }
 
   Lifecycle life_;

@@ -13,6 +13,7 @@ Result<std::unique_ptr<FmuBehavior>> FmuBehavior::create(const BehaviorConfig& c
   b->config_ = config;
   FmuOptions options;
   options.instanceName = "behavior";
+  options.stepFault = config.fault;
   auto fmu = FmuSimulation::open(config.fmuPath, options);
   if (!fmu) return fail(fmu.error().code, config.where + ": " + fmu.error().message);
   b->fmu_ = std::move(*fmu);

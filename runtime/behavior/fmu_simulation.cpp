@@ -3,12 +3,14 @@
 #include <dlfcn.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdarg>
 #include <cstdio>
 #include <mutex>
 
 #include "runtime/behavior/fmi2.h"
 #include "runtime/behavior/fmu_values.hpp"
+#include "runtime/behavior/model_call_guard.hpp"
 #include "runtime/core/log.hpp"
 
 namespace imp::behavior {
@@ -118,6 +120,7 @@ Result<std::unique_ptr<FmuSimulation>> FmuSimulation::open(std::unique_ptr<FmuAr
   sim->archive_ = std::move(archive);
   sim->api_ = std::make_unique<Api>();
   sim->api_->instanceName = options.instanceName;
+  sim->stepFault_ = options.stepFault;
   sim->api_->label = sim->label();
   if (auto s = sim->load(); !s) return std::unexpected(s.error());
   if (auto s = sim->initialize(options); !s) return std::unexpected(s.error());
@@ -351,7 +354,7 @@ Result<StepEnd> FmuSimulation::doStep(double h, std::optional<double> endTime) {
   if (stopTime_ && end > *stopTime_ + 1e-9 * h)
     return fail(ErrorCode::InvalidArgument, label() + ": a step to t=" + fmtTime(end) + " would pass the stop time " +
                                                 fmtTime(*stopTime_) + " given to fmi2SetupExperiment");
-  const int status = api_->doStep(component_, time_, h, fmi2True);
+  const int status = guardedDoStep(h);
   if (status == fmi2OK || status == fmi2Warning) {
     time_ = end;
     return StepEnd{};
@@ -359,6 +362,33 @@ Result<StepEnd> FmuSimulation::doStep(double h, std::optional<double> endTime) {
   const std::string call = "fmi2DoStep(t=" + fmtTime(time_) + ", h=" + fmtTime(h) + ")";
   if (status == fmi2Discard) return afterDiscard(call);
   return std::unexpected(check(status, call).error());
+}
+
+int FmuSimulation::guardedDoStep(double h) {
+  using Kind = InjectedStepFault::Kind;
+  const bool inject = stepFault_.kind != Kind::None && time_ + h > stepFault_.atS + 1e-12;
+  if (inject && stepFault_.kind != Kind::Crash) {
+    std::lock_guard lock(api_->messageMutex);
+    api_->lastMessage = std::string("fault injected by behavior.inject_fault (step: ") + toString(stepFault_.kind) +
+                        ", at_s: " + fmtTime(stepFault_.atS) + ")";
+    return stepFault_.kind == Kind::Error ? fmi2Error : fmi2Discard;
+  }
+  int status = fmi2Fatal;
+  const int sig = guardedModelCall(
+      [&] {
+        if (inject) std::raise(SIGSEGV);  // as a model's bad pointer would, inside the call
+        return static_cast<int>(api_->doStep(component_, time_, h, fmi2True));
+      },
+      status);
+  return sig != 0 ? crashed(sig, "fmi2DoStep") : status;
+}
+
+// A crash in the model's code: no further call (fmi2Fatal), the instance abandoned.
+int FmuSimulation::crashed(int signal, const char* call) {
+  std::lock_guard lock(api_->messageMutex);
+  api_->lastMessage = std::string("the model crashed in ") + call + " with " + signalDescription(signal) +
+                      "; it is not called again (a model that corrupted memory first may still take the process down)";
+  return fmi2Fatal;
 }
 
 // FMI 2.0 4.2.3: after fmi2Discard ask fmi2Terminated (does the FMU want to end?) and

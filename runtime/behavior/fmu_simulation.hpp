@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "runtime/behavior/fmu_archive.hpp"
+#include "runtime/core/behavior_config.hpp"
 
 namespace imp::behavior {
 
@@ -29,6 +30,7 @@ struct FmuOptions {
   std::vector<std::pair<std::string, double>> initialValues;
   // The same as typed by a user (`--set`): numbers, true/false, or a String's text; after initialValues.
   std::vector<std::pair<std::string, std::string>> initialTexts;
+  InjectedStepFault stepFault;  // benches and tests only (behavior_config.hpp)
 };
 
 // Where the instance is in the FMI 2.0 co-simulation state machine.
@@ -92,6 +94,9 @@ class FmuSimulation {
   Status initialize(const FmuOptions& options);
   Status setInitialValues(const FmuOptions& options);
   Result<StepEnd> afterDiscard(const std::string& call);
+  // The FMU's fmi2DoStep (or the injected fault) inside the crash guard; a crash is fmi2Fatal.
+  int guardedDoStep(double h);
+  int crashed(int signal, const char* call);
 
   std::unique_ptr<FmuArchive> archive_;
   std::unique_ptr<Api> api_;
@@ -100,6 +105,7 @@ class FmuSimulation {
   FmuPhase phase_ = FmuPhase::Initializing;
   bool initialized_ = false;  // ExitInitializationMode returned OK: only stepping-time Sets from here on
   double time_ = 0.0;
+  InjectedStepFault stepFault_;
   std::optional<double> stopTime_;
   struct Bound {
     std::vector<unsigned> vrs;

@@ -252,11 +252,40 @@ Status parseModel(const ParamNode& section, BehaviorConfig& cfg) {
   return {};
 }
 
+Status parseInjectedFault(const ParamNode& section, BehaviorConfig& cfg) {
+  const ParamNode* node = section.find("inject_fault");
+  if (node == nullptr) return {};
+  if (cfg.kind != "fmu") return node->error("faults are injected into an FMU run here (kind: fmu)");
+  if (auto s = node->checkKeys({"step", "at_s"}); !s) return s;
+  auto step = node->get<std::string>("step");
+  if (!step) return std::unexpected(step.error());
+  using Kind = InjectedStepFault::Kind;
+  const std::pair<const char*, Kind> kinds[] = {{"error", Kind::Error}, {"discard", Kind::Discard}, {"crash", Kind::Crash}};
+  for (const auto& [name, kind] : kinds)
+    if (*step == name) cfg.fault.kind = kind;
+  if (cfg.fault.kind == Kind::None) return (*node->at("step"))->error("expected error, discard or crash");
+  auto at = node->getOr<double>("at_s", 0.0);
+  if (!at) return std::unexpected(at.error());
+  if (!(*at >= 0 && *at < 1e9)) return (*node->at("at_s"))->error("must be a time >= 0 s");
+  cfg.fault.atS = *at;
+  return {};
+}
+
 }  // namespace
+
+const char* toString(InjectedStepFault::Kind kind) {
+  switch (kind) {
+    case InjectedStepFault::Kind::None: return "none";
+    case InjectedStepFault::Kind::Error: return "error";
+    case InjectedStepFault::Kind::Discard: return "discard";
+    case InjectedStepFault::Kind::Crash: return "crash";
+  }
+  return "?";
+}
 
 Result<BehaviorConfig> parseBehaviorConfig(const ParamNode& section) {
   if (!section.isMap()) return section.error("expected a map (kind, fmu, step, events, states)");
-  if (auto s = section.checkKeys({"kind", "fmu", "step", "catch_up_steps", "events", "states", "tcp"}); !s)
+  if (auto s = section.checkKeys({"kind", "fmu", "step", "catch_up_steps", "events", "states", "tcp", "inject_fault"}); !s)
     return std::unexpected(s.error());
   BehaviorConfig cfg;
   cfg.where = section.where();
@@ -268,6 +297,7 @@ Result<BehaviorConfig> parseBehaviorConfig(const ParamNode& section) {
   if (auto s = parseModel(section, cfg); !s) return std::unexpected(s.error());
   if (auto s = parseTiming(section, cfg); !s) return std::unexpected(s.error());
   if (auto s = parseBindings(section, cfg); !s) return std::unexpected(s.error());
+  if (auto s = parseInjectedFault(section, cfg); !s) return std::unexpected(s.error());
   if (section.has("tcp"))
     if (auto s = checkElementType(cfg); !s) return std::unexpected(s.error());
   return cfg;

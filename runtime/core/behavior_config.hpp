@@ -71,6 +71,15 @@ struct TcpConfig {
   std::string where;
 };
 
+// A fault injected into the model's step (`inject_fault: {step: error|discard|crash, at_s: T}`),
+// for `imp bench faults` and tests: from model time `at_s` on, fmi2DoStep is not called but
+// returns fmi2Error or fmi2Discard, or crashes (SIGSEGV) inside the host's guarded call.
+struct InjectedStepFault {
+  enum class Kind { None, Error, Discard, Crash } kind = Kind::None;
+  double atS = 0;
+};
+const char* toString(InjectedStepFault::Kind kind);
+
 struct BehaviorConfig {
   std::string kind = "fmu";
   std::string fmuPath;  // resolved to an existing file (may be empty with kind tcp)
@@ -80,6 +89,7 @@ struct BehaviorConfig {
   std::vector<EventBinding> events;
   std::vector<StateBinding> states;  // empty: every output under its own name (fmu only)
   TcpConfig tcp;
+  InjectedStepFault fault;  // fmu only; none unless configured
 };
 
 // `section` is the `behavior:` map; relative FMU paths resolve against its file.
