@@ -53,5 +53,24 @@ TEST(BenchCli, TrackingWritesItsTableAndPlotsAndReadsBackAsJson) {
   EXPECT_NE(bad.output.find("positions >= 2"), std::string::npos) << bad.output;
 }
 
+// Three rows of the fault matrix that are quick (the whole matrix is in the long tier):
+// each must recover, and --only picks rows by name.
+TEST(BenchCli, FaultRowsRecoverAndAreSelectedByName) {
+  for (const char* row : {"switch_bounce", "corrupt_mjpeg_frame", "fmu_step_crash"}) {
+    auto r = runImp(std::string("bench faults --json --only ") + row);
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    auto j = json::parseJson(r.output.substr(r.output.find("{\n")), "bench faults --json");
+    ASSERT_TRUE(j) << r.output;
+    ASSERT_EQ((*j)["faults"].size(), 1u) << j->dump();
+    const json::Json& f = (*j)["faults"][0];
+    EXPECT_EQ(f["name"].get<std::string>(), row);
+    EXPECT_TRUE(f["recovered"].get<bool>()) << f.dump();
+    EXPECT_EQ(f["events_lost"].get<int>(), 0) << f.dump();
+  }
+  auto none = runImp("bench faults --only no_such_fault");
+  EXPECT_EQ(none.exitCode, 2) << none.output;
+  EXPECT_NE(none.output.find("no fault by that name"), std::string::npos) << none.output;
+}
+
 }  // namespace
 }  // namespace imp::test

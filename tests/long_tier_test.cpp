@@ -69,5 +69,19 @@ TEST(LongTier, SoakHoldsMemoryDescriptorsAndThreads) {
   EXPECT_GT((*j)["model_presses"].get<int>(), 100) << j->dump();
 }
 
+// The whole fault matrix (issue 17): every fault injected, every one recovered, no event lost.
+TEST(LongTier, EveryFaultOfTheMatrixIsRecovered) {
+  auto r = runImp("bench faults --json");
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  auto j = json::parseJson(r.output.substr(r.output.find("{\n")), "bench faults --json");
+  ASSERT_TRUE(j) << r.output;
+  EXPECT_EQ((*j)["faults"].size(), 11u);
+  for (const json::Json& f : (*j)["faults"]) {
+    if (!f["ran"].get<bool>()) continue;  // a full disk needs a tmpfs mount: it says why in detail
+    EXPECT_TRUE(f["recovered"].get<bool>()) << f.dump();
+    EXPECT_EQ(f["events_lost"].get<int>(), 0) << f.dump();
+  }
+}
+
 }  // namespace
 }  // namespace imp::test

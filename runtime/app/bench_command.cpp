@@ -7,6 +7,7 @@
 #include "runtime/app/command.hpp"
 #include "runtime/app/bench_behavior.hpp"
 #include "runtime/app/bench_detect.hpp"
+#include "runtime/app/bench_faults.hpp"
 #include "runtime/app/bench_pipeline.hpp"
 #include "runtime/app/bench_soak.hpp"
 #include "runtime/app/bench_vision.hpp"
@@ -88,7 +89,8 @@ Command addBenchCommand(CLI::App& app) {
                               addCommand<BenchVisionArgs>(*bench, addBenchVision, benchVision),
                               addCommand<BenchBehaviorArgs>(*bench, addBenchBehavior, benchBehavior),
                               addCommand<BenchPipelineArgs>(*bench, addBenchPipeline, benchPipeline),
-                              addCommand<BenchSoakArgs>(*bench, addBenchSoak, benchSoak)});
+                              addCommand<BenchSoakArgs>(*bench, addBenchSoak, benchSoak),
+                              addCommand<BenchFaultsArgs>(*bench, addBenchFaults, benchFaults)});
 }
 
 }  // namespace imp::app
