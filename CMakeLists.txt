@@ -35,6 +35,8 @@ pkg_check_modules(IMP_GLES REQUIRED IMPORTED_TARGET glesv2)
 # sd_notify, the watchdog and socket activation for `imp daemon` (runtime/app only).
 pkg_check_modules(IMP_SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 find_package(glm REQUIRED)
+# The haptic loop's physics (runtime/haptics): rigid bodies, contact, the tool.
+pkg_check_modules(IMP_BULLET REQUIRED IMPORTED_TARGET bullet)
 find_package(TinyGLTF REQUIRED)
 
 add_subdirectory(hal)

@@ -62,8 +62,10 @@ class HapticDevice : public Device {
 
 // The clamp every backend applies.
 inline Eigen::Vector3d clampForce(const Eigen::Vector3d& f, double maxForceN) {
+  // Not finite: zero (an infinite component would otherwise scale to NaN below).
+  if (!f.allFinite()) return Eigen::Vector3d::Zero();
   const double n = f.norm();
-  if (!(n > maxForceN)) return f.allFinite() ? f : Eigen::Vector3d::Zero();
+  if (!(n > maxForceN)) return f;
   return f * (maxForceN / n);
 }
 

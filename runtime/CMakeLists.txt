@@ -8,6 +8,14 @@ add_library(imp_tracking STATIC tracking/apriltag_detector.cpp tracking/roi_tag_
             tracking/detect_stage.cpp tracking/pose_stage.cpp)
 target_link_libraries(imp_tracking PUBLIC imp_hal imp_core PRIVATE apriltag::apriltag opencv_imgproc)
 
+# The haptic loop (issue 13): servo and physics threads, the virtual coupling, the
+# watchdog; Bullet for the physics, linked here only.
+add_library(imp_haptics STATIC haptics/coupling.cpp haptics/tick_clock.cpp haptics/lockstep_time.cpp
+            haptics/realtime.cpp haptics/scene_config.cpp haptics/haptic_calibration.cpp haptics/haptics_config.cpp
+            haptics/physics_world.cpp haptics/servo_loop.cpp haptics/physics_loop.cpp haptics/watchdog.cpp
+            haptics/haptic_stats.cpp haptics/haptic_loop.cpp)
+target_link_libraries(imp_haptics PUBLIC imp_hal imp_core Threads::Threads PRIVATE PkgConfig::IMP_BULLET)
+
 add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/loop_run.cpp pipeline/loop_run_setup.cpp
             pipeline/degrade_policy.cpp pipeline/overlay.cpp pipeline/recorder.cpp pipeline/run_stats.cpp
             pipeline/state_stage.cpp)

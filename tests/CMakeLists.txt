@@ -117,3 +117,10 @@ imp_test(bench_cli_test SOURCES bench_cli_test.cpp LIBS imp_core)
 add_dependencies(bench_cli_test imp)
 imp_test(long_tier_test SOURCES long_tier_test.cpp LIBS imp_core LABELS long)
 add_dependencies(long_tier_test imp imp_fmus)
+
+# The haptic loop (issue 13): the coupling against hand-computed cases, the clamp over
+# random commands, the ramp, the watchdog on a stalled tick, the allocation-free servo
+# tick, the scene/calibration/`haptics:` files naming their keys.
+imp_test(haptics_test SOURCES haptics_coupling_test.cpp haptics_watchdog_test.cpp haptics_config_test.cpp
+         LIBS imp_haptics imp_core)
+imp_test(haptics_servo_alloc_test SOURCES haptics_servo_alloc_test.cpp LIBS imp_haptics imp_core)

@@ -1,0 +1,66 @@
+#include "runtime/haptics/haptic_stats.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace imp::haptics {
+
+namespace {
+
+double at(const std::vector<double>& sorted, double q) {
+  return sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1) + 0.5))];
+}
+
+json::Json number(double x) { return json::significant(x, 4); }
+
+}  // namespace
+
+Quantiles quantiles(std::vector<double> v) {
+  if (v.empty()) return {};
+  std::sort(v.begin(), v.end());
+  return {at(v, 0.5), at(v, 0.99), at(v, 0.999), v.back()};
+}
+
+double deviationQuantile(const std::vector<double>& samples, double nominal, double q) {
+  if (samples.empty()) return 0;
+  std::vector<double> d;
+  d.reserve(samples.size());
+  for (double s : samples) d.push_back(std::abs(s - nominal));
+  std::sort(d.begin(), d.end());
+  return at(d, q);
+}
+
+json::Json toJson(const HapticStats& s) {
+  const Quantiles period = quantiles(s.servoPeriodUs), step = quantiles(s.physicsStepMs);
+  json::Json j = {{"time", s.simulatedTime ? "simulated (lockstep)" : "monotonic"},
+                  {"servo_hz", number(s.servoHz)},
+                  {"servo_ticks", s.servoTicks}};
+  j["servo_period_us"] = {{"p50", number(period.p50)}, {"p99", number(period.p99)}, {"max", number(period.max)}};
+  j["physics_hz"] = number(s.physicsMeasuredHz);
+  j["physics_steps"] = s.physicsSteps;
+  j["physics_step_ms"] = {{"p50", number(step.p50)}, {"p99", number(step.p99)}, {"max", number(step.max)}};
+  j["force_limit_violations"] = s.forceLimitViolations;
+  j["saturated_ticks"] = s.saturatedTicks;
+  j["stalls"] = {{"servo", s.servoStalls}, {"physics", s.physicsStalls}};
+  j["device_errors"] = {{"read", s.readErrors}, {"command", s.commandErrors}};
+  j["max_penetration_mm"] = number(s.maxPenetrationMm);
+  j["realtime"] = {{"requested", s.realtime.requested}, {"sched_fifo", s.realtime.scheduling},
+                   {"memory_locked", s.realtime.memoryLocked}};
+  if (!s.realtime.detail.empty()) j["realtime"]["detail"] = s.realtime.detail;
+  return j;
+}
+
+std::string summaryLine(const HapticStats& s) {
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "haptics: %llu servo ticks (period p99 %.1f us%s), physics %.0f Hz (step p99 %.3f ms), %llu force-limit "
+                "violations, %llu stalls, deepest penetration %.2f mm",
+                static_cast<unsigned long long>(s.servoTicks), quantiles(s.servoPeriodUs).p99,
+                s.simulatedTime ? ", simulated time" : "", s.physicsMeasuredHz, quantiles(s.physicsStepMs).p99,
+                static_cast<unsigned long long>(s.forceLimitViolations),
+                static_cast<unsigned long long>(s.servoStalls + s.physicsStalls), s.maxPenetrationMm);
+  return line;
+}
+
+}  // namespace imp::haptics

@@ -1,0 +1,48 @@
+#pragma once
+// What a haptic loop measured: the servo's periods and the physics' step times (from
+// the preallocated rings), the rates, and the safety counters. stats.json's `haptics`
+// section and `imp bench haptics` are made from it.
+#include <string>
+#include <vector>
+
+#include "runtime/core/json.hpp"
+#include "runtime/haptics/watchdog.hpp"
+
+namespace imp::haptics {
+
+struct RealtimeReport {
+  bool requested = false;
+  bool scheduling = false;    // SCHED_FIFO granted to the haptic threads
+  bool memoryLocked = false;  // mlockall granted
+  std::string detail;         // what was refused, and why
+};
+
+struct HapticStats {
+  bool simulatedTime = false;  // lockstep: periods are exact by construction
+  double servoHz = 0, physicsHz = 0;  // nominal
+  std::uint64_t servoTicks = 0, physicsSteps = 0;
+  std::vector<double> servoPeriodUs;  // the samples kept, oldest first
+  std::vector<double> physicsStepMs;
+  double physicsMeasuredHz = 0;  // steps over the span of their times
+  std::uint64_t forceLimitViolations = 0, saturatedTicks = 0;
+  std::uint64_t readErrors = 0, commandErrors = 0;
+  std::uint64_t servoStalls = 0, physicsStalls = 0;
+  std::vector<StallRecord> stalls;
+  double maxPenetrationMm = 0;
+  RealtimeReport realtime;
+};
+
+struct Quantiles {
+  double p50 = 0, p99 = 0, p999 = 0, max = 0;
+};
+Quantiles quantiles(std::vector<double> samples);
+// The p-quantile of |sample - nominal|.
+double deviationQuantile(const std::vector<double>& samples, double nominal, double q);
+
+// stats.json's `haptics` section: servo period p50/p99/max (us), physics Hz, force-limit
+// violations, stalls, errors, the deepest penetration and what real-time was granted.
+json::Json toJson(const HapticStats& stats);
+// "haptics: 12000 servo ticks (period p99 1000.0 us), physics 1000 Hz (step p99 0.05 ms), ..."
+std::string summaryLine(const HapticStats& stats);
+
+}  // namespace imp::haptics
