@@ -18,8 +18,8 @@ target_link_libraries(imp_haptics PUBLIC imp_hal imp_core Threads::Threads PRIVA
 
 add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/loop_run.cpp pipeline/loop_run_setup.cpp
             pipeline/degrade_policy.cpp pipeline/overlay.cpp pipeline/recorder.cpp pipeline/run_stats.cpp
-            pipeline/state_stage.cpp)
-target_link_libraries(imp_pipeline PUBLIC imp_hal imp_core imp_tracking imp_interaction imp_behavior imp_render
+            pipeline/state_stage.cpp pipeline/haptic_bodies.cpp)
+target_link_libraries(imp_pipeline PUBLIC imp_hal imp_core imp_tracking imp_interaction imp_behavior imp_render imp_haptics
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 
 # Hand-based interaction (issue 4): key-colour segmentation and fingertip ...
@@ -46,6 +46,7 @@ add_subdirectory(behavior)
 # The compositor (issue 6): OpenGL ES 3 through whatever GpuSurface it is given, GLM
 # for the matrices, tinygltf for product bodies, OpenCV only to draw the LCD atlas.
 add_library(imp_render STATIC render/lcd_atlas.cpp render/output_state.cpp render/mesh.cpp
-            render/product_mesh.cpp render/gltf_mesh.cpp render/compositor.cpp render/render_config.cpp)
+            render/product_mesh.cpp render/gltf_mesh.cpp render/compositor.cpp render/render_config.cpp
+            render/body_buffers.cpp)
 target_link_libraries(imp_render PUBLIC imp_hal imp_core imp_core_gl imp_behavior PkgConfig::IMP_GLES
                       PRIVATE glm::glm TinyGLTF::TinyGLTF opencv_core opencv_imgproc)

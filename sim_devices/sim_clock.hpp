@@ -4,6 +4,11 @@
 // deterministic and as fast as the machine; in "realtime" mode it follows
 // CLOCK_MONOTONIC from start. Either way every timestamp a sim device emits is
 // CLOCK_MONOTONIC nanoseconds: base + simulated seconds.
+//
+// A fast-mode follower (the haptic servo and physics loops, which must see every
+// millisecond, not camera-frame jumps) takes over advanceTo(): it moves time in its own
+// steps with moveTo() and returns once its threads have caught up, so a fast run with a
+// haptic loop stays deterministic.
 #include <atomic>
 #include <mutex>
 
@@ -32,8 +37,21 @@ class SimClock {
     return nowS_.load();
   }
 
-  // Moves fast-mode time forward (never backwards).
+  class FastFollower {
+   public:
+    virtual ~FastFollower() = default;
+    virtual void advance(SimClock& clock, double toS) = 0;
+  };
+  // Set before the devices run and cleared after (null: none).
+  void setFollower(FastFollower* follower) { follower_.store(follower); }
+
+  // Moves fast-mode time forward (never backwards), through the follower if one is set.
   void advanceTo(double simS) {
+    if (FastFollower* f = follower_.load(); f != nullptr && !realtime_) return f->advance(*this, simS);
+    moveTo(simS);
+  }
+  // Moves fast-mode time forward directly: the follower's step.
+  void moveTo(double simS) {
     double current = nowS_.load();
     while (simS > current && !nowS_.compare_exchange_weak(current, simS)) {
     }
@@ -48,6 +66,7 @@ class SimClock {
   bool started_ = false;
   TimestampNs baseNs_ = 0;
   std::atomic<double> nowS_{0.0};
+  std::atomic<FastFollower*> follower_{nullptr};
 };
 
 }  // namespace imp::sim

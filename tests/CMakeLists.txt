@@ -120,7 +120,12 @@ add_dependencies(long_tier_test imp imp_fmus)
 
 # The haptic loop (issue 13): the coupling against hand-computed cases, the clamp over
 # random commands, the ramp, the watchdog on a stalled tick, the allocation-free servo
-# tick, the scene/calibration/`haptics:` files naming their keys.
+# tick, the scene/calibration/`haptics:` files naming their keys; the loop closed on the
+# simulated arm in lockstep (contact at the force limit, the HapticFrame and S); the
+# demo run and the bench from the command line.
 imp_test(haptics_test SOURCES haptics_coupling_test.cpp haptics_watchdog_test.cpp haptics_config_test.cpp
          LIBS imp_haptics imp_core)
 imp_test(haptics_servo_alloc_test SOURCES haptics_servo_alloc_test.cpp LIBS imp_haptics imp_core)
+imp_test(haptics_sim_test SOURCES haptics_sim_test.cpp LIBS imp_app imp_haptics imp_sim_inputs imp_core)
+imp_test(haptics_cli_test SOURCES haptics_cli_test.cpp LIBS imp_core)
+add_dependencies(haptics_cli_test imp)

@@ -5,9 +5,9 @@ set(IMP_REGISTERED_DRIVERS_CPP ${CMAKE_CURRENT_BINARY_DIR}/registered_drivers.cp
 execute_process(COMMAND ${CMAKE_COMMAND} "-DDRIVERS=${IMP_ENABLED_DRIVERS}" -DOUTPUT=${IMP_REGISTERED_DRIVERS_CPP}
                 -P ${CMAKE_CURRENT_SOURCE_DIR}/registered_drivers.cmake)
 
-add_library(imp_app STATIC rig_builder.cpp bench_detect.cpp run_setup.cpp hardware_probe.cpp
+add_library(imp_app STATIC rig_builder.cpp bench_detect.cpp run_setup.cpp hardware_probe.cpp haptics_setup.cpp
             ${IMP_REGISTERED_DRIVERS_CPP})
-target_link_libraries(imp_app PUBLIC imp_hal imp_pipeline PRIVATE imp_sim imp_core imp_tracking imp_behavior
+target_link_libraries(imp_app PUBLIC imp_hal imp_pipeline imp_haptics PRIVATE imp_sim imp_core imp_tracking imp_behavior
                       opencv_aruco opencv_imgproc)
 foreach(driver IN LISTS IMP_ENABLED_DRIVERS)
   string(TOUPPER ${driver} upper)
@@ -18,7 +18,7 @@ endforeach()
 add_executable(imp main.cpp command.cpp run_command.cpp devices_command.cpp track_command.cpp
                bench_command.cpp calibrate_command.cpp bench_vision.cpp calibrate_color.cpp calibrate_color_live.cpp
                daemon_command.cpp control_server.cpp systemd_protocol.cpp
-               bench_behavior.cpp bench_pipeline.cpp contact_sheet.cpp fmu_command.cpp sim_peer_command.cpp behavior_command.cpp)
+               bench_behavior.cpp bench_pipeline.cpp bench_haptics.cpp contact_sheet.cpp fmu_command.cpp sim_peer_command.cpp behavior_command.cpp)
 target_link_libraries(imp PRIVATE imp_app imp_core imp_tracking imp_bench
                           imp_calibration_tools imp_interaction imp_color_calibration imp_behavior
                           CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs PkgConfig::IMP_SYSTEMD)

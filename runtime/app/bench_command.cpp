@@ -7,6 +7,7 @@
 #include "runtime/app/command.hpp"
 #include "runtime/app/bench_behavior.hpp"
 #include "runtime/app/bench_detect.hpp"
+#include "runtime/app/bench_haptics.hpp"
 #include "runtime/app/bench_pipeline.hpp"
 #include "runtime/app/bench_vision.hpp"
 #include "runtime/bench/tracking_bench.hpp"
@@ -86,7 +87,8 @@ Command addBenchCommand(CLI::App& app) {
                               addCommand<DetectArgs>(*bench, detectOptions, benchDetect),
                               addCommand<BenchVisionArgs>(*bench, addBenchVision, benchVision),
                               addCommand<BenchBehaviorArgs>(*bench, addBenchBehavior, benchBehavior),
-                              addCommand<BenchPipelineArgs>(*bench, addBenchPipeline, benchPipeline)});
+                              addCommand<BenchPipelineArgs>(*bench, addBenchPipeline, benchPipeline),
+                              addCommand<BenchHapticsArgs>(*bench, addBenchHaptics, benchHaptics)});
 }
 
 }  // namespace imp::app

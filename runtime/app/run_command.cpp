@@ -67,6 +67,7 @@ int runPipeline(const RunArgs& args) {
   const std::string statsPath = out + "/stats.json";
   if (auto s = pipeline::writeTextFile(statsPath, stats->toJson()); !s) return reportError(s.error(), kExitFailure);
   std::cout << "imp run: " << stats->summaryLine() << "; stats in " << statsPath << "\n";
+  if (stats->haptics) std::cout << "imp run: " << haptics::summaryLine(*stats->haptics) << "\n";
   if (sheet.size() > 0) {
     const std::string sheetPath = out + "/contact_sheet.png";
     if (auto s = sheet.write(sheetPath); !s) return reportError(s.error(), kExitFailure);

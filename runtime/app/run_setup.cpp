@@ -1,6 +1,7 @@
 #include "runtime/app/run_setup.hpp"
 
 #include "runtime/core/yaml_loader.hpp"
+#include "runtime/app/haptics_setup.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/behavior/create_behavior.hpp"
 #include "runtime/core/log.hpp"
@@ -90,6 +91,10 @@ Result<std::unique_ptr<PreparedRun>> prepareRun(const ParamNode& config, const s
   auto run = std::make_unique<PreparedRun>();
   run->rig = std::move(*rig);
   if (auto s = configureStages(config, *product, run->options); !s) return std::unexpected(s.error());
+  // The haptic loop (`haptics:`) on the rig's haptic device; it starts with the frames.
+  auto haptics = makeHapticLoop(config, run->rig);
+  if (!haptics) return std::unexpected(haptics.error());
+  run->options.haptics = std::move(*haptics);
   prepareGpu(run->options, run->rig);
   // The product's behaviour runs beside the loop (FMU thread or TCP link); a failure to
   // start it is reported by the caller and the run goes on without it.

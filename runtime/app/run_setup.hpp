@@ -1,8 +1,9 @@
 #pragma once
 // What `imp run`, `imp daemon` and `imp bench pipeline` share between a run config and
 // a frame loop: the product model parsed once, the rig's devices opened with it, the
-// stages configured (`tracking`, `vision`, `render`, `run.budget_hz`), a headless GL
-// context where the display has none, and the product's behaviour model started.
+// stages configured (`tracking`, `vision`, `render`, `run.budget_hz`), the haptic loop
+// built (`haptics`), a headless GL context where the display has none, and the
+// product's behaviour model started.
 #include <memory>
 #include <optional>
 #include <string>

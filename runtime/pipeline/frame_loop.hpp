@@ -11,6 +11,7 @@
 
 #include "runtime/behavior/behavior.hpp"
 #include "runtime/core/product/product_model.hpp"
+#include "runtime/haptics/haptic_loop.hpp"
 #include "runtime/interaction/hand_stage.hpp"
 #include "runtime/pipeline/rig.hpp"
 #include "runtime/pipeline/run_stats.hpp"
@@ -64,6 +65,9 @@ struct LoopOptions {
   // The product's behaviour model, running beside the loop; null = none. Presses and
   // knob turns go to it, its latest state is read every frame, never waited on.
   std::shared_ptr<behavior::Behavior> behavior;
+  // The haptic loop (servo + physics) beside the frame loop; null = none. Started with
+  // the devices, stopped before them; its latest HapticFrame is read every frame.
+  std::shared_ptr<haptics::HapticLoop> haptics;
 };
 
 class FrameLoop {

@@ -35,6 +35,7 @@ Result<RunStats> LoopRun::run() {
     stopAll(rig_);
     return std::unexpected(s.error());
   }
+  if (auto s = startHaptics(); !s) return std::unexpected(s.error());
   runStart_ = monotonicNowNs();
   Status failure;
   while (more()) {
@@ -123,9 +124,30 @@ void LoopRun::input() {
     if (auto n = rig_.glove->poll(now_.switchEvents); n) stats_.switchEvents += *n;
   if (rig_.knob)
     if (auto n = rig_.knob->poll(now_.encoderEvents); n) stats_.encoderEvents += *n;
-  if (rig_.haptic) (void)rig_.haptic->readState();
+  hapticInput();
   for (const SwitchEvent& e : now_.switchEvents)
     log_->info("glove switch {} (#{})", e.pressed ? "pressed" : "released", e.sequence);
+}
+
+// The haptic loop owns the device while it runs: the frame loop only reads its latest
+// frame (never waiting), and logs what its servo counted (the servo itself never logs).
+void LoopRun::hapticInput() {
+  if (!o_.haptics) {
+    if (rig_.haptic) (void)rig_.haptic->readState();
+    return;
+  }
+  now_.haptic = &o_.haptics->latest();
+  o_.haptics->reportNews();
+}
+
+Status LoopRun::startHaptics() {
+  if (!o_.haptics) return {};
+  if (auto s = o_.haptics->start(); !s) {
+    releaseGpu();
+    stopAll(rig_);
+    return s;
+  }
+  return {};
 }
 
 void LoopRun::detect(const StereoFrame& frame, double cpuMs) {
@@ -246,10 +268,19 @@ Result<CompositedFrame> LoopRun::composite(const StereoFrame& frame) {
     const Eigen::Isometry3d T_camL = now_.pose->shown * prototype_->T_board_prototype;
     eye.T_cam_prototype = e == 0 ? T_camL : Eigen::Isometry3d(calibration.T_camR_camL() * T_camL);
   }
+  placeBodies(scene, pose);
   scene.outputs = now_.state.outputs;
   if (now_.hand != nullptr && now_.hand->hit.control != nullptr)
     scene.hoveredControl = static_cast<int>(now_.hand->hit.control - prototype_->controls.data());
   return stages_.compositor->process(scene, frame.timestampLeft, frame.sequence);
+}
+
+// The virtual tool and objects where the physics has them, seen from the tracked head.
+void LoopRun::placeBodies(render::SceneState& scene, const tracking::TrackingResult* pose) {
+  if (!stages_.bodies || now_.haptic == nullptr || pose == nullptr || !pose->everTracked) return;
+  stages_.bodies->update(*now_.haptic, now_.pose->shown, rig_.camera->calibration().T_camR_camL());
+  for (int e = 0; e < 2; ++e) scene.eyes[e].bodies = stages_.bodies->eye(e);
+  if (now_.haptic->valid) ++stats_.hapticFramesShown;
 }
 
 Status LoopRun::record(const StereoFrame& frame) {
@@ -299,6 +330,10 @@ void LoopRun::finish() {
   if (!stats_.latencyFromCameraTimestamp) stats_.latencyMs = std::move(latencyFromAcquireMs_);
   if (stages_.events) stats_.pressesWithoutControl = stages_.events->stats().pressesWithoutControl;
   releaseGpu();
+  if (o_.haptics) {  // before the devices: the servo must not command a stopped device
+    o_.haptics->stop();
+    stats_.haptics = o_.haptics->stats();
+  }
   stopAll(rig_);
 }
 

@@ -13,6 +13,7 @@
 #include "runtime/interaction/interaction.hpp"
 #include "runtime/pipeline/degrade_policy.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
+#include "runtime/pipeline/haptic_bodies.hpp"
 #include "runtime/pipeline/overlay.hpp"
 #include "runtime/pipeline/recorder.hpp"
 #include "runtime/pipeline/stage_timer.hpp"
@@ -34,6 +35,7 @@ struct LoopStages {
   std::optional<StateStage> state;
   std::optional<OverlayStage> overlay;
   std::unique_ptr<render::Compositor> compositor;
+  std::optional<HapticBodies> bodies;  // the haptic loop's tool and objects, when both run
 };
 
 // What this frame's stages produced; null where a stage did not run.
@@ -47,6 +49,7 @@ struct FrameResults {
   std::span<const interaction::InteractionEvent> events;  // made this frame
   std::array<ImageView, 2> annotated{};  // the overlay's eyes, when it ran
   double timeS = 0;                      // camera clock since the first frame
+  const haptics::HapticFrame* haptic = nullptr;  // the haptic loop's latest, when it runs
 };
 
 class LoopRun {
@@ -58,6 +61,7 @@ class LoopRun {
  private:
   Status setUp();
   Status setUpCompositor();
+  Status startHaptics();
   void hook(const char* stage) const {
     if (o_.hooks.stageHook) o_.hooks.stageHook(stage);
   }
@@ -65,6 +69,8 @@ class LoopRun {
   Status processFrame(const StereoFrame& frame, TimestampNs frameStart);
   void cpuStages(const StereoFrame& frame);
   void input();
+  void hapticInput();
+  void placeBodies(render::SceneState& scene, const tracking::TrackingResult* pose);
   void detect(const StereoFrame& frame, double cpuMs);
   void track(const StereoFrame& frame);
   void hand(const StereoFrame& frame, double cpuMs);

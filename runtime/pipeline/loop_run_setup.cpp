@@ -56,6 +56,12 @@ Status LoopRun::setUpCompositor() {
   if (!compositor) return std::unexpected(compositor.error());
   stages_.compositor = std::move(*compositor);
   stats_.renderer = surface_->describe();
+  if (o_.haptics) {
+    auto meshes = HapticBodies::meshes(o_.haptics->config().scene);
+    if (!meshes) return std::unexpected(meshes.error());
+    if (auto s = stages_.compositor->setBodies(*meshes); !s) return s;
+    stages_.bodies.emplace();
+  }
   if (stages_.state->hasModel() && !stages_.state->missingOutputs().empty())
     log_->warn("the behaviour model publishes no '{}' that the prototype's outputs show; drawn blank",
                stages_.state->missingOutputs().front());

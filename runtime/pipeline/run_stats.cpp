@@ -81,6 +81,10 @@ std::string RunStats::toJson() const {
   Json stages = Json::object();
   for (const auto& [stage, samples] : stageMs) stages[stage] = percentileJson(samples);
   j["stage_ms"] = std::move(stages);
+  if (haptics) {
+    j["haptics"] = haptics::toJson(*haptics);
+    j["haptics"]["frames_with_tool"] = hapticFramesShown;
+  }
   return json::formatJson(j, json::Layout::Block) + "\n";
 }
 

@@ -2,10 +2,12 @@
 // What a run measured: counts and per-stage times, written as out/stats.json.
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "hal/result.hpp"
+#include "runtime/haptics/haptic_stats.hpp"
 #include "runtime/pipeline/degrade_policy.hpp"
 
 namespace imp::pipeline {
@@ -52,6 +54,8 @@ struct RunStats {
   std::vector<double> latencyMs;
   bool latencyFromCameraTimestamp = true;
   std::string renderer;  // the GL renderer, or "cpu overlay"
+  std::optional<haptics::HapticStats> haptics;  // when a haptic loop ran beside the frames
+  std::uint64_t hapticFramesShown = 0;           // frames that drew the virtual tool
 
   std::string toJson() const;
   std::string summaryLine() const;

@@ -4,6 +4,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "runtime/core/gl_program.hpp"
+#include "runtime/render/body_buffers.hpp"
 #include "runtime/render/gltf_mesh.hpp"
 #include "runtime/render/lcd_atlas.hpp"
 #include "runtime/render/product_mesh.hpp"
@@ -125,13 +126,7 @@ Status Compositor::uploadMesh(const product::Prototype& model) {
   glGenBuffers(1, &gl_->ibo);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gl_->ibo);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.indices.size() * 4), mesh.indices.data(), GL_STATIC_DRAW);
-  const std::size_t offsets[5] = {offsetof(Vertex, pos), offsetof(Vertex, normal), offsetof(Vertex, uv),
-                                  offsetof(Vertex, color), offsetof(Vertex, kind)};
-  const GLint sizes[5] = {3, 3, 2, 3, 2};
-  for (GLuint a = 0; a < 5; ++a) {
-    glEnableVertexAttribArray(a);
-    glVertexAttribPointer(a, sizes[a], GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(offsets[a]));
-  }
+  enableVertexLayout();
   glBindVertexArray(0);
   return {};
 }
@@ -210,6 +205,40 @@ Status Compositor::upload(int eye, const EyeScene& scene) {
   return {};
 }
 
+// The product program with this eye's projection: pinhole, lens distortion, image size.
+void Compositor::useProjection(int eye, float flip) {
+  const CameraIntrinsics& intr = eye == 0 ? calibration_.left : calibration_.right;
+  glUseProgram(gl_->product.id());
+  glUniform4f(gl_->product.uniform("uK"), static_cast<float>(intr.K(0, 0)), static_cast<float>(intr.K(1, 1)),
+              static_cast<float>(intr.K(0, 2)), static_cast<float>(intr.K(1, 2)));
+  glUniform1f(gl_->product.uniform("uSkew"), static_cast<float>(intr.K(0, 1)));
+  float dist[5];
+  for (int i = 0; i < 5; ++i) dist[i] = static_cast<float>(intr.distortion[i]);
+  glUniform1fv(gl_->product.uniform("uDist"), 5, dist);
+  glUniform1f(gl_->product.uniform("uMaxR2"), maxRadiusSquared(intr));
+  glUniform2f(gl_->product.uniform("uImage"), static_cast<float>(intr.width), static_cast<float>(intr.height));
+  glUniform1f(gl_->product.uniform("uFlipY"), flip);
+}
+
+// The haptic scene's bodies (the virtual tool, the virtual objects): plain shaded
+// meshes with the product's projection, in the depth test with it and the hand.
+void Compositor::drawBodies(const EyeScene& s) {
+  if (s.bodies.empty() || !bodies_) return;
+  glUniform1i(gl_->product.uniform("uHovered"), -1);
+  for (const BodyPose& b : s.bodies) {
+    glUniformMatrix4fv(gl_->product.uniform("uCamFromProto"), 1, GL_FALSE, glm::value_ptr(toGlm(b.T_cam_body)));
+    bodies_->draw(static_cast<std::size_t>(b.body));
+  }
+}
+
+Status Compositor::setBodies(const std::vector<Mesh>& meshes) {
+  if (auto s = surface_.makeCurrent(); !s) return s;
+  auto buffers = std::make_unique<BodyBuffers>();
+  if (auto s = buffers->upload(meshes); !s) return s;
+  bodies_ = std::move(buffers);
+  return {};
+}
+
 void Compositor::drawEye(int eye, const SceneState& scene, int x, int y, int w, int h) {
   const float flip = onScreen_ ? 0.0f : 1.0f;
   glViewport(x, y, w, h);
@@ -223,19 +252,9 @@ void Compositor::drawEye(int eye, const SceneState& scene, int x, int y, int w, 
     return;
   }
   glEnable(GL_DEPTH_TEST);
+  if ((s.productVisible && indexCount_ > 0) || !s.bodies.empty()) useProjection(eye, flip);
   if (s.productVisible && indexCount_ > 0) {
-    const CameraIntrinsics& intr = eye == 0 ? calibration_.left : calibration_.right;
-    glUseProgram(gl_->product.id());
     glUniformMatrix4fv(gl_->product.uniform("uCamFromProto"), 1, GL_FALSE, glm::value_ptr(toGlm(s.T_cam_prototype)));
-    glUniform4f(gl_->product.uniform("uK"), static_cast<float>(intr.K(0, 0)), static_cast<float>(intr.K(1, 1)),
-                static_cast<float>(intr.K(0, 2)), static_cast<float>(intr.K(1, 2)));
-    glUniform1f(gl_->product.uniform("uSkew"), static_cast<float>(intr.K(0, 1)));
-    float dist[5];
-    for (int i = 0; i < 5; ++i) dist[i] = static_cast<float>(intr.distortion[i]);
-    glUniform1fv(gl_->product.uniform("uDist"), 5, dist);
-    glUniform1f(gl_->product.uniform("uMaxR2"), maxRadiusSquared(intr));
-    glUniform2f(gl_->product.uniform("uImage"), static_cast<float>(intr.width), static_cast<float>(intr.height));
-    glUniform1f(gl_->product.uniform("uFlipY"), flip);
     glUniform1i(gl_->product.uniform("uHovered"), settings_.highlightHovered ? scene.hoveredControl : -1);
     GLint cells[16], leds[16] = {};
     std::fill(std::begin(cells), std::end(cells), LcdAtlas::kBlank);  // cell 15 is the LCD's glass
@@ -254,6 +273,7 @@ void Compositor::drawEye(int eye, const SceneState& scene, int x, int y, int w, 
     glBindVertexArray(gl_->vao);
     glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indexCount_), GL_UNSIGNED_INT, nullptr);
   }
+  drawBodies(s);
   // The camera image: behind the product, and in front of it where the hand is.
   glActiveTexture(GL_TEXTURE1);
   glBindTexture(GL_TEXTURE_2D, gl_->camera[eye]);

@@ -7,6 +7,7 @@
 // a headless one (drawn into a framebuffer object and read back for file/null displays).
 #include <Eigen/Geometry>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "hal/gpu_surface.hpp"
 #include "hal/stereo_camera.hpp"
 #include "runtime/core/product/prototype.hpp"
+#include "runtime/render/mesh.hpp"
 #include "runtime/render/output_state.hpp"
 
 namespace imp::render {
@@ -26,11 +28,21 @@ struct CompositorSettings {
   Eigen::Isometry3d T_prototype_model = Eigen::Isometry3d::Identity();  // the glTF's frame
 };
 
+class BodyBuffers;
+
+// A rigid body drawn beside the product: the haptic loop's virtual tool or a virtual
+// object (§6.7), one of the meshes given to setBodies(), at its pose in this eye.
+struct BodyPose {
+  int body = 0;
+  Eigen::Isometry3d T_cam_body = Eigen::Isometry3d::Identity();
+};
+
 struct EyeScene {
   ImageView camera;        // Bgr8, the calibrated eye's size; empty (camera gone) = the eye drawn black
   ImageView handMask;      // Gray8 (255 = hand), same size; empty = nothing in front
   bool productVisible = false;
   Eigen::Isometry3d T_cam_prototype = Eigen::Isometry3d::Identity();
+  std::span<const BodyPose> bodies;  // drawn whether or not the product is
 };
 
 struct SceneState {
@@ -56,6 +68,9 @@ class Compositor {
   // (RGBA, row 0 at the top). On screen: the frame says drawnOnSurface.
   Result<CompositedFrame> process(const SceneState& scene, TimestampNs captureTimestamp, std::uint64_t sequence);
   std::size_t triangleCount() const { return indexCount_ / 3; }
+  // The bodies' meshes (each in its own frame), uploaded once; EyeScene::bodies says
+  // which to draw where. Makes the surface current.
+  Status setBodies(const std::vector<Mesh>& meshes);
 
  private:
   struct Gl;
@@ -68,6 +83,8 @@ class Compositor {
   void setUniforms();
   Status upload(int eye, const EyeScene& scene);
   void drawEye(int eye, const SceneState& scene, int x, int y, int w, int h);
+  void useProjection(int eye, float flip);
+  void drawBodies(const EyeScene& scene);
 
   GpuSurface& surface_;
   bool onScreen_;
@@ -79,6 +96,7 @@ class Compositor {
   Eigen::Vector3d knobCenter_ = Eigen::Vector3d::Zero(), knobAxis_ = Eigen::Vector3d::UnitZ();
   std::vector<std::uint8_t> readback_;
   bool hasMask_[2] = {false, false};
+  std::unique_ptr<BodyBuffers> bodies_;
 };
 
 }  // namespace imp::render

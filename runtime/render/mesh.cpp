@@ -98,4 +98,22 @@ void MeshBuilder::cylinder(const Eigen::Vector3d& base, const Eigen::Vector3d& a
   disc(base, -a, radius, tag, segments);
 }
 
+void MeshBuilder::sphere(const Eigen::Vector3d& center, double radius, const PartTag& tag, int segments) {
+  const int rings = std::max(segments / 2, 2);
+  const auto first = static_cast<std::uint32_t>(mesh_.vertices.size());
+  for (int r = 0; r <= rings; ++r) {
+    const double theta = M_PI * r / rings;
+    for (int s = 0; s <= segments; ++s) {
+      const double phi = 2 * M_PI * s / segments;
+      const Eigen::Vector3d n(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+      vertex(center + radius * n, n, static_cast<float>(s) / segments, static_cast<float>(r) / rings, tag);
+    }
+  }
+  for (int r = 0; r < rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      const std::uint32_t a = first + r * (segments + 1) + s, b = a + 1, c = a + (segments + 1), d = c + 1;
+      mesh_.indices.insert(mesh_.indices.end(), {a, c, b, b, c, d});
+    }
+}
+
 }  // namespace imp::render

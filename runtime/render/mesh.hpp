@@ -48,6 +48,8 @@ class MeshBuilder {
   void cylinder(const Eigen::Vector3d& base, const Eigen::Vector3d& axis, double radius, double height,
                 const PartTag& tag, int segments = 32);
   void disc(const Eigen::Vector3d& center, const Eigen::Vector3d& axis, double radius, const PartTag& tag, int segments = 24);
+  // A UV sphere (the haptic scene's balls and capsule caps).
+  void sphere(const Eigen::Vector3d& center, double radius, const PartTag& tag, int segments = 16);
 
  private:
   std::uint32_t vertex(const Eigen::Vector3d& p, const Eigen::Vector3d& n, float u, float v, const PartTag& tag);

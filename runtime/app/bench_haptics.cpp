@@ -1,0 +1,245 @@
+#include "runtime/app/bench_haptics.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <random>
+#include <thread>
+
+#include "runtime/app/command.hpp"
+#include "runtime/app/haptics_setup.hpp"
+#include "runtime/app/run_setup.hpp"
+#include "runtime/bench/plot.hpp"
+#include "runtime/core/yaml_loader.hpp"
+
+namespace imp::app {
+namespace {
+
+using json::Json;
+
+constexpr double kStallMs = 20;  // how long an injected stall lasts
+
+// The run config in real time, the null display, and the hand pulling the stylus to a
+// new random place every 0.3..1 s (base frame: around the workspace, below the desk,
+// into the hot mixer's side) for `seconds`.
+Status randomizedRun(ParamNode& config, double seconds, unsigned seed) {
+  setPace(config, "realtime");
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> x(-0.09, 0.09), y(-0.30, -0.10), z(-0.05, 0.10), dwell(0.3, 1.0);
+  std::string targets = "[{t: 0, position: [0, -0.17, 0.06]}";
+  char item[128];
+  for (double t = 1.0; t < seconds; t += dwell(rng)) {
+    std::snprintf(item, sizeof item, ", {t: %.3f, position: [%.4f, %.4f, %.4f]}", t, x(rng), y(rng), z(rng));
+    targets += item;
+  }
+  auto hand = config::parseYaml("hand: {stiffness: 200, damping: 5, targets: " + targets + "]}", "bench:scenario.haptic");
+  if (!hand) return std::unexpected(hand.error());
+  ParamNode scenario = *config.find("scenario");
+  scenario.set("haptic", *hand);
+  config.set("scenario", scenario);
+  auto rig = config.at("rig");
+  if (!rig) return std::unexpected(rig.error());
+  ParamNode rigNode = **rig, devices = *rigNode.find("devices");
+  auto display = config::parseYaml("backend: null", "bench:devices.display");
+  if (!display) return std::unexpected(display.error());
+  devices.set("display", *display);
+  rigNode.set("devices", devices);
+  config.set("rig", rigNode);
+  return {};
+}
+
+// Stalls injected through the loop's seams: every `everyTicks` servo ticks (from 1 s on)
+// the servo or - alternately - the physics sleeps in its tick for kStallMs.
+struct StallInjector {
+  int wanted = 0;
+  std::atomic<int> done{0};
+  std::atomic<bool> physicsTurn{false};
+  std::array<TimestampNs, 64> started{};
+
+  void stall() {
+    const int i = done.load();
+    if (i >= wanted || i >= static_cast<int>(started.size())) return;
+    started[static_cast<std::size_t>(i)] = monotonicNowNs();
+    std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(kStallMs));
+    done.store(i + 1);
+    physicsTurn.store(!physicsTurn.load());
+  }
+  haptics::LoopSeams seams() {
+    haptics::LoopSeams s;
+    s.servoAfterRead = [this](std::uint64_t tick) {
+      if (tick >= 1000 && tick % 700 == 0 && !physicsTurn.load()) stall();
+    };
+    s.physicsAfterStep = [this](std::uint64_t step) {
+      if (step >= 1000 && step % 700 == 350 && physicsTurn.load()) stall();
+    };
+    return s;
+  }
+};
+
+struct RunResult {
+  pipeline::RunStats frames;
+  haptics::HapticStats haptics;
+};
+
+Result<RunResult> runBeside(const ParamNode& config, const std::string& out, double seconds, StallInjector* stalls) {
+  auto prepared = prepareRun(config, out);
+  if (!prepared) return std::unexpected(prepared.error());
+  PreparedRun& run = **prepared;
+  if (stalls != nullptr) {  // the same loop, with the seams
+    auto loop = makeHapticLoop(config, run.rig, stalls->seams());
+    if (!loop) return std::unexpected(loop.error());
+    run.options.haptics = std::move(*loop);
+  }
+  if (!run.options.haptics) return fail(ErrorCode::InvalidArgument, "bench haptics: the config runs no haptic loop (no `haptics:` or no haptic device)");
+  const double fps = run.rig.camera->mode().fps > 0 ? run.rig.camera->mode().fps : 30;
+  run.options.limits.frames = static_cast<std::uint64_t>(std::ceil(seconds * fps));
+  run.options.hooks.progress = [seconds](std::uint64_t done, std::uint64_t total) {
+    if (done % 30 == 0 || done == total)
+      std::fprintf(stderr, "\rimp bench haptics: %.0f/%.0f s%s", seconds * static_cast<double>(done) / static_cast<double>(total),
+                   seconds, done == total ? "\n" : "");
+  };
+  pipeline::FrameLoop loop(run.rig, run.options);
+  auto stats = loop.run();
+  if (!stats) return std::unexpected(stats.error());
+  if (!stats->haptics) return fail(ErrorCode::Internal, "bench haptics: the run reported no haptic statistics");
+  return RunResult{*stats, *stats->haptics};
+}
+
+// Per injected stall: from the watchdog's onset of it (when the stalled tick began) to
+// the zero force command; null for a stall the watchdog did not catch.
+Json stallLatencies(const haptics::HapticStats& s, const StallInjector& injected) {
+  Json latencies = Json::array();
+  double worst = 0;
+  int caught = 0;
+  for (int i = 0; i < injected.done.load(); ++i) {
+    const TimestampNs at = injected.started[static_cast<std::size_t>(i)];
+    // The stalled tick began just before the seam was called, and the watchdog zeroed
+    // the force while the seam still slept.
+    const haptics::StallRecord* match = nullptr;
+    for (const auto& r : s.stalls)
+      if (r.onset <= at && r.onset >= at - 2'000'000 && r.forceZeroed >= at) match = &r;
+    if (match == nullptr || match->forceZeroed > at + static_cast<TimestampNs>(kStallMs * 1e6)) {
+      latencies.push_back(nullptr);
+      continue;
+    }
+    const double ms = nsToSeconds(match->forceZeroed - match->onset) * 1e3;
+    latencies.push_back(json::fixed(ms, 3));
+    worst = std::max(worst, ms);
+    ++caught;
+  }
+  return {{"max", caught > 0 ? json::fixed(worst, 3) : Json(nullptr)}, {"caught", caught},
+          {"injected", injected.done.load()}, {"each", latencies}};
+}
+
+Json figures(const RunResult& main, const RunResult& stalled, const Json& stalls, double seconds) {
+  const haptics::HapticStats& h = main.haptics;
+  const haptics::Quantiles period = haptics::quantiles(h.servoPeriodUs), step = haptics::quantiles(h.physicsStepMs);
+  const double nominalUs = 1e6 / h.servoHz;
+  auto n = [](double x) { return json::significant(x, 4); };
+  Json j = {{"device", "sim"}, {"duration_s", seconds}, {"servo_hz", n(h.servoHz)}};
+  j["rt_scheduling"] = h.realtime.scheduling;
+  j["memory_locked"] = h.realtime.memoryLocked;
+  if (!h.realtime.detail.empty()) j["rt_detail"] = h.realtime.detail;
+  j["servo_period_us"] = {{"p50", n(period.p50)}, {"p99", n(period.p99)}, {"p999", n(period.p999)}, {"max", n(period.max)}};
+  j["servo_jitter_us_p999"] = n(haptics::deviationQuantile(h.servoPeriodUs, nominalUs, 0.999));
+  j["physics_step_ms"] = {{"p50", n(step.p50)}, {"p99", n(step.p99)}};
+  j["physics_hz"] = n(h.physicsMeasuredHz);
+  j["force_limit_violations"] = h.forceLimitViolations + stalled.haptics.forceLimitViolations;
+  j["saturated_ticks"] = h.saturatedTicks;
+  j["stall_to_zero_force_ms"] = stalls["max"];
+  j["stalls"] = stalls;
+  j["unexpected_stalls"] = h.servoStalls + h.physicsStalls;  // in the run without injections
+  j["coupling_max_penetration_mm"] = n(h.maxPenetrationMm);
+  j["calibration_err_mm"] = nullptr;  // the haptic calibration (a later part of issue 13)
+  j["calibration_err_deg"] = nullptr;
+  j["frames"] = main.frames.frames;
+  j["fps"] = n(main.frames.durationS > 0 ? static_cast<double>(main.frames.frames) / main.frames.durationS : 0);
+  j["renderer"] = main.frames.renderer;
+  const double jitter = j["servo_jitter_us_p999"].get<double>();
+  const bool stallMet = !stalls["max"].is_null() && stalls["max"].get<double>() <= 1.0 &&
+                        stalls["caught"].get<int>() == stalls["injected"].get<int>();
+  j["targets"] = {{"servo_jitter_p999_le_50us", jitter <= 50},
+                  {"physics_ge_500hz_step_p99_le_1ms", h.physicsMeasuredHz >= 500 && step.p99 <= 1.0},
+                  {"no_force_limit_violations", j["force_limit_violations"].get<std::uint64_t>() == 0},
+                  {"force_zero_le_1ms_after_stall", stallMet},
+                  {"penetration_le_2mm", h.maxPenetrationMm <= 2.0}};
+  return j;
+}
+
+Status writeHistogram(const haptics::HapticStats& h, const std::string& path) {
+  if (h.servoPeriodUs.empty()) return {};
+  constexpr double kBinUs = 5;
+  const double nominal = 1e6 / h.servoHz;
+  const double lo = std::floor(std::max(0.0, nominal - 250) / kBinUs) * kBinUs, hi = nominal + 250;
+  bench::PlotSpec plot;
+  plot.title = "Servo period (" + std::to_string(h.servoPeriodUs.size()) + " ticks; outside the plot: pooled at its edges)";
+  plot.xLabel = "period [us]";
+  plot.yLabel = "ticks";
+  plot.logY = true;
+  const std::size_t bins = static_cast<std::size_t>((hi - lo) / kBinUs) + 1;
+  std::vector<double> counts(bins, 0);
+  for (double p : h.servoPeriodUs)
+    counts[static_cast<std::size_t>(std::clamp((p - lo) / kBinUs, 0.0, static_cast<double>(bins - 1)))] += 1;
+  for (std::size_t i = 0; i < bins; ++i) {
+    plot.x.push_back(lo + kBinUs * static_cast<double>(i));
+    if (counts[i] == 0) counts[i] = std::nan("");
+  }
+  plot.series.push_back({"ticks per 5 us", counts, 0x2060ff});
+  return bench::writePlots(path, {plot});
+}
+
+std::string table(const Json& j) {
+  std::string t = "imp bench haptics: sim arm, " + j["duration_s"].dump() + " s randomized, frame loop beside (" +
+                  j["renderer"].get<std::string>() + ", " + j["fps"].dump() + " fps)\n";
+  t += "  real-time scheduling: " + std::string(j["rt_scheduling"].get<bool>() ? "granted" : "refused") +
+       (j.contains("rt_detail") ? " (" + j["rt_detail"].get<std::string>() + ")" : "") + "\n";
+  t += "  servo_period_us       " + j["servo_period_us"].dump() + "\n";
+  t += "  servo_jitter_us_p999  " + j["servo_jitter_us_p999"].dump() + "  (target <= 50)\n";
+  t += "  physics_step_ms       " + j["physics_step_ms"].dump() + "  physics_hz " + j["physics_hz"].dump() +
+       "  (target >= 500 Hz, p99 <= 1 ms)\n";
+  t += "  force_limit_violations " + j["force_limit_violations"].dump() + "  (target 0)\n";
+  t += "  stall_to_zero_force_ms " + j["stall_to_zero_force_ms"].dump() + "  (" + j["stalls"]["caught"].dump() + " of " +
+       j["stalls"]["injected"].dump() + " stalls caught; target <= 1)\n";
+  t += "  coupling_max_penetration_mm " + j["coupling_max_penetration_mm"].dump() + "  (target <= 2)\n";
+  t += "  targets " + j["targets"].dump() + "\n";
+  return t;
+}
+
+}  // namespace
+
+int benchHaptics(const BenchHapticsArgs& args) {
+  auto config = loadConfig(args.config);
+  if (!config) return reportError(config.error(), kExitUsage);
+  if (!(args.durationS >= 1)) return reportError({ErrorCode::InvalidArgument, "bench haptics: --duration must be >= 1 s"}, kExitUsage);
+  if (auto s = randomizedRun(*config, args.durationS, args.seed); !s) return reportError(s.error(), kExitUsage);
+  std::error_code ec;
+  std::filesystem::create_directories(args.out, ec);
+  if (ec) return reportError({ErrorCode::Io, args.out + ": cannot create: " + ec.message()}, kExitFailure);
+  auto main = runBeside(*config, args.out, args.durationS, nullptr);
+  if (!main) return reportError(main.error(), exitCodeFor(main.error()));
+  StallInjector injector;
+  injector.wanted = std::clamp(args.stalls, 0, 64);
+  const double stallSeconds = 1.5 + 0.7 * injector.wanted;
+  auto stalled = runBeside(*config, args.out, stallSeconds, &injector);
+  if (!stalled) return reportError(stalled.error(), exitCodeFor(stalled.error()));
+  const Json j = figures(*main, *stalled, stallLatencies(stalled->haptics, injector), args.durationS);
+  const std::string png = args.out + "/haptics_servo_period.png";
+  if (auto s = writeHistogram(main->haptics, png); !s) return reportError(s.error(), kExitFailure);
+  std::cout << (args.json ? json::formatJson(j, json::Layout::Block) + "\n" : table(j) + "plot: " + png + "\n");
+  return kExitOk;
+}
+
+CLI::App* addBenchHaptics(CLI::App& bench, BenchHapticsArgs& args) {
+  CLI::App* h = bench.add_subcommand("haptics", "The haptic loop on the sim arm in real time beside the frame loop");
+  h->add_option("--config", args.config, "Run config with a `haptics:` section")->capture_default_str();
+  h->add_option("--duration", args.durationS, "Seconds of the randomized run")->capture_default_str();
+  h->add_option("--stalls", args.stalls, "Stalls injected in the second run (servo and physics alternately)")
+      ->capture_default_str();
+  h->add_option("--seed", args.seed, "Seed of the random hand targets")->capture_default_str();
+  h->add_flag("--json", args.json, "Print the figures as JSON");
+  h->add_option("--out", args.out, "Directory for the servo period histogram (PNG)")->capture_default_str();
+  return h;
+}
+
+}  // namespace imp::app

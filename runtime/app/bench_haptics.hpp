@@ -1,0 +1,26 @@
+#pragma once
+// `imp bench haptics [--json]`: the haptic loop on the simulated arm in real time, with
+// the frame loop (tracking, compositing on the null display) running beside it. Two
+// runs: a randomized one (the hand pulls the stylus to random places, through the desk,
+// against the hot mixer and the virtual objects) for the servo's periods, the physics'
+// steps, force-limit violations and penetration; then one with stalls injected into
+// servo ticks and physics steps, for how soon the force is zero after each.
+#include <CLI/CLI.hpp>
+
+#include "runtime/core/config_files.hpp"
+
+namespace imp::app {
+
+struct BenchHapticsArgs {
+  std::string config = std::string(config::kEmbeddedPrefix) + "sim/haptic-demo.yaml";
+  double durationS = 60;
+  int stalls = 10;  // injected in the second run, half in the servo, half in the physics
+  unsigned seed = 1;
+  bool json = false;
+  std::string out = "out/bench";
+};
+
+CLI::App* addBenchHaptics(CLI::App& bench, BenchHapticsArgs& args);
+int benchHaptics(const BenchHapticsArgs& args);
+
+}  // namespace imp::app

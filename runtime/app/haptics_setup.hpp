@@ -1,0 +1,22 @@
+#pragma once
+// The composition root's part of the haptic loop: a run config's `haptics:` section on
+// the rig's haptic device, with the time it ticks on - in lockstep with the simulated
+// clock for the simulated arm in fast pace (deterministic runs and tests), else the
+// monotonic clock.
+#include <memory>
+
+#include "hal/param_tree.hpp"
+#include "runtime/haptics/haptic_loop.hpp"
+#include "runtime/pipeline/rig.hpp"
+
+namespace imp::app {
+
+// Null (and no error) when the config has no `haptics:` section. With one but no device
+// that renders force (a null haptic device), a warning and null: the frames run on.
+Result<std::shared_ptr<haptics::HapticLoop>> makeHapticLoop(const ParamNode& config, pipeline::Rig& rig,
+                                                            haptics::LoopSeams seams = {});
+
+// The time a haptic loop on this rig ticks on (see above).
+std::shared_ptr<haptics::TimeSource> hapticTime(pipeline::Rig& rig);
+
+}  // namespace imp::app

@@ -1,0 +1,89 @@
+// The haptic demo and bench as a user runs them: `imp run` on config/sim/haptic-demo.yaml
+// runs the haptic loop beside the frame loop, draws the wrench and says so in stats.json;
+// a bad `haptics:` section is exit 2 naming the key; `imp bench haptics --json` reads
+// back with every figure of the issue and writes the servo period histogram.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "runtime/core/json.hpp"
+#include "tests/run_imp.hpp"
+
+namespace imp::test {
+namespace {
+
+const std::string kDemo = std::string(IMP_TEST_CONFIG_DIR) + "/sim/haptic-demo.yaml";
+
+json::Json jsonFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  auto j = json::parseJson(text.str(), path.string());
+  EXPECT_TRUE(j) << (j ? "" : j.error().message);
+  return j ? *j : json::Json{};
+}
+
+TEST(HapticsCli, RunTheDemoWithTheHapticLoopBesideTheFrames) {
+  const auto out = std::filesystem::temp_directory_path() / ("imp_haptic_demo_" + std::to_string(::getpid()));
+  // 3 s: the wrench comes down onto the desk (from 1.5 s) and is pressed into it.
+  auto r = runImp("run --config " + kDemo + " --frames 90 --out " + out.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const json::Json j = jsonFile(out / "stats.json");
+  ASSERT_TRUE(j.contains("haptics")) << j.dump();
+  const json::Json& h = j["haptics"];
+  EXPECT_EQ(h["time"], "simulated (lockstep)");
+  // 90 frames at 30 Hz are 2.97 s of simulated time: a servo tick per millisecond.
+  EXPECT_NEAR(h["servo_ticks"].get<double>(), 2967, 2) << h.dump();
+  EXPECT_EQ(h["servo_period_us"]["p50"].get<double>(), 1000);
+  EXPECT_EQ(h["servo_period_us"]["max"].get<double>(), 1000);
+  EXPECT_NEAR(h["physics_hz"].get<double>(), 1000, 1);
+  EXPECT_EQ(h["force_limit_violations"].get<int>(), 0);
+  EXPECT_GT(h["saturated_ticks"].get<int>(), 0) << "the hand pushed through the desk";
+  EXPECT_LE(h["max_penetration_mm"].get<double>(), 2.0);
+  EXPECT_EQ(h["stalls"]["servo"].get<int>(), 0);
+  EXPECT_GT(h["frames_with_tool"].get<int>(), 60) << "the wrench is drawn once the board is tracked";
+  EXPECT_NE(r.output.find("haptics: "), std::string::npos) << r.output;
+  std::filesystem::remove_all(out);
+}
+
+TEST(HapticsCli, ABadHapticsSectionNamesTheKey) {
+  const auto dir = std::filesystem::temp_directory_path() / ("imp_haptic_bad_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string cfg = IMP_TEST_CONFIG_DIR;
+  std::ofstream(dir / "bad.yaml") << "rig: !include " << cfg << "/sim/rig.yaml\n"
+                                  << "scenario: {pace: fast, head: {keyframes: [{t: 0, position: [0, -0.4, 0.5], look_at: [0, 0, 0]}]}}\n"
+                                  << "haptics:\n  scene: " << cfg << "/scenes/wrench-demo.yaml\n"
+                                  << "  calibration: " << cfg << "/calibration/sim-haptic.yaml\n"
+                                  << "  coupling: {stiffness: 600}\n";
+  auto r = runImp("run --config " + (dir / "bad.yaml").string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:6: haptics.coupling.stiffness: unknown key 'stiffness'"), std::string::npos) << r.output;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(HapticsCli, BenchHapticsPrintsEveryFigureAsJson) {
+  const auto out = std::filesystem::temp_directory_path() / ("imp_bench_haptics_" + std::to_string(::getpid()));
+  auto r = runImp("bench haptics --json --duration 2 --stalls 2 --config " + kDemo + " --out " + out.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const auto at = r.output.find("{\n");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  auto j = json::parseJson(r.output.substr(at), "bench haptics --json");
+  ASSERT_TRUE(j) << j.error().message << "\n" << r.output;
+  for (const char* q : {"p50", "p99", "p999", "max"}) EXPECT_GT((*j)["servo_period_us"][q].get<double>(), 0) << q;
+  EXPECT_TRUE((*j)["servo_jitter_us_p999"].is_number());
+  EXPECT_GT((*j)["physics_step_ms"]["p50"].get<double>(), 0);
+  EXPECT_GT((*j)["physics_hz"].get<double>(), 100);
+  EXPECT_TRUE((*j)["force_limit_violations"].is_number_unsigned());
+  EXPECT_TRUE((*j)["rt_scheduling"].is_boolean());
+  EXPECT_EQ((*j)["stalls"]["injected"].get<int>(), 2);
+  EXPECT_TRUE((*j)["coupling_max_penetration_mm"].is_number());
+  EXPECT_TRUE((*j)["calibration_err_mm"].is_null());  // the calibration part is not here yet
+  EXPECT_TRUE((*j)["targets"].is_object());
+  EXPECT_TRUE(std::filesystem::exists(out / "haptics_servo_period.png"));
+  std::filesystem::remove_all(out);
+}
+
+}  // namespace
+}  // namespace imp::test
