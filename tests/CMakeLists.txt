@@ -118,6 +118,17 @@ add_dependencies(bench_cli_test imp)
 imp_test(long_tier_test SOURCES long_tier_test.cpp LIBS imp_core LABELS long)
 add_dependencies(long_tier_test imp imp_fmus)
 
+# Issue 17's bad inputs, each once: exit 2 naming the key, or the right result.
+imp_test(hostile_input_test SOURCES hostile_input_test.cpp)
+add_dependencies(hostile_input_test imp imp_fmus)
+imp_test(sample_series_test SOURCES sample_series_test.cpp)
+if(TARGET imp_driver_file)
+  imp_test(avi_recovery_test SOURCES avi_recovery_test.cpp LIBS imp_driver_file opencv_videoio opencv_imgproc)
+  add_dependencies(avi_recovery_test imp)
+endif()
+imp_test(full_disk_test SOURCES full_disk_test.cpp LIBS imp_core)
+add_dependencies(full_disk_test imp)
+
 # The haptic loop (issue 13): the coupling against hand-computed cases, the clamp over
 # random commands, the ramp, the watchdog on a stalled tick, the allocation-free servo
 # tick, the scene/calibration/`haptics:` files naming their keys; the loop closed on the

@@ -15,6 +15,11 @@
 
 namespace imp::app {
 
+// The sections a run config may have (rig, board, prototype, scenario, vision, run,
+// render, tracking, haptics), each a map: a typo at the top of a run config is an error naming
+// it, not a section silently left out.
+Status checkRunConfig(const ParamNode& config);
+
 // A run config's product model (board + prototype), parsed once and shared by the
 // stages and - through the rig's context - the simulated devices.
 Result<std::shared_ptr<const product::ProductModel>> loadProduct(const ParamNode& config);
@@ -24,6 +29,9 @@ Result<std::shared_ptr<const product::ProductModel>> loadProduct(const ParamNode
 Status configureStages(const ParamNode& config, std::shared_ptr<const product::ProductModel> product,
                        pipeline::LoopOptions& options);
 
+// (A behaviour model that does not start - a bad mapping, a missing, truncated or broken
+// FMU, a port in use - fails the whole preparation, with the reason.)
+
 // A headless GL context into `rig.headlessGpu` when the compositor will run and the
 // display has no GPU surface of its own; without one (no EGL) a warning, and frames
 // get the CPU overlay.
@@ -32,13 +40,14 @@ void prepareGpu(const pipeline::LoopOptions& options, pipeline::Rig& rig);
 struct PreparedRun {
   pipeline::Rig rig;
   pipeline::LoopOptions options;
-  // The behaviour model did not start (bad mapping, missing or broken FMU): the run
-  // goes on without it, and the caller reports why.
-  std::optional<Error> behaviorError;
   ~PreparedRun();  // stops the behaviour model
 };
 
 Result<std::unique_ptr<PreparedRun>> prepareRun(const ParamNode& config, const std::string& outputDir);
+
+// For the benchmarks: the run config's display replaced by the null one (frames are
+// made and dropped).
+Status useNullDisplay(ParamNode& config);
 
 // The `prototype.behavior` section of the run config at `configPath` (disk or
 // embedded:), for the commands that run the model alone (bench behavior, sim-peer).

@@ -1,5 +1,7 @@
 #include "runtime/pipeline/run_stats.hpp"
 
+#include "runtime/core/file_write.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -15,6 +17,11 @@ Percentiles percentiles(std::vector<double> v) {
   return {at(0.50), at(0.99), v.back()};
 }
 
+Percentiles percentiles(const SampleSeries& s) {
+  if (s.empty()) return {};
+  return {s.quantile(0.50), s.quantile(0.99), s.max()};
+}
+
 namespace {
 
 using json::Json;
@@ -22,7 +29,7 @@ using json::Json;
 // Four significant digits: a time or rate is read, not compared to the last bit.
 Json number(double x) { return json::significant(x, 4); }
 
-Json percentileJson(const std::vector<double>& samples) {
+Json percentileJson(const SampleSeries& samples) {
   const Percentiles p = percentiles(samples);
   return {{"p50", number(p.p50)}, {"p99", number(p.p99)}, {"max", number(p.max)}};
 }
@@ -57,6 +64,7 @@ std::string RunStats::toJson() const {
             {"duration_s", number(durationS)}, {"fps", number(durationS > 0 ? frames / durationS : 0)},
             {"switch_events", switchEvents}, {"encoder_events", encoderEvents}, {"tags_detected", tagsDetected},
             {"recorded_frames", recordedFrames}};
+  if (!recordingError.empty()) j["recording_error"] = recordingError;
   j["tracking"] = trackingJson(*this);
   j["eye_missing"] = {{"left", eyeMissing[0]}, {"right", eyeMissing[1]}};
   j["fingertips_found"] = fingertipsFound;
@@ -101,13 +109,6 @@ std::string RunStats::summaryLine() const {
   return buf;
 }
 
-Status writeTextFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return fail(ErrorCode::Io, path + ": cannot open for writing");
-  out << text;
-  out.close();
-  if (!out) return fail(ErrorCode::Io, path + ": write failed");
-  return {};
-}
+Status writeTextFile(const std::string& path, const std::string& text) { return files::writeAtomically(path, text); }
 
 }  // namespace imp::pipeline
