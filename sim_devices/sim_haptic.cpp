@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <utility>
 
+#include "runtime/core/geometry_params.hpp"
 #include "sim_devices/sim_context.hpp"
 
 namespace imp::sim {
@@ -95,8 +96,12 @@ Status parseTargets(const ParamNode& targets, SimHapticConfig& config) {
 
 Status parseHand(const ParamNode& hand, SimHapticConfig& config) {
   if (hand.isNull()) return {};
-  if (!hand.isMap()) return hand.error("expected a map {stiffness, damping, targets}");
-  if (auto s = hand.checkKeys({"stiffness", "damping", "targets"}); !s) return s;
+  if (!hand.isMap()) return hand.error("expected a map {stiffness, damping, frame, targets}");
+  if (auto s = hand.checkKeys({"stiffness", "damping", "frame", "targets"}); !s) return s;
+  auto frame = hand.getOr<std::string>("frame", "base");
+  if (!frame) return std::unexpected(frame.error());
+  if (*frame != "base" && *frame != "board") return hand.find("frame")->error("must be base or board");
+  config.handInBoardFrame = *frame == "board";
   auto k = readNonNegative(hand, "stiffness", config.handStiffness, false);
   if (!k) return std::unexpected(k.error());
   auto c = readNonNegative(hand, "damping", config.handDamping, false);
@@ -120,14 +125,17 @@ Status parseButtons(const ParamNode& buttons, SimHapticConfig& config) {
   if (buttons.isNull()) return {};
   if (!buttons.isList()) return buttons.error("expected a list of {at, hold}");
   for (const ParamNode& item : buttons.items()) {
-    if (!item.isMap()) return item.error("expected a map {at, hold}");
-    if (auto s = item.checkKeys({"at", "hold"}); !s) return s;
+    if (!item.isMap()) return item.error("expected a map {at, hold, button}");
+    if (auto s = item.checkKeys({"at", "hold", "button"}); !s) return s;
     auto at = item.get<double>("at");
     if (!at) return std::unexpected(at.error());
     auto hold = item.get<double>("hold");
     if (!hold) return std::unexpected(hold.error());
     if (*hold <= 0) return item.find("hold")->error("must be > 0");
-    config.buttonPresses.push_back({*at, *hold});
+    auto button = item.getOr<int>("button", 0);
+    if (!button) return std::unexpected(button.error());
+    if (*button < 0 || *button > 7) return item.find("button")->error("must be in 0..7");
+    config.buttonPresses.push_back({*at, *hold, *button});
   }
   return {};
 }
@@ -183,9 +191,23 @@ Result<SimHapticConfig> parseSimHapticConfig(const ParamNode& params, const Para
   SimHapticConfig config;
   if (auto s = parseDeviceParams(params, config); !s) return std::unexpected(s.error());
   if (!scenario.isNull()) {
-    if (auto s = scenario.checkKeys({"hand", "buttons"}); !s) return std::unexpected(s.error());
+    if (auto s = scenario.checkKeys({"hand", "buttons", "true_base", "tip_noise_mm"}); !s) return std::unexpected(s.error());
+    auto noise = readNonNegative(scenario, "tip_noise_mm", 0, false);
+    if (!noise) return std::unexpected(noise.error());
+    config.tipNoiseM = *noise * 1e-3;
+    if (const ParamNode* base = scenario.find("true_base")) {
+      if (!base->isMap()) return base->error("expected a map {position, rpy_deg}");
+      if (auto s = base->checkKeys({"position", "rpy_deg"}); !s) return std::unexpected(s.error());
+      auto pose = config::parsePose(*base);
+      if (!pose) return std::unexpected(pose.error());
+      config.trueBase = *pose;
+    }
     if (const ParamNode* hand = scenario.find("hand"))
       if (auto s = parseHand(*hand, config); !s) return std::unexpected(s.error());
+    if (config.handInBoardFrame && !config.trueBase)
+      return scenario.find("hand")->error("frame: board needs the scenario's true_base (where the arm stands)");
+    if (config.handInBoardFrame)  // the arm's own frame from here on
+      for (auto& target : config.handTargets) target.position = config.trueBase->inverse() * target.position;
     if (const ParamNode* buttons = scenario.find("buttons"))
       if (auto s = parseButtons(*buttons, config); !s) return std::unexpected(s.error());
   }
@@ -250,9 +272,10 @@ Eigen::Vector3d SimHaptic::handTargetVelocity(double t) const {
 }
 
 std::uint32_t SimHaptic::buttonsAt(double t) const {
+  std::uint32_t bits = 0;
   for (const auto& press : config_.buttonPresses)
-    if (t >= press.at && t < press.at + press.hold) return 1u;
-  return 0u;
+    if (t >= press.at && t < press.at + press.hold) bits |= 1u << press.button;
+  return bits;
 }
 
 void SimHaptic::step(TimestampNs t) {
@@ -300,6 +323,8 @@ Result<HapticState> SimHaptic::readState() {
   Eigen::Isometry3d tip = linkPoses(chain_, state.jointAngles).back();
   tip.translate(chain_.links.back().end);
   state.T_base_tip = tip;
+  if (config_.tipNoiseM > 0)
+    state.T_base_tip.translation() += config_.tipNoiseM * Eigen::Vector3d(noise_(rng_), noise_(rng_), noise_(rng_));
   state.tipVelocity = velocity_;
   state.appliedForce = commanded_;
   state.buttons = buttonsAt(nsToSeconds(simNs_));

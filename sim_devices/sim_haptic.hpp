@@ -11,6 +11,8 @@
 #include <array>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -57,8 +59,17 @@ struct SimHapticConfig {
   struct Press {
     double at = 0;
     double hold = 0;
+    int button = 0;  // the stylus button's bit
   };
-  std::vector<Press> buttonPresses;  // stylus button 0
+  std::vector<Press> buttonPresses;
+  // Where the arm truly stands on the desk (T_board_base; the scenario's `true_base`):
+  // ground truth for scoring a haptic calibration, and the frame of hand targets given
+  // with `hand.frame: board`. Nothing but tests and benches may read it.
+  std::optional<Eigen::Isometry3d> trueBase;
+  bool handInBoardFrame = false;
+  // Gaussian noise on each reported tip coordinate (sigma, metres): a hand that does not
+  // hold the tip exactly still, an encoder's quantisation. Seeded the same every run.
+  double tipNoiseM = 0;
 };
 
 // params: the device's rig node; scenario: the scenario's `haptic` section.
@@ -82,6 +93,8 @@ class SimHaptic : public HapticDevice {
 
   // Where the simulated hand pulls the tip at sim time t (base frame).
   Eigen::Vector3d handTarget(double t) const;
+  // Ground truth (see SimHapticConfig::trueBase): scoring only.
+  const std::optional<Eigen::Isometry3d>& trueBasePose() const { return config_.trueBase; }
 
  private:
   void advance(TimestampNs nowNs);
@@ -99,6 +112,8 @@ class SimHaptic : public HapticDevice {
   Eigen::Vector3d position_;
   Eigen::Vector3d velocity_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d commanded_ = Eigen::Vector3d::Zero();  // clamped
+  std::mt19937 rng_{7};
+  std::normal_distribution<double> noise_{0.0, 1.0};
 };
 
 Result<std::unique_ptr<HapticDevice>> makeSimHaptic(const DeviceRequest& request);

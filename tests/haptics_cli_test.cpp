@@ -8,7 +8,12 @@
 #include <fstream>
 #include <sstream>
 
+#include <numbers>
+
+#include "runtime/core/geometry_params.hpp"
 #include "runtime/core/json.hpp"
+#include "runtime/core/yaml_loader.hpp"
+#include "runtime/haptics/haptic_calibration.hpp"
 #include "tests/run_imp.hpp"
 
 namespace imp::test {
@@ -79,10 +84,35 @@ TEST(HapticsCli, BenchHapticsPrintsEveryFigureAsJson) {
   EXPECT_TRUE((*j)["rt_scheduling"].is_boolean());
   EXPECT_EQ((*j)["stalls"]["injected"].get<int>(), 2);
   EXPECT_TRUE((*j)["coupling_max_penetration_mm"].is_number());
-  EXPECT_TRUE((*j)["calibration_err_mm"].is_null());  // the calibration part is not here yet
+  EXPECT_LT((*j)["calibration_err_mm"].get<double>(), 1.0);
+  EXPECT_LT((*j)["calibration_err_deg"].get<double>(), 0.3);
   EXPECT_TRUE((*j)["targets"].is_object());
   EXPECT_TRUE(std::filesystem::exists(out / "haptics_servo_period.png"));
   std::filesystem::remove_all(out);
+}
+
+// The simulated user samples the jig's 16 reachable corners three times each (0.5 mm
+// tip noise) and skips the 4 out of reach; the written transform is scored against the
+// arm's true base pose - which only this test reads, from the scenario.
+TEST(HapticsCli, CalibrateHapticRecoversTheSimArmsTrueBasePose) {
+  const auto dir = std::filesystem::temp_directory_path() / ("imp_haptic_calib_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string cfg = IMP_TEST_CONFIG_DIR;
+  auto r = runImp("calibrate haptic --config " + cfg + "/sim/haptic-calibration.yaml --out " + (dir / "haptic.yaml").string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("point 1/20: tag 20 corner 0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("tag 24 corner 3: skipped"), std::string::npos) << r.output;
+  auto calibration = haptics::loadHapticCalibration((dir / "haptic.yaml").string());
+  ASSERT_TRUE(calibration) << calibration.error().message;
+  EXPECT_EQ(calibration->points, 16);
+  auto scenario = config::loadYaml(cfg + "/sim/scenarios/haptic-calibration.yaml");
+  ASSERT_TRUE(scenario);
+  auto truth = config::parsePose(*scenario->find("haptic")->find("true_base"));
+  ASSERT_TRUE(truth) << truth.error().message;
+  const Eigen::Isometry3d error = truth->inverse() * calibration->T_board_base;
+  EXPECT_LT(error.translation().norm() * 1e3, 1.0);
+  EXPECT_LT(Eigen::AngleAxisd(error.linear()).angle() * 180 / std::numbers::pi, 0.3);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -7,7 +7,11 @@
 #include <random>
 #include <thread>
 
+#include "runtime/app/calibrate_haptic.hpp"
 #include "runtime/app/command.hpp"
+#include "runtime/app/rig_builder.hpp"
+#include "runtime/core/product/product_model.hpp"
+#include "sim_devices/sim_haptic.hpp"
 #include "runtime/app/haptics_setup.hpp"
 #include "runtime/app/run_setup.hpp"
 #include "runtime/bench/plot.hpp"
@@ -35,18 +39,12 @@ Status randomizedRun(ParamNode& config, double seconds, unsigned seed) {
   }
   auto hand = config::parseYaml("hand: {stiffness: 200, damping: 5, targets: " + targets + "]}", "bench:scenario.haptic");
   if (!hand) return std::unexpected(hand.error());
-  ParamNode scenario = *config.find("scenario");
+  auto found = config.at("scenario");
+  if (!found) return std::unexpected(found.error());
+  ParamNode scenario = **found;
   scenario.set("haptic", *hand);
   config.set("scenario", scenario);
-  auto rig = config.at("rig");
-  if (!rig) return std::unexpected(rig.error());
-  ParamNode rigNode = **rig, devices = *rigNode.find("devices");
-  auto display = config::parseYaml("backend: null", "bench:devices.display");
-  if (!display) return std::unexpected(display.error());
-  devices.set("display", *display);
-  rigNode.set("devices", devices);
-  config.set("rig", rigNode);
-  return {};
+  return useNullDisplay(config);
 }
 
 // Stalls injected through the loop's seams: every `everyTicks` servo ticks (from 1 s on)
@@ -132,7 +130,35 @@ Json stallLatencies(const haptics::HapticStats& s, const StallInjector& injected
           {"injected", injected.done.load()}, {"each", latencies}};
 }
 
-Json figures(const RunResult& main, const RunResult& stalled, const Json& stalls, double seconds) {
+struct CalibrationError {
+  double mm = 0, deg = 0;
+  int points = 0;
+  std::string method;
+};
+
+// The haptic calibration on the sim rig (config/sim/haptic-calibration.yaml: 16 corners
+// x 3 samples with 0.5 mm tip noise), scored against the arm's true base pose - ground
+// truth that only this scoring reads.
+Result<CalibrationError> calibrationError(const std::string& out) {
+  auto config = loadConfig(std::string(config::kEmbeddedPrefix) + "sim/haptic-calibration.yaml");
+  if (!config) return std::unexpected(config.error());
+  auto product = product::ProductModel::parse(*config);
+  if (!product) return std::unexpected(product.error());
+  auto rig = buildRig(*config, out);
+  if (!rig) return std::unexpected(rig.error());
+  const auto* arm = dynamic_cast<const sim::SimHaptic*>(rig->haptic.get());
+  if (arm == nullptr || !arm->trueBasePose()) return fail(ErrorCode::Internal, "bench haptics: the calibration rig's arm knows no true base");
+  const Eigen::Isometry3d truth = *arm->trueBasePose();
+  auto outcome = runHapticCalibration(*rig, *product->board, {}, 600, [](const std::string&) {});
+  if (!outcome) return std::unexpected(outcome.error());
+  const Eigen::Isometry3d error = truth.inverse() * outcome->fits.T_board_base;
+  const haptics::FitResult& used = outcome->fits.chosen == "affine" ? outcome->fits.affine : outcome->fits.rigid;
+  return CalibrationError{error.translation().norm() * 1e3, Eigen::AngleAxisd(error.linear()).angle() * 180 / M_PI,
+                          static_cast<int>(used.residualMm.size()), outcome->fits.chosen};
+}
+
+Json figures(const RunResult& main, const RunResult& stalled, const Json& stalls, double seconds,
+             const CalibrationError& calibration) {
   const haptics::HapticStats& h = main.haptics;
   const haptics::Quantiles period = haptics::quantiles(h.servoPeriodUs), step = haptics::quantiles(h.physicsStepMs);
   const double nominalUs = 1e6 / h.servoHz;
@@ -151,8 +177,10 @@ Json figures(const RunResult& main, const RunResult& stalled, const Json& stalls
   j["stalls"] = stalls;
   j["unexpected_stalls"] = h.servoStalls + h.physicsStalls;  // in the run without injections
   j["coupling_max_penetration_mm"] = n(h.maxPenetrationMm);
-  j["calibration_err_mm"] = nullptr;  // the haptic calibration (a later part of issue 13)
-  j["calibration_err_deg"] = nullptr;
+  j["calibration_err_mm"] = json::fixed(calibration.mm, 3);
+  j["calibration_err_deg"] = json::fixed(calibration.deg, 4);
+  j["calibration"] = {{"points", calibration.points}, {"samples_per_point", 3}, {"tip_noise_mm", 0.5},
+                      {"method", calibration.method}};
   j["frames"] = main.frames.frames;
   j["fps"] = n(main.frames.durationS > 0 ? static_cast<double>(main.frames.frames) / main.frames.durationS : 0);
   j["renderer"] = main.frames.renderer;
@@ -163,7 +191,8 @@ Json figures(const RunResult& main, const RunResult& stalled, const Json& stalls
                   {"physics_ge_500hz_step_p99_le_1ms", h.physicsMeasuredHz >= 500 && step.p99 <= 1.0},
                   {"no_force_limit_violations", j["force_limit_violations"].get<std::uint64_t>() == 0},
                   {"force_zero_le_1ms_after_stall", stallMet},
-                  {"penetration_le_2mm", h.maxPenetrationMm <= 2.0}};
+                  {"penetration_le_2mm", h.maxPenetrationMm <= 2.0},
+                  {"calibration_le_1mm_0p3deg", calibration.mm <= 1.0 && calibration.deg <= 0.3}};
   return j;
 }
 
@@ -202,6 +231,8 @@ std::string table(const Json& j) {
   t += "  stall_to_zero_force_ms " + j["stall_to_zero_force_ms"].dump() + "  (" + j["stalls"]["caught"].dump() + " of " +
        j["stalls"]["injected"].dump() + " stalls caught; target <= 1)\n";
   t += "  coupling_max_penetration_mm " + j["coupling_max_penetration_mm"].dump() + "  (target <= 2)\n";
+  t += "  calibration_err_mm " + j["calibration_err_mm"].dump() + ", _deg " + j["calibration_err_deg"].dump() +
+       "  (sim, " + j["calibration"]["points"].dump() + " points x 3 samples, 0.5 mm noise; target <= 1 mm, 0.3 deg)\n";
   t += "  targets " + j["targets"].dump() + "\n";
   return t;
 }
@@ -223,7 +254,9 @@ int benchHaptics(const BenchHapticsArgs& args) {
   const double stallSeconds = 1.5 + 0.7 * injector.wanted;
   auto stalled = runBeside(*config, args.out, stallSeconds, &injector);
   if (!stalled) return reportError(stalled.error(), exitCodeFor(stalled.error()));
-  const Json j = figures(*main, *stalled, stallLatencies(stalled->haptics, injector), args.durationS);
+  auto calibration = calibrationError(args.out);
+  if (!calibration) return reportError(calibration.error(), exitCodeFor(calibration.error()));
+  const Json j = figures(*main, *stalled, stallLatencies(stalled->haptics, injector), args.durationS, *calibration);
   const std::string png = args.out + "/haptics_servo_period.png";
   if (auto s = writeHistogram(main->haptics, png); !s) return reportError(s.error(), kExitFailure);
   std::cout << (args.json ? json::formatJson(j, json::Layout::Block) + "\n" : table(j) + "plot: " + png + "\n");
@@ -233,9 +266,9 @@ int benchHaptics(const BenchHapticsArgs& args) {
 CLI::App* addBenchHaptics(CLI::App& bench, BenchHapticsArgs& args) {
   CLI::App* h = bench.add_subcommand("haptics", "The haptic loop on the sim arm in real time beside the frame loop");
   h->add_option("--config", args.config, "Run config with a `haptics:` section")->capture_default_str();
-  h->add_option("--duration", args.durationS, "Seconds of the randomized run")->capture_default_str();
+  h->add_option("--duration", args.durationS, "Seconds of the randomized run")->capture_default_str()->check(finiteWithin(1, 3600));
   h->add_option("--stalls", args.stalls, "Stalls injected in the second run (servo and physics alternately)")
-      ->capture_default_str();
+      ->capture_default_str()->check(CLI::Range(0, 64));
   h->add_option("--seed", args.seed, "Seed of the random hand targets")->capture_default_str();
   h->add_flag("--json", args.json, "Print the figures as JSON");
   h->add_option("--out", args.out, "Directory for the servo period histogram (PNG)")->capture_default_str();

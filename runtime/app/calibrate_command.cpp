@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "runtime/app/calibrate_color.hpp"
+#include "runtime/app/calibrate_haptic.hpp"
 #include "runtime/app/command.hpp"
 #include "runtime/core/calibration_io.hpp"
 #include "runtime/calibration/camera_calibration.hpp"
@@ -128,11 +129,12 @@ CLI::App* exportRosOptions(CLI::App& calibrate, ExportRosArgs& a) {
 }  // namespace
 
 Command addCalibrateCommand(CLI::App& app) {
-  CLI::App* calibrate = app.add_subcommand("calibrate", "Camera calibration from images");
+  CLI::App* calibrate = app.add_subcommand("calibrate", "Camera calibration from images, colour keys, the haptic device's place");
   return commandGroup(calibrate, {addCommand<CalibrateArgs>(*calibrate, cameraOptions, calibrateCamera),
                                   addCommand<CalibrateArgs>(*calibrate, stereoOptions, calibrateStereo),
                                   addCommand<ExportRosArgs>(*calibrate, exportRosOptions, exportRosFile),
-                                  addCommand<CalibrateColorArgs>(*calibrate, addCalibrateColor, calibrateColor)});
+                                  addCommand<CalibrateColorArgs>(*calibrate, addCalibrateColor, calibrateColor),
+                                  addCommand<CalibrateHapticArgs>(*calibrate, addCalibrateHaptic, calibrateHaptic)});
 }
 
 }  // namespace imp::app

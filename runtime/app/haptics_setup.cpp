@@ -37,13 +37,17 @@ class SimPacedTime final : public haptics::TimeSource, public sim::SimClock::Fas
 
 }  // namespace
 
+std::shared_ptr<sim::SimClock> fastSimClock(pipeline::Rig& rig) {
+  if (dynamic_cast<sim::SimHaptic*>(rig.haptic.get()) == nullptr) return nullptr;
+  auto clock = rig.context.shared<sim::SimClock>("sim.clock", []() -> Result<std::shared_ptr<sim::SimClock>> {
+    return fail(ErrorCode::NotFound, "no simulated clock");
+  });
+  if (!clock || (*clock)->realtime()) return nullptr;
+  return *clock;
+}
+
 std::shared_ptr<haptics::TimeSource> hapticTime(pipeline::Rig& rig) {
-  if (dynamic_cast<sim::SimHaptic*>(rig.haptic.get()) != nullptr) {
-    auto clock = rig.context.shared<sim::SimClock>("sim.clock", []() -> Result<std::shared_ptr<sim::SimClock>> {
-      return fail(ErrorCode::NotFound, "no simulated clock");
-    });
-    if (clock && !(*clock)->realtime()) return std::make_shared<SimPacedTime>(*clock);
-  }
+  if (auto clock = fastSimClock(rig)) return std::make_shared<SimPacedTime>(clock);
   return std::make_shared<haptics::MonotonicTime>();
 }
 

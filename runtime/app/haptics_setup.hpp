@@ -9,12 +9,20 @@
 #include "runtime/haptics/haptic_loop.hpp"
 #include "runtime/pipeline/rig.hpp"
 
+namespace imp::sim {
+class SimClock;
+}
+
 namespace imp::app {
 
 // Null (and no error) when the config has no `haptics:` section. With one but no device
 // that renders force (a null haptic device), a warning and null: the frames run on.
 Result<std::shared_ptr<haptics::HapticLoop>> makeHapticLoop(const ParamNode& config, pipeline::Rig& rig,
                                                             haptics::LoopSeams seams = {});
+
+// The simulated clock when the rig's haptic device is the simulated arm in fast pace
+// (whoever reads the device then moves the time on); else null.
+std::shared_ptr<sim::SimClock> fastSimClock(pipeline::Rig& rig);
 
 // The time a haptic loop on this rig ticks on (see above).
 std::shared_ptr<haptics::TimeSource> hapticTime(pipeline::Rig& rig);

@@ -1,0 +1,134 @@
+#include "runtime/app/calibrate_haptic.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "runtime/app/command.hpp"
+#include "runtime/app/haptics_setup.hpp"
+#include "runtime/app/rig_builder.hpp"
+#include "runtime/core/file_write.hpp"
+#include "runtime/core/product/product_model.hpp"
+#include "runtime/haptics/haptic_calibration.hpp"
+#include "sim_devices/sim_clock.hpp"
+
+namespace imp::app {
+namespace {
+
+constexpr double kReadPeriodS = 0.001;
+
+std::string describePoint(const haptics::CalibrationSession& session) {
+  const haptics::CalibrationPoint* p = session.current();
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "point %zu/%zu: %s at board (%.4f, %.4f, %.4f) m - tip on it, button 1 samples, button 2 next/skip",
+                session.currentIndex() + 1, session.points().size(), p->name.c_str(), p->board.x(), p->board.y(),
+                p->board.z());
+  return line;
+}
+
+// Reads the device once a millisecond (moving the simulated clock itself in fast pace).
+Status drive(HapticDevice& device, const std::shared_ptr<sim::SimClock>& fast, haptics::CalibrationSession& session,
+             double timeoutS, const std::function<void(const std::string&)>& say) {
+  using E = haptics::CalibrationSession::Event;
+  const double start = fast ? fast->now() : 0;
+  const auto wallStart = std::chrono::steady_clock::now();
+  say(describePoint(session));
+  for (double t = 0; !session.done(); t += kReadPeriodS) {
+    if (t > timeoutS)
+      return fail(ErrorCode::Timeout, "calibrate haptic: " + std::to_string(session.points().size() - session.currentIndex()) +
+                                          " points left after " + std::to_string(timeoutS) + " s (--timeout)");
+    if (fast) fast->advanceTo(start + t);
+    else std::this_thread::sleep_until(wallStart + std::chrono::duration<double>(t));
+    auto state = device.readState();
+    if (!state) return std::unexpected(state.error());
+    const E e = session.update(*state);
+    if (e == E::Sampled) say("  sample " + std::to_string(session.current()->samples.size()));
+    if (e == E::Skipped) say("  skipped (no sample)");
+    if ((e == E::Advanced || e == E::Skipped) && !session.done()) say(describePoint(session));
+  }
+  return {};
+}
+
+std::string fitLine(const haptics::FitResult& f) {
+  char line[200];
+  std::snprintf(line, sizeof line, "#   %-10s rms %.3f mm, max %.3f mm, condition %.3g%s\n", f.method.c_str(), f.rmsMm,
+                f.maxMm, f.condition, f.method == "similarity" ? (", scale " + std::to_string(f.scale)).c_str() : "");
+  return line;
+}
+
+}  // namespace
+
+Result<HapticCalibrationOutcome> runHapticCalibration(pipeline::Rig& rig, const product::Board& board,
+                                                      const haptics::SessionSettings& settings, double timeoutS,
+                                                      const std::function<void(const std::string&)>& say) {
+  if (!rig.haptic || !(rig.haptic->limits().maxForceN > 0))
+    return fail(ErrorCode::NotFound, "calibrate haptic: the rig has no haptic device (devices.haptic absent or null)");
+  haptics::CalibrationSession session(haptics::boardCorners(board), settings);
+  if (session.points().empty()) return fail(ErrorCode::InvalidArgument, "calibrate haptic: the board has no tags");
+  if (auto s = rig.haptic->start(); !s) return std::unexpected(s.error());
+  (void)rig.haptic->commandForce(Eigen::Vector3d::Zero());  // no force while the user is asked to move
+  const Status driven = drive(*rig.haptic, fastSimClock(rig), session, timeoutS, say);
+  (void)rig.haptic->stop();
+  if (!driven) return std::unexpected(driven.error());
+  auto fits = haptics::fitCalibration(session.pairs());
+  if (!fits) return std::unexpected(fits.error());
+  return HapticCalibrationOutcome{*fits, session.points()};
+}
+
+std::string calibrationFileText(const HapticCalibrationOutcome& o) {
+  const haptics::FitResult& used = o.fits.chosen == "affine" ? o.fits.affine : o.fits.rigid;
+  haptics::HapticCalibration c;
+  c.T_board_base = o.fits.T_board_base;
+  c.method = o.fits.chosen;
+  c.rmsMm = used.rmsMm;
+  c.points = static_cast<int>(used.residualMm.size());
+  std::string text = haptics::formatHapticCalibration(c);
+  text += "# Written by `imp calibrate haptic`. The fits (the better-conditioned of affine and rigid is used):\n";
+  text += fitLine(o.fits.affine) + fitLine(o.fits.similarity) + fitLine(o.fits.rigid);
+  text += "# Residual per point (" + o.fits.chosen + " fit), mm:\n";
+  std::size_t k = 0;
+  char line[160];
+  for (const haptics::CalibrationPoint& p : o.points) {
+    if (p.samples.empty()) {
+      text += "#   " + p.name + ": skipped\n";
+      continue;
+    }
+    std::snprintf(line, sizeof line, "#   %s: %.3f (%zu samples)\n", p.name.c_str(), used.residualMm[k++], p.samples.size());
+    text += line;
+  }
+  return text;
+}
+
+int calibrateHaptic(const CalibrateHapticArgs& a) {
+  auto config = loadConfig(a.config);
+  if (!config) return reportError(config.error(), kExitUsage);
+  auto product = product::ProductModel::parse(*config);
+  if (!product) return reportError(product.error(), kExitUsage);
+  if (!product->board) return reportError({ErrorCode::InvalidArgument, a.config + ": no `board:` to calibrate against"}, kExitUsage);
+  const product::Board board = *product->board;
+  auto rig = buildRig(*config, "out/calibrate-haptic");
+  if (!rig) return reportError(rig.error(), exitCodeFor(rig.error()));
+  haptics::SessionSettings settings;
+  settings.samplesPerPoint = a.samplesPerPoint;
+  auto outcome = runHapticCalibration(*rig, board, settings, a.timeoutS, [](const std::string& s) { std::cerr << s << "\n"; });
+  if (!outcome) return reportError(outcome.error(), exitCodeFor(outcome.error()));
+  const std::string text = calibrationFileText(*outcome);
+  if (auto s = files::writeAtomically(a.out, text); !s) return reportError(s.error(), kExitFailure);
+  std::cout << text << "calibrate haptic: " << outcome->fits.chosen << " fit -> " << a.out << "\n";
+  return kExitOk;
+}
+
+CLI::App* addCalibrateHaptic(CLI::App& calibrate, CalibrateHapticArgs& a) {
+  CLI::App* h = calibrate.add_subcommand("haptic", "Where the haptic device stands on the desk (stylus on board corners)");
+  h->add_option("--config", a.config, "Run config with the rig (devices.haptic) and the board")->required();
+  h->add_option("--out", a.out, "Calibration YAML to write (haptics.calibration names it)")->required();
+  h->add_option("--samples", a.samplesPerPoint, "Move on by itself after this many samples of a point (0: only on button 2)")
+      ->check(CLI::Range(0, 100));
+  h->add_option("--timeout", a.timeoutS, "Give up after this many seconds")->check(finiteWithin(1, 86400));
+  return h;
+}
+
+}  // namespace imp::app

@@ -1,0 +1,46 @@
+#pragma once
+// `imp calibrate haptic`: where the haptic device stands on the desk (dissertation
+// §6.3.2). The board's corners are asked for one by one; the user puts the stylus tip
+// on each and presses the sample button (several times if liked), then the next button
+// (which skips a point with no sample). The three least-squares fits (affine,
+// similarity, rigid) are reported with a residual per point; the better-conditioned is
+// written as the YAML a run config's `haptics.calibration` names.
+//
+// Not yet: the AR guidance of the seed (the asked-for corner flashing as a red ring in
+// the HMD view). The corner is named on the console instead.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+#include "runtime/core/product/board.hpp"
+#include "runtime/haptics/calibration_session.hpp"
+#include "runtime/pipeline/rig.hpp"
+
+namespace imp::app {
+
+struct HapticCalibrationOutcome {
+  haptics::CalibrationFits fits;
+  std::vector<haptics::CalibrationPoint> points;
+};
+
+// The session on the rig's haptic device (started here, stopped before returning)
+// until every point is sampled or skipped, or `timeoutS` of device time passed. On the
+// simulated rig in fast pace it moves the simulated clock itself, a millisecond a
+// reading. `say` gets one line per event (the point asked for, a sample taken).
+Result<HapticCalibrationOutcome> runHapticCalibration(pipeline::Rig& rig, const product::Board& board,
+                                                      const haptics::SessionSettings& settings, double timeoutS,
+                                                      const std::function<void(const std::string&)>& say);
+
+// The calibration file: T_board_base, the method and RMS, and as comments every fit and
+// the residual of every point.
+std::string calibrationFileText(const HapticCalibrationOutcome& outcome);
+
+struct CalibrateHapticArgs {
+  std::string config, out;
+  int samplesPerPoint = 0;
+  double timeoutS = 600;
+};
+CLI::App* addCalibrateHaptic(CLI::App& calibrate, CalibrateHapticArgs& args);
+int calibrateHaptic(const CalibrateHapticArgs& args);
+
+}  // namespace imp::app
