@@ -8,6 +8,7 @@
 #include "runtime/app/bench_behavior.hpp"
 #include "runtime/app/bench_detect.hpp"
 #include "runtime/app/bench_faults.hpp"
+#include "runtime/app/bench_haptics.hpp"
 #include "runtime/app/bench_pipeline.hpp"
 #include "runtime/app/bench_soak.hpp"
 #include "runtime/app/bench_vision.hpp"
@@ -90,7 +91,8 @@ Command addBenchCommand(CLI::App& app) {
                               addCommand<BenchBehaviorArgs>(*bench, addBenchBehavior, benchBehavior),
                               addCommand<BenchPipelineArgs>(*bench, addBenchPipeline, benchPipeline),
                               addCommand<BenchSoakArgs>(*bench, addBenchSoak, benchSoak),
-                              addCommand<BenchFaultsArgs>(*bench, addBenchFaults, benchFaults)});
+                              addCommand<BenchFaultsArgs>(*bench, addBenchFaults, benchFaults),
+                              addCommand<BenchHapticsArgs>(*bench, addBenchHaptics, benchHaptics)});
 }
 
 }  // namespace imp::app

@@ -1,6 +1,7 @@
 #include "runtime/app/run_setup.hpp"
 
 #include "runtime/core/yaml_loader.hpp"
+#include "runtime/app/haptics_setup.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/behavior/create_behavior.hpp"
 #include "runtime/core/log.hpp"
@@ -48,9 +49,9 @@ Result<std::shared_ptr<behavior::Behavior>> startBehavior(const product::Product
 
 Status checkRunConfig(const ParamNode& config) {
   if (!config.isMap()) return config.error("a run config is a map (rig, board, prototype, scenario, ...)");
-  if (auto s = config.checkKeys({"rig", "board", "prototype", "scenario", "vision", "run", "render", "tracking"}); !s)
+  if (auto s = config.checkKeys({"rig", "board", "prototype", "scenario", "vision", "run", "render", "tracking", "haptics"}); !s)
     return s;
-  for (const char* section : {"rig", "board", "prototype", "scenario", "vision", "run", "render", "tracking"})
+  for (const char* section : {"rig", "board", "prototype", "scenario", "vision", "run", "render", "tracking", "haptics"})
     if (const ParamNode* node = config.find(section); node != nullptr && !node->isMap())
       return node->error(std::string("`") + section + ":` must be a map");
   return {};
@@ -106,6 +107,10 @@ Result<std::unique_ptr<PreparedRun>> prepareRun(const ParamNode& config, const s
   auto run = std::make_unique<PreparedRun>();
   run->rig = std::move(*rig);
   if (auto s = configureStages(config, *product, run->options); !s) return std::unexpected(s.error());
+  // The haptic loop (`haptics:`) on the rig's haptic device; it starts with the frames.
+  auto haptics = makeHapticLoop(config, run->rig);
+  if (!haptics) return std::unexpected(haptics.error());
+  run->options.haptics = std::move(*haptics);
   prepareGpu(run->options, run->rig);
   // The product's behaviour runs beside the loop (FMU thread or TCP link). The prototype
   // asks for it, so a model that does not start ends the run before it begins: a run

@@ -2,11 +2,13 @@
 // What a run measured: counts and per-stage times, written as out/stats.json.
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "hal/result.hpp"
 #include "runtime/core/sample_series.hpp"
+#include "runtime/haptics/haptic_stats.hpp"
 #include "runtime/pipeline/degrade_policy.hpp"
 
 namespace imp::pipeline {
@@ -56,6 +58,8 @@ struct RunStats {
   SampleSeries latencyMs;
   bool latencyFromCameraTimestamp = true;
   std::string renderer;  // the GL renderer, or "cpu overlay"
+  std::optional<haptics::HapticStats> haptics;  // when a haptic loop ran beside the frames
+  std::uint64_t hapticFramesShown = 0;           // frames that drew the virtual tool
 
   std::string toJson() const;
   std::string summaryLine() const;
