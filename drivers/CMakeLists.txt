@@ -56,9 +56,13 @@ imp_driver(v4l2 IMP_HAVE_V4L2_HEADERS)
 pkg_check_modules(IMP_EGL QUIET IMPORTED_TARGET egl)
 imp_driver(egl IMP_EGL_FOUND)
 
-# The libusb driver (haptic devices) gets a folder and an imp_driver() line here when
-# it is written; its library is looked up now so that a configure run tells.
+# falcon: the Novint Falcon haptic device over libusb (its FT232 and Novint's firmware).
 pkg_check_modules(IMP_LIBUSB QUIET libusb-1.0)
+imp_driver(falcon IMP_LIBUSB_FOUND)
+
+# openhaptics: 3D Systems' HD API (Touch / Phantom Omni), dlopened at run time, so it
+# always builds; without libHD.so the backend says it is not installed.
+imp_driver(openhaptics)
 foreach(lib IMP_HAVE_V4L2_HEADERS IMP_LIBGPIOD_FOUND IMP_HIDAPI_FOUND IMP_LIBUSB_FOUND IMP_EGL_FOUND)
   if(${lib})
     list(APPEND found_libs ${lib})

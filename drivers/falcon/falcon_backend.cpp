@@ -1,0 +1,66 @@
+// The "falcon" backend's config: keys are listed in falcon_device.hpp.
+#include "drivers/falcon/falcon_device.hpp"
+#include "drivers/falcon/falcon_firmware.hpp"
+
+namespace imp::drivers::falcon {
+namespace {
+
+Status parseWorkspace(const ParamNode& p, HapticLimits& limits) {
+  const ParamNode* ws = p.find("workspace");
+  limits.workspaceMin = workspaceCentre() - Eigen::Vector3d::Constant(0.05);
+  limits.workspaceMax = workspaceCentre() + Eigen::Vector3d::Constant(0.05);
+  if (ws == nullptr || ws->isNull()) return {};
+  if (auto s = ws->checkKeys({"min", "max"}); !s) return s;
+  for (const char* key : {"min", "max"}) {
+    auto node = ws->at(key);
+    if (!node) return std::unexpected(node.error());
+    auto v = (*node)->asNumbers(3);
+    if (!v) return std::unexpected(v.error());
+    (std::string_view(key) == "min" ? limits.workspaceMin : limits.workspaceMax) = Eigen::Vector3d((*v)[0], (*v)[1], (*v)[2]);
+  }
+  if (!(limits.workspaceMin.array() < limits.workspaceMax.array()).all())
+    return ws->find("max")->error("every component must be greater than in workspace.min");
+  return {};
+}
+
+Result<FalconConfig> parseConfig(const ParamNode& p) {
+  if (auto s = p.checkKeys({"backend", "required", "index", "firmware", "max_force_n", "servo_hz", "counts_per_nm", "workspace"}); !s)
+    return std::unexpected(s.error());
+  FalconConfig c;
+  auto index = p.getOr<int>("index", 0);
+  auto force = p.getOr<double>("max_force_n", 8.0);
+  auto hz = p.getOr<double>("servo_hz", 1000);
+  auto gain = p.getOr<double>("counts_per_nm", 10000);
+  for (const Error* e : {index ? nullptr : &index.error(), force ? nullptr : &force.error(), hz ? nullptr : &hz.error(), gain ? nullptr : &gain.error()})
+    if (e) return std::unexpected(*e);
+  if (*index < 0) return p.find("index")->error("must be >= 0");
+  if (!(*force > 0)) return p.find("max_force_n")->error("must be > 0");
+  if (!(*hz > 0)) return p.find("servo_hz")->error("must be > 0");
+  if (!(*gain > 0)) return p.find("counts_per_nm")->error("must be > 0");
+  c.index = *index, c.limits.maxForceN = *force, c.limits.nominalServoHz = *hz, c.countsPerNm = *gain;
+  if (auto s = parseWorkspace(p, c.limits); !s) return std::unexpected(s.error());
+  if (const ParamNode* fw = p.find("firmware")) {
+    auto path = fw->as<std::string>();
+    if (!path) return std::unexpected(path.error());
+    auto bytes = readFirmwareFile(*path, fw->where());
+    if (!bytes) return std::unexpected(bytes.error());
+    c.firmware = std::move(*bytes);
+  }
+  return c;
+}
+
+}  // namespace
+
+void registerFalcon(DeviceRegistry& registry, FalconOpener opener) {
+  registry.add<HapticDevice>("falcon", [opener](const DeviceRequest& req) -> Result<std::unique_ptr<HapticDevice>> {
+    auto config = parseConfig(req.params);
+    if (!config) return std::unexpected(config.error());
+    auto usb = opener(config->index);
+    if (!usb) return withContext(usb.error(), req.params.where() + ": ");
+    auto device = std::make_unique<FalconDevice>(req.name, std::move(*usb), std::move(*config));
+    if (auto s = device->connect(); !s) return withContext(s.error(), req.params.where() + ": ");
+    return std::unique_ptr<HapticDevice>(std::move(device));
+  });
+}
+
+}  // namespace imp::drivers::falcon

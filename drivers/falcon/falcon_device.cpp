@@ -1,0 +1,135 @@
+#include "drivers/falcon/falcon_device.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "drivers/falcon/falcon_firmware.hpp"
+
+namespace imp::drivers::falcon {
+namespace {
+
+constexpr int kReadTimeoutMs = 2;
+constexpr int kProbeExchanges = 20;
+constexpr int kMaxMotorCounts = 4095;
+
+}  // namespace
+
+FalconDevice::FalconDevice(std::string name, std::unique_ptr<FalconUsb> usb, FalconConfig config)
+    : life_(std::move(name)), usb_(std::move(usb)), config_(std::move(config)) {
+  updateLeds();
+}
+
+Status FalconDevice::connect() {
+  if (auto s = setStreamingMode(*usb_); !s) return s;
+  for (int i = 0; i < kProbeExchanges && !reply_; ++i)
+    if (auto s = exchange(); !s) return s;
+  if (reply_) return {};
+  if (!config_.firmware)
+    return fail(ErrorCode::NotFound, "firmware: the Falcon answers no packets, so it has no firmware loaded; set "
+                                     "firmware to the path of Novint's firmware file (imp does not ship it)");
+  if (auto s = uploadFirmware(*usb_, *config_.firmware); !s) return s;
+  silent_ = 0;
+  for (int i = 0; i < kProbeExchanges && !reply_; ++i)
+    if (auto s = exchange(); !s) return s;
+  if (!reply_) return fail(ErrorCode::Io, "Falcon: firmware uploaded but the device answers no packets");
+  return {};
+}
+
+Status FalconDevice::start() {
+  if (auto s = life_.toRunning(); !s) return s;
+  command_.motor = {0, 0, 0};
+  applied_.setZero();
+  return {};
+}
+
+Status FalconDevice::stop() {
+  if (auto s = life_.toStopped(); !s) return s;
+  command_.motor = {0, 0, 0};  // a stopped device holds no force
+  applied_.setZero();
+  if (!disconnected_) (void)exchange();
+  return {};
+}
+
+std::string FalconDevice::describe() const {
+  char text[200];
+  std::snprintf(text, sizeof text, "Novint Falcon #%d (%s), max force %.2g N, %s", config_.index,
+                usb_->describe().c_str(), config_.limits.maxForceN,
+                disconnected_ ? "disconnected" : (homed() ? "homed" : "not homed yet"));
+  return text;
+}
+
+// Red with homing mode on until all three motors have found their index; then green.
+void FalconDevice::updateLeds() {
+  command_.homing = !homed();
+  command_.leds = homed() ? kLedGreen : kLedRed;
+}
+
+Status FalconDevice::gone(const Error& e) {
+  disconnected_ = Error{ErrorCode::Disconnected, "device '" + life_.name() + "': Falcon disconnected: " + e.message};
+  return std::unexpected(*disconnected_);
+}
+
+Status FalconDevice::exchange() {
+  if (disconnected_) return std::unexpected(*disconnected_);
+  updateLeds();
+  const Packet out = encodeCommand(command_);
+  if (auto s = usb_->write(out); !s) return gone(s.error());
+  std::array<std::uint8_t, 64> buf{};
+  auto n = usb_->read(buf, kReadTimeoutMs);
+  if (!n) return gone(n.error());
+  if (*n > 2) {
+    if (auto r = stream_.feed(std::span<const std::uint8_t>(buf.data() + 2, *n - 2))) {
+      reply_ = r;
+      silent_ = 0;
+      return {};
+    }
+  }
+  if (++silent_ >= kMaxSilentExchanges && reply_)
+    return gone({ErrorCode::Disconnected, "no reply from the firmware for " + std::to_string(silent_) + " packets (power lost?)"});
+  return {};
+}
+
+Result<HapticState> FalconDevice::readState() {
+  if (auto s = life_.require(DeviceState::Running, "readState"); !s) return std::unexpected(s.error());
+  if (auto s = exchange(); !s) return std::unexpected(s.error());
+  const TimestampNs now = monotonicNowNs();
+  HapticState st;
+  st.timestamp = now;
+  st.jointCount = 3;
+  if (reply_) {
+    for (std::size_t i = 0; i < 3; ++i) theta_[i] = encoderToAngle(reply_->encoder[i]);
+    const Eigen::Vector3d last = position_;
+    if (auto p = forwardKinematics(theta_, &last)) position_ = *p;
+    if (lastRead_ >= 0 && now > lastRead_) velocity_ = (position_ - last) / nsToSeconds(now - lastRead_);
+    st.buttons = reply_->buttons;
+  }
+  lastRead_ = now;
+  for (std::size_t i = 0; i < 3; ++i) st.jointAngles[i] = theta_[i];
+  st.T_base_tip.translation() = position_;
+  st.tipVelocity = velocity_;
+  st.appliedForce = applied_;
+  return st;
+}
+
+Result<Eigen::Vector3d> FalconDevice::commandForce(const Eigen::Vector3d& forceN) {
+  if (auto s = life_.require(DeviceState::Running, "commandForce"); !s) return std::unexpected(s.error());
+  if (disconnected_) return std::unexpected(*disconnected_);
+  const Eigen::Vector3d f = clampForce(forceN, config_.limits.maxForceN);
+  auto j = homed() ? jacobian(theta_, position_) : Result<Eigen::Matrix3d>(fail(ErrorCode::InvalidState, "not homed"));
+  if (!j) {  // unknown pose or a singular one: a force would push in an unknown direction
+    command_.motor = {0, 0, 0};
+    applied_.setZero();
+    return applied_;
+  }
+  const Eigen::Vector3d tau = j->transpose() * f;  // N m at the three arm axes
+  for (int i = 0; i < 3; ++i) {
+    // The motors' sign is opposite to theta (libnifalcon's convention).
+    const double counts = std::clamp(-tau[i] * config_.countsPerNm, -double(kMaxMotorCounts), double(kMaxMotorCounts));
+    command_.motor[static_cast<std::size_t>(i)] = static_cast<std::int16_t>(std::lround(counts));
+  }
+  applied_ = f;
+  return applied_;
+}
+
+}  // namespace imp::drivers::falcon

@@ -1,0 +1,91 @@
+#pragma once
+// Backend "falcon": a Novint Falcon (libusb, through the FalconUsb seam) as a
+// HapticDevice. Each readState() is one packet exchange - the firmware answers every
+// command packet with one reply - so the servo loop's rate is the USB rate; a force
+// from commandForce() goes out with the next exchange.
+//
+// Rig keys (devices.haptic):
+//   backend: falcon
+//   index: 0               which Falcon on the bus (0403:cb48), default 0
+//   firmware: <path>       Novint's firmware file, uploaded when the device has none
+//                          (after a power cycle). Never shipped with imp.
+//   max_force_n: 8.0       every command is clamped to this (the HAL's clampForce)
+//   servo_hz: 1000
+//   counts_per_nm: 10000   motor counts per N m of arm torque (libnifalcon's gain;
+//                          not measured here), output clamped to +-4095
+//   workspace: {min: [x,y,z], max: [x,y,z]}  metres, falcon frame (falcon_kinematics.hpp)
+// The Falcon's encoders are relative: until each motor has found its index mark
+// (move the grip through its range; the LED is red meanwhile, green after) the
+// position is meaningless, so no force is sent before then.
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "drivers/falcon/falcon_kinematics.hpp"
+#include "drivers/falcon/falcon_packet.hpp"
+#include "drivers/falcon/falcon_usb.hpp"
+#include "hal/haptic_device.hpp"
+#include "hal/lifecycle.hpp"
+#include "hal/registry.hpp"
+
+namespace imp::drivers::falcon {
+
+struct FalconConfig {
+  int index = 0;
+  std::optional<std::vector<std::uint8_t>> firmware;  // the file's bytes, read at config time
+  HapticLimits limits;
+  double countsPerNm = 10000;
+};
+
+// Replies missing in a row before the device counts as gone: a Falcon that lost
+// power keeps its USB side (the FT232 is bus-powered) but its firmware stops answering.
+constexpr int kMaxSilentExchanges = 50;
+
+// Not thread-safe: one thread (the servo loop) calls readState/commandForce.
+class FalconDevice final : public HapticDevice {
+ public:
+  FalconDevice(std::string name, std::unique_ptr<FalconUsb> usb, FalconConfig config);
+
+  // Streaming mode, then the firmware if the device does not answer without it.
+  Status connect();
+
+  DeviceState state() const override { return life_.state(); }
+  Status start() override;
+  Status stop() override;
+  std::string describe() const override;
+  const HapticLimits& limits() const override { return config_.limits; }
+  // The HAL's chain is serial; a delta robot has none to draw (the renderer hides nothing).
+  const KinematicChain& kinematics() const override { return chain_; }
+  Result<HapticState> readState() override;
+  Result<Eigen::Vector3d> commandForce(const Eigen::Vector3d& forceN) override;
+
+  bool homed() const { return reply_ && reply_->homed == 0x7; }
+  const Command& lastCommand() const { return command_; }
+
+ private:
+  Status exchange();
+  Status gone(const Error& e);
+  void updateLeds();
+
+  Lifecycle life_;
+  std::unique_ptr<FalconUsb> usb_;
+  FalconConfig config_;
+  KinematicChain chain_;
+  ReplyStream stream_;
+  Command command_;
+  std::optional<Reply> reply_;
+  std::optional<Error> disconnected_;
+  int silent_ = 0;
+  Eigen::Vector3d position_ = workspaceCentre();
+  Eigen::Vector3d velocity_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d applied_ = Eigen::Vector3d::Zero();
+  Angles theta_{};
+  TimestampNs lastRead_ = -1;
+};
+
+using FalconOpener = std::function<Result<std::unique_ptr<FalconUsb>>(int index)>;
+
+void registerFalcon(DeviceRegistry& registry, FalconOpener opener = openLibusbFalcon);
+
+}  // namespace imp::drivers::falcon

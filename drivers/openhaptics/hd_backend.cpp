@@ -1,0 +1,66 @@
+// The "openhaptics" backend's config (keys in hd_device.hpp) and hdInitDevice.
+#include "drivers/openhaptics/hd_device.hpp"
+
+namespace imp::drivers::openhaptics {
+namespace {
+
+Status parseWorkspace(const ParamNode& p, HapticLimits& limits) {
+  // The Touch's usable box, roughly (160 x 120 x 70 mm about the HD origin).
+  limits.workspaceMin = Eigen::Vector3d(-0.08, -0.06, -0.035);
+  limits.workspaceMax = -limits.workspaceMin;
+  const ParamNode* ws = p.find("workspace");
+  if (ws == nullptr || ws->isNull()) return {};
+  if (auto s = ws->checkKeys({"min", "max"}); !s) return s;
+  for (const char* key : {"min", "max"}) {
+    auto node = ws->at(key);
+    if (!node) return std::unexpected(node.error());
+    auto v = (*node)->asNumbers(3);
+    if (!v) return std::unexpected(v.error());
+    (std::string_view(key) == "min" ? limits.workspaceMin : limits.workspaceMax) = Eigen::Vector3d((*v)[0], (*v)[1], (*v)[2]);
+  }
+  if (!(limits.workspaceMin.array() < limits.workspaceMax.array()).all())
+    return ws->find("max")->error("every component must be greater than in workspace.min");
+  return {};
+}
+
+Result<HdConfig> parseConfig(const ParamNode& p) {
+  if (auto s = p.checkKeys({"backend", "required", "library", "device", "max_force_n", "servo_hz", "stale_ms", "workspace"}); !s)
+    return std::unexpected(s.error());
+  HdConfig c;
+  auto lib = p.getOr<std::string>("library", c.library);
+  auto dev = p.getOr<std::string>("device", "");
+  auto force = p.getOr<double>("max_force_n", 3.3);
+  auto hz = p.getOr<double>("servo_hz", 1000);
+  auto stale = p.getOr<double>("stale_ms", 50);
+  for (const Error* e : {lib ? nullptr : &lib.error(), dev ? nullptr : &dev.error(), force ? nullptr : &force.error(),
+                         hz ? nullptr : &hz.error(), stale ? nullptr : &stale.error()})
+    if (e) return std::unexpected(*e);
+  if (lib->empty()) return p.find("library")->error("must name a library");
+  if (!(*force > 0)) return p.find("max_force_n")->error("must be > 0");
+  if (!(*hz > 0)) return p.find("servo_hz")->error("must be > 0");
+  if (!(*stale > 0)) return p.find("stale_ms")->error("must be > 0");
+  c.library = *lib, c.device = *dev, c.limits.maxForceN = *force, c.limits.nominalServoHz = *hz;
+  c.staleNs = static_cast<TimestampNs>(*stale * 1e6);
+  if (auto s = parseWorkspace(p, c.limits); !s) return std::unexpected(s.error());
+  return c;
+}
+
+Result<std::unique_ptr<HapticDevice>> open(const DeviceRequest& req) {
+  auto config = parseConfig(req.params);
+  if (!config) return std::unexpected(config.error());
+  const ParamNode* libNode = req.params.find("library");
+  auto api = loadHdApi(config->library, libNode ? libNode->where() : req.params.where() + ": library");
+  if (!api) return std::unexpected(api.error());
+  const HHD handle = api->initDevice(config->device.empty() ? HD_DEFAULT_DEVICE : config->device.c_str());
+  const HDErrorInfo e = api->getError();
+  if (handle == HD_INVALID_HANDLE || e.errorCode != HD_SUCCESS)
+    return fail(ErrorCode::NotFound, req.params.where() + ": hdInitDevice(" + (config->device.empty() ? "default" : config->device) +
+                                         "): " + describeHdError(*api, e) + " (is the device plugged in and set up in Touch Setup?)");
+  return std::unique_ptr<HapticDevice>(std::make_unique<HdDevice>(req.name, *api, handle, std::move(*config)));
+}
+
+}  // namespace
+
+void registerOpenHaptics(DeviceRegistry& registry) { registry.add<HapticDevice>("openhaptics", open); }
+
+}  // namespace imp::drivers::openhaptics

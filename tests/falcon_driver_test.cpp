@@ -1,0 +1,276 @@
+// The falcon backend through its USB seam: packets against bytes written from the
+// protocol description, the firmware upload against a fake bootloader, the delta
+// kinematics, homing/LEDs/buttons, and an unplug mid-run.
+#include <gtest/gtest.h>
+
+#include <deque>
+#include <fstream>
+
+#include "drivers/falcon/falcon_device.hpp"
+#include "drivers/falcon/falcon_firmware.hpp"
+#include "runtime/core/yaml_loader.hpp"
+
+namespace imp {
+namespace {
+
+using namespace drivers::falcon;
+using Bytes = std::vector<std::uint8_t>;
+
+TEST(FalconPacket, CommandBytesFollowTheProtocol) {
+  const Packet p = encodeCommand({{1, -1, 0x1234}, kLedRed, true});
+  const Packet want = {'<', 0x42, 0x41, 0x41, 0x41, 0x50, 0x50, 0x50, 0x50, 0x45, 0x44, 0x43, 0x42, 0x4a, 0x41, '>'};
+  EXPECT_EQ(p, want);
+  auto back = decodeCommand(p);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->motor[1], -1);
+  EXPECT_EQ(back->leds, kLedRed);
+  EXPECT_TRUE(back->homing);
+}
+
+TEST(FalconPacket, ReplyCarriesEncodersHomingAndButtons) {
+  // encoders 0x0010, -2 (0xfffe), 0x7fff; info 0x75: homed 0b111, buttons 0b0101
+  const Packet bytes = {'<', 0x41, 0x42, 0x41, 0x41, 0x4f, 0x50, 0x50, 0x50, 0x50, 0x50, 0x50, 0x48, 0xb6, 0x41, '>'};
+  auto r = decodeReply(bytes);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->encoder[0], 16);
+  EXPECT_EQ(r->encoder[1], -2);
+  EXPECT_EQ(r->encoder[2], 0x7fff);
+  EXPECT_EQ(r->homed, 7);
+  EXPECT_EQ(r->buttons, 5);
+  EXPECT_EQ(encodeReply(*r), bytes);
+  Packet bad = bytes;
+  bad[3] = 0x30;  // not a nibble byte
+  EXPECT_FALSE(decodeReply(bad));
+}
+
+TEST(FalconPacket, StreamReassemblesSplitPacketsAndSkipsGarbage) {
+  const Packet a = encodeReply({{5, 6, 7}, 1, 0});
+  Bytes stream = {'x', '<', 'A', '>'};  // noise and a truncated packet first
+  stream.insert(stream.end(), a.begin(), a.end());
+  ReplyStream s;
+  EXPECT_FALSE(s.feed(std::span(stream).first(10)));
+  auto r = s.feed(std::span(stream).subspan(10));
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->encoder[2], 7);
+  EXPECT_EQ(s.dropped(), 1u);
+}
+
+TEST(FalconKinematics, ForwardInvertsInverseOverTheWorkspace) {
+  int checked = 0;
+  for (double x = -0.03; x <= 0.0301; x += 0.015)
+    for (double y = -0.03; y <= 0.0301; y += 0.015)
+      for (double z = 0.10; z <= 0.1601; z += 0.015) {
+        const Eigen::Vector3d p(x, y, z);
+        auto theta = inverseKinematics(p);
+        ASSERT_TRUE(theta) << p.transpose();
+        auto back = forwardKinematics(*theta);
+        ASSERT_TRUE(back) << back.error().message;
+        EXPECT_LT((*back - p).norm(), 1e-9) << p.transpose();
+        ++checked;
+      }
+  EXPECT_EQ(checked, 125);
+  // Home (all encoders 0, 35 degrees) is on the axis of symmetry.
+  const double h = encoderToAngle(0);
+  auto home = forwardKinematics({h, h, h});
+  ASSERT_TRUE(home);
+  EXPECT_NEAR(home->x(), 0, 1e-9);
+  EXPECT_NEAR(home->y(), 0, 1e-9);
+  EXPECT_NEAR(h * 180 / 3.14159265358979, 35.0, 1e-9);
+}
+
+TEST(FalconKinematics, JacobianMatchesFiniteDifferences) {
+  const Eigen::Vector3d p(0.015, -0.02, 0.12);
+  const Angles theta = *inverseKinematics(p);
+  auto j = jacobian(theta, p);
+  ASSERT_TRUE(j);
+  const double step = 1e-6;
+  for (int i = 0; i < 3; ++i) {
+    Angles plus = theta, minus = theta;
+    plus[static_cast<std::size_t>(i)] += step, minus[static_cast<std::size_t>(i)] -= step;
+    const Eigen::Vector3d numeric = (*forwardKinematics(plus, &p) - *forwardKinematics(minus, &p)) / (2 * step);
+    EXPECT_LT((j->col(i) - numeric).norm(), 1e-6 * (1 + numeric.norm())) << "column " << i;
+  }
+}
+
+// The FT232 with Novint's bootloader and firmware behind it, as far as the driver sees.
+struct FakeFalcon : FalconUsb {
+  std::vector<std::pair<std::uint8_t, std::uint16_t>> controls;
+  std::deque<Bytes> replies;
+  Bytes uploaded;
+  std::vector<Command> commands;
+  Reply state;
+  bool firmwareLoaded = false, uploading = false, unplugged = false;
+  std::uint16_t baud = 0;
+
+  Status control(std::uint8_t request, std::uint16_t value) override {
+    if (unplugged) return fail(ErrorCode::Disconnected, "fake: gone");
+    controls.emplace_back(request, value);
+    if (request == ftdi::kBaud) baud = value;
+    if (request == ftdi::kBaud && value == ftdi::kBaudStreaming && uploading) uploading = false, firmwareLoaded = !uploaded.empty();
+    return {};
+  }
+  Status write(std::span<const std::uint8_t> b) override {
+    if (unplugged) return fail(ErrorCode::Disconnected, "fake: gone");
+    const Bytes bytes(b.begin(), b.end());
+    if (uploading) {
+      uploaded.insert(uploaded.end(), bytes.begin(), bytes.end());
+      reply(bytes);
+    } else if (bytes == Bytes{0x0a, 0x43, 0x0d} && baud == ftdi::kBaud9600) {
+      reply({0x0a, 0x44, 0x2c, 0x0d});
+    } else if (bytes == Bytes{'A'} && baud == ftdi::kBaud140000) {
+      reply({'A'});
+      uploading = true;
+    } else if (bytes.size() == kPacketSize && firmwareLoaded) {
+      commands.push_back(*decodeCommand(std::span<const std::uint8_t, kPacketSize>(bytes.data(), kPacketSize)));
+      const Packet p = encodeReply(state);
+      reply(Bytes(p.begin(), p.end()));
+    }
+    return {};
+  }
+  void reply(const Bytes& payload) {
+    Bytes r = {0x31, 0x60};  // modem status
+    r.insert(r.end(), payload.begin(), payload.end());
+    replies.push_back(r);
+  }
+  Result<std::size_t> read(std::span<std::uint8_t> into, int) override {
+    if (unplugged) return fail(ErrorCode::Disconnected, "LIBUSB_ERROR_NO_DEVICE");
+    Bytes r = {0x31, 0x60};
+    if (!replies.empty()) r = replies.front(), replies.pop_front();
+    std::copy(r.begin(), r.end(), into.begin());
+    return r.size();
+  }
+  std::string describe() const override { return "fake Falcon"; }
+};
+
+TEST(FalconFirmware, UploadFollowsTheBootloaderSequence) {
+  FakeFalcon fake;
+  Bytes firmware(200);
+  for (std::size_t i = 0; i < firmware.size(); ++i) firmware[i] = static_cast<std::uint8_t>(i * 7);
+  ASSERT_TRUE(uploadFirmware(fake, firmware));
+  EXPECT_EQ(fake.uploaded, firmware);  // 4 chunks of <= 62 bytes, each echo checked
+  EXPECT_TRUE(fake.firmwareLoaded);
+  using P = std::pair<std::uint8_t, std::uint16_t>;
+  ASSERT_GE(fake.controls.size(), 4u);
+  EXPECT_EQ(fake.controls[2], P(ftdi::kLatency, 16));
+  EXPECT_EQ(fake.controls[3], P(ftdi::kBaud, 0x4138));
+  const std::vector<P> tail(fake.controls.end() - 4, fake.controls.end());
+  EXPECT_EQ(tail, (std::vector<P>{{ftdi::kLatency, 1}, {ftdi::kBaud, 2}, {ftdi::kReset, 1}, {ftdi::kReset, 2}}));
+}
+
+TEST(FalconFirmware, AWrongEchoIsAnError) {
+  struct Corrupting : FakeFalcon {
+    Result<std::size_t> read(std::span<std::uint8_t> into, int t) final {
+      auto n = FakeFalcon::read(into, t);
+      if (uploading && n && *n > 3) into[3] ^= 0xff;
+      return n;
+    }
+  } fake;
+  auto s = uploadFirmware(fake, Bytes(100, 0x55));
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("echo differs at byte"), std::string::npos) << s.error().message;
+}
+
+struct Rig {
+  DeviceRegistry registry;
+  RigContext context;
+  FakeFalcon* fake = nullptr;
+  bool preloaded = false;
+  Result<std::unique_ptr<HapticDevice>> open(const std::string& yaml) {
+    registerFalcon(registry, [this](int) -> Result<std::unique_ptr<FalconUsb>> {
+      auto f = std::make_unique<FakeFalcon>();
+      f->firmwareLoaded = preloaded;
+      fake = f.get();
+      return std::unique_ptr<FalconUsb>(std::move(f));
+    });
+    node = *config::parseYaml(yaml, "rig.yaml");
+    return registry.create<HapticDevice>({"haptic", node, context});
+  }
+  ParamNode node;
+};
+
+TEST(FalconDevice, FirmwareKeyMissingOrUnreadableIsNamed) {
+  Rig rig;
+  auto none = rig.open("backend: falcon\n");
+  ASSERT_FALSE(none);
+  EXPECT_NE(none.error().message.find("firmware"), std::string::npos) << none.error().message;
+  Rig rig2;
+  auto missing = rig2.open("backend: falcon\nfirmware: /nonexistent/novint.bin\n");
+  ASSERT_FALSE(missing);
+  EXPECT_NE(missing.error().message.find("rig.yaml:2"), std::string::npos) << missing.error().message;
+  EXPECT_NE(missing.error().message.find("/nonexistent/novint.bin"), std::string::npos);
+  Rig rig3;
+  auto typo = rig3.open("backend: falcon\nmax_force: 3\n");
+  ASSERT_FALSE(typo);
+  EXPECT_NE(typo.error().message.find("max_force"), std::string::npos);
+}
+
+TEST(FalconDevice, UploadsFirmwareHomesThenRendersForceThroughTheJacobian) {
+  const std::string fw = ::testing::TempDir() + "falcon_fw.bin";
+  std::ofstream(fw, std::ios::binary) << std::string(130, '\x5a');
+  Rig rig;
+  auto dev = rig.open("backend: falcon\nfirmware: " + fw + "\nmax_force_n: 4\n");
+  ASSERT_TRUE(dev) << dev.error().message;
+  EXPECT_EQ(rig.fake->uploaded.size(), 130u);
+  ASSERT_TRUE((*dev)->start());
+  // Not homed: red LED, homing mode, and no force whatever is asked.
+  ASSERT_TRUE((*dev)->readState());
+  EXPECT_EQ((*dev)->commandForce({0, 0, 3}).value(), Eigen::Vector3d::Zero());
+  ASSERT_TRUE((*dev)->readState());
+  EXPECT_EQ(rig.fake->commands.back().leds, kLedRed);
+  EXPECT_TRUE(rig.fake->commands.back().homing);
+  EXPECT_EQ(rig.fake->commands.back().motor, (std::array<std::int16_t, 3>{0, 0, 0}));
+  // Homed, grip at home, button 1 held.
+  rig.fake->state = {{0, 0, 0}, 7, 0x2};
+  auto st = (*dev)->readState();
+  ASSERT_TRUE(st);
+  EXPECT_EQ(st->buttons, 0x2u);
+  EXPECT_NEAR(st->T_base_tip.translation().z(), forwardKinematics({encoderToAngle(0), encoderToAngle(0), encoderToAngle(0)})->z(), 1e-9);
+  auto applied = (*dev)->commandForce({0, 0, 10});  // clamped by the HAL's clampForce
+  ASSERT_TRUE(applied);
+  EXPECT_NEAR(applied->norm(), 4.0, 1e-12);
+  ASSERT_TRUE((*dev)->readState());
+  const Command& sent = rig.fake->commands.back();
+  EXPECT_EQ(sent.leds, kLedGreen);
+  EXPECT_FALSE(sent.homing);
+  const Angles home{encoderToAngle(0), encoderToAngle(0), encoderToAngle(0)};
+  const Eigen::Vector3d tau = jacobian(home, st->T_base_tip.translation())->transpose() * Eigen::Vector3d(0, 0, 4);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(sent.motor[static_cast<std::size_t>(i)], std::lround(-tau[i] * 10000)) << i;
+  EXPECT_NE(sent.motor[0], 0);
+}
+
+TEST(FalconDevice, UnplugMidRunIsDisconnectedAndStaysSo) {
+  Rig rig;
+  rig.preloaded = true;  // firmware already running: no file needed
+  auto dev = rig.open("backend: falcon\n");
+  ASSERT_TRUE(dev) << dev.error().message;
+  ASSERT_TRUE((*dev)->start());
+  ASSERT_TRUE((*dev)->readState());
+  rig.fake->unplugged = true;
+  auto st = (*dev)->readState();
+  ASSERT_FALSE(st);
+  EXPECT_EQ(st.error().code, ErrorCode::Disconnected);
+  EXPECT_NE(st.error().message.find("haptic"), std::string::npos) << st.error().message;
+  auto f = (*dev)->commandForce({1, 0, 0});
+  ASSERT_FALSE(f);
+  EXPECT_EQ(f.error().code, ErrorCode::Disconnected);
+  rig.fake->unplugged = false;  // the firmware would need uploading again: still gone
+  EXPECT_EQ((*dev)->readState().error().code, ErrorCode::Disconnected);
+}
+
+TEST(FalconDevice, FirmwareThatFallsSilentCountsAsGone) {
+  Rig rig;
+  rig.preloaded = true;
+  auto dev = rig.open("backend: falcon\n");
+  ASSERT_TRUE(dev);
+  ASSERT_TRUE((*dev)->start());
+  ASSERT_TRUE((*dev)->readState());
+  rig.fake->firmwareLoaded = false;  // power cut: the FT232 stays, the firmware stops
+  Result<HapticState> st;
+  for (int i = 0; i <= kMaxSilentExchanges && (st = (*dev)->readState()); ++i) {}
+  ASSERT_FALSE(st);
+  EXPECT_EQ(st.error().code, ErrorCode::Disconnected);
+  EXPECT_NE(st.error().message.find("no reply"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace imp
