@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "hal/haptic_device.hpp"
 #include "hal/image.hpp"
 
 namespace imp {
@@ -31,6 +32,14 @@ struct EyeTruth {
   Eigen::Vector2d fingertipPx = Eigen::Vector2d::Zero();
   double fingertipDepthM = 0;  // z of the fingertip in this camera's frame
   ImageView handMask;          // Gray8, 255 where the hand is visible
+  // The haptic device as this eye sees it (scenario.haptic.base set; else empty): Gray8,
+  // 255 where the device covers at least half the pixel and nothing is in front of it.
+  ImageView deviceMask;
+  // The same view rendered without the device (same noise), Bgr8, only when the camera's
+  // `truth_background` is on: what camouflage is scored against. Outside the device
+  // mask grown by 4 px (its half-covered edge, the anti-aliasing, the 0.6 px blur and the
+  // lens resampling) it equals the frame pixel for pixel.
+  ImageView background;
 };
 
 struct FrameTruth {
@@ -39,6 +48,10 @@ struct FrameTruth {
   EyeTruth right;
   Eigen::Vector3d fingertipBoard = Eigen::Vector3d::Zero();
   std::string hoveredControl;  // id of the control the left-eye ray through the fingertip hits; empty if none
+  // The simulated haptic arm drawn in this frame, at its state at simTimeS.
+  bool devicePresent = false;
+  std::array<double, kMaxHapticJoints> deviceJoints{};  // radians, as HapticState::jointAngles
+  Eigen::Isometry3d T_board_deviceBase = Eigen::Isometry3d::Identity();
 };
 
 }  // namespace imp

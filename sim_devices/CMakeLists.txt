@@ -4,16 +4,17 @@
 
 # Switch, encoder, haptic device and null devices.
 add_library(imp_sim_inputs STATIC
-  sim_switch.cpp sim_encoder.cpp sim_haptic.cpp null_devices.cpp register_inputs.cpp)
+  sim_switch.cpp sim_encoder.cpp sim_haptic.cpp sim_arm.cpp null_devices.cpp register_inputs.cpp)
 target_include_directories(imp_sim_inputs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(imp_sim_inputs PUBLIC imp_hal imp_core)
 
-# The simulated world, its stereo camera and the replay camera.
+# The simulated world (its room, the arm on the desk), its stereo camera and the replay camera.
 add_library(imp_sim_camera STATIC
-  trajectory.cpp scene.cpp eye_renderer.cpp sim_camera.cpp replay_camera.cpp
-  register_cameras.cpp)
+  trajectory.cpp scenario_values.cpp scene.cpp scene_background.cpp procedural_textures.cpp canvas_painter.cpp
+  room_painter.cpp eye_renderer.cpp sim_camera.cpp replay_camera.cpp register_cameras.cpp)
 target_include_directories(imp_sim_camera PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(imp_sim_camera PUBLIC imp_hal imp_core
+# The arm the camera draws is the sim haptic device's (sim_arm.hpp).
+target_link_libraries(imp_sim_camera PUBLIC imp_hal imp_core imp_sim_inputs
   PRIVATE apriltag::apriltag apriltag::apriltag-utils opencv_core opencv_imgproc
           opencv_imgcodecs opencv_calib3d Threads::Threads)
 

@@ -19,17 +19,13 @@ constexpr double kNearM = 0.02;       // nothing nearer than this to the lens is
 constexpr int kTagUpscale = 8;        // bitmap cells -> pixels before warping
 // Mask canvas values: the glove is the hand; the sleeve only occludes.
 constexpr int kGloveMask = 255, kSleeveMask = 100;
-constexpr int kShiftBits = 4;         // sub-pixel precision of polygon vertices
-constexpr double kShiftScale = 1 << kShiftBits;
-const Eigen::Vector3d kLightDir = Eigen::Vector3d(0.3, -0.4, 1.0).normalized();  // board frame
+constexpr int kShiftBits = kCanvasShiftBits;
+constexpr int kDeviceMask = 255;
+constexpr int kHalfCoverage = 127;  // a pixel is the device's when the device covers half of it
 
-double shade(const Eigen::Vector3d& normalBoard) {
-  return 0.35 + 0.65 * std::max(0.0, normalBoard.normalized().dot(kLightDir));
-}
-
-cv::Scalar bgr(const Rgb& rgb, double gain = 1.0) {
-  return cv::Scalar(rgb[2] * gain, rgb[1] * gain, rgb[0] * gain);
-}
+double shade(const Eigen::Vector3d& normalBoard) { return lambertShade(normalBoard); }
+cv::Scalar bgr(const Rgb& rgb, double gain = 1.0) { return bgrScalar(rgb, gain); }
+cv::Point shifted(const cv::Point2d& p) { return canvasFixed(p); }
 
 apriltag_family_t* createFamily(const std::string& name) {
   if (name == "tag25h9") return tag25h9_create();
@@ -48,6 +44,7 @@ void destroyFamily(const std::string& name, apriltag_family_t* f) {
 struct EyeRenderer::Canvas {
   cv::Mat& bgr;
   cv::Mat& mask;
+  cv::Mat* device;  // null: no silhouette is kept
 };
 
 EyeRenderer::EyeRenderer(const Scene& scene, const CameraIntrinsics& intrinsics,
@@ -121,42 +118,95 @@ cv::Point2d EyeRenderer::toCanvas(const Eigen::Vector3d& p) const {
   return {q.x() / q.z(), q.y() / q.z()};
 }
 
-void EyeRenderer::render(double t, const Eigen::Isometry3d& T_world_cam, cv::Mat& out,
-                         cv::Mat& mask, EyeTruth& truth, cv::RNG& rng) {
+void EyeRenderer::render(double t, const Eigen::Isometry3d& T_world_cam, const ArmPose* arm, EyeTargets out,
+                         EyeTruth& truth, cv::RNG& rng) {
   const int s = settings_.supersample;
   const Eigen::Isometry3d T_cam_world = T_world_cam.inverse();
   canvasBgr_.create(idealSize_.height * s, idealSize_.width * s, CV_8UC3);
   canvasMask_.create(canvasBgr_.size(), CV_8U);
-  Canvas canvas{canvasBgr_, canvasMask_};
-  drawScene(t, T_cam_world, canvas);
-  if (s > 1) {
-    cv::resize(canvasBgr_, idealBgr_, idealSize_, 0, 0, cv::INTER_AREA);
-    cv::resize(canvasMask_, idealMask_, idealSize_, 0, 0, cv::INTER_AREA);
-  } else {
-    canvasBgr_.copyTo(idealBgr_);
-    canvasMask_.copyTo(idealMask_);
+  const bool device = out.deviceMask != nullptr && scene_.arm.present;
+  if (device) canvasDevice_.create(canvasBgr_.size(), CV_8U);
+  Canvas canvas{canvasBgr_, canvasMask_, device ? &canvasDevice_ : nullptr};
+  drawBackdrop(T_cam_world, canvasBgr_);
+  if (out.background != nullptr) canvasBgr_.copyTo(backdrop_);  // the no-device view starts from it
+  drawSolidsAndHand(t, T_cam_world, arm, canvas);
+  develop(out.bgr);
+  developMask(canvasMask_, out.handMask, 0);
+  if (device) {
+    developMask(canvasDevice_, *out.deviceMask, 0);
+    cv::threshold(*out.deviceMask, *out.deviceMask, kHalfCoverage, kDeviceMask, cv::THRESH_BINARY);
+  } else if (out.deviceMask != nullptr) {
+    out.deviceMask->setTo(0);
   }
-  if (settings_.blurSigma > 0) cv::GaussianBlur(idealBgr_, idealBgr_, {0, 0}, settings_.blurSigma);
-  cv::remap(idealBgr_, out, mapA_, mapB_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  cv::remap(idealMask_, mask, mapA_, mapB_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-  if (settings_.exposure != 1.0) out.convertTo(out, CV_8U, settings_.exposure);
   if (settings_.noiseSigma > 0) {
-    noise_.create(out.size(), CV_16SC3);
+    noise_.create(out.bgr.size(), CV_16SC3);
     rng.fill(noise_, cv::RNG::NORMAL, 0.0, settings_.noiseSigma);
-    cv::add(out, noise_, out, cv::noArray(), CV_8U);
+    cv::add(out.bgr, noise_, out.bgr, cv::noArray(), CV_8U);
   }
-  fillTruth(t, T_cam_world, mask, truth);  // reads the sleeve too, for occlusion
-  cv::threshold(mask, mask, (kGloveMask + kSleeveMask) / 2, 255, cv::THRESH_BINARY);
+  if (out.background != nullptr) {  // the same view without the device, the same noise
+    Canvas bare{canvasBgr_, canvasMask_, nullptr};
+    backdrop_.copyTo(canvasBgr_);
+    drawSolidsAndHand(t, T_cam_world, nullptr, bare);
+    develop(*out.background);
+    if (settings_.noiseSigma > 0) cv::add(*out.background, noise_, *out.background, cv::noArray(), CV_8U);
+    truth.background = toView(*out.background, PixelFormat::Bgr8);
+  } else {
+    truth.background = {};
+  }
+  truth.deviceMask = device ? toView(*out.deviceMask, PixelFormat::Gray8) : ImageView{};
+  fillTruth(t, T_cam_world, out.handMask, truth);  // reads the sleeve too, for occlusion
+  cv::threshold(out.handMask, out.handMask, (kGloveMask + kSleeveMask) / 2, 255, cv::THRESH_BINARY);
 }
 
-void EyeRenderer::drawScene(double t, const Eigen::Isometry3d& T_cam_world, Canvas& canvas) const {
-  canvas.bgr.setTo(bgr(scene_.deskColor, shade(Eigen::Vector3d::UnitZ())));
-  canvas.mask.setTo(0);
+// Supersampled canvas -> averaged, blurred, lens-distorted, exposed image.
+void EyeRenderer::develop(cv::Mat& out) {
+  if (settings_.supersample > 1)
+    cv::resize(canvasBgr_, idealBgr_, idealSize_, 0, 0, cv::INTER_AREA);
+  else
+    canvasBgr_.copyTo(idealBgr_);
+  if (settings_.blurSigma > 0) cv::GaussianBlur(idealBgr_, idealBgr_, {0, 0}, settings_.blurSigma);
+  cv::remap(idealBgr_, out, mapA_, mapB_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  if (settings_.exposure != 1.0) out.convertTo(out, CV_8U, settings_.exposure);
+}
+
+void EyeRenderer::developMask(const cv::Mat& canvasMask, cv::Mat& out, int borderValue) {
+  if (settings_.supersample > 1)
+    cv::resize(canvasMask, idealMask_, idealSize_, 0, 0, cv::INTER_AREA);
+  else
+    canvasMask.copyTo(idealMask_);
+  cv::remap(idealMask_, out, mapA_, mapB_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(borderValue));
+}
+
+// What lies flat on the desk and the wall behind it: drawn before, and behind, any solid.
+void EyeRenderer::drawBackdrop(const Eigen::Isometry3d& T_cam_world, cv::Mat& canvas) const {
+  const bool room = scene_.background.present;
+  canvas.setTo(room ? bgr(scene_.background.floorColor, shade(Eigen::Vector3d::UnitZ()))
+                    : bgr(scene_.deskColor, shade(Eigen::Vector3d::UnitZ())));
+  if (room) {
+    CanvasPainter painter(canvasK_, kNearM, canvas, nullptr);
+    paintDeskAndWall(scene_.background, T_cam_world, painter);
+  }
   for (const SceneTag& tag : scene_.tags)
-    if (!tag.onPrototype) drawTag(tag, T_cam_world, canvas.bgr);
-  if (scene_.chessboard.present) drawChessboard(T_cam_world, canvas.bgr);
-  if (scene_.prototype.present) drawPrototype(T_cam_world, canvas.bgr);
-  if (scene_.hand.present) drawHand(t, T_cam_world, canvas);
+    if (!tag.onPrototype) drawTag(tag, T_cam_world, canvas);
+  if (scene_.chessboard.present) drawChessboard(T_cam_world, canvas);
+}
+
+void EyeRenderer::drawSolidsAndHand(double t, const Eigen::Isometry3d& T_cam_world, const ArmPose* arm,
+                                    Canvas& canvas) {
+  canvas.mask.setTo(0);
+  if (canvas.device != nullptr) canvas.device->setTo(0);
+  CanvasPainter painter(canvasK_, kNearM, canvas.bgr, canvas.device);
+  sortSolids(scene_, arm, T_cam_world, solids_);
+  for (const Solid& solid : solids_) {
+    painter.setLabel(solid.kind == Solid::Kind::ArmPart ? kDeviceMask : 0);
+    if (solid.kind == Solid::Kind::Box) paintBox(scene_.background.boxes[static_cast<std::size_t>(solid.index)], T_cam_world, painter);
+    if (solid.kind == Solid::Kind::ArmPart) paintArmPart(scene_.arm, *arm, solid.index, T_cam_world, painter);
+    if (solid.kind == Solid::Kind::Prototype) drawPrototype(T_cam_world, painter, canvas.bgr);
+  }
+  if (scene_.hand.present) {
+    drawHand(t, T_cam_world, canvas);
+    if (canvas.device != nullptr) canvas.device->setTo(0, canvas.mask);  // the hand is in front of the device
+  }
 }
 
 void EyeRenderer::drawTag(const SceneTag& tag, const Eigen::Isometry3d& T_cam_world,
@@ -189,16 +239,6 @@ void EyeRenderer::drawTag(const SceneTag& tag, const Eigen::Isometry3d& T_cam_wo
                       cv::BORDER_TRANSPARENT);
 }
 
-
-namespace {
-
-cv::Point shifted(const cv::Point2d& p) {
-  return {static_cast<int>(std::lround(p.x * kShiftScale)),
-          static_cast<int>(std::lround(p.y * kShiftScale))};
-}
-
-}  // namespace
-
 // White sheet with a one-square margin, then the black squares, each an exact
 // sub-pixel polygon on the canvas.
 void EyeRenderer::drawChessboard(const Eigen::Isometry3d& T_cam_world, cv::Mat& canvas) const {
@@ -221,7 +261,8 @@ void EyeRenderer::drawChessboard(const Eigen::Isometry3d& T_cam_world, cv::Mat& 
       if ((r + c) % 2 == 0) fill(c * sq, r * sq, (c + 1) * sq, (r + 1) * sq, cv::Scalar::all(25 * s));
 }
 
-void EyeRenderer::drawPrototype(const Eigen::Isometry3d& T_cam_world, cv::Mat& canvas) const {
+// Through the painter, so that the box and its panel cover the device where nearer.
+void EyeRenderer::drawPrototype(const Eigen::Isometry3d& T_cam_world, CanvasPainter& painter, cv::Mat& canvas) const {
   const ScenePrototype& proto = scene_.prototype;
   const Eigen::Isometry3d T_cam_proto = T_cam_world * proto.T_board_prototype;
   const Eigen::Vector3d camInProto = T_cam_proto.inverse().translation();
@@ -237,14 +278,11 @@ void EyeRenderer::drawPrototype(const Eigen::Isometry3d& T_cam_world, cv::Mat& c
       {{-1, 0, 0}, {{{-hx, -hy, 0}, {-hx, hy, 0}, {-hx, hy, z0}, {-hx, -hy, z0}}}},
       {{1, 0, 0}, {{{hx, -hy, 0}, {hx, hy, 0}, {hx, hy, z0}, {hx, -hy, z0}}}},
   };
+  std::vector<Eigen::Vector3d> camPts;
   auto fill = [&](const std::vector<Eigen::Vector3d>& protoPts, const cv::Scalar& colour) {
-    std::vector<cv::Point> pts;
-    for (const auto& p : protoPts) {
-      const Eigen::Vector3d c = T_cam_proto * p;
-      if (c.z() < kNearM) return;
-      pts.push_back(shifted(toCanvas(c)));
-    }
-    cv::fillConvexPoly(canvas, pts, colour, cv::LINE_AA, kShiftBits);
+    camPts.clear();
+    for (const auto& p : protoPts) camPts.push_back(T_cam_proto * p);
+    painter.polygon(camPts, colour);
   };
   for (const Face& f : faces) {
     if ((camInProto - f.corners[0]).dot(f.normal) <= 0) continue;  // back face
@@ -297,28 +335,11 @@ void EyeRenderer::drawHand(double t, const Eigen::Isometry3d& T_cam_world, Canva
       {knuckle - d * 0.012, wrist, hand.palmRadius, bgr(hand.color, 0.82), true},
       {knuckle, tip - d * hand.fingerRadius, hand.fingerRadius, bgr(hand.color, 1.0), true},
   };
-  const double f = canvasK_(0, 0);
+  // The glove stamps the hand mask; the sleeve only occludes.
+  CanvasPainter painter(canvasK_, kNearM, canvas.bgr, &canvas.mask);
   for (const Capsule& c : parts) {
-    Eigen::Vector3d a = T_cam_world * c.a, b = T_cam_world * c.b;
-    if (a.z() < kNearM && b.z() < kNearM) continue;
-    if (a.z() < kNearM) a = b + (a - b) * ((b.z() - kNearM) / (b.z() - a.z()));
-    if (b.z() < kNearM) b = a + (b - a) * ((a.z() - kNearM) / (a.z() - b.z()));
-    const cv::Point2d pa = toCanvas(a), pb = toCanvas(b);
-    const double ra = f * c.radius / a.z(), rb = f * c.radius / b.z();
-    const cv::Point2d axis = pb - pa;
-    const double len = std::hypot(axis.x, axis.y);
-    const cv::Scalar maskValue = c.glove ? cv::Scalar(kGloveMask) : cv::Scalar(kSleeveMask);
-    for (cv::Mat* img : {&canvas.bgr, &canvas.mask}) {
-      const cv::Scalar colour = img == &canvas.bgr ? c.colour : maskValue;
-      const auto lt = img == &canvas.bgr ? cv::LINE_AA : cv::LINE_8;
-      cv::circle(*img, shifted(pa), static_cast<int>(ra * kShiftScale), colour, cv::FILLED, lt, kShiftBits);
-      cv::circle(*img, shifted(pb), static_cast<int>(rb * kShiftScale), colour, cv::FILLED, lt, kShiftBits);
-      if (len < 1e-6) continue;
-      const cv::Point2d n(-axis.y / len, axis.x / len);
-      const std::vector<cv::Point> quad = {shifted(pa + n * ra), shifted(pb + n * rb),
-                                           shifted(pb - n * rb), shifted(pa - n * ra)};
-      cv::fillConvexPoly(*img, quad, colour, lt, kShiftBits);
-    }
+    painter.setLabel(c.glove ? kGloveMask : kSleeveMask);
+    painter.capsule(T_cam_world * c.a, T_cam_world * c.b, c.radius, c.colour);
   }
 }
 
@@ -387,7 +408,8 @@ void EyeRenderer::fillTruth(double t, const Eigen::Isometry3d& T_cam_world, cv::
       out.inView = out.inView && inImage(out.cornersPx[c]);
       out.occluded = (c > 0 && out.occluded) || (p.z() > kNearM && !tag.onPrototype && scene_.prototype.present &&
                       segmentHitsBox(T_box_cam, p, boxLo, boxHi)) ||
-                     maskNear(truth.handMask, out.cornersPx[c], 6);
+                     maskNear(truth.handMask, out.cornersPx[c], 6) ||
+                     (truth.deviceMask.data != nullptr && maskNear(truth.deviceMask, out.cornersPx[c], 6));
     }
     out.sidePx = 0;
     for (int c = 0; c < 4; ++c)

@@ -3,17 +3,30 @@
 // drawn on a supersampled pinhole canvas (exact homographies for the tags,
 // sub-pixel polygons for the prototype, capsules for the gloved hand), averaged
 // down, blurred, warped through the lens distortion, exposed and given sensor
-// noise. Ground truth (tag corners, fingertip, hand mask) comes from the same
-// geometry, projected with the same distortion model.
+// noise. Ground truth (tag corners, fingertip, hand mask, device silhouette) comes from
+// the same geometry, projected with the same distortion model; on request the same view
+// is drawn again without the haptic device, with the same noise.
 #include <opencv2/core.hpp>
 
 #include <map>
 
 #include "hal/ground_truth.hpp"
 #include "hal/stereo_camera.hpp"
+#include "sim_devices/canvas_painter.hpp"
+#include "sim_devices/room_painter.hpp"
 #include "sim_devices/scene.hpp"
 
 namespace imp::sim {
+
+// What one eye's render writes: the image and the hand mask (CV_8UC3, CV_8U, the
+// intrinsics' size) and, when not null, the device silhouette (CV_8U, 255 = device;
+// needs the scene's arm) and the view without the device (CV_8UC3).
+struct EyeTargets {
+  cv::Mat& bgr;
+  cv::Mat& handMask;
+  cv::Mat* deviceMask = nullptr;
+  cv::Mat* background = nullptr;
+};
 
 struct RenderSettings {
   int supersample = 2;
@@ -26,17 +39,20 @@ class EyeRenderer {
  public:
   EyeRenderer(const Scene& scene, const CameraIntrinsics& intrinsics, const RenderSettings& settings);
 
-  // Draws the view from T_world_cam (world = board frame) at scene time t into
-  // `bgr` (CV_8UC3) and `mask` (CV_8U, 255 = hand), both of the intrinsics' size.
-  void render(double t, const Eigen::Isometry3d& T_world_cam, cv::Mat& bgr, cv::Mat& mask,
+  // Draws the view from T_world_cam (world = board frame) at scene time t, the arm (if
+  // the scene has one) posed by `arm` (null: not drawn).
+  void render(double t, const Eigen::Isometry3d& T_world_cam, const ArmPose* arm, EyeTargets targets,
               EyeTruth& truth, cv::RNG& rng);
 
  private:
   struct Canvas;
   void buildDistortionMap();
-  void drawScene(double t, const Eigen::Isometry3d& T_cam_world, Canvas& canvas) const;
+  void drawBackdrop(const Eigen::Isometry3d& T_cam_world, cv::Mat& canvas) const;
+  void drawSolidsAndHand(double t, const Eigen::Isometry3d& T_cam_world, const ArmPose* arm, Canvas& canvas);
+  void develop(cv::Mat& out);
+  void developMask(const cv::Mat& canvasMask, cv::Mat& out, int borderValue);
   void drawTag(const SceneTag& tag, const Eigen::Isometry3d& T_cam_world, cv::Mat& canvas) const;
-  void drawPrototype(const Eigen::Isometry3d& T_cam_world, cv::Mat& canvas) const;
+  void drawPrototype(const Eigen::Isometry3d& T_cam_world, CanvasPainter& painter, cv::Mat& canvas) const;
   void drawChessboard(const Eigen::Isometry3d& T_cam_world, cv::Mat& canvas) const;
   void drawHand(double t, const Eigen::Isometry3d& T_cam_world, Canvas& canvas) const;
   void fillTruth(double t, const Eigen::Isometry3d& T_cam_world, cv::Mat& mask,
@@ -53,7 +69,8 @@ class EyeRenderer {
   int tagBorderCells_ = 1;
   int tagWidthAtBorder_ = 8;
   int tagTotalCells_ = 10;
-  cv::Mat canvasBgr_, canvasMask_, idealBgr_, idealMask_, noise_;
+  cv::Mat canvasBgr_, canvasMask_, canvasDevice_, backdrop_, idealBgr_, idealMask_, noise_;
+  std::vector<Solid> solids_;
 };
 
 }  // namespace imp::sim

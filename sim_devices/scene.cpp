@@ -3,29 +3,10 @@
 #include <cmath>
 
 #include "runtime/core/product/control_hit.hpp"
+#include "sim_devices/sim_haptic.hpp"
 
 namespace imp::sim {
 namespace {
-
-Result<Rgb> parseRgb(const ParamNode& node, std::string_view key, Rgb fallback) {
-  const ParamNode* child = node.find(key);
-  if (child == nullptr) return fallback;
-  auto v = child->asNumbers(3);
-  if (!v) return std::unexpected(v.error());
-  Rgb rgb{};
-  for (int i = 0; i < 3; ++i) {
-    if ((*v)[i] < 0 || (*v)[i] > 255) return child->error("colour components must be 0..255");
-    rgb[i] = static_cast<std::uint8_t>((*v)[i]);
-  }
-  return rgb;
-}
-
-Result<double> positive(const ParamNode& node, std::string_view key, double fallback) {
-  auto v = node.getOr<double>(key, fallback);
-  if (!v) return v;
-  if (*v <= 0) return node.at(key).value()->error("must be > 0");
-  return v;
-}
 
 std::vector<SceneTag> sceneTags(const product::Board& board) {
   std::vector<SceneTag> tags;
@@ -108,7 +89,26 @@ Status parseHand(const ParamNode& hand, SceneHand& out) {
   return {};
 }
 
+Status parseArm(const ParamNode& haptic, SceneArm& out) {
+  const ParamNode* base = haptic.find("base");
+  if (base == nullptr || base->isNull()) return {};
+  if (auto s = base->checkKeys({"position", "rpy_deg"}); !s) return s;
+  auto pose = parsePose(*base);
+  if (!pose) return std::unexpected(pose.error());
+  out.present = true;
+  out.T_board_base = *pose;
+  out.chain = SimHapticGeometry::chain();
+  return {};
+}
+
 }  // namespace
+
+ArmPose Scene::armPose(const std::array<double, kMaxHapticJoints>& joints) const {
+  ArmPose pose;
+  for (const Eigen::Isometry3d& T_base_link : linkPoses(arm.chain, joints))
+    pose.T_board_link.push_back(arm.T_board_base * T_base_link);
+  return pose;
+}
 
 bool SceneControl::contains(const Eigen::Vector2d& p) const {
   const Eigen::Vector2d d = p - center;
@@ -152,6 +152,13 @@ Result<Scene> Scene::build(const product::ProductModel& product, const ParamNode
   if (const ParamNode* hand = scenario.find("hand")) {
     if (auto s = parseHand(*hand, scene.hand); !s) return std::unexpected(s.error());
   }
+  if (const ParamNode* background = scenario.find("background")) {
+    auto parsed = SceneBackground::parse(*background, scene.seed);
+    if (!parsed) return std::unexpected(parsed.error());
+    scene.background = std::move(*parsed);
+  }
+  if (const ParamNode* haptic = scenario.find("haptic"); haptic != nullptr && haptic->isMap())
+    if (auto s = parseArm(*haptic, scene.arm); !s) return std::unexpected(s.error());
   if (const ParamNode* chess = scenario.find("chessboard")) {
     if (auto s = parseChessboard(*chess, scene.chessboard); !s) return std::unexpected(s.error());
   }

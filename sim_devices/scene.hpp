@@ -9,13 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "hal/haptic_device.hpp"
 #include "hal/param_tree.hpp"
 #include "runtime/core/product/product_model.hpp"
+#include "sim_devices/scenario_values.hpp"
+#include "sim_devices/scene_background.hpp"
 #include "sim_devices/trajectory.hpp"
 
 namespace imp::sim {
-
-using Rgb = std::array<std::uint8_t, 3>;
 
 struct SceneTag {
   int id = 0;
@@ -64,6 +65,23 @@ struct SceneChessboard {
   Eigen::Isometry3d T_board_chess = Eigen::Isometry3d::Identity();
 };
 
+// The simulated haptic arm standing on the desk (`scenario.haptic.base: {position,
+// rpy_deg}`, board frame; absent: no arm is drawn). Its links are the sim device's
+// KinematicChain, posed each frame by the joint angles of the rig's shared arm.
+struct SceneArm {
+  bool present = false;
+  Eigen::Isometry3d T_board_base = Eigen::Isometry3d::Identity();
+  KinematicChain chain;
+  Eigen::Vector3d blockSize{0.15, 0.17, 0.035};  // the heavy base under the yaw column, centred on it
+  Rgb color{62, 66, 78};
+  Rgb stylusColor{196, 198, 204};
+};
+
+// The arm's link frames in the board frame for one frame's joint angles.
+struct ArmPose {
+  std::vector<Eigen::Isometry3d> T_board_link;
+};
+
 struct Scene {
   std::string family = "tag36h11";
   std::vector<SceneTag> tags;  // board tags first, then prototype tags
@@ -72,7 +90,11 @@ struct Scene {
   SceneChessboard chessboard;
   CameraTrajectory head;
   Rgb deskColor{96, 84, 72};
+  SceneBackground background;  // `background:` of the scenario; absent: the flat desk colour
+  SceneArm arm;
   std::uint64_t seed = 1;
+
+  ArmPose armPose(const std::array<double, kMaxHapticJoints>& joints) const;
 
   // Fingertip position at time t, board frame.
   Eigen::Vector3d fingertipBoard(double t) const;
@@ -80,7 +102,7 @@ struct Scene {
   std::string controlHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& through) const;
 
   // The product's board and prototype (either may be absent) and the `scenario` map
-  // (with optional `hand` and `chessboard`).
+  // (with optional `hand`, `chessboard`, `background` and `haptic.base`).
   static Result<Scene> build(const product::ProductModel& product, const ParamNode& scenario);
 
   std::vector<product::Control> panelControls;  // the prototype's, in 3-D, for controlHit

@@ -69,7 +69,8 @@ Result<RenderSettings> parseRender(const ParamNode& p) {
 Result<std::unique_ptr<StereoCamera>> SimCamera::create(const DeviceRequest& request) {
   const ParamNode& p = request.params;
   if (auto s = p.checkKeys({"backend", "required", "calibration", "fps", "buffers", "noise_sigma",
-                            "blur_sigma", "exposure", "supersample", "stereo_skew_us", "faults"});
+                            "blur_sigma", "exposure", "supersample", "stereo_skew_us", "faults",
+                            "truth_background"});
       !s)
     return std::unexpected(s.error());
   auto calibNode = p.at("calibration");
@@ -90,6 +91,8 @@ Result<std::unique_ptr<StereoCamera>> SimCamera::create(const DeviceRequest& req
   if (*buffers < 2 || *buffers > 32) return p.at("buffers").value()->error("must be 2..32");
   auto skew = p.getOr<double>("stereo_skew_us", 0.0);
   if (!skew) return std::unexpected(skew.error());
+  auto truthBackground = p.getOr<bool>("truth_background", false);
+  if (!truthBackground) return std::unexpected(truthBackground.error());
   const ParamNode* scenarioNode = request.context.find<ParamNode>(kScenarioKey);
   if (scenarioNode == nullptr)
     return request.params.error("the sim camera films the run config's `scenario:` (head keyframes), and it has none",
@@ -102,6 +105,12 @@ Result<std::unique_ptr<StereoCamera>> SimCamera::create(const DeviceRequest& req
   std::unique_ptr<SimCamera> camera(new SimCamera(request.name, std::move(*scene), *calib, *render,
                                                   *faults, *buffers, *clock));
   camera->stereoSkewNs_ = static_cast<TimestampNs>(*skew * 1000.0);
+  camera->truthBackground_ = *truthBackground;
+  if (camera->scene_.arm.present) {
+    auto arm = sharedArm(request);
+    if (!arm) return std::unexpected(arm.error());
+    camera->arm_ = std::move(*arm);
+  }
   const CameraMode mode{calib->left.width, calib->left.height, *fps, PixelFormat::Bgr8};
   if (auto s = camera->configure(mode); !s) return std::unexpected(s.error());
   return std::unique_ptr<StereoCamera>(std::move(camera));
@@ -138,6 +147,12 @@ Status SimCamera::configure(const CameraMode& mode) {
                     std::to_string(calib_.left.width) + "x" + std::to_string(calib_.left.height) + ")");
   mode_ = mode;
   pool_.allocate(buffers_, cv::Size(mode.width, mode.height), true);
+  deviceTruth_.assign(static_cast<std::size_t>(buffers_), DeviceTruth{});
+  for (DeviceTruth& d : deviceTruth_)
+    for (int e = 0; e < 2; ++e) {
+      if (scene_.arm.present) d.mask[e].create(mode.height, mode.width, CV_8U);
+      if (truthBackground_) d.background[e].create(mode.height, mode.width, CV_8UC3);
+    }
   leftEye_ = std::make_unique<EyeRenderer>(scene_, calib_.left, render_);
   rightEye_ = std::make_unique<EyeRenderer>(scene_, calib_.right, render_);
   return {};
@@ -227,11 +242,9 @@ void SimCamera::dropEyeIfGone(FramePool::Slot& slot, double t) {
 
 void SimCamera::renderInto(FramePool::Slot& slot, std::uint64_t index, double t) {
   const Eigen::Isometry3d T_world_camL = scene_.head.T_world_cam(t);
-  const Eigen::Isometry3d T_world_camR = T_world_camL * calib_.T_camR_camL().inverse();
   FrameTruth& truth = slot.truth;
   truth.simTimeS = t;
-  leftEye_->render(t, T_world_camL, slot.left, slot.maskLeft, truth.left, noiseRng_);
-  rightEye_->render(t, T_world_camR, slot.right, slot.maskRight, truth.right, noiseRng_);
+  renderEyes(slot, t);
   truth.fingertipBoard = scene_.fingertipBoard(t);
   truth.hoveredControl = scene_.controlHit(T_world_camL.translation(), truth.fingertipBoard);
   StereoFrame& f = slot.frame;
@@ -239,6 +252,27 @@ void SimCamera::renderInto(FramePool::Slot& slot, std::uint64_t index, double t)
   f.timestampRight = f.timestampLeft + stereoSkewNs_;
   f.sequence = index;
   f.droppedTotal = dropped_;
+}
+
+// Both eyes, the arm posed where the shared arm is at the frame's sim time.
+void SimCamera::renderEyes(FramePool::Slot& slot, double t) {
+  const Eigen::Isometry3d T_world_camL = scene_.head.T_world_cam(t);
+  const Eigen::Isometry3d T_world_camR = T_world_camL * calib_.T_camR_camL().inverse();
+  FrameTruth& truth = slot.truth;
+  ArmPose pose;
+  truth.devicePresent = arm_ != nullptr;
+  if (arm_) {
+    truth.deviceJoints = arm_->jointsAt(secondsToNs(t));
+    truth.T_board_deviceBase = scene_.arm.T_board_base;
+    pose = scene_.armPose(truth.deviceJoints);
+  }
+  DeviceTruth& extra = deviceTruth_[static_cast<std::size_t>(slot.index)];
+  auto targets = [&](int e, cv::Mat& bgr, cv::Mat& hand) {
+    return EyeTargets{bgr, hand, arm_ ? &extra.mask[e] : nullptr, truthBackground_ ? &extra.background[e] : nullptr};
+  };
+  const ArmPose* armPose = arm_ ? &pose : nullptr;
+  leftEye_->render(t, T_world_camL, armPose, targets(0, slot.left, slot.maskLeft), truth.left, noiseRng_);
+  rightEye_->render(t, T_world_camR, armPose, targets(1, slot.right, slot.maskRight), truth.right, noiseRng_);
 }
 
 }  // namespace imp::sim

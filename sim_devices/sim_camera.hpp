@@ -8,6 +8,7 @@
 #include "hal/registry.hpp"
 #include "sim_devices/eye_renderer.hpp"
 #include "runtime/core/frame_pool.hpp"
+#include "sim_devices/sim_arm.hpp"
 #include "sim_devices/sim_clock.hpp"
 
 namespace imp::sim {
@@ -44,6 +45,7 @@ class SimCamera final : public StereoCamera {
   bool dropThisFrame(std::uint64_t index);
   bool disconnectedAt(double t) const;
   void renderInto(FramePool::Slot& slot, std::uint64_t index, double t);
+  void renderEyes(FramePool::Slot& slot, double t);
   void dropEyeIfGone(FramePool::Slot& slot, double t);
 
   Lifecycle life_;
@@ -57,6 +59,15 @@ class SimCamera final : public StereoCamera {
   TimestampNs stereoSkewNs_ = 0;
   std::unique_ptr<EyeRenderer> leftEye_, rightEye_;
   FramePool pool_;
+  // The arm both the camera and the sim haptic device see (null: no arm on the desk).
+  std::shared_ptr<SimArm> arm_;
+  bool truthBackground_ = false;  // also render each view without the device
+  // Per pool slot, per eye: the device silhouette and the no-device view, which the
+  // frame's truth points into (FramePool's slots carry only the hand masks).
+  struct DeviceTruth {
+    cv::Mat mask[2], background[2];
+  };
+  std::vector<DeviceTruth> deviceTruth_;
   std::uint64_t nextIndex_ = 0;
   std::uint64_t dropped_ = 0;
   std::uint64_t mono_ = 0;

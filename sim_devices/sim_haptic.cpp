@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <utility>
 
+#include "sim_devices/sim_arm.hpp"
 #include "sim_devices/sim_context.hpp"
 
 namespace imp::sim {
@@ -183,7 +184,7 @@ Result<SimHapticConfig> parseSimHapticConfig(const ParamNode& params, const Para
   SimHapticConfig config;
   if (auto s = parseDeviceParams(params, config); !s) return std::unexpected(s.error());
   if (!scenario.isNull()) {
-    if (auto s = scenario.checkKeys({"hand", "buttons"}); !s) return std::unexpected(s.error());
+    if (auto s = scenario.checkKeys({"hand", "buttons", "base"}); !s) return std::unexpected(s.error());
     if (const ParamNode* hand = scenario.find("hand"))
       if (auto s = parseHand(*hand, config); !s) return std::unexpected(s.error());
     if (const ParamNode* buttons = scenario.find("buttons"))
@@ -192,12 +193,12 @@ Result<SimHapticConfig> parseSimHapticConfig(const ParamNode& params, const Para
   return config;
 }
 
-SimHaptic::SimHaptic(std::string name, SimHapticConfig config, std::shared_ptr<SimClock> clock)
+SimHaptic::SimHaptic(std::string name, std::shared_ptr<SimArm> arm, std::shared_ptr<SimClock> clock)
     : lifecycle_(std::move(name)),
-      config_(std::move(config)),
+      arm_(std::move(arm)),
+      config_(arm_->config()),
       clock_(std::move(clock)),
-      chain_(SimHapticGeometry::chain()),
-      position_(handTarget(0)) {}
+      chain_(SimHapticGeometry::chain()) {}
 
 DeviceState SimHaptic::state() const {
   std::lock_guard lock(mutex_);
@@ -214,7 +215,7 @@ Status SimHaptic::start() {
 Status SimHaptic::stop() {
   std::lock_guard lock(mutex_);
   if (auto s = lifecycle_.toStopped(); !s) return s;
-  commanded_.setZero();  // a stopped device's amplifiers are off
+  arm_->clearCommand();  // a stopped device's amplifiers are off
   return {};
 }
 
@@ -228,57 +229,7 @@ std::string SimHaptic::describe() const {
   return text + config_.disconnect.describe();
 }
 
-Eigen::Vector3d SimHaptic::handTarget(double t) const {
-  const auto& targets = config_.handTargets;
-  if (targets.empty()) return SimHapticGeometry::nominalCentre();
-  if (t <= targets.front().t) return targets.front().position;
-  for (std::size_t i = 1; i < targets.size(); ++i) {
-    if (t >= targets[i].t) continue;
-    const double span = targets[i].t - targets[i - 1].t;
-    const double a = (t - targets[i - 1].t) / span;
-    return (1 - a) * targets[i - 1].position + a * targets[i].position;
-  }
-  return targets.back().position;
-}
-
-Eigen::Vector3d SimHaptic::handTargetVelocity(double t) const {
-  const auto& targets = config_.handTargets;
-  for (std::size_t i = 1; i < targets.size(); ++i)
-    if (t >= targets[i - 1].t && t < targets[i].t)
-      return (targets[i].position - targets[i - 1].position) / (targets[i].t - targets[i - 1].t);
-  return Eigen::Vector3d::Zero();
-}
-
-std::uint32_t SimHaptic::buttonsAt(double t) const {
-  for (const auto& press : config_.buttonPresses)
-    if (t >= press.at && t < press.at + press.hold) return 1u;
-  return 0u;
-}
-
-void SimHaptic::step(TimestampNs t) {
-  // An unplugged device drops its command; the application must command again.
-  if (config_.disconnect.contains(t)) commanded_.setZero();
-  const double ts = nsToSeconds(t);
-  const double dt = nsToSeconds(kStepNs);
-  const Eigen::Vector3d force = commanded_ +
-                                config_.handStiffness * (handTarget(ts) - position_) +
-                                config_.handDamping * (handTargetVelocity(ts) - velocity_) -
-                                config_.dampingNsPerM * velocity_;
-  velocity_ += force / config_.massKg * dt;
-  position_ += velocity_ * dt;
-  // Mechanical stops keep the tip where the arm can reach (and IK stays exact).
-  const Eigen::Vector3d lo = config_.limits.workspaceMin.array() - G::kStopMargin;
-  const Eigen::Vector3d hi = config_.limits.workspaceMax.array() + G::kStopMargin;
-  for (int i = 0; i < 3; ++i) {
-    if (position_[i] < lo[i]) position_[i] = lo[i], velocity_[i] = std::max(velocity_[i], 0.0);
-    if (position_[i] > hi[i]) position_[i] = hi[i], velocity_[i] = std::min(velocity_[i], 0.0);
-  }
-  simNs_ = t;
-}
-
-void SimHaptic::advance(TimestampNs nowNs) {
-  while (simNs_ + kStepNs <= nowNs) step(simNs_ + kStepNs);
-}
+Eigen::Vector3d SimHaptic::handTarget(double t) const { return arm_->handTarget(t); }
 
 Status SimHaptic::requireConnected(const char* operation, TimestampNs nowNs) const {
   if (!config_.disconnect.contains(nowNs)) return {};
@@ -291,18 +242,18 @@ Result<HapticState> SimHaptic::readState() {
   if (auto s = lifecycle_.require(DeviceState::Running, "readState"); !s)
     return std::unexpected(s.error());
   const TimestampNs nowNs = secondsToNs(clock_->now());
-  advance(nowNs);
+  const SimArm::Snapshot arm = arm_->advance(nowNs);
   if (auto s = requireConnected("readState", nowNs); !s) return std::unexpected(s.error());
   HapticState state;
-  state.timestamp = clock_->baseNs() + simNs_;
+  state.timestamp = clock_->baseNs() + arm.simNs;
   state.jointCount = 3;
-  state.jointAngles = SimHapticGeometry::inverseKinematics(position_);
+  state.jointAngles = SimHapticGeometry::inverseKinematics(arm.position);
   Eigen::Isometry3d tip = linkPoses(chain_, state.jointAngles).back();
   tip.translate(chain_.links.back().end);
   state.T_base_tip = tip;
-  state.tipVelocity = velocity_;
-  state.appliedForce = commanded_;
-  state.buttons = buttonsAt(nsToSeconds(simNs_));
+  state.tipVelocity = arm.velocity;
+  state.appliedForce = arm.commanded;
+  state.buttons = arm_->buttonsAt(nsToSeconds(arm.simNs));
   return state;
 }
 
@@ -311,14 +262,23 @@ Result<Eigen::Vector3d> SimHaptic::commandForce(const Eigen::Vector3d& forceN) {
   if (auto s = lifecycle_.require(DeviceState::Running, "commandForce"); !s)
     return std::unexpected(s.error());
   const TimestampNs nowNs = secondsToNs(clock_->now());
-  advance(nowNs);  // the old force acted until now
+  arm_->advance(nowNs);  // the old force acted until now
   if (auto s = requireConnected("commandForce", nowNs); !s) return std::unexpected(s.error());
-  commanded_ = clampForce(forceN, config_.limits.maxForceN);
-  return commanded_;
+  const Eigen::Vector3d clamped = clampForce(forceN, config_.limits.maxForceN);
+  arm_->command(nowNs, clamped);
+  return clamped;
 }
 
+// The device shares its arm with the sim camera (sim_arm.hpp), so it is made from the
+// rig's one arm rather than from its config alone.
 Result<std::unique_ptr<HapticDevice>> makeSimHaptic(const DeviceRequest& request) {
-  return makeScriptedDevice<HapticDevice, SimHaptic>(request, "haptic", parseSimHapticConfig);
+  auto clock = sharedClock(request);
+  if (!clock) return std::unexpected(clock.error());
+  auto config = parseSimHapticConfig(request.params, scenarioSection(request, "haptic"));
+  if (!config) return std::unexpected(config.error());
+  auto arm = sharedArm(request, *config);
+  if (!arm) return std::unexpected(arm.error());
+  return std::make_unique<SimHaptic>(request.name, std::move(*arm), std::move(*clock));
 }
 
 }  // namespace imp::sim

@@ -3,7 +3,8 @@
 // pitch, elbow pitch) and a fixed stylus. Its tip is a point mass stepped at a fixed
 // 1 ms, pushed by the clamped force command and by a model of the user's hand
 // (a spring-damper towards a scripted target), so force rendering can be tested
-// closed-loop and deterministically in fast mode.
+// closed-loop and deterministically in fast mode. The arm itself (sim_arm.hpp) is the
+// rig's shared resource: the sim camera draws the same arm at each frame's time.
 //
 // Base frame: origin on the table under the yaw axis, x to the user's right,
 // y away from the user, z up; at zero angles the arm reaches towards the user (-y).
@@ -61,14 +62,17 @@ struct SimHapticConfig {
   std::vector<Press> buttonPresses;  // stylus button 0
 };
 
-// params: the device's rig node; scenario: the scenario's `haptic` section.
+// params: the device's rig node; scenario: the scenario's `haptic` section (its `base`,
+// where the arm stands on the desk, is the camera's: see scene.hpp).
 Result<SimHapticConfig> parseSimHapticConfig(const ParamNode& params, const ParamNode& scenario);
+
+class SimArm;
 
 class SimHaptic : public HapticDevice {
  public:
   static constexpr TimestampNs kStepNs = 1'000'000;
 
-  SimHaptic(std::string name, SimHapticConfig config, std::shared_ptr<SimClock> clock);
+  SimHaptic(std::string name, std::shared_ptr<SimArm> arm, std::shared_ptr<SimClock> clock);
 
   DeviceState state() const override;
   Status start() override;
@@ -84,21 +88,14 @@ class SimHaptic : public HapticDevice {
   Eigen::Vector3d handTarget(double t) const;
 
  private:
-  void advance(TimestampNs nowNs);
-  void step(TimestampNs t);
-  Eigen::Vector3d handTargetVelocity(double t) const;
-  std::uint32_t buttonsAt(double t) const;
   Status requireConnected(const char* operation, TimestampNs nowNs) const;
 
   mutable std::mutex mutex_;
   Lifecycle lifecycle_;
-  SimHapticConfig config_;
+  std::shared_ptr<SimArm> arm_;
+  SimHapticConfig config_;  // the arm's, fixed once the device is made
   std::shared_ptr<SimClock> clock_;
   KinematicChain chain_;
-  TimestampNs simNs_ = 0;  // time of the last step
-  Eigen::Vector3d position_;
-  Eigen::Vector3d velocity_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d commanded_ = Eigen::Vector3d::Zero();  // clamped
 };
 
 Result<std::unique_ptr<HapticDevice>> makeSimHaptic(const DeviceRequest& request);

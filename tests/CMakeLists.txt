@@ -117,3 +117,8 @@ imp_test(bench_cli_test SOURCES bench_cli_test.cpp LIBS imp_core)
 add_dependencies(bench_cli_test imp)
 imp_test(long_tier_test SOURCES long_tier_test.cpp LIBS imp_core LABELS long)
 add_dependencies(long_tier_test imp imp_fmus)
+
+# Issue 14: the simulated visuo-haptic desk (the arm drawn from the shared sim arm, the
+# room, the device truth).
+imp_test(sim_haptic_desk_test SOURCES sim_haptic_desk_test.cpp
+         LIBS imp_sim_camera imp_sim_inputs imp_core opencv_core opencv_imgproc)

@@ -1,0 +1,18 @@
+# The visuo-haptic desk (dissertation ch. 6) on the simulated rig: the tag board on a
+# wooden desk in a room (wall, pictures, box, shelf of books) and the Omni-like arm on
+# the desk; the camera's ground truth carries the device silhouette and the view without
+# the device. `imp capture-scene --config vhmr-capture.yaml` captures the background first.
+rig: !include rig-vhmr.yaml
+board: !include ../boards/hot-mixer-desk.yaml
+scenario: !include scenarios/haptic-desk.yaml
+ibr: !include ibr-haptic-desk.yaml
+run:
+  frames: 180          # 6 s at 30 Hz
+  out: out
+tracking:
+  family: tag36h11
+  decimate: 2
+  threads: 1
+  min_white_black_diff: 20
+  full_frame_every: 15
+  huber_px: 4
