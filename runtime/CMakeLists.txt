@@ -41,3 +41,11 @@ add_library(imp_render STATIC render/lcd_atlas.cpp render/output_state.cpp rende
             render/product_mesh.cpp render/gltf_mesh.cpp render/compositor.cpp render/render_config.cpp)
 target_link_libraries(imp_render PUBLIC imp_hal imp_core imp_core_gl imp_behavior PkgConfig::IMP_GLES
                       PRIVATE glm::glm TinyGLTF::TinyGLTF opencv_core opencv_imgproc)
+
+# The image-based background (issue 14; dissertation 3.2, 6.3.1): the geometric proxy, the
+# camera blend field, the scene capture dataset and its GLES 3 renderer. On hal/ and core.
+add_library(imp_ibr STATIC ibr/proxy_mesh.cpp ibr/blend_field.cpp ibr/ibr_region.cpp ibr/ibr_geometry.cpp
+            ibr/ibr_renderer.cpp ibr/scene_dataset.cpp ibr/ibr_config.cpp ibr/capture_selector.cpp ibr/coverage_map.cpp
+            ibr/ibr_figures.cpp)
+target_link_libraries(imp_ibr PUBLIC imp_hal imp_core imp_core_gl PkgConfig::IMP_GLES opencv_core
+                      PRIVATE opencv_imgproc opencv_imgcodecs)

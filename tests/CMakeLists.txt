@@ -122,3 +122,11 @@ add_dependencies(long_tier_test imp imp_fmus)
 # room, the device truth).
 imp_test(sim_haptic_desk_test SOURCES sim_haptic_desk_test.cpp
          LIBS imp_sim_camera imp_sim_inputs imp_core opencv_core opencv_imgproc)
+
+# The image-based background (proxy, blend field, IBR subset, dataset, GLES renderer).
+imp_test(ibr_test SOURCES ibr_test.cpp scene_dataset_test.cpp
+         LIBS imp_ibr imp_core opencv_core opencv_imgproc opencv_imgcodecs)
+if(TARGET imp_driver_egl)
+  imp_test(ibr_render_test SOURCES ibr_render_test.cpp
+           LIBS imp_ibr imp_driver_egl imp_sim_camera imp_core opencv_core opencv_imgproc opencv_imgcodecs)
+endif()

@@ -19,6 +19,7 @@ set(kStageDeps
   "calibration:tracking,vision"
   "bench:tracking,vision,interaction"
   "haptics:"
+  "ibr:"
   "study:behavior,interaction"
   "pipeline:tracking,vision,interaction,behavior,render,haptics")
 
