@@ -130,3 +130,7 @@ if(TARGET imp_driver_egl)
   imp_test(ibr_render_test SOURCES ibr_render_test.cpp
            LIBS imp_ibr imp_driver_egl imp_sim_camera imp_core opencv_core opencv_imgproc opencv_imgcodecs)
 endif()
+
+# `imp capture-scene`, live and headless from a recording.
+imp_test(capture_scene_cli_test SOURCES capture_scene_cli_test.cpp LIBS imp_ibr imp_sim_camera imp_core)
+add_dependencies(capture_scene_cli_test imp)

@@ -51,5 +51,6 @@ Command addDaemonCommand(CLI::App& app);
 Command addFmuCommand(CLI::App& app);
 Command addSimPeerCommand(CLI::App& app);
 Command addBehaviorCommand(CLI::App& app);
+Command addCaptureSceneCommand(CLI::App& app);
 
 }  // namespace imp::app

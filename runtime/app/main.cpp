@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   const Command commands[] = {addRunCommand(app), addDevicesCommand(app), addTrackCommand(app), addBenchCommand(app),
                               addCalibrateCommand(app), addDaemonCommand(app),
-                              addFmuCommand(app), addSimPeerCommand(app), addBehaviorCommand(app)};
+                              addFmuCommand(app), addSimPeerCommand(app), addBehaviorCommand(app),
+                              addCaptureSceneCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,115 @@
+// `imp capture-scene` as a user runs it: headless from a recording of the sim rig
+// (`imp run --record`), and live from the rig; the dataset it writes loads, its poses
+// are the tracked ones (checked here against the simulator's head trajectory), and its
+// previews and coverage map are there. Bad inputs are errors naming what is wrong.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "runtime/core/yaml_loader.hpp"
+#include "runtime/ibr/scene_dataset.hpp"
+#include "run_imp.hpp"
+#include "sim_devices/trajectory.hpp"
+#include "test_config.hpp"
+
+namespace imp {
+namespace {
+
+namespace fs = std::filesystem;
+
+class CaptureSceneCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = (fs::path(::testing::TempDir()) / ("imp_capture_" + std::to_string(::getpid()))).string();
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  std::string config() const { return test::configPath("sim/vhmr-capture.yaml"); }
+  std::string root_;
+};
+
+// Recording frame timestamps -> sequence numbers (index.csv), so that a dataset
+// timestamp names its sim time: sequence / fps.
+std::map<long long, long long> sequencesOf(const std::string& recording) {
+  std::ifstream in(recording + "/index.csv");
+  std::map<long long, long long> out;
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string seq, tl;
+    std::getline(ss, seq, ',');
+    std::getline(ss, tl, ',');
+    out[std::stoll(tl)] = std::stoll(seq);
+  }
+  return out;
+}
+
+TEST_F(CaptureSceneCli, CapturesFromARecordingHeadlessWithTrackedPoses) {
+  const std::string rec = root_ + "/rec", ds = root_ + "/scene";
+  const test::Outcome recorded = test::runImp("run --config " + config() + " --frames 70 --pace fast --out " + root_ +
+                                              "/run --record " + rec);
+  ASSERT_EQ(recorded.exitCode, 0) << recorded.output;
+  const test::Outcome captured =
+      test::runImp("capture-scene --config " + config() + " --from " + rec + " --out " + ds + " --preview-every 30");
+  ASSERT_EQ(captured.exitCode, 0) << captured.output;
+  EXPECT_NE(captured.output.find("images kept from 70 frames"), std::string::npos) << captured.output;
+  auto dataset = ibr::SceneDataset::load(ds);
+  ASSERT_TRUE(dataset) << dataset.error().message;
+  EXPECT_GE(dataset->views.size(), 8u);  // 2.3 s of a 32 cm sweep, a view every 3 cm
+  for (const char* file : {"/coverage.png", "/preview.png", "/preview/frame_000000.png"})
+    EXPECT_TRUE(fs::exists(ds + file)) << file;
+  // The stored poses are the tracker's: within millimetres of where the sim head was.
+  auto scenario = config::loadYaml(test::configPath("sim/scenarios/haptic-desk-capture.yaml"));
+  ASSERT_TRUE(scenario) << scenario.error().message;
+  auto head = sim::CameraTrajectory::parse(**scenario->atPath({"head", "keyframes"}));
+  ASSERT_TRUE(head) << head.error().message;
+  const auto sequences = sequencesOf(rec);
+  for (const ibr::CapturedView& v : dataset->views) {
+    ASSERT_TRUE(sequences.count(v.timestamp)) << v.timestamp;
+    const Eigen::Isometry3d truth = head->T_world_cam(sequences.at(v.timestamp) / 30.0);
+    const Eigen::Isometry3d tracked = v.T_cam_board.inverse();
+    EXPECT_LT((tracked.translation() - truth.translation()).norm(), 0.005) << v.file;
+    EXPECT_LT(Eigen::AngleAxisd(tracked.linear().transpose() * truth.linear()).angle(), 0.01) << v.file;
+    EXPECT_EQ(v.eye, 0);
+  }
+  // A finished dataset is not overwritten.
+  const test::Outcome again = test::runImp("capture-scene --config " + config() + " --from " + rec + " --out " + ds);
+  EXPECT_NE(again.exitCode, 0);
+  EXPECT_NE(again.output.find("already holds a scene capture"), std::string::npos) << again.output;
+}
+
+TEST_F(CaptureSceneCli, CapturesLiveFromTheRigsCamera) {
+  const std::string ds = root_ + "/live";
+  const test::Outcome captured = test::runImp("capture-scene --config " + config() + " --frames 12 --eyes both --out " +
+                                              ds + " --preview-every 6");
+  ASSERT_EQ(captured.exitCode, 0) << captured.output;
+  auto dataset = ibr::SceneDataset::load(ds);
+  ASSERT_TRUE(dataset) << dataset.error().message;
+  bool right = false;
+  for (const ibr::CapturedView& v : dataset->views) right = right || v.eye == 1;
+  EXPECT_TRUE(right) << "--eyes both stores right-eye images too";
+}
+
+TEST_F(CaptureSceneCli, BadInputsAreNamed) {
+  const test::Outcome noRecording =
+      test::runImp("capture-scene --config " + config() + " --from " + root_ + "/none --out " + root_ + "/x");
+  EXPECT_EQ(noRecording.exitCode, 2) << noRecording.output;
+  EXPECT_NE(noRecording.output.find("none/index.csv"), std::string::npos) << noRecording.output;
+  const test::Outcome noIbr = test::runImp("capture-scene --config " + test::configPath("sim/hot-mixer.yaml") +
+                                           " --frames 1 --out " + root_ + "/y");
+  EXPECT_EQ(noIbr.exitCode, 2) << noIbr.output;
+  EXPECT_NE(noIbr.output.find("missing required key 'ibr'"), std::string::npos) << noIbr.output;
+  const test::Outcome badEyes =
+      test::runImp("capture-scene --config " + config() + " --eyes three --frames 1 --out " + root_ + "/z");
+  EXPECT_EQ(badEyes.exitCode, 2) << badEyes.output;
+  EXPECT_NE(badEyes.output.find("--eyes"), std::string::npos) << badEyes.output;
+}
+
+}  // namespace
+}  // namespace imp
