@@ -118,6 +118,11 @@ add_dependencies(bench_cli_test imp)
 imp_test(long_tier_test SOURCES long_tier_test.cpp LIBS imp_core LABELS long)
 add_dependencies(long_tier_test imp imp_fmus)
 
+# Issue 17's bad inputs, each once: exit 2 naming the key, or the right result.
+imp_test(hostile_input_test SOURCES hostile_input_test.cpp)
+add_dependencies(hostile_input_test imp imp_fmus)
+imp_test(sample_series_test SOURCES sample_series_test.cpp)
+
 # Issue 14: the simulated visuo-haptic desk (the arm drawn from the shared sim arm, the
 # room, the device truth).
 imp_test(sim_haptic_desk_test SOURCES sim_haptic_desk_test.cpp

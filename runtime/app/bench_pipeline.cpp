@@ -17,20 +17,6 @@ namespace {
 constexpr double kCpuTargetMs = 5.0;
 
 // The run config with the null display: frames are composited and then dropped.
-Status useNullDisplay(ParamNode& config) {
-  auto rigNode = config.at("rig");
-  if (!rigNode) return std::unexpected(rigNode.error());
-  ParamNode rig = **rigNode;
-  auto devicesNode = rig.at("devices");
-  if (!devicesNode) return std::unexpected(devicesNode.error());
-  ParamNode devices = **devicesNode;
-  auto display = config::parseYaml("backend: null", "bench:devices.display");
-  if (!display) return std::unexpected(display.error());
-  devices.set("display", *display);
-  rig.set("devices", devices);
-  config.set("rig", rig);
-  return {};
-}
 
 std::string table(const pipeline::RunStats& s) {
   char line[256];
@@ -67,14 +53,15 @@ Status writePlot(const pipeline::RunStats& s, const std::string& path) {
   plot.title = "Frame times (" + std::to_string(s.frames) + " sim frames)";
   plot.xLabel = "frame";
   plot.yLabel = "ms";
-  for (std::size_t i = 0; i < s.cpuFrameMs.size(); ++i) plot.x.push_back(static_cast<double>(i));
-  plot.series.push_back({"cpu stages", s.cpuFrameMs, 0x2060ff});
+  const std::vector<double>& cpu = s.cpuFrameMs.series();  // the first SampleSeries::kKeep frames
+  for (std::size_t i = 0; i < cpu.size(); ++i) plot.x.push_back(static_cast<double>(i));
+  plot.series.push_back({"cpu stages", cpu, 0x2060ff});
   if (s.renderer != "none") {  // --no-render: no render line (it would plot the loop's bookkeeping)
     const auto& render = s.stageMs.at("render");
     const char* label = s.renderer.find("llvmpipe") != std::string::npos ? "render (llvmpipe)" : "render";
-    plot.series.push_back({label, std::vector<double>(render.begin(), render.end()), 0x20a040});
+    plot.series.push_back({label, render.series(), 0x20a040});
   }
-  plot.series.push_back({"budget", std::vector<double>(s.cpuFrameMs.size(), s.budgetMs), 0x303030});
+  plot.series.push_back({"budget", std::vector<double>(cpu.size(), s.budgetMs), 0x303030});
   plot.logY = true;
   return bench::writePlots(path, {plot});
 }
@@ -101,9 +88,6 @@ int benchPipeline(const BenchPipelineArgs& args) {
       std::fprintf(stderr, "\rimp bench pipeline: %llu/%llu frames%s", static_cast<unsigned long long>(done),
                    static_cast<unsigned long long>(total), done == total ? "\n" : "");
   };
-  // The product's model runs beside the loop, as in `imp run`: its state is read every frame.
-  if ((*prepared)->behaviorError)
-    std::cerr << "imp bench pipeline: behaviour failed: " << (*prepared)->behaviorError->message << "\n";
   pipeline::FrameLoop loop((*prepared)->rig, options);
   auto stats = loop.run();
   if (options.behavior) options.behavior->stop();
@@ -119,8 +103,9 @@ int benchPipeline(const BenchPipelineArgs& args) {
 CLI::App* addBenchPipeline(CLI::App& bench, BenchPipelineArgs& args) {
   CLI::App* p = bench.add_subcommand("pipeline", "The frame loop on the sim rig: CPU stages vs budget, rendering, latency");
   p->add_option("--config", args.config, "Run config (its display is replaced by the null one)")->capture_default_str();
-  p->add_option("--frames", args.frames, "Stereo frames")->capture_default_str();
-  p->add_option("--budget-hz", args.budgetHz, "Frame budget as a rate (default: the camera's)");
+  p->add_option("--frames", args.frames, "Stereo frames")->capture_default_str()->check(CLI::Range(std::uint64_t{1}, kMaxFrames));
+  p->add_option("--budget-hz", args.budgetHz, "Frame budget as a rate (default: the camera's)")
+      ->check(finiteWithin(1, 1000));
   p->add_flag("--json", args.json, "Print the stats as JSON");
   p->add_flag("!--no-render", args.render, "No picture at all: the CPU stages alone");
   p->add_option("--out", args.out, "Directory for the plot and the JSON")->capture_default_str();
