@@ -38,8 +38,9 @@ add_subdirectory(behavior)
 # The compositor (issue 6): OpenGL ES 3 through whatever GpuSurface it is given, GLM
 # for the matrices, tinygltf for product bodies, OpenCV only to draw the LCD atlas.
 add_library(imp_render STATIC render/lcd_atlas.cpp render/output_state.cpp render/mesh.cpp
-            render/product_mesh.cpp render/gltf_mesh.cpp render/compositor.cpp render/render_config.cpp)
-target_link_libraries(imp_render PUBLIC imp_hal imp_core imp_core_gl imp_behavior PkgConfig::IMP_GLES
+            render/product_mesh.cpp render/gltf_mesh.cpp render/compositor.cpp render/render_config.cpp
+            render/vhmr_pass.cpp)
+target_link_libraries(imp_render PUBLIC imp_hal imp_core imp_core_gl imp_behavior imp_ibr imp_vhmr PkgConfig::IMP_GLES
                       PRIVATE glm::glm TinyGLTF::TinyGLTF opencv_core opencv_imgproc)
 
 # The image-based background (issue 14; dissertation 3.2, 6.3.1): the geometric proxy, the
@@ -49,3 +50,10 @@ add_library(imp_ibr STATIC ibr/proxy_mesh.cpp ibr/blend_field.cpp ibr/ibr_region
             ibr/ibr_figures.cpp)
 target_link_libraries(imp_ibr PUBLIC imp_hal imp_core imp_core_gl PkgConfig::IMP_GLES opencv_core
                       PRIVATE opencv_imgproc opencv_imgcodecs)
+
+# Visuo-haptic masks (issue 14; dissertation 6.5, 6.6): the device mask D from the kinematic
+# model, the mask algebra R, O, B, the hand's shift by S, the virtual tool's silhouettes.
+# CPU only, on hal/ and core; the compositor (render/vhmr_pass) draws with them.
+add_library(imp_vhmr STATIC vhmr/capsule_raster.cpp vhmr/device_mask.cpp vhmr/mask_algebra.cpp vhmr/hand_shift.cpp
+            vhmr/tool_model.cpp vhmr/eye_masks.cpp)
+target_link_libraries(imp_vhmr PUBLIC imp_hal imp_core opencv_core PRIVATE opencv_imgproc)

@@ -126,7 +126,7 @@ imp_test(sample_series_test SOURCES sample_series_test.cpp)
 # Issue 14: the simulated visuo-haptic desk (the arm drawn from the shared sim arm, the
 # room, the device truth).
 imp_test(sim_haptic_desk_test SOURCES sim_haptic_desk_test.cpp
-         LIBS imp_sim_camera imp_sim_inputs imp_core opencv_core opencv_imgproc)
+         LIBS imp_sim_camera imp_sim_inputs imp_vhmr imp_core opencv_core opencv_imgproc)
 
 # The image-based background (proxy, blend field, IBR subset, dataset, GLES renderer).
 imp_test(ibr_test SOURCES ibr_test.cpp scene_dataset_test.cpp
@@ -135,6 +135,9 @@ if(TARGET imp_driver_egl)
   imp_test(ibr_render_test SOURCES ibr_render_test.cpp
            LIBS imp_ibr imp_driver_egl imp_sim_camera imp_core opencv_core opencv_imgproc opencv_imgcodecs)
 endif()
+
+# The visuo-haptic masks (D, R, O, B, the hand's shift by S) on hand-made inputs.
+imp_test(vhmr_test SOURCES vhmr_test.cpp LIBS imp_vhmr imp_core opencv_core opencv_imgproc)
 
 # `imp capture-scene`, live and headless from a recording.
 imp_test(capture_scene_cli_test SOURCES capture_scene_cli_test.cpp LIBS imp_ibr imp_sim_camera imp_core)

@@ -13,6 +13,7 @@
 #include "sim_devices/register_inputs.hpp"
 #include "sim_devices/scene.hpp"
 #include "sim_devices/sim_haptic.hpp"
+#include "runtime/vhmr/device_mask.hpp"
 #include "test_config.hpp"
 
 namespace imp {
@@ -258,6 +259,41 @@ TEST(SimHapticDesk, BackgroundAndBaseKeysAreChecked) {
            {"haptic: {base: {position: [0, 0, 0], yaw: 3}}", "unknown key 'yaw'"}}) {
     const std::string message = sceneError(head + yaml);
     EXPECT_NE(message.find(expected), std::string::npos) << yaml << " -> " << message;
+  }
+}
+
+}  // namespace
+}  // namespace imp
+
+namespace imp {
+namespace {
+
+// Mask D (runtime/vhmr) from what the runtime knows - the device's own kinematic chain and
+// joint angles, the config's haptic calibration and inflation - against the simulator's
+// true silhouette; the camera pose is the truth's here, so that only the mask is judged.
+TEST(SimHapticDesk, TheDeviceMaskCoversTheTrueSilhouetteWithASmallMargin) {
+  const ParamNode config = deskConfig("sim/vhmr.yaml", 2);
+  DeskRig rig(config);
+  ASSERT_TRUE(rig.camera && rig.haptic);
+  auto model = vhmr::parseDeviceModel(**config.atPath({"vhmr", "device"}), rig.haptic->kinematics());
+  ASSERT_TRUE(model) << model.error().message;
+  vhmr::DeviceMasker masker(*model);
+  for (int step : {0, 1, 2}) {
+    FrameLease f = rig.frame(step);
+    ASSERT_TRUE(f);
+    auto state = rig.haptic->readState();
+    ASSERT_TRUE(state) << state.error().message;
+    for (int e = 0; e < 2; ++e) {
+      const EyeTruth& eye = e == 0 ? f->truth->left : f->truth->right;
+      const CameraIntrinsics& in = e == 0 ? rig.camera->calibration().left : rig.camera->calibration().right;
+      cv::Mat D;
+      masker.render(in, eye.T_cam_board, vhmr::sampleFromState(*state), D);
+      const cv::Mat truth = toMat(eye.deviceMask) > 0;
+      const double missed = cv::countNonZero(truth & ~D), total = cv::countNonZero(truth);
+      ASSERT_GT(total, 3000);
+      EXPECT_LE(missed / total, 0.005) << "eye " << e << " t " << f->truth->simTimeS;
+      EXPECT_LT(cv::countNonZero(D), 1.8 * total) << "the margin is a margin, not a blanket";
+    }
   }
 }
 

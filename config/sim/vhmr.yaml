@@ -6,6 +6,7 @@ rig: !include rig-vhmr.yaml
 board: !include ../boards/hot-mixer-desk.yaml
 scenario: !include scenarios/haptic-desk.yaml
 ibr: !include ibr-haptic-desk.yaml
+vhmr: !include vhmr-masks.yaml
 run:
   frames: 180          # 6 s at 30 Hz
   out: out

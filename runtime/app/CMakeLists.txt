@@ -19,8 +19,8 @@ add_executable(imp main.cpp command.cpp run_command.cpp devices_command.cpp trac
                bench_command.cpp calibrate_command.cpp bench_vision.cpp calibrate_color.cpp calibrate_color_live.cpp
                daemon_command.cpp control_server.cpp systemd_protocol.cpp
                bench_behavior.cpp bench_pipeline.cpp bench_soak.cpp contact_sheet.cpp fmu_command.cpp sim_peer_command.cpp behavior_command.cpp
-               capture_scene_command.cpp)
-target_link_libraries(imp PRIVATE imp_app imp_core imp_tracking imp_bench imp_ibr imp_sim_camera
+               capture_scene_command.cpp bench_vhmr.cpp)
+target_link_libraries(imp PRIVATE imp_app imp_core imp_tracking imp_bench imp_ibr imp_vhmr imp_render imp_vision imp_sim_camera
                           imp_calibration_tools imp_interaction imp_color_calibration imp_behavior
                           CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs PkgConfig::IMP_SYSTEMD)
 target_compile_definitions(imp PRIVATE IMP_VERSION="${PROJECT_VERSION}")

@@ -9,6 +9,7 @@
 #include "runtime/app/bench_detect.hpp"
 #include "runtime/app/bench_pipeline.hpp"
 #include "runtime/app/bench_soak.hpp"
+#include "runtime/app/bench_vhmr.hpp"
 #include "runtime/app/bench_vision.hpp"
 #include "runtime/bench/tracking_bench.hpp"
 #include "runtime/core/config_files.hpp"
@@ -88,7 +89,8 @@ Command addBenchCommand(CLI::App& app) {
                               addCommand<BenchVisionArgs>(*bench, addBenchVision, benchVision),
                               addCommand<BenchBehaviorArgs>(*bench, addBenchBehavior, benchBehavior),
                               addCommand<BenchPipelineArgs>(*bench, addBenchPipeline, benchPipeline),
-                              addCommand<BenchSoakArgs>(*bench, addBenchSoak, benchSoak)});
+                              addCommand<BenchSoakArgs>(*bench, addBenchSoak, benchSoak),
+                              addCommand<BenchVhmrArgs>(*bench, addBenchVhmr, benchVhmr)});
 }
 
 }  // namespace imp::app

@@ -17,6 +17,7 @@
 #include <opencv2/highgui.hpp>
 #endif
 
+#include "runtime/app/bench_vhmr.hpp"
 #include "runtime/app/command.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/core/image_mat.hpp"
@@ -296,5 +297,17 @@ CLI::App* captureOptions(CLI::App& app, CaptureArgs& a) {
 }  // namespace
 
 Command addCaptureSceneCommand(CLI::App& app) { return addCommand<CaptureArgs>(app, captureOptions, captureScene); }
+
+}  // namespace imp::app
+
+namespace imp::app {
+
+int captureSceneInto(const std::string& config, const std::string& out) {
+  CaptureArgs a;
+  a.config = config;
+  a.out = out;
+  a.previewEvery = 0;  // a benchmark's capture needs no previews
+  return captureScene(a);
+}
 
 }  // namespace imp::app

@@ -6,6 +6,7 @@
 #include "runtime/core/gl_program.hpp"
 #include "runtime/render/gltf_mesh.hpp"
 #include "runtime/render/lcd_atlas.hpp"
+#include "runtime/render/mesh_buffers.hpp"
 #include "runtime/render/product_mesh.hpp"
 #include "runtime/render/shaders.hpp"
 
@@ -116,23 +117,8 @@ Status Compositor::uploadMesh(const product::Prototype& model) {
     knobCenter_ = knob->center;
     knobAxis_ = knob->normal.normalized();
   }
-  glGenVertexArrays(1, &gl_->vao);
   glGenVertexArrays(1, &gl_->emptyVao);
-  glBindVertexArray(gl_->vao);
-  glGenBuffers(1, &gl_->vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, gl_->vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(Vertex)), mesh.vertices.data(), GL_STATIC_DRAW);
-  glGenBuffers(1, &gl_->ibo);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gl_->ibo);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.indices.size() * 4), mesh.indices.data(), GL_STATIC_DRAW);
-  const std::size_t offsets[5] = {offsetof(Vertex, pos), offsetof(Vertex, normal), offsetof(Vertex, uv),
-                                  offsetof(Vertex, color), offsetof(Vertex, kind)};
-  const GLint sizes[5] = {3, 3, 2, 3, 2};
-  for (GLuint a = 0; a < 5; ++a) {
-    glEnableVertexAttribArray(a);
-    glVertexAttribPointer(a, sizes[a], GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(offsets[a]));
-  }
-  glBindVertexArray(0);
+  uploadMeshBuffers(mesh, gl_->vao, gl_->vbo, gl_->ibo);
   return {};
 }
 
@@ -198,22 +184,81 @@ Status Compositor::upload(int eye, const EyeScene& scene) {
   glBindTexture(GL_TEXTURE_2D, gl_->camera[eye]);
   glPixelStorei(GL_UNPACK_ROW_LENGTH, static_cast<GLint>(scene.camera.stride / 3));
   glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, scene.camera.data);
-  hasMask_[eye] = settings_.handInFront && !scene.handMask.empty();
+  // With VHMR the hand drawn in front is the corrected one, moved by S and cut by the tool.
+  const bool vhmr = vhmrOn(eye, scene, w, h);
+  const ImageView& hand = vhmr ? scene.vhmr->handFront : scene.handMask;
+  hasMask_[eye] = settings_.handInFront && !hand.empty();
   if (hasMask_[eye]) {
-    if (scene.handMask.format != PixelFormat::Gray8 || scene.handMask.width != w || scene.handMask.height != h)
+    if (hand.format != PixelFormat::Gray8 || hand.width != w || hand.height != h)
       return fail(ErrorCode::InvalidArgument, "compositor: the hand mask must be Gray8 at the camera's size");
     glBindTexture(GL_TEXTURE_2D, gl_->mask[eye]);
-    glPixelStorei(GL_UNPACK_ROW_LENGTH, static_cast<GLint>(scene.handMask.stride));
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RED, GL_UNSIGNED_BYTE, scene.handMask.data);
+    glPixelStorei(GL_UNPACK_ROW_LENGTH, static_cast<GLint>(hand.stride));
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RED, GL_UNSIGNED_BYTE, hand.data);
   }
   glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
   return {};
 }
 
-void Compositor::drawEye(int eye, const SceneState& scene, int x, int y, int w, int h) {
+Status Compositor::enableVhmr(ibr::IbrRenderer& ibr, const vhmr::ToolModel& tool) {
+  if (auto s = surface_.makeCurrent(); !s) return s;
+  auto pass = VhmrPass::create(ibr, tool);
+  if (!pass) return std::unexpected(pass.error());
+  vhmr_ = std::move(*pass);
+  return {};
+}
+
+// The eye gets the visuo-haptic passes when they are enabled, its scene asks for them
+// with a repaint mask, and its viewport is the camera's size (one pixel per pixel).
+bool Compositor::vhmrOn(int eye, const EyeScene& s, int w, int h) const {
+  (void)eye;
+  return vhmr_ != nullptr && s.vhmr != nullptr && !s.camera.empty() && !s.vhmr->repaint.empty() &&
+         w == calibration_.left.width && h == calibration_.left.height;
+}
+
+void Compositor::setLens(const CameraIntrinsics& intr) {
   const float flip = onScreen_ ? 0.0f : 1.0f;
+  glUseProgram(gl_->product.id());
+  glUniform4f(gl_->product.uniform("uK"), static_cast<float>(intr.K(0, 0)), static_cast<float>(intr.K(1, 1)),
+              static_cast<float>(intr.K(0, 2)), static_cast<float>(intr.K(1, 2)));
+  glUniform1f(gl_->product.uniform("uSkew"), static_cast<float>(intr.K(0, 1)));
+  float dist[5];
+  for (int i = 0; i < 5; ++i) dist[i] = static_cast<float>(intr.distortion[i]);
+  glUniform1fv(gl_->product.uniform("uDist"), 5, dist);
+  glUniform1f(gl_->product.uniform("uMaxR2"), maxRadiusSquared(intr));
+  glUniform2f(gl_->product.uniform("uImage"), static_cast<float>(intr.width), static_cast<float>(intr.height));
+  glUniform1f(gl_->product.uniform("uFlipY"), flip);
+}
+
+void Compositor::drawProduct(int eye, const SceneState& scene) {
+  const EyeScene& s = scene.eyes[eye];
+  glUseProgram(gl_->product.id());
+  glUniformMatrix4fv(gl_->product.uniform("uCamFromProto"), 1, GL_FALSE, glm::value_ptr(toGlm(s.T_cam_prototype)));
+  glUniform1i(gl_->product.uniform("uHovered"), settings_.highlightHovered ? scene.hoveredControl : -1);
+  GLint cells[16], leds[16] = {};
+  std::fill(std::begin(cells), std::end(cells), LcdAtlas::kBlank);  // cell 15 is the LCD's glass
+  float knob = 0;
+  if (scene.outputs != nullptr) {
+    for (std::size_t i = 0; i < scene.outputs->lcdCells.size() && i < 15; ++i) cells[i] = scene.outputs->lcdCells[i];
+    for (std::size_t i = 0; i < scene.outputs->ledsLit.size() && i < 16; ++i) leds[i] = scene.outputs->ledsLit[i];
+    knob = static_cast<float>(scene.outputs->knobAngleRad);
+  }
+  glUniform1iv(gl_->product.uniform("uLcdCells"), 16, cells);
+  glUniform1iv(gl_->product.uniform("uLedLit"), 16, leds);
+  glUniform1f(gl_->product.uniform("uKnobAngle"), knob);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, gl_->atlas);
+  glDepthFunc(GL_LESS);
+  glBindVertexArray(gl_->vao);
+  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indexCount_), GL_UNSIGNED_INT, nullptr);
+}
+
+// Plain: product, then the camera behind it and in front where the hand is (4.2.4).
+// VHMR (6.6.4): the live image with the IBR over B, the product and the virtual tool, then
+// only the corrected hand, in front, its pixels fetched from where the camera saw them.
+void Compositor::drawEye(int eye, const SceneState& scene, int x, int y, int w, int h) {
   glViewport(x, y, w, h);
   const EyeScene& s = scene.eyes[eye];
+  ibrStats_[eye] = {};
   if (s.camera.empty()) {  // black rather than the other eye's image: a wrong view would mislead more
     glEnable(GL_SCISSOR_TEST);
     glScissor(x, y, w, h);
@@ -222,39 +267,17 @@ void Compositor::drawEye(int eye, const SceneState& scene, int x, int y, int w, 
     glDisable(GL_SCISSOR_TEST);
     return;
   }
-  glEnable(GL_DEPTH_TEST);
-  if (s.productVisible && indexCount_ > 0) {
-    const CameraIntrinsics& intr = eye == 0 ? calibration_.left : calibration_.right;
-    glUseProgram(gl_->product.id());
-    glUniformMatrix4fv(gl_->product.uniform("uCamFromProto"), 1, GL_FALSE, glm::value_ptr(toGlm(s.T_cam_prototype)));
-    glUniform4f(gl_->product.uniform("uK"), static_cast<float>(intr.K(0, 0)), static_cast<float>(intr.K(1, 1)),
-                static_cast<float>(intr.K(0, 2)), static_cast<float>(intr.K(1, 2)));
-    glUniform1f(gl_->product.uniform("uSkew"), static_cast<float>(intr.K(0, 1)));
-    float dist[5];
-    for (int i = 0; i < 5; ++i) dist[i] = static_cast<float>(intr.distortion[i]);
-    glUniform1fv(gl_->product.uniform("uDist"), 5, dist);
-    glUniform1f(gl_->product.uniform("uMaxR2"), maxRadiusSquared(intr));
-    glUniform2f(gl_->product.uniform("uImage"), static_cast<float>(intr.width), static_cast<float>(intr.height));
-    glUniform1f(gl_->product.uniform("uFlipY"), flip);
-    glUniform1i(gl_->product.uniform("uHovered"), settings_.highlightHovered ? scene.hoveredControl : -1);
-    GLint cells[16], leds[16] = {};
-    std::fill(std::begin(cells), std::end(cells), LcdAtlas::kBlank);  // cell 15 is the LCD's glass
-    float knob = 0;
-    if (scene.outputs != nullptr) {
-      for (std::size_t i = 0; i < scene.outputs->lcdCells.size() && i < 15; ++i) cells[i] = scene.outputs->lcdCells[i];
-      for (std::size_t i = 0; i < scene.outputs->ledsLit.size() && i < 16; ++i) leds[i] = scene.outputs->ledsLit[i];
-      knob = static_cast<float>(scene.outputs->knobAngleRad);
-    }
-    glUniform1iv(gl_->product.uniform("uLcdCells"), 16, cells);
-    glUniform1iv(gl_->product.uniform("uLedLit"), 16, leds);
-    glUniform1f(gl_->product.uniform("uKnobAngle"), knob);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, gl_->atlas);
-    glDepthFunc(GL_LESS);
-    glBindVertexArray(gl_->vao);
-    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indexCount_), GL_UNSIGNED_INT, nullptr);
+  const bool vhmr = vhmrOn(eye, s, w, h);
+  if (vhmr) {
+    auto stats = vhmr_->background(eye, *s.vhmr, s.camera, x, y, !onScreen_);
+    if (!stats) drawStatus_ = std::unexpected(stats.error());
+    else ibrStats_[eye] = *stats;
+    glViewport(x, y, w, h);
   }
-  // The camera image: behind the product, and in front of it where the hand is.
+  glEnable(GL_DEPTH_TEST);
+  setLens(eye == 0 ? calibration_.left : calibration_.right);
+  if (s.productVisible && indexCount_ > 0) drawProduct(eye, scene);
+  if (vhmr) vhmr_->tool(gl_->product, *s.vhmr);
   glActiveTexture(GL_TEXTURE1);
   glBindTexture(GL_TEXTURE_2D, gl_->camera[eye]);
   glActiveTexture(GL_TEXTURE2);
@@ -263,9 +286,11 @@ void Compositor::drawEye(int eye, const SceneState& scene, int x, int y, int w, 
   glUniform4i(gl_->image.uniform("uViewport"), x, y, w, h);
   glUniform1i(gl_->image.uniform("uFlipY"), onScreen_ ? 0 : 1);
   glUniform1i(gl_->image.uniform("uUseMask"), hasMask_[eye] ? 1 : 0);
+  glUniform1i(gl_->image.uniform("uOnlyMask"), vhmr ? 1 : 0);
+  glUniform2i(gl_->image.uniform("uShift"), vhmr ? s.vhmr->handShiftPx[0] : 0, vhmr ? s.vhmr->handShiftPx[1] : 0);
   glDepthFunc(GL_LEQUAL);
   glBindVertexArray(gl_->emptyVao);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
+  if (!vhmr || hasMask_[eye]) glDrawArrays(GL_TRIANGLES, 0, 3);
   glDisable(GL_DEPTH_TEST);
   glBindVertexArray(0);
 }
@@ -297,6 +322,11 @@ Result<CompositedFrame> Compositor::process(const SceneState& scene, TimestampNs
     const std::size_t stride = static_cast<std::size_t>(2 * w) * 4;
     frame.left = ImageView{w, h, stride, PixelFormat::Rgba8, readback_.data()};
     frame.right = ImageView{w, h, stride, PixelFormat::Rgba8, readback_.data() + static_cast<std::size_t>(w) * 4};
+  }
+  if (!drawStatus_) {
+    Error e = drawStatus_.error();
+    drawStatus_ = {};
+    return std::unexpected(e);
   }
   if (auto s = glCheck("compositor: drawing frame " + std::to_string(sequence)); !s) return std::unexpected(s.error());
   return frame;

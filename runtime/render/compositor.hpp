@@ -15,6 +15,7 @@
 #include "hal/stereo_camera.hpp"
 #include "runtime/core/product/prototype.hpp"
 #include "runtime/render/output_state.hpp"
+#include "runtime/render/vhmr_pass.hpp"
 
 namespace imp::render {
 
@@ -31,6 +32,9 @@ struct EyeScene {
   ImageView handMask;      // Gray8 (255 = hand), same size; empty = nothing in front
   bool productVisible = false;
   Eigen::Isometry3d T_cam_prototype = Eigen::Isometry3d::Identity();
+  // The device erased, the tool and the corrected hand (vhmr_pass.hpp); null, or the
+  // compositor without enableVhmr(): plain video - the degraded mode.
+  const VhmrEye* vhmr = nullptr;
 };
 
 struct SceneState {
@@ -56,6 +60,12 @@ class Compositor {
   // (RGBA, row 0 at the top). On screen: the frame says drawnOnSurface.
   Result<CompositedFrame> process(const SceneState& scene, TimestampNs captureTimestamp, std::uint64_t sequence);
   std::size_t triangleCount() const { return indexCount_ / 3; }
+  // The visuo-haptic passes (dissertation 6.6) from now on, for eyes whose scene has a
+  // VhmrEye; `ibr` must outlive the compositor. Offscreen, or on a surface whose eye halves
+  // are the camera's size (the IBR draws one camera pixel per framebuffer pixel).
+  Status enableVhmr(ibr::IbrRenderer& ibr, const vhmr::ToolModel& tool);
+  // What the last process() drew with the IBR, per eye (zero where it did not run).
+  const ibr::IbrStats& lastIbrStats(int eye) const { return ibrStats_[eye]; }
 
  private:
   struct Gl;
@@ -68,6 +78,9 @@ class Compositor {
   void setUniforms();
   Status upload(int eye, const EyeScene& scene);
   void drawEye(int eye, const SceneState& scene, int x, int y, int w, int h);
+  void drawProduct(int eye, const SceneState& scene);
+  void setLens(const CameraIntrinsics& intr);
+  bool vhmrOn(int eye, const EyeScene& s, int w, int h) const;
 
   GpuSurface& surface_;
   bool onScreen_;
@@ -79,6 +92,9 @@ class Compositor {
   Eigen::Vector3d knobCenter_ = Eigen::Vector3d::Zero(), knobAxis_ = Eigen::Vector3d::UnitZ();
   std::vector<std::uint8_t> readback_;
   bool hasMask_[2] = {false, false};
+  std::unique_ptr<VhmrPass> vhmr_;
+  ibr::IbrStats ibrStats_[2];
+  Status drawStatus_;  // a VHMR pass that failed inside drawEye()
 };
 
 }  // namespace imp::render

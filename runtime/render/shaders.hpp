@@ -112,13 +112,18 @@ uniform mediump sampler2D uMask;     // R8, 1 = hand
 uniform ivec4 uViewport;             // x, y, width, height in framebuffer pixels
 uniform int uFlipY;
 uniform int uUseMask;
+uniform int uOnlyMask;               // 1: the hand only (VHMR: the background is the IBR's)
+uniform ivec2 uShift;                // image pixels the hand moves by (6.6.2); 0 without VHMR
 out vec4 fragColor;
 void main() {
   ivec2 p = ivec2(gl_FragCoord.xy) - uViewport.xy;
   if (uFlipY == 0) p.y = uViewport.w - 1 - p.y;
   bool hand = uUseMask != 0 && texelFetch(uMask, p, 0).r > 0.5;
+  if (uOnlyMask != 0 && !hand) discard;
+  // The mask is already the moved hand; its pixels come from where the camera saw them.
+  ivec2 q = hand ? clamp(p - uShift, ivec2(0), uViewport.zw - 1) : p;
   gl_FragDepth = hand ? 0.0 : 1.0;
-  fragColor = vec4(texelFetch(uCamera, p, 0).bgr, 1.0);
+  fragColor = vec4(texelFetch(uCamera, q, 0).bgr, 1.0);
 }
 )";
 

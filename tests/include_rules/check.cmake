@@ -15,13 +15,14 @@ set(kStageDeps
   "tracking:"
   "behavior:"
   "interaction:vision"
-  "render:behavior"
+  "render:behavior,ibr,vhmr"
   "calibration:tracking,vision"
   "bench:tracking,vision,interaction"
   "haptics:"
   "ibr:"
+  "vhmr:"
   "study:behavior,interaction"
-  "pipeline:tracking,vision,interaction,behavior,render,haptics")
+  "pipeline:tracking,vision,interaction,behavior,render,haptics,ibr,vhmr")
 
 cmake_minimum_required(VERSION 3.25)
 

@@ -1,0 +1,409 @@
+#include "runtime/app/bench_vhmr.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "hal/ground_truth.hpp"
+#include "runtime/app/command.hpp"
+#include "runtime/app/rig_builder.hpp"
+#include "runtime/core/image_mat.hpp"
+#include "runtime/core/json.hpp"
+#include "runtime/core/sample_series.hpp"
+#include "runtime/ibr/ibr_figures.hpp"
+#include "runtime/vhmr/hand_shift.hpp"
+#include "runtime/ibr/scene_dataset.hpp"
+#include "runtime/render/compositor.hpp"
+#include "runtime/tracking/detect_stage.hpp"
+#include "runtime/tracking/pose_stage.hpp"
+#include "runtime/vhmr/eye_masks.hpp"
+#include "runtime/vision/hsi_segmenter.hpp"
+
+namespace imp::app {
+namespace {
+
+using json::Json;
+using json::fixed;
+using json::formatJson;
+
+// A pixel whose raw and true-background colours differ by less than this (sum of the
+// channels' absolute differences) shows nothing of the device either way: it is not
+// counted as a visible device pixel (the sim's noise is 2 grey levels per channel).
+constexpr int kVisibleDiff = 24;
+
+struct Figures {
+  double sqErr = 0, sqErrRaw = 0;  // over the scored device pixels: the composite, and plain video
+  std::size_t scored = 0, deviceDiffering = 0, deviceVisible = 0, truthDevice = 0, trackedFrames = 0;
+  SampleSeries misalignBefore, misalignAfter, ibrMs, plainMs, cpuMs, masksMs;
+  std::size_t ibrTriangles = 0, proxyVertices = 0, images = 0;
+};
+
+struct Opened {
+  std::optional<pipeline::Rig> rig;
+  std::unique_ptr<ibr::IbrRenderer> ibr;
+  std::unique_ptr<render::Compositor> compositor;
+  std::optional<tracking::DetectStage> detect;
+  std::optional<tracking::PoseStage> pose;
+  std::optional<tracking::PoseOutput> poseOut;
+  std::optional<vision::HsiSegmenter> segmenter;
+  std::optional<vhmr::EyeMasker> masker;
+  product::Prototype noProduct;
+  tracking::TrackingConfig trackingConfig;
+};
+
+double msSince(TimestampNs t0) { return nsToSeconds(monotonicNowNs() - t0) * 1e3; }
+
+// The dataset: --dataset, or OUT/scene, captured there first when it holds none.
+Result<ibr::SceneDataset> dataset(const BenchVhmrArgs& args) {
+  std::string dir = args.dataset;
+  if (dir.empty()) {
+    dir = args.out + "/scene";
+    if (!std::filesystem::exists(dir + "/manifest.yaml")) {
+      std::fprintf(stderr, "imp bench vhmr: capturing the background into %s\n", dir.c_str());
+      if (int rc = captureSceneInto(args.captureConfig, dir); rc != kExitOk)
+        return fail(ErrorCode::Io, "the scene capture into " + dir + " failed (exit " + std::to_string(rc) + ")");
+    }
+  }
+  return ibr::SceneDataset::load(dir);
+}
+
+Status loadSources(const ibr::SceneDataset& ds, ibr::IbrRenderer& ibr) {
+  for (std::size_t i = 0; i < ds.views.size(); ++i) {
+    auto image = ds.image(i);
+    if (!image) return std::unexpected(image.error());
+    if (auto s = ibr.addSource(toView(*image, PixelFormat::Bgr8), ds.views[i].eye, ds.views[i].T_cam_board); !s)
+      return s;
+  }
+  return {};
+}
+
+Status openMaskers(const ParamNode& config, Opened& o) {
+  auto node = config.at("vhmr");
+  if (!node) return std::unexpected(node.error());
+  if (auto s = (*node)->checkKeys({"device", "tool"}); !s) return s;
+  if (!o.rig->haptic) return config.error("bench vhmr needs the rig's haptic device (rig.devices.haptic)");
+  auto deviceNode = (*node)->at("device");
+  if (!deviceNode) return std::unexpected(deviceNode.error());
+  auto device = vhmr::parseDeviceModel(**deviceNode, o.rig->haptic->kinematics());
+  if (!device) return std::unexpected(device.error());
+  static const ParamNode none;
+  const ParamNode* toolNode = (*node)->find("tool");
+  auto tool = vhmr::parseToolModel(toolNode != nullptr ? *toolNode : none);
+  if (!tool) return std::unexpected(tool.error());
+  o.masker.emplace(std::move(*device), std::move(*tool));
+  vision::KeyColorParams key;
+  if (const ParamNode* seg = config.find("vision"); seg != nullptr && seg->find("segmentation") != nullptr) {
+    auto parsed = vision::KeyColorParams::parse(*seg->find("segmentation"));
+    if (!parsed) return std::unexpected(parsed.error());
+    key = *parsed;
+  }
+  o.segmenter.emplace(key);
+  return {};
+}
+
+Status openTracking(const ParamNode& config, Opened& o) {
+  auto product = product::ProductModel::parse(config);
+  if (!product) return std::unexpected(product.error());
+  if (!product->board) return config.error("bench vhmr tracks the board: the config needs `board:`");
+  if (const ParamNode* node = config.find("tracking")) {
+    auto parsed = tracking::parseTrackingConfig(*node);
+    if (!parsed) return std::unexpected(parsed.error());
+    o.trackingConfig = *parsed;
+  }
+  auto detect = tracking::DetectStage::create(o.trackingConfig);
+  if (!detect) return std::unexpected(detect.error());
+  o.detect.emplace(std::move(*detect));
+  o.pose.emplace(*product->board, o.rig->camera->calibration(), o.trackingConfig);
+  return {};
+}
+
+Status open(const BenchVhmrArgs& args, const ParamNode& config, const ibr::SceneDataset& ds, Opened& o) {
+  auto rig = buildRig(config, args.out + "/run");
+  if (!rig) return std::unexpected(rig.error());
+  o.rig.emplace(std::move(*rig));
+  if (auto s = openTracking(config, o); !s) return s;
+  if (auto s = openMaskers(config, o); !s) return s;
+  GpuSurface* gpu = o.rig->gpu();
+  if (gpu == nullptr) return fail(ErrorCode::Unsupported, "bench vhmr: the rig has no GL surface for the compositor");
+  const StereoCalibration& calibration = o.rig->camera->calibration();
+  auto compositor = render::Compositor::create(*gpu, false, calibration, o.noProduct, {});
+  if (!compositor) return std::unexpected(compositor.error());
+  o.compositor = std::move(*compositor);
+  auto ibr = ibr::IbrRenderer::create(calibration, ds.proxy, static_cast<int>(std::max<std::size_t>(1, ds.views.size())));
+  if (!ibr) return std::unexpected(ibr.error());
+  o.ibr = std::move(*ibr);
+  if (auto s = loadSources(ds, *o.ibr); !s) return s;
+  if (auto s = o.compositor->enableVhmr(*o.ibr, o.masker->tool()); !s) return s;
+  if (auto s = o.rig->camera->start(); !s) return s;
+  return o.rig->haptic->start();
+}
+
+// The haptic side's sample for this frame, with S from the virtual floor.
+Result<vhmr::HapticSample> hapticSample(Opened& o, double wallZ) {
+  auto state = o.rig->haptic->readState();
+  if (!state) return std::unexpected(state.error());
+  vhmr::HapticSample s = vhmr::sampleFromState(*state);
+  const double sink = wallZ - s.T_base_tool.translation().z();
+  if (sink > 0) s.separation = Eigen::Vector3d(0, 0, sink);
+  return s;
+}
+
+struct EyeWork {
+  vhmr::EyeMasks masks;
+  cv::Mat hand;
+  render::VhmrEye vhmr;
+};
+
+void fillVhmrEye(vhmr::EyeMasks& m, const Eigen::Isometry3d& T_cam_board, bool tool, render::VhmrEye& v) {
+  v.T_cam_board = T_cam_board;
+  v.repaint = toView(m.repaint, PixelFormat::Gray8);
+  v.handFront = m.handFront.empty() ? ImageView{} : toView(m.handFront, PixelFormat::Gray8);
+  const cv::Point shift = vhmr::wholePixels(m.shiftPx);
+  v.handShiftPx[0] = shift.x;
+  v.handShiftPx[1] = shift.y;
+  v.toolVisible = tool;
+  v.T_cam_tool = m.T_cam_tool;
+}
+
+// Against the truth, after the fact: the device pixels that should show background.
+void score(const cv::Mat& finalBgr, const cv::Mat& raw, const EyeTruth& truth, const cv::Mat& overlay, Figures& f) {
+  const cv::Mat device = toMat(truth.deviceMask), background = toMat(truth.background);
+  for (int y = 0; y < finalBgr.rows; ++y)
+    for (int x = 0; x < finalBgr.cols; ++x) {
+      if (device.at<std::uint8_t>(y, x) == 0) continue;
+      ++f.truthDevice;
+      if (!overlay.empty() && overlay.at<std::uint8_t>(y, x) != 0) continue;  // the tool or the hand is drawn there
+      const cv::Vec3b c = finalBgr.at<cv::Vec3b>(y, x), b = background.at<cv::Vec3b>(y, x), r = raw.at<cv::Vec3b>(y, x);
+      int dFinal = 0, dRaw = 0, rawVsBg = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double e = double(c[k]) - b[k], er = double(r[k]) - b[k];
+        f.sqErr += e * e;
+        f.sqErrRaw += er * er;
+        dFinal += std::abs(int(c[k]) - int(b[k]));
+        dRaw += std::abs(int(c[k]) - int(r[k]));
+        rawVsBg += std::abs(int(r[k]) - int(b[k]));
+      }
+      ++f.scored;
+      if (rawVsBg < kVisibleDiff) continue;
+      ++f.deviceDiffering;
+      if (dRaw < dFinal) ++f.deviceVisible;  // nearer the device than the background
+    }
+}
+
+class BenchRun {
+ public:
+  BenchRun(const BenchVhmrArgs& args, Opened& o) : args_(args), o_(o) {}
+  Status frame(std::uint64_t index, const StereoFrame& f);
+  Status writeFigures(const StereoFrame& f);
+  Figures figures;
+
+ private:
+  const tracking::TrackingResult* track(std::uint64_t index, const StereoFrame& f);
+  Result<CompositedFrame> composite(const StereoFrame& f, bool vhmr, double& ms);
+
+  const BenchVhmrArgs& args_;
+  Opened& o_;
+  EyeWork eyes_[2];
+  Eigen::Isometry3d T_cam_board_[2];
+};
+
+const tracking::TrackingResult* BenchRun::track(std::uint64_t index, const StereoFrame& f) {
+  tracking::DetectInput in{f, true, index, {nullptr, nullptr}};
+  if (o_.poseOut) in.expected[0] = o_.poseOut->expected[0], in.expected[1] = o_.poseOut->expected[1];
+  const tracking::DetectOutput d = o_.detect->process(in);
+  o_.poseOut = o_.pose->process({{d.tags[0], d.tags[1]}, f.timestampLeft});
+  return o_.poseOut->result;
+}
+
+Result<CompositedFrame> BenchRun::composite(const StereoFrame& f, bool vhmr, double& ms) {
+  render::SceneState scene;
+  for (int e = 0; e < 2; ++e) {
+    scene.eyes[e].camera = e == 0 ? f.left : f.right;
+    scene.eyes[e].handMask = toView(eyes_[e].hand, PixelFormat::Gray8);
+    scene.eyes[e].vhmr = vhmr ? &eyes_[e].vhmr : nullptr;
+  }
+  const TimestampNs t0 = monotonicNowNs();
+  auto frame = o_.compositor->process(scene, f.timestampLeft, f.sequence);  // reads back: the GPU has finished
+  ms = msSince(t0);
+  return frame;
+}
+
+// What the frame loop would run, timed (CPU), composited twice (VHMR on, then plain
+// video on the same frame for the GPU cost's baseline), then scored against the truth.
+Status BenchRun::frame(std::uint64_t index, const StereoFrame& f) {
+  const TimestampNs t0 = monotonicNowNs();
+  const tracking::TrackingResult* r = track(index, f);
+  if (r == nullptr || r->lost) return {};  // no pose: plain video, nothing to score
+  auto sample = hapticSample(o_, args_.wallZ);
+  if (!sample) return std::unexpected(sample.error());
+  const StereoCalibration& cal = o_.rig->camera->calibration();
+  T_cam_board_[0] = r->T_camL_board;
+  T_cam_board_[1] = cal.T_camR_camL() * r->T_camL_board;
+  const TimestampNs tMasks = monotonicNowNs();
+  for (int e = 0; e < 2; ++e) {
+    const ImageView& image = e == 0 ? f.left : f.right;
+    eyes_[e].hand.create(image.height, image.width, CV_8U);
+    if (auto s = o_.segmenter->segment(image, toView(eyes_[e].hand, PixelFormat::Gray8)); !s) return s;
+    o_.masker->build(e == 0 ? cal.left : cal.right, T_cam_board_[e], eyes_[e].hand, *sample, eyes_[e].masks);
+    fillVhmrEye(eyes_[e].masks, T_cam_board_[e], o_.masker->tool().present, eyes_[e].vhmr);
+  }
+  figures.masksMs.push_back(msSince(tMasks));
+  figures.cpuMs.push_back(msSince(t0));
+  double onMs = 0, offMs = 0;
+  auto on = composite(f, true, onMs);
+  if (!on) return std::unexpected(on.error());
+  for (int e = 0; e < 2; ++e) {
+    cv::Mat finalBgr;
+    cv::cvtColor(toMat(e == 0 ? on->left : on->right), finalBgr, cv::COLOR_RGBA2BGR);
+    const EyeTruth& truth = e == 0 ? f.truth->left : f.truth->right;
+    if (!truth.deviceMask.empty() && !truth.background.empty())
+      score(finalBgr, toMat(e == 0 ? f.left : f.right), truth, eyes_[e].masks.overlay, figures);
+    const vhmr::EyeMasks& m = eyes_[e].masks;
+    figures.misalignBefore.push_back((m.virtualHandlePx - m.physicalHandlePx).norm());
+    const cv::Point shift = vhmr::wholePixels(m.shiftPx);
+    figures.misalignAfter.push_back((m.virtualHandlePx - m.physicalHandlePx - Eigen::Vector2d(shift.x, shift.y)).norm());
+    figures.ibrTriangles += o_.compositor->lastIbrStats(e).drawnTriangles;
+  }
+  if (index == static_cast<std::uint64_t>(args_.frames / 2))
+    if (auto s = writeFigures(f); !s) return s;
+  if (!composite(f, false, offMs)) return fail(ErrorCode::Io, "bench vhmr: the plain composite failed");
+  figures.ibrMs.push_back(onMs);
+  figures.plainMs.push_back(offMs);
+  ++figures.trackedFrames;
+  return {};
+}
+
+cv::Mat captioned(const cv::Mat& bgr, const std::string& text) {
+  cv::Mat out = bgr.clone();
+  cv::rectangle(out, {0, 0, out.cols, 22}, cv::Scalar(0, 0, 0), cv::FILLED);
+  cv::putText(out, text, {6, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  return out;
+}
+
+// Fig. 3.6: the IBR against the true background with the blend field; Fig. 6.8 a1-a3.
+Status BenchRun::writeFigures(const StereoFrame& f) {
+  ibr::IbrView view;
+  view.T_cam_board = T_cam_board_[0];
+  view.removalMask = toView(eyes_[0].masks.repaint, PixelFormat::Gray8);
+  auto rebuilt = o_.ibr->render(view);
+  if (!rebuilt) return std::unexpected(rebuilt.error());
+  view.output = ibr::IbrOutput::BlendField;
+  auto blend = o_.ibr->render(view);
+  if (!blend) return std::unexpected(blend.error());
+  const cv::Mat truth = toMat(f.truth->left.background).clone();
+  const cv::Mat diff = ibr::differenceFigure(truth, *rebuilt, *blend, "IBR over B vs the true background");
+  view.output = ibr::IbrOutput::Background;
+  view.live = f.left;
+  auto removed = o_.ibr->render(view);
+  if (!removed) return std::unexpected(removed.error());
+  double ms = 0;
+  auto final = composite(f, true, ms);
+  if (!final) return std::unexpected(final.error());
+  cv::Mat finalBgr;
+  cv::cvtColor(toMat(final->left), finalBgr, cv::COLOR_RGBA2BGR);
+  cv::Mat sheet;
+  cv::hconcat(std::vector<cv::Mat>{captioned(toMat(f.left), "a1 raw"),
+                                   captioned(ibr::rgbaToBgr(*removed), "a2 device removed (IBR over B)"),
+                                   captioned(finalBgr, "a3 final: tool, hand shifted by S")},
+              sheet);
+  for (const auto& [name, image] : {std::pair{"/difference.png", diff}, std::pair{"/contact_sheet.png", sheet}})
+    if (!cv::imwrite(args_.out + name, image)) return fail(ErrorCode::Io, args_.out + name + ": cannot write");
+  return {};
+}
+
+double psnrOf(double sqErr, std::size_t values) {
+  if (values == 0) return std::nan("");
+  const double mse = sqErr / static_cast<double>(values);
+  return mse > 0 ? 10 * std::log10(255.0 * 255.0 / mse) : 99.0;
+}
+
+Json figuresJson(const Figures& f, const BenchVhmrArgs& args) {
+  const double visible = f.deviceDiffering > 0 ? 100.0 * f.deviceVisible / f.deviceDiffering : 0.0;
+  Json ibrMs = {{"p50", fixed(f.ibrMs.quantile(0.5) - f.plainMs.quantile(0.5), 2)},
+                {"p99", fixed(f.ibrMs.quantile(0.99) - f.plainMs.quantile(0.5), 2)},
+                {"composite_vhmr_p50", fixed(f.ibrMs.quantile(0.5), 2)},
+                {"composite_plain_p50", fixed(f.plainMs.quantile(0.5), 2)},
+                {"gpu", "llvmpipe (Mesa software rasteriser): wall time of the compositor with VHMR minus "
+                        "plain video on the same frame, read back; no GPU timer queries"}};
+  return Json{{"frames_scored", f.trackedFrames},
+              {"images", f.images},
+              {"proxy_vertices", f.proxyVertices},
+              {"camouflage_psnr_db", fixed(psnrOf(f.sqErr, 3 * f.scored), 2)},
+              {"plain_video_psnr_db", fixed(psnrOf(f.sqErrRaw, 3 * f.scored), 2)},
+              {"device_pixels_visible_pct", fixed(visible, 3)},
+              {"device_pixels_scored", f.scored},
+              {"misalignment_px_p95", fixed(f.misalignAfter.quantile(0.95), 2)},
+              {"misalignment_uncompensated_px_p95", fixed(f.misalignBefore.quantile(0.95), 2)},
+              {"ibr_ms", ibrMs},
+              {"cpu_frame_ms", {{"p50", fixed(f.cpuMs.quantile(0.5), 2)}, {"p99", fixed(f.cpuMs.quantile(0.99), 2)}}},
+              {"cpu_masks_ms", {{"p50", fixed(f.masksMs.quantile(0.5), 2)}, {"p99", fixed(f.masksMs.quantile(0.99), 2)}}},
+              {"ibr_triangles_per_eye", f.trackedFrames > 0 ? f.ibrTriangles / (2 * f.trackedFrames) : 0},
+              {"wall_z_m", args.wallZ},
+              {"pngs", {args.out + "/difference.png", args.out + "/contact_sheet.png"}}};
+}
+
+void printTable(const Json& j) {
+  std::printf("imp bench vhmr: %s frames, %s captured images, proxy of %s vertices\n",
+              j["frames_scored"].dump().c_str(), j["images"].dump().c_str(), j["proxy_vertices"].dump().c_str());
+  std::printf("  camouflage PSNR (device region)   %8s dB   (plain video %s dB)   target >= 30\n",
+              j["camouflage_psnr_db"].dump().c_str(), j["plain_video_psnr_db"].dump().c_str());
+  std::printf("  device pixels still visible       %8s %%    target <= 0.5\n", j["device_pixels_visible_pct"].dump().c_str());
+  std::printf("  misalignment p95                  %8s px   (uncompensated %s px)   target <= 2\n",
+              j["misalignment_px_p95"].dump().c_str(), j["misalignment_uncompensated_px_p95"].dump().c_str());
+  std::printf("  IBR cost p50 / p99 (llvmpipe)     %s / %s ms\n", j["ibr_ms"]["p50"].dump().c_str(),
+              j["ibr_ms"]["p99"].dump().c_str());
+  std::printf("  CPU frame p99 (track+segment+masks) %6s ms   target <= 5 at 90 Hz\n",
+              j["cpu_frame_ms"]["p99"].dump().c_str());
+  std::printf("  PNGs: %s\n", j["pngs"].dump().c_str());
+}
+
+int runBench(const BenchVhmrArgs& args) {
+  std::filesystem::create_directories(args.out);
+  auto ds = dataset(args);
+  if (!ds) return reportError(ds.error(), exitCodeFor(ds.error()));
+  auto config = loadConfig(args.config);
+  if (!config) return reportError(config.error(), kExitUsage);
+  setPace(*config, "fast");
+  Opened o;
+  if (auto s = open(args, *config, *ds, o); !s) return reportError(s.error(), exitCodeFor(s.error()));
+  BenchRun run(args, o);
+  run.figures.images = ds->views.size();
+  run.figures.proxyVertices = ds->proxy.vertices.size();
+  for (int i = 0; i < args.frames; ++i) {
+    auto lease = o.rig->camera->acquire(1'000'000'000);
+    if (!lease) return reportError(lease.error(), kExitFailure);
+    if ((*lease)->truth == nullptr) return reportError(Error{ErrorCode::InvalidArgument, "bench vhmr scores against "
+                                                             "the simulator's truth: the camera must be sim"}, kExitUsage);
+    if (auto s = run.frame(static_cast<std::uint64_t>(i), **lease); !s) return reportError(s.error(), kExitFailure);
+    if (!args.json) std::fprintf(stderr, "\rimp bench vhmr: frame %d of %d", i + 1, args.frames);
+  }
+  if (!args.json) std::fprintf(stderr, "\n");
+  const Json j = figuresJson(run.figures, args);
+  if (args.json) std::cout << formatJson(j) << "\n";
+  else printTable(j);
+  return kExitOk;
+}
+
+}  // namespace
+
+CLI::App* addBenchVhmr(CLI::App& bench, BenchVhmrArgs& a) {
+  CLI::App* c = bench.add_subcommand("vhmr", "Issue 14: the haptic device erased by IBR on the sim desk - camouflage "
+                                              "PSNR, visible device pixels, hand misalignment, IBR and CPU cost");
+  c->add_option("--config", a.config, "Run config of the desk (rig, board, scenario, ibr, vhmr)")->capture_default_str();
+  c->add_option("--capture-config", a.captureConfig, "Capture config when no --dataset is given")->capture_default_str();
+  c->add_option("--dataset", a.dataset, "A capture-scene dataset (default: OUT/scene, captured when missing)");
+  c->add_option("--out", a.out, "Folder for the PNGs (and the dataset)")->capture_default_str();
+  c->add_option("--frames", a.frames, "Frames to composite and score")->check(CLI::Range(1, 100000))->capture_default_str();
+  c->add_option("--wall-z", a.wallZ, "Height of the virtual floor in the device base frame, metres (S's stand-in)")
+      ->check(finiteWithin(-1, 1))
+      ->capture_default_str();
+  c->add_flag("--json", a.json, "Print figures as JSON");
+  return c;
+}
+
+int benchVhmr(const BenchVhmrArgs& args) { return runBench(args); }
+
+}  // namespace imp::app

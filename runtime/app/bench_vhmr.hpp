@@ -1,0 +1,34 @@
+#pragma once
+// `imp bench vhmr [--json]` (issue 14): the haptic desk on the simulated rig with the
+// device erased. The background is captured first (`imp capture-scene` on the capture
+// config, or --dataset), then each frame runs what the frame loop would - tracking, hand
+// segmentation, the device mask from the haptic state, the mask algebra, the compositor's
+// IBR, tool and hand passes - and only afterwards is the result scored against the
+// simulator's truth (the no-device view and the device silhouette), which no stage reads.
+//
+// S comes from a stand-in for the haptics branch's god-object: a virtual floor at
+// --wall-z in the device base frame that holds the virtual tool while the too weak
+// device lets the stylus sink below it.
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace imp::app {
+
+struct BenchVhmrArgs {
+  std::string config = "embedded:sim/vhmr.yaml";
+  std::string captureConfig = "embedded:sim/vhmr-capture.yaml";
+  std::string dataset;  // empty: captured into OUT/scene (kept and reused there)
+  std::string out = "out/bench-vhmr";
+  int frames = 60;
+  double wallZ = 0.06;  // metres, device base frame
+  std::string platform = "auto";
+  bool json = false;
+};
+
+CLI::App* addBenchVhmr(CLI::App& bench, BenchVhmrArgs& args);
+int benchVhmr(const BenchVhmrArgs& args);
+
+// The capture the bench runs when it has no dataset (capture_scene_command.cpp).
+int captureSceneInto(const std::string& config, const std::string& out);
+
+}  // namespace imp::app
