@@ -126,8 +126,13 @@ Status open(const BenchVhmrArgs& args, const ParamNode& config, const ibr::Scene
   o.rig.emplace(std::move(*rig));
   if (auto s = openTracking(config, o); !s) return s;
   if (auto s = openMaskers(config, o); !s) return s;
+  // The file display has no GL surface of its own: the compositor draws headless, as in `imp run`.
+  if (o.rig->gpu() == nullptr) {
+    auto headless = createHeadlessGpu(args.platform);
+    if (!headless) return std::unexpected(headless.error());
+    o.rig->headlessGpu = std::move(*headless);
+  }
   GpuSurface* gpu = o.rig->gpu();
-  if (gpu == nullptr) return fail(ErrorCode::Unsupported, "bench vhmr: the rig has no GL surface for the compositor");
   const StereoCalibration& calibration = o.rig->camera->calibration();
   auto compositor = render::Compositor::create(*gpu, false, calibration, o.noProduct, {});
   if (!compositor) return std::unexpected(compositor.error());
