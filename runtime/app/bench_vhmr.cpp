@@ -37,8 +37,8 @@ constexpr int kVisibleDiff = 24;
 struct Figures {
   double sqErr = 0, sqErrRaw = 0;  // over the scored device pixels: the composite, and plain video
   std::size_t scored = 0, deviceDiffering = 0, deviceVisible = 0, truthDevice = 0, trackedFrames = 0;
-  SampleSeries misalignBefore, misalignAfter, ibrMs, plainMs, cpuMs, masksMs;
-  std::size_t ibrTriangles = 0, proxyVertices = 0, images = 0;
+  SampleSeries misalignBefore, misalignAfter, ibrMs, plainMs, cpuMs, trackMs, segmentMs, masksMs;
+  std::size_t ibrTriangles = 0, proxyVertices = 0, images = 0, handPixels = 0;
 };
 
 struct Opened {
@@ -247,15 +247,22 @@ Status BenchRun::frame(std::uint64_t index, const StereoFrame& f) {
   const StereoCalibration& cal = o_.rig->camera->calibration();
   T_cam_board_[0] = r->T_camL_board;
   T_cam_board_[1] = cal.T_camR_camL() * r->T_camL_board;
-  const TimestampNs tMasks = monotonicNowNs();
+  figures.trackMs.push_back(msSince(t0));
+  double segmentMs = 0, masksMs = 0;
   for (int e = 0; e < 2; ++e) {
     const ImageView& image = e == 0 ? f.left : f.right;
+    const TimestampNs tSegment = monotonicNowNs();
     eyes_[e].hand.create(image.height, image.width, CV_8U);
     if (auto s = o_.segmenter->segment(image, toView(eyes_[e].hand, PixelFormat::Gray8)); !s) return s;
+    const TimestampNs tMasks = monotonicNowNs();
     o_.masker->build(e == 0 ? cal.left : cal.right, T_cam_board_[e], eyes_[e].hand, *sample, eyes_[e].masks);
     fillVhmrEye(eyes_[e].masks, T_cam_board_[e], o_.masker->tool().present, eyes_[e].vhmr);
+    segmentMs += nsToSeconds(tMasks - tSegment) * 1e3;
+    masksMs += msSince(tMasks);
+    figures.handPixels += static_cast<std::size_t>(cv::countNonZero(eyes_[e].hand));
   }
-  figures.masksMs.push_back(msSince(tMasks));
+  figures.segmentMs.push_back(segmentMs);
+  figures.masksMs.push_back(masksMs);
   figures.cpuMs.push_back(msSince(t0));
   double onMs = 0, offMs = 0;
   auto on = composite(f, true, onMs);
@@ -325,6 +332,8 @@ double psnrOf(double sqErr, std::size_t values) {
   return mse > 0 ? 10 * std::log10(255.0 * 255.0 / mse) : 99.0;
 }
 
+Json quantiles(const SampleSeries& s) { return {{"p50", fixed(s.quantile(0.5), 2)}, {"p99", fixed(s.quantile(0.99), 2)}}; }
+
 Json figuresJson(const Figures& f, const BenchVhmrArgs& args) {
   const double visible = f.deviceDiffering > 0 ? 100.0 * f.deviceVisible / f.deviceDiffering : 0.0;
   Json ibrMs = {{"p50", fixed(f.ibrMs.quantile(0.5) - f.plainMs.quantile(0.5), 2)},
@@ -343,8 +352,11 @@ Json figuresJson(const Figures& f, const BenchVhmrArgs& args) {
               {"misalignment_px_p95", fixed(f.misalignAfter.quantile(0.95), 2)},
               {"misalignment_uncompensated_px_p95", fixed(f.misalignBefore.quantile(0.95), 2)},
               {"ibr_ms", ibrMs},
-              {"cpu_frame_ms", {{"p50", fixed(f.cpuMs.quantile(0.5), 2)}, {"p99", fixed(f.cpuMs.quantile(0.99), 2)}}},
-              {"cpu_masks_ms", {{"p50", fixed(f.masksMs.quantile(0.5), 2)}, {"p99", fixed(f.masksMs.quantile(0.99), 2)}}},
+              {"cpu_frame_ms", quantiles(f.cpuMs)},
+              {"cpu_stages_ms", {{"tracking", quantiles(f.trackMs)},
+                                 {"hand_segmentation", quantiles(f.segmentMs)},
+                                 {"vhmr_masks", quantiles(f.masksMs)}}},
+              {"hand_pixels_per_eye", f.trackedFrames > 0 ? f.handPixels / (2 * f.trackedFrames) : 0},
               {"ibr_triangles_per_eye", f.trackedFrames > 0 ? f.ibrTriangles / (2 * f.trackedFrames) : 0},
               {"wall_z_m", args.wallZ},
               {"pngs", {args.out + "/difference.png", args.out + "/contact_sheet.png"}}};
@@ -362,6 +374,9 @@ void printTable(const Json& j) {
               j["ibr_ms"]["p99"].dump().c_str());
   std::printf("  CPU frame p99 (track+segment+masks) %6s ms   target <= 5 at 90 Hz\n",
               j["cpu_frame_ms"]["p99"].dump().c_str());
+  std::printf("    of which VHMR masks p99             %6s ms   (tracking %s, hand segmentation %s)\n",
+              j["cpu_stages_ms"]["vhmr_masks"]["p99"].dump().c_str(), j["cpu_stages_ms"]["tracking"]["p99"].dump().c_str(),
+              j["cpu_stages_ms"]["hand_segmentation"]["p99"].dump().c_str());
   std::printf("  PNGs: %s\n", j["pngs"].dump().c_str());
 }
 

@@ -26,7 +26,15 @@ bool CapsuleRaster::disc(cv::Mat& mask, const Eigen::Vector3d& c, double radiusM
   if (!std::isfinite(px.x()) || !std::isfinite(px.y())) return false;
   cv::circle(mask, fixedPoint(px), static_cast<int>(std::lround(rPx * kScale)), cv::Scalar(value), cv::FILLED,
              cv::LINE_8, kShift);
+  const int r = static_cast<int>(std::ceil(rPx)) + 1;  // OpenCV fills out to about r + 1/2
+  touch({static_cast<int>(std::floor(px.x())) - r, static_cast<int>(std::floor(px.y())) - r, 2 * r + 2, 2 * r + 2}, mask);
   return true;
+}
+
+void CapsuleRaster::touch(const cv::Rect& r, const cv::Mat& mask) const {
+  const cv::Rect clipped = r & cv::Rect(0, 0, mask.cols, mask.rows);
+  if (clipped.empty()) return;
+  touched_ = touched_.empty() ? clipped : (touched_ | clipped);
 }
 
 // Discs a third of a radius apart (in pixels at the nearer end) leave no scallops wider
@@ -54,6 +62,8 @@ void CapsuleRaster::box(cv::Mat& mask, const Eigen::Isometry3d& T_cam_box, const
   std::vector<cv::Point> hull;
   cv::convexHull(corners, hull);
   cv::fillConvexPoly(mask, hull, cv::Scalar(value), cv::LINE_8, kShift);
+  const cv::Rect r = cv::boundingRect(hull);  // fixed point
+  touch({(r.x >> kShift) - 1, (r.y >> kShift) - 1, (r.width >> kShift) + 3, (r.height >> kShift) + 3}, mask);
 }
 
 }  // namespace imp::vhmr

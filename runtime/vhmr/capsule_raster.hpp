@@ -19,12 +19,18 @@ class CapsuleRaster {
   void capsule(cv::Mat& mask, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radiusM, int value) const;
   // The box of `size` centred on its bottom face at T_cam_box's origin (z up).
   void box(cv::Mat& mask, const Eigen::Isometry3d& T_cam_box, const Eigen::Vector3d& size, int value) const;
+  // The pixels stamped so far lie inside this rectangle (clipped to the mask): what a
+  // caller post-processes (the inflation's dilation) instead of the whole image.
+  cv::Rect touched() const { return touched_; }
 
  private:
+  void touch(const cv::Rect& r, const cv::Mat& mask) const;
+
   bool disc(cv::Mat& mask, const Eigen::Vector3d& c, double radiusM, int value) const;
 
   CameraIntrinsics intr_;
   double nearM_;
+  mutable cv::Rect touched_;  // stamping is const on the model; the rectangle is bookkeeping
 };
 
 }  // namespace imp::vhmr

@@ -53,10 +53,14 @@ void DeviceMasker::render(const CameraIntrinsics& intr, const Eigen::Isometry3d&
     const Eigen::Isometry3d T_cam_link = T_cam_base * poses[i];
     raster.capsule(out, T_cam_link.translation(), T_cam_link * link.end, link.radius + grow, 255);
   }
-  if (model_.inflatePx > 0) {
+  if (model_.inflatePx > 0 && !raster.touched().empty()) {
     if (kernel_.rows != 2 * model_.inflatePx + 1)
       kernel_ = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * model_.inflatePx + 1, 2 * model_.inflatePx + 1});
-    cv::dilate(out, out, kernel_);
+    // Only around what was drawn: a quarter of the image's cost at desk distances.
+    const int m = model_.inflatePx;
+    const cv::Rect around = (raster.touched() + cv::Point(-m, -m) + cv::Size(2 * m, 2 * m)) & cv::Rect(0, 0, out.cols, out.rows);
+    cv::Mat roi = out(around);
+    cv::dilate(roi, roi, kernel_);
   }
 }
 

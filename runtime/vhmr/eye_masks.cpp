@@ -9,7 +9,7 @@ namespace imp::vhmr {
 void EyeMasker::build(const CameraIntrinsics& intr, const Eigen::Isometry3d& T_cam_board, const cv::Mat& hand,
                       const HapticSample& sample, EyeMasks& out) {
   device_.render(intr, T_cam_board, sample, out.device);
-  hand.copyTo(out.hand);
+  out.hand = hand;  // shared, not copied: the masks live for this frame, as the hand mask does
   const Eigen::Isometry3d T_cam_base = T_cam_board * device_.model().T_board_base;
   out.T_cam_tool = T_cam_base * sample.T_base_virtualTool();
   const Eigen::Isometry3d T_cam_physical = T_cam_base * sample.T_base_tool;

@@ -29,9 +29,7 @@ void subtract(const cv::Mat& a, const cv::Mat& b, cv::Mat& out) {
     return;
   }
   CV_Assert(a.size() == b.size() && a.type() == CV_8U && b.type() == CV_8U);
-  cv::Mat notB;
-  cv::bitwise_not(b, notB);
-  cv::bitwise_and(a, notB, out);
+  cv::subtract(a, b, out);  // 0/255 masks, saturating: a and not b in one pass, no temporary
 }
 
 }  // namespace
