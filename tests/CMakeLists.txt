@@ -138,6 +138,12 @@ endif()
 
 # The visuo-haptic masks (D, R, O, B, the hand's shift by S) on hand-made inputs.
 imp_test(vhmr_test SOURCES vhmr_test.cpp LIBS imp_vhmr imp_core opencv_core opencv_imgproc)
+if(TARGET imp_driver_egl)
+  # The compositor's VHMR passes on llvmpipe against the sim's true view without the device.
+  imp_test(vhmr_compositor_test SOURCES vhmr_compositor_test.cpp
+           LIBS imp_render imp_ibr imp_vhmr imp_driver_egl imp_sim_camera imp_core opencv_core opencv_imgproc
+                opencv_imgcodecs)
+endif()
 
 # `imp capture-scene`, live and headless from a recording.
 imp_test(capture_scene_cli_test SOURCES capture_scene_cli_test.cpp LIBS imp_ibr imp_sim_camera imp_core)

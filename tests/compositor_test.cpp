@@ -6,7 +6,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "drivers/egl/egl_headless.hpp"
 #include "runtime/core/calibration_io.hpp"
 #include "runtime/core/lens_model.hpp"
 #include "runtime/core/image_mat.hpp"
@@ -14,6 +13,7 @@
 #include "runtime/render/compositor.hpp"
 #include "runtime/render/lcd_atlas.hpp"
 #include "runtime/render/product_mesh.hpp"
+#include "headless_gl_test.hpp"
 #include "test_config.hpp"
 
 namespace imp::render {
@@ -29,15 +29,11 @@ Eigen::Isometry3d lookingDown(double heightM, double yawDeg = 0, Eigen::Vector2d
   return t;
 }
 
-class CompositorTest : public ::testing::Test {
+class CompositorTest : public test::HeadlessGlTest {
  protected:
   void SetUp() override {
-    auto surface = drivers::createHeadlessSurface();
-    ASSERT_TRUE(surface) << surface.error().message;
-    surface_ = std::move(*surface);
-    auto calibration = calibration::readStereo(test::configPath("calibration/sim-stereo.yaml"));
-    ASSERT_TRUE(calibration) << calibration.error().message;
-    calibration_ = *calibration;
+    HeadlessGlTest::SetUp();
+    if (HasFatalFailure()) return;
     auto file = config::loadYaml(test::configPath("prototypes/hot-mixer.yaml"));
     ASSERT_TRUE(file) << file.error().message;
     auto model = product::Prototype::parse(*file);
@@ -76,8 +72,6 @@ class CompositorTest : public ::testing::Test {
     return calibration::projectDistorted(calibration_.left, T_cam_proto * p);
   }
 
-  std::unique_ptr<GpuSurface> surface_;
-  StereoCalibration calibration_;
   product::Prototype model_;
   cv::Mat camera_[2], mask_[2];
 };

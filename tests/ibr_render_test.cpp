@@ -9,7 +9,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "drivers/egl/egl_headless.hpp"
 #include "runtime/core/calibration_io.hpp"
 #include "runtime/core/image_mat.hpp"
 #include "runtime/core/lens_model.hpp"
@@ -17,6 +16,7 @@
 #include "runtime/ibr/ibr_figures.hpp"
 #include "runtime/ibr/ibr_renderer.hpp"
 #include "sim_devices/eye_renderer.hpp"
+#include "headless_gl_test.hpp"
 #include "test_config.hpp"
 
 namespace imp::ibr {
@@ -26,17 +26,8 @@ Eigen::Isometry3d viewFrom(const Eigen::Vector3d& eye, const Eigen::Vector3d& ta
   return sim::lookAt(eye, target).inverse();  // T_cam_board
 }
 
-class IbrRenderTest : public ::testing::Test {
+class IbrRenderTest : public test::HeadlessGlTest {
  protected:
-  void SetUp() override {
-    auto surface = drivers::createHeadlessSurface();
-    ASSERT_TRUE(surface) << surface.error().message;
-    surface_ = std::move(*surface);
-    auto calibration = calibration::readStereo(test::configPath("calibration/sim-stereo.yaml"));
-    ASSERT_TRUE(calibration) << calibration.error().message;
-    calibration_ = *calibration;
-  }
-
   // The haptic desk's room without the device, as the sim camera films it (noise and all).
   void loadRoom() {
     auto config = config::loadYaml(test::configPath("sim/vhmr-capture.yaml"));
@@ -76,8 +67,6 @@ class IbrRenderTest : public ::testing::Test {
     return bgr;
   }
 
-  std::unique_ptr<GpuSurface> surface_;
-  StereoCalibration calibration_;
   std::unique_ptr<sim::Scene> scene_;
   std::unique_ptr<sim::EyeRenderer> eye_;
   ProxyMesh proxy_;
