@@ -10,7 +10,7 @@ target_link_libraries(imp_tracking PUBLIC imp_hal imp_core PRIVATE apriltag::apr
 
 add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/loop_run.cpp pipeline/loop_run_setup.cpp
             pipeline/degrade_policy.cpp pipeline/overlay.cpp pipeline/recorder.cpp pipeline/run_stats.cpp
-            pipeline/state_stage.cpp)
+            pipeline/state_stage.cpp pipeline/vhmr_stage.cpp)
 target_link_libraries(imp_pipeline PUBLIC imp_hal imp_core imp_tracking imp_interaction imp_behavior imp_render
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 
@@ -55,5 +55,5 @@ target_link_libraries(imp_ibr PUBLIC imp_hal imp_core imp_core_gl PkgConfig::IMP
 # model, the mask algebra R, O, B, the hand's shift by S, the virtual tool's silhouettes.
 # CPU only, on hal/ and core; the compositor (render/vhmr_pass) draws with them.
 add_library(imp_vhmr STATIC vhmr/capsule_raster.cpp vhmr/device_mask.cpp vhmr/mask_algebra.cpp vhmr/hand_shift.cpp
-            vhmr/tool_model.cpp vhmr/eye_masks.cpp)
+            vhmr/tool_model.cpp vhmr/eye_masks.cpp vhmr/vhmr_settings.cpp)
 target_link_libraries(imp_vhmr PUBLIC imp_hal imp_core opencv_core PRIVATE opencv_imgproc)

@@ -72,6 +72,8 @@ if(TARGET imp_driver_egl)
            LIBS imp_render imp_driver_egl imp_core opencv_core opencv_imgproc opencv_imgcodecs)
 endif()
 imp_test(frame_loop_test SOURCES frame_loop_test.cpp LIBS imp_app imp_behavior imp_core)
+# VHMR in the frame loop: the device erased on tracked frames, plain video when it would overrun.
+imp_test(vhmr_frame_loop_test SOURCES vhmr_frame_loop_test.cpp LIBS imp_app imp_ibr imp_sim_camera imp_core)
 imp_test(devices_probe_test SOURCES devices_probe_test.cpp LIBS imp_app)
 add_dependencies(frame_loop_test faulty_fmu)
 imp_test(render_parts_test SOURCES render_parts_test.cpp LIBS imp_render)

@@ -6,8 +6,7 @@
 #include <chrono>
 #include <thread>
 
-#include "runtime/app/rig_builder.hpp"
-#include "runtime/app/run_setup.hpp"
+#include "loop_fixture.hpp"
 #include "runtime/core/behavior_config.hpp"
 #include "runtime/behavior/fmu_behavior.hpp"
 #include "runtime/core/yaml_loader.hpp"
@@ -29,29 +28,7 @@ ParamNode simConfig() {
   return config;
 }
 
-struct LoopFixture {
-  explicit LoopFixture(const ParamNode& config) {
-    app::registerBackends(registry);
-    auto product = app::loadProduct(config);
-    EXPECT_TRUE(product) << product.error().message;
-    if (!product) return;
-    auto built = app::buildRig(config, *product, registry, ::testing::TempDir());
-    EXPECT_TRUE(built) << built.error().message;
-    if (!built) return;
-    rig.emplace(std::move(*built));
-    auto s = app::configureStages(config, *product, options);
-    EXPECT_TRUE(s) << s.error().message;
-    app::prepareGpu(options, *rig);
-  }
-  Result<RunStats> run(std::uint64_t frames) {
-    options.limits.frames = frames;
-    FrameLoop loop(*rig, options);
-    return loop.run();
-  }
-  DeviceRegistry registry;
-  std::optional<Rig> rig;
-  LoopOptions options;
-};
+using test::LoopFixture;
 
 // simConfig() with the camera's `faults` set to `yaml`.
 ParamNode withCameraFaults(const std::string& yaml) {

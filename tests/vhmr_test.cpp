@@ -10,6 +10,7 @@
 #include "runtime/vhmr/hand_shift.hpp"
 #include "runtime/vhmr/mask_algebra.hpp"
 #include "runtime/vhmr/tool_model.hpp"
+#include "runtime/vhmr/vhmr_settings.hpp"
 
 namespace imp::vhmr {
 namespace {
@@ -119,6 +120,22 @@ TEST(VhmrConfig, BadDeviceAndToolSectionsNameTheKey) {
                                   "shaft: {from: [0, 0, 0], to: [0, 0, 1], radius: 0.01}\n"));
   ASSERT_FALSE(tool);
   EXPECT_NE(tool.error().message.find("radius"), std::string::npos) << tool.error().message;
+}
+
+TEST(VhmrConfig, TheSectionTakesDeviceToolAndDatasetOnly) {
+  KinematicChain chain;
+  chain.links.push_back({"l", {}, Eigen::Vector3d::UnitZ(), {0, 0, 0.1}, 0.01});
+  auto typo = parseVhmrSettings(yaml("device: {base: {position: [0, 0, 0]}}\ndatset: out/scene\n"), chain);
+  ASSERT_FALSE(typo);
+  EXPECT_NE(typo.error().message.find("datset"), std::string::npos) << typo.error().message;
+  auto noDevice = parseVhmrSettings(yaml("dataset: out/scene\n"), chain);
+  ASSERT_FALSE(noDevice);
+  EXPECT_NE(noDevice.error().message.find("device"), std::string::npos) << noDevice.error().message;
+  auto good = parseVhmrSettings(yaml("device: {base: {position: [0, 0, 0]}}\ndataset: out/scene\n"), chain);
+  ASSERT_TRUE(good) << good.error().message;
+  EXPECT_EQ(good->dataset, "out/scene");
+  EXPECT_FALSE(good->tool.present) << "no tool: none drawn";
+  EXPECT_EQ(good->device.chain.links.size(), 1u);
 }
 
 TEST(DeviceMask, TheInflatedModelCoversTheUninflatedOneAndAnInvalidSampleNothing) {

@@ -1,7 +1,9 @@
 # The visuo-haptic desk (dissertation ch. 6) on the simulated rig: the tag board on a
 # wooden desk in a room (wall, pictures, box, shelf of books) and the Omni-like arm on
 # the desk; the camera's ground truth carries the device silhouette and the view without
-# the device. `imp capture-scene --config vhmr-capture.yaml` captures the background first.
+# the device. `imp capture-scene --config vhmr-capture.yaml --out out/scene` captures the
+# background first; `imp run` then erases the device (vhmr-masks.yaml's dataset) while the
+# frame allows it (on llvmpipe it does not at 30 Hz: --no-degrade shows it on every frame).
 rig: !include rig-vhmr.yaml
 board: !include ../boards/hot-mixer-desk.yaml
 scenario: !include scenarios/haptic-desk.yaml

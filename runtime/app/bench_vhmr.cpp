@@ -20,6 +20,7 @@
 #include "runtime/tracking/detect_stage.hpp"
 #include "runtime/tracking/pose_stage.hpp"
 #include "runtime/vhmr/eye_masks.hpp"
+#include "runtime/vhmr/vhmr_settings.hpp"
 #include "runtime/vision/hsi_segmenter.hpp"
 
 namespace imp::app {
@@ -70,30 +71,13 @@ Result<ibr::SceneDataset> dataset(const BenchVhmrArgs& args) {
   return ibr::SceneDataset::load(dir);
 }
 
-Status loadSources(const ibr::SceneDataset& ds, ibr::IbrRenderer& ibr) {
-  for (std::size_t i = 0; i < ds.views.size(); ++i) {
-    auto image = ds.image(i);
-    if (!image) return std::unexpected(image.error());
-    if (auto s = ibr.addSource(toView(*image, PixelFormat::Bgr8), ds.views[i].eye, ds.views[i].T_cam_board); !s)
-      return s;
-  }
-  return {};
-}
-
 Status openMaskers(const ParamNode& config, Opened& o) {
   auto node = config.at("vhmr");
   if (!node) return std::unexpected(node.error());
-  if (auto s = (*node)->checkKeys({"device", "tool"}); !s) return s;
   if (!o.rig->haptic) return config.error("bench vhmr needs the rig's haptic device (rig.devices.haptic)");
-  auto deviceNode = (*node)->at("device");
-  if (!deviceNode) return std::unexpected(deviceNode.error());
-  auto device = vhmr::parseDeviceModel(**deviceNode, o.rig->haptic->kinematics());
-  if (!device) return std::unexpected(device.error());
-  static const ParamNode none;
-  const ParamNode* toolNode = (*node)->find("tool");
-  auto tool = vhmr::parseToolModel(toolNode != nullptr ? *toolNode : none);
-  if (!tool) return std::unexpected(tool.error());
-  o.masker.emplace(std::move(*device), std::move(*tool));
+  auto settings = vhmr::parseVhmrSettings(**node, o.rig->haptic->kinematics());
+  if (!settings) return std::unexpected(settings.error());
+  o.masker.emplace(std::move(settings->device), std::move(settings->tool));
   vision::KeyColorParams key;
   if (const ParamNode* seg = config.find("vision"); seg != nullptr && seg->find("segmentation") != nullptr) {
     auto parsed = vision::KeyColorParams::parse(*seg->find("segmentation"));
@@ -140,7 +124,7 @@ Status open(const BenchVhmrArgs& args, const ParamNode& config, const ibr::Scene
   auto ibr = ibr::IbrRenderer::create(calibration, ds.proxy, static_cast<int>(std::max<std::size_t>(1, ds.views.size())));
   if (!ibr) return std::unexpected(ibr.error());
   o.ibr = std::move(*ibr);
-  if (auto s = loadSources(ds, *o.ibr); !s) return s;
+  if (auto s = o.ibr->addDataset(ds); !s) return s;
   if (auto s = o.compositor->enableVhmr(*o.ibr, o.masker->tool()); !s) return s;
   if (auto s = o.rig->camera->start(); !s) return s;
   return o.rig->haptic->start();
@@ -161,17 +145,6 @@ struct EyeWork {
   cv::Mat hand;
   render::VhmrEye vhmr;
 };
-
-void fillVhmrEye(vhmr::EyeMasks& m, const Eigen::Isometry3d& T_cam_board, bool tool, render::VhmrEye& v) {
-  v.T_cam_board = T_cam_board;
-  v.repaint = toView(m.repaint, PixelFormat::Gray8);
-  v.handFront = m.handFront.empty() ? ImageView{} : toView(m.handFront, PixelFormat::Gray8);
-  const cv::Point shift = vhmr::wholePixels(m.shiftPx);
-  v.handShiftPx[0] = shift.x;
-  v.handShiftPx[1] = shift.y;
-  v.toolVisible = tool;
-  v.T_cam_tool = m.T_cam_tool;
-}
 
 // Against the truth, after the fact: the device pixels that should show background.
 void score(const cv::Mat& finalBgr, const cv::Mat& raw, const EyeTruth& truth, const cv::Mat& overlay, Figures& f) {
@@ -256,7 +229,7 @@ Status BenchRun::frame(std::uint64_t index, const StereoFrame& f) {
     if (auto s = o_.segmenter->segment(image, toView(eyes_[e].hand, PixelFormat::Gray8)); !s) return s;
     const TimestampNs tMasks = monotonicNowNs();
     o_.masker->build(e == 0 ? cal.left : cal.right, T_cam_board_[e], eyes_[e].hand, *sample, eyes_[e].masks);
-    fillVhmrEye(eyes_[e].masks, T_cam_board_[e], o_.masker->tool().present, eyes_[e].vhmr);
+    eyes_[e].vhmr = render::vhmrEyeFrom(eyes_[e].masks, T_cam_board_[e], o_.masker->tool().present);
     segmentMs += nsToSeconds(tMasks - tSegment) * 1e3;
     masksMs += msSince(tMasks);
     figures.handPixels += static_cast<std::size_t>(cv::countNonZero(eyes_[e].hand));

@@ -4,6 +4,7 @@
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/behavior/create_behavior.hpp"
 #include "runtime/core/log.hpp"
+#include "runtime/vhmr/vhmr_settings.hpp"
 
 namespace imp::app {
 namespace {
@@ -23,7 +24,7 @@ Status configureBudget(const ParamNode& config, pipeline::RunLimits& limits) {
 
 void prepareGpu(const pipeline::LoopOptions& options, pipeline::Rig& rig) {
   const render::RenderConfig& render = options.stages.render;
-  if (!render.enabled || !options.product || !options.product->prototype) return;
+  if (!render.enabled || !options.product || (!options.product->prototype && !options.stages.vhmr)) return;
   if (rig.display && rig.display->gpuSurface() != nullptr) return;
   auto gpu = createHeadlessGpu(render.headlessPlatform);
   if (!gpu) {
@@ -94,6 +95,20 @@ Status configureStages(const ParamNode& config, std::shared_ptr<const product::P
   return configureBudget(config, options.limits);
 }
 
+Status configureVhmr(const ParamNode& config, const pipeline::Rig& rig, pipeline::LoopOptions& options) {
+  const ParamNode* node = config.find("vhmr");
+  if (node == nullptr) return {};
+  if (!rig.haptic) return node->error("the device to erase is the rig's haptic device: rig.devices.haptic is missing");
+  auto settings = vhmr::parseVhmrSettings(*node, rig.haptic->kinematics());
+  if (!settings) return std::unexpected(settings.error());
+  if (settings->dataset.empty()) {
+    log::get("vhmr")->warn("vhmr.dataset is not set (an `imp capture-scene` folder): the device stays in view");
+    return {};
+  }
+  options.stages.vhmr = std::move(*settings);
+  return {};
+}
+
 PreparedRun::~PreparedRun() {
   if (options.behavior) options.behavior->stop();
 }
@@ -109,6 +124,7 @@ Result<std::unique_ptr<PreparedRun>> prepareRun(const ParamNode& config, const s
   auto run = std::make_unique<PreparedRun>();
   run->rig = std::move(*rig);
   if (auto s = configureStages(config, *product, run->options); !s) return std::unexpected(s.error());
+  if (auto s = configureVhmr(config, run->rig, run->options); !s) return std::unexpected(s.error());
   prepareGpu(run->options, run->rig);
   // The product's behaviour runs beside the loop (FMU thread or TCP link). The prototype
   // asks for it, so a model that does not start ends the run before it begins: a run

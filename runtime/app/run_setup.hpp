@@ -28,6 +28,11 @@ Result<std::shared_ptr<const product::ProductModel>> loadProduct(const ParamNode
 Status configureStages(const ParamNode& config, std::shared_ptr<const product::ProductModel> product,
                        pipeline::LoopOptions& options);
 
+// `vhmr:` (issue 14) with a `dataset`: the device erased, modelled on the rig's haptic
+// device's kinematic chain (a rig without one is an error). Without a dataset the
+// section is only the bench's: a warning, and the run shows plain video.
+Status configureVhmr(const ParamNode& config, const pipeline::Rig& rig, pipeline::LoopOptions& options);
+
 // (A behaviour model that does not start - a bad mapping, a missing, truncated or broken
 // FMU, a port in use - fails the whole preparation, with the reason.)
 

@@ -3,6 +3,7 @@
 #include <cstddef>
 
 #include "runtime/core/gl_program.hpp"
+#include "runtime/core/image_mat.hpp"
 #include "runtime/ibr/ibr_shaders.hpp"
 
 namespace imp::ibr {
@@ -132,6 +133,15 @@ void IbrRenderer::setSourceUniforms() {
   glUseProgram(gl_->live.id());
   glUniform1i(gl_->live.uniform("uLive"), 1);
   glUseProgram(0);
+}
+
+Status IbrRenderer::addDataset(const SceneDataset& ds) {
+  for (std::size_t i = 0; i < ds.views.size(); ++i) {
+    auto image = ds.image(i);
+    if (!image) return std::unexpected(image.error());
+    if (auto s = addSource(toView(*image, PixelFormat::Bgr8), ds.views[i].eye, ds.views[i].T_cam_board); !s) return s;
+  }
+  return {};
 }
 
 Status IbrRenderer::addSource(const ImageView& bgr, int eye, const Eigen::Isometry3d& T_cam_board) {

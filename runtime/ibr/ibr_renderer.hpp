@@ -14,6 +14,7 @@
 #include "hal/image.hpp"
 #include "hal/stereo_camera.hpp"
 #include "runtime/ibr/ibr_geometry.hpp"
+#include "runtime/ibr/scene_dataset.hpp"
 
 namespace imp::ibr {
 
@@ -47,6 +48,9 @@ class IbrRenderer {
 
   // A captured image (Bgr8) taken by `eye` from T_cam_board.
   Status addSource(const ImageView& bgr, int eye, const Eigen::Isometry3d& T_cam_board);
+  // Every view of a capture dataset, decoded one at a time (an image that does not
+  // decode is an error naming its file).
+  Status addDataset(const SceneDataset& dataset);
   std::size_t sourceCount() const { return sources_.size(); }
   int capacity() const { return capacity_; }
   const std::vector<SourceView>& sources() const { return sources_; }

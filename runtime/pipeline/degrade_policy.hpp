@@ -12,12 +12,15 @@
 
 namespace imp::pipeline {
 
-enum class CostlyStage : int { DetectFull = 0, DetectRoi, Track, Hand, Count };
+// Vhmr: the device erased (masks, IBR, tool, shifted hand); its estimate is the whole
+// picture's cost with it on, and without it the frame is plain video.
+enum class CostlyStage : int { DetectFull = 0, DetectRoi, Track, Hand, Vhmr, Count };
 
 struct DegradeCounts {
   std::uint64_t roiOnly = 0;     // frames whose detection was kept to the tag regions
   std::uint64_t poseReused = 0;  // frames with no detection: the last pose stood
   std::uint64_t handReused = 0;  // frames that showed and used the last frame's hand
+  std::uint64_t vhmrOff = 0;     // tracked frames shown as plain video: VHMR would not have fitted
 };
 
 class DegradePolicy {

@@ -17,6 +17,7 @@
 #include "runtime/render/render_config.hpp"
 #include "runtime/tracking/stereo_tracker.hpp"
 #include "runtime/tracking/tracking_config.hpp"
+#include "runtime/vhmr/vhmr_settings.hpp"
 
 namespace imp::pipeline {
 
@@ -39,6 +40,9 @@ struct StageSettings {
   // frames. For benchmarks of the CPU stages alone, with the null display.
   bool drawFrames = true;
   std::string recordDir;  // empty = no recording
+  // The haptic device erased (issue 14): needs the compositor and a tracked board; the
+  // compositor then runs without a prototype too.
+  std::optional<vhmr::VhmrSettings> vhmr;
 };
 
 // What the caller hears of a run, and when it may end it.

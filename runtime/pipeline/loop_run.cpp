@@ -123,7 +123,14 @@ void LoopRun::input() {
     if (auto n = rig_.glove->poll(now_.switchEvents); n) stats_.switchEvents += *n;
   if (rig_.knob)
     if (auto n = rig_.knob->poll(now_.encoderEvents); n) stats_.encoderEvents += *n;
-  if (rig_.haptic) (void)rig_.haptic->readState();
+  if (rig_.haptic) {
+    auto state = rig_.haptic->readState();
+    // Until the haptic loop publishes its own samples (with S), the frame loop does, S = 0.
+    if (state && stages_.vhmr) {
+      stages_.vhmr->hapticSlot().back() = vhmr::sampleFromState(*state);
+      stages_.vhmr->hapticSlot().publish();
+    }
+  }
   for (const SwitchEvent& e : now_.switchEvents)
     log_->info("glove switch {} (#{})", e.pressed ? "pressed" : "released", e.sequence);
 }
@@ -241,7 +248,7 @@ Result<CompositedFrame> LoopRun::composite(const StereoFrame& frame) {
     eye.camera = annotated ? now_.annotated[e] : (e == 0 ? frame.left : frame.right);
     if (now_.hand != nullptr) eye.handMask = now_.hand->eyes[e].mask;
     // The filtered tracked pose: steady on screen.
-    eye.productVisible = pose != nullptr && pose->everTracked;
+    eye.productVisible = prototype_ != nullptr && pose != nullptr && pose->everTracked;
     if (!eye.productVisible) continue;
     const Eigen::Isometry3d T_camL = now_.pose->shown * prototype_->T_board_prototype;
     eye.T_cam_prototype = e == 0 ? T_camL : Eigen::Isometry3d(calibration.T_camR_camL() * T_camL);
@@ -249,7 +256,33 @@ Result<CompositedFrame> LoopRun::composite(const StereoFrame& frame) {
   scene.outputs = now_.state.outputs;
   if (now_.hand != nullptr && now_.hand->hit.control != nullptr)
     scene.hoveredControl = static_cast<int>(now_.hand->hit.control - prototype_->controls.data());
-  return stages_.compositor->process(scene, frame.timestampLeft, frame.sequence);
+  const TimestampNs t0 = monotonicNowNs();
+  const bool vhmr = vhmrScene(scene);
+  auto out = stages_.compositor->process(scene, frame.timestampLeft, frame.sequence);
+  if (vhmr) policy_.record(CostlyStage::Vhmr, msSince(t0));
+  return out;
+}
+
+// The device erased where the board is tracked, the haptic side has spoken and the
+// picture with it fits what is left of the frame; otherwise plain video (6.6.4's
+// degraded mode), tried again when the estimate has decayed.
+bool LoopRun::vhmrScene(render::SceneState& scene) {
+  if (!stages_.vhmr) return false;
+  const tracking::TrackingResult* pose = now_.pose ? now_.pose->result : nullptr;
+  if (pose == nullptr || pose->lost) return false;
+  if (!policy_.fits(CostlyStage::Vhmr, timer_.cpuMs())) {
+    ++policy_.counts.vhmrOff;
+    policy_.skipped(CostlyStage::Vhmr);
+    return false;
+  }
+  hook("vhmr");
+  const std::array<ImageView, 2> hands = {scene.eyes[0].handMask, scene.eyes[1].handMask};
+  // This frame's pose, not the filtered one shown for the product: the device must be
+  // erased where this image has it.
+  if (!stages_.vhmr->prepare(pose->T_camL_board, hands)) return false;
+  for (int e = 0; e < 2; ++e) scene.eyes[e].vhmr = stages_.vhmr->eye(e);
+  ++stats_.vhmrFrames;
+  return true;
 }
 
 Status LoopRun::record(const StereoFrame& frame) {
@@ -279,6 +312,7 @@ void LoopRun::account(const StereoFrame& frame, TimestampNs frameStart, Timestam
 }
 
 void LoopRun::releaseGpu() {
+  stages_.vhmr.reset();  // its IBR's GL objects, while the context is still current
   stages_.compositor.reset();
   if (surface_ != nullptr) surface_->releaseCurrent();
 }

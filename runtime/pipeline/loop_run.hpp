@@ -18,6 +18,7 @@
 #include "runtime/pipeline/stage_timer.hpp"
 #include "runtime/pipeline/state_stage.hpp"
 #include "runtime/pipeline/tracked_pose_source.hpp"
+#include "runtime/pipeline/vhmr_stage.hpp"
 #include "runtime/render/compositor.hpp"
 #include "runtime/tracking/detect_stage.hpp"
 #include "runtime/tracking/pose_stage.hpp"
@@ -34,6 +35,7 @@ struct LoopStages {
   std::optional<StateStage> state;
   std::optional<OverlayStage> overlay;
   std::unique_ptr<render::Compositor> compositor;
+  std::unique_ptr<VhmrStage> vhmr;  // after the compositor: it draws with the compositor's context
 };
 
 // What this frame's stages produced; null where a stage did not run.
@@ -72,6 +74,7 @@ class LoopRun {
   void modelState();
   Result<CompositedFrame> picture(const StereoFrame& frame);
   Result<CompositedFrame> composite(const StereoFrame& frame);
+  bool vhmrScene(render::SceneState& scene);
   Status record(const StereoFrame& frame);
   void account(const StereoFrame& frame, TimestampNs frameStart, TimestampNs acquired, TimestampNs presented);
   // After a failed acquire: try again, end the run (a replay ended), or fail it.

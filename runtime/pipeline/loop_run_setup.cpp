@@ -32,7 +32,7 @@ Status LoopRun::setUp() {
   policy_ = DegradePolicy(stats_.budgetMs, o_.limits.degrade);
   stats_.renderer = o_.stages.drawFrames ? "cpu overlay" : "none";
   const render::RenderConfig& render = o_.stages.render;
-  if (o_.stages.drawFrames && render.enabled && prototype_ != nullptr && rig_.gpu() != nullptr)
+  if (o_.stages.drawFrames && render.enabled && (prototype_ != nullptr || o_.stages.vhmr) && rig_.gpu() != nullptr)
     if (auto s = setUpCompositor(); !s) return s;
   annotate_ = o_.stages.drawFrames && (!stages_.compositor || render.debugOverlay);
   if (annotate_) stages_.overlay.emplace(calibration);
@@ -52,10 +52,19 @@ Status LoopRun::setUp() {
 Status LoopRun::setUpCompositor() {
   GpuSurface* own = rig_.display->gpuSurface();
   surface_ = rig_.gpu();
-  auto compositor = render::Compositor::create(*surface_, own != nullptr, rig_.camera->calibration(), *prototype_,
-                                               o_.stages.render.compositor);
+  static const product::Prototype none;  // VHMR on a desk without a prototype: nothing virtual but the tool
+  auto compositor = render::Compositor::create(*surface_, own != nullptr, rig_.camera->calibration(),
+                                               prototype_ != nullptr ? *prototype_ : none, o_.stages.render.compositor);
   if (!compositor) return std::unexpected(compositor.error());
   stages_.compositor = std::move(*compositor);
+  if (o_.stages.vhmr) {
+    if (!stages_.pose) return fail(ErrorCode::InvalidArgument, "vhmr: the device is erased at the tracked board's pose: the config needs `board:`");
+    auto vhmr = VhmrStage::create(*o_.stages.vhmr, rig_.camera->calibration(), *stages_.compositor);
+    if (!vhmr) return std::unexpected(vhmr.error());
+    stages_.vhmr = std::move(*vhmr);
+    log_->info("vhmr: {} captured images from {}; the device is erased while the frame allows", stages_.vhmr->images(),
+               o_.stages.vhmr->dataset);
+  }
   stats_.renderer = surface_->describe();
   if (stages_.state->hasModel() && !stages_.state->missingOutputs().empty())
     log_->warn("the behaviour model publishes no '{}' that the prototype's outputs show; drawn blank",

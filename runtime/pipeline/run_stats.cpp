@@ -48,7 +48,7 @@ void addDeadlineJson(const RunStats& s, Json& j) {
   j["deadline_misses"] = s.deadlineMisses;
   j["frame_deadline_misses"] = s.frameDeadlineMisses;
   j["degraded"] = {{"roi_only", s.degraded.roiOnly}, {"pose_reused", s.degraded.poseReused},
-                   {"hand_reused", s.degraded.handReused}};
+                   {"hand_reused", s.degraded.handReused}, {"vhmr_off", s.degraded.vhmrOff}};
   j["cpu_frame_ms"] = percentileJson(s.cpuFrameMs);
   const Percentiles l = percentiles(s.latencyMs);
   j["latency_ms"] = {{"p50", number(l.p50)}, {"p99", number(l.p99)},
@@ -68,6 +68,7 @@ std::string RunStats::toJson() const {
   j["interaction_events"] = interactionEvents;
   j["presses_without_control"] = pressesWithoutControl;
   j["hand_errors"] = handErrors;
+  j["vhmr_frames"] = vhmrFrames;
   j["behavior_events_sent"] = behaviorEventsSent;
   j["behavior_events_refused"] = behaviorEventsRefused;
   if (!behavior.kind.empty()) {

@@ -3,7 +3,9 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "runtime/core/image_mat.hpp"
 #include "runtime/render/mesh_buffers.hpp"
+#include "runtime/vhmr/hand_shift.hpp"
 
 namespace imp::render {
 namespace {
@@ -17,6 +19,20 @@ void appendCapsule(MeshBuilder& b, const vhmr::ToolCapsule& c, const PartTag& ta
 }
 
 }  // namespace
+
+VhmrEye vhmrEyeFrom(const vhmr::EyeMasks& m, const Eigen::Isometry3d& T_cam_board, bool toolVisible) {
+  VhmrEye v;
+  v.T_cam_board = T_cam_board;
+  // ImageView is a non-owning view; the masks' data is not written through it.
+  v.repaint = toView(const_cast<cv::Mat&>(m.repaint), PixelFormat::Gray8);
+  v.handFront = m.handFront.empty() ? ImageView{} : toView(const_cast<cv::Mat&>(m.handFront), PixelFormat::Gray8);
+  const cv::Point shift = vhmr::wholePixels(m.shiftPx);
+  v.handShiftPx[0] = shift.x;
+  v.handShiftPx[1] = shift.y;
+  v.toolVisible = toolVisible;
+  v.T_cam_tool = m.T_cam_tool;
+  return v;
+}
 
 Result<std::unique_ptr<VhmrPass>> VhmrPass::create(ibr::IbrRenderer& ibr, const vhmr::ToolModel& tool) {
   std::unique_ptr<VhmrPass> pass(new VhmrPass(ibr));

@@ -12,6 +12,7 @@
 #include "hal/stereo_camera.hpp"
 #include "runtime/core/gl_program.hpp"
 #include "runtime/ibr/ibr_renderer.hpp"
+#include "runtime/vhmr/eye_masks.hpp"
 #include "runtime/vhmr/tool_model.hpp"
 
 namespace imp::render {
@@ -24,6 +25,9 @@ struct VhmrEye {
   bool toolVisible = false;
   Eigen::Isometry3d T_cam_tool = Eigen::Isometry3d::Identity();  // the virtual tool
 };
+
+// What the compositor draws from one eye's masks (views of them: they must outlive the frame).
+VhmrEye vhmrEyeFrom(const vhmr::EyeMasks& masks, const Eigen::Isometry3d& T_cam_board, bool toolVisible);
 
 class VhmrPass {
  public:

@@ -1,0 +1,47 @@
+#pragma once
+// The visuo-haptic stage of the frame loop (dissertation 6.5, 6.6): the captured
+// background loaded into the IBR once, a latest-value slot the haptic side publishes
+// its HapticSample into (joint angles, tool pose, S) at its own rate, and per frame the
+// masks of both eyes at the tracked pose, handed to the compositor as VhmrEyes. Whether
+// a frame gets them is the loop's degrade policy's call: without them it is plain video.
+#include <array>
+#include <memory>
+
+#include "runtime/core/triple_buffer.hpp"
+#include "runtime/ibr/ibr_renderer.hpp"
+#include "runtime/render/compositor.hpp"
+#include "runtime/vhmr/eye_masks.hpp"
+#include "runtime/vhmr/vhmr_settings.hpp"
+
+namespace imp::pipeline {
+
+class VhmrStage {
+ public:
+  // Loads `settings.dataset` into an IBR on the compositor's context (current) and
+  // enables the compositor's VHMR passes; `compositor` must outlive the stage's use.
+  static Result<std::unique_ptr<VhmrStage>> create(const vhmr::VhmrSettings& settings,
+                                                   const StereoCalibration& calibration, render::Compositor& compositor);
+
+  // The haptic side's end: fill back(), publish(). One writer thread.
+  TripleBuffer<vhmr::HapticSample>& hapticSlot() { return slot_; }
+
+  // Both eyes' masks at the tracked pose, with the hand masks H (either may be empty),
+  // from the newest published sample. False: no sample yet (nothing to erase or draw).
+  bool prepare(const Eigen::Isometry3d& T_camL_board, const std::array<ImageView, 2>& hands);
+  const render::VhmrEye* eye(int e) const { return &eyes_[e]; }
+  std::size_t images() const { return images_; }
+
+ private:
+  VhmrStage(const vhmr::VhmrSettings& s, const StereoCalibration& c) : calibration_(c), masker_(s.device, s.tool) {}
+
+  StereoCalibration calibration_;
+  vhmr::EyeMasker masker_;
+  std::unique_ptr<ibr::IbrRenderer> ibr_;
+  TripleBuffer<vhmr::HapticSample> slot_;
+  std::array<vhmr::EyeMasks, 2> masks_;
+  std::array<cv::Mat, 2> hands_;
+  std::array<render::VhmrEye, 2> eyes_;
+  std::size_t images_ = 0;
+};
+
+}  // namespace imp::pipeline

@@ -1,0 +1,107 @@
+// VHMR in the frame loop (issue 14) on the simulated haptic desk: with a capture of the
+// room written as `imp capture-scene` writes it and the sim arm's joint angles as the
+// haptic sample (S = 0, the frame loop publishes it until the haptic loop does), tracked
+// frames are composited with the device erased; when the picture with VHMR would not
+// fit the frame, the degrade policy shows plain video and tries again later.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "loop_fixture.hpp"
+#include "runtime/core/calibration_io.hpp"
+#include "runtime/core/image_mat.hpp"
+#include "runtime/core/yaml_loader.hpp"
+#include "runtime/ibr/scene_dataset.hpp"
+#include "sim_devices/eye_renderer.hpp"
+#include "test_config.hpp"
+
+namespace imp::pipeline {
+namespace {
+
+// Five views of the room without the device, from the participant's side of the desk.
+std::string writeCapture(const ParamNode& config) {
+  const std::string dir = ::testing::TempDir() + "vhmr_loop_scene_" + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  auto calibration = calibration::readStereo(test::configPath("calibration/sim-stereo.yaml"));
+  auto product = product::ProductModel::parse(config);
+  auto proxy = ibr::ProxyMesh::load(test::configPath("scenes/haptic-desk-proxy.yaml"));
+  EXPECT_TRUE(calibration && product && proxy);
+  if (!calibration || !product || !proxy) return dir;
+  auto scene = sim::Scene::build(*product, *config.find("scenario"));
+  EXPECT_TRUE(scene) << scene.error().message;
+  if (!scene) return dir;
+  sim::EyeRenderer eye(*scene, calibration->left, sim::RenderSettings{2, 0.6, 2.0, 1.0});
+  auto writer = ibr::DatasetWriter::create(dir, *calibration, *proxy, "vhmr_frame_loop_test");
+  EXPECT_TRUE(writer) << writer.error().message;
+  if (!writer) return dir;
+  cv::RNG rng(3);
+  for (int i = 0; i < 5; ++i) {
+    const Eigen::Isometry3d T_board_cam = sim::lookAt({-0.12 + 0.06 * i, -0.42, 0.46}, {0.0, 0.16, 0.10});
+    cv::Mat bgr(600, 800, CV_8UC3), hand(600, 800, CV_8U);
+    EyeTruth truth;
+    eye.render(0.0, T_board_cam, nullptr, {bgr, hand}, truth, rng);  // no arm: the device is off the desk
+    ibr::CapturedView view;
+    view.tracking = "stereo";
+    view.T_cam_board = T_board_cam.inverse();
+    EXPECT_TRUE(writer->add(view, toView(bgr, PixelFormat::Bgr8)));
+  }
+  EXPECT_TRUE(writer->finish());
+  return dir;
+}
+
+// sim/vhmr.yaml in fast pace, the null display, `vhmr.dataset` set.
+ParamNode deskConfig() {
+  auto loaded = config::loadYaml(test::configPath("sim/vhmr.yaml"));
+  EXPECT_TRUE(loaded) << loaded.error().message;
+  if (!loaded) return {};
+  ParamNode config = *loaded;
+  ParamNode scenario = *config.find("scenario");
+  scenario.set("pace", ParamNode::scalar("fast", "test", 0, "scenario.pace"));
+  config.set("scenario", scenario);
+  ParamNode rig = *config.find("rig"), devices = *rig.find("devices");
+  auto display = config::parseYaml("backend: null", "test:display");
+  EXPECT_TRUE(display);
+  devices.set("display", *display);
+  rig.set("devices", devices);
+  config.set("rig", rig);
+  ParamNode vhmr = *config.find("vhmr");
+  vhmr.set("dataset", ParamNode::scalar(writeCapture(config), "test", 0, "vhmr.dataset"));
+  config.set("vhmr", vhmr);
+  return config;
+}
+
+TEST(VhmrFrameLoop, TrackedFramesAreCompositedWithTheDeviceErased) {
+  test::LoopFixture f(deskConfig());
+  ASSERT_TRUE(f.rig);
+  ASSERT_TRUE(f.options.stages.vhmr);
+  f.options.limits.degrade = false;  // llvmpipe's IBR is slower than a frame: judged below
+  auto stats = f.run(8);
+  ASSERT_TRUE(stats) << stats.error().message;
+  EXPECT_EQ(stats->frames, 8u);
+  EXPECT_NE(stats->renderer.find("EGL"), std::string::npos) << stats->renderer;
+  EXPECT_GE(stats->vhmrFrames, 6u) << "every tracked frame";
+  EXPECT_EQ(stats->degraded.vhmrOff, 0u);
+  EXPECT_NE(stats->toJson().find("\"vhmr_frames\": "), std::string::npos);
+}
+
+TEST(VhmrFrameLoop, APictureThatWouldOverrunIsPlainVideo) {
+  test::LoopFixture f(deskConfig());
+  ASSERT_TRUE(f.rig);
+  f.options.limits.budgetMs = 300;
+  // VHMR made to cost 800 ms: after one such frame its estimate no longer fits the budget,
+  // and decaying 5 % a frame it is not tried again for 20 frames.
+  f.options.hooks.stageHook = [](const char* stage) {
+    if (std::string_view(stage) == "vhmr") std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  };
+  auto stats = f.run(12);  // the degraded tracker may take a few frames to find the board
+  ASSERT_TRUE(stats) << stats.error().message;
+  EXPECT_EQ(stats->frames, 12u) << "frames go on";
+  EXPECT_EQ(stats->vhmrFrames, 1u) << "the first tracked one, before its cost was known";
+  EXPECT_GE(stats->degraded.vhmrOff, 4u) << "then plain video";
+  EXPECT_NE(stats->toJson().find("\"vhmr_off\": "), std::string::npos);
+}
+
+}  // namespace
+}  // namespace imp::pipeline
