@@ -215,12 +215,16 @@ Status BenchRun::frame(std::uint64_t index, const StereoFrame& f) {
   const TimestampNs t0 = monotonicNowNs();
   const tracking::TrackingResult* r = track(index, f);
   if (r == nullptr || r->lost) return {};  // no pose: plain video, nothing to score
+  figures.trackMs.push_back(msSince(t0));
+  // Not timed: the sim device steps its arm at 1 kHz up to the frame's time inside
+  // readState(); the frame loop reads a latest-value slot the haptic loop filled.
+  const TimestampNs tHaptic = monotonicNowNs();
   auto sample = hapticSample(o_, args_.wallZ);
   if (!sample) return std::unexpected(sample.error());
+  const TimestampNs hapticNs = monotonicNowNs() - tHaptic;
   const StereoCalibration& cal = o_.rig->camera->calibration();
   T_cam_board_[0] = r->T_camL_board;
   T_cam_board_[1] = cal.T_camR_camL() * r->T_camL_board;
-  figures.trackMs.push_back(msSince(t0));
   double segmentMs = 0, masksMs = 0;
   for (int e = 0; e < 2; ++e) {
     const ImageView& image = e == 0 ? f.left : f.right;
@@ -232,11 +236,11 @@ Status BenchRun::frame(std::uint64_t index, const StereoFrame& f) {
     eyes_[e].vhmr = render::vhmrEyeFrom(eyes_[e].masks, T_cam_board_[e], o_.masker->tool().present);
     segmentMs += nsToSeconds(tMasks - tSegment) * 1e3;
     masksMs += msSince(tMasks);
-    figures.handPixels += static_cast<std::size_t>(cv::countNonZero(eyes_[e].hand));
   }
   figures.segmentMs.push_back(segmentMs);
   figures.masksMs.push_back(masksMs);
-  figures.cpuMs.push_back(msSince(t0));
+  figures.cpuMs.push_back(nsToSeconds(monotonicNowNs() - t0 - hapticNs) * 1e3);
+  for (const EyeWork& eye : eyes_) figures.handPixels += static_cast<std::size_t>(cv::countNonZero(eye.hand));
   double onMs = 0, offMs = 0;
   auto on = composite(f, true, onMs);
   if (!on) return std::unexpected(on.error());
