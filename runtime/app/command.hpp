@@ -58,5 +58,6 @@ Command addFmuCommand(CLI::App& app);
 Command addSimPeerCommand(CLI::App& app);
 Command addBehaviorCommand(CLI::App& app);
 Command addCaptureSceneCommand(CLI::App& app);
+Command addRecoverCommand(CLI::App& app);
 
 }  // namespace imp::app
