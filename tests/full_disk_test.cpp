@@ -12,7 +12,11 @@
 #include <sstream>
 #include <vector>
 
+#include "runtime/core/calibration_io.hpp"
 #include "runtime/core/file_write.hpp"
+#include "runtime/core/image_mat.hpp"
+#include "runtime/ibr/scene_dataset.hpp"
+#include "test_config.hpp"
 #include "tests/run_imp.hpp"
 
 namespace imp {
@@ -77,6 +81,28 @@ TEST_F(FullDisk, ARunThatFillsTheDiskStopsWithThatErrorAndDoesNotCrash) {
     ASSERT_EQ(fields.size(), 6u) << line;
     EXPECT_TRUE(fs::exists(rec / fields[4]) && fs::exists(rec / fields[5])) << line;
   }
+}
+
+// The scene capture (issue 14) writes its files the same way: a capture that fills the
+// disk says so, leaves no half image and no manifest (so it never loads as finished).
+TEST_F(FullDisk, ASceneCaptureThatFillsTheDiskSaysSoAndIsNotFinished) {
+  auto calibration = calibration::readStereo(test::configPath("calibration/sim-stereo.yaml"));
+  ASSERT_TRUE(calibration) << calibration.error().message;
+  auto proxy = ibr::ProxyMesh::load(test::configPath("scenes/haptic-desk-proxy.yaml"));
+  ASSERT_TRUE(proxy) << proxy.error().message;
+  const std::string scene = (dir_ / "scene").string();
+  auto writer = ibr::DatasetWriter::create(scene, *calibration, *proxy, "full_disk_test");
+  ASSERT_TRUE(writer) << writer.error().message;
+  cv::Mat noise(calibration->left.height, calibration->left.width, CV_8UC3);  // ~1.4 MB as PNG: over 300 KiB
+  cv::randu(noise, 0, 256);
+  auto added = writer->add(ibr::CapturedView{}, toView(noise, PixelFormat::Bgr8));
+  ASSERT_FALSE(added);
+  EXPECT_NE(added.error().message.find("the disk is full"), std::string::npos) << added.error().message;
+  EXPECT_NE(added.error().message.find("images/000000.png"), std::string::npos) << added.error().message;
+  EXPECT_FALSE(fs::exists(scene + "/images/000000.png")) << "no half image";
+  EXPECT_FALSE(fs::exists(scene + "/images/000000.png.tmp"));
+  EXPECT_FALSE(fs::exists(scene + "/manifest.yaml"));
+  EXPECT_FALSE(ibr::SceneDataset::load(scene)) << "an unfinished capture does not load";
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "runtime/core/calibration_io.hpp"
+#include "runtime/core/file_write.hpp"
 #include "runtime/core/image_mat.hpp"
 #include "runtime/core/yaml_loader.hpp"
 
@@ -165,9 +166,7 @@ Result<DatasetWriter> DatasetWriter::create(const std::string& dir, const Stereo
   fs::create_directories(dir + "/images", ec);
   if (ec) return fail(ErrorCode::Io, dir + ": cannot create the dataset folder: " + ec.message());
   if (auto s = calibration::writeStereo(dir + "/calibration.yaml", calibration); !s) return std::unexpected(s.error());
-  std::ofstream proxyFile(dir + "/proxy.yaml", std::ios::trunc);
-  proxyFile << proxy.toYaml();
-  if (!proxyFile) return fail(ErrorCode::Io, dir + "/proxy.yaml: cannot write");
+  if (auto s = files::writeAtomically(dir + "/proxy.yaml", proxy.toYaml()); !s) return std::unexpected(s.error());
   DatasetWriter w;
   w.dir_ = dir;
   std::replace(source.begin(), source.end(), '"', '\'');  // it goes into the manifest quoted
@@ -182,13 +181,16 @@ Status DatasetWriter::add(CapturedView view, const ImageView& bgr) {
   char name[40];
   std::snprintf(name, sizeof name, "images/%06zu.png", views_.size());
   view.file = name;
-  if (!cv::imwrite(dir_ + "/" + view.file, toMat(bgr))) return fail(ErrorCode::Io, dir_ + "/" + view.file + ": cannot write");
+  // Encoded here and written whole: a full disk is named as such and leaves no half PNG.
+  std::vector<std::uint8_t> png;
+  if (!cv::imencode(".png", toMat(bgr), png)) return fail(ErrorCode::Io, dir_ + "/" + view.file + ": cannot encode");
+  if (auto s = files::writeAtomically(dir_ + "/" + view.file, std::string(png.begin(), png.end())); !s) return s;
   views_.push_back(std::move(view));
   return {};
 }
 
 Status DatasetWriter::finish() {
-  std::ofstream poses(dir_ + "/poses.csv", std::ios::trunc);
+  std::ostringstream poses;
   poses << kPosesHeader << '\n';
   char row[320];
   for (std::size_t i = 0; i < views_.size(); ++i) {
@@ -200,14 +202,14 @@ Status DatasetWriter::finish() {
                   t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z());
     poses << row;
   }
-  if (!poses.flush()) return fail(ErrorCode::Io, dir_ + "/poses.csv: cannot write");
-  std::ofstream manifest(dir_ + "/manifest.yaml", std::ios::trunc);
+  if (auto s = files::writeAtomically(dir_ + "/poses.csv", poses.str()); !s) return s;
+  std::ostringstream manifest;
   manifest << "# imp scene capture (dissertation 6.3.1): images of the background and the tracked camera poses\n"
            << "format: " << kFormat << "\nversion: " << kVersion << "\nimages: " << views_.size()
            << "\nimage_size: [" << size_.width << ", " << size_.height << "]\ncalibration: calibration.yaml"
            << "\nposes: poses.csv\nproxy: proxy.yaml\nsource: \"" << source_ << "\"\n";
-  if (!manifest.flush()) return fail(ErrorCode::Io, dir_ + "/manifest.yaml: cannot write");
-  return {};
+  // Last and whole: a manifest on disk means everything it names is there.
+  return files::writeAtomically(dir_ + "/manifest.yaml", manifest.str());
 }
 
 }  // namespace imp::ibr
