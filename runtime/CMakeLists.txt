@@ -18,7 +18,7 @@ target_link_libraries(imp_haptics PUBLIC imp_hal imp_core Threads::Threads PRIVA
 
 add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/loop_run.cpp pipeline/loop_run_setup.cpp
             pipeline/degrade_policy.cpp pipeline/overlay.cpp pipeline/recorder.cpp pipeline/run_stats.cpp
-            pipeline/state_stage.cpp pipeline/haptic_bodies.cpp)
+            pipeline/state_stage.cpp pipeline/haptic_bodies.cpp pipeline/vhmr_stage.cpp)
 target_link_libraries(imp_pipeline PUBLIC imp_hal imp_core imp_tracking imp_interaction imp_behavior imp_render imp_haptics
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 
@@ -47,6 +47,21 @@ add_subdirectory(behavior)
 # for the matrices, tinygltf for product bodies, OpenCV only to draw the LCD atlas.
 add_library(imp_render STATIC render/lcd_atlas.cpp render/output_state.cpp render/mesh.cpp
             render/product_mesh.cpp render/gltf_mesh.cpp render/compositor.cpp render/render_config.cpp
-            render/body_buffers.cpp)
-target_link_libraries(imp_render PUBLIC imp_hal imp_core imp_core_gl imp_behavior PkgConfig::IMP_GLES
+            render/body_buffers.cpp render/vhmr_pass.cpp)
+target_link_libraries(imp_render PUBLIC imp_hal imp_core imp_core_gl imp_behavior imp_ibr imp_vhmr PkgConfig::IMP_GLES
                       PRIVATE glm::glm TinyGLTF::TinyGLTF opencv_core opencv_imgproc)
+
+# The image-based background (issue 14; dissertation 3.2, 6.3.1): the geometric proxy, the
+# camera blend field, the scene capture dataset and its GLES 3 renderer. On hal/ and core.
+add_library(imp_ibr STATIC ibr/proxy_mesh.cpp ibr/blend_field.cpp ibr/ibr_region.cpp ibr/ibr_geometry.cpp
+            ibr/ibr_renderer.cpp ibr/scene_dataset.cpp ibr/ibr_config.cpp ibr/capture_selector.cpp ibr/coverage_map.cpp
+            ibr/ibr_figures.cpp)
+target_link_libraries(imp_ibr PUBLIC imp_hal imp_core imp_core_gl PkgConfig::IMP_GLES opencv_core
+                      PRIVATE opencv_imgproc opencv_imgcodecs)
+
+# Visuo-haptic masks (issue 14; dissertation 6.5, 6.6): the device mask D from the kinematic
+# model, the mask algebra R, O, B, the hand's shift by S, the virtual tool's silhouettes.
+# CPU only, on hal/ and core; the compositor (render/vhmr_pass) draws with them.
+add_library(imp_vhmr STATIC vhmr/capsule_raster.cpp vhmr/device_mask.cpp vhmr/mask_algebra.cpp vhmr/hand_shift.cpp
+            vhmr/tool_model.cpp vhmr/eye_masks.cpp vhmr/vhmr_settings.cpp)
+target_link_libraries(imp_vhmr PUBLIC imp_hal imp_core opencv_core PRIVATE opencv_imgproc)

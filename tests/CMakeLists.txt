@@ -83,6 +83,8 @@ if(TARGET imp_driver_egl)
            LIBS imp_render imp_driver_egl imp_core opencv_core opencv_imgproc opencv_imgcodecs)
 endif()
 imp_test(frame_loop_test SOURCES frame_loop_test.cpp LIBS imp_app imp_behavior imp_core)
+# VHMR in the frame loop: the device erased on tracked frames, plain video when it would overrun.
+imp_test(vhmr_frame_loop_test SOURCES vhmr_frame_loop_test.cpp LIBS imp_app imp_ibr imp_sim_camera imp_core)
 imp_test(devices_probe_test SOURCES devices_probe_test.cpp LIBS imp_app)
 add_dependencies(frame_loop_test faulty_fmu)
 imp_test(render_parts_test SOURCES render_parts_test.cpp LIBS imp_render)
@@ -133,11 +135,37 @@ add_dependencies(long_tier_test imp imp_fmus)
 imp_test(hostile_input_test SOURCES hostile_input_test.cpp)
 add_dependencies(hostile_input_test imp imp_fmus)
 imp_test(sample_series_test SOURCES sample_series_test.cpp)
+
+# Issue 14: the simulated visuo-haptic desk (the arm drawn from the shared sim arm, the
+# room, the device truth).
+imp_test(sim_haptic_desk_test SOURCES sim_haptic_desk_test.cpp
+         LIBS imp_sim_camera imp_sim_inputs imp_vhmr imp_core opencv_core opencv_imgproc)
+
+# The image-based background (proxy, blend field, IBR subset, dataset, GLES renderer).
+imp_test(ibr_test SOURCES ibr_test.cpp scene_dataset_test.cpp
+         LIBS imp_ibr imp_core opencv_core opencv_imgproc opencv_imgcodecs)
+if(TARGET imp_driver_egl)
+  imp_test(ibr_render_test SOURCES ibr_render_test.cpp
+           LIBS imp_ibr imp_driver_egl imp_sim_camera imp_core opencv_core opencv_imgproc opencv_imgcodecs)
+endif()
+
+# The visuo-haptic masks (D, R, O, B, the hand's shift by S) on hand-made inputs.
+imp_test(vhmr_test SOURCES vhmr_test.cpp LIBS imp_vhmr imp_core opencv_core opencv_imgproc)
+if(TARGET imp_driver_egl)
+  # The compositor's VHMR passes on llvmpipe against the sim's true view without the device.
+  imp_test(vhmr_compositor_test SOURCES vhmr_compositor_test.cpp
+           LIBS imp_render imp_ibr imp_vhmr imp_driver_egl imp_sim_camera imp_core opencv_core opencv_imgproc
+                opencv_imgcodecs)
+endif()
+
+# `imp capture-scene`, live and headless from a recording.
+imp_test(capture_scene_cli_test SOURCES capture_scene_cli_test.cpp LIBS imp_ibr imp_sim_camera imp_core)
+add_dependencies(capture_scene_cli_test imp)
 if(TARGET imp_driver_file)
   imp_test(avi_recovery_test SOURCES avi_recovery_test.cpp LIBS imp_driver_file opencv_videoio opencv_imgproc)
   add_dependencies(avi_recovery_test imp)
 endif()
-imp_test(full_disk_test SOURCES full_disk_test.cpp LIBS imp_core)
+imp_test(full_disk_test SOURCES full_disk_test.cpp LIBS imp_ibr imp_core opencv_core)
 add_dependencies(full_disk_test imp)
 
 # The haptic loop (issue 13): the coupling against hand-computed cases, the clamp over

@@ -11,6 +11,7 @@
 #include "runtime/app/bench_haptics.hpp"
 #include "runtime/app/bench_pipeline.hpp"
 #include "runtime/app/bench_soak.hpp"
+#include "runtime/app/bench_vhmr.hpp"
 #include "runtime/app/bench_vision.hpp"
 #include "runtime/bench/tracking_bench.hpp"
 #include "runtime/core/config_files.hpp"
@@ -92,7 +93,8 @@ Command addBenchCommand(CLI::App& app) {
                               addCommand<BenchPipelineArgs>(*bench, addBenchPipeline, benchPipeline),
                               addCommand<BenchSoakArgs>(*bench, addBenchSoak, benchSoak),
                               addCommand<BenchFaultsArgs>(*bench, addBenchFaults, benchFaults),
-                              addCommand<BenchHapticsArgs>(*bench, addBenchHaptics, benchHaptics)});
+                              addCommand<BenchHapticsArgs>(*bench, addBenchHaptics, benchHaptics),
+                              addCommand<BenchVhmrArgs>(*bench, addBenchVhmr, benchVhmr)});
 }
 
 }  // namespace imp::app

@@ -5,6 +5,7 @@
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/behavior/create_behavior.hpp"
 #include "runtime/core/log.hpp"
+#include "runtime/vhmr/vhmr_settings.hpp"
 
 namespace imp::app {
 namespace {
@@ -24,7 +25,7 @@ Status configureBudget(const ParamNode& config, pipeline::RunLimits& limits) {
 
 void prepareGpu(const pipeline::LoopOptions& options, pipeline::Rig& rig) {
   const render::RenderConfig& render = options.stages.render;
-  if (!render.enabled || !options.product || !options.product->prototype) return;
+  if (!render.enabled || !options.product || (!options.product->prototype && !options.stages.vhmr)) return;
   if (rig.display && rig.display->gpuSurface() != nullptr) return;
   auto gpu = createHeadlessGpu(render.headlessPlatform);
   if (!gpu) {
@@ -49,9 +50,14 @@ Result<std::shared_ptr<behavior::Behavior>> startBehavior(const product::Product
 
 Status checkRunConfig(const ParamNode& config) {
   if (!config.isMap()) return config.error("a run config is a map (rig, board, prototype, scenario, ...)");
-  if (auto s = config.checkKeys({"rig", "board", "prototype", "scenario", "vision", "run", "render", "tracking", "haptics"}); !s)
+  // haptics: the haptic loop (issue 13); ibr and vhmr: the visuo-haptic desk's image-based
+  // background and masks (issue 14).
+  if (auto s = config.checkKeys({"rig", "board", "prototype", "scenario", "vision", "run", "render", "tracking", "haptics",
+                                 "ibr", "vhmr"});
+      !s)
     return s;
-  for (const char* section : {"rig", "board", "prototype", "scenario", "vision", "run", "render", "tracking", "haptics"})
+  for (const char* section :
+       {"rig", "board", "prototype", "scenario", "vision", "run", "render", "tracking", "haptics", "ibr", "vhmr"})
     if (const ParamNode* node = config.find(section); node != nullptr && !node->isMap())
       return node->error(std::string("`") + section + ":` must be a map");
   return {};
@@ -92,6 +98,20 @@ Status configureStages(const ParamNode& config, std::shared_ptr<const product::P
   return configureBudget(config, options.limits);
 }
 
+Status configureVhmr(const ParamNode& config, const pipeline::Rig& rig, pipeline::LoopOptions& options) {
+  const ParamNode* node = config.find("vhmr");
+  if (node == nullptr) return {};
+  if (!rig.haptic) return node->error("the device to erase is the rig's haptic device: rig.devices.haptic is missing");
+  auto settings = vhmr::parseVhmrSettings(*node, rig.haptic->kinematics());
+  if (!settings) return std::unexpected(settings.error());
+  if (settings->dataset.empty()) {
+    log::get("vhmr")->warn("vhmr.dataset is not set (an `imp capture-scene` folder): the device stays in view");
+    return {};
+  }
+  options.stages.vhmr = std::move(*settings);
+  return {};
+}
+
 PreparedRun::~PreparedRun() {
   if (options.behavior) options.behavior->stop();
 }
@@ -111,6 +131,7 @@ Result<std::unique_ptr<PreparedRun>> prepareRun(const ParamNode& config, const s
   auto haptics = makeHapticLoop(config, run->rig);
   if (!haptics) return std::unexpected(haptics.error());
   run->options.haptics = std::move(*haptics);
+  if (auto s = configureVhmr(config, run->rig, run->options); !s) return std::unexpected(s.error());
   prepareGpu(run->options, run->rig);
   // The product's behaviour runs beside the loop (FMU thread or TCP link). The prototype
   // asks for it, so a model that does not start ends the run before it begins: a run

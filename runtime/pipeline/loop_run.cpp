@@ -15,6 +15,19 @@ Status startAll(Rig& rig) {
   return {};
 }
 
+// What the camouflage needs of the haptic loop's frame, in the device base frame: the
+// stylus (physical tool) and S as virtual minus physical (the loop's S is handle - tool).
+vhmr::HapticSample sampleFromHapticFrame(const haptics::HapticFrame& f) {
+  vhmr::HapticSample s;
+  s.valid = f.valid;
+  s.timestamp = f.timestamp;
+  s.jointCount = f.jointCount;
+  s.jointAngles = f.jointAngles;
+  s.T_base_tool = f.T_board_base.inverse() * f.T_board_handle;
+  s.separation = -(f.T_board_base.linear().transpose() * f.separation);
+  return s;
+}
+
 void stopAll(Rig& rig) {
   for (Device* d : std::initializer_list<Device*>{rig.camera.get(), rig.glove.get(), rig.knob.get(),
                                                   rig.haptic.get(), rig.display.get()})
@@ -133,11 +146,20 @@ void LoopRun::input() {
 // frame (never waiting), and logs what its servo counted (the servo itself never logs).
 void LoopRun::hapticInput() {
   if (!o_.haptics) {
-    if (rig_.haptic) (void)rig_.haptic->readState();
+    if (!rig_.haptic) return;
+    auto state = rig_.haptic->readState();
+    // No haptic loop, no virtual tool: the camouflage gets the device with S = 0.
+    if (state && stages_.vhmr) publishToVhmr(vhmr::sampleFromState(*state));
     return;
   }
   now_.haptic = &o_.haptics->latest();
   o_.haptics->reportNews();
+  if (stages_.vhmr && now_.haptic->valid) publishToVhmr(sampleFromHapticFrame(*now_.haptic));
+}
+
+void LoopRun::publishToVhmr(const vhmr::HapticSample& sample) {
+  stages_.vhmr->hapticSlot().back() = sample;
+  stages_.vhmr->hapticSlot().publish();
 }
 
 Status LoopRun::startHaptics() {
@@ -263,7 +285,7 @@ Result<CompositedFrame> LoopRun::composite(const StereoFrame& frame) {
     eye.camera = annotated ? now_.annotated[e] : (e == 0 ? frame.left : frame.right);
     if (now_.hand != nullptr) eye.handMask = now_.hand->eyes[e].mask;
     // The filtered tracked pose: steady on screen.
-    eye.productVisible = pose != nullptr && pose->everTracked;
+    eye.productVisible = prototype_ != nullptr && pose != nullptr && pose->everTracked;
     if (!eye.productVisible) continue;
     const Eigen::Isometry3d T_camL = now_.pose->shown * prototype_->T_board_prototype;
     eye.T_cam_prototype = e == 0 ? T_camL : Eigen::Isometry3d(calibration.T_camR_camL() * T_camL);
@@ -272,7 +294,33 @@ Result<CompositedFrame> LoopRun::composite(const StereoFrame& frame) {
   scene.outputs = now_.state.outputs;
   if (now_.hand != nullptr && now_.hand->hit.control != nullptr)
     scene.hoveredControl = static_cast<int>(now_.hand->hit.control - prototype_->controls.data());
-  return stages_.compositor->process(scene, frame.timestampLeft, frame.sequence);
+  const TimestampNs t0 = monotonicNowNs();
+  const bool vhmr = vhmrScene(scene);
+  auto out = stages_.compositor->process(scene, frame.timestampLeft, frame.sequence);
+  if (vhmr) policy_.record(CostlyStage::Vhmr, msSince(t0));
+  return out;
+}
+
+// The device erased where the board is tracked, the haptic side has spoken and the
+// picture with it fits what is left of the frame; otherwise plain video (6.6.4's
+// degraded mode), tried again when the estimate has decayed.
+bool LoopRun::vhmrScene(render::SceneState& scene) {
+  if (!stages_.vhmr) return false;
+  const tracking::TrackingResult* pose = now_.pose ? now_.pose->result : nullptr;
+  if (pose == nullptr || pose->lost) return false;
+  if (!policy_.fits(CostlyStage::Vhmr, timer_.cpuMs())) {
+    ++policy_.counts.vhmrOff;
+    policy_.skipped(CostlyStage::Vhmr);
+    return false;
+  }
+  hook("vhmr");
+  const std::array<ImageView, 2> hands = {scene.eyes[0].handMask, scene.eyes[1].handMask};
+  // This frame's pose, not the filtered one shown for the product: the device must be
+  // erased where this image has it.
+  if (!stages_.vhmr->prepare(pose->T_camL_board, hands)) return false;
+  for (int e = 0; e < 2; ++e) scene.eyes[e].vhmr = stages_.vhmr->eye(e);
+  ++stats_.vhmrFrames;
+  return true;
 }
 
 // The virtual tool and objects where the physics has them, seen from the tracked head.
@@ -319,6 +367,7 @@ void LoopRun::account(const StereoFrame& frame, TimestampNs frameStart, Timestam
 }
 
 void LoopRun::releaseGpu() {
+  stages_.vhmr.reset();  // its IBR's GL objects, while the context is still current
   stages_.compositor.reset();
   if (surface_ != nullptr) surface_->releaseCurrent();
 }

@@ -17,6 +17,7 @@
 #include "runtime/core/product/prototype.hpp"
 #include "runtime/render/mesh.hpp"
 #include "runtime/render/output_state.hpp"
+#include "runtime/render/vhmr_pass.hpp"
 
 namespace imp::render {
 
@@ -31,7 +32,7 @@ struct CompositorSettings {
 class BodyBuffers;
 
 // A rigid body drawn beside the product: the haptic loop's virtual tool or a virtual
-// object (§6.7), one of the meshes given to setBodies(), at its pose in this eye.
+// object (6.7), one of the meshes given to setBodies(), at its pose in this eye.
 struct BodyPose {
   int body = 0;
   Eigen::Isometry3d T_cam_body = Eigen::Isometry3d::Identity();
@@ -43,6 +44,9 @@ struct EyeScene {
   bool productVisible = false;
   Eigen::Isometry3d T_cam_prototype = Eigen::Isometry3d::Identity();
   std::span<const BodyPose> bodies;  // drawn whether or not the product is
+  // The device erased, the tool and the corrected hand (vhmr_pass.hpp); null, or the
+  // compositor without enableVhmr(): plain video - the degraded mode.
+  const VhmrEye* vhmr = nullptr;
 };
 
 struct SceneState {
@@ -71,6 +75,12 @@ class Compositor {
   // The bodies' meshes (each in its own frame), uploaded once; EyeScene::bodies says
   // which to draw where. Makes the surface current.
   Status setBodies(const std::vector<Mesh>& meshes);
+  // The visuo-haptic passes (dissertation 6.6) from now on, for eyes whose scene has a
+  // VhmrEye; `ibr` must outlive the compositor. Offscreen, or on a surface whose eye halves
+  // are the camera's size (the IBR draws one camera pixel per framebuffer pixel).
+  Status enableVhmr(ibr::IbrRenderer& ibr, const vhmr::ToolModel& tool);
+  // What the last process() drew with the IBR, per eye (zero where it did not run).
+  const ibr::IbrStats& lastIbrStats(int eye) const { return ibrStats_[eye]; }
 
  private:
   struct Gl;
@@ -83,7 +93,9 @@ class Compositor {
   void setUniforms();
   Status upload(int eye, const EyeScene& scene);
   void drawEye(int eye, const SceneState& scene, int x, int y, int w, int h);
-  void useProjection(int eye, float flip);
+  void drawProduct(int eye, const SceneState& scene);
+  void setLens(const CameraIntrinsics& intr);
+  bool vhmrOn(int eye, const EyeScene& s, int w, int h) const;
   void drawBodies(const EyeScene& scene);
 
   GpuSurface& surface_;
@@ -97,6 +109,9 @@ class Compositor {
   std::vector<std::uint8_t> readback_;
   bool hasMask_[2] = {false, false};
   std::unique_ptr<BodyBuffers> bodies_;
+  std::unique_ptr<VhmrPass> vhmr_;
+  ibr::IbrStats ibrStats_[2];
+  Status drawStatus_;  // a VHMR pass that failed inside drawEye()
 };
 
 }  // namespace imp::render
