@@ -13,10 +13,9 @@ endif()
 
 option(IMP_BUILD_TESTS "Build the gtest suite" ON)
 option(IMP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-if(IMP_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
-endif()
+option(IMP_FUZZ "Instrument for libFuzzer (clang) and build the harnesses of tests/fuzz" OFF)
+option(IMP_TSAN "Build with ThreadSanitizer" OFF)
+include(cmake/sanitizers.cmake)
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 # --- Dependencies: Debian 12 packages (scripts/setup installs them) -------------
