@@ -168,23 +168,18 @@ bool ControlServer::serve(Client& c) {
   if (n < 0 && (errno == EAGAIN || errno == EINTR)) return true;
   if (n <= 0) return false;
   c.in.append(chunk, static_cast<std::size_t>(n));
-  for (std::size_t nl; (nl = c.in.find('\n')) != std::string::npos;) {
-    std::string line = c.in.substr(0, nl);
-    c.in.erase(0, nl + 1);
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    c.out += replyTo(line, handler_) + "\n";
-    if (c.out.size() > kMaxPending) {
+  switch (answerRequests(c.in, c.out, handler_)) {
+    case Framing::Ok:
+      return true;
+    case Framing::Unread:
       log::get("control")->warn("control socket: dropping a client that does not read its replies");
       return false;
-    }
+    case Framing::Oversized:
+      c.out += errorReply("request longer than " + std::to_string(kMaxLine) + " bytes; closing") + "\n";
+      (void)flush(c);
+      return false;
   }
-  if (c.in.size() > kMaxLine) {
-    c.out += errorReply("request longer than " + std::to_string(kMaxLine) + " bytes; closing") + "\n";
-    (void)flush(c);
-    return false;
-  }
-  return true;
+  return false;
 }
 
 bool ControlServer::flush(Client& c) {
@@ -206,6 +201,18 @@ bool ControlServer::flush(Client& c) {
   if (now - c.stalledSince < static_cast<TimestampNs>(kWriteTimeoutMs) * 1'000'000) return true;
   log::get("control")->warn("control socket: dropping a client whose replies did not drain for {} ms", kWriteTimeoutMs);
   return false;
+}
+
+Framing answerRequests(std::string& in, std::string& out, const ControlServer::Handler& handler) {
+  for (std::size_t nl; (nl = in.find('\n')) != std::string::npos;) {
+    std::string line = in.substr(0, nl);
+    in.erase(0, nl + 1);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    out += replyTo(line, handler) + "\n";
+    if (out.size() > ControlServer::kMaxPending) return Framing::Unread;
+  }
+  return in.size() > ControlServer::kMaxLine ? Framing::Oversized : Framing::Ok;
 }
 
 }  // namespace imp::app

@@ -22,6 +22,13 @@ namespace imp::app {
 std::string okReply(const json::Json& fields = json::Json::object());
 std::string errorReply(std::string_view message);
 
+class ControlServer;
+
+// What became of a client's input after answerRequests: every complete request answered
+// (Ok); replies piling up unread, past ControlServer::kMaxPending (Unread); or a request
+// line longer than ControlServer::kMaxLine (Oversized). Either of the last closes the client.
+enum class Framing { Ok, Unread, Oversized };
+
 class ControlServer {
  public:
   // Returns the reply line (a JSON object, no newline) for one request, a JSON object.
@@ -57,5 +64,11 @@ class ControlServer {
   int wakePipe_[2] = {-1, -1};
   std::thread thread_;
 };
+
+// The requests complete in `in` - one a line, "\r\n" welcome, blank lines skipped - each
+// answered through `handler` (non-objects and malformed JSON are answered here) with one
+// reply line appended to `out`, and removed from `in`. Apart from the socket, so that the
+// framing is tested and fuzzed on bytes alone.
+Framing answerRequests(std::string& in, std::string& out, const ControlServer::Handler& handler);
 
 }  // namespace imp::app
