@@ -75,4 +75,10 @@ Status decodeFrame(const RawFormat& format, const std::uint8_t* in, std::span<do
   return {};
 }
 
+std::uint64_t echoedSequence(double seq) {
+  if (!(seq > 0)) return 0;  // NaN too
+  if (seq >= 18446744073709551616.0) return UINT64_MAX;
+  return static_cast<std::uint64_t>(seq);
+}
+
 }  // namespace imp::behavior

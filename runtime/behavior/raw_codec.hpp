@@ -18,4 +18,9 @@ void encodeFrame(const RawFormat& format, std::span<const double> values, std::u
 // the model sends numbers means the two ends disagree on type, order or element count.
 Status decodeFrame(const RawFormat& format, const std::uint8_t* in, std::span<double> values);
 
+// The event sequence number a state frame echoes (a raw frame's seq element, a JSON line's
+// "seq"), as the snapshot's lastEventSeq. Whatever the peer sent: negative -> 0, beyond 2^64
+// -> the largest (a double that large converted as it is would be undefined behaviour).
+std::uint64_t echoedSequence(double seq);
+
 }  // namespace imp::behavior

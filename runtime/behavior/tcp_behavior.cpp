@@ -319,7 +319,7 @@ void TcpBehavior::publish(double seq) {
   StateSnapshot& snap = state_.back();
   std::copy(decoded_.begin(), decoded_.begin() + static_cast<std::ptrdiff_t>(snap.values.size()), snap.values.begin());
   snap.step = frames_.fetch_add(1) + 1;
-  snap.lastEventSeq = static_cast<std::uint64_t>(std::max(0.0, seq));
+  snap.lastEventSeq = echoedSequence(seq);
   snap.publishedNs = monotonicNowNs();
   snap.simTime = nsToSeconds(snap.publishedNs);
   state_.publish();
