@@ -1,7 +1,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# imp_test(NAME SOURCES... LIBS ...): one gtest binary, its tests discovered by ctest.
+# imp_test(NAME SOURCES... LIBS ... LABELS ...): one gtest binary, its tests discovered by ctest.
+# Label "long": the long tier only. Label "threads": the threaded parts (behaviour thread, control
+# server, V4L2 reopen, the frame loop's threads) that `ctest --preset tsan` runs under ThreadSanitizer.
 function(imp_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -30,7 +32,7 @@ imp_test(calibration_test SOURCES calibration_test.cpp
 imp_test(ros_camera_info_test SOURCES ros_camera_info_test.cpp LIBS imp_calibration_tools imp_core)
 add_dependencies(ros_camera_info_test imp)
 imp_test(pose_filter_test SOURCES pose_filter_test.cpp LIBS imp_tracking imp_core)
-imp_test(daemon_test SOURCES daemon_test.cpp LIBS imp_hal imp_core)
+imp_test(daemon_test SOURCES daemon_test.cpp LIBS imp_hal imp_core LABELS threads)
 add_dependencies(daemon_test imp)
 imp_test(vision_test SOURCES vision_test.cpp LIBS imp_vision)
 imp_test(interaction_test SOURCES interaction_test.cpp LIBS imp_interaction imp_core Threads::Threads)
@@ -46,14 +48,14 @@ if(TARGET imp_driver_hidapi)
 endif()
 imp_test(behavior_test SOURCES hot_mixer_fmu_test.cpp behavior_link_test.cpp fmu_errors_test.cpp
          tcp_link_test.cpp oven_fmu_test.cpp
-         LIBS imp_behavior imp_core PkgConfig::LIBZIP)
+         LIBS imp_behavior imp_core PkgConfig::LIBZIP LABELS threads)
 imp_fmu(faulty SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fmus/faulty.c DESCRIPTION ${CMAKE_CURRENT_SOURCE_DIR}/fmus/faulty.xml
         TEST_ONLY)
 add_dependencies(behavior_test faulty_fmu)
 imp_test(fmu_cli_test SOURCES fmu_cli_test.cpp LIBS imp_behavior imp_core)
 add_dependencies(fmu_cli_test imp imp_fmus)
 if(TARGET imp_driver_v4l2)
-  imp_test(v4l2_driver_test SOURCES v4l2_driver_test.cpp LIBS imp_driver_v4l2 imp_core)
+  imp_test(v4l2_driver_test SOURCES v4l2_driver_test.cpp LIBS imp_driver_v4l2 imp_core LABELS threads)
 endif()
 if(TARGET imp_driver_egl)
   imp_test(egl_driver_test SOURCES egl_headless_test.cpp LIBS imp_driver_egl PkgConfig::IMP_GLES)
@@ -71,7 +73,7 @@ if(TARGET imp_driver_egl)
   imp_test(compositor_test SOURCES compositor_test.cpp
            LIBS imp_render imp_driver_egl imp_core opencv_core opencv_imgproc opencv_imgcodecs)
 endif()
-imp_test(frame_loop_test SOURCES frame_loop_test.cpp LIBS imp_app imp_behavior imp_core)
+imp_test(frame_loop_test SOURCES frame_loop_test.cpp LIBS imp_app imp_behavior imp_core LABELS threads)
 imp_test(devices_probe_test SOURCES devices_probe_test.cpp LIBS imp_app)
 add_dependencies(frame_loop_test faulty_fmu)
 imp_test(render_parts_test SOURCES render_parts_test.cpp LIBS imp_render)
@@ -122,3 +124,4 @@ add_dependencies(long_tier_test imp imp_fmus)
 imp_test(hostile_input_test SOURCES hostile_input_test.cpp)
 add_dependencies(hostile_input_test imp imp_fmus)
 imp_test(sample_series_test SOURCES sample_series_test.cpp)
+add_subdirectory(fuzz)
