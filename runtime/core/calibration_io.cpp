@@ -8,6 +8,22 @@
 namespace imp::calibration {
 namespace {
 
+// OpenCV sizes a matrix by its `rows` and `cols` before it reads `data`, and its channels by
+// `dt`: checked here first, or a typo asks for gigabytes (found by fuzzing: a mangled `cols`).
+Status checkMatrixNode(const cv::FileNode& node, int total) {
+  if (!node.isMap()) return fail(ErrorCode::InvalidArgument, "not an OpenCV matrix (rows, cols, dt, data)");
+  const cv::FileNode rows = node["rows"], cols = node["cols"], dt = node["dt"], data = node["data"];
+  if (!rows.isInt() || !cols.isInt() || !dt.isString() || !data.isSeq())
+    return fail(ErrorCode::InvalidArgument, "not an OpenCV matrix (rows, cols, dt, data)");
+  const long long r = static_cast<int>(rows), c = static_cast<int>(cols);
+  if (r * c != total || static_cast<long long>(data.size()) != total || static_cast<std::string>(dt).size() != 1)
+    return fail(ErrorCode::InvalidArgument, "expected " + std::to_string(total) + " values of one type, got rows " +
+                                                std::to_string(r) + ", cols " + std::to_string(c) + ", " +
+                                                std::to_string(data.size()) + " values of dt '" +
+                                                static_cast<std::string>(dt) + "'");
+  return {};
+}
+
 // Reads a rows x cols matrix from `key`, with an error naming file and key.
 template <int Rows, int Cols>
 Result<Eigen::Matrix<double, Rows, Cols>> readMatrix(const cv::FileStorage& fs,
@@ -15,6 +31,7 @@ Result<Eigen::Matrix<double, Rows, Cols>> readMatrix(const cv::FileStorage& fs,
                                                      const std::string& key) {
   const cv::FileNode node = fs[key];
   if (node.empty()) return fail(ErrorCode::NotFound, path + ": missing key '" + key + "'");
+  if (auto s = checkMatrixNode(node, Rows * Cols); !s) return fail(ErrorCode::InvalidArgument, path + ": " + key + ": " + s.error().message);
   cv::Mat m;
   try {
     node >> m;
@@ -78,9 +95,27 @@ Result<cv::FileStorage> openStorage(const std::string& path) {
     fs.open(*text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
   } catch (const cv::Exception& e) {
     return fail(ErrorCode::InvalidArgument, path + ": not OpenCV FileStorage YAML: " + e.msg);
+  } catch (const std::exception& e) {  // its parser lets std::length_error out too (found by fuzzing)
+    return fail(ErrorCode::InvalidArgument, path + ": not OpenCV FileStorage YAML: " + e.what());
   }
   if (!fs.isOpened()) return fail(ErrorCode::InvalidArgument, path + ": not OpenCV FileStorage YAML");
+  // Looking a key up in anything but a map throws (found by fuzzing: a top-level list).
+  if (!fs.root().isMap())
+    return fail(ErrorCode::InvalidArgument, path + ": expected a map of keys (image_width, camera_matrix_left, ...)");
   return fs;
+}
+
+// OpenCV reports a malformed node by throwing; the reads below check what they can first, and
+// this turns whatever else throws into an error naming the file rather than a crash.
+template <class Read>
+Result<StereoCalibration> guarded(const std::string& path, Read read) {
+  try {
+    return read();
+  } catch (const cv::Exception& e) {
+    return fail(ErrorCode::InvalidArgument, path + ": not a calibration file OpenCV can read: " + e.msg);
+  } catch (const std::exception& e) {
+    return fail(ErrorCode::InvalidArgument, path + ": not a calibration file OpenCV can read: " + e.what());
+  }
 }
 
 Result<StereoCalibration> readMono(const cv::FileStorage& fs, const std::string& path) {
@@ -97,18 +132,9 @@ Result<StereoCalibration> readMono(const cv::FileStorage& fs, const std::string&
 
 }  // namespace
 
-Result<StereoCalibration> readStereoOrMono(const std::string& path, bool* isStereo) {
-  auto fs = openStorage(path);
-  if (!fs) return std::unexpected(fs.error());
-  const bool stereo = !(*fs)["camera_matrix_left"].empty() || (*fs)["camera_matrix"].empty();
-  if (isStereo != nullptr) *isStereo = stereo;
-  return stereo ? readStereo(path) : readMono(*fs, path);
-}
+namespace {
 
-Result<StereoCalibration> readStereo(const std::string& path) {
-  auto opened = openStorage(path);
-  if (!opened) return std::unexpected(opened.error());
-  const cv::FileStorage& fs = *opened;
+Result<StereoCalibration> readStereoFrom(const cv::FileStorage& fs, const std::string& path) {
   auto width = readPositiveInt(fs, path, "image_width");
   if (!width) return std::unexpected(width.error());
   auto height = readPositiveInt(fs, path, "image_height");
@@ -133,6 +159,24 @@ Result<StereoCalibration> readStereo(const std::string& path) {
   calib.R = *R;
   calib.T = *T;
   return calib;
+}
+
+}  // namespace
+
+Result<StereoCalibration> readStereoOrMono(const std::string& path, bool* isStereo) {
+  auto fs = openStorage(path);
+  if (!fs) return std::unexpected(fs.error());
+  return guarded(path, [&] {
+    const bool stereo = !(*fs)["camera_matrix_left"].empty() || (*fs)["camera_matrix"].empty();
+    if (isStereo != nullptr) *isStereo = stereo;
+    return stereo ? readStereoFrom(*fs, path) : readMono(*fs, path);
+  });
+}
+
+Result<StereoCalibration> readStereo(const std::string& path) {
+  auto fs = openStorage(path);
+  if (!fs) return std::unexpected(fs.error());
+  return guarded(path, [&] { return readStereoFrom(*fs, path); });
 }
 
 Status writeStereo(const std::string& path, const StereoCalibration& calib,

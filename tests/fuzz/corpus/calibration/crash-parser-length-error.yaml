@@ -1,0 +1,12 @@
+%YAML:1.0
+---
+image_width: 640
+ime_width: 640
+image_height: 480
+camera_matrix: !!opencv-matrix
+   rows: 3
+   : 3
+   dt: d
+   data: [ 5&00., 0., 320., 0., 500., 240., 0., 0.%YAML:1.0
+---
+# Tstortior
