@@ -10,6 +10,7 @@
 #include <deque>
 #include <map>
 
+#include "drivers/v4l2/frame_convert.hpp"
 #include "drivers/v4l2/stereo_pairer.hpp"
 #include "drivers/v4l2/v4l2_probe.hpp"
 #include "drivers/v4l2/v4l2_stereo_camera.hpp"
@@ -403,6 +404,27 @@ TEST(StereoPairer, PairsNearestAndDropsStaleFrames) {
   ASSERT_EQ(r.unpaired.size(), 1u);
   EXPECT_EQ(r.unpaired[0].eye, 0);
   EXPECT_EQ(p.unpairedCount(), 2u);
+}
+
+// What the camera_frames fuzzer found (its corpus keeps the inputs): frames that made
+// OpenCV throw are errors naming the device.
+TEST(V4l2FrameConvert, FramesOpenCvWouldThrowOnAreErrors) {
+  using drivers::FrameGeometry;
+  const std::vector<std::uint8_t> grey(8 * 2 * 4, 128);
+  cv::Mat out(4, 8, CV_8UC3);
+  auto ok = drivers::convertFrame({V4L2_PIX_FMT_YUYV, 8, 4, 16}, grey.data(), grey.size(), "/dev/video0", out);
+  ASSERT_TRUE(ok) << ok.error().message;
+  EXPECT_EQ(out.size(), cv::Size(8, 4));
+  auto stride = drivers::convertFrame({V4L2_PIX_FMT_YUYV, 8, 4, 10}, grey.data(), grey.size(), "/dev/video0", out);
+  ASSERT_FALSE(stride);
+  EXPECT_NE(stride.error().message.find("/dev/video0: YUYV 8x4 cannot have 10 bytes per line"), std::string::npos);
+  auto empty = drivers::convertFrame({V4L2_PIX_FMT_MJPEG, 8, 4, 0}, grey.data(), 0, "/dev/video0", out);
+  ASSERT_FALSE(empty);
+  EXPECT_NE(empty.error().message.find("empty MJPEG frame"), std::string::npos);
+  const std::uint8_t png[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  auto other = drivers::convertFrame({V4L2_PIX_FMT_MJPEG, 8, 4, 0}, png, sizeof png, "/dev/video0", out);
+  ASSERT_FALSE(other);
+  EXPECT_NE(other.error().message.find("not a JPEG"), std::string::npos);
 }
 
 }  // namespace

@@ -6,9 +6,8 @@
 #include <mutex>
 #include <optional>
 #include <thread>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
+#include "drivers/v4l2/frame_convert.hpp"
 #include "drivers/v4l2/stereo_pairer.hpp"
 #include "drivers/v4l2/v4l2_capture.hpp"
 #include "drivers/v4l2/v4l2_eye.hpp"
@@ -145,20 +144,8 @@ class V4l2StereoCamera final : public StereoCamera {
   }
 
   static Status convert(const V4l2Capture& eye, const CapturedBuffer& b, cv::Mat& out) {
-    if (eye.pixelFormat() == V4L2_PIX_FMT_YUYV) {
-      if (b.bytes < eye.stride() * static_cast<std::size_t>(eye.height()))
-        return fail(ErrorCode::Io, eye.device() + ": short YUYV frame (" + std::to_string(b.bytes) + " bytes)");
-      const cv::Mat yuyv(eye.height(), eye.width(), CV_8UC2, const_cast<std::uint8_t*>(b.data), eye.stride());
-      cv::cvtColor(yuyv, out, cv::COLOR_YUV2BGR_YUYV);
-      return {};
-    }
-    const cv::Mat jpeg(1, static_cast<int>(b.bytes), CV_8UC1, const_cast<std::uint8_t*>(b.data));
-    cv::Mat decoded = cv::imdecode(jpeg, cv::IMREAD_COLOR);
-    if (decoded.empty() || decoded.size() != out.size())
-      return fail(ErrorCode::Io, eye.device() + ": MJPEG frame does not decode to " + std::to_string(out.cols) + "x" +
-                                     std::to_string(out.rows));
-    decoded.copyTo(out);
-    return {};
+    const FrameGeometry g{eye.pixelFormat(), eye.width(), eye.height(), eye.stride()};
+    return convertFrame(g, b.data, b.bytes, eye.device(), out);
   }
 
   Lifecycle life_;

@@ -41,3 +41,6 @@ imp_fuzz(tcp_json_lines LIBS imp_behavior)
 # The server lives in the imp binary; its framing is compiled in here directly.
 imp_fuzz(control_requests SOURCES ${PROJECT_SOURCE_DIR}/runtime/app/control_server.cpp LIBS imp_core imp_hal)
 imp_fuzz(gltf LIBS imp_render)
+if(TARGET imp_driver_v4l2)
+  imp_fuzz(camera_frames LIBS imp_driver_v4l2 opencv_core)
+endif()

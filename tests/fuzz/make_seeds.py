@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes the binary seeds of tests/fuzz/corpus/ (the text seeds are plain files there):
-FMU archives, a .glb and raw TCP frames. Run from anywhere; the outputs are committed."""
-import base64, json, os, struct, tempfile, zipfile
+FMU archives, a .glb, camera frames and raw TCP frames. Run from anywhere (the JPEG frames compile a small OpenCV
+program with c++ and pkg-config); the outputs are committed."""
+import base64, json, os, struct, subprocess, tempfile, zipfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -36,6 +37,45 @@ def glb(gltf_text):
     return b"glTF" + struct.pack("<II", 2, 12 + len(body)) + body
 
 
+def camera_frames():
+    # Header: flags (bit 0: MJPEG), width - 1, height - 1, stride padding; then the buffer.
+    w, h = 8, 4
+    yuyv = bytes((16 + 7 * i) % 256 for i in range(w * 2 * h))
+    out("camera_frames", "yuyv-8x4", bytes([0, w - 1, h - 1, 0]) + yuyv)
+    out("camera_frames", "yuyv-8x4-padded", bytes([0, w - 1, h - 1, 4]) + b"".join(
+        yuyv[r * w * 2:(r + 1) * w * 2] + b"\0" * 4 for r in range(h)))
+    for q, jpg in jpegs(16, 8, (50, 95)).items():
+        out("camera_frames", f"mjpeg-16x8-q{q}", bytes([1, 15, 7, 0]) + jpg)
+
+
+# OpenCV's own encoder (the decoder's counterpart), through a throwaway C++ program.
+JPEG_SOURCE = r"""
+#include <opencv2/imgcodecs.hpp>
+#include <cstdio>
+#include <cstdlib>
+int main(int argc, char** argv) {
+  cv::Mat img(std::atoi(argv[2]), std::atoi(argv[1]), CV_8UC3);
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) img.at<cv::Vec3b>(y, x) = cv::Vec3b(x * 16, y * 32, 128);
+  std::vector<uchar> buf;
+  cv::imencode(".jpg", img, buf, {cv::IMWRITE_JPEG_QUALITY, std::atoi(argv[3])});
+  fwrite(buf.data(), 1, buf.size(), stdout);
+}
+"""
+
+
+def jpegs(w, h, qualities):
+    tmp = tempfile.mkdtemp()
+    src, exe = os.path.join(tmp, "jpeg.cpp"), os.path.join(tmp, "jpeg")
+    with open(src, "w") as f:
+        f.write(JPEG_SOURCE)
+    flags = subprocess.run(["pkg-config", "--cflags", "--libs", "opencv4"], check=True, capture_output=True,
+                           text=True).stdout.split()
+    subprocess.run(["c++", src, "-o", exe] + flags, check=True)
+    return {q: subprocess.run([exe, str(w), str(h), str(q)], check=True, capture_output=True).stdout
+            for q in qualities}
+
+
 def tcp_raw_frames():
     # Header byte 0: type (0 double, 1 single, 2 int32, 3 uint8) | big-endian << 2 | value type << 3
     # | ranged << 5; byte 1: elements - 1.
@@ -52,6 +92,7 @@ def main():
     fmu("faulty.fmu", os.path.join(ROOT, "tests", "fmus", "faulty.xml"), "faulty")
     with open(os.path.join(CORPUS, "gltf", "triangle.gltf")) as f:
         out("gltf", "triangle.glb", glb(f.read()))
+    camera_frames()
     tcp_raw_frames()
 
 
