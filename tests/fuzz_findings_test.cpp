@@ -3,9 +3,14 @@
 // an unbounded allocation or undefined behaviour.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <limits>
 
+#include "runtime/behavior/raw_codec.hpp"
 #include "runtime/core/calibration_io.hpp"
+#include "runtime/render/gltf_mesh.hpp"
 
 namespace imp {
 namespace {
@@ -37,6 +42,29 @@ TEST(FuzzFindings, ACalibrationMatrixIsCheckedBeforeOpenCvSizesIt) {
                          "camera_matrix: expected 9 values");
   expectCalibrationError("dt.yaml", head + "   rows: 3\n   cols: 3\n   dt: 9000000d\n   data: [ 1., 2., 3., 4., 5., 6., 7., 8., 9. ]\n",
                          "dt '9000000d'");
+}
+
+TEST(FuzzFindings, AnEventSequenceFromThePeerIsClampedNotCast) {
+  EXPECT_EQ(behavior::echoedSequence(12.0), 12u);
+  EXPECT_EQ(behavior::echoedSequence(12.9), 12u);
+  EXPECT_EQ(behavior::echoedSequence(-5.0), 0u);
+  EXPECT_EQ(behavior::echoedSequence(std::nan("")), 0u);
+  EXPECT_EQ(behavior::echoedSequence(1e300), std::numeric_limits<std::uint64_t>::max());
+}
+
+TEST(FuzzFindings, GltfIndicesAtAnOddOffsetAreRead) {
+  // The test triangle with one byte between positions and indices: the uint16 indices sit at 37.
+  const std::string gltf =
+      R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )"
+      R"("meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}], )"
+      R"("buffers": [{"byteLength": 44, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAzczMPQAAAAAAAAAAAAAAAM3MzD0AAAAAAAAAAQACAAA="}], )"
+      R"("bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 37, "byteLength": 6}], )"
+      R"("accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [0.1, 0.1, 0]}, )"
+      R"({"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}]})";
+  auto mesh = render::loadGltfMesh(writeTemp("odd.gltf", gltf));
+  ASSERT_TRUE(mesh) << mesh.error().message;
+  ASSERT_EQ(mesh->indices.size(), 3u);
+  EXPECT_FLOAT_EQ(mesh->vertices[mesh->indices[1]].pos[0], 0.1f);
 }
 
 }  // namespace

@@ -31,6 +31,13 @@ Eigen::Isometry3d nodeTransform(const tinygltf::Node& node) {
   return iso;
 }
 
+template <class T>
+T load(const unsigned char* at) {
+  T value;
+  std::memcpy(&value, at, sizeof value);
+  return value;
+}
+
 class Reader {
  public:
   Reader(const tinygltf::Model& model, std::string path) : model_(model), path_(std::move(path)) {}
@@ -83,12 +90,22 @@ class Reader {
     if (a.bufferView < 0 || static_cast<std::size_t>(a.bufferView) >= model_.bufferViews.size())
       return fail(ErrorCode::InvalidArgument, name + " has no buffer view (sparse accessors are not read)");
     const auto& view = model_.bufferViews[static_cast<std::size_t>(a.bufferView)];
-    const auto& buffer = model_.buffers.at(static_cast<std::size_t>(view.buffer));
-    const std::size_t elementSize = static_cast<std::size_t>(tinygltf::GetComponentSizeInBytes(a.componentType)) *
-                                    static_cast<std::size_t>(tinygltf::GetNumComponentsInType(a.type));
+    if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model_.buffers.size())
+      return fail(ErrorCode::InvalidArgument, name + ": its buffer view names no buffer");
+    const auto& buffer = model_.buffers[static_cast<std::size_t>(view.buffer)];
+    const int componentBytes = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType));
+    const int components = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
+    if (componentBytes <= 0 || components <= 0)
+      return fail(ErrorCode::InvalidArgument, name + " has an unknown component type");
+    const std::size_t elementSize = static_cast<std::size_t>(componentBytes) * static_cast<std::size_t>(components);
     const std::size_t stride = view.byteStride != 0 ? view.byteStride : elementSize;
+    // Counts, strides and offsets come from the file: each bounded by the buffer first, so
+    // the sums below cannot wrap around and pass.
+    const std::size_t size = buffer.data.size();
+    if (a.count > size || stride > size || view.byteOffset > size || a.byteOffset > size)
+      return fail(ErrorCode::InvalidArgument, name + " reads past its buffer");
     const std::size_t begin = view.byteOffset + a.byteOffset;
-    if (a.count == 0 || begin + stride * (a.count - 1) + elementSize > buffer.data.size() ||
+    if (a.count == 0 || begin + stride * (a.count - 1) + elementSize > size ||
         a.byteOffset + stride * (a.count - 1) + elementSize > view.byteLength)
       return fail(ErrorCode::InvalidArgument, name + " reads past its buffer (offset " + std::to_string(begin) + ")");
     return std::pair{buffer.data.data() + begin, stride};
@@ -108,9 +125,10 @@ class Reader {
       for (std::size_t i = 0; i < a.count; ++i) {
         const unsigned char* e = view->first + i * view->second;
         std::uint32_t value = 0;
+        // memcpy: a buffer view may start at any byte (found by fuzzing: a misaligned uint16 load).
         if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) value = *e;
-        else if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) value = *reinterpret_cast<const std::uint16_t*>(e);
-        else if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) value = *reinterpret_cast<const std::uint32_t*>(e);
+        else if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) value = load<std::uint16_t>(e);
+        else if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) value = load<std::uint32_t>(e);
         else return fail(ErrorCode::InvalidArgument, where + ": indices are not unsigned integers");
         if (value >= positions->size())
           return fail(ErrorCode::InvalidArgument, where + ": index " + std::to_string(value) + " is past the " +
@@ -168,7 +186,9 @@ Result<Mesh> loadGltfMesh(const std::string& path) {
   std::vector<int> roots;
   if (!model.scenes.empty()) {
     const int scene = model.defaultScene >= 0 ? model.defaultScene : 0;
-    roots = model.scenes.at(static_cast<std::size_t>(scene)).nodes;
+    if (static_cast<std::size_t>(scene) >= model.scenes.size())  // found by fuzzing: .at() threw
+      return fail(ErrorCode::InvalidArgument, path + ": scene " + std::to_string(scene) + " does not exist");
+    roots = model.scenes[static_cast<std::size_t>(scene)].nodes;
   } else {
     for (int i = 0; i < static_cast<int>(model.nodes.size()); ++i) roots.push_back(i);
   }
