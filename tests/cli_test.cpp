@@ -70,7 +70,10 @@ TEST(Cli, UnknownBackendExitsTwoNamingTheKey) {
 
 TEST(Cli, RunWritesFramesAndStats) {
   const auto out = std::filesystem::temp_directory_path() / ("imp_cli_out_" + std::to_string(::getpid()));
-  auto r = runImp("run --pace fast --config " + kConfig + " --frames 6 --out " + out.string() + " --record " + (out / "rec").string());
+  // --no-degrade: the counts below assume every frame gets every stage, however slow the
+  // machine (under ASan the frame budget is missed and hand detection reused otherwise).
+  auto r = runImp("run --pace fast --no-degrade --config " + kConfig + " --frames 6 --out " + out.string() +
+                  " --record " + (out / "rec").string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("6 frames"), std::string::npos) << r.output;
   std::ifstream stats(out / "stats.json");
