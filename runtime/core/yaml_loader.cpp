@@ -36,7 +36,11 @@ struct Converter {
       case YAML::NodeType::Map: {
         ParamNode map = ParamNode::map(file, line, path);
         for (const auto& kv : node) {
-          const std::string key = kv.first.as<std::string>();
+          // `? [a, b]: 1` and `{[1]: 2}` are YAML; as<std::string>() throws on them (found by fuzzing).
+          if (!kv.first.IsScalar())
+            return fail(ErrorCode::InvalidArgument, file + ":" + std::to_string(kv.first.Mark().line + 1) +
+                                                        ": a key must be a plain name, not a list or a map");
+          const std::string key = kv.first.Scalar();
           if (map.has(key))
             return fail(ErrorCode::InvalidArgument, file + ":" +
                                                         std::to_string(kv.first.Mark().line + 1) +
