@@ -1,6 +1,8 @@
 // `imp daemon` under a stand-in service manager: a datagram socket as NOTIFY_SOCKET,
 // the control socket driven like a client would, then SIGTERM.
 #include <gtest/gtest.h>
+
+#include <cstdlib>
 #include <signal.h>
 #include <sys/socket.h>
 #include <sys/un.h>
@@ -21,6 +23,18 @@
 #include "tests/run_imp.hpp"
 
 namespace {
+
+// Wall-clock limits as the release build meets them; the sanitizer presets set
+// IMP_TEST_TIME_SCALE (the code runs several times slower there, on a shared machine).
+double timeScale() {
+  const char* scale = std::getenv("IMP_TEST_TIME_SCALE");
+  const double value = scale != nullptr ? std::atof(scale) : 1.0;
+  return value >= 1.0 ? value : 1.0;
+}
+
+std::chrono::milliseconds scaled(std::chrono::milliseconds ms) {
+  return std::chrono::milliseconds(static_cast<long long>(static_cast<double>(ms.count()) * timeScale()));
+}
 
 namespace fs = std::filesystem;
 
@@ -95,6 +109,7 @@ class DaemonTest : public ::testing::Test {
   // SIGTERM, then the exit status (-1 when it did not stop within `seconds`).
   int stop(double seconds = 2.0) {
     if (kill(child_, SIGTERM) != 0) return -1;
+    seconds *= timeScale();
     const auto t0 = imp::monotonicNowNs();
     int status = 0;
     pid_t done = 0;
@@ -163,7 +178,7 @@ TEST_F(DaemonTest, NotifiesServesTheControlSocketReloadsAndStopsOnSigterm) {
   EXPECT_NE(request(ctl, R"({"cmd": "dance"})").find("unknown command 'dance'"), std::string::npos);
   EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": "p01"})").find("\"ok\": true"), std::string::npos);
   EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": "p02"})").find("is running"), std::string::npos);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::this_thread::sleep_for(scaled(std::chrono::milliseconds(300)));
   EXPECT_NE(request(ctl, R"({"cmd": "stop-session"})").find("p01.json"), std::string::npos);
   std::ifstream summaryFile(dir_ / "out" / "sessions" / "p01.json");
   auto summary = imp::json::parseJson(std::string(std::istreambuf_iterator<char>(summaryFile), {}), "p01.json");
@@ -323,11 +338,11 @@ TEST_F(DaemonTest, SessionsSurviveReloadsAndSigtermAndRefuseBadNames) {
   EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": "../etc"})").find("\"ok\": false"), std::string::npos);
   // Python's json.dumps writes "J\u00fcrgen": the escape is read, the name kept.
   EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": "J\u00fcrgen"})").find("\"ok\": true"), std::string::npos);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::this_thread::sleep_for(scaled(std::chrono::milliseconds(300)));
   seen_.clear();
   ASSERT_EQ(kill(child_, SIGHUP), 0);  // the pipeline restarts with its counts from zero
   ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_;
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::this_thread::sleep_for(scaled(std::chrono::milliseconds(300)));
   close(ctl);
   EXPECT_EQ(stop(), 0);  // a session still running is ended and written
   std::ifstream file(dir_ / "out" / "sessions" / "Jürgen.json");
@@ -356,7 +371,7 @@ TEST_F(DaemonTest, AnInvalidPrototypeIsRefusedAndThePipelineGoesOn) {
   EXPECT_NE(bad.find("sizes must be > 0"), std::string::npos) << bad;
   const std::string dir = request(ctl, R"({"cmd": "load-prototype", "path": ")" + dir_.string() + "\"}");
   EXPECT_NE(dir.find("not a regular file"), std::string::npos) << dir;
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::this_thread::sleep_for(scaled(std::chrono::milliseconds(300)));
   const std::string status = request(ctl, R"({"cmd": "status"})");
   EXPECT_NE(status.find("\"state\": \"running\""), std::string::npos) << status;
   close(ctl);

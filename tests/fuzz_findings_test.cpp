@@ -40,7 +40,7 @@ TEST(FuzzFindings, ACalibrationMatrixIsCheckedBeforeOpenCvSizesIt) {
                          "camera_matrix: not an OpenCV matrix");
   expectCalibrationError("rows.yaml", head + "   rows: 300000\n   cols: 300000\n   dt: d\n   data: [ 1. ]\n",
                          "camera_matrix: expected 9 values");
-  expectCalibrationError("dt.yaml", head + "   rows: 3\n   cols: 3\n   dt: 9000000d\n   data: [ 1., 2., 3., 4., 5., 6., 7., 8., 9. ]\n",
+  expectCalibrationError("dt.yaml", head + "   rows: 3\n   cols: 3\n   dt: \"9000000d\"\n   data: [ 1., 2., 3., 4., 5., 6., 7., 8., 9. ]\n",
                          "dt '9000000d'");
 }
 
