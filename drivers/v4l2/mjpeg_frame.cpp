@@ -18,13 +18,21 @@ bool endsWithEoi(const std::uint8_t* data, std::size_t bytes) {
 }  // namespace
 
 Status decodeMjpegFrame(const std::uint8_t* data, std::size_t bytes, cv::Mat& out, const std::string& device) {
+  // A UVC camera hands over an empty buffer after a transfer error.
+  if (bytes == 0 || data == nullptr) return fail(ErrorCode::Io, device + ": empty MJPEG frame");
+  // imdecode takes any format it knows (PNG, TIFF, ...): garbage should not reach those decoders.
   if (bytes < 4 || data[0] != 0xFF || data[1] != 0xD8)
-    return fail(ErrorCode::Io, device + ": MJPEG frame of " + std::to_string(bytes) + " bytes is no JPEG (no start marker)");
+    return fail(ErrorCode::Io, device + ": MJPEG frame of " + std::to_string(bytes) + " bytes is not a JPEG (no start marker)");
   if (!endsWithEoi(data, bytes))
     return fail(ErrorCode::Io, device + ": MJPEG frame of " + std::to_string(bytes) +
                                    " bytes is cut short (no end marker): dropped");
   const cv::Mat jpeg(1, static_cast<int>(bytes), CV_8UC1, const_cast<std::uint8_t*>(data));
-  cv::Mat decoded = cv::imdecode(jpeg, cv::IMREAD_COLOR);
+  cv::Mat decoded;
+  try {  // imdecode throws on some inputs it cannot take (found by fuzzing)
+    decoded = cv::imdecode(jpeg, cv::IMREAD_COLOR);
+  } catch (const cv::Exception& e) {
+    return fail(ErrorCode::Io, device + ": MJPEG frame does not decode: " + e.msg);
+  }
   if (decoded.empty() || decoded.size() != out.size())
     return fail(ErrorCode::Io, device + ": MJPEG frame does not decode to " + std::to_string(out.cols) + "x" +
                                    std::to_string(out.rows));
