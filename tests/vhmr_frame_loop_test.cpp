@@ -14,6 +14,7 @@
 #include "runtime/core/image_mat.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/ibr/scene_dataset.hpp"
+#include "runtime/pipeline/haptic_to_vhmr.hpp"
 #include "sim_devices/eye_renderer.hpp"
 #include "test_config.hpp"
 
@@ -70,6 +71,27 @@ ParamNode deskConfig() {
   vhmr.set("dataset", ParamNode::scalar(writeCapture(config), "test", 0, "vhmr.dataset"));
   config.set("vhmr", vhmr);
   return config;
+}
+
+// The haptic loop's frame (board frame, S = handle - tool) as the camouflage takes it (base
+// frame, S = virtual - physical), against a hand-computed case: the base turned 90 deg about z.
+TEST(HapticToVhmr, TheStylusAndSComeInTheBaseFrameWithSFlipped) {
+  haptics::HapticFrame f;
+  f.valid = true;
+  f.jointCount = 3;
+  f.jointAngles = {0.1, 0.2, 0.3};
+  f.T_board_base = Eigen::Translation3d(0.4, 0.0, 0.0) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
+  f.T_board_handle = Eigen::Isometry3d(Eigen::Translation3d(0.4, 0.1, 0.05));
+  f.separation = Eigen::Vector3d(0.0, 0.01, 0.0);  // the hand 1 cm further along board y than the tool
+  const vhmr::HapticSample s = sampleFromHapticFrame(f);
+  EXPECT_TRUE(s.valid);
+  EXPECT_EQ(s.jointCount, 3);
+  EXPECT_DOUBLE_EQ(s.jointAngles[2], 0.3);
+  // Base x is board y after the 90 deg turn: the handle at board (0.4, 0.1) is base (0.1, 0).
+  EXPECT_NEAR((s.T_base_tool.translation() - Eigen::Vector3d(0.1, 0.0, 0.05)).norm(), 0, 1e-12);
+  // The tool is 1 cm short of the hand along board y, i.e. -1 cm along base x.
+  EXPECT_NEAR((s.separation - Eigen::Vector3d(-0.01, 0.0, 0.0)).norm(), 0, 1e-12);
+  EXPECT_NEAR((s.T_base_virtualTool().translation() - Eigen::Vector3d(0.09, 0.0, 0.05)).norm(), 0, 1e-12);
 }
 
 TEST(VhmrFrameLoop, TrackedFramesAreCompositedWithTheDeviceErased) {

@@ -1,6 +1,7 @@
 #include "runtime/pipeline/loop_run.hpp"
 
 #include "hal/ground_truth.hpp"
+#include "runtime/pipeline/haptic_to_vhmr.hpp"
 
 namespace imp::pipeline {
 namespace {
@@ -13,19 +14,6 @@ Status startAll(Rig& rig) {
     if (d != nullptr && d->state() != DeviceState::Running)
       if (auto s = d->start(); !s) return s;
   return {};
-}
-
-// What the camouflage needs of the haptic loop's frame, in the device base frame: the
-// stylus (physical tool) and S as virtual minus physical (the loop's S is handle - tool).
-vhmr::HapticSample sampleFromHapticFrame(const haptics::HapticFrame& f) {
-  vhmr::HapticSample s;
-  s.valid = f.valid;
-  s.timestamp = f.timestamp;
-  s.jointCount = f.jointCount;
-  s.jointAngles = f.jointAngles;
-  s.T_base_tool = f.T_board_base.inverse() * f.T_board_handle;
-  s.separation = -(f.T_board_base.linear().transpose() * f.separation);
-  return s;
 }
 
 void stopAll(Rig& rig) {
