@@ -53,13 +53,15 @@ Status writePlot(const pipeline::RunStats& s, const std::string& path) {
   plot.title = "Frame times (" + std::to_string(s.frames) + " sim frames)";
   plot.xLabel = "frame";
   plot.yLabel = "ms";
-  const std::vector<double>& cpu = s.cpuFrameMs.series();  // the first SampleSeries::kKeep frames
+  const auto kept = s.cpuFrameMs.series();  // the first SampleSeries::kKeep frames
+  const std::vector<double> cpu(kept.begin(), kept.end());
   for (std::size_t i = 0; i < cpu.size(); ++i) plot.x.push_back(static_cast<double>(i));
   plot.series.push_back({"cpu stages", cpu, 0x2060ff});
   if (s.renderer != "none") {  // --no-render: no render line (it would plot the loop's bookkeeping)
     const auto& render = s.stageMs.at("render");
     const char* label = s.renderer.find("llvmpipe") != std::string::npos ? "render (llvmpipe)" : "render";
-    plot.series.push_back({label, render.series(), 0x20a040});
+    const auto series = render.series();
+    plot.series.push_back({label, std::vector<double>(series.begin(), series.end()), 0x20a040});
   }
   plot.series.push_back({"budget", std::vector<double>(cpu.size(), s.budgetMs), 0x303030});
   plot.logY = true;

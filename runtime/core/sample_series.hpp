@@ -2,30 +2,37 @@
 // A series of measurements (milliseconds, millimetres, ...) in fixed memory, however
 // long the run: every sample goes into a log-spaced histogram (0.5 % relative width,
 // so a percentile is within 0.5 % of the exact one) with the exact minimum and maximum,
-// and the first kKeep samples are also kept in order for plots and per-frame checks.
-// A daemon left running for days thus holds the same few kilobytes per series as a
-// 100-frame run - a vector per stage grew by ~40 MB an hour at 90 Hz.
+// and the first kKeep samples are also kept in order for plots and per-frame checks, in
+// a buffer filled in at the first sample: a daemon left running for days holds the same
+// ~100 KB per series as a 10k-frame run, resident from its first frame (a vector per
+// stage grew by ~40 MB an hour at 90 Hz; one that grows to its cap showed as growth in
+// the soak for the first 100k frames).
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace imp {
 
 class SampleSeries {
  public:
-  static constexpr std::size_t kKeep = 100'000;
+  static constexpr std::size_t kKeep = 10'000;  // the longest benchmark plot (bench pipeline)
 
-  void reserve(std::size_t n) { kept_.reserve(std::min(n, kKeep)); }
+  // A run that knows its length keeps only that many (a smaller buffer).
+  void reserve(std::size_t n) { keepLimit_ = std::clamp<std::size_t>(n, 1, kKeep); }
   void push_back(double v) {
-    if (count_++ == 0) min_ = max_ = v;
+    if (count_++ == 0) {
+      min_ = max_ = v;
+      kept_.assign(keepLimit_, 0.0);  // written now: the memory is resident from the start
+    }
     min_ = std::min(min_, v);
     max_ = std::max(max_, v);
     last_ = v;
     ++bins_[binOf(v)];
-    if (kept_.size() < kKeep) kept_.push_back(v);
+    if (keptCount_ < kept_.size()) kept_[keptCount_++] = v;
   }
 
   std::size_t size() const { return count_; }
@@ -34,7 +41,7 @@ class SampleSeries {
   double max() const { return max_; }
   double min() const { return min_; }
   // The first kKeep samples, in order.
-  const std::vector<double>& series() const { return kept_; }
+  std::span<const double> series() const { return {kept_.data(), keptCount_}; }
   double operator[](std::size_t i) const { return kept_[i]; }
 
   // The q-quantile (0..1) by the nearest rank, as the sorted samples' element
@@ -71,6 +78,7 @@ class SampleSeries {
 
   std::array<std::uint32_t, kBins> bins_{};
   std::vector<double> kept_;
+  std::size_t keptCount_ = 0, keepLimit_ = kKeep;
   std::uint64_t count_ = 0;
   double min_ = 0, max_ = 0, last_ = 0;
 };
