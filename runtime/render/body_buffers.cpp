@@ -2,17 +2,9 @@
 
 #include <cstddef>
 
-namespace imp::render {
+#include "runtime/render/mesh_buffers.hpp"
 
-void enableVertexLayout() {
-  const std::size_t offsets[5] = {offsetof(Vertex, pos), offsetof(Vertex, normal), offsetof(Vertex, uv),
-                                  offsetof(Vertex, color), offsetof(Vertex, kind)};
-  const GLint sizes[5] = {3, 3, 2, 3, 2};
-  for (GLuint a = 0; a < 5; ++a) {
-    glEnableVertexAttribArray(a);
-    glVertexAttribPointer(a, sizes[a], GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(offsets[a]));
-  }
-}
+namespace imp::render {
 
 BodyBuffers::~BodyBuffers() {
   if (vao_ == 0) return;
@@ -29,18 +21,7 @@ Status BodyBuffers::upload(const std::vector<Mesh>& meshes) {
     all.append(m);
   }
   if (all.indices.empty()) return {};
-  glGenVertexArrays(1, &vao_);
-  glBindVertexArray(vao_);
-  glGenBuffers(1, &vbo_);
-  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(all.vertices.size() * sizeof(Vertex)), all.vertices.data(),
-               GL_STATIC_DRAW);
-  glGenBuffers(1, &ibo_);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo_);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(all.indices.size() * 4), all.indices.data(),
-               GL_STATIC_DRAW);
-  enableVertexLayout();
-  glBindVertexArray(0);
+  uploadMeshBuffers(all, vao_, vbo_, ibo_);  // the product program's vertex layout
   return glCheck("compositor: uploading the haptic scene's bodies");
 }
 

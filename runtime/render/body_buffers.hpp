@@ -11,10 +11,6 @@
 
 namespace imp::render {
 
-// The attributes of Vertex for the bound vertex array and buffer: the layout the
-// product program reads, for the product's mesh and the bodies alike.
-void enableVertexLayout();
-
 class BodyBuffers {
  public:
   BodyBuffers() = default;
