@@ -42,6 +42,7 @@ target_link_libraries(imp_calibration_tools PUBLIC imp_hal imp_core imp_tracking
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d)
 
 add_subdirectory(behavior)
+add_subdirectory(study)
 
 # The compositor (issue 6): OpenGL ES 3 through whatever GpuSurface it is given, GLM
 # for the matrices, tinygltf for product bodies, OpenCV only to draw the LCD atlas.
