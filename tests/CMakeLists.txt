@@ -185,3 +185,4 @@ imp_test(haptics_cli_test SOURCES haptics_cli_test.cpp LIBS imp_haptics imp_core
 add_dependencies(haptics_cli_test imp)
 add_subdirectory(fuzz)
 imp_test(fuzz_findings_test SOURCES fuzz_findings_test.cpp LIBS imp_core imp_behavior imp_render)
+imp_test(study_session_test SOURCES study_session_test.cpp LIBS imp_study imp_core opencv_videoio LABELS threads)

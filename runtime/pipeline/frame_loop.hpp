@@ -7,12 +7,14 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "runtime/behavior/behavior.hpp"
 #include "runtime/core/product/product_model.hpp"
 #include "runtime/haptics/haptic_loop.hpp"
 #include "runtime/interaction/hand_stage.hpp"
+#include "runtime/interaction/interaction.hpp"
 #include "runtime/pipeline/rig.hpp"
 #include "runtime/pipeline/run_stats.hpp"
 #include "runtime/render/render_config.hpp"
@@ -46,6 +48,17 @@ struct StageSettings {
   std::optional<vhmr::VhmrSettings> vhmr;
 };
 
+// A frame as a study session sees it (LoopHooks::onEvents): its user events and the
+// model's latest state, valid only during the call.
+struct FrameEvents {
+  std::uint64_t index = 0;  // frames done before this one
+  double timeS = 0;         // camera clock since the first frame
+  std::span<const interaction::InteractionEvent> events;
+  const behavior::StateSnapshot* state = nullptr;  // null: no model, or no step yet
+  const tracking::TrackingResult* pose = nullptr;  // null: nothing tracked (no board)
+  std::uint64_t droppedTotal = 0;
+};
+
 // What the caller hears of a run, and when it may end it.
 struct LoopHooks {
   std::function<void(std::uint64_t done, std::uint64_t total)> progress;
@@ -56,6 +69,9 @@ struct LoopHooks {
   // After each present, with the frame shown (views valid only during the call), its
   // index and its time on the camera's clock since the first frame.
   std::function<void(const CompositedFrame&, std::uint64_t index, double timeS)> onPresented;
+  // After the model stage of every frame, on the loop's thread - the model's event queue's
+  // one producer - so it may send the model events of its own (a study task's reset).
+  std::function<void(const FrameEvents&)> onEvents;
   // Tests: called as each stage starts ("detect", "hand", ...), e.g. to make one slow.
   std::function<void(const char* stage)> stageHook;
 };

@@ -249,6 +249,9 @@ void LoopRun::interact() {
 
 void LoopRun::modelState() {
   now_.state = stages_.state->process({now_.events, now_.timeS});  // the latest state, never waited for
+  if (o_.hooks.onEvents)
+    o_.hooks.onEvents({stats_.frames, now_.timeS, now_.events, stages_.state->snapshot(),
+                       now_.pose ? now_.pose->result : nullptr, stats_.dropped});
   now_.events = {};
   if (now_.state.refused == 0) return;
   if (stats_.behaviorEventsRefused == 0)

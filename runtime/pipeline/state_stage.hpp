@@ -37,6 +37,8 @@ class StateStage {
 
   std::uint64_t sent() const { return sent_; }
   bool hasModel() const { return model_ != nullptr; }
+  // The model's latest state as this frame read it; null before its first step.
+  const behavior::StateSnapshot* snapshot() const { return model_ && state_.step != 0 ? &state_ : nullptr; }
   // The output elements' state variables the model does not publish (drawn blank).
   const std::vector<std::string>& missingOutputs() const;
 

@@ -1,3 +1,7 @@
 # Usability studies (issue 16; dissertation ch. 5): the study file and its success conditions,
 # the scripted participant of the simulated rig, sessions and their timeline, the statistics
 # report. On hal/, runtime/core/, behavior/ and interaction/ (tests/include_rules).
+
+# Sessions: the task runner and its timeline (runs on the frame loop's thread).
+add_library(imp_study STATIC timeline.cpp session.cpp session_video.cpp)
+target_link_libraries(imp_study PUBLIC imp_hal imp_core imp_behavior imp_interaction opencv_core PRIVATE opencv_imgproc opencv_videoio)

@@ -1,0 +1,118 @@
+#pragma once
+// One participant's session of a study (dissertation 5.3.3): the tasks presented one
+// at a time, each timed from its start until its success condition holds on the
+// model's state, its time limit passes or the operator aborts it; the presses the task
+// counts as errors counted; marks, answers, user events, model state changes, tracking
+// mode changes and dropped frames - all on the one timeline (timeline.hpp).
+//
+// It runs on the frame loop's thread, once per frame (observe), and takes the
+// operator's commands there too (apply), so the model's event queue keeps its one
+// producer: the reset events a task sends go out from here.
+#include <functional>
+#include <map>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "runtime/behavior/behavior.hpp"
+#include "runtime/interaction/interaction.hpp"
+#include "runtime/study/timeline.hpp"
+
+namespace imp::study {
+
+// A state's value by name; nullopt when the model has no such state.
+using StateLookup = std::function<std::optional<double>(std::string_view name)>;
+// Integer states shown by name: state -> value -> label.
+using StateLabels = std::map<std::string, std::map<int, std::string>>;
+
+struct SessionTask {
+  std::string id, instruction;
+  std::vector<std::string> resetEvents;  // sent to the model as the task starts
+  // True when the task is done; an error value ends nothing but is logged once.
+  std::function<Result<bool>(const StateLookup&)> success;
+  std::vector<std::string> watchedStates;  // what success reads: logged on the timeline when it changes
+  double timeLimitS = 0;                   // 0: none
+  std::function<bool(std::string_view control)> isError;  // presses that count as errors
+};
+
+struct SessionSetup {
+  std::string study, participant, group, prototype, model;
+  std::vector<SessionTask> tasks;
+  StateLabels labels;
+};
+
+// What one frame brings the session.
+struct SessionFrame {
+  double timeS = 0;         // camera clock since the run's first frame
+  std::uint64_t frame = 0;  // the loop's frame index
+  std::span<const interaction::InteractionEvent> events;
+  const behavior::StateSnapshot* state = nullptr;  // null: no model, or no step yet
+  const std::vector<std::string>* stateNames = nullptr;
+  const char* trackingMode = nullptr;  // null: nothing tracked
+  std::uint64_t droppedTotal = 0;
+};
+
+struct OperatorCommand {
+  std::string cmd;  // next-task, abort-task, mark, answer
+  std::string note;
+  std::string questionnaire, item;
+  double value = 0;
+};
+
+// Sends one event to the model by name; its sequence number or why not.
+using ModelSender = std::function<Result<std::uint64_t>(std::string_view event)>;
+
+struct TaskResult {
+  std::string task, outcome;  // success, timeout, aborted
+  double timeS = 0;
+  int errors = 0;
+};
+
+class StudySession {
+ public:
+  // Writes session_start; `tS`/`frame` are the frame the session starts in.
+  static Result<StudySession> begin(const std::string& timelinePath, SessionSetup setup, double tS, std::uint64_t frame);
+
+  Status apply(const OperatorCommand& command, const SessionFrame& now, const ModelSender& send);
+  Status observe(const SessionFrame& now);
+  // Ends a running task as aborted and writes session_end; nothing after it.
+  Status end(const std::string& status, const SessionFrame& now);
+
+  bool ended() const { return ended_; }
+  bool taskRunning() const { return running_; }
+  std::size_t nextTaskIndex() const { return next_; }
+  const std::vector<TaskResult>& results() const { return results_; }
+  const SessionSetup& setup() const { return setup_; }
+  double startS() const { return startS_; }
+  json::Json summaryJson(const std::string& status) const;
+
+ private:
+  StudySession(Timeline timeline, SessionSetup setup, double startS)
+      : timeline_(std::move(timeline)), setup_(std::move(setup)), startS_(startS) {}
+  Status write(const SessionFrame& now, std::string_view kind, const json::Json& fields = json::Json::object());
+  Status nextTask(const SessionFrame& now, const ModelSender& send);
+  Status endTask(const SessionFrame& now, const std::string& outcome);
+  Status logEvents(const SessionFrame& now);
+  Status logStates(const SessionFrame& now);
+  Status checkTask(const SessionFrame& now);
+  bool watched(const std::string& name) const;
+  json::Json stateLine(const std::string& name, double value) const;
+
+  Timeline timeline_;
+  SessionSetup setup_;
+  double startS_ = 0;
+  bool ended_ = false;
+  bool running_ = false;
+  std::size_t next_ = 0;  // the task next-task starts
+  double taskStartS_ = 0;
+  int taskErrors_ = 0;
+  std::uint64_t resetSeq_ = 0;  // success is judged only on states that saw the reset
+  bool conditionErrorLogged_ = false;
+  std::vector<TaskResult> results_;
+  std::vector<double> lastValues_;
+  std::string lastTracking_;
+  std::uint64_t lastDropped_ = 0;
+};
+
+}  // namespace imp::study

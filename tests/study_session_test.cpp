@@ -1,0 +1,277 @@
+// The session's task runner and its timeline (issue 16 part 3): tasks end by their
+// success condition only on states that saw their reset, by time limit or by the
+// operator; errors are the presses the task names; every line is on one ordered
+// timeline that a killed session leaves readable.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <opencv2/videoio.hpp>
+
+#include "runtime/core/json.hpp"
+#include "runtime/study/session.hpp"
+#include "runtime/study/session_video.hpp"
+
+namespace imp::study {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string freshDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("imp_study_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+std::vector<json::Json> readLines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<json::Json> lines;
+  for (std::string line; std::getline(in, line);) {
+    auto j = json::parseJson(line, path);
+    EXPECT_TRUE(j.has_value()) << line;
+    if (j) lines.push_back(*j);
+  }
+  return lines;
+}
+
+std::vector<json::Json> ofKind(const std::vector<json::Json>& lines, const std::string& kind) {
+  std::vector<json::Json> out;
+  for (const auto& l : lines)
+    if (l["kind"] == kind) out.push_back(l);
+  return out;
+}
+
+OperatorCommand cmd(std::string name, std::string note = "") {
+  OperatorCommand c;
+  c.cmd = std::move(name);
+  c.note = std::move(note);
+  return c;
+}
+
+OperatorCommand answer(std::string questionnaire, std::string item, double value) {
+  OperatorCommand c = cmd("answer");
+  c.questionnaire = std::move(questionnaire);
+  c.item = std::move(item);
+  c.value = value;
+  return c;
+}
+
+interaction::InteractionEvent press(const char* control, std::uint64_t seq) {
+  interaction::InteractionEvent e;
+  e.type = interaction::InteractionEvent::Type::ButtonPressed;
+  std::snprintf(e.control.data(), e.control.size(), "%s", control);
+  e.sequence = seq;
+  return e;
+}
+
+// A grill task: "mode == 2 and function == 2", reset by stop, stop; presses other
+// than grill and start are errors.
+SessionSetup grillStudy(double limitS = 0) {
+  SessionTask t;
+  t.id = "grill";
+  t.instruction = "Grill the toast";
+  t.resetEvents = {"stop", "stop"};
+  t.success = [](const StateLookup& s) -> Result<bool> {
+    auto mode = s("mode"), fn = s("function");
+    if (!mode || !fn) return fail(ErrorCode::NotFound, "no mode/function");
+    return *mode == 2 && *fn == 2;
+  };
+  t.watchedStates = {"mode", "function"};
+  t.timeLimitS = limitS;
+  t.isError = [](std::string_view c) { return c != "grill" && c != "start"; };
+  SessionSetup s{"oven", "A01", "A", "oven.yaml", "oven.fmu", {t, t}, {{"mode", {{0, "idle"}, {2, "cooking"}}}}};
+  s.tasks[1].id = "grill2";
+  return s;
+}
+
+struct Rig {
+  std::vector<std::string> names{"mode", "function", "cavity_temperature"};
+  behavior::StateSnapshot state;
+  std::vector<std::string> sent;
+  std::uint64_t seq = 0;
+  ModelSender sender() {
+    return [this](std::string_view e) -> Result<std::uint64_t> {
+      sent.emplace_back(e);
+      return ++seq;
+    };
+  }
+  SessionFrame frame(double t, std::uint64_t i, std::span<const interaction::InteractionEvent> events = {}) {
+    SessionFrame f;
+    f.timeS = t;
+    f.frame = i;
+    f.events = events;
+    f.state = &state;
+    f.stateNames = &names;
+    f.trackingMode = "stereo";
+    return f;
+  }
+};
+
+TEST(StudySession, SuccessEndsTheTaskOnlyOnAStateThatSawTheReset) {
+  const std::string dir = freshDir("success");
+  Rig rig;
+  rig.state = {1, 0.0, 0, 0, {2, 2, 21.5}};  // already "cooking grill" from before: must not count
+  auto s = StudySession::begin(dir + "/timeline.jsonl", grillStudy(), 10.0, 300);
+  ASSERT_TRUE(s) << s.error().message;
+  ASSERT_TRUE(s->apply(cmd("next-task"), rig.frame(11.0, 330), rig.sender()));
+  EXPECT_EQ(rig.sent, (std::vector<std::string>{"stop", "stop"}));
+  ASSERT_TRUE(s->observe(rig.frame(11.1, 333)));
+  EXPECT_TRUE(s->taskRunning()) << "the old state predates the reset";
+  rig.state = {2, 0.01, 0, 2, {0, 0, 21.5}};  // the reset applied: idle
+  ASSERT_TRUE(s->observe(rig.frame(11.5, 345)));
+  const std::array<interaction::InteractionEvent, 1> wrong{press("microwave", 1)};
+  ASSERT_TRUE(s->observe(rig.frame(12.0, 360, wrong)));
+  rig.state = {3, 0.02, 0, 3, {2, 2, 22.0}};
+  ASSERT_TRUE(s->observe(rig.frame(14.5, 435)));
+  EXPECT_FALSE(s->taskRunning());
+  ASSERT_EQ(s->results().size(), 1u);
+  EXPECT_EQ(s->results()[0].outcome, "success");
+  EXPECT_NEAR(s->results()[0].timeS, 3.5, 1e-9);
+  EXPECT_EQ(s->results()[0].errors, 1);
+  ASSERT_TRUE(s->end("complete", rig.frame(15.0, 450)));
+
+  const auto lines = readLines(dir + "/timeline.jsonl");
+  ASSERT_FALSE(lines.empty());
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    EXPECT_EQ(lines[i]["seq"], i + 1);
+    if (i > 0) {
+      EXPECT_GE(lines[i]["t"].get<double>(), lines[i - 1]["t"].get<double>());
+    }
+  }
+  EXPECT_EQ(lines.front()["kind"], "session_start");
+  EXPECT_EQ(lines.front()["participant"], "A01");
+  EXPECT_EQ(lines.back()["kind"], "session_end");
+  const auto end = ofKind(lines, "task_end");
+  ASSERT_EQ(end.size(), 1u);
+  EXPECT_EQ(end[0]["time_s"], 3.5);
+  EXPECT_EQ(end[0]["t"], 4.5);  // session clock: from the session's first frame at 10 s
+  EXPECT_EQ(ofKind(lines, "error").size(), 1u);
+  EXPECT_EQ(ofKind(lines, "error")[0]["control"], "microwave");
+  const auto states = ofKind(lines, "state");
+  bool labelled = false;
+  for (const auto& l : states) labelled |= l["name"] == "mode" && l.value("label", "") == "cooking";
+  EXPECT_TRUE(labelled);
+  EXPECT_EQ(ofKind(lines, "tracking").size(), 1u);
+}
+
+TEST(StudySession, TimeLimitAbortNextTaskAndMarks) {
+  const std::string dir = freshDir("limits");
+  Rig rig;
+  rig.state = {1, 0, 0, 0, {0, 0, 20}};
+  auto s = StudySession::begin(dir + "/timeline.jsonl", grillStudy(5.0), 0.0, 0);
+  ASSERT_TRUE(s);
+  ASSERT_TRUE(s->apply(cmd("next-task"), rig.frame(1.0, 30), rig.sender()));
+  ASSERT_TRUE(s->apply(cmd("mark", "participant asks for help"), rig.frame(2.0, 60), rig.sender()));
+  ASSERT_TRUE(s->observe(rig.frame(5.9, 177)));
+  EXPECT_TRUE(s->taskRunning());
+  ASSERT_TRUE(s->observe(rig.frame(6.0, 180)));
+  EXPECT_FALSE(s->taskRunning());
+  EXPECT_EQ(s->results().back().outcome, "timeout");
+  EXPECT_FALSE(s->apply(cmd("abort-task"), rig.frame(6.1, 183), rig.sender())) << "nothing runs";
+  ASSERT_TRUE(s->apply(cmd("next-task"), rig.frame(7.0, 210), rig.sender()));
+  ASSERT_TRUE(s->apply(cmd("abort-task"), rig.frame(8.0, 240), rig.sender()));
+  EXPECT_EQ(s->results().back().outcome, "aborted");
+  EXPECT_FALSE(s->apply(cmd("next-task"), rig.frame(9.0, 270), rig.sender())) << "both tasks are done";
+  EXPECT_FALSE(s->apply(cmd("dance"), rig.frame(9.0, 270), rig.sender()));
+  ASSERT_TRUE(s->apply(answer("satisfaction", "easiness", 4), rig.frame(9.5, 285), rig.sender()));
+  ASSERT_TRUE(s->end("complete", rig.frame(10.0, 300)));
+  const auto lines = readLines(dir + "/timeline.jsonl");
+  EXPECT_EQ(ofKind(lines, "mark")[0]["note"], "participant asks for help");
+  EXPECT_EQ(ofKind(lines, "answer")[0]["value"], 4);
+  EXPECT_EQ(ofKind(lines, "task_start").size(), 2u);
+  EXPECT_EQ(ofKind(lines, "task_end").size(), 2u);
+}
+
+// Commands arriving from another thread while frames go on: the timeline stays one
+// ordered sequence (seq without gaps, time never backwards), whatever the load.
+TEST(StudySession, TimelineStaysOrderedUnderLoad) {
+  const std::string dir = freshDir("load");
+  Rig rig;
+  rig.state = {1, 0, 0, 0, {0, 0, 20}};
+  auto s = StudySession::begin(dir + "/timeline.jsonl", grillStudy(), 0.0, 0);
+  ASSERT_TRUE(s);
+  std::mutex m;
+  std::vector<OperatorCommand> inbox;
+  std::atomic<bool> done{false};
+  std::thread op([&] {
+    for (int i = 0; i < 500; ++i) {
+      std::lock_guard lock(m);
+      inbox.push_back(cmd("mark", "m" + std::to_string(i)));
+    }
+    done = true;
+  });
+  std::vector<interaction::InteractionEvent> events;
+  for (std::uint64_t i = 0; i < 2000 || !done; ++i) {
+    std::vector<OperatorCommand> take;
+    {
+      std::lock_guard lock(m);
+      take.swap(inbox);
+    }
+    const double t = static_cast<double>(i) / 30.0;
+    for (const auto& c : take) ASSERT_TRUE(s->apply(c, rig.frame(t, i), rig.sender()));
+    events = {press("light", i + 1)};
+    rig.state.values[2] = 20 + 0.01 * static_cast<double>(i);  // a continuous state: not logged each step
+    ASSERT_TRUE(s->observe(rig.frame(t, i, events)));
+  }
+  op.join();
+  ASSERT_TRUE(s->end("complete", rig.frame(100, 3000)));
+  const auto lines = readLines(dir + "/timeline.jsonl");
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    ASSERT_EQ(lines[i]["seq"], i + 1);
+    ASSERT_GE(lines[i]["t"].get<double>(), lines[i - 1]["t"].get<double>());
+    ASSERT_GE(lines[i]["frame"].get<std::uint64_t>(), lines[i - 1]["frame"].get<std::uint64_t>());
+  }
+  EXPECT_EQ(ofKind(lines, "mark").size(), 500u);
+  EXPECT_GE(ofKind(lines, "user_event").size(), 2000u);
+  EXPECT_LE(ofKind(lines, "state").size(), 3u) << "the cavity temperature changes every frame but is not watched";
+}
+
+TEST(Timeline, ContinuesAnExistingTimelinesNumbering) {
+  const std::string dir = freshDir("continue");
+  {
+    auto t = Timeline::open(dir + "/t.jsonl");
+    ASSERT_TRUE(t);
+    ASSERT_TRUE(t->write(0, 0, "mark", {{"note", "a"}}));
+    ASSERT_TRUE(t->write(1, 30, "mark", {{"note", "b"}}));
+  }
+  auto t = Timeline::open(dir + "/t.jsonl");
+  ASSERT_TRUE(t);
+  ASSERT_TRUE(t->write(2, 60, "mark", {{"note", "c"}}));
+  const auto lines = readLines(dir + "/t.jsonl");
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[2]["seq"], 3);
+  EXPECT_EQ(lines[2]["note"], "c");
+  EXPECT_EQ(lines[2]["wall"].get<std::string>().size(), 24u);
+  EXPECT_FALSE(Timeline::open(dir + "/no/such/dir/t.jsonl")) << "names the path";
+}
+
+TEST(SessionVideo, WritesOnePlayableVideoPerEye) {
+  const std::string dir = freshDir("video");
+  cv::Mat left(120, 160, CV_8UC4, cv::Scalar(0, 0, 255, 255)), right(120, 160, CV_8UC4, cv::Scalar(255, 0, 0, 255));
+  SessionVideo video(dir, 30);
+  for (int i = 0; i < 12; ++i) {
+    CompositedFrame f;
+    f.left = ImageView{left.cols, left.rows, left.step, PixelFormat::Rgba8, left.data};
+    f.right = ImageView{right.cols, right.rows, right.step, PixelFormat::Rgba8, right.data};
+    video.offer(f);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  const VideoStats st = video.close();
+  EXPECT_TRUE(st.error.empty()) << st.error;
+  EXPECT_EQ(st.written + st.skipped, 12u);
+  EXPECT_GT(st.written, 0u);
+  for (const char* eye : {"left", "right"}) {
+    cv::VideoCapture in(dir + "/" + eye + ".avi", cv::CAP_OPENCV_MJPEG);
+    ASSERT_TRUE(in.isOpened()) << eye;
+    cv::Mat frame;
+    std::uint64_t n = 0;
+    while (in.read(frame)) ++n;
+    EXPECT_EQ(n, st.written) << eye;
+  }
+}
+
+}  // namespace
+}  // namespace imp::study
