@@ -4,7 +4,7 @@
 
 # Switch, encoder, haptic device and null devices.
 add_library(imp_sim_inputs STATIC
-  sim_switch.cpp sim_encoder.cpp sim_haptic.cpp sim_arm.cpp null_devices.cpp register_inputs.cpp)
+  sim_switch.cpp sim_encoder.cpp sim_haptic.cpp sim_arm.cpp null_devices.cpp replay_inputs.cpp register_inputs.cpp)
 target_include_directories(imp_sim_inputs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(imp_sim_inputs PUBLIC imp_hal imp_core)
 

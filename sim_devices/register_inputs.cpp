@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "sim_devices/null_devices.hpp"
+#include "sim_devices/replay_inputs.hpp"
 #include "sim_devices/sim_encoder.hpp"
 #include "sim_devices/sim_haptic.hpp"
 #include "sim_devices/sim_switch.hpp"
@@ -13,6 +14,8 @@ void registerSimInputs(DeviceRegistry& registry) {
   registry.add<Switch>("sim", makeSimSwitch);
   registry.add<Encoder>("sim", makeSimEncoder);
   registry.add<HapticDevice>("sim", makeSimHaptic);
+  registry.add<Switch>("replay", makeReplaySwitch);
+  registry.add<Encoder>("replay", makeReplayEncoder);
 
   // Null devices stand in for whatever failed, so they ignore that device's params.
   registry.add<Switch>("null", [](const DeviceRequest& r) -> Result<std::unique_ptr<Switch>> {

@@ -65,6 +65,9 @@ Result<std::unique_ptr<StereoCamera>> ReplayCamera::create(const DeviceRequest& 
   if (*buffers < 2 || *buffers > 32) return p.at("buffers").value()->error("must be 2..32");
   auto camera = open(request.name, config::resolveRelative(p.file(), *dir), *loop, *pace == "realtime", *buffers);
   if (!camera) return withContext(camera.error(), p.at("dir").value()->where() + ": ");
+  auto cursor = sharedReplayCursor(request);
+  if (!cursor) return std::unexpected(cursor.error());
+  static_cast<ReplayCamera&>(**camera).cursor_ = std::move(*cursor);
   return camera;
 }
 
@@ -145,6 +148,10 @@ Result<FrameLease> ReplayCamera::acquire(TimestampNs timeoutNs) {
   slot->frame.timestampRight = r.timestampRight;
   slot->frame.sequence = r.sequence;
   slot->frame.droppedTotal = r.droppedTotal;
+  if (cursor_) {
+    cursor_->frame = r.sequence;
+    cursor_->started = true;
+  }
   ++next_;
   return pool_.lend(slot);
 }

@@ -9,6 +9,7 @@
 
 #include "hal/registry.hpp"
 #include "runtime/core/frame_pool.hpp"
+#include "sim_devices/replay_cursor.hpp"
 
 namespace imp::sim {
 
@@ -52,6 +53,7 @@ class ReplayCamera final : public StereoCamera {
   bool loop_ = false;
   bool realtime_ = false;
   int buffers_ = 4;
+  std::shared_ptr<ReplayCursor> cursor_;  // null: no replay inputs in this rig
   std::size_t next_ = 0;
   TimestampNs playbackStartNs_ = 0;
 };

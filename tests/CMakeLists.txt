@@ -21,7 +21,7 @@ imp_test(sim_inputs_test SOURCES sim_switch_test.cpp sim_encoder_test.cpp sim_ha
 imp_test(config_test SOURCES yaml_loader_test.cpp LIBS imp_core)
 imp_test(json_test SOURCES json_test.cpp LIBS imp_core)
 imp_test(sim_camera_test SOURCES sim_camera_test.cpp record_replay_test.cpp
-         LIBS imp_sim_camera imp_tracking imp_pipeline imp_core opencv_core opencv_imgproc)
+         LIBS imp_sim_camera imp_sim_inputs imp_tracking imp_pipeline imp_core opencv_core opencv_imgproc)
 imp_test(cli_test SOURCES cli_test.cpp)
 add_dependencies(cli_test imp)
 imp_test(tracking_test SOURCES tracking_test.cpp

@@ -6,7 +6,9 @@
 
 #include "runtime/pipeline/recorder.hpp"
 #include "sim_devices/register_cameras.hpp"
+#include "sim_devices/register_inputs.hpp"
 #include "sim_devices/replay_camera.hpp"
+#include "sim_devices/replay_inputs.hpp"
 #include "test_config.hpp"
 
 namespace imp {
@@ -78,6 +80,73 @@ TEST_F(RecordReplay, CorruptIndexNamesFileAndLine) {
   auto missing = sim::ReplayCamera::open("camera", dir_ + "/nothing", false, false, 4);
   ASSERT_FALSE(missing);
   EXPECT_NE(missing.error().message.find("index.csv"), std::string::npos);
+}
+
+// The glove's presses and the knob's turns come back in the frames they were read in:
+// what a replayed study session needs to press the same controls at the same moments.
+TEST_F(RecordReplay, InputsComeBackWithTheirFrames) {
+  const ParamNode config = test::loadDefaultConfig();
+  DeviceRegistry registry;
+  sim::registerSimCameras(registry);
+  sim::registerSimInputs(registry);
+  RigContext recordContext;
+  auto sim = registry.create<StereoCamera>({"camera", *config.atPath({"rig", "devices", "camera"}).value(), test::withRunConfig(recordContext, config)});
+  ASSERT_TRUE(sim);
+  ASSERT_TRUE((*sim)->start());
+  auto opened = pipeline::Recorder::open(dir_, (*sim)->calibration());
+  ASSERT_TRUE(opened);
+  auto recorder = std::make_optional(std::move(*opened));
+  const std::vector<SwitchEvent> press{{1000, true, 1}}, release{{2000, false, 2}};
+  const std::vector<EncoderEvent> turn{{1500, 4, 4, 0.2617993877991494, 1}};
+  for (std::uint64_t i = 0; i < 3; ++i) {
+    auto lease = (*sim)->acquire(1'000'000'000);
+    ASSERT_TRUE(lease);
+    ASSERT_TRUE(recorder->write(**lease));
+    const std::uint64_t seq = (*lease)->sequence;
+    if (i == 1) ASSERT_TRUE(recorder->writeInputs(seq, press, turn));
+    if (i == 2) ASSERT_TRUE(recorder->writeInputs(seq, release, {}));
+  }
+  recorder.reset();  // flushed and closed
+
+  RigContext replayContext;
+  ParamNode cam = ParamNode::map("rig.yaml", 1, "rig.devices.camera");
+  cam.set("backend", ParamNode::scalar("replay", "rig.yaml", 1, "rig.devices.camera.backend"));
+  cam.set("dir", ParamNode::scalar(dir_, "rig.yaml", 1, "rig.devices.camera.dir"));
+  ParamNode sw = cam, enc = cam;
+  auto camera = registry.create<StereoCamera>({"camera", cam, replayContext});
+  auto glove = registry.create<Switch>({"switch", sw, replayContext});
+  auto knob = registry.create<Encoder>({"encoder", enc, replayContext});
+  ASSERT_TRUE(camera) << camera.error().message;
+  ASSERT_TRUE(glove) << glove.error().message;
+  ASSERT_TRUE(knob) << knob.error().message;
+  for (auto* d : std::initializer_list<Device*>{camera->get(), glove->get(), knob->get()}) ASSERT_TRUE(d->start());
+  std::vector<std::size_t> presses, turns;
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE((*camera)->acquire(1'000'000'000));
+    std::vector<SwitchEvent> s;
+    std::vector<EncoderEvent> e;
+    ASSERT_TRUE((*glove)->poll(s));
+    ASSERT_TRUE((*knob)->poll(e));
+    presses.push_back(s.size());
+    turns.push_back(e.size());
+    if (i == 1) {
+      ASSERT_EQ(s.size(), 1u);
+      EXPECT_TRUE(s[0].pressed);
+      EXPECT_EQ(s[0].timestamp, 1000);
+      ASSERT_EQ(e.size(), 1u);
+      EXPECT_EQ(e[0].count, 4);
+      EXPECT_DOUBLE_EQ(e[0].angleRad, 0.2617993877991494);
+      EXPECT_TRUE((*glove)->pressed());
+    }
+  }
+  EXPECT_EQ(presses, (std::vector<std::size_t>{0, 1, 1}));
+  EXPECT_EQ(turns, (std::vector<std::size_t>{0, 1, 0}));
+  EXPECT_FALSE((*glove)->pressed());
+
+  std::ofstream(dir_ + "/inputs.csv", std::ios::app) << "9,switch,abc,1,0,0,0,3\n5,switch,1,1,0,0,0,4\n";
+  auto bad = sim::readRecordedInputs(dir_);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("inputs.csv:5:"), std::string::npos) << bad.error().message;
 }
 
 }  // namespace

@@ -326,19 +326,23 @@ Status LoopRun::record(const StereoFrame& frame) {
   const bool mono = frame.left.empty() || frame.right.empty();
   if (mono) ++stats_.eyeMissing[frame.left.empty() ? 0 : 1];
   if (!recorder_) return {};
+  // A recording that cannot go on (a full disk) stops with its error; the run goes on.
+  if (auto s = recorder_->writeInputs(frame.sequence, now_.switchEvents, now_.encoderEvents); !s)
+    return stopRecording(s.error()), Status{};
   if (!mono) {
-    // A recording that cannot go on (a full disk) stops with its error; the run goes on.
-    if (auto s = recorder_->write(frame); !s) {
-      log_->error("recording stopped after {} frames: {}", recorder_->count(), s.error().message);
-      stats_.recordingError = s.error().message;
-      stats_.recordedFrames = recorder_->count();
-      recorder_.reset();
-    }
+    if (auto s = recorder_->write(frame); !s) stopRecording(s.error());
     return {};
   }
   if (stats_.eyeMissing[0] + stats_.eyeMissing[1] == 1)
     log_->warn("frames with one camera gone are not recorded (a replay needs both eyes); counted in stats.json");
   return {};
+}
+
+void LoopRun::stopRecording(const Error& error) {
+  log_->error("recording stopped after {} frames: {}", recorder_->count(), error.message);
+  stats_.recordingError = error.message;
+  stats_.recordedFrames = recorder_->count();
+  recorder_.reset();
 }
 
 void LoopRun::account(const StereoFrame& frame, TimestampNs frameStart, TimestampNs acquired, TimestampNs presented) {

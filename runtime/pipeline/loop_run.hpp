@@ -83,6 +83,7 @@ class LoopRun {
   Result<CompositedFrame> composite(const StereoFrame& frame);
   bool vhmrScene(render::SceneState& scene);
   Status record(const StereoFrame& frame);
+  void stopRecording(const Error& error);
   void account(const StereoFrame& frame, TimestampNs frameStart, TimestampNs acquired, TimestampNs presented);
   // After a failed acquire: try again, end the run (a replay ended), or fail it.
   enum class CameraVerdict { Retry, End, Fail };

@@ -10,6 +10,11 @@
 #include "runtime/core/image_mat.hpp"
 
 namespace imp::pipeline {
+
+namespace {
+// sim_devices/replay_inputs.cpp reads this layout.
+constexpr const char* kInputsHeader = "frame,device,timestamp_ns,pressed,delta,count,angle_rad,sequence";
+}  // namespace
 Result<Recorder> Recorder::open(const std::string& dir, const StereoCalibration& calibration) {
   std::error_code ec;
   for (const char* sub : {"left", "right"}) std::filesystem::create_directories(dir + "/" + sub, ec);
@@ -20,6 +25,9 @@ Result<Recorder> Recorder::open(const std::string& dir, const StereoCalibration&
   r.index_.open(dir + "/index.csv", std::ios::trunc);
   if (!r.index_) return fail(ErrorCode::Io, dir + "/index.csv: cannot open for writing");
   r.index_ << "sequence,timestamp_left_ns,timestamp_right_ns,dropped_total,left,right\n";
+  r.inputs_.open(dir + "/inputs.csv", std::ios::trunc);
+  if (!r.inputs_) return fail(ErrorCode::Io, dir + "/inputs.csv: cannot open for writing");
+  r.inputs_ << kInputsHeader << "\n";
   return r;
 }
 
@@ -37,6 +45,22 @@ Status Recorder::write(const StereoFrame& frame) {
   index_.flush();  // a crash later in the run keeps what was recorded so far
   if (!index_) return fail(ErrorCode::Io, dir_ + "/index.csv: write failed: " + files::writeFailureReason(dir_ + "/" + left, errno));
   ++count_;
+  return {};
+}
+
+Status Recorder::writeInputs(std::uint64_t frame, std::span<const SwitchEvent> presses,
+                             std::span<const EncoderEvent> turns) {
+  if (presses.empty() && turns.empty()) return {};
+  for (const SwitchEvent& e : presses)
+    inputs_ << frame << ",switch," << e.timestamp << ',' << (e.pressed ? 1 : 0) << ",0,0,0," << e.sequence << '\n';
+  char angle[32];
+  for (const EncoderEvent& e : turns) {
+    std::snprintf(angle, sizeof angle, "%.17g", e.angleRad);
+    inputs_ << frame << ",encoder," << e.timestamp << ",0," << e.delta << ',' << e.count << ',' << angle << ','
+            << e.sequence << '\n';
+  }
+  inputs_.flush();
+  if (!inputs_) return fail(ErrorCode::Io, dir_ + "/inputs.csv: write failed: " + files::writeFailureReason(dir_ + "/inputs.csv", errno));
   return {};
 }
 
