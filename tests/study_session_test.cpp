@@ -10,6 +10,7 @@
 
 #include <opencv2/videoio.hpp>
 
+#include "runtime/core/file_watch.hpp"
 #include "runtime/core/json.hpp"
 #include "runtime/study/session.hpp"
 #include "runtime/study/session_video.hpp"
@@ -271,6 +272,25 @@ TEST(SessionVideo, WritesOnePlayableVideoPerEye) {
     while (in.read(frame)) ++n;
     EXPECT_EQ(n, st.written) << eye;
   }
+}
+
+// A re-exported FMU: written in place or renamed over the old one. Either is seen at
+// the next look, once; a file beside it is not.
+TEST(FileWatch, SeesAReexportedModelOnce) {
+  const std::string dir = freshDir("watch");
+  std::ofstream(dir + "/oven.fmu") << "v1";
+  auto w = FileWatch::watch(dir + "/oven.fmu");
+  ASSERT_TRUE(w) << w.error().message;
+  EXPECT_FALSE(w->changed());
+  std::ofstream(dir + "/other.fmu") << "x";
+  EXPECT_FALSE(w->changed());
+  std::ofstream(dir + "/oven.fmu") << "v2";
+  EXPECT_TRUE(w->changed());
+  EXPECT_FALSE(w->changed());
+  std::ofstream(dir + "/oven.fmu.tmp") << "v3";
+  fs::rename(dir + "/oven.fmu.tmp", dir + "/oven.fmu");
+  EXPECT_TRUE(w->changed());
+  EXPECT_FALSE(FileWatch::watch(dir + "/no/such/oven.fmu"));
 }
 
 }  // namespace

@@ -11,7 +11,7 @@ add_custom_command(
   COMMENT "Embedding config/ into the imp binary")
 
 add_library(imp_core STATIC
-  log.cpp json.cpp file_write.cpp
+  log.cpp json.cpp file_write.cpp file_watch.cpp
   config_files.cpp yaml_loader.cpp geometry_params.cpp ${IMP_EMBEDDED_CPP}
   calibration_io.cpp
   raw_format.cpp behavior_config.cpp
