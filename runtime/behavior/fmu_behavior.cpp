@@ -32,7 +32,10 @@ Result<std::unique_ptr<FmuBehavior>> FmuBehavior::create(const BehaviorConfig& c
     if (mode == EventMode::Auto) mode = var->type == VarType::Integer ? EventMode::Add : EventMode::Set;
     auto current = b->fmu_->get(*var);
     if (!current) return std::unexpected(current.error());
-    b->events_.push_back({var, mode, *current});
+    if (mode == EventMode::Detents && var->type != VarType::Integer)
+      return fail(ErrorCode::InvalidArgument, e.where + ": mode detents drives a signed detent counter, and '" +
+                                                  e.variable + "' is not an Integer");
+    b->events_.push_back({var, mode, *current, DetentCounter(e)});
     b->eventNames_.push_back(e.event);
   }
 
@@ -104,7 +107,8 @@ Result<StepEnd> FmuBehavior::stepOnce(double h) {
   Event e;
   while (queue_.tryPop(e)) {
     Binding& b = events_[static_cast<std::size_t>(e.id)];
-    b.value = b.mode == EventMode::Add ? b.value + e.value : e.value;
+    if (b.mode == EventMode::Detents) b.value += b.detents.delta(e.value);
+    else b.value = b.mode == EventMode::Add ? b.value + e.value : e.value;
     if (auto s = fmu_->set(*b.var, b.value); !s) return std::unexpected(s.error());
     lastApplied_ = e.seq;
     delivered_.fetch_add(1, std::memory_order_relaxed);

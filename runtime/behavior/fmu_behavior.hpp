@@ -33,6 +33,7 @@ class FmuBehavior final : public BehaviorBase {
     const ScalarVariable* var = nullptr;
     EventMode mode = EventMode::Set;
     double value = 0.0;  // the variable's current value (add mode accumulates here)
+    DetentCounter detents;  // mode detents: the angles -> detents turned
   };
   FmuBehavior() = default;
   void run();

@@ -40,6 +40,7 @@ Result<std::unique_ptr<TcpBehavior>> TcpBehavior::create(const BehaviorConfig& c
   for (const auto& e : config.events) {
     b->eventNames_.push_back(e.event);
     b->addMode_.push_back(e.mode != EventMode::Set);  // without a model description, auto = add
+    b->detents_.push_back(e.mode == EventMode::Detents ? std::optional<DetentCounter>(DetentCounter(e)) : std::nullopt);
   }
   for (const auto& s : config.states) b->stateNames_.push_back(s.state);
   if (b->stateNames_.empty())
@@ -195,7 +196,8 @@ void TcpBehavior::flushEvents(bool force) {
   const std::uint64_t batch = pending_.size();
   for (const Event& e : pending_) {
     const auto id = static_cast<std::size_t>(e.id);
-    eventValues_[id] = addMode_[id] ? eventValues_[id] + e.value : e.value;
+    const double value = detents_[id] ? detents_[id]->delta(e.value) : e.value;
+    eventValues_[id] = addMode_[id] ? eventValues_[id] + value : value;
     lastSeq_ = e.seq;
   }
   pending_.clear();

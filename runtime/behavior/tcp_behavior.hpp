@@ -68,6 +68,7 @@ class TcpBehavior final : public BehaviorBase {
 
   BehaviorConfig config_;
   std::vector<bool> addMode_;
+  std::vector<std::optional<DetentCounter>> detents_;  // mode detents: angles -> detents, added
   std::vector<double> eventValues_;  // element values of the events frame
   std::vector<std::uint8_t> frame_;
   std::vector<double> decoded_;  // raw: the last frame; jsonl: the state values so far (+ seq)

@@ -20,6 +20,7 @@ const char* eventMeaning(EventMode mode) {
   switch (mode) {
     case EventMode::Add: return "counter: +1 per press, cumulative";
     case EventMode::Set: return "value, set on each change";
+    case EventMode::Detents: return "signed detent counter: the knob's turns, cumulative";
     case EventMode::Auto: return "counter (Integer input) or value";
   }
   return "";

@@ -43,6 +43,22 @@ Result<std::string> resolveFmuPath(const std::string& path, const std::string& c
   return fail(ErrorCode::NotFound, "FMU '" + path + "' not found (looked in: " + (tried.empty() ? "-" : tried) + ")");
 }
 
+DetentCounter::DetentCounter(const EventBinding& binding)
+    : perDetentDeg_(binding.perDetentDeg > 0 ? binding.perDetentDeg : 1), wrapDeg_(binding.wrapDeg),
+      lastDeg_(binding.value.min.value_or(0)) {}
+
+double DetentCounter::delta(double angleDeg) {
+  if (!std::isfinite(angleDeg)) return 0;
+  double step = angleDeg - lastDeg_;
+  if (wrapDeg_ > 0) step = std::remainder(step, wrapDeg_);
+  lastDeg_ = angleDeg;
+  turnedDeg_ += step;
+  const long long count = std::llround(turnedDeg_ / perDetentDeg_);
+  const long long moved = count - count_;
+  count_ = count;
+  return static_cast<double>(moved);
+}
+
 const char* toString(ValueType t) {
   switch (t) {
     case ValueType::Unspecified: return "-";
@@ -129,12 +145,33 @@ Status parseDeclaration(const ParamNode& node, ValueDeclaration& out) {
   return {};
 }
 
+// `per_detent_deg` (required) and `wrap_deg` of a detents binding; refused on any other mode,
+// where they would be silently meaningless.
+Status parseDetents(const ParamNode& node, EventBinding& b) {
+  if (b.mode != EventMode::Detents) {
+    for (const char* key : {"per_detent_deg", "wrap_deg"})
+      if (const ParamNode* n = node.find(key)) return n->error(std::string(key) + " needs mode: detents");
+    return {};
+  }
+  auto per = node.get<double>("per_detent_deg");
+  if (!per) return std::unexpected(per.error());
+  if (!(*per > 0 && *per <= 360)) return (*node.at("per_detent_deg"))->error("per_detent_deg must be within (0, 360]");
+  auto wrap = node.getOr<double>("wrap_deg", 0.0);
+  if (!wrap) return std::unexpected(wrap.error());
+  if (*wrap != 0 && !(*wrap >= *per && *wrap <= 3600))
+    return (*node.at("wrap_deg"))->error("wrap_deg must be 0 (no wrap) or within [per_detent_deg, 3600]");
+  b.perDetentDeg = *per;
+  b.wrapDeg = *wrap;
+  return {};
+}
+
 Result<EventBinding> parseEvent(const std::string& name, const ParamNode& node) {
   EventBinding b{name, {}, EventMode::Auto, {}, node.where()};
   if (node.isScalar()) {
     b.variable = node.scalarText();
   } else if (node.isMap()) {
-    if (auto s = node.checkKeys({"variable", "mode", "type", "range", "unit"}); !s) return std::unexpected(s.error());
+    if (auto s = node.checkKeys({"variable", "mode", "type", "range", "unit", "per_detent_deg", "wrap_deg"}); !s)
+      return std::unexpected(s.error());
     auto var = node.get<std::string>("variable");
     if (!var) return std::unexpected(var.error());
     b.variable = *var;
@@ -142,8 +179,10 @@ Result<EventBinding> parseEvent(const std::string& name, const ParamNode& node) 
     if (!mode) return std::unexpected(mode.error());
     if (*mode == "add") b.mode = EventMode::Add;
     else if (*mode == "set") b.mode = EventMode::Set;
-    else if (*mode != "auto") return (*node.at("mode"))->error("unknown mode '" + *mode + "' (add, set, auto)");
+    else if (*mode == "detents") b.mode = EventMode::Detents;
+    else if (*mode != "auto") return (*node.at("mode"))->error("unknown mode '" + *mode + "' (add, set, detents, auto)");
     if (auto s = parseDeclaration(node, b.value); !s) return std::unexpected(s.error());
+    if (auto s = parseDetents(node, b); !s) return std::unexpected(s.error());
   } else {
     return node.error("expected a variable name or {variable, mode}");
   }

@@ -14,6 +14,13 @@
 //     events:                    # event name -> variable; `add` adds the event's value (press counters),
 //       power: power             #   `set` sets it (knob angle). A bare name means add for Integer inputs,
 //       speed: {variable: knob_angle, mode: set}   # set for any other type.
+//       timer_knob: {variable: knob, mode: detents, per_detent_deg: 15, wrap_deg: 360}
+//                                #   `detents`: the interaction stage sends a knob's angle [deg] and the
+//                                #   model wants a signed detent counter (the oven's timer knob): each
+//                                #   event adds the detents the angle moved since the last one. The angle
+//                                #   starts at range's min (default 0); wrap_deg (an endless knob: 360)
+//                                #   takes the short way round, so 345 -> 0 is one detent on, not 23 back.
+//                                #   per_detent_deg = 360 * counts_per_detent / the encoder's counts per rev.
 //     states:                    # state name -> variable (optional: default = every output, own name)
 //       OR: OR
 //       md: {variable: md, type: integer, range: [-1, 9]}   # what a value may be: the link checks
@@ -29,7 +36,7 @@
 
 namespace imp::behavior {
 
-enum class EventMode { Auto, Add, Set };
+enum class EventMode { Auto, Add, Set, Detents };
 
 // What a bound value may be, where the config says: the TCP link checks state frames
 // against it and element types for whether they can carry it.
@@ -47,6 +54,22 @@ struct EventBinding {
   EventMode mode = EventMode::Auto;
   ValueDeclaration value;
   std::string where;  // "file:line: prototype.behavior.events.power", for errors found against the FMU
+  double perDetentDeg = 0;  // mode detents only
+  double wrapDeg = 0;       // mode detents: 0 = the angle does not wrap
+};
+
+// Mode detents: knob angles in, the detents each one moved out. Rounds the whole angle
+// turned, not each step, so a per_detent_deg slightly off the encoder's does not drift.
+class DetentCounter {
+ public:
+  DetentCounter() = default;
+  explicit DetentCounter(const EventBinding& binding);
+  // The detents (signed) from the previous angle to `angleDeg`.
+  double delta(double angleDeg);
+
+ private:
+  double perDetentDeg_ = 1, wrapDeg_ = 0, lastDeg_ = 0, turnedDeg_ = 0;
+  long long count_ = 0;
 };
 
 struct StateBinding {

@@ -217,6 +217,22 @@ const Control* Prototype::firstKnob() const {
   return nullptr;
 }
 
+namespace {
+
+// A detents binding turns a knob's angle into detents: only a knob has one, and an endless
+// knob's angle wraps at 360, which the binding must undo (else 345 -> 0 is 23 detents back).
+Status checkDetents(const behavior::EventBinding& e, const Control& control) {
+  if (e.mode != behavior::EventMode::Detents) return {};
+  if (control.kind != Control::Kind::Knob)
+    return fail(ErrorCode::InvalidArgument, e.where + ": mode detents needs a knob, and '" + e.event + "' is a button");
+  if (control.endless && std::abs(e.wrapDeg - 360.0) > 1e-9)
+    return fail(ErrorCode::InvalidArgument, e.where + ".wrap_deg: knob '" + e.event +
+                                                "' is endless (no angle_range_deg): its angle wraps, so wrap_deg: 360");
+  return {};
+}
+
+}  // namespace
+
 Result<Prototype> Prototype::parse(const ParamNode& proto) {
   if (!proto.isMap()) return proto.error("expected a prototype map (name, pose_on_board, body, tags, controls, outputs, behavior)");
   if (auto s = proto.checkKeys({"name", "pose_on_board", "body", "tags", "controls", "outputs", "behavior"}); !s)
@@ -247,9 +263,12 @@ Result<Prototype> Prototype::parse(const ParamNode& proto) {
     auto bc = behavior::parseBehaviorConfig(*section);
     if (!bc) return std::unexpected(bc.error());
     // Events are the controls' ids: an event no control can raise is a typo.
-    for (const behavior::EventBinding& e : bc->events)
-      if (model.find(e.event) == nullptr)
+    for (const behavior::EventBinding& e : bc->events) {
+      const Control* control = model.find(e.event);
+      if (control == nullptr)
         return fail(ErrorCode::InvalidArgument, e.where + ": no control '" + e.event + "' in controls (buttons, knobs)");
+      if (auto s = checkDetents(e, *control); !s) return std::unexpected(s.error());
+    }
     model.behavior = std::move(*bc);
   }
   return model;
