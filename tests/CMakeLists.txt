@@ -1,17 +1,18 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# imp_test(NAME SOURCES... LIBS ... LABELS ...): one gtest binary, its tests discovered by ctest.
+# imp_test(NAME SOURCES... LIBS ... LABELS ... [PREFIX p.]): one gtest binary, its tests discovered by ctest
+# (PREFIX: before each test's name, so that `ctest -R p` selects them all).
 # Label "long": the long tier only. Label "threads": the threaded parts (behaviour thread, control
 # server, V4L2 reopen, the frame loop's threads) that `ctest --preset tsan` runs under ThreadSanitizer.
 function(imp_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "PREFIX" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest_main ${T_LIBS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE IMP_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                                              IMP_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${T_PREFIX}" PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 
 imp_test(hal_test SOURCES hal_lifecycle_test.cpp hal_registry_test.cpp param_tree_test.cpp
@@ -185,3 +186,10 @@ imp_test(haptics_cli_test SOURCES haptics_cli_test.cpp LIBS imp_haptics imp_core
 add_dependencies(haptics_cli_test imp)
 add_subdirectory(fuzz)
 imp_test(fuzz_findings_test SOURCES fuzz_findings_test.cpp LIBS imp_core imp_behavior imp_render)
+
+# Issue 16 parts 1-2: the study file, success conditions, the knob's detents binding, the
+# scripted participant; and the oven on the sim rig (the demo run, one planned task).
+imp_test(study_plan_test SOURCES study_condition_test.cpp study_file_test.cpp detent_binding_test.cpp
+         participant_script_test.cpp study_sim_test.cpp
+         LIBS imp_study_plan imp_app imp_behavior imp_core PREFIX study.)
+add_dependencies(study_plan_test imp_fmus)
