@@ -10,6 +10,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -58,6 +59,7 @@ int unixSocket(int type, const std::string& path, bool bindIt) {
 // socket passed as descriptor 3, as systemd does), with or without XDG_RUNTIME_DIR (unset
 // when empty), and as user nobody when the test runs as root.
 struct Launch {
+  std::string config;  // empty: config/sim/hot-mixer.yaml
   bool socketOption = true;
   int activatedFd = -1;
   std::string xdgRuntimeDir;
@@ -93,7 +95,7 @@ class DaemonTest : public ::testing::Test {
         setenv("LISTEN_PID", std::to_string(getpid()).c_str(), 1);
       }
       const std::string imp = std::string(IMP_BINARY_DIR) + "/runtime/app/imp";
-      const std::string config = std::string(IMP_TEST_CONFIG_DIR) + "/sim/hot-mixer.yaml";
+      const std::string config = how.config.empty() ? std::string(IMP_TEST_CONFIG_DIR) + "/sim/hot-mixer.yaml" : how.config;
       const std::string out = (dir_ / "out").string(), ctl = (dir_ / "ctl.sock").string();
       const std::string log = (dir_ / "daemon.log").string();
       freopen(log.c_str(), "w", stderr);
@@ -376,6 +378,64 @@ TEST_F(DaemonTest, AnInvalidPrototypeIsRefusedAndThePipelineGoesOn) {
   EXPECT_NE(status.find("\"state\": \"running\""), std::string::npos) << status;
   close(ctl);
   EXPECT_EQ(stop(), 0);
+}
+
+// A study session through the control socket (issue 16): start-session with a study and a
+// group, the operator's next-task, mark, answer and stop-session, all on the timeline; a
+// re-exported FMU is picked up at the next session start (a reload first), never mid-session.
+TEST_F(DaemonTest, StudySessionsRunTheirTasksAndPickUpAReexportedModelBetweenParticipants) {
+  const std::string cfg = IMP_TEST_CONFIG_DIR;
+  fs::copy_file(std::string(IMP_BINARY_DIR) + "/fmus/oven.fmu", dir_ / "oven.fmu");
+  std::ifstream proto(cfg + "/prototypes/oven.yaml");
+  std::ofstream(dir_ / "oven.yaml") << std::string(std::istreambuf_iterator<char>(proto), {});  // its FMU beside it
+  std::ofstream(dir_ / "run.yaml") << "rig: !include " << cfg << "/sim/rig-study.yaml\n"
+                                   << "board: !include " << cfg << "/boards/hot-mixer-desk.yaml\n"
+                                   << "prototype: !include " << (dir_ / "oven.yaml").string() << "\n"
+                                   << "scenario: !include " << cfg << "/sim/scenarios/oven-demo.yaml\nrender: {enabled: false}\n"
+                                   << "session: {study: " << cfg << "/studies/oven-usability.yaml}\n";
+  start({.config = (dir_ / "run.yaml").string()});
+  ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_ << daemonLog();
+  const int ctl = unixSocket(SOCK_STREAM, (dir_ / "ctl.sock").string(), false);
+  ASSERT_GE(ctl, 0);
+  EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": "A01"})").find("needs \"group\""), std::string::npos);
+  EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": "A01", "group": "Z"})").find("not one of the study's"),
+            std::string::npos);
+  const std::string started = request(ctl, R"({"cmd": "start-session", "name": "A01", "group": "A"})");
+  ASSERT_NE(started.find("\"ok\": true"), std::string::npos) << started;
+  EXPECT_NE(started.find("\"model_reloaded\": false"), std::string::npos) << started;
+  EXPECT_NE(request(ctl, R"({"cmd": "reload"})").find("stop it first"), std::string::npos);
+  EXPECT_NE(request(ctl, R"({"cmd": "next-task"})").find("\"ok\": true"), std::string::npos);
+  EXPECT_NE(request(ctl, R"({"cmd": "mark", "note": "looks for the start button"})").find("\"ok\": true"), std::string::npos);
+  EXPECT_NE(request(ctl, R"({"cmd": "answer", "questionnaire": "satisfaction", "item": "easiness"})").find("number"),
+            std::string::npos);
+  std::this_thread::sleep_for(scaled(std::chrono::milliseconds(400)));
+  // Re-exported mid-session: this session goes on with the model it started with.
+  fs::copy_file(std::string(IMP_BINARY_DIR) + "/fmus/oven.fmu", dir_ / "oven.fmu.new");
+  fs::rename(dir_ / "oven.fmu.new", dir_ / "oven.fmu");
+  const std::string stopped = request(ctl, R"({"cmd": "stop-session"})");
+  ASSERT_NE(stopped.find("\"ok\": true"), std::string::npos) << stopped;
+  EXPECT_NE(stopped.find("aborted"), std::string::npos) << "the running task ends as aborted: " << stopped;
+  const fs::path session = dir_ / "out" / "studies" / "oven-usability" / "sessions" / "A01";
+  std::ifstream in(session / "timeline.jsonl");
+  std::vector<std::string> kinds;
+  for (std::string line; std::getline(in, line);) {
+    auto j = imp::json::parseJson(line, "timeline");
+    ASSERT_TRUE(j) << line;
+    kinds.push_back((*j)["kind"].get<std::string>());
+  }
+  for (const char* k : {"session_start", "operator", "task_start", "mark", "task_end", "session_end"})
+    EXPECT_NE(std::find(kinds.begin(), kinds.end(), k), kinds.end()) << k;
+  EXPECT_TRUE(fs::exists(session / "session.json"));
+  EXPECT_TRUE(fs::exists(session / "left.avi"));
+
+  seen_.clear();
+  const std::string next = request(ctl, R"({"cmd": "start-session", "name": "A02", "group": "A"})");
+  EXPECT_NE(next.find("\"model_reloaded\": true"), std::string::npos) << next;
+  ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_;  // the reload that loads the new model
+  EXPECT_NE(request(ctl, R"({"cmd": "stop-session"})").find("\"ok\": true"), std::string::npos);
+  close(ctl);
+  EXPECT_EQ(stop(), 0);
+  EXPECT_TRUE(fs::exists(session.parent_path() / "A02" / "timeline.jsonl")) << "started on the reloaded pipeline";
 }
 
 TEST(DaemonCli, ABadConfigIsExitTwo) {

@@ -83,7 +83,7 @@ SessionSetup grillStudy(double limitS = 0) {
   t.watchedStates = {"mode", "function"};
   t.timeLimitS = limitS;
   t.isError = [](std::string_view c) { return c != "grill" && c != "start"; };
-  SessionSetup s{"oven", "A01", "A", "oven.yaml", "oven.fmu", {t, t}, {{"mode", {{0, "idle"}, {2, "cooking"}}}}};
+  SessionSetup s{"oven", "A01", "A", "oven.yaml", "oven.fmu", "run.yaml", {t, t}, {{"mode", {{0, "idle"}, {2, "cooking"}}}}};
   s.tasks[1].id = "grill2";
   return s;
 }

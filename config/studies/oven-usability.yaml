@@ -83,6 +83,7 @@ questionnaires:
       - {id: frustration, text: "Frustration while using the product"}
       - {id: clarity, text: "Clarity and simplicity of use"}
 simulate:
+  run_config: ../sim/oven-study.yaml   # the study's sim rig: 15 Hz, rendering off
   participants_per_group: 10
   seed: 1
   # Answers after Tables 5.2 (A, B) and 5.3 (C); slips after Table 5.1 (one error in a

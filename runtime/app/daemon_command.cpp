@@ -1,8 +1,8 @@
 // `imp daemon --config FILE`: the station as a systemd service. READY=1 once the
 // devices are open, WATCHDOG=1 from the frame loop (a stalled pipeline is restarted
 // by systemd), STATUS= with fps and tracking mode, STOPPING=1 on the way out; a JSON
-// lines control socket (status, load-prototype, start-session, stop-session, reload,
-// shutdown), passed by systemd or else at --socket, $XDG_RUNTIME_DIR/imp/control.sock or
+// lines control socket (status, load-prototype, start-session, next-task, mark,
+// abort-task, answer, stop-session, reload, shutdown), passed by systemd or else at --socket, $XDG_RUNTIME_DIR/imp/control.sock or
 // (as root) /run/imp/control.sock; SIGTERM stops cleanly, SIGHUP reloads the config.
 #include <sys/stat.h>
 #include <unistd.h>
@@ -19,9 +19,13 @@
 #include "runtime/app/command.hpp"
 #include "runtime/app/control_server.hpp"
 #include "runtime/app/run_setup.hpp"
+#include "runtime/app/session_config.hpp"
+#include "runtime/app/study_run.hpp"
+#include "runtime/core/file_watch.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/app/systemd_protocol.hpp"
 #include "runtime/core/json.hpp"
+#include "runtime/core/config_files.hpp"
 #include "runtime/core/log.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
@@ -69,6 +73,19 @@ class Daemon {
   std::string sessionCommand(bool start, const json::Json& request);
   std::string startSession(const json::Json& request);
   std::string stopSession(const std::string& ending);
+  std::string startStudySession(const json::Json& request, const std::string& participant);
+  std::string sessionOperator(const std::string& cmd, const json::Json& request);
+  std::string stopStudySession(const std::string& status);
+  void feedSessions(pipeline::LoopOptions& options, int run);
+  void watchModel(const ParamNode& config);
+  bool studyRunning() const {
+    std::lock_guard lock(mutex_);
+    return runner_ != nullptr;
+  }
+  std::string currentSession() const {
+    std::lock_guard lock(mutex_);
+    return status_.session;
+  }
   std::string loadPrototype(const json::Json& request);
   std::string nextRunDir();
   Result<ParamNode> loadConfig() const;
@@ -84,6 +101,16 @@ class Daemon {
   Status status_;
   std::optional<std::string> prototypeOverride_;
   int runs_ = 0;  // pipeline runs so far: each writes into a folder of its own
+  // The study session (issue 16), fed by the loop of run `runnerRun_` on: a session whose
+  // model changed on disk starts with the next run, on the new model.
+  std::shared_ptr<SessionRunner> runner_;
+  std::optional<AttachedSession> attached_;
+  int runnerRun_ = 0, currentRun_ = 0;
+  bool pipelineRunning_ = false;
+  std::string defaultStudy_, defaultStudyDir_;  // the config's session.study and session.dir
+  std::shared_ptr<behavior::Behavior> model_;  // the running run's, for checking a study against
+  double cameraFps_ = 30;
+  std::optional<FileWatch> modelWatch_;
   TimestampNs watchdogNs_ = watchdogIntervalNs();
   TimestampNs lastPing_ = 0;
 };
@@ -129,8 +156,10 @@ Status Daemon::runPipelineOnce(bool first) {
   auto log = log::get("daemon");
   Status result;
   auto config = loadConfig();
+  if (config) watchModel(*config);  // before the model is read: a change from here on is news
+  const std::string runDir = nextRunDir();
   Result<std::unique_ptr<PreparedRun>> prepared =
-      config ? prepareRun(*config, nextRunDir()) : Result<std::unique_ptr<PreparedRun>>(std::unexpected(config.error()));
+      config ? prepareRun(*config, runDir) : Result<std::unique_ptr<PreparedRun>>(std::unexpected(config.error()));
   if (!prepared) {
     result.state = "error";
     result.error = prepared.error().message;
@@ -139,12 +168,18 @@ Status Daemon::runPipelineOnce(bool first) {
     return result;
   }
   std::uint64_t baseFrames = 0, baseSwitch = 0, baseKnob = 0;
+  const int run = runs_;
   {
     std::lock_guard lock(mutex_);
     status_.state = "running";
     status_.error.clear();
     baseFrames = status_.frames, baseSwitch = status_.switchEvents, baseKnob = status_.knobEvents;
+    model_ = (*prepared)->options.behavior;
+    cameraFps_ = (*prepared)->rig.camera ? (*prepared)->rig.camera->mode().fps : 30.0;
+    currentRun_ = run;
+    pipelineRunning_ = true;
   }
+  feedSessions((*prepared)->options, run);
   // READY=1 comes with the first frame: the devices are open and the stages built (the
   // colour table and the compositor take a while), so a stop right after READY is quick.
   bool ready = false;
@@ -171,6 +206,11 @@ Status Daemon::runPipelineOnce(bool first) {
   };
   pipeline::FrameLoop loop((*prepared)->rig, options);
   auto stats = loop.run();
+  {
+    std::lock_guard lock(mutex_);
+    pipelineRunning_ = false;  // from here no frame feeds a session
+    model_.reset();
+  }
   if (options.behavior) options.behavior->stop();
   result.state = stats ? "idle" : "error";
   if (!stats) result.error = stats.error().message, log->error("pipeline stopped: {}", result.error);
@@ -225,8 +265,9 @@ int Daemon::run() {
   sdNotify("STOPPING=1");
   {
     std::lock_guard lock(mutex_);
-    if (!status_.session.empty()) log->info("{}", stopSession("the daemon stopped"));
+    if (!runner_ && !status_.session.empty()) log->info("{}", stopSession("the daemon stopped"));
   }
+  if (runner_) log->info("{}", stopStudySession("stopped"));
   log->info("stopped");
   return kExitOk;
 }
@@ -254,20 +295,9 @@ std::string Daemon::nextRunDir() {
   return dir;
 }
 
-// A session name becomes a file name: at most 64 bytes (UTF-8 welcome: "Jürgen"), no
-// '/', no control characters, not hidden.
-bool validSessionName(const std::string& name) {
-  if (name.empty() || name.size() > 64 || name.front() == '.') return false;
-  for (char c : name) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '/' || c == '\\' || u < 0x20 || u == 0x7f) return false;
-  }
-  return true;
-}
-
 std::string Daemon::startSession(const json::Json& request) {
   const auto name = json::getString(request, "name");
-  if (!name || !validSessionName(*name))
+  if (!name || !validParticipantId(*name))
     return errorReply("start-session needs \"name\": 1 to 64 bytes, no '/', no control characters, not starting "
                       "with '.' (it names a file)");
   if (!status_.session.empty()) return errorReply("session '" + status_.session + "' is running; stop it first");
@@ -297,10 +327,22 @@ std::string Daemon::stopSession(const std::string& ending) {
 }
 
 std::string Daemon::sessionCommand(bool start, const json::Json& request) {
-  std::lock_guard lock(mutex_);
-  if (start) return startSession(request);
-  if (status_.session.empty()) return errorReply("no session is running");
-  return stopSession("");
+  {
+    std::unique_lock lock(mutex_);
+    if (!runner_) {
+      if (start) {
+        const auto name = json::getString(request, "name").value_or(json::getString(request, "participant").value_or(""));
+        const bool study = request.contains("study") || request.contains("group") || !defaultStudy_.empty();
+        if (!study || !validParticipantId(name) || !status_.session.empty()) return startSession(request);
+        lock.unlock();  // a study session reads files: never with the loop's lock held
+        return startStudySession(request, name);
+      }
+      if (status_.session.empty()) return errorReply("no session is running");
+      return stopSession("");
+    }
+    if (start) return errorReply("session '" + status_.session + "' is running; stop it first");
+  }
+  return stopStudySession("stopped");
 }
 
 // The new prototype is checked as the run would read it before anything is torn down:
@@ -326,16 +368,137 @@ std::string Daemon::loadPrototype(const json::Json& request) {
   return okReply({{"prototype", *path}, {"reloading", true}});
 }
 
+// Study sessions (issue 16). The loop feeds the runner of the run it belongs to; the
+// control thread only posts to it, and ends it itself only when no loop runs.
+void Daemon::feedSessions(pipeline::LoopOptions& options, int run) {
+  std::shared_ptr<behavior::Behavior> model = options.behavior;
+  auto current = [this, run]() -> std::shared_ptr<SessionRunner> {
+    std::lock_guard lock(mutex_);
+    return runner_ && runnerRun_ <= run ? runner_ : nullptr;
+  };
+  options.hooks.onEvents = [current, model](const pipeline::FrameEvents& f) {
+    if (auto r = current()) r->onEvents(f, model.get());
+  };
+  options.hooks.onPresented = [current](const CompositedFrame& f, std::uint64_t, double) {
+    if (auto r = current()) r->onPresented(f);
+  };
+}
+
+// The FMU the config runs, watched from before it is loaded: a re-export is news at the
+// next session start.
+void Daemon::watchModel(const ParamNode& config) {
+  std::string path;
+  if (auto section = config.atPath({"prototype", "behavior"}); section)
+    if (auto b = behavior::parseBehaviorConfig(**section); b && b->kind == "fmu") path = b->fmuPath;
+  std::lock_guard lock(mutex_);
+  if (const ParamNode* study = config.find("session")) {
+    if (auto f = study->get<std::string>("study"); f) defaultStudy_ = config::resolveRelative(study->file(), *f);
+    if (auto d = study->get<std::string>("dir"); d) defaultStudyDir_ = *d;
+  }
+  if (path.empty()) return modelWatch_.reset();
+  if (modelWatch_ && modelWatch_->path() == std::filesystem::absolute(path).string()) {
+    modelWatch_->changed();  // drained: this run loads what is on disk now
+    return;
+  }
+  auto watch = FileWatch::watch(path);
+  if (!watch) log::get("daemon")->warn("{} (a re-exported model is then picked up by reload only)", watch.error().message);
+  if (watch) modelWatch_.emplace(std::move(*watch));
+  else modelWatch_.reset();
+}
+
+std::string Daemon::startStudySession(const json::Json& request, const std::string& participant) {
+  SessionConfig c;
+  c.participant = participant;
+  c.group = json::getString(request, "group").value_or("");
+  c.where = "start-session";
+  std::shared_ptr<behavior::Behavior> model;
+  double fps = 30;
+  bool modelChanged = false;
+  {
+    std::lock_guard lock(mutex_);
+    if (runner_) return errorReply("session '" + status_.session + "' is running; stop it first");
+    c.studyFile = json::getString(request, "study").value_or(defaultStudy_);
+    c.studyDir = json::getString(request, "dir").value_or(defaultStudyDir_);
+    model = model_, fps = cameraFps_;
+    modelChanged = modelWatch_ && modelWatch_->changed();
+  }
+  if (c.studyFile.empty()) return errorReply("start-session: no study (give \"study\", or session.study in the config)");
+  if (c.group.empty()) return errorReply("start-session with a study needs \"group\"");
+  auto a = prepareSession(c, args_.config, args_.out, model.get(), fps);
+  if (!a) return errorReply(a.error().message);
+  {
+    std::lock_guard lock(mutex_);
+    runner_ = a->runner;
+    attached_ = *a;
+    runnerRun_ = modelChanged ? currentRun_ + 1 : currentRun_;
+    status_.session = participant;
+  }
+  if (modelChanged) {
+    log::get("daemon")->info("the model changed on disk: session '{}' starts on it after a reload", participant);
+    reload_ = true;
+  }
+  return okReply({{"session", participant}, {"dir", a->sessionDir}, {"model_reloaded", modelChanged}});
+}
+
+std::string Daemon::sessionOperator(const std::string& cmd, const json::Json& request) {
+  study::OperatorCommand c;
+  c.cmd = cmd;
+  c.note = json::getString(request, "note").value_or("");
+  if (cmd == "answer") {
+    const auto q = json::getString(request, "questionnaire"), item = json::getString(request, "item");
+    const auto v = request.find("value");
+    if (!q || !item || v == request.end() || !v->is_number())
+      return errorReply("answer needs \"questionnaire\", \"item\" and a number \"value\"");
+    c.questionnaire = *q, c.item = *item, c.value = v->get<double>();
+  }
+  std::lock_guard lock(mutex_);
+  if (!runner_) return errorReply(cmd + ": no study session is running");
+  runner_->post(c);
+  return okReply({{"queued", cmd}});  // applied at the next frame, on the loop's thread
+}
+
+std::string Daemon::stopStudySession(const std::string& status) {
+  std::shared_ptr<SessionRunner> runner;
+  {
+    std::lock_guard lock(mutex_);
+    runner = runner_;
+  }
+  if (!runner) return errorReply("no session is running");
+  runner->requestEnd(status);
+  for (int i = 0; i < 500 && !runner->finished(); ++i) {
+    bool fed = false;
+    {
+      std::lock_guard lock(mutex_);
+      fed = pipelineRunning_ && runnerRun_ <= currentRun_;
+    }
+    if (!fed) {
+      runner->finish(status);  // no loop feeds it: ended here
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (!runner->finished()) return errorReply("the session did not end within 5 s: it ends with the next frame");
+  auto outcome = runner->outcome();
+  std::lock_guard lock(mutex_);
+  runner_.reset();
+  status_.session.clear();
+  if (!outcome) return errorReply(outcome.error().message);
+  return okReply({{"summary", runner->dir() + "/session.json"}, {"tasks", (*outcome)["tasks"]}});
+}
+
 std::string Daemon::handle(const json::Json& request) {
   const auto cmd = json::getString(request, "cmd");
-  if (!cmd) return errorReply("a request needs \"cmd\" (status, load-prototype, start-session, stop-session, reload, shutdown)");
+  if (!cmd) return errorReply("a request needs \"cmd\" (status, load-prototype, start-session, next-task, mark, abort-task, answer, stop-session, reload, shutdown)");
   if (*cmd == "status") return statusReply();
   if (*cmd == "start-session") return sessionCommand(true, request);
   if (*cmd == "stop-session") return sessionCommand(false, request);
+  if (*cmd == "next-task" || *cmd == "abort-task" || *cmd == "mark" || *cmd == "answer") return sessionOperator(*cmd, request);
+  if ((*cmd == "reload" || *cmd == "load-prototype") && studyRunning())
+    return errorReply("session '" + currentSession() + "' is running: stop it first (a session runs on one prototype and model)");
   if (*cmd == "reload") return reload_ = true, okReply({{"reloading", true}});
   if (*cmd == "shutdown") return stop_ = true, okReply({{"stopping", true}});
   if (*cmd == "load-prototype") return loadPrototype(request);
-  return errorReply("unknown command '" + *cmd + "' (status, load-prototype, start-session, stop-session, reload, shutdown)");
+  return errorReply("unknown command '" + *cmd + "' (status, load-prototype, start-session, next-task, mark, abort-task, answer, stop-session, reload, shutdown)");
 }
 
 }  // namespace

@@ -8,7 +8,9 @@
 #include "runtime/app/command.hpp"
 #include "runtime/app/contact_sheet.hpp"
 #include "runtime/app/run_setup.hpp"
+#include "runtime/app/study_run.hpp"
 #include "runtime/core/config_files.hpp"
+#include "runtime/core/yaml_loader.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
 
 namespace imp::app {
@@ -21,7 +23,41 @@ struct RunArgs {
   std::string record;
   std::string pace;  // overrides scenario.pace when set
   bool noDegrade = false;
+  // A study session (overrides the config's `session:`); --study needs the other two.
+  std::string study, participant, group, studyDir;
+  std::string scenarioFile, sessionFile;  // replace the config's scenario: / session: sections
 };
+
+// --scenario FILE / --session FILE: a section from a file of its own over the config's (a
+// simulated study runs one base config with each participant's scenario and session).
+Status replaceSections(ParamNode& config, const RunArgs& args) {
+  for (auto [key, file] : {std::pair{"scenario", &args.scenarioFile}, std::pair{"session", &args.sessionFile}}) {
+    if (file->empty()) continue;
+    auto section = config::loadYaml(*file);
+    if (!section) return std::unexpected(section.error());
+    if (!section->isMap()) return section->error(std::string("a ") + key + ": section is a map");
+    config.set(key, *section);
+  }
+  return {};
+}
+
+// The session of this run: the config's `session:`, with the command line's choices over it.
+Result<std::optional<SessionConfig>> sessionOf(const ParamNode& config, const RunArgs& args) {
+  auto session = readSessionConfig(config);
+  if (!session) return session;
+  if (args.study.empty() && args.participant.empty() && args.group.empty() && args.studyDir.empty()) return session;
+  SessionConfig c = session->value_or(SessionConfig{});
+  if (!args.study.empty()) c.studyFile = args.study;
+  if (!args.participant.empty()) c.participant = args.participant;
+  if (!args.group.empty()) c.group = args.group;
+  if (!args.studyDir.empty()) c.studyDir = args.studyDir;
+  if (c.where.empty()) c.where = "imp run --study";
+  if (c.studyFile.empty() || c.participant.empty() || c.group.empty())
+    return fail(ErrorCode::InvalidArgument, "imp run: a session needs --study, --participant and --group (or a session: section)");
+  if (!validParticipantId(c.participant))
+    return fail(ErrorCode::InvalidArgument, "--participant: 1 to 64 bytes, no '/', no control characters, not starting with '.'");
+  return std::optional<SessionConfig>(std::move(c));
+}
 
 // Ctrl-C or SIGTERM: the run ends as if it reached its last frame - stats.json written,
 // the video finalized, the model stopped and its unpack folder removed.
@@ -36,6 +72,17 @@ void stopOnSignals() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
+Result<std::optional<AttachedSession>> attachRunSession(const ParamNode& config, const RunArgs& args, const std::string& out,
+                                                        PreparedRun& setup) {
+  auto sessionConfig = sessionOf(config, args);
+  if (!sessionConfig) return std::unexpected(sessionConfig.error());
+  if (!*sessionConfig) return std::optional<AttachedSession>{};
+  auto attached = attachSession(**sessionConfig, args.config, out, setup);
+  if (!attached) return std::unexpected(attached.error());
+  std::cerr << "imp run: session of participant " << (*sessionConfig)->participant << " into " << attached->sessionDir << "\n";
+  return std::optional<AttachedSession>(std::move(*attached));
+}
+
 void printProgress(std::uint64_t done, std::uint64_t total) {
   if (total == 0 || (done % std::max<std::uint64_t>(1, total / 10) != 0 && done != total)) return;
   std::fprintf(stderr, "\rimp run: %llu/%llu frames (%3.0f%%)%s", static_cast<unsigned long long>(done),
@@ -45,6 +92,7 @@ void printProgress(std::uint64_t done, std::uint64_t total) {
 int runPipeline(const RunArgs& args) {
   auto config = loadConfig(args.config);
   if (!config) return reportError(config.error(), kExitUsage);
+  if (auto s = replaceSections(*config, args); !s) return reportError(s.error(), kExitUsage);
   if (!args.pace.empty()) setPace(*config, args.pace);
   const ParamNode* run = config->find("run");
   std::uint64_t frames = args.frames;
@@ -80,8 +128,14 @@ int runPipeline(const RunArgs& args) {
   if (frames == 0) std::cerr << "imp run: running until the camera ends or Ctrl-C\n";
   ContactSheet sheet(frames);
   options.hooks.onPresented = [&sheet](const CompositedFrame& f, std::uint64_t i, double t) { sheet.offer(f, i, t); };
+  auto session = attachRunSession(*config, args, out, setup);  // after the hooks: it chains onto them
+  if (!session) return reportError(session.error(), exitCodeFor(session.error()));
   pipeline::FrameLoop loop(setup.rig, options);
   auto stats = loop.run();
+  if (*session) {
+    (*session)->runner->finish("stopped");
+    std::cout << "imp run: " << sessionSummaryLine(**session) << "\n";
+  }
   if (options.behavior) {
     options.behavior->stop();
     std::cout << "imp run: " << behaviorSummary(*options.behavior) << "\n";
@@ -109,6 +163,12 @@ CLI::App* runOptions(CLI::App& app, RunArgs& a) {
   run->add_option("--record", a.record, "Record the camera frames into DIR for the replay backend");
   run->add_option("--pace", a.pace, "Simulated rig: realtime (camera rate) or fast (as quick as the machine)")
       ->check(CLI::IsMember({"fast", "realtime"}));
+  run->add_option("--scenario", a.scenarioFile, "The simulated rig's scenario from FILE instead of the config's");
+  run->add_option("--session", a.sessionFile, "The session: section from FILE instead of the config's");
+  run->add_option("--study", a.study, "Run a study session: the study file (with --participant, --group)");
+  run->add_option("--participant", a.participant, "The session's participant id (its folder's name)");
+  run->add_option("--group", a.group, "The participant's group, one of the study's");
+  run->add_option("--study-dir", a.studyDir, "STUDY_DIR the session goes into (default: OUT/studies/<study>)");
   run->add_flag("--no-degrade", a.noDegrade,
                 "Run every stage on every frame, late or not (tests on a loaded machine; the degrade policy "
                 "otherwise skips stages that would overrun the budget)");

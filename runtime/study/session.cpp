@@ -30,6 +30,7 @@ Result<StudySession> StudySession::begin(const std::string& timelinePath, Sessio
   now.frame = frame;
   if (auto w = session.write(now, "session_start", {{"study", s.study}, {"participant", s.participant},
                                                     {"group", s.group}, {"prototype", s.prototype}, {"model", s.model},
+                                                    {"run_config", s.runConfig},
                                                     {"tasks", s.tasks.size()}});
       !w)
     return std::unexpected(w.error());
@@ -42,7 +43,11 @@ Status StudySession::write(const SessionFrame& now, std::string_view kind, const
 
 Status StudySession::apply(const OperatorCommand& c, const SessionFrame& now, const ModelSender& send) {
   if (ended_) return fail(ErrorCode::InvalidState, "the session has ended");
-  if (auto s = write(now, "operator", {{"cmd", c.cmd}}); !s) return s;
+  // The command whole, so that `imp replay` can give it again at the same moment.
+  json::Json line = {{"cmd", c.cmd}};
+  if (!c.note.empty()) line["note"] = c.note;
+  if (c.cmd == "answer") line.update({{"questionnaire", c.questionnaire}, {"item", c.item}, {"value", json::number(c.value)}});
+  if (auto s = write(now, "operator", line); !s) return s;
   if (c.cmd == "next-task") return nextTask(now, send);
   if (c.cmd == "abort-task") {
     if (!running_) return fail(ErrorCode::InvalidState, "abort-task: no task is running");
@@ -79,7 +84,7 @@ Status StudySession::nextTask(const SessionFrame& now, const ModelSender& send) 
 Status StudySession::endTask(const SessionFrame& now, const std::string& outcome) {
   const SessionTask& task = setup_.tasks[next_ - 1];
   running_ = false;
-  TaskResult r{task.id, outcome, now.timeS - taskStartS_, taskErrors_};
+  EndedTask r{task.id, outcome, now.timeS - taskStartS_, taskErrors_};
   results_.push_back(r);
   if (auto s = write(now, "task_end",
                      {{"task", r.task}, {"outcome", r.outcome}, {"time_s", json::fixed(r.timeS, 3)}, {"errors", r.errors}});
@@ -182,7 +187,7 @@ Status StudySession::end(const std::string& status, const SessionFrame& now) {
 
 json::Json StudySession::summaryJson(const std::string& status) const {
   json::Json tasks = json::Json::array();
-  for (const TaskResult& r : results_)
+  for (const EndedTask& r : results_)
     tasks.push_back({{"task", r.task}, {"outcome", r.outcome}, {"time_s", json::fixed(r.timeS, 3)}, {"errors", r.errors}});
   return {{"study", setup_.study}, {"participant", setup_.participant}, {"group", setup_.group},
           {"status", status},      {"tasks_done", results_.size()},     {"tasks_total", setup_.tasks.size()},

@@ -17,14 +17,13 @@
 
 #include "runtime/behavior/behavior.hpp"
 #include "runtime/interaction/interaction.hpp"
+#include "runtime/study/condition.hpp"
 #include "runtime/study/timeline.hpp"
 
 namespace imp::study {
 
 // A state's value by name; nullopt when the model has no such state.
 using StateLookup = std::function<std::optional<double>(std::string_view name)>;
-// Integer states shown by name: state -> value -> label.
-using StateLabels = std::map<std::string, std::map<int, std::string>>;
 
 struct SessionTask {
   std::string id, instruction;
@@ -38,6 +37,7 @@ struct SessionTask {
 
 struct SessionSetup {
   std::string study, participant, group, prototype, model;
+  std::string runConfig;  // the run config the session ran in (`imp replay` runs it again)
   std::vector<SessionTask> tasks;
   StateLabels labels;
 };
@@ -63,7 +63,7 @@ struct OperatorCommand {
 // Sends one event to the model by name; its sequence number or why not.
 using ModelSender = std::function<Result<std::uint64_t>(std::string_view event)>;
 
-struct TaskResult {
+struct EndedTask {
   std::string task, outcome;  // success, timeout, aborted
   double timeS = 0;
   int errors = 0;
@@ -82,7 +82,7 @@ class StudySession {
   bool ended() const { return ended_; }
   bool taskRunning() const { return running_; }
   std::size_t nextTaskIndex() const { return next_; }
-  const std::vector<TaskResult>& results() const { return results_; }
+  const std::vector<EndedTask>& results() const { return results_; }
   const SessionSetup& setup() const { return setup_; }
   double startS() const { return startS_; }
   json::Json summaryJson(const std::string& status) const;
@@ -109,7 +109,7 @@ class StudySession {
   int taskErrors_ = 0;
   std::uint64_t resetSeq_ = 0;  // success is judged only on states that saw the reset
   bool conditionErrorLogged_ = false;
-  std::vector<TaskResult> results_;
+  std::vector<EndedTask> results_;
   std::vector<double> lastValues_;
   std::string lastTracking_;
   std::uint64_t lastDropped_ = 0;

@@ -1,5 +1,7 @@
 #include "runtime/study/study_file.hpp"
 
+#include "runtime/core/config_files.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -294,8 +296,11 @@ Result<Skill> parseSkill(const ParamNode& n, const Study& study) {
 Status parseSimulation(const ParamNode& root, Study& study) {
   const ParamNode* node = root.find("simulate");
   if (node == nullptr || node->isNull()) return {};
-  if (auto s = node->checkKeys({"participants_per_group", "seed", "skills"}); !s) return s;
+  if (auto s = node->checkKeys({"participants_per_group", "seed", "run_config", "skills"}); !s) return s;
   Simulation sim;
+  auto runConfig = node->getOr<std::string>("run_config", "");
+  if (!runConfig) return std::unexpected(runConfig.error());
+  if (!runConfig->empty()) sim.runConfig = config::resolveRelative(node->file(), *runConfig);
   auto count = node->getOr<int>("participants_per_group", sim.participantsPerGroup);
   auto seed = node->getOr<std::int64_t>("seed", 1);
   if (!count) return std::unexpected(count.error());

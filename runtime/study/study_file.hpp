@@ -26,6 +26,7 @@
 //     - {id: satisfaction, when: after, scale: {min: 0, max: 5},   # when: before | after the tasks
 //        items: [{id: easiness, text: "Easiness of task"}]}       # item ids unique in the study
 //   simulate:                               # optional: the scripted participants (participant_script.hpp)
+//     run_config: ../sim/oven-study.yaml    # the sim rig, board, vision each one runs on (`imp study simulate`)
 //     participants_per_group: 10
 //     seed: 1
 //     skills:                               # per group; [mean, sd] pairs are sampled normally, clamped
@@ -102,6 +103,7 @@ struct Skill {
 };
 
 struct Simulation {
+  std::string runConfig;  // the run config each participant runs in (its scenario and session replaced)
   int participantsPerGroup = 10;
   std::uint64_t seed = 1;
   std::map<std::string, Skill, std::less<>> skills;  // group id -> skill

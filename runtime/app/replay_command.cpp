@@ -1,0 +1,149 @@
+// `imp replay SESSION_DIR`: plays a study session back through the runtime - its
+// recorded stereo frames (raw/), the glove's and the knob's events in the frames they
+// came in, the same model, the operator's commands at the moments they were given -
+// into SESSION_DIR/replay/, and says whether the replay reproduced the timeline.
+#include <filesystem>
+#include <iostream>
+
+#include "runtime/app/command.hpp"
+#include "runtime/app/run_setup.hpp"
+#include "runtime/app/study_run.hpp"
+#include "runtime/core/yaml_loader.hpp"
+#include "runtime/study/timeline_compare.hpp"
+
+namespace imp::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ReplayArgs {
+  std::string session;
+  bool fast = false;
+  bool json = false;
+};
+
+// The operator's commands as the timeline has them, and the session's end.
+std::vector<ScheduledCommand> operatorSchedule(const std::vector<json::Json>& lines) {
+  std::vector<ScheduledCommand> schedule;
+  for (const json::Json& l : lines) {
+    const std::string kind = l.value("kind", "");
+    ScheduledCommand c;
+    c.atS = l.value("t", 0.0);
+    if (kind == "session_end") {
+      c.stopSession = true;
+      schedule.push_back(c);
+    }
+    if (kind != "operator") continue;
+    c.command.cmd = l.value("cmd", "");
+    c.command.note = l.value("note", "");
+    c.command.questionnaire = l.value("questionnaire", "");
+    c.command.item = l.value("item", "");
+    c.command.value = l.value("value", 0.0);
+    schedule.push_back(c);
+  }
+  return schedule;
+}
+
+// The run config with the replay's devices: frames, switch and knob from raw/, no
+// haptic device, nothing displayed.
+Status useRecordedDevices(ParamNode& config, const std::string& raw, bool realtime) {
+  auto rigNode = config.at("rig");
+  if (!rigNode) return std::unexpected(rigNode.error());
+  ParamNode rig = **rigNode;
+  int counts = 96;  // the knob's counts per revolution as recorded, so its angle comes back the same
+  if (auto c = rig.atPath({"devices", "encoder", "counts_per_revolution"}); c)
+    if (auto v = (*c)->as<int>(); v) counts = *v;
+  const std::string dir = json::formatJson(json::Json(raw), json::Layout::Wire);
+  const std::string yaml = "camera: {backend: replay, dir: " + dir + ", pace: " + (realtime ? "realtime" : "fast") +
+                           "}\nswitch: {backend: replay, dir: " + dir + "}\nencoder: {backend: replay, dir: " + dir +
+                           ", counts_per_revolution: " + std::to_string(counts) + "}\ndisplay: {backend: null}\n";
+  auto devices = config::parseYaml(yaml, "imp replay:devices");
+  if (!devices) return std::unexpected(devices.error());
+  rig.set("devices", *devices);
+  config.set("rig", rig);
+  return {};
+}
+
+struct Recorded {
+  std::vector<json::Json> lines;
+  json::Json start;
+};
+
+Result<Recorded> readRecorded(const std::string& session) {
+  auto t = study::readTimelineLines(session + "/timeline.jsonl");
+  if (!t) return std::unexpected(t.error());
+  Recorded r{std::move(t->lines), nullptr};
+  for (const json::Json& l : r.lines)
+    if (l.value("kind", "") == "session_start") r.start = l;
+  if (r.start.is_null()) return fail(ErrorCode::InvalidArgument, session + "/timeline.jsonl: no session_start line");
+  if (!fs::exists(session + "/raw/index.csv"))
+    return fail(ErrorCode::NotFound, session + "/raw: the session was recorded without its raw frames (session.raw: true)");
+  return r;
+}
+
+int printComparison(const study::TimelineComparison& c, const std::string& replayed, bool asJson) {
+  if (asJson) {
+    std::cout << json::formatJson({{"reproduced", c.same},
+                                   {"lines_compared", c.compared},
+                                   {"first_difference", c.firstDifference},
+                                   {"max_task_time_diff_s", json::fixed(c.maxTaskTimeDiffS, 3)},
+                                   {"timeline", replayed}},
+                                  json::Layout::Block)
+              << "\n";
+  } else if (c.same) {
+    std::cout << "imp replay: the timeline is reproduced (" << c.compared << " task, event and error lines alike; task "
+              << "times within " << c.maxTaskTimeDiffS << " s); replay in " << replayed << "\n";
+  } else {
+    std::cout << "imp replay: the replay differs after " << c.compared << " lines: " << c.firstDifference << "\n";
+  }
+  return c.same ? kExitOk : kExitFailure;
+}
+
+int replaySession(const ReplayArgs& args) {
+  const std::string session = fs::path(args.session).lexically_normal().string();
+  auto recorded = readRecorded(session);
+  if (!recorded) return reportError(recorded.error(), kExitUsage);
+  const std::string runConfig = recorded->start.value("run_config", "");
+  auto config = loadConfig(runConfig);
+  if (!config) return reportError(withContext(config.error(), "the session's run config: ").error(), kExitUsage);
+  if (auto s = useRecordedDevices(*config, fs::absolute(session + "/raw").string(), !args.fast); !s)
+    return reportError(s.error(), kExitUsage);
+  const std::string out = session + "/replay";
+  fs::remove_all(out);
+  auto prepared = prepareRun(*config, out);
+  if (!prepared) return reportError(prepared.error(), exitCodeFor(prepared.error()));
+  SessionConfig c;
+  c.studyFile = fs::path(session).parent_path().parent_path().string() + "/study.yaml";
+  c.participant = recorded->start.value("participant", "");
+  c.group = recorded->start.value("group", "");
+  c.studyDir = fs::absolute(out).string();
+  c.video = false;
+  c.schedule = operatorSchedule(recorded->lines);
+  c.where = session + "/timeline.jsonl";
+  auto attached = attachSession(c, runConfig, out, **prepared);
+  if (!attached) return reportError(attached.error(), exitCodeFor(attached.error()));
+  std::cerr << "imp replay: " << session << " (" << (args.fast ? "fast" : "at the recorded pace") << ")\n";
+  pipeline::FrameLoop loop((*prepared)->rig, (*prepared)->options);
+  auto stats = loop.run();
+  attached->runner->finish("stopped");
+  if (!stats) return reportError(stats.error(), kExitFailure);
+  const std::string replayed = attached->sessionDir + "/timeline.jsonl";
+  auto again = study::readTimelineLines(replayed);
+  if (!again) return reportError(again.error(), kExitFailure);
+  return printComparison(study::compareTimelines(recorded->lines, again->lines), replayed, args.json);
+}
+
+CLI::App* replayOptions(CLI::App& app, ReplayArgs& a) {
+  CLI::App* cmd = app.add_subcommand("replay", "Play a recorded study session back through the runtime and check its timeline");
+  cmd->add_option("SESSION_DIR", a.session, "A session folder (STUDY_DIR/sessions/<participant>) recorded with raw frames")
+      ->required();
+  cmd->add_flag("--fast", a.fast, "As fast as the machine (default: at the recorded pace, as the model ran)");
+  cmd->add_flag("--json", a.json, "The comparison as JSON");
+  return cmd;
+}
+
+}  // namespace
+
+Command addReplayCommand(CLI::App& app) { return addCommand<ReplayArgs>(app, replayOptions, replaySession); }
+
+}  // namespace imp::app

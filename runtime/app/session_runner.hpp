@@ -1,0 +1,69 @@
+#pragma once
+// A study session inside a running frame loop (`imp run --study`, the daemon's
+// start-session): the loop's hooks feed it each frame and each shown frame; the
+// operator's commands reach it from any thread (control socket, scripted operator)
+// and are applied on the loop's thread at the next frame. Writes the session folder
+// of runtime/study/README.md: timeline.jsonl, session.json, left.avi, right.avi.
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "runtime/pipeline/frame_loop.hpp"
+#include "runtime/study/session.hpp"
+#include "runtime/study/session_video.hpp"
+
+namespace imp::app {
+
+// An operator command due at a time of the session's clock (a simulated study's operator).
+struct ScheduledCommand {
+  double atS = 0;
+  study::OperatorCommand command;
+  bool stopSession = false;  // instead of `command`: end the session
+};
+
+class SessionRunner {
+ public:
+  SessionRunner(std::string dir, study::SessionSetup setup, std::vector<ScheduledCommand> schedule, double videoFps,
+                bool video);
+  ~SessionRunner();
+
+  // Any thread.
+  void post(study::OperatorCommand command);
+  void requestEnd(std::string status);
+  bool finished() const;
+  // The session's outcome once finished: its summary, or why it failed.
+  Result<json::Json> outcome() const;
+
+  // The loop's thread: every frame (model events may be sent from here) and every frame shown.
+  void onEvents(const pipeline::FrameEvents& frame, behavior::Behavior* model);
+  void onPresented(const CompositedFrame& frame);
+  // After the loop: ends a session still open (status "stopped") and closes its files.
+  void finish(const std::string& status);
+
+  const std::string& dir() const { return dir_; }
+
+ private:
+  study::SessionFrame sessionFrame(const pipeline::FrameEvents& frame, behavior::Behavior* model) const;
+  void close(const std::string& status, const study::SessionFrame& now);
+  void failWith(const Error& error);
+
+  std::string dir_;
+  study::SessionSetup setup_;
+  std::vector<ScheduledCommand> schedule_;
+  std::size_t scheduled_ = 0;
+  std::optional<study::StudySession> session_;
+  std::unique_ptr<study::SessionVideo> video_;
+  double videoFps_;
+  bool recordVideo_;
+  study::SessionFrame last_;
+  mutable std::mutex mutex_;
+  std::vector<study::OperatorCommand> inbox_;
+  std::optional<std::string> endRequest_;
+  bool finished_ = false;
+  std::optional<Error> error_;
+  json::Json summary_;
+};
+
+}  // namespace imp::app

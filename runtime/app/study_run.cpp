@@ -1,0 +1,88 @@
+#include "runtime/app/study_run.hpp"
+
+#include <filesystem>
+
+#include "runtime/app/study_setup.hpp"
+#include "runtime/core/config_files.hpp"
+#include "runtime/core/file_write.hpp"
+
+namespace imp::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// STUDY_DIR/study.yaml: the study the sessions in it ran; a different study file for the
+// same folder is refused, so a report never mixes two studies.
+Status keepStudyFile(const std::string& studyFile, const std::string& studyDir) {
+  auto text = config::readTextFile(studyFile);
+  if (!text) return std::unexpected(text.error());
+  const std::string kept = studyDir + "/study.yaml";
+  if (fs::exists(kept)) {
+    auto old = config::readTextFile(kept);
+    if (old && *old == *text) return {};
+    return fail(ErrorCode::InvalidArgument, studyDir + " holds the sessions of another version of the study (" + kept +
+                                                " differs from " + studyFile + "): use another session.dir");
+  }
+  return files::writeAtomically(kept, *text);
+}
+
+void chainHooks(pipeline::LoopHooks& hooks, const std::shared_ptr<SessionRunner>& runner,
+                std::shared_ptr<behavior::Behavior> model) {
+  auto onEvents = hooks.onEvents;
+  hooks.onEvents = [runner, model, onEvents](const pipeline::FrameEvents& f) {
+    if (onEvents) onEvents(f);
+    runner->onEvents(f, model.get());
+  };
+  auto onPresented = hooks.onPresented;
+  hooks.onPresented = [runner, onPresented](const CompositedFrame& f, std::uint64_t i, double t) {
+    if (onPresented) onPresented(f, i, t);
+    runner->onPresented(f);
+  };
+  auto keepGoing = hooks.keepGoing;
+  hooks.keepGoing = [runner, keepGoing] { return (!keepGoing || keepGoing()) && !runner->finished(); };
+}
+
+}  // namespace
+
+Result<AttachedSession> prepareSession(const SessionConfig& c, const std::string& runConfigPath,
+                                       const std::string& outDir, const behavior::Behavior* model, double fps) {
+  auto setup = loadSessionSetup(c.studyFile, c.participant, c.group, model);
+  if (!setup) return withContext(setup.error(), c.where + ": ");
+  setup->runConfig = runConfigPath;
+  AttachedSession a;
+  const fs::path dir = c.studyDir.empty() ? fs::path("studies") / setup->study : fs::path(c.studyDir);
+  a.studyDir = (dir.is_absolute() ? dir : fs::path(outDir) / dir).lexically_normal().string();
+  a.sessionDir = a.studyDir + "/sessions/" + c.participant;
+  if (fs::exists(a.sessionDir + "/timeline.jsonl"))
+    return fail(ErrorCode::InvalidArgument, c.where + ": participant '" + c.participant + "' already has a session in " +
+                                                a.sessionDir + ": give another id, or move that folder away");
+  std::error_code ec;
+  fs::create_directories(a.sessionDir, ec);
+  if (ec) return fail(ErrorCode::Io, a.sessionDir + ": cannot create the session folder: " + ec.message());
+  if (auto s = keepStudyFile(c.studyFile, a.studyDir); !s) return std::unexpected(s.error());
+  a.runner = std::make_shared<SessionRunner>(a.sessionDir, std::move(*setup), c.schedule, fps > 0 ? fps : 30.0, c.video);
+  return a;
+}
+
+Result<AttachedSession> attachSession(const SessionConfig& c, const std::string& runConfigPath, const std::string& outDir,
+                                      PreparedRun& run) {
+  const double fps = run.rig.camera ? run.rig.camera->mode().fps : 30.0;
+  auto a = prepareSession(c, runConfigPath, outDir, run.options.behavior.get(), fps);
+  if (!a) return a;
+  if (c.raw) run.options.stages.recordDir = a->sessionDir + "/raw";
+  chainHooks(run.options.hooks, a->runner, run.options.behavior);
+  return a;
+}
+
+std::string sessionSummaryLine(const AttachedSession& a) {
+  auto outcome = a.runner->outcome();
+  if (!outcome) return "session failed: " + outcome.error().message;
+  const json::Json& s = *outcome;
+  int success = 0, other = 0;
+  for (const auto& t : s.value("tasks", json::Json::array())) (t.value("outcome", "") == "success" ? success : other)++;
+  return "session " + s.value("participant", std::string("?")) + " (" + s.value("status", std::string("?")) + "): " +
+         std::to_string(success) + " of " + std::to_string(s.value("tasks_total", 0)) + " tasks done, " +
+         std::to_string(other) + " timed out or aborted; timeline in " + a.sessionDir + "/timeline.jsonl";
+}
+
+}  // namespace imp::app

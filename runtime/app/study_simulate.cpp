@@ -1,0 +1,209 @@
+#include "runtime/app/study_simulate.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include "runtime/core/file_write.hpp"
+#include "runtime/core/json.hpp"
+#include "runtime/study/participant_script.hpp"
+#include "runtime/study/study_file.hpp"
+#include "runtime/study/study_report.hpp"
+
+namespace imp::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SimulateArgs {
+  std::string study;
+  std::string out;
+  int perGroup = 0;  // 0: the study's participants_per_group
+  int jobs = 2;
+  bool raw = false, noVideo = false, json = false;
+  double alpha = 0.1;
+};
+
+struct Participant {
+  std::string id, group, baseConfig, scenario, session, outDir;
+  double simulatedS = 0;
+  std::uint64_t frames = 0;  // a bound: the session's stop ends the run before
+};
+
+std::string indented(const std::string& text, const std::string& pad) {
+  std::string out;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = text.find('\n', start);
+    const std::string line = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    out += line.empty() ? "\n" : pad + line + "\n";
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
+json::Json operatorJson(const std::vector<study::OperatorAction>& actions) {
+  json::Json list = json::Json::array();
+  for (const study::OperatorAction& a : actions) {
+    json::Json c = {{"at", json::fixed(a.atS, 3)}, {"cmd", a.cmd}};
+    if (!a.note.empty()) c["note"] = a.note;
+    if (a.cmd == "answer") c.update({{"questionnaire", a.questionnaire}, {"item", a.item}, {"value", json::number(a.value)}});
+    list.push_back(c);
+  }
+  return list;
+}
+
+// One participant's session: the operator's plan, the study, the folders.
+std::string sessionText(const study::Study& st, const Participant& p, const study::ParticipantPlan& plan,
+                        const SimulateArgs& args, const std::string& studyDir) {
+  const json::Json session = {{"study", fs::absolute(st.file).string()}, {"participant", p.id}, {"group", p.group},
+                              {"dir", studyDir}, {"video", !args.noVideo}, {"raw", args.raw},
+                              {"operator", operatorJson(plan.operatorActions)}};
+  return "# imp study simulate: participant " + p.id + " of group " + p.group + "\n" +
+         json::formatJson(session, json::Layout::Block) + "\n";
+}
+
+Result<std::vector<Participant>> planAll(const study::Study& st, const SimulateArgs& args, const std::string& studyDir) {
+  const study::Simulation& sim = *st.simulate;
+  const int perGroup = args.perGroup > 0 ? args.perGroup : sim.participantsPerGroup;
+  std::vector<Participant> all;
+  std::uint64_t index = 0;
+  for (const study::Group& g : st.groups) {
+    const auto skill = sim.skills.find(g.id);
+    if (skill == sim.skills.end())
+      return fail(ErrorCode::InvalidArgument, st.file + ": simulate.skills has no skill for group '" + g.id + "'");
+    for (int i = 1; i <= perGroup; ++i, ++index) {
+      char id[80];
+      std::snprintf(id, sizeof id, "%s%02d", g.id.c_str(), i);
+      const std::string base = studyDir + "/sim/" + id;
+      Participant p{id, g.id, sim.runConfig, base + ".scenario.yaml", base + ".session.yaml", base, 0, 0};
+      auto plan = study::planParticipant(st, st.prototype, skill->second, sim.seed * 1000 + index);
+      if (!plan) return withContext(plan.error(), "participant " + p.id + ": ");
+      p.simulatedS = plan->durationS;
+      p.frames = static_cast<std::uint64_t>(std::ceil((plan->durationS + 10.0) * 60.0));  // above any camera's rate
+      if (auto s = files::writeAtomically(p.scenario, plan->scenarioYaml); !s) return std::unexpected(s.error());
+      if (auto s = files::writeAtomically(p.session, sessionText(st, p, *plan, args, studyDir)); !s)
+        return std::unexpected(s.error());
+      all.push_back(std::move(p));
+    }
+  }
+  return all;
+}
+
+// `imp run` of one participant, its output in <id>.log: the same command runs the
+// session again by hand (the log's first line says it).
+pid_t launch(const Participant& p) {
+  const std::string frames = std::to_string(p.frames);
+  std::vector<std::string> args{"imp", "run", "--config", p.baseConfig, "--scenario", p.scenario, "--session", p.session,
+                                "--pace", "fast", "--frames", frames, "--out", p.outDir};
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  const std::string log = p.outDir + ".log";
+  if (std::freopen(log.c_str(), "w", stderr) == nullptr || std::freopen(log.c_str(), "a", stdout) == nullptr) _exit(126);
+  std::string line = "#";
+  for (const std::string& a : args) line += " " + a;
+  std::fprintf(stderr, "%s\n", line.c_str());
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  execv("/proc/self/exe", argv.data());
+  _exit(127);
+}
+
+// Every participant's session, `jobs` at a time; a failed one is reported and the rest go on.
+std::vector<std::string> runAll(const std::vector<Participant>& all, int jobs) {
+  std::map<pid_t, const Participant*> running;
+  std::vector<std::string> failures;
+  std::size_t next = 0, done = 0;
+  const TimestampNs t0 = monotonicNowNs();
+  while (done < all.size()) {
+    while (next < all.size() && static_cast<int>(running.size()) < jobs) {
+      const pid_t pid = launch(all[next]);
+      if (pid < 0) failures.push_back(all[next].id + ": cannot start a process");
+      else running[pid] = &all[next];
+      if (pid < 0) ++done;
+      ++next;
+    }
+    int status = 0;
+    const pid_t pid = wait(&status);
+    if (pid < 0) break;
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const Participant& p = *it->second;
+    running.erase(it);
+    ++done;
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (!ok) failures.push_back(p.id + ": its run failed (see " + p.outDir + ".log)");
+    std::fprintf(stderr, "imp study simulate: [%zu/%zu] %s (group %s, %.0f s simulated) %s, %.0f s elapsed\n", done,
+                 all.size(), p.id.c_str(), p.group.c_str(), p.simulatedS, ok ? "done" : "FAILED",
+                 nsToSeconds(monotonicNowNs() - t0));
+  }
+  return failures;
+}
+
+study::ReportLabels labelsOf(const study::Study& st) {
+  study::ReportLabels labels;
+  for (const study::Group& g : st.groups) labels.groups.push_back({g.id, g.name});
+  for (const study::Task& t : st.tasks) labels.tasks.push_back({t.id, t.title});
+  for (const study::Questionnaire& q : st.questionnaires)
+    for (const study::QuestionItem& i : q.items) labels.items.push_back({q.id, i.id, i.text});
+  return labels;
+}
+
+int simulate(const SimulateArgs& args) {
+  auto st = study::loadStudy(args.study);
+  if (!st) return reportError(st.error(), kExitUsage);
+  if (!st->simulate)
+    return reportError({ErrorCode::InvalidArgument, args.study + ": no simulate: section (the scripted participants)"}, kExitUsage);
+  if (st->simulate->runConfig.empty())
+    return reportError({ErrorCode::InvalidArgument, args.study + ": simulate.run_config: the run config the participants run in"},
+                       kExitUsage);
+  const std::string studyDir = fs::absolute(args.out.empty() ? "studies/" + st->name : args.out).lexically_normal().string();
+  if (fs::exists(studyDir + "/sessions"))
+    return reportError({ErrorCode::InvalidArgument, studyDir + " already holds sessions: give --out another folder"}, kExitUsage);
+  std::error_code ec;
+  fs::create_directories(studyDir + "/sim", ec);
+  if (ec) return reportError({ErrorCode::Io, studyDir + "/sim: " + ec.message()}, kExitFailure);
+  auto all = planAll(*st, args, studyDir);
+  if (!all) return reportError(all.error(), exitCodeFor(all.error()));
+  double simulated = 0;
+  for (const Participant& p : *all) simulated += p.simulatedS;
+  std::fprintf(stderr, "imp study simulate: %zu participants, %.0f s of sessions, %d at a time, into %s\n", all->size(),
+               simulated, args.jobs, studyDir.c_str());
+  const std::vector<std::string> failures = runAll(*all, std::max(1, args.jobs));
+  for (const std::string& f : failures) std::fprintf(stderr, "imp study simulate: %s\n", f.c_str());
+  auto results = study::readStudyResults(studyDir);
+  if (!results) return reportError(results.error(), kExitFailure);
+  const study::StudyReport report = study::analyzeStudy(*results, labelsOf(*st), args.alpha);
+  if (auto s = study::writeReport(report, studyDir, studyDir + "/report"); !s) return reportError(s.error(), kExitFailure);
+  std::cout << (args.json ? study::reportJson(report) : study::reportTable(report)) << "\n";
+  std::cerr << "imp study simulate: report in " << studyDir << "/report/index.html\n";
+  return failures.empty() ? kExitOk : kExitFailure;
+}
+
+CLI::App* simulateOptions(CLI::App& group, SimulateArgs& a) {
+  CLI::App* cmd = group.add_subcommand("simulate", "Run a whole study on the simulated rig: sessions, videos, timelines, report");
+  cmd->add_option("STUDY_FILE", a.study, "The study file (with a simulate: section)")->required();
+  cmd->add_option("--out", a.out, "STUDY_DIR (default: studies/<study>)");
+  cmd->add_option("--participants", a.perGroup, "Participants per group (default: the study's)")->check(CLI::Range(1, 999));
+  cmd->add_option("--jobs", a.jobs, "Sessions run at a time")->capture_default_str()->check(CLI::Range(1, 64));
+  cmd->add_option("--alpha", a.alpha, "Significance level of the report")->capture_default_str()->check(finiteWithin(1e-6, 0.5));
+  cmd->add_flag("--raw", a.raw, "Also record each session's raw frames and inputs (for imp replay)");
+  cmd->add_flag("--no-video", a.noVideo, "No left.avi/right.avi per session");
+  cmd->add_flag("--json", a.json, "The report as JSON on stdout");
+  return cmd;
+}
+
+}  // namespace
+
+Command addStudySimulateCommand(CLI::App& studyGroup) {
+  return addCommand<SimulateArgs>(studyGroup, simulateOptions, simulate);
+}
+
+}  // namespace imp::app

@@ -1,0 +1,32 @@
+#pragma once
+// Whether a replayed session reproduced its timeline (`imp replay`): the same tasks
+// started and ended with the same outcomes and error counts, the same user events in
+// the same order, the same errors - and how far apart the task times are. Model state
+// lines are not compared one by one: the model steps on its own clock, so a change may
+// land one frame earlier or later; what it decides (a task's end) is compared.
+#include <string>
+#include <vector>
+
+#include "hal/result.hpp"
+#include "runtime/core/json.hpp"
+
+namespace imp::study {
+
+// A timeline's lines; a torn last line (a killed session) is left out and counted.
+struct TimelineLines {
+  std::vector<json::Json> lines;
+  bool tornLastLine = false;
+};
+Result<TimelineLines> readTimelineLines(const std::string& path);
+
+struct TimelineComparison {
+  bool same = false;              // the compared sequences are equal
+  std::size_t compared = 0;       // lines compared (of the original)
+  std::string firstDifference;    // "line 12: task_end t2 success 1 vs task_end t2 timeout 1"
+  double maxTaskTimeDiffS = 0;    // largest |time_s| difference of a task both ended
+  std::vector<double> originalTimes, replayTimes;  // time_s per ended task, in order
+};
+
+TimelineComparison compareTimelines(const std::vector<json::Json>& original, const std::vector<json::Json>& replay);
+
+}  // namespace imp::study

@@ -1,0 +1,169 @@
+// Study sessions end to end on the simulated rig (issue 16): `imp study simulate` on a
+// small study - its sessions, timelines, videos and report - `imp replay` of one of its
+// sessions, and a session killed mid-task.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/videoio.hpp>
+#include <thread>
+
+#include "runtime/core/json.hpp"
+#include "tests/run_imp.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using imp::test::runImp;
+
+const std::string kConfig = IMP_TEST_CONFIG_DIR;
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+std::vector<imp::json::Json> timeline(const fs::path& p, bool allowTornLast = false) {
+  std::vector<imp::json::Json> lines;
+  std::ifstream in(p);
+  std::vector<std::string> text;
+  for (std::string l; std::getline(in, l);) text.push_back(l);
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    auto j = imp::json::parseJson(text[i], p.string());
+    if (!j && allowTornLast && i + 1 == text.size()) break;
+    EXPECT_TRUE(j.has_value()) << p << ":" << i + 1 << ": " << text[i];
+    if (j) lines.push_back(*j);
+  }
+  return lines;
+}
+
+int count(const std::vector<imp::json::Json>& lines, const std::string& kind) {
+  int n = 0;
+  for (const auto& l : lines) n += l.value("kind", "") == kind;
+  return n;
+}
+
+// Two groups of two, the oven's first task (the quick start) and one question: small
+// enough for the default tier, whole enough to make every file of a study.
+class StudyRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("imp_study_run_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "study.yaml")
+        << "study: oven-mini\n"
+        << "prototype: " << kConfig << "/prototypes/oven.yaml\n"
+        << "groups: [{id: A, name: real product}, {id: C, name: mixed reality}]\n"
+        << "state_labels: {mode: {0: idle, 1: setting, 2: cooking, 3: paused, 4: done}, function: {0: none, 1: microwave}}\n"
+        << "tasks:\n"
+        << "  - id: t1\n    title: Warm a cup of milk\n    instruction: Warm the milk for one minute at full power.\n"
+        << "    reset: [stop, stop]\n"
+        << "    success: 'mode == \"cooking\" and function == \"microwave\" and power_w == 1000 and timer >= 45'\n"
+        << "    time_limit_s: 60\n    errors: {any_except: [start]}\n"
+        << "    script: [{press: start}, {press: start}]\n    slips: [light]\n"
+        << "questionnaires:\n  - {id: satisfaction, when: after, scale: {min: 0, max: 5}, items: [{id: easiness, text: Easiness}]}\n"
+        << "simulate:\n  participants_per_group: 2\n  seed: 3\n"
+        << "  run_config: " << kConfig << "/sim/oven-study.yaml\n"
+        << "  skills:\n"
+        << "    A: {read_s: [2, 0.3], step_s: [1.0, 0.2], slip_p: 0.0, answers: {easiness: [4, 0.5]}}\n"
+        << "    C: {read_s: [2, 0.3], step_s: [1.4, 0.2], slip_p: 0.5, answers: {easiness: [3, 0.5]}}\n";
+    simulated_ = runImp("study simulate " + (dir_ / "study.yaml").string() + " --raw --out " + (dir_ / "S").string());
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+
+  static inline fs::path dir_;
+  static inline imp::test::Outcome simulated_;
+};
+
+TEST_F(StudyRun, SimulateMakesEverySessionAndTheReport) {
+  ASSERT_EQ(simulated_.exitCode, 0) << simulated_.output;
+  const fs::path s = dir_ / "S";
+  EXPECT_TRUE(fs::exists(s / "study.yaml"));
+  for (const char* id : {"A01", "A02", "C01", "C02"}) {
+    const fs::path session = s / "sessions" / id;
+    const auto lines = timeline(session / "timeline.jsonl");
+    ASSERT_FALSE(lines.empty()) << id;
+    EXPECT_EQ(lines.front()["kind"], "session_start");
+    EXPECT_EQ(lines.back()["kind"], "session_end");
+    EXPECT_EQ(count(lines, "task_start"), 1) << id;
+    EXPECT_EQ(count(lines, "answer"), 1) << id;
+    EXPECT_GE(count(lines, "user_event"), 2) << id << ": the two presses of start";
+    bool success = false;
+    for (const auto& l : lines)
+      if (l["kind"] == "task_end") success = l["outcome"] == "success";
+    EXPECT_TRUE(success) << id << "\n" << readFile(session / "timeline.jsonl");
+    auto summary = imp::json::parseJson(readFile(session / "session.json"), "session.json");
+    ASSERT_TRUE(summary) << summary.error().message;
+    EXPECT_EQ((*summary)["status"], "complete");
+    for (const char* eye : {"left.avi", "right.avi"}) {
+      cv::VideoCapture video((session / eye).string(), cv::CAP_OPENCV_MJPEG);
+      ASSERT_TRUE(video.isOpened()) << session / eye;
+      EXPECT_GT(video.get(cv::CAP_PROP_FRAME_COUNT), 15) << "a second of video at least";
+    }
+  }
+  for (const char* f : {"index.html", "descriptives.csv", "anova.csv", "sessions.csv", "plots/task_t1_time.png"})
+    EXPECT_TRUE(fs::exists(s / "report" / f)) << f;
+  const std::string html = readFile(s / "report" / "index.html");
+  EXPECT_NE(html.find("sessions/C02/left.avi"), std::string::npos);
+  EXPECT_NE(html.find("Warm a cup of milk"), std::string::npos);
+}
+
+TEST_F(StudyRun, ReplayReproducesASessionsTimeline) {
+  ASSERT_EQ(simulated_.exitCode, 0) << simulated_.output;
+  const fs::path session = dir_ / "S" / "sessions" / "C01";
+  auto r = runImp("replay " + session.string() + " --json");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("\"reproduced\": true"), std::string::npos) << r.output;
+  const auto original = timeline(session / "timeline.jsonl");
+  const auto replayed = timeline(session / "replay" / "sessions" / "C01" / "timeline.jsonl");
+  EXPECT_EQ(count(original, "user_event"), count(replayed, "user_event"));
+  EXPECT_EQ(count(original, "error"), count(replayed, "error"));
+}
+
+// SIGKILL mid-task: every timeline line written is there and reads (but at most a torn
+// last one), and the video is playable after `imp recover-video`, up to the last second.
+TEST_F(StudyRun, AKilledSessionLeavesItsTimelineAndARecoverableVideo) {
+  ASSERT_EQ(simulated_.exitCode, 0) << simulated_.output;
+  const fs::path other = dir_ / "killed";
+  const std::string imp = std::string(IMP_BINARY_DIR) + "/runtime/app/imp";
+  const std::string sim = (dir_ / "S" / "sim").string(), studyDir = other.string();
+  const std::string config = kConfig + "/sim/oven-study.yaml", scenario = sim + "/A01.scenario.yaml",
+                    session = sim + "/A01.session.yaml";
+  const pid_t child = fork();
+  if (child == 0) {
+    freopen("/dev/null", "w", stderr);
+    execl(imp.c_str(), imp.c_str(), "run", "--config", config.c_str(), "--scenario", scenario.c_str(), "--session",
+          session.c_str(), "--pace", "realtime", "--study-dir", studyDir.c_str(), "--out", studyDir.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const fs::path tl = other / "sessions" / "A01" / "timeline.jsonl";
+  bool started = false;
+  for (int i = 0; i < 600 && !started; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    started = readFile(tl).find("task_start") != std::string::npos;
+  }
+  ASSERT_TRUE(started) << "the task never started";
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(child, SIGKILL);
+  waitpid(child, nullptr, 0);
+  const auto lines = timeline(tl, true);
+  EXPECT_EQ(count(lines, "session_start"), 1);
+  EXPECT_EQ(count(lines, "task_start"), 1);
+  EXPECT_EQ(count(lines, "session_end"), 0) << "it was killed";
+  for (std::size_t i = 0; i < lines.size(); ++i) EXPECT_EQ(lines[i]["seq"], i + 1);
+  const fs::path left = other / "sessions" / "A01" / "left.avi";
+  auto r = runImp("recover-video " + left.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  cv::VideoCapture video(left.string(), cv::CAP_OPENCV_MJPEG);
+  ASSERT_TRUE(video.isOpened());
+  int frames = 0;
+  for (cv::Mat f; video.read(f);) ++frames;
+  EXPECT_GE(frames, 15) << "at least the second before the task and the 1.5 s into it, at 15 Hz, less the last second";
+}
+
+}  // namespace
