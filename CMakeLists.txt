@@ -37,6 +37,9 @@ find_package(glm REQUIRED)
 # The haptic loop's physics (runtime/haptics): rigid bodies, contact, the tool.
 pkg_check_modules(IMP_BULLET REQUIRED IMPORTED_TARGET bullet)
 find_package(TinyGLTF REQUIRED)
+# The study report's F, Student t, normal and chi-squared distributions and quadrature
+# (runtime/study only; header-only).
+find_package(Boost 1.71 REQUIRED)
 
 add_subdirectory(hal)
 add_subdirectory(runtime)

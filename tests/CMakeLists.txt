@@ -1,17 +1,18 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# imp_test(NAME SOURCES... LIBS ... LABELS ...): one gtest binary, its tests discovered by ctest.
+# imp_test(NAME SOURCES... LIBS ... LABELS ... [PREFIX P]): one gtest binary, its tests discovered by
+# ctest (named P<Suite>.<Test>: a prefix lets `ctest -R` pick a binary's tests by one word).
 # Label "long": the long tier only. Label "threads": the threaded parts (behaviour thread, control
 # server, V4L2 reopen, the frame loop's threads) that `ctest --preset tsan` runs under ThreadSanitizer.
 function(imp_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "PREFIX" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest_main ${T_LIBS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE IMP_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                                              IMP_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${T_PREFIX}" PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 
 imp_test(hal_test SOURCES hal_lifecycle_test.cpp hal_registry_test.cpp param_tree_test.cpp
@@ -185,3 +186,8 @@ imp_test(haptics_cli_test SOURCES haptics_cli_test.cpp LIBS imp_haptics imp_core
 add_dependencies(haptics_cli_test imp)
 add_subdirectory(fuzz)
 imp_test(fuzz_findings_test SOURCES fuzz_findings_test.cpp LIBS imp_core imp_behavior imp_render)
+
+# The study report (issue 16 part 6): the statistics against Tables 5.1, 5.2 and 5.4 and
+# tabulated studentized range values.
+imp_test(study_report_test PREFIX "study." SOURCES study_statistics_test.cpp LIBS imp_study_report)
+target_link_libraries(study_report_test PRIVATE Boost::headers)
