@@ -187,7 +187,8 @@ add_dependencies(haptics_cli_test imp)
 add_subdirectory(fuzz)
 imp_test(fuzz_findings_test SOURCES fuzz_findings_test.cpp LIBS imp_core imp_behavior imp_render)
 
-# The study report (issue 16 part 6): the statistics against Tables 5.1, 5.2 and 5.4 and
-# tabulated studentized range values.
-imp_test(study_report_test PREFIX "study." SOURCES study_statistics_test.cpp LIBS imp_study_report)
+# The study report (issue 16 part 6): the statistics against Tables 5.1-5.4 and tabulated
+# studentized range values, the timeline reader and the report of a synthetic study.
+imp_test(study_report_test PREFIX "study." SOURCES study_statistics_test.cpp study_report_test.cpp
+         LIBS imp_study_report imp_core opencv_core opencv_imgcodecs)
 target_link_libraries(study_report_test PRIVATE Boost::headers)

@@ -2,7 +2,10 @@
 # the scripted participant of the simulated rig, sessions and their timeline, the statistics
 # report. On hal/, runtime/core/, behavior/ and interaction/ (tests/include_rules).
 
-# `imp study report` (issue 16 part 6): the statistics of dissertation 5.3.4. Boost.Math
-# (header-only) for the F, t, normal and chi-squared distributions.
-add_library(imp_study_report STATIC statistics.cpp studentized_range.cpp)
-target_link_libraries(imp_study_report PUBLIC imp_hal imp_core PRIVATE Boost::headers)
+# `imp study report` (issue 16 part 6): the timelines' results, the statistics of
+# dissertation 5.3.4 and the report's files. Boost.Math (header-only) for the F, t,
+# normal and chi-squared distributions; OpenCV to draw the box plots.
+add_library(imp_study_report STATIC statistics.cpp studentized_range.cpp session_results.cpp study_report.cpp
+            report_text.cpp report_csv.cpp report_html.cpp report_format.cpp box_plot.cpp)
+target_link_libraries(imp_study_report PUBLIC imp_hal imp_core PRIVATE Boost::headers opencv_core opencv_imgproc
+                      opencv_imgcodecs)

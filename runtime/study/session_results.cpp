@@ -1,0 +1,239 @@
+#include "runtime/study/session_results.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "runtime/core/json.hpp"
+
+namespace imp::study {
+namespace {
+
+using json::Json;
+namespace fs = std::filesystem;
+
+// Reads one timeline line by line; `where` is "file:line: " of the line at hand.
+class TimelineReader {
+ public:
+  TimelineReader(const std::string& path, std::vector<std::string>& warnings) : warnings_(warnings) {
+    session_.timelinePath = path;
+    session_.id = fs::path(path).parent_path().filename().string();
+  }
+
+  Status line(const Json& j, const std::string& where);
+  Result<SessionResult> finish(const std::string& path);
+
+ private:
+  Status sessionStart(const Json& j, const std::string& where);
+  Status taskEnd(const Json& j, const std::string& where);
+  Status answer(const Json& j, const std::string& where);
+
+  SessionResult session_;
+  std::vector<std::string>& warnings_;
+  bool started_ = false;
+  std::map<std::string, int> running_;  // task -> index: started, not ended yet
+  std::map<std::string, int> indexOf_;  // task -> index of its task_start
+};
+
+// "file:7: task_end: \"time_s\" missing, a number >= 0 expected"
+std::unexpected<Error> keyError(const Json& j, const char* key, const std::string& expected, const std::string& where) {
+  const std::string kind = json::getString(j, "kind").value_or("");
+  const auto it = j.find(key);
+  return fail(ErrorCode::InvalidArgument, where + (kind.empty() ? "" : kind + ": ") + "\"" + key + "\" " +
+                                              (it == j.end() ? "missing" : "is " + json::kindOf(*it)) + ", " +
+                                              expected + " expected");
+}
+
+Result<std::string> stringAt(const Json& j, const char* key, const std::string& where) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_string()) return keyError(j, key, "a string", where);
+  return it->get<std::string>();
+}
+
+Result<double> numberAt(const Json& j, const char* key, const std::string& where) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_number() || !std::isfinite(it->get<double>()) || it->get<double>() < 0)
+    return keyError(j, key, "a number >= 0", where);
+  return it->get<double>();
+}
+
+Result<TaskOutcome> outcomeOf(const std::string& text, const std::string& where) {
+  if (text == "success") return TaskOutcome::Success;
+  if (text == "timeout") return TaskOutcome::Timeout;
+  if (text == "aborted") return TaskOutcome::Aborted;
+  return fail(ErrorCode::InvalidArgument,
+              where + "task_end: outcome '" + text + "' is not one of success, timeout, aborted");
+}
+
+Status TimelineReader::sessionStart(const Json& j, const std::string& where) {
+  if (started_) return fail(ErrorCode::InvalidArgument, where + "a second session_start in one timeline");
+  auto participant = stringAt(j, "participant", where);
+  if (!participant) return std::unexpected(participant.error());
+  auto group = stringAt(j, "group", where);
+  if (!group) return std::unexpected(group.error());
+  session_.participant = *participant;
+  session_.group = *group;
+  started_ = true;
+  return {};
+}
+
+Status TimelineReader::taskEnd(const Json& j, const std::string& where) {
+  auto task = stringAt(j, "task", where);
+  if (!task) return std::unexpected(task.error());
+  auto outcomeText = stringAt(j, "outcome", where);
+  if (!outcomeText) return std::unexpected(outcomeText.error());
+  auto outcome = outcomeOf(*outcomeText, where);
+  if (!outcome) return std::unexpected(outcome.error());
+  auto time = numberAt(j, "time_s", where);
+  if (!time) return std::unexpected(time.error());
+  auto errors = numberAt(j, "errors", where);
+  if (!errors) return std::unexpected(errors.error());
+  if (*errors != std::floor(*errors))
+    return fail(ErrorCode::InvalidArgument, where + "task_end: \"errors\" is not a whole number");
+  const TaskResult result{*task, indexOf_.count(*task) ? indexOf_[*task] : 0, *outcome, *time,
+                          static_cast<int>(*errors)};
+  running_.erase(*task);
+  auto same = [&](const TaskResult& r) { return r.task == *task; };
+  if (auto it = std::find_if(session_.tasks.begin(), session_.tasks.end(), same); it != session_.tasks.end()) {
+    warnings_.push_back(where + "task '" + *task + "' ended a second time: the last end counts");
+    session_.tasks.erase(it);
+  }
+  session_.tasks.push_back(result);
+  return {};
+}
+
+Status TimelineReader::answer(const Json& j, const std::string& where) {
+  auto questionnaire = stringAt(j, "questionnaire", where);
+  if (!questionnaire) return std::unexpected(questionnaire.error());
+  auto item = stringAt(j, "item", where);
+  if (!item) return std::unexpected(item.error());
+  const auto value = j.find("value");
+  if (value == j.end() || !value->is_number()) {
+    warnings_.push_back(where + "answer to " + *questionnaire + "/" + *item +
+                        " is not a number: left out of the statistics");
+    return {};
+  }
+  auto same = [&](const Answer& a) { return a.questionnaire == *questionnaire && a.item == *item; };
+  if (auto it = std::find_if(session_.answers.begin(), session_.answers.end(), same); it != session_.answers.end()) {
+    warnings_.push_back(where + "item " + *questionnaire + "/" + *item + " answered again: the last answer counts");
+    session_.answers.erase(it);
+  }
+  session_.answers.push_back({*questionnaire, *item, value->get<double>()});
+  return {};
+}
+
+Status TimelineReader::line(const Json& j, const std::string& where) {
+  if (!j.is_object()) return fail(ErrorCode::InvalidArgument, where + "a timeline line is an object, not " + json::kindOf(j));
+  auto kind = stringAt(j, "kind", where);
+  if (!kind) return std::unexpected(kind.error());
+  if (*kind == "session_start") return sessionStart(j, where);
+  if (!started_) return fail(ErrorCode::InvalidArgument, where + *kind + " before the session_start line");
+  if (*kind == "task_start") {
+    auto task = stringAt(j, "task", where);
+    if (!task) return std::unexpected(task.error());
+    const auto index = j.find("index");
+    indexOf_[*task] = index != j.end() && index->is_number_integer() ? index->get<int>() : 0;
+    running_[*task] = indexOf_[*task];
+    return {};
+  }
+  if (*kind == "task_end") return taskEnd(j, where);
+  if (*kind == "answer") return answer(j, where);
+  if (*kind == "session_end") {
+    auto status = stringAt(j, "status", where);
+    if (!status) return std::unexpected(status.error());
+    session_.endStatus = *status;
+  }
+  return {};  // the other kinds (events, marks, state ...) carry no result
+}
+
+Result<SessionResult> TimelineReader::finish(const std::string& path) {
+  if (!started_) return fail(ErrorCode::InvalidArgument, path + ": no session_start line");
+  for (const auto& [task, index] : running_) session_.notEnded.push_back(task);
+  return std::move(session_);
+}
+
+// Tasks that some session has a result for and another has not: said per session.
+void reportMissingTasks(StudyResults& study) {
+  std::set<std::string> tasks;
+  for (const SessionResult& s : study.sessions)
+    for (const TaskResult& t : s.tasks) tasks.insert(t.task);
+  for (const SessionResult& s : study.sessions) {
+    for (const std::string& t : s.notEnded)
+      study.warnings.push_back("session " + s.id + ": task '" + t + "' started but not ended: no result");
+    for (const std::string& t : tasks)
+      if (!s.find(t) && std::find(s.notEnded.begin(), s.notEnded.end(), t) == s.notEnded.end())
+        study.warnings.push_back("session " + s.id + ": task '" + t + "' never started: no result");
+  }
+}
+
+}  // namespace
+
+const char* toString(TaskOutcome outcome) {
+  switch (outcome) {
+    case TaskOutcome::Success: return "success";
+    case TaskOutcome::Timeout: return "timeout";
+    case TaskOutcome::Aborted: return "aborted";
+  }
+  return "?";
+}
+
+const TaskResult* SessionResult::find(const std::string& task) const {
+  for (const TaskResult& t : tasks)
+    if (t.task == task) return &t;
+  return nullptr;
+}
+
+Result<SessionResult> readTimeline(const std::string& path, std::vector<std::string>& warnings) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail(ErrorCode::NotFound, path + ": cannot open");
+  TimelineReader reader(path, warnings);
+  std::string text;
+  for (int number = 1; std::getline(in, text); ++number) {
+    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string where = path + ":" + std::to_string(number) + ": ";
+    auto j = json::parseJson(text, path + ":" + std::to_string(number));
+    if (!j) {
+      // Lines are appended and flushed one by one: only the last can be cut by a kill.
+      if (in.peek() == std::char_traits<char>::eof()) {
+        warnings.push_back(where + "torn last line skipped (the session was killed?): " + j.error().message);
+        break;
+      }
+      return std::unexpected(j.error());
+    }
+    if (auto s = reader.line(*j, where); !s) return std::unexpected(s.error());
+  }
+  if (in.bad()) return fail(ErrorCode::Io, path + ": read failed");
+  return reader.finish(path);
+}
+
+Result<StudyResults> readStudyResults(const std::string& studyDir) {
+  const fs::path sessions = fs::path(studyDir) / "sessions";
+  std::error_code ec;
+  if (!fs::is_directory(sessions, ec))
+    return fail(ErrorCode::NotFound, sessions.string() + ": no such folder (is " + studyDir + " a study folder?)");
+  std::vector<fs::path> folders;
+  for (const fs::directory_entry& e : fs::directory_iterator(sessions, ec))
+    if (e.is_directory()) folders.push_back(e.path());
+  if (ec) return fail(ErrorCode::Io, sessions.string() + ": " + ec.message());
+  std::sort(folders.begin(), folders.end());
+  StudyResults study;
+  study.studyDir = studyDir;
+  for (const fs::path& folder : folders) {
+    const fs::path timeline = folder / "timeline.jsonl";
+    if (!fs::exists(timeline, ec)) {
+      study.warnings.push_back(folder.string() + ": no timeline.jsonl: not a session, skipped");
+      continue;
+    }
+    auto session = readTimeline(timeline.string(), study.warnings);
+    if (!session) return std::unexpected(session.error());
+    study.sessions.push_back(std::move(*session));
+  }
+  if (study.sessions.empty()) return fail(ErrorCode::InvalidArgument, sessions.string() + ": no session timelines");
+  reportMissingTasks(study);
+  return study;
+}
+
+}  // namespace imp::study

@@ -1,0 +1,54 @@
+#pragma once
+// The results of a study's sessions, read off their timelines (README.md: the timeline):
+// per session the participant and group of its session_start, its task_end lines and its
+// questionnaire answers. A torn last line (a killed session) is skipped with a warning;
+// any other line that is not a timeline line is an error naming "file:line".
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hal/result.hpp"
+
+namespace imp::study {
+
+enum class TaskOutcome { Success, Timeout, Aborted };
+const char* toString(TaskOutcome outcome);
+
+struct TaskResult {
+  std::string task;
+  int index = 0;  // from the task's task_start (1-based); 0 when it had none
+  TaskOutcome outcome = TaskOutcome::Success;
+  double timeS = 0;
+  int errors = 0;
+};
+
+struct Answer {
+  std::string questionnaire, item;
+  double value = 0;
+};
+
+struct SessionResult {
+  std::string id;  // the session's folder under sessions/
+  std::string timelinePath;
+  std::string participant, group;
+  std::vector<TaskResult> tasks;           // ended tasks, in the order they ended
+  std::vector<std::string> notEnded;       // started, never ended: no result
+  std::vector<Answer> answers;             // the last answer per item
+  std::optional<std::string> endStatus;    // session_end's status; none after a kill
+
+  const TaskResult* find(const std::string& task) const;
+};
+
+struct StudyResults {
+  std::string studyDir;
+  std::vector<SessionResult> sessions;  // by folder name
+  std::vector<std::string> warnings;    // "file:line: ..." or "session X: ..."
+};
+
+// One timeline. `warnings` gets what was skipped (a torn last line, a repeated answer).
+Result<SessionResult> readTimeline(const std::string& path, std::vector<std::string>& warnings);
+// Every STUDY_DIR/sessions/*/timeline.jsonl; a session folder without one is a warning.
+// The tasks some sessions ended and others did not are reported as warnings too.
+Result<StudyResults> readStudyResults(const std::string& studyDir);
+
+}  // namespace imp::study

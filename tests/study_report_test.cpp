@@ -1,0 +1,286 @@
+// The timeline reader (torn last line, malformed lines, tasks not ended) and the report
+// of a small synthetic study: its CSVs against figures computed here from the numbers
+// the timelines were written with, the box plots decoded, the HTML's session links.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "runtime/study/box_plot.hpp"
+#include "runtime/study/session_results.hpp"
+#include "runtime/study/study_report.hpp"
+#include "tests/study_fixture.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace imp::study;
+using imp::test::FixtureSession;
+
+std::string readAll(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+bool mentions(const std::vector<std::string>& lines, const std::string& what) {
+  for (const std::string& l : lines)
+    if (l.find(what) != std::string::npos) return true;
+  return false;
+}
+
+TEST(TimelineReader, ReadsTheResultsOfASession) {
+  const auto dir = imp::test::freshDir("imp_study_read");
+  const FixtureSession s{"p7", "B", {{"t1", "success", 41.25, 2}, {"t2", "aborted", 12, 0}}, {{"q1", 4}}};
+  imp::test::writeTimeline(dir, "p7", imp::test::timelineLines(s));
+  std::vector<std::string> warnings;
+  auto r = readTimeline((dir / "sessions/p7/timeline.jsonl").string(), warnings);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->id, "p7");
+  EXPECT_EQ(r->participant, "p7");
+  EXPECT_EQ(r->group, "B");
+  ASSERT_EQ(r->tasks.size(), 2u);
+  EXPECT_EQ(r->tasks[0].task, "t1");
+  EXPECT_EQ(r->tasks[0].index, 1);
+  EXPECT_DOUBLE_EQ(r->tasks[0].timeS, 41.25);
+  EXPECT_EQ(r->tasks[0].errors, 2);
+  EXPECT_EQ(r->tasks[1].outcome, TaskOutcome::Aborted);
+  ASSERT_EQ(r->answers.size(), 1u);
+  EXPECT_EQ(r->answers[0].item, "q1");
+  EXPECT_DOUBLE_EQ(r->answers[0].value, 4);
+  EXPECT_EQ(r->endStatus, "complete");
+  EXPECT_TRUE(warnings.empty());
+  fs::remove_all(dir);
+}
+
+TEST(TimelineReader, TornLastLineIsSkippedWithAWarning) {
+  const auto dir = imp::test::freshDir("imp_study_torn");
+  FixtureSession s{"p1", "A", {{"t1", "success", 20, 0}}, {}};
+  auto lines = imp::test::timelineLines(s);
+  lines.pop_back();  // killed: no session_end, and the line being written cut short
+  imp::test::writeTimeline(dir, "p1", lines, R"({"seq": 9, "t": 30.1, "kind": "user_ev)");
+  std::vector<std::string> warnings;
+  auto r = readTimeline((dir / "sessions/p1/timeline.jsonl").string(), warnings);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->tasks.size(), 1u);
+  EXPECT_FALSE(r->endStatus.has_value());
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("timeline.jsonl:" + std::to_string(lines.size() + 1) + ": torn last line"),
+            std::string::npos)
+      << warnings[0];
+  fs::remove_all(dir);
+}
+
+TEST(TimelineReader, MalformedMiddleLineIsAnErrorNamingFileAndLine) {
+  const auto dir = imp::test::freshDir("imp_study_bad");
+  auto lines = imp::test::timelineLines({"p1", "A", {{"t1", "success", 20, 0}}, {}});
+  lines[2] = lines[2].substr(0, lines[2].size() / 2);  // a cut line that is not the last
+  imp::test::writeTimeline(dir, "p1", lines);
+  std::vector<std::string> warnings;
+  const std::string path = (dir / "sessions/p1/timeline.jsonl").string();
+  auto r = readTimeline(path, warnings);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, imp::ErrorCode::InvalidArgument);
+  EXPECT_EQ(r.error().message.rfind(path + ":3: byte ", 0), 0u) << r.error().message;
+  // A line that is JSON but not a timeline line names the key.
+  lines = imp::test::timelineLines({"p1", "A", {{"t1", "success", 20, 0}}, {}});
+  lines[3] = R"({"seq": 4, "kind": "task_end", "task": "t1", "outcome": "success", "errors": 0})";
+  imp::test::writeTimeline(dir, "p1", lines);
+  r = readTimeline(path, warnings);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().message, path + ":4: task_end: \"time_s\" missing, a number >= 0 expected");
+  fs::remove_all(dir);
+}
+
+TEST(TimelineReader, TasksNotEndedAreReported) {
+  const auto dir = imp::test::freshDir("imp_study_missing");
+  imp::test::writeTimeline(dir, "p1", imp::test::timelineLines({"p1", "A", {{"t1", "success", 20, 0}, {"t2", "success", 30, 1}}, {}}));
+  auto lines = imp::test::timelineLines({"p2", "B", {{"t1", "success", 25, 0}, {"t2", "success", 31, 0}}, {}});
+  lines.erase(lines.begin() + 6);  // t2's task_end
+  lines.pop_back();                // session_end
+  imp::test::writeTimeline(dir, "p2", lines);
+  imp::test::writeTimeline(dir, "p3", imp::test::timelineLines({"p3", "B", {{"t1", "success", 22, 0}}, {}}));
+  auto study = readStudyResults(dir.string());
+  ASSERT_TRUE(study) << study.error().message;
+  ASSERT_EQ(study->sessions.size(), 3u);
+  EXPECT_EQ(study->sessions[1].notEnded, std::vector<std::string>{"t2"});
+  EXPECT_TRUE(mentions(study->warnings, "session p2: task 't2' started but not ended"));
+  EXPECT_TRUE(mentions(study->warnings, "session p3: task 't2' never started"));
+  auto report = analyzeStudy(*study, {}, 0.1);
+  ASSERT_EQ(report.tasks.size(), 2u);
+  EXPECT_EQ(report.tasks[1].noResult, (std::vector<int>{0, 2}));
+  EXPECT_EQ(report.tasks[1].time.groups[1].n, 0u);
+  fs::remove_all(dir);
+}
+
+TEST(TimelineReader, AStudyDirWithoutSessionsIsAnError) {
+  const auto dir = imp::test::freshDir("imp_study_none");
+  auto r = readStudyResults(dir.string());
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, imp::ErrorCode::NotFound);
+  EXPECT_NE(r.error().message.find("sessions: no such folder"), std::string::npos) << r.error().message;
+  fs::remove_all(dir);
+}
+
+TEST(BoxPlot, QuartilesWhiskersAndOutliers) {
+  const BoxStats s = boxStats({1, 2, 3, 4, 5, 6, 7, 8, 30});
+  EXPECT_DOUBLE_EQ(s.median, 5);
+  EXPECT_DOUBLE_EQ(s.q1, 3);  // R's quantile(type 7)
+  EXPECT_DOUBLE_EQ(s.q3, 7);
+  EXPECT_DOUBLE_EQ(s.whiskerLow, 1);
+  EXPECT_DOUBLE_EQ(s.whiskerHigh, 8);  // 30 is beyond 7 + 1.5 * 4
+  EXPECT_EQ(s.outliers, std::vector<double>{30});
+  EXPECT_DOUBLE_EQ(s.mean, 66.0 / 9);
+}
+
+// The synthetic study's numbers per (task, group) and per (item, group), as written.
+struct Expected {
+  std::map<std::pair<std::string, std::string>, std::vector<double>> time, errors, answers;
+};
+
+Expected expectedOf(const std::vector<FixtureSession>& sessions) {
+  Expected e;
+  for (const FixtureSession& s : sessions) {
+    for (const auto& t : s.tasks) {
+      e.errors[{t.task, s.group}].push_back(t.errors);
+      if (t.outcome == "success") e.time[{t.task, s.group}].push_back(t.timeS);
+    }
+    for (const auto& [item, value] : s.answers) e.answers[{item, s.group}].push_back(value);
+  }
+  return e;
+}
+
+double meanOf(const std::vector<double>& v) {
+  double sum = 0;
+  for (double x : v) sum += x;
+  return sum / static_cast<double>(v.size());
+}
+
+double sdOf(const std::vector<double>& v) {
+  double squares = 0;
+  for (double x : v) squares += (x - meanOf(v)) * (x - meanOf(v));
+  return std::sqrt(squares / static_cast<double>(v.size() - 1));
+}
+
+std::vector<std::vector<std::string>> csvRows(const fs::path& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(readAll(path));
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> fields;
+    std::istringstream fieldsIn(line);
+    for (std::string f; std::getline(fieldsIn, f, ',');) fields.push_back(f);
+    if (!line.empty() && line.back() == ',') fields.push_back("");
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+class SmallStudyReport : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = imp::test::freshDir("imp_study_report");
+    sessions_ = imp::test::smallStudy();
+    imp::test::writeStudy(dir_, sessions_);
+    auto results = readStudyResults(dir_.string());
+    ASSERT_TRUE(results) << results.error().message;
+    report_ = analyzeStudy(*results, {}, 0.1);
+    out_ = dir_ / "report";
+    auto s = writeReport(report_, dir_.string(), out_.string());
+    ASSERT_TRUE(s) << s.error().message;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path dir_, out_;
+  std::vector<FixtureSession> sessions_;
+  StudyReport report_;
+};
+
+TEST_F(SmallStudyReport, DescriptivesCsvHoldsTheSessionsFigures) {
+  const Expected e = expectedOf(sessions_);
+  int checked = 0;
+  for (const auto& row : csvRows(out_ / "descriptives.csv")) {
+    if (row[0] == "task" || row[2] == "Total") continue;
+    const auto& samples = (row[1] == "time_s" ? e.time : e.errors).at({row[0], row[2]});
+    EXPECT_EQ(std::stoul(row[3]), samples.size()) << row[0] << " " << row[1] << " " << row[2];
+    EXPECT_NEAR(std::stod(row[4]), meanOf(samples), 1e-9);
+    EXPECT_NEAR(std::stod(row[5]), sdOf(samples), 1e-9);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2 * 2 * 3) << "2 tasks x (time, errors) x 3 groups";
+  EXPECT_EQ(e.time.at({"t2", "B"}).size(), 2u) << "the timeout does not count for the time";
+  EXPECT_EQ(report_.tasks[1].timeouts, (std::vector<int>{0, 1, 0}));
+}
+
+TEST_F(SmallStudyReport, AnovaAndTukeyCsvsMatchTheStatistics) {
+  const Expected e = expectedOf(sessions_);
+  const auto rows = csvRows(out_ / "anova.csv");
+  ASSERT_EQ(rows.size(), 1u + 4u);
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const auto& m = rows[i][1] == "time_s" ? e.time : e.errors;
+    const Anova expected = oneWayAnova({m.at({rows[i][0], "A"}), m.at({rows[i][0], "B"}), m.at({rows[i][0], "C"})});
+    EXPECT_NEAR(std::stod(rows[i][2]), expected.ssBetween, 1e-9);
+    EXPECT_NEAR(std::stod(rows[i][5]), expected.ssWithin, 1e-9);
+    EXPECT_NEAR(std::stod(rows[i][10]), expected.f, 1e-9);
+    EXPECT_NEAR(std::stod(rows[i][11]), expected.p, 1e-9);
+  }
+  EXPECT_GT(std::stod(rows[1][10]), 10) << "t1's groups are 10 s apart";
+  const auto tukey = csvRows(out_ / "tukey.csv");
+  ASSERT_EQ(tukey.size(), 1u + 4u * 3u) << "3 pairs per ANOVA";
+  EXPECT_EQ(tukey[1][2], "A");
+  EXPECT_EQ(tukey[1][3], "B");
+  const auto& t1 = e.time;
+  EXPECT_NEAR(std::stod(tukey[1][4]), meanOf(t1.at({"t1", "A"})) - meanOf(t1.at({"t1", "B"})), 1e-9);
+  EXPECT_EQ(tukey[2][10], "yes") << "A vs C in t1: 20 s apart";
+}
+
+TEST_F(SmallStudyReport, QuestionnaireAndSessionCsvs) {
+  const Expected e = expectedOf(sessions_);
+  const auto rows = csvRows(out_ / "questionnaires.csv");
+  // per item: all groups (3 + total) and A vs B, A vs C (3 rows each)
+  ASSERT_EQ(rows.size(), 1u + 2u * (4u + 6u));
+  for (const auto& row : rows) {
+    if (row[0] == "questionnaire" || row[3] == "Total") continue;
+    const auto& samples = e.answers.at({row[1], row[3]});
+    EXPECT_NEAR(std::stod(row[5]), meanOf(samples), 1e-9) << row[1] << " " << row[2] << " " << row[3];
+  }
+  const auto& q2 = e.answers;
+  const Anova ab = oneWayAnova({q2.at({"q2", "A"}), q2.at({"q2", "B"})});
+  bool found = false;
+  for (const auto& row : rows)
+    if (row[1] == "q2" && row[2] == "A vs B" && row[3] == "A") {
+      found = true;
+      EXPECT_NEAR(std::stod(row[7]), ab.f, 1e-9);
+    }
+  EXPECT_TRUE(found);
+  const auto sessions = csvRows(out_ / "sessions.csv");
+  ASSERT_EQ(sessions.size(), 1u + 9u * 2u);
+  EXPECT_EQ(sessions[0], (std::vector<std::string>{"session", "participant", "group", "task", "outcome", "time_s", "errors"}));
+  int timeouts = 0;
+  for (const auto& row : sessions) timeouts += row[4] == "timeout";
+  EXPECT_EQ(timeouts, 1);
+}
+
+TEST_F(SmallStudyReport, PlotsDecodeAndThePageLinksEverySession) {
+  for (const char* task : {"t1", "t2"}) {
+    const cv::Mat png = cv::imread((out_ / "plots" / ("task_" + std::string(task) + "_time.png")).string());
+    ASSERT_FALSE(png.empty()) << task;
+    EXPECT_GT(png.cols, 400);
+    EXPECT_LT(cv::mean(png)[0], 254.0) << "something is drawn";
+  }
+  const std::string html = readAll(out_ / "index.html");
+  EXPECT_NE(html.find("<img src=\"plots/task_t1_time.png\""), std::string::npos);
+  for (const FixtureSession& s : sessions_)
+    for (const char* file : {"left.avi", "right.avi", "timeline.jsonl"})
+      EXPECT_NE(html.find("href=\"../sessions/" + s.id + "/" + file + "\""), std::string::npos) << s.id << file;
+  EXPECT_NE(html.find("successful tasks only"), std::string::npos);
+  const std::string table = reportTable(report_);
+  EXPECT_NE(table.find("Between groups"), std::string::npos);
+  EXPECT_NE(table.find("Tukey HSD"), std::string::npos);
+}
+
+}  // namespace
