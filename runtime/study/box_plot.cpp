@@ -65,7 +65,7 @@ void drawAxes(cv::Mat& img, const Frame& f, const BoxPlotSpec& spec) {
     cv::putText(img, text, {f.left - 8 - size.width, yy + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.42, kInk, 1, cv::LINE_AA);
   }
   cv::rectangle(img, {f.left, f.top}, {f.left + f.width, f.top + f.height}, kInk);
-  cv::putText(img, spec.title, {f.left, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.62, kInk, 1, cv::LINE_AA);
+  cv::putText(img, spec.title, {f.left, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.62, kInk, 1, cv::LINE_AA);
   int base = 0;
   const cv::Size xSize = cv::getTextSize(spec.xLabel, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &base);
   cv::putText(img, spec.xLabel, {f.left + (f.width - xSize.width) / 2, kHeight - 14}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
@@ -81,7 +81,7 @@ void drawAxes(cv::Mat& img, const Frame& f, const BoxPlotSpec& spec) {
 }
 
 void drawLegend(cv::Mat& img, const Frame& f) {
-  const int x = f.left + f.width - 260, y = 30;
+  const int x = f.left + 6, y = f.top - 10;  // under the title, above the frame
   cv::drawMarker(img, {x, y - 4}, kMean, cv::MARKER_DIAMOND, 10, 2, cv::LINE_AA);
   cv::putText(img, "mean", {x + 10, y}, cv::FONT_HERSHEY_SIMPLEX, 0.4, kInk, 1, cv::LINE_AA);
   cv::circle(img, {x + 62, y - 4}, 4, kOutlier, 1, cv::LINE_AA);

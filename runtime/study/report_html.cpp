@@ -15,7 +15,7 @@ using format::html;
 constexpr const char* kStyle =
     "body{font-family:sans-serif;margin:2em;color:#222}table{border-collapse:collapse;margin:0.6em 0 1.2em}"
     "th,td{border:1px solid #bbb;padding:3px 8px;text-align:right}th:first-child,td:first-child{text-align:left}"
-    "th{background:#eee}.note{color:#666;font-style:italic}.sig{font-weight:bold}.warn{color:#a40}"
+    "th{background:#eee}.note{color:#666;font-style:italic}.warn{color:#a40}"
     "img{max-width:100%;border:1px solid #ddd}";
 
 std::string cells(std::initializer_list<std::string> values, const char* tag = "td") {

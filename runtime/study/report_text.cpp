@@ -38,11 +38,11 @@ void tukeyRows(std::string& out, const StudyReport& r, const TukeyHsd& t, int pl
     out += "  Tukey HSD: " + t.note + "\n";
     return;
   }
-  out += line("  Tukey HSD (alpha %g, q critical %s): %-9s %9s %9s %7s %7s %21s\n", r.alpha,
-              fixed(t.qCritical, 3).c_str(), "pair", "mean diff", "SE", "q", "p", "interval");
+  out += line("  Tukey HSD (alpha %g, q critical %s; * significant)\n", r.alpha, fixed(t.qCritical, 3).c_str());
+  out += line("    %-40s %9s %9s %7s %7s %21s\n", "pair", "mean diff", "SE", "q", "p", "interval");
   for (const TukeyPair& p : t.pairs) {
     const std::string pair = r.groups[p.a].text + " - " + r.groups[p.b].text;
-    const std::string interval = "[" + fixed(p.ciLower, places) + ", " + fixed(p.ciUpper, places) + "]";
+    const std::string interval = line("[%s, %s]", fixed(p.ciLower, places).c_str(), fixed(p.ciUpper, places).c_str());
     out += line("    %-40s %9s %9s %7s %7s %21s%s\n", pair.c_str(), fixed(p.meanDiff, places).c_str(),
                 fixed(p.se, 3).c_str(), fixed(p.q, 3).c_str(), format::pValue(p.p).c_str(), interval.c_str(),
                 p.significant ? "  *" : "");
@@ -87,7 +87,7 @@ Json anovaJson(const Anova& a) {
             {"ms_between", json::number(a.msBetween)}, {"ss_within", json::number(a.ssWithin)},
             {"df_within", a.dfWithin},                 {"ms_within", json::number(a.msWithin)},
             {"ss_total", json::number(a.ssTotal)},     {"df_total", a.dfTotal},
-            {"f", std::isinf(a.f) ? Json("inf") : json::number(a.f)},
+            {"f", json::number(a.f)},  // null when undefined or infinite: the note says which
             {"p", json::number(a.p)}};
   if (!a.note.empty()) j["note"] = a.note;
   return j;
@@ -96,8 +96,8 @@ Json anovaJson(const Anova& a) {
 Json measureJson(const StudyReport& r, const MeasureAnalysis& m) {
   Json groups = Json::array(), pairs = Json::array();
   for (std::size_t g = 0; g < r.groups.size(); ++g) {
-    Json d = descriptivesJson(m.groups[g]);
-    d["group"] = r.groups[g].id;
+    Json d = {{"group", r.groups[g].id}};
+    d.update(descriptivesJson(m.groups[g]));
     groups.push_back(d);
   }
   for (const TukeyPair& p : m.tukey.pairs)

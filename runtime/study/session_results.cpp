@@ -60,32 +60,44 @@ Result<double> numberAt(const Json& j, const char* key, const std::string& where
   return it->get<double>();
 }
 
+// The string members `keys` of a line, in their order, or the error of the first that is not.
+Result<std::vector<std::string>> stringsAt(const Json& j, std::initializer_list<const char*> keys,
+                                           const std::string& where) {
+  std::vector<std::string> values;
+  for (const char* key : keys) {
+    auto value = stringAt(j, key, where);
+    if (!value) return std::unexpected(value.error());
+    values.push_back(std::move(*value));
+  }
+  return values;
+}
+
+// The outcomes as task_end lines spell them: read and written from this one table.
+constexpr std::pair<TaskOutcome, const char*> kOutcomeNames[] = {
+    {TaskOutcome::Success, "success"}, {TaskOutcome::Timeout, "timeout"}, {TaskOutcome::Aborted, "aborted"}};
+
 Result<TaskOutcome> outcomeOf(const std::string& text, const std::string& where) {
-  if (text == "success") return TaskOutcome::Success;
-  if (text == "timeout") return TaskOutcome::Timeout;
-  if (text == "aborted") return TaskOutcome::Aborted;
+  for (const auto& [outcome, name] : kOutcomeNames)
+    if (text == name) return outcome;
   return fail(ErrorCode::InvalidArgument,
               where + "task_end: outcome '" + text + "' is not one of success, timeout, aborted");
 }
 
 Status TimelineReader::sessionStart(const Json& j, const std::string& where) {
   if (started_) return fail(ErrorCode::InvalidArgument, where + "a second session_start in one timeline");
-  auto participant = stringAt(j, "participant", where);
-  if (!participant) return std::unexpected(participant.error());
-  auto group = stringAt(j, "group", where);
-  if (!group) return std::unexpected(group.error());
-  session_.participant = *participant;
-  session_.group = *group;
+  auto names = stringsAt(j, {"participant", "group"}, where);
+  if (!names) return std::unexpected(names.error());
+  session_.participant = (*names)[0];
+  session_.group = (*names)[1];
   started_ = true;
   return {};
 }
 
 Status TimelineReader::taskEnd(const Json& j, const std::string& where) {
-  auto task = stringAt(j, "task", where);
-  if (!task) return std::unexpected(task.error());
-  auto outcomeText = stringAt(j, "outcome", where);
-  if (!outcomeText) return std::unexpected(outcomeText.error());
-  auto outcome = outcomeOf(*outcomeText, where);
+  auto text = stringsAt(j, {"task", "outcome"}, where);
+  if (!text) return std::unexpected(text.error());
+  const std::string& task = (*text)[0];
+  auto outcome = outcomeOf((*text)[1], where);
   if (!outcome) return std::unexpected(outcome.error());
   auto time = numberAt(j, "time_s", where);
   if (!time) return std::unexpected(time.error());
@@ -93,12 +105,11 @@ Status TimelineReader::taskEnd(const Json& j, const std::string& where) {
   if (!errors) return std::unexpected(errors.error());
   if (*errors != std::floor(*errors))
     return fail(ErrorCode::InvalidArgument, where + "task_end: \"errors\" is not a whole number");
-  const TaskResult result{*task, indexOf_.count(*task) ? indexOf_[*task] : 0, *outcome, *time,
-                          static_cast<int>(*errors)};
-  running_.erase(*task);
-  auto same = [&](const TaskResult& r) { return r.task == *task; };
+  const TaskResult result{task, indexOf_.count(task) ? indexOf_[task] : 0, *outcome, *time, static_cast<int>(*errors)};
+  running_.erase(task);
+  auto same = [&](const TaskResult& r) { return r.task == task; };
   if (auto it = std::find_if(session_.tasks.begin(), session_.tasks.end(), same); it != session_.tasks.end()) {
-    warnings_.push_back(where + "task '" + *task + "' ended a second time: the last end counts");
+    warnings_.push_back(where + "task '" + task + "' ended a second time: the last end counts");
     session_.tasks.erase(it);
   }
   session_.tasks.push_back(result);
@@ -106,22 +117,21 @@ Status TimelineReader::taskEnd(const Json& j, const std::string& where) {
 }
 
 Status TimelineReader::answer(const Json& j, const std::string& where) {
-  auto questionnaire = stringAt(j, "questionnaire", where);
-  if (!questionnaire) return std::unexpected(questionnaire.error());
-  auto item = stringAt(j, "item", where);
-  if (!item) return std::unexpected(item.error());
+  auto names = stringsAt(j, {"questionnaire", "item"}, where);
+  if (!names) return std::unexpected(names.error());
+  const std::string &questionnaire = (*names)[0], &item = (*names)[1];
   const auto value = j.find("value");
   if (value == j.end() || !value->is_number()) {
-    warnings_.push_back(where + "answer to " + *questionnaire + "/" + *item +
+    warnings_.push_back(where + "answer to " + questionnaire + "/" + item +
                         " is not a number: left out of the statistics");
     return {};
   }
-  auto same = [&](const Answer& a) { return a.questionnaire == *questionnaire && a.item == *item; };
+  auto same = [&](const Answer& a) { return a.questionnaire == questionnaire && a.item == item; };
   if (auto it = std::find_if(session_.answers.begin(), session_.answers.end(), same); it != session_.answers.end()) {
-    warnings_.push_back(where + "item " + *questionnaire + "/" + *item + " answered again: the last answer counts");
+    warnings_.push_back(where + "item " + questionnaire + "/" + item + " answered again: the last answer counts");
     session_.answers.erase(it);
   }
-  session_.answers.push_back({*questionnaire, *item, value->get<double>()});
+  session_.answers.push_back({questionnaire, item, value->get<double>()});
   return {};
 }
 
@@ -172,11 +182,8 @@ void reportMissingTasks(StudyResults& study) {
 }  // namespace
 
 const char* toString(TaskOutcome outcome) {
-  switch (outcome) {
-    case TaskOutcome::Success: return "success";
-    case TaskOutcome::Timeout: return "timeout";
-    case TaskOutcome::Aborted: return "aborted";
-  }
+  for (const auto& [value, name] : kOutcomeNames)
+    if (value == outcome) return name;
   return "?";
 }
 
