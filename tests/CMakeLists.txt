@@ -188,7 +188,10 @@ add_subdirectory(fuzz)
 imp_test(fuzz_findings_test SOURCES fuzz_findings_test.cpp LIBS imp_core imp_behavior imp_render)
 
 # The study report (issue 16 part 6): the statistics against Tables 5.1-5.4 and tabulated
-# studentized range values, the timeline reader and the report of a synthetic study.
+# studentized range values, the timeline reader, the report of a synthetic study, and
+# `imp study report` from the command line.
 imp_test(study_report_test PREFIX "study." SOURCES study_statistics_test.cpp study_report_test.cpp
          LIBS imp_study_report imp_core opencv_core opencv_imgcodecs)
 target_link_libraries(study_report_test PRIVATE Boost::headers)
+imp_test(study_cli_test PREFIX "study." SOURCES study_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(study_cli_test imp)

@@ -59,5 +59,6 @@ Command addSimPeerCommand(CLI::App& app);
 Command addBehaviorCommand(CLI::App& app);
 Command addCaptureSceneCommand(CLI::App& app);
 Command addRecoverCommand(CLI::App& app);
+Command addStudyCommand(CLI::App& app);
 
 }  // namespace imp::app

@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   const Command commands[] = {addRunCommand(app), addDevicesCommand(app), addTrackCommand(app), addBenchCommand(app),
                               addCalibrateCommand(app), addDaemonCommand(app),
                               addFmuCommand(app), addSimPeerCommand(app), addBehaviorCommand(app),
-                              addCaptureSceneCommand(app), addRecoverCommand(app)};
+                              addCaptureSceneCommand(app), addRecoverCommand(app), addStudyCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

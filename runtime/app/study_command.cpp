@@ -1,0 +1,60 @@
+// `imp study <what>`: usability studies (dissertation ch. 5). `imp study report STUDY_DIR`
+// turns the sessions' timelines into the tables of 5.3.4, CSVs, box plots and index.html.
+#include <filesystem>
+#include <iostream>
+
+#include "runtime/app/command.hpp"
+#include "runtime/study/study_report.hpp"
+
+namespace imp::app {
+namespace {
+
+struct ReportArgs {
+  std::string studyDir;
+  double alpha = 0.1;
+  std::string out;  // empty: STUDY_DIR/report
+  bool json = false;
+};
+
+int studyReport(const ReportArgs& args) {
+  auto results = study::readStudyResults(args.studyDir);
+  if (!results) return reportError(results.error(), exitCodeFor(results.error()));
+  for (const std::string& w : results->warnings) std::cerr << "imp study report: warning: " << w << "\n";
+  // The study file's names (groups, task titles, item texts) are not read yet: the
+  // report shows ids until the labels come from study.yaml's parser.
+  const study::ReportLabels labels;
+  const study::StudyReport report = study::analyzeStudy(*results, labels, args.alpha);
+  const std::string out = args.out.empty() ? (std::filesystem::path(args.studyDir) / "report").string() : args.out;
+  if (auto s = study::writeReport(report, args.studyDir, out); !s) return reportError(s.error(), kExitFailure);
+  std::cout << (args.json ? study::reportJson(report) : study::reportTable(report));
+  if (!args.json) std::cout << "report: " << out << "/index.html (CSVs and plots/ beside it)\n";
+  return kExitOk;
+}
+
+CLI::App* reportOptions(CLI::App& study, ReportArgs& a) {
+  CLI::App* r = study.add_subcommand("report", "Tables 5.1-5.4 of the sessions' timelines: ANOVA, Tukey HSD, plots, HTML");
+  r->add_option("STUDY_DIR", a.studyDir, "The study folder (with sessions/*/timeline.jsonl)")->required();
+  r->add_option("--alpha", a.alpha, "Significance level of the ANOVA and Tukey HSD")
+      ->check(finiteWithin(1e-6, 0.5))
+      ->capture_default_str();
+  r->add_option("--out", a.out, "Directory for index.html, the CSVs and plots/ (default STUDY_DIR/report)");
+  r->add_flag("--json", a.json, "Print the figures as JSON");
+  return r;
+}
+
+Command addReportCommand(CLI::App& study) { return addCommand<ReportArgs>(study, reportOptions, studyReport); }
+
+// The subcommands of `imp study`: a new one adds its line here.
+using AddSubcommand = Command (*)(CLI::App&);
+constexpr AddSubcommand kStudySubcommands[] = {addReportCommand};
+
+}  // namespace
+
+Command addStudyCommand(CLI::App& app) {
+  CLI::App* group = app.add_subcommand("study", "Usability studies (dissertation ch. 5)");
+  std::vector<Command> children;
+  for (AddSubcommand add : kStudySubcommands) children.push_back(add(*group));
+  return commandGroup(group, std::move(children));
+}
+
+}  // namespace imp::app

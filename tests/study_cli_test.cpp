@@ -1,0 +1,65 @@
+// `imp study report` as a user runs it: the files of the report, --json, the exit codes
+// of bad input (2, naming file and line) and of an unwritable --out (1).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/run_imp.hpp"
+#include "tests/study_fixture.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using imp::test::runImp;
+
+TEST(StudyCli, ReportWritesTheFilesAndPrintsJson) {
+  const auto dir = imp::test::freshDir("imp_study_cli");
+  imp::test::writeStudy(dir, imp::test::smallStudy());
+  const auto out = dir / "elsewhere";
+  auto r = runImp("study report " + dir.string() + " --alpha 0.05 --json --out " + out.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  for (const char* f : {"index.html", "descriptives.csv", "anova.csv", "tukey.csv", "questionnaires.csv",
+                        "sessions.csv", "plots/task_t1_time.png", "plots/task_t2_time.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto j = nlohmann::json::parse(r.output, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << r.output;
+  EXPECT_EQ(j["alpha"], 0.05);
+  ASSERT_EQ(j["tasks"].size(), 2u);
+  EXPECT_EQ(j["tasks"][0]["id"], "t1");
+  EXPECT_EQ(j["tasks"][0]["time"]["anova"]["df_within"], 6);
+  EXPECT_EQ(j["sessions"].size(), 9u);
+  // The default --out is STUDY_DIR/report, the human table on stdout.
+  auto human = runImp("study report " + dir.string());
+  ASSERT_EQ(human.exitCode, 0) << human.output;
+  EXPECT_TRUE(fs::exists(dir / "report/index.html"));
+  EXPECT_NE(human.output.find("Between groups"), std::string::npos) << human.output;
+  fs::remove_all(dir);
+}
+
+TEST(StudyCli, BadInputExitsTwoNamingFileAndLine) {
+  const auto dir = imp::test::freshDir("imp_study_cli_bad");
+  auto lines = imp::test::timelineLines({"p1", "A", {{"t1", "success", 20, 0}}, {}});
+  lines[1] = "{\"seq\": 2, \"kind\": ";
+  imp::test::writeTimeline(dir, "p1", lines);
+  auto r = runImp("study report " + dir.string());
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("sessions/p1/timeline.jsonl:2: byte "), std::string::npos) << r.output;
+  auto missing = runImp("study report " + (dir / "absent").string());
+  EXPECT_EQ(missing.exitCode, 2) << missing.output;
+  EXPECT_NE(missing.output.find("absent/sessions: no such folder"), std::string::npos) << missing.output;
+  EXPECT_EQ(runImp("study report " + dir.string() + " --alpha 2").exitCode, 2);
+  EXPECT_EQ(runImp("study").exitCode, 2) << "a study subcommand is required";
+  fs::remove_all(dir);
+}
+
+TEST(StudyCli, UnwritableOutExitsOne) {
+  const auto dir = imp::test::freshDir("imp_study_cli_out");
+  imp::test::writeStudy(dir, imp::test::smallStudy());
+  std::ofstream(dir / "a_file") << "not a folder";
+  auto r = runImp("study report " + dir.string() + " --out " + (dir / "a_file/report").string());
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_NE(r.output.find("cannot create"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}
+
+}  // namespace
