@@ -27,6 +27,7 @@ TEST(StudyCli, ReportWritesTheFilesAndPrintsJson) {
   ASSERT_EQ(j["tasks"].size(), 2u);
   EXPECT_EQ(j["tasks"][0]["id"], "t1");
   EXPECT_EQ(j["tasks"][0]["time"]["anova"]["df_within"], 6);
+  EXPECT_EQ(j["tasks"][0]["time"]["anova"]["significant"], true) << "t1's groups are 10 s apart";
   EXPECT_EQ(j["sessions"].size(), 9u);
   // The default --out is STUDY_DIR/report, the human table on stdout.
   auto human = runImp("study report " + dir.string());

@@ -48,8 +48,8 @@ inline std::vector<std::string> timelineLines(const FixtureSession& s) {
     add("task_start", ", \"task\": \"" + task.task + "\", \"index\": " + std::to_string(++index) +
                           ", \"instruction\": \"Set the timer\"");
     add("user_event", ", \"control\": \"knob\", \"type\": \"knob\", \"value\": 30, \"task\": \"" + task.task + "\"");
-    add("task_end", ", \"task\": \"" + task.task + "\", \"outcome\": \"" + task.outcome +
-                        "\", \"time_s\": " + std::to_string(task.timeS) + ", \"errors\": " + std::to_string(task.errors));
+    add("task_end", ", \"task\": \"" + task.task + "\", \"outcome\": \"" + task.outcome + "\", \"time_s\": " +
+                        std::to_string(task.timeS) + ", \"errors\": " + std::to_string(task.errors));
   }
   for (const auto& [item, value] : s.answers)
     add("answer", ", \"questionnaire\": \"sus\", \"item\": \"" + item + "\", \"value\": " + std::to_string(value));

@@ -1,18 +1,18 @@
 // The timeline reader (torn last line, malformed lines, tasks not ended) and the report
 // of a small synthetic study: its CSVs against figures computed here from the numbers
 // the timelines were written with, the box plots decoded, the HTML's session links.
-#include <gtest/gtest.h>
+#include "runtime/study/study_report.hpp"
 
-#include <opencv2/imgcodecs.hpp>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "runtime/study/box_plot.hpp"
 #include "runtime/study/session_results.hpp"
-#include "runtime/study/study_report.hpp"
 #include "tests/study_fixture.hpp"
 
 namespace {
@@ -99,7 +99,8 @@ TEST(TimelineReader, MalformedMiddleLineIsAnErrorNamingFileAndLine) {
 
 TEST(TimelineReader, TasksNotEndedAreReported) {
   const auto dir = imp::test::freshDir("imp_study_missing");
-  imp::test::writeTimeline(dir, "p1", imp::test::timelineLines({"p1", "A", {{"t1", "success", 20, 0}, {"t2", "success", 30, 1}}, {}}));
+  imp::test::writeTimeline(
+      dir, "p1", imp::test::timelineLines({"p1", "A", {{"t1", "success", 20, 0}, {"t2", "success", 30, 1}}, {}}));
   auto lines = imp::test::timelineLines({"p2", "B", {{"t1", "success", 25, 0}, {"t2", "success", 31, 0}}, {}});
   lines.erase(lines.begin() + 6);  // t2's task_end
   lines.pop_back();                // session_end
@@ -259,7 +260,8 @@ TEST_F(SmallStudyReport, QuestionnaireAndSessionCsvs) {
   EXPECT_TRUE(found);
   const auto sessions = csvRows(out_ / "sessions.csv");
   ASSERT_EQ(sessions.size(), 1u + 9u * 2u);
-  EXPECT_EQ(sessions[0], (std::vector<std::string>{"session", "participant", "group", "task", "outcome", "time_s", "errors"}));
+  EXPECT_EQ(sessions[0],
+            (std::vector<std::string>{"session", "participant", "group", "task", "outcome", "time_s", "errors"}));
   int timeouts = 0;
   for (const auto& row : sessions) timeouts += row[4] == "timeout";
   EXPECT_EQ(timeouts, 1);

@@ -6,7 +6,6 @@
 
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/students_t.hpp>
-
 #include <cmath>
 #include <vector>
 
@@ -173,7 +172,7 @@ TEST(StudentizedRange, CriticalValuesMatchTheTables) {
     int k;
     double df, q;
   };
-  const Case cases[] = {{0.05, 3, 27, 3.506}, {0.05, 3, 10, 3.877}, {0.01, 4, 20, 5.018}, {0.05, 5, 20, 4.232},
+  const Case cases[] = {{0.05, 3, 27, 3.506}, {0.05, 3, 10, 3.877}, {0.01, 4, 20, 5.018},      {0.05, 5, 20, 4.232},
                         {0.01, 3, 10, 5.270}, {0.05, 3, 6, 4.339},  {0.05, 3, INFINITY, 3.314}};
   for (const Case& c : cases) {
     EXPECT_NEAR(imp::study::studentizedRangeQuantile(1 - c.alpha, c.k, c.df), c.q, 1.5e-3)

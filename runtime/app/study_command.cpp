@@ -32,7 +32,8 @@ int studyReport(const ReportArgs& args) {
 }
 
 CLI::App* reportOptions(CLI::App& study, ReportArgs& a) {
-  CLI::App* r = study.add_subcommand("report", "Tables 5.1-5.4 of the sessions' timelines: ANOVA, Tukey HSD, plots, HTML");
+  CLI::App* r =
+      study.add_subcommand("report", "Tables 5.1-5.4 of the sessions' timelines: ANOVA, Tukey HSD, plots, HTML");
   r->add_option("STUDY_DIR", a.studyDir, "The study folder (with sessions/*/timeline.jsonl)")->required();
   r->add_option("--alpha", a.alpha, "Significance level of the ANOVA and Tukey HSD")
       ->check(finiteWithin(1e-6, 0.5))

@@ -96,7 +96,8 @@ void drawBox(cv::Mat& img, const Frame& f, int centre, const BoxGroup& g) {
   cv::putText(img, label, {centre - size.width / 2, f.top + f.height + 22}, cv::FONT_HERSHEY_SIMPLEX, 0.45, kInk, 1,
               cv::LINE_AA);
   if (g.samples.empty()) {
-    cv::putText(img, "no data", {centre - 28, f.top + f.height / 2}, cv::FONT_HERSHEY_SIMPLEX, 0.45, kInk, 1, cv::LINE_AA);
+    cv::putText(img, "no data", {centre - 28, f.top + f.height / 2}, cv::FONT_HERSHEY_SIMPLEX, 0.45, kInk, 1,
+                cv::LINE_AA);
     return;
   }
   const BoxStats s = boxStats(g.samples);

@@ -10,8 +10,8 @@
 namespace imp::study {
 
 struct BoxStats {
-  double q1, median, q3;            // quartiles by linear interpolation (R's type 7)
-  double whiskerLow, whiskerHigh;   // the farthest samples within 1.5 IQR of the box
+  double q1, median, q3;           // quartiles by linear interpolation (R's type 7)
+  double whiskerLow, whiskerHigh;  // the farthest samples within 1.5 IQR of the box
   double mean;
   std::vector<double> outliers;
 };

@@ -37,8 +37,8 @@ std::vector<NamedMeasure> measures(const StudyReport& r) {
 
 std::string descriptivesRow(const std::string& task, const char* measure, const std::string& group,
                             const Descriptives& d) {
-  return joined({csvField(task), measure, csvField(group), std::to_string(d.n), exact(d.mean), exact(d.sd),
-                 exact(d.se), exact(d.ciLower), exact(d.ciUpper), exact(d.min), exact(d.max)});
+  return joined({csvField(task), measure, csvField(group), std::to_string(d.n), exact(d.mean), exact(d.sd), exact(d.se),
+                 exact(d.ciLower), exact(d.ciUpper), exact(d.min), exact(d.max)});
 }
 
 std::string descriptivesCsv(const StudyReport& r) {
@@ -52,8 +52,9 @@ std::string descriptivesCsv(const StudyReport& r) {
 }
 
 std::string anovaCsv(const StudyReport& r) {
-  std::string out = "task,measure,ss_between,df_between,ms_between,ss_within,df_within,ms_within,ss_total,df_total,"
-                    "f,p,note\n";
+  std::string out =
+      "task,measure,ss_between,df_between,ms_between,ss_within,df_within,ms_within,ss_total,df_total,"
+      "f,p,note\n";
   for (const NamedMeasure& nm : measures(r)) {
     const Anova& a = nm.m.anova;
     out += joined({csvField(nm.task.task.id), nm.name, exact(a.ssBetween), std::to_string(a.dfBetween),
@@ -77,13 +78,14 @@ std::string tukeyCsv(const StudyReport& r) {
 // and Sig. on each row of the comparison.
 std::string questionnairesCsv(const StudyReport& r) {
   std::string out = "questionnaire,item,comparison,group,n,mean,sd,f,p\n";
-  auto row = [&](const ItemAnalysis& i, const std::string& comparison, const std::string& group,
-                 const Descriptives& d, const Anova& a) {
+  auto row = [&](const ItemAnalysis& i, const std::string& comparison, const std::string& group, const Descriptives& d,
+                 const Anova& a) {
     out += joined({csvField(i.item.questionnaire), csvField(i.item.item), csvField(comparison), csvField(group),
                    std::to_string(d.n), exact(d.mean), exact(d.sd), exact(a.f), exact(a.p)});
   };
   for (const ItemAnalysis& i : r.items) {
-    for (std::size_t g = 0; g < r.groups.size(); ++g) row(i, "all", r.groups[g].id, i.answers.groups[g], i.answers.anova);
+    for (std::size_t g = 0; g < r.groups.size(); ++g)
+      row(i, "all", r.groups[g].id, i.answers.groups[g], i.answers.anova);
     row(i, "all", "Total", i.answers.total, i.answers.anova);
     for (const GroupComparison& c : i.againstFirst) {
       const std::string name = r.groups[0].id + " vs " + r.groups[c.other].id;
@@ -103,7 +105,9 @@ std::string sessionsCsv(const StudyReport& r) {
       const TaskResult* result = s.find(t.task.id);
       const bool started = std::find(s.notEnded.begin(), s.notEnded.end(), t.task.id) != s.notEnded.end();
       out += joined({csvField(s.id), csvField(s.participant), csvField(s.group), csvField(t.task.id),
-                     result ? toString(result->outcome) : started ? "not_ended" : "not_started",
+                     result    ? toString(result->outcome)
+                     : started ? "not_ended"
+                               : "not_started",
                      result ? exact(result->timeS) : "", result ? std::to_string(result->errors) : ""});
     }
   return out;

@@ -29,10 +29,10 @@ std::string descriptivesRow(const std::string& name, const Descriptives& d) {
                 fixed(d.ciUpper, 2), fixed(d.min, 2), fixed(d.max, 2)});
 }
 
-std::string anovaTable(const Anova& a) {
+std::string anovaTable(const Anova& a, double alpha) {
   std::string out = "<table>" + cells({"", "Sum of squares", "df", "Mean square", "F", "Sig."}, "th");
   out += cells({"Between groups", fixed(a.ssBetween, 3), std::to_string(a.dfBetween), fixed(a.msBetween, 3),
-                fixed(a.f, 3), format::pValue(a.p)});
+                fixed(a.f, 3), format::pValue(a.p) + (a.p < alpha ? " *" : "")});
   out += cells({"Within groups", fixed(a.ssWithin, 3), std::to_string(a.dfWithin), fixed(a.msWithin, 3), "", ""});
   out += cells({"Total", fixed(a.ssTotal, 3), std::to_string(a.dfTotal), "", "", ""}) + "</table>\n";
   if (!a.note.empty()) out += "<p class=\"note\">" + html(a.note) + "</p>\n";
@@ -45,15 +45,16 @@ std::string tukeyTable(const StudyReport& r, const TukeyHsd& t) {
                     "; * = significant):</p><table>" +
                     cells({"Pair", "Mean difference", "Std. error", "q", "Sig.", "Lower bound", "Upper bound"}, "th");
   for (const TukeyPair& p : t.pairs)
-    out += cells({html(r.groups[p.a].text + " - " + r.groups[p.b].text), fixed(p.meanDiff, 2) + (p.significant ? " *" : ""),
-                  fixed(p.se, 3), fixed(p.q, 3), format::pValue(p.p), fixed(p.ciLower, 2), fixed(p.ciUpper, 2)});
+    out += cells({html(r.groups[p.a].text + " - " + r.groups[p.b].text),
+                  fixed(p.meanDiff, 2) + (p.significant ? " *" : ""), fixed(p.se, 3), fixed(p.q, 3),
+                  format::pValue(p.p), fixed(p.ciLower, 2), fixed(p.ciUpper, 2)});
   return out + "</table>\n";
 }
 
 std::string measureSection(const StudyReport& r, const MeasureAnalysis& m, const TaskAnalysis* counts) {
   std::string out = "<table>";
-  std::initializer_list<std::string> head = {"", "N", "Mean", "Std. Dev.", "Std. Err.", "Lower Bound (95 %)",
-                                             "Upper Bound (95 %)", "Min", "Max"};
+  std::initializer_list<std::string> head = {
+      "", "N", "Mean", "Std. Dev.", "Std. Err.", "Lower Bound (95 %)", "Upper Bound (95 %)", "Min", "Max"};
   out += cells(head, "th");
   for (std::size_t g = 0; g < r.groups.size(); ++g) out += descriptivesRow(r.groups[g].text, m.groups[g]);
   out += descriptivesRow("Total", m.total) + "</table>\n";
@@ -64,7 +65,7 @@ std::string measureSection(const StudyReport& r, const MeasureAnalysis& m, const
                     std::to_string(counts->noResult[g])});
     out += "</table>\n";
   }
-  return out + anovaTable(m.anova) + tukeyTable(r, m.tukey);
+  return out + anovaTable(m.anova, r.alpha) + tukeyTable(r, m.tukey);
 }
 
 std::string taskSection(const StudyReport& r, const TaskAnalysis& t) {
@@ -99,30 +100,34 @@ std::string itemSection(const StudyReport& r, const ItemAnalysis& i) {
 }
 
 std::string sessionsTable(const StudyReport& r, const std::string& sessionsHref) {
-  std::string out = "<h2>Sessions</h2>\n<table>" +
-                    cells({"Session", "Participant", "Group", "Status", "Tasks (outcome, time s, errors)", "Files"}, "th");
+  std::string out =
+      "<h2>Sessions</h2>\n<table>" +
+      cells({"Session", "Participant", "Group", "Status", "Tasks (outcome, time s, errors)", "Files"}, "th");
   for (const SessionResult& s : r.sessions) {
     std::string tasks;
     for (const TaskResult& t : s.tasks)
-      tasks += html(t.task) + ": " + toString(t.outcome) + ", " + fixed(t.timeS, 1) + ", " + std::to_string(t.errors) + "<br>";
+      tasks += html(t.task) + ": " + toString(t.outcome) + ", " + fixed(t.timeS, 1) + ", " + std::to_string(t.errors) +
+               "<br>";
     for (const std::string& t : s.notEnded) tasks += html(t) + ": not ended<br>";
     const std::string base = html(format::urlPath(sessionsHref)) + "/" + format::urlSegment(s.id) + "/";
     std::string links;
     for (const char* file : {"left.avi", "right.avi", "timeline.jsonl"})
       links += "<a href=\"" + base + file + "\">" + file + "</a> ";
-    out += cells({html(s.id), html(s.participant), html(s.group), html(s.endStatus.value_or("no session_end (killed?)")),
-                  tasks, links});
+    out += cells({html(s.id), html(s.participant), html(s.group),
+                  html(s.endStatus.value_or("no session_end (killed?)")), tasks, links});
   }
   return out + "</table>\n";
 }
 
 std::string page(const StudyReport& r, const std::string& sessionsHref) {
   const std::string name = std::filesystem::path(r.studyDir).lexically_normal().filename().string();
-  std::string out = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Study report: " +
-                    html(name) + "</title><style>" + kStyle + "</style></head><body>\n";
+  std::string out =
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Study report: " + html(name) +
+      "</title><style>" + kStyle + "</style></head><body>\n";
   out += "<h1>Study report: " + html(name) + "</h1>\n<p>" + std::to_string(r.sessions.size()) + " sessions in " +
          std::to_string(r.groups.size()) + " groups; one-way ANOVA and Tukey HSD at alpha " + format::exact(r.alpha) +
-         ". Completion time counts successful tasks only (timeouts and aborted tasks are counted per group); errors "
+         " (* = Sig. below alpha). Completion time counts successful tasks only (timeouts and aborted tasks are "
+         "counted per group); errors "
          "count every ended task.</p>\n";
   if (!r.warnings.empty()) {
     out += "<h2>Warnings</h2><ul class=\"warn\">\n";

@@ -23,10 +23,11 @@ std::string descriptivesRow(const std::string& name, const Descriptives& d, int 
               fixed(d.ciUpper, places).c_str(), fixed(d.min, 2).c_str(), fixed(d.max, 2).c_str());
 }
 
-void anovaRows(std::string& out, const Anova& a) {
+void anovaRows(std::string& out, const Anova& a, double alpha) {
   out += line("  %-16s %12s %4s %12s %9s %7s\n", "", "Sum of sq.", "df", "Mean sq.", "F", "Sig.");
-  out += line("  %-16s %12s %4d %12s %9s %7s\n", "Between groups", fixed(a.ssBetween, 3).c_str(), a.dfBetween,
-              fixed(a.msBetween, 3).c_str(), fixed(a.f, 3).c_str(), format::pValue(a.p).c_str());
+  out += line("  %-16s %12s %4d %12s %9s %7s%s\n", "Between groups", fixed(a.ssBetween, 3).c_str(), a.dfBetween,
+              fixed(a.msBetween, 3).c_str(), fixed(a.f, 3).c_str(), format::pValue(a.p).c_str(),
+              a.p < alpha ? "  * (Sig. < alpha)" : "");
   out += line("  %-16s %12s %4d %12s\n", "Within groups", fixed(a.ssWithin, 3).c_str(), a.dfWithin,
               fixed(a.msWithin, 3).c_str());
   out += line("  %-16s %12s %4d\n", "Total", fixed(a.ssTotal, 3).c_str(), a.dfTotal);
@@ -51,15 +52,15 @@ void tukeyRows(std::string& out, const StudyReport& r, const TukeyHsd& t, int pl
 
 void measureBlock(std::string& out, const StudyReport& r, const MeasureAnalysis& m, const TaskAnalysis* task,
                   int places) {
-  out += line("  %-16s %4s %9s %9s %9s %9s %9s %8s %8s%s\n", "group", "N", "mean", "SD", "SE", "95% lower",
-              "95% upper", "min", "max", task ? "  timeouts aborted no-result" : "");
+  out += line("  %-16s %4s %9s %9s %9s %9s %9s %8s %8s%s\n", "group", "N", "mean", "SD", "SE", "95% lower", "95% upper",
+              "min", "max", task ? "  timeouts aborted no-result" : "");
   for (std::size_t g = 0; g < r.groups.size(); ++g) {
     out += descriptivesRow(r.groups[g].text, m.groups[g], places);
     if (task) out += line("  %8d %7d %9d", task->timeouts[g], task->aborts[g], task->noResult[g]);
     out += "\n";
   }
   out += descriptivesRow("Total", m.total, places) + "\n";
-  anovaRows(out, m.anova);
+  anovaRows(out, m.anova, r.alpha);
   tukeyRows(out, r, m.tukey, places);
 }
 
@@ -76,19 +77,37 @@ void itemBlock(std::string& out, const StudyReport& r, const ItemAnalysis& item)
   }
 }
 
-Json descriptivesJson(const Descriptives& d) {
-  return {{"n", d.n},           {"mean", json::number(d.mean)},       {"sd", json::number(d.sd)},
-          {"se", json::number(d.se)}, {"ci_lower", json::number(d.ciLower)}, {"ci_upper", json::number(d.ciUpper)},
-          {"min", json::number(d.min)}, {"max", json::number(d.max)}};
+// An object of figures in the order given; NaN and infinity written as null.
+Json figures(std::initializer_list<std::pair<const char*, double>> members) {
+  Json j = Json::object();
+  for (const auto& [key, value] : members) j[key] = json::number(value);
+  return j;
 }
 
-Json anovaJson(const Anova& a) {
-  Json j = {{"ss_between", json::number(a.ssBetween)}, {"df_between", a.dfBetween},
-            {"ms_between", json::number(a.msBetween)}, {"ss_within", json::number(a.ssWithin)},
-            {"df_within", a.dfWithin},                 {"ms_within", json::number(a.msWithin)},
-            {"ss_total", json::number(a.ssTotal)},     {"df_total", a.dfTotal},
-            {"f", json::number(a.f)},  // null when undefined or infinite: the note says which
-            {"p", json::number(a.p)}};
+Json descriptivesJson(const Descriptives& d) {
+  return figures({{"n", static_cast<double>(d.n)},
+                  {"mean", d.mean},
+                  {"sd", d.sd},
+                  {"se", d.se},
+                  {"ci_lower", d.ciLower},
+                  {"ci_upper", d.ciUpper},
+                  {"min", d.min},
+                  {"max", d.max}});
+}
+
+Json anovaJson(const Anova& a, double alpha) {
+  // f is null where it is undefined or infinite: the note says which.
+  Json j = figures({{"ss_between", a.ssBetween},
+                    {"df_between", static_cast<double>(a.dfBetween)},
+                    {"ms_between", a.msBetween},
+                    {"ss_within", a.ssWithin},
+                    {"df_within", static_cast<double>(a.dfWithin)},
+                    {"ms_within", a.msWithin},
+                    {"ss_total", a.ssTotal},
+                    {"df_total", static_cast<double>(a.dfTotal)},
+                    {"f", a.f},
+                    {"p", a.p}});
+  j["significant"] = a.p < alpha;  // false where p is undefined (NaN)
   if (!a.note.empty()) j["note"] = a.note;
   return j;
 }
@@ -100,14 +119,23 @@ Json measureJson(const StudyReport& r, const MeasureAnalysis& m) {
     d.update(descriptivesJson(m.groups[g]));
     groups.push_back(d);
   }
-  for (const TukeyPair& p : m.tukey.pairs)
-    pairs.push_back({{"a", r.groups[p.a].id}, {"b", r.groups[p.b].id}, {"mean_diff", json::number(p.meanDiff)},
-                     {"se", json::number(p.se)}, {"q", json::number(p.q)}, {"p", json::number(p.p)},
-                     {"ci_lower", json::number(p.ciLower)}, {"ci_upper", json::number(p.ciUpper)},
-                     {"significant", p.significant}});
+  for (const TukeyPair& p : m.tukey.pairs) {
+    Json pair = {{"a", r.groups[p.a].id}, {"b", r.groups[p.b].id}};
+    pair.update(figures({{"mean_diff", p.meanDiff},
+                         {"se", p.se},
+                         {"q", p.q},
+                         {"p", p.p},
+                         {"ci_lower", p.ciLower},
+                         {"ci_upper", p.ciUpper}}));
+    pair["significant"] = p.significant;
+    pairs.push_back(pair);
+  }
   Json tukey = {{"q_critical", json::number(m.tukey.qCritical)}, {"pairs", pairs}};
   if (!m.tukey.note.empty()) tukey["note"] = m.tukey.note;
-  return {{"groups", groups}, {"total", descriptivesJson(m.total)}, {"anova", anovaJson(m.anova)}, {"tukey", tukey}};
+  return {{"groups", groups},
+          {"total", descriptivesJson(m.total)},
+          {"anova", anovaJson(m.anova, r.alpha)},
+          {"tukey", tukey}};
 }
 
 Json perGroup(const StudyReport& r, const std::vector<int>& counts) {
@@ -119,30 +147,36 @@ Json perGroup(const StudyReport& r, const std::vector<int>& counts) {
 Json itemJson(const StudyReport& r, const ItemAnalysis& item) {
   Json comparisons = Json::array();
   for (const GroupComparison& c : item.againstFirst)
-    comparisons.push_back({{"first", r.groups[0].id}, {"other", r.groups[c.other].id},
+    comparisons.push_back({{"first", r.groups[0].id},
+                           {"other", r.groups[c.other].id},
                            {"first_descriptives", descriptivesJson(c.first)},
-                           {"other_descriptives", descriptivesJson(c.second)}, {"total", descriptivesJson(c.total)},
-                           {"anova", anovaJson(c.anova)}});
-  return {{"questionnaire", item.item.questionnaire}, {"item", item.item.item}, {"text", item.item.text},
-          {"all_groups", measureJson(r, item.answers)}, {"against_first", comparisons}};
+                           {"other_descriptives", descriptivesJson(c.second)},
+                           {"total", descriptivesJson(c.total)},
+                           {"anova", anovaJson(c.anova, r.alpha)}});
+  return {{"questionnaire", item.item.questionnaire},
+          {"item", item.item.item},
+          {"text", item.item.text},
+          {"all_groups", measureJson(r, item.answers)},
+          {"against_first", comparisons}};
 }
 
 Json sessionJson(const SessionResult& s) {
   Json tasks = Json::array();
   for (const TaskResult& t : s.tasks)
-    tasks.push_back({{"task", t.task}, {"outcome", toString(t.outcome)}, {"time_s", json::number(t.timeS)},
-                     {"errors", t.errors}});
-  return {{"id", s.id},           {"participant", s.participant},
-          {"group", s.group},     {"status", s.endStatus ? Json(*s.endStatus) : Json(nullptr)},
-          {"tasks", tasks},       {"not_ended", s.notEnded}};
+    tasks.push_back(
+        {{"task", t.task}, {"outcome", toString(t.outcome)}, {"time_s", json::number(t.timeS)}, {"errors", t.errors}});
+  return {{"id", s.id},       {"participant", s.participant},
+          {"group", s.group}, {"status", s.endStatus ? Json(*s.endStatus) : Json(nullptr)},
+          {"tasks", tasks},   {"not_ended", s.notEnded}};
 }
 
 }  // namespace
 
 std::string reportTable(const StudyReport& r) {
-  std::string out = line("%zu sessions, %zu groups, alpha %g. Completion time counts successful tasks only; errors "
-                         "count every ended task (success, timeout, aborted).\n",
-                         r.sessions.size(), r.groups.size(), r.alpha);
+  std::string out = line(
+      "%zu sessions, %zu groups, alpha %g. Completion time counts successful tasks only; errors "
+      "count every ended task (success, timeout, aborted).\n",
+      r.sessions.size(), r.groups.size(), r.alpha);
   for (const TaskAnalysis& t : r.tasks) {
     const std::string name = t.task.text != t.task.id ? t.task.id + " (" + t.task.text + ")" : t.task.id;
     out += "\nTask " + name + ": completion time (s), successful tasks only\n";
@@ -159,9 +193,13 @@ std::string reportJson(const StudyReport& r) {
   Json groups = Json::array(), tasks = Json::array(), items = Json::array(), sessions = Json::array();
   for (const Label& g : r.groups) groups.push_back({{"id", g.id}, {"name", g.text}});
   for (const TaskAnalysis& t : r.tasks)
-    tasks.push_back({{"id", t.task.id}, {"title", t.task.text}, {"time", measureJson(r, t.time)},
-                     {"errors", measureJson(r, t.errors)}, {"timeouts", perGroup(r, t.timeouts)},
-                     {"aborts", perGroup(r, t.aborts)}, {"no_result", perGroup(r, t.noResult)}});
+    tasks.push_back({{"id", t.task.id},
+                     {"title", t.task.text},
+                     {"time", measureJson(r, t.time)},
+                     {"errors", measureJson(r, t.errors)},
+                     {"timeouts", perGroup(r, t.timeouts)},
+                     {"aborts", perGroup(r, t.aborts)},
+                     {"no_result", perGroup(r, t.noResult)}});
   for (const ItemAnalysis& item : r.items) items.push_back(itemJson(r, item));
   for (const SessionResult& s : r.sessions) sessions.push_back(sessionJson(s));
   const Json j = {{"alpha", r.alpha},

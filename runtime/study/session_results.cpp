@@ -136,7 +136,8 @@ Status TimelineReader::answer(const Json& j, const std::string& where) {
 }
 
 Status TimelineReader::line(const Json& j, const std::string& where) {
-  if (!j.is_object()) return fail(ErrorCode::InvalidArgument, where + "a timeline line is an object, not " + json::kindOf(j));
+  if (!j.is_object())
+    return fail(ErrorCode::InvalidArgument, where + "a timeline line is an object, not " + json::kindOf(j));
   auto kind = stringAt(j, "kind", where);
   if (!kind) return std::unexpected(kind.error());
   if (*kind == "session_start") return sessionStart(j, where);

@@ -31,10 +31,10 @@ struct SessionResult {
   std::string id;  // the session's folder under sessions/
   std::string timelinePath;
   std::string participant, group;
-  std::vector<TaskResult> tasks;           // ended tasks, in the order they ended
-  std::vector<std::string> notEnded;       // started, never ended: no result
-  std::vector<Answer> answers;             // the last answer per item
-  std::optional<std::string> endStatus;    // session_end's status; none after a kill
+  std::vector<TaskResult> tasks;         // ended tasks, in the order they ended
+  std::vector<std::string> notEnded;     // started, never ended: no result
+  std::vector<Answer> answers;           // the last answer per item
+  std::optional<std::string> endStatus;  // session_end's status; none after a kill
 
   const TaskResult* find(const std::string& task) const;
 };

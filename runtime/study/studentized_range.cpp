@@ -1,11 +1,10 @@
 #include "runtime/study/studentized_range.hpp"
 
+#include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <boost/math/tools/roots.hpp>
-
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -30,8 +29,8 @@ namespace {
 
 using boost::math::quadrature::gauss_kronrod;
 
-constexpr double kZLimit = 8.5;         // phi(8.5) ~ 1e-16
-constexpr double kChiTail = 1e-14;      // chi^2 mass left out at either end
+constexpr double kZLimit = 8.5;            // phi(8.5) ~ 1e-16
+constexpr double kChiTail = 1e-14;         // chi^2 mass left out at either end
 constexpr double kInnerTolerance = 1e-11;  // relative; the outer integral's is looser, so that
 constexpr double kOuterTolerance = 1e-10;  // the inner's rounding does not make it subdivide
 constexpr unsigned kMaxDepth = 12;
@@ -44,14 +43,17 @@ const boost::math::normal_distribution<double, Policy> kStandardNormal;
 // Phi(z) - Phi(z - w) without the cancellation of two values near 1 (z large): there
 // it is the difference of the upper tails instead.
 double normalMass(double z, double w) {
-  if (z - w / 2 > 0) return boost::math::cdf(complement(kStandardNormal, z - w)) - boost::math::cdf(complement(kStandardNormal, z));
+  if (z - w / 2 > 0)
+    return boost::math::cdf(complement(kStandardNormal, z - w)) - boost::math::cdf(complement(kStandardNormal, z));
   return boost::math::cdf(kStandardNormal, z) - boost::math::cdf(kStandardNormal, z - w);
 }
 
 // P(range of k standard normals <= w).
 double rangeCdf(double w, int k) {
   if (w <= 0) return 0;
-  auto integrand = [w, k](double z) { return boost::math::pdf(kStandardNormal, z) * std::pow(normalMass(z, w), k - 1); };
+  auto integrand = [w, k](double z) {
+    return boost::math::pdf(kStandardNormal, z) * std::pow(normalMass(z, w), k - 1);
+  };
   const double value = gauss_kronrod<double, 61>::integrate(integrand, -kZLimit, kZLimit, kMaxDepth, kInnerTolerance);
   return std::min(1.0, k * value);
 }

@@ -54,7 +54,8 @@ std::vector<ItemLabel> orderedItems(const StudyResults& r, const std::vector<Ite
   for (const SessionResult& s : r.sessions)
     for (const Answer& a : s.answers) seen.insert({a.questionnaire, a.item});
   for (const auto& [q, item] : seen)
-    if (std::none_of(out.begin(), out.end(), [&](const ItemLabel& l) { return l.questionnaire == q && l.item == item; }))
+    if (std::none_of(out.begin(), out.end(),
+                     [&](const ItemLabel& l) { return l.questionnaire == q && l.item == item; }))
       out.push_back({q, item, item});
   return out;
 }
@@ -143,10 +144,12 @@ std::string fileSafe(const std::string& id) {
 Status writeReportPlots(const StudyReport& report, const std::string& outDir) {
   for (const TaskAnalysis& t : report.tasks) {
     BoxPlotSpec spec{"Task " + t.task.text + ": completion time, successful tasks", "group", "completion time (s)", {}};
-    for (std::size_t g = 0; g < report.groups.size(); ++g) spec.groups.push_back({report.groups[g].text, t.time.samples[g]});
+    for (std::size_t g = 0; g < report.groups.size(); ++g)
+      spec.groups.push_back({report.groups[g].text, t.time.samples[g]});
     auto png = renderBoxPlot(spec);
     if (!png) return std::unexpected(png.error());
-    if (auto s = files::writeAtomically(outDir + "/plots/task_" + fileSafe(t.task.id) + "_time.png", *png); !s) return s;
+    if (auto s = files::writeAtomically(outDir + "/plots/task_" + fileSafe(t.task.id) + "_time.png", *png); !s)
+      return s;
   }
   return {};
 }
@@ -159,7 +162,8 @@ Status writeReport(const StudyReport& report, const std::string& studyDir, const
   // The page links the videos and timelines where they are, relative when it can, so
   // that the study folder can be moved or served as a whole.
   const fs::path sessions = fs::weakly_canonical(fs::path(studyDir) / "sessions", ec);
-  fs::path href = ec ? fs::absolute(fs::path(studyDir) / "sessions") : sessions.lexically_relative(fs::weakly_canonical(outDir, ec));
+  fs::path href = ec ? fs::absolute(fs::path(studyDir) / "sessions")
+                     : sessions.lexically_relative(fs::weakly_canonical(outDir, ec));
   if (href.empty()) href = sessions;
   if (auto s = writeReportCsvs(report, outDir); !s) return s;
   if (auto s = writeReportPlots(report, outDir); !s) return s;

@@ -39,8 +39,8 @@ struct MeasureAnalysis {
 
 struct TaskAnalysis {
   Label task;
-  MeasureAnalysis time;                        // successful ends only
-  MeasureAnalysis errors;                      // every end: success, timeout, aborted
+  MeasureAnalysis time;                         // successful ends only
+  MeasureAnalysis errors;                       // every end: success, timeout, aborted
   std::vector<int> timeouts, aborts, noResult;  // per group
 };
 
