@@ -1,8 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# imp_test(NAME SOURCES... LIBS ... LABELS ... [PREFIX p.]): one gtest binary, its tests discovered by ctest
-# (PREFIX: before each test's name, so that `ctest -R p` selects them all).
+# imp_test(NAME SOURCES... LIBS ... LABELS ... [PREFIX P]): one gtest binary, its tests discovered by
+# ctest (named P<Suite>.<Test>: a prefix lets `ctest -R` pick a binary's tests by one word).
 # Label "long": the long tier only. Label "threads": the threaded parts (behaviour thread, control
 # server, V4L2 reopen, the frame loop's threads) that `ctest --preset tsan` runs under ThreadSanitizer.
 function(imp_test name)
@@ -186,7 +186,11 @@ imp_test(haptics_cli_test SOURCES haptics_cli_test.cpp LIBS imp_haptics imp_core
 add_dependencies(haptics_cli_test imp)
 add_subdirectory(fuzz)
 imp_test(fuzz_findings_test SOURCES fuzz_findings_test.cpp LIBS imp_core imp_behavior imp_render)
-imp_test(study_session_test SOURCES study_session_test.cpp LIBS imp_study imp_core opencv_videoio LABELS threads)
+imp_test(study_session_test PREFIX "study." SOURCES study_session_test.cpp LIBS imp_study imp_core opencv_videoio
+         LABELS threads)
+# Issue 16 end to end on the sim rig: imp study simulate, imp replay, a killed session.
+imp_test(study_run_test PREFIX "study." SOURCES study_run_test.cpp LIBS imp_core opencv_videoio)
+add_dependencies(study_run_test imp imp_fmus)
 
 # Issue 16 parts 1-2: the study file, success conditions, the knob's detents binding, the
 # scripted participant; and the oven on the sim rig (the demo run, one planned task).
@@ -194,3 +198,12 @@ imp_test(study_plan_test SOURCES study_condition_test.cpp study_file_test.cpp de
          participant_script_test.cpp study_sim_test.cpp
          LIBS imp_study_plan imp_app imp_behavior imp_core PREFIX study.)
 add_dependencies(study_plan_test imp_fmus)
+
+# The study report (issue 16 part 6): the statistics against Tables 5.1-5.4 and tabulated
+# studentized range values, the timeline reader, the report of a synthetic study, and
+# `imp study report` from the command line.
+imp_test(study_report_test PREFIX "study." SOURCES study_statistics_test.cpp study_report_test.cpp
+         LIBS imp_study_report imp_core opencv_core opencv_imgcodecs)
+target_link_libraries(study_report_test PRIVATE Boost::headers)
+imp_test(study_cli_test PREFIX "study." SOURCES study_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(study_cli_test imp)

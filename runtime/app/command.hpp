@@ -60,5 +60,6 @@ Command addBehaviorCommand(CLI::App& app);
 Command addCaptureSceneCommand(CLI::App& app);
 Command addRecoverCommand(CLI::App& app);
 Command addReplayCommand(CLI::App& app);
+Command addStudyCommand(CLI::App& app);
 
 }  // namespace imp::app

@@ -13,7 +13,7 @@
 #include "runtime/core/json.hpp"
 #include "runtime/study/participant_script.hpp"
 #include "runtime/study/study_file.hpp"
-#include "runtime/study/study_report.hpp"
+#include "runtime/app/study_labels.hpp"
 
 namespace imp::app {
 namespace {
@@ -147,15 +147,6 @@ std::vector<std::string> runAll(const std::vector<Participant>& all, int jobs) {
   return failures;
 }
 
-study::ReportLabels labelsOf(const study::Study& st) {
-  study::ReportLabels labels;
-  for (const study::Group& g : st.groups) labels.groups.push_back({g.id, g.name});
-  for (const study::Task& t : st.tasks) labels.tasks.push_back({t.id, t.title});
-  for (const study::Questionnaire& q : st.questionnaires)
-    for (const study::QuestionItem& i : q.items) labels.items.push_back({q.id, i.id, i.text});
-  return labels;
-}
-
 int simulate(const SimulateArgs& args) {
   auto st = study::loadStudy(args.study);
   if (!st) return reportError(st.error(), kExitUsage);
@@ -178,12 +169,8 @@ int simulate(const SimulateArgs& args) {
                simulated, args.jobs, studyDir.c_str());
   const std::vector<std::string> failures = runAll(*all, std::max(1, args.jobs));
   for (const std::string& f : failures) std::fprintf(stderr, "imp study simulate: %s\n", f.c_str());
-  auto results = study::readStudyResults(studyDir);
-  if (!results) return reportError(results.error(), kExitFailure);
-  const study::StudyReport report = study::analyzeStudy(*results, labelsOf(*st), args.alpha);
-  if (auto s = study::writeReport(report, studyDir, studyDir + "/report"); !s) return reportError(s.error(), kExitFailure);
-  std::cout << (args.json ? study::reportJson(report) : study::reportTable(report)) << "\n";
-  std::cerr << "imp study simulate: report in " << studyDir << "/report/index.html\n";
+  const int reported = reportStudy(studyDir, studyDir + "/report", args.alpha, args.json);
+  if (reported != kExitOk) return reported;
   return failures.empty() ? kExitOk : kExitFailure;
 }
 

@@ -1,0 +1,53 @@
+#include "runtime/app/study_labels.hpp"
+
+#include <filesystem>
+#include <iostream>
+
+#include "runtime/app/command.hpp"
+#include "runtime/core/yaml_loader.hpp"
+
+namespace imp::app {
+namespace {
+
+std::string text(const ParamNode& node, const char* key) {
+  auto v = node.getOr<std::string>(key, "");
+  return v ? *v : "";
+}
+
+}  // namespace
+
+study::ReportLabels reportLabels(const std::string& studyFile, std::string& warning) {
+  study::ReportLabels labels;
+  if (!std::filesystem::exists(studyFile)) return labels;
+  auto root = config::loadYaml(studyFile);
+  if (!root) {
+    warning = root.error().message + " (ids are shown for names)";
+    return labels;
+  }
+  if (const ParamNode* groups = root->find("groups"); groups && groups->isList())
+    for (const ParamNode& g : groups->items()) labels.groups.push_back({text(g, "id"), text(g, "name")});
+  if (const ParamNode* tasks = root->find("tasks"); tasks && tasks->isList())
+    for (const ParamNode& t : tasks->items()) labels.tasks.push_back({text(t, "id"), text(t, "title")});
+  if (const ParamNode* qs = root->find("questionnaires"); qs && qs->isList())
+    for (const ParamNode& q : qs->items())
+      if (const ParamNode* items = q.find("items"); items && items->isList())
+        for (const ParamNode& i : items->items()) labels.items.push_back({text(q, "id"), text(i, "id"), text(i, "text")});
+  return labels;
+}
+
+int reportStudy(const std::string& studyDir, const std::string& outDir, double alpha, bool json) {
+  auto results = study::readStudyResults(studyDir);
+  if (!results) return reportError(results.error(), exitCodeFor(results.error()));
+  for (const std::string& w : results->warnings) std::cerr << "imp study report: warning: " << w << "\n";
+  std::string warning;
+  const study::ReportLabels labels = reportLabels(studyDir + "/study.yaml", warning);
+  if (!warning.empty()) std::cerr << "imp study report: warning: " << warning << "\n";
+  const study::StudyReport report = study::analyzeStudy(*results, labels, alpha);
+  const std::string out = outDir.empty() ? (std::filesystem::path(studyDir) / "report").string() : outDir;
+  if (auto s = study::writeReport(report, studyDir, out); !s) return reportError(s.error(), kExitFailure);
+  std::cout << (json ? study::reportJson(report) : study::reportTable(report));
+  if (!json) std::cout << "report: " << out << "/index.html (CSVs and plots/ beside it)\n";
+  return kExitOk;
+}
+
+}  // namespace imp::app
