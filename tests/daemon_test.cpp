@@ -397,7 +397,8 @@ TEST_F(DaemonTest, StudySessionsRunTheirTasksAndPickUpAReexportedModelBetweenPar
   ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_ << daemonLog();
   const int ctl = unixSocket(SOCK_STREAM, (dir_ / "ctl.sock").string(), false);
   ASSERT_GE(ctl, 0);
-  EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": "A01"})").find("needs \"group\""), std::string::npos);
+  const std::string noGroup = request(ctl, R"({"cmd": "start-session", "name": "A01"})");
+  EXPECT_NE(noGroup.find("with a study needs"), std::string::npos) << noGroup;
   EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": "A01", "group": "Z"})").find("not one of the study's"),
             std::string::npos);
   const std::string started = request(ctl, R"({"cmd": "start-session", "name": "A01", "group": "A"})");

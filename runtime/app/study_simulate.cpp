@@ -9,6 +9,7 @@
 #include <iostream>
 #include <map>
 
+#include "hal/clock.hpp"
 #include "runtime/core/file_write.hpp"
 #include "runtime/core/json.hpp"
 #include "runtime/study/participant_script.hpp"
@@ -34,19 +35,6 @@ struct Participant {
   double simulatedS = 0;
   std::uint64_t frames = 0;  // a bound: the session's stop ends the run before
 };
-
-std::string indented(const std::string& text, const std::string& pad) {
-  std::string out;
-  std::size_t start = 0;
-  while (start < text.size()) {
-    const std::size_t end = text.find('\n', start);
-    const std::string line = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
-    out += line.empty() ? "\n" : pad + line + "\n";
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  return out;
-}
 
 json::Json operatorJson(const std::vector<study::OperatorAction>& actions) {
   json::Json list = json::Json::array();
