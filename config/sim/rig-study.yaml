@@ -1,5 +1,5 @@
 # The simulated rig of `imp study simulate`: the station of rig.yaml with the camera at
-# 15 Hz and drawn without supersampling - a simulated study is some 2000 s x fps of
+# 10 Hz and drawn without supersampling - a simulated study is some 2000 s x fps of
 # frames, and the synthetic camera is most of each - and nothing displayed: each session
 # records its own video (session.video) in its folder.
 devices:
@@ -7,7 +7,7 @@ devices:
     backend: sim
     required: true
     calibration: ../calibration/sim-stereo.yaml
-    fps: 15
+    fps: 10
     buffers: 4
     noise_sigma: 2.0
     blur_sigma: 0.6

@@ -90,11 +90,14 @@ void drawLegend(cv::Mat& img, const Frame& f) {
 }
 
 void drawBox(cv::Mat& img, const Frame& f, int centre, const BoxGroup& g) {
-  const std::string label = g.label + " (n=" + std::to_string(g.samples.size()) + ")";
+  // The group's name, and under it its n: a long name beside the next one's would run into it.
+  const std::string count = "n=" + std::to_string(g.samples.size());
   int base = 0;
-  const cv::Size size = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &base);
-  cv::putText(img, label, {centre - size.width / 2, f.top + f.height + 22}, cv::FONT_HERSHEY_SIMPLEX, 0.45, kInk, 1,
-              cv::LINE_AA);
+  for (auto [text, dy] : {std::pair{&g.label, 22}, std::pair{&count, 40}}) {
+    const cv::Size size = cv::getTextSize(*text, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &base);
+    cv::putText(img, *text, {centre - size.width / 2, f.top + f.height + dy}, cv::FONT_HERSHEY_SIMPLEX, 0.45, kInk, 1,
+                cv::LINE_AA);
+  }
   if (g.samples.empty()) {
     cv::putText(img, "no data", {centre - 28, f.top + f.height / 2}, cv::FONT_HERSHEY_SIMPLEX, 0.45, kInk, 1,
                 cv::LINE_AA);
@@ -137,8 +140,14 @@ BoxStats boxStats(std::vector<double> samples) {
 }
 
 Result<std::string> renderBoxPlot(const BoxPlotSpec& spec) {
-  const int plotWidth = std::max(kMinPlotWidth, kSlotWidth * static_cast<int>(spec.groups.size()));
-  cv::Mat img(kHeight, kMarginLeft + plotWidth + kMarginRight, CV_8UC3, cv::Scalar(255, 255, 255));
+  // Wide enough for the widest group name in each slot and for the whole title.
+  int base = 0, slotWidth = kSlotWidth;
+  for (const BoxGroup& g : spec.groups)
+    slotWidth = std::max(slotWidth, cv::getTextSize(g.label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &base).width + 20);
+  const int plotWidth = std::max(kMinPlotWidth, slotWidth * static_cast<int>(spec.groups.size()));
+  const int titleWidth = cv::getTextSize(spec.title, cv::FONT_HERSHEY_SIMPLEX, 0.62, 1, &base).width;
+  const int width = std::max(kMarginLeft + plotWidth + kMarginRight, kMarginLeft + titleWidth + 20);
+  cv::Mat img(kHeight, width, CV_8UC3, cv::Scalar(255, 255, 255));
   const auto [lo, hi] = valueRange(spec);
   const Frame frame{kMarginLeft, kMarginTop, plotWidth, kHeight - kMarginTop - kMarginBottom, lo, hi};
   drawAxes(img, frame, spec);
