@@ -1,5 +1,5 @@
 # The simulated rig of `imp study simulate`: the station of rig.yaml with the camera at
-# 10 Hz and drawn without supersampling - a simulated study is some 2000 s x fps of
+# 10 Hz and drawn without supersampling - a simulated study is some 3000 s x fps of
 # frames, and the synthetic camera is most of each - and nothing displayed: each session
 # records its own video (session.video) in its folder.
 devices:
