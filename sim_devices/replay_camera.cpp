@@ -1,6 +1,6 @@
 #include "sim_devices/replay_camera.hpp"
 
-#include <charconv>
+
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -8,17 +8,12 @@
 
 #include "runtime/core/calibration_io.hpp"
 #include "runtime/core/config_files.hpp"
+#include "sim_devices/csv_field.hpp"
 
 namespace imp::sim {
 namespace {
 
 constexpr const char* kIndexHeader = "sequence,timestamp_left_ns,timestamp_right_ns,dropped_total,left,right";
-
-template <class Int>
-bool parseField(const std::string& text, Int& out) {
-  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
-  return ec == std::errc() && end == text.data() + text.size();
-}
 
 }  // namespace
 
@@ -36,8 +31,8 @@ Result<std::vector<RecordedFrame>> readRecordingIndex(const std::string& dir) {
     std::stringstream ss(line);
     for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
     RecordedFrame r;
-    if (f.size() != 6 || !parseField(f[0], r.sequence) || !parseField(f[1], r.timestampLeft) ||
-        !parseField(f[2], r.timestampRight) || !parseField(f[3], r.droppedTotal) || f[4].empty() || f[5].empty())
+    if (f.size() != 6 || !parseCsvField(f[0], r.sequence) || !parseCsvField(f[1], r.timestampLeft) ||
+        !parseCsvField(f[2], r.timestampRight) || !parseCsvField(f[3], r.droppedTotal) || f[4].empty() || f[5].empty())
       return fail(ErrorCode::InvalidArgument, path + ":" + std::to_string(lineNo) +
                                                   ": expected 4 integers and 2 file names");
     r.leftFile = f[4];

@@ -1,6 +1,6 @@
 #include "sim_devices/replay_inputs.hpp"
 
-#include <charconv>
+
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -8,17 +8,12 @@
 
 #include "hal/lifecycle.hpp"
 #include "runtime/core/config_files.hpp"
+#include "sim_devices/csv_field.hpp"
 
 namespace imp::sim {
 namespace {
 
 constexpr const char* kHeader = "frame,device,timestamp_ns,pressed,delta,count,angle_rad,sequence";
-
-template <class Number>
-bool parseField(const std::string& text, Number& out) {
-  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
-  return ec == std::errc() && end == text.data() + text.size();
-}
 
 std::optional<RecordedInput> parseLine(const std::string& line) {
   std::vector<std::string> f;
@@ -30,9 +25,9 @@ std::optional<RecordedInput> parseLine(const std::string& line) {
   int pressed = 0;
   TimestampNs t = 0;
   std::uint64_t seq = 0;
-  if (!parseField(f[0], r.frame) || !parseField(f[2], t) || !parseField(f[3], pressed) ||
-      !parseField(f[4], r.turn.delta) || !parseField(f[5], r.turn.count) || !parseField(f[6], r.turn.angleRad) ||
-      !parseField(f[7], seq))
+  if (!parseCsvField(f[0], r.frame) || !parseCsvField(f[2], t) || !parseCsvField(f[3], pressed) ||
+      !parseCsvField(f[4], r.turn.delta) || !parseCsvField(f[5], r.turn.count) || !parseCsvField(f[6], r.turn.angleRad) ||
+      !parseCsvField(f[7], seq))
     return std::nullopt;
   r.press = {t, pressed != 0, seq};
   r.turn.timestamp = t;

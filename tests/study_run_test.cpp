@@ -88,6 +88,8 @@ TEST_F(StudyRun, SimulateMakesEverySessionAndTheReport) {
     const auto lines = timeline(session / "timeline.jsonl");
     ASSERT_FALSE(lines.empty()) << id;
     EXPECT_EQ(lines.front()["kind"], "session_start");
+    const std::string model = lines.front().value("model", "");
+    EXPECT_TRUE(model.rfind("fmu ", 0) == 0 && model.find("oven.fmu") != std::string::npos) << model;
     EXPECT_EQ(lines.back()["kind"], "session_end");
     EXPECT_EQ(count(lines, "task_start"), 1) << id;
     EXPECT_EQ(count(lines, "answer"), 1) << id;

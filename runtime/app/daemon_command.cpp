@@ -108,6 +108,7 @@ class Daemon {
   int runnerRun_ = 0, currentRun_ = 0;
   bool pipelineRunning_ = false;
   std::string defaultStudy_, defaultStudyDir_;  // the config's session.study and session.dir
+  std::string modelDescription_;                // the running config's model, for the timeline
   std::shared_ptr<behavior::Behavior> model_;  // the running run's, for checking a study against
   double cameraFps_ = 30;
   std::optional<FileWatch> modelWatch_;
@@ -395,6 +396,7 @@ void Daemon::watchModel(const ParamNode& config) {
     if (auto f = study->get<std::string>("study"); f) defaultStudy_ = config::resolveRelative(study->file(), *f);
     if (auto d = study->get<std::string>("dir"); d) defaultStudyDir_ = *d;
   }
+  modelDescription_ = modelOf(config);
   if (path.empty()) return modelWatch_.reset();
   if (modelWatch_ && modelWatch_->path() == std::filesystem::absolute(path).string()) {
     modelWatch_->changed();  // drained: this run loads what is on disk now
@@ -419,6 +421,7 @@ std::string Daemon::startStudySession(const json::Json& request, const std::stri
     if (runner_) return errorReply("session '" + status_.session + "' is running; stop it first");
     c.studyFile = json::getString(request, "study").value_or(defaultStudy_);
     c.studyDir = json::getString(request, "dir").value_or(defaultStudyDir_);
+    c.model = modelDescription_;
     model = model_, fps = cameraFps_;
     modelChanged = modelWatch_ && modelWatch_->changed();
   }

@@ -120,6 +120,7 @@ int replaySession(const ReplayArgs& args) {
   c.video = false;
   c.schedule = operatorSchedule(recorded->lines);
   c.where = session + "/timeline.jsonl";
+  c.model = modelOf(*config);
   auto attached = attachSession(c, runConfig, out, **prepared);
   if (!attached) return reportError(attached.error(), exitCodeFor(attached.error()));
   std::cerr << "imp replay: " << session << " (" << (args.fast ? "fast" : "at the recorded pace") << ")\n";

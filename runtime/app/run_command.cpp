@@ -77,6 +77,7 @@ Result<std::optional<AttachedSession>> attachRunSession(const ParamNode& config,
   auto sessionConfig = sessionOf(config, args);
   if (!sessionConfig) return std::unexpected(sessionConfig.error());
   if (!*sessionConfig) return std::optional<AttachedSession>{};
+  (*sessionConfig)->model = modelOf(config);
   auto attached = attachSession(**sessionConfig, args.config, out, setup);
   if (!attached) return std::unexpected(attached.error());
   std::cerr << "imp run: session of participant " << (*sessionConfig)->participant << " into " << attached->sessionDir << "\n";

@@ -1,5 +1,6 @@
 #include "runtime/app/session_config.hpp"
 
+#include "runtime/core/behavior_config.hpp"
 #include "runtime/core/config_files.hpp"
 
 namespace imp::app {
@@ -38,6 +39,15 @@ Result<ScheduledCommand> readCommand(const ParamNode& node) {
 }
 
 }  // namespace
+
+std::string modelOf(const ParamNode& runConfig) {
+  auto section = runConfig.atPath({"prototype", "behavior"});
+  if (!section) return "none";
+  auto b = behavior::parseBehaviorConfig(**section);
+  if (!b) return "none";
+  if (b->kind == "fmu") return "fmu " + b->fmuPath;
+  return b->kind + " " + b->tcp.bind + ":" + std::to_string(b->tcp.port);
+}
 
 bool validParticipantId(const std::string& id) {
   if (id.empty() || id.size() > 64 || id.front() == '.') return false;

@@ -30,11 +30,15 @@ struct SessionConfig {
   std::string studyDir;   // as given; resolved against the run's output folder by the caller
   bool video = true, raw = false;
   std::vector<ScheduledCommand> schedule;
+  std::string model;  // what runs the product ("fmu /path/oven.fmu"), for the timeline; set by the caller
   std::string where;  // "file:line: session", for errors found later (an unknown group)
 };
 
 // nullopt: the run config has no `session:`.
 Result<std::optional<SessionConfig>> readSessionConfig(const ParamNode& runConfig);
+
+// "fmu /path/oven.fmu" or "tcp 127.0.0.1:25000" for a run config's prototype.behavior; "none".
+std::string modelOf(const ParamNode& runConfig);
 
 // A participant id becomes a folder name: 1 to 64 bytes, no '/', no control characters, not hidden.
 bool validParticipantId(const std::string& id);

@@ -49,6 +49,7 @@ Result<AttachedSession> prepareSession(const SessionConfig& c, const std::string
   auto setup = loadSessionSetup(c.studyFile, c.participant, c.group, model);
   if (!setup) return withContext(setup.error(), c.where + ": ");
   setup->runConfig = runConfigPath;
+  if (!c.model.empty()) setup->model = c.model;
   AttachedSession a;
   const fs::path dir = c.studyDir.empty() ? fs::path("studies") / setup->study : fs::path(c.studyDir);
   a.studyDir = (dir.is_absolute() ? dir : fs::path(outDir) / dir).lexically_normal().string();
