@@ -14,6 +14,7 @@
 #include "runtime/core/json.hpp"
 #include "runtime/study/session.hpp"
 #include "runtime/study/session_video.hpp"
+#include "runtime/study/timeline_compare.hpp"
 
 namespace imp::study {
 namespace {
@@ -291,6 +292,32 @@ TEST(FileWatch, SeesAReexportedModelOnce) {
   fs::rename(dir + "/oven.fmu.tmp", dir + "/oven.fmu");
   EXPECT_TRUE(w->changed());
   EXPECT_FALSE(FileWatch::watch(dir + "/no/such/oven.fmu"));
+}
+
+// A replay reproduces a timeline when its user events and what the session made of them
+// agree, each in order; a task ending a frame after the release instead of before is the
+// model's own clock, not a difference; another outcome is.
+TEST(TimelineCompare, ComparesEventsAndTasksEachInOrder) {
+  auto line = [](int seq, const char* kind, json::Json more) {
+    more["seq"] = seq;
+    more["kind"] = kind;
+    return more;
+  };
+  const std::vector<json::Json> recorded{
+      line(1, "task_start", {{"task", "t1"}}), line(2, "user_event", {{"control", "start"}, {"type", "press"}}),
+      line(3, "task_end", {{"task", "t1"}, {"outcome", "success"}, {"errors", 0}, {"time_s", 4.0}}),
+      line(4, "user_event", {{"control", "start"}, {"type", "release"}})};
+  std::vector<json::Json> replayed{recorded[0], recorded[1], recorded[3], recorded[2]};
+  replayed[3]["time_s"] = 4.1;
+  const TimelineComparison same = compareTimelines(recorded, replayed);
+  EXPECT_TRUE(same.same) << same.firstDifference;
+  EXPECT_NEAR(same.maxTaskTimeDiffS, 0.1, 1e-9);
+  replayed[3]["outcome"] = "timeout";
+  const TimelineComparison differs = compareTimelines(recorded, replayed);
+  EXPECT_FALSE(differs.same);
+  EXPECT_NE(differs.firstDifference.find("task_end t1 timeout"), std::string::npos) << differs.firstDifference;
+  replayed.pop_back();
+  EXPECT_NE(compareTimelines(recorded, replayed).firstDifference.find("(nothing more)"), std::string::npos);
 }
 
 }  // namespace

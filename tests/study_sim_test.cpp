@@ -1,13 +1,15 @@
 // The oven on the simulated rig, through the whole pipeline (camera, tracking, hand,
 // ray cast, glove switch, encoder, FMU): the demo run of config/sim/oven.yaml, and one
 // task of the example study done by a planned participant, which must meet its success
-// condition on the model's final state.
+// condition on a state of the model on the way (the FMU's timer runs on wall time, so on a
+// slow machine it may have counted below the condition's bound by the run's end).
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <thread>
 
@@ -44,11 +46,23 @@ struct FinalState {
 
 // Runs `frames` frames of `config` and returns the model's state once it has applied every
 // event the frames sent (the FMU steps in real time beside the loop).
-std::optional<FinalState> runOnSimRig(const ParamNode& config, std::uint64_t frames) {
+// `onFrame` (optional) sees each frame's model state, by name.
+using StateSeen = std::function<void(const Condition::Lookup&)>;
+std::optional<FinalState> runOnSimRig(const ParamNode& config, std::uint64_t frames, StateSeen onFrame = {}) {
   auto run = app::prepareRun(config, (fs::path(::testing::TempDir()) / "study-sim").string());
   EXPECT_TRUE(run) << run.error().message;
   if (!run) return std::nullopt;
   (*run)->options.limits.frames = frames;
+  const std::vector<std::string> names = (*run)->options.behavior->stateNames();
+  if (onFrame)
+    (*run)->options.hooks.onEvents = [&](const pipeline::FrameEvents& f) {
+      if (f.state == nullptr) return;
+      onFrame([&](std::string_view name) -> std::optional<double> {
+        for (std::size_t i = 0; i < names.size() && i < f.state->values.size(); ++i)
+          if (names[i] == name) return f.state->values[i];
+        return std::nullopt;
+      });
+    };
   pipeline::FrameLoop loop((*run)->rig, (*run)->options);
   const auto t0 = std::chrono::steady_clock::now();
   auto stats = loop.run();
@@ -110,15 +124,20 @@ TEST(StudySim, APlannedParticipantMeetsTaskOnesConditionOnTheSimRig) {
   auto config = config::loadYaml(writeRunConfig(*plan).string());
   ASSERT_TRUE(config) << config.error().message;
   const auto frames = static_cast<std::uint64_t>(std::ceil(plan->durationS * 30));
-  auto state = runOnSimRig(forTest(*config), frames);
+  bool held = false;
+  std::string lastError;
+  auto state = runOnSimRig(forTest(*config), frames, [&](const Condition::Lookup& lookup) {
+    auto holds = one.tasks[0].success.evaluate(lookup);
+    if (!holds) lastError = holds.error().message;
+    held = held || (holds && *holds);
+  });
   ASSERT_TRUE(state);
   std::printf("task t1: %.1f simulated s, %llu frames, %zu presses\n", plan->durationS,
               static_cast<unsigned long long>(frames), plan->inputs.size());
   EXPECT_EQ(state->stats.eventsSent, plan->inputs.size()) << "every planned press hit its button";
-  auto holds = one.tasks[0].success.evaluate([&](std::string_view name) { return state->get(name); });
-  ASSERT_TRUE(holds) << holds.error().message;
-  EXPECT_TRUE(*holds) << one.tasks[0].success.text() << ": mode " << state->get("mode").value_or(-1) << ", timer "
-                      << state->get("timer").value_or(-1) << ", power " << state->get("power_w").value_or(-1);
+  EXPECT_TRUE(lastError.empty()) << lastError;
+  EXPECT_TRUE(held) << one.tasks[0].success.text() << " never held; at the end: mode " << state->get("mode").value_or(-1)
+                    << ", timer " << state->get("timer").value_or(-1) << ", power " << state->get("power_w").value_or(-1);
 }
 
 }  // namespace

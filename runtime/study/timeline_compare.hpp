@@ -1,9 +1,10 @@
 #pragma once
-// Whether a replayed session reproduced its timeline (`imp replay`): the same tasks
-// started and ended with the same outcomes and error counts, the same user events in
-// the same order, the same errors - and how far apart the task times are. Model state
-// lines are not compared one by one: the model steps on its own clock, so a change may
-// land one frame earlier or later; what it decides (a task's end) is compared.
+// Whether a replayed session reproduced its timeline (`imp replay`): the same user events
+// in the same order; the same tasks started and ended with the same outcomes and error
+// counts, the same errors and answers, in the same order - and how far apart the task
+// times are. Model state lines are not compared one by one, nor how the two streams
+// interleave: the model steps on its own clock, so a change may land a frame earlier or
+// later; what it decides (a task's end, its time) is compared.
 #include <string>
 #include <vector>
 
