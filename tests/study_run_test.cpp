@@ -168,4 +168,24 @@ TEST_F(StudyRun, AKilledSessionLeavesItsTimelineAndARecoverableVideo) {
   EXPECT_GE(frames, 15) << "at least the second before the task and the 1.5 s into it, at 15 Hz, less the last second";
 }
 
+// The operator's window: only for a session, and only where a window can open (never on CI).
+TEST(StudyPreview, NeedsASessionAndADisplay) {
+  auto noSession = runImp("run --preview --frames 1");
+  EXPECT_EQ(noSession.exitCode, 2) << noSession.output;
+  EXPECT_NE(noSession.output.find("give --study too"), std::string::npos) << noSession.output;
+  const fs::path dir = fs::temp_directory_path() / ("imp_preview_" + std::to_string(::getpid()));
+  const std::string cmd = "env -u DISPLAY " + std::string(IMP_BINARY_DIR) + "/runtime/app/imp run --preview --frames 1 --config " +
+                          kConfig + "/sim/oven-study.yaml --scenario " + kConfig + "/sim/scenarios/oven-demo.yaml --study " +
+                          kConfig + "/studies/oven-usability.yaml --participant P1 --group A --out " + dir.string() + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  char buf[256];
+  while (fgets(buf, sizeof buf, p) != nullptr) out += buf;
+  const int status = pclose(p);
+  EXPECT_EQ(WEXITSTATUS(status), 2) << out;
+  EXPECT_TRUE(out.find("needs a display") != std::string::npos || out.find("no OpenCV highgui") != std::string::npos) << out;
+  fs::remove_all(dir);
+}
+
 }  // namespace

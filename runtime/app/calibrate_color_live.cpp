@@ -2,10 +2,7 @@
 // the camera image with the key region tinted, trackbars for kh, ks, ki and t, and
 // keys to sample the glove rectangle, save and quit. The tuning itself lives in
 // runtime/calibration/color_calibration_live (tested without a window); this file is
-// the window around it, the only place that needs highgui.
-#include <sys/socket.h>
-#include <sys/un.h>
-#include <unistd.h>
+// the window around it.
 
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +13,7 @@
 
 #include "runtime/app/calibrate_color.hpp"
 #include "runtime/app/command.hpp"
+#include "runtime/app/display_check.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/calibration/color_calibration_live.hpp"
 #include "runtime/core/config_files.hpp"
@@ -34,25 +32,6 @@ constexpr int kDefaultRectPx = 60;
 std::string headlessHint() {
   return "calibrate headless from images instead: imp calibrate color --image FILE... --rect X Y W H "
          "[--write vision.yaml] (frames to mark can come from `imp run --record DIR`)";
-}
-
-// Qt's highgui aborts the process when it cannot reach the display, so the display
-// is checked first: set, and for a local X display ":N" its socket answers.
-std::string displayProblem() {
-  const char* x = std::getenv("DISPLAY");
-  if (x == nullptr || *x == '\0') return "no display ($DISPLAY is not set)";
-  const std::string display = x;
-  if (display[0] != ':') return {};  // host:N - a remote server, Qt will tell
-  const std::string number = display.substr(1, display.find('.') - 1);
-  const std::string path = "/tmp/.X11-unix/X" + number;
-  sockaddr_un addr{};
-  addr.sun_family = AF_UNIX;
-  std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", path.c_str());
-  const int fd = socket(AF_UNIX, SOCK_STREAM, 0);
-  const bool ok = fd >= 0 && connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
-  if (fd >= 0) close(fd);
-  if (!ok) return "the display " + display + " does not answer (" + path + ")";
-  return {};
 }
 
 // Where `s` saves: --write, or the file the run config's `vision` section comes from

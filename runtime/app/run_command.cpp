@@ -8,6 +8,7 @@
 #include "runtime/app/command.hpp"
 #include "runtime/app/contact_sheet.hpp"
 #include "runtime/app/run_setup.hpp"
+#include "runtime/app/session_preview.hpp"
 #include "runtime/app/study_run.hpp"
 #include "runtime/core/config_files.hpp"
 #include "runtime/core/yaml_loader.hpp"
@@ -26,6 +27,7 @@ struct RunArgs {
   // A study session (overrides the config's `session:`); --study needs the other two.
   std::string study, participant, group, studyDir;
   std::string scenarioFile, sessionFile;  // replace the config's scenario: / session: sections
+  bool preview = false;                   // the operator's window with the session's keys
 };
 
 // --scenario FILE / --session FILE: a section from a file of its own over the config's (a
@@ -84,6 +86,22 @@ Result<std::optional<AttachedSession>> attachRunSession(const ParamNode& config,
   return std::optional<AttachedSession>(std::move(*attached));
 }
 
+// --preview: the operator's window, fed each shown frame after the session has had it.
+Result<std::unique_ptr<SessionPreview>> openPreview(const RunArgs& args, const std::optional<AttachedSession>& session,
+                                                    pipeline::LoopHooks& hooks) {
+  if (!args.preview) return std::unique_ptr<SessionPreview>{};
+  if (!session) return fail(ErrorCode::InvalidArgument, "--preview is the operator's window of a session: give --study too");
+  auto preview = SessionPreview::open(session->runner);
+  if (!preview) return preview;
+  SessionPreview* window = preview->get();
+  auto onPresented = hooks.onPresented;
+  hooks.onPresented = [window, onPresented](const CompositedFrame& f, std::uint64_t i, double t) {
+    if (onPresented) onPresented(f, i, t);
+    window->show(f, t);
+  };
+  return preview;
+}
+
 void printProgress(std::uint64_t done, std::uint64_t total) {
   if (total == 0 || (done % std::max<std::uint64_t>(1, total / 10) != 0 && done != total)) return;
   std::fprintf(stderr, "\rimp run: %llu/%llu frames (%3.0f%%)%s", static_cast<unsigned long long>(done),
@@ -131,6 +149,8 @@ int runPipeline(const RunArgs& args) {
   options.hooks.onPresented = [&sheet](const CompositedFrame& f, std::uint64_t i, double t) { sheet.offer(f, i, t); };
   auto session = attachRunSession(*config, args, out, setup);  // after the hooks: it chains onto them
   if (!session) return reportError(session.error(), exitCodeFor(session.error()));
+  auto preview = openPreview(args, *session, options.hooks);
+  if (!preview) return reportError(preview.error(), kExitUsage);
   pipeline::FrameLoop loop(setup.rig, options);
   auto stats = loop.run();
   if (*session) {
@@ -166,6 +186,7 @@ CLI::App* runOptions(CLI::App& app, RunArgs& a) {
       ->check(CLI::IsMember({"fast", "realtime"}));
   run->add_option("--scenario", a.scenarioFile, "The simulated rig's scenario from FILE instead of the config's");
   run->add_option("--session", a.sessionFile, "The session: section from FILE instead of the config's");
+  run->add_flag("--preview", a.preview, "A window for the operator of the session: n next task, a abort, m mark, q stop");
   run->add_option("--study", a.study, "Run a study session: the study file (with --participant, --group)");
   run->add_option("--participant", a.participant, "The session's participant id (its folder's name)");
   run->add_option("--group", a.group, "The participant's group, one of the study's");
