@@ -28,23 +28,6 @@ Result<double> readNonNegative(const ParamNode& node, std::string_view key, doub
   return value;
 }
 
-Status parseWorkspace(const ParamNode& node, HapticLimits& limits) {
-  if (node.isNull()) return {};
-  if (!node.isMap()) return node.error("expected a map {min: [x, y, z], max: [x, y, z]}");
-  if (auto s = node.checkKeys({"min", "max"}); !s) return s;
-  for (const char* key : {"min", "max"}) {
-    auto child = node.at(key);
-    if (!child) return std::unexpected(child.error());
-    auto v = (*child)->asNumbers(3);
-    if (!v) return std::unexpected(v.error());
-    (std::string_view(key) == "min" ? limits.workspaceMin : limits.workspaceMax) =
-        Eigen::Vector3d((*v)[0], (*v)[1], (*v)[2]);
-  }
-  if (!(limits.workspaceMin.array() < limits.workspaceMax.array()).all())
-    return node.find("max")->error("every component must be greater than in workspace.min");
-  return {};
-}
-
 Status parseDeviceParams(const ParamNode& params, SimHapticConfig& config) {
   if (auto s = params.checkKeys(
           {"backend", "required", "max_force_n", "workspace", "servo_hz", "mass_kg", "damping", "faults"});
@@ -65,8 +48,8 @@ Status parseDeviceParams(const ParamNode& params, SimHapticConfig& config) {
   const Eigen::Vector3d half(0.08, 0.06, 0.035);
   config.limits.workspaceMin = G::nominalCentre() - half;
   config.limits.workspaceMax = G::nominalCentre() + half;
-  if (const ParamNode* ws = params.find("workspace"))
-    if (auto s = parseWorkspace(*ws, config.limits); !s) return s;
+  if (auto s = config::parseBox(params.find("workspace"), config.limits.workspaceMin, config.limits.workspaceMax); !s)
+    return s;
   if (const ParamNode* faults = params.find("faults"); faults != nullptr && !faults->isNull()) {
     if (!faults->isMap()) return faults->error("expected a map");
     if (auto s = faults->checkKeys({"disconnect_at", "reconnect_at"}); !s) return s;

@@ -1,26 +1,15 @@
 // The "falcon" backend's config: keys are listed in falcon_device.hpp.
 #include "drivers/falcon/falcon_device.hpp"
 #include "drivers/falcon/falcon_firmware.hpp"
+#include "runtime/core/geometry_params.hpp"
 
 namespace imp::drivers::falcon {
 namespace {
 
 Status parseWorkspace(const ParamNode& p, HapticLimits& limits) {
-  const ParamNode* ws = p.find("workspace");
   limits.workspaceMin = workspaceCentre() - Eigen::Vector3d::Constant(0.05);
   limits.workspaceMax = workspaceCentre() + Eigen::Vector3d::Constant(0.05);
-  if (ws == nullptr || ws->isNull()) return {};
-  if (auto s = ws->checkKeys({"min", "max"}); !s) return s;
-  for (const char* key : {"min", "max"}) {
-    auto node = ws->at(key);
-    if (!node) return std::unexpected(node.error());
-    auto v = (*node)->asNumbers(3);
-    if (!v) return std::unexpected(v.error());
-    (std::string_view(key) == "min" ? limits.workspaceMin : limits.workspaceMax) = Eigen::Vector3d((*v)[0], (*v)[1], (*v)[2]);
-  }
-  if (!(limits.workspaceMin.array() < limits.workspaceMax.array()).all())
-    return ws->find("max")->error("every component must be greater than in workspace.min");
-  return {};
+  return config::parseBox(p.find("workspace"), limits.workspaceMin, limits.workspaceMax);
 }
 
 Result<FalconConfig> parseConfig(const ParamNode& p) {

@@ -1,5 +1,6 @@
 // The "openhaptics" backend's config (keys in hd_device.hpp) and hdInitDevice.
 #include "drivers/openhaptics/hd_device.hpp"
+#include "runtime/core/geometry_params.hpp"
 
 namespace imp::drivers::openhaptics {
 namespace {
@@ -8,19 +9,7 @@ Status parseWorkspace(const ParamNode& p, HapticLimits& limits) {
   // The Touch's usable box, roughly (160 x 120 x 70 mm about the HD origin).
   limits.workspaceMin = Eigen::Vector3d(-0.08, -0.06, -0.035);
   limits.workspaceMax = -limits.workspaceMin;
-  const ParamNode* ws = p.find("workspace");
-  if (ws == nullptr || ws->isNull()) return {};
-  if (auto s = ws->checkKeys({"min", "max"}); !s) return s;
-  for (const char* key : {"min", "max"}) {
-    auto node = ws->at(key);
-    if (!node) return std::unexpected(node.error());
-    auto v = (*node)->asNumbers(3);
-    if (!v) return std::unexpected(v.error());
-    (std::string_view(key) == "min" ? limits.workspaceMin : limits.workspaceMax) = Eigen::Vector3d((*v)[0], (*v)[1], (*v)[2]);
-  }
-  if (!(limits.workspaceMin.array() < limits.workspaceMax.array()).all())
-    return ws->find("max")->error("every component must be greater than in workspace.min");
-  return {};
+  return config::parseBox(p.find("workspace"), limits.workspaceMin, limits.workspaceMax);
 }
 
 Result<HdConfig> parseConfig(const ParamNode& p) {

@@ -30,4 +30,17 @@ Result<Eigen::Isometry3d> parsePose(const ParamNode& node) {
   return pose;
 }
 
+Status parseBox(const ParamNode* node, Eigen::Vector3d& min, Eigen::Vector3d& max) {
+  if (node == nullptr || node->isNull()) return {};
+  if (!node->isMap()) return node->error("expected a map {min: [x, y, z], max: [x, y, z]}");
+  if (auto s = node->checkKeys({"min", "max"}); !s) return s;
+  auto lo = parseVector3(*node, "min");
+  if (!lo) return std::unexpected(lo.error());
+  auto hi = parseVector3(*node, "max");
+  if (!hi) return std::unexpected(hi.error());
+  if (!(lo->array() < hi->array()).all()) return node->find("max")->error("every component must be greater than in workspace.min");
+  min = *lo, max = *hi;
+  return {};
+}
+
 }  // namespace imp::config

@@ -10,5 +10,9 @@ namespace imp::config {
 
 Result<Eigen::Vector3d> parseVector3(const ParamNode& node, std::string_view key);
 Result<Eigen::Isometry3d> parsePose(const ParamNode& node);
+// A box `{min: [x, y, z], max: [x, y, z]}` (a haptic device's workspace) into `min`/`max`;
+// a missing or null node keeps the defaults they hold. Every component of max must be
+// greater than min's.
+Status parseBox(const ParamNode* node, Eigen::Vector3d& min, Eigen::Vector3d& max);
 
 }  // namespace imp::config
