@@ -186,7 +186,7 @@ imp_test(haptics_cli_test SOURCES haptics_cli_test.cpp LIBS imp_haptics imp_core
 add_dependencies(haptics_cli_test imp)
 add_subdirectory(fuzz)
 imp_test(fuzz_findings_test SOURCES fuzz_findings_test.cpp LIBS imp_core imp_behavior imp_render)
-imp_test(study_session_test PREFIX "study." SOURCES study_session_test.cpp LIBS imp_study imp_core opencv_videoio
+imp_test(study_session_test PREFIX "study." SOURCES study_session_test.cpp LIBS imp_study imp_study_report imp_core opencv_videoio
          LABELS threads)
 # Issue 16 end to end on the sim rig: imp study simulate, imp replay, a killed session.
 imp_test(study_run_test PREFIX "study." SOURCES study_run_test.cpp LIBS imp_core opencv_videoio)

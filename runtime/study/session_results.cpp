@@ -194,26 +194,39 @@ const TaskResult* SessionResult::find(const std::string& task) const {
   return nullptr;
 }
 
-Result<SessionResult> readTimeline(const std::string& path, std::vector<std::string>& warnings) {
+Result<TimelineLines> readTimelineLines(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return fail(ErrorCode::NotFound, path + ": cannot open");
-  TimelineReader reader(path, warnings);
+  TimelineLines t;
   std::string text;
   for (int number = 1; std::getline(in, text); ++number) {
     if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::string where = path + ":" + std::to_string(number) + ": ";
     auto j = json::parseJson(text, path + ":" + std::to_string(number));
     if (!j) {
-      // Lines are appended and flushed one by one: only the last can be cut by a kill.
       if (in.peek() == std::char_traits<char>::eof()) {
-        warnings.push_back(where + "torn last line skipped (the session was killed?): " + j.error().message);
+        t.tornLastLine = j.error().message;
+        t.tornLineNumber = number;
         break;
       }
       return std::unexpected(j.error());
     }
-    if (auto s = reader.line(*j, where); !s) return std::unexpected(s.error());
+    t.lines.push_back(std::move(*j));
+    t.numbers.push_back(number);
   }
   if (in.bad()) return fail(ErrorCode::Io, path + ": read failed");
+  return t;
+}
+
+Result<SessionResult> readTimeline(const std::string& path, std::vector<std::string>& warnings) {
+  auto t = readTimelineLines(path);
+  if (!t) return std::unexpected(t.error());
+  TimelineReader reader(path, warnings);
+  for (std::size_t i = 0; i < t->lines.size(); ++i)
+    if (auto s = reader.line(t->lines[i], path + ":" + std::to_string(t->numbers[i]) + ": "); !s)
+      return std::unexpected(s.error());
+  if (!t->tornLastLine.empty())
+    warnings.push_back(path + ":" + std::to_string(t->tornLineNumber) +
+                       ": torn last line skipped (the session was killed?): " + t->tornLastLine);
   return reader.finish(path);
 }
 

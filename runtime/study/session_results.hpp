@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hal/result.hpp"
+#include "runtime/core/json.hpp"
 
 namespace imp::study {
 
@@ -44,6 +45,17 @@ struct StudyResults {
   std::vector<SessionResult> sessions;  // by folder name
   std::vector<std::string> warnings;    // "file:line: ..." or "session X: ..."
 };
+
+// A timeline's JSON lines with their line numbers (blank lines left out). Lines are appended
+// one by one, so only the last can be cut by a kill: a torn last line is left out, its parse
+// error in `tornLastLine`; a line that does not parse anywhere else is an error naming file:line.
+struct TimelineLines {
+  std::vector<json::Json> lines;
+  std::vector<int> numbers;  // each line's number in the file, from 1
+  std::string tornLastLine;  // empty: none
+  int tornLineNumber = 0;
+};
+Result<TimelineLines> readTimelineLines(const std::string& path);
 
 // One timeline. `warnings` gets what was skipped (a torn last line, a repeated answer).
 Result<SessionResult> readTimeline(const std::string& path, std::vector<std::string>& warnings);

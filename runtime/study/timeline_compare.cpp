@@ -1,7 +1,6 @@
 #include "runtime/study/timeline_compare.hpp"
 
 #include <cmath>
-#include <fstream>
 
 namespace imp::study {
 namespace {
@@ -59,31 +58,6 @@ std::size_t agreeing(const std::vector<Key>& a, const std::vector<Key>& b, std::
 }
 
 }  // namespace
-
-Result<TimelineLines> readTimelineLines(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return fail(ErrorCode::NotFound, path + ": cannot open the timeline");
-  TimelineLines t;
-  std::string line, pending;
-  int lineNo = 0, pendingNo = 0;
-  bool havePending = false;
-  // A line is judged once the next one is read: only the very last may be torn.
-  while (std::getline(in, line)) {
-    ++lineNo;
-    if (havePending) {
-      auto j = json::parseJson(pending, path + ":" + std::to_string(pendingNo));
-      if (!j) return std::unexpected(j.error());
-      t.lines.push_back(std::move(*j));
-    }
-    pending = line, pendingNo = lineNo, havePending = !line.empty();
-  }
-  if (havePending) {
-    auto j = json::parseJson(pending, path + ":" + std::to_string(pendingNo));
-    if (j) t.lines.push_back(std::move(*j));
-    else t.tornLastLine = true;
-  }
-  return t;
-}
 
 TimelineComparison compareTimelines(const std::vector<json::Json>& original, const std::vector<json::Json>& replay) {
   TimelineComparison c;

@@ -10,15 +10,9 @@
 
 #include "hal/result.hpp"
 #include "runtime/core/json.hpp"
+#include "runtime/study/session_results.hpp"  // readTimelineLines
 
 namespace imp::study {
-
-// A timeline's lines; a torn last line (a killed session) is left out and counted.
-struct TimelineLines {
-  std::vector<json::Json> lines;
-  bool tornLastLine = false;
-};
-Result<TimelineLines> readTimelineLines(const std::string& path);
 
 struct TimelineComparison {
   bool same = false;              // the compared sequences are equal
