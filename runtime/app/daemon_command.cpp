@@ -104,7 +104,6 @@ class Daemon {
   // The study session (issue 16), fed by the loop of run `runnerRun_` on: a session whose
   // model changed on disk starts with the next run, on the new model.
   std::shared_ptr<SessionRunner> runner_;
-  std::optional<AttachedSession> attached_;
   int runnerRun_ = 0, currentRun_ = 0;
   bool pipelineRunning_ = false;
   std::string defaultStudy_, defaultStudyDir_;  // the config's session.study and session.dir
@@ -432,7 +431,6 @@ std::string Daemon::startStudySession(const json::Json& request, const std::stri
   {
     std::lock_guard lock(mutex_);
     runner_ = a->runner;
-    attached_ = *a;
     runnerRun_ = modelChanged ? currentRun_ + 1 : currentRun_;
     status_.session = participant;
   }
