@@ -89,7 +89,9 @@ std::string fmtTime(double t) {
 
 // An instance that returned fmi2Fatal: FMI 2.0 allows no further call, not even
 // fmi2FreeInstance, so it is kept (with its library and the callbacks it may still use) until
-// the process exits, reachable from here rather than leaked.
+// the process exits, reachable from here rather than leaked. The list itself is never destroyed:
+// a static vector would be freed by the exit-time destructors, before LeakSanitizer looks, and the
+// instance would then read as leaked.
 struct Abandoned {
   void* library;
   void* component;
@@ -98,12 +100,12 @@ struct Abandoned {
 
 void abandon(Abandoned a) {
   static std::mutex mutex;
-  static std::vector<Abandoned> kept;
+  static auto* kept = new std::vector<Abandoned>;
   static auto log = imp::log::get("behavior");
   std::lock_guard lock(mutex);
   log->error("{}: the FMU returned fmi2Fatal: its instance is abandoned (no fmi2FreeInstance) and its library stays "
              "loaded", a.api->label);
-  kept.push_back(std::move(a));
+  kept->push_back(std::move(a));
 }
 
 }  // namespace
