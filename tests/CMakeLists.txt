@@ -5,6 +5,9 @@ include(GoogleTest)
 # ctest (named P<Suite>.<Test>: a prefix lets `ctest -R` pick a binary's tests by one word).
 # Label "long": the long tier only. Label "threads": the threaded parts (behaviour thread, control
 # server, V4L2 reopen, the frame loop's threads) that `ctest --preset tsan` runs under ThreadSanitizer.
+# Label "sanitized": the sanitized tier of scripts/test (`ctest --preset sanitized`): the tests of
+# the libraries that read outside input, which build without the imp binary; the target
+# sanitized_tier builds exactly them (and the fuzz harnesses), so the tier fits the CI budget.
 function(imp_test name)
   cmake_parse_arguments(T "" "PREFIX" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -12,15 +15,25 @@ function(imp_test name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE IMP_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                                              IMP_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${T_PREFIX}" PROPERTIES LABELS "${T_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${T_PREFIX}" TEST_LIST ${name}_TESTS)
+  # The labels are set by a file ctest reads after the discovered tests: through
+  # gtest_discover_tests' PROPERTIES a second label would be read as a property name.
+  if(T_LABELS)
+    set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+    file(WRITE ${labels_file} "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\nendif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
+  endif()
+  if("sanitized" IN_LIST T_LABELS)
+    set_property(GLOBAL APPEND PROPERTY IMP_SANITIZED_TARGETS ${name})
+  endif()
 endfunction()
 
 imp_test(hal_test SOURCES hal_lifecycle_test.cpp hal_registry_test.cpp param_tree_test.cpp
-         switch_debouncer_test.cpp LIBS imp_hal)
+         switch_debouncer_test.cpp LIBS imp_hal LABELS sanitized)
 imp_test(sim_inputs_test SOURCES sim_switch_test.cpp sim_encoder_test.cpp sim_haptic_test.cpp
          null_devices_test.cpp LIBS imp_sim_inputs imp_core)
-imp_test(config_test SOURCES yaml_loader_test.cpp LIBS imp_core)
-imp_test(json_test SOURCES json_test.cpp LIBS imp_core)
+imp_test(config_test SOURCES yaml_loader_test.cpp LIBS imp_core LABELS sanitized)
+imp_test(json_test SOURCES json_test.cpp LIBS imp_core LABELS sanitized)
 imp_test(sim_camera_test SOURCES sim_camera_test.cpp record_replay_test.cpp
          LIBS imp_sim_camera imp_sim_inputs imp_tracking imp_pipeline imp_core opencv_core opencv_imgproc)
 imp_test(cli_test SOURCES cli_test.cpp)
@@ -58,17 +71,19 @@ endif()
 if(TARGET imp_driver_hidapi)
   imp_test(hidapi_driver_test SOURCES hidapi_driver_test.cpp LIBS imp_driver_hidapi imp_core)
 endif()
-imp_test(behavior_test SOURCES hot_mixer_fmu_test.cpp behavior_link_test.cpp fmu_errors_test.cpp
+imp_test(behavior_test SOURCES hot_mixer_fmu_test.cpp behavior_link_test.cpp
          tcp_link_test.cpp oven_fmu_test.cpp model_crash_test.cpp
-         LIBS imp_behavior imp_core PkgConfig::LIBZIP LABELS threads)
+         LIBS imp_behavior imp_core PkgConfig::LIBZIP LABELS threads sanitized)
 imp_fmu(faulty SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fmus/faulty.c DESCRIPTION ${CMAKE_CURRENT_SOURCE_DIR}/fmus/faulty.xml
         TEST_ONLY)
 add_dependencies(behavior_test faulty_fmu)
-imp_test(fmu_cli_test SOURCES fmu_cli_test.cpp LIBS imp_behavior imp_core)
+# The bad archives through the host and through `imp fmu` (which is why they are not in behavior_test:
+# that one builds without the imp binary, for the sanitized tier).
+imp_test(fmu_cli_test SOURCES fmu_cli_test.cpp fmu_errors_test.cpp LIBS imp_behavior imp_core PkgConfig::LIBZIP)
 add_dependencies(fmu_cli_test imp imp_fmus)
 if(TARGET imp_driver_v4l2)
   imp_test(v4l2_driver_test SOURCES v4l2_driver_test.cpp LIBS imp_driver_v4l2 imp_core opencv_core opencv_imgcodecs
-           LABELS threads)
+           LABELS threads sanitized)
 endif()
 if(TARGET imp_driver_egl)
   imp_test(egl_driver_test SOURCES egl_headless_test.cpp LIBS imp_driver_egl PkgConfig::IMP_GLES)
@@ -91,8 +106,8 @@ imp_test(frame_loop_test SOURCES frame_loop_test.cpp LIBS imp_app imp_behavior i
 imp_test(vhmr_frame_loop_test SOURCES vhmr_frame_loop_test.cpp LIBS imp_app imp_ibr imp_sim_camera imp_core)
 imp_test(devices_probe_test SOURCES devices_probe_test.cpp LIBS imp_app)
 add_dependencies(frame_loop_test faulty_fmu)
-imp_test(render_parts_test SOURCES render_parts_test.cpp LIBS imp_render)
-imp_test(product_model_test SOURCES product_model_test.cpp LIBS imp_core)
+imp_test(render_parts_test SOURCES render_parts_test.cpp LIBS imp_render LABELS sanitized)
+imp_test(product_model_test SOURCES product_model_test.cpp LIBS imp_core LABELS sanitized)
 imp_test(sample_driver_test SOURCES sample_driver_test.cpp LIBS imp_driver_sample imp_core)
 
 # The layering of DESIGN.md, read off the #include lines; and the check itself, which
@@ -126,7 +141,6 @@ target_link_options(conformance_nostatus PRIVATE -Wl,--version-script=${CMAKE_CU
 set_property(TARGET conformance_nostatus APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fmus/nostatus.map)
 imp_test(fmi_conformance_test SOURCES fmi_conformance_test.cpp LIBS imp_behavior imp_core PkgConfig::LIBZIP)
 add_dependencies(fmi_conformance_test imp conformance_fmu conformance_fixed_fmu conformance_nostatus_fmu)
-add_dependencies(behavior_test imp)  # FmuErrors runs `imp fmu` on corrupt archives
 
 # The benchmark command lines on small inputs (the default tier) and on their full runs
 # (the long tier: `ctest --preset long`, about 5 minutes on a 2-core machine).
@@ -138,7 +152,7 @@ add_dependencies(long_tier_test imp imp_fmus)
 # Issue 17's bad inputs, each once: exit 2 naming the key, or the right result.
 imp_test(hostile_input_test SOURCES hostile_input_test.cpp)
 add_dependencies(hostile_input_test imp imp_fmus)
-imp_test(sample_series_test SOURCES sample_series_test.cpp)
+imp_test(sample_series_test SOURCES sample_series_test.cpp LABELS sanitized)
 
 # Issue 14: the simulated visuo-haptic desk (the arm drawn from the shared sim arm, the
 # room, the device truth).
@@ -185,7 +199,7 @@ imp_test(haptics_sim_test SOURCES haptics_sim_test.cpp LIBS imp_app imp_haptics 
 imp_test(haptics_cli_test SOURCES haptics_cli_test.cpp LIBS imp_haptics imp_core)
 add_dependencies(haptics_cli_test imp)
 add_subdirectory(fuzz)
-imp_test(fuzz_findings_test SOURCES fuzz_findings_test.cpp LIBS imp_core imp_behavior imp_render)
+imp_test(fuzz_findings_test SOURCES fuzz_findings_test.cpp LIBS imp_core imp_behavior imp_render LABELS sanitized)
 imp_test(study_session_test PREFIX "study." SOURCES study_session_test.cpp LIBS imp_study imp_study_report imp_core opencv_videoio
          LABELS threads)
 # Issue 16 end to end on the sim rig: imp study simulate, imp replay, a killed session.
@@ -207,3 +221,7 @@ imp_test(study_report_test PREFIX "study." SOURCES study_statistics_test.cpp stu
 target_link_libraries(study_report_test PRIVATE Boost::headers)
 imp_test(study_cli_test PREFIX "study." SOURCES study_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(study_cli_test imp)
+
+get_property(sanitized_targets GLOBAL PROPERTY IMP_SANITIZED_TARGETS)
+add_custom_target(sanitized_tier)
+add_dependencies(sanitized_tier ${sanitized_targets})
