@@ -46,11 +46,16 @@ add_subdirectory(study)
 
 # The compositor (issue 6): OpenGL ES 3 through whatever GpuSurface it is given, GLM
 # for the matrices, tinygltf for product bodies, OpenCV only to draw the LCD atlas.
-add_library(imp_render STATIC render/lcd_atlas.cpp render/output_state.cpp render/mesh.cpp
-            render/product_mesh.cpp render/gltf_mesh.cpp render/compositor.cpp render/render_config.cpp
+# Its CPU parts (the LCD atlas, the output state, meshes and the glTF reader) are a library of
+# their own: they read outside input, and the sanitized tier builds them without GL.
+add_library(imp_render_parts STATIC render/lcd_atlas.cpp render/output_state.cpp render/mesh.cpp
+            render/gltf_mesh.cpp)
+target_link_libraries(imp_render_parts PUBLIC imp_hal imp_core imp_behavior
+                      PRIVATE TinyGLTF::TinyGLTF opencv_core opencv_imgproc)
+add_library(imp_render STATIC render/product_mesh.cpp render/compositor.cpp render/render_config.cpp
             render/body_buffers.cpp render/vhmr_pass.cpp)
-target_link_libraries(imp_render PUBLIC imp_hal imp_core imp_core_gl imp_behavior imp_ibr imp_vhmr PkgConfig::IMP_GLES
-                      PRIVATE glm::glm TinyGLTF::TinyGLTF opencv_core opencv_imgproc)
+target_link_libraries(imp_render PUBLIC imp_render_parts imp_hal imp_core imp_core_gl imp_behavior imp_ibr imp_vhmr
+                      PkgConfig::IMP_GLES PRIVATE glm::glm opencv_core opencv_imgproc)
 
 # The image-based background (issue 14; dissertation 3.2, 6.3.1): the geometric proxy, the
 # camera blend field, the scene capture dataset and its GLES 3 renderer. On hal/ and core.

@@ -106,7 +106,7 @@ imp_test(frame_loop_test SOURCES frame_loop_test.cpp LIBS imp_app imp_behavior i
 imp_test(vhmr_frame_loop_test SOURCES vhmr_frame_loop_test.cpp LIBS imp_app imp_ibr imp_sim_camera imp_core)
 imp_test(devices_probe_test SOURCES devices_probe_test.cpp LIBS imp_app)
 add_dependencies(frame_loop_test faulty_fmu)
-imp_test(render_parts_test SOURCES render_parts_test.cpp LIBS imp_render LABELS sanitized)
+imp_test(render_parts_test SOURCES render_parts_test.cpp LIBS imp_render_parts LABELS sanitized)
 imp_test(product_model_test SOURCES product_model_test.cpp LIBS imp_core LABELS sanitized)
 imp_test(sample_driver_test SOURCES sample_driver_test.cpp LIBS imp_driver_sample imp_core)
 
@@ -199,7 +199,7 @@ imp_test(haptics_sim_test SOURCES haptics_sim_test.cpp LIBS imp_app imp_haptics 
 imp_test(haptics_cli_test SOURCES haptics_cli_test.cpp LIBS imp_haptics imp_core)
 add_dependencies(haptics_cli_test imp)
 add_subdirectory(fuzz)
-imp_test(fuzz_findings_test SOURCES fuzz_findings_test.cpp LIBS imp_core imp_behavior imp_render LABELS sanitized)
+imp_test(fuzz_findings_test SOURCES fuzz_findings_test.cpp LIBS imp_core imp_behavior imp_render_parts LABELS sanitized)
 imp_test(study_session_test PREFIX "study." SOURCES study_session_test.cpp LIBS imp_study imp_study_report imp_core opencv_videoio
          LABELS threads)
 # Issue 16 end to end on the sim rig: imp study simulate, imp replay, a killed session.
