@@ -4,7 +4,8 @@ include(GoogleTest)
 # imp_test(NAME SOURCES... LIBS ... LABELS ... [PREFIX P]): one gtest binary, its tests discovered by
 # ctest (named P<Suite>.<Test>: a prefix lets `ctest -R` pick a binary's tests by one word).
 # Label "long": the long tier only. Label "threads": the threaded parts (behaviour thread, control
-# server, V4L2 reopen, the frame loop's threads) that `ctest --preset tsan` runs under ThreadSanitizer.
+# server, V4L2 reopen, the frame loop's threads, the haptic loop's servo, physics and watchdog
+# threads, a session's video encoder) that `ctest --preset tsan` runs under ThreadSanitizer.
 # Label "sanitized": the sanitized tier of scripts/test (`ctest --preset sanitized`): the tests of
 # the libraries that read outside input, which build without the imp binary; the target
 # sanitized_tier builds exactly them (and the fuzz harnesses), so the tier fits the CI budget.
@@ -193,9 +194,10 @@ add_dependencies(full_disk_test imp)
 # demo run and the bench from the command line.
 imp_test(haptics_test SOURCES haptics_coupling_test.cpp haptics_watchdog_test.cpp haptics_config_test.cpp
          haptics_calibration_test.cpp
-         LIBS imp_haptics imp_core)
+         LIBS imp_haptics imp_core LABELS threads)
 imp_test(haptics_servo_alloc_test SOURCES haptics_servo_alloc_test.cpp LIBS imp_haptics imp_core)
-imp_test(haptics_sim_test SOURCES haptics_sim_test.cpp LIBS imp_app imp_haptics imp_sim_inputs imp_core)
+imp_test(haptics_sim_test SOURCES haptics_sim_test.cpp LIBS imp_app imp_haptics imp_sim_inputs imp_core
+         LABELS threads)
 imp_test(haptics_cli_test SOURCES haptics_cli_test.cpp LIBS imp_haptics imp_core)
 add_dependencies(haptics_cli_test imp)
 add_subdirectory(fuzz)
