@@ -173,10 +173,14 @@ TEST(FalconFirmware, AWrongEchoIsAnError) {
 struct Rig {
   DeviceRegistry registry;
   RigContext context;
-  FakeFalcon* fake = nullptr;
+  FakeFalcon* fake = nullptr;  // the newest one opened
   bool preloaded = false;
+  bool onBus = true;
+  int opens = 0;
   Result<std::unique_ptr<HapticDevice>> open(const std::string& yaml) {
     registerFalcon(registry, [this](int) -> Result<std::unique_ptr<FalconUsb>> {
+      ++opens;
+      if (!onBus) return fail(ErrorCode::NotFound, "no Falcon (0403:cb48) on the bus");
       auto f = std::make_unique<FakeFalcon>();
       f->firmwareLoaded = preloaded;
       fake = f.get();
@@ -202,6 +206,10 @@ TEST(FalconDevice, FirmwareKeyMissingOrUnreadableIsNamed) {
   auto typo = rig3.open("backend: falcon\nmax_force: 3\n");
   ASSERT_FALSE(typo);
   EXPECT_NE(typo.error().message.find("max_force"), std::string::npos);
+  Rig rig4;
+  auto negative = rig4.open("backend: falcon\nreconnect_ms: -1\n");
+  ASSERT_FALSE(negative);
+  EXPECT_NE(negative.error().message.find("rig.yaml:2: reconnect_ms"), std::string::npos) << negative.error().message;
 }
 
 TEST(FalconDevice, UploadsFirmwareHomesThenRendersForceThroughTheJacobian) {
@@ -238,23 +246,60 @@ TEST(FalconDevice, UploadsFirmwareHomesThenRendersForceThroughTheJacobian) {
   EXPECT_NE(sent.motor[0], 0);
 }
 
-TEST(FalconDevice, UnplugMidRunIsDisconnectedAndStaysSo) {
+TEST(FalconDevice, UnplugMidRunIsDisconnectedUntilReplugThenItHomesAgain) {
+  const std::string fw = ::testing::TempDir() + "falcon_fw_replug.bin";
+  std::ofstream(fw, std::ios::binary) << std::string(130, '\x5a');
   Rig rig;
-  rig.preloaded = true;  // firmware already running: no file needed
-  auto dev = rig.open("backend: falcon\n");
+  auto dev = rig.open("backend: falcon\nfirmware: " + fw + "\nreconnect_ms: 0\n");
   ASSERT_TRUE(dev) << dev.error().message;
+  auto* falcon = dynamic_cast<FalconDevice*>(dev->get());
+  ASSERT_NE(falcon, nullptr);
   ASSERT_TRUE((*dev)->start());
+  rig.fake->state = {{0, 0, 0}, 7, 0};
   ASSERT_TRUE((*dev)->readState());
+  EXPECT_GT((*dev)->commandForce({0, 0, 3}).value().norm(), 0.0);
+
   rig.fake->unplugged = true;
+  rig.onBus = false;
   auto st = (*dev)->readState();
   ASSERT_FALSE(st);
   EXPECT_EQ(st.error().code, ErrorCode::Disconnected);
   EXPECT_NE(st.error().message.find("haptic"), std::string::npos) << st.error().message;
-  auto f = (*dev)->commandForce({1, 0, 0});
-  ASSERT_FALSE(f);
-  EXPECT_EQ(f.error().code, ErrorCode::Disconnected);
-  rig.fake->unplugged = false;  // the firmware would need uploading again: still gone
-  EXPECT_EQ((*dev)->readState().error().code, ErrorCode::Disconnected);
+  EXPECT_EQ((*dev)->commandForce({1, 0, 0}).error().code, ErrorCode::Disconnected);
+  EXPECT_EQ((*dev)->readState().error().code, ErrorCode::Disconnected) << "not on the bus yet";
+  EXPECT_NE((*dev)->describe().find("disconnected"), std::string::npos) << (*dev)->describe();
+
+  // Plugged in again after a power cycle: no firmware, encoders not homed.
+  rig.onBus = true;
+  st = (*dev)->readState();
+  ASSERT_TRUE(st) << st.error().message;
+  EXPECT_EQ(rig.opens, 3) << "at start, once while unplugged, once back";
+  EXPECT_EQ(rig.fake->uploaded.size(), 130u) << "the firmware uploaded again";
+  EXPECT_EQ(falcon->reconnects(), 1);
+  EXPECT_EQ((*dev)->commandForce({0, 0, 3}).value(), Eigen::Vector3d::Zero()) << "no force before it homes again";
+  ASSERT_TRUE((*dev)->readState());
+  EXPECT_EQ(rig.fake->commands.back().leds, kLedRed);
+  EXPECT_EQ(rig.fake->commands.back().motor, (std::array<std::int16_t, 3>{0, 0, 0}));
+  rig.fake->state = {{0, 0, 0}, 7, 0};
+  ASSERT_TRUE((*dev)->readState());
+  EXPECT_GT((*dev)->commandForce({0, 0, 3}).value().norm(), 0.0);
+  EXPECT_NE((*dev)->describe().find("reconnected 1 times"), std::string::npos) << (*dev)->describe();
+}
+
+TEST(FalconDevice, TheBusIsLookedAtOnlyEveryReconnectInterval) {
+  Rig rig;
+  rig.preloaded = true;
+  auto dev = rig.open("backend: falcon\nreconnect_ms: 60000\n");
+  ASSERT_TRUE(dev);
+  ASSERT_TRUE((*dev)->start());
+  rig.fake->unplugged = true;
+  rig.onBus = false;
+  EXPECT_FALSE((*dev)->readState());  // the unplug found
+  EXPECT_FALSE((*dev)->readState());  // one look at the bus: nothing there
+  EXPECT_EQ(rig.opens, 2);
+  rig.onBus = true;
+  for (int i = 0; i < 100; ++i) EXPECT_FALSE((*dev)->readState());
+  EXPECT_EQ(rig.opens, 2) << "the next look is a minute later, not at every servo tick";
 }
 
 TEST(FalconDevice, FirmwareThatFallsSilentCountsAsGone) {

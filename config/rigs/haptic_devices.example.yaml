@@ -9,6 +9,7 @@
 #     max_force_n: 8.0
 #     counts_per_nm: 10000              # motor counts per N m (libnifalcon's gain, unmeasured)
 #     workspace: {min: [-0.05, -0.05, 0.075], max: [0.05, 0.05, 0.175]}
+#     reconnect_ms: 1000                # unplugged or power lost: look for it again this often
 #
 # 3D Systems Touch / Phantom Omni through OpenHaptics (backend openhaptics,
 # drivers/openhaptics/hd_device.hpp):

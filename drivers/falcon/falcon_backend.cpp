@@ -13,19 +13,24 @@ Status parseWorkspace(const ParamNode& p, HapticLimits& limits) {
 }
 
 Result<FalconConfig> parseConfig(const ParamNode& p) {
-  if (auto s = p.checkKeys({"backend", "required", "index", "firmware", "max_force_n", "servo_hz", "counts_per_nm", "workspace"}); !s)
+  if (auto s = p.checkKeys({"backend", "required", "index", "firmware", "max_force_n", "servo_hz", "counts_per_nm", "workspace",
+                           "reconnect_ms"}); !s)
     return std::unexpected(s.error());
   FalconConfig c;
   auto index = p.getOr<int>("index", 0);
   auto force = p.getOr<double>("max_force_n", 8.0);
   auto hz = p.getOr<double>("servo_hz", 1000);
   auto gain = p.getOr<double>("counts_per_nm", 10000);
-  for (const Error* e : {index ? nullptr : &index.error(), force ? nullptr : &force.error(), hz ? nullptr : &hz.error(), gain ? nullptr : &gain.error()})
+  auto reconnect = p.getOr<int>("reconnect_ms", 1000);
+  for (const Error* e : {index ? nullptr : &index.error(), force ? nullptr : &force.error(), hz ? nullptr : &hz.error(),
+                         gain ? nullptr : &gain.error(), reconnect ? nullptr : &reconnect.error()})
     if (e) return std::unexpected(*e);
   if (*index < 0) return p.find("index")->error("must be >= 0");
   if (!(*force > 0)) return p.find("max_force_n")->error("must be > 0");
   if (!(*hz > 0)) return p.find("servo_hz")->error("must be > 0");
   if (!(*gain > 0)) return p.find("counts_per_nm")->error("must be > 0");
+  if (*reconnect < 0 || *reconnect > 600'000) return p.find("reconnect_ms")->error("must be within [0, 600000] ms");
+  c.reconnectMs = *reconnect;
   c.index = *index, c.limits.maxForceN = *force, c.limits.nominalServoHz = *hz, c.countsPerNm = *gain;
   if (auto s = parseWorkspace(p, c.limits); !s) return std::unexpected(s.error());
   if (const ParamNode* fw = p.find("firmware")) {
@@ -46,7 +51,7 @@ void registerFalcon(DeviceRegistry& registry, FalconOpener opener) {
     if (!config) return std::unexpected(config.error());
     auto usb = opener(config->index);
     if (!usb) return withContext(usb.error(), req.params.where() + ": ");
-    auto device = std::make_unique<FalconDevice>(req.name, std::move(*usb), std::move(*config));
+    auto device = std::make_unique<FalconDevice>(req.name, std::move(*usb), std::move(*config), opener);
     if (auto s = device->connect(); !s) return withContext(s.error(), req.params.where() + ": ");
     return std::unique_ptr<HapticDevice>(std::move(device));
   });

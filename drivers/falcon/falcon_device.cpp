@@ -15,8 +15,8 @@ constexpr int kMaxMotorCounts = 4095;
 
 }  // namespace
 
-FalconDevice::FalconDevice(std::string name, std::unique_ptr<FalconUsb> usb, FalconConfig config)
-    : life_(std::move(name)), usb_(std::move(usb)), config_(std::move(config)) {
+FalconDevice::FalconDevice(std::string name, std::unique_ptr<FalconUsb> usb, FalconConfig config, FalconOpener reopen)
+    : life_(std::move(name)), usb_(std::move(usb)), config_(std::move(config)), reopen_(std::move(reopen)) {
   updateLeds();
 }
 
@@ -53,9 +53,9 @@ Status FalconDevice::stop() {
 
 std::string FalconDevice::describe() const {
   char text[200];
-  std::snprintf(text, sizeof text, "Novint Falcon #%d (%s), max force %.2g N, %s", config_.index,
-                usb_->describe().c_str(), config_.limits.maxForceN,
-                disconnected_ ? "disconnected" : (homed() ? "homed" : "not homed yet"));
+  std::snprintf(text, sizeof text, "Novint Falcon #%d (%s), max force %.2g N, %s, reconnected %d times",
+                config_.index, usb_ ? usb_->describe().c_str() : "not on the bus", config_.limits.maxForceN,
+                disconnected_ ? "disconnected" : (homed() ? "homed" : "not homed yet"), reconnects_);
   return text;
 }
 
@@ -68,6 +68,33 @@ void FalconDevice::updateLeds() {
 Status FalconDevice::gone(const Error& e) {
   disconnected_ = Error{ErrorCode::Disconnected, "device '" + life_.name() + "': Falcon disconnected: " + e.message};
   return std::unexpected(*disconnected_);
+}
+
+// Looks for the lost device again, at most every reconnect_ms. What the old one reported
+// (pose, homing, the force it held) is dropped: its encoders are relative, so the new one
+// homes again before a force goes out.
+void FalconDevice::tryReconnect() {
+  const TimestampNs now = monotonicNowNs();
+  if (!reopen_ || (nextReconnect_ >= 0 && now < nextReconnect_)) return;
+  nextReconnect_ = now + static_cast<TimestampNs>(config_.reconnectMs) * 1'000'000;
+  usb_.reset();  // a Falcon that only lost power is still on the bus: its interface is released first
+  auto usb = reopen_(config_.index);
+  if (!usb) return;  // not back on the bus yet
+  const Error lost = *disconnected_;
+  usb_ = std::move(*usb);
+  disconnected_.reset();
+  stream_ = ReplyStream{};
+  reply_.reset();
+  silent_ = 0;
+  lastRead_ = -1;
+  velocity_.setZero();
+  applied_.setZero();
+  command_.motor = {0, 0, 0};
+  if (auto s = connect(); !s) {
+    disconnected_ = Error{ErrorCode::Disconnected, lost.message + "; found again but " + s.error().message};
+    return;
+  }
+  ++reconnects_;
 }
 
 Status FalconDevice::exchange() {
@@ -92,6 +119,7 @@ Status FalconDevice::exchange() {
 
 Result<HapticState> FalconDevice::readState() {
   if (auto s = life_.require(DeviceState::Running, "readState"); !s) return std::unexpected(s.error());
+  if (disconnected_) tryReconnect();
   if (auto s = exchange(); !s) return std::unexpected(s.error());
   const TimestampNs now = monotonicNowNs();
   HapticState st;

@@ -14,6 +14,10 @@
 //   counts_per_nm: 10000   motor counts per N m of arm torque (libnifalcon's gain;
 //                          not measured here), output clamped to +-4095
 //   workspace: {min: [x,y,z], max: [x,y,z]}  metres, falcon frame (falcon_kinematics.hpp)
+//   reconnect_ms: 1000     after an unplug or a power cut, how often readState() looks for
+//                          the Falcon again (0: at every read). Back, it is connected as
+//                          at start (the firmware uploaded again if it lost it) and must
+//                          home again before any force goes out.
 // The Falcon's encoders are relative: until each motor has found its index mark
 // (move the grip through its range; the LED is red meanwhile, green after) the
 // position is meaningless, so no force is sent before then.
@@ -36,16 +40,20 @@ struct FalconConfig {
   std::optional<std::vector<std::uint8_t>> firmware;  // the file's bytes, read at config time
   HapticLimits limits;
   double countsPerNm = 10000;
+  int reconnectMs = 1000;
 };
 
 // Replies missing in a row before the device counts as gone: a Falcon that lost
 // power keeps its USB side (the FT232 is bus-powered) but its firmware stops answering.
 constexpr int kMaxSilentExchanges = 50;
 
+using FalconOpener = std::function<Result<std::unique_ptr<FalconUsb>>(int index)>;
+
 // Not thread-safe: one thread (the servo loop) calls readState/commandForce.
 class FalconDevice final : public HapticDevice {
  public:
-  FalconDevice(std::string name, std::unique_ptr<FalconUsb> usb, FalconConfig config);
+  // `reopen` finds the device again after it was lost (none: it stays lost).
+  FalconDevice(std::string name, std::unique_ptr<FalconUsb> usb, FalconConfig config, FalconOpener reopen = {});
 
   // Streaming mode, then the firmware if the device does not answer without it.
   Status connect();
@@ -62,10 +70,12 @@ class FalconDevice final : public HapticDevice {
 
   bool homed() const { return reply_ && reply_->homed == 0x7; }
   const Command& lastCommand() const { return command_; }
+  int reconnects() const { return reconnects_; }
 
  private:
   Status exchange();
   Status gone(const Error& e);
+  void tryReconnect();
   void updateLeds();
 
   Lifecycle life_;
@@ -82,9 +92,10 @@ class FalconDevice final : public HapticDevice {
   Eigen::Vector3d applied_ = Eigen::Vector3d::Zero();
   Angles theta_{};
   TimestampNs lastRead_ = -1;
+  FalconOpener reopen_;
+  TimestampNs nextReconnect_ = -1;
+  int reconnects_ = 0;
 };
-
-using FalconOpener = std::function<Result<std::unique_ptr<FalconUsb>>(int index)>;
 
 void registerFalcon(DeviceRegistry& registry, FalconOpener opener = openLibusbFalcon);
 
