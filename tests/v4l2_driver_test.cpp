@@ -343,7 +343,28 @@ TEST(MjpegFrame, ACutOrForeignFrameIsRefusedAndAPaddedOneDecodes) {
   ASSERT_FALSE(foreign);
   EXPECT_NE(foreign.error().message.find("no start marker"), std::string::npos);
   cv::Mat wrongSize(10, 10, CV_8UC3);
-  EXPECT_FALSE(drivers::decodeMjpegFrame(jpeg.data(), jpeg.size(), wrongSize, "/dev/video0"));
+  auto wrong = drivers::decodeMjpegFrame(jpeg.data(), jpeg.size(), wrongSize, "/dev/video0");
+  ASSERT_FALSE(wrong);
+  EXPECT_NE(wrong.error().message.find("declares 64x48, the camera was set to 10x10"), std::string::npos)
+      << wrong.error().message;
+}
+
+// Found by fuzzing: 47 bytes whose frame header declares 62983 x 16400 pixels made libjpeg
+// allocate 3 GB. The header is read first and refused; so is a frame with no header at all.
+TEST(MjpegFrame, AHeaderDeclaringAnotherSizeIsRefusedBeforeDecoding) {
+  const std::vector<std::uint8_t> huge = {
+      0xff, 0xd8, 0xff, 0xe0, 0x00, 0x0a, 0x0a, 0xa0, 0x0a, 0x0a, 0x0a, 0x0a, 0x0a, 0x0a, 0xff, 0xc0, 0x00,
+      0x11, 0x08, 0xf6, 0x07, 0x40, 0x10, 0x03, 0x01, 0x22, 0xf6, 0x02, 0x11, 0x01, 0x03, 0x11, 0x00, 0xff,
+      0xda, 0x00, 0x0c, 0x03, 0x01, 0x00, 0x02, 0x15, 0x03, 0xf3, 0x9f, 0xff, 0xd9};
+  cv::Mat out(8, 16, CV_8UC3);
+  auto s = drivers::decodeMjpegFrame(huge.data(), huge.size(), out, "/dev/video0");
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("declares 16400x62983, the camera was set to 16x8"), std::string::npos)
+      << s.error().message;
+  const std::vector<std::uint8_t> headerless = {0xff, 0xd8, 0xff, 0xda, 0x00, 0x02, 0x00, 0xff, 0xd9};
+  auto none = drivers::decodeMjpegFrame(headerless.data(), headerless.size(), out, "/dev/video0");
+  ASSERT_FALSE(none);
+  EXPECT_NE(none.error().message.find("no readable frame header (SOF)"), std::string::npos) << none.error().message;
 }
 
 TEST(ReopenBackoff, DoublesUpToTheMaximum) {
