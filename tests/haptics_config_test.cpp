@@ -2,6 +2,7 @@
 // calibration giving T_board_base, and the run config's `haptics:` section. Good files
 // read as written; every bad one is an error naming the file, line and key.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -158,11 +159,13 @@ TEST(HapticCalibrationFile, BadFilesNameTheKey) {
 class HapticsSection : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::path(::testing::TempDir()) / "haptics_section";
+    // One folder per process: ctest runs this fixture's tests side by side.
+    dir_ = std::filesystem::path(::testing::TempDir()) / ("haptics_section_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir_);
     write("scene.yaml", kTool);
     write("calibration.yaml", "T_board_base: {position: [0.4, 0.06, 0], rpy_deg: [0, 0, -90]}\n");
   }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
   void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
   Result<HapticsConfig> parse(const std::string& body) {
     write("run.yaml", "haptics:\n" + body);

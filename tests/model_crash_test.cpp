@@ -13,10 +13,22 @@
 #include "runtime/core/yaml_loader.hpp"
 #include "tests/behavior_test_util.hpp"
 
+#if defined(__SANITIZE_THREAD__)
+#define IMP_UNDER_TSAN 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define IMP_UNDER_TSAN 1
+#endif
+#endif
+
 namespace imp::behavior {
 namespace {
 
 TEST(ModelCallGuard, ACrashInsideTheCallIsReturnedAndTheThreadGoesOn) {
+#ifdef IMP_UNDER_TSAN
+  GTEST_SKIP() << "ThreadSanitizer takes a signal sent by raise() as asynchronous and delivers it after the "
+                  "guarded call has returned; the release suite and the sanitized tier test the guard";
+#endif
   int result = -1;
   EXPECT_EQ(guardedModelCall([] { return 7; }, result), 0);
   EXPECT_EQ(result, 7);

@@ -1,6 +1,7 @@
 // The study file: the example oven study loads, and bad files are refused with file:line
 // and the key - unknown keys, duplicate ids, controls and events the prototype lacks.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -30,11 +31,11 @@ std::string loadEdited(const std::string& from, const std::string& to) {
   const std::string proto = "prototype: ../prototypes/oven.yaml";
   if (const auto p = text.find(proto); p != std::string::npos)
     text.replace(p, proto.size(), "prototype: " + std::string(IMP_TEST_CONFIG_DIR) + "/prototypes/oven.yaml");
-  const fs::path file = fs::path(::testing::TempDir()) / "edited-study.yaml";
+  const fs::path file = fs::path(::testing::TempDir()) / ("edited-study-" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(file) << text;
   auto study = loadStudy(file.string());
   if (study) return "";
-  EXPECT_NE(study.error().message.find("edited-study.yaml:"), std::string::npos) << study.error().message;
+  EXPECT_NE(study.error().message.find(file.filename().string() + ":"), std::string::npos) << study.error().message;
   return study.error().message;
 }
 

@@ -4,6 +4,7 @@
 // condition on a state of the model on the way (the FMU's timer runs on wall time, so on a
 // slow machine it may have counted below the condition's bound by the run's end).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -49,7 +50,7 @@ struct FinalState {
 // `onFrame` (optional) sees each frame's model state, by name.
 using StateSeen = std::function<void(const Condition::Lookup&)>;
 std::optional<FinalState> runOnSimRig(const ParamNode& config, std::uint64_t frames, StateSeen onFrame = {}) {
-  auto run = app::prepareRun(config, (fs::path(::testing::TempDir()) / "study-sim").string());
+  auto run = app::prepareRun(config, (fs::path(::testing::TempDir()) / ("study-sim-" + std::to_string(::getpid()))).string());
   EXPECT_TRUE(run) << run.error().message;
   if (!run) return std::nullopt;
   (*run)->options.limits.frames = frames;
@@ -106,7 +107,7 @@ fs::path writeRunConfig(const ParticipantPlan& plan) {
        << "vision: !include " << configDir() << "/vision/green-glove.yaml\nscenario:\n";
   std::istringstream lines(plan.scenarioYaml);
   for (std::string line; std::getline(lines, line);) text << "  " << line << "\n";
-  const fs::path file = fs::path(::testing::TempDir()) / "planned-run.yaml";
+  const fs::path file = fs::path(::testing::TempDir()) / ("planned-run-" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(file) << text.str();
   return file;
 }
