@@ -129,6 +129,13 @@ class DaemonTest : public ::testing::Test {
     return std::string(std::istreambuf_iterator<char>(in), {});
   }
 
+  // Reads the notifications waiting, as systemd does: unread, ten of them fill the socket's
+  // queue and the daemon's next sd_notify blocks.
+  void drainNotify() {
+    char buf[512];
+    for (ssize_t n; (n = recv(notify_, buf, sizeof buf, MSG_DONTWAIT)) > 0;) seen_ += std::string(buf, static_cast<std::size_t>(n)) + "\n";
+  }
+
   // Waits for a notification containing `what`; everything received is kept in seen_.
   bool waitNotify(const std::string& what, double seconds) {
     const auto deadline = imp::monotonicNowNs() + imp::secondsToNs(seconds);
@@ -148,8 +155,9 @@ class DaemonTest : public ::testing::Test {
     EXPECT_EQ(send(fd, out.data(), out.size(), MSG_NOSIGNAL), static_cast<ssize_t>(out.size()));
     std::string reply;
     char c;
-    const auto deadline = imp::monotonicNowNs() + imp::secondsToNs(5);
+    const auto deadline = imp::monotonicNowNs() + imp::secondsToNs(5 * timeScale());
     while (imp::monotonicNowNs() < deadline) {
+      drainNotify();
       const ssize_t n = recv(fd, &c, 1, 0);
       if (n == 1 && c == '\n') break;
       if (n == 1) reply += c;
@@ -414,7 +422,7 @@ TEST_F(DaemonTest, StudySessionsRunTheirTasksAndPickUpAReexportedModelBetweenPar
   fs::copy_file(std::string(IMP_BINARY_DIR) + "/fmus/oven.fmu", dir_ / "oven.fmu.new");
   fs::rename(dir_ / "oven.fmu.new", dir_ / "oven.fmu");
   const std::string stopped = request(ctl, R"({"cmd": "stop-session"})");
-  ASSERT_NE(stopped.find("\"ok\": true"), std::string::npos) << stopped;
+  ASSERT_NE(stopped.find("\"ok\": true"), std::string::npos) << stopped << daemonLog();
   EXPECT_NE(stopped.find("aborted"), std::string::npos) << "the running task ends as aborted: " << stopped;
   const fs::path session = dir_ / "out" / "studies" / "oven-usability" / "sessions" / "A01";
   std::ifstream in(session / "timeline.jsonl");

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <thread>
 
 #include "loop_fixture.hpp"
@@ -29,6 +30,15 @@ ParamNode simConfig() {
 }
 
 using test::LoopFixture;
+
+// The CPU stages' budget at 30 Hz, stretched by IMP_TEST_TIME_SCALE under the sanitizer
+// presets (the code runs several times slower there): a test that counts tracked frames
+// would otherwise see the degrade policy, rightly, skip detection on the late ones.
+double budgetMsAt30Hz() {
+  const char* scale = std::getenv("IMP_TEST_TIME_SCALE");
+  const double factor = scale != nullptr && std::atof(scale) > 1.0 ? std::atof(scale) : 1.0;
+  return 1000.0 / 30.0 * factor;
+}
 
 // simConfig() with the camera's `faults` set to `yaml`.
 ParamNode withCameraFaults(const std::string& yaml) {
@@ -113,6 +123,7 @@ TEST(FrameLoop, OneCameraGoneLeavesTheLoopRunningMono) {
   // Frames 7..18 (t = 0.233 .. 0.6 s at 30 Hz) lack the right eye.
   LoopFixture f(withCameraFaults("{drop_eye: right, disconnect_at: 0.21, reconnect_at: 0.61}"));
   ASSERT_TRUE(f.rig);
+  f.options.limits.budgetMs = budgetMsAt30Hz();
   int blackRight = 0, litRight = 0;
   f.options.hooks.onPresented = [&](const CompositedFrame& out, std::uint64_t, double t) {
     std::uint64_t sum = 0;  // the right eye's composited pixels, every 8th of each row

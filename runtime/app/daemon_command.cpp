@@ -145,10 +145,15 @@ void Daemon::pingWatchdog(bool force) {
   const TimestampNs now = monotonicNowNs();
   if (watchdogNs_ == 0 || (!force && now - lastPing_ < watchdogNs_ / 2)) return;
   lastPing_ = now;
-  std::lock_guard lock(mutex_);
   char status[160];
-  std::snprintf(status, sizeof status, "WATCHDOG=1\nSTATUS=%s, %.1f fps, tracking %s%s%s", status_.state.c_str(),
-                status_.fps, status_.tracking.c_str(), status_.session.empty() ? "" : ", session ", status_.session.c_str());
+  {
+    std::lock_guard lock(mutex_);
+    std::snprintf(status, sizeof status, "WATCHDOG=1\nSTATUS=%s, %.1f fps, tracking %s%s%s", status_.state.c_str(),
+                  status_.fps, status_.tracking.c_str(), status_.session.empty() ? "" : ", session ",
+                  status_.session.c_str());
+  }
+  // Sent without the lock: sd_notify blocks while the manager's queue is full (10 datagrams),
+  // and the control thread must still answer meanwhile (found by the TSan run of the daemon test).
   sdNotify(status);
 }
 
