@@ -151,6 +151,7 @@ TEST(FrameLoop, OneCameraGoneLeavesTheLoopRunningMono) {
 TEST(FrameLoop, OneCameraGoneOnTheCpuOverlayGoesOnAndIsNotRecorded) {
   LoopFixture f(withCameraFaults("{drop_eye: left, disconnect_at: 0.21, reconnect_at: 0.61}"));
   ASSERT_TRUE(f.rig);
+  f.options.limits.budgetMs = budgetMsAt30Hz();
   f.options.stages.render.enabled = false;  // the CPU overlay instead of the compositor
   f.options.stages.recordDir = ::testing::TempDir() + "/imp_mono_record";
   int blackLeft = 0;
