@@ -22,16 +22,11 @@
 #include "hal/clock.hpp"
 #include "runtime/core/json.hpp"
 #include "tests/run_imp.hpp"
+#include "tests/time_scale.hpp"
 
 namespace {
 
-// Wall-clock limits as the release build meets them; the sanitizer presets set
-// IMP_TEST_TIME_SCALE (the code runs several times slower there, on a shared machine).
-double timeScale() {
-  const char* scale = std::getenv("IMP_TEST_TIME_SCALE");
-  const double value = scale != nullptr ? std::atof(scale) : 1.0;
-  return value >= 1.0 ? value : 1.0;
-}
+using imp::test::timeScale;
 
 std::chrono::milliseconds scaled(std::chrono::milliseconds ms) {
   return std::chrono::milliseconds(static_cast<long long>(static_cast<double>(ms.count()) * timeScale()));

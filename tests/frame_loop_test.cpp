@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <thread>
 
 #include "loop_fixture.hpp"
@@ -12,6 +11,7 @@
 #include "runtime/behavior/fmu_behavior.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "test_config.hpp"
+#include "time_scale.hpp"
 
 namespace imp::pipeline {
 namespace {
@@ -34,11 +34,7 @@ using test::LoopFixture;
 // The CPU stages' budget at 30 Hz, stretched by IMP_TEST_TIME_SCALE under the sanitizer
 // presets (the code runs several times slower there): a test that counts tracked frames
 // would otherwise see the degrade policy, rightly, skip detection on the late ones.
-double budgetMsAt30Hz() {
-  const char* scale = std::getenv("IMP_TEST_TIME_SCALE");
-  const double factor = scale != nullptr && std::atof(scale) > 1.0 ? std::atof(scale) : 1.0;
-  return 1000.0 / 30.0 * factor;
-}
+double budgetMsAt30Hz() { return 1000.0 / 30.0 * test::timeScale(); }
 
 // simConfig() with the camera's `faults` set to `yaml`.
 ParamNode withCameraFaults(const std::string& yaml) {
