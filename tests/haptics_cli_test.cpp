@@ -98,9 +98,18 @@ TEST(HapticsCli, CalibrateHapticRecoversTheSimArmsTrueBasePose) {
   const auto dir = std::filesystem::temp_directory_path() / ("imp_haptic_calib_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string cfg = IMP_TEST_CONFIG_DIR;
-  auto r = runImp("calibrate haptic --config " + cfg + "/sim/haptic-calibration.yaml --out " + (dir / "haptic.yaml").string());
+  auto r = runImp("calibrate haptic --config " + cfg + "/sim/haptic-calibration.yaml --out " + (dir / "haptic.yaml").string() +
+                  " --out-dir " + dir.string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("point 1/20: tag 20 corner 0"), std::string::npos) << r.output;
+  // The HMD view went to the rig's file display, and a snapshot of each reachable point was kept.
+  EXPECT_NE(r.output.find("the HMD view goes to PNG files in " + dir.string() + "/frames"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::is_empty(dir / "frames"));
+  for (int point = 1; point <= 16; ++point) {
+    char name[32];
+    std::snprintf(name, sizeof name, "point_%02d.png", point);
+    EXPECT_TRUE(std::filesystem::exists(dir / "guide" / name)) << name;
+  }
   EXPECT_NE(r.output.find("tag 24 corner 3: skipped"), std::string::npos) << r.output;
   auto calibration = haptics::loadHapticCalibration((dir / "haptic.yaml").string());
   ASSERT_TRUE(calibration) << calibration.error().message;
@@ -112,6 +121,19 @@ TEST(HapticsCli, CalibrateHapticRecoversTheSimArmsTrueBasePose) {
   const Eigen::Isometry3d error = truth->inverse() * calibration->T_board_base;
   EXPECT_LT(error.translation().norm() * 1e3, 1.0);
   EXPECT_LT(Eigen::AngleAxisd(error.linear()).angle() * 180 / std::numbers::pi, 0.3);
+  std::filesystem::remove_all(dir);
+}
+
+// --no-guide: the console alone names the corners; no camera frame is taken.
+TEST(HapticsCli, CalibrateHapticWithoutTheHmdView) {
+  const auto dir = std::filesystem::temp_directory_path() / ("imp_haptic_calib_console_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  auto r = runImp("calibrate haptic --no-guide --config " + std::string(IMP_TEST_CONFIG_DIR) +
+                  "/sim/haptic-calibration.yaml --out " + (dir / "haptic.yaml").string() + " --out-dir " + dir.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(r.output.find("HMD view"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "guide"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "haptic.yaml"));
   std::filesystem::remove_all(dir);
 }
 

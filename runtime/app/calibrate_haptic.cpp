@@ -6,6 +6,7 @@
 #include <iostream>
 #include <thread>
 
+#include "runtime/app/calibration_guide_feed.hpp"
 #include "runtime/app/command.hpp"
 #include "runtime/app/haptics_setup.hpp"
 #include "runtime/app/rig_builder.hpp"
@@ -30,8 +31,10 @@ std::string describePoint(const haptics::CalibrationSession& session) {
 }
 
 // Reads the device once a millisecond (moving the simulated clock itself in fast pace).
+// The HMD view, when there is one, is updated after each reading (it takes a frame only
+// when one is due).
 Status drive(HapticDevice& device, const std::shared_ptr<sim::SimClock>& fast, haptics::CalibrationSession& session,
-             double timeoutS, const std::function<void(const std::string&)>& say) {
+             double timeoutS, CalibrationGuideFeed* view, const std::function<void(const std::string&)>& say) {
   using E = haptics::CalibrationSession::Event;
   const double start = fast ? fast->now() : 0;
   const auto wallStart = std::chrono::steady_clock::now();
@@ -48,6 +51,8 @@ Status drive(HapticDevice& device, const std::shared_ptr<sim::SimClock>& fast, h
     if (e == E::Sampled) say("  sample " + std::to_string(session.current()->samples.size()));
     if (e == E::Skipped) say("  skipped (no sample)");
     if ((e == E::Advanced || e == E::Skipped) && !session.done()) say(describePoint(session));
+    if (view != nullptr)
+      if (auto s = view->update(t, session); !s) return s;
   }
   return {};
 }
@@ -63,14 +68,15 @@ std::string fitLine(const haptics::FitResult& f) {
 
 Result<HapticCalibrationOutcome> runHapticCalibration(pipeline::Rig& rig, const product::Board& board,
                                                       const haptics::SessionSettings& settings, double timeoutS,
-                                                      const std::function<void(const std::string&)>& say) {
+                                                      const std::function<void(const std::string&)>& say,
+                                                      CalibrationGuideFeed* view) {
   if (!rig.haptic || !(rig.haptic->limits().maxForceN > 0))
     return fail(ErrorCode::NotFound, "calibrate haptic: the rig has no haptic device (devices.haptic absent or null)");
   haptics::CalibrationSession session(haptics::boardCorners(board), settings);
   if (session.points().empty()) return fail(ErrorCode::InvalidArgument, "calibrate haptic: the board has no tags");
   if (auto s = rig.haptic->start(); !s) return std::unexpected(s.error());
   (void)rig.haptic->commandForce(Eigen::Vector3d::Zero());  // no force while the user is asked to move
-  const Status driven = drive(*rig.haptic, fastSimClock(rig), session, timeoutS, say);
+  const Status driven = drive(*rig.haptic, fastSimClock(rig), session, timeoutS, view, say);
   (void)rig.haptic->stop();
   if (!driven) return std::unexpected(driven.error());
   auto fits = haptics::fitCalibration(session.pairs());
@@ -109,12 +115,24 @@ int calibrateHaptic(const CalibrateHapticArgs& a) {
   if (!product) return reportError(product.error(), kExitUsage);
   if (!product->board) return reportError({ErrorCode::InvalidArgument, a.config + ": no `board:` to calibrate against"}, kExitUsage);
   const product::Board board = *product->board;
-  auto rig = buildRig(*config, "out/calibrate-haptic");
+  auto rig = buildRig(*config, a.outDir);
   if (!rig) return reportError(rig.error(), exitCodeFor(rig.error()));
   haptics::SessionSettings settings;
   settings.samplesPerPoint = a.samplesPerPoint;
-  auto outcome = runHapticCalibration(*rig, board, settings, a.timeoutS, [](const std::string& s) { std::cerr << s << "\n"; });
+  std::unique_ptr<CalibrationGuideFeed> view;
+  if (!a.noGuide) {
+    auto opened = CalibrationGuideFeed::open(*rig, *config, board, a.outDir + "/guide", fastSimClock(*rig) != nullptr);
+    if (!opened) return reportError(opened.error(), exitCodeFor(opened.error()));
+    view = std::move(*opened);
+    std::cerr << "calibrate haptic: the HMD view goes to " << rig->display->describe() << "\n";
+  }
+  auto outcome = runHapticCalibration(*rig, board, settings, a.timeoutS, [](const std::string& s) { std::cerr << s << "\n"; },
+                                      view.get());
   if (!outcome) return reportError(outcome.error(), exitCodeFor(outcome.error()));
+  if (view)
+    std::cerr << "calibrate haptic: HMD view " << view->framesShown() << " frames (board tracked in "
+              << view->framesTracked() << "), a snapshot of each point in " << a.outDir << "/guide/\n";
+  view.reset();
   const std::string text = calibrationFileText(*outcome);
   if (auto s = files::writeAtomically(a.out, text); !s) return reportError(s.error(), kExitFailure);
   std::cout << text << "calibrate haptic: " << outcome->fits.chosen << " fit -> " << a.out << "\n";
@@ -128,6 +146,8 @@ CLI::App* addCalibrateHaptic(CLI::App& calibrate, CalibrateHapticArgs& a) {
   h->add_option("--samples", a.samplesPerPoint, "Move on by itself after this many samples of a point (0: only on button 2)")
       ->check(CLI::Range(0, 100));
   h->add_option("--timeout", a.timeoutS, "Give up after this many seconds")->check(finiteWithin(1, 86400));
+  h->add_option("--out-dir", a.outDir, "Where the rig's file outputs and the guide's point snapshots go");
+  h->add_flag("--no-guide", a.noGuide, "No HMD view (no camera needed): the corners are named on the console only");
   return h;
 }
 

@@ -6,8 +6,8 @@
 // similarity, rigid) are reported with a residual per point; the better-conditioned is
 // written as the YAML a run config's `haptics.calibration` names.
 //
-// Not yet: the AR guidance of the seed (the asked-for corner flashing as a red ring in
-// the HMD view). The corner is named on the console instead.
+// The AR guidance: in the HMD view the asked-for corner flashes as a red ring
+// (CalibrationGuideFeed); the console names it too, and alone with --no-guide.
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
@@ -26,10 +26,13 @@ struct HapticCalibrationOutcome {
 // The session on the rig's haptic device (started here, stopped before returning)
 // until every point is sampled or skipped, or `timeoutS` of device time passed. On the
 // simulated rig in fast pace it moves the simulated clock itself, a millisecond a
-// reading. `say` gets one line per event (the point asked for, a sample taken).
+// reading. `say` gets one line per event (the point asked for, a sample taken); `view`
+// (may be null) is updated after every reading.
+class CalibrationGuideFeed;
 Result<HapticCalibrationOutcome> runHapticCalibration(pipeline::Rig& rig, const product::Board& board,
                                                       const haptics::SessionSettings& settings, double timeoutS,
-                                                      const std::function<void(const std::string&)>& say);
+                                                      const std::function<void(const std::string&)>& say,
+                                                      CalibrationGuideFeed* view = nullptr);
 
 // The calibration file: T_board_base, the method and RMS, and as comments every fit and
 // the residual of every point.
@@ -37,8 +40,10 @@ std::string calibrationFileText(const HapticCalibrationOutcome& outcome);
 
 struct CalibrateHapticArgs {
   std::string config, out;
+  std::string outDir = "out/calibrate-haptic";
   int samplesPerPoint = 0;
   double timeoutS = 600;
+  bool noGuide = false;
 };
 CLI::App* addCalibrateHaptic(CLI::App& calibrate, CalibrateHapticArgs& args);
 int calibrateHaptic(const CalibrateHapticArgs& args);

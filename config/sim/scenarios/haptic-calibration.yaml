@@ -8,6 +8,7 @@ head:
     - {t: 0.0, position: [0.10, -0.34, 0.46], look_at: [0.16, 0.06, 0.04]}
 haptic:
   true_base: {position: [0.40, 0.06, -0.01], rpy_deg: [0, 0, -90]}
+  base: {position: [0.40, 0.06, -0.01], rpy_deg: [0, 0, -90]}   # where the sim camera draws it
   tip_noise_mm: 0.5
   hand:
     stiffness: 200

@@ -1,0 +1,98 @@
+#include "runtime/app/calibration_guide_feed.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+
+#include "runtime/core/image_mat.hpp"
+
+namespace imp::app {
+namespace {
+
+constexpr TimestampNs kFastWaitNs = 2'000'000'000;  // a simulated frame takes as long as it renders
+constexpr TimestampNs kLiveWaitNs = 2'000'000;      // then the device is read again
+
+Result<tracking::TrackingConfig> trackingConfig(const ParamNode& config) {
+  const ParamNode* node = config.find("tracking");
+  if (node == nullptr) return tracking::TrackingConfig{};
+  return tracking::parseTrackingConfig(*node);
+}
+
+}  // namespace
+
+Result<std::unique_ptr<CalibrationGuideFeed>> CalibrationGuideFeed::open(pipeline::Rig& rig, const ParamNode& config,
+                                                                          const product::Board& board,
+                                                                          std::string snapshotDir, bool fastSim) {
+  if (!rig.camera || !rig.display)
+    return fail(ErrorCode::NotFound, "calibrate haptic: the HMD view needs the rig's camera and display (--no-guide: console only)");
+  auto tracking = trackingConfig(config);
+  if (!tracking) return std::unexpected(tracking.error());
+  auto detect = tracking::DetectStage::create(*tracking);
+  if (!detect) return std::unexpected(detect.error());
+  if (auto s = rig.camera->start(); !s)
+    return fail(s.error().code, s.error().message + " (calibrate haptic --no-guide works without the HMD view)");
+  if (auto s = rig.display->start(); !s) return std::unexpected(s.error());
+  if (!snapshotDir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(snapshotDir, ec);
+    if (ec) return fail(ErrorCode::Io, snapshotDir + ": cannot create (" + ec.message() + ")");
+  }
+  pipeline::CalibrationGuide guide(board, rig.camera->calibration(), *tracking, std::move(*detect));
+  return std::unique_ptr<CalibrationGuideFeed>(
+      new CalibrationGuideFeed(rig, std::move(guide), std::move(snapshotDir), fastSim));
+}
+
+CalibrationGuideFeed::CalibrationGuideFeed(pipeline::Rig& rig, pipeline::CalibrationGuide guide,
+                                           std::string snapshotDir, bool fastSim)
+    : rig_(rig), guide_(std::move(guide)), snapshotDir_(std::move(snapshotDir)), fastSim_(fastSim) {
+  const double fps = rig_.camera->mode().fps;
+  if (fps > 0) periodS_ = 1.0 / fps;
+}
+
+CalibrationGuideFeed::~CalibrationGuideFeed() {
+  (void)rig_.display->stop();
+  (void)rig_.camera->stop();
+}
+
+Status CalibrationGuideFeed::update(double t, const haptics::CalibrationSession& session) {
+  while (t >= nextFrameS_) {
+    auto lease = rig_.camera->acquire(fastSim_ ? kFastWaitNs : kLiveWaitNs);
+    if (!lease && (lease.error().code == ErrorCode::Timeout || lease.error().code == ErrorCode::Disconnected)) {
+      nextFrameS_ = t + 0.002;  // the camera may come back; the device is read meanwhile
+      return {};
+    }
+    if (!lease) return std::unexpected(lease.error());
+    if (auto s = show(**lease, t, session); !s) return s;
+    // Live, a slow frame must not make the next ones pile up: due again one period on.
+    nextFrameS_ = fastSim_ ? nextFrameS_ + periodS_ : std::max(nextFrameS_ + periodS_, t);
+  }
+  return {};
+}
+
+Status CalibrationGuideFeed::show(const StereoFrame& f, double t, const haptics::CalibrationSession& session) {
+  const pipeline::GuideScene scene{session.points(), session.currentIndex(), t};
+  const std::array<ImageView, 2> eyes = guide_.process(f, scene);
+  CompositedFrame out;
+  out.left = eyes[0];
+  out.right = eyes[1];
+  out.captureTimestamp = f.timestampLeft;
+  out.sequence = f.sequence;
+  if (auto s = rig_.display->present(out); !s) return s;
+  ++shown_;
+  const bool fresh = !snappedPoint_ || *snappedPoint_ != scene.asked;
+  if (fresh && !snapshotDir_.empty() && !session.done() && guide_.lastPose() && pipeline::ringLit(t, guide_.settings().flashHz))
+    return snapshot(eyes[0], scene.asked);
+  return {};
+}
+
+Status CalibrationGuideFeed::snapshot(const ImageView& left, std::size_t point) {
+  char name[32];
+  std::snprintf(name, sizeof name, "/point_%02zu.png", point + 1);
+  const std::string path = snapshotDir_ + name;
+  if (!cv::imwrite(path, toMat(left))) return fail(ErrorCode::Io, path + ": cannot write");
+  snappedPoint_ = point;
+  ++snapshots_;
+  return {};
+}
+
+}  // namespace imp::app
