@@ -4,7 +4,7 @@
 # every `spacing` metres. Board frame. A plane is a corner and two edge vectors; a box
 # its bottom-face centre, size and rpy_deg; `mesh: {vertices, triangles}` adds any other
 # surface (its triangles subdivided to the spacing). Keys: runtime/ibr/proxy_mesh.hpp.
-spacing: 0.05
+spacing: 0.08
 planes:
   - {name: desk, origin: [-0.8, -0.54, 0.0], u: [1.6, 0.0, 0.0], v: [0.0, 1.04, 0.0]}
   - {name: wall, origin: [-0.8, 0.50, 0.0], u: [1.6, 0.0, 0.0], v: [0.0, 0.0, 0.8]}

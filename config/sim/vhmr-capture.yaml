@@ -9,7 +9,7 @@ board: !include ../boards/hot-mixer-desk.yaml
 scenario: !include scenarios/haptic-desk-capture.yaml
 ibr: !include ibr-haptic-desk.yaml
 run:
-  frames: 210          # 7 s at 30 Hz: the whole sweep
+  frames: 285          # 9.5 s at 30 Hz: the whole sweep
   out: out
 tracking:
   family: tag36h11

@@ -46,6 +46,7 @@ struct CaptureArgs {
   double minMoveM = -1, minTurnDeg = -1;
   std::string eyes, platform = "auto";
   bool window = false;
+  std::FILE* report = stdout;  // the summary at the end (a benchmark keeps its stdout for JSON)
 };
 
 // Everything the command opens, in the order it must outlive each other.
@@ -173,14 +174,18 @@ Status CaptureRun::finish(double seconds) {
   if (!lastPreview_.empty() && !cv::imwrite(dir + "/preview.png", lastPreview_))
     return fail(ErrorCode::Io, dir + "/preview.png: cannot write");
   const std::size_t vertices = renderer_->geometry().mesh().vertices.size();
-  std::printf("imp capture-scene: %zu images kept from %llu frames (%llu tracked) in %.1f s (%.1f ms/frame)\n",
-              writer_.count(), static_cast<unsigned long long>(tallies_.frames),
-              static_cast<unsigned long long>(tallies_.tracked), seconds,
-              tallies_.frames > 0 ? seconds * 1e3 / static_cast<double>(tallies_.frames) : 0.0);
-  std::printf("  proxy vertices seen: %zu of %zu (%.0f%%); last preview: IBR vs live %.1f dB, rendered in %.1f ms\n",
-              coverage.seenVertices, vertices, vertices > 0 ? 100.0 * coverage.seenVertices / vertices : 0.0,
-              tallies_.lastPreviewPsnr, tallies_.lastPreviewMs);
-  std::printf("  dataset %s (manifest.yaml, poses.csv, images/), coverage.png, preview.png, preview/\n", dir.c_str());
+  std::FILE* out = args_.report;
+  std::fprintf(out, "imp capture-scene: %zu images kept from %llu frames (%llu tracked) in %.1f s (%.1f ms/frame)\n",
+               writer_.count(), static_cast<unsigned long long>(tallies_.frames),
+               static_cast<unsigned long long>(tallies_.tracked), seconds,
+               tallies_.frames > 0 ? seconds * 1e3 / static_cast<double>(tallies_.frames) : 0.0);
+  std::fprintf(out, "  proxy vertices seen: %zu of %zu (%.0f%%)", coverage.seenVertices, vertices,
+               vertices > 0 ? 100.0 * coverage.seenVertices / vertices : 0.0);
+  if (!lastPreview_.empty())
+    std::fprintf(out, "; last preview: IBR vs live %.1f dB, rendered in %.1f ms", tallies_.lastPreviewPsnr,
+                 tallies_.lastPreviewMs);
+  std::fprintf(out, "\n  dataset %s (manifest.yaml, poses.csv, images/), coverage.png%s\n", dir.c_str(),
+               lastPreview_.empty() ? "" : ", preview.png, preview/");
   return {};
 }
 
@@ -307,6 +312,7 @@ int captureSceneInto(const std::string& config, const std::string& out) {
   a.config = config;
   a.out = out;
   a.previewEvery = 0;  // a benchmark's capture needs no previews
+  a.report = stderr;   // and its stdout is the benchmark's (--json)
   return captureScene(a);
 }
 
