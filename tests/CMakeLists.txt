@@ -182,6 +182,8 @@ endif()
 # `imp capture-scene`, live and headless from a recording.
 imp_test(capture_scene_cli_test SOURCES capture_scene_cli_test.cpp LIBS imp_ibr imp_sim_camera imp_core)
 add_dependencies(capture_scene_cli_test imp)
+imp_test(vhmr_bench_cli_test SOURCES vhmr_bench_cli_test.cpp LIBS imp_core)
+add_dependencies(vhmr_bench_cli_test imp)
 if(TARGET imp_driver_file)
   imp_test(avi_recovery_test SOURCES avi_recovery_test.cpp LIBS imp_driver_file opencv_videoio opencv_imgproc)
   add_dependencies(avi_recovery_test imp)
