@@ -60,6 +60,14 @@ TEST(TrackingConfig, ParsesAndRejectsBadValuesByKey) {
   EXPECT_NE(tracking::parseTrackingConfig(*dim).error().message.find("min_white_black_diff: must be 0..255"), std::string::npos);
   auto typo = config::parseYaml("decimte: 2\n", "run.yaml");
   EXPECT_NE(tracking::parseTrackingConfig(*typo).error().message.find("unknown key 'decimte'"), std::string::npos);
+  EXPECT_FALSE(c->roi.tileSearch);  // the whole-frame search by default
+  auto tiles = config::parseYaml("search: tiles\n", "run.yaml");
+  auto t = tracking::parseTrackingConfig(*tiles);
+  ASSERT_TRUE(t) << t.error().message;
+  EXPECT_TRUE(t->roi.tileSearch);
+  auto half = config::parseYaml("search: half\n", "run.yaml");
+  EXPECT_NE(tracking::parseTrackingConfig(*half).error().message.find("run.yaml:1: search: must be full or tiles"),
+            std::string::npos);
 }
 
 }  // namespace

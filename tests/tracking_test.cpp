@@ -215,6 +215,16 @@ Result<std::unique_ptr<StereoCamera>> startSimCamera() {
   return cam;
 }
 
+// The grey left image of the default sim camera's first frame (empty on failure).
+cv::Mat firstLeftGray() {
+  cv::Mat gray;
+  auto cam = startSimCamera();
+  if (!cam) return gray;
+  auto lease = (*cam)->acquire(1'000'000'000);
+  if (lease) cv::cvtColor(toMat((*lease)->left), gray, cv::COLOR_BGR2GRAY);
+  return gray;
+}
+
 // ROI tracking finds what the full-frame search finds, with the same corners, and
 // falls back to the full frame when a tag it followed is gone.
 TEST(RoiTagDetector, MatchesFullFrameDetectionOnSimFrames) {
@@ -285,15 +295,45 @@ TEST(RoiTagDetector, TileScanFindsTheTagsWithoutAFullFrameSearch) {
   EXPECT_LT(searched, static_cast<std::size_t>(gray.total()) * 6 / 10) << "never near a full frame per call";
 }
 
+// `search: tiles`: where the whole frame may be searched, it is only to acquire - not
+// periodically, not for a lost tag; a tile takes each periodic search's place, and the
+// regions and tiles keep every tag.
+TEST(RoiTagDetector, TileSearchNeverSearchesTheWholeFrame) {
+  cv::Mat gray = firstLeftGray();
+  ASSERT_FALSE(gray.empty());
+  const ImageView view = toView(gray, PixelFormat::Gray8);
+  auto full = tracking::AprilTagDetector::create({});
+  ASSERT_TRUE(full);
+  const std::size_t all = (**(*full)->detect(view)).size();
+  tracking::RoiSettings settings;
+  settings.fullFrameEvery = 3;
+  settings.tileSearch = true;
+  auto roi = tracking::RoiTagDetector::create({}, settings);
+  ASSERT_TRUE(roi);
+  const int fine = settings.scanCols * settings.scanRows;
+  const int calls = 1 + fine * settings.fullFrameEvery;
+  std::size_t found = (**(*roi)->detect(view, true)).size(), searched = 0;
+  for (int i = 1; i < calls; ++i) {
+    found = (**(*roi)->detect(view, true)).size();
+    searched = std::max(searched, (*roi)->searchedPixels());
+  }
+  EXPECT_EQ(found, all);
+  EXPECT_EQ((*roi)->stats().fullFrames, 1u) << "the first call, to acquire";
+  // Then a tile per periodic search, and never near a full frame.
+  EXPECT_NEAR(static_cast<double>((*roi)->stats().tilesScanned), (calls - 1) / settings.fullFrameEvery, 1.0);
+  EXPECT_LT(searched, static_cast<std::size_t>(gray.total()) * 6 / 10);
+  gray.setTo(128);  // every followed tag gone at once: no fallback to the whole frame
+  EXPECT_TRUE((**(*roi)->detect(view, true)).empty());
+  EXPECT_EQ((*roi)->stats().fullFrames, 1u);
+  EXPECT_EQ((*roi)->stats().fallbacks, 0u);
+  EXPECT_EQ((*roi)->stats().fullFramesDeferred, 0u) << "nothing was deferred: the caller allowed it";
+}
+
 // A tag the hand covered when the frame was searched is found the frame it is
 // uncovered, in its predicted box, without a full search.
 TEST(RoiTagDetector, ExpectedTagsAreSearchedWhereTheyShouldBe) {
-  auto cam = startSimCamera();
-  ASSERT_TRUE(cam);
-  auto lease = (*cam)->acquire(1'000'000'000);
-  ASSERT_TRUE(lease);
-  cv::Mat gray;
-  cv::cvtColor(toMat((*lease)->left), gray, cv::COLOR_BGR2GRAY);
+  cv::Mat gray = firstLeftGray();
+  ASSERT_FALSE(gray.empty());
   auto full = tracking::AprilTagDetector::create({});
   ASSERT_TRUE(full);
   const std::vector<TagDetection> all = **(*full)->detect(toView(gray, PixelFormat::Gray8));

@@ -15,7 +15,7 @@ namespace {
 TEST(VhmrBenchCli, CapturesTheSceneAndPrintsEveryFigureAsJsonAlone) {
   const auto out = std::filesystem::temp_directory_path() / ("imp_bench_vhmr_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);
-  const SplitOutcome r = runImpSplit("bench vhmr --json --frames 4 --out " + out.string());
+  const SplitOutcome r = runImpSplit("bench vhmr --json --frames 4 --warmup 1 --out " + out.string());
   ASSERT_EQ(r.exitCode, 0) << r.stderrText;
   auto j = json::parseJson(r.stdoutText, "bench vhmr --json");
   ASSERT_TRUE(j) << j.error().message << "\n" << r.stdoutText;
@@ -24,6 +24,7 @@ TEST(VhmrBenchCli, CapturesTheSceneAndPrintsEveryFigureAsJsonAlone) {
   EXPECT_GT((*j)["proxy_vertices"].get<int>(), 500);
   EXPECT_LT((*j)["proxy_vertices"].get<int>(), 700);
   EXPECT_EQ((*j)["frames_scored"].get<int>(), 4);
+  EXPECT_EQ((*j)["frames_timed"].get<int>(), 3) << "after one warm-up frame";
   // The camouflage beats the plain video by far on the device region, and hides the device.
   EXPECT_GT((*j)["camouflage_psnr_db"].get<double>(), 30);
   EXPECT_LT((*j)["plain_video_psnr_db"].get<double>(), 20);

@@ -18,4 +18,5 @@ tracking:
   threads: 1
   min_white_black_diff: 20
   full_frame_every: 15
+  search: tiles        # no whole-frame search on any frame: the CPU stages stay under 5 ms at 90 Hz
   huber_px: 4

@@ -215,7 +215,9 @@ Status BenchRun::frame(std::uint64_t index, const StereoFrame& f) {
   const TimestampNs t0 = monotonicNowNs();
   const tracking::TrackingResult* r = track(index, f);
   if (r == nullptr || r->lost) return {};  // no pose: plain video, nothing to score
-  figures.trackMs.push_back(msSince(t0));
+  // The first tracked frames warm caches and allocate: scored, but not timed.
+  const bool timed = figures.trackedFrames >= static_cast<std::size_t>(args_.warmup);
+  if (timed) figures.trackMs.push_back(msSince(t0));
   // Not timed: the sim device steps its arm at 1 kHz up to the frame's time inside
   // readState(); the frame loop reads a latest-value slot the haptic loop filled.
   const TimestampNs tHaptic = monotonicNowNs();
@@ -237,9 +239,11 @@ Status BenchRun::frame(std::uint64_t index, const StereoFrame& f) {
     segmentMs += nsToSeconds(tMasks - tSegment) * 1e3;
     masksMs += msSince(tMasks);
   }
-  figures.segmentMs.push_back(segmentMs);
-  figures.masksMs.push_back(masksMs);
-  figures.cpuMs.push_back(nsToSeconds(monotonicNowNs() - t0 - hapticNs) * 1e3);
+  if (timed) {
+    figures.segmentMs.push_back(segmentMs);
+    figures.masksMs.push_back(masksMs);
+    figures.cpuMs.push_back(nsToSeconds(monotonicNowNs() - t0 - hapticNs) * 1e3);
+  }
   for (const EyeWork& eye : eyes_) figures.handPixels += static_cast<std::size_t>(cv::countNonZero(eye.hand));
   double onMs = 0, offMs = 0;
   auto on = composite(f, true, onMs);
@@ -259,8 +263,10 @@ Status BenchRun::frame(std::uint64_t index, const StereoFrame& f) {
   if (index == static_cast<std::uint64_t>(args_.frames / 2))
     if (auto s = writeFigures(f); !s) return s;
   if (!composite(f, false, offMs)) return fail(ErrorCode::Io, "bench vhmr: the plain composite failed");
-  figures.ibrMs.push_back(onMs);
-  figures.plainMs.push_back(offMs);
+  if (timed) {
+    figures.ibrMs.push_back(onMs);
+    figures.plainMs.push_back(offMs);
+  }
   ++figures.trackedFrames;
   return {};
 }
@@ -320,6 +326,7 @@ Json figuresJson(const Figures& f, const BenchVhmrArgs& args) {
                 {"gpu", "llvmpipe (Mesa software rasteriser): wall time of the compositor with VHMR minus "
                         "plain video on the same frame, read back; no GPU timer queries"}};
   return Json{{"frames_scored", f.trackedFrames},
+              {"frames_timed", f.cpuMs.size()},  // the scored frames after --warmup
               {"images", f.images},
               {"proxy_vertices", f.proxyVertices},
               {"camouflage_psnr_db", fixed(psnrOf(f.sqErr, 3 * f.scored), 2)},
@@ -394,6 +401,9 @@ CLI::App* addBenchVhmr(CLI::App& bench, BenchVhmrArgs& a) {
   c->add_option("--dataset", a.dataset, "A capture-scene dataset (default: OUT/scene, captured when missing)");
   c->add_option("--out", a.out, "Folder for the PNGs (and the dataset)")->capture_default_str();
   c->add_option("--frames", a.frames, "Frames to composite and score")->check(CLI::Range(1, 100000))->capture_default_str();
+  c->add_option("--warmup", a.warmup, "Tracked frames scored but not timed (caches, first allocations)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
   c->add_option("--wall-z", a.wallZ, "Height of the virtual floor in the device base frame, metres (S's stand-in)")
       ->check(finiteWithin(-1, 1))
       ->capture_default_str();

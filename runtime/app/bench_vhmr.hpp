@@ -19,7 +19,8 @@ struct BenchVhmrArgs {
   std::string captureConfig = "embedded:sim/vhmr-capture.yaml";
   std::string dataset;  // empty: captured into OUT/scene (kept and reused there)
   std::string out = "out/bench-vhmr";
-  int frames = 60;
+  int frames = 200;  // enough for a p99 that is not just the worst frame
+  int warmup = 10;   // tracked frames scored but not timed
   double wallZ = 0.06;  // metres, device base frame
   std::string platform = "auto";
   bool json = false;

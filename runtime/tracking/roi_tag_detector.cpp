@@ -74,9 +74,17 @@ Result<const std::vector<TagDetection>*> RoiTagDetector::detect(const ImageView&
     return fail(ErrorCode::InvalidArgument, "AprilTag detection needs a non-empty GRAY8 image");
   const auto every = static_cast<std::uint64_t>(std::max(0, settings_.fullFrameEvery));
   const bool periodic = every > 0 && ++calls_ % every == static_cast<std::uint64_t>(std::max(0, settings_.fullFramePhase)) % every;
-  if (allowFullFrame && (previous_.empty() || periodic)) return fullFrame(gray);
+  // Acquiring (no tag known) searches the whole frame even in tile search: a frame with
+  // nothing tracked has nothing to draw, so its budget is free, and the board is found
+  // at once instead of a sweep of tiles later.
+  const bool mayFull = allowFullFrame && !settings_.tileSearch;
+  if (allowFullFrame && previous_.empty()) return fullFrame(gray);
+  if (mayFull && periodic) return fullFrame(gray);
   if (!allowFullFrame && (previous_.empty() || periodic)) ++stats_.fullFramesDeferred;
-  buildRegions(gray.width, gray.height, !allowFullFrame && scanTile, expected);
+  // Tile search scans a tile in place of each periodic whole-frame search; the tracker's
+  // predictions find the tags entering view in between.
+  const bool tileNow = !settings_.tileSearch || previous_.empty() ? scanTile : periodic;
+  buildRegions(gray.width, gray.height, !mayFull && tileNow, expected);
   current_.clear();
   searchedPixels_ = 0;
   for (const Region& r : regions_) {
@@ -95,7 +103,7 @@ Result<const std::vector<TagDetection>*> RoiTagDetector::detect(const ImageView&
   for (const TagDetection& p : previous_) {
     bool kept = false;
     for (const TagDetection& c : current_) kept = kept || c.id == p.id;
-    if (!kept && allowFullFrame) {
+    if (!kept && mayFull) {
       ++stats_.fallbacks;
       return fullFrame(gray);
     }

@@ -19,6 +19,11 @@ struct RoiSettings {
   double marginFraction = 0.6;  // of the tag's size, on every side
   int marginMinPx = 16;
   int fullFrameEvery = 15;      // frames; 0 = only when a tag is lost
+  // The whole frame only to acquire (config `search: tiles`): each periodic search is one
+  // scan tile instead, and a lost tag is left to the tracker's predicted boxes - so no
+  // tracked frame pays for a whole-frame search (the CPU budget at 90 Hz). Tags entering
+  // view are found in their predicted boxes; the tiles are the safety net.
+  bool tileSearch = false;
   // Which frame of that period: the frame loop gives the two eyes different phases so
   // that their full searches do not fall on the same frame (the frame's cost peak).
   int fullFramePhase = 0;

@@ -17,7 +17,7 @@ Status read(const ParamNode& n, std::string_view key, T& out, bool (*valid)(T), 
 Result<TrackingConfig> parseTrackingConfig(const ParamNode& n) {
   TrackingConfig c;
   if (auto s = n.checkKeys({"family", "decimate", "threads", "sharpening", "blur_sigma", "refine_edges",
-                            "min_white_black_diff",                             "full_frame_every", "huber_px", "max_iterations", "refine", "filter"});
+                            "min_white_black_diff", "search", "full_frame_every", "huber_px", "max_iterations", "refine", "filter"});
       !s)
     return std::unexpected(s.error());
   double decimate = c.detector.decimate, blur = c.detector.blurSigma;
@@ -29,6 +29,10 @@ Result<TrackingConfig> parseTrackingConfig(const ParamNode& n) {
   if (s) s = read<bool>(n, "refine_edges", c.detector.refineEdges, [](bool) { return true; }, "");
   if (s) s = read<int>(n, "min_white_black_diff", c.detector.minWhiteBlackDiff, [](int v) { return v >= 0 && v <= 255; }, "must be 0..255");
   if (s) s = read<int>(n, "full_frame_every", c.roi.fullFrameEvery, [](int v) { return v >= 0; }, "must be >= 0");
+  std::string search = c.roi.tileSearch ? "tiles" : "full";
+  if (s) s = read<std::string>(n, "search", search, [](std::string v) { return v == "full" || v == "tiles"; },
+                               "must be full or tiles");
+  c.roi.tileSearch = search == "tiles";
   if (s) s = read<bool>(n, "refine", c.tracker.refine, [](bool) { return true; }, "");
   if (s) s = read<double>(n, "huber_px", c.tracker.lm.huberPx, [](double v) { return v >= 0; }, "must be >= 0");
   if (s) s = read<int>(n, "max_iterations", c.tracker.lm.maxIterations, [](int v) { return v >= 1 && v <= 1000; }, "must be 1..1000");
