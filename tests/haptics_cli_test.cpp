@@ -78,6 +78,14 @@ TEST(HapticsCli, BenchHapticsPrintsEveryFigureAsJson) {
   ASSERT_TRUE(j) << j.error().message << "\n" << r.output;
   for (const char* q : {"p50", "p99", "p999", "max"}) EXPECT_GT((*j)["servo_period_us"][q].get<double>(), 0) << q;
   EXPECT_TRUE((*j)["servo_jitter_us_p999"].is_number());
+  // Where long periods come from, and the machine's own floor measured beside the servo.
+  for (const char* q : {"p50", "p99", "p999", "max"}) {
+    EXPECT_GE((*j)["servo_wake_late_us"][q].get<double>(), 0) << q;
+    EXPECT_GT((*j)["servo_tick_us"][q].get<double>(), 0) << q;
+    EXPECT_GT((*j)["timer_floor"]["period_us"][q].get<double>(), 0) << q;
+  }
+  EXPECT_TRUE((*j)["timer_floor"]["jitter_us_p999"].is_number());
+  EXPECT_TRUE((*j)["timer_floor"]["rt_scheduling"].is_boolean());
   EXPECT_GT((*j)["physics_step_ms"]["p50"].get<double>(), 0);
   EXPECT_GT((*j)["physics_hz"].get<double>(), 100);
   EXPECT_TRUE((*j)["force_limit_violations"].is_number_unsigned());

@@ -16,6 +16,8 @@
 #include "runtime/app/run_setup.hpp"
 #include "runtime/bench/plot.hpp"
 #include "runtime/core/yaml_loader.hpp"
+#include "runtime/haptics/haptics_config.hpp"
+#include "runtime/haptics/timer_probe.hpp"
 
 namespace imp::app {
 namespace {
@@ -80,7 +82,24 @@ struct RunResult {
   haptics::HapticStats haptics;
 };
 
-Result<RunResult> runBeside(const ParamNode& config, const std::string& out, double seconds, StallInjector* stalls) {
+// The baseline of the servo's timing, measured in the same run: beside the haptic loop, a
+// bare thread at the servo's rate and priority that only sleeps to its deadlines
+// (haptics::TimerProbe). The machine is shared and its latency comes and goes; only a
+// floor taken over the same seconds, under the same load, tells the servo's own part.
+struct FloorProbe {
+  haptics::TimerProbe probe;
+  haptics::TimerProbeResult result;
+};
+
+Status startFloor(const ParamNode& config, double hz, double seconds, FloorProbe& floor) {
+  auto parsed = haptics::parseHapticsConfig(*config.find("haptics"));
+  if (!parsed) return std::unexpected(parsed.error());
+  floor.probe.start(hz, parsed->realtime, static_cast<std::size_t>(seconds * hz * 2) + 1000);
+  return {};
+}
+
+Result<RunResult> runBeside(const ParamNode& config, const std::string& out, double seconds, StallInjector* stalls,
+                            FloorProbe* floor = nullptr) {
   auto prepared = prepareRun(config, out);
   if (!prepared) return std::unexpected(prepared.error());
   PreparedRun& run = **prepared;
@@ -98,7 +117,12 @@ Result<RunResult> runBeside(const ParamNode& config, const std::string& out, dou
                    seconds, done == total ? "\n" : "");
   };
   pipeline::FrameLoop loop(run.rig, run.options);
+  if (floor != nullptr) {
+    const double hz = run.rig.haptic->limits().nominalServoHz;
+    if (auto s = startFloor(config, hz, seconds, *floor); !s) return std::unexpected(s.error());
+  }
   auto stats = loop.run();
+  if (floor != nullptr) floor->result = floor->probe.stop();
   if (!stats) return std::unexpected(stats.error());
   if (!stats->haptics) return fail(ErrorCode::Internal, "bench haptics: the run reported no haptic statistics");
   return RunResult{*stats, *stats->haptics};
@@ -157,8 +181,23 @@ Result<CalibrationError> calibrationError(const std::string& out) {
                           static_cast<int>(used.residualMm.size()), outcome->fits.chosen};
 }
 
+// The bare timer's periods beside the servo's: what the machine alone costs a thread at
+// that rate, and how much of the servo's jitter is its own.
+Json floorJson(const haptics::TimerProbeResult& floor, double nominalUs, double servoJitterUs) {
+  auto n = [](double x) { return json::significant(x, 4); };
+  if (floor.periodsUs.empty()) return nullptr;
+  const haptics::Quantiles q = haptics::quantiles(floor.periodsUs);
+  const double jitter = haptics::deviationQuantile(floor.periodsUs, nominalUs, 0.999);
+  Json j = {{"period_us", {{"p50", n(q.p50)}, {"p99", n(q.p99)}, {"p999", n(q.p999)}, {"max", n(q.max)}}},
+            {"jitter_us_p999", n(jitter)},
+            {"rt_scheduling", floor.realtime},
+            {"servo_jitter_over_floor", jitter > 0 ? n(servoJitterUs / jitter) : Json(nullptr)}};
+  if (!floor.detail.empty()) j["rt_detail"] = floor.detail;
+  return j;
+}
+
 Json figures(const RunResult& main, const RunResult& stalled, const Json& stalls, double seconds,
-             const CalibrationError& calibration) {
+             const CalibrationError& calibration, const haptics::TimerProbeResult& floor) {
   const haptics::HapticStats& h = main.haptics;
   const haptics::Quantiles period = haptics::quantiles(h.servoPeriodUs), step = haptics::quantiles(h.physicsStepMs);
   const double nominalUs = 1e6 / h.servoHz;
@@ -169,6 +208,12 @@ Json figures(const RunResult& main, const RunResult& stalled, const Json& stalls
   if (!h.realtime.detail.empty()) j["rt_detail"] = h.realtime.detail;
   j["servo_period_us"] = {{"p50", n(period.p50)}, {"p99", n(period.p99)}, {"p999", n(period.p999)}, {"max", n(period.max)}};
   j["servo_jitter_us_p999"] = n(haptics::deviationQuantile(h.servoPeriodUs, nominalUs, 0.999));
+  // Where long periods come from: waking late (the scheduler) or a long tick (its work).
+  const haptics::Quantiles late = haptics::quantiles(h.servoWakeLateUs), work = haptics::quantiles(h.servoTickUs);
+  j["servo_wake_late_us"] = {{"p50", n(late.p50)}, {"p99", n(late.p99)}, {"p999", n(late.p999)}, {"max", n(late.max)}};
+  j["servo_tick_us"] = {{"p50", n(work.p50)}, {"p99", n(work.p99)}, {"p999", n(work.p999)}, {"max", n(work.max)}};
+  // The baseline: a bare thread at the servo's rate and priority beside it, the same seconds.
+  j["timer_floor"] = floorJson(floor, nominalUs, j["servo_jitter_us_p999"].get<double>());
   j["physics_step_ms"] = {{"p50", n(step.p50)}, {"p99", n(step.p99)}};
   j["physics_hz"] = n(h.physicsMeasuredHz);
   j["force_limit_violations"] = h.forceLimitViolations + stalled.haptics.forceLimitViolations;
@@ -225,6 +270,12 @@ std::string table(const Json& j) {
        (j.contains("rt_detail") ? " (" + j["rt_detail"].get<std::string>() + ")" : "") + "\n";
   t += "  servo_period_us       " + j["servo_period_us"].dump() + "\n";
   t += "  servo_jitter_us_p999  " + j["servo_jitter_us_p999"].dump() + "  (target <= 50)\n";
+  t += "  servo_wake_late_us    " + j["servo_wake_late_us"].dump() + "\n";
+  t += "  servo_tick_us         " + j["servo_tick_us"].dump() + "\n";
+  if (!j["timer_floor"].is_null())
+    t += "  timer floor (a bare thread beside the servo, same rate and priority): jitter_us_p999 " +
+         j["timer_floor"]["jitter_us_p999"].dump() + ", period_us " + j["timer_floor"]["period_us"].dump() +
+         "; servo/floor " + j["timer_floor"]["servo_jitter_over_floor"].dump() + "\n";
   t += "  physics_step_ms       " + j["physics_step_ms"].dump() + "  physics_hz " + j["physics_hz"].dump() +
        "  (target >= 500 Hz, p99 <= 1 ms)\n";
   t += "  force_limit_violations " + j["force_limit_violations"].dump() + "  (target 0)\n";
@@ -247,7 +298,8 @@ int benchHaptics(const BenchHapticsArgs& args) {
   std::error_code ec;
   std::filesystem::create_directories(args.out, ec);
   if (ec) return reportError({ErrorCode::Io, args.out + ": cannot create: " + ec.message()}, kExitFailure);
-  auto main = runBeside(*config, args.out, args.durationS, nullptr);
+  FloorProbe floor;
+  auto main = runBeside(*config, args.out, args.durationS, nullptr, &floor);
   if (!main) return reportError(main.error(), exitCodeFor(main.error()));
   StallInjector injector;
   injector.wanted = std::clamp(args.stalls, 0, 64);
@@ -256,7 +308,8 @@ int benchHaptics(const BenchHapticsArgs& args) {
   if (!stalled) return reportError(stalled.error(), exitCodeFor(stalled.error()));
   auto calibration = calibrationError(args.out);
   if (!calibration) return reportError(calibration.error(), exitCodeFor(calibration.error()));
-  const Json j = figures(*main, *stalled, stallLatencies(stalled->haptics, injector), args.durationS, *calibration);
+  const Json j =
+      figures(*main, *stalled, stallLatencies(stalled->haptics, injector), args.durationS, *calibration, floor.result);
   const std::string png = args.out + "/haptics_servo_period.png";
   if (auto s = writeHistogram(main->haptics, png); !s) return reportError(s.error(), kExitFailure);
   std::cout << (args.json ? json::formatJson(j, json::Layout::Block) + "\n" : table(j) + "plot: " + png + "\n");

@@ -127,6 +127,8 @@ HapticStats HapticLoop::stats() const {
   s.realtime = realtime_;
   if (!running_) {
     s.servoPeriodUs = servo_->periodsUs().values();
+    s.servoWakeLateUs = servo_->wakeLateUs().values();
+    s.servoTickUs = servo_->tickUs().values();
     s.physicsStepMs = physics_->stepMs().values();
     for (int i = 0; i < watchdog_->recordCount(); ++i) s.stalls.push_back(watchdog_->record(i));
   }

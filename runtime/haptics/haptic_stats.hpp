@@ -22,6 +22,7 @@ struct HapticStats {
   double servoHz = 0, physicsHz = 0;  // nominal
   std::uint64_t servoTicks = 0, physicsSteps = 0;
   std::vector<double> servoPeriodUs;  // the samples kept, oldest first
+  std::vector<double> servoWakeLateUs, servoTickUs;  // per tick: woken after the deadline by, and the tick's work
   std::vector<double> physicsStepMs;
   double physicsMeasuredHz = 0;  // steps over the span of their times
   std::uint64_t forceLimitViolations = 0, saturatedTicks = 0;

@@ -12,7 +12,9 @@ ServoLoop::ServoLoop(HapticDevice& device, const ServoSettings& settings, LoopCh
       afterRead_(std::move(afterRead)),
       periodNs_(static_cast<TimestampNs>(1e9 / settings.hz + 0.5)),
       ramp_(settings.rampS),
-      periods_(settings.historySamples) {}
+      periods_(settings.historySamples),
+      wakeLate_(settings.historySamples),
+      work_(settings.historySamples) {}
 
 // The coupling towards the tool point, which is extrapolated by its velocity to now
 // (the physics runs at its own rate) and kept inside the device's workspace; zero
@@ -118,6 +120,8 @@ void ServoLoop::run(TickClock& clock, const std::atomic<bool>& stop) {
     if (!clock.sleepUntil(next)) break;
     const TimestampNs now = clock.now();
     tick(now);
+    wakeLate_.push(static_cast<float>(static_cast<double>(now - next) * 1e-3));
+    work_.push(static_cast<float>(static_cast<double>(clock.now() - now) * 1e-3));
     // On the grid of absolute deadlines; ticks missed (a stall) are skipped, not burst.
     next += periodNs_;
     if (next <= now) next += ((now - next) / periodNs_ + 1) * periodNs_;

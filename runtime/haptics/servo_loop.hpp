@@ -52,6 +52,10 @@ class ServoLoop {
 
   const ServoCounters& counters() const { return counters_; }
   const SampleRing& periodsUs() const { return periods_; }  // read after the thread ended
+  // Per tick of run(): how long after its deadline the thread woke, and how long the tick
+  // took - which of the two a long period came from (the scheduler, or the tick's work).
+  const SampleRing& wakeLateUs() const { return wakeLate_; }
+  const SampleRing& tickUs() const { return work_; }
 
  private:
   Eigen::Vector3d couplingOnHandle(TimestampNs now, const HapticState& state, const ToolSample& tool);
@@ -64,7 +68,7 @@ class ServoLoop {
   TimestampNs periodNs_;
   ForceRamp ramp_;
   ServoCounters counters_;
-  SampleRing periods_;
+  SampleRing periods_, wakeLate_, work_;
   TimestampNs lastTick_ = -1, lastCommand_ = -1;
   Eigen::Vector3d lastAppliedBase_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d impulseBoard_ = Eigen::Vector3d::Zero();
