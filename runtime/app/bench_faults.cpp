@@ -69,12 +69,14 @@ int benchFaults(const BenchFaultsArgs& args) {
   auto config = loadConfig(args.config);
   if (!config) return reportError(config.error(), kExitUsage);
   std::vector<FaultRow> rows;
+  std::string names;  // for the error when --only matches none
   for (const Case& c : cases(*config, args.config)) {
+    names += (names.empty() ? "" : ", ") + std::string(c.name);
     if (!args.only.empty() && std::string(c.name).find(args.only) == std::string::npos) continue;
     std::fprintf(stderr, "imp bench faults: %s ...\n", c.name);
     rows.push_back(c.run());
   }
-  if (rows.empty()) return reportError({ErrorCode::InvalidArgument, "--only " + args.only + ": no fault by that name"}, kExitUsage);
+  if (rows.empty()) return reportError({ErrorCode::InvalidArgument, "--only " + args.only + ": no fault by that name (the faults: " + names + ")"}, kExitUsage);
   if (args.json) std::cout << faultsJson(rows) << "\n";
   else printTable(rows);
   for (const FaultRow& r : rows)
