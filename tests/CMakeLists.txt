@@ -200,6 +200,7 @@ imp_test(haptics_test SOURCES haptics_coupling_test.cpp haptics_watchdog_test.cp
          haptics_calibration_test.cpp
          LIBS imp_haptics imp_core LABELS threads)
 imp_test(haptics_servo_alloc_test SOURCES haptics_servo_alloc_test.cpp LIBS imp_haptics imp_core)
+imp_test(haptics_physics_test SOURCES haptics_physics_test.cpp LIBS imp_haptics imp_core)
 imp_test(haptics_timer_probe_test SOURCES haptics_timer_probe_test.cpp LIBS imp_haptics imp_core LABELS threads)
 imp_test(haptics_sim_test SOURCES haptics_sim_test.cpp LIBS imp_app imp_haptics imp_sim_inputs imp_core
          LABELS threads)

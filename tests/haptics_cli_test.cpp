@@ -86,6 +86,7 @@ TEST(HapticsCli, BenchHapticsPrintsEveryFigureAsJson) {
   }
   EXPECT_TRUE((*j)["timer_floor"]["jitter_us_p999"].is_number());
   EXPECT_TRUE((*j)["timer_floor"]["rt_scheduling"].is_boolean());
+  EXPECT_TRUE((*j)["penetration_into_virtual_objects_mm"].is_number());
   EXPECT_GT((*j)["physics_step_ms"]["p50"].get<double>(), 0);
   EXPECT_GT((*j)["physics_hz"].get<double>(), 100);
   EXPECT_TRUE((*j)["force_limit_violations"].is_number_unsigned());

@@ -221,7 +221,9 @@ Json figures(const RunResult& main, const RunResult& stalled, const Json& stalls
   j["stall_to_zero_force_ms"] = stalls["max"];
   j["stalls"] = stalls;
   j["unexpected_stalls"] = h.servoStalls + h.physicsStalls;  // in the run without injections
-  j["coupling_max_penetration_mm"] = n(h.maxPenetrationMm);
+  j["coupling_max_penetration_mm"] = n(h.maxPenetrationMm);  // into the desk and the box
+  // Not the coupling's: a virtual object squeezed between the tool and the desk.
+  j["penetration_into_virtual_objects_mm"] = n(h.maxObjectPenetrationMm);
   j["calibration_err_mm"] = json::fixed(calibration.mm, 3);
   j["calibration_err_deg"] = json::fixed(calibration.deg, 4);
   j["calibration"] = {{"points", calibration.points}, {"samples_per_point", 3}, {"tip_noise_mm", 0.5},
@@ -281,7 +283,9 @@ std::string table(const Json& j) {
   t += "  force_limit_violations " + j["force_limit_violations"].dump() + "  (target 0)\n";
   t += "  stall_to_zero_force_ms " + j["stall_to_zero_force_ms"].dump() + "  (" + j["stalls"]["caught"].dump() + " of " +
        j["stalls"]["injected"].dump() + " stalls caught; target <= 1)\n";
-  t += "  coupling_max_penetration_mm " + j["coupling_max_penetration_mm"].dump() + "  (target <= 2)\n";
+  t += "  coupling_max_penetration_mm " + j["coupling_max_penetration_mm"].dump() +
+       "  (into the desk and the box; target <= 2)\n";
+  t += "  penetration_into_virtual_objects_mm " + j["penetration_into_virtual_objects_mm"].dump() + "\n";
   t += "  calibration_err_mm " + j["calibration_err_mm"].dump() + ", _deg " + j["calibration_err_deg"].dump() +
        "  (sim, " + j["calibration"]["points"].dump() + " points x 3 samples, 0.5 mm noise; target <= 1 mm, 0.3 deg)\n";
   t += "  targets " + j["targets"].dump() + "\n";

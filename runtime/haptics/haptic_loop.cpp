@@ -124,6 +124,7 @@ HapticStats HapticLoop::stats() const {
   s.servoStalls = channels_.safety.servoStalls.load();
   s.physicsStalls = channels_.safety.physicsStalls.load();
   s.maxPenetrationMm = p.maxPenetrationM.load() * 1e3;
+  s.maxObjectPenetrationMm = p.maxObjectPenetrationM.load() * 1e3;
   s.realtime = realtime_;
   if (!running_) {
     s.servoPeriodUs = servo_->periodsUs().values();

@@ -45,6 +45,7 @@ json::Json toJson(const HapticStats& s) {
   j["stalls"] = {{"servo", s.servoStalls}, {"physics", s.physicsStalls}};
   j["device_errors"] = {{"read", s.readErrors}, {"command", s.commandErrors}};
   j["max_penetration_mm"] = number(s.maxPenetrationMm);
+  j["max_penetration_into_objects_mm"] = number(s.maxObjectPenetrationMm);
   j["realtime"] = {{"requested", s.realtime.requested}, {"sched_fifo", s.realtime.scheduling},
                    {"memory_locked", s.realtime.memoryLocked}};
   if (!s.realtime.detail.empty()) j["realtime"]["detail"] = s.realtime.detail;

@@ -29,7 +29,8 @@ struct HapticStats {
   std::uint64_t readErrors = 0, commandErrors = 0;
   std::uint64_t servoStalls = 0, physicsStalls = 0;
   std::vector<StallRecord> stalls;
-  double maxPenetrationMm = 0;
+  double maxPenetrationMm = 0;        // the tool into the counterparts of real objects
+  double maxObjectPenetrationMm = 0;  // the tool into the dynamic virtual objects
   RealtimeReport realtime;
 };
 

@@ -34,7 +34,8 @@ void PhysicsLoop::step(TimestampNs now) {
   const Eigen::Vector3d torque = orientationTorque(gains_, handle.T_board_handle.linear(), before.pose.linear(),
                                                    before.angularVelocity, world_->toolInertiaWorld());
   world_->step(dt_, force, torque);
-  const double penetration = world_->toolPenetrationM();
+  const PhysicsWorld::Penetration reached = world_->toolPenetration();
+  const double penetration = reached.intoRealM;
   stepMs_.push(static_cast<float>(nsToSeconds(monotonicNowNs() - t0) * 1e3));
 
   ToolSample& out = ch_.tools.back();
@@ -48,6 +49,8 @@ void PhysicsLoop::step(TimestampNs now) {
   counters_.penetrationM.store(penetration, std::memory_order_relaxed);
   if (penetration > counters_.maxPenetrationM.load(std::memory_order_relaxed))
     counters_.maxPenetrationM.store(penetration, std::memory_order_relaxed);
+  if (reached.intoObjectsM > counters_.maxObjectPenetrationM.load(std::memory_order_relaxed))
+    counters_.maxObjectPenetrationM.store(reached.intoObjectsM, std::memory_order_relaxed);
   if (counters_.firstStep.load(std::memory_order_relaxed) < 0) counters_.firstStep.store(now, std::memory_order_relaxed);
   counters_.lastStep.store(now, std::memory_order_relaxed);
   const std::uint64_t n = counters_.steps.fetch_add(1, std::memory_order_relaxed) + 1;

@@ -18,8 +18,9 @@ namespace imp::haptics {
 struct PhysicsCounters {
   std::atomic<std::uint64_t> steps{0};
   std::atomic<TimestampNs> firstStep{-1}, lastStep{-1};  // this loop's clock
-  std::atomic<double> maxPenetrationM{0};
-  std::atomic<double> penetrationM{0};  // after the last step
+  std::atomic<double> maxPenetrationM{0};  // into the counterparts of real objects
+  std::atomic<double> penetrationM{0};     // the same, after the last step
+  std::atomic<double> maxObjectPenetrationM{0};  // into the dynamic virtual objects
 };
 
 class PhysicsLoop {

@@ -187,13 +187,15 @@ Eigen::Matrix3d PhysicsWorld::toolInertiaWorld() const {
   return m.inverse();
 }
 
-double PhysicsWorld::toolPenetrationM() const {
-  double deepest = 0;
+PhysicsWorld::Penetration PhysicsWorld::toolPenetration() const {
+  Penetration deepest;
   btCollisionDispatcher& d = impl_->dispatcher;
   for (int i = 0; i < d.getNumManifolds(); ++i) {
     const btPersistentManifold* m = d.getManifoldByIndexInternal(i);
     if (m->getBody0() != impl_->tool && m->getBody1() != impl_->tool) continue;
-    for (int j = 0; j < m->getNumContacts(); ++j) deepest = std::max(deepest, -double(m->getContactPoint(j).getDistance()));
+    const btCollisionObject* other = m->getBody0() == impl_->tool ? m->getBody1() : m->getBody0();
+    double& into = other->isStaticObject() ? deepest.intoRealM : deepest.intoObjectsM;
+    for (int j = 0; j < m->getNumContacts(); ++j) into = std::max(into, -double(m->getContactPoint(j).getDistance()));
   }
   return deepest;
 }

@@ -33,9 +33,14 @@ class PhysicsWorld {
   BodyState tool() const;
   double toolMassKg() const;
   Eigen::Matrix3d toolInertiaWorld() const;
-  // How deep the tool reached into anything after the last step, metres (0: no contact
-  // or only touching), from Bullet's contact points.
-  double toolPenetrationM() const;
+  // How deep the tool reached after the last step, metres (0: no contact or only
+  // touching), from Bullet's contact points: into the counterparts of real objects (the
+  // desk, the box: what the coupling must hold the tool out of), and into the dynamic
+  // virtual objects (which the tool may squeeze against the desk) apart.
+  struct Penetration {
+    double intoRealM = 0, intoObjectsM = 0;
+  };
+  Penetration toolPenetration() const;
 
   int objectCount() const;
   Eigen::Isometry3d objectPose(int index) const;  // the object's frame in the board frame
