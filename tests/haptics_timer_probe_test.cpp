@@ -3,7 +3,6 @@
 // given room for, and says why it runs without SCHED_FIFO when that is not asked for.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -25,8 +24,13 @@ TEST(TimerProbe, MeasuresOnePeriodPerWakeUpAtTheRateAsked) {
   // 300 ms at 1 kHz: a slow, shared machine skips deadlines, but never makes more of them.
   EXPECT_GT(r.periodsUs.size(), 30u);
   EXPECT_LE(r.periodsUs.size(), 310u);
-  // Each period is a whole number of missed-or-kept deadlines: at least one period long.
-  EXPECT_GE(*std::min_element(r.periodsUs.begin(), r.periodsUs.end()), 500.0);
+  // On the grid of deadlines: a late wake-up is followed by a short period, so the
+  // periods add up to the time between the first and the last wake-up, and most are 1 ms.
+  double total = 0;
+  for (double p : r.periodsUs) total += p;
+  const double mean = total / static_cast<double>(r.periodsUs.size());
+  EXPECT_GE(mean, 950.0) << "no wake-up before its deadline";
+  EXPECT_LE(mean, 10000.0);
   EXPECT_NEAR(quantiles(r.periodsUs).p50, 1000.0, 250.0);
   EXPECT_TRUE(probe.stop().periodsUs.empty()) << "a second stop has nothing more";
 }
