@@ -5,7 +5,7 @@ add_subdirectory(core)
 
 add_library(imp_tracking STATIC tracking/apriltag_detector.cpp tracking/roi_tag_detector.cpp
             tracking/pose_estimator.cpp tracking/stereo_tracker.cpp tracking/pose_filter.cpp tracking/tracking_config.cpp
-            tracking/detect_stage.cpp tracking/pose_stage.cpp)
+            tracking/detect_stage.cpp tracking/pose_stage.cpp tracking/frame_tracker.cpp)
 target_link_libraries(imp_tracking PUBLIC imp_hal imp_core PRIVATE apriltag::apriltag opencv_imgproc)
 
 # The haptic loop (issue 13): servo and physics threads, the virtual coupling, the

@@ -16,7 +16,6 @@
 #include "runtime/app/run_setup.hpp"
 #include "runtime/bench/plot.hpp"
 #include "runtime/core/yaml_loader.hpp"
-#include "runtime/haptics/haptics_config.hpp"
 #include "runtime/haptics/timer_probe.hpp"
 
 namespace imp::app {
@@ -91,13 +90,6 @@ struct FloorProbe {
   haptics::TimerProbeResult result;
 };
 
-Status startFloor(const ParamNode& config, double hz, double seconds, FloorProbe& floor) {
-  auto parsed = haptics::parseHapticsConfig(*config.find("haptics"));
-  if (!parsed) return std::unexpected(parsed.error());
-  floor.probe.start(hz, parsed->realtime, static_cast<std::size_t>(seconds * hz * 2) + 1000);
-  return {};
-}
-
 Result<RunResult> runBeside(const ParamNode& config, const std::string& out, double seconds, StallInjector* stalls,
                             FloorProbe* floor = nullptr) {
   auto prepared = prepareRun(config, out);
@@ -117,9 +109,10 @@ Result<RunResult> runBeside(const ParamNode& config, const std::string& out, dou
                    seconds, done == total ? "\n" : "");
   };
   pipeline::FrameLoop loop(run.rig, run.options);
-  if (floor != nullptr) {
-    const double hz = run.rig.haptic->limits().nominalServoHz;
-    if (auto s = startFloor(config, hz, seconds, *floor); !s) return std::unexpected(s.error());
+  if (floor != nullptr) {  // at the loop's own servo rate and real-time settings
+    const haptics::HapticLoop& haptic = *run.options.haptics;
+    floor->probe.start(haptic.servoHz(), haptic.config().realtime,
+                       static_cast<std::size_t>(seconds * haptic.servoHz() * 2) + 1000);
   }
   auto stats = loop.run();
   if (floor != nullptr) floor->result = floor->probe.stop();
@@ -181,14 +174,20 @@ Result<CalibrationError> calibrationError(const std::string& out) {
                           static_cast<int>(used.residualMm.size()), outcome->fits.chosen};
 }
 
+// {p50, p99, p999, max} of `samples`, to 4 significant digits.
+Json quantilesJson(const std::vector<double>& samples) {
+  const haptics::Quantiles q = haptics::quantiles(samples);
+  auto n = [](double x) { return json::significant(x, 4); };
+  return {{"p50", n(q.p50)}, {"p99", n(q.p99)}, {"p999", n(q.p999)}, {"max", n(q.max)}};
+}
+
 // The bare timer's periods beside the servo's: what the machine alone costs a thread at
 // that rate, and how much of the servo's jitter is its own.
 Json floorJson(const haptics::TimerProbeResult& floor, double nominalUs, double servoJitterUs) {
   auto n = [](double x) { return json::significant(x, 4); };
   if (floor.periodsUs.empty()) return nullptr;
-  const haptics::Quantiles q = haptics::quantiles(floor.periodsUs);
   const double jitter = haptics::deviationQuantile(floor.periodsUs, nominalUs, 0.999);
-  Json j = {{"period_us", {{"p50", n(q.p50)}, {"p99", n(q.p99)}, {"p999", n(q.p999)}, {"max", n(q.max)}}},
+  Json j = {{"period_us", quantilesJson(floor.periodsUs)},
             {"jitter_us_p999", n(jitter)},
             {"rt_scheduling", floor.realtime},
             {"servo_jitter_over_floor", jitter > 0 ? n(servoJitterUs / jitter) : Json(nullptr)}};
@@ -199,19 +198,18 @@ Json floorJson(const haptics::TimerProbeResult& floor, double nominalUs, double 
 Json figures(const RunResult& main, const RunResult& stalled, const Json& stalls, double seconds,
              const CalibrationError& calibration, const haptics::TimerProbeResult& floor) {
   const haptics::HapticStats& h = main.haptics;
-  const haptics::Quantiles period = haptics::quantiles(h.servoPeriodUs), step = haptics::quantiles(h.physicsStepMs);
+  const haptics::Quantiles step = haptics::quantiles(h.physicsStepMs);
   const double nominalUs = 1e6 / h.servoHz;
   auto n = [](double x) { return json::significant(x, 4); };
   Json j = {{"device", "sim"}, {"duration_s", seconds}, {"servo_hz", n(h.servoHz)}};
   j["rt_scheduling"] = h.realtime.scheduling;
   j["memory_locked"] = h.realtime.memoryLocked;
   if (!h.realtime.detail.empty()) j["rt_detail"] = h.realtime.detail;
-  j["servo_period_us"] = {{"p50", n(period.p50)}, {"p99", n(period.p99)}, {"p999", n(period.p999)}, {"max", n(period.max)}};
+  j["servo_period_us"] = quantilesJson(h.servoPeriodUs);
   j["servo_jitter_us_p999"] = n(haptics::deviationQuantile(h.servoPeriodUs, nominalUs, 0.999));
   // Where long periods come from: waking late (the scheduler) or a long tick (its work).
-  const haptics::Quantiles late = haptics::quantiles(h.servoWakeLateUs), work = haptics::quantiles(h.servoTickUs);
-  j["servo_wake_late_us"] = {{"p50", n(late.p50)}, {"p99", n(late.p99)}, {"p999", n(late.p999)}, {"max", n(late.max)}};
-  j["servo_tick_us"] = {{"p50", n(work.p50)}, {"p99", n(work.p99)}, {"p999", n(work.p999)}, {"max", n(work.max)}};
+  j["servo_wake_late_us"] = quantilesJson(h.servoWakeLateUs);
+  j["servo_tick_us"] = quantilesJson(h.servoTickUs);
   // The baseline: a bare thread at the servo's rate and priority beside it, the same seconds.
   j["timer_floor"] = floorJson(floor, nominalUs, j["servo_jitter_us_p999"].get<double>());
   j["physics_step_ms"] = {{"p50", n(step.p50)}, {"p99", n(step.p99)}};

@@ -17,8 +17,7 @@
 #include "runtime/vhmr/hand_shift.hpp"
 #include "runtime/ibr/scene_dataset.hpp"
 #include "runtime/render/compositor.hpp"
-#include "runtime/tracking/detect_stage.hpp"
-#include "runtime/tracking/pose_stage.hpp"
+#include "runtime/tracking/frame_tracker.hpp"
 #include "runtime/vhmr/eye_masks.hpp"
 #include "runtime/vhmr/vhmr_settings.hpp"
 #include "runtime/vision/hsi_segmenter.hpp"
@@ -46,9 +45,7 @@ struct Opened {
   std::optional<pipeline::Rig> rig;
   std::unique_ptr<ibr::IbrRenderer> ibr;
   std::unique_ptr<render::Compositor> compositor;
-  std::optional<tracking::DetectStage> detect;
-  std::optional<tracking::PoseStage> pose;
-  std::optional<tracking::PoseOutput> poseOut;
+  std::optional<tracking::FrameTracker> tracker;
   std::optional<vision::HsiSegmenter> segmenter;
   std::optional<vhmr::EyeMasker> masker;
   product::Prototype noProduct;
@@ -99,8 +96,7 @@ Status openTracking(const ParamNode& config, Opened& o) {
   }
   auto detect = tracking::DetectStage::create(o.trackingConfig);
   if (!detect) return std::unexpected(detect.error());
-  o.detect.emplace(std::move(*detect));
-  o.pose.emplace(*product->board, o.rig->camera->calibration(), o.trackingConfig);
+  o.tracker.emplace(std::move(*detect), *product->board, o.rig->camera->calibration(), o.trackingConfig);
   return {};
 }
 
@@ -179,7 +175,6 @@ class BenchRun {
   Figures figures;
 
  private:
-  const tracking::TrackingResult* track(std::uint64_t index, const StereoFrame& f);
   Result<CompositedFrame> composite(const StereoFrame& f, bool vhmr, double& ms);
 
   const BenchVhmrArgs& args_;
@@ -187,14 +182,6 @@ class BenchRun {
   EyeWork eyes_[2];
   Eigen::Isometry3d T_cam_board_[2];
 };
-
-const tracking::TrackingResult* BenchRun::track(std::uint64_t index, const StereoFrame& f) {
-  tracking::DetectInput in{f, true, index, {nullptr, nullptr}};
-  if (o_.poseOut) in.expected[0] = o_.poseOut->expected[0], in.expected[1] = o_.poseOut->expected[1];
-  const tracking::DetectOutput d = o_.detect->process(in);
-  o_.poseOut = o_.pose->process({{d.tags[0], d.tags[1]}, f.timestampLeft});
-  return o_.poseOut->result;
-}
 
 Result<CompositedFrame> BenchRun::composite(const StereoFrame& f, bool vhmr, double& ms) {
   render::SceneState scene;
@@ -213,11 +200,9 @@ Result<CompositedFrame> BenchRun::composite(const StereoFrame& f, bool vhmr, dou
 // video on the same frame for the GPU cost's baseline), then scored against the truth.
 Status BenchRun::frame(std::uint64_t index, const StereoFrame& f) {
   const TimestampNs t0 = monotonicNowNs();
-  const tracking::TrackingResult* r = track(index, f);
+  const tracking::TrackingResult* r = o_.tracker->process(f).result;
   if (r == nullptr || r->lost) return {};  // no pose: plain video, nothing to score
-  // The first tracked frames warm caches and allocate: scored, but not timed.
-  const bool timed = figures.trackedFrames >= static_cast<std::size_t>(args_.warmup);
-  if (timed) figures.trackMs.push_back(msSince(t0));
+  const double trackMs = msSince(t0);
   // Not timed: the sim device steps its arm at 1 kHz up to the frame's time inside
   // readState(); the frame loop reads a latest-value slot the haptic loop filled.
   const TimestampNs tHaptic = monotonicNowNs();
@@ -239,11 +224,7 @@ Status BenchRun::frame(std::uint64_t index, const StereoFrame& f) {
     segmentMs += nsToSeconds(tMasks - tSegment) * 1e3;
     masksMs += msSince(tMasks);
   }
-  if (timed) {
-    figures.segmentMs.push_back(segmentMs);
-    figures.masksMs.push_back(masksMs);
-    figures.cpuMs.push_back(nsToSeconds(monotonicNowNs() - t0 - hapticNs) * 1e3);
-  }
+  const double cpuMs = nsToSeconds(monotonicNowNs() - t0 - hapticNs) * 1e3;
   for (const EyeWork& eye : eyes_) figures.handPixels += static_cast<std::size_t>(cv::countNonZero(eye.hand));
   double onMs = 0, offMs = 0;
   auto on = composite(f, true, onMs);
@@ -263,7 +244,12 @@ Status BenchRun::frame(std::uint64_t index, const StereoFrame& f) {
   if (index == static_cast<std::uint64_t>(args_.frames / 2))
     if (auto s = writeFigures(f); !s) return s;
   if (!composite(f, false, offMs)) return fail(ErrorCode::Io, "bench vhmr: the plain composite failed");
-  if (timed) {
+  // The first tracked frames warm caches and allocate: scored, but not timed.
+  if (figures.trackedFrames >= static_cast<std::size_t>(args_.warmup)) {
+    figures.trackMs.push_back(trackMs);
+    figures.segmentMs.push_back(segmentMs);
+    figures.masksMs.push_back(masksMs);
+    figures.cpuMs.push_back(cpuMs);
     figures.ibrMs.push_back(onMs);
     figures.plainMs.push_back(offMs);
   }

@@ -27,8 +27,7 @@
 #include "runtime/ibr/ibr_figures.hpp"
 #include "runtime/ibr/ibr_renderer.hpp"
 #include "runtime/ibr/scene_dataset.hpp"
-#include "runtime/tracking/detect_stage.hpp"
-#include "runtime/tracking/pose_stage.hpp"
+#include "runtime/tracking/frame_tracker.hpp"
 #include "sim_devices/replay_camera.hpp"
 
 namespace imp::app {
@@ -68,21 +67,18 @@ class CaptureRun {
   CaptureRun(const CaptureArgs& args, const product::Board& board, const tracking::TrackingConfig& tracking,
              tracking::DetectStage detect, ibr::IbrConfig ibrConfig, ibr::DatasetWriter writer,
              std::unique_ptr<ibr::IbrRenderer> renderer, const StereoCalibration& calibration)
-      : args_(args), detect_(std::move(detect)), pose_(board, calibration, tracking), ibr_(std::move(ibrConfig)),
+      : args_(args), tracker_(std::move(detect), board, calibration, tracking), ibr_(std::move(ibrConfig)),
         selector_(ibr_.capture), writer_(std::move(writer)), renderer_(std::move(renderer)), calibration_(calibration) {}
 
   Status frame(const StereoFrame& f);
   Status finish(double seconds);
 
  private:
-  const TrackingResult* track(const StereoFrame& f);
   Status keep(const StereoFrame& f, const Eigen::Isometry3d& T_camL_board, const TrackingResult& r);
   Status preview(const StereoFrame& f, const Eigen::Isometry3d& T_camL_board);
 
   const CaptureArgs& args_;
-  tracking::DetectStage detect_;
-  tracking::PoseStage pose_;
-  std::optional<tracking::PoseOutput> poseOut_;
+  tracking::FrameTracker tracker_;
   ibr::IbrConfig ibr_;
   ibr::CaptureSelector selector_;
   ibr::DatasetWriter writer_;
@@ -91,15 +87,6 @@ class CaptureRun {
   Tallies tallies_;
   cv::Mat lastPreview_;
 };
-
-// The board's pose as the frame loop tracks it (its ROI hints from the last pose).
-const TrackingResult* CaptureRun::track(const StereoFrame& f) {
-  tracking::DetectInput in{f, true, tallies_.frames, {nullptr, nullptr}};
-  if (poseOut_) in.expected[0] = poseOut_->expected[0], in.expected[1] = poseOut_->expected[1];
-  const tracking::DetectOutput d = detect_.process(in);
-  poseOut_ = pose_.process({{d.tags[0], d.tags[1]}, f.timestampLeft});
-  return poseOut_->result;
-}
 
 Status CaptureRun::keep(const StereoFrame& f, const Eigen::Isometry3d& T_camL_board, const TrackingResult& r) {
   for (int eye = 0; eye < (ibr_.capture.bothEyes ? 2 : 1); ++eye) {
@@ -150,7 +137,7 @@ Status CaptureRun::preview(const StereoFrame& f, const Eigen::Isometry3d& T_camL
 }
 
 Status CaptureRun::frame(const StereoFrame& f) {
-  const TrackingResult* r = track(f);
+  const TrackingResult* r = tracker_.process(f).result;  // as the frame loop tracks the board
   const bool good = r != nullptr && !r->lost && r->rmsPx <= ibr_.capture.maxRmsPx;
   tallies_.tracked += good;
   if (good)

@@ -79,17 +79,14 @@ void drawCalibrationGuide(cv::Mat& img, const CameraIntrinsics& intr, const Eige
 CalibrationGuide::CalibrationGuide(const product::Board& board, const StereoCalibration& calibration,
                                    const tracking::TrackingConfig& tracking, tracking::DetectStage detect,
                                    GuideSettings settings)
-    : detect_(std::move(detect)), pose_(board, calibration, tracking), calibration_(calibration), settings_(settings) {}
+    : tracker_(std::move(detect), board, calibration, tracking), calibration_(calibration), settings_(settings) {}
 
 std::array<ImageView, 2> CalibrationGuide::process(const StereoFrame& f, const GuideScene& scene) {
-  tracking::DetectInput in{f, true, frames_, {nullptr, nullptr}};
-  if (poseOut_) in.expected[0] = poseOut_->expected[0], in.expected[1] = poseOut_->expected[1];
-  const tracking::DetectOutput d = detect_.process(in);
-  poseOut_ = pose_.process({{d.tags[0], d.tags[1]}, f.timestampLeft});
+  const tracking::TrackingResult* result = tracker_.process(f).result;
   ++frames_;
-  const bool tracked = poseOut_->result != nullptr && !poseOut_->result->lost;
+  const bool tracked = result != nullptr && !result->lost;
   lastPose_.reset();
-  if (tracked) ++tracked_, lastPose_ = poseOut_->result->T_camL_board;
+  if (tracked) ++tracked_, lastPose_ = result->T_camL_board;
   const ImageView* images[2] = {&f.left, &f.right};
   std::array<ImageView, 2> out;
   for (int e = 0; e < 2; ++e) {

@@ -2,8 +2,8 @@
 // The AR guidance of the haptic calibration (dissertation §6.3.2): in the HMD view, the
 // board corner the user is asked for flashes as a red ring, with a cross-hair on the
 // exact point; the corners already sampled are green dots, the skipped ones grey
-// crosses. The board is tracked in each frame as the frame loop tracks it (DetectStage
-// and PoseStage, with ROI hints from the last pose), and the marks are projected
+// crosses. The board is tracked in each frame as the frame loop tracks it
+// (tracking::FrameTracker), and the marks are projected
 // through that pose: the guide shows only what the pipeline saw, never the
 // simulator's ground truth. While the board is not tracked, the view says so.
 #include <array>
@@ -14,8 +14,7 @@
 
 #include "hal/stereo_camera.hpp"
 #include "runtime/haptics/calibration_session.hpp"
-#include "runtime/tracking/detect_stage.hpp"
-#include "runtime/tracking/pose_stage.hpp"
+#include "runtime/tracking/frame_tracker.hpp"
 
 namespace imp::pipeline {
 
@@ -58,9 +57,7 @@ class CalibrationGuide {
   std::optional<Eigen::Isometry3d> lastPose() const { return lastPose_; }
 
  private:
-  tracking::DetectStage detect_;
-  tracking::PoseStage pose_;
-  std::optional<tracking::PoseOutput> poseOut_;
+  tracking::FrameTracker tracker_;
   StereoCalibration calibration_;
   GuideSettings settings_;
   cv::Mat composed_[2];
