@@ -35,10 +35,12 @@ struct EyeTruth {
   // The haptic device as this eye sees it (scenario.haptic.base set; else empty): Gray8,
   // 255 where the device covers at least half the pixel and nothing is in front of it.
   ImageView deviceMask;
-  // The same view rendered without the device (same noise), Bgr8, only when the camera's
-  // `truth_background` is on: what camouflage is scored against. Outside the device
-  // mask grown by 4 px (its half-covered edge, the anti-aliasing, the 0.6 px blur and the
-  // lens resampling) it equals the frame pixel for pixel.
+  // The same view rendered without the device and the glove holding it (scenario
+  // `haptic.grip`), same noise, Bgr8, only when the camera's `truth_background` is on: what
+  // camouflage is scored against - the device erased, and where the hand was seen before
+  // it is moved by S. Outside the device and hand masks grown by 4 px (their half-covered
+  // edges, the anti-aliasing, the 0.6 px blur and the lens resampling) it equals the frame
+  // pixel for pixel.
   ImageView background;
 };
 

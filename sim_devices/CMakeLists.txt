@@ -10,7 +10,7 @@ target_link_libraries(imp_sim_inputs PUBLIC imp_hal imp_core)
 
 # The simulated world (its room, the arm on the desk), its stereo camera and the replay camera.
 add_library(imp_sim_camera STATIC
-  trajectory.cpp scenario_values.cpp scene.cpp scene_background.cpp procedural_textures.cpp canvas_painter.cpp
+  trajectory.cpp scenario_values.cpp scene.cpp scene_grip.cpp scene_background.cpp procedural_textures.cpp canvas_painter.cpp
   room_painter.cpp eye_renderer.cpp sim_camera.cpp replay_camera.cpp register_cameras.cpp)
 target_include_directories(imp_sim_camera PUBLIC ${PROJECT_SOURCE_DIR})
 # The arm the camera draws is the sim haptic device's (sim_arm.hpp).

@@ -22,6 +22,7 @@ constexpr int kGloveMask = 255, kSleeveMask = 100;
 constexpr int kShiftBits = kCanvasShiftBits;
 constexpr int kDeviceMask = 255;
 constexpr int kHalfCoverage = 127;  // a pixel is the device's when the device covers half of it
+const cv::Scalar kSleeveColour(90, 70, 60);
 
 double shade(const Eigen::Vector3d& normalBoard) { return lambertShade(normalBoard); }
 cv::Scalar bgr(const Rgb& rgb, double gain = 1.0) { return bgrScalar(rgb, gain); }
@@ -146,7 +147,7 @@ void EyeRenderer::render(double t, const Eigen::Isometry3d& T_world_cam, const A
   if (out.background != nullptr) {  // the same view without the device, the same noise
     Canvas bare{canvasBgr_, canvasMask_, nullptr};
     backdrop_.copyTo(canvasBgr_);
-    drawSolidsAndHand(t, T_cam_world, nullptr, bare);
+    drawSolidsAndHand(t, T_cam_world, nullptr, bare);  // no device, no hand on it
     develop(*out.background);
     if (settings_.noiseSigma > 0) cv::add(*out.background, noise_, *out.background, cv::noArray(), CV_8U);
     truth.background = toView(*out.background, PixelFormat::Bgr8);
@@ -203,10 +204,23 @@ void EyeRenderer::drawSolidsAndHand(double t, const Eigen::Isometry3d& T_cam_wor
     if (solid.kind == Solid::Kind::ArmPart) paintArmPart(scene_.arm, *arm, solid.index, T_cam_world, painter);
     if (solid.kind == Solid::Kind::Prototype) drawPrototype(T_cam_world, painter, canvas.bgr);
   }
-  if (scene_.hand.present) {
-    drawHand(t, T_cam_world, canvas);
-    if (canvas.device != nullptr) canvas.device->setTo(0, canvas.mask);  // the hand is in front of the device
-  }
+  const bool grip = arm != nullptr && scene_.arm.grip.present;
+  if (grip) drawGrip(*arm, T_cam_world, canvas);
+  if (scene_.hand.present) drawHand(t, T_cam_world, canvas);
+  // The hand is in front of the device: nearer the camera than the stylus it holds.
+  if ((grip || scene_.hand.present) && canvas.device != nullptr) canvas.device->setTo(0, canvas.mask);
+}
+
+// Drawn over every solid, as the pointing hand is: from the participant's seat the hand
+// holding the stylus is nearer than the arm behind it and the room. It is the glove,
+// and so hand in the mask; the view without the device is drawn without it.
+void EyeRenderer::drawGrip(const ArmPose& arm, const Eigen::Isometry3d& T_cam_world, Canvas& canvas) const {
+  const SceneGrip& grip = scene_.arm.grip;
+  const Eigen::Vector3d stylusUp = -scene_.arm.chain.links.back().end.normalized();
+  CanvasPainter painter(canvasK_, kNearM, canvas.bgr, &canvas.mask);
+  painter.setLabel(kGloveMask);
+  for (const GripPart& part : gripParts(grip, arm.T_board_tip, stylusUp))
+    painter.capsule(T_cam_world * part.a, T_cam_world * part.b, part.radius, bgr(grip.color, part.gain));
 }
 
 void EyeRenderer::drawTag(const SceneTag& tag, const Eigen::Isometry3d& T_cam_world,
@@ -331,7 +345,7 @@ void EyeRenderer::drawHand(double t, const Eigen::Isometry3d& T_cam_world, Canva
     bool glove;
   };
   const Capsule parts[] = {
-      {wrist, wrist + armDir * 0.30, 0.032, cv::Scalar(90, 70, 60), false},
+      {wrist, wrist + armDir * 0.30, 0.032, kSleeveColour, false},
       {knuckle - d * 0.012, wrist, hand.palmRadius, bgr(hand.color, 0.82), true},
       {knuckle, tip - d * hand.fingerRadius, hand.fingerRadius, bgr(hand.color, 1.0), true},
   };

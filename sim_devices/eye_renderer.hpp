@@ -5,7 +5,7 @@
 // down, blurred, warped through the lens distortion, exposed and given sensor
 // noise. Ground truth (tag corners, fingertip, hand mask, device silhouette) comes from
 // the same geometry, projected with the same distortion model; on request the same view
-// is drawn again without the haptic device, with the same noise.
+// is drawn again without the haptic device and the glove holding it, with the same noise.
 #include <opencv2/core.hpp>
 
 #include <map>
@@ -55,6 +55,7 @@ class EyeRenderer {
   void drawPrototype(const Eigen::Isometry3d& T_cam_world, CanvasPainter& painter, cv::Mat& canvas) const;
   void drawChessboard(const Eigen::Isometry3d& T_cam_world, cv::Mat& canvas) const;
   void drawHand(double t, const Eigen::Isometry3d& T_cam_world, Canvas& canvas) const;
+  void drawGrip(const ArmPose& arm, const Eigen::Isometry3d& T_cam_world, Canvas& canvas) const;
   void fillTruth(double t, const Eigen::Isometry3d& T_cam_world, cv::Mat& mask,
                  EyeTruth& truth) const;
   cv::Point2d toCanvas(const Eigen::Vector3d& p_cam) const;

@@ -98,6 +98,8 @@ Status parseArm(const ParamNode& haptic, SceneArm& out) {
   out.present = true;
   out.T_board_base = *pose;
   out.chain = SimHapticGeometry::chain();
+  if (const ParamNode* grip = haptic.find("grip"); grip != nullptr && !grip->isNull())
+    if (auto s = parseGrip(*grip, out.grip); !s) return s;
   return {};
 }
 
@@ -107,6 +109,10 @@ ArmPose Scene::armPose(const std::array<double, kMaxHapticJoints>& joints) const
   ArmPose pose;
   for (const Eigen::Isometry3d& T_base_link : linkPoses(arm.chain, joints))
     pose.T_board_link.push_back(arm.T_board_base * T_base_link);
+  if (!pose.T_board_link.empty()) {
+    pose.T_board_tip = pose.T_board_link.back();
+    pose.T_board_tip.translate(arm.chain.links.back().end);
+  }
   return pose;
 }
 

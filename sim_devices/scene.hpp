@@ -14,6 +14,7 @@
 #include "runtime/core/product/product_model.hpp"
 #include "sim_devices/scenario_values.hpp"
 #include "sim_devices/scene_background.hpp"
+#include "sim_devices/scene_grip.hpp"
 #include "sim_devices/trajectory.hpp"
 
 namespace imp::sim {
@@ -75,11 +76,13 @@ struct SceneArm {
   Eigen::Vector3d blockSize{0.15, 0.17, 0.035};  // the heavy base under the yaw column, centred on it
   Rgb color{62, 66, 78};
   Rgb stylusColor{196, 198, 204};
+  SceneGrip grip;  // `scenario.haptic.grip`: the gloved hand holding the stylus
 };
 
 // The arm's link frames in the board frame for one frame's joint angles.
 struct ArmPose {
   std::vector<Eigen::Isometry3d> T_board_link;
+  Eigen::Isometry3d T_board_tip = Eigen::Isometry3d::Identity();  // the stylus tip, as HapticState's
 };
 
 struct Scene {

@@ -175,7 +175,7 @@ Result<SimHapticConfig> parseSimHapticConfig(const ParamNode& params, const Para
   SimHapticConfig config;
   if (auto s = parseDeviceParams(params, config); !s) return std::unexpected(s.error());
   if (!scenario.isNull()) {
-    if (auto s = scenario.checkKeys({"hand", "buttons", "base", "true_base", "tip_noise_mm"}); !s) return std::unexpected(s.error());
+    if (auto s = scenario.checkKeys({"hand", "buttons", "base", "true_base", "tip_noise_mm", "grip"}); !s) return std::unexpected(s.error());
     auto noise = readNonNegative(scenario, "tip_noise_mm", 0, false);
     if (!noise) return std::unexpected(noise.error());
     config.tipNoiseM = *noise * 1e-3;

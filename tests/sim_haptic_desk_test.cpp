@@ -1,7 +1,8 @@
 // The simulated visuo-haptic desk: the sim camera draws the haptic arm where the sim
-// haptic device's kinematics puts it at the frame's time (one shared arm), its
-// silhouette is the truth mask, the view without the device equals the frame outside
-// it, and the room behind the desk is textured, deterministic and checked key by key.
+// haptic device's kinematics puts it at the frame's time (one shared arm) and the gloved
+// hand holding its stylus, its silhouette is the truth mask, the view without the device
+// (and the glove) equals the frame outside them, and the room behind the desk is
+// textured, deterministic and checked key by key.
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
@@ -14,6 +15,7 @@
 #include "sim_devices/scene.hpp"
 #include "sim_devices/sim_haptic.hpp"
 #include "runtime/vhmr/device_mask.hpp"
+#include "runtime/vision/hsi_segmenter.hpp"
 #include "test_config.hpp"
 
 namespace imp {
@@ -133,14 +135,16 @@ TEST(SimHapticDesk, TheArmIsDrawnWhereItsKinematicsPutsIt) {
       const EyeTruth& eye = e == 0 ? truth.left : truth.right;
       const CameraIntrinsics& in = e == 0 ? rig.camera->calibration().left : rig.camera->calibration().right;
       ASSERT_NE(eye.deviceMask.data, nullptr);
-      const cv::Mat drawn = toMat(eye.deviceMask) > 0, expected = expectedSilhouette(truth, eye, in);
+      // The hand holding the stylus (`haptic.grip`) is in front of it: not device.
+      const cv::Mat hand = toMat(eye.handMask) > 0;
+      const cv::Mat drawn = toMat(eye.deviceMask) > 0, expected = expectedSilhouette(truth, eye, in) & ~hand;
       EXPECT_GT(cv::countNonZero(drawn), 3000);
       EXPECT_GT(iou(drawn, expected), 0.9) << "eye " << e << " t " << truth.simTimeS;
-      // The stylus tip the device reports lies on the drawn stylus.
+      // The stylus tip the device reports lies on the drawn stylus or in the hand round it.
       const Eigen::Vector3d tip = eye.T_cam_board * truth.T_board_deviceBase * state->T_base_tip.translation();
       const Eigen::Vector2d px = calibration::projectDistorted(in, tip);
       cv::Mat near;
-      cv::dilate(drawn, near, cv::Mat::ones(5, 5, CV_8U));
+      cv::dilate(drawn | hand, near, cv::Mat::ones(5, 5, CV_8U));
       EXPECT_GT(near.at<std::uint8_t>(int(std::lround(px.y())), int(std::lround(px.x()))), 0) << "tip at " << px.transpose();
     }
   }
@@ -160,7 +164,7 @@ TEST(SimHapticDesk, TheCameraDrawsTheForceTheDeviceIsCommanded) {
   EXPECT_NEAR(tip.z() - target.z(), 2.0 / 200, 2e-3);
 }
 
-TEST(SimHapticDesk, TheViewWithoutTheDeviceEqualsTheFrameOutsideItsSilhouette) {
+TEST(SimHapticDesk, TheViewWithoutTheDeviceEqualsTheFrameOutsideItAndTheHandOnIt) {
   DeskRig rig(deskConfig("sim/vhmr.yaml", 2));
   ASSERT_TRUE(rig.camera);
   FrameLease f = rig.frame(1);
@@ -169,17 +173,19 @@ TEST(SimHapticDesk, TheViewWithoutTheDeviceEqualsTheFrameOutsideItsSilhouette) {
     const EyeTruth& eye = e == 0 ? f->truth->left : f->truth->right;
     ASSERT_NE(eye.background.data, nullptr);
     const cv::Mat frame = toMat(e == 0 ? f->left : f->right), background = toMat(eye.background);
-    const cv::Mat mask = toMat(eye.deviceMask);
+    const cv::Mat mask = toMat(eye.deviceMask), hand = toMat(eye.handMask);
+    ASSERT_GT(cv::countNonZero(hand), 1000) << "the hand holding the stylus is drawn";
     cv::Mat grown, diff, grey;
-    cv::dilate(mask, grown, cv::getStructuringElement(cv::MORPH_ELLIPSE, {9, 9}));  // 4 px: edges and blur
+    cv::dilate(mask | hand, grown, cv::getStructuringElement(cv::MORPH_ELLIPSE, {9, 9}));  // 4 px: edges and blur
     cv::absdiff(frame, background, diff);
     cv::cvtColor(diff, grey, cv::COLOR_BGR2GRAY);
     grey.setTo(0, grown);
-    EXPECT_EQ(cv::countNonZero(grey), 0) << "eye " << e << ": pixels differ outside the device";
+    EXPECT_EQ(cv::countNonZero(grey), 0) << "eye " << e << ": pixels differ outside the device and the hand";
     cv::Mat inside;
     cv::absdiff(frame, background, inside);
-    EXPECT_GT(cv::mean(inside, mask)[0] + cv::mean(inside, mask)[1] + cv::mean(inside, mask)[2], 30.0)
-        << "the device is drawn over the background";
+    for (const cv::Mat& m : {mask, hand})
+      EXPECT_GT(cv::mean(inside, m)[0] + cv::mean(inside, m)[1] + cv::mean(inside, m)[2], 30.0)
+          << "the device and the glove are drawn over the background";
   }
 }
 
@@ -233,6 +239,37 @@ TEST(SimHapticDesk, WithoutABaseNoArmIsDrawn) {
   EXPECT_FALSE(d->truth->devicePresent);
 }
 
+// The gloved hand holding the stylus (`haptic.grip`): it covers the handle, the key-colour
+// segmentation finds it as the truth has it, and the view without the device has no glove.
+TEST(SimHapticDesk, TheHandHoldingTheStylusIsTheGloveTheSegmentationFinds) {
+  DeskRig rig(deskConfig("sim/vhmr.yaml", 2));
+  ASSERT_TRUE(rig.camera && rig.haptic);
+  const vision::HsiSegmenter segmenter{vision::KeyColorParams{}};
+  for (int step : {0, 2}) {
+    FrameLease f = rig.frame(step);
+    ASSERT_TRUE(f);
+    auto state = rig.haptic->readState();
+    ASSERT_TRUE(state) << state.error().message;
+    for (int e = 0; e < 2; ++e) {
+      const EyeTruth& eye = e == 0 ? f->truth->left : f->truth->right;
+      const CameraIntrinsics& in = e == 0 ? rig.camera->calibration().left : rig.camera->calibration().right;
+      const cv::Mat truth = toMat(eye.handMask) > 0;
+      ASSERT_GT(cv::countNonZero(truth), 3000) << "eye " << e;
+      // 3 cm up the stylus from its tip: inside the grip.
+      const Eigen::Vector3d up = -sim::SimHapticGeometry::chain().links.back().end.normalized();
+      const Eigen::Vector3d handle = eye.T_cam_board * f->truth->T_board_deviceBase * (state->T_base_tip * (0.03 * up));
+      const Eigen::Vector2d px = calibration::projectDistorted(in, handle);
+      EXPECT_GT(truth.at<std::uint8_t>(int(std::lround(px.y())), int(std::lround(px.x()))), 0)
+          << "eye " << e << ": the handle at " << px.transpose() << " is not in the hand";
+      cv::Mat seen(in.height, in.width, CV_8U), bare(in.height, in.width, CV_8U);
+      ASSERT_TRUE(segmenter.segment(e == 0 ? f->left : f->right, toView(seen, PixelFormat::Gray8)));
+      EXPECT_GT(iou(seen > 0, truth), 0.85) << "eye " << e;
+      ASSERT_TRUE(segmenter.segment(eye.background, toView(bare, PixelFormat::Gray8)));
+      EXPECT_LT(cv::countNonZero(bare), cv::countNonZero(truth) / 100) << "a glove in the view without the device";
+    }
+  }
+}
+
 std::string sceneError(const std::string& scenarioYaml) {
   auto scenario = config::parseYaml(scenarioYaml, "scenario_test.yaml");
   EXPECT_TRUE(scenario) << (scenario ? "" : scenario.error().message);
@@ -256,7 +293,10 @@ TEST(SimHapticDesk, BackgroundAndBaseKeysAreChecked) {
            {"background: {shelf: {position: [0, 0, 0], books: -1}}", "background.shelf.books"},
            {"background: {lamp: {}}", "unknown key 'lamp'"},
            {"haptic: {base: {position: [0, 0]}}", "haptic.base.position"},
-           {"haptic: {base: {position: [0, 0, 0], yaw: 3}}", "unknown key 'yaw'"}}) {
+           {"haptic: {base: {position: [0, 0, 0], yaw: 3}}", "unknown key 'yaw'"},
+           {"haptic: {base: {position: [0, 0, 0]}, grip: {palm_radius: -0.01}}", "haptic.grip.palm_radius"},
+           {"haptic: {base: {position: [0, 0, 0]}, grip: {from_m: 0.04, to_m: 0.045}}", "from_m + 0.01 <= to_m"},
+           {"haptic: {base: {position: [0, 0, 0]}, grip: {colour: [1, 2, 3]}}", "unknown key 'colour'"}}) {
     const std::string message = sceneError(head + yaml);
     EXPECT_NE(message.find(expected), std::string::npos) << yaml << " -> " << message;
   }

@@ -1,6 +1,7 @@
 # The visuo-haptic desk of dissertation ch. 6 on the simulated rig: the room of
 # haptic-desk-room.yaml, and the Omni-like arm standing on the desk between the board's
-# tags, its stylus led by the participant's hand (scenario `haptic.hand`). The head
+# tags, its stylus held by the participant's gloved hand (`haptic.grip`, drawn) and led by it
+# (`haptic.hand`, the hand's pull on the tip). The head
 # looks across the desk at the arm from the participant's seat and moves side to side.
 pace: realtime
 seed: 11
@@ -12,6 +13,7 @@ head:
     - {t: 6.0, position: [-0.04, -0.45, 0.48], look_at: [0.0, 0.16, 0.10]}
 haptic:
   base: {position: [0.0, 0.05, 0.0], rpy_deg: [0, 0, 0]}   # board frame; the arm reaches towards -y
+  grip: {color_rgb: [40, 170, 70]}   # the gloved hand holding the stylus (sim_devices/scene_grip.hpp)
   hand:
     stiffness: 200
     damping: 5
