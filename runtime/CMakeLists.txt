@@ -32,7 +32,7 @@ target_link_libraries(imp_interaction PUBLIC imp_hal imp_core imp_vision)
 add_library(imp_color_calibration STATIC calibration/color_calibration.cpp calibration/color_calibration_live.cpp)
 target_link_libraries(imp_color_calibration PUBLIC imp_hal imp_core imp_vision)
 
-add_library(imp_bench STATIC bench/plot.cpp bench/pose_bound.cpp bench/tracking_bench.cpp)
+add_library(imp_bench STATIC bench/plot.cpp bench/pose_bound.cpp bench/tracking_bench.cpp bench/hand_alignment.cpp)
 target_link_libraries(imp_bench PUBLIC imp_hal imp_core PRIVATE imp_tracking opencv_core opencv_imgproc opencv_imgcodecs
                       opencv_calib3d)
 

@@ -160,7 +160,7 @@ imp_test(sample_series_test SOURCES sample_series_test.cpp LABELS sanitized)
 # Issue 14: the simulated visuo-haptic desk (the arm drawn from the shared sim arm, the
 # room, the device truth).
 imp_test(sim_haptic_desk_test SOURCES sim_haptic_desk_test.cpp
-         LIBS imp_sim_camera imp_sim_inputs imp_vhmr imp_core opencv_core opencv_imgproc)
+         LIBS imp_sim_camera imp_sim_inputs imp_vhmr imp_vision imp_core opencv_core opencv_imgproc)
 
 # The image-based background (proxy, blend field, IBR subset, dataset, GLES renderer).
 imp_test(ibr_test SOURCES ibr_test.cpp scene_dataset_test.cpp
@@ -172,6 +172,8 @@ endif()
 
 # The visuo-haptic masks (D, R, O, B, the hand's shift by S) on hand-made inputs.
 imp_test(vhmr_test SOURCES vhmr_test.cpp LIBS imp_vhmr imp_core opencv_core opencv_imgproc)
+# The bench's hand-on-handle misalignment from masks.
+imp_test(hand_alignment_test SOURCES hand_alignment_test.cpp LIBS imp_bench opencv_core opencv_imgproc)
 if(TARGET imp_driver_egl)
   # The compositor's VHMR passes on llvmpipe against the sim's true view without the device.
   imp_test(vhmr_compositor_test SOURCES vhmr_compositor_test.cpp

@@ -1,6 +1,6 @@
 // `imp bench vhmr --json` as a user runs it with no dataset: it captures the §6.7-sized
 // scene first (121 images, a proxy of about 600 vertices), composites a few frames of
-// the sim desk and prints the figures - as JSON alone on stdout, the capture's
+// the sim desk (the gloved hand holding the stylus) and prints the figures - as JSON alone on stdout, the capture's
 // progress and summary on stderr - and writes its two PNGs.
 #include <gtest/gtest.h>
 
@@ -15,7 +15,8 @@ namespace {
 TEST(VhmrBenchCli, CapturesTheSceneAndPrintsEveryFigureAsJsonAlone) {
   const auto out = std::filesystem::temp_directory_path() / ("imp_bench_vhmr_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);
-  const SplitOutcome r = runImpSplit("bench vhmr --json --frames 4 --warmup 1 --out " + out.string());
+  // The virtual floor 2 cm above the hand's start: S is centimetres from the first frame.
+  const SplitOutcome r = runImpSplit("bench vhmr --json --frames 4 --warmup 1 --wall-z 0.08 --out " + out.string());
   ASSERT_EQ(r.exitCode, 0) << r.stderrText;
   auto j = json::parseJson(r.stdoutText, "bench vhmr --json");
   ASSERT_TRUE(j) << j.error().message << "\n" << r.stdoutText;
@@ -29,7 +30,12 @@ TEST(VhmrBenchCli, CapturesTheSceneAndPrintsEveryFigureAsJsonAlone) {
   EXPECT_GT((*j)["camouflage_psnr_db"].get<double>(), 30);
   EXPECT_LT((*j)["plain_video_psnr_db"].get<double>(), 20);
   EXPECT_LE((*j)["device_pixels_visible_pct"].get<double>(), 0.5);
+  // The drawn hand holding the stylus: measured on every eye, moved onto the virtual
+  // handle, and where it was seen the IBR shows the room again.
+  EXPECT_EQ((*j)["misalignment_eyes_scored"].get<int>(), 8);
   EXPECT_LT((*j)["misalignment_px_p95"].get<double>(), (*j)["misalignment_uncompensated_px_p95"].get<double>());
+  EXPECT_GT((*j)["hand_vacated_pixels"].get<int>(), 1000);
+  EXPECT_GT((*j)["hand_vacated_psnr_db"].get<double>(), 25);
   for (const char* q : {"p50", "p99"}) {
     EXPECT_GT((*j)["ibr_ms"][q].get<double>(), 0) << q;
     EXPECT_GT((*j)["cpu_frame_ms"][q].get<double>(), 0) << q;

@@ -7,6 +7,7 @@
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/vhmr/capsule_raster.hpp"
 #include "runtime/vhmr/device_mask.hpp"
+#include "runtime/vhmr/eye_masks.hpp"
 #include "runtime/vhmr/hand_shift.hpp"
 #include "runtime/vhmr/mask_algebra.hpp"
 #include "runtime/vhmr/tool_model.hpp"
@@ -136,6 +137,34 @@ TEST(VhmrConfig, TheSectionTakesDeviceToolAndDatasetOnly) {
   EXPECT_EQ(good->dataset, "out/scene");
   EXPECT_FALSE(good->tool.present) << "no tool: none drawn";
   EXPECT_EQ(good->device.chain.links.size(), 1u);
+  EXPECT_EQ(good->handMarginPx, 2);
+  auto wide = parseVhmrSettings(yaml("device: {base: {position: [0, 0, 0]}}\nhand_margin_px: 40\n"), chain);
+  ASSERT_FALSE(wide);
+  EXPECT_NE(wide.error().message.find("hand_margin_px"), std::string::npos) << wide.error().message;
+}
+
+// R takes the hand with a margin (the glove's edge the segmentation misses), while the
+// hand drawn over the picture is the one seen: the margin is repainted, not drawn.
+TEST(EyeMasks, TheHandIsRemovedWithAMarginAndDrawnAsSeen) {
+  DeviceModel model;
+  model.chain.links.push_back({"column", {}, Eigen::Vector3d::UnitZ(), {0, 0, 0.01}, 0.001});
+  model.T_board_base.translation() = Eigen::Vector3d(1, 1, 0);  // far out of view: no D here
+  HapticSample sample;
+  sample.valid = true;
+  cv::Mat hand(480, 640, CV_8U, cv::Scalar(0));
+  hand(cv::Rect(300, 200, 10, 10)).setTo(255);
+  Eigen::Isometry3d T_cam_board = Eigen::Isometry3d::Identity();
+  T_cam_board.translation() = Eigen::Vector3d(0, 0, 0.5);
+  for (int margin : {0, 2}) {
+    EyeMasker masker(model, ToolModel{}, margin);
+    EyeMasks m;
+    masker.build(pinhole(), T_cam_board, hand, sample, m);
+    EXPECT_TRUE(same(m.correctedHand, hand)) << "S = 0: the hand is drawn where it was seen";
+    const int side = 10 + 2 * margin;
+    EXPECT_EQ(cv::countNonZero(m.removal), side * side) << "margin " << margin;
+    EXPECT_EQ(cv::countNonZero(m.removal(cv::Rect(300 - margin, 200 - margin, side, side))), side * side);
+    EXPECT_EQ(cv::countNonZero(m.repaint), side * side - 100) << "the ring round the hand is repainted";
+  }
 }
 
 TEST(DeviceMask, TheInflatedModelCoversTheUninflatedOneAndAnInvalidSampleNothing) {

@@ -10,6 +10,8 @@
 #include "hal/ground_truth.hpp"
 #include "runtime/app/command.hpp"
 #include "runtime/app/rig_builder.hpp"
+#include "runtime/bench/hand_alignment.hpp"
+#include "runtime/core/lens_model.hpp"
 #include "runtime/core/image_mat.hpp"
 #include "runtime/core/json.hpp"
 #include "runtime/core/sample_series.hpp"
@@ -37,6 +39,8 @@ constexpr int kVisibleDiff = 24;
 struct Figures {
   double sqErr = 0, sqErrRaw = 0;  // over the scored device pixels: the composite, and plain video
   std::size_t scored = 0, deviceDiffering = 0, deviceVisible = 0, truthDevice = 0, trackedFrames = 0;
+  double sqErrVacated = 0;  // where the camera saw the hand and nothing is drawn now: the IBR's refill
+  std::size_t vacated = 0, handAligned = 0;
   SampleSeries misalignBefore, misalignAfter, ibrMs, plainMs, cpuMs, trackMs, segmentMs, masksMs;
   std::size_t ibrTriangles = 0, proxyVertices = 0, images = 0, handPixels = 0;
 };
@@ -74,7 +78,7 @@ Status openMaskers(const ParamNode& config, Opened& o) {
   if (!o.rig->haptic) return config.error("bench vhmr needs the rig's haptic device (rig.devices.haptic)");
   auto settings = vhmr::parseVhmrSettings(**node, o.rig->haptic->kinematics());
   if (!settings) return std::unexpected(settings.error());
-  o.masker.emplace(std::move(settings->device), std::move(settings->tool));
+  o.masker.emplace(std::move(settings->device), std::move(settings->tool), settings->handMarginPx);
   vision::KeyColorParams key;
   if (const ParamNode* seg = config.find("vision"); seg != nullptr && seg->find("segmentation") != nullptr) {
     auto parsed = vision::KeyColorParams::parse(*seg->find("segmentation"));
@@ -142,14 +146,27 @@ struct EyeWork {
   render::VhmrEye vhmr;
 };
 
-// Against the truth, after the fact: the device pixels that should show background.
+double squaredError(const cv::Vec3b& a, const cv::Vec3b& b) {
+  double e = 0;
+  for (int k = 0; k < 3; ++k) e += (double(a[k]) - b[k]) * (double(a[k]) - b[k]);
+  return e;
+}
+
+// Against the truth, after the fact: the device pixels that should show background, and
+// the pixels the hand was seen on before it was moved by S (the holes the IBR refills).
 void score(const cv::Mat& finalBgr, const cv::Mat& raw, const EyeTruth& truth, const cv::Mat& overlay, Figures& f) {
   const cv::Mat device = toMat(truth.deviceMask), background = toMat(truth.background);
+  const cv::Mat hand = toMat(truth.handMask);
   for (int y = 0; y < finalBgr.rows; ++y)
     for (int x = 0; x < finalBgr.cols; ++x) {
+      const bool drawnOver = !overlay.empty() && overlay.at<std::uint8_t>(y, x) != 0;
+      if (!hand.empty() && hand.at<std::uint8_t>(y, x) != 0 && !drawnOver) {
+        f.sqErrVacated += squaredError(finalBgr.at<cv::Vec3b>(y, x), background.at<cv::Vec3b>(y, x));
+        ++f.vacated;
+      }
       if (device.at<std::uint8_t>(y, x) == 0) continue;
       ++f.truthDevice;
-      if (!overlay.empty() && overlay.at<std::uint8_t>(y, x) != 0) continue;  // the tool or the hand is drawn there
+      if (drawnOver) continue;  // the tool or the hand is drawn there
       const cv::Vec3b c = finalBgr.at<cv::Vec3b>(y, x), b = background.at<cv::Vec3b>(y, x), r = raw.at<cv::Vec3b>(y, x);
       int dFinal = 0, dRaw = 0, rawVsBg = 0;
       for (int k = 0; k < 3; ++k) {
@@ -176,6 +193,7 @@ class BenchRun {
 
  private:
   Result<CompositedFrame> composite(const StereoFrame& f, bool vhmr, double& ms);
+  void alignHand(const FrameTruth& truth, int eye);
 
   const BenchVhmrArgs& args_;
   Opened& o_;
@@ -194,6 +212,33 @@ Result<CompositedFrame> BenchRun::composite(const StereoFrame& f, bool vhmr, dou
   auto frame = o_.compositor->process(scene, f.timestampLeft, f.sequence);  // reads back: the GPU has finished
   ms = msSince(t0);
   return frame;
+}
+
+// The true stylus handle's middle in this eye, pixels: the truth's camera, device base and
+// joint angles through the device's own chain and the tool model's handle.
+Eigen::Vector2d trueHandlePx(const FrameTruth& truth, const EyeTruth& eye, const KinematicChain& chain,
+                             const vhmr::ToolModel& tool, const CameraIntrinsics& intrinsics) {
+  Eigen::Isometry3d T_base_tip = linkPoses(chain, truth.deviceJoints).back();
+  T_base_tip.translate(chain.links.back().end);
+  const Eigen::Vector3d handleMid = (tool.handle.from + tool.handle.to) / 2;
+  return calibration::projectDistorted(intrinsics, eye.T_cam_board * truth.T_board_deviceBase * T_base_tip * handleMid);
+}
+
+// The drawn hand on the drawn handle against the seen hand on the true handle, from the
+// masks (runtime/bench/hand_alignment.hpp); frames without a hand in view are left out.
+void BenchRun::alignHand(const FrameTruth& truth, int e) {
+  const EyeTruth& eye = e == 0 ? truth.left : truth.right;
+  if (!truth.devicePresent || eye.handMask.empty()) return;
+  const StereoCalibration& cal = o_.rig->camera->calibration();
+  const vhmr::EyeMasks& m = eyes_[e].masks;
+  const Eigen::Vector2d handle =
+      trueHandlePx(truth, eye, o_.rig->haptic->kinematics(), o_.masker->tool(), e == 0 ? cal.left : cal.right);
+  const auto a = bench::handAlignment(eyes_[e].hand, toMat(eye.handMask), vhmr::wholePixels(m.shiftPx),
+                                      m.virtualHandlePx, handle);
+  if (!a) return;
+  figures.misalignBefore.push_back(a->beforePx);
+  figures.misalignAfter.push_back(a->afterPx);
+  ++figures.handAligned;
 }
 
 // What the frame loop would run, timed (CPU), composited twice (VHMR on, then plain
@@ -235,10 +280,7 @@ Status BenchRun::frame(std::uint64_t index, const StereoFrame& f) {
     const EyeTruth& truth = e == 0 ? f.truth->left : f.truth->right;
     if (!truth.deviceMask.empty() && !truth.background.empty())
       score(finalBgr, toMat(e == 0 ? f.left : f.right), truth, eyes_[e].masks.overlay, figures);
-    const vhmr::EyeMasks& m = eyes_[e].masks;
-    figures.misalignBefore.push_back((m.virtualHandlePx - m.physicalHandlePx).norm());
-    const cv::Point shift = vhmr::wholePixels(m.shiftPx);
-    figures.misalignAfter.push_back((m.virtualHandlePx - m.physicalHandlePx - Eigen::Vector2d(shift.x, shift.y)).norm());
+    alignHand(*f.truth, e);
     figures.ibrTriangles += o_.compositor->lastIbrStats(e).drawnTriangles;
   }
   if (index == static_cast<std::uint64_t>(args_.frames / 2))
@@ -321,6 +363,9 @@ Json figuresJson(const Figures& f, const BenchVhmrArgs& args) {
               {"device_pixels_scored", f.scored},
               {"misalignment_px_p95", fixed(f.misalignAfter.quantile(0.95), 2)},
               {"misalignment_uncompensated_px_p95", fixed(f.misalignBefore.quantile(0.95), 2)},
+              {"misalignment_eyes_scored", f.handAligned},  // eye views with the hand in sight
+              {"hand_vacated_psnr_db", fixed(psnrOf(f.sqErrVacated, 3 * f.vacated), 2)},
+              {"hand_vacated_pixels", f.vacated},
               {"ibr_ms", ibrMs},
               {"cpu_frame_ms", quantiles(f.cpuMs)},
               {"cpu_stages_ms", {{"tracking", quantiles(f.trackMs)},
@@ -338,8 +383,10 @@ void printTable(const Json& j) {
   std::printf("  camouflage PSNR (device region)   %8s dB   (plain video %s dB)   target >= 30\n",
               j["camouflage_psnr_db"].dump().c_str(), j["plain_video_psnr_db"].dump().c_str());
   std::printf("  device pixels still visible       %8s %%    target <= 0.5\n", j["device_pixels_visible_pct"].dump().c_str());
-  std::printf("  misalignment p95                  %8s px   (uncompensated %s px)   target <= 2\n",
+  std::printf("  misalignment p95 (hand on handle) %8s px   (uncompensated %s px)   target <= 2\n",
               j["misalignment_px_p95"].dump().c_str(), j["misalignment_uncompensated_px_p95"].dump().c_str());
+  std::printf("  where the hand was seen, refilled %8s dB   (%s pixels)\n", j["hand_vacated_psnr_db"].dump().c_str(),
+              j["hand_vacated_pixels"].dump().c_str());
   std::printf("  IBR cost p50 / p99 (llvmpipe)     %s / %s ms\n", j["ibr_ms"]["p50"].dump().c_str(),
               j["ibr_ms"]["p99"].dump().c_str());
   std::printf("  CPU frame p99 (track+segment+masks) %6s ms   target <= 5 at 90 Hz\n",

@@ -32,7 +32,7 @@ class VhmrStage {
   std::size_t images() const { return images_; }
 
  private:
-  VhmrStage(const vhmr::VhmrSettings& s, const StereoCalibration& c) : calibration_(c), masker_(s.device, s.tool) {}
+  VhmrStage(const vhmr::VhmrSettings& s, const StereoCalibration& c) : calibration_(c), masker_(s.device, s.tool, s.handMarginPx) {}
 
   StereoCalibration calibration_;
   vhmr::EyeMasker masker_;

@@ -1,5 +1,7 @@
 #include "runtime/vhmr/eye_masks.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 #include "runtime/core/lens_model.hpp"
 #include "runtime/vhmr/hand_shift.hpp"
 #include "runtime/vhmr/mask_algebra.hpp"
@@ -28,7 +30,13 @@ void EyeMasker::build(const CameraIntrinsics& intr, const Eigen::Isometry3d& T_c
   out.virtualHandlePx = calibration::projectDistorted(intr, out.T_cam_tool * handleMid);
   shiftMask(out.hand, out.shiftPx, out.correctedHand);
   handInFront(out.correctedHand, out.notHandle, out.handFront);
-  removalMask(out.device, out.hand, out.removal);
+  const cv::Mat* handToRemove = &out.hand;
+  if (handMarginPx_ > 0 && !out.hand.empty()) {  // a square grows in two cheap 1-D passes
+    const int side = 2 * handMarginPx_ + 1;
+    cv::dilate(out.hand, grownHand_, cv::getStructuringElement(cv::MORPH_RECT, {side, side}));
+    handToRemove = &grownHand_;
+  }
+  removalMask(out.device, *handToRemove, out.removal);
   overlayMask(out.virtualGraphics, out.handFront, out.overlay);
   repaintMask(out.removal, out.overlay, out.repaint);
 }

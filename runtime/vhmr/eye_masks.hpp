@@ -5,7 +5,9 @@
 //   D    the device model posed and projected, inflated
 //   VG   the virtual tool's silhouette at the virtual tool pose (handle and the rest)
 //   CH   H moved by the projection of S; drawn in front only off the tool's non-handle parts
-//   R = D ∪ H, O = VG ∪ CH, B = R − O
+//   R = D ∪ H+ (H grown by a margin: the glove's anti-aliased edge, which the segmentation
+//   leaves out, would stay behind as a fringe where the hand moves away), O = VG ∪ CH,
+//   B = R − O
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
@@ -25,7 +27,8 @@ struct EyeMasks {
 
 class EyeMasker {
  public:
-  EyeMasker(DeviceModel device, ToolModel tool) : device_(std::move(device)), tool_(std::move(tool)) {}
+  EyeMasker(DeviceModel device, ToolModel tool, int handMarginPx = 0)
+      : device_(std::move(device)), tool_(std::move(tool)), handMarginPx_(handMarginPx) {}
 
   // `hand` (Gray8, may be empty: no segmentation) is H of this eye.
   void build(const CameraIntrinsics& intrinsics, const Eigen::Isometry3d& T_cam_board, const cv::Mat& hand,
@@ -36,6 +39,8 @@ class EyeMasker {
  private:
   DeviceMasker device_;
   ToolModel tool_;
+  int handMarginPx_ = 0;
+  cv::Mat grownHand_;
 };
 
 }  // namespace imp::vhmr

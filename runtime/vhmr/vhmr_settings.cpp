@@ -3,7 +3,7 @@
 namespace imp::vhmr {
 
 Result<VhmrSettings> parseVhmrSettings(const ParamNode& node, KinematicChain chain) {
-  if (auto s = node.checkKeys({"device", "tool", "dataset"}); !s) return std::unexpected(s.error());
+  if (auto s = node.checkKeys({"device", "tool", "dataset", "hand_margin_px"}); !s) return std::unexpected(s.error());
   VhmrSettings v;
   auto deviceNode = node.at("device");
   if (!deviceNode) return std::unexpected(deviceNode.error());
@@ -18,6 +18,10 @@ Result<VhmrSettings> parseVhmrSettings(const ParamNode& node, KinematicChain cha
   auto dataset = node.getOr<std::string>("dataset", "");
   if (!dataset) return std::unexpected(dataset.error());
   v.dataset = *dataset;
+  auto margin = node.getOr<int>("hand_margin_px", v.handMarginPx);
+  if (!margin) return std::unexpected(margin.error());
+  if (*margin < 0 || *margin > 16) return node.find("hand_margin_px")->error("must be in 0..16 pixels");
+  v.handMarginPx = *margin;
   return v;
 }
 

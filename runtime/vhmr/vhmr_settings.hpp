@@ -6,6 +6,7 @@
 //     device: {...}          # device_mask.hpp
 //     tool: {...}            # tool_model.hpp; absent: no virtual tool
 //     dataset: out/scene     # an `imp capture-scene` folder; absent: no IBR, plain video
+//     hand_margin_px: 2      # H grown by this in R: the glove's edge the segmentation misses
 #include <string>
 
 #include "runtime/vhmr/device_mask.hpp"
@@ -17,6 +18,7 @@ struct VhmrSettings {
   DeviceModel device;
   ToolModel tool;
   std::string dataset;  // empty: none given
+  int handMarginPx = 2;
 };
 
 // `chain` is the rig's haptic device's own (HapticDevice::kinematics()).
