@@ -126,6 +126,14 @@ TEST_F(StudyRun, ReplayReproducesASessionsTimeline) {
   EXPECT_EQ(count(original, "error"), count(replayed, "error"));
 }
 
+// How many video frames an AVI being written holds so far: its "00dc" chunks.
+int videoChunks(const fs::path& avi) {
+  const std::string bytes = readFile(avi);
+  int n = 0;
+  for (std::size_t at = bytes.find("00dc"); at != std::string::npos; at = bytes.find("00dc", at + 4)) ++n;
+  return n;
+}
+
 // SIGKILL mid-task: every timeline line written is there and reads (but at most a torn
 // last one), and the video is playable after `imp recover-video`, up to the last second.
 TEST_F(StudyRun, AKilledSessionLeavesItsTimelineAndARecoverableVideo) {
@@ -150,7 +158,10 @@ TEST_F(StudyRun, AKilledSessionLeavesItsTimelineAndARecoverableVideo) {
     started = readFile(tl).find("task_start") != std::string::npos;
   }
   ASSERT_TRUE(started) << "the task never started";
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // Killed once 31 frames are in the file (not after a fixed time: a loaded machine writes
+  // fewer frames a second), so that 15 remain after the last second's are given up.
+  const fs::path avi = other / "sessions" / "A01" / "left.avi";
+  for (int i = 0; i < 600 && videoChunks(avi) < 31; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   kill(child, SIGKILL);
   waitpid(child, nullptr, 0);
   const auto lines = timeline(tl, true);
@@ -158,14 +169,13 @@ TEST_F(StudyRun, AKilledSessionLeavesItsTimelineAndARecoverableVideo) {
   EXPECT_EQ(count(lines, "task_start"), 1);
   EXPECT_EQ(count(lines, "session_end"), 0) << "it was killed";
   for (std::size_t i = 0; i < lines.size(); ++i) EXPECT_EQ(lines[i]["seq"], i + 1);
-  const fs::path left = other / "sessions" / "A01" / "left.avi";
-  auto r = runImp("recover-video " + left.string());
+  auto r = runImp("recover-video " + avi.string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
-  cv::VideoCapture video(left.string(), cv::CAP_OPENCV_MJPEG);
+  cv::VideoCapture video(avi.string(), cv::CAP_OPENCV_MJPEG);
   ASSERT_TRUE(video.isOpened());
   int frames = 0;
   for (cv::Mat f; video.read(f);) ++frames;
-  EXPECT_GE(frames, 15) << "at least the second before the task and the 1.5 s into it, at 15 Hz, less the last second";
+  EXPECT_GE(frames, 15) << "the 31 frames written, less the last second's at 15 Hz";
 }
 
 // The operator's window: only for a session, and only where a window can open (never on CI).

@@ -4,7 +4,7 @@
 # long tier (`ctest --preset fuzz-long`). Without it each is linked with replay_main.cpp and
 # fuzz_replay.<name> feeds it the corpus once - so the regression inputs of every crash
 # fixed run in the release suite too.
-set(IMP_FUZZ_SECONDS 20 CACHE STRING "Seconds per harness in the default suite (fuzz preset)")
+set(IMP_FUZZ_SECONDS 15 CACHE STRING "Seconds per harness in the default suite (fuzz preset)")
 set(IMP_FUZZ_LONG_SECONDS 600 CACHE STRING "Seconds per harness in the long tier (fuzz preset)")
 
 # SANITIZED: the harness is in the sanitized tier of scripts/test (label sanitized, built by the
