@@ -104,8 +104,33 @@ TEST(VhmrFrameLoop, TrackedFramesAreCompositedWithTheDeviceErased) {
   EXPECT_EQ(stats->frames, 8u);
   EXPECT_NE(stats->renderer.find("EGL"), std::string::npos) << stats->renderer;
   EXPECT_GE(stats->vhmrFrames, 6u) << "every tracked frame";
+  // No prototype, so no hand stage: the camouflage segments the hand on the stylus itself.
+  EXPECT_EQ(stats->vhmrHandFrames, stats->vhmrFrames);
   EXPECT_EQ(stats->degraded.vhmrOff, 0u);
   EXPECT_NE(stats->toJson().find("\"vhmr_frames\": "), std::string::npos);
+}
+
+// `vision` on a desk without a prototype keys the camouflage's mask H alone; without
+// `vhmr` it would have nothing to do, and asks for the prototype.
+TEST(VhmrFrameLoop, VisionWithoutAPrototypeKeysTheHandOfTheCamouflage) {
+  ParamNode config = deskConfig();
+  auto glove = config::parseYaml("segmentation: {key_hsi: [0.33, 0.5, 0.3], weights: [0.002, 0.04, 0.03], threshold: 0.3}",
+                                 "test:vision");
+  ASSERT_TRUE(glove);
+  config.set("vision", *glove);
+  auto product = app::loadProduct(config);
+  ASSERT_TRUE(product) << product.error().message;
+  LoopOptions options;
+  auto configured = app::configureStages(config, *product, options);
+  ASSERT_TRUE(configured) << configured.error().message;
+  EXPECT_FALSE(options.stages.hand) << "nothing to point at";
+  EXPECT_DOUBLE_EQ(options.stages.handKey.hue, 0.33);
+  ParamNode noVhmr = ParamNode::map("test", 0, "");
+  for (const auto& [key, value] : config.members())
+    if (key != "vhmr") noVhmr.add(key, value);
+  auto noDesk = app::configureStages(noVhmr, *product, options);
+  ASSERT_FALSE(noDesk);
+  EXPECT_NE(noDesk.error().message.find("prototype"), std::string::npos) << noDesk.error().message;
 }
 
 TEST(VhmrFrameLoop, APictureThatWouldOverrunIsPlainVideo) {

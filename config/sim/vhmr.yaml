@@ -9,6 +9,7 @@ board: !include ../boards/hot-mixer-desk.yaml
 scenario: !include scenarios/haptic-desk.yaml
 ibr: !include ibr-haptic-desk.yaml
 vhmr: !include vhmr-masks.yaml
+vision: !include ../vision/green-glove.yaml   # how the camouflage finds the hand on the stylus (mask H)
 run:
   frames: 180          # 6 s at 30 Hz
   out: out

@@ -83,12 +83,14 @@ Status configureStages(const ParamNode& config, std::shared_ptr<const product::P
                                                options.product->board->family() + "'");
   }
   // Hand interaction runs when the config says how to see the glove (`vision`); it
-  // needs a prototype to point at.
+  // needs a prototype to point at. On a visuo-haptic desk without one, `vision` says only
+  // how the camouflage finds the hand holding the stylus.
   if (const ParamNode* vision = config.find("vision")) {
     auto settings = interaction::HandSettings::parse(*vision);
     if (!settings) return std::unexpected(settings.error());
-    if (!options.product->prototype) return std::unexpected(config.at("prototype").error());
-    stages.hand = std::move(*settings);
+    stages.handKey = settings->segmentation;
+    if (!options.product->prototype && !config.has("vhmr")) return std::unexpected(config.at("prototype").error());
+    if (options.product->prototype) stages.hand = std::move(*settings);
   }
   if (const ParamNode* node = config.find("render")) {
     auto parsed = render::RenderConfig::parse(*node);

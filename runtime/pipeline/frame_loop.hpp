@@ -38,6 +38,9 @@ struct RunLimits {
 struct StageSettings {
   tracking::TrackingConfig tracking;
   std::optional<interaction::HandSettings> hand;
+  // The glove's key colour (`vision.segmentation`): the hand stage's, and mask H's for the
+  // camouflage where no hand stage runs (a desk with no prototype to point at).
+  vision::KeyColorParams handKey;
   render::RenderConfig render;
   // False: no picture at all (neither compositor nor overlay); the display gets empty
   // frames. For benchmarks of the CPU stages alone, with the null display.

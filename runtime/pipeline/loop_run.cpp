@@ -306,11 +306,13 @@ bool LoopRun::vhmrScene(render::SceneState& scene) {
   }
   hook("vhmr");
   const std::array<ImageView, 2> hands = {scene.eyes[0].handMask, scene.eyes[1].handMask};
+  const std::array<ImageView, 2> cameras = {scene.eyes[0].camera, scene.eyes[1].camera};
   // This frame's pose, not the filtered one shown for the product: the device must be
   // erased where this image has it.
-  if (!stages_.vhmr->prepare(pose->T_camL_board, hands)) return false;
+  if (!stages_.vhmr->prepare(pose->T_camL_board, hands, cameras)) return false;
   for (int e = 0; e < 2; ++e) scene.eyes[e].vhmr = stages_.vhmr->eye(e);
   ++stats_.vhmrFrames;
+  if (stages_.vhmr->handSeen()) ++stats_.vhmrHandFrames;
   return true;
 }
 

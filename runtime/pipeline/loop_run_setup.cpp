@@ -62,6 +62,9 @@ Status LoopRun::setUpCompositor() {
     auto vhmr = VhmrStage::create(*o_.stages.vhmr, rig_.camera->calibration(), *stages_.compositor);
     if (!vhmr) return std::unexpected(vhmr.error());
     stages_.vhmr = std::move(*vhmr);
+    // A desk without a prototype has no hand stage (nothing to point at), but the hand
+    // holding the stylus is moved by S all the same: the stage finds H itself.
+    if (!stages_.hand) stages_.vhmr->segmentHands(o_.stages.handKey);
     log_->info("vhmr: {} captured images from {}; the device is erased while the frame allows", stages_.vhmr->images(),
                o_.stages.vhmr->dataset);
   }

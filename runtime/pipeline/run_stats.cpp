@@ -72,6 +72,7 @@ std::string RunStats::toJson() const {
   j["presses_without_control"] = pressesWithoutControl;
   j["hand_errors"] = handErrors;
   j["vhmr_frames"] = vhmrFrames;
+  j["vhmr_hand_frames"] = vhmrHandFrames;
   j["behavior_events_sent"] = behaviorEventsSent;
   j["behavior_events_refused"] = behaviorEventsRefused;
   if (!behavior.kind.empty()) {

@@ -37,6 +37,7 @@ struct RunStats {
   std::uint64_t pressesWithoutControl = 0;  // glove presses that pointed at no button
   std::uint64_t handErrors = 0;  // frames the hand stage could not process (e.g. a YUYV camera)
   std::uint64_t vhmrFrames = 0;  // frames composited with the device erased (issue 14; off: degraded.vhmr_off)
+  std::uint64_t vhmrHandFrames = 0;  // of those, frames whose mask H had the hand in an eye
   std::uint64_t behaviorEventsSent = 0, behaviorEventsRefused = 0;
   // The behaviour model as the run ended (empty kind: none). For a TCP link, `connections`
   // 0 means no model ever connected: the run is not silent about it.

@@ -21,14 +21,26 @@ Result<std::unique_ptr<VhmrStage>> VhmrStage::create(const vhmr::VhmrSettings& s
   return stage;
 }
 
-bool VhmrStage::prepare(const Eigen::Isometry3d& T_camL_board, const std::array<ImageView, 2>& hands) {
+// H of one eye: a view of the hand stage's mask (it stands until the next frame's hand),
+// else the stage's own segmentation of the camera image, else none.
+cv::Mat VhmrStage::handOf(int e, const ImageView& hand, const ImageView& camera) {
+  if (!hand.empty()) return toMat(hand);
+  if (!segmenter_ || camera.empty()) return {};
+  ownHands_[e].create(camera.height, camera.width, CV_8U);
+  if (!segmenter_->segment(camera, toView(ownHands_[e], PixelFormat::Gray8))) return {};
+  return ownHands_[e];
+}
+
+bool VhmrStage::prepare(const Eigen::Isometry3d& T_camL_board, const std::array<ImageView, 2>& hands,
+                        const std::array<ImageView, 2>& cameras) {
   slot_.refresh();
   const vhmr::HapticSample& sample = slot_.front();
   if (!sample.valid) return false;
+  handSeen_ = false;
   for (int e = 0; e < 2; ++e) {
     const Eigen::Isometry3d T_cam_board = e == 0 ? T_camL_board : Eigen::Isometry3d(calibration_.T_camR_camL() * T_camL_board);
-    // A view of the hand stage's mask, not a copy: it stands until the next frame's hand.
-    hands_[e] = hands[e].empty() ? cv::Mat() : toMat(hands[e]);
+    hands_[e] = handOf(e, hands[e], cameras[e]);
+    handSeen_ = handSeen_ || (!hands_[e].empty() && cv::countNonZero(hands_[e]) > 0);
     vhmr::EyeMasks& m = masks_[e];
     masker_.build(e == 0 ? calibration_.left : calibration_.right, T_cam_board, hands_[e], sample, m);
     eyes_[e] = render::vhmrEyeFrom(m, T_cam_board, masker_.tool().present);

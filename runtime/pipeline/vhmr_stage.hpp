@@ -6,12 +6,14 @@
 // a frame gets them is the loop's degrade policy's call: without them it is plain video.
 #include <array>
 #include <memory>
+#include <optional>
 
 #include "runtime/core/triple_buffer.hpp"
 #include "runtime/ibr/ibr_renderer.hpp"
 #include "runtime/render/compositor.hpp"
 #include "runtime/vhmr/eye_masks.hpp"
 #include "runtime/vhmr/vhmr_settings.hpp"
+#include "runtime/vision/hsi_segmenter.hpp"
 
 namespace imp::pipeline {
 
@@ -25,21 +27,31 @@ class VhmrStage {
   // The haptic side's end: fill back(), publish(). One writer thread.
   TripleBuffer<vhmr::HapticSample>& hapticSlot() { return slot_; }
 
-  // Both eyes' masks at the tracked pose, with the hand masks H (either may be empty),
-  // from the newest published sample. False: no sample yet (nothing to erase or draw).
-  bool prepare(const Eigen::Isometry3d& T_camL_board, const std::array<ImageView, 2>& hands);
+  // With no hand stage in the loop, the stage segments mask H from the camera images itself.
+  void segmentHands(const vision::KeyColorParams& key) { segmenter_.emplace(key); }
+
+  // Both eyes' masks at the tracked pose, with the hand masks H (either may be empty:
+  // then segmented from `cameras` where segmentHands() was called), from the newest
+  // published sample. False: no sample yet (nothing to erase or draw).
+  bool prepare(const Eigen::Isometry3d& T_camL_board, const std::array<ImageView, 2>& hands,
+               const std::array<ImageView, 2>& cameras);
+  bool handSeen() const { return handSeen_; }  // the last prepare()'s H had hand pixels
   const render::VhmrEye* eye(int e) const { return &eyes_[e]; }
   std::size_t images() const { return images_; }
 
  private:
   VhmrStage(const vhmr::VhmrSettings& s, const StereoCalibration& c) : calibration_(c), masker_(s.device, s.tool, s.handMarginPx) {}
 
+  cv::Mat handOf(int e, const ImageView& hand, const ImageView& camera);
+
   StereoCalibration calibration_;
   vhmr::EyeMasker masker_;
   std::unique_ptr<ibr::IbrRenderer> ibr_;
   TripleBuffer<vhmr::HapticSample> slot_;
   std::array<vhmr::EyeMasks, 2> masks_;
-  std::array<cv::Mat, 2> hands_;
+  std::array<cv::Mat, 2> hands_, ownHands_;
+  std::optional<vision::HsiSegmenter> segmenter_;
+  bool handSeen_ = false;
   std::array<render::VhmrEye, 2> eyes_;
   std::size_t images_ = 0;
 };
