@@ -88,8 +88,8 @@ TEST(HandShift, TheMaskMovesByWholePixelsAndLeavesZerosBehind) {
 TEST(CapsuleRaster, ACapsuleFacingTheCameraIsADiscOfItsProjectedRadius) {
   cv::Mat m(480, 640, CV_8U, cv::Scalar(0));
   CapsuleRaster(pinhole()).capsule(m, {0, 0, 0.5}, {0, 0, 0.5}, 0.01, 255);  // r = 500 * 0.01 / 0.5 = 10 px
-  // OpenCV's filled circle takes in the pixels its outline passes through, out to about
-  // r + 1/2: the mask errs on the covering side, which is the side a removal mask wants.
+  // The polygon round the disc, filled with the pixels its outline passes through, reaches
+  // out to about r + 1/2: the mask errs on the covering side, the side a removal mask wants.
   EXPECT_NEAR(cv::countNonZero(m), 3.14159 * 10.5 * 10.5, 20);
   EXPECT_EQ(m.at<std::uint8_t>(240, 320), 255);
   EXPECT_EQ(m.at<std::uint8_t>(240, 330), 255);  // on the radius

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
-#include <vector>
 
 #include "runtime/core/lens_model.hpp"
 
@@ -12,6 +11,12 @@ namespace {
 
 constexpr int kShift = 4;  // sub-pixel bits handed to OpenCV
 constexpr double kScale = 1 << kShift;
+// A disc's outline as a polygon round it (not inside it): the vertices at r / cos(pi / n),
+// so the mask errs on the covering side, the side a removal mask wants.
+constexpr int kDiscVertices = 24;
+// Pieces of at most this many pixels along the axis: the lens bends a piece's straight
+// hull less than a pixel off the true outline at the image edge.
+constexpr double kPiecePx = 48;
 
 cv::Point fixedPoint(const Eigen::Vector2d& p) {
   return {static_cast<int>(std::lround(p.x() * kScale)), static_cast<int>(std::lround(p.y() * kScale))};
@@ -19,51 +24,70 @@ cv::Point fixedPoint(const Eigen::Vector2d& p) {
 
 }  // namespace
 
-bool CapsuleRaster::disc(cv::Mat& mask, const Eigen::Vector3d& c, double radiusM, int value) const {
-  if (c.z() < nearM_) return false;
-  const Eigen::Vector2d px = calibration::projectDistorted(intr_, c);
-  const double rPx = intr_.K(0, 0) * radiusM / c.z();
-  if (!std::isfinite(px.x()) || !std::isfinite(px.y())) return false;
-  cv::circle(mask, fixedPoint(px), static_cast<int>(std::lround(rPx * kScale)), cv::Scalar(value), cv::FILLED,
-             cv::LINE_8, kShift);
-  const int r = static_cast<int>(std::ceil(rPx)) + 1;  // OpenCV fills out to about r + 1/2
-  touch({static_cast<int>(std::floor(px.x())) - r, static_cast<int>(std::floor(px.y())) - r, 2 * r + 2, 2 * r + 2}, mask);
-  return true;
-}
-
-void CapsuleRaster::touch(const cv::Rect& r, const cv::Mat& mask) const {
+void CapsuleRaster::touch(const cv::Rect& fixed, const cv::Mat& mask) const {
+  const int pad = 2 + marginPx_;
+  const cv::Rect r((fixed.x >> kShift) - pad, (fixed.y >> kShift) - pad, (fixed.width >> kShift) + 2 * pad + 2,
+                   (fixed.height >> kShift) + 2 * pad + 2);
   const cv::Rect clipped = r & cv::Rect(0, 0, mask.cols, mask.rows);
   if (clipped.empty()) return;
   touched_ = touched_.empty() ? clipped : (touched_ | clipped);
 }
 
-// Discs a third of a radius apart (in pixels at the nearer end) leave no scallops wider
-// than a few percent of the radius; capped so a capsule along the view ray stays cheap.
-void CapsuleRaster::capsule(cv::Mat& mask, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radiusM,
+void CapsuleRaster::piece(cv::Mat& mask, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radiusM,
+                          int value) const {
+  outline_.clear();
+  const double circumscribe = 1.0 / std::cos(M_PI / kDiscVertices);
+  for (const Eigen::Vector3d* c : {&a, &b}) {
+    const Eigen::Vector2d px = calibration::projectDistorted(intr_, *c);
+    if (!std::isfinite(px.x()) || !std::isfinite(px.y())) return;
+    const double r = (intr_.K(0, 0) * radiusM / c->z() + marginPx_) * circumscribe;
+    for (int k = 0; k < kDiscVertices; ++k) {
+      const double t = 2 * M_PI * k / kDiscVertices;
+      outline_.push_back(fixedPoint(px + r * Eigen::Vector2d(std::cos(t), std::sin(t))));
+    }
+  }
+  cv::convexHull(outline_, hull_);
+  cv::fillConvexPoly(mask, hull_, cv::Scalar(value), cv::LINE_8, kShift);
+  touch(cv::boundingRect(hull_), mask);
+}
+
+void CapsuleRaster::capsule(cv::Mat& mask, const Eigen::Vector3d& from, const Eigen::Vector3d& to, double radiusM,
                             int value) const {
-  const double nearZ = std::max(nearM_, std::min(a.z(), b.z()));
-  const double lengthM = (b - a).norm();
-  const double stepM = std::max(radiusM / 3.0, 1e-4);
-  const int lengthPx = static_cast<int>(intr_.K(0, 0) * lengthM / nearZ);
-  const int steps = std::clamp(static_cast<int>(std::ceil(lengthM / stepM)), 1, std::max(8, lengthPx));
-  for (int i = 0; i <= steps; ++i) disc(mask, a + (b - a) * (static_cast<double>(i) / steps), radiusM, value);
+  Eigen::Vector3d a = from, b = to;
+  if (a.z() < nearM_ && b.z() < nearM_) return;
+  if (a.z() < nearM_ || b.z() < nearM_) {  // the part in front of the near plane
+    Eigen::Vector3d& behind = a.z() < nearM_ ? a : b;
+    const Eigen::Vector3d& front = a.z() < nearM_ ? b : a;
+    behind = front + (behind - front) * ((front.z() - nearM_) / (front.z() - behind.z()));
+  }
+  const double lengthPx = intr_.K(0, 0) * (b - a).norm() / std::min(a.z(), b.z());
+  const int pieces = std::clamp(static_cast<int>(std::ceil(lengthPx / kPiecePx)), 1, 16);
+  for (int i = 0; i < pieces; ++i)
+    piece(mask, a + (b - a) * (static_cast<double>(i) / pieces), a + (b - a) * (static_cast<double>(i + 1) / pieces),
+          radiusM, value);
 }
 
 void CapsuleRaster::box(cv::Mat& mask, const Eigen::Isometry3d& T_cam_box, const Eigen::Vector3d& size,
                         int value) const {
-  std::vector<cv::Point> corners;
+  outline_.clear();
+  // Each corner as a disc of the margin's radius (a point when none): their hull is the
+  // box's outline grown by the margin.
+  const int around = marginPx_ > 0 ? kDiscVertices : 1;
+  const double r = marginPx_ / std::cos(M_PI / kDiscVertices);
   for (int i = 0; i < 8; ++i) {
     const Eigen::Vector3d local((i & 1 ? 0.5 : -0.5) * size.x(), (i & 2 ? 0.5 : -0.5) * size.y(),
                                 i & 4 ? size.z() : 0.0);
     const Eigen::Vector3d c = T_cam_box * local;
     if (c.z() < nearM_) return;  // a box cut by the near plane: too close to matter for a desk device
-    corners.push_back(fixedPoint(calibration::projectDistorted(intr_, c)));
+    const Eigen::Vector2d px = calibration::projectDistorted(intr_, c);
+    for (int k = 0; k < around; ++k) {
+      const double t = 2 * M_PI * k / kDiscVertices;
+      outline_.push_back(fixedPoint(px + r * Eigen::Vector2d(std::cos(t), std::sin(t))));
+    }
   }
-  std::vector<cv::Point> hull;
-  cv::convexHull(corners, hull);
-  cv::fillConvexPoly(mask, hull, cv::Scalar(value), cv::LINE_8, kShift);
-  const cv::Rect r = cv::boundingRect(hull);  // fixed point
-  touch({(r.x >> kShift) - 1, (r.y >> kShift) - 1, (r.width >> kShift) + 3, (r.height >> kShift) + 3}, mask);
+  cv::convexHull(outline_, hull_);
+  cv::fillConvexPoly(mask, hull_, cv::Scalar(value), cv::LINE_8, kShift);
+  touch(cv::boundingRect(hull_), mask);
 }
 
 }  // namespace imp::vhmr

@@ -1,7 +1,5 @@
 #include "runtime/vhmr/device_mask.hpp"
 
-#include <opencv2/imgproc.hpp>
-
 #include "runtime/core/geometry_params.hpp"
 #include "runtime/vhmr/capsule_raster.hpp"
 
@@ -39,7 +37,8 @@ void DeviceMasker::render(const CameraIntrinsics& intr, const Eigen::Isometry3d&
   out.create(intr.height, intr.width, CV_8U);
   out.setTo(0);
   if (!sample.valid) return;
-  const CapsuleRaster raster(intr);
+  // inflate_px as the raster's margin: the outlines grown geometrically, no dilation pass.
+  const CapsuleRaster raster(intr, 0.02, model_.inflatePx);
   const Eigen::Isometry3d T_cam_base = T_cam_board * model_.T_board_base;
   const double grow = model_.inflateM;
   if ((model_.baseBlock.array() > 0).all()) {
@@ -52,15 +51,6 @@ void DeviceMasker::render(const CameraIntrinsics& intr, const Eigen::Isometry3d&
     const HapticLink& link = model_.chain.links[i];
     const Eigen::Isometry3d T_cam_link = T_cam_base * poses[i];
     raster.capsule(out, T_cam_link.translation(), T_cam_link * link.end, link.radius + grow, 255);
-  }
-  if (model_.inflatePx > 0 && !raster.touched().empty()) {
-    if (kernel_.rows != 2 * model_.inflatePx + 1)
-      kernel_ = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * model_.inflatePx + 1, 2 * model_.inflatePx + 1});
-    // Only around what was drawn: a quarter of the image's cost at desk distances.
-    const int m = model_.inflatePx;
-    const cv::Rect around = (raster.touched() + cv::Point(-m, -m) + cv::Size(2 * m, 2 * m)) & cv::Rect(0, 0, out.cols, out.rows);
-    cv::Mat roi = out(around);
-    cv::dilate(roi, roi, kernel_);
   }
 }
 

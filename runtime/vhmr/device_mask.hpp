@@ -3,7 +3,7 @@
 // links of its KinematicChain as capsules and its base block - posed by the joint angles,
 // placed on the desk by the haptic calibration (T_board_base) and projected through the
 // eye's lens into a Gray8 mask. The model is inflated by a margin (in metres on every
-// radius, then in pixels) so that calibration and tracking error still leave no device
+// radius, then in pixels on every projected outline) so that calibration and tracking error still leave no device
 // pixel outside it: "one can slightly increase the size of the virtual model".
 //
 //   vhmr:
@@ -11,7 +11,7 @@
 //       base: {position: [x, y, z], rpy_deg: [r, p, y]}   # T_board_base, the haptic calibration
 //       base_block: [0.15, 0.17, 0.035]                    # the heavy foot, centred under joint 0
 //       inflate_m: 0.004                                   # added to every radius and the block
-//       inflate_px: 2                                      # then the mask is dilated this much
+//       inflate_px: 2                                      # then every outline grown this much
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
@@ -45,7 +45,6 @@ class DeviceMasker {
 
  private:
   DeviceModel model_;
-  cv::Mat kernel_;
 };
 
 }  // namespace imp::vhmr

@@ -8,6 +8,20 @@
 
 namespace imp::vhmr {
 
+// H grown by the margin, over the hand's bounding box only (the rest stays 0): a square
+// kernel, which OpenCV runs as two cheap 1-D passes.
+void EyeMasker::growHand(const cv::Mat& hand) {
+  grownHand_.create(hand.size(), CV_8U);
+  grownHand_.setTo(0);
+  const cv::Rect box = cv::boundingRect(hand);
+  if (box.empty()) return;
+  const int m = handMarginPx_;
+  const cv::Rect around = (box + cv::Point(-m, -m) + cv::Size(2 * m, 2 * m)) & cv::Rect(0, 0, hand.cols, hand.rows);
+  cv::Mat target = grownHand_(around);
+  cv::dilate(hand(around), target, cv::getStructuringElement(cv::MORPH_RECT, {2 * m + 1, 2 * m + 1}), {-1, -1}, 1,
+             cv::BORDER_CONSTANT, cv::Scalar(0));
+}
+
 void EyeMasker::build(const CameraIntrinsics& intr, const Eigen::Isometry3d& T_cam_board, const cv::Mat& hand,
                       const HapticSample& sample, EyeMasks& out) {
   device_.render(intr, T_cam_board, sample, out.device);
@@ -31,11 +45,7 @@ void EyeMasker::build(const CameraIntrinsics& intr, const Eigen::Isometry3d& T_c
   shiftMask(out.hand, out.shiftPx, out.correctedHand);
   handInFront(out.correctedHand, out.notHandle, out.handFront);
   const cv::Mat* handToRemove = &out.hand;
-  if (handMarginPx_ > 0 && !out.hand.empty()) {  // a square grows in two cheap 1-D passes
-    const int side = 2 * handMarginPx_ + 1;
-    cv::dilate(out.hand, grownHand_, cv::getStructuringElement(cv::MORPH_RECT, {side, side}));
-    handToRemove = &grownHand_;
-  }
+  if (handMarginPx_ > 0 && !out.hand.empty()) growHand(out.hand), handToRemove = &grownHand_;
   removalMask(out.device, *handToRemove, out.removal);
   overlayMask(out.virtualGraphics, out.handFront, out.overlay);
   repaintMask(out.removal, out.overlay, out.repaint);

@@ -37,6 +37,8 @@ class EyeMasker {
   const DeviceModel& device() const { return device_.model(); }
 
  private:
+  void growHand(const cv::Mat& hand);
+
   DeviceMasker device_;
   ToolModel tool_;
   int handMarginPx_ = 0;
