@@ -22,6 +22,14 @@ cv::Point fixedPoint(const Eigen::Vector2d& p) {
   return {static_cast<int>(std::lround(p.x() * kScale)), static_cast<int>(std::lround(p.y() * kScale))};
 }
 
+void addDisc(const Eigen::Vector2d& centre, double radiusPx, std::vector<cv::Point>& outline) {
+  const double r = radiusPx / std::cos(M_PI / kDiscVertices);
+  for (int k = 0; k < kDiscVertices; ++k) {
+    const double t = 2 * M_PI * k / kDiscVertices;
+    outline.push_back(fixedPoint(centre + r * Eigen::Vector2d(std::cos(t), std::sin(t))));
+  }
+}
+
 }  // namespace
 
 void CapsuleRaster::touch(const cv::Rect& fixed, const cv::Mat& mask) const {
@@ -36,19 +44,12 @@ void CapsuleRaster::touch(const cv::Rect& fixed, const cv::Mat& mask) const {
 void CapsuleRaster::piece(cv::Mat& mask, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radiusM,
                           int value) const {
   outline_.clear();
-  const double circumscribe = 1.0 / std::cos(M_PI / kDiscVertices);
   for (const Eigen::Vector3d* c : {&a, &b}) {
     const Eigen::Vector2d px = calibration::projectDistorted(intr_, *c);
     if (!std::isfinite(px.x()) || !std::isfinite(px.y())) return;
-    const double r = (intr_.K(0, 0) * radiusM / c->z() + marginPx_) * circumscribe;
-    for (int k = 0; k < kDiscVertices; ++k) {
-      const double t = 2 * M_PI * k / kDiscVertices;
-      outline_.push_back(fixedPoint(px + r * Eigen::Vector2d(std::cos(t), std::sin(t))));
-    }
+    addDisc(px, intr_.K(0, 0) * radiusM / c->z() + marginPx_, outline_);
   }
-  cv::convexHull(outline_, hull_);
-  cv::fillConvexPoly(mask, hull_, cv::Scalar(value), cv::LINE_8, kShift);
-  touch(cv::boundingRect(hull_), mask);
+  fillHull(mask, value);
 }
 
 void CapsuleRaster::capsule(cv::Mat& mask, const Eigen::Vector3d& from, const Eigen::Vector3d& to, double radiusM,
@@ -72,19 +73,19 @@ void CapsuleRaster::box(cv::Mat& mask, const Eigen::Isometry3d& T_cam_box, const
   outline_.clear();
   // Each corner as a disc of the margin's radius (a point when none): their hull is the
   // box's outline grown by the margin.
-  const int around = marginPx_ > 0 ? kDiscVertices : 1;
-  const double r = marginPx_ / std::cos(M_PI / kDiscVertices);
   for (int i = 0; i < 8; ++i) {
     const Eigen::Vector3d local((i & 1 ? 0.5 : -0.5) * size.x(), (i & 2 ? 0.5 : -0.5) * size.y(),
                                 i & 4 ? size.z() : 0.0);
     const Eigen::Vector3d c = T_cam_box * local;
     if (c.z() < nearM_) return;  // a box cut by the near plane: too close to matter for a desk device
     const Eigen::Vector2d px = calibration::projectDistorted(intr_, c);
-    for (int k = 0; k < around; ++k) {
-      const double t = 2 * M_PI * k / kDiscVertices;
-      outline_.push_back(fixedPoint(px + r * Eigen::Vector2d(std::cos(t), std::sin(t))));
-    }
+    if (marginPx_ > 0) addDisc(px, marginPx_, outline_);
+    else outline_.push_back(fixedPoint(px));
   }
+  fillHull(mask, value);
+}
+
+void CapsuleRaster::fillHull(cv::Mat& mask, int value) const {
   cv::convexHull(outline_, hull_);
   cv::fillConvexPoly(mask, hull_, cv::Scalar(value), cv::LINE_8, kShift);
   touch(cv::boundingRect(hull_), mask);

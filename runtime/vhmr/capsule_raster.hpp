@@ -31,6 +31,7 @@ class CapsuleRaster {
   void touch(const cv::Rect& fixedPointBounds, const cv::Mat& mask) const;
   // The convex hull of the discs round a and b (both in front of the near plane).
   void piece(cv::Mat& mask, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radiusM, int value) const;
+  void fillHull(cv::Mat& mask, int value) const;  // the hull of outline_
 
   CameraIntrinsics intr_;
   double nearM_;
