@@ -160,7 +160,7 @@ TEST(SimHapticDesk, TheCameraDrawsTheForceTheDeviceIsCommanded) {
   ASSERT_TRUE(state);
   for (int j = 0; j < 3; ++j) EXPECT_EQ(state->jointAngles[j], f->truth->deviceJoints[j]);
   const Eigen::Vector3d tip = sim::SimHapticGeometry::forwardKinematics(f->truth->deviceJoints).translation();
-  const Eigen::Vector3d target(0.03, -0.16, 0.05);  // the scenario's hand target at t = 1 s
+  const Eigen::Vector3d target(0.03, -0.16, 0.06);  // the scenario's hand target at t = 1 s
   EXPECT_NEAR(tip.z() - target.z(), 2.0 / 200, 2e-3);
 }
 

@@ -15,8 +15,7 @@ namespace {
 TEST(VhmrBenchCli, CapturesTheSceneAndPrintsEveryFigureAsJsonAlone) {
   const auto out = std::filesystem::temp_directory_path() / ("imp_bench_vhmr_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);
-  // The virtual floor 2 cm above the hand's start: S is centimetres from the first frame.
-  const SplitOutcome r = runImpSplit("bench vhmr --json --frames 4 --warmup 1 --wall-z 0.08 --out " + out.string());
+  const SplitOutcome r = runImpSplit("bench vhmr --json --frames 4 --warmup 1 --out " + out.string());
   ASSERT_EQ(r.exitCode, 0) << r.stderrText;
   auto j = json::parseJson(r.stdoutText, "bench vhmr --json");
   ASSERT_TRUE(j) << j.error().message << "\n" << r.stdoutText;
@@ -24,15 +23,19 @@ TEST(VhmrBenchCli, CapturesTheSceneAndPrintsEveryFigureAsJsonAlone) {
   EXPECT_EQ((*j)["images"].get<int>(), 121);
   EXPECT_GT((*j)["proxy_vertices"].get<int>(), 500);
   EXPECT_LT((*j)["proxy_vertices"].get<int>(), 700);
-  EXPECT_EQ((*j)["frames_scored"].get<int>(), 4);
-  EXPECT_EQ((*j)["frames_timed"].get<int>(), 3) << "after one warm-up frame";
+  // The first frame comes before the haptic loop's first tick with a tool: plain video.
+  const int scored = (*j)["frames_scored"].get<int>();
+  EXPECT_GE(scored, 3);
+  EXPECT_EQ((*j)["frames_timed"].get<int>(), scored - 1) << "after one warm-up frame";
+  EXPECT_NE((*j)["separation"]["source"].get<std::string>().find("haptic loop"), std::string::npos);
+  EXPECT_GT((*j)["separation"]["mm_max"].get<double>(), 0) << "the pen rests on the desk: S is not 0";
   // The camouflage beats the plain video by far on the device region, and hides the device.
   EXPECT_GT((*j)["camouflage_psnr_db"].get<double>(), 30);
   EXPECT_LT((*j)["plain_video_psnr_db"].get<double>(), 20);
   EXPECT_LE((*j)["device_pixels_visible_pct"].get<double>(), 0.5);
   // The drawn hand holding the stylus: measured on every eye, moved onto the virtual
   // handle, and where it was seen the IBR shows the room again.
-  EXPECT_EQ((*j)["misalignment_eyes_scored"].get<int>(), 8);
+  EXPECT_EQ((*j)["misalignment_eyes_scored"].get<int>(), 2 * scored);
   EXPECT_LT((*j)["misalignment_px_p95"].get<double>(), (*j)["misalignment_uncompensated_px_p95"].get<double>());
   EXPECT_GT((*j)["hand_vacated_pixels"].get<int>(), 1000);
   EXPECT_GT((*j)["hand_vacated_psnr_db"].get<double>(), 25);

@@ -9,7 +9,9 @@
 
 #include "hal/ground_truth.hpp"
 #include "runtime/app/command.hpp"
+#include "runtime/app/haptics_setup.hpp"
 #include "runtime/app/rig_builder.hpp"
+#include "runtime/pipeline/haptic_to_vhmr.hpp"
 #include "runtime/bench/hand_alignment.hpp"
 #include "runtime/core/lens_model.hpp"
 #include "runtime/core/image_mat.hpp"
@@ -43,6 +45,8 @@ struct Figures {
   std::size_t vacated = 0, handAligned = 0;
   SampleSeries misalignBefore, misalignAfter, ibrMs, plainMs, cpuMs, trackMs, segmentMs, masksMs;
   std::size_t ibrTriangles = 0, proxyVertices = 0, images = 0, handPixels = 0;
+  SampleSeries separationMm;  // |S| per scored frame
+  bool separationFromHaptics = false;
 };
 
 struct Opened {
@@ -54,6 +58,8 @@ struct Opened {
   std::optional<vhmr::EyeMasker> masker;
   product::Prototype noProduct;
   tracking::TrackingConfig trackingConfig;
+  // The config's haptic loop (`haptics:`): S from its physics. None: S = 0.
+  std::shared_ptr<haptics::HapticLoop> haptics;
 };
 
 double msSince(TimestampNs t0) { return nsToSeconds(monotonicNowNs() - t0) * 1e3; }
@@ -126,18 +132,21 @@ Status open(const BenchVhmrArgs& args, const ParamNode& config, const ibr::Scene
   o.ibr = std::move(*ibr);
   if (auto s = o.ibr->addDataset(ds); !s) return s;
   if (auto s = o.compositor->enableVhmr(*o.ibr, o.masker->tool()); !s) return s;
+  auto haptics = makeHapticLoop(config, *o.rig);
+  if (!haptics) return std::unexpected(haptics.error());
+  o.haptics = std::move(*haptics);
   if (auto s = o.rig->camera->start(); !s) return s;
-  return o.rig->haptic->start();
+  if (auto s = o.rig->haptic->start(); !s) return s;
+  return o.haptics ? o.haptics->start() : Status{};
 }
 
-// The haptic side's sample for this frame, with S from the virtual floor.
-Result<vhmr::HapticSample> hapticSample(Opened& o, double wallZ) {
+// The haptic side's sample for this frame, as the frame loop takes it: the haptic loop's
+// latest (S from its physics), or with no loop configured the device's state, S = 0.
+Result<vhmr::HapticSample> hapticSample(Opened& o) {
+  if (o.haptics) return pipeline::sampleFromHapticFrame(o.haptics->latest());
   auto state = o.rig->haptic->readState();
   if (!state) return std::unexpected(state.error());
-  vhmr::HapticSample s = vhmr::sampleFromState(*state);
-  const double sink = wallZ - s.T_base_tool.translation().z();
-  if (sink > 0) s.separation = Eigen::Vector3d(0, 0, sink);
-  return s;
+  return vhmr::sampleFromState(*state);
 }
 
 struct EyeWork {
@@ -251,9 +260,11 @@ Status BenchRun::frame(std::uint64_t index, const StereoFrame& f) {
   // Not timed: the sim device steps its arm at 1 kHz up to the frame's time inside
   // readState(); the frame loop reads a latest-value slot the haptic loop filled.
   const TimestampNs tHaptic = monotonicNowNs();
-  auto sample = hapticSample(o_, args_.wallZ);
+  auto sample = hapticSample(o_);
   if (!sample) return std::unexpected(sample.error());
   const TimestampNs hapticNs = monotonicNowNs() - tHaptic;
+  if (!sample->valid) return {};  // the haptic loop's first tick is still to come: plain video
+  figures.separationMm.push_back(sample->separation.norm() * 1e3);
   const StereoCalibration& cal = o_.rig->camera->calibration();
   T_cam_board_[0] = r->T_camL_board;
   T_cam_board_[1] = cal.T_camR_camL() * r->T_camL_board;
@@ -345,6 +356,13 @@ double psnrOf(double sqErr, std::size_t values) {
 
 Json quantiles(const SampleSeries& s) { return {{"p50", fixed(s.quantile(0.5), 2)}, {"p99", fixed(s.quantile(0.99), 2)}}; }
 
+Json separationJson(const Figures& f) {
+  return {{"source", f.separationFromHaptics ? "the haptic loop's physics (haptics: in the config)"
+                                             : "none: no haptics: in the config, S = 0"},
+          {"mm_p50", fixed(f.separationMm.quantile(0.5), 2)},
+          {"mm_max", fixed(f.separationMm.quantile(1.0), 2)}};
+}
+
 Json figuresJson(const Figures& f, const BenchVhmrArgs& args) {
   const double visible = f.deviceDiffering > 0 ? 100.0 * f.deviceVisible / f.deviceDiffering : 0.0;
   Json ibrMs = {{"p50", fixed(f.ibrMs.quantile(0.5) - f.plainMs.quantile(0.5), 2)},
@@ -373,7 +391,7 @@ Json figuresJson(const Figures& f, const BenchVhmrArgs& args) {
                                  {"vhmr_masks", quantiles(f.masksMs)}}},
               {"hand_pixels_per_eye", f.trackedFrames > 0 ? f.handPixels / (2 * f.trackedFrames) : 0},
               {"ibr_triangles_per_eye", f.trackedFrames > 0 ? f.ibrTriangles / (2 * f.trackedFrames) : 0},
-              {"wall_z_m", args.wallZ},
+              {"separation", separationJson(f)},
               {"pngs", {args.out + "/difference.png", args.out + "/contact_sheet.png"}}};
 }
 
@@ -387,6 +405,8 @@ void printTable(const Json& j) {
               j["misalignment_px_p95"].dump().c_str(), j["misalignment_uncompensated_px_p95"].dump().c_str());
   std::printf("  where the hand was seen, refilled %8s dB   (%s pixels)\n", j["hand_vacated_psnr_db"].dump().c_str(),
               j["hand_vacated_pixels"].dump().c_str());
+  std::printf("  S: p50 %s mm, max %s mm, from %s\n", j["separation"]["mm_p50"].dump().c_str(),
+              j["separation"]["mm_max"].dump().c_str(), j["separation"]["source"].get<std::string>().c_str());
   std::printf("  IBR cost p50 / p99 (llvmpipe)     %s / %s ms\n", j["ibr_ms"]["p50"].dump().c_str(),
               j["ibr_ms"]["p99"].dump().c_str());
   std::printf("  CPU frame p99 (track+segment+masks) %6s ms   target <= 5 at 90 Hz\n",
@@ -409,6 +429,7 @@ int runBench(const BenchVhmrArgs& args) {
   BenchRun run(args, o);
   run.figures.images = ds->views.size();
   run.figures.proxyVertices = ds->proxy.vertices.size();
+  run.figures.separationFromHaptics = o.haptics != nullptr;
   for (int i = 0; i < args.frames; ++i) {
     auto lease = o.rig->camera->acquire(1'000'000'000);
     if (!lease) return reportError(lease.error(), kExitFailure);
@@ -418,6 +439,7 @@ int runBench(const BenchVhmrArgs& args) {
     if (!args.json) std::fprintf(stderr, "\rimp bench vhmr: frame %d of %d", i + 1, args.frames);
   }
   if (!args.json) std::fprintf(stderr, "\n");
+  if (o.haptics) o.haptics->stop();
   const Json j = figuresJson(run.figures, args);
   if (args.json) std::cout << formatJson(j) << "\n";
   else printTable(j);
@@ -436,9 +458,6 @@ CLI::App* addBenchVhmr(CLI::App& bench, BenchVhmrArgs& a) {
   c->add_option("--frames", a.frames, "Frames to composite and score")->check(CLI::Range(1, 100000))->capture_default_str();
   c->add_option("--warmup", a.warmup, "Tracked frames scored but not timed (caches, first allocations)")
       ->check(CLI::Range(0, 1000))
-      ->capture_default_str();
-  c->add_option("--wall-z", a.wallZ, "Height of the virtual floor in the device base frame, metres (S's stand-in)")
-      ->check(finiteWithin(-1, 1))
       ->capture_default_str();
   c->add_flag("--json", a.json, "Print figures as JSON");
   return c;

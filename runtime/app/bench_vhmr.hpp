@@ -6,9 +6,9 @@
 // IBR, tool and hand passes - and only afterwards is the result scored against the
 // simulator's truth (the no-device view and the device silhouette), which no stage reads.
 //
-// S comes from a stand-in for the haptics branch's god-object: a virtual floor at
-// --wall-z in the device base frame that holds the virtual tool while the too weak
-// device lets the stylus sink below it.
+// S comes as the frame loop gets it: from the config's haptic loop (`haptics:`, run in
+// lockstep with the simulated camera), whose physics holds the virtual pen on the desk
+// while the too weak device lets the hand sink on; without one, S = 0.
 #include <CLI/CLI.hpp>
 #include <string>
 
@@ -21,7 +21,6 @@ struct BenchVhmrArgs {
   std::string out = "out/bench-vhmr";
   int frames = 200;  // enough for a p99 that is not just the worst frame
   int warmup = 10;   // tracked frames scored but not timed
-  double wallZ = 0.06;  // metres, device base frame
   std::string platform = "auto";
   bool json = false;
 };

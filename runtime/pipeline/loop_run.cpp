@@ -287,6 +287,11 @@ Result<CompositedFrame> LoopRun::composite(const StereoFrame& frame) {
     scene.hoveredControl = static_cast<int>(now_.hand->hit.control - prototype_->controls.data());
   const TimestampNs t0 = monotonicNowNs();
   const bool vhmr = vhmrScene(scene);
+  // The camouflage draws the virtual tool itself, with the hand in front over its handle:
+  // the haptic bodies' tool (body 0) would be a second one. Plain-video frames keep it.
+  if (vhmr && o_.stages.vhmr->tool.present)
+    for (render::EyeScene& eye : scene.eyes)
+      if (!eye.bodies.empty() && eye.bodies.front().body == 0) eye.bodies = eye.bodies.subspan(1);
   auto out = stages_.compositor->process(scene, frame.timestampLeft, frame.sequence);
   if (vhmr) policy_.record(CostlyStage::Vhmr, msSince(t0));
   return out;

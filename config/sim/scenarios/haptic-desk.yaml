@@ -17,8 +17,11 @@ haptic:
   hand:
     stiffness: 200
     damping: 5
-    targets:                      # device base frame
-      - {t: 0.0, position: [ 0.00, -0.17, 0.06]}
+    # Device base frame. The virtual pen's shaft (config/scenes/stylus-desk.yaml) meets the
+    # desk when the tip is 6.6 cm up: the hand starts above that, presses down to 4 cm,
+    # lifts off and comes back.
+    targets:
+      - {t: 0.0, position: [ 0.00, -0.17, 0.08]}
       - {t: 2.0, position: [ 0.06, -0.15, 0.04]}
-      - {t: 4.0, position: [-0.06, -0.19, 0.08]}
-      - {t: 6.0, position: [ 0.00, -0.17, 0.06]}
+      - {t: 4.0, position: [-0.06, -0.19, 0.09]}
+      - {t: 6.0, position: [ 0.00, -0.17, 0.05]}
