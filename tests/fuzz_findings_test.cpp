@@ -44,6 +44,13 @@ TEST(FuzzFindings, ACalibrationMatrixIsCheckedBeforeOpenCvSizesIt) {
                          "dt '9000000d'");
 }
 
+// OpenCV's YAML parser loops forever on this (36 bytes, fuzz.calibration): it is refused
+// before OpenCV sees it, naming the line of the indented first key.
+TEST(FuzzFindings, ACalibrationOpenCvWouldHangOnIsRefusedFirst) {
+  expectCalibrationError("hang.yaml", "%YAML:1.%rix\n   rows: 3\n  : \n-ortior", "not OpenCV FileStorage YAML");
+  expectCalibrationError("hang2.yaml", "%YAML:1.0\n   rows: 3\n  x: \n-ortior", "hang2.yaml:2");
+}
+
 TEST(FuzzFindings, AnEventSequenceFromThePeerIsClampedNotCast) {
   EXPECT_EQ(behavior::echoedSequence(12.0), 12u);
   EXPECT_EQ(behavior::echoedSequence(12.9), 12u);

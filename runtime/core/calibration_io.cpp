@@ -87,9 +87,29 @@ Result<CameraIntrinsics> readEye(const cv::FileStorage& fs, const std::string& p
 
 namespace {
 
+// OpenCV 4.6's YAML parser never returns on some malformed indentation (found by fuzzing:
+// a document whose first key is indented, a shallower key with no value, then a list item
+// at column 0). OpenCV writes a calibration's keys at column 0; a text whose first key is
+// not there never reaches its parser.
+Status checkFirstKey(const std::string& path, const std::string& text) {
+  std::size_t at = 0;
+  for (int line = 1; at < text.size(); ++line) {
+    const std::size_t end = std::min(text.find('\n', at), text.size());
+    const std::string_view l(text.data() + at, end - at);
+    at = end + 1;
+    const std::size_t first = l.find_first_not_of(" \t\r");
+    if (first == std::string_view::npos || l[first] == '#' || l.rfind("%YAML", 0) == 0 || l.rfind("---", 0) == 0) continue;
+    if (first == 0) return {};
+    return fail(ErrorCode::InvalidArgument, path + ":" + std::to_string(line) +
+                                                ": not OpenCV FileStorage YAML: its first key is indented (keys start at column 0)");
+  }
+  return {};
+}
+
 Result<cv::FileStorage> openStorage(const std::string& path) {
   auto text = config::readTextFile(path);
   if (!text) return std::unexpected(text.error());
+  if (auto s = checkFirstKey(path, *text); !s) return std::unexpected(s.error());
   cv::FileStorage fs;
   try {
     fs.open(*text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);

@@ -1,0 +1,4 @@
+%YAML:1.%rix
+   rows: 3
+  : 
+-ortior
