@@ -16,6 +16,7 @@ option(IMP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(IMP_FUZZ "Instrument for libFuzzer (clang) and build the harnesses of tests/fuzz" OFF)
 option(IMP_TSAN "Build with ThreadSanitizer" OFF)
 include(cmake/sanitizers.cmake)
+include(cmake/precompiled_headers.cmake)
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 # --- Dependencies: Debian 12 packages (scripts/setup installs them) -------------
@@ -46,6 +47,11 @@ add_subdirectory(runtime)
 add_subdirectory(sim_devices)
 add_subdirectory(drivers)
 add_subdirectory(runtime/app)
+# The targets of many files compile with the runtime's precompiled headers.
+foreach(target imp_core imp_tracking imp_haptics imp_pipeline imp_behavior imp_study imp_study_report imp_ibr
+               imp_vhmr imp_render imp_sim_camera imp_sim_inputs imp_app imp)
+  imp_use_pch(${target} imp_pch)
+endforeach()
 
 if(IMP_BUILD_TESTS)
   enable_testing()

@@ -9,11 +9,18 @@ include(GoogleTest)
 # Label "sanitized": the sanitized tier of scripts/test (`ctest --preset sanitized`): the tests of
 # the libraries that read outside input, which build without the imp binary; the target
 # sanitized_tier builds exactly them (and the fuzz harnesses), so the tier fits the CI budget.
+# The tests' precompiled headers: the runtime's and gtest, with the tests' macros.
+imp_pch_target(imp_test_pch HEADERS ${IMP_PCH_COMMON_HEADERS} <gtest/gtest.h>
+               LIBS GTest::gtest imp_hal spdlog::spdlog opencv_core opencv_imgproc nlohmann_json::nlohmann_json Eigen3::Eigen
+               DEFINES IMP_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" IMP_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+                       IMP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
 function(imp_test name)
   cmake_parse_arguments(T "" "PREFIX" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest_main ${T_LIBS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  imp_use_pch(${name} imp_test_pch)
   target_compile_definitions(${name} PRIVATE IMP_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                                              IMP_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${T_PREFIX}" TEST_LIST ${name}_TESTS)

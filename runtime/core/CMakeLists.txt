@@ -24,6 +24,12 @@ target_compile_definitions(imp_core PUBLIC IMP_SOURCE_CONFIG_DIR="${PROJECT_SOUR
                            PRIVATE IMP_BUILD_FMU_DIR="${PROJECT_BINARY_DIR}/fmus"
                                    IMP_INSTALL_FMU_DIR="${CMAKE_INSTALL_PREFIX}/share/imp/fmus")
 
+# The precompiled headers of the runtime's libraries, sim_devices/ and the imp binary:
+# the usage requirements of imp_core, which they all link (cmake/precompiled_headers.cmake).
+imp_pch_target(imp_pch HEADERS ${IMP_PCH_COMMON_HEADERS}
+               LIBS imp_hal spdlog::spdlog opencv_core opencv_imgproc nlohmann_json::nlohmann_json Eigen3::Eigen
+               DEFINES IMP_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
 # GL programs for what draws with OpenGL ES (the compositor, the egl displays): apart,
 # so that only they link GLES.
 add_library(imp_core_gl STATIC gl_program.cpp)
