@@ -17,10 +17,14 @@ set(IMP_PCH_COMMON_HEADERS
     <functional> <map> <memory> <optional> <span> <sstream> <string> <thread> <vector>
     <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp> <opencv2/imgproc.hpp> <spdlog/spdlog.h> <nlohmann/json.hpp>)
 
-# imp_use_pch(TARGET FROM): TARGET compiles with FROM's precompiled headers.
+# imp_use_pch(TARGET FROM): TARGET compiles with FROM's precompiled headers, and takes
+# their libraries' usage requirements (include paths, macros): a target that links fewer
+# would find the PCH's macros differ and fall back to parsing its headers, and fail where
+# it lacks their include paths.
 function(imp_use_pch target from)
   if(IMP_PRECOMPILE_HEADERS)
     target_precompile_headers(${target} REUSE_FROM ${from})
+    target_link_libraries(${target} PRIVATE ${from}_usage)
   endif()
 endfunction()
 
@@ -36,8 +40,10 @@ function(imp_pch_target name)
   if(NOT EXISTS ${anchor})
     file(WRITE ${anchor} "// The translation unit that builds ${name}'s precompiled headers.\n")
   endif()
+  add_library(${name}_usage INTERFACE)
+  target_link_libraries(${name}_usage INTERFACE ${P_LIBS})
+  target_compile_definitions(${name}_usage INTERFACE ${P_DEFINES})
   add_library(${name} OBJECT ${anchor})
-  target_link_libraries(${name} PRIVATE ${P_LIBS})
-  target_compile_definitions(${name} PRIVATE ${P_DEFINES})
+  target_link_libraries(${name} PRIVATE ${name}_usage)
   target_precompile_headers(${name} PRIVATE ${P_HEADERS})
 endfunction()
