@@ -4,6 +4,8 @@
 // the device and tool configs' errors naming the key.
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
+
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/vhmr/capsule_raster.hpp"
 #include "runtime/vhmr/device_mask.hpp"
@@ -165,6 +167,80 @@ TEST(EyeMasks, TheHandIsRemovedWithAMarginAndDrawnAsSeen) {
     EXPECT_EQ(cv::countNonZero(m.removal(cv::Rect(300 - margin, 200 - margin, side, side))), side * side);
     EXPECT_EQ(cv::countNonZero(m.repaint), side * side - 100) << "the ring round the hand is repainted";
   }
+}
+
+// The masks are kept between frames and computed inside a work rectangle only: frame
+// after frame - things moving, the hand leaving, the sample going invalid - they must be
+// what a build into new masks gives.
+TEST(EyeMasks, MasksKeptFromFrameToFrameEqualMasksBuiltAfresh) {
+  DeviceModel model;
+  model.chain.links.push_back({"column", {}, Eigen::Vector3d::UnitZ(), {0, 0, 0.08}, 0.01});
+  model.chain.links.push_back({"arm", {}, Eigen::Vector3d::UnitX(), {0, 0.1, 0}, 0.008});
+  ToolModel tool;
+  tool.present = true;
+  tool.handle = {{0, 0, 0}, {0, 0, 0.06}, 0.006};
+  tool.shaft = {{0, 0, -0.05}, {0, 0, 0}, 0.003};
+  EyeMasker masker(model, tool, 2);
+  Eigen::Isometry3d T_cam_board = Eigen::Isometry3d::Identity();
+  T_cam_board.linear() = Eigen::AngleAxisd(-2.4, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  T_cam_board.translation() = Eigen::Vector3d(-0.05, 0.05, 0.5);
+  struct Frame {
+    cv::Rect hand;  // empty: no hand mask at all
+    Eigen::Vector3d tool, separation;
+    bool valid;
+  };
+  const std::vector<Frame> frames = {{{300, 200, 40, 30}, {0, 0.1, 0.05}, {0, 0, 0}, true},
+                                     {{100, 50, 60, 90}, {0.05, 0.05, 0.1}, {0.01, -0.02, 0}, true},
+                                     {{0, 0, 0, 0}, {0.02, 0.1, 0.02}, {0, 0, 0.01}, true},
+                                     {{500, 400, 80, 60}, {0, 0.1, 0.05}, {0.03, 0.03, 0}, true},
+                                     {{500, 400, 80, 60}, {0, 0.1, 0.05}, {0, 0, 0}, false},
+                                     {{620, 10, 30, 30}, {-0.05, 0.12, 0.03}, {-0.02, 0, 0}, true}};
+  EyeMasks kept;
+  int shifted = 0;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const Frame& f = frames[i];
+    cv::Mat hand;
+    if (!f.hand.empty()) {
+      hand = cv::Mat(480, 640, CV_8U, cv::Scalar(0));
+      hand(f.hand & cv::Rect(0, 0, 640, 480)).setTo(255);
+    }
+    HapticSample sample;
+    sample.valid = f.valid;
+    sample.jointCount = 2;
+    sample.jointAngles[0] = 0.3 * static_cast<double>(i), sample.jointAngles[1] = -0.2;
+    sample.T_base_tool.translation() = f.tool;
+    sample.separation = f.separation;
+    EyeMasks fresh;
+    masker.build(pinhole(), T_cam_board, hand, sample, kept);
+    masker.build(pinhole(), T_cam_board, hand, sample, fresh);
+    ASSERT_GT(cv::countNonZero(fresh.repaint), f.valid ? 100 : 0) << "frame " << i;
+    // The work rectangle leaves nothing out: the algebra over the whole image agrees.
+    cv::Mat grown, CH, R, O, B, front;
+    if (!hand.empty()) {
+      cv::dilate(hand, grown, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
+      shiftMask(hand, fresh.shiftPx, CH);
+    }
+    handInFront(CH, fresh.notHandle, front);
+    removalMask(fresh.device, grown, R);
+    overlayMask(fresh.virtualGraphics.empty() ? cv::Mat() : (fresh.handle | fresh.notHandle), front, O);
+    repaintMask(R, O, B);
+    EXPECT_TRUE(same(fresh.removal, R) && same(fresh.repaint, B)) << "frame " << i;
+    EXPECT_TRUE(same(fresh.overlay, O)) << "frame " << i;
+    shifted += fresh.shiftPx.norm() > 2 ? 1 : 0;
+    const std::vector<std::pair<const char*, cv::Mat EyeMasks::*>> masks = {
+        {"device", &EyeMasks::device}, {"handle", &EyeMasks::handle}, {"notHandle", &EyeMasks::notHandle},
+        {"virtualGraphics", &EyeMasks::virtualGraphics}, {"correctedHand", &EyeMasks::correctedHand},
+        {"handFront", &EyeMasks::handFront}, {"removal", &EyeMasks::removal}, {"overlay", &EyeMasks::overlay},
+        {"repaint", &EyeMasks::repaint}};
+    for (const auto& [name, member] : masks) {
+      const cv::Mat &a = kept.*member, &b = fresh.*member;
+      EXPECT_EQ(a.empty(), b.empty()) << name << ", frame " << i;
+      if (!a.empty() && !b.empty()) {
+        EXPECT_TRUE(same(a, b)) << name << ", frame " << i;
+      }
+    }
+  }
+  EXPECT_GE(shifted, 2) << "the frames with S move the hand";
 }
 
 TEST(DeviceMask, TheInflatedModelCoversTheUninflatedOneAndAnInvalidSampleNothing) {

@@ -36,7 +36,12 @@ void DeviceMasker::render(const CameraIntrinsics& intr, const Eigen::Isometry3d&
                           const HapticSample& sample, cv::Mat& out) {
   out.create(intr.height, intr.width, CV_8U);
   out.setTo(0);
-  if (!sample.valid) return;
+  stamp(intr, T_cam_board, sample, out);
+}
+
+cv::Rect DeviceMasker::stamp(const CameraIntrinsics& intr, const Eigen::Isometry3d& T_cam_board,
+                             const HapticSample& sample, cv::Mat& out) const {
+  if (!sample.valid) return {};
   // inflate_px as the raster's margin: the outlines grown geometrically, no dilation pass.
   const CapsuleRaster raster(intr, 0.02, model_.inflatePx);
   const Eigen::Isometry3d T_cam_base = T_cam_board * model_.T_board_base;
@@ -52,6 +57,7 @@ void DeviceMasker::render(const CameraIntrinsics& intr, const Eigen::Isometry3d&
     const Eigen::Isometry3d T_cam_link = T_cam_base * poses[i];
     raster.capsule(out, T_cam_link.translation(), T_cam_link * link.end, link.radius + grow, 255);
   }
+  return raster.touched();
 }
 
 }  // namespace imp::vhmr

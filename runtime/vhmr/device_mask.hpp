@@ -41,6 +41,10 @@ class DeviceMasker {
   // (re)allocated to the eye's size. An invalid sample clears it.
   void render(const CameraIntrinsics& intrinsics, const Eigen::Isometry3d& T_cam_board, const HapticSample& sample,
               cv::Mat& out);
+  // D stamped into `mask` (the eye's size, 0 wherever the caller wants 0: it only adds
+  // 255s); returns the rectangle that holds them (empty: none, or an invalid sample).
+  cv::Rect stamp(const CameraIntrinsics& intrinsics, const Eigen::Isometry3d& T_cam_board, const HapticSample& sample,
+                 cv::Mat& mask) const;
   const DeviceModel& model() const { return model_; }
 
  private:

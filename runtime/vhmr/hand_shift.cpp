@@ -19,14 +19,18 @@ void shiftMask(const cv::Mat& hand, const Eigen::Vector2d& shiftPx, cv::Mat& out
     out.release();
     return;
   }
-  const cv::Point d = wholePixels(shiftPx);
   out.create(hand.size(), hand.type());
   out.setTo(0);
-  // The overlap of the source rectangle and the moved one.
-  const cv::Rect all(0, 0, hand.cols, hand.rows);
-  const cv::Rect dst = (all + d) & all;
-  if (dst.empty()) return;
-  hand(dst - d).copyTo(out(dst));
+  shiftMaskWithin(hand, cv::Rect(0, 0, hand.cols, hand.rows), wholePixels(shiftPx), out);
+}
+
+cv::Rect shiftMaskWithin(const cv::Mat& hand, const cv::Rect& handBox, const cv::Point& shift, cv::Mat& out) {
+  // The overlap of the box moved and the image: the source is that less the shift.
+  const cv::Rect dst = (handBox + shift) & cv::Rect(0, 0, hand.cols, hand.rows);
+  if (dst.empty()) return {};
+  cv::Mat target = out(dst);
+  hand(dst - shift).copyTo(target);
+  return dst;
 }
 
 }  // namespace imp::vhmr

@@ -18,6 +18,10 @@ Eigen::Vector2d projectSeparation(const CameraIntrinsics& intrinsics, const Eige
 // CH: `hand` translated by `shiftPx` (rounded to whole pixels, as the compositor samples
 // the camera image at p - shift); pixels shifted in from outside are 0.
 void shiftMask(const cv::Mat& hand, const Eigen::Vector2d& shiftPx, cv::Mat& out);
+// The same into `out` kept at the hand's size and 0 where the moved hand is not: only
+// the hand's bounding box `handBox` is read and its moved place written. Returns that
+// place (clipped; empty when the hand moved out of the image or has no pixel).
+cv::Rect shiftMaskWithin(const cv::Mat& hand, const cv::Rect& handBox, const cv::Point& shift, cv::Mat& out);
 
 // The whole-pixel shift the compositor and shiftMask() use.
 inline cv::Point wholePixels(const Eigen::Vector2d& shiftPx) {

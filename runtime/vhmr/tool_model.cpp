@@ -54,10 +54,16 @@ void toolMasks(const ToolModel& tool, const CameraIntrinsics& intr, const Eigen:
     m->create(intr.height, intr.width, CV_8U);
     m->setTo(0);
   }
-  if (!tool.present) return;
+  stampToolMasks(tool, intr, T_cam_tool, handle, notHandle);
+}
+
+cv::Rect stampToolMasks(const ToolModel& tool, const CameraIntrinsics& intr, const Eigen::Isometry3d& T_cam_tool,
+                        cv::Mat& handle, cv::Mat& notHandle) {
+  if (!tool.present) return {};
   const CapsuleRaster raster(intr);
   raster.capsule(handle, T_cam_tool * tool.handle.from, T_cam_tool * tool.handle.to, tool.handle.radius, 255);
   raster.capsule(notHandle, T_cam_tool * tool.shaft.from, T_cam_tool * tool.shaft.to, tool.shaft.radius, 255);
+  return raster.touched();
 }
 
 }  // namespace imp::vhmr

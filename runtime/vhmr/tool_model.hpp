@@ -37,5 +37,9 @@ Result<ToolModel> parseToolModel(const ParamNode& node);
 // (re)allocated to the eye's size.
 void toolMasks(const ToolModel& tool, const CameraIntrinsics& intrinsics, const Eigen::Isometry3d& T_cam_tool,
                cv::Mat& handle, cv::Mat& notHandle);
+// The same stamped into masks the caller keeps at the eye's size (it only adds 255s);
+// returns the rectangle that holds what it stamped (empty: none).
+cv::Rect stampToolMasks(const ToolModel& tool, const CameraIntrinsics& intrinsics, const Eigen::Isometry3d& T_cam_tool,
+                        cv::Mat& handle, cv::Mat& notHandle);
 
 }  // namespace imp::vhmr
