@@ -179,6 +179,7 @@ endif()
 
 # The visuo-haptic masks (D, R, O, B, the hand's shift by S) on hand-made inputs.
 imp_test(vhmr_test SOURCES vhmr_test.cpp LIBS imp_vhmr imp_core opencv_core opencv_imgproc)
+imp_test(eye_pair_test SOURCES eye_pair_test.cpp LIBS imp_core Threads::Threads LABELS threads)
 # The bench's hand-on-handle misalignment from masks.
 imp_test(hand_alignment_test SOURCES hand_alignment_test.cpp LIBS imp_bench opencv_core opencv_imgproc)
 if(TARGET imp_driver_egl)

@@ -13,6 +13,7 @@
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/pipeline/haptic_to_vhmr.hpp"
 #include "runtime/bench/hand_alignment.hpp"
+#include "runtime/core/eye_pair.hpp"
 #include "runtime/core/lens_model.hpp"
 #include "runtime/core/image_mat.hpp"
 #include "runtime/core/json.hpp"
@@ -41,9 +42,11 @@ constexpr int kVisibleDiff = 24;
 struct Figures {
   double sqErr = 0, sqErrRaw = 0;  // over the scored device pixels: the composite, and plain video
   std::size_t scored = 0, deviceDiffering = 0, deviceVisible = 0, truthDevice = 0, trackedFrames = 0;
+  std::size_t baselineDiffers = 0;  // poses or masks of the one-core run unlike the two-core run's
+  double rightEyeOnWorkerPct = 0;   // frames whose right eye's segmentation and masks ran on the second core
   double sqErrVacated = 0;  // where the camera saw the hand and nothing is drawn now: the IBR's refill
   std::size_t vacated = 0, handAligned = 0;
-  SampleSeries misalignBefore, misalignAfter, ibrMs, plainMs, cpuMs, trackMs, segmentMs, masksMs;
+  SampleSeries misalignBefore, misalignAfter, ibrMs, plainMs, cpuMs, cpuOneCoreMs, trackMs, segmentMs, masksMs;
   std::size_t ibrTriangles = 0, proxyVertices = 0, images = 0, handPixels = 0;
   SampleSeries separationMm;  // |S| per scored frame
   bool separationFromHaptics = false;
@@ -54,6 +57,7 @@ struct Opened {
   std::unique_ptr<ibr::IbrRenderer> ibr;
   std::unique_ptr<render::Compositor> compositor;
   std::optional<tracking::FrameTracker> tracker;
+  std::optional<tracking::FrameTracker> oneCoreTracker;  // the same, its eyes in turn: the baseline
   std::optional<vision::HsiSegmenter> segmenter;
   std::optional<vhmr::EyeMasker> masker;
   product::Prototype noProduct;
@@ -104,9 +108,12 @@ Status openTracking(const ParamNode& config, Opened& o) {
     if (!parsed) return std::unexpected(parsed.error());
     o.trackingConfig = *parsed;
   }
-  auto detect = tracking::DetectStage::create(o.trackingConfig);
-  if (!detect) return std::unexpected(detect.error());
-  o.tracker.emplace(std::move(*detect), *product->board, o.rig->camera->calibration(), o.trackingConfig);
+  for (bool twoCores : {true, false}) {
+    auto detect = tracking::DetectStage::create(o.trackingConfig, twoCores);
+    if (!detect) return std::unexpected(detect.error());
+    (twoCores ? o.tracker : o.oneCoreTracker)
+        .emplace(std::move(*detect), *product->board, o.rig->camera->calibration(), o.trackingConfig);
+  }
   return {};
 }
 
@@ -198,17 +205,53 @@ class BenchRun {
   BenchRun(const BenchVhmrArgs& args, Opened& o) : args_(args), o_(o) {}
   Status frame(std::uint64_t index, const StereoFrame& f);
   Status writeFigures(const StereoFrame& f);
+  void finish() {
+    if (twoCoreRuns_ > 0) figures.rightEyeOnWorkerPct = 100.0 * twoCores_.rightEyesOnWorker() / twoCoreRuns_;
+  }
   Figures figures;
 
  private:
   Result<CompositedFrame> composite(const StereoFrame& f, bool vhmr, double& ms);
   void alignHand(const FrameTruth& truth, int eye);
+  struct EyeTimes {
+    double wallMs = 0, segmentMs = 0, masksMs = 0;  // stage times summed over the eyes
+  };
+  Result<EyeTimes> eyeStages(const StereoFrame& f, const vhmr::HapticSample& sample, EyePair& pair, EyeWork* eyes);
 
   const BenchVhmrArgs& args_;
   Opened& o_;
-  EyeWork eyes_[2];
+  EyeWork eyes_[2], oneCoreEyes_[2];
   Eigen::Isometry3d T_cam_board_[2];
+  // The eyes as VhmrStage runs them (two cores), and the same work on one for the baseline.
+  EyePair twoCores_{true}, oneCore_{false};
+  std::uint64_t twoCoreRuns_ = 0;
 };
+
+// Each eye's hand segmentation and masks on `pair`, as VhmrStage::prepare runs them.
+Result<BenchRun::EyeTimes> BenchRun::eyeStages(const StereoFrame& f, const vhmr::HapticSample& sample, EyePair& pair,
+                                               EyeWork* eyes) {
+  const StereoCalibration& cal = o_.rig->camera->calibration();
+  double segmentMs[2] = {0, 0}, masksMs[2] = {0, 0};
+  Status status[2];
+  auto work = [&](int e) {
+    const ImageView& image = e == 0 ? f.left : f.right;
+    const TimestampNs tSegment = monotonicNowNs();
+    eyes[e].hand.create(image.height, image.width, CV_8U);
+    status[e] = o_.segmenter->segment(image, toView(eyes[e].hand, PixelFormat::Gray8));
+    const TimestampNs tMasks = monotonicNowNs();
+    o_.masker->build(e == 0 ? cal.left : cal.right, T_cam_board_[e], eyes[e].hand, sample, eyes[e].masks);
+    eyes[e].vhmr = render::vhmrEyeFrom(eyes[e].masks, T_cam_board_[e], o_.masker->tool().present);
+    segmentMs[e] = nsToSeconds(tMasks - tSegment) * 1e3;
+    masksMs[e] = msSince(tMasks);
+  };
+  const TimestampNs t0 = monotonicNowNs();
+  pair.run(work);
+  twoCoreRuns_ += pair.parallel() ? 1 : 0;
+  EyeTimes t{msSince(t0), segmentMs[0] + segmentMs[1], masksMs[0] + masksMs[1]};
+  for (const Status& s : status)
+    if (!s) return std::unexpected(s.error());
+  return t;
+}
 
 Result<CompositedFrame> BenchRun::composite(const StereoFrame& f, bool vhmr, double& ms) {
   render::SceneState scene;
@@ -252,35 +295,38 @@ void BenchRun::alignHand(const FrameTruth& truth, int e) {
 
 // What the frame loop would run, timed (CPU), composited twice (VHMR on, then plain
 // video on the same frame for the GPU cost's baseline), then scored against the truth.
+// Each stage is run twice on the same input, as the frame loop runs it (each stage's two
+// eyes on two cores) and one eye after the other (the one-core baseline), which of the
+// two first taking turns so that neither always finds the caches warm; the two-core
+// run's results are composited and scored, and the baseline's must equal them.
 Status BenchRun::frame(std::uint64_t index, const StereoFrame& f) {
-  const TimestampNs t0 = monotonicNowNs();
-  const tracking::TrackingResult* r = o_.tracker->process(f).result;
+  const bool baselineFirst = index % 2 == 0;
+  double trackMs = 0, trackOneCoreMs = 0;
+  const tracking::TrackingResult *r = nullptr, *rOneCore = nullptr;
+  for (int pass = 0; pass < 2; ++pass) {
+    const bool baseline = (pass == 0) == baselineFirst;
+    const TimestampNs t0 = monotonicNowNs();
+    (baseline ? rOneCore : r) = (baseline ? o_.oneCoreTracker : o_.tracker)->process(f).result;
+    (baseline ? trackOneCoreMs : trackMs) = msSince(t0);
+  }
   if (r == nullptr || r->lost) return {};  // no pose: plain video, nothing to score
-  const double trackMs = msSince(t0);
+  figures.baselineDiffers += rOneCore == nullptr || !rOneCore->T_camL_board.isApprox(r->T_camL_board, 1e-12);
   // Not timed: the sim device steps its arm at 1 kHz up to the frame's time inside
   // readState(); the frame loop reads a latest-value slot the haptic loop filled.
-  const TimestampNs tHaptic = monotonicNowNs();
   auto sample = hapticSample(o_);
   if (!sample) return std::unexpected(sample.error());
-  const TimestampNs hapticNs = monotonicNowNs() - tHaptic;
   if (!sample->valid) return {};  // the haptic loop's first tick is still to come: plain video
   figures.separationMm.push_back(sample->separation.norm() * 1e3);
   const StereoCalibration& cal = o_.rig->camera->calibration();
   T_cam_board_[0] = r->T_camL_board;
   T_cam_board_[1] = cal.T_camR_camL() * r->T_camL_board;
-  double segmentMs = 0, masksMs = 0;
-  for (int e = 0; e < 2; ++e) {
-    const ImageView& image = e == 0 ? f.left : f.right;
-    const TimestampNs tSegment = monotonicNowNs();
-    eyes_[e].hand.create(image.height, image.width, CV_8U);
-    if (auto s = o_.segmenter->segment(image, toView(eyes_[e].hand, PixelFormat::Gray8)); !s) return s;
-    const TimestampNs tMasks = monotonicNowNs();
-    o_.masker->build(e == 0 ? cal.left : cal.right, T_cam_board_[e], eyes_[e].hand, *sample, eyes_[e].masks);
-    eyes_[e].vhmr = render::vhmrEyeFrom(eyes_[e].masks, T_cam_board_[e], o_.masker->tool().present);
-    segmentMs += nsToSeconds(tMasks - tSegment) * 1e3;
-    masksMs += msSince(tMasks);
-  }
-  const double cpuMs = nsToSeconds(monotonicNowNs() - t0 - hapticNs) * 1e3;
+  Result<EyeTimes> one, two;
+  if (baselineFirst) one = eyeStages(f, *sample, oneCore_, oneCoreEyes_), two = eyeStages(f, *sample, twoCores_, eyes_);
+  else two = eyeStages(f, *sample, twoCores_, eyes_), one = eyeStages(f, *sample, oneCore_, oneCoreEyes_);
+  if (!one) return std::unexpected(one.error());
+  if (!two) return std::unexpected(two.error());
+  for (int e = 0; e < 2; ++e)
+    figures.baselineDiffers += cv::norm(eyes_[e].masks.repaint, oneCoreEyes_[e].masks.repaint, cv::NORM_INF) > 0;
   for (const EyeWork& eye : eyes_) figures.handPixels += static_cast<std::size_t>(cv::countNonZero(eye.hand));
   double onMs = 0, offMs = 0;
   auto on = composite(f, true, onMs);
@@ -300,9 +346,10 @@ Status BenchRun::frame(std::uint64_t index, const StereoFrame& f) {
   // The first tracked frames warm caches and allocate: scored, but not timed.
   if (figures.trackedFrames >= static_cast<std::size_t>(args_.warmup)) {
     figures.trackMs.push_back(trackMs);
-    figures.segmentMs.push_back(segmentMs);
-    figures.masksMs.push_back(masksMs);
-    figures.cpuMs.push_back(cpuMs);
+    figures.segmentMs.push_back(two->segmentMs);
+    figures.masksMs.push_back(two->masksMs);
+    figures.cpuMs.push_back(trackMs + two->wallMs);
+    figures.cpuOneCoreMs.push_back(trackOneCoreMs + one->wallMs);
     figures.ibrMs.push_back(onMs);
     figures.plainMs.push_back(offMs);
   }
@@ -385,7 +432,11 @@ Json figuresJson(const Figures& f, const BenchVhmrArgs& args) {
               {"hand_vacated_psnr_db", fixed(psnrOf(f.sqErrVacated, 3 * f.vacated), 2)},
               {"hand_vacated_pixels", f.vacated},
               {"ibr_ms", ibrMs},
-              {"cpu_frame_ms", quantiles(f.cpuMs)},
+              {"cpu_frame_ms", quantiles(f.cpuMs)},  // each stage's eyes on two cores, as the frame loop runs them
+              {"cpu_frame_one_core_ms", quantiles(f.cpuOneCoreMs)},  // the same stages, one eye after the other
+              {"cpu_frame_p99_ratio_to_one_core", fixed(f.cpuMs.quantile(0.99) / f.cpuOneCoreMs.quantile(0.99), 2)},
+              {"one_core_results_differ", f.baselineDiffers},  // must be 0: the same poses and masks
+              {"right_eye_on_second_core_pct", fixed(f.rightEyeOnWorkerPct, 1)},
               {"cpu_stages_ms", {{"tracking", quantiles(f.trackMs)},
                                  {"hand_segmentation", quantiles(f.segmentMs)},
                                  {"vhmr_masks", quantiles(f.masksMs)}}},
@@ -409,9 +460,11 @@ void printTable(const Json& j) {
               j["separation"]["mm_max"].dump().c_str(), j["separation"]["source"].get<std::string>().c_str());
   std::printf("  IBR cost p50 / p99 (llvmpipe)     %s / %s ms\n", j["ibr_ms"]["p50"].dump().c_str(),
               j["ibr_ms"]["p99"].dump().c_str());
-  std::printf("  CPU frame p99 (track+segment+masks) %6s ms   target <= 5 at 90 Hz\n",
-              j["cpu_frame_ms"]["p99"].dump().c_str());
-  std::printf("    of which VHMR masks p99             %6s ms   (tracking %s, hand segmentation %s)\n",
+  std::printf("  CPU frame p99 (track+segment+masks) %6s ms   target <= 5 at 90 Hz\n", j["cpu_frame_ms"]["p99"].dump().c_str());
+  std::printf("    the same, one eye after the other   %6s ms   (ratio %s; results differing: %s)\n",
+              j["cpu_frame_one_core_ms"]["p99"].dump().c_str(), j["cpu_frame_p99_ratio_to_one_core"].dump().c_str(),
+              j["one_core_results_differ"].dump().c_str());
+  std::printf("    VHMR masks p99, both eyes' CPU time %6s ms   (tracking %s, hand segmentation %s)\n",
               j["cpu_stages_ms"]["vhmr_masks"]["p99"].dump().c_str(), j["cpu_stages_ms"]["tracking"]["p99"].dump().c_str(),
               j["cpu_stages_ms"]["hand_segmentation"]["p99"].dump().c_str());
   std::printf("  PNGs: %s\n", j["pngs"].dump().c_str());
@@ -440,6 +493,7 @@ int runBench(const BenchVhmrArgs& args) {
   }
   if (!args.json) std::fprintf(stderr, "\n");
   if (o.haptics) o.haptics->stop();
+  run.finish();
   const Json j = figuresJson(run.figures, args);
   if (args.json) std::cout << formatJson(j) << "\n";
   else printTable(j);

@@ -36,15 +36,15 @@ bool VhmrStage::prepare(const Eigen::Isometry3d& T_camL_board, const std::array<
   slot_.refresh();
   const vhmr::HapticSample& sample = slot_.front();
   if (!sample.valid) return false;
-  handSeen_ = false;
-  for (int e = 0; e < 2; ++e) {
+  // Each eye on its own core (runtime/core/eye_pair.hpp): its H, then its masks.
+  auto eyeWork = [&](int e) {
     const Eigen::Isometry3d T_cam_board = e == 0 ? T_camL_board : Eigen::Isometry3d(calibration_.T_camR_camL() * T_camL_board);
     hands_[e] = handOf(e, hands[e], cameras[e]);
-    handSeen_ = handSeen_ || (!hands_[e].empty() && cv::countNonZero(hands_[e]) > 0);
-    vhmr::EyeMasks& m = masks_[e];
-    masker_.build(e == 0 ? calibration_.left : calibration_.right, T_cam_board, hands_[e], sample, m);
-    eyes_[e] = render::vhmrEyeFrom(m, T_cam_board, masker_.tool().present);
-  }
+    masker_.build(e == 0 ? calibration_.left : calibration_.right, T_cam_board, hands_[e], sample, masks_[e]);
+    eyes_[e] = render::vhmrEyeFrom(masks_[e], T_cam_board, masker_.tool().present);
+  };
+  eyePair_.run(eyeWork);
+  handSeen_ = !masks_[0].handBox.empty() || !masks_[1].handBox.empty();
   return true;
 }
 

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include "runtime/core/eye_pair.hpp"
 #include "runtime/core/triple_buffer.hpp"
 #include "runtime/ibr/ibr_renderer.hpp"
 #include "runtime/render/compositor.hpp"
@@ -32,7 +33,7 @@ class VhmrStage {
 
   // Both eyes' masks at the tracked pose, with the hand masks H (either may be empty:
   // then segmented from `cameras` where segmentHands() was called), from the newest
-  // published sample. False: no sample yet (nothing to erase or draw).
+  // published sample; the eyes on two cores. False: no sample yet (nothing to erase or draw).
   bool prepare(const Eigen::Isometry3d& T_camL_board, const std::array<ImageView, 2>& hands,
                const std::array<ImageView, 2>& cameras);
   bool handSeen() const { return handSeen_; }  // the last prepare()'s H had hand pixels
@@ -54,6 +55,7 @@ class VhmrStage {
   bool handSeen_ = false;
   std::array<render::VhmrEye, 2> eyes_;
   std::size_t images_ = 0;
+  EyePair eyePair_;
 };
 
 }  // namespace imp::pipeline
