@@ -35,9 +35,10 @@ TEST(FuzzFindings, ACalibrationFileThatIsNotAMapIsAnError) {
 
 TEST(FuzzFindings, ACalibrationMatrixIsCheckedBeforeOpenCvSizesIt) {
   const std::string head = "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: !!opencv-matrix\n";
-  // `cols:_` is no `cols`: OpenCV would have asked for 80 GB.
+  // `cols:_` is no `cols`: OpenCV would have asked for 80 GB. yaml-cpp, which reads the text
+  // first, finds no value for it.
   expectCalibrationError("cols.yaml", head + "   rows: 5\n   cols:_ 1\n   dt: d\n   data: [ 1., 2. ]\n",
-                         "camera_matrix: not an OpenCV matrix");
+                         "cols.yaml:8: not OpenCV FileStorage YAML");
   expectCalibrationError("rows.yaml", head + "   rows: 300000\n   cols: 300000\n   dt: d\n   data: [ 1. ]\n",
                          "camera_matrix: expected 9 values");
   expectCalibrationError("dt.yaml", head + "   rows: 3\n   cols: 3\n   dt: \"9000000d\"\n   data: [ 1., 2., 3., 4., 5., 6., 7., 8., 9. ]\n",
@@ -49,6 +50,18 @@ TEST(FuzzFindings, ACalibrationMatrixIsCheckedBeforeOpenCvSizesIt) {
 TEST(FuzzFindings, ACalibrationOpenCvWouldHangOnIsRefusedFirst) {
   expectCalibrationError("hang.yaml", "%YAML:1.%rix\n   rows: 3\n  : \n-ortior", "not OpenCV FileStorage YAML");
   expectCalibrationError("hang2.yaml", "%YAML:1.0\n   rows: 3\n  x: \n-ortior", "hang2.yaml:2");
+}
+
+// And on this (162 bytes, fuzz.calibration in a CI run): documents after documents with list
+// items and indented keys between them. yaml-cpp reads it first; OpenCV never sees it.
+TEST(FuzzFindings, ACalibrationOfSeveralDocumentsIsRefusedBeforeOpenCvSeesIt) {
+  std::ifstream in(std::string(IMP_TEST_CONFIG_DIR) + "/../tests/fuzz/corpus/calibration/hang-opencv-yaml-documents.yaml");
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  ASSERT_GT(text.size(), 100u);
+  expectCalibrationError("documents.yaml", text, "not OpenCV FileStorage YAML");
+  expectCalibrationError("two.yaml", "%YAML:1.0\n---\nimage_width: 640\n---\nimage_width: 640\n", "several YAML documents");
+  // yaml-cpp's own LoadAll never returns on this one (5 bytes, fuzz.calibration): the documents are counted to two.
+  expectCalibrationError("endless.yaml", ",L:M!", "not OpenCV FileStorage YAML");
 }
 
 TEST(FuzzFindings, AnEventSequenceFromThePeerIsClampedNotCast) {

@@ -2,6 +2,10 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/eigen.hpp>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/yaml.h>
+
+#include <sstream>
 
 #include "runtime/core/config_files.hpp"
 
@@ -106,10 +110,63 @@ Status checkFirstKey(const std::string& path, const std::string& text) {
   return {};
 }
 
+// Counts documents and nothing else.
+struct DocumentCounter : YAML::EventHandler {
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// Documents in `body`, counted up to two: yaml-cpp 0.7's LoadAll never returns on some
+// texts (found by fuzzing: ",L:M!"), its parser handing out documents without end.
+int documentsUpToTwo(const std::string& body) {
+  std::istringstream in(body);
+  YAML::Parser parser(in);
+  DocumentCounter counter;
+  int n = 0;
+  while (n < 2 && parser.HandleNextDocument(counter)) ++n;
+  return n;
+}
+
+// More texts hang it (found by fuzzing: documents after documents, with list items and
+// indented keys between them), so a text reaches it only when yaml-cpp reads it as what
+// OpenCV writes: one document, a map with its keys at column 0.
+Status checkShape(const std::string& path, const std::string& text) {
+  std::string body = text;
+  if (body.rfind("%YAML:", 0) == 0) body.erase(0, std::min(body.find('\n'), body.size()));  // OpenCV's own header
+  YAML::Node document;
+  int documents = 0;
+  try {
+    documents = documentsUpToTwo(body);
+    if (documents == 1) document = YAML::Load(body);
+  } catch (const YAML::Exception& e) {
+    return fail(ErrorCode::InvalidArgument,
+                path + ":" + std::to_string(e.mark.line + 1) + ": not OpenCV FileStorage YAML: " + e.msg);
+  }
+  if (documents != 1)
+    return fail(ErrorCode::InvalidArgument, path + ": not OpenCV FileStorage YAML: " +
+                                                (documents == 0 ? "no YAML document" : "several YAML documents") +
+                                                ", expected one");
+  if (!document.IsMap())
+    return fail(ErrorCode::InvalidArgument, path + ": expected a map of keys (image_width, camera_matrix_left, ...)");
+  for (const auto& entry : document)
+    if (entry.first.Mark().column != 0)
+      return fail(ErrorCode::InvalidArgument, path + ":" + std::to_string(entry.first.Mark().line + 1) +
+                                                  ": not OpenCV FileStorage YAML: a key not at column 0");
+  return {};
+}
+
 Result<cv::FileStorage> openStorage(const std::string& path) {
   auto text = config::readTextFile(path);
   if (!text) return std::unexpected(text.error());
   if (auto s = checkFirstKey(path, *text); !s) return std::unexpected(s.error());
+  if (auto s = checkShape(path, *text); !s) return std::unexpected(s.error());
   cv::FileStorage fs;
   try {
     fs.open(*text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
