@@ -49,14 +49,7 @@ void EyeMasker::keepMasks(EyeMasks& out, cv::Size size, bool hasTool, bool hasHa
   hasHand ? keepZeroed(out.correctedHand, size, was.correctedHand) : out.correctedHand.release();
   hasHand ? keepZeroed(out.grownHand, size, was.grownHand) : out.grownHand.release();
   // The results: a kept one is cleared by combine(), over what this frame does not write.
-  auto result = [&](cv::Mat& m, bool present) {
-    if (!present) {
-      m.release();
-    } else if (!kept(m, size)) {
-      m.create(size, CV_8U);
-      m.setTo(0);
-    }
-  };
+  auto result = [&](cv::Mat& m, bool present) { present ? keepZeroed(m, size, {}) : m.release(); };
   result(out.virtualGraphics, hasTool);
   result(out.handFront, hasHand);
   result(out.overlay, hasTool || hasHand);
