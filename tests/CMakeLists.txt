@@ -90,7 +90,7 @@ add_dependencies(behavior_test faulty_fmu)
 imp_test(fmu_cli_test SOURCES fmu_cli_test.cpp fmu_errors_test.cpp LIBS imp_behavior imp_core PkgConfig::LIBZIP)
 add_dependencies(fmu_cli_test imp imp_fmus)
 if(TARGET imp_driver_v4l2)
-  imp_test(v4l2_driver_test SOURCES v4l2_driver_test.cpp LIBS imp_driver_v4l2 imp_core opencv_core opencv_imgcodecs
+  imp_test(v4l2_driver_test SOURCES v4l2_driver_test.cpp fake_uvcvideo.cpp LIBS imp_driver_v4l2 imp_core opencv_core opencv_imgcodecs
            LABELS threads sanitized)
 endif()
 if(TARGET imp_driver_egl)

@@ -11,13 +11,14 @@ HardwareProbe sample() {
   HardwareProbe p;
   p.video.built = p.hid.built = p.gpio.built = true;
   drivers::VideoDeviceInfo cam{"/dev/video0", {"/dev/v4l/by-id/usb-HMD_Left-video-index0"}, "uvcvideo", "HMD Left",
-                               "usb-0000:00:14.0-1", true, "video capture", "", {}};
+                               "usb-0000:00:14.0-1", true, "video capture", "", {}, {}};
   drivers::VideoFrameSize discrete{800, 600, 0, 0, 0, 0, {30, 7.5}, 0, 0};
   drivers::VideoFrameSize stepwise{160, 120, 1920, 1080, 16, 8, {}, 0, 0};
   cam.formats = {{"YUYV", "YUYV 4:2:2", false, {discrete}}, {"MJPG", "Motion-JPEG", true, {stepwise}}};
   drivers::VideoDeviceInfo meta{"/dev/video1", {}, "uvcvideo", "HMD Left", "usb-0000:00:14.0-1", false,
-                                "metadata capture", "", {}};
-  drivers::VideoDeviceInfo denied{"/dev/video2", {}, "", "", "", false, "", "cannot open: Permission denied", {}};
+                                "metadata capture", "", {}, {}};
+  drivers::VideoDeviceInfo denied{"/dev/video2", {}, "", "", "", false, "", "cannot open: Permission denied", {}, {}};
+  cam.controls = {{"exposure", "100 us", 3, 2047, 1, 250, 250, "on"}, {"saturation", "", 0, 255, 1, 128, 180, ""}};
   p.video.found = {cam, meta, denied};
   drivers::HidDeviceInfo knob{"/dev/hidraw1", 0x077d, 0x0410, 0x0400, "PM-0042", "Griffin", "PowerMate", {{1, 1}}, 0, "usb"};
   p.hid.found = {knob};
@@ -31,6 +32,8 @@ TEST(DevicesProbe, TextGroupsNodesPerCameraAndShowsWhatARigConfigNeeds) {
   for (const char* line : {"Video devices (V4L2):\n  HMD Left (usb-0000:00:14.0-1), uvcvideo:\n    /dev/video0  video capture\n",
                            "      /dev/v4l/by-id/usb-HMD_Left-video-index0\n", "      YUYV  YUYV 4:2:2\n        800x600  30, 7.5 fps\n",
                            "      MJPG  Motion-JPEG (compressed)\n        160x120 - 1920x1080 step 16x8\n",
+                           "      controls.exposure: 250 (3..2047 100 us, default 250; auto on)\n",
+                           "      controls.saturation: 180 (0..255, default 128)\n",
                            "    /dev/video1  metadata capture (not a camera the v4l2 backend opens)\n",
                            "  /dev/video2: cannot open: Permission denied\n",
                            "  077d:0410  Griffin PowerMate  serial PM-0042\n    /dev/hidraw1  usage 0x0001:0x0001  interface 0  usb\n",
@@ -59,7 +62,9 @@ TEST(DevicesProbe, JsonCarriesTheSameFindings) {
   const std::string text = json::formatJson(probeJson(sample()));
   for (const char* part : {"\"path\": \"/dev/video0\", \"links\": [\"/dev/v4l/by-id/usb-HMD_Left-video-index0\"]",
                            "\"fourcc\": \"YUYV\"", "{\"width\": 800, \"height\": 600, \"fps\": [30, 7.5]}",
-                           "\"max_width\": 1920", "\"error\": \"cannot open: Permission denied\"", "\"id\": \"077d:0410\"",
+                           "\"max_width\": 1920",
+                           "{\"key\": \"exposure\", \"unit\": \"100 us\", \"min\": 3, \"max\": 2047, \"step\": 1, \"default\": 250, "
+                           "\"current\": 250, \"auto\": true}", "\"error\": \"cannot open: Permission denied\"", "\"id\": \"077d:0410\"",
                            "\"usages\": [{\"usage_page\": 1, \"usage\": 1}]", "\"name\": \"gpiochip0\"", "\"lines\": 2",
                            "\"name\": \"GPIO17\""})
     EXPECT_NE(text.find(part), std::string::npos) << part << "\n---\n" << text;

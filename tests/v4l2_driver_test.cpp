@@ -1,6 +1,7 @@
-// The V4L2 backend against a fake device that implements the ioctls: the
-// negotiation and mmap streaming sequence, YUYV conversion, stereo pairing by
-// timestamp and buffers queued back after use - no camera needed.
+// The V4L2 backend against a fake device that answers as uvcvideo does (fake_uvcvideo.hpp):
+// the negotiation and mmap streaming sequence, the rate read back, controls with their auto
+// modes, error-flagged buffers, YUYV conversion, stereo pairing by timestamp and buffers
+// queued back after use - no camera needed.
 #include <gtest/gtest.h>
 #include <linux/videodev2.h>
 #include <sys/mman.h>
@@ -9,6 +10,8 @@
 #include <cstdio>
 #include <deque>
 #include <map>
+#include <random>
+#include <algorithm>
 #include <opencv2/imgcodecs.hpp>
 
 #include "drivers/v4l2/mjpeg_frame.hpp"
@@ -16,165 +19,14 @@
 #include "drivers/v4l2/stereo_pairer.hpp"
 #include "drivers/v4l2/v4l2_probe.hpp"
 #include "drivers/v4l2/v4l2_stereo_camera.hpp"
+#include "fake_uvcvideo.hpp"
 #include "runtime/core/yaml_loader.hpp"
 
 namespace imp {
 namespace {
 
-struct FakeCamera {
-  int width = 800, height = 600;
-  TimestampNs offsetNs = 0;  // when this camera's frame n is taken: n * period + offset
-  std::uint32_t pixfmt = 0;
-  std::vector<std::vector<std::uint8_t>> buffers;
-  std::deque<int> queued;
-  bool streaming = false;
-  std::uint32_t sequence = 0;
-  std::vector<std::uint32_t> ioctls;
-  std::map<std::uint32_t, std::int32_t> controls;
-  bool metadata = false;  // UVC's second node per camera: no video formats
-  bool unplugged = false;
-  int opens = 0;  // open() calls, failed ones too
-};
-
-// What the fake's capture nodes offer, for the probe: YUYV in two discrete sizes (one
-// with a continuous rate range), MJPG in a stepwise size range.
-int enumerate(unsigned long req, void* arg) {
-  switch (req) {
-    case VIDIOC_ENUM_FMT: {
-      auto* d = static_cast<v4l2_fmtdesc*>(arg);
-      if (d->type != V4L2_BUF_TYPE_VIDEO_CAPTURE || d->index > 1) return errno = EINVAL, -1;
-      d->pixelformat = d->index == 0 ? V4L2_PIX_FMT_YUYV : V4L2_PIX_FMT_MJPEG;
-      d->flags = d->index == 0 ? 0 : V4L2_FMT_FLAG_COMPRESSED;
-      std::snprintf(reinterpret_cast<char*>(d->description), sizeof d->description, "%s",
-                    d->index == 0 ? "YUYV 4:2:2" : "Motion-JPEG");
-      return 0;
-    }
-    case VIDIOC_ENUM_FRAMESIZES: {
-      auto* f = static_cast<v4l2_frmsizeenum*>(arg);
-      if (f->pixel_format == V4L2_PIX_FMT_MJPEG && f->index == 0) {
-        f->type = V4L2_FRMSIZE_TYPE_STEPWISE;
-        f->stepwise = {160, 1920, 16, 120, 1080, 8};
-        return 0;
-      }
-      if (f->pixel_format != V4L2_PIX_FMT_YUYV || f->index > 1) return errno = EINVAL, -1;
-      f->type = V4L2_FRMSIZE_TYPE_DISCRETE;
-      f->discrete = f->index == 0 ? v4l2_frmsize_discrete{800, 600} : v4l2_frmsize_discrete{640, 480};
-      return 0;
-    }
-    case VIDIOC_ENUM_FRAMEINTERVALS: {
-      auto* i = static_cast<v4l2_frmivalenum*>(arg);
-      if (i->width == 800 && i->index < 2) {
-        i->type = V4L2_FRMIVAL_TYPE_DISCRETE;
-        i->discrete = {1, i->index == 0 ? 30u : 15u};
-        return 0;
-      }
-      if (i->width != 640 || i->index > 0) return errno = EINVAL, -1;
-      i->type = V4L2_FRMIVAL_TYPE_CONTINUOUS;
-      i->stepwise = {{1, 60}, {1, 5}, {1, 1}};
-      return 0;
-    }
-    default: return errno = EINVAL, -1;
-  }
-}
-
-class FakeV4l2 final : public drivers::V4l2Io {
- public:
-  std::map<std::string, int> paths = {{"/dev/video0", 10}, {"/dev/video2", 11}};
-  std::map<int, FakeCamera> cams;
-  std::map<std::string, int> denied;  // path -> errno of its open()
-  drivers::V4l2Nodes nodes;
-  int open(const char* path) override {
-    if (auto d = denied.find(path); d != denied.end()) return errno = d->second, -1;
-    auto it = paths.find(path);
-    if (it == paths.end()) return errno = ENOENT, -1;
-    FakeCamera& c = cams[it->second];
-    ++c.opens;
-    if (c.unplugged) return errno = ENOENT, -1;  // its node is gone until it is plugged back
-    c.queued.clear();
-    c.streaming = false;
-    return it->second;
-  }
-  int close(int) override { return 0; }
-  drivers::V4l2Nodes listNodes() override { return nodes; }
-  FakeCamera& at(const std::string& path) { return cams.at(paths.at(path)); }
-  void* mmap(std::size_t length, int fd, off_t offset) override {
-    FakeCamera& c = cams.at(fd);
-    const std::size_t index = static_cast<std::size_t>(offset) / length;
-    return index < c.buffers.size() ? c.buffers[index].data() : MAP_FAILED;
-  }
-  int munmap(void*, std::size_t) override { return 0; }
-  // An unplugged device polls ready (POLLERR) and then fails every ioctl with ENODEV, as UVC does.
-  int poll(int fd, int) override {
-    const FakeCamera& c = cams.at(fd);
-    return c.unplugged || (c.streaming && !c.queued.empty()) ? 1 : 0;
-  }
-  int ioctl(int fd, unsigned long req, void* arg) override {
-    FakeCamera& c = cams.at(fd);
-    c.ioctls.push_back(static_cast<std::uint32_t>(req));
-    if (c.unplugged) return errno = ENODEV, -1;
-    switch (req) {
-      case VIDIOC_QUERYCAP: {
-        auto* cap = static_cast<v4l2_capability*>(arg);
-        const std::uint32_t caps = (c.metadata ? V4L2_CAP_META_CAPTURE : V4L2_CAP_VIDEO_CAPTURE) | V4L2_CAP_STREAMING;
-        cap->capabilities = caps | V4L2_CAP_DEVICE_CAPS;
-        cap->device_caps = caps;
-        std::snprintf(reinterpret_cast<char*>(cap->driver), sizeof cap->driver, "uvcvideo");
-        std::snprintf(reinterpret_cast<char*>(cap->card), sizeof cap->card, "HMD Camera %d", fd);
-        std::snprintf(reinterpret_cast<char*>(cap->bus_info), sizeof cap->bus_info, "usb-0000:00:14.0-%d", fd - 9);
-        return 0;
-      }
-      case VIDIOC_ENUM_FMT:
-        if (c.metadata) return errno = EINVAL, -1;
-        [[fallthrough]];
-      case VIDIOC_ENUM_FRAMESIZES:
-      case VIDIOC_ENUM_FRAMEINTERVALS: return enumerate(req, arg);
-      case VIDIOC_S_FMT: {
-        auto* f = static_cast<v4l2_format*>(arg);
-        if (f->fmt.pix.pixelformat != V4L2_PIX_FMT_YUYV) f->fmt.pix.pixelformat = V4L2_PIX_FMT_YUYV;  // all it has
-        f->fmt.pix.width = static_cast<std::uint32_t>(c.width);
-        f->fmt.pix.height = static_cast<std::uint32_t>(c.height);
-        f->fmt.pix.bytesperline = static_cast<std::uint32_t>(c.width * 2);
-        c.pixfmt = f->fmt.pix.pixelformat;
-        return 0;
-      }
-      case VIDIOC_S_PARM: return 0;
-      case VIDIOC_S_CTRL: {
-        auto* ctl = static_cast<v4l2_control*>(arg);
-        c.controls[ctl->id] = ctl->value;
-        return 0;
-      }
-      case VIDIOC_REQBUFS: {
-        auto* r = static_cast<v4l2_requestbuffers*>(arg);
-        c.buffers.assign(r->count, std::vector<std::uint8_t>(static_cast<std::size_t>(c.width * c.height * 2)));
-        return 0;
-      }
-      case VIDIOC_QUERYBUF: {
-        auto* b = static_cast<v4l2_buffer*>(arg);
-        b->length = static_cast<std::uint32_t>(c.buffers[b->index].size());
-        b->m.offset = b->index * b->length;
-        return 0;
-      }
-      case VIDIOC_QBUF: c.queued.push_back(static_cast<int>(static_cast<v4l2_buffer*>(arg)->index)); return 0;
-      case VIDIOC_STREAMON: c.streaming = true; return 0;
-      case VIDIOC_STREAMOFF: c.streaming = false; return 0;
-      case VIDIOC_DQBUF: {
-        if (c.queued.empty()) return errno = EAGAIN, -1;
-        auto* b = static_cast<v4l2_buffer*>(arg);
-        b->index = static_cast<std::uint32_t>(c.queued.front());
-        c.queued.pop_front();
-        auto& px = c.buffers[b->index];
-        for (std::size_t i = 0; i < px.size(); i += 2) px[i] = 120, px[i + 1] = 128;  // grey: Y 120, U = V = 128
-        const TimestampNs t = static_cast<TimestampNs>(c.sequence) * 33'333'333 + c.offsetNs;
-        b->timestamp = {static_cast<time_t>(t / 1'000'000'000), static_cast<suseconds_t>(t % 1'000'000'000 / 1000)};
-        b->flags = V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
-        b->bytesused = static_cast<std::uint32_t>(px.size());
-        b->sequence = c.sequence++;
-        return 0;
-      }
-      default: return errno = EINVAL, -1;
-    }
-  }
-};
+using fake::FakeCamera;
+using fake::FakeV4l2;
 
 struct Opened {
   std::shared_ptr<FakeV4l2> fake = std::make_shared<FakeV4l2>();
@@ -182,13 +34,13 @@ struct Opened {
   Result<std::unique_ptr<StereoCamera>> camera = fail(ErrorCode::Internal, "not opened");
 };
 
-void open(Opened& o, const std::string& extra = "") {
+void open(Opened& o, const std::string& extra = "", const std::string& controls = "{saturation: 180, exposure: 150}") {
   DeviceRegistry registry;
   auto fake = o.fake;
   drivers::registerV4l2Camera(registry, [fake] { return fake; }, [&o] { return o.now; });
   const std::string yaml = "backend: v4l2\nleft: {device: /dev/video0}\nright: {device: /dev/video2}\n"
                            "calibration: " + std::string(IMP_TEST_CONFIG_DIR) + "/calibration/sim-stereo.yaml\n" +
-                           "controls: {saturation: 180, exposure: 150}\n" + extra;
+                           "controls: " + controls + "\n" + extra;
   static ParamNode node;
   node = *config::parseYaml(yaml, "rig.yaml");
   static const ParamNode root;
@@ -203,7 +55,7 @@ TEST(V4l2Camera, NegotiatesStreamsPairsAndQueuesBuffersBack) {
   FakeCamera& left = o.fake->cams.at(10);
   EXPECT_EQ(left.pixfmt, V4L2_PIX_FMT_YUYV);
   EXPECT_EQ(left.buffers.size(), 4u);
-  EXPECT_EQ(left.controls.at(V4L2_CID_SATURATION), 180);  // §6.5.2: saturation up for the glove
+  EXPECT_EQ(left.control(V4L2_CID_SATURATION), 180);  // §6.5.2: saturation up for the glove
   EXPECT_EQ(left.ioctls.front(), static_cast<std::uint32_t>(VIDIOC_QUERYCAP));
   o.fake->cams.at(11).offsetNs = 2'000'000;  // the right camera runs 2 ms late: within tolerance
   ASSERT_TRUE((*o.camera)->start());
@@ -290,7 +142,7 @@ TEST(V4l2Camera, AVanishedEyeIsReopenedWithBackoffWhileTheOtherGoesOnMono) {
   EXPECT_EQ(right.opens, 5);
   EXPECT_EQ(right.pixfmt, V4L2_PIX_FMT_YUYV);
   EXPECT_TRUE(right.streaming);
-  EXPECT_EQ(right.controls.at(V4L2_CID_SATURATION), 180);
+  EXPECT_EQ(right.control(V4L2_CID_SATURATION), 180);
   for (int i = 0; i < 3; ++i) expectFrame(camera, true, mono);  // stereo again
   EXPECT_EQ(right.queued.size(), 4u);
   ASSERT_TRUE(camera.stop());
@@ -321,6 +173,123 @@ TEST(V4l2Camera, BadReopenBackoffNamesTheKey) {
   ASSERT_FALSE(o.camera);
   EXPECT_NE(o.camera.error().message.find("reopen_backoff_s: expected [first, max]"), std::string::npos)
       << o.camera.error().message;
+}
+
+// uvcvideo refuses a manual exposure or white balance while its auto mode is on (EACCES):
+// the backend turns the auto modes off in the same S_EXT_CTRLS, ahead of the values.
+TEST(V4l2Camera, ManualExposureAndWhiteBalanceTakeEffectWithTheirAutoModesOff) {
+  FakeV4l2 strict;  // the fake is as strict as the kernel: a plain write under auto fails
+  strict.cams[10];
+  v4l2_control exposure{V4L2_CID_EXPOSURE_ABSOLUTE, 150};
+  EXPECT_NE(strict.ioctl(10, VIDIOC_S_CTRL, &exposure), 0);
+  EXPECT_EQ(errno, EACCES);
+  Opened o;
+  open(o, "", "{exposure: 150, white_balance: 4655, saturation: 180}");
+  ASSERT_TRUE(o.camera) << o.camera.error().message;
+  for (int fd : {10, 11}) {
+    const FakeCamera& c = o.fake->cams.at(fd);
+    EXPECT_EQ(c.control(V4L2_CID_EXPOSURE_AUTO), V4L2_EXPOSURE_MANUAL);
+    EXPECT_EQ(c.control(V4L2_CID_EXPOSURE_ABSOLUTE), 150);
+    EXPECT_EQ(c.control(V4L2_CID_AUTO_WHITE_BALANCE), 0);
+    EXPECT_EQ(c.control(V4L2_CID_WHITE_BALANCE_TEMPERATURE), 4660);  // the camera's step is 10 K
+    EXPECT_EQ(c.control(V4L2_CID_EXPOSURE_AUTO_PRIORITY), 0);        // the rate stays fixed in low light
+    EXPECT_EQ(c.control(V4L2_CID_SATURATION), 180);
+    EXPECT_EQ(std::count(c.ioctls.begin(), c.ioctls.end(), static_cast<std::uint32_t>(VIDIOC_S_EXT_CTRLS)), 1);
+    EXPECT_EQ(std::count(c.ioctls.begin(), c.ioctls.end(), static_cast<std::uint32_t>(VIDIOC_S_CTRL)), 0);
+  }
+  Opened untouched;  // no exposure configured: the camera's auto exposure is left alone
+  open(untouched, "", "{saturation: 180}");
+  ASSERT_TRUE(untouched.camera) << untouched.camera.error().message;
+  EXPECT_EQ(untouched.fake->cams.at(10).control(V4L2_CID_EXPOSURE_AUTO), 3);
+}
+
+TEST(V4l2Camera, AControlTheCameraLacksOrCannotTakeNamesTheKey) {
+  Opened range;
+  open(range, "", "{exposure: 5000}");
+  ASSERT_FALSE(range.camera);
+  EXPECT_NE(range.camera.error().message.find("controls.exposure: 5000 is outside /dev/video0's range 3..2047 "
+                                              "(units of 100 us)"),
+            std::string::npos)
+      << range.camera.error().message;
+  Opened missing;
+  missing.fake->cams[10].controls.erase(V4L2_CID_GAIN);
+  open(missing, "", "{gain: 10}");
+  ASSERT_FALSE(missing.camera);
+  EXPECT_NE(missing.camera.error().message.find("controls.gain: /dev/video0 has no such control"), std::string::npos)
+      << missing.camera.error().message;
+  Opened noAuto;  // a camera with manual exposure only: nothing to turn off, the value is set
+  for (int fd : {10, 11}) {
+    noAuto.fake->cams[fd].controls.erase(V4L2_CID_EXPOSURE_AUTO);
+    noAuto.fake->cams[fd].controls.at(V4L2_CID_EXPOSURE_ABSOLUTE).master = 0;
+  }
+  open(noAuto, "", "{exposure: 100}");
+  ASSERT_TRUE(noAuto.camera) << noAuto.camera.error().message;
+  EXPECT_EQ(noAuto.fake->cams.at(10).control(V4L2_CID_EXPOSURE_ABSOLUTE), 100);
+}
+
+TEST(V4l2Camera, TheRateInForceIsReadBackReportedAndSetsThePairing) {
+  Opened o;
+  open(o, "fps: 25\n");  // the camera lists 30 and 15 fps at 800x600: it takes 30
+  ASSERT_TRUE(o.camera) << o.camera.error().message;
+  EXPECT_DOUBLE_EQ((*o.camera)->mode().fps, 30.0);
+  EXPECT_NE((*o.camera)->describe().find("@ 30 Hz"), std::string::npos);
+  Opened apart;  // the right camera has 15 fps only: the eyes could not pair every frame
+  apart.fake->cams[11].sizes = {{800, 600, {15}}};
+  open(apart);
+  ASSERT_FALSE(apart.camera);
+  EXPECT_NE(apart.camera.error().message.find("the cameras run at different rates (left 30"), std::string::npos)
+      << apart.camera.error().message;
+}
+
+TEST(V4l2Camera, ErrorFlaggedBuffersAreRequeuedUnseenAndCounted) {
+  Opened o;
+  open(o);
+  ASSERT_TRUE(o.camera) << o.camera.error().message;
+  FakeCamera& left = o.fake->cams.at(10);
+  left.errorSequences = {1, 2};
+  ASSERT_TRUE((*o.camera)->start());
+  std::uint64_t dropped = 0;
+  for (int i = 0; i < 4; ++i) {
+    auto lease = (*o.camera)->acquire(1'000'000'000);
+    ASSERT_TRUE(lease) << lease.error().message;
+    EXPECT_FALSE((*lease)->right.empty());
+    EXPECT_EQ(left.queued.size(), 4u);  // the damaged buffers went back to the driver
+    dropped = (*lease)->droppedTotal;
+  }
+  EXPECT_GE(dropped, 2u);  // the two damaged frames, and the right frames they left unpaired
+  EXPECT_GE(left.sequence, 6u);
+}
+
+TEST(V4l2Camera, EioAtStreamOnIsTheUsbBandwidthNotAnUnpluggedCamera) {
+  Opened o;
+  open(o);
+  ASSERT_TRUE(o.camera) << o.camera.error().message;
+  o.fake->cams.at(11).bandwidthShort = true;
+  auto started = (*o.camera)->start();
+  ASSERT_FALSE(started);
+  EXPECT_EQ(started.error().code, ErrorCode::Unsupported);
+  EXPECT_NE(started.error().message.find("/dev/video2: VIDIOC_STREAMON: not enough USB bandwidth for 800x600 (YUYV)"),
+            std::string::npos)
+      << started.error().message;
+}
+
+// Two free-running cameras start at any phase to each other; with the default tolerance
+// (half the period read back, plus 1 ms) every phase pairs from the first frames on.
+TEST(V4l2Camera, PairsAtEveryPhaseOfTwoFreeRunningCameras) {
+  for (TimestampNs phase = 0; phase < 33'333'333; phase += 1'000'000) {
+    Opened o;
+    open(o);
+    ASSERT_TRUE(o.camera) << o.camera.error().message;
+    o.fake->cams.at(11).offsetNs = phase;
+    ASSERT_TRUE((*o.camera)->start());
+    for (int i = 0; i < 6; ++i) {
+      auto lease = (*o.camera)->acquire(200'000'000);
+      ASSERT_TRUE(lease) << "phase " << phase / 1e6 << " ms: " << lease.error().message;
+      ASSERT_FALSE((*lease)->right.empty());
+      EXPECT_LE(std::abs((*lease)->timestampRight - (*lease)->timestampLeft), 17'666'667) << phase;
+      EXPECT_LE((*lease)->droppedTotal, 1u) << "phase " << phase / 1e6 << " ms";
+    }
+  }
 }
 
 // A UVC transfer cut short still "decodes" in libjpeg (grey below the cut): without its
@@ -422,6 +391,13 @@ TEST(V4l2Probe, ListsNodesWithLinksFormatsSizesAndRates) {
   EXPECT_FALSE(mjpg.sizes[0].discrete());
   EXPECT_EQ(mjpg.sizes[0].maxWidth, 1920u);
   EXPECT_EQ(mjpg.sizes[0].stepHeight, 8u);
+  ASSERT_EQ(left.controls.size(), 4u);
+  EXPECT_EQ(left.controls[0].key, "exposure");
+  EXPECT_EQ(left.controls[0].unit, "100 us");
+  EXPECT_EQ(left.controls[0].maximum, 2047);
+  EXPECT_EQ(left.controls[0].autoMode, "on");  // a UVC camera powers up in auto exposure
+  EXPECT_EQ(left.controls[1].key, "white_balance");
+  EXPECT_EQ(left.controls[1].current, 4000);
   EXPECT_FALSE(found[1].capture);  // the UVC metadata node
   EXPECT_EQ(found[1].kind, "metadata capture");
   EXPECT_TRUE(found[1].formats.empty());
@@ -430,7 +406,7 @@ TEST(V4l2Probe, ListsNodesWithLinksFormatsSizesAndRates) {
   EXPECT_TRUE(found[4].error.empty());
   for (std::uint32_t req : fake.cams.at(10).ioctls)  // probing sets no format and maps nothing
     EXPECT_TRUE(req == VIDIOC_QUERYCAP || req == VIDIOC_ENUM_FMT || req == VIDIOC_ENUM_FRAMESIZES ||
-                req == VIDIOC_ENUM_FRAMEINTERVALS)
+                req == VIDIOC_ENUM_FRAMEINTERVALS || req == VIDIOC_QUERYCTRL || req == VIDIOC_G_CTRL)
         << std::hex << req;
   EXPECT_TRUE(drivers::probeVideoDevices(*std::make_shared<FakeV4l2>()).empty());  // nothing plugged in
 }
@@ -450,6 +426,55 @@ TEST(StereoPairer, PairsNearestAndDropsStaleFrames) {
   ASSERT_EQ(r.unpaired.size(), 1u);
   EXPECT_EQ(r.unpaired[0].eye, 0);
   EXPECT_EQ(p.unpairedCount(), 2u);
+}
+
+// Frames per eye paired by the pairer over random start-up phases of two 30 Hz cameras, with
+// +-0.5 ms timestamp jitter and 0-3 ms dequeue latency (frames offered in arrival order).
+struct PhaseRun {
+  int pairs = 0;
+  TimestampNs worstGap = 0;
+};
+
+PhaseRun pairOver(TimestampNs phase, TimestampNs tolerance, std::mt19937& rng, int frames) {
+  const TimestampNs period = 33'333'333;
+  std::uniform_int_distribution<TimestampNs> jitter(-500'000, 500'000), latency(0, 3'000'000);
+  std::vector<std::pair<TimestampNs, drivers::PairCandidate>> arrivals;
+  for (int n = 0; n < frames; ++n)
+    for (int eye = 0; eye < 2; ++eye) {
+      const TimestampNs t = 1'000'000'000 + n * period + (eye ? phase : 0) + jitter(rng);
+      arrivals.push_back({t + latency(rng), {eye, n, t}});
+    }
+  std::sort(arrivals.begin(), arrivals.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  drivers::StereoPairer pairer(tolerance);
+  PhaseRun run;
+  for (const auto& a : arrivals)
+    if (auto r = pairer.offer(a.second); r.pair) {
+      ++run.pairs;
+      run.worstGap = std::max(run.worstGap, std::abs(r.pair->second.timestamp - r.pair->first.timestamp));
+    }
+  return run;
+}
+
+TEST(StereoPairer, PairsEveryPhaseOfTwoFreeRunningCamerasWithHalfThePeriod) {
+  std::mt19937 rng(32);
+  std::uniform_int_distribution<TimestampNs> anyPhase(0, 33'333'332);
+  const TimestampNs halfPeriodPlusJitter = 16'666'667 + 1'000'000;
+  int neverPaired = 0, neverPairedOld = 0;
+  const int frames = 30;
+  for (int i = 0; i < 1000; ++i) {
+    const TimestampNs phase = anyPhase(rng);
+    const PhaseRun run = pairOver(phase, halfPeriodPlusJitter, rng, frames);
+    // Every frame but the first (its partner may precede the start) and one lost if the
+    // jitter moves the phase across half a period once.
+    EXPECT_GE(run.pairs, frames - 2) << "phase " << phase / 1e6 << " ms";
+    EXPECT_LE(run.worstGap, halfPeriodPlusJitter);
+    neverPaired += run.pairs == 0;
+    neverPairedOld += pairOver(phase, 8'000'000, rng, frames).pairs == 0;  // the old fixed 8 ms
+  }
+  EXPECT_EQ(neverPaired, 0);
+  // The test can fail: with 8 ms about half of all phases never pair ((33.3 - 16) / 33.3).
+  EXPECT_GT(neverPairedOld, 400) << neverPairedOld;
+  EXPECT_LT(neverPairedOld, 640) << neverPairedOld;
 }
 
 // What the camera_frames fuzzer found (its corpus keeps the inputs): frames that made

@@ -12,9 +12,13 @@ devices:
     fps: 30
     format: YUYV              # or MJPG
     buffers: 4
-    pair_tolerance_ms: 8
+    # pair_tolerance_ms: left out - half the frame period the cameras report, plus 1 ms
     calibration: ../calibration/sim-stereo.yaml   # replace with `imp calibrate stereo` output
-    controls: {saturation: 180}                   # a saturated glove segments better (§6.5.2)
+    # Fixed exposure and white balance for the key colour (§3.3): setting them turns the
+    # camera's auto modes off first. exposure in 100 us units (156 = 15.6 ms, under the
+    # 33 ms frame), white_balance in kelvin; `imp devices` lists each camera's ranges.
+    # saturation up: a saturated glove segments better (§6.5.2).
+    controls: {exposure: 156, white_balance: 4600, saturation: 180}
     reopen_backoff_s: [0.25, 4]                   # an unplugged camera: retried after 0.25 s, doubling to 4 s
   switch:
     backend: hidapi

@@ -3,6 +3,7 @@
 #include <linux/videodev2.h>
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -16,12 +17,15 @@ std::uint32_t fourcc(const std::string& c) {
 
 Result<int> V4l2Capture::xioctl(unsigned long request, void* arg, const char* name) {
   if (io_->ioctl(fd_, request, arg) == 0) return 0;
-  const int err = errno;
+  return std::unexpected(ioctlError(errno, name));
+}
+
+Error V4l2Capture::ioctlError(int err, const char* name) const {
   const ErrorCode code = err == ENODEV || err == EIO ? ErrorCode::Disconnected
                          : err == EAGAIN              ? ErrorCode::Timeout
                          : err == EINVAL              ? ErrorCode::Unsupported
                                                       : ErrorCode::Io;
-  return fail(code, device_ + ": " + name + ": " + std::strerror(err));
+  return Error{code, device_ + ": " + name + ": " + std::strerror(err)};
 }
 
 Result<std::unique_ptr<V4l2Capture>> V4l2Capture::open(std::shared_ptr<V4l2Io> io, const CaptureConfig& c) {
@@ -59,19 +63,25 @@ Status V4l2Capture::negotiate(const CaptureConfig& c) {
   height_ = static_cast<int>(fmt.fmt.pix.height);
   stride_ = fmt.fmt.pix.bytesperline ? fmt.fmt.pix.bytesperline : static_cast<std::size_t>(width_) * 2;
   pixelFormat_ = wanted;
+  if (auto s = negotiateRate(c.fps); !s) return s;
+  return applyControls(*io_, fd_, device_, withManualModes(c.controls));
+}
+
+// S_PARM asks, G_PARM tells: the driver answers with the nearest interval its frame
+// descriptor lists (uvc_v4l2.c: uvc_v4l2_set_streamparm -> uvc_try_frame_interval), and
+// OpenCV's cap_v4l.cpp reads it back the same way. A driver without
+// V4L2_CAP_TIMEPERFRAME has one fixed rate and reports none.
+Status V4l2Capture::negotiateRate(double fps) {
   v4l2_streamparm parm{};
   parm.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-  parm.parm.capture.timeperframe = {1000, static_cast<std::uint32_t>(std::lround(c.fps * 1000))};
-  (void)xioctl(VIDIOC_S_PARM, &parm, "VIDIOC_S_PARM");  // best effort: some cameras have one fixed rate
-  for (const auto& [id, value] : c.controls) {
-    v4l2_control ctrl{id, value};
-    if (auto r = xioctl(VIDIOC_S_CTRL, &ctrl, "VIDIOC_S_CTRL"); !r)
-      return fail(r.error().code, r.error().message + " (control 0x" + [&] {
-        char b[16];
-        std::snprintf(b, sizeof b, "%08x", id);
-        return std::string(b);
-      }() + ")");
-  }
+  parm.parm.capture.timeperframe = {1000, static_cast<std::uint32_t>(std::lround(fps * 1000))};
+  if (io_->ioctl(fd_, VIDIOC_S_PARM, &parm) != 0 && errno == ENODEV)
+    return fail(ErrorCode::Disconnected, device_ + ": VIDIOC_S_PARM: " + std::strerror(errno));
+  v4l2_streamparm now{};
+  now.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  if (io_->ioctl(fd_, VIDIOC_G_PARM, &now) != 0 || !(now.parm.capture.capability & V4L2_CAP_TIMEPERFRAME)) return {};
+  const v4l2_fract t = now.parm.capture.timeperframe;
+  fps_ = t.numerator ? static_cast<double>(t.denominator) / t.numerator : 0;
   return {};
 }
 
@@ -99,7 +109,17 @@ Status V4l2Capture::start() {
   for (std::size_t i = 0; i < maps_.size(); ++i)
     if (auto s = requeue(static_cast<int>(i)); !s) return s;
   int type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-  if (auto r = xioctl(VIDIOC_STREAMON, &type, "VIDIOC_STREAMON"); !r) return std::unexpected(r.error());
+  if (io_->ioctl(fd_, VIDIOC_STREAMON, &type) != 0) {
+    // uvc_video.c (uvc_video_start_transfer): EIO is "no fast enough alt setting for the
+    // requested bandwidth" - the camera is there, the USB bus is full. Not a disconnect.
+    if (errno == EIO)
+      return fail(ErrorCode::Unsupported, device_ + ": VIDIOC_STREAMON: not enough USB bandwidth for " +
+                                              std::to_string(width_) + "x" + std::to_string(height_) + " (" +
+                                              (pixelFormat_ == V4L2_PIX_FMT_YUYV ? "YUYV" : "MJPG") +
+                                              "); two cameras on one USB controller need MJPG, a smaller size or "
+                                              "rate, or the cameras on separate controllers");
+    return std::unexpected(ioctlError(errno, "VIDIOC_STREAMON"));
+  }
   streaming_ = true;
   return {};
 }
@@ -112,15 +132,34 @@ Status V4l2Capture::stop() {
   return {};
 }
 
+// A buffer flagged V4L2_BUF_FLAG_ERROR holds a frame the driver knows is damaged: uvcvideo
+// delivers them (uvc_queue.c: vb2_buffer_done(..., VB2_BUF_STATE_ERROR) when a payload
+// header had UVC_STREAM_ERR or the frame came short, since nodrop=1 is the module's
+// default, uvc_driver.c). It goes back to the driver unseen and is counted.
 Result<CapturedBuffer> V4l2Capture::dequeue(int timeoutMs) {
-  const int ready = io_->poll(fd_, timeoutMs);
-  if (ready == 0) return fail(ErrorCode::Timeout, device_ + ": no frame within " + std::to_string(timeoutMs) + " ms");
-  if (ready < 0) return fail(ErrorCode::Io, device_ + ": poll: " + std::strerror(errno));
+  const TimestampNs deadline = monotonicNowNs() + static_cast<TimestampNs>(timeoutMs) * 1'000'000;
+  for (int waitMs = timeoutMs;; waitMs = static_cast<int>(std::max<TimestampNs>(0, deadline - monotonicNowNs()) / 1'000'000)) {
+    const int ready = io_->poll(fd_, waitMs);
+    if (ready == 0) return fail(ErrorCode::Timeout, device_ + ": no frame within " + std::to_string(timeoutMs) + " ms");
+    if (ready < 0) return fail(ErrorCode::Io, device_ + ": poll: " + std::strerror(errno));
+    auto got = dequeueOnce();
+    if (!got) return std::unexpected(got.error());
+    if (*got) return **got;
+    if (waitMs == 0) return fail(ErrorCode::Timeout, device_ + ": no good frame within " + std::to_string(timeoutMs) + " ms");
+  }
+}
+
+Result<std::optional<CapturedBuffer>> V4l2Capture::dequeueOnce() {
   v4l2_buffer buf{};
   buf.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
   buf.memory = V4L2_MEMORY_MMAP;
   if (auto r = xioctl(VIDIOC_DQBUF, &buf, "VIDIOC_DQBUF"); !r) return std::unexpected(r.error());
   if (buf.index >= maps_.size()) return fail(ErrorCode::Io, device_ + ": driver returned buffer " + std::to_string(buf.index));
+  if (buf.flags & V4L2_BUF_FLAG_ERROR) {
+    ++errorFrames_;
+    if (auto s = requeue(static_cast<int>(buf.index)); !s) return std::unexpected(s.error());
+    return std::nullopt;
+  }
   monotonic_ = (buf.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
   CapturedBuffer out;
   out.index = static_cast<int>(buf.index);

@@ -1,14 +1,18 @@
 #pragma once
-// One V4L2 camera in mmap streaming: negotiates YUYV or MJPEG at a size and rate,
-// applies controls, maps >= 4 buffers and keeps them queued; a dequeued buffer is
-// queued back as soon as its pixels are converted. Buffer timestamps are the
-// driver's (CLOCK_MONOTONIC when it says so).
+// One V4L2 camera in mmap streaming: negotiates YUYV or MJPEG at a size and rate
+// (S_PARM, then G_PARM for the rate the driver chose - it picks the nearest it has, as
+// uvc_v4l2.c's uvc_v4l2_set_streamparm does), applies controls (v4l2_controls.hpp), maps
+// >= 4 buffers and keeps them queued; a dequeued buffer is queued back as soon as its
+// pixels are converted. Buffer timestamps are the driver's (CLOCK_MONOTONIC when it says
+// so). Buffers the driver flags V4L2_BUF_FLAG_ERROR are requeued unseen and counted.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "drivers/v4l2/v4l2_controls.hpp"
 #include "drivers/v4l2/v4l2_io.hpp"
 #include "hal/clock.hpp"
 #include "hal/result.hpp"
@@ -21,7 +25,7 @@ struct CaptureConfig {
   double fps = 30;
   std::string format = "YUYV";  // or "MJPG"
   int buffers = 4;
-  std::vector<std::pair<std::uint32_t, std::int32_t>> controls;  // V4L2_CID_* -> value
+  std::vector<CameraControl> controls;  // as configured; the auto modes are added in front
 };
 
 struct CapturedBuffer {
@@ -40,7 +44,7 @@ class V4l2Capture {
   Status start();
   Status stop();
   // Waits up to timeoutMs for a filled buffer. Timeout, or Disconnected when the
-  // device vanished (ENODEV).
+  // device vanished (ENODEV). Error-flagged buffers are requeued and counted, not returned.
   Result<CapturedBuffer> dequeue(int timeoutMs);
   Status requeue(int index);
 
@@ -49,13 +53,20 @@ class V4l2Capture {
   std::size_t stride() const { return stride_; }
   std::uint32_t pixelFormat() const { return pixelFormat_; }
   bool monotonicTimestamps() const { return monotonic_; }
+  // The frame rate in force (G_PARM), which may differ from the one asked for; 0 when the
+  // driver does not report one (no V4L2_CAP_TIMEPERFRAME).
+  double fps() const { return fps_; }
+  std::uint64_t errorFrames() const { return errorFrames_; }
   const std::string& device() const { return device_; }
 
  private:
   V4l2Capture(std::shared_ptr<V4l2Io> io, int fd, std::string device) : io_(std::move(io)), fd_(fd), device_(std::move(device)) {}
   Status negotiate(const CaptureConfig& c);
+  Status negotiateRate(double fps);
+  Result<std::optional<CapturedBuffer>> dequeueOnce();  // nullopt: an error frame, requeued
   Status mapBuffers(int count);
   Result<int> xioctl(unsigned long request, void* arg, const char* name);
+  Error ioctlError(int err, const char* name) const;
 
   std::shared_ptr<V4l2Io> io_;
   int fd_;
@@ -65,6 +76,8 @@ class V4l2Capture {
   std::uint32_t pixelFormat_ = 0;
   bool monotonic_ = false;
   bool streaming_ = false;
+  double fps_ = 0;
+  std::uint64_t errorFrames_ = 0;
   std::vector<std::pair<void*, std::size_t>> maps_;
 };
 

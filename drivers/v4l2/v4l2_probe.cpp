@@ -100,6 +100,39 @@ std::vector<VideoFormat> probeFormats(V4l2Io& io, int fd) {
   return out;
 }
 
+std::int32_t currentValue(V4l2Io& io, int fd, std::uint32_t id, std::int32_t fallback) {
+  v4l2_control c{id, 0};
+  return io.ioctl(fd, VIDIOC_G_CTRL, &c) == 0 ? c.value : fallback;
+}
+
+std::vector<VideoControl> probeControls(V4l2Io& io, int fd) {
+  struct Known {
+    const char* key;
+    const char* unit;
+    std::uint32_t id, autoId;
+    std::int32_t manual;  // the auto control's value that means manual (uvc_ctrl.c's master_manual)
+  };
+  const Known known[] = {
+      {"exposure", "100 us", V4L2_CID_EXPOSURE_ABSOLUTE, V4L2_CID_EXPOSURE_AUTO, V4L2_EXPOSURE_MANUAL},
+      {"white_balance", "K", V4L2_CID_WHITE_BALANCE_TEMPERATURE, V4L2_CID_AUTO_WHITE_BALANCE, 0},
+      {"gain", "", V4L2_CID_GAIN, 0, 0},
+      {"saturation", "", V4L2_CID_SATURATION, 0, 0}};
+  std::vector<VideoControl> out;
+  for (const Known& k : known) {
+    v4l2_queryctrl q{};
+    q.id = k.id;
+    if (io.ioctl(fd, VIDIOC_QUERYCTRL, &q) != 0 || (q.flags & V4L2_CTRL_FLAG_DISABLED)) continue;
+    VideoControl c{k.key, k.unit, q.minimum, q.maximum, q.step, q.default_value, 0, ""};
+    c.current = currentValue(io, fd, k.id, q.default_value);
+    v4l2_queryctrl a{};
+    a.id = k.autoId;
+    if (k.autoId != 0 && io.ioctl(fd, VIDIOC_QUERYCTRL, &a) == 0)
+      c.autoMode = currentValue(io, fd, k.autoId, a.default_value) == k.manual ? "off" : "on";
+    out.push_back(c);
+  }
+  return out;
+}
+
 VideoDeviceInfo probeNode(V4l2Io& io, const std::string& path) {
   VideoDeviceInfo info;
   info.path = path;
@@ -121,7 +154,7 @@ VideoDeviceInfo probeNode(V4l2Io& io, const std::string& path) {
   const std::uint32_t dc = caps.capabilities & V4L2_CAP_DEVICE_CAPS ? caps.device_caps : caps.capabilities;
   info.kind = kindOf(dc);
   info.capture = (dc & V4L2_CAP_VIDEO_CAPTURE) && (dc & V4L2_CAP_STREAMING);
-  if (info.capture) info.formats = probeFormats(io, fd);
+  if (info.capture) info.formats = probeFormats(io, fd), info.controls = probeControls(io, fd);
   io.close(fd);
   return info;
 }

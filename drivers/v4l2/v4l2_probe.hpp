@@ -27,6 +27,15 @@ struct VideoFormat {
   std::vector<VideoFrameSize> sizes;
 };
 
+// A control a rig config can set (`controls:` of the v4l2 camera), as VIDIOC_QUERYCTRL and
+// VIDIOC_G_CTRL report it; its auto mode's current value where it has one.
+struct VideoControl {
+  std::string key;   // the rig config's name: exposure, white_balance, gain, saturation
+  std::string unit;  // "100 us", "K", or empty for the camera's own units
+  std::int32_t minimum = 0, maximum = 0, step = 0, defaultValue = 0, current = 0;
+  std::string autoMode;  // "on", "off" or empty (no auto mode)
+};
+
 struct VideoDeviceInfo {
   std::string path;                // /dev/videoN
   std::vector<std::string> links;  // /dev/v4l/by-id/..., /dev/v4l/by-path/... that point at it
@@ -35,6 +44,7 @@ struct VideoDeviceInfo {
   std::string kind;                // "video capture", "metadata capture", "video output", ...
   std::string error;               // why it could not be opened or queried; empty when it was
   std::vector<VideoFormat> formats;
+  std::vector<VideoControl> controls;
 };
 
 // Opens each node read-only in effect (no format is set, nothing streams), in the

@@ -3,6 +3,7 @@
 #include <linux/videodev2.h>
 
 #include <chrono>
+#include <cmath>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -14,6 +15,7 @@
 #include "runtime/core/calibration_io.hpp"
 #include "runtime/core/config_files.hpp"
 #include "runtime/core/frame_pool.hpp"
+#include "runtime/core/log.hpp"
 
 namespace imp::drivers {
 namespace {
@@ -102,6 +104,7 @@ class V4l2StereoCamera final : public StereoCamera {
   void lose(int eye, const Error& why) {
     for (const PairCandidate& c : pairer_.drain())
       if (c.eye != eye) (void)eyes_[c.eye].capture().requeue(c.index);
+    lostErrorFrames_ += eyes_[eye].capture().errorFrames();
     eyes_[eye].lost(clock_(), why, eyes_[eye ^ 1].present());
   }
 
@@ -138,9 +141,17 @@ class V4l2StereoCamera final : public StereoCamera {
     f.timestampRight = c[1] ? c[1]->timestamp : c[0]->timestamp;
     if (!c[0] || !c[1]) ++mono_;
     f.sequence = sequence_++;
-    f.droppedTotal = dropped_ + pairer_.unpairedCount();
+    f.droppedTotal = dropped_ + pairer_.unpairedCount() + errorFrames();
     f.monoTotal = mono_;
     return pool_.lend(slot);
+  }
+
+  // Frames the driver flagged as damaged, requeued unseen (a vanished eye's go with it).
+  std::uint64_t errorFrames() const {
+    std::uint64_t n = lostErrorFrames_;
+    for (const V4l2Eye& e : eyes_)
+      if (e.present()) n += e.capture().errorFrames();
+    return n;
   }
 
   static Status convert(const V4l2Capture& eye, const CapturedBuffer& b, cv::Mat& out) {
@@ -156,13 +167,13 @@ class V4l2StereoCamera final : public StereoCamera {
   V4l2Clock clock_;
   CapturedBuffer pending_[2];  // each eye's latest dequeued buffer: the one the pairer holds
   FramePool pool_;
-  std::uint64_t sequence_ = 0, dropped_ = 0, mono_ = 0;
+  std::uint64_t sequence_ = 0, dropped_ = 0, mono_ = 0, lostErrorFrames_ = 0;
 };
 
-Result<std::pair<std::uint32_t, std::int32_t>> control(const ParamNode& c, const char* key, std::uint32_t id) {
+Result<CameraControl> control(const ParamNode& c, const char* key, std::uint32_t id) {
   auto v = c.get<int>(key);
   if (!v) return std::unexpected(v.error());
-  return std::pair{id, static_cast<std::int32_t>(*v)};
+  return CameraControl{key, id, static_cast<std::int32_t>(*v)};
 }
 
 Result<CaptureConfig> captureConfig(const ParamNode& p, const char* eye) {
@@ -207,6 +218,40 @@ Result<ReopenBackoff> reopenBackoff(const ParamNode& p) {
   return ReopenBackoff(secondsToNs((*v)[0]), secondsToNs((*v)[1]));
 }
 
+// The rate the two cameras run at, as their drivers report it (G_PARM): the camera's mode
+// says what is, not what was asked. Two eyes at different rates cannot pair every frame,
+// so that is refused; a rate other than the configured one is a warning.
+Result<double> rateInForce(const ParamNode& p, double asked, double left, double right) {
+  if (left == 0 && right == 0) return asked;  // neither driver reports a rate (no V4L2_CAP_TIMEPERFRAME)
+  const double l = left ? left : right, r = right ? right : left;
+  if (std::abs(l - r) > 0.01 * std::max(l, r))
+    return p.error("the cameras run at different rates (left " + std::to_string(l) + " Hz, right " +
+                   std::to_string(r) + " Hz): give both the same size, format and fps");
+  if (std::abs(l - asked) > 0.01 * asked)
+    log::get("v4l2")->warn("{}: fps {} asked, the cameras run at {:.3f} Hz (the nearest rate they offer)", p.where(),
+                           asked, l);
+  return l;
+}
+
+// Two free-running cameras have a random phase: the nearest frame of the other eye is at
+// most half a period away, so a tolerance under half the period leaves some phases never
+// paired (an 8 ms one missed 52 % of phases at 30 Hz). Default: half the period in force,
+// plus 1 ms for the jitter of USB frame timestamps (uvcvideo stamps a frame when its first
+// packet arrives, uvc_video.c; USB frames are 1 ms). A smaller value is only for cameras
+// triggered together (genlock).
+Result<TimestampNs> pairTolerance(const ParamNode& p, double fps) {
+  const double halfPeriodMs = 500.0 / fps;
+  if (!p.has("pair_tolerance_ms")) return static_cast<TimestampNs>((halfPeriodMs + 1.0) * 1e6);
+  auto tol = p.get<double>("pair_tolerance_ms");
+  if (!tol) return std::unexpected(tol.error());
+  if (!(*tol > 0)) return p.at("pair_tolerance_ms").value()->error("must be > 0 ms");
+  if (*tol < halfPeriodMs)
+    log::get("v4l2")->warn("{}: {} ms is under half the frame period ({:.1f} ms): unless the "
+                           "cameras are triggered together, some start-up phases will never pair",
+                           p.at("pair_tolerance_ms").value()->where(), *tol, halfPeriodMs);
+  return static_cast<TimestampNs>(*tol * 1e6);
+}
+
 }  // namespace
 
 void registerV4l2Camera(DeviceRegistry& registry, std::function<std::shared_ptr<V4l2Io>()> io, V4l2Clock clock) {
@@ -220,8 +265,6 @@ void registerV4l2Camera(DeviceRegistry& registry, std::function<std::shared_ptr<
     if (!calibPath) return std::unexpected(calibPath.error());
     auto calib = calibration::readStereo(config::resolveRelative(p.file(), *calibPath));
     if (!calib) return withContext(calib.error(), p.at("calibration").value()->where() + ": ");
-    auto tol = p.getOr<double>("pair_tolerance_ms", 8.0);
-    if (!tol) return std::unexpected(tol.error());
     auto backoff = reopenBackoff(p);
     if (!backoff) return std::unexpected(backoff.error());
     auto left = captureConfig(p, "left");
@@ -237,10 +280,14 @@ void registerV4l2Camera(DeviceRegistry& registry, std::function<std::shared_ptr<
     if (!l) return withContext(l.error(), p.at("left").value()->where() + ": ");
     auto r = V4l2Capture::open(sys, *right);
     if (!r) return withContext(r.error(), p.at("right").value()->where() + ": ");
-    const CameraMode mode{left->width, left->height, left->fps, PixelFormat::Bgr8};
+    auto fps = rateInForce(p, left->fps, (*l)->fps(), (*r)->fps());
+    if (!fps) return std::unexpected(fps.error());
+    auto tolerance = pairTolerance(p, *fps);
+    if (!tolerance) return std::unexpected(tolerance.error());
+    const CameraMode mode{left->width, left->height, *fps, PixelFormat::Bgr8};
     return std::make_unique<V4l2StereoCamera>(req.name, V4l2Eye("left", sys, *left, std::move(*l), *backoff),
                                               V4l2Eye("right", sys, *right, std::move(*r), *backoff), *calib, mode,
-                                              static_cast<TimestampNs>(*tol * 1e6), left->buffers, clock);
+                                              *tolerance, left->buffers, clock);
   });
 }
 

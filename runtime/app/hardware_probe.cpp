@@ -48,6 +48,12 @@ void videoNodeText(const drivers::VideoDeviceInfo& d, std::string& out) {
     out.append("      ").append(f.fourcc).append("  ").append(f.description).append(f.compressed ? " (compressed)" : "").append("\n");
     for (const drivers::VideoFrameSize& z : f.sizes) out.append("        ").append(sizeText(z)).append("\n");
   }
+  for (const drivers::VideoControl& c : d.controls) {
+    out.append("      controls.").append(c.key).append(": ").append(std::to_string(c.current));
+    out.append(" (").append(std::to_string(c.minimum)).append("..").append(std::to_string(c.maximum));
+    out.append(c.unit.empty() ? "" : " " + c.unit).append(", default ").append(std::to_string(c.defaultValue));
+    out.append(c.autoMode.empty() ? ")" : "; auto " + c.autoMode + ")").append("\n");
+  }
 }
 
 // Grouped by camera (card and bus), as v4l2-ctl --list-devices does: UVC gives each camera
@@ -144,6 +150,13 @@ Json videoFormatJson(const drivers::VideoFormat& f) {
           {"sizes", array(f.sizes, sizeJson)}};
 }
 
+Json videoControlJson(const drivers::VideoControl& c) {
+  Json out = {{"key", c.key}, {"unit", c.unit}, {"min", c.minimum}, {"max", c.maximum}, {"step", c.step},
+              {"default", c.defaultValue}, {"current", c.current}};
+  if (!c.autoMode.empty()) out["auto"] = c.autoMode == "on";
+  return out;
+}
+
 Json videoJson(const drivers::VideoDeviceInfo& d) {
   Json out = {{"path", d.path}, {"links", d.links}};
   if (!d.error.empty()) {
@@ -151,7 +164,7 @@ Json videoJson(const drivers::VideoDeviceInfo& d) {
     return out;
   }
   out.update({{"driver", d.driver}, {"card", d.card}, {"bus", d.bus}, {"kind", d.kind}, {"capture", d.capture},
-              {"formats", array(d.formats, videoFormatJson)}});
+              {"formats", array(d.formats, videoFormatJson)}, {"controls", array(d.controls, videoControlJson)}});
   return out;
 }
 
