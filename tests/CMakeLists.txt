@@ -62,6 +62,12 @@ imp_test(hand_sim_test SOURCES hand_sim_test.cpp
          LIBS imp_interaction imp_color_calibration imp_sim_camera imp_sim_inputs imp_core)
 add_test(NAME systemd_units COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_units_check.sh ${PROJECT_SOURCE_DIR}
          $<TARGET_FILE:imp>)
+# The DeviceAllow check can fail: a planted unit with the directory form is refused.
+add_test(NAME systemd_units_device_allow_planted
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_units_check.sh --device-allow
+                 ${CMAKE_CURRENT_SOURCE_DIR}/systemd_planted/dri-directory.service)
+set_tests_properties(systemd_units_device_allow_planted PROPERTIES
+                     PASS_REGULAR_EXPRESSION "DeviceAllow=/dev/dri is neither a char-/block- class nor a device node")
 if(TARGET imp_driver_gpiod)
   imp_test(gpiod_driver_test SOURCES gpiod_driver_test.cpp LIBS imp_driver_gpiod imp_core)
 endif()
