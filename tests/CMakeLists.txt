@@ -130,6 +130,22 @@ add_test(NAME include_rules_catches_a_planted_violation
 set_tests_properties(include_rules_catches_a_planted_violation PROPERTIES PASS_REGULAR_EXPRESSION
   "drivers/bad/bad_driver.cpp:3: #include \"runtime/pipeline/frame_loop.hpp\": drivers/bad/ includes hal/, runtime/core/ and its own folder only")
 
+# docs/architecture.md names every folder, and its may-include cells are the include rules
+# (check.cmake reads the stage rows; the others must say what check.cmake enforces). The
+# planted page leaves out drivers/sample/ and lets hal/ include runtime/core/.
+add_test(NAME architecture_doc COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture_doc/check.cmake)
+add_test(NAME architecture_doc_catches_a_missing_row
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DDOC=${CMAKE_CURRENT_SOURCE_DIR}/architecture_doc/planted.md
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture_doc/check.cmake)
+set_tests_properties(architecture_doc_catches_a_missing_row PROPERTIES PASS_REGULAR_EXPRESSION
+  "drivers/sample/ is on disk but has no row in [^\n]*planted.md")
+add_test(NAME architecture_doc_catches_a_wrong_rule
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DDOC=${CMAKE_CURRENT_SOURCE_DIR}/architecture_doc/planted.md
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture_doc/check.cmake)
+set_tests_properties(architecture_doc_catches_a_wrong_rule PROPERTIES PASS_REGULAR_EXPRESSION
+  "hal/: may include 'itself, runtime/core/' in [^\n]*planted.md, but check.cmake's rule is 'itself'")
+
 # FMI 2.0 host conformance: one test model (tests/fmus/conformance.c), three builds of it —
 # variable communication step; fixed step only; and without the status functions.
 foreach(variant conformance conformance_fixed conformance_nostatus)

@@ -3,31 +3,54 @@
 #   runtime/core/      hal/ and runtime/core/
 #   drivers/<name>/    hal/, runtime/core/ and its own folder
 #   sim_devices/       hal/, runtime/core/ and sim_devices/
-#   runtime/<stage>/   hal/, runtime/core/, itself and the stages below it (kStageDeps)
+#   runtime/<stage>/   hal/, runtime/core/, itself and the stages below it, as the
+#                      runtime/<stage>/ rows of docs/architecture.md name them
 #   runtime/app/       anything: the one composition root
 # and the stage graph must be a DAG. Fails naming file, line and the include.
-#   cmake -DROOT=<tree> -P check.cmake
+#   cmake -DROOT=<tree> [-DRULES=<architecture.md>] -P check.cmake
+# RULES defaults to this checkout's docs/architecture.md, so a planted tree is checked
+# against the real stage table.
 # Quoted includes only; <...> are libraries. An include without a folder is its own folder's.
-
-# Each stage and the stages it may include. A new stage adds its line here.
-set(kStageDeps
-  "vision:"
-  "tracking:"
-  "behavior:"
-  "interaction:vision"
-  "render:behavior,ibr,vhmr"
-  "calibration:tracking,vision"
-  "bench:tracking,vision,interaction"
-  "haptics:"
-  "ibr:"
-  "vhmr:"
-  "study:behavior,interaction"
-  "pipeline:tracking,vision,interaction,behavior,render,haptics,ibr,vhmr")
 
 cmake_minimum_required(VERSION 3.25)
 
 if(NOT ROOT)
   message(FATAL_ERROR "include_rules: pass -DROOT=<source tree>")
+endif()
+if(NOT RULES)
+  get_filename_component(RULES "${CMAKE_CURRENT_LIST_DIR}/../../docs/architecture.md" ABSOLUTE)
+endif()
+
+# Each stage and the stages it may include, as "stage:dep,dep", read off the table of
+# docs/architecture.md: a row `runtime/<stage>/` whose last cell ("may include") names
+# the stages in backticks. runtime/core/ and runtime/app/ are not stages.
+include(${CMAKE_CURRENT_LIST_DIR}/../architecture_doc/table.cmake)
+imp_read_architecture_table("${RULES}")
+set(kStageDeps "")
+foreach(folder IN LISTS arch_folders)
+  if(NOT folder MATCHES "^runtime/([a-z0-9_]+)/$")
+    continue()
+  endif()
+  set(stage "${CMAKE_MATCH_1}")
+  if(stage STREQUAL "core" OR stage STREQUAL "app")
+    continue()
+  endif()
+  if(folder IN_LIST arch_bad_rows)
+    message(FATAL_ERROR "include_rules: ${RULES}: the row of ${folder} does not end with its may-include cell")
+  endif()
+  string(REGEX MATCHALL "`runtime/[a-z0-9_]+/`" named "${arch_cell_${folder}}")
+  set(deps "")
+  foreach(n IN LISTS named)
+    string(REGEX REPLACE "^`runtime/([a-z0-9_]+)/`$" "\\1" n "${n}")
+    if(NOT n STREQUAL "core" AND NOT n STREQUAL stage)
+      list(APPEND deps ${n})
+    endif()
+  endforeach()
+  string(REPLACE ";" "," deps "${deps}")
+  list(APPEND kStageDeps "${stage}:${deps}")
+endforeach()
+if(NOT kStageDeps)
+  message(FATAL_ERROR "include_rules: no runtime/<stage>/ rows in ${RULES}")
 endif()
 
 foreach(entry IN LISTS kStageDeps)
@@ -40,6 +63,14 @@ foreach(entry IN LISTS kStageDeps)
     string(REPLACE "," ";" deps_${stage} "${depText}")
   endif()
   list(APPEND stages ${stage})
+endforeach()
+
+foreach(s IN LISTS stages)
+  foreach(d IN LISTS deps_${s})
+    if(NOT d IN_LIST stages)
+      message(FATAL_ERROR "include_rules: runtime/${s}/ may include runtime/${d}/, which has no stage row in ${RULES}")
+    endif()
+  endforeach()
 endforeach()
 
 # The stage graph is a DAG: repeatedly remove stages whose deps are all removed.
@@ -113,7 +144,7 @@ function(rule_text from out)
     string(REGEX REPLACE "^stage:" "" s "${from}")
     string(REPLACE ";" ", " d "${deps_${s}}")
     if(NOT s IN_LIST stages)
-      set(t "runtime/${s}/ is not a declared stage: add it to kStageDeps in tests/include_rules/check.cmake")
+      set(t "runtime/${s}/ is not a declared stage: give it a row in docs/architecture.md")
     elseif(d STREQUAL "")
       set(t "runtime/${s}/ includes hal/, runtime/core/ and itself only")
     else()
