@@ -1,6 +1,8 @@
 #include "drivers/egl/egl_kms.hpp"
 
 #include "drivers/egl/display_params.hpp"
+#include "drivers/egl/kms_device.hpp"
+#include "drivers/egl/kms_modifiers.hpp"
 #include "drivers/egl/kms_scanout.hpp"
 #include "drivers/egl/kms_select.hpp"
 #include "drivers/egl/surface_display.hpp"
@@ -9,7 +11,7 @@ namespace imp::drivers::egl {
 namespace {
 
 struct KmsParams {
-  std::string device = "/dev/dri/card0";
+  std::string device = "auto";  // simpledrm may own card0: see kms_device.hpp
   std::string connector = "auto";
   std::string mode = "preferred";
   bool vsync = true;
@@ -33,8 +35,9 @@ class KmsDisplay final : public SurfaceDisplay {
     return {};
   }
   std::string describe() const override {
-    return "DRM/KMS " + connector_.name + " " + modeName(target_.mode) + " on " + params_.device + " (crtc " +
-           std::to_string(target_.crtcId) + (params_.vsync ? ", vsync)" : ")");
+    return "DRM/KMS " + connector_.name + " " + modeName(target_.mode) + " on " + devicePath_ + " (crtc " +
+           std::to_string(target_.crtcId) + (params_.vsync ? ", vsync" : "") +
+           (scanout_ && scanout_->framebufferModifiers() ? ", modifiers)" : ")");
   }
 
  protected:
@@ -45,32 +48,35 @@ class KmsDisplay final : public SurfaceDisplay {
     if (auto s = scanout_->showFrontBuffer(); !s) return withContext(s.error(), prefix() + outputName() + ": ");
     return {};
   }
-  std::string outputName() const override { return "KMS " + connector_.name + " on " + params_.device; }
+  std::string outputName() const override { return "KMS " + connector_.name + " on " + devicePath_; }
 
  private:
   Status openGl();
 
   KmsParams params_;
   std::unique_ptr<KmsIo> io_;
+  std::string devicePath_;  // params_.device, or the card "auto" found
   KmsConnector connector_;
   KmsTarget target_;
   std::unique_ptr<KmsScanout> scanout_;
 };
 
 Status KmsDisplay::open(const ParamNode& p) {
-  if (auto s = io_->open(params_.device); !s) return keyError(p, "device", s.error().message, s.error().code);
-  auto resources = io_->resources();
-  if (!resources) return keyError(p, "device", resources.error().message, resources.error().code);
-  auto connector = selectConnector(*resources, params_.connector, params_.device, p);
+  auto opened = openKmsDevice(*io_, params_.device, params_.connector);
+  if (!opened) return keyError(p, "device", opened.error().message, opened.error().code);
+  devicePath_ = opened->path;
+  const KmsResources* resources = &opened->resources;
+  auto connector = selectConnector(*resources, params_.connector, devicePath_, p);
   if (!connector) return std::unexpected(connector.error());
   connector_ = std::move(*connector);
   auto mode = selectMode(connector_, params_.mode, p);
   if (!mode) return std::unexpected(mode.error());
   auto crtc = selectCrtc(*resources, connector_);
   if (!crtc) return keyError(p, "connector", crtc.error().message, crtc.error().code);
-  target_ = KmsTarget{*crtc, connector_.id, *mode};
   if (auto s = io_->saveCrtc(*crtc); !s) return withContext(s.error(), prefix());
-  if (auto s = io_->createSurface(mode->width, mode->height); !s) return withContext(s.error(), prefix());
+  auto modifiers = createScanoutSurface(*io_, planSurface(*resources, *crtc), mode->width, mode->height, devicePath_);
+  if (!modifiers) return withContext(modifiers.error(), prefix());
+  target_ = KmsTarget{*crtc, connector_.id, *mode, *modifiers};
   scanout_ = std::make_unique<KmsScanout>(*io_, target_, params_.vsync);
   return openGl();
 }
@@ -84,7 +90,7 @@ Status KmsDisplay::openGl() {
   if (auto s = context->open(eglGetPlatformDisplay(EGL_PLATFORM_GBM_KHR, io_->gbmDevice(), nullptr), EGL_WINDOW_BIT,
                              static_cast<EGLint>(kScanoutFormat));
       !s)
-    return fail(s.error().code, prefix() + "EGL on " + params_.device + ": " + s.error().message);
+    return fail(s.error().code, prefix() + "EGL on " + devicePath_ + ": " + s.error().message);
   EGLSurface surface = eglCreatePlatformWindowSurface(context->display(), context->config(), io_->gbmSurface(), nullptr);
   if (surface == EGL_NO_SURFACE) return std::unexpected(eglFailure(prefix() + "eglCreatePlatformWindowSurface (GBM)"));
   // The swap interval means nothing to GBM; vsync is the page flip's to honour.
@@ -103,7 +109,7 @@ Result<KmsParams> parseParams(const ParamNode& p) {
   if (!mode) return std::unexpected(mode.error());
   auto vsync = p.getOr<bool>("vsync", params.vsync);
   if (!vsync) return std::unexpected(vsync.error());
-  if (device->empty()) return keyError(p, "device", "must name a DRM device such as /dev/dri/card0");
+  if (device->empty()) return keyError(p, "device", "must be 'auto' or a DRM device such as /dev/dri/card1");
   if (connector->empty()) return keyError(p, "connector", "must be 'auto' or a connector name such as HDMI-A-1");
   return KmsParams{*device, *connector, *mode, *vsync};
 }

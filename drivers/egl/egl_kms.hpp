@@ -10,7 +10,8 @@
 
 namespace imp::drivers::egl {
 
-// Params: device (default /dev/dri/card0), connector ("auto" or a name such as
+// Params: device ("auto", the default: the first DRM card with the output connected;
+// or a path such as /dev/dri/card1), connector ("auto" or a name such as
 // "HDMI-A-1"), mode ("preferred", "800x600", "800x600@60"), vsync. Opens the device,
 // picks the output and makes the surface here; the first present() sets the mode.
 Result<std::unique_ptr<Display>> createKmsDisplay(const DeviceRequest& request, std::unique_ptr<KmsIo> io);

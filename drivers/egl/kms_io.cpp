@@ -2,13 +2,16 @@
 #include "drivers/egl/kms_io.hpp"
 
 #include <fcntl.h>
+#include <drm_fourcc.h>
 #include <gbm.h>
 #include <poll.h>
 #include <unistd.h>
 #include <xf86drm.h>
 #include <xf86drmMode.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstddef>
 #include <chrono>
 #include <cstring>
 #include <map>
@@ -17,6 +20,10 @@ namespace imp::drivers::egl {
 namespace {
 
 static_assert(kScanoutFormat == GBM_FORMAT_XRGB8888);
+static_assert(kModifierInvalid == DRM_FORMAT_MOD_INVALID && kModifierLinear == DRM_FORMAT_MOD_LINEAR);
+// kms_modifiers.cpp parses IN_FORMATS with these sizes spelled out.
+static_assert(sizeof(drm_format_modifier_blob) == 24 && sizeof(drm_format_modifier) == 24);
+static_assert(offsetof(drm_format_modifier_blob, modifiers_offset) == 20 && offsetof(drm_format_modifier, modifier) == 16);
 
 std::string errnoText() { return std::strerror(errno); }
 
@@ -33,16 +40,68 @@ void destroyFramebufferRecord(gbm_bo*, void* data) {
   delete record;
 }
 
+// drmGetDevices2 as kmscube's find_drm_device calls it (flags 0, up to 64 devices).
+Result<std::vector<KmsDeviceNode>> listDevices() {
+  constexpr int kMaxDevices = 64;
+  drmDevicePtr devices[kMaxDevices] = {};
+  const int count = drmGetDevices2(0, devices, kMaxDevices);
+  if (count < 0) return fail(ErrorCode::Io, std::string("drmGetDevices2: ") + std::strerror(-count));
+  std::vector<KmsDeviceNode> out;
+  for (int i = 0; i < count; ++i) {
+    KmsDeviceNode node;
+    if ((devices[i]->available_nodes & (1 << DRM_NODE_PRIMARY)) != 0) node.primary = devices[i]->nodes[DRM_NODE_PRIMARY];
+    if ((devices[i]->available_nodes & (1 << DRM_NODE_RENDER)) != 0) node.render = devices[i]->nodes[DRM_NODE_RENDER];
+    out.push_back(std::move(node));
+  }
+  drmFreeDevices(devices, count);
+  return out;
+}
+
+// The plane's "type" and IN_FORMATS properties (kmscube's get_plane_id reads "type").
+KmsPlane readPlane(int fd, std::uint32_t id, std::uint32_t possibleCrtcs) {
+  KmsPlane plane{id, possibleCrtcs, false, {}};
+  drmModeObjectProperties* props = drmModeObjectGetProperties(fd, id, DRM_MODE_OBJECT_PLANE);
+  if (props == nullptr) return plane;
+  for (std::uint32_t j = 0; j < props->count_props; ++j) {
+    drmModePropertyRes* p = drmModeGetProperty(fd, props->props[j]);
+    if (p == nullptr) continue;
+    if (std::strcmp(p->name, "type") == 0) plane.primary = props->prop_values[j] == DRM_PLANE_TYPE_PRIMARY;
+    if (std::strcmp(p->name, "IN_FORMATS") == 0) {
+      drmModePropertyBlobRes* blob = drmModeGetPropertyBlob(fd, static_cast<std::uint32_t>(props->prop_values[j]));
+      if (blob != nullptr) {
+        const auto* bytes = static_cast<const std::uint8_t*>(blob->data);
+        plane.inFormats.assign(bytes, bytes + blob->length);
+        drmModeFreePropertyBlob(blob);
+      }
+    }
+    drmModeFreeProperty(p);
+  }
+  drmModeFreeObjectProperties(props);
+  return plane;
+}
+
+std::vector<KmsPlane> readPlanes(int fd) {
+  std::vector<KmsPlane> out;
+  drmModePlaneRes* planes = drmModeGetPlaneResources(fd);
+  if (planes == nullptr) return out;  // then the plain path: no IN_FORMATS to read
+  for (std::uint32_t i = 0; i < planes->count_planes; ++i) {
+    drmModePlane* plane = drmModeGetPlane(fd, planes->planes[i]);
+    if (plane == nullptr) continue;
+    out.push_back(readPlane(fd, plane->plane_id, plane->possible_crtcs));
+    drmModeFreePlane(plane);
+  }
+  drmModeFreePlaneResources(planes);
+  return out;
+}
+
 class SystemKmsIo final : public KmsIo {
  public:
-  ~SystemKmsIo() override {
-    if (saved_ != nullptr) drmModeFreeCrtc(saved_);
-    if (surface_ != nullptr) gbm_surface_destroy(surface_);
-    if (gbm_ != nullptr) gbm_device_destroy(gbm_);
-    if (fd_ >= 0) ::close(fd_);
-  }
+  ~SystemKmsIo() override { closeDevice(); }
+
+  Result<std::vector<KmsDeviceNode>> devices() override { return listDevices(); }
 
   Status open(const std::string& devicePath) override {
+    closeDevice();
     path_ = devicePath;
     fd_ = ::open(devicePath.c_str(), O_RDWR | O_CLOEXEC);
     if (fd_ < 0) {
@@ -53,6 +112,9 @@ class SystemKmsIo final : public KmsIo {
     if (res == nullptr)
       return fail(ErrorCode::Unsupported, devicePath + " is not a KMS device (drmModeGetResources: " + errnoText() + ")");
     drmModeFreeResources(res);
+    // Without it the kernel lists overlay planes only, and the primary plane's
+    // IN_FORMATS stays out of reach (drm_mode_getplane_res, drm_plane.c).
+    if (drmSetClientCap(fd_, DRM_CLIENT_CAP_UNIVERSAL_PLANES, 1) != 0) universalPlanes_ = false;
     return {};
   }
 
@@ -86,17 +148,29 @@ class SystemKmsIo final : public KmsIo {
       drmModeFreeConnector(c);
     }
     drmModeFreeResources(res);
+    if (universalPlanes_) out.planes = readPlanes(fd_);
+    std::uint64_t cap = 0;
+    out.addFb2Modifiers = drmGetCap(fd_, DRM_CAP_ADDFB2_MODIFIERS, &cap) == 0 && cap != 0;
+    if (drmVersion* v = drmGetVersion(fd_); v != nullptr) {
+      out.driver = v->name != nullptr ? v->name : "";
+      drmFreeVersion(v);
+    }
     return out;
   }
 
-  Status createSurface(int width, int height) override {
-    gbm_ = gbm_create_device(fd_);
+  Status createSurface(int width, int height, const std::vector<std::uint64_t>& modifiers) override {
+    if (gbm_ == nullptr) gbm_ = gbm_create_device(fd_);
     if (gbm_ == nullptr) return fail(ErrorCode::Unsupported, "gbm_create_device on " + path_ + " failed");
-    surface_ = gbm_surface_create(gbm_, static_cast<std::uint32_t>(width), static_cast<std::uint32_t>(height),
-                                  GBM_FORMAT_XRGB8888, GBM_BO_USE_SCANOUT | GBM_BO_USE_RENDERING);
+    const auto w = static_cast<std::uint32_t>(width), h = static_cast<std::uint32_t>(height);
+    // gbm.h: the modifier variant takes no usage flags; GBM implies scan-out and rendering.
+    surface_ = modifiers.empty()
+                   ? gbm_surface_create(gbm_, w, h, GBM_FORMAT_XRGB8888, GBM_BO_USE_SCANOUT | GBM_BO_USE_RENDERING)
+                   : gbm_surface_create_with_modifiers(gbm_, w, h, GBM_FORMAT_XRGB8888, modifiers.data(),
+                                                       static_cast<unsigned>(modifiers.size()));
     if (surface_ == nullptr)
-      return fail(ErrorCode::Unsupported, "gbm_surface_create " + std::to_string(width) + "x" + std::to_string(height) +
-                                              " XRGB8888 on " + path_ + ": " + errnoText());
+      return fail(ErrorCode::Unsupported, std::string(modifiers.empty() ? "gbm_surface_create " : "gbm_surface_create_with_modifiers ") +
+                                              std::to_string(width) + "x" + std::to_string(height) + " XRGB8888 on " + path_ +
+                                              ": " + errnoText());
     return {};
   }
   void* gbmDevice() override { return gbm_; }
@@ -111,14 +185,37 @@ class SystemKmsIo final : public KmsIo {
   void cacheFramebuffer(KmsBuffer buffer, std::uint32_t framebuffer) override {
     gbm_bo_set_user_data(static_cast<gbm_bo*>(buffer), new FramebufferRecord{fd_, framebuffer}, &destroyFramebufferRecord);
   }
-  Result<std::uint32_t> addFramebuffer(KmsBuffer buffer) override {
+  KmsBufferLayout bufferLayout(KmsBuffer buffer) override {
     auto* bo = static_cast<gbm_bo*>(buffer);
-    const std::uint32_t handles[4] = {gbm_bo_get_handle(bo).u32, 0, 0, 0};
-    const std::uint32_t pitches[4] = {gbm_bo_get_stride(bo), 0, 0, 0};
-    const std::uint32_t offsets[4] = {0, 0, 0, 0};
+    KmsBufferLayout layout;
+    layout.width = gbm_bo_get_width(bo);
+    layout.height = gbm_bo_get_height(bo);
+    layout.format = gbm_bo_get_format(bo);
+    layout.modifier = gbm_bo_get_modifier(bo);
+    layout.planes = std::clamp(gbm_bo_get_plane_count(bo), 1, 4);
+    for (int i = 0; i < layout.planes; ++i) {
+      const auto p = static_cast<std::size_t>(i);
+      layout.handles[p] = gbm_bo_get_handle_for_plane(bo, i).u32;
+      layout.strides[p] = gbm_bo_get_stride_for_plane(bo, i);
+      layout.offsets[p] = gbm_bo_get_offset(bo, i);
+    }
+    return layout;
+  }
+  Result<std::uint32_t> addFramebuffer(const KmsBufferLayout& l, bool withModifiers) override {
     std::uint32_t fb = 0;
-    if (drmModeAddFB2(fd_, gbm_bo_get_width(bo), gbm_bo_get_height(bo), gbm_bo_get_format(bo), handles, pitches, offsets,
-                      &fb, 0) != 0)
+    if (withModifiers) {
+      std::uint64_t modifiers[4] = {};
+      for (int i = 0; i < l.planes; ++i) modifiers[i] = l.modifier;  // one modifier for every plane (drm_mode.h)
+      if (drmModeAddFB2WithModifiers(fd_, l.width, l.height, l.format, l.handles.data(), l.strides.data(), l.offsets.data(),
+                                     modifiers, &fb, DRM_MODE_FB_MODIFIERS) != 0)
+        return fail(ErrorCode::Io, "drmModeAddFB2WithModifiers on " + path_ + ": " + errnoText());
+      return fb;
+    }
+    // As kmscube's fallback: plane 0 only, no modifier - the kernel infers the layout.
+    const std::uint32_t handles[4] = {l.handles[0], 0, 0, 0};
+    const std::uint32_t pitches[4] = {l.strides[0], 0, 0, 0};
+    const std::uint32_t offsets[4] = {0, 0, 0, 0};
+    if (drmModeAddFB2(fd_, l.width, l.height, l.format, handles, pitches, offsets, &fb, 0) != 0)
       return fail(ErrorCode::Io, "drmModeAddFB2 on " + path_ + ": " + errnoText());
     return fb;
   }
@@ -176,7 +273,21 @@ class SystemKmsIo final : public KmsIo {
   }
 
  private:
+  void closeDevice() {
+    if (saved_ != nullptr) drmModeFreeCrtc(saved_);
+    if (surface_ != nullptr) gbm_surface_destroy(surface_);
+    if (gbm_ != nullptr) gbm_device_destroy(gbm_);
+    if (fd_ >= 0) ::close(fd_);
+    saved_ = nullptr;
+    surface_ = nullptr;
+    gbm_ = nullptr;
+    fd_ = -1;
+    universalPlanes_ = true;
+    modes_.clear();
+  }
+
   std::string path_;
+  bool universalPlanes_ = true;
   int fd_ = -1;
   gbm_device* gbm_ = nullptr;
   gbm_surface* surface_ = nullptr;

@@ -2,12 +2,29 @@
 
 #include <string>
 
+#include "drivers/egl/kms_modifiers.hpp"
+#include "runtime/core/log.hpp"
+
 namespace imp::drivers::egl {
 
 Result<std::uint32_t> KmsScanout::framebufferFor(KmsBuffer buffer) {
   // GBM cycles through a few buffers; each gets its framebuffer once, not per frame.
   if (const std::uint32_t cached = io_.cachedFramebuffer(buffer); cached != 0) return cached;
-  auto fb = io_.addFramebuffer(buffer);
+  const KmsBufferLayout layout = io_.bufferLayout(buffer);
+  // A buffer with no explicit modifier (DRM_FORMAT_MOD_INVALID) has nothing for the
+  // modifier call to carry: kmscube sets DRM_MODE_FB_MODIFIERS only with one.
+  if (target_.modifiers && layout.modifier != kModifierInvalid) {
+    if (auto fb = io_.addFramebuffer(layout, true); fb) {
+      io_.cacheFramebuffer(buffer, *fb);
+      return fb;
+    } else {
+      // kmscube's drm_fb_get_from_bo: "Modifiers failed!", then drmModeAddFB2.
+      log::get("egl")->warn("egl-kms: drmModeAddFB2WithModifiers (modifier {}) failed: {}; using drmModeAddFB2",
+                            modifierName(layout.modifier), fb.error().message);
+      target_.modifiers = false;
+    }
+  }
+  auto fb = io_.addFramebuffer(layout, false);
   if (!fb) return fb;
   io_.cacheFramebuffer(buffer, *fb);
   return fb;

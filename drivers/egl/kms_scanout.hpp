@@ -12,6 +12,9 @@ struct KmsTarget {
   std::uint32_t crtcId = 0;
   std::uint32_t connectorId = 0;
   KmsMode mode;
+  // The surface was made with explicit modifiers: framebuffers then carry them
+  // (drmModeAddFB2WithModifiers), as kmscube's drm_fb_get_from_bo does.
+  bool modifiers = false;
 };
 
 class KmsScanout {
@@ -34,6 +37,8 @@ class KmsScanout {
 
   bool crtcSet() const { return crtcSet_; }
   bool asyncFlipsWork() const { return asyncWorks_; }
+  // False once drmModeAddFB2WithModifiers was refused and drmModeAddFB2 taken instead.
+  bool framebufferModifiers() const { return target_.modifiers; }
 
  private:
   Result<std::uint32_t> framebufferFor(KmsBuffer buffer);
