@@ -1,8 +1,11 @@
 // The headless GL context the compositor draws with in CI: Mesa's llvmpipe through
-// EGL surfaceless. Draws into a framebuffer object and reads the pixels back.
+// EGL surfaceless. Draws into a framebuffer object and reads the pixels back. And the
+// choice of EGL device for the device platform, over device lists as Mesa reports
+// them - this machine has only the software device, so the GPU cases are lists.
 #include <GLES3/gl3.h>
 #include <gtest/gtest.h>
 
+#include "drivers/egl/egl_device_choice.hpp"
 #include "drivers/egl/egl_headless.hpp"
 
 namespace imp {
@@ -38,6 +41,66 @@ TEST(EglHeadless, AnUnknownPlatformIsAnError) {
   auto surface = drivers::createHeadlessSurface("x11-please");
   ASSERT_FALSE(surface);
   EXPECT_NE(surface.error().message.find("x11-please"), std::string::npos);
+}
+
+TEST(EglHeadless, TheDevicePlatformStillRendersOnTheSoftwareDeviceHere) {
+  // No GPU here: the only EGL device is Mesa's software one, which the choice falls back to.
+  auto surface = drivers::createHeadlessSurface("device");
+  ASSERT_TRUE(surface) << surface.error().message;
+  EXPECT_NE((*surface)->describe().find("OpenGL ES 3"), std::string::npos) << (*surface)->describe();
+}
+
+TEST(EglHeadless, ANamedNodeNoDeviceHasIsAnErrorNotTheSoftwareDevice) {
+  auto surface = drivers::createHeadlessSurface("auto", "/dev/dri/renderD200");
+  ASSERT_FALSE(surface);
+  EXPECT_NE(surface.error().message.find("no EGL device on /dev/dri/renderD200"), std::string::npos)
+      << surface.error().message;
+  auto wrongPlatform = drivers::createHeadlessSurface("surfaceless", "/dev/dri/renderD128");
+  ASSERT_FALSE(wrongPlatform);
+  EXPECT_EQ(wrongPlatform.error().code, ErrorCode::InvalidArgument);
+}
+
+using drivers::egl::EglDeviceInfo;
+
+// Mesa's egldevice.c: the software device is listed first and its extension string is
+// "EGL_MESA_device_software EGL_EXT_device_drm_render_node" (Mesa 22; older ones without
+// the second), with no render node file. A DRM device with a render node has
+// "EGL_EXT_device_drm EGL_EXT_device_drm_render_node"; one with only a card node
+// (simpledrm, vkms) "EGL_EXT_device_drm".
+const EglDeviceInfo kSoftware{"EGL_MESA_device_software EGL_EXT_device_drm_render_node", "", ""};
+const EglDeviceInfo kSimpledrm{"EGL_EXT_device_drm", "/dev/dri/card0", ""};
+const EglDeviceInfo kGpu{"EGL_EXT_device_drm EGL_EXT_device_drm_render_node", "/dev/dri/card1", "/dev/dri/renderD128"};
+const EglDeviceInfo kSecondGpu{"EGL_EXT_device_drm EGL_EXT_device_drm_render_node", "/dev/dri/card2", "/dev/dri/renderD129"};
+
+TEST(EglDeviceChoice, TheFirstHardwareDeviceByRenderNodeNotDevicesZero) {
+  auto choice = drivers::egl::chooseEglDevice({kSoftware, kSimpledrm, kGpu, kSecondGpu}, "");
+  ASSERT_TRUE(choice) << choice.error().message;
+  EXPECT_EQ(choice->index, 2u);  // not simpledrm's card node: Mesa renders there with kms_swrast
+  EXPECT_NE(choice->why.find("/dev/dri/renderD128"), std::string::npos) << choice->why;
+}
+
+TEST(EglDeviceChoice, TheSoftwareDeviceOnlyWithoutHardware) {
+  for (const auto& devices : {std::vector<EglDeviceInfo>{kSoftware}, std::vector<EglDeviceInfo>{kSimpledrm, kSoftware}}) {
+    auto choice = drivers::egl::chooseEglDevice(devices, "");
+    ASSERT_TRUE(choice) << choice.error().message;
+    EXPECT_EQ(devices[choice->index].extensions, kSoftware.extensions);
+    EXPECT_NE(choice->why.find("software"), std::string::npos) << choice->why;
+  }
+  // The extension decides, not the render node string Mesa's software device lacks.
+  const EglDeviceInfo odd{"EGL_MESA_device_software", "", "/dev/dri/renderD128"};
+  EXPECT_EQ(drivers::egl::chooseEglDevice({odd, kGpu}, "")->index, 1u);
+  EXPECT_FALSE(drivers::egl::chooseEglDevice({}, ""));
+}
+
+TEST(EglDeviceChoice, ANamedNodeByCardOrRenderNode) {
+  const std::vector<EglDeviceInfo> devices{kSoftware, kGpu, kSecondGpu};
+  EXPECT_EQ(drivers::egl::chooseEglDevice(devices, "/dev/dri/renderD129")->index, 2u);
+  EXPECT_EQ(drivers::egl::chooseEglDevice(devices, "/dev/dri/card1")->index, 1u);
+  auto absent = drivers::egl::chooseEglDevice(devices, "/dev/dri/card7");
+  ASSERT_FALSE(absent);
+  EXPECT_EQ(absent.error().code, ErrorCode::NotFound);
+  EXPECT_NE(absent.error().message.find("software, /dev/dri/renderD128, /dev/dri/renderD129"), std::string::npos)
+      << absent.error().message;
 }
 
 }  // namespace

@@ -7,7 +7,7 @@ pkg_check_modules(IMP_X11 QUIET IMPORTED_TARGET GLOBAL x11>=1.7.99)  # XSetIOErr
 pkg_check_modules(IMP_GBM QUIET IMPORTED_TARGET gbm)
 pkg_check_modules(IMP_LIBDRM QUIET IMPORTED_TARGET libdrm)
 
-add_library(imp_driver_egl STATIC egl_context.cpp egl_headless.cpp image_quads.cpp surface_display.cpp
+add_library(imp_driver_egl STATIC egl_context.cpp egl_headless.cpp egl_device_choice.cpp image_quads.cpp surface_display.cpp
             kms_select.cpp kms_scanout.cpp kms_modifiers.cpp kms_device.cpp egl_kms.cpp register_egl.cpp)
 target_include_directories(imp_driver_egl PUBLIC ${PROJECT_SOURCE_DIR})
 # EGL PUBLIC: egl_context.hpp speaks EGL types, and the tests check which context is current.

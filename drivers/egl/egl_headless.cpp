@@ -3,6 +3,8 @@
 #include <vector>
 
 #include "drivers/egl/egl_context.hpp"
+#include "drivers/egl/egl_device_choice.hpp"
+#include "runtime/core/log.hpp"
 
 namespace imp::drivers {
 namespace {
@@ -31,27 +33,58 @@ class HeadlessSurface final : public GpuSurface {
   std::string platform_;
 };
 
-EGLDisplay platformDisplay(const std::string& platform) {
+// What EGL_EXT_device_query reports of each device, for chooseEglDevice.
+std::vector<egl::EglDeviceInfo> describeDevices(const EGLDeviceEXT* devices, EGLint count) {
+  auto query = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(eglGetProcAddress("eglQueryDeviceStringEXT"));
+  std::vector<egl::EglDeviceInfo> out(static_cast<std::size_t>(count));
+  if (query == nullptr) return out;
+  auto text = [&](EGLDeviceEXT d, EGLint name) {
+    const char* s = query(d, name);
+    return std::string(s != nullptr ? s : "");
+  };
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    egl::EglDeviceInfo& info = out[i];
+    info.extensions = text(devices[i], EGL_EXTENSIONS);
+    // Asked only where the extension says so: anything else is EGL_BAD_PARAMETER.
+    if (egl::hasExtension(info.extensions.c_str(), "EGL_EXT_device_drm")) info.drmDevice = text(devices[i], EGL_DRM_DEVICE_FILE_EXT);
+    if (egl::hasExtension(info.extensions.c_str(), "EGL_EXT_device_drm_render_node"))
+      info.renderNode = text(devices[i], EGL_DRM_RENDER_NODE_FILE_EXT);  // NULL for Mesa's software device
+  }
+  return out;
+}
+
+Result<EGLDisplay> deviceDisplay(const std::string& wanted) {
+  const char* clientExtensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+  if (!egl::hasExtension(clientExtensions, "EGL_EXT_platform_device"))
+    return fail(ErrorCode::Unsupported, "no EGL_EXT_platform_device");
+  auto queryDevices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+  if (queryDevices == nullptr) return fail(ErrorCode::Unsupported, "no eglQueryDevicesEXT");
+  constexpr EGLint kMaxDevices = 16;
+  EGLDeviceEXT devices[kMaxDevices];
+  EGLint count = 0;
+  if (!queryDevices(kMaxDevices, devices, &count)) return std::unexpected(egl::eglFailure("eglQueryDevicesEXT"));
+  auto choice = egl::chooseEglDevice(describeDevices(devices, count), wanted);
+  if (!choice) return std::unexpected(choice.error());
+  log::get("egl")->info("headless EGL: {}", choice->why);
+  return eglGetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[choice->index], nullptr);
+}
+
+Result<EGLDisplay> platformDisplay(const std::string& platform, const std::string& device) {
   const char* clientExtensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   if (platform == "surfaceless") {
-    if (!egl::hasExtension(clientExtensions, "EGL_MESA_platform_surfaceless")) return EGL_NO_DISPLAY;
+    if (!egl::hasExtension(clientExtensions, "EGL_MESA_platform_surfaceless"))
+      return fail(ErrorCode::Unsupported, "no EGL_MESA_platform_surfaceless");
     return eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
   }
-  if (platform == "device") {
-    if (!egl::hasExtension(clientExtensions, "EGL_EXT_platform_device")) return EGL_NO_DISPLAY;
-    auto queryDevices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
-    if (queryDevices == nullptr) return EGL_NO_DISPLAY;
-    EGLDeviceEXT devices[8];
-    EGLint count = 0;
-    if (!queryDevices(8, devices, &count) || count == 0) return EGL_NO_DISPLAY;
-    return eglGetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[0], nullptr);
-  }
+  if (platform == "device") return deviceDisplay(device);
   return eglGetDisplay(EGL_DEFAULT_DISPLAY);
 }
 
-Result<std::unique_ptr<GpuSurface>> open(const std::string& platform) {
+Result<std::unique_ptr<GpuSurface>> open(const std::string& platform, const std::string& device) {
+  auto display = platformDisplay(platform, device);
+  if (!display) return fail(display.error().code, "EGL " + platform + ": " + display.error().message);
   auto context = std::make_unique<EglContext>();
-  if (auto s = context->open(platformDisplay(platform), EGL_PBUFFER_BIT); !s)
+  if (auto s = context->open(*display, EGL_PBUFFER_BIT); !s)
     return fail(s.error().code, "EGL " + platform + ": " + s.error().message);
   EGLSurface pbuffer = EGL_NO_SURFACE;
   // Without surfaceless contexts a context needs some surface to be current on.
@@ -67,16 +100,21 @@ Result<std::unique_ptr<GpuSurface>> open(const std::string& platform) {
 
 }  // namespace
 
-Result<std::unique_ptr<GpuSurface>> createHeadlessSurface(const std::string& platform) {
+Result<std::unique_ptr<GpuSurface>> createHeadlessSurface(const std::string& platform, const std::string& device) {
   if (platform != "auto") {
     if (platform != "surfaceless" && platform != "device" && platform != "default")
       return fail(ErrorCode::InvalidArgument,
                   "unknown EGL platform '" + platform + "' (expected auto, surfaceless, device or default)");
-    return open(platform);
+    if (!device.empty() && platform != "device")
+      return fail(ErrorCode::InvalidArgument, "an EGL device (" + device + ") is chosen on the device platform, not '" +
+                                                  platform + "'");
+    return open(platform, device);
   }
+  // Only the device platform can be pointed at a node; surfaceless picks its own.
+  if (!device.empty()) return open("device", device);
   std::string tried;
   for (const char* p : {"surfaceless", "device", "default"}) {
-    auto surface = open(p);
+    auto surface = open(p, device);
     if (surface) return surface;
     tried += (tried.empty() ? "" : "; ") + surface.error().message;
   }
