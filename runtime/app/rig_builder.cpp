@@ -145,14 +145,14 @@ std::vector<DeviceReport> probeDevices(const ParamNode& config, const DeviceRegi
   return reports;
 }
 
-Result<std::unique_ptr<GpuSurface>> createHeadlessGpu(const std::string& platform) {
+Result<std::unique_ptr<GpuSurface>> createHeadlessGpu(const std::string& platform, const std::string& device) {
 #ifdef IMP_HAVE_DRIVER_EGL
-  auto surface = drivers::createHeadlessSurface(platform);
+  auto surface = drivers::createHeadlessSurface(platform, device);
   if (surface) (*surface)->releaseCurrent();
   return surface;
 #else
   return fail(ErrorCode::Unsupported, "this imp was built without the egl driver (IMP_DRIVER_EGL=OFF): no GL context for '" +
-                                          platform + "'");
+                                          platform + (device.empty() ? "'" : "' on " + device));
 #endif
 }
 

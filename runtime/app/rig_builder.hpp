@@ -44,9 +44,10 @@ std::vector<DeviceReport> probeDevices(const ParamNode& config, const DeviceRegi
                                        const std::string& outputDir);
 
 // A headless OpenGL ES context for the compositor when the display has none (drivers/egl;
-// `platform` as in render.headless_platform). Released from the calling thread, so the
-// frame loop's thread can take it. Unsupported when the egl driver is not built.
-Result<std::unique_ptr<GpuSurface>> createHeadlessGpu(const std::string& platform);
+// `platform` and `device` as in render.headless_platform and render.headless_device).
+// Released from the calling thread, so the frame loop's thread can take it.
+// Unsupported when the egl driver is not built.
+Result<std::unique_ptr<GpuSurface>> createHeadlessGpu(const std::string& platform, const std::string& device = "");
 
 // True when the error is about the config itself (unknown key/backend, bad value).
 bool isConfigError(const Error& error);

@@ -27,7 +27,7 @@ void prepareGpu(const pipeline::LoopOptions& options, pipeline::Rig& rig) {
   const render::RenderConfig& render = options.stages.render;
   if (!render.enabled || !options.product || (!options.product->prototype && !options.stages.vhmr)) return;
   if (rig.display && rig.display->gpuSurface() != nullptr) return;
-  auto gpu = createHeadlessGpu(render.headlessPlatform);
+  auto gpu = createHeadlessGpu(render.headlessPlatform, render.headlessDevice);
   if (!gpu) {
     log::get("render")->warn("no GL context ({}); frames get the CPU overlay instead of the compositor",
                              gpu.error().message);

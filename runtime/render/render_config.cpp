@@ -13,24 +13,27 @@ constexpr std::uintmax_t kMaxModelBytes = 256u << 20;
 
 Result<RenderConfig> RenderConfig::parse(const ParamNode& n) {
   RenderConfig c;
-  if (auto s = n.checkKeys({"enabled", "headless_platform", "debug_overlay", "highlight_hovered", "hand_in_front",
+  if (auto s = n.checkKeys({"enabled", "headless_platform", "headless_device", "debug_overlay", "highlight_hovered", "hand_in_front",
                             "near_m", "far_m", "model"});
       !s)
     return std::unexpected(s.error());
   auto enabled = n.getOr<bool>("enabled", true);
   auto platform = n.getOr<std::string>("headless_platform", "auto");
+  auto device = n.getOr<std::string>("headless_device", "");
   auto overlay = n.getOr<bool>("debug_overlay", false);
   auto highlight = n.getOr<bool>("highlight_hovered", true);
   auto hand = n.getOr<bool>("hand_in_front", true);
   auto nearM = n.getOr<double>("near_m", 0.02);
   auto farM = n.getOr<double>("far_m", 20.0);
   for (const Error* e : {enabled ? nullptr : &enabled.error(), platform ? nullptr : &platform.error(),
+                         device ? nullptr : &device.error(),
                          overlay ? nullptr : &overlay.error(), highlight ? nullptr : &highlight.error(),
                          hand ? nullptr : &hand.error(), nearM ? nullptr : &nearM.error(), farM ? nullptr : &farM.error()})
     if (e != nullptr) return std::unexpected(*e);
   if (*nearM <= 0 || *farM <= *nearM) return n.error("needs 0 < near_m < far_m");
   c.enabled = *enabled;
   c.headlessPlatform = *platform;
+  c.headlessDevice = *device;
   c.debugOverlay = *overlay;
   c.compositor.highlightHovered = *highlight;
   c.compositor.handInFront = *hand;

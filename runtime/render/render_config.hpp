@@ -12,6 +12,7 @@ namespace imp::render {
 struct RenderConfig {
   bool enabled = true;
   std::string headlessPlatform = "auto";  // drivers/egl: auto, surfaceless, device, default
+  std::string headlessDevice;             // "" or a /dev/dri node the EGL device must have
   bool debugOverlay = false;              // draw detected tags, fingertips and state onto the camera image
   CompositorSettings compositor;
   // A relative `model.file` is found next to the file that names it.
