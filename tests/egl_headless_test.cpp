@@ -62,30 +62,34 @@ TEST(EglHeadless, ANamedNodeNoDeviceHasIsAnErrorNotTheSoftwareDevice) {
 
 using drivers::egl::EglDeviceInfo;
 
-// Mesa's egldevice.c: the software device is listed first and its extension string is
-// "EGL_MESA_device_software EGL_EXT_device_drm_render_node" (Mesa 22; older ones without
-// the second), with no render node file. A DRM device with a render node has
-// "EGL_EXT_device_drm EGL_EXT_device_drm_render_node"; one with only a card node
-// (simpledrm, vkms) "EGL_EXT_device_drm".
+// Mesa's egldevice.c: the software device's extension string is
+// "EGL_MESA_device_software EGL_EXT_device_drm_render_node" (as this machine's Mesa
+// 22.3.6 reports it), and its EGL_DRM_RENDER_NODE_FILE_EXT is NULL. A DRM device has
+// "EGL_EXT_device_drm EGL_EXT_device_drm_render_node", and only with a render node
+// (_eglDeviceRefreshList skips others). kCardOnly is what an EGL not reporting render
+// nodes would list; which vendor's does is not checked here.
 const EglDeviceInfo kSoftware{"EGL_MESA_device_software EGL_EXT_device_drm_render_node", "", ""};
-const EglDeviceInfo kSimpledrm{"EGL_EXT_device_drm", "/dev/dri/card0", ""};
+const EglDeviceInfo kCardOnly{"EGL_EXT_device_drm", "/dev/dri/card0", ""};
 const EglDeviceInfo kGpu{"EGL_EXT_device_drm EGL_EXT_device_drm_render_node", "/dev/dri/card1", "/dev/dri/renderD128"};
 const EglDeviceInfo kSecondGpu{"EGL_EXT_device_drm EGL_EXT_device_drm_render_node", "/dev/dri/card2", "/dev/dri/renderD129"};
 
 TEST(EglDeviceChoice, TheFirstHardwareDeviceByRenderNodeNotDevicesZero) {
-  auto choice = drivers::egl::chooseEglDevice({kSoftware, kSimpledrm, kGpu, kSecondGpu}, "");
+  // Software first, as older Mesa hands the list out; then as later Mesa does.
+  auto choice = drivers::egl::chooseEglDevice({kSoftware, kCardOnly, kGpu, kSecondGpu}, "");
   ASSERT_TRUE(choice) << choice.error().message;
-  EXPECT_EQ(choice->index, 2u);  // not simpledrm's card node: Mesa renders there with kms_swrast
+  EXPECT_EQ(choice->index, 2u);  // a render node first
   EXPECT_NE(choice->why.find("/dev/dri/renderD128"), std::string::npos) << choice->why;
+  EXPECT_EQ(drivers::egl::chooseEglDevice({kGpu, kSecondGpu, kSoftware}, "")->index, 0u);
+  // A device naming only its card is still hardware, before the software device.
+  EXPECT_EQ(drivers::egl::chooseEglDevice({kSoftware, kCardOnly}, "")->index, 1u);
 }
 
 TEST(EglDeviceChoice, TheSoftwareDeviceOnlyWithoutHardware) {
-  for (const auto& devices : {std::vector<EglDeviceInfo>{kSoftware}, std::vector<EglDeviceInfo>{kSimpledrm, kSoftware}}) {
-    auto choice = drivers::egl::chooseEglDevice(devices, "");
-    ASSERT_TRUE(choice) << choice.error().message;
-    EXPECT_EQ(devices[choice->index].extensions, kSoftware.extensions);
-    EXPECT_NE(choice->why.find("software"), std::string::npos) << choice->why;
-  }
+  const std::vector<EglDeviceInfo> onlySoftware{kSoftware};
+  auto choice = drivers::egl::chooseEglDevice(onlySoftware, "");
+  ASSERT_TRUE(choice) << choice.error().message;
+  EXPECT_EQ(choice->index, 0u);
+  EXPECT_NE(choice->why.find("Mesa's software device"), std::string::npos) << choice->why;
   // The extension decides, not the render node string Mesa's software device lacks.
   const EglDeviceInfo odd{"EGL_MESA_device_software", "", "/dev/dri/renderD128"};
   EXPECT_EQ(drivers::egl::chooseEglDevice({odd, kGpu}, "")->index, 1u);

@@ -27,11 +27,16 @@ Result<EglDeviceChoice> chooseEglDevice(const std::vector<EglDeviceInfo>& device
         return EglDeviceChoice{i, "EGL device " + std::to_string(i) + " on " + wanted + ", as configured"};
     return fail(ErrorCode::NotFound, "no EGL device on " + wanted + " (devices: " + deviceList(devices) + ")");
   }
-  // A render node is what a GPU renders through; a DRM device with only a card node
-  // (simpledrm, vkms) renders with kms_swrast, in software, on the display's node.
+  // A render node is what a GPU renders through. Mesa lists DRM devices only with one
+  // (egldevice.c _eglDeviceRefreshList skips the rest); a device naming only its card
+  // comes from another vendor's EGL that does not report render nodes - still hardware.
   for (std::size_t i = 0; i < devices.size(); ++i)
     if (!isSoftware(devices[i]) && !devices[i].renderNode.empty())
       return EglDeviceChoice{i, "hardware EGL device " + std::to_string(i) + " on " + devices[i].renderNode};
+  for (std::size_t i = 0; i < devices.size(); ++i)
+    if (!isSoftware(devices[i]) && !devices[i].drmDevice.empty())
+      return EglDeviceChoice{i, "hardware EGL device " + std::to_string(i) + " on " + devices[i].drmDevice +
+                                    " (it names no render node)"};
   for (std::size_t i = 0; i < devices.size(); ++i)
     if (isSoftware(devices[i]))
       return EglDeviceChoice{i, "no hardware EGL device (devices: " + deviceList(devices) +

@@ -1,10 +1,11 @@
 #pragma once
-// Which EGL device the headless "device" platform renders on. eglQueryDevicesEXT
-// lists Mesa's software device first (egldevice.c: _eglGlobal.DeviceList starts at
-// _eglSoftwareDevice, "the first device is always software"), so devices[0] is
-// llvmpipe even on a PC with a GPU. The choice goes by DRM node instead
-// (EGL_EXT_device_drm, EGL_EXT_device_drm_render_node), and takes the software
-// device only when there is no hardware one. Pure, over what EGL reported.
+// Which EGL device the headless "device" platform renders on. Mesa keeps its
+// software device first in its device list (egldevice.c: "the first device is always
+// software"); Mesa releases that hand the list out in that order make devices[0]
+// llvmpipe even on a PC with a GPU, later ones put it last. Either way the choice goes
+// by DRM node (EGL_EXT_device_drm, EGL_EXT_device_drm_render_node), not by index, and
+// takes the software device (EGL_MESA_device_software) only when there is no hardware
+// one. Pure, over what EGL reported.
 #include <cstddef>
 #include <string>
 #include <vector>
