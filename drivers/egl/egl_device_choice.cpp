@@ -41,7 +41,8 @@ Result<EglDeviceChoice> chooseEglDevice(const std::vector<EglDeviceInfo>& device
     if (isSoftware(devices[i]))
       return EglDeviceChoice{i, "no hardware EGL device (devices: " + deviceList(devices) +
                                     "): Mesa's software device (EGL_MESA_device_software)"};
-  if (!devices.empty()) return EglDeviceChoice{0, "no EGL device names a render node or is software: device 0 (" + nodeOf(devices[0]) + ")"};
+  if (!devices.empty())
+    return EglDeviceChoice{0, "no EGL device names a DRM node or is software: device 0 (" + nodeOf(devices[0]) + ")"};
   return fail(ErrorCode::Disconnected, "eglQueryDevicesEXT lists no device");
 }
 

@@ -46,7 +46,8 @@ std::vector<egl::EglDeviceInfo> describeDevices(const EGLDeviceEXT* devices, EGL
     egl::EglDeviceInfo& info = out[i];
     info.extensions = text(devices[i], EGL_EXTENSIONS);
     // Asked only where the extension says so: anything else is EGL_BAD_PARAMETER.
-    if (egl::hasExtension(info.extensions.c_str(), "EGL_EXT_device_drm")) info.drmDevice = text(devices[i], EGL_DRM_DEVICE_FILE_EXT);
+    if (egl::hasExtension(info.extensions.c_str(), "EGL_EXT_device_drm"))
+      info.drmDevice = text(devices[i], EGL_DRM_DEVICE_FILE_EXT);
     if (egl::hasExtension(info.extensions.c_str(), "EGL_EXT_device_drm_render_node"))
       info.renderNode = text(devices[i], EGL_DRM_RENDER_NODE_FILE_EXT);  // NULL for Mesa's software device
   }

@@ -167,10 +167,11 @@ class SystemKmsIo final : public KmsIo {
                    ? gbm_surface_create(gbm_, w, h, GBM_FORMAT_XRGB8888, GBM_BO_USE_SCANOUT | GBM_BO_USE_RENDERING)
                    : gbm_surface_create_with_modifiers(gbm_, w, h, GBM_FORMAT_XRGB8888, modifiers.data(),
                                                        static_cast<unsigned>(modifiers.size()));
-    if (surface_ == nullptr)
-      return fail(ErrorCode::Unsupported, std::string(modifiers.empty() ? "gbm_surface_create " : "gbm_surface_create_with_modifiers ") +
-                                              std::to_string(width) + "x" + std::to_string(height) + " XRGB8888 on " + path_ +
-                                              ": " + errnoText());
+    if (surface_ == nullptr) {
+      const char* call = modifiers.empty() ? "gbm_surface_create " : "gbm_surface_create_with_modifiers ";
+      return fail(ErrorCode::Unsupported, call + std::to_string(width) + "x" + std::to_string(height) + " XRGB8888 on " +
+                                              path_ + ": " + errnoText());
+    }
     return {};
   }
   void* gbmDevice() override { return gbm_; }
