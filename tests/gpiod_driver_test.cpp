@@ -1,30 +1,21 @@
-// The gpiod backend's logic through its seam: a fake GpioLines feeds edges.
+// The gpiod backend's devices through its seam: a fake that queues edges per line as the
+// kernel does (tests/gpio_kernel_fake.hpp), read by the devices' reader threads.
 #include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
 
 #include "drivers/gpiod/gpio_devices.hpp"
 #include "drivers/gpiod/gpio_probe.hpp"
 #include "drivers/gpiod/quadrature_decoder.hpp"
 #include "runtime/core/yaml_loader.hpp"
+#include "tests/gpio_kernel_fake.hpp"
 
 namespace imp {
 namespace {
 
 using drivers::GpioEdge;
-
-struct FakeLines final : drivers::GpioLines {
-  std::vector<bool> level;
-  std::vector<GpioEdge> pending;
-  bool unplugged = false;
-  Result<std::vector<bool>> levels() override { return level; }
-  Result<std::size_t> readEdges(std::vector<GpioEdge>& out) override {
-    if (unplugged) return fail(ErrorCode::Disconnected, "fake chip: gone");
-    out.insert(out.end(), pending.begin(), pending.end());
-    const std::size_t n = pending.size();
-    pending.clear();
-    return n;
-  }
-  std::string describe() const override { return "fake"; }
-};
+using testing::KernelGpioLines;
 
 TEST(Quadrature, CountsBothWaysAndRejectsInvalidSteps) {
   drivers::QuadratureDecoder d(4, 0);
@@ -48,17 +39,27 @@ class GpiodDevices : public ::testing::Test {
     DeviceRegistry registry;
     drivers::registerGpiodDevices(registry, [&](const drivers::GpioRequest& r) -> Result<std::unique_ptr<drivers::GpioLines>> {
       request = r;
-      auto lines = std::make_unique<FakeLines>();
-      lines->level = levels;
+      auto lines = std::make_unique<KernelGpioLines>(levels, 100'000);
+      lines->clockFromHost = true;
       fake = lines.get();
       return std::unique_ptr<drivers::GpioLines>(std::move(lines));
     });
     node = *config::parseYaml(yaml, "rig.yaml");
     return registry.create<D>({"dev", node, context});
   }
+  // Polls (the reader thread fills the queue) until `n` events came or a second passed.
+  template <class D, class E>
+  static std::size_t pollFor(D& device, std::vector<E>& events, std::size_t n) {
+    const TimestampNs until = monotonicNowNs() + 1'000'000'000;
+    while (events.size() < n && monotonicNowNs() < until) {
+      if (!device.poll(events)) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return events.size();
+  }
   ParamNode node, root;
   RigContext context;
-  FakeLines* fake = nullptr;
+  KernelGpioLines* fake = nullptr;
   drivers::GpioRequest request;
 };
 
@@ -67,35 +68,38 @@ TEST_F(GpiodDevices, SwitchDebouncesBouncyEdges) {
   ASSERT_TRUE(sw) << sw.error().message;
   EXPECT_EQ(request.offsets, std::vector<unsigned>{17});
   EXPECT_TRUE(request.activeLow && request.pullUp);
-  ASSERT_TRUE((*sw)->start());
   const TimestampNs t = monotonicNowNs() - 1'000'000'000;
-  fake->pending = {{t, 0, true}, {t + 300'000, 0, false}, {t + 700'000, 0, true},  // press with bounce
-                   {t + 200'000'000, 0, false}, {t + 200'400'000, 0, true}, {t + 200'800'000, 0, false}};
+  for (TimestampNs dt : {0, 300'000, 700'000, 200'000'000, 200'400'000, 200'800'000}) fake->edge(0, t + dt);  // press and release, bouncing
+  ASSERT_TRUE((*sw)->start());
   std::vector<SwitchEvent> events;
-  ASSERT_EQ((*sw)->poll(events).value(), 2u);
+  ASSERT_EQ(pollFor(**sw, events, 2), 2u);
   EXPECT_TRUE(events[0].pressed);
   EXPECT_EQ(events[0].timestamp, t);
   EXPECT_FALSE(events[1].pressed);
   EXPECT_EQ(events[1].sequence, 2u);
-  fake->unplugged = true;
-  auto gone = (*sw)->poll(events);
+  fake->unplug();
+  const TimestampNs until = monotonicNowNs() + 1'000'000'000;
+  Result<std::size_t> gone = (*sw)->poll(events);
+  while (gone && monotonicNowNs() < until) gone = (*sw)->poll(events);
   ASSERT_FALSE(gone);
   EXPECT_EQ(gone.error().code, ErrorCode::Disconnected);
 }
 
-TEST_F(GpiodDevices, EncoderTurnsAndCountsInvalidTransitions) {
+TEST_F(GpiodDevices, EncoderTurnsThroughItsReaderThread) {
   auto enc = open<Encoder>("backend: gpiod\nchip: gpiochip0\nlines: [5, 6]\ncounts_per_revolution: 24\n", {false, false});
   ASSERT_TRUE(enc) << enc.error().message;
-  ASSERT_TRUE((*enc)->start());
-  // Two clockwise cycles: A and B alternate (A is line 0).
-  TimestampNs t = 1000;
+  // Two clockwise cycles (A is line 0): B rises, A rises, B falls, A falls.
+  TimestampNs t = monotonicNowNs() - 500'000'000;
   for (int cycle = 0; cycle < 2; ++cycle)
-    for (auto [line, high] : {std::pair{1, true}, {0, true}, {1, false}, {0, false}}) fake->pending.push_back({t++, line, high});
+    for (int line : {1, 0, 1, 0}) fake->edge(line, t += 1'000'000);
+  ASSERT_TRUE((*enc)->start());
   std::vector<EncoderEvent> events;
-  ASSERT_EQ((*enc)->poll(events).value(), 2u);
+  ASSERT_EQ(pollFor(**enc, events, 2), 2u);
   EXPECT_EQ((*enc)->count(), 2);
   EXPECT_NEAR(events.back().angleRad, 2 * M_PI * 2 / 24, 1e-12);
-  EXPECT_NE((*enc)->describe().find("0 invalid"), std::string::npos);
+  EXPECT_NE((*enc)->describe().find("0 edges lost"), std::string::npos) << (*enc)->describe();
+  ASSERT_TRUE((*enc)->stop());
+  ASSERT_TRUE((*enc)->start());  // the reader thread starts again
 }
 
 TEST_F(GpiodDevices, BadConfigNamesTheKey) {

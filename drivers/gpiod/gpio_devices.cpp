@@ -2,31 +2,63 @@
 
 #include <cmath>
 
+#include "drivers/gpiod/gpio_edge_reader.hpp"
 #include "drivers/gpiod/quadrature_decoder.hpp"
 #include "hal/encoder_counter.hpp"
 #include "hal/switch_debouncer.hpp"
+#include "runtime/core/log.hpp"
 
 namespace imp::drivers {
 namespace {
 
+// The running part both devices share: the reader thread starts and stops with the
+// device, and poll() takes the edges it has merged.
+class GpioRunning {
+ public:
+  GpioRunning(std::string name, std::unique_ptr<GpioLines> lines) : life_(std::move(name)), reader_(std::move(lines)) {}
+  DeviceState state() const { return life_.state(); }
+  Status start() {
+    auto s = life_.toRunning();
+    if (s) reader_.start();
+    return s;
+  }
+  Status stop() {
+    reader_.stop();
+    return life_.toStopped();
+  }
+  // The edges since the last poll, oldest first (needs running).
+  Status take(const char* operation, std::vector<GpioEdge>& edges) {
+    if (auto s = life_.require(DeviceState::Running, operation); !s) return s;
+    edges.clear();
+    return reader_.take(edges);
+  }
+  std::string describeLines() const {
+    std::string s = reader_.lines().describe();
+    if (const auto n = reader_.queueOverflows(); n > 0) s.append(", ").append(std::to_string(n)).append(" edges not queued");
+    return s;
+  }
+
+ private:
+  Lifecycle life_;
+  GpioEdgeReader reader_;
+};
+
 class GpioSwitch final : public Switch {
  public:
   GpioSwitch(std::string name, std::unique_ptr<GpioLines> lines, TimestampNs debounceNs)
-      : life_(std::move(name)), lines_(std::move(lines)), debounceNs_(debounceNs), debouncer_(debounceNs) {}
-  DeviceState state() const override { return life_.state(); }
-  Status start() override { return life_.toRunning(); }
-  Status stop() override { return life_.toStopped(); }
+      : run_(std::move(name), std::move(lines)), debounceNs_(debounceNs), debouncer_(debounceNs) {}
+  ~GpioSwitch() override { (void)run_.stop(); }
+  DeviceState state() const override { return run_.state(); }
+  Status start() override { return run_.start(); }
+  Status stop() override { return run_.stop(); }
   std::string describe() const override {
-    return "GPIO switch on " + lines_->describe() + ", debounce " + std::to_string(debounceNs_ / 1'000'000) + " ms";
+    return "GPIO switch on " + run_.describeLines() + ", debounce " + std::to_string(debounceNs_ / 1'000'000) + " ms";
   }
   SwitchInfo info() const override { return {debounceNs_}; }
   bool pressed() const override { return debouncer_.pressed(); }
 
   Result<std::size_t> poll(std::vector<SwitchEvent>& out) override {
-    if (auto s = life_.require(DeviceState::Running, "poll"); !s) return std::unexpected(s.error());
-    edges_.clear();
-    auto n = lines_->readEdges(edges_);
-    if (!n) return std::unexpected(n.error());
+    if (auto s = run_.take("poll", edges_); !s) return std::unexpected(s.error());
     std::size_t added = 0;
     for (const GpioEdge& e : edges_)
       if (auto ev = debouncer_.onRawEdge(e.timestamp, e.high)) out.push_back(*ev), ++added;
@@ -35,8 +67,7 @@ class GpioSwitch final : public Switch {
   }
 
  private:
-  Lifecycle life_;
-  std::unique_ptr<GpioLines> lines_;
+  GpioRunning run_;
   TimestampNs debounceNs_;
   SwitchDebouncer debouncer_;
   std::vector<GpioEdge> edges_;
@@ -46,43 +77,41 @@ class GpioEncoder final : public Encoder {
  public:
   GpioEncoder(std::string name, std::unique_ptr<GpioLines> lines, int countsPerRevolution, int transitionsPerCount,
               int initialState)
-      : life_(std::move(name)), lines_(std::move(lines)), cpr_(countsPerRevolution),
-        decoder_(transitionsPerCount, initialState), state_(initialState), counter_(countsPerRevolution) {}
-  DeviceState state() const override { return life_.state(); }
-  Status start() override { return life_.toRunning(); }
-  Status stop() override { return life_.toStopped(); }
+      : run_(std::move(name), std::move(lines)), cpr_(countsPerRevolution), edges_(transitionsPerCount, initialState),
+        counter_(countsPerRevolution) {}
+  ~GpioEncoder() override { (void)run_.stop(); }
+  DeviceState state() const override { return run_.state(); }
+  Status start() override { return run_.start(); }
+  Status stop() override { return run_.stop(); }
   std::string describe() const override {
-    return "GPIO quadrature encoder on " + lines_->describe() + ", " + std::to_string(cpr_) + " counts/rev, " +
-           std::to_string(decoder_.invalidTransitions()) + " invalid transitions";
+    return "GPIO quadrature encoder on " + run_.describeLines() + ", " + std::to_string(cpr_) + " counts/rev, " +
+           std::to_string(edges_.lostEdges()) + " edges lost";
   }
   EncoderInfo info() const override { return {cpr_}; }
   std::int64_t count() const override { return counter_.count(); }
 
   Result<std::size_t> poll(std::vector<EncoderEvent>& out) override {
-    if (auto s = life_.require(DeviceState::Running, "poll"); !s) return std::unexpected(s.error());
-    edges_.clear();
-    auto n = lines_->readEdges(edges_);
-    if (!n) return std::unexpected(n.error());
+    if (auto s = run_.take("poll", read_); !s) return std::unexpected(s.error());
+    const std::uint64_t lostBefore = edges_.lostEdges();
     std::size_t added = 0;
-    for (const GpioEdge& e : edges_) {
-      const int bit = e.line == 0 ? 2 : 1;  // A is the high bit
-      state_ = e.high ? (state_ | bit) : (state_ & ~bit);
-      const int delta = decoder_.update(state_);
+    for (const GpioEdge& e : read_) {
+      const int delta = edges_.onEdge(e);
       if (delta == 0) continue;
       out.push_back(counter_.step(e.timestamp, delta));
       ++added;
     }
+    if (edges_.lostEdges() != lostBefore)
+      log::get("gpiod")->warn("{}: {} edges lost so far (a line repeated its level)", run_.describeLines(),
+                              edges_.lostEdges());
     return added;
   }
 
  private:
-  Lifecycle life_;
-  std::unique_ptr<GpioLines> lines_;
+  GpioRunning run_;
   int cpr_;
-  QuadratureDecoder decoder_;
-  int state_;
+  QuadratureEdges edges_;
   EncoderCounter counter_;
-  std::vector<GpioEdge> edges_;
+  std::vector<GpioEdge> read_;
 };
 
 Result<GpioRequest> baseRequest(const ParamNode& p) {

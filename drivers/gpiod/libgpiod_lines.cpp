@@ -1,21 +1,47 @@
-// The only code that includes libgpiod (1.6 API, Debian 12): the lines a device
+// The only code that includes libgpiod (1.x API: 1.6 on Debian 12; drivers/CMakeLists.txt
+// refuses 2.x, whose API differs): the lines a device
 // requests, and the chips `imp devices` lists.
 #include <gpiod.h>
+#include <poll.h>
+#include <sys/utsname.h>
 
 #include <cerrno>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
+#include <optional>
 
+#include "drivers/gpiod/gpio_clock.hpp"
 #include "drivers/gpiod/gpio_lines.hpp"
 #include "drivers/gpiod/gpio_probe.hpp"
+#include "runtime/core/log.hpp"
 
 namespace imp::drivers {
 namespace {
 
+// How long after its stamp (taken in the hard IRQ handler, lineevent_irq_handler) an
+// edge may still be on its way into its FIFO (queued by the IRQ thread,
+// lineevent_irq_thread): edges later than the read's start less this wait for the next
+// read, so that the other line's earlier edges are merged before them. An allowance,
+// not a kernel figure: a loaded non-RT kernel can exceed it, which shows up as lost edges.
+constexpr TimestampNs kQueueLatencyNs = 5'000'000;
+
+TimestampNs clockNs(clockid_t id) {
+  timespec ts{};
+  clock_gettime(id, &ts);
+  return static_cast<TimestampNs>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+std::optional<GpioEventClock> kernelEventClock() {
+  utsname u{};
+  if (uname(&u) != 0) return std::nullopt;
+  return eventClockForKernel(u.release);
+}
+
 class LibgpiodLines final : public GpioLines {
  public:
   LibgpiodLines(gpiod_chip* chip, std::vector<gpiod_line*> lines, GpioRequest request)
-      : chip_(chip), lines_(std::move(lines)), request_(std::move(request)) {}
+      : chip_(chip), lines_(std::move(lines)), request_(std::move(request)), clock_(kernelEventClock()) {}
   ~LibgpiodLines() override {
     for (gpiod_line* l : lines_) gpiod_line_release(l);
     gpiod_chip_close(chip_);
@@ -31,8 +57,21 @@ class LibgpiodLines final : public GpioLines {
     return out;
   }
 
-  Result<std::size_t> readEdges(std::vector<GpioEdge>& out) override {
-    std::size_t n = 0;
+  Result<bool> waitEdges(TimestampNs timeoutNs) override {
+    std::vector<pollfd> fds;
+    for (gpiod_line* l : lines_) fds.push_back({gpiod_line_event_get_fd(l), POLLIN, 0});
+    const timespec timeout{static_cast<time_t>(timeoutNs / 1'000'000'000), static_cast<long>(timeoutNs % 1'000'000'000)};
+    const int n = ppoll(fds.data(), fds.size(), &timeout, nullptr);
+    if (n < 0 && errno != EINTR) return fail(ErrorCode::Disconnected, describe() + ": poll failed: " + std::strerror(errno));
+    for (const pollfd& p : fds)
+      if (p.revents & (POLLERR | POLLHUP | POLLNVAL)) return fail(ErrorCode::Disconnected, describe() + ": chip gone");
+    return n > 0;
+  }
+
+  Result<GpioRead> readEdges(std::vector<GpioEdge>& out) override {
+    GpioRead read;
+    read.completeUntil = clockNs(CLOCK_MONOTONIC) - kQueueLatencyNs;  // before the first line is read
+    const TimestampNs realMinusMono = clockNs(CLOCK_REALTIME) - clockNs(CLOCK_MONOTONIC);
     const timespec zero{0, 0};
     for (std::size_t i = 0; i < lines_.size(); ++i) {
       for (;;) {
@@ -42,12 +81,13 @@ class LibgpiodLines final : public GpioLines {
         gpiod_line_event ev{};
         if (gpiod_line_event_read(lines_[i], &ev) != 0)
           return fail(ErrorCode::Disconnected, describe() + ": event read failed: " + std::strerror(errno));
-        out.push_back({static_cast<TimestampNs>(ev.ts.tv_sec) * 1'000'000'000 + ev.ts.tv_nsec, static_cast<int>(i),
+        const TimestampNs stamp = static_cast<TimestampNs>(ev.ts.tv_sec) * 1'000'000'000 + ev.ts.tv_nsec;
+        out.push_back({toMonotonic(stamp, eventClock(stamp, realMinusMono), realMinusMono), static_cast<int>(i),
                        ev.event_type == GPIOD_LINE_EVENT_RISING_EDGE});
-        ++n;
+        ++read.edges;
       }
     }
-    return n;
+    return read;
   }
 
   std::string describe() const override {
@@ -60,9 +100,30 @@ class LibgpiodLines final : public GpioLines {
   }
 
  private:
+  // The kernel's version says which clock it stamps with; the first edge checks it (a
+  // vendor kernel may carry the change, or not, against its number) and settles it.
+  GpioEventClock eventClock(TimestampNs stamp, TimestampNs realMinusMono) {
+    if (checked_) return *clock_;
+    // Clocks within seconds of each other (a board without an RTC before NTP) cannot be
+    // told apart by a stamp, and then it does not matter much which one it is.
+    constexpr TimestampNs kTellApartNs = 10'000'000'000;
+    if (realMinusMono > -kTellApartNs && realMinusMono < kTellApartNs) return clock_.value_or(GpioEventClock::Monotonic);
+    const TimestampNs mono = clockNs(CLOCK_MONOTONIC);
+    const GpioEventClock seen = nearestClock(stamp, mono, mono + realMinusMono);
+    if (clock_ && *clock_ != seen)
+      log::get("gpiod")->warn("{}: the kernel's version says {} event stamps, the first edge says {}; using the latter",
+                              describe(), *clock_ == GpioEventClock::Realtime ? "realtime" : "monotonic",
+                              seen == GpioEventClock::Realtime ? "realtime" : "monotonic");
+    clock_ = seen;
+    checked_ = true;
+    return seen;
+  }
+
   gpiod_chip* chip_;
   std::vector<gpiod_line*> lines_;
   GpioRequest request_;
+  std::optional<GpioEventClock> clock_;
+  bool checked_ = false;
 };
 
 std::string orEmpty(const char* s) { return s != nullptr ? s : ""; }

@@ -5,6 +5,8 @@
 // (4 for an encoder that clicks once per full quadrature cycle).
 #include <cstdint>
 
+#include "drivers/gpiod/gpio_lines.hpp"
+
 namespace imp::drivers {
 
 class QuadratureDecoder {
@@ -30,6 +32,7 @@ class QuadratureDecoder {
     return 0;
   }
 
+  int state() const { return state_; }
   std::uint64_t invalidTransitions() const { return invalid_; }
 
  private:
@@ -37,6 +40,39 @@ class QuadratureDecoder {
   int state_;
   int sub_ = 0;
   std::uint64_t invalid_ = 0;
+};
+
+// The decoder fed with the edges of lines A (0) and B (1), in time order (see
+// GpioEdgeMerger). The v1 line-event ABI reports no sequence numbers (a full FIFO drops
+// the new event with only a pr_debug), so a lost edge is seen only as an impossible
+// transition: an edge that leaves its line at the level it had. With both edges
+// requested the kernel reports the level it reads in the IRQ thread (gpiolib-cdev.c
+// lineevent_irq_thread, gpiod_get_value_cansleep), so an edge dropped from a full FIFO,
+// or two edges closer together than the IRQ thread's latency, repeat a level. (Each
+// edge flips one line, so the decoder's both-lines step cannot occur here.)
+class QuadratureEdges {
+ public:
+  QuadratureEdges(int transitionsPerCount, int initialState)
+      : decoder_(transitionsPerCount, initialState), state_(initialState & 3) {}
+
+  // The counts this edge completes (-1, 0, +1).
+  int onEdge(const GpioEdge& e) {
+    const int bit = e.line == 0 ? 2 : 1;  // A is the high bit
+    if (((state_ & bit) != 0) == e.high) {
+      ++repeatedLevels_;
+      return 0;
+    }
+    state_ ^= bit;
+    return decoder_.update(state_);
+  }
+
+  // Edges known to be lost (at least one per repeated level).
+  std::uint64_t lostEdges() const { return repeatedLevels_; }
+
+ private:
+  QuadratureDecoder decoder_;
+  int state_;
+  std::uint64_t repeatedLevels_ = 0;
 };
 
 }  // namespace imp::drivers
