@@ -39,8 +39,18 @@ endif()
 set(IMP_HAVE_IMGCODECS ${OpenCV_FOUND})
 imp_driver(file IMP_HAVE_IMGCODECS)
 
-# gpiod: glove switch and knob encoder on GPIO lines (libgpiod 1.6).
+# gpiod: glove switch and knob encoder on GPIO lines (libgpiod 1.6). The driver is
+# written against the 1.x API (gpiod_line_request_*, gpiod_line_event_read); libgpiod
+# 2.0 replaced it (gpiod_request_lines, edge-event buffers) and the driver would not
+# compile, so a 2.x is refused here by name rather than by a wall of compiler errors.
 pkg_check_modules(IMP_LIBGPIOD QUIET libgpiod)
+if(IMP_LIBGPIOD_FOUND AND IMP_LIBGPIOD_VERSION VERSION_GREATER_EQUAL 2)
+  if(NOT DEFINED IMP_DRIVER_GPIOD OR IMP_DRIVER_GPIOD)
+    message(FATAL_ERROR "libgpiod ${IMP_LIBGPIOD_VERSION} found, but drivers/gpiod needs libgpiod < 2 (the 1.x API; "
+                        "Debian 12's libgpiod-dev is 1.6). Install libgpiod 1.6, or configure with -DIMP_DRIVER_GPIOD=OFF.")
+  endif()
+  set(IMP_LIBGPIOD_FOUND FALSE)
+endif()
 imp_driver(gpiod IMP_LIBGPIOD_FOUND)
 
 # hidapi: glove switch and knob as HID devices (hidraw backend of hidapi).
