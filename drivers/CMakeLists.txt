@@ -57,6 +57,11 @@ imp_driver(gpiod IMP_LIBGPIOD_FOUND)
 pkg_check_modules(IMP_HIDAPI QUIET hidapi-hidraw)
 imp_driver(hidapi IMP_HIDAPI_FOUND)
 
+# evdev: a knob or switch the kernel turns into input events (libevdev), e.g. the
+# Griffin PowerMate, which drivers/input/misc/powermate.c claims (no hidraw node).
+pkg_check_modules(IMP_LIBEVDEV QUIET libevdev)
+imp_driver(evdev IMP_LIBEVDEV_FOUND)
+
 # v4l2: the HMD's stereo USB cameras (kernel headers from linux-libc-dev).
 include(CheckIncludeFile)
 check_include_file(linux/videodev2.h IMP_HAVE_V4L2_HEADERS)
@@ -73,7 +78,7 @@ imp_driver(falcon IMP_LIBUSB_FOUND)
 # openhaptics: 3D Systems' HD API (Touch / Phantom Omni), dlopened at run time, so it
 # always builds; without libHD.so the backend says it is not installed.
 imp_driver(openhaptics)
-foreach(lib IMP_HAVE_V4L2_HEADERS IMP_LIBGPIOD_FOUND IMP_HIDAPI_FOUND IMP_LIBUSB_FOUND IMP_EGL_FOUND)
+foreach(lib IMP_HAVE_V4L2_HEADERS IMP_LIBGPIOD_FOUND IMP_HIDAPI_FOUND IMP_LIBEVDEV_FOUND IMP_LIBUSB_FOUND IMP_EGL_FOUND)
   if(${lib})
     list(APPEND found_libs ${lib})
   else()
