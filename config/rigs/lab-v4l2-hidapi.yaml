@@ -1,7 +1,11 @@
-# A lab rig: the HMD's two USB cameras (V4L2), a PowerMate-style HID knob with its
-# push button as the glove switch stand-in, or a HID glove; PNG output until the
-# compositor's display backends exist. Use with a run config like sim/hot-mixer.yaml
-# whose `rig:` includes this file (see README: "Wiring a real rig").
+# A lab rig: the HMD's two USB cameras (V4L2), a Griffin PowerMate knob with its push
+# button as the glove switch stand-in; PNG output until the compositor's display
+# backends exist. Use with a run config like sim/hot-mixer.yaml whose `rig:` includes
+# this file (see README: "Wiring a real rig"). The file keeps its name, but the knob is
+# not a HID device to Linux: the HID core ignores 077d:0410 (hid-quirks.c
+# hid_ignore_list) and drivers/input/misc/powermate.c makes it an input device, so both
+# read its event node (backend evdev; docs/real-rig-input.md has the first-run
+# checklist). A HID glove would stay `backend: hidapi` with its own vid/pid and report.
 devices:
   camera:
     backend: v4l2
@@ -17,17 +21,22 @@ devices:
     controls: {saturation: 180}                   # a saturated glove segments better (§6.5.2)
     reopen_backoff_s: [0.25, 4]                   # an unplugged camera: retried after 0.25 s, doubling to 4 s
   switch:
-    backend: hidapi
+    backend: evdev
+    # By USB ids (any PowerMate); or one knob by its stable path, as `ls /dev/input/by-id`
+    # lists it, e.g. device: /dev/input/by-id/usb-Griffin_Technology__Inc._Griffin_PowerMate-event-if00
+    # (what udev makes of the PowerMate's USB strings: check the name on the lab PC)
     vid: 077d
-    pid: 0410
-    report: {switch_byte: 0, switch_bit: 0}
+    pid: "0410"
+    key: BTN_0                # powermate.c reports the press as BTN_0
     debounce_ms: 5
   encoder:
-    backend: hidapi
+    backend: evdev
     vid: 077d
-    pid: 0410
-    report: {dial_byte: 1}
-    counts_per_revolution: 96
+    pid: "0410"
+    axis: REL_DIAL            # and the rotation as REL_DIAL
+    # powermate.c's header: "approximately 94 \"clicks\" for one full rotation" (its
+    # author's measurement; Griffin say it loses a pulse or two on a direction change).
+    counts_per_revolution: 94
   haptic:
     backend: "null"
   display:
