@@ -1,5 +1,8 @@
-// The hidapi backend through its seam: report parsing, the switch and knob of one
-// PowerMate-like device sharing its reports, unplug and bad config.
+// The hidapi backend through its seam: report parsing, the switch and knob of one HID
+// knob sharing its reports, unplug and bad config. The knob here is a Contour
+// ShuttleXpress-like 0b33:0020, not the Griffin PowerMate these tests used to name: the
+// kernel never gives the PowerMate a hidraw node (hid-quirks.c hid_ignore_list; it is an
+// input device, tests/evdev_driver_test.cpp).
 #include <gtest/gtest.h>
 
 #include "drivers/hidapi/hid_devices.hpp"
@@ -45,8 +48,8 @@ TEST(HidDevices, SwitchAndKnobOfOneDeviceShareItsReports) {
   FakeHid* fake = nullptr;
   int opened = 0;
   drivers::registerHidapiDevices(registry, [&](const drivers::HidSpec& s) -> Result<std::unique_ptr<drivers::HidSource>> {
-    EXPECT_EQ(s.vendorId, 0x077d);
-    EXPECT_EQ(s.productId, 0x0410);
+    EXPECT_EQ(s.vendorId, 0x0b33);
+    EXPECT_EQ(s.productId, 0x0020);
     ++opened;
     auto f = std::make_unique<FakeHid>();
     fake = f.get();
@@ -55,8 +58,8 @@ TEST(HidDevices, SwitchAndKnobOfOneDeviceShareItsReports) {
   RigContext context;
   const ParamNode root;
   const ParamNode sw = *config::parseYaml(
-      "backend: hidapi\nvid: 0x077d\npid: \"0410\"\nreport: {switch_byte: 0, switch_bit: 0}\ndebounce_ms: 0\n", "rig.yaml");
-  const ParamNode knob = *config::parseYaml("backend: hidapi\nvid: 0x077d\npid: 0x0410\nreport: {dial_byte: 1}\ncounts_per_revolution: 48\n", "rig.yaml");
+      "backend: hidapi\nvid: 0x0b33\npid: \"0020\"\nreport: {switch_byte: 0, switch_bit: 0}\ndebounce_ms: 0\n", "rig.yaml");
+  const ParamNode knob = *config::parseYaml("backend: hidapi\nvid: 0x0b33\npid: 0x0020\nreport: {dial_byte: 1}\ncounts_per_revolution: 48\n", "rig.yaml");
   auto glove = registry.create<Switch>({"switch", sw, context});
   auto encoder = registry.create<Encoder>({"encoder", knob, context});
   ASSERT_TRUE(glove) << glove.error().message;
@@ -96,14 +99,19 @@ TEST(HidDevices, BadConfigNamesTheKey) {
   EXPECT_NE(tryConfig("backend: hidapi\nvid: 1\npid: 1\nreport: {dial_byte: 1}\n").find("needs report.switch_byte"), std::string::npos);
   EXPECT_NE(tryConfig("backend: hidapi\nvid: 1\npid: 1\nreport: {switch_byte: 0, switch_bit: 9}\n").find("switch_bit: must be 0..7"),
             std::string::npos);
+  // A knob's counts per revolution are its own: no default to be wrong by.
+  const ParamNode knob = *config::parseYaml("backend: hidapi\nvid: 1\npid: 1\nreport: {dial_byte: 1}\n", "rig.yaml");
+  auto noCount = registry.create<Encoder>({"encoder", knob, context});
+  ASSERT_FALSE(noCount);
+  EXPECT_NE(noCount.error().message.find("counts_per_revolution"), std::string::npos) << noCount.error().message;
 }
 
 TEST(HidProbe, MergesUsagesPerNodeConvertsNamesAndSortsById) {
   using drivers::HidEnumEntry;
-  // A PowerMate and a two-usage keyboard node, as hid_enumerate(0, 0) lists them on hidraw.
+  // A HID knob and a two-usage keyboard node, as hid_enumerate(0, 0) lists them on hidraw.
   const std::vector<HidEnumEntry> entries = {
       {"/dev/hidraw3", 0x046d, 0xc52b, 0x1201, L"", L"Logitech", L"USB Receiver", 0x01, 0x06, 2, "usb"},
-      {"/dev/hidraw1", 0x077d, 0x0410, 0x0400, L"PM-0042", L"Griffin Technology, Inc.", L"Griffin PowerMate", 0x01,
+      {"/dev/hidraw1", 0x0b33, 0x0020, 0x0108, L"SX-0042", L"Contour Design", L"ShuttleXpress", 0x0c,
        0x01, 0, "usb"},
       {"/dev/hidraw3", 0x046d, 0xc52b, 0x1201, L"", L"Logitech", L"USB Receiver", 0x0c, 0x01, 2, "usb"},
       {"/dev/hidraw3", 0x046d, 0xc52b, 0x1201, L"", L"Logitech", L"USB Receiver", 0x0c, 0x01, 2, "usb"},
@@ -112,14 +120,14 @@ TEST(HidProbe, MergesUsagesPerNodeConvertsNamesAndSortsById) {
   auto found = drivers::probeHidDevices([&] { return Result<std::vector<HidEnumEntry>>(entries); });
   ASSERT_TRUE(found) << found.error().message;
   ASSERT_EQ(found->size(), 3u);
-  EXPECT_EQ((*found)[0].path, "/dev/hidraw0");  // 046d:c52b before 077d:0410, then by path
+  EXPECT_EQ((*found)[0].path, "/dev/hidraw0");  // 046d:c52b before 0b33:0020, then by path
   EXPECT_EQ((*found)[0].product, "Gl\xc3\xb6ve \xe2\x80\xa2 switch");  // UTF-8
   EXPECT_EQ((*found)[1].path, "/dev/hidraw3");
   EXPECT_EQ((*found)[1].usages, (std::vector<std::pair<int, int>>{{0x01, 0x06}, {0x0c, 0x01}}));
   const drivers::HidDeviceInfo& knob = (*found)[2];
-  EXPECT_EQ(drivers::hexUsbId(knob.vendorId, knob.productId), "077d:0410");
-  EXPECT_EQ(knob.serial, "PM-0042");
-  EXPECT_EQ(knob.manufacturer, "Griffin Technology, Inc.");
+  EXPECT_EQ(drivers::hexUsbId(knob.vendorId, knob.productId), "0b33:0020");
+  EXPECT_EQ(knob.serial, "SX-0042");
+  EXPECT_EQ(knob.manufacturer, "Contour Design");
   EXPECT_EQ(knob.interfaceNumber, 0);
   EXPECT_EQ(knob.bus, "usb");
   auto none = drivers::probeHidDevices([] { return Result<std::vector<HidEnumEntry>>(std::vector<HidEnumEntry>{}); });

@@ -195,7 +195,9 @@ void registerHidapiDevices(DeviceRegistry& registry, HidOpener opener) {
     auto opened = openReport(req, opener, false, "counts_per_revolution");
     if (!opened) return std::unexpected(opened.error());
     const ParamNode& p = req.params;
-    auto cpr = p.getOr<int>("counts_per_revolution", 96);
+    // No HID knob has a count to assume: a knob's own figure is required (96 was the
+    // PowerMate's, wrongly - powermate.c says about 94 - and it is not a HID device).
+    auto cpr = p.get<int>("counts_per_revolution");
     if (!cpr) return std::unexpected(cpr.error());
     if (*cpr <= 0) return p.at("counts_per_revolution").value()->error("must be > 0");
     return std::make_unique<HidKnob>(req.name, opened->pump, opened->layout, *cpr);

@@ -1,7 +1,9 @@
 #pragma once
 // Where a glove's switch and a knob's dial sit in a HID input report, from config:
-// the switch as one bit of one byte, the dial as a signed relative byte (a Griffin
-// PowerMate 077d:0410 sends [buttons, dial]). Pure logic, tested without a device.
+// the switch as one bit of one byte, the dial as a signed relative byte. (The Griffin
+// PowerMate sends [buttons, dial] too, but never through hidraw: the HID core ignores
+// 077d:0410 and drivers/input/misc/powermate.c makes it an input device - backend
+// evdev.) Pure logic, tested without a device.
 #include <cstdint>
 #include <optional>
 #include <span>
