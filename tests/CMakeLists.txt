@@ -63,7 +63,7 @@ imp_test(hand_sim_test SOURCES hand_sim_test.cpp
 add_test(NAME systemd_units COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_units_check.sh ${PROJECT_SOURCE_DIR}
          $<TARGET_FILE:imp>)
 if(TARGET imp_driver_gpiod)
-  imp_test(gpiod_driver_test SOURCES gpiod_driver_test.cpp gpiod_merge_test.cpp LIBS imp_driver_gpiod imp_core)
+  imp_test(gpiod_driver_test SOURCES gpiod_driver_test.cpp gpiod_merge_test.cpp LIBS imp_driver_gpiod imp_core LABELS threads)
 endif()
 if(TARGET imp_driver_falcon)
   imp_test(falcon_driver_test SOURCES falcon_driver_test.cpp LIBS imp_driver_falcon imp_core)
