@@ -66,7 +66,7 @@ if(TARGET imp_driver_gpiod)
   imp_test(gpiod_driver_test SOURCES gpiod_driver_test.cpp LIBS imp_driver_gpiod imp_core)
 endif()
 if(TARGET imp_driver_falcon)
-  imp_test(falcon_driver_test SOURCES falcon_driver_test.cpp LIBS imp_driver_falcon imp_core)
+  imp_test(falcon_driver_test SOURCES falcon_driver_test.cpp falcon_reference_test.cpp LIBS imp_driver_falcon imp_core)
 endif()
 if(TARGET imp_driver_openhaptics)
   # The fake libHD is loaded by path, as the real one would be, never linked.

@@ -1,9 +1,8 @@
 #pragma once
 // The Falcon's delta-robot kinematics (R. E. Stamper's parallel manipulator, as in
-// libnifalcon's stamper kinematics): three arms at 90, -30 and -150 degrees about the
-// device's z axis, each a motor-driven upper arm (angle theta) and a parallelogram.
-// Units at this interface: metres and radians; internally millimetres, as the
-// geometry is published.
+// libnifalcon's stamper kinematics): three arms at 105, -15 and -135 degrees about
+// the device's z axis, each a motor-driven upper arm (angle theta) and a parallelogram.
+// Units at this interface: metres and radians; internally millimetres.
 //
 // Frame ("falcon"): the kinematic origin of Stamper's model, z along the axis of
 // symmetry pointing from the body towards the grip, x to the user's right.
@@ -15,14 +14,18 @@
 
 namespace imp::drivers::falcon {
 
+// libnifalcon's include/falcon/core/FalconGeometry.h (2009 values, in mm here). The
+// older 14 / 37.2338 / -27.3309 for c, r, s and azimuths without the 15 degree offset
+// put off-axis positions up to ~15 mm away from where libnifalcon (and Novint's
+// traces) put them.
 struct FalconGeometry {
-  static constexpr double a = 60, b = 102.5, c = 14, d = 11.25, e = 11.25, f = -25;  // mm
-  static constexpr double r = 37.233758, s = -27.330909;                              // mm
-  // Arm azimuths. libnifalcon's comment says {90, -30, 150} but its value is -5pi/6:
-  // only -150 gives three arms 120 degrees apart, which a delta robot needs.
-  static constexpr std::array<double, 3> phiDeg{90.0, -30.0, -150.0};
+  static constexpr double a = 60, b = 102.5, c = 14.43, d = 11.25, e = 11.25, f = -25;  // mm
+  static constexpr double r = 40.0, s = -23.09;                                         // mm
+  // Arm azimuths: phy = {pi/2, -pi/6, -5pi/6} + OFFSET_ANGLE (pi/12) in FalconGeometry.h,
+  // each axis turned 15 degrees from the desk plane.
+  static constexpr std::array<double, 3> phiDeg{105.0, -15.0, -135.0};
   // Encoder wheel: 320 slots x 4 edges per motor turn; capstan 14.25 mm drives an
-  // arm drum of 110 mm; encoder 0 sits about 35 degrees up.
+  // arm drum of 110 mm; encoder 0 sits about 35 degrees up (FalconKinematic::getTheta).
   static constexpr double kCountsPerMotorTurn = 1280, kShaftMm = 14.25, kDrumMm = 110, kZeroDeg = 35;
 };
 
