@@ -239,7 +239,7 @@ TEST(FalconDevice, UploadsFirmwareHomesThenRendersForceThroughTheJacobian) {
   ASSERT_TRUE((*dev)->readState());
   const Command& sent = rig.fake->commands.back();
   EXPECT_EQ(sent.leds, kLedGreen);
-  EXPECT_FALSE(sent.homing);
+  EXPECT_TRUE(sent.homing) << "homed, the bit stays set (libnifalcon FalconFirmware.h: or the Falcon unhomes)";
   const Angles home{encoderToAngle(0), encoderToAngle(0), encoderToAngle(0)};
   const Eigen::Vector3d tau = jacobian(home, st->T_base_tip.translation())->transpose() * Eigen::Vector3d(0, 0, 4);
   for (int i = 0; i < 3; ++i) EXPECT_EQ(sent.motor[static_cast<std::size_t>(i)], std::lround(-tau[i] * 10000)) << i;

@@ -59,9 +59,12 @@ std::string FalconDevice::describe() const {
   return text;
 }
 
-// Red with homing mode on until all three motors have found their index; then green.
+// Red until all three motors have found their index; then green. The homing-mode bit
+// goes out in every packet, homed or not: the firmware keeps the device homed only
+// while it sees the bit (libnifalcon's FalconFirmware.h, "Homing Mode"; its CLI base
+// sets it for good). Cleared, homed() would drop and forces with it.
 void FalconDevice::updateLeds() {
-  command_.homing = !homed();
+  command_.homing = true;
   command_.leds = homed() ? kLedGreen : kLedRed;
 }
 
