@@ -246,6 +246,39 @@ TEST(FalconDevice, UploadsFirmwareHomesThenRendersForceThroughTheJacobian) {
   EXPECT_NE(sent.motor[0], 0);
 }
 
+// libnifalcon's FalconKinematicStamper::getForces scales the three torques together
+// when one is over its limit, "to avoid saturation of a motor changing the ratio of
+// torques and thus the force direction". 8 N along x at the home position needs more
+// than 4095 counts on a motor with libnifalcon's 10000 counts per N m.
+TEST(FalconDevice, SaturatedMotorsKeepTheForceDirection) {
+  Rig rig;
+  rig.preloaded = true;
+  auto dev = rig.open("backend: falcon\nmax_force_n: 8\n");
+  ASSERT_TRUE(dev) << dev.error().message;
+  ASSERT_TRUE((*dev)->start());
+  rig.fake->state = {{0, 0, 0}, 7, 0};
+  auto st = (*dev)->readState();
+  ASSERT_TRUE(st);
+  const Eigen::Vector3d want(8, 0, 0);
+  auto applied = (*dev)->commandForce(want);
+  ASSERT_TRUE(applied);
+  ASSERT_TRUE((*dev)->readState());
+  const Command& sent = rig.fake->commands.back();
+  int largest = 0;
+  for (std::int16_t m : sent.motor) largest = std::max(largest, std::abs(int(m)));
+  EXPECT_EQ(largest, 4095) << "saturated: the largest motor at the DAC's limit";
+  // The force those counts make: tau = -counts / gain, F = J^-T tau.
+  const Angles home{encoderToAngle(0), encoderToAngle(0), encoderToAngle(0)};
+  const Eigen::Matrix3d j = *jacobian(home, st->T_base_tip.translation());
+  const Eigen::Vector3d tau(-sent.motor[0] / 1e4, -sent.motor[1] / 1e4, -sent.motor[2] / 1e4);
+  const Eigen::Vector3d made = j.transpose().inverse() * tau;
+  EXPECT_GT(made.normalized().dot(want.normalized()), 1 - 1e-6) << made.transpose();
+  EXPECT_LT(made.norm(), 8.0);
+  EXPECT_LT((*applied - made).norm(), 1e-3 * made.norm()) << "what is reported applied is what the motors make";
+  EXPECT_GT(applied->x(), 0.0);
+  EXPECT_NEAR(applied->normalized().dot(want.normalized()), 1.0, 1e-12);
+}
+
 TEST(FalconDevice, UnplugMidRunIsDisconnectedUntilReplugThenItHomesAgain) {
   const std::string fw = ::testing::TempDir() + "falcon_fw_replug.bin";
   std::ofstream(fw, std::ios::binary) << std::string(130, '\x5a');

@@ -11,7 +11,19 @@ namespace {
 
 constexpr int kReadTimeoutMs = 2;
 constexpr int kProbeExchanges = 20;
-constexpr int kMaxMotorCounts = 4095;
+constexpr double kMaxMotorCounts = 4095;
+
+// Motor counts for the arm torques (N m); one motor past the DAC's range scales all
+// three together (libnifalcon's FalconKinematicStamper::getForces), since clamping
+// one alone would turn the force. Returns the scale applied (1: none).
+double torqueToCounts(const Eigen::Vector3d& tau, double countsPerNm, std::array<std::int16_t, 3>& motor) {
+  // The motors' sign is opposite to theta (libnifalcon's convention).
+  const Eigen::Vector3d counts = -tau * countsPerNm;
+  const double largest = counts.cwiseAbs().maxCoeff();
+  const double scale = largest > kMaxMotorCounts ? kMaxMotorCounts / largest : 1.0;
+  for (std::size_t i = 0; i < 3; ++i) motor[i] = static_cast<std::int16_t>(std::lround(counts[static_cast<Eigen::Index>(i)] * scale));
+  return scale;
+}
 
 }  // namespace
 
@@ -154,12 +166,7 @@ Result<Eigen::Vector3d> FalconDevice::commandForce(const Eigen::Vector3d& forceN
     return applied_;
   }
   const Eigen::Vector3d tau = j->transpose() * f;  // N m at the three arm axes
-  for (int i = 0; i < 3; ++i) {
-    // The motors' sign is opposite to theta (libnifalcon's convention).
-    const double counts = std::clamp(-tau[i] * config_.countsPerNm, -double(kMaxMotorCounts), double(kMaxMotorCounts));
-    command_.motor[static_cast<std::size_t>(i)] = static_cast<std::int16_t>(std::lround(counts));
-  }
-  applied_ = f;
+  applied_ = f * torqueToCounts(tau, config_.countsPerNm, command_.motor);
   return applied_;
 }
 
