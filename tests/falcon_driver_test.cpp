@@ -3,18 +3,18 @@
 // kinematics, homing/LEDs/buttons, and an unplug mid-run.
 #include <gtest/gtest.h>
 
-#include <deque>
 #include <fstream>
 
 #include "drivers/falcon/falcon_device.hpp"
 #include "drivers/falcon/falcon_firmware.hpp"
 #include "runtime/core/yaml_loader.hpp"
+#include "tests/fake_ft232.hpp"
 
 namespace imp {
 namespace {
 
 using namespace drivers::falcon;
-using Bytes = std::vector<std::uint8_t>;
+using fakes::Bytes;
 
 TEST(FalconPacket, CommandBytesFollowTheProtocol) {
   const Packet p = encodeCommand({{1, -1, 0x1234}, kLedRed, true});
@@ -92,63 +92,46 @@ TEST(FalconKinematics, JacobianMatchesFiniteDifferences) {
   }
 }
 
-// The FT232 with Novint's bootloader and firmware behind it, as far as the driver sees.
-struct FakeFalcon : FalconUsb {
-  std::vector<std::pair<std::uint8_t, std::uint16_t>> controls;
-  std::deque<Bytes> replies;
-  Bytes uploaded;
-  std::vector<Command> commands;
-  Reply state;
-  bool firmwareLoaded = false, uploading = false, unplugged = false;
-  std::uint16_t baud = 0;
+using fakes::FakeFt232;
 
-  Status control(std::uint8_t request, std::uint16_t value) override {
-    if (unplugged) return fail(ErrorCode::Disconnected, "fake: gone");
-    controls.emplace_back(request, value);
-    if (request == ftdi::kBaud) baud = value;
-    if (request == ftdi::kBaud && value == ftdi::kBaudStreaming && uploading) uploading = false, firmwareLoaded = !uploaded.empty();
-    return {};
-  }
-  Status write(std::span<const std::uint8_t> b) override {
-    if (unplugged) return fail(ErrorCode::Disconnected, "fake: gone");
-    const Bytes bytes(b.begin(), b.end());
-    if (uploading) {
-      uploaded.insert(uploaded.end(), bytes.begin(), bytes.end());
-      reply(bytes);
-    } else if (bytes == Bytes{0x0a, 0x43, 0x0d} && baud == ftdi::kBaud9600) {
-      reply({0x0a, 0x44, 0x2c, 0x0d});
-    } else if (bytes == Bytes{'A'} && baud == ftdi::kBaud140000) {
-      reply({'A'});
-      uploading = true;
-    } else if (bytes.size() == kPacketSize && firmwareLoaded) {
-      commands.push_back(*decodeCommand(std::span<const std::uint8_t, kPacketSize>(bytes.data(), kPacketSize)));
-      const Packet p = encodeReply(state);
-      reply(Bytes(p.begin(), p.end()));
-    }
-    return {};
-  }
-  void reply(const Bytes& payload) {
-    Bytes r = {0x31, 0x60};  // modem status
-    r.insert(r.end(), payload.begin(), payload.end());
-    replies.push_back(r);
-  }
-  Result<std::size_t> read(std::span<std::uint8_t> into, int) override {
-    if (unplugged) return fail(ErrorCode::Disconnected, "LIBUSB_ERROR_NO_DEVICE");
-    Bytes r = {0x31, 0x60};
-    if (!replies.empty()) r = replies.front(), replies.pop_front();
-    std::copy(r.begin(), r.end(), into.begin());
-    return r.size();
-  }
-  std::string describe() const override { return "fake Falcon"; }
-};
+Bytes firmwareBytes(std::size_t n) {
+  Bytes firmware(n);
+  for (std::size_t i = 0; i < n; ++i) firmware[i] = static_cast<std::uint8_t>(i * 7 + 3);
+  return firmware;
+}
 
-TEST(FalconFirmware, UploadFollowsTheBootloaderSequence) {
-  FakeFalcon fake;
-  Bytes firmware(200);
-  for (std::size_t i = 0; i < firmware.size(); ++i) firmware[i] = static_cast<std::uint8_t>(i * 7);
-  ASSERT_TRUE(uploadFirmware(fake, firmware));
-  EXPECT_EQ(fake.uploaded, firmware);  // 4 chunks of <= 62 bytes, each echo checked
-  EXPECT_TRUE(fake.firmwareLoaded);
+TEST(FalconFirmware, StatusBytesAreDroppedPerUsbPacket) {
+  // Two full packets and a short one in one transfer: 62 + 62 + 3 payload bytes.
+  Bytes transfer;
+  for (int p = 0; p < 3; ++p) {
+    transfer.insert(transfer.end(), {0x31, 0x60});
+    for (int i = 0; i < (p < 2 ? 62 : 3); ++i) transfer.push_back(static_cast<std::uint8_t>(p * 62 + i));
+  }
+  Bytes payload;
+  appendFt232Payload(transfer, payload);
+  ASSERT_EQ(payload.size(), 127u);
+  for (std::size_t i = 0; i < payload.size(); ++i) EXPECT_EQ(payload[i], i) << i;
+  payload.clear();
+  appendFt232Payload(Bytes{0x31, 0x60}, payload);  // status only
+  EXPECT_TRUE(payload.empty());
+}
+
+TEST(FalconFirmware, WholeUploadThroughTheChipsFraming) {
+  // 1000 bytes: 16 full 62-byte chunks and a 8-byte tail, each echo cut by the fake
+  // at random points, with status-only packets between and full packets joined.
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    FakeFt232 fake;
+    fake.rng.seed(seed);
+    const Bytes firmware = firmwareBytes(1000);
+    auto s = uploadFirmware(fake, firmware);
+    ASSERT_TRUE(s) << "seed " << seed << ": " << s.error().message;
+    EXPECT_EQ(fake.uploaded, firmware);
+    EXPECT_TRUE(fake.firmwareLoaded);
+    EXPECT_GT(fake.statusOnlyPackets, 0) << seed;
+    EXPECT_GT(fake.multiPacketTransfers, 0) << seed;
+  }
+  FakeFt232 fake;
+  ASSERT_TRUE(uploadFirmware(fake, firmwareBytes(200)));
   using P = std::pair<std::uint8_t, std::uint16_t>;
   ASSERT_GE(fake.controls.size(), 4u);
   EXPECT_EQ(fake.controls[2], P(ftdi::kLatency, 16));
@@ -157,32 +140,45 @@ TEST(FalconFirmware, UploadFollowsTheBootloaderSequence) {
   EXPECT_EQ(tail, (std::vector<P>{{ftdi::kLatency, 1}, {ftdi::kBaud, 2}, {ftdi::kReset, 1}, {ftdi::kReset, 2}}));
 }
 
-TEST(FalconFirmware, AWrongEchoIsAnError) {
-  struct Corrupting : FakeFalcon {
-    Result<std::size_t> read(std::span<std::uint8_t> into, int t) final {
-      auto n = FakeFalcon::read(into, t);
-      if (uploading && n && *n > 3) into[3] ^= 0xff;
-      return n;
+TEST(FalconFirmware, AWrongEchoNamesTheByte) {
+  FakeFt232 fake;
+  fake.corruptEchoAt = 130;
+  auto s = uploadFirmware(fake, firmwareBytes(300));
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("echo differs at byte 130"), std::string::npos) << s.error().message;
+}
+
+TEST(FalconFirmware, NoEchoTimesOutNamingTheBytes) {
+  struct Deaf : FakeFt232 {
+    Status write(std::span<const std::uint8_t> b) override {
+      auto s = FakeFt232::write(b);
+      if (uploading && b.size() > 1) fifo.clear();  // the bootloader hangs after 'A'
+      return s;
     }
   } fake;
-  auto s = uploadFirmware(fake, Bytes(100, 0x55));
+  auto s = uploadFirmware(fake, firmwareBytes(100), {.echoTimeoutMs = 30, .handshakeSliceMs = 10});
   ASSERT_FALSE(s);
-  EXPECT_NE(s.error().message.find("echo differs at byte"), std::string::npos) << s.error().message;
+  EXPECT_EQ(s.error().code, ErrorCode::Timeout);
+  EXPECT_NE(s.error().message.find("0 of 62 echo bytes in 30 ms at byte 0"), std::string::npos) << s.error().message;
 }
 
 struct Rig {
   DeviceRegistry registry;
   RigContext context;
-  FakeFalcon* fake = nullptr;  // the newest one opened
+  FakeFt232* fake = nullptr;  // the newest one opened
   bool preloaded = false;
   bool onBus = true;
   int opens = 0;
+  int corruptFirstOpens = 0;  // how many of the next opens hand out a device that corrupts its echo
+  std::vector<Command> allCommands;  // what every device opened was sent, in order
   Result<std::unique_ptr<HapticDevice>> open(const std::string& yaml) {
     registerFalcon(registry, [this](int) -> Result<std::unique_ptr<FalconUsb>> {
       ++opens;
       if (!onBus) return fail(ErrorCode::NotFound, "no Falcon (0403:cb48) on the bus");
-      auto f = std::make_unique<FakeFalcon>();
+      auto f = std::make_unique<FakeFt232>();
       f->firmwareLoaded = preloaded;
+      f->commandLog = &allCommands;
+      if (corruptFirstOpens > 0) --corruptFirstOpens, f->corruptEchoAt = 70;
       fake = f.get();
       return std::unique_ptr<FalconUsb>(std::move(f));
     });
@@ -246,6 +242,28 @@ TEST(FalconDevice, UploadsFirmwareHomesThenRendersForceThroughTheJacobian) {
   EXPECT_NE(sent.motor[0], 0);
 }
 
+// libnifalcon's FalconFirmware.h ("Homing Mode"): "The homing mode bit must be set in
+// each input packet sent in order for the falcon to stay homed."
+TEST(FalconDevice, HomingBitIsSetInEveryPacket) {
+  Rig rig;
+  rig.preloaded = true;
+  auto dev = rig.open("backend: falcon\nreconnect_ms: 0\n");
+  ASSERT_TRUE(dev) << dev.error().message;
+  ASSERT_TRUE((*dev)->start());
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE((*dev)->readState());
+  rig.fake->state = {{0, 0, 0}, 7, 0};
+  for (int i = 0; i < 10; ++i) {
+    ASSERT_TRUE((*dev)->readState());
+    (void)(*dev)->commandForce({0, 1, 2});
+  }
+  rig.fake->state = {{0, 0, 0}, 3, 0};  // one motor lost its index mark
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE((*dev)->readState());
+  ASSERT_TRUE((*dev)->stop());
+  ASSERT_GE(rig.allCommands.size(), 26u);
+  for (std::size_t i = 0; i < rig.allCommands.size(); ++i) EXPECT_TRUE(rig.allCommands[i].homing) << "packet " << i;
+  EXPECT_EQ(rig.allCommands.back().motor, (std::array<std::int16_t, 3>{0, 0, 0}));
+}
+
 // libnifalcon's FalconKinematicStamper::getForces scales the three torques together
 // when one is over its limit, "to avoid saturation of a motor changing the ratio of
 // torques and thus the force direction". 8 N along x at the home position needs more
@@ -277,6 +295,27 @@ TEST(FalconDevice, SaturatedMotorsKeepTheForceDirection) {
   EXPECT_LT((*applied - made).norm(), 1e-3 * made.norm()) << "what is reported applied is what the motors make";
   EXPECT_GT(applied->x(), 0.0);
   EXPECT_NEAR(applied->normalized().dot(want.normalized()), 1.0, 1e-12);
+}
+
+TEST(FalconDevice, AFailedUploadIsRetriedWithTheDeviceOpenedAgain) {
+  const std::string fw = ::testing::TempDir() + "falcon_fw_retry.bin";
+  std::ofstream(fw, std::ios::binary) << std::string(200, '\x33');
+  Rig rig;
+  rig.corruptFirstOpens = 2;  // libnifalcon's tool retries 10 times, reopening between
+  auto dev = rig.open("backend: falcon\nfirmware: " + fw + "\n");
+  ASSERT_TRUE(dev) << dev.error().message;
+  EXPECT_EQ(rig.opens, 3);
+  EXPECT_EQ(rig.fake->uploaded.size(), 200u);
+  EXPECT_TRUE(rig.fake->firmwareLoaded);
+
+  Rig hopeless;
+  hopeless.corruptFirstOpens = 100;
+  auto none = hopeless.open("backend: falcon\nfirmware: " + fw + "\n");
+  ASSERT_FALSE(none);
+  EXPECT_EQ(hopeless.opens, kFirmwareAttempts);
+  EXPECT_NE(none.error().message.find("failed 10 times"), std::string::npos) << none.error().message;
+  EXPECT_NE(none.error().message.find("echo differs at byte 70"), std::string::npos) << none.error().message;
+  EXPECT_NE(none.error().message.find("rig.yaml"), std::string::npos) << none.error().message;
 }
 
 TEST(FalconDevice, UnplugMidRunIsDisconnectedUntilReplugThenItHomesAgain) {

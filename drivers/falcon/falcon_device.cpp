@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "drivers/falcon/falcon_firmware.hpp"
+#include "runtime/core/log.hpp"
 
 namespace imp::drivers::falcon {
 namespace {
@@ -28,7 +29,7 @@ double torqueToCounts(const Eigen::Vector3d& tau, double countsPerNm, std::array
 }  // namespace
 
 FalconDevice::FalconDevice(std::string name, std::unique_ptr<FalconUsb> usb, FalconConfig config, FalconOpener reopen)
-    : life_(std::move(name)), usb_(std::move(usb)), config_(std::move(config)), reopen_(std::move(reopen)) {
+    : life_(std::move(name)), usb_(std::move(usb)), config_(std::move(config)), reopen_(std::move(reopen)), log_(log::get("falcon")) {
   updateLeds();
 }
 
@@ -40,7 +41,7 @@ Status FalconDevice::connect() {
   if (!config_.firmware)
     return fail(ErrorCode::NotFound, "firmware: the Falcon answers no packets, so it has no firmware loaded; set "
                                      "firmware to the path of Novint's firmware file (imp does not ship it)");
-  if (auto s = uploadFirmware(*usb_, *config_.firmware); !s) return s;
+  if (auto s = loadFirmware(); !s) return s;
   silent_ = 0;
   for (int i = 0; i < kProbeExchanges && !reply_; ++i)
     if (auto s = exchange(); !s) return s;
@@ -78,6 +79,33 @@ std::string FalconDevice::describe() const {
 void FalconDevice::updateLeds() {
   command_.homing = true;
   command_.leds = homed() ? kLedGreen : kLedRed;
+}
+
+// The upload, tried up to kFirmwareAttempts times with the device closed and opened
+// again in between, as libnifalcon's FalconCLIBase::initFalcon does (10 tries): after
+// a power cycle the bootloader often misses the first DTR pulse or a chunk.
+Status FalconDevice::loadFirmware() {
+  std::string first, last;
+  int attempt = 0;
+  while (++attempt <= kFirmwareAttempts) {
+    auto s = uploadFirmware(*usb_, *config_.firmware, config_.uploadTiming);
+    if (s) {
+      if (attempt > 1) log_->info("Falcon #{}: firmware uploaded on attempt {}", config_.index, attempt);
+      return {};
+    }
+    last = s.error().message;
+    if (first.empty()) first = last;
+    log_->warn("Falcon #{}: firmware upload attempt {}/{} failed: {}", config_.index, attempt, kFirmwareAttempts, last);
+    if (attempt == kFirmwareAttempts || !reopen_) break;
+    usb_.reset();  // released before the same device is opened again
+    auto usb = reopen_(config_.index);
+    if (!usb) return fail(ErrorCode::Disconnected, "Falcon firmware upload: attempt " + std::to_string(attempt) + " failed (" + last +
+                                                       ") and the Falcon did not open again: " + usb.error().message);
+    usb_ = std::move(*usb);
+  }
+  return fail(ErrorCode::Io, "Falcon firmware upload failed " + std::to_string(std::min(attempt, kFirmwareAttempts)) +
+                                 " times (first: " + first + "; last: " + last +
+                                 "); check that `firmware` is Novint's file and that the Falcon's power supply is plugged in");
 }
 
 Status FalconDevice::gone(const Error& e) {

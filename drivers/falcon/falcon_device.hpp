@@ -8,7 +8,8 @@
 //   backend: falcon
 //   index: 0               which Falcon on the bus (0403:cb48), default 0
 //   firmware: <path>       Novint's firmware file, uploaded when the device has none
-//                          (after a power cycle). Never shipped with imp.
+//                          (after a power cycle), up to 10 tries with the device
+//                          opened again between them. Never shipped with imp.
 //   max_force_n: 8.0       every command is clamped to this (the HAL's clampForce)
 //   servo_hz: 1000
 //   counts_per_nm: 10000   motor counts per N m of arm torque: libnifalcon's value
@@ -23,11 +24,14 @@
 // The Falcon's encoders are relative: until each motor has found its index mark
 // (move the grip through its range; the LED is red meanwhile, green after) the
 // position is meaningless, so no force is sent before then.
+#include <spdlog/spdlog.h>
+
 #include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
 
+#include "drivers/falcon/falcon_firmware.hpp"
 #include "drivers/falcon/falcon_kinematics.hpp"
 #include "drivers/falcon/falcon_packet.hpp"
 #include "drivers/falcon/falcon_usb.hpp"
@@ -43,7 +47,11 @@ struct FalconConfig {
   HapticLimits limits;
   double countsPerNm = 10000;
   int reconnectMs = 1000;
+  UploadTiming uploadTiming;  // not a rig key: libnifalcon's 1 s per echo
 };
+
+// Firmware uploads tried before connect() gives up (libnifalcon's FalconCLIBase: 10).
+constexpr int kFirmwareAttempts = 10;
 
 // Replies missing in a row before the device counts as gone: a Falcon that lost
 // power keeps its USB side (the FT232 is bus-powered) but its firmware stops answering.
@@ -76,6 +84,7 @@ class FalconDevice final : public HapticDevice {
 
  private:
   Status exchange();
+  Status loadFirmware();
   Status gone(const Error& e);
   void tryReconnect();
   void updateLeds();
@@ -97,6 +106,7 @@ class FalconDevice final : public HapticDevice {
   FalconOpener reopen_;
   TimestampNs nextReconnect_ = -1;
   int reconnects_ = 0;
+  std::shared_ptr<spdlog::logger> log_;
 };
 
 void registerFalcon(DeviceRegistry& registry, FalconOpener opener = openLibusbFalcon);
