@@ -23,6 +23,11 @@ Status HdDevice::start() {
   force_.back() = Eigen::Vector3d::Zero();
   force_.publish();
   applied_.setZero();
+  // The scheduler is not running here: its thread's state can be reset.
+  fatal_ = HDErrorInfo{HD_SUCCESS, 0, 0};
+  zeroNextFrame_ = false;
+  calibration_ = 0;
+  ticks_ = 0;
   api_.makeCurrentDevice(handle_);
   api_.enable(HD_FORCE_OUTPUT);
   callback_ = api_.scheduleAsynchronous(&HdDevice::servoCallback, this, HD_DEFAULT_SCHEDULER_PRIORITY);
@@ -51,17 +56,75 @@ Status HdDevice::stop() {
   return {};
 }
 
+namespace {
+
+// Errors read per check: hdGetError pops a stack (most recent first, hdDevice.h), and
+// a tick should not spin on a library that never returns HD_SUCCESS.
+constexpr int kMaxErrorsPerCheck = 16;
+// Calibration asked every this many ticks (and at the first): 0.1 s at 1 kHz.
+constexpr long kCalibrationCheckTicks = 100;
+
+const char* calibrationText(HDenum c) {
+  switch (c) {
+    case HD_CALIBRATION_OK: return "calibrated";
+    case HD_CALIBRATION_NEEDS_UPDATE: return "calibration needs an update";
+    case HD_CALIBRATION_NEEDS_MANUAL_INPUT: return "calibration needs manual input (put the stylus in its inkwell), no force until then";
+    default: return "calibration not checked yet";
+  }
+}
+
+}  // namespace
+
 std::string HdDevice::describe() const {
-  char text[200];
-  std::snprintf(text, sizeof text, "OpenHaptics device '%s' via %s, max force %.2g N",
-                config_.device.empty() ? "default" : config_.device.c_str(), config_.library.c_str(), config_.limits.maxForceN);
+  char text[400];
+  const char* last = hdErrorName(seen_.lastForceError);
+  std::snprintf(text, sizeof text,
+                "OpenHaptics device '%s' via %s, max force %.2g N (device: %.2g N peak, %.2g N continuous), %s, "
+                "%ld force errors recovered%s%s",
+                config_.device.empty() ? "default" : config_.device.c_str(), config_.library.c_str(), config_.limits.maxForceN,
+                config_.nominalMaxForceN, config_.nominalContinuousForceN, calibrationText(seen_.calibration),
+                seen_.forceErrors, last ? ", last " : "", last ? last : "");
   return text;
 }
 
 HDCallbackCode HdDevice::servoCallback(void* self) { return static_cast<HdDevice*>(self)->servo(); }
 
-// One HD servo tick: state out, force in. The first error stops the callback (a
-// device that reports a communication or force error gets no more force).
+// Sorts what hdGetError has (hd_api.hpp's classifyHdError): a force error zeroes the
+// next frame's force, a fatal one is kept and ends the callback, the rest are counted.
+void HdDevice::drainErrors() {
+  for (int i = 0; i < kMaxErrorsPerCheck; ++i) {
+    const HDErrorInfo e = api_.getError();
+    if (e.errorCode == HD_SUCCESS) return;
+    switch (classifyHdError(e.errorCode)) {
+      case HdErrorKind::Force:
+        ++forceErrors_, lastForceError_ = e.errorCode, zeroNextFrame_ = true;
+        break;
+      case HdErrorKind::Fatal:
+        if (fatal_.errorCode == HD_SUCCESS) fatal_ = e;
+        break;
+      case HdErrorKind::Other:
+        ++otherErrors_, lastOtherError_ = e.errorCode;
+        break;
+    }
+  }
+}
+
+// Inside the frame, on the scheduler thread, as the SDK's calibration examples do it.
+// Encoder-reset devices are not updated here: that style resets the encoders to
+// wherever the stylus is, so it needs the user to hold it in the reset pose.
+void HdDevice::checkCalibration() {
+  if (ticks_++ % kCalibrationCheckTicks != 0 && calibration_ == HD_CALIBRATION_OK) return;
+  calibration_ = api_.checkCalibration();
+  const bool automatic = config_.calibrationStyle == HD_CALIBRATION_AUTO || config_.calibrationStyle == HD_CALIBRATION_INKWELL;
+  if (calibration_ == HD_CALIBRATION_NEEDS_UPDATE && automatic) {
+    api_.updateCalibration(static_cast<HDenum>(config_.calibrationStyle));
+    calibration_ = api_.checkCalibration();
+  }
+}
+
+// One HD servo tick: state out, force in. The force is zero while stopped, while the
+// calibration is not OK and for the frame after a force error (hduIsForceError's
+// codes: the SDK's examples stop rendering that force and go on).
 HDCallbackCode HdDevice::servo() {
   api_.beginFrame(handle_);
   HdSnapshot& s = state_.back();
@@ -72,22 +135,29 @@ HDCallbackCode HdDevice::servo() {
   api_.getDoublev(HD_CURRENT_JOINT_ANGLES, s.joints);
   api_.getDoublev(HD_CURRENT_GIMBAL_ANGLES, s.gimbal);
   api_.getIntegerv(HD_CURRENT_BUTTONS, &s.buttons);
+  checkCalibration();
+  drainErrors();  // what beginFrame and the reads raised counts for this frame
+  const bool skip = zeroNextFrame_;
+  zeroNextFrame_ = false;
   force_.refresh();
-  const bool on = forceOn_.load(std::memory_order_acquire);
+  const bool on = forceOn_.load(std::memory_order_acquire) && calibration_ == HD_CALIBRATION_OK && !skip;
   const Eigen::Vector3d f = on ? force_.front() : Eigen::Vector3d::Zero();
   api_.setDoublev(HD_CURRENT_FORCE, f.data());
   api_.endFrame(handle_);
-  HDErrorInfo e = api_.getError();
-  if (e.errorCode != HD_SUCCESS && firstError_.errorCode == HD_SUCCESS) firstError_ = e;
-  s.error = firstError_;
+  drainErrors();  // what endFrame raised zeroes the next one
+  s.error = fatal_;
+  s.calibration = calibration_;
+  s.forceErrors = forceErrors_, s.otherErrors = otherErrors_;
+  s.lastForceError = lastForceError_, s.lastOtherError = lastOtherError_;
   state_.publish();
-  return firstError_.errorCode == HD_SUCCESS ? HD_CALLBACK_CONTINUE : HD_CALLBACK_DONE;
+  return fatal_.errorCode == HD_SUCCESS ? HD_CALLBACK_CONTINUE : HD_CALLBACK_DONE;
 }
 
 Result<HapticState> HdDevice::readState() {
   if (auto s = life_.require(DeviceState::Running, "readState"); !s) return std::unexpected(s.error());
   state_.refresh();
   const HdSnapshot& s = state_.front();
+  seen_ = s;
   if (s.error.errorCode != HD_SUCCESS)
     return fail(ErrorCode::Disconnected, "device '" + life_.name() + "': the HD scheduler stopped on " + describeHdError(api_, s.error));
   const TimestampNs now = monotonicNowNs();
@@ -109,7 +179,8 @@ Result<HapticState> HdDevice::readState() {
 
 Result<Eigen::Vector3d> HdDevice::commandForce(const Eigen::Vector3d& forceN) {
   if (auto s = life_.require(DeviceState::Running, "commandForce"); !s) return std::unexpected(s.error());
-  applied_ = clampForce(forceN, config_.limits.maxForceN);
+  // Uncalibrated, the pose is off and the callback sends nothing: nothing is applied.
+  applied_ = seen_.calibration == HD_CALIBRATION_OK ? clampForce(forceN, config_.limits.maxForceN) : Eigen::Vector3d::Zero();
   force_.back() = applied_;
   force_.publish();
   return applied_;

@@ -1,11 +1,16 @@
 // A stand-in for 3D Systems' libHD.so: the HD entry points the openhaptics bridge
 // dlopens, over a simulated stylus, plus fakehd_* controls for the tests. Its
 // scheduler is a thread calling the callbacks every millisecond, as HD's does.
+// Codes and behaviour from the OpenHaptics 3.30 headers: HD/hdDefines.h (error
+// codes, HD_CALIBRATION_*, HD_NOMINAL_MAX_*), HD/hdDevice.h (hdGetError pops a stack,
+// most recent first; hdCheckCalibration / hdUpdateCalibration). The defaults for the
+// force limits are a Touch's data sheet figures (3.3 N peak, 0.88 N continuous).
 #include <atomic>
 #include <chrono>
 #include <cstring>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -21,7 +26,12 @@ std::mutex m;  // the fake's state; the callback runs with it released
 double position[3] = {10, 20, 30}, joints[3] = {0.1, 0.2, 0.3}, gimbal[3] = {0.4, 0.5, 0.6}, force[3] = {};
 int buttons = 0;
 bool forceEnabled = false, inFrame = false, initialised = false;
-unsigned pendingError = 0;  // reported by the next hdGetError
+std::vector<unsigned> errors;  // hdGetError's stack: back() is the most recent
+unsigned calibration = 0x5000;  // HD_CALIBRATION_OK
+int calibrationStyles = 1 << 2;  // HD_CALIBRATION_INKWELL, as a Touch
+double nominalMaxForce = 3.3, nominalContinuousForce = 0.88;
+std::vector<unsigned> updateCalls;  // the styles hdUpdateCalibration got
+long zeroForceFrames = 0;  // frames (force enabled) whose HD_CURRENT_FORCE was zero
 std::vector<std::pair<Callback, void*>> callbacks;
 std::atomic<bool> running{false}, frozen{false};
 std::atomic<long> ticks{0};
@@ -48,7 +58,7 @@ extern "C" {
 
 unsigned hdInitDevice(const char* name) {
   std::lock_guard l(m);
-  if (name != nullptr && std::strcmp(name, "absent") == 0) { pendingError = 0x0201; return 0xFFFFFFFF; }
+  if (name != nullptr && std::strcmp(name, "absent") == 0) { errors.push_back(0x0302); return 0xFFFFFFFF; }  // HD_COMM_ERROR
   initialised = true;
   return 1;
 }
@@ -69,22 +79,65 @@ void hdGetDoublev(unsigned what, double* out) {
   std::lock_guard l(m);
   const double* src = what == 0x2050 ? position : what == 0x2100 ? joints : what == 0x2150 ? gimbal : nullptr;
   if (src) { std::memcpy(out, src, 3 * sizeof(double)); return; }
+  if (what == 0x2603) { *out = nominalMaxForce; return; }         // HD_NOMINAL_MAX_FORCE
+  if (what == 0x2604) { *out = nominalContinuousForce; return; }  // HD_NOMINAL_MAX_CONTINUOUS_FORCE
   if (what == 0x2051) { out[0] = out[1] = out[2] = 0; return; }
   if (what == 0x2052) { for (int i = 0; i < 16; ++i) out[i] = (i % 5 == 0) ? 1 : 0; for (int i = 0; i < 3; ++i) out[12 + i] = position[i]; }
 }
-void hdGetIntegerv(unsigned what, int* out) { std::lock_guard l(m); if (what == 0x2000) *out = buttons; }
+void hdGetIntegerv(unsigned what, int* out) {
+  std::lock_guard l(m);
+  if (what == 0x2000) *out = buttons;
+  if (what == 0x2555) *out = calibrationStyles;  // HD_CALIBRATION_STYLE
+}
 void hdSetDoublev(unsigned what, const double* in) {
   std::lock_guard l(m);
-  if (what == 0x2700 && inFrame && forceEnabled) std::memcpy(force, in, sizeof force);
+  if (what == 0x2700 && inFrame && forceEnabled) {
+    std::memcpy(force, in, sizeof force);
+    if (in[0] == 0 && in[1] == 0 && in[2] == 0) ++zeroForceFrames;
+  }
 }
-ErrorInfo hdGetError() { std::lock_guard l(m); ErrorInfo e{pendingError, 0, 1}; pendingError = 0; return e; }
-const char* hdGetErrorString(unsigned code) { return code == 0x0201 ? "fake communication error" : "fake error"; }
+ErrorInfo hdGetError() {
+  std::lock_guard l(m);
+  if (errors.empty()) return ErrorInfo{0, 0, 1};
+  const unsigned code = errors.back();
+  errors.pop_back();
+  return ErrorInfo{code, 0, 1};
+}
+const char* hdGetErrorString(unsigned code) {
+  switch (code) {
+    case 0x0201: return "fake: exceeded max force";
+    case 0x0302: return "fake: communication error";
+    default: return "fake error";
+  }
+}
+unsigned hdCheckCalibration() { std::lock_guard l(m); return calibration; }
+// An update with a supported automatic style calibrates a device that needed one.
+void hdUpdateCalibration(unsigned style) {
+  std::lock_guard l(m);
+  updateCalls.push_back(style);
+  if (calibration == 0x5001 && (style & calibrationStyles) != 0) calibration = 0x5000;
+}
 
 // Test controls.
 void fakehd_set_position(double x, double y, double z) { std::lock_guard l(m); position[0] = x, position[1] = y, position[2] = z; }
 void fakehd_set_buttons(int b) { std::lock_guard l(m); buttons = b; }
 void fakehd_get_force(double* out) { std::lock_guard l(m); std::memcpy(out, force, sizeof force); }
-void fakehd_fail(unsigned code) { std::lock_guard l(m); pendingError = code; }
+void fakehd_fail(unsigned code) { std::lock_guard l(m); errors.push_back(code); }
+void fakehd_set_calibration(unsigned state, int styles) { std::lock_guard l(m); calibration = state, calibrationStyles = styles; }
+void fakehd_set_nominal_forces(double peak, double continuous) { std::lock_guard l(m); nominalMaxForce = peak, nominalContinuousForce = continuous; }
+long fakehd_zero_force_frames() { std::lock_guard l(m); return zeroForceFrames; }
+int fakehd_update_calls(unsigned* last) {
+  std::lock_guard l(m);
+  if (last && !updateCalls.empty()) *last = updateCalls.back();
+  return static_cast<int>(updateCalls.size());
+}
+// Back to a calibrated Touch with no errors queued (state outlives each test's device).
+void fakehd_reset() {
+  std::lock_guard l(m);
+  errors.clear(), updateCalls.clear();
+  calibration = 0x5000, calibrationStyles = 1 << 2;
+  nominalMaxForce = 3.3, nominalContinuousForce = 0.88;
+}
 void fakehd_freeze(int on) { frozen = on != 0; }
 long fakehd_ticks() { return ticks; }
 }
