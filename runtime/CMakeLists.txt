@@ -13,7 +13,8 @@ target_link_libraries(imp_tracking PUBLIC imp_hal imp_core PRIVATE apriltag::apr
 add_library(imp_haptics STATIC haptics/coupling.cpp haptics/tick_clock.cpp haptics/lockstep_time.cpp
             haptics/realtime.cpp haptics/scene_config.cpp haptics/haptic_calibration.cpp haptics/haptics_config.cpp
             haptics/physics_world.cpp haptics/servo_loop.cpp haptics/physics_loop.cpp haptics/watchdog.cpp
-            haptics/haptic_stats.cpp haptics/haptic_loop.cpp haptics/calibration_fit.cpp haptics/calibration_session.cpp haptics/timer_probe.cpp)
+            haptics/haptic_stats.cpp haptics/haptic_loop.cpp haptics/calibration_fit.cpp haptics/calibration_session.cpp haptics/timer_probe.cpp
+            haptics/force_gain.cpp)
 target_link_libraries(imp_haptics PUBLIC imp_hal imp_core Threads::Threads PRIVATE PkgConfig::IMP_BULLET)
 
 add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/loop_run.cpp pipeline/loop_run_setup.cpp

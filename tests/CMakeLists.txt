@@ -207,7 +207,7 @@ add_dependencies(full_disk_test imp)
 # simulated arm in lockstep (contact at the force limit, the HapticFrame and S); the
 # demo run and the bench from the command line.
 imp_test(haptics_test SOURCES haptics_coupling_test.cpp haptics_watchdog_test.cpp haptics_config_test.cpp
-         haptics_calibration_test.cpp
+         haptics_calibration_test.cpp haptics_force_gain_test.cpp
          LIBS imp_haptics imp_core LABELS threads)
 imp_test(haptics_servo_alloc_test SOURCES haptics_servo_alloc_test.cpp LIBS imp_haptics imp_core)
 imp_test(haptics_physics_test SOURCES haptics_physics_test.cpp LIBS imp_haptics imp_core)

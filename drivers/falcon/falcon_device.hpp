@@ -13,9 +13,11 @@
 //   max_force_n: 8.0       every command is clamped to this (the HAL's clampForce)
 //   servo_hz: 1000
 //   counts_per_nm: 10000   motor counts per N m of arm torque: libnifalcon's value
-//                          (FalconKinematicStamper::getForces), UNMEASURED here.
-//                          A command past +-4095 on any motor scales all three down
-//                          together, so the force keeps its direction.
+//                          (FalconKinematicStamper::getForces), UNMEASURED here:
+//                          `imp calibrate haptic --force-gain-kg M` measures it (a
+//                          known weight on the grip). A command past +-4095 on any
+//                          motor scales all three down together, so the force keeps
+//                          its direction.
 //   workspace: {min: [x,y,z], max: [x,y,z]}  metres, falcon frame (falcon_kinematics.hpp)
 //   reconnect_ms: 1000     after an unplug or a power cut, how often readState() looks for
 //                          the Falcon again (0: at every read). Back, it is connected as

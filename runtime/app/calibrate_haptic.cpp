@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include "runtime/app/calibration_guide_feed.hpp"
@@ -108,9 +109,99 @@ std::string calibrationFileText(const HapticCalibrationOutcome& o) {
   return text;
 }
 
+namespace {
+
+// Where the rig config sets the backend's gain, and its value: the falcon backend's
+// counts_per_nm (its default, 10000, is drivers/falcon/falcon_device.hpp's). Other
+// backends have no gain key; the ratio alone says how far their forces are off.
+struct RigGain {
+  std::string where;
+  double value = 0;
+  bool set = false;
+};
+std::optional<RigGain> rigGain(const ParamNode& config) {
+  auto haptic = config.atPath({"rig", "devices", "haptic"});
+  if (!haptic) return std::nullopt;
+  auto backend = (*haptic)->getOr<std::string>("backend", "");
+  if (!backend || *backend != "falcon") return std::nullopt;
+  const ParamNode* key = (*haptic)->find("counts_per_nm");
+  auto value = (*haptic)->getOr<double>("counts_per_nm", 10000);
+  if (!value) return std::nullopt;
+  return RigGain{key ? key->where() : (*haptic)->where() + ".counts_per_nm", *value, key != nullptr};
+}
+
+// Reads and commands once a millisecond until the session ends (moving the simulated
+// clock itself in fast pace), saying when to put the load on.
+Status driveForceGain(HapticDevice& device, const std::shared_ptr<sim::SimClock>& fast, haptics::ForceGainSession& session,
+                      double timeoutS, const std::function<void(const std::string&)>& say) {
+  using Phase = haptics::ForceGainSession::Phase;
+  const double start = fast ? fast->now() : 0;
+  const auto wallStart = std::chrono::steady_clock::now();
+  say("force gain: hands off the grip, nothing on it: it is held where it is");
+  for (double t = 0; !session.finished(); t += kReadPeriodS) {
+    if (t > timeoutS) return fail(ErrorCode::Timeout, "calibrate haptic: force gain not done after " + std::to_string(timeoutS) + " s (--timeout)");
+    if (fast) fast->advanceTo(start + t);
+    else std::this_thread::sleep_until(wallStart + std::chrono::duration<double>(t));
+    auto state = device.readState();
+    if (!state) return std::unexpected(state.error());
+    const Phase before = session.phase();
+    if (auto applied = device.commandForce(session.update(*state, t)); !applied) return std::unexpected(applied.error());
+    if (before != Phase::WaitForLoad && session.phase() == Phase::WaitForLoad)
+      say("force gain: now hang the weight on the grip (or press straight down with the spring scale to its force), "
+          "let it settle, then press button 1");
+  }
+  return {};
+}
+
+std::string forceGainText(const haptics::ForceGainResult& r, const std::optional<RigGain>& gain, const std::string& device) {
+  char text[900];
+  int n = std::snprintf(text, sizeof text,
+                        "# Written by `imp calibrate haptic --force-gain-*` on %s.\n"
+                        "force_gain:\n  ratio: %.4f  # newtons asked per newton made; a gain is right times this\n"
+                        "  load_n: %.4f\n  unloaded_n: %.4f\n  loaded_n: %.4f\n  sag_mm: %.2f\n",
+                        device.c_str(), r.ratio, r.loadN, r.unloadedN, r.loadedN, r.sagM * 1000);
+  if (gain && n > 0 && n < static_cast<int>(sizeof text))
+    std::snprintf(text + n, sizeof text - static_cast<std::size_t>(n),
+                  "# Measured: counts_per_nm: %.0f  (%s: %.0f%s)\n", haptics::correctedGain(gain->value, r),
+                  gain->where.c_str(), gain->value, gain->set ? "" : ", the backend's unmeasured default");
+  return text;
+}
+
+}  // namespace
+
+Result<haptics::ForceGainResult> runForceGain(pipeline::Rig& rig, haptics::ForceGainSettings settings, double timeoutS,
+                                              const std::function<void(const std::string&)>& say) {
+  if (!rig.haptic || !(rig.haptic->limits().maxForceN > 0))
+    return fail(ErrorCode::NotFound, "calibrate haptic: the rig has no haptic device (devices.haptic absent or null)");
+  settings.maxForceN = rig.haptic->limits().maxForceN;
+  haptics::ForceGainSession session(settings);
+  if (auto s = rig.haptic->start(); !s) return std::unexpected(s.error());
+  const Status driven = driveForceGain(*rig.haptic, fastSimClock(rig), session, timeoutS, say);
+  (void)rig.haptic->commandForce(Eigen::Vector3d::Zero());
+  (void)rig.haptic->stop();
+  if (!driven) return std::unexpected(driven.error());
+  if (!session.result()) return fail(ErrorCode::InvalidArgument, "calibrate haptic: " + session.failure());
+  return *session.result();
+}
+
+int calibrateForceGain(const CalibrateHapticArgs& a, const ParamNode& config) {
+  auto rig = buildRig(config, a.outDir);
+  if (!rig) return reportError(rig.error(), exitCodeFor(rig.error()));
+  haptics::ForceGainSettings settings;
+  settings.loadN = a.forceGainKg > 0 ? a.forceGainKg * haptics::kStandardGravity : a.forceGainN;
+  settings.stiffnessNpm = a.forceGainStiffness;
+  auto result = runForceGain(*rig, settings, a.timeoutS, [](const std::string& s) { std::cerr << s << "\n"; });
+  if (!result) return reportError(result.error(), exitCodeFor(result.error()));
+  const std::string text = forceGainText(*result, rigGain(config), rig->haptic->describe());
+  if (auto s = files::writeAtomically(a.out, text); !s) return reportError(s.error(), kExitFailure);
+  std::cout << text << "calibrate haptic: force gain ratio " << result->ratio << " -> " << a.out << "\n";
+  return kExitOk;
+}
+
 int calibrateHaptic(const CalibrateHapticArgs& a) {
   auto config = loadConfig(a.config);
   if (!config) return reportError(config.error(), kExitUsage);
+  if (a.forceGainKg > 0 || a.forceGainN > 0) return calibrateForceGain(a, *config);
   auto product = product::ProductModel::parse(*config);
   if (!product) return reportError(product.error(), kExitUsage);
   if (!product->board) return reportError({ErrorCode::InvalidArgument, a.config + ": no `board:` to calibrate against"}, kExitUsage);
@@ -148,6 +239,13 @@ CLI::App* addCalibrateHaptic(CLI::App& calibrate, CalibrateHapticArgs& a) {
   h->add_option("--timeout", a.timeoutS, "Give up after this many seconds")->check(finiteWithin(1, 86400));
   h->add_option("--out-dir", a.outDir, "Where the rig's file outputs and the guide's point snapshots go");
   h->add_flag("--no-guide", a.noGuide, "No HMD view (no camera needed): the corners are named on the console only");
+  h->add_option("--force-gain-kg", a.forceGainKg, "Force-gain step instead: the mass (kg) of a weight to hang on the grip")
+      ->check(finiteWithin(0.01, 5));
+  h->add_option("--force-gain-n", a.forceGainN, "Force-gain step instead: press down with a spring scale to this many N")
+      ->check(finiteWithin(0.1, 50))
+      ->excludes("--force-gain-kg");
+  h->add_option("--force-gain-stiffness", a.forceGainStiffness, "The spring (N/m) that holds the grip during the force-gain step")
+      ->check(finiteWithin(50, 3000));
   return h;
 }
 

@@ -8,12 +8,20 @@
 //
 // The AR guidance: in the HMD view the asked-for corner flashes as a red ring
 // (CalibrationGuideFeed); the console names it too, and alone with --no-guide.
+//
+// With --force-gain-kg M (a known weight hung on the grip) or --force-gain-n F (a
+// spring scale pressed straight down to F), the force-gain step runs instead
+// (runtime/haptics/force_gain.hpp): it measures how many newtons the device makes per
+// newton asked and writes the ratio, and for a backend with a gain key (the Falcon's
+// counts_per_nm) the value that makes the forces right. Until that is run on a
+// device, its gain is the backend's default, unmeasured.
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
 
 #include "runtime/core/product/board.hpp"
 #include "runtime/haptics/calibration_session.hpp"
+#include "runtime/haptics/force_gain.hpp"
 #include "runtime/pipeline/rig.hpp"
 
 namespace imp::app {
@@ -44,8 +52,15 @@ struct CalibrateHapticArgs {
   int samplesPerPoint = 0;
   double timeoutS = 600;
   bool noGuide = false;
+  double forceGainKg = 0, forceGainN = 0, forceGainStiffness = 300;
 };
 CLI::App* addCalibrateHaptic(CLI::App& calibrate, CalibrateHapticArgs& args);
 int calibrateHaptic(const CalibrateHapticArgs& args);
+
+// The force-gain step on the rig's haptic device (started here, stopped before
+// returning), a reading a millisecond as runHapticCalibration does.
+Result<haptics::ForceGainResult> runForceGain(pipeline::Rig& rig, haptics::ForceGainSettings settings, double timeoutS,
+                                              const std::function<void(const std::string&)>& say);
+int calibrateForceGain(const CalibrateHapticArgs& args, const ParamNode& config);
 
 }  // namespace imp::app
