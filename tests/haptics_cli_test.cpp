@@ -146,5 +146,25 @@ TEST(HapticsCli, CalibrateHapticWithoutTheHmdView) {
   std::filesystem::remove_all(dir);
 }
 
+// The force-gain step is reached from the command line and ends in a clear error where
+// the load cannot be measured: the sim rig's scripted user moves the stylus off to the
+// board's corners, which the holding spring cannot follow within the arm's 3.3 N. The
+// step's arithmetic is checked in haptics_force_gain_test, against a simulated grip.
+TEST(HapticsCli, ForceGainStepRunsAndSaysWhyItCannotMeasure) {
+  const auto dir = std::filesystem::temp_directory_path() / ("imp_haptic_gain_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  auto r = runImp("calibrate haptic --no-guide --config " + std::string(IMP_TEST_CONFIG_DIR) +
+                  "/sim/haptic-calibration.yaml --out " + (dir / "gain.yaml").string() + " --out-dir " + dir.string() +
+                  " --force-gain-kg 0.2 --timeout 60");
+  EXPECT_NE(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("force gain: hands off the grip"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("force gain: holding the grip takes more than the device's 3.3 N"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "gain.yaml"));
+  auto both = runImp("calibrate haptic --config x.yaml --out y.yaml --force-gain-kg 0.2 --force-gain-n 2");
+  EXPECT_NE(both.exitCode, 0);
+  EXPECT_NE(both.output.find("excludes"), std::string::npos) << both.output;
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace imp::test
