@@ -72,7 +72,7 @@ if(TARGET imp_driver_gpiod)
   imp_test(gpiod_driver_test SOURCES gpiod_driver_test.cpp gpiod_merge_test.cpp LIBS imp_driver_gpiod imp_core LABELS threads)
 endif()
 if(TARGET imp_driver_falcon)
-  imp_test(falcon_driver_test SOURCES falcon_driver_test.cpp LIBS imp_driver_falcon imp_core)
+  imp_test(falcon_driver_test SOURCES falcon_driver_test.cpp falcon_reference_test.cpp LIBS imp_driver_falcon imp_core)
 endif()
 if(TARGET imp_driver_openhaptics)
   # The fake libHD is loaded by path, as the real one would be, never linked.
@@ -232,7 +232,7 @@ add_dependencies(full_disk_test imp)
 # simulated arm in lockstep (contact at the force limit, the HapticFrame and S); the
 # demo run and the bench from the command line.
 imp_test(haptics_test SOURCES haptics_coupling_test.cpp haptics_watchdog_test.cpp haptics_config_test.cpp
-         haptics_calibration_test.cpp
+         haptics_calibration_test.cpp haptics_force_gain_test.cpp
          LIBS imp_haptics imp_core LABELS threads)
 imp_test(haptics_servo_alloc_test SOURCES haptics_servo_alloc_test.cpp LIBS imp_haptics imp_core)
 imp_test(haptics_physics_test SOURCES haptics_physics_test.cpp LIBS imp_haptics imp_core)

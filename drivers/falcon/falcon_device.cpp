@@ -5,18 +5,31 @@
 #include <cstdio>
 
 #include "drivers/falcon/falcon_firmware.hpp"
+#include "runtime/core/log.hpp"
 
 namespace imp::drivers::falcon {
 namespace {
 
 constexpr int kReadTimeoutMs = 2;
 constexpr int kProbeExchanges = 20;
-constexpr int kMaxMotorCounts = 4095;
+constexpr double kMaxMotorCounts = 4095;
+
+// Motor counts for the arm torques (N m); one motor past the DAC's range scales all
+// three together (libnifalcon's FalconKinematicStamper::getForces), since clamping
+// one alone would turn the force. Returns the scale applied (1: none).
+double torqueToCounts(const Eigen::Vector3d& tau, double countsPerNm, std::array<std::int16_t, 3>& motor) {
+  // The motors' sign is opposite to theta (libnifalcon's convention).
+  const Eigen::Vector3d counts = -tau * countsPerNm;
+  const double largest = counts.cwiseAbs().maxCoeff();
+  const double scale = largest > kMaxMotorCounts ? kMaxMotorCounts / largest : 1.0;
+  for (std::size_t i = 0; i < 3; ++i) motor[i] = static_cast<std::int16_t>(std::lround(counts[static_cast<Eigen::Index>(i)] * scale));
+  return scale;
+}
 
 }  // namespace
 
 FalconDevice::FalconDevice(std::string name, std::unique_ptr<FalconUsb> usb, FalconConfig config, FalconOpener reopen)
-    : life_(std::move(name)), usb_(std::move(usb)), config_(std::move(config)), reopen_(std::move(reopen)) {
+    : life_(std::move(name)), usb_(std::move(usb)), config_(std::move(config)), reopen_(std::move(reopen)), log_(log::get("falcon")) {
   updateLeds();
 }
 
@@ -28,7 +41,7 @@ Status FalconDevice::connect() {
   if (!config_.firmware)
     return fail(ErrorCode::NotFound, "firmware: the Falcon answers no packets, so it has no firmware loaded; set "
                                      "firmware to the path of Novint's firmware file (imp does not ship it)");
-  if (auto s = uploadFirmware(*usb_, *config_.firmware); !s) return s;
+  if (auto s = loadFirmware(); !s) return s;
   silent_ = 0;
   for (int i = 0; i < kProbeExchanges && !reply_; ++i)
     if (auto s = exchange(); !s) return s;
@@ -59,10 +72,40 @@ std::string FalconDevice::describe() const {
   return text;
 }
 
-// Red with homing mode on until all three motors have found their index; then green.
+// Red until all three motors have found their index; then green. The homing-mode bit
+// goes out in every packet, homed or not: the firmware keeps the device homed only
+// while it sees the bit (libnifalcon's FalconFirmware.h, "Homing Mode"; its CLI base
+// sets it for good). Cleared, homed() would drop and forces with it.
 void FalconDevice::updateLeds() {
-  command_.homing = !homed();
+  command_.homing = true;
   command_.leds = homed() ? kLedGreen : kLedRed;
+}
+
+// The upload, tried up to kFirmwareAttempts times with the device closed and opened
+// again in between, as libnifalcon's FalconCLIBase::initFalcon does (10 tries): after
+// a power cycle the bootloader often misses the first DTR pulse or a chunk.
+Status FalconDevice::loadFirmware() {
+  std::string first, last;
+  int attempt = 0;
+  while (++attempt <= kFirmwareAttempts) {
+    auto s = uploadFirmware(*usb_, *config_.firmware, config_.uploadTiming);
+    if (s) {
+      if (attempt > 1) log_->info("Falcon #{}: firmware uploaded on attempt {}", config_.index, attempt);
+      return {};
+    }
+    last = s.error().message;
+    if (first.empty()) first = last;
+    log_->warn("Falcon #{}: firmware upload attempt {}/{} failed: {}", config_.index, attempt, kFirmwareAttempts, last);
+    if (attempt == kFirmwareAttempts || !reopen_) break;
+    usb_.reset();  // released before the same device is opened again
+    auto usb = reopen_(config_.index);
+    if (!usb) return fail(ErrorCode::Disconnected, "Falcon firmware upload: attempt " + std::to_string(attempt) + " failed (" + last +
+                                                       ") and the Falcon did not open again: " + usb.error().message);
+    usb_ = std::move(*usb);
+  }
+  return fail(ErrorCode::Io, "Falcon firmware upload failed " + std::to_string(std::min(attempt, kFirmwareAttempts)) +
+                                 " times (first: " + first + "; last: " + last +
+                                 "); check that `firmware` is Novint's file and that the Falcon's power supply is plugged in");
 }
 
 Status FalconDevice::gone(const Error& e) {
@@ -151,12 +194,7 @@ Result<Eigen::Vector3d> FalconDevice::commandForce(const Eigen::Vector3d& forceN
     return applied_;
   }
   const Eigen::Vector3d tau = j->transpose() * f;  // N m at the three arm axes
-  for (int i = 0; i < 3; ++i) {
-    // The motors' sign is opposite to theta (libnifalcon's convention).
-    const double counts = std::clamp(-tau[i] * config_.countsPerNm, -double(kMaxMotorCounts), double(kMaxMotorCounts));
-    command_.motor[static_cast<std::size_t>(i)] = static_cast<std::int16_t>(std::lround(counts));
-  }
-  applied_ = f;
+  applied_ = f * torqueToCounts(tau, config_.countsPerNm, command_.motor);
   return applied_;
 }
 

@@ -8,11 +8,16 @@
 //   backend: falcon
 //   index: 0               which Falcon on the bus (0403:cb48), default 0
 //   firmware: <path>       Novint's firmware file, uploaded when the device has none
-//                          (after a power cycle). Never shipped with imp.
+//                          (after a power cycle), up to 10 tries with the device
+//                          opened again between them. Never shipped with imp.
 //   max_force_n: 8.0       every command is clamped to this (the HAL's clampForce)
 //   servo_hz: 1000
-//   counts_per_nm: 10000   motor counts per N m of arm torque (libnifalcon's gain;
-//                          not measured here), output clamped to +-4095
+//   counts_per_nm: 10000   motor counts per N m of arm torque: libnifalcon's value
+//                          (FalconKinematicStamper::getForces), UNMEASURED here:
+//                          `imp calibrate haptic --force-gain-kg M` measures it (a
+//                          known weight on the grip). A command past +-4095 on any
+//                          motor scales all three down together, so the force keeps
+//                          its direction.
 //   workspace: {min: [x,y,z], max: [x,y,z]}  metres, falcon frame (falcon_kinematics.hpp)
 //   reconnect_ms: 1000     after an unplug or a power cut, how often readState() looks for
 //                          the Falcon again (0: at every read). Back, it is connected as
@@ -21,11 +26,14 @@
 // The Falcon's encoders are relative: until each motor has found its index mark
 // (move the grip through its range; the LED is red meanwhile, green after) the
 // position is meaningless, so no force is sent before then.
+#include <spdlog/spdlog.h>
+
 #include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
 
+#include "drivers/falcon/falcon_firmware.hpp"
 #include "drivers/falcon/falcon_kinematics.hpp"
 #include "drivers/falcon/falcon_packet.hpp"
 #include "drivers/falcon/falcon_usb.hpp"
@@ -41,7 +49,11 @@ struct FalconConfig {
   HapticLimits limits;
   double countsPerNm = 10000;
   int reconnectMs = 1000;
+  UploadTiming uploadTiming;  // not a rig key: libnifalcon's 1 s per echo
 };
+
+// Firmware uploads tried before connect() gives up (libnifalcon's FalconCLIBase: 10).
+constexpr int kFirmwareAttempts = 10;
 
 // Replies missing in a row before the device counts as gone: a Falcon that lost
 // power keeps its USB side (the FT232 is bus-powered) but its firmware stops answering.
@@ -74,6 +86,7 @@ class FalconDevice final : public HapticDevice {
 
  private:
   Status exchange();
+  Status loadFirmware();
   Status gone(const Error& e);
   void tryReconnect();
   void updateLeds();
@@ -95,6 +108,7 @@ class FalconDevice final : public HapticDevice {
   FalconOpener reopen_;
   TimestampNs nextReconnect_ = -1;
   int reconnects_ = 0;
+  std::shared_ptr<spdlog::logger> log_;
 };
 
 void registerFalcon(DeviceRegistry& registry, FalconOpener opener = openLibusbFalcon);
