@@ -194,6 +194,38 @@ TEST(StudentizedRange, TwoGroupsReduceToStudentT) {
   EXPECT_TRUE(std::isnan(imp::study::studentizedRangeCdf(3, 1, 10)));
 }
 
+// Issue 30: groups whose means agree up to rounding (Table 5.2 item 3, 1.40 vs 1.40) give
+// a q of 1e-15 or so; P(Q <= q) there is q times the density at 0, and it comes back at
+// once - the narrow slices of the normal used to lose their digits to cancellation, and
+// the quadratures then subdivided without end (`imp study report` never returned).
+TEST(StudentizedRange, TinyRangesComeBackAtOnceAndLinearInQ) {
+  const double slope = imp::study::studentizedRangeCdf(1e-3, 2, 18) / 1e-3;
+  for (double q : {1e-6, 1e-8, 1e-12, 1e-15, 1e-300})
+    expectRelative(imp::study::studentizedRangeCdf(q, 2, 18), slope * q, 1e-6, "k 2");
+  EXPECT_LT(imp::study::studentizedRangeCdf(1e-10, 3, 27), 1e-15) << "k 3: the mass goes as q^2";
+}
+
+TEST(TukeyHsd, EqualMeansOfTable52Item3GiveP1) {
+  // The answers behind 1.40 (0.699) and 1.40 (0.516): ten each, in a different order.
+  const std::vector<double> a = {1, 1, 1, 1, 1, 1, 1, 2, 2, 3}, b = {2, 1, 2, 1, 2, 1, 2, 1, 1, 1};
+  const std::vector<GroupSummary> groups = {imp::study::summaryOf(imp::study::describe(a)),
+                                            imp::study::summaryOf(imp::study::describe(b))};
+  const Anova anova = oneWayAnova(groups);
+  EXPECT_NEAR(anova.f, 0, 1e-12);
+  EXPECT_NEAR(anova.p, 1, 1e-9);
+  auto tukey = imp::study::tukeyHsd(groups, 0.05);
+  ASSERT_EQ(tukey.pairs.size(), 1u);
+  EXPECT_NEAR(tukey.pairs[0].p, 1, 1e-9);
+  // The same means one rounding apart, as a sum in another order may give them.
+  std::vector<GroupSummary> apart = groups;
+  apart[1].mean = std::nextafter(apart[1].mean, 2.0);
+  tukey = imp::study::tukeyHsd(apart, 0.05);
+  ASSERT_EQ(tukey.pairs.size(), 1u);
+  EXPECT_GT(tukey.pairs[0].q, 0);
+  EXPECT_NEAR(tukey.pairs[0].p, 1, 1e-9);
+  EXPECT_NEAR(oneWayAnova(apart).p, 1, 1e-9);
+}
+
 // Tukey of two groups is the pooled two-sample t-test: the same p, q = sqrt(2) |t|.
 TEST(TukeyHsd, TwoGroupsGiveTheTTestsP) {
   const std::vector<GroupSummary> groups = {{8, 10.0, 2.0}, {6, 12.5, 3.0}};

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/normal.hpp>
+#include <boost/math/quadrature/gauss.hpp>
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <boost/math/tools/roots.hpp>
 #include <cmath>
@@ -40,9 +41,21 @@ constexpr unsigned kMaxDepth = 12;
 using Policy = boost::math::policies::policy<boost::math::policies::promote_double<false>>;
 const boost::math::normal_distribution<double, Policy> kStandardNormal;
 
-// Phi(z) - Phi(z - w) without the cancellation of two values near 1 (z large): there
-// it is the difference of the upper tails instead.
+// Phi(z) - Phi(z - w) without cancellation. A narrow slice (w small: the range of groups
+// whose means all but agree) is the integral of phi over it, by 10-point Gauss-Legendre
+// (exact to rounding for w <= kNarrowSlice): as a difference of two nearly equal CDFs it
+// keeps only the digits of w above the rounding of 1, and that noise made the adaptive quadratures
+// subdivide to their depth at every point - `imp study report` never returned on two
+// groups with equal means up to rounding. A wide one near the upper tail is the
+// difference of the upper tails, which do not cancel there.
+constexpr double kNarrowSlice = 0.25;
+
 double normalMass(double z, double w) {
+  if (w <= kNarrowSlice) {
+    // Over [0, w] below z, not [z - w, z]: z - w rounds, and w with it.
+    auto density = [z](double u) { return boost::math::pdf(kStandardNormal, z - u); };
+    return boost::math::quadrature::gauss<double, 10>::integrate(density, 0.0, w);
+  }
   if (z - w / 2 > 0)
     return boost::math::cdf(complement(kStandardNormal, z - w)) - boost::math::cdf(complement(kStandardNormal, z));
   return boost::math::cdf(kStandardNormal, z) - boost::math::cdf(kStandardNormal, z - w);
