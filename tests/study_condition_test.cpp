@@ -80,6 +80,30 @@ TEST(StudyCondition, SyntaxErrorsGiveTheColumn) {
   EXPECT_NE(parseError("timer & 1").find("column 7"), std::string::npos);
 }
 
+// Issue 30: 20 000 '(' or 300 000 `not` overflowed the stack of the recursive parser (and a
+// long and-chain that of evaluation and destruction); each is an error naming the limit.
+TEST(StudyCondition, NestingIsBoundedWithAnErrorNamingTheLimit) {
+  const std::string limit = std::to_string(kMaxConditionDepth);
+  std::string parens = std::string(20000, '(') + "a" + std::string(20000, ')');
+  EXPECT_NE(parseError(parens).find("nested deeper than " + limit), std::string::npos) << parseError(parens);
+  std::string nots;
+  for (int i = 0; i < 300000; ++i) nots += "not ";
+  EXPECT_NE(parseError(nots + "a").find("nested deeper than " + limit), std::string::npos);
+  std::string chain = "a";
+  for (int i = 0; i < 100000; ++i) chain += " and a";
+  EXPECT_NE(parseError(chain).find("nested deeper than " + limit), std::string::npos);
+  // Within the limit all three parse and evaluate.
+  const auto s = states({{"a", 1}});
+  const int depth = kMaxConditionDepth - 1;
+  EXPECT_TRUE(holds(std::string(static_cast<std::size_t>(depth), '(') + "a" + std::string(static_cast<std::size_t>(depth), ')'), s));
+  nots.clear();
+  for (int i = 0; i < depth - 1; ++i) nots += "not ";  // an even count: a itself
+  EXPECT_TRUE(holds(nots + "a", s));
+  chain = "a";
+  for (int i = 0; i < depth - 1; ++i) chain += " and a";
+  EXPECT_TRUE(holds(chain, s));
+}
+
 TEST(StudyCondition, AMissingStateIsAnErrorValueAndVariablesListsWhatItReads) {
   auto c = Condition::parse("mode == \"cooking\" and (timer >= 320 or lamp) and mode != 0", kLabels);
   ASSERT_TRUE(c) << c.error().message;

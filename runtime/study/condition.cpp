@@ -11,6 +11,7 @@ struct Condition::Node {
   enum class Kind { Or, And, Not, Compare, Truthy } kind = Kind::Compare;
   enum class Op { Eq, Ne, Lt, Le, Gt, Ge } op = Op::Eq;
   std::shared_ptr<const Node> a, b;  // Or/And: a, b; Not: a
+  int depth = 1;                      // of the tree below and with this node
   // Compare: left and right operands; Truthy: left, a state.
   struct Operand {
     std::string state;  // empty: a number
@@ -102,6 +103,9 @@ Result<std::vector<Token>> tokenize(std::string_view text) {
 }
 
 // Recursive descent, one function per precedence level: or < and < not < comparison.
+// Nesting - parentheses, `not`s and the chain of and/or, each a level of the tree that
+// evaluation and destruction recurse through - is bounded by kMaxConditionDepth: a
+// condition nested 20 000 '(' deep overflowed the stack (issue 30).
 class Parser {
  public:
   Parser(std::vector<Token> tokens, const StateLabels& labels) : tokens_(std::move(tokens)), labels_(labels) {}
@@ -122,21 +126,36 @@ class Parser {
     auto left = (this->*operand)();
     if (!left) return left;
     while (peek().kind == kind) {
-      next();
+      const Token op = next();
       auto right = (this->*operand)();
       if (!right) return right;
       auto n = std::make_shared<Node>();
       n->kind = kind == Token::Kind::Or ? Node::Kind::Or : Node::Kind::And;
       n->a = *left;
       n->b = *right;
+      n->depth = 1 + std::max((*left)->depth, (*right)->depth);
+      if (n->depth > kMaxConditionDepth) return tooDeep(op.column);
       left = n;
     }
     return left;
   }
+  static std::unexpected<Error> tooDeep(std::size_t column) {
+    return columnError(column, "nested deeper than " + std::to_string(kMaxConditionDepth) +
+                                   " levels (parentheses, 'not' and the terms of and/or chains)");
+  }
+  // Entered for each '(' and `not`, left when its operand is parsed.
+  struct Nesting {
+    explicit Nesting(int& d) : depth(++d) {}
+    ~Nesting() { --depth; }
+    int& depth;
+  };
   Result<NodePtr> parseOr() { return parseBinary(Token::Kind::Or, &Parser::parseAnd); }
   Result<NodePtr> parseAnd() { return parseBinary(Token::Kind::And, &Parser::parseNot); }
 
   Result<NodePtr> parseNot() {
+    if (peek().kind != Token::Kind::Not && peek().kind != Token::Kind::LParen) return parseComparison();
+    const Nesting nesting(nesting_);
+    if (nesting_ > kMaxConditionDepth) return tooDeep(peek().column);
     if (peek().kind == Token::Kind::Not) {
       next();
       auto inner = parseNot();
@@ -144,18 +163,17 @@ class Parser {
       auto n = std::make_shared<Node>();
       n->kind = Node::Kind::Not;
       n->a = *inner;
+      n->depth = 1 + (*inner)->depth;
+      if (n->depth > kMaxConditionDepth) return tooDeep(peek().column);
       return NodePtr(n);
     }
-    if (peek().kind == Token::Kind::LParen) {
-      const Token open = next();
-      auto inner = parseOr();
-      if (!inner) return inner;
-      if (peek().kind != Token::Kind::RParen)
-        return columnError(peek().column, "expected ')' to close the '(' at column " + std::to_string(open.column));
-      next();
-      return inner;
-    }
-    return parseComparison();
+    const Token open = next();
+    auto inner = parseOr();
+    if (!inner) return inner;
+    if (peek().kind != Token::Kind::RParen)
+      return columnError(peek().column, "expected ')' to close the '(' at column " + std::to_string(open.column));
+    next();
+    return inner;
   }
 
   Result<NodePtr> parseComparison();
@@ -167,6 +185,7 @@ class Parser {
   std::vector<Token> tokens_;
   const StateLabels& labels_;
   std::size_t pos_ = 0;
+  int nesting_ = 0;  // '(' and `not` open around the token at pos_
 };
 
 bool isOperand(const Token& t) {

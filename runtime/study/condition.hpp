@@ -10,7 +10,8 @@
 // other side of the comparison (an unknown label, or a label compared with anything but
 // a labelled state, is a parse error naming it). Comparisons == != < <= > >=; a bare
 // identifier is true when its value is not 0. `not` binds tighter than `and`, `and`
-// tighter than `or`; parentheses group. Parse errors give the column (from 1).
+// tighter than `or`; parentheses group. Parse errors give the column (from 1). Nesting
+// (parentheses, `not`s, the terms of an and/or chain) is refused past kMaxConditionDepth.
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -26,6 +27,10 @@ namespace imp::study {
 
 // state name -> (integer value -> label), the study file's `state_labels`.
 using StateLabels = std::map<std::string, std::map<std::int64_t, std::string>, std::less<>>;
+
+// Far beyond any task's condition, far below what the recursive parser, evaluation and
+// destruction of the tree can take on a thread's stack.
+constexpr int kMaxConditionDepth = 200;
 
 class Condition {
  public:
