@@ -93,7 +93,29 @@ TEST(TimelineReader, MalformedMiddleLineIsAnErrorNamingFileAndLine) {
   imp::test::writeTimeline(dir, "p1", lines);
   r = readTimeline(path, warnings);
   ASSERT_FALSE(r);
-  EXPECT_EQ(r.error().message, path + ":4: task_end: \"time_s\" missing, a number >= 0 expected");
+  EXPECT_EQ(r.error().message, path + ":4: task_end: \"time_s\" missing, a number in [0, 1e6] expected");
+  fs::remove_all(dir);
+}
+
+// Issue 30: "time_s": 1e200 or an answer of 1e300 made the report's sums of squares
+// infinite and Boost.Math threw out of `imp study report`; both are errors naming file and line.
+TEST(TimelineReader, NumbersOutOfRangeAreErrorsNamingFileAndLine) {
+  const auto dir = imp::test::freshDir("imp_study_range");
+  const std::string path = (dir / "sessions/p1/timeline.jsonl").string();
+  std::vector<std::string> warnings;
+  auto lines = imp::test::timelineLines({"p1", "A", {{"t1", "success", 20, 0}}, {}});
+  lines[3] = R"({"seq": 4, "kind": "task_end", "task": "t1", "outcome": "success", "time_s": 1e200, "errors": 0})";
+  imp::test::writeTimeline(dir, "p1", lines);
+  auto r = readTimeline(path, warnings);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().message, path + ":4: task_end: \"time_s\" is out of range, a number in [0, 1e6] expected");
+  lines = imp::test::timelineLines({"p1", "A", {{"t1", "success", 20, 0}}, {{"q1", 3}}});
+  lines[4] = R"({"seq": 5, "kind": "answer", "questionnaire": "sus", "item": "q1", "value": -1e300})";
+  imp::test::writeTimeline(dir, "p1", lines);
+  r = readTimeline(path, warnings);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().message.rfind(path + ":5: answer to sus/q1: \"value\" is out of range", 0), 0u)
+      << r.error().message;
   fs::remove_all(dir);
 }
 

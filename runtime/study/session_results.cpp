@@ -38,12 +38,14 @@ class TimelineReader {
   std::map<std::string, int> indexOf_;  // task -> index of its task_start
 };
 
-// "file:7: task_end: \"time_s\" missing, a number >= 0 expected"
+// "file:7: task_end: \"time_s\" missing, a number in [0, 1e6] expected"
 std::unexpected<Error> keyError(const Json& j, const char* key, const std::string& expected, const std::string& where) {
   const std::string kind = json::getString(j, "kind").value_or("");
   const auto it = j.find(key);
   return fail(ErrorCode::InvalidArgument, where + (kind.empty() ? "" : kind + ": ") + "\"" + key + "\" " +
-                                              (it == j.end() ? "missing" : "is " + json::kindOf(*it)) + ", " +
+                                              (it == j.end()        ? "missing"
+                                               : it->is_number() ? "is out of range"
+                                                                 : "is " + json::kindOf(*it)) + ", " +
                                               expected + " expected");
 }
 
@@ -53,10 +55,16 @@ Result<std::string> stringAt(const Json& j, const char* key, const std::string& 
   return it->get<std::string>();
 }
 
+// Bounds of what a timeline's numbers may be: a task's time within a few times the study
+// file's longest limit (86400 s), errors and answers of any scale people use. Past them
+// the statistics' sums of squares overflow to infinity and Boost.Math's distributions
+// throw (issue 30: "time_s": 1e200, an answer of 1e300).
+constexpr double kMaxTimelineNumber = 1e6;
+
 Result<double> numberAt(const Json& j, const char* key, const std::string& where) {
   const auto it = j.find(key);
-  if (it == j.end() || !it->is_number() || !std::isfinite(it->get<double>()) || it->get<double>() < 0)
-    return keyError(j, key, "a number >= 0", where);
+  if (it == j.end() || !it->is_number() || !(it->get<double>() >= 0 && it->get<double>() <= kMaxTimelineNumber))
+    return keyError(j, key, "a number in [0, 1e6]", where);
   return it->get<double>();
 }
 
@@ -126,6 +134,9 @@ Status TimelineReader::answer(const Json& j, const std::string& where) {
                         " is not a number: left out of the statistics");
     return {};
   }
+  if (!(std::fabs(value->get<double>()) <= kMaxTimelineNumber))
+    return fail(ErrorCode::InvalidArgument, where + "answer to " + questionnaire + "/" + item +
+                                                ": \"value\" is out of range, a number in [-1e6, 1e6] expected");
   auto same = [&](const Answer& a) { return a.questionnaire == questionnaire && a.item == item; };
   if (auto it = std::find_if(session_.answers.begin(), session_.answers.end(), same); it != session_.answers.end()) {
     warnings_.push_back(where + "item " + questionnaire + "/" + item + " answered again: the last answer counts");

@@ -224,6 +224,8 @@ Result<Questionnaire> parseQuestionnaire(const ParamNode& n, std::set<std::strin
     if (!lo) return std::unexpected(lo.error());
     if (!hi) return std::unexpected(hi.error());
     if (!(*lo < *hi)) return scale->error("expected min < max");
+    // As far as the report reads answers (session_results.cpp): beyond, its squares overflow.
+    if (!(std::fabs(*lo) <= 1e6 && std::fabs(*hi) <= 1e6)) return scale->error("expected min and max within [-1e6, 1e6]");
     q.scaleMin = *lo;
     q.scaleMax = *hi;
   }
