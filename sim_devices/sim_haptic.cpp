@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <utility>
 
+#include "hal/servo_rate.hpp"
 #include "runtime/core/geometry_params.hpp"
 #include "sim_devices/sim_arm.hpp"
 #include "sim_devices/sim_context.hpp"
@@ -35,7 +36,7 @@ Status parseDeviceParams(const ParamNode& params, SimHapticConfig& config) {
     return s;
   auto force = readNonNegative(params, "max_force_n", 3.3, true);
   if (!force) return std::unexpected(force.error());
-  auto servo = readNonNegative(params, "servo_hz", 1000, true);
+  auto servo = readServoHz(params, "servo_hz", 1000);
   if (!servo) return std::unexpected(servo.error());
   auto mass = readNonNegative(params, "mass_kg", config.massKg, true);
   if (!mass) return std::unexpected(mass.error());

@@ -206,7 +206,10 @@ TEST_F(HapticsSection, ReadsItsFilesAndSettings) {
 
 TEST_F(HapticsSection, BadSettingsNameTheKey) {
   const std::pair<std::string, std::string> cases[] = {
-      {"  scene: scene.yaml\n  calibration: calibration.yaml\n  servo_hz: 200\n", "haptics.servo_hz: must be >= 500"},
+      {"  scene: scene.yaml\n  calibration: calibration.yaml\n  servo_hz: 200\n", "haptics.servo_hz: must be within [500, 10000] Hz"},
+      // Issue 30: these asked the loop for gigabytes of history (bad_alloc).
+      {"  scene: scene.yaml\n  calibration: calibration.yaml\n  servo_hz: 1e9\n", "haptics.servo_hz: must be within [500, 10000] Hz"},
+      {"  scene: scene.yaml\n  calibration: calibration.yaml\n  servo_hz: 1e7\n", "haptics.servo_hz: must be within [500, 10000] Hz"},
       {"  scene: scene.yaml\n  calibration: calibration.yaml\n  coupling: {stifness_n_per_m: 1}\n", "haptics.coupling.stifness_n_per_m: unknown key"},
       {"  scene: scene.yaml\n  calibration: calibration.yaml\n  coupling: {stiffness_n_per_m: 0}\n", "haptics.coupling.stiffness_n_per_m: must be > 0"},
       {"  scene: scene.yaml\n  calibration: calibration.yaml\n  realtime: {priority: 99}\n", "haptics.realtime.priority: must be in 11..94"},

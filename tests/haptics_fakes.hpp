@@ -51,6 +51,7 @@ class FakeHaptic : public HapticDevice {
     return applied;
   }
 
+  void setNominalServoHz(double hz) { limits_.nominalServoHz = hz; }
   void setHandle(const Eigen::Vector3d& p) {
     std::lock_guard lock(mutex_);
     state_.T_base_tip = Eigen::Isometry3d::Identity();

@@ -102,6 +102,20 @@ real: [{name: desk, shape: plane, normal: [0, 0, 1], offset: 0}]
   return c;
 }
 
+// Issue 30: haptics.servo_hz 0 takes the device's rate, and a device saying 1e9 Hz made the
+// loop size its history for it (bad_alloc): the rate resolved is checked as a configured one.
+TEST(HapticLoopRate, ADevicesRateOutOfRangeIsRefusedNotAllocated) {
+  for (double hz : {1e9, 1e7, 100.0}) {
+    auto device = std::make_unique<test::FakeHaptic>();
+    device->setNominalServoHz(hz);
+    HapticsConfig config = hangingTool();
+    config.servoHz = 0;
+    auto loop = HapticLoop::create(*device, std::move(config), std::make_shared<MonotonicTime>());
+    ASSERT_FALSE(loop) << hz;
+    EXPECT_NE(loop.error().message.find("must be within [500, 10000] Hz"), std::string::npos) << loop.error().message;
+  }
+}
+
 TEST(Watchdog, AStalledServoTickHasItsForceZeroedAndThenRampsUp) {
   auto device = std::make_unique<test::FakeHaptic>();
   device->setHandle({0, 0, 0.15});

@@ -1,6 +1,7 @@
 // The "falcon" backend's config: keys are listed in falcon_device.hpp.
 #include "drivers/falcon/falcon_device.hpp"
 #include "drivers/falcon/falcon_firmware.hpp"
+#include "hal/servo_rate.hpp"
 #include "runtime/core/geometry_params.hpp"
 
 namespace imp::drivers::falcon {
@@ -19,7 +20,7 @@ Result<FalconConfig> parseConfig(const ParamNode& p) {
   FalconConfig c;
   auto index = p.getOr<int>("index", 0);
   auto force = p.getOr<double>("max_force_n", 8.0);
-  auto hz = p.getOr<double>("servo_hz", 1000);
+  auto hz = readServoHz(p, "servo_hz", 1000);
   auto gain = p.getOr<double>("counts_per_nm", 10000);
   auto reconnect = p.getOr<int>("reconnect_ms", 1000);
   for (const Error* e : {index ? nullptr : &index.error(), force ? nullptr : &force.error(), hz ? nullptr : &hz.error(),
@@ -27,7 +28,6 @@ Result<FalconConfig> parseConfig(const ParamNode& p) {
     if (e) return std::unexpected(*e);
   if (*index < 0) return p.find("index")->error("must be >= 0");
   if (!(*force > 0)) return p.find("max_force_n")->error("must be > 0");
-  if (!(*hz > 0)) return p.find("servo_hz")->error("must be > 0");
   if (!(*gain > 0)) return p.find("counts_per_nm")->error("must be > 0");
   if (*reconnect < 0 || *reconnect > 600'000) return p.find("reconnect_ms")->error("must be within [0, 600000] ms");
   c.reconnectMs = *reconnect;

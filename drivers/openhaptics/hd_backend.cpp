@@ -1,5 +1,6 @@
 // The "openhaptics" backend's config (keys in hd_device.hpp) and hdInitDevice.
 #include "drivers/openhaptics/hd_device.hpp"
+#include "hal/servo_rate.hpp"
 #include "runtime/core/geometry_params.hpp"
 
 namespace imp::drivers::openhaptics {
@@ -19,14 +20,13 @@ Result<HdConfig> parseConfig(const ParamNode& p) {
   auto lib = p.getOr<std::string>("library", c.library);
   auto dev = p.getOr<std::string>("device", "");
   auto force = p.getOr<double>("max_force_n", 3.3);
-  auto hz = p.getOr<double>("servo_hz", 1000);
+  auto hz = readServoHz(p, "servo_hz", 1000);
   auto stale = p.getOr<double>("stale_ms", 50);
   for (const Error* e : {lib ? nullptr : &lib.error(), dev ? nullptr : &dev.error(), force ? nullptr : &force.error(),
                          hz ? nullptr : &hz.error(), stale ? nullptr : &stale.error()})
     if (e) return std::unexpected(*e);
   if (lib->empty()) return p.find("library")->error("must name a library");
   if (!(*force > 0)) return p.find("max_force_n")->error("must be > 0");
-  if (!(*hz > 0)) return p.find("servo_hz")->error("must be > 0");
   if (!(*stale > 0)) return p.find("stale_ms")->error("must be > 0");
   c.library = *lib, c.device = *dev, c.limits.maxForceN = *force, c.limits.nominalServoHz = *hz;
   c.staleNs = static_cast<TimestampNs>(*stale * 1e6);

@@ -1,5 +1,7 @@
 #include "runtime/haptics/haptic_loop.hpp"
 
+#include "hal/servo_rate.hpp"
+
 namespace imp::haptics {
 
 HapticLoop::HapticLoop(HapticDevice& device, HapticsConfig config, std::shared_ptr<TimeSource> time)
@@ -8,8 +10,9 @@ HapticLoop::HapticLoop(HapticDevice& device, HapticsConfig config, std::shared_p
 Result<std::unique_ptr<HapticLoop>> HapticLoop::create(HapticDevice& device, HapticsConfig config,
                                                        std::shared_ptr<TimeSource> time, LoopSeams seams) {
   const double hz = config.servoHz > 0 ? config.servoHz : device.limits().nominalServoHz;
-  if (!(hz >= 500)) return fail(ErrorCode::InvalidArgument, "haptics: the servo needs >= 500 Hz (the device says " +
-                                                                std::to_string(hz) + "; set haptics.servo_hz)");
+  if (!servoHzInRange(hz))
+    return fail(ErrorCode::InvalidArgument, "haptics: the servo rate " + servoHzRangeText() + " (the device says " +
+                                                std::to_string(hz) + "; set haptics.servo_hz)");
   if (!(device.limits().maxForceN > 0))
     return fail(ErrorCode::InvalidArgument, "haptics: the haptic device renders no force (max force 0)");
   auto world = PhysicsWorld::create(config.scene);

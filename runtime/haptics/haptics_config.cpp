@@ -1,5 +1,6 @@
 #include "runtime/haptics/haptics_config.hpp"
 
+#include "hal/servo_rate.hpp"
 #include "runtime/core/config_files.hpp"
 
 namespace imp::haptics {
@@ -74,13 +75,12 @@ Result<T> loadNamed(const ParamNode& section, std::string_view key, Load load) {
 }
 
 Status parseRates(const ParamNode& section, HapticsConfig& c) {
-  auto servo = positiveOr(section, "servo_hz", c.servoHz, true);
+  auto servo = readServoHz(section, "servo_hz", c.servoHz, true);
   auto physics = positiveOr(section, "physics_hz", c.physicsHz);
   auto ramp = positiveOr(section, "ramp_s", c.rampS, true);
   auto history = positiveOr(section, "history_s", c.historyS);
   for (const auto* r : {&servo, &physics, &ramp, &history})
     if (!*r) return std::unexpected(r->error());
-  if (*servo != 0 && *servo < 500) return section.find("servo_hz")->error("must be >= 500 (or 0: the device's rate)");
   if (*physics < 100 || *physics > 10000) return section.find("physics_hz")->error("must be in 100..10000");
   if (*history > 3600) return section.find("history_s")->error("must be <= 3600");
   c.servoHz = *servo;
