@@ -80,5 +80,18 @@ TEST(AviRecovery, ANonAviIsAClearError) {
   fs::remove(file);
 }
 
+// Issue 30: a folder went into an ifstream and came out as an uncaught ios_failure.
+TEST(AviRecovery, AFolderIsAClearErrorAndNoCrash) {
+  const fs::path dir = fs::temp_directory_path() / ("imp_avi_dir_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  auto r = recoverAvi(dir.string());
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("not a regular file"), std::string::npos) << r.error().message;
+  auto cli = imp::test::runImp("recover-video " + dir.string());
+  EXPECT_EQ(cli.exitCode, 2) << cli.output;
+  EXPECT_NE(cli.output.find(dir.string() + ": not a regular file"), std::string::npos) << cli.output;
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace imp::drivers

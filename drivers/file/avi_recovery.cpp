@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <vector>
@@ -53,6 +54,13 @@ Result<Layout> findLayout(const Bytes& b, const std::string& path) {
 }  // namespace
 
 Result<AviRecovery> recoverAvi(const std::string& path) {
+  // Reading a folder through a filebuf throws (ios_failure, "Is a directory") instead of
+  // failing the stream; a FIFO would block: only a regular file is read (issue 30).
+  std::error_code ec;
+  const auto kind = std::filesystem::status(path, ec).type();
+  if (kind == std::filesystem::file_type::not_found) return fail(ErrorCode::NotFound, path + ": no such file");
+  if (kind != std::filesystem::file_type::regular)
+    return fail(ErrorCode::InvalidArgument, path + ": not a regular file (an AVI file is expected)");
   std::ifstream in(path, std::ios::binary);
   if (!in) return fail(ErrorCode::NotFound, path + ": cannot open");
   Bytes b((std::istreambuf_iterator<char>(in)), {});
