@@ -30,6 +30,21 @@ TEST(Json, ParseErrorsNameWhatAndTheByteOffset) {
   EXPECT_EQ(huge.error().message, "line: number overflow parsing '1e999'");
 }
 
+// Issue 30: {"cmd":"status","cmd":"shutdown"} shut the daemon down (the last key won).
+// A key twice in one object is an error naming it, at any depth; the same key in two
+// objects is not.
+TEST(Json, DuplicateKeysAreRefusedNamingTheKey) {
+  auto twice = parseJson(R"({"cmd":"status","cmd":"shutdown"})", "request");
+  ASSERT_FALSE(twice);
+  EXPECT_EQ(twice.error().code, ErrorCode::InvalidArgument);
+  EXPECT_EQ(twice.error().message, "request: duplicate key \"cmd\" (each key once)");
+  auto nested = parseJson(R"({"a": [{"x": 1}, {"x": 2, "y": {"k": 1, "k": 2}}]})", "line");
+  ASSERT_FALSE(nested);
+  EXPECT_NE(nested.error().message.find("duplicate key \"k\""), std::string::npos) << nested.error().message;
+  auto apart = parseJson(R"({"x": {"x": 1}, "y": [{"x": 2}, {"x": 3}]})", "line");
+  EXPECT_TRUE(apart) << apart.error().message;
+}
+
 TEST(Json, ParseKeepsMemberOrderAndGetStringChecksTheType) {
   auto doc = parseJson(R"({"z": "last", "a": 1, "m": null})", "doc");
   ASSERT_TRUE(doc) << doc.error().message;

@@ -5,6 +5,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
+#include <set>
+#include <vector>
 
 namespace imp::json {
 namespace {
@@ -65,11 +68,44 @@ void write(const Json& value, Layout layout, int depth, std::string& out) {
   out += '}';
 }
 
+// The keys seen so far in each object still open, innermost last: a key met twice in one
+// object is remembered (the first such), for parseJson to refuse the text.
+class DuplicateKeys {
+ public:
+  bool operator()(int, Json::parse_event_t event, Json& parsed) {
+    using Event = Json::parse_event_t;
+    if (event == Event::object_start) open_.emplace_back();
+    if (event == Event::object_end && !open_.empty()) open_.pop_back();
+    if (event == Event::key && !open_.empty() && !open_.back().insert(parsed.get<std::string>()).second &&
+        !first_)
+      first_ = parsed.get<std::string>();
+    return true;
+  }
+  const std::optional<std::string>& first() const { return first_; }
+
+ private:
+  std::vector<std::set<std::string>> open_;
+  std::optional<std::string> first_;
+};
+
+std::string shortened(std::string text) {
+  if (text.size() > 64) text = text.substr(0, 64) + "...";
+  return text;
+}
+
 }  // namespace
 
 Result<Json> parseJson(std::string_view text, std::string_view what) {
   try {
-    return Json::parse(text.data(), text.data() + text.size());
+    // Duplicate keys are refused, not resolved (nlohmann keeps the last): on the control
+    // socket {"cmd":"status","cmd":"shutdown"} read as status by a reader that keeps the
+    // first would shut the daemon down (issue 30).
+    DuplicateKeys duplicates;
+    Json value = Json::parse(text.data(), text.data() + text.size(), std::ref(duplicates));
+    if (duplicates.first())
+      return fail(ErrorCode::InvalidArgument,
+                  std::string(what) + ": duplicate key \"" + shortened(*duplicates.first()) + "\" (each key once)");
+    return value;
   } catch (const nlohmann::json::parse_error& e) {
     const std::size_t offset = e.byte > 0 ? e.byte - 1 : 0;  // nlohmann counts the first byte as 1
     return fail(ErrorCode::InvalidArgument,
