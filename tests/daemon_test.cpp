@@ -220,7 +220,8 @@ TEST_F(DaemonTest, ReloadsOnSighupAndLoadsAValidPrototype) {
   EXPECT_NE(seen_.find("RELOADING=1"), std::string::npos) << seen_;
   EXPECT_NE(seen_.find("STATUS=running (reloaded)"), std::string::npos) << seen_;
 
-  const fs::path prototype = dir_ / "mixer-copy.yaml";
+  const fs::path prototype = dir_ / "out" / "mixer-copy.yaml";  // --out: an allowed root
+  fs::create_directories(prototype.parent_path());
   fs::copy_file(std::string(IMP_TEST_CONFIG_DIR) + "/prototypes/hot-mixer.yaml", prototype);
   const int ctl = unixSocket(SOCK_STREAM, (dir_ / "ctl.sock").string(), false);
   ASSERT_GE(ctl, 0);
@@ -369,16 +370,63 @@ TEST_F(DaemonTest, AnInvalidPrototypeIsRefusedAndThePipelineGoesOn) {
   const auto at = text.find("size: [0.022, 0.022]");
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 20, "size: [0, 0]");
-  std::ofstream(dir_ / "bad.yaml") << text;
+  const fs::path out = fs::canonical(dir_) / "out";
+  std::ofstream(out / "bad.yaml") << text;
   const int ctl = unixSocket(SOCK_STREAM, (dir_ / "ctl.sock").string(), false);
-  const std::string bad = request(ctl, R"({"cmd": "load-prototype", "path": ")" + (dir_ / "bad.yaml").string() + "\"}");
+  const std::string bad = request(ctl, R"({"cmd": "load-prototype", "path": ")" + (out / "bad.yaml").string() + "\"}");
   EXPECT_NE(bad.find("\"ok\": false"), std::string::npos) << bad;
-  EXPECT_NE(bad.find("sizes must be > 0"), std::string::npos) << bad;
-  const std::string dir = request(ctl, R"({"cmd": "load-prototype", "path": ")" + dir_.string() + "\"}");
+  EXPECT_NE(bad.find((out / "bad.yaml").string() + ":"), std::string::npos) << "the file and line: " << bad;
+  EXPECT_NE(bad.find("not a valid prototype file"), std::string::npos) << bad;
+  EXPECT_NE(daemonLog().find("sizes must be > 0"), std::string::npos) << "the whole error is in the log";
+  const std::string dir = request(ctl, R"({"cmd": "load-prototype", "path": ")" + out.string() + "\"}");
   EXPECT_NE(dir.find("not a regular file"), std::string::npos) << dir;
   std::this_thread::sleep_for(scaled(std::chrono::milliseconds(300)));
   const std::string status = request(ctl, R"({"cmd": "status"})");
   EXPECT_NE(status.find("\"state\": \"running\""), std::string::npos) << status;
+  close(ctl);
+  EXPECT_EQ(stop(), 0);
+}
+
+// Issue 30 over the socket: a file outside the allowed roots (the config's folder and --out)
+// is refused, also through a symlink inside them; one inside that does not parse is told by
+// file and line, never by its text; duplicate keys are refused naming the key (the last
+// "cmd" used to win: a shutdown); a study nested 20 000 '(' deep is an error, not a crash.
+TEST_F(DaemonTest, SocketPathsAreConfinedAndErrorsNeverQuoteTheFile) {
+  start();
+  ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_;
+  const fs::path out = fs::canonical(dir_) / "out";
+  const std::string secretLine = "root:$6$s3cr3tSalt$hash:19000:0:99999:7:::";
+  std::ofstream(dir_ / "shadow") << secretLine << "\n";
+  std::ofstream(out / "shadow") << secretLine << "\n";
+  fs::create_symlink(dir_ / "shadow", out / "link.yaml");
+  const int ctl = unixSocket(SOCK_STREAM, (dir_ / "ctl.sock").string(), false);
+  ASSERT_GE(ctl, 0);
+  auto ask = [&](const std::string& cmd, const std::string& key, const fs::path& path) {
+    return request(ctl, R"({"cmd": ")" + cmd + R"(", ")" + key + R"(": ")" + path.string() + R"(", "name": "p1", "group": "A"})");
+  };
+  for (const fs::path& outside : {dir_ / "shadow", out / "link.yaml", out / ".." / "shadow"}) {
+    const std::string r = ask("load-prototype", "path", outside);
+    EXPECT_NE(r.find("outside the folders allowed"), std::string::npos) << r;
+    EXPECT_NE(ask("start-session", "study", outside).find("outside the folders allowed"), std::string::npos);
+  }
+  for (const std::string& r : {ask("load-prototype", "path", out / "shadow"), ask("start-session", "study", out / "shadow")}) {
+    EXPECT_NE(r.find("\"ok\": false"), std::string::npos) << r;
+    EXPECT_NE(r.find((out / "shadow").string()), std::string::npos) << r;
+    EXPECT_EQ(r.find("s3cr3t"), std::string::npos) << "the file's text came back: " << r;
+    EXPECT_EQ(r.find("root"), std::string::npos) << r;
+  }
+  EXPECT_NE(request(ctl, R"({"cmd":"status","cmd":"shutdown"})").find(R"(duplicate key \"cmd\")"), std::string::npos);
+  std::ifstream in(std::string(IMP_TEST_CONFIG_DIR) + "/studies/oven-usability.yaml");
+  std::string study(std::istreambuf_iterator<char>(in), {});
+  const auto at = study.find("success: '");
+  ASSERT_NE(at, std::string::npos);
+  study.insert(at + 10, std::string(20000, '(') + "mode == 1" + std::string(20000, ')') + " or ");
+  std::ofstream(out / "deep.yaml") << study;
+  const std::string deep = ask("start-session", "study", out / "deep.yaml");
+  EXPECT_NE(deep.find("\"ok\": false"), std::string::npos) << deep;
+  EXPECT_NE(daemonLog().find("nested deeper than"), std::string::npos) << daemonLog();
+  const std::string status = request(ctl, R"({"cmd": "status"})");
+  EXPECT_NE(status.find("\"state\": \"running\""), std::string::npos) << "still serving: " << status;
   close(ctl);
   EXPECT_EQ(stop(), 0);
 }

@@ -24,6 +24,7 @@
 #include "runtime/core/file_watch.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/app/systemd_protocol.hpp"
+#include "runtime/core/allowed_roots.hpp"
 #include "runtime/core/json.hpp"
 #include "runtime/core/config_files.hpp"
 #include "runtime/core/log.hpp"
@@ -87,6 +88,8 @@ class Daemon {
     return status_.session;
   }
   std::string loadPrototype(const json::Json& request);
+  Result<std::string> confined(const std::string& path, std::string_view what, bool mustExist) const;
+  std::string unreadable(const Error& e, const std::string& path, std::string_view expected) const;
   std::string nextRunDir();
   Result<ParamNode> loadConfig() const;
   Status runPipelineOnce(bool first);
@@ -353,24 +356,43 @@ std::string Daemon::sessionCommand(bool start, const json::Json& request) {
 // The new prototype is checked as the run would read it before anything is torn down:
 // an invalid one is refused and the running pipeline goes on.
 std::string Daemon::loadPrototype(const json::Json& request) {
-  const auto path = json::getString(request, "path");
-  if (!path) return errorReply("load-prototype needs \"path\"");
+  const auto asked = json::getString(request, "path");
+  if (!asked) return errorReply("load-prototype needs \"path\"");
   auto config = app::loadConfig(args_.config);
   if (!config) return errorReply(config.error().message);
+  auto path = confined(*asked, "load-prototype \"path\"", true);
+  if (!path) return errorReply(path.error().message);
+  constexpr std::string_view kExpected = "not a valid prototype file";
   auto prototype = config::loadYaml(*path);
-  if (!prototype) return errorReply(prototype.error().message);
+  if (!prototype) return unreadable(prototype.error(), *path, kExpected);
   config->set("prototype", *prototype);
-  if (auto s = checkRunConfig(*config); !s) return errorReply(s.error().message);
+  if (auto s = checkRunConfig(*config); !s) return unreadable(s.error(), *path, kExpected);
   auto product = loadProduct(*config);
-  if (!product) return errorReply(product.error().message);
+  if (!product) return unreadable(product.error(), *path, kExpected);
   pipeline::LoopOptions probe;
-  if (auto s = configureStages(*config, *product, probe); !s) return errorReply(s.error().message);
+  if (auto s = configureStages(*config, *product, probe); !s) return unreadable(s.error(), *path, kExpected);
   {
     std::lock_guard lock(mutex_);
     prototypeOverride_ = *path;
   }
   reload_ = true;
   return okReply({{"prototype", *path}, {"reloading", true}});
+}
+
+// A path named over the socket, resolved and inside the config's daemon.allowed_roots.
+Result<std::string> Daemon::confined(const std::string& path, std::string_view what, bool mustExist) const {
+  auto config = app::loadConfig(args_.config);
+  if (!config) return std::unexpected(config.error());
+  auto roots = config::allowedRoots(*config, args_.config, args_.out);
+  if (!roots) return std::unexpected(roots.error());
+  return config::confinePath(path, *roots, what, mustExist);
+}
+
+// The reply to a file named over the socket that did not read: where and what, never the
+// text (the log, which only the station's admins read, has the whole error).
+std::string Daemon::unreadable(const Error& e, const std::string& path, std::string_view expected) const {
+  log::get("daemon")->warn("{}", e.message);
+  return errorReply(config::withoutFileContent(e, path, expected).message);
 }
 
 // Study sessions (issue 16). The loop feeds the runner of the run it belongs to; the
@@ -431,8 +453,20 @@ std::string Daemon::startStudySession(const json::Json& request, const std::stri
   }
   if (c.studyFile.empty()) return errorReply("start-session: no study (give \"study\", or session.study in the config)");
   if (c.group.empty()) return errorReply("start-session with a study needs \"group\"");
+  const bool askedStudy = request.contains("study");
+  if (askedStudy) {
+    auto study = confined(c.studyFile, "start-session \"study\"", true);
+    if (!study) return errorReply(study.error().message);
+    c.studyFile = *study;
+  }
+  if (request.contains("dir")) {  // written to: relative to --out, as prepareSession takes it
+    const std::filesystem::path dir(c.studyDir);
+    auto inside = confined(dir.is_absolute() ? c.studyDir : args_.out + "/" + c.studyDir, "start-session \"dir\"", false);
+    if (!inside) return errorReply(inside.error().message);
+    c.studyDir = *inside;
+  }
   auto a = prepareSession(c, args_.config, args_.out, model.get(), fps);
-  if (!a) return errorReply(a.error().message);
+  if (!a) return askedStudy ? unreadable(a.error(), c.studyFile, "not a valid study for this session") : errorReply(a.error().message);
   {
     std::lock_guard lock(mutex_);
     runner_ = a->runner;

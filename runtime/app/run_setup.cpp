@@ -51,13 +51,14 @@ Result<std::shared_ptr<behavior::Behavior>> startBehavior(const product::Product
 Status checkRunConfig(const ParamNode& config) {
   if (!config.isMap()) return config.error("a run config is a map (rig, board, prototype, scenario, ...)");
   // haptics: the haptic loop (issue 13); ibr and vhmr: the visuo-haptic desk's image-based
-  // background and masks (issue 14); session: a study session (issue 16).
+  // background and masks (issue 14); session: a study session (issue 16); daemon: the
+  // folders the control socket may name (issue 30, runtime/core/allowed_roots.hpp).
   if (auto s = config.checkKeys({"rig", "board", "prototype", "scenario", "vision", "run", "render", "tracking", "haptics",
-                                 "ibr", "vhmr", "session"});
+                                 "ibr", "vhmr", "session", "daemon"});
       !s)
     return s;
   for (const char* section : {"rig", "board", "prototype", "scenario", "vision", "run", "render", "tracking", "haptics",
-                              "ibr", "vhmr", "session"})
+                              "ibr", "vhmr", "session", "daemon"})
     if (const ParamNode* node = config.find(section); node != nullptr && !node->isMap())
       return node->error(std::string("`") + section + ":` must be a map");
   return {};
