@@ -460,6 +460,17 @@ TEST_F(DaemonTest, StudySessionsRunTheirTasksAndPickUpAReexportedModelBetweenPar
   EXPECT_NE(request(ctl, R"({"cmd": "mark", "note": "looks for the start button"})").find("\"ok\": true"), std::string::npos);
   EXPECT_NE(request(ctl, R"({"cmd": "answer", "questionnaire": "satisfaction", "item": "easiness"})").find("number"),
             std::string::npos);
+  // Issue 30: checked against the study before "queued" - the scale, the ids.
+  for (const char* bad : {R"("questionnaire": "satisfaction", "item": "easiness", "value": 99)",
+                          R"("questionnaire": "satisfaction", "item": "easiness", "value": -1e308)",
+                          R"("questionnaire": "nosuch", "item": "easiness", "value": 3)",
+                          R"("questionnaire": "satisfaction", "item": "nosuch", "value": 3)"}) {
+    const std::string r = request(ctl, std::string(R"({"cmd": "answer", )") + bad + "}");
+    EXPECT_NE(r.find("\"ok\": false"), std::string::npos) << bad << ": " << r;
+  }
+  EXPECT_NE(request(ctl, R"({"cmd": "answer", "questionnaire": "satisfaction", "item": "easiness", "value": 4})")
+                .find("\"queued\""),
+            std::string::npos);
   std::this_thread::sleep_for(scaled(std::chrono::milliseconds(400)));
   // Re-exported mid-session: this session goes on with the model it started with.
   fs::copy_file(std::string(IMP_BINARY_DIR) + "/fmus/oven.fmu", dir_ / "oven.fmu.new");

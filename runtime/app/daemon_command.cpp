@@ -493,6 +493,7 @@ std::string Daemon::sessionOperator(const std::string& cmd, const json::Json& re
   }
   std::lock_guard lock(mutex_);
   if (!runner_) return errorReply(cmd + ": no study session is running");
+  if (auto s = runner_->check(c); !s) return errorReply(s.error().message);
   runner_->post(c);
   return okReply({{"queued", cmd}});  // applied at the next frame, on the loop's thread
 }

@@ -16,6 +16,11 @@ SessionRunner::~SessionRunner() {
   if (video_) video_->close();
 }
 
+Status SessionRunner::check(const study::OperatorCommand& command) const {
+  if (command.cmd != "answer") return {};
+  return study::checkAnswer(setup_.questionnaires, command.questionnaire, command.item, command.value);
+}
+
 void SessionRunner::post(study::OperatorCommand command) {
   std::lock_guard lock(mutex_);
   inbox_.push_back(std::move(command));

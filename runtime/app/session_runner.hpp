@@ -31,6 +31,9 @@ class SessionRunner {
 
   // Any thread.
   void post(study::OperatorCommand command);
+  // Whether the session would take `command` (an answer on its study's questionnaires), so
+  // that a reply of "queued" means it will be applied.
+  Status check(const study::OperatorCommand& command) const;
   void requestEnd(std::string status);
   bool finished() const;
   // The session's outcome once finished: its summary, or why it failed.

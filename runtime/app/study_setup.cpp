@@ -63,6 +63,7 @@ Result<study::SessionSetup> loadSessionSetup(const std::string& studyFile, const
   s.prototype = st->prototypeFile;
   s.model = model ? "running (" + std::to_string(model->stateNames().size()) + " states)" : "none";
   s.labels = st->stateLabels;
+  s.questionnaires = st->questionnaires;
   for (const study::Task& task : st->tasks) {
     if (model)
       if (auto c = checkAgainstModel(task, *model); !c) return std::unexpected(c.error());

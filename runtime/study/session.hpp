@@ -18,6 +18,7 @@
 #include "runtime/behavior/behavior.hpp"
 #include "runtime/interaction/interaction.hpp"
 #include "runtime/study/condition.hpp"
+#include "runtime/study/study_file.hpp"
 #include "runtime/study/timeline.hpp"
 
 namespace imp::study {
@@ -40,6 +41,7 @@ struct SessionSetup {
   std::string runConfig;  // the run config the session ran in (`imp replay` runs it again)
   std::vector<SessionTask> tasks;
   StateLabels labels;
+  std::vector<Questionnaire> questionnaires;  // what an answer is checked against
 };
 
 // What one frame brings the session.

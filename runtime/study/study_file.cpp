@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 
@@ -438,6 +439,24 @@ Result<Study> parseStudy(const ParamNode& root) {
     if (auto s = (*step)(root, study); !s) return std::unexpected(s.error());
   if (auto s = checkAgainstPrototype(root, study); !s) return std::unexpected(s.error());
   return study;
+}
+
+Status checkAnswer(const std::vector<Questionnaire>& questionnaires, const std::string& questionnaire,
+                   const std::string& item, double value) {
+  std::string ids;
+  for (const Questionnaire& q : questionnaires) {
+    ids += (ids.empty() ? "" : ", ") + q.id;
+    if (q.id != questionnaire) continue;
+    if (std::none_of(q.items.begin(), q.items.end(), [&](const QuestionItem& i) { return i.id == item; }))
+      return fail(ErrorCode::InvalidArgument, "answer: questionnaire '" + q.id + "' has no item '" + item + "'");
+    if (!(value >= q.scaleMin && value <= q.scaleMax)) {
+      char range[64];
+      std::snprintf(range, sizeof range, "[%g, %g]", q.scaleMin, q.scaleMax);
+      return fail(ErrorCode::InvalidArgument, "answer: the value must lie on " + q.id + "'s scale " + range);
+    }
+    return {};
+  }
+  return fail(ErrorCode::InvalidArgument, "answer: no questionnaire '" + questionnaire + "' in the study (" + ids + ")");
 }
 
 Result<Study> loadStudy(const std::string& path) {

@@ -128,6 +128,10 @@ struct Study {
 };
 
 Result<Study> loadStudy(const std::string& path);
+// An answer as a session may take it: a questionnaire and item of the study, a value on
+// the questionnaire's scale (issue 30: the daemon queued 99, -1e308 and unknown ids).
+Status checkAnswer(const std::vector<Questionnaire>& questionnaires, const std::string& questionnaire,
+                   const std::string& item, double value);
 // `root` is a loaded study file; its prototype path resolves against root.file().
 Result<Study> parseStudy(const ParamNode& root);
 
