@@ -79,6 +79,17 @@ TEST(HostileInput, FrameCountsOutOfRangeAreUsageErrors) {
     expectUsageError(runImp(std::string("bench pipeline --frames 2 --budget-hz ") + hz), "--budget-hz");
 }
 
+// Issue 30: `imp daemon` read run: apart and started on `run.frames: banana`, which imp run
+// refuses; both go through one reader now and refuse it the same way.
+TEST(HostileInput, TheDaemonRefusesTheRunSectionImpRunRefuses) {
+  RunDir d;
+  d.writeRun("run: {frames: banana}\n");
+  expectUsageError(d.run(""), "run.frames: expected an integer");
+  const Outcome daemon = runImp("daemon --config " + (d.dir / "run.yaml").string() + " --socket " +
+                                (d.dir / "ctl.sock").string() + " --out " + (d.dir / "out").string());
+  expectUsageError(daemon, "run.frames: expected an integer");
+}
+
 TEST(HostileInput, ConfigThatIsNoFileOrTooBigIsRefusedAtOnce) {
   const auto t0 = std::chrono::steady_clock::now();
   expectUsageError(runImp("run --config /dev/zero"), "/dev/zero: not a regular file");

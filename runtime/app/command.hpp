@@ -9,13 +9,14 @@
 #include <vector>
 
 #include "hal/param_tree.hpp"
+#include "runtime/pipeline/run_section.hpp"
 
 namespace imp::app {
 
 inline constexpr int kExitOk = 0, kExitFailure = 1, kExitUsage = 2;
 
 // The most frames a run may ask for (about 4 months at 90 Hz): beyond is a typo.
-inline constexpr std::uint64_t kMaxFrames = 1'000'000'000;
+inline constexpr std::uint64_t kMaxFrames = pipeline::kMaxRunFrames;
 
 // A number option within [lo, hi] and finite (CLI::Range lets NaN through).
 CLI::Validator finiteWithin(double lo, double hi);

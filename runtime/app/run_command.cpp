@@ -13,6 +13,7 @@
 #include "runtime/core/config_files.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
+#include "runtime/pipeline/run_section.hpp"
 
 namespace imp::app {
 namespace {
@@ -113,23 +114,10 @@ int runPipeline(const RunArgs& args) {
   if (!config) return reportError(config.error(), kExitUsage);
   if (auto s = replaceSections(*config, args); !s) return reportError(s.error(), kExitUsage);
   if (!args.pace.empty()) setPace(*config, args.pace);
-  const ParamNode* run = config->find("run");
-  std::uint64_t frames = args.frames;
-  std::string out = args.out;
-  if (run != nullptr) {
-    if (auto s = run->checkKeys({"frames", "out", "budget_hz"}); !s) return reportError(s.error(), kExitUsage);
-    auto f = run->getOr<std::int64_t>("frames", 0);
-    auto o = run->getOr<std::string>("out", "out");
-    if (!f) return reportError(f.error(), kExitUsage);
-    if (!o) return reportError(o.error(), kExitUsage);
-    if (run->has("frames") && (*f < 1 || static_cast<std::uint64_t>(*f) > kMaxFrames))
-      return reportError(run->at("frames").value()->error("must be within [1, " + std::to_string(kMaxFrames) +
-                                                              "] (leave it out to run until the camera ends)").error(),
-                         kExitUsage);
-    if (frames == 0) frames = static_cast<std::uint64_t>(std::max<std::int64_t>(0, *f));
-    if (out.empty()) out = *o;
-  }
-  if (out.empty()) out = "out";
+  auto run = pipeline::parseRunSection(*config);
+  if (!run) return reportError(run.error(), kExitUsage);
+  const std::uint64_t frames = args.frames != 0 ? args.frames : run->frames;
+  const std::string out = !args.out.empty() ? args.out : run->out.empty() ? std::string("out") : run->out;
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) return reportError({ErrorCode::Io, out + ": cannot create the output directory: " + ec.message()}, kExitFailure);

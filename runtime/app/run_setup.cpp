@@ -5,19 +5,16 @@
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/behavior/create_behavior.hpp"
 #include "runtime/core/log.hpp"
+#include "runtime/pipeline/run_section.hpp"
 #include "runtime/vhmr/vhmr_settings.hpp"
 
 namespace imp::app {
 namespace {
 
 Status configureBudget(const ParamNode& config, pipeline::RunLimits& limits) {
-  const ParamNode* run = config.find("run");
-  if (run == nullptr || !run->has("budget_hz")) return {};
-  auto hz = run->get<double>("budget_hz");
-  if (!hz) return std::unexpected(hz.error());
-  // 1e308 Hz would be a 0 ms budget, where every stage is late and every press skipped.
-  if (!(*hz >= 1 && *hz <= 1000)) return run->at("budget_hz").value()->error("must be within [1, 1000] Hz");
-  limits.budgetMs = 1000.0 / *hz;
+  auto run = pipeline::parseRunSection(config);
+  if (!run) return std::unexpected(run.error());
+  if (run->budgetHz) limits.budgetMs = 1000.0 / *run->budgetHz;
   return {};
 }
 
@@ -61,6 +58,8 @@ Status checkRunConfig(const ParamNode& config) {
                               "ibr", "vhmr", "session", "daemon"})
     if (const ParamNode* node = config.find(section); node != nullptr && !node->isMap())
       return node->error(std::string("`") + section + ":` must be a map");
+  // Here, so that every command that runs the loop refuses what `imp run` refuses.
+  if (auto run = pipeline::parseRunSection(config); !run) return std::unexpected(run.error());
   return {};
 }
 
