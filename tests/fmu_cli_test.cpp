@@ -76,6 +76,15 @@ TEST(FmuCli, BadFmuOrArgumentsExitTwoWithTheReason) {
   auto s = runImp("fmu run " + kFmu + " --set power");
   EXPECT_EQ(s.exitCode, 2);
   EXPECT_NE(s.output.find("expected NAME=VALUE[@TIME]"), std::string::npos) << s.output;
+  // Issue 30: these wrote one row and exited 0, reporting t = 0 .. 1e+300 s.
+  for (const char* times : {"--stop-time 1e300", "--step 1e-320", "--stop-time 1e300 --step 1e290"}) {
+    auto t = runImp("fmu run " + kFmu + " " + times);
+    EXPECT_EQ(t.exitCode, 2) << times << ": " << t.output;
+    EXPECT_NE(t.output.find("more than 1e9 steps"), std::string::npos) << times << ": " << t.output;
+  }
+  auto late = runImp("fmu run " + kFmu + " --start-time 1e20 --stop-time 1.000000000000001e20 --step 1");
+  EXPECT_EQ(late.exitCode, 2) << late.output;
+  EXPECT_NE(late.output.find("below the resolution of the start time"), std::string::npos) << late.output;
 }
 
 }  // namespace

@@ -61,9 +61,21 @@ struct StepGrid {
   double stepSize(long long k) const { return k < n ? h : stop - point(k); }
 };
 
+// At most this many steps (like a run's frames): 1e300 s at 0.01 s is a typo. Checked
+// before the count becomes an integer - the cast of 1e302 made one row of a "finished" run
+// (issue 30: --stop-time 1e300, --step 1e-320).
+constexpr double kMaxSteps = 1e9;
+
 Result<StepGrid> makeGrid(double start, double stop, double h, const ModelDescription& md, const std::string& label) {
   StepGrid g{start, stop, h};
   const double span = stop - start;
+  if (!(span / h <= kMaxSteps))
+    return fail(ErrorCode::InvalidArgument, label + ": " + fmtNum(start) + " .. " + fmtNum(stop) + " s in steps of " +
+                                                fmtNum(h) + " s is more than 1e9 steps: give a shorter --stop-time or a longer --step");
+  // A step the start time cannot resolve would leave every communication point where it is.
+  if (span > 0 && !(start + h > start))
+    return fail(ErrorCode::InvalidArgument,
+                label + ": the step " + fmtNum(h) + " s is below the resolution of the start time " + fmtNum(start) + " s");
   g.n = static_cast<long long>(std::floor(span / h));
   double rest = span - static_cast<double>(g.n) * h;
   if (rest >= h * (1 - 1e-9)) {
