@@ -109,6 +109,16 @@ TEST_F(CaptureSceneCli, BadInputsAreNamed) {
       test::runImp("capture-scene --config " + config() + " --eyes three --frames 1 --out " + root_ + "/z");
   EXPECT_EQ(badEyes.exitCode, 2) << badEyes.output;
   EXPECT_NE(badEyes.output.find("--eyes"), std::string::npos) << badEyes.output;
+  // Issue 30: taken from the command line although the config refuses them.
+  const std::pair<const char*, const char*> refused[] = {{"--max-images 0", "--max-images: must be 1..2048"},
+                                                         {"--min-move-m -1", "--min-move-m: must be a number >= 0"},
+                                                         {"--min-turn-deg nan", "--min-turn-deg: must be within [0, 180]"}};
+  for (const auto& [option, message] : refused) {
+    const test::Outcome r =
+        test::runImp("capture-scene --config " + config() + " " + option + " --frames 1 --out " + root_ + "/w");
+    EXPECT_EQ(r.exitCode, 2) << option << ": " << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << option << ": " << r.output;
+  }
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
+#include <tuple>
 #ifdef IMP_HAVE_HIGHGUI
 #include <opencv2/highgui.hpp>
 #endif
@@ -41,8 +42,8 @@ struct CaptureArgs {
   std::string config = kDefaultCaptureConfig;
   std::string from, out;
   std::uint64_t frames = 0;  // 0: to the recording's end, or the config's run.frames
-  int maxImages = 0, previewEvery = -1;
-  double minMoveM = -1, minTurnDeg = -1;
+  std::optional<int> maxImages, previewEvery;  // unset: the config's
+  std::optional<double> minMoveM, minTurnDeg;
   std::string eyes, platform = "auto";
   bool window = false;
   std::FILE* report = stdout;  // the summary at the end (a benchmark keeps its stdout for JSON)
@@ -177,10 +178,19 @@ Status CaptureRun::finish(double seconds) {
 }
 
 Status applyOverrides(const CaptureArgs& a, ibr::CaptureSettings& c) {
-  if (a.maxImages > 0) c.maxImages = a.maxImages;
-  if (a.previewEvery >= 0) c.previewEvery = a.previewEvery;
-  if (a.minMoveM >= 0) c.minMoveM = a.minMoveM;
-  if (a.minTurnDeg >= 0) c.minTurnDeg = a.minTurnDeg;
+  using ibr::CaptureKey;
+  const std::tuple<const char*, CaptureKey, std::optional<double>> given[] = {
+      {"--max-images", CaptureKey::MaxImages, a.maxImages},
+      {"--preview-every", CaptureKey::PreviewEvery, a.previewEvery},
+      {"--min-move-m", CaptureKey::MinMoveM, a.minMoveM},
+      {"--min-turn-deg", CaptureKey::MinTurnDeg, a.minTurnDeg}};
+  for (const auto& [option, key, value] : given)
+    if (const std::string problem = value ? ibr::captureRangeProblem(key, *value) : ""; !problem.empty())
+      return fail(ErrorCode::InvalidArgument, std::string(option) + ": " + problem);
+  if (a.maxImages) c.maxImages = *a.maxImages;
+  if (a.previewEvery) c.previewEvery = *a.previewEvery;
+  if (a.minMoveM) c.minMoveM = *a.minMoveM;
+  if (a.minTurnDeg) c.minTurnDeg = *a.minTurnDeg;
   if (!a.eyes.empty() && a.eyes != "left" && a.eyes != "both")
     return fail(ErrorCode::InvalidArgument, "--eyes: expected left or both, got '" + a.eyes + "'");
   if (!a.eyes.empty()) c.bothEyes = a.eyes == "both";

@@ -1,6 +1,20 @@
 #include "runtime/ibr/ibr_config.hpp"
 
+#include <cmath>
+#include <utility>
+
 namespace imp::ibr {
+
+std::string captureRangeProblem(CaptureKey key, double v) {
+  switch (key) {
+    case CaptureKey::MinMoveM: return std::isfinite(v) && v >= 0 ? "" : "must be a number >= 0 (metres)";
+    case CaptureKey::MinTurnDeg: return v >= 0 && v <= 180 ? "" : "must be within [0, 180] degrees";
+    case CaptureKey::MaxImages: return v >= 1 && v <= 2048 ? "" : "must be 1..2048";
+    case CaptureKey::MaxRmsPx: return std::isfinite(v) && v > 0 ? "" : "must be > 0";
+    case CaptureKey::PreviewEvery: return v >= 0 ? "" : "must be >= 0 (0: no previews)";
+  }
+  return "unknown setting";
+}
 
 Result<CaptureSettings> parseCaptureSettings(const ParamNode& node) {
   CaptureSettings c;
@@ -17,11 +31,13 @@ Result<CaptureSettings> parseCaptureSettings(const ParamNode& node) {
                          images ? nullptr : &images.error(), every ? nullptr : &every.error(),
                          eyes ? nullptr : &eyes.error()})
     if (e) return std::unexpected(*e);
-  if (*move < 0) return node.at("min_move_m").value()->error("must be >= 0");
-  if (*turn < 0) return node.at("min_turn_deg").value()->error("must be >= 0");
-  if (*rms <= 0) return node.at("max_rms_px").value()->error("must be > 0");
-  if (*images < 1 || *images > 2048) return node.at("max_images").value()->error("must be 1..2048");
-  if (*every < 0) return node.at("preview_every").value()->error("must be >= 0 (0: no previews)");
+  const std::pair<const char*, std::pair<CaptureKey, double>> checks[] = {
+      {"min_move_m", {CaptureKey::MinMoveM, *move}},     {"min_turn_deg", {CaptureKey::MinTurnDeg, *turn}},
+      {"max_rms_px", {CaptureKey::MaxRmsPx, *rms}},      {"max_images", {CaptureKey::MaxImages, *images}},
+      {"preview_every", {CaptureKey::PreviewEvery, *every}}};
+  for (const auto& [name, check] : checks)
+    if (const std::string problem = captureRangeProblem(check.first, check.second); !problem.empty())
+      return node.find(name)->error(problem);
   if (*eyes != "left" && *eyes != "both") return node.at("eyes").value()->error("expected left or both");
   c.minMoveM = *move;
   c.minTurnDeg = *turn;

@@ -25,6 +25,12 @@ struct CaptureSettings {
   int previewEvery = 30;
 };
 
+// The range of each capture setting, one check for `ibr.capture` and the command line's
+// overrides alike (issue 30: --max-images 0, --min-move-m -1 and --min-turn-deg nan were
+// taken while the config refused them): "" when `value` is in range, else what it must be.
+enum class CaptureKey { MinMoveM, MinTurnDeg, MaxImages, MaxRmsPx, PreviewEvery };
+std::string captureRangeProblem(CaptureKey key, double value);
+
 struct IbrConfig {
   ProxyMesh proxy;
   CaptureSettings capture;
