@@ -40,7 +40,7 @@ imp_test(hal_test SOURCES hal_lifecycle_test.cpp hal_registry_test.cpp param_tre
          switch_debouncer_test.cpp LIBS imp_hal LABELS sanitized)
 imp_test(sim_inputs_test SOURCES sim_switch_test.cpp sim_encoder_test.cpp sim_haptic_test.cpp
          null_devices_test.cpp LIBS imp_sim_inputs imp_core)
-imp_test(config_test SOURCES yaml_loader_test.cpp LIBS imp_core LABELS sanitized)
+imp_test(config_test SOURCES yaml_loader_test.cpp file_write_test.cpp LIBS imp_core LABELS sanitized)
 imp_test(json_test SOURCES json_test.cpp LIBS imp_core LABELS sanitized)
 imp_test(sim_camera_test SOURCES sim_camera_test.cpp record_replay_test.cpp
          LIBS imp_sim_camera imp_sim_inputs imp_tracking imp_pipeline imp_core opencv_core opencv_imgproc)

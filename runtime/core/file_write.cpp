@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -22,8 +23,12 @@ std::string writeFailureReason(const std::string& path, int savedErrno) {
 }
 
 Status writeAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  // A temporary of this writer's own: two writers of one path (the parallel sessions of
+  // imp study simulate keeping study.yaml) truncated each other's and the second rename
+  // found none ("cannot replace it: No such file or directory").
+  static std::atomic<unsigned> serial{0};
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(serial++);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) return fail(ErrorCode::Io, path + ": cannot write: " + writeFailureReason(tmp, errno));
   std::size_t done = 0;
   while (done < text.size()) {
