@@ -40,6 +40,13 @@ class FullDisk : public ::testing::Test {
     std::error_code ec;
     fs::remove_all(dir_, ec);
   }
+  // writeAtomically's temporaries are named "<file>.tmp.<pid>.<n>".
+  static bool hasTemporary(const fs::path& dir) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (e.path().filename().string().find(".tmp.") != std::string::npos) return true;
+    return false;
+  }
   static std::string read(const fs::path& p) {
     std::ifstream in(p);
     std::stringstream s;
@@ -59,7 +66,7 @@ TEST_F(FullDisk, AResultFileIsWrittenWholeOrNotAtAllAndSaysTheDiskIsFull) {
   EXPECT_NE(s.error().message.find("stats.json"), std::string::npos) << s.error().message;
   EXPECT_NE(s.error().message.find("the disk is full"), std::string::npos) << s.error().message;
   EXPECT_EQ(read(file), "{\"frames\": 1}\n") << "the old file is kept whole";
-  EXPECT_FALSE(fs::exists(file.string() + ".tmp")) << "no temporary is left behind";
+  EXPECT_FALSE(hasTemporary(dir_)) << "no temporary is left behind";
 }
 
 TEST_F(FullDisk, ARunThatFillsTheDiskStopsWithThatErrorAndDoesNotCrash) {
@@ -100,7 +107,7 @@ TEST_F(FullDisk, ASceneCaptureThatFillsTheDiskSaysSoAndIsNotFinished) {
   EXPECT_NE(added.error().message.find("the disk is full"), std::string::npos) << added.error().message;
   EXPECT_NE(added.error().message.find("images/000000.png"), std::string::npos) << added.error().message;
   EXPECT_FALSE(fs::exists(scene + "/images/000000.png")) << "no half image";
-  EXPECT_FALSE(fs::exists(scene + "/images/000000.png.tmp"));
+  EXPECT_FALSE(hasTemporary(scene + "/images"));
   EXPECT_FALSE(fs::exists(scene + "/manifest.yaml"));
   EXPECT_FALSE(ibr::SceneDataset::load(scene)) << "an unfinished capture does not load";
 }
