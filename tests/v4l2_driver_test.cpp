@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <deque>
+#include <iostream>
 #include <map>
 #include <random>
 #include <algorithm>
@@ -471,6 +472,8 @@ TEST(StereoPairer, PairsEveryPhaseOfTwoFreeRunningCamerasWithHalfThePeriod) {
     neverPaired += run.pairs == 0;
     neverPairedOld += pairOver(phase, 8'000'000, rng, frames).pairs == 0;  // the old fixed 8 ms
   }
+  std::cout << "of 1000 phases, never paired: " << neverPaired << " with half the period + 1 ms, " << neverPairedOld
+            << " with 8 ms\n";
   EXPECT_EQ(neverPaired, 0);
   // The test can fail: with 8 ms about half of all phases never pair ((33.3 - 16) / 33.3).
   EXPECT_GT(neverPairedOld, 400) << neverPairedOld;
