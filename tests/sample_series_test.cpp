@@ -1,5 +1,6 @@
 // SampleSeries: percentiles from the histogram within its 0.5 % resolution of the exact
-// ones, exact extremes, and memory that stops growing however many samples arrive.
+// ones, exact extremes, and memory that stops growing however many samples arrive; and the
+// one quantile rule (quantileRank) against values computed with numpy.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +14,47 @@ namespace {
 double exactQuantile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
+// The references are numpy 1.24.2's np.quantile(a, q, method="nearest") (Debian 12's
+// python3-numpy), run apart from this code; only index ties differ from it, below.
+TEST(Quantile, MatchesNumpysNearestMethodAwayFromTies) {
+  const std::vector<double> ten = {10, 9, 8, 7, 6, 5, 4, 3, 2, 1};  // unsorted on purpose
+  const std::pair<double, double> tenRefs[] = {{0, 1}, {0.25, 3}, {0.9, 9}, {0.95, 10}, {0.99, 10}, {1, 10}};
+  for (auto [q, ref] : tenRefs) EXPECT_EQ(quantile(ten, q), ref) << "q = " << q;
+  const std::vector<double> five = {15, 20, 35, 40, 50};
+  const std::pair<double, double> fiveRefs[] = {{0.05, 15}, {0.3, 20}, {0.4, 35}, {0.5, 35}, {1, 50}};
+  for (auto [q, ref] : fiveRefs) {
+    EXPECT_EQ(quantile(five, q), ref) << "q = " << q;
+    EXPECT_EQ(quantileOfSorted(five, q), ref) << "q = " << q;
+  }
+  EXPECT_EQ(quantile({3, 1, 2}, 0.5), 2);
+  EXPECT_EQ(quantile({3, 1, 2}, 0.8), 3);
+  EXPECT_EQ(quantile({7}, 0.5), 7);
+}
+
+// Where q * (n - 1) ends in exactly .5, numpy rounds to the even index (np.quantile of
+// 1..10 at 0.5 is 5, of 1..6 is 3); the rule here rounds up, the upper median, as the
+// figures before it did.
+TEST(Quantile, RoundsHalvesUpAndHandlesTheEdges) {
+  EXPECT_EQ(quantile({1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, 0.5), 6);
+  EXPECT_EQ(quantile({1, 2, 3, 4, 5, 6}, 0.5), 4);
+  EXPECT_EQ(quantile({1, 2, 3, 4}, 0.5), 3);  // numpy agrees: index 1.5 rounds to 2 either way
+  EXPECT_EQ(quantile({}, 0.5), 0);
+  EXPECT_EQ(quantile({4, 2}, -1), 2);
+  EXPECT_EQ(quantile({4, 2}, 2), 4);
+  EXPECT_EQ(quantileRank(0, 0.5), 0u);
+  EXPECT_EQ(quantileRank(100, 0.99), 98u);  // 0.99 * 99 = 98.01
+}
+
+TEST(Quantile, TheSeriesAnswersWithTheSameRankToItsResolution) {
+  SampleSeries s;
+  std::vector<double> v;
+  for (int i = 1; i <= 1000; ++i) {
+    s.push_back(i * 0.5);
+    v.push_back(i * 0.5);
+  }
+  for (double q : {0.1, 0.5, 0.95, 0.99}) EXPECT_NEAR(s.quantile(q), quantile(v, q), quantile(v, q) * 0.006) << q;
 }
 
 TEST(SampleSeries, PercentilesAreWithinHalfAPercentOfTheExactOnes) {

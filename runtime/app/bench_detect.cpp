@@ -14,6 +14,7 @@
 #include "hal/ground_truth.hpp"
 #include "runtime/core/image_mat.hpp"
 #include "runtime/core/json.hpp"
+#include "runtime/core/sample_series.hpp"
 #include "runtime/tracking/roi_tag_detector.hpp"
 #include "runtime/tracking/stereo_tracker.hpp"
 #include "runtime/app/rig_builder.hpp"
@@ -82,11 +83,7 @@ void score(const std::vector<TagTruth>& truth, const std::vector<tracking::TagDe
   }
 }
 
-double p95(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(0.95 * (v.size() - 1))];
-}
+double p95(std::vector<double> v) { return v.empty() ? NAN : quantile(std::move(v), 0.95); }
 
 // ArUco's DICT_APRILTAG_36h11 codes are AprilTag's bitmaps turned by 180 degrees,
 // so its clockwise-from-top-left corners are, in AprilTag's frame, bottom-right,

@@ -16,6 +16,7 @@
 #include "runtime/bench/truth_pose_source.hpp"
 #include "runtime/core/config_files.hpp"
 #include "runtime/core/json.hpp"
+#include "runtime/core/sample_series.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/interaction/hand_stage.hpp"
 #include "runtime/interaction/interaction.hpp"
@@ -31,17 +32,7 @@ namespace {
 constexpr int kNaiveEvery = 10;  // the formula costs ~100x the table: time it on every 10th frame
 constexpr int kTipRepeats = 20;  // one search takes microseconds: repeat for the clock's sake
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * (v.size() - 1) + 0.5)];
-}
+double median(std::vector<double> v) { return quantile(std::move(v), 0.5); }
 
 TimestampNs threadCpuNs() {
   timespec ts{};

@@ -14,6 +14,7 @@
 #include "runtime/behavior/sim_peer.hpp"
 #include "runtime/behavior/tcp_behavior.hpp"
 #include "runtime/core/json.hpp"
+#include "runtime/core/sample_series.hpp"
 
 namespace imp::behavior {
 
@@ -24,9 +25,8 @@ Percentiles percentiles(std::vector<double> v) {
   p.samples = v.size();
   if (v.empty()) return p;
   std::sort(v.begin(), v.end());
-  auto at = [&](double q) { return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))]; };
-  p.p50 = at(0.50);
-  p.p99 = at(0.99);
+  p.p50 = quantileOfSorted(v, 0.50);
+  p.p99 = quantileOfSorted(v, 0.99);
   p.max = v.back();
   return p;
 }

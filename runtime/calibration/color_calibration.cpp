@@ -3,15 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "runtime/core/sample_series.hpp"
+
 namespace imp::calibration {
 namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
+double median(std::vector<double> v) { return quantile(std::move(v), 0.5); }
 
 // Median and robust sigma (1.4826 MAD): a rectangle drawn around the glove also
 // holds some background, which a mean and variance would follow.

@@ -17,6 +17,32 @@
 
 namespace imp {
 
+// The one quantile rule of every statistics and benchmark figure: the nearest rank,
+// the sorted samples' element at index round(q * (n - 1)), halves rounded up (so the
+// 0.5-quantile of an even count is the upper median). That index is Hyndman & Fan's
+// type 7 (R's default, numpy's "linear") rounded instead of interpolated: numpy's
+// method="nearest" but for exact halves, which numpy rounds to the even index. Chosen
+// over interpolation because SampleSeries' histogram can only answer with a sample's
+// bin, and most figures (stats.json, bench pipeline, haptics, vision) already used it.
+inline std::size_t quantileRank(std::size_t n, double q) {
+  if (n == 0 || !(q > 0)) return 0;
+  return std::min(n - 1, static_cast<std::size_t>(std::min(q, 1.0) * static_cast<double>(n - 1) + 0.5));
+}
+
+// The q-quantile (0..1) of samples already sorted; 0 for none.
+inline double quantileOfSorted(std::span<const double> sorted, double q) {
+  return sorted.empty() ? 0.0 : sorted[quantileRank(sorted.size(), q)];
+}
+
+// The q-quantile (0..1) of unsorted samples; 0 for none. Partial ordering is enough for
+// one quantile; sort once and use quantileOfSorted for several.
+inline double quantile(std::vector<double> samples, double q) {
+  if (samples.empty()) return 0;
+  const auto at = samples.begin() + static_cast<std::ptrdiff_t>(quantileRank(samples.size(), q));
+  std::nth_element(samples.begin(), at, samples.end());
+  return *at;
+}
+
 class SampleSeries {
  public:
   static constexpr std::size_t kKeep = 10'000;  // the longest benchmark plot (bench pipeline)
@@ -44,13 +70,12 @@ class SampleSeries {
   std::span<const double> series() const { return {kept_.data(), keptCount_}; }
   double operator[](std::size_t i) const { return kept_[i]; }
 
-  // The q-quantile (0..1) by the nearest rank, as the sorted samples' element
-  // round(q * (n - 1)) would be, to the bin's resolution; exact at 0 and 1.
+  // The q-quantile (0..1) by quantileRank's rule, to the bin's resolution; exact at 0 and 1.
   double quantile(double q) const {
     if (count_ == 0) return 0;
     if (q <= 0) return min_;
     if (q >= 1) return max_;
-    const auto rank = static_cast<std::uint64_t>(q * static_cast<double>(count_ - 1) + 0.5);
+    const std::uint64_t rank = quantileRank(count_, q);
     std::uint64_t seen = 0;
     for (std::size_t b = 0; b < kBins; ++b) {
       seen += bins_[b];

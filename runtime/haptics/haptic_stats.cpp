@@ -4,13 +4,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "runtime/core/sample_series.hpp"
+
 namespace imp::haptics {
 
 namespace {
-
-double at(const std::vector<double>& sorted, double q) {
-  return sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1) + 0.5))];
-}
 
 json::Json number(double x) { return json::significant(x, 4); }
 
@@ -19,7 +17,7 @@ json::Json number(double x) { return json::significant(x, 4); }
 Quantiles quantiles(std::vector<double> v) {
   if (v.empty()) return {};
   std::sort(v.begin(), v.end());
-  return {at(v, 0.5), at(v, 0.99), at(v, 0.999), v.back()};
+  return {quantileOfSorted(v, 0.5), quantileOfSorted(v, 0.99), quantileOfSorted(v, 0.999), v.back()};
 }
 
 double deviationQuantile(const std::vector<double>& samples, double nominal, double q) {
@@ -27,8 +25,7 @@ double deviationQuantile(const std::vector<double>& samples, double nominal, dou
   std::vector<double> d;
   d.reserve(samples.size());
   for (double s : samples) d.push_back(std::abs(s - nominal));
-  std::sort(d.begin(), d.end());
-  return at(d, q);
+  return quantile(std::move(d), q);
 }
 
 json::Json toJson(const HapticStats& s) {

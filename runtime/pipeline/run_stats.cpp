@@ -13,8 +13,7 @@ namespace imp::pipeline {
 Percentiles percentiles(std::vector<double> v) {
   if (v.empty()) return {};
   std::sort(v.begin(), v.end());
-  auto at = [&](double q) { return v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))]; };
-  return {at(0.50), at(0.99), v.back()};
+  return {quantileOfSorted(v, 0.50), quantileOfSorted(v, 0.99), v.back()};
 }
 
 Percentiles percentiles(const SampleSeries& s) {

@@ -7,6 +7,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "runtime/core/sample_series.hpp"
+
 namespace imp::study {
 namespace {
 
@@ -16,13 +18,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 const cv::Scalar kInk(40, 40, 40), kGrid(225, 225, 225), kBox(235, 200, 150), kBoxEdge(150, 90, 30),
     kMedian(20, 20, 180), kMean(30, 140, 30), kOutlier(60, 60, 200);
-
-double quantile(const std::vector<double>& sorted, double p) {
-  const double h = (static_cast<double>(sorted.size()) - 1) * p;
-  const std::size_t lo = static_cast<std::size_t>(std::floor(h));
-  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
-  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
-}
 
 // Ticks at 1, 2 or 5 times a power of ten, about six over the range.
 double tickStep(double range) {
@@ -122,7 +117,7 @@ void drawBox(cv::Mat& img, const Frame& f, int centre, const BoxGroup& g) {
 BoxStats boxStats(std::vector<double> samples) {
   if (samples.empty()) return {kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, {}};
   std::sort(samples.begin(), samples.end());
-  BoxStats s{quantile(samples, 0.25), quantile(samples, 0.5), quantile(samples, 0.75), 0, 0, 0, {}};
+  BoxStats s{quantileOfSorted(samples, 0.25), quantileOfSorted(samples, 0.5), quantileOfSorted(samples, 0.75), 0, 0, 0, {}};
   const double reach = 1.5 * (s.q3 - s.q1);
   s.whiskerLow = s.q1, s.whiskerHigh = s.q3;
   double sum = 0;
