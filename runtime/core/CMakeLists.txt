@@ -30,7 +30,7 @@ imp_pch_target(imp_pch HEADERS ${IMP_PCH_COMMON_HEADERS}
                LIBS imp_hal spdlog::spdlog opencv_core opencv_imgproc nlohmann_json::nlohmann_json Eigen3::Eigen
                DEFINES IMP_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
-# GL programs for what draws with OpenGL ES (the compositor, the egl displays): apart,
-# so that only they link GLES.
-add_library(imp_core_gl STATIC gl_program.cpp)
+# GL programs and the lens model's GLSL and uniforms, for what draws with OpenGL ES (the
+# compositor, the IBR, the egl displays): apart, so that only they link GLES.
+add_library(imp_core_gl STATIC gl_program.cpp gl_lens.cpp)
 target_link_libraries(imp_core_gl PUBLIC imp_hal PkgConfig::IMP_GLES)

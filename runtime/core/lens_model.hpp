@@ -2,8 +2,11 @@
 // OpenCV's 5-coefficient lens model (k1 k2 p1 p2 k3) on hal's CameraIntrinsics:
 // projection of camera-frame points to distorted pixels, and its inverse for
 // detected pixels. The one copy of the model: tracking, the fingertip ray, the
-// overlay and the simulated camera all project through here.
+// overlay and the simulated camera all project through here (the shaders through
+// gl_lens.hpp's GLSL copy of projectDistorted).
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 
 #include "hal/stereo_camera.hpp"
 
@@ -42,6 +45,17 @@ inline Eigen::Vector2d undistortNormalized(const CameraIntrinsics& intr, const E
     y = (y0 - dy) / radial;
   }
   return {x, y};
+}
+
+// r^2 (normalised) beyond which the polynomial is no longer the lens and may fold back:
+// twice that of the image corner furthest from the principal point, undistorted.
+inline double maxRadiusSquared(const CameraIntrinsics& intr) {
+  const double fx = intr.K(0, 0), fy = intr.K(1, 1), cx = intr.K(0, 2), cy = intr.K(1, 2);
+  double r2 = 0;
+  for (double x : {0.0, static_cast<double>(intr.width)})
+    for (double y : {0.0, static_cast<double>(intr.height)})
+      r2 = std::max(r2, std::pow((x - cx) / fx, 2) + std::pow((y - cy) / fy, 2));
+  return r2 * 2.0;
 }
 
 // The ideal pinhole pixel (same K) that a detected, distorted pixel's ray would hit

@@ -1,24 +1,15 @@
 #include "runtime/ibr/ibr_renderer.hpp"
 
+#include <algorithm>
 #include <cstddef>
 
+#include "runtime/core/gl_lens.hpp"
 #include "runtime/core/gl_program.hpp"
 #include "runtime/core/image_mat.hpp"
 #include "runtime/ibr/ibr_shaders.hpp"
 
 namespace imp::ibr {
 namespace {
-
-// r^2 beyond which the lens polynomial is no longer the lens (it folds back): twice the
-// image corner's, undistorted.
-float maxRadiusSquared(const CameraIntrinsics& intr) {
-  const double fx = intr.K(0, 0), fy = intr.K(1, 1), cx = intr.K(0, 2), cy = intr.K(1, 2);
-  double r2 = 0;
-  for (double x : {0.0, static_cast<double>(intr.width)})
-    for (double y : {0.0, static_cast<double>(intr.height)})
-      r2 = std::max(r2, std::pow((x - cx) / fx, 2) + std::pow((y - cy) / fy, 2));
-  return static_cast<float>(r2 * 2.0);
-}
 
 void glMatrix(const Eigen::Isometry3d& t, float out[16]) {
   for (int c = 0; c < 4; ++c)
@@ -73,7 +64,7 @@ Result<std::unique_ptr<IbrRenderer>> IbrRenderer::create(const StereoCalibration
 }
 
 Status IbrRenderer::init() {
-  auto ibr = GlProgram::build("ibr", shaders::kIbrVertex, shaders::kIbrFragment);
+  auto ibr = GlProgram::build("ibr", shaders::kIbrVertex.c_str(), shaders::kIbrFragment.c_str());
   if (!ibr) return std::unexpected(ibr.error());
   auto live = GlProgram::build("ibr-live", shaders::kLiveVertex, shaders::kLiveFragment);
   if (!live) return std::unexpected(live.error());
@@ -115,12 +106,11 @@ void IbrRenderer::setSourceUniforms() {
   glUniform1i(gl_->ibr.uniform("uSources"), 0);
   float k[8], skew[2], dist[10], maxR2[2];
   for (int e = 0; e < 2; ++e) {
-    const CameraIntrinsics& in = e == 0 ? calibration_.left : calibration_.right;
-    const double values[4] = {in.K(0, 0), in.K(1, 1), in.K(0, 2), in.K(1, 2)};
-    for (int i = 0; i < 4; ++i) k[e * 4 + i] = static_cast<float>(values[i]);
-    skew[e] = static_cast<float>(in.K(0, 1));
-    for (int i = 0; i < 5; ++i) dist[e * 5 + i] = static_cast<float>(in.distortion[i]);
-    maxR2[e] = maxRadiusSquared(in);
+    const LensUniforms u = lensUniforms(e == 0 ? calibration_.left : calibration_.right);
+    std::copy(u.k, u.k + 4, k + e * 4);
+    skew[e] = u.skew;
+    std::copy(u.dist, u.dist + 5, dist + e * 5);
+    maxR2[e] = u.maxR2;
   }
   glUniform4fv(gl_->ibr.uniform("uSrcK"), 2, k);
   glUniform1fv(gl_->ibr.uniform("uSrcSkew"), 2, skew);
@@ -166,14 +156,7 @@ void IbrRenderer::setViewUniforms(const CameraIntrinsics& intr, const Eigen::Iso
   float m[16];
   glMatrix(T_cam_board, m);
   glUniformMatrix4fv(gl_->ibr.uniform("uCamFromBoard"), 1, GL_FALSE, m);
-  glUniform4f(gl_->ibr.uniform("uK"), static_cast<float>(intr.K(0, 0)), static_cast<float>(intr.K(1, 1)),
-              static_cast<float>(intr.K(0, 2)), static_cast<float>(intr.K(1, 2)));
-  glUniform1f(gl_->ibr.uniform("uSkew"), static_cast<float>(intr.K(0, 1)));
-  float dist[5];
-  for (int i = 0; i < 5; ++i) dist[i] = static_cast<float>(intr.distortion[i]);
-  glUniform1fv(gl_->ibr.uniform("uDist"), 5, dist);
-  glUniform1f(gl_->ibr.uniform("uMaxR2"), maxRadiusSquared(intr));
-  glUniform2f(gl_->ibr.uniform("uImage"), static_cast<float>(intr.width), static_cast<float>(intr.height));
+  setLensUniforms(gl_->ibr, intr);
   glUniform1f(gl_->ibr.uniform("uFlipY"), flipY ? 1.0f : 0.0f);
 }
 

@@ -1,5 +1,9 @@
 #pragma once
 // GLSL ES 3.00 sources of the image-based background (dissertation §3.2.5).
+#include <string>
+
+#include "runtime/core/gl_lens.hpp"
+
 namespace imp::ibr::shaders {
 
 // A proxy triangle corner, projected as the camera does (pinhole plus OpenCV's lens model
@@ -7,7 +11,7 @@ namespace imp::ibr::shaders {
 // weight vector, alpha and its place in the triangle's three source cameras go through
 // unchanged - the rasteriser's perspective-correct interpolation of the homogeneous
 // source coordinates is the per-pixel homography of §3.2.5.
-inline constexpr const char* kIbrVertex = R"(#version 300 es
+inline const std::string kIbrVertex = std::string(R"(#version 300 es
 layout(location = 0) in vec3 aPos;
 layout(location = 1) in vec3 aWeight;
 layout(location = 2) in float aAlpha;
@@ -29,15 +33,11 @@ out vec3 vIn0;
 out vec3 vIn1;
 out vec3 vIn2;
 flat out ivec3 vSource;
+)") + kGlslLens + R"(
 void main() {
   vec4 c = uCamFromBoard * vec4(aPos, 1.0);
   float z = max(c.z, 1e-5);
-  vec2 xn = c.xy / z;
-  float r2 = min(dot(xn, xn), uMaxR2);
-  float radial = 1.0 + uDist[0] * r2 + uDist[1] * r2 * r2 + uDist[4] * r2 * r2 * r2;
-  vec2 d = vec2(xn.x * radial + 2.0 * uDist[2] * xn.x * xn.y + uDist[3] * (r2 + 2.0 * xn.x * xn.x),
-                xn.y * radial + uDist[2] * (r2 + 2.0 * xn.y * xn.y) + 2.0 * uDist[3] * xn.x * xn.y);
-  vec2 px = vec2(uK.x * d.x + uSkew * d.y + uK.z, uK.y * d.y + uK.w);
+  vec2 px = lensPixel(c.xy / z, uK, uSkew, uDist[0], uDist[1], uDist[2], uDist[3], uDist[4], uMaxR2);
   vec2 ndc = (px + 0.5) / uImage * 2.0 - 1.0;
   if (uFlipY < 0.5) ndc.y = -ndc.y;
   float zc = (c.z * (uNearFar.y + uNearFar.x) - 2.0 * uNearFar.y * uNearFar.x) / (uNearFar.y - uNearFar.x);
@@ -54,7 +54,7 @@ void main() {
 // The §3.2.5 pixel shader: C1 * Alpha.x + C2 * Alpha.y + C3 * Alpha.z with C_i the
 // triangle's three source images sampled at the pixel's place in each (through that
 // source's lens), or, for the blend field, each source's palette colour instead.
-inline constexpr const char* kIbrFragment = R"(#version 300 es
+inline const std::string kIbrFragment = std::string(R"(#version 300 es
 precision highp float;
 precision highp int;
 precision mediump sampler2DArray;
@@ -72,16 +72,11 @@ uniform float uSrcMaxR2[2];
 uniform vec2 uSrcImage;
 uniform int uMode;                // 0 the background, 1 the blend field
 out vec4 fragColor;
+)") + kGlslLens + R"(
 vec2 texcoord(vec3 p, int eye) {
-  vec2 xn = p.xy / max(p.z, 1e-6);
-  float r2 = min(dot(xn, xn), uSrcMaxR2[eye]);
   int o = eye * 5;
-  float radial = 1.0 + uSrcDist[o] * r2 + uSrcDist[o + 1] * r2 * r2 + uSrcDist[o + 4] * r2 * r2 * r2;
-  float p1 = uSrcDist[o + 2], p2 = uSrcDist[o + 3];
-  vec2 d = vec2(xn.x * radial + 2.0 * p1 * xn.x * xn.y + p2 * (r2 + 2.0 * xn.x * xn.x),
-                xn.y * radial + p1 * (r2 + 2.0 * xn.y * xn.y) + 2.0 * p2 * xn.x * xn.y);
-  vec4 k = uSrcK[eye];
-  vec2 px = vec2(k.x * d.x + uSrcSkew[eye] * d.y + k.z, k.y * d.y + k.w);
+  vec2 px = lensPixel(p.xy / max(p.z, 1e-6), uSrcK[eye], uSrcSkew[eye], uSrcDist[o], uSrcDist[o + 1], uSrcDist[o + 2],
+                      uSrcDist[o + 3], uSrcDist[o + 4], uSrcMaxR2[eye]);
   return (px + 0.5) / uSrcImage;
 }
 vec3 source(vec3 p, int code) {

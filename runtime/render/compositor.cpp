@@ -3,6 +3,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "runtime/core/gl_lens.hpp"
 #include "runtime/core/gl_program.hpp"
 #include "runtime/render/body_buffers.hpp"
 #include "runtime/render/gltf_mesh.hpp"
@@ -19,16 +20,6 @@ glm::mat4 toGlm(const Eigen::Isometry3d& t) {
   for (int c = 0; c < 4; ++c)
     for (int r = 0; r < 4; ++r) m[c][r] = static_cast<float>(t.matrix()(r, c));
   return m;
-}
-
-// r^2 of the image corner furthest from the principal point, undistorted, with margin:
-// beyond it the distortion polynomial is not the lens any more and may fold back.
-float maxRadiusSquared(const CameraIntrinsics& intr) {
-  const double fx = intr.K(0, 0), fy = intr.K(1, 1), cx = intr.K(0, 2), cy = intr.K(1, 2);
-  double r2 = 0;
-  for (double x : {0.0, static_cast<double>(intr.width)})
-    for (double y : {0.0, static_cast<double>(intr.height)}) r2 = std::max(r2, std::pow((x - cx) / fx, 2) + std::pow((y - cy) / fy, 2));
-  return static_cast<float>(r2 * 2.0);
 }
 
 }  // namespace
@@ -88,7 +79,7 @@ void makeTexture(GLuint& id, GLenum internal, int w, int h, GLint filter) {
 }  // namespace
 
 Status Compositor::init(const product::Prototype& model) {
-  auto product = GlProgram::build("product", shaders::kProductVertex, shaders::kProductFragment);
+  auto product = GlProgram::build("product", shaders::kProductVertex.c_str(), shaders::kProductFragment);
   if (!product) return std::unexpected(product.error());
   auto image = GlProgram::build("image", shaders::kImageVertex, shaders::kImageFragment);
   if (!image) return std::unexpected(image.error());
@@ -239,14 +230,7 @@ bool Compositor::vhmrOn(int eye, const EyeScene& s, int w, int h) const {
 void Compositor::setLens(const CameraIntrinsics& intr) {
   const float flip = onScreen_ ? 0.0f : 1.0f;
   glUseProgram(gl_->product.id());
-  glUniform4f(gl_->product.uniform("uK"), static_cast<float>(intr.K(0, 0)), static_cast<float>(intr.K(1, 1)),
-              static_cast<float>(intr.K(0, 2)), static_cast<float>(intr.K(1, 2)));
-  glUniform1f(gl_->product.uniform("uSkew"), static_cast<float>(intr.K(0, 1)));
-  float dist[5];
-  for (int i = 0; i < 5; ++i) dist[i] = static_cast<float>(intr.distortion[i]);
-  glUniform1fv(gl_->product.uniform("uDist"), 5, dist);
-  glUniform1f(gl_->product.uniform("uMaxR2"), maxRadiusSquared(intr));
-  glUniform2f(gl_->product.uniform("uImage"), static_cast<float>(intr.width), static_cast<float>(intr.height));
+  setLensUniforms(gl_->product, intr);
   glUniform1f(gl_->product.uniform("uFlipY"), flip);
 }
 

@@ -1,11 +1,15 @@
 #pragma once
 // GLSL ES 3.00 sources of the compositor's two programs.
+#include <string>
+
+#include "runtime/core/gl_lens.hpp"
+
 namespace imp::render::shaders {
 
 // The product, projected exactly as the camera does: pinhole plus OpenCV's 5-coefficient
 // lens model per vertex (meshes are subdivided so edges bend), into the camera image's
 // pixel grid (pixel centres at integer coordinates, as OpenCV has them).
-inline constexpr const char* kProductVertex = R"(#version 300 es
+inline const std::string kProductVertex = std::string(R"(#version 300 es
 layout(location = 0) in vec3 aPos;
 layout(location = 1) in vec3 aNormal;
 layout(location = 2) in vec2 aUv;
@@ -27,6 +31,7 @@ out vec2 vUv;
 out vec3 vColor;
 flat out int vKind;
 flat out int vPart;
+)") + kGlslLens + R"(
 vec3 rotateAbout(vec3 v, vec3 k, float a) {
   return v * cos(a) + cross(k, v) * sin(a) + k * dot(k, v) * (1.0 - cos(a));
 }
@@ -42,12 +47,7 @@ void main() {
   vec4 c = uCamFromProto * vec4(p, 1.0);
   vNormal = mat3(uCamFromProto) * n;
   float z = max(c.z, 1e-5);
-  vec2 xn = c.xy / z;
-  float r2 = min(dot(xn, xn), uMaxR2);
-  float radial = 1.0 + uDist[0] * r2 + uDist[1] * r2 * r2 + uDist[4] * r2 * r2 * r2;
-  vec2 d = vec2(xn.x * radial + 2.0 * uDist[2] * xn.x * xn.y + uDist[3] * (r2 + 2.0 * xn.x * xn.x),
-                xn.y * radial + uDist[2] * (r2 + 2.0 * xn.y * xn.y) + 2.0 * uDist[3] * xn.x * xn.y);
-  vec2 px = vec2(uK.x * d.x + uSkew * d.y + uK.z, uK.y * d.y + uK.w);
+  vec2 px = lensPixel(c.xy / z, uK, uSkew, uDist[0], uDist[1], uDist[2], uDist[3], uDist[4], uMaxR2);
   vec2 ndc = (px + 0.5) / uImage * 2.0 - 1.0;
   if (uFlipY < 0.5) ndc.y = -ndc.y;
   float nearM = uNearFar.x, farM = uNearFar.y;
