@@ -77,15 +77,13 @@ Status parseBoxes(const ParamNode& list, std::uint64_t seed, SceneBackground& ou
   if (!list.isList()) return list.error("expected a list of {position, rpy_deg, size, color_rgb}");
   for (const ParamNode& item : list.items()) {
     if (auto s = item.checkKeys({"position", "rpy_deg", "size", "color_rgb"}); !s) return s;
-    auto pose = config::parsePose(item);
-    if (!pose) return std::unexpected(pose.error());
-    auto size = config::parseVector3(item, "size");
-    if (!size) return std::unexpected(size.error());
-    if ((size->array() <= 0).any()) return item.at("size").value()->error("every size must be > 0");
+    auto placed = config::parsePlacedBox(item);
+    if (!placed) return std::unexpected(placed.error());
     auto colour = parseRgb(item, "color_rgb", {185, 40, 35});
     if (!colour) return std::unexpected(colour.error());
-    SceneBox box{*pose, *size, *colour, {}, {}};
-    box.front = labelTexture(texels({size->x(), size->z()}, kPrintPxPerM / 2), *colour, seed + out.boxes.size());
+    SceneBox box{placed->pose, placed->size, *colour, {}, {}};
+    box.front = labelTexture(texels({placed->size.x(), placed->size.z()}, kPrintPxPerM / 2), *colour,
+                             seed + out.boxes.size());
     out.boxes.push_back(std::move(box));
   }
   return {};

@@ -43,4 +43,13 @@ Status parseBox(const ParamNode* node, Eigen::Vector3d& min, Eigen::Vector3d& ma
   return {};
 }
 
+Result<PlacedBox> parsePlacedBox(const ParamNode& item) {
+  auto pose = parsePose(item);
+  if (!pose) return std::unexpected(pose.error());
+  auto size = parseVector3(item, "size");
+  if (!size) return std::unexpected(size.error());
+  if ((size->array() <= 0).any()) return item.at("size").value()->error("every size must be > 0");
+  return PlacedBox{*pose, *size};
+}
+
 }  // namespace imp::config

@@ -15,4 +15,13 @@ Result<Eigen::Isometry3d> parsePose(const ParamNode& node);
 // greater than min's.
 Status parseBox(const ParamNode* node, Eigen::Vector3d& min, Eigen::Vector3d& max);
 
+// A box placed in a scene (the IBR proxy's, the simulated room's): `position` and
+// `rpy_deg` as parsePose, and `size: [x, y, z]` in metres, every one > 0. The caller
+// checks which other keys it allows beside them.
+struct PlacedBox {
+  Eigen::Isometry3d pose;
+  Eigen::Vector3d size;
+};
+Result<PlacedBox> parsePlacedBox(const ParamNode& item);
+
 }  // namespace imp::config

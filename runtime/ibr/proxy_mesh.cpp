@@ -81,14 +81,11 @@ Status parseBoxes(const ParamNode& list, double spacing, MeshBuilder& out) {
   if (!list.isList()) return list.error("expected a list of {name, position, rpy_deg, size}");
   for (const ParamNode& item : list.items()) {
     if (auto s = item.checkKeys({"name", "position", "rpy_deg", "size"}); !s) return s;
-    auto pose = config::parsePose(item);
-    if (!pose) return std::unexpected(pose.error());
-    auto size = config::parseVector3(item, "size");
-    if (!size) return std::unexpected(size.error());
-    if ((size->array() <= 0).any()) return item.at("size").value()->error("every size must be > 0");
-    const Eigen::Matrix3d r = pose->linear();
-    const Eigen::Vector3d x = r.col(0) * size->x(), y = r.col(1) * size->y(), z = r.col(2) * size->z();
-    const Eigen::Vector3d o = pose->translation() - x / 2 - y / 2;  // bottom corner
+    auto box = config::parsePlacedBox(item);
+    if (!box) return std::unexpected(box.error());
+    const Eigen::Matrix3d r = box->pose.linear();
+    const Eigen::Vector3d x = r.col(0) * box->size.x(), y = r.col(1) * box->size.y(), z = r.col(2) * box->size.z();
+    const Eigen::Vector3d o = box->pose.translation() - x / 2 - y / 2;  // bottom corner
     samplePlane(o, x, z, spacing, out);          // front (-y)
     samplePlane(o + y, x, z, spacing, out);      // back
     samplePlane(o, y, z, spacing, out);          // left
