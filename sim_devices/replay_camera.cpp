@@ -3,12 +3,11 @@
 
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
-#include <sstream>
 #include <thread>
 
 #include "runtime/core/calibration_io.hpp"
 #include "runtime/core/config_files.hpp"
-#include "sim_devices/csv_field.hpp"
+#include "runtime/core/csv_file.hpp"
 
 namespace imp::sim {
 namespace {
@@ -21,19 +20,15 @@ Result<std::vector<RecordedFrame>> readRecordingIndex(const std::string& dir) {
   const std::string path = dir + "/index.csv";
   std::ifstream in(path);
   if (!in) return fail(ErrorCode::NotFound, path + ": cannot open the recording index");
-  std::string line;
-  if (!std::getline(in, line) || line != kIndexHeader)
-    return fail(ErrorCode::InvalidArgument, path + ":1: expected the header '" + std::string(kIndexHeader) + "'");
+  auto rows = readCsvRows(in, path, kIndexHeader);
+  if (!rows) return std::unexpected(rows.error());
   std::vector<RecordedFrame> frames;
-  for (int lineNo = 2; std::getline(in, line); ++lineNo) {
-    if (line.empty()) continue;
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+  for (const CsvRow& row : *rows) {
+    const std::vector<std::string>& f = row.fields;
     RecordedFrame r;
     if (f.size() != 6 || !parseCsvField(f[0], r.sequence) || !parseCsvField(f[1], r.timestampLeft) ||
         !parseCsvField(f[2], r.timestampRight) || !parseCsvField(f[3], r.droppedTotal) || f[4].empty() || f[5].empty())
-      return fail(ErrorCode::InvalidArgument, path + ":" + std::to_string(lineNo) +
+      return fail(ErrorCode::InvalidArgument, path + ":" + std::to_string(row.line) +
                                                   ": expected 4 integers and 2 file names");
     r.leftFile = f[4];
     r.rightFile = f[5];

@@ -4,21 +4,17 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
-#include <sstream>
 
 #include "hal/lifecycle.hpp"
 #include "runtime/core/config_files.hpp"
-#include "sim_devices/csv_field.hpp"
+#include "runtime/core/csv_file.hpp"
 
 namespace imp::sim {
 namespace {
 
 constexpr const char* kHeader = "frame,device,timestamp_ns,pressed,delta,count,angle_rad,sequence";
 
-std::optional<RecordedInput> parseLine(const std::string& line) {
-  std::vector<std::string> f;
-  std::stringstream ss(line);
-  for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+std::optional<RecordedInput> parseLine(const std::vector<std::string>& f) {
   if (f.size() != 8 || (f[1] != "switch" && f[1] != "encoder")) return std::nullopt;
   RecordedInput r;
   r.isSwitch = f[1] == "switch";
@@ -136,18 +132,16 @@ Result<std::vector<RecordedInput>> readRecordedInputs(const std::string& dir) {
   std::vector<RecordedInput> events;
   if (!std::filesystem::exists(path)) return events;
   std::ifstream in(path);
-  std::string line;
-  if (!std::getline(in, line) || line != kHeader)
-    return fail(ErrorCode::InvalidArgument, path + ":1: expected the header '" + std::string(kHeader) + "'");
-  for (int lineNo = 2; std::getline(in, line); ++lineNo) {
-    if (line.empty()) continue;
-    auto r = parseLine(line);
+  auto rows = readCsvRows(in, path, kHeader);
+  if (!rows) return std::unexpected(rows.error());
+  for (const CsvRow& row : *rows) {
+    auto r = parseLine(row.fields);
     // A run killed mid-line leaves a torn last line: what came before is still good.
-    if (!r && in.peek() == std::char_traits<char>::eof()) break;
-    if (!r) return fail(ErrorCode::InvalidArgument, path + ":" + std::to_string(lineNo) +
+    if (!r && row.last) break;
+    if (!r) return fail(ErrorCode::InvalidArgument, path + ":" + std::to_string(row.line) +
                                                         ": expected frame,switch|encoder,6 numbers");
     if (!events.empty() && r->frame < events.back().frame)
-      return fail(ErrorCode::InvalidArgument, path + ":" + std::to_string(lineNo) + ": frames go backwards");
+      return fail(ErrorCode::InvalidArgument, path + ":" + std::to_string(row.line) + ": frames go backwards");
     events.push_back(*r);
   }
   return events;

@@ -1,7 +1,6 @@
 #include "runtime/ibr/scene_dataset.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +8,7 @@
 #include <sstream>
 
 #include "runtime/core/calibration_io.hpp"
+#include "runtime/core/csv_file.hpp"
 #include "runtime/core/file_write.hpp"
 #include "runtime/core/image_mat.hpp"
 #include "runtime/core/yaml_loader.hpp"
@@ -21,26 +21,15 @@ constexpr const char* kFormat = "imp-scene-capture";
 constexpr int kVersion = 1;
 constexpr const char* kPosesHeader = "index,file,eye,timestamp_ns,tracking,rms_px,tx,ty,tz,qw,qx,qy,qz";
 
-bool number(const std::string& text, double& out) {
-  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
-  return ec == std::errc() && end == text.data() + text.size() && std::isfinite(out);
-}
-
-bool integer(const std::string& text, long long& out) {
-  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
-  return ec == std::errc() && end == text.data() + text.size();
-}
+bool number(const std::string& text, double& out) { return parseCsvField(text, out) && std::isfinite(out); }
 
 // One poses.csv row; `where` is "DIR/poses.csv:LINE".
-Result<CapturedView> parsePose(const std::string& line, const std::string& where, long long expectedIndex) {
-  std::vector<std::string> f;
-  std::stringstream ss(line);
-  for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+Result<CapturedView> parsePose(const std::vector<std::string>& f, const std::string& where, long long expectedIndex) {
   if (f.size() != 13) return fail(ErrorCode::InvalidArgument, where + ": expected 13 fields (" + kPosesHeader + "), got " +
                                                                   std::to_string(f.size()));
   long long index = 0, timestamp = 0;
   double v[8];
-  bool ok = integer(f[0], index) && integer(f[3], timestamp) && number(f[5], v[0]);
+  bool ok = parseCsvField(f[0], index) && parseCsvField(f[3], timestamp) && number(f[5], v[0]);
   for (int i = 0; i < 7 && ok; ++i) ok = number(f[6 + i], v[1 + i]);
   if (!ok) return fail(ErrorCode::InvalidArgument, where + ": index, timestamp_ns, rms_px and the pose must be numbers");
   if (index != expectedIndex)
@@ -67,13 +56,11 @@ Result<CapturedView> parsePose(const std::string& line, const std::string& where
 Result<std::vector<CapturedView>> readPoses(const std::string& path) {
   std::ifstream in(path);
   if (!in) return fail(ErrorCode::NotFound, path + ": missing (the poses of the captured images)");
-  std::string line;
-  if (!std::getline(in, line) || line != kPosesHeader)
-    return fail(ErrorCode::InvalidArgument, path + ":1: expected the header '" + std::string(kPosesHeader) + "'");
+  auto rows = readCsvRows(in, path, kPosesHeader);
+  if (!rows) return std::unexpected(rows.error());
   std::vector<CapturedView> views;
-  for (int lineNo = 2; std::getline(in, line); ++lineNo) {
-    if (line.empty()) continue;
-    auto view = parsePose(line, path + ":" + std::to_string(lineNo), static_cast<long long>(views.size()));
+  for (const CsvRow& row : *rows) {
+    auto view = parsePose(row.fields, path + ":" + std::to_string(row.line), static_cast<long long>(views.size()));
     if (!view) return std::unexpected(view.error());
     views.push_back(std::move(*view));
   }
