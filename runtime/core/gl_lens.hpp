@@ -22,6 +22,28 @@ vec2 lensPixel(vec2 xn, vec4 k, float skew, float k1, float k2, float p1, float 
 }
 )";
 
+// A vertex shader's camera: its uniforms, and cameraClip(), a camera-frame point to the
+// clip position of the pixel the camera sees it at (w = z, so that the rasteriser
+// interpolates perspective-correctly; depth between uNearFar). Spliced in after
+// kGlslLens, which it calls.
+inline constexpr const char* kGlslCameraVertex = R"(
+uniform vec4 uK;              // fx, fy, cx, cy
+uniform float uSkew;
+uniform float uDist[5];       // k1 k2 p1 p2 k3
+uniform float uMaxR2;         // beyond the image the polynomial folds back: clamp
+uniform vec2 uImage;          // width, height of the camera image
+uniform float uFlipY;         // 1: image row 0 at framebuffer row 0 (read back); 0: on screen
+uniform vec2 uNearFar;
+vec4 cameraClip(vec4 c) {
+  float z = max(c.z, 1e-5);
+  vec2 px = lensPixel(c.xy / z, uK, uSkew, uDist[0], uDist[1], uDist[2], uDist[3], uDist[4], uMaxR2);
+  vec2 ndc = (px + 0.5) / uImage * 2.0 - 1.0;
+  if (uFlipY < 0.5) ndc.y = -ndc.y;
+  float zc = (c.z * (uNearFar.y + uNearFar.x) - 2.0 * uNearFar.y * uNearFar.x) / (uNearFar.y - uNearFar.x);
+  return vec4(ndc * c.z, zc, c.z);
+}
+)";
+
 // lensPixel's arguments for one camera, as floats.
 struct LensUniforms {
   float k[4];     // fx, fy, cx, cy
@@ -31,8 +53,8 @@ struct LensUniforms {
 };
 LensUniforms lensUniforms(const CameraIntrinsics& intr);
 
-// Sets uK, uSkew, uDist[5], uMaxR2 and uImage (width, height) of `program`, which must be
-// the program in use.
+// Sets kGlslCameraVertex's uK, uSkew, uDist[5], uMaxR2 and uImage (width, height) of
+// `program`, which must be the program in use; uFlipY and uNearFar are the caller's.
 void setLensUniforms(const GlProgram& program, const CameraIntrinsics& intr);
 
 }  // namespace imp

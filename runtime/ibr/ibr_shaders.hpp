@@ -20,28 +20,16 @@ layout(location = 4) in vec3 aIn1;
 layout(location = 5) in vec3 aIn2;
 layout(location = 6) in ivec3 aSource;
 uniform mat4 uCamFromBoard;
-uniform vec4 uK;              // fx, fy, cx, cy
-uniform float uSkew;
-uniform float uDist[5];       // k1 k2 p1 p2 k3
-uniform float uMaxR2;
-uniform vec2 uImage;
-uniform float uFlipY;         // 1: image row 0 at framebuffer row 0 (read back)
-uniform vec2 uNearFar;
 out vec3 vWeight;
 out float vAlpha;
 out vec3 vIn0;
 out vec3 vIn1;
 out vec3 vIn2;
 flat out ivec3 vSource;
-)") + kGlslLens + R"(
+)") + kGlslLens + kGlslCameraVertex + R"(
 void main() {
   vec4 c = uCamFromBoard * vec4(aPos, 1.0);
-  float z = max(c.z, 1e-5);
-  vec2 px = lensPixel(c.xy / z, uK, uSkew, uDist[0], uDist[1], uDist[2], uDist[3], uDist[4], uMaxR2);
-  vec2 ndc = (px + 0.5) / uImage * 2.0 - 1.0;
-  if (uFlipY < 0.5) ndc.y = -ndc.y;
-  float zc = (c.z * (uNearFar.y + uNearFar.x) - 2.0 * uNearFar.y * uNearFar.x) / (uNearFar.y - uNearFar.x);
-  gl_Position = vec4(ndc * c.z, zc, c.z);
+  gl_Position = cameraClip(c);
   vWeight = aWeight;
   vAlpha = aAlpha;
   vIn0 = aIn0;

@@ -16,13 +16,6 @@ layout(location = 2) in vec2 aUv;
 layout(location = 3) in vec3 aColor;
 layout(location = 4) in vec2 aKindPart;
 uniform mat4 uCamFromProto;   // T_cam_prototype
-uniform vec4 uK;              // fx, fy, cx, cy
-uniform float uSkew;
-uniform float uDist[5];       // k1 k2 p1 p2 k3
-uniform float uMaxR2;         // beyond the image the polynomial folds back: clamp
-uniform vec2 uImage;          // width, height of the camera image
-uniform float uFlipY;         // 1: image row 0 at framebuffer row 0 (read back); 0: on screen
-uniform vec2 uNearFar;
 uniform vec3 uKnobCenter;
 uniform vec3 uKnobAxis;
 uniform float uKnobAngle;
@@ -31,7 +24,7 @@ out vec2 vUv;
 out vec3 vColor;
 flat out int vKind;
 flat out int vPart;
-)") + kGlslLens + R"(
+)") + kGlslLens + kGlslCameraVertex + R"(
 vec3 rotateAbout(vec3 v, vec3 k, float a) {
   return v * cos(a) + cross(k, v) * sin(a) + k * dot(k, v) * (1.0 - cos(a));
 }
@@ -46,13 +39,7 @@ void main() {
   }
   vec4 c = uCamFromProto * vec4(p, 1.0);
   vNormal = mat3(uCamFromProto) * n;
-  float z = max(c.z, 1e-5);
-  vec2 px = lensPixel(c.xy / z, uK, uSkew, uDist[0], uDist[1], uDist[2], uDist[3], uDist[4], uMaxR2);
-  vec2 ndc = (px + 0.5) / uImage * 2.0 - 1.0;
-  if (uFlipY < 0.5) ndc.y = -ndc.y;
-  float nearM = uNearFar.x, farM = uNearFar.y;
-  float zc = (c.z * (farM + nearM) - 2.0 * farM * nearM) / (farM - nearM);
-  gl_Position = vec4(ndc * c.z, zc, c.z);
+  gl_Position = cameraClip(c);
   vUv = aUv;
   vColor = aColor;
 }
