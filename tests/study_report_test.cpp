@@ -128,10 +128,19 @@ TEST(TimelineReader, AStudyDirWithoutSessionsIsAnError) {
   fs::remove_all(dir);
 }
 
+// Samples, not interpolations: numpy's np.quantile([1, 2, 3, 4], [0.25, 0.5, 0.75],
+// method="nearest") is [2, 3, 3] (R's type 7 would give 1.75, 2.5, 3.25).
+TEST(BoxPlot, QuartilesAreSamplesByTheNearestRank) {
+  const BoxStats s = boxStats({4, 1, 3, 2});
+  EXPECT_DOUBLE_EQ(s.q1, 2);
+  EXPECT_DOUBLE_EQ(s.median, 3);
+  EXPECT_DOUBLE_EQ(s.q3, 3);
+}
+
 TEST(BoxPlot, QuartilesWhiskersAndOutliers) {
   const BoxStats s = boxStats({1, 2, 3, 4, 5, 6, 7, 8, 30});
   EXPECT_DOUBLE_EQ(s.median, 5);
-  EXPECT_DOUBLE_EQ(s.q1, 3);  // R's quantile(type 7)
+  EXPECT_DOUBLE_EQ(s.q1, 3);  // ranks 2, 4, 6 are whole: R's type 7 and the nearest rank agree
   EXPECT_DOUBLE_EQ(s.q3, 7);
   EXPECT_DOUBLE_EQ(s.whiskerLow, 1);
   EXPECT_DOUBLE_EQ(s.whiskerHigh, 8);  // 30 is beyond 7 + 1.5 * 4

@@ -10,7 +10,7 @@
 namespace imp::study {
 
 struct BoxStats {
-  double q1, median, q3;           // quartiles by linear interpolation (R's type 7)
+  double q1, median, q3;           // quartiles by the one quantile rule (core/sample_series.hpp)
   double whiskerLow, whiskerHigh;  // the farthest samples within 1.5 IQR of the box
   double mean;
   std::vector<double> outliers;
