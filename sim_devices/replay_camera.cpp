@@ -1,7 +1,6 @@
 #include "sim_devices/replay_camera.hpp"
 
 
-#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <thread>
 
@@ -18,9 +17,7 @@ constexpr const char* kIndexHeader = "sequence,timestamp_left_ns,timestamp_right
 
 Result<std::vector<RecordedFrame>> readRecordingIndex(const std::string& dir) {
   const std::string path = dir + "/index.csv";
-  std::ifstream in(path);
-  if (!in) return fail(ErrorCode::NotFound, path + ": cannot open the recording index");
-  auto rows = readCsvRows(in, path, kIndexHeader);
+  auto rows = readCsvFile(path, kIndexHeader, "cannot open the recording index");
   if (!rows) return std::unexpected(rows.error());
   std::vector<RecordedFrame> frames;
   for (const CsvRow& row : *rows) {

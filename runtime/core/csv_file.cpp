@@ -1,5 +1,6 @@
 #include "runtime/core/csv_file.hpp"
 
+#include <fstream>
 #include <sstream>
 
 namespace imp {
@@ -19,6 +20,12 @@ Result<std::vector<CsvRow>> readCsvRows(std::istream& in, const std::string& pat
     rows.push_back(std::move(row));
   }
   return rows;
+}
+
+Result<std::vector<CsvRow>> readCsvFile(const std::string& path, std::string_view header, std::string_view missing) {
+  std::ifstream in(path);
+  if (!in) return fail(ErrorCode::NotFound, path + ": " + std::string(missing));
+  return readCsvRows(in, path, header);
 }
 
 }  // namespace imp

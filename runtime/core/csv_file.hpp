@@ -21,6 +21,8 @@ struct CsvRow {
 // The rows after the header; `path:1: expected the header '...'` when the first line is
 // not `header`. `path` only names the file in the error.
 Result<std::vector<CsvRow>> readCsvRows(std::istream& in, const std::string& path, std::string_view header);
+// The same from the file at `path`; NotFound "path: <missing>" when it cannot be opened.
+Result<std::vector<CsvRow>> readCsvFile(const std::string& path, std::string_view header, std::string_view missing);
 
 // One number of a row: the whole field or nothing.
 template <class Number>

@@ -54,9 +54,7 @@ Result<CapturedView> parsePose(const std::vector<std::string>& f, const std::str
 }
 
 Result<std::vector<CapturedView>> readPoses(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return fail(ErrorCode::NotFound, path + ": missing (the poses of the captured images)");
-  auto rows = readCsvRows(in, path, kPosesHeader);
+  auto rows = readCsvFile(path, kPosesHeader, "missing (the poses of the captured images)");
   if (!rows) return std::unexpected(rows.error());
   std::vector<CapturedView> views;
   for (const CsvRow& row : *rows) {
