@@ -1,24 +1,21 @@
 #pragma once
 // GLSL ES 3.00 sources of the compositor's two programs.
+#include <string>
+
+#include "runtime/core/gl_lens.hpp"
+
 namespace imp::render::shaders {
 
 // The product, projected exactly as the camera does: pinhole plus OpenCV's 5-coefficient
 // lens model per vertex (meshes are subdivided so edges bend), into the camera image's
 // pixel grid (pixel centres at integer coordinates, as OpenCV has them).
-inline constexpr const char* kProductVertex = R"(#version 300 es
+inline const std::string kProductVertex = std::string(R"(#version 300 es
 layout(location = 0) in vec3 aPos;
 layout(location = 1) in vec3 aNormal;
 layout(location = 2) in vec2 aUv;
 layout(location = 3) in vec3 aColor;
 layout(location = 4) in vec2 aKindPart;
 uniform mat4 uCamFromProto;   // T_cam_prototype
-uniform vec4 uK;              // fx, fy, cx, cy
-uniform float uSkew;
-uniform float uDist[5];       // k1 k2 p1 p2 k3
-uniform float uMaxR2;         // beyond the image the polynomial folds back: clamp
-uniform vec2 uImage;          // width, height of the camera image
-uniform float uFlipY;         // 1: image row 0 at framebuffer row 0 (read back); 0: on screen
-uniform vec2 uNearFar;
 uniform vec3 uKnobCenter;
 uniform vec3 uKnobAxis;
 uniform float uKnobAngle;
@@ -27,6 +24,7 @@ out vec2 vUv;
 out vec3 vColor;
 flat out int vKind;
 flat out int vPart;
+)") + kGlslLens + kGlslCameraVertex + R"(
 vec3 rotateAbout(vec3 v, vec3 k, float a) {
   return v * cos(a) + cross(k, v) * sin(a) + k * dot(k, v) * (1.0 - cos(a));
 }
@@ -41,18 +39,7 @@ void main() {
   }
   vec4 c = uCamFromProto * vec4(p, 1.0);
   vNormal = mat3(uCamFromProto) * n;
-  float z = max(c.z, 1e-5);
-  vec2 xn = c.xy / z;
-  float r2 = min(dot(xn, xn), uMaxR2);
-  float radial = 1.0 + uDist[0] * r2 + uDist[1] * r2 * r2 + uDist[4] * r2 * r2 * r2;
-  vec2 d = vec2(xn.x * radial + 2.0 * uDist[2] * xn.x * xn.y + uDist[3] * (r2 + 2.0 * xn.x * xn.x),
-                xn.y * radial + uDist[2] * (r2 + 2.0 * xn.y * xn.y) + 2.0 * uDist[3] * xn.x * xn.y);
-  vec2 px = vec2(uK.x * d.x + uSkew * d.y + uK.z, uK.y * d.y + uK.w);
-  vec2 ndc = (px + 0.5) / uImage * 2.0 - 1.0;
-  if (uFlipY < 0.5) ndc.y = -ndc.y;
-  float nearM = uNearFar.x, farM = uNearFar.y;
-  float zc = (c.z * (farM + nearM) - 2.0 * farM * nearM) / (farM - nearM);
-  gl_Position = vec4(ndc * c.z, zc, c.z);
+  gl_Position = cameraClip(c);
   vUv = aUv;
   vColor = aColor;
 }
