@@ -10,12 +10,15 @@
 namespace imp::drivers {
 namespace {
 
+const ConfigurableControl* configurable(std::uint32_t id) {
+  for (const ConfigurableControl& k : configurableControls())
+    if (k.id == id) return &k;
+  return nullptr;
+}
+
 std::string unitOf(std::uint32_t id) {
-  switch (id) {
-    case V4L2_CID_EXPOSURE_ABSOLUTE: return " (units of 100 us)";
-    case V4L2_CID_WHITE_BALANCE_TEMPERATURE: return " (kelvin)";
-    default: return "";
-  }
+  const ConfigurableControl* k = configurable(id);
+  return k && *k->unitWords ? std::string(" (") + k->unitWords + ")" : "";
 }
 
 // Whether the camera has the control and takes the value; an implied auto mode the camera
@@ -64,14 +67,22 @@ void reportReadBack(V4l2Io& io, int fd, const std::string& device, const std::ve
 
 }  // namespace
 
+const std::vector<ConfigurableControl>& configurableControls() {
+  static const std::vector<ConfigurableControl> table = {
+      {"exposure", V4L2_CID_EXPOSURE_ABSOLUTE, "100 us", "units of 100 us", V4L2_CID_EXPOSURE_AUTO, "exposure_auto",
+       V4L2_EXPOSURE_MANUAL},
+      {"white_balance", V4L2_CID_WHITE_BALANCE_TEMPERATURE, "K", "kelvin", V4L2_CID_AUTO_WHITE_BALANCE,
+       "auto_white_balance", 0},
+      {"gain", V4L2_CID_GAIN, "", "", 0, nullptr, 0},
+      {"saturation", V4L2_CID_SATURATION, "", "", 0, nullptr, 0}};
+  return table;
+}
+
 std::vector<CameraControl> withManualModes(const std::vector<CameraControl>& configured) {
   std::vector<CameraControl> out{{"exposure_auto_priority", V4L2_CID_EXPOSURE_AUTO_PRIORITY, 0, true}};
-  for (const CameraControl& c : configured) {
-    if (c.id == V4L2_CID_EXPOSURE_ABSOLUTE)
-      out.push_back({"exposure_auto", V4L2_CID_EXPOSURE_AUTO, V4L2_EXPOSURE_MANUAL, true});
-    if (c.id == V4L2_CID_WHITE_BALANCE_TEMPERATURE)
-      out.push_back({"auto_white_balance", V4L2_CID_AUTO_WHITE_BALANCE, 0, true});
-  }
+  for (const CameraControl& c : configured)
+    if (const ConfigurableControl* k = configurable(c.id); k && k->autoId != 0)
+      out.push_back({k->autoKey, k->autoId, k->manual, true});
   out.insert(out.end(), configured.begin(), configured.end());
   return out;
 }

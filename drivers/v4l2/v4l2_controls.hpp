@@ -20,6 +20,22 @@
 
 namespace imp::drivers {
 
+// A control the rig config's `controls:` may set, its units, and the auto mode it needs
+// off (uvc_ctrl.c's mappings: master_id, and master_manual, the value that means manual).
+// One table for the config's keys, the write and `imp devices`' listing.
+struct ConfigurableControl {
+  const char* key;        // the rig config's name
+  std::uint32_t id;       // V4L2_CID_*
+  const char* unit;       // for listings: "100 us", "K", or "" (the camera's own units)
+  const char* unitWords;  // for errors: "units of 100 us", "kelvin", or ""
+  std::uint32_t autoId;   // its auto mode's control, 0 when it has none
+  const char* autoKey;    // the auto mode's name in messages
+  std::int32_t manual;    // the auto control's value meaning manual
+};
+
+// exposure, white_balance, gain, saturation - in that order.
+const std::vector<ConfigurableControl>& configurableControls();
+
 struct CameraControl {
   std::string key;  // the rig config's name ("exposure"), or the auto mode's ("exposure_auto")
   std::uint32_t id = 0;

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstring>
 
+#include "drivers/v4l2/v4l2_controls.hpp"
 #include "runtime/core/device_order.hpp"
 
 namespace imp::drivers {
@@ -106,19 +107,8 @@ std::int32_t currentValue(V4l2Io& io, int fd, std::uint32_t id, std::int32_t fal
 }
 
 std::vector<VideoControl> probeControls(V4l2Io& io, int fd) {
-  struct Known {
-    const char* key;
-    const char* unit;
-    std::uint32_t id, autoId;
-    std::int32_t manual;  // the auto control's value that means manual (uvc_ctrl.c's master_manual)
-  };
-  const Known known[] = {
-      {"exposure", "100 us", V4L2_CID_EXPOSURE_ABSOLUTE, V4L2_CID_EXPOSURE_AUTO, V4L2_EXPOSURE_MANUAL},
-      {"white_balance", "K", V4L2_CID_WHITE_BALANCE_TEMPERATURE, V4L2_CID_AUTO_WHITE_BALANCE, 0},
-      {"gain", "", V4L2_CID_GAIN, 0, 0},
-      {"saturation", "", V4L2_CID_SATURATION, 0, 0}};
   std::vector<VideoControl> out;
-  for (const Known& k : known) {
+  for (const ConfigurableControl& k : configurableControls()) {
     v4l2_queryctrl q{};
     q.id = k.id;
     if (io.ioctl(fd, VIDIOC_QUERYCTRL, &q) != 0 || (q.flags & V4L2_CTRL_FLAG_DISABLED)) continue;

@@ -193,13 +193,9 @@ Result<CaptureConfig> captureConfig(const ParamNode& p, const char* eye) {
   c.device = *device, c.width = *w, c.height = *h, c.buffers = *b, c.fps = *fps, c.format = *format;
   if (const ParamNode* ctl = p.find("controls")) {
     if (auto s = ctl->checkKeys({"exposure", "gain", "white_balance", "saturation"}); !s) return std::unexpected(s.error());
-    const std::pair<const char*, std::uint32_t> known[] = {{"exposure", V4L2_CID_EXPOSURE_ABSOLUTE},
-                                                           {"gain", V4L2_CID_GAIN},
-                                                           {"white_balance", V4L2_CID_WHITE_BALANCE_TEMPERATURE},
-                                                           {"saturation", V4L2_CID_SATURATION}};
-    for (auto [key, id] : known) {
-      if (!ctl->has(key)) continue;
-      auto cv = control(*ctl, key, id);
+    for (const ConfigurableControl& k : configurableControls()) {
+      if (!ctl->has(k.key)) continue;
+      auto cv = control(*ctl, k.key, k.id);
       if (!cv) return std::unexpected(cv.error());
       c.controls.push_back(*cv);
     }
