@@ -12,7 +12,7 @@ include(GoogleTest)
 # The tests' precompiled headers: the runtime's and gtest, with the tests' macros.
 imp_pch_target(imp_test_pch HEADERS ${IMP_PCH_COMMON_HEADERS} <gtest/gtest.h>
                LIBS GTest::gtest imp_hal spdlog::spdlog opencv_core opencv_imgproc nlohmann_json::nlohmann_json Eigen3::Eigen
-               DEFINES IMP_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" IMP_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+               DEFINES IMP_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                        IMP_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
 function(imp_test name)

@@ -20,15 +20,13 @@ target_include_directories(imp_core PUBLIC ${PROJECT_SOURCE_DIR})
 # OpenCV core PUBLIC: image_mat.hpp and frame_pool.hpp wrap cv::Mat; nlohmann-json
 # PUBLIC: json.hpp hands out its values.
 target_link_libraries(imp_core PUBLIC imp_hal spdlog::spdlog opencv_core nlohmann_json::nlohmann_json PRIVATE yaml-cpp Threads::Threads)
-target_compile_definitions(imp_core PUBLIC IMP_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
-                           PRIVATE IMP_BUILD_FMU_DIR="${PROJECT_BINARY_DIR}/fmus"
+target_compile_definitions(imp_core PRIVATE IMP_BUILD_FMU_DIR="${PROJECT_BINARY_DIR}/fmus"
                                    IMP_INSTALL_FMU_DIR="${CMAKE_INSTALL_PREFIX}/share/imp/fmus")
 
 # The precompiled headers of the runtime's libraries, sim_devices/ and the imp binary:
 # the usage requirements of imp_core, which they all link (cmake/precompiled_headers.cmake).
 imp_pch_target(imp_pch HEADERS ${IMP_PCH_COMMON_HEADERS}
-               LIBS imp_hal spdlog::spdlog opencv_core opencv_imgproc nlohmann_json::nlohmann_json Eigen3::Eigen
-               DEFINES IMP_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+               LIBS imp_hal spdlog::spdlog opencv_core opencv_imgproc nlohmann_json::nlohmann_json Eigen3::Eigen)
 
 # GL programs and the lens model's GLSL and uniforms, for what draws with OpenGL ES (the
 # compositor, the IBR, the egl displays): apart, so that only they link GLES.
