@@ -119,6 +119,29 @@ TEST(TimelineReader, NumbersOutOfRangeAreErrorsNamingFileAndLine) {
   fs::remove_all(dir);
 }
 
+// Issue 30: a task_end before its task_start was counted (and the start then warned "not
+// ended"), and a seq running backwards passed: both are errors naming file and line.
+TEST(TimelineReader, AnEndBeforeItsStartAndABackwardsSeqAreErrors) {
+  const auto dir = imp::test::freshDir("imp_study_order");
+  const std::string path = (dir / "sessions/p1/timeline.jsonl").string();
+  std::vector<std::string> warnings;
+  auto lines = imp::test::timelineLines({"p1", "A", {{"t1", "success", 20, 0}}, {}});
+  std::swap(lines[1], lines[3]);  // task_end on line 2, task_start on line 4
+  for (std::size_t i = 0; i < lines.size(); ++i)  // renumbered: only the order of kinds is wrong
+    lines[i].replace(0, lines[i].find(','), "{\"seq\": " + std::to_string(i + 1));
+  imp::test::writeTimeline(dir, "p1", lines);
+  auto r = readTimeline(path, warnings);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().message, path + ":2: task_end of 't1' before its task_start");
+  lines = imp::test::timelineLines({"p1", "A", {{"t1", "success", 20, 0}}, {}});
+  std::swap(lines[1], lines[2]);  // seq 3 then 2
+  imp::test::writeTimeline(dir, "p1", lines);
+  r = readTimeline(path, warnings);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().message, path + ":3: \"seq\" 2 does not follow 3 of the line before: lines out of order");
+  fs::remove_all(dir);
+}
+
 TEST(TimelineReader, TasksNotEndedAreReported) {
   const auto dir = imp::test::freshDir("imp_study_missing");
   imp::test::writeTimeline(

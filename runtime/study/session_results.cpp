@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "runtime/core/json.hpp"
@@ -27,6 +28,7 @@ class TimelineReader {
   Result<SessionResult> finish(const std::string& path);
 
  private:
+  Status sequence(const Json& j, const std::string& where);
   Status sessionStart(const Json& j, const std::string& where);
   Status taskEnd(const Json& j, const std::string& where);
   Status answer(const Json& j, const std::string& where);
@@ -34,6 +36,7 @@ class TimelineReader {
   SessionResult session_;
   std::vector<std::string>& warnings_;
   bool started_ = false;
+  std::optional<std::int64_t> lastSeq_;  // the seq of the line before, when it had one
   std::map<std::string, int> running_;  // task -> index: started, not ended yet
   std::map<std::string, int> indexOf_;  // task -> index of its task_start
 };
@@ -105,6 +108,10 @@ Status TimelineReader::taskEnd(const Json& j, const std::string& where) {
   auto text = stringsAt(j, {"task", "outcome"}, where);
   if (!text) return std::unexpected(text.error());
   const std::string& task = (*text)[0];
+  // An end with no start before it has no time to stand on (issue 30: it was counted, and
+  // the task's later start then warned "not ended").
+  if (!indexOf_.count(task))
+    return fail(ErrorCode::InvalidArgument, where + "task_end of '" + task + "' before its task_start");
   auto outcome = outcomeOf((*text)[1], where);
   if (!outcome) return std::unexpected(outcome.error());
   auto time = numberAt(j, "time_s", where);
@@ -113,7 +120,7 @@ Status TimelineReader::taskEnd(const Json& j, const std::string& where) {
   if (!errors) return std::unexpected(errors.error());
   if (*errors != std::floor(*errors))
     return fail(ErrorCode::InvalidArgument, where + "task_end: \"errors\" is not a whole number");
-  const TaskResult result{task, indexOf_.count(task) ? indexOf_[task] : 0, *outcome, *time, static_cast<int>(*errors)};
+  const TaskResult result{task, indexOf_[task], *outcome, *time, static_cast<int>(*errors)};
   running_.erase(task);
   auto same = [&](const TaskResult& r) { return r.task == task; };
   if (auto it = std::find_if(session_.tasks.begin(), session_.tasks.end(), same); it != session_.tasks.end()) {
@@ -146,9 +153,25 @@ Status TimelineReader::answer(const Json& j, const std::string& where) {
   return {};
 }
 
+// Lines are numbered by the writer in the order they were written: a seq that does not
+// grow means lines were reordered, copied in or spliced from another session.
+Status TimelineReader::sequence(const Json& j, const std::string& where) {
+  const auto seq = j.find("seq");
+  if (seq == j.end()) return {};
+  if (!seq->is_number_integer() || seq->get<std::int64_t>() < 1)
+    return fail(ErrorCode::InvalidArgument, where + "\"seq\" is not a whole number >= 1");
+  const std::int64_t value = seq->get<std::int64_t>();
+  if (lastSeq_ && value <= *lastSeq_)
+    return fail(ErrorCode::InvalidArgument, where + "\"seq\" " + std::to_string(value) + " does not follow " +
+                                                std::to_string(*lastSeq_) + " of the line before: lines out of order");
+  lastSeq_ = value;
+  return {};
+}
+
 Status TimelineReader::line(const Json& j, const std::string& where) {
   if (!j.is_object())
     return fail(ErrorCode::InvalidArgument, where + "a timeline line is an object, not " + json::kindOf(j));
+  if (auto s = sequence(j, where); !s) return s;
   auto kind = stringAt(j, "kind", where);
   if (!kind) return std::unexpected(kind.error());
   if (*kind == "session_start") return sessionStart(j, where);
@@ -157,7 +180,10 @@ Status TimelineReader::line(const Json& j, const std::string& where) {
     auto task = stringAt(j, "task", where);
     if (!task) return std::unexpected(task.error());
     const auto index = j.find("index");
-    indexOf_[*task] = index != j.end() && index->is_number_integer() ? index->get<int>() : 0;
+    if (index != j.end() && !(index->is_number_integer() && index->get<std::int64_t>() >= 0 &&
+                              index->get<std::int64_t>() <= kMaxTimelineNumber))
+      return keyError(j, "index", "a whole number in [0, 1e6]", where);
+    indexOf_[*task] = index != j.end() ? index->get<int>() : 0;
     running_[*task] = indexOf_[*task];
     return {};
   }
