@@ -164,6 +164,34 @@ TEST(TimelineReader, TasksNotEndedAreReported) {
   fs::remove_all(dir);
 }
 
+// Issue 30: a timeline whose group is not the study's became a fourth ANOVA group. A session
+// of another group, of a participant the study does not list for its group, or a
+// participant's second session, is left out with a warning naming it.
+TEST(StudyReport, SessionsThatAreNotTheStudysAreExcludedByName) {
+  const auto dir = imp::test::freshDir("imp_study_strangers");
+  imp::test::writeTimeline(dir, "a1", imp::test::timelineLines({"a1", "A", {{"t1", "success", 20, 0}}, {}}));
+  imp::test::writeTimeline(dir, "b1", imp::test::timelineLines({"b1", "B", {{"t1", "success", 30, 0}}, {}}));
+  imp::test::writeTimeline(dir, "b2", imp::test::timelineLines({"b2", "B", {{"t1", "success", 31, 0}}, {}}));
+  imp::test::writeTimeline(dir, "b3", imp::test::timelineLines({"b1", "B", {{"t1", "success", 32, 0}}, {}}));
+  imp::test::writeTimeline(dir, "d1", imp::test::timelineLines({"d1", "D", {{"t1", "success", 99, 0}}, {}}));
+  auto study = readStudyResults(dir.string());
+  ASSERT_TRUE(study) << study.error().message;
+  ReportLabels labels;
+  labels.groups = {{"A", "real"}, {"B", "virtual"}};
+  labels.participants["B"] = {"b1", "b3"};
+  const StudyReport report = analyzeStudy(*study, labels, 0.1);
+  ASSERT_EQ(report.groups.size(), 2u);
+  ASSERT_EQ(report.sessions.size(), 2u);
+  EXPECT_EQ(report.sessions[0].id, "a1");
+  EXPECT_EQ(report.sessions[1].id, "b1");
+  EXPECT_TRUE(mentions(report.warnings, "session d1: group 'D' is not one of the study's (A, B): excluded"));
+  EXPECT_TRUE(mentions(report.warnings, "session b2: participant 'b2' is not listed for group B (b1, b3): excluded"));
+  EXPECT_TRUE(mentions(report.warnings, "session b3: participant 'b1' already has a session: excluded"));
+  ASSERT_EQ(report.tasks.size(), 1u);
+  EXPECT_EQ(report.tasks[0].time.groups[1].n, 1u);
+  fs::remove_all(dir);
+}
+
 TEST(TimelineReader, AStudyDirWithoutSessionsIsAnError) {
   const auto dir = imp::test::freshDir("imp_study_none");
   auto r = readStudyResults(dir.string());

@@ -28,6 +28,11 @@ study::ReportLabels reportLabels(const std::string& studyFile, std::string& warn
     for (const ParamNode& g : groups->items()) labels.groups.push_back({text(g, "id"), text(g, "name")});
   if (const ParamNode* tasks = root->find("tasks"); tasks && tasks->isList())
     for (const ParamNode& t : tasks->items()) labels.tasks.push_back({text(t, "id"), text(t, "title")});
+  if (const ParamNode* ps = root->find("participants"); ps && ps->isMap())
+    for (const auto& [group, list] : ps->members())
+      if (list.isList())
+        for (const ParamNode& id : list.items())
+          if (auto v = id.as<std::string>()) labels.participants[group].push_back(*v);
   if (const ParamNode* qs = root->find("questionnaires"); qs && qs->isList())
     for (const ParamNode& q : qs->items())
       if (const ParamNode* items = q.find("items"); items && items->isList())

@@ -118,9 +118,28 @@ ItemAnalysis analyzeItem(const ItemLabel& item, const StudyReport& report, doubl
   return result;
 }
 
-}  // namespace
+// Why session `s` is not the study's, or "": its group is not one of the study's, its
+// participant is not listed for the group, or the participant already had a session.
+std::string strangerReason(const SessionResult& s, const ReportLabels& labels, std::set<std::string>& seen) {
+  auto ids = [](const auto& list, auto idOf) {
+    std::string out;
+    for (const auto& x : list) out += (out.empty() ? "" : ", ") + idOf(x);
+    return out;
+  };
+  if (!labels.groups.empty() &&
+      std::none_of(labels.groups.begin(), labels.groups.end(), [&](const Label& l) { return l.id == s.group; }))
+    return "group '" + s.group + "' is not one of the study's (" +
+           ids(labels.groups, [](const Label& l) { return l.id; }) + ")";
+  if (const auto listed = labels.participants.find(s.group); listed != labels.participants.end() &&
+      std::find(listed->second.begin(), listed->second.end(), s.participant) == listed->second.end())
+    return "participant '" + s.participant + "' is not listed for group " + s.group + " (" +
+           ids(listed->second, [](const std::string& id) { return id; }) + ")";
+  if (!seen.insert(s.participant).second) return "participant '" + s.participant + "' already has a session";
+  return "";
+}
 
-StudyReport analyzeStudy(const StudyResults& results, const ReportLabels& labels, double alpha) {
+// The statistics of the sessions that are the study's.
+StudyReport analyzeKnown(const StudyResults& results, const ReportLabels& labels, double alpha) {
   StudyReport report;
   report.studyDir = results.studyDir;
   report.alpha = alpha;
@@ -132,6 +151,20 @@ StudyReport analyzeStudy(const StudyResults& results, const ReportLabels& labels
   for (const ItemLabel& item : orderedItems(results, labels.items))
     report.items.push_back(analyzeItem(item, report, alpha));
   return report;
+}
+
+}  // namespace
+
+StudyReport analyzeStudy(const StudyResults& all, const ReportLabels& labels, double alpha) {
+  StudyResults results = all;
+  results.sessions.clear();
+  std::set<std::string> seen;
+  for (const SessionResult& s : all.sessions) {
+    const std::string why = strangerReason(s, labels, seen);
+    if (why.empty()) results.sessions.push_back(s);
+    else results.warnings.push_back("session " + s.id + ": " + why + ": excluded from the statistics");
+  }
+  return analyzeKnown(results, labels, alpha);
 }
 
 std::string fileSafe(const std::string& id) {

@@ -4,6 +4,7 @@
 // with a one-way ANOVA and Tukey's HSD after it, per questionnaire item the answers
 // across all groups and the first group against each other (Tables 5.2, 5.3) - as a
 // human table, JSON, CSVs, box plots and one HTML page.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,10 @@ struct ItemLabel {
 struct ReportLabels {
   std::vector<Label> groups, tasks;
   std::vector<ItemLabel> items;
+  // The study's participants per group, where it lists them. With groups or participants
+  // given, a session of another group, or of a participant not listed for its group, or a
+  // participant's second session, is excluded from the statistics with a warning naming it.
+  std::map<std::string, std::vector<std::string>> participants;
 };
 
 // One measure (completion time, errors, an item's answers) over the groups.
