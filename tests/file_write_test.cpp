@@ -41,5 +41,40 @@ TEST(FileWrite, WritersOfOnePathAtOnceAllSucceedAndLeaveNoTemporary) {
   fs::remove_all(dir);
 }
 
+// Issue 30: a link planted at a name the station writes had its target overwritten. A file
+// written whole and a file written as it goes both replace the link, never its target.
+TEST(FileWrite, ALinkAtTheNameIsReplacedNeverWrittenThrough) {
+  const fs::path dir = fs::temp_directory_path() / ("imp_file_link_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "victim") << "keep me";
+  auto read = [](const fs::path& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  fs::create_symlink(dir / "victim", dir / "whole.yaml");
+  ASSERT_TRUE(writeAtomically((dir / "whole.yaml").string(), "new"));
+  fs::create_symlink(dir / "victim", dir / "stream.avi");
+  auto stream = NewFile::create((dir / "stream.avi").string());
+  ASSERT_TRUE(stream) << stream.error().message;
+  std::ofstream(stream->openPath()) << "frames";
+  EXPECT_EQ(read(dir / "victim"), "keep me");
+  for (const char* name : {"whole.yaml", "stream.avi"}) EXPECT_FALSE(fs::is_symlink(dir / name)) << name;
+  EXPECT_EQ(read(dir / "whole.yaml"), "new");
+  EXPECT_EQ(read(dir / "stream.avi"), "frames");
+  fs::remove_all(dir);
+}
+
+// Said before the work whose result goes there (issue 30: imp calibrate haptic --out).
+TEST(FileWrite, CheckWritableNamesWhatIsWrong) {
+  auto missing = checkWritable("/nonexistent_imp_dir/a.yaml");
+  ASSERT_FALSE(missing);
+  EXPECT_EQ(missing.error().message, "/nonexistent_imp_dir/a.yaml: cannot write there: no folder /nonexistent_imp_dir");
+  auto folder = checkWritable(fs::temp_directory_path().string());
+  ASSERT_FALSE(folder);
+  EXPECT_NE(folder.error().message.find("is a folder, a file name expected"), std::string::npos);
+  EXPECT_TRUE(checkWritable((fs::temp_directory_path() / "imp_new_file.yaml").string()));
+}
+
 }  // namespace
 }  // namespace imp::files

@@ -11,7 +11,7 @@ add_custom_command(
   COMMENT "Embedding config/ into the imp binary")
 
 add_library(imp_core STATIC
-  log.cpp json.cpp file_write.cpp file_watch.cpp
+  log.cpp json.cpp file_write.cpp image_write.cpp file_watch.cpp
   config_files.cpp yaml_loader.cpp geometry_params.cpp allowed_roots.cpp csv_file.cpp ${IMP_EMBEDDED_CPP}
   calibration_io.cpp
   raw_format.cpp behavior_config.cpp
@@ -19,7 +19,7 @@ add_library(imp_core STATIC
 target_include_directories(imp_core PUBLIC ${PROJECT_SOURCE_DIR})
 # OpenCV core PUBLIC: image_mat.hpp and frame_pool.hpp wrap cv::Mat; nlohmann-json
 # PUBLIC: json.hpp hands out its values.
-target_link_libraries(imp_core PUBLIC imp_hal spdlog::spdlog opencv_core nlohmann_json::nlohmann_json PRIVATE yaml-cpp Threads::Threads)
+target_link_libraries(imp_core PUBLIC imp_hal spdlog::spdlog opencv_core nlohmann_json::nlohmann_json PRIVATE yaml-cpp Threads::Threads opencv_imgcodecs)
 target_compile_definitions(imp_core PUBLIC IMP_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                            PRIVATE IMP_BUILD_FMU_DIR="${PROJECT_BINARY_DIR}/fmus"
                                    IMP_INSTALL_FMU_DIR="${CMAKE_INSTALL_PREFIX}/share/imp/fmus")
