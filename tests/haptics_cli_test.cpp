@@ -146,6 +146,27 @@ TEST(HapticsCli, CalibrateHapticWithoutTheHmdView) {
   std::filesystem::remove_all(dir);
 }
 
+// Issue 30: an --out in no folder was told after all 20 points had been sampled. It is a
+// usage error before the first point, for the corner calibration and the force-gain step.
+TEST(HapticsCli, AnOutputPathThatCannotBeWrittenIsToldBeforeSampling) {
+  const auto dir = std::filesystem::temp_directory_path() / ("imp_haptic_bad_out_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string missing = "/nonexistent_imp_" + std::to_string(::getpid()) + "/a.yaml";
+  for (const std::string step : {"", " --force-gain-kg 0.2"}) {
+    auto r = runImp("calibrate haptic --no-guide --config " + std::string(IMP_TEST_CONFIG_DIR) +
+                    "/sim/haptic-calibration.yaml --out " + missing + " --out-dir " + dir.string() + step);
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_NE(r.output.find(missing + ": cannot write there: no folder /nonexistent_imp_"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("point 1/"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("force gain:"), std::string::npos) << r.output;
+  }
+  auto folder = runImp("calibrate haptic --no-guide --config " + std::string(IMP_TEST_CONFIG_DIR) +
+                       "/sim/haptic-calibration.yaml --out " + dir.string() + " --out-dir " + dir.string());
+  EXPECT_EQ(folder.exitCode, 2) << folder.output;
+  EXPECT_NE(folder.output.find("is a folder, a file name expected"), std::string::npos) << folder.output;
+  std::filesystem::remove_all(dir);
+}
+
 // The force-gain step is reached from the command line and ends in a clear error where
 // the load cannot be measured: the sim rig's scripted user moves the stylus off to the
 // board's corners, which the holding spring cannot follow within the arm's 3.3 N. The

@@ -199,6 +199,8 @@ int calibrateForceGain(const CalibrateHapticArgs& a, const ParamNode& config) {
 }
 
 int calibrateHaptic(const CalibrateHapticArgs& a) {
+  // Said before the 20 points are sampled, not after (issue 30).
+  if (auto s = files::checkWritable(a.out); !s) return reportError(s.error(), kExitUsage);
   auto config = loadConfig(a.config);
   if (!config) return reportError(config.error(), kExitUsage);
   if (a.forceGainKg > 0 || a.forceGainN > 0) return calibrateForceGain(a, *config);
