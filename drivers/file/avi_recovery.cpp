@@ -7,6 +7,8 @@
 #include <iterator>
 #include <vector>
 
+#include "runtime/core/file_write.hpp"
+
 namespace imp::drivers {
 namespace {
 
@@ -98,9 +100,8 @@ Result<AviRecovery> recoverAvi(const std::string& path) {
   if (layout->avih) put32(b, layout->avih + 16, frames);  // dwTotalFrames
   if (layout->strh) put32(b, layout->strh + 32, frames);  // dwLength
   if (layout->dmlh) put32(b, layout->dmlh, frames);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
-  if (!out) return fail(ErrorCode::Io, path + ": cannot write the mended file");
+  if (auto s = files::writeAtomically(path, std::string_view(reinterpret_cast<const char*>(b.data()), b.size())); !s)
+    return fail(ErrorCode::Io, path + ": cannot write the mended file: " + s.error().message);
   return r;
 }
 

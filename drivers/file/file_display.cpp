@@ -9,6 +9,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "runtime/core/file_write.hpp"
+#include "runtime/core/image_write.hpp"
 #include "runtime/core/image_mat.hpp"
 
 namespace imp::drivers {
@@ -29,6 +30,7 @@ class FileDisplay final : public Display {
   }
   Status stop() override {
     writer_.release();
+    videoFile_.reset();
     return life_.toStopped();
   }
   std::string describe() const override {
@@ -78,8 +80,14 @@ class FileDisplay final : public Display {
     cv::hconcat(left, right, videoFrame_);
     if (videoFrame_.channels() == 1) cv::cvtColor(videoFrame_, videoFrame_, cv::COLOR_GRAY2BGR);
     if (!writer_.isOpened()) {
+      // A new file of our own at the name, which the writer opens by its /proc/self/fd
+      // name: a link planted at frames.avi is replaced, its target never written.
+      auto file = files::NewFile::create(video_);
+      if (!file) return std::unexpected(file.error());
+      videoFile_.emplace(std::move(*file));
       try {
-        writer_.open(video_, cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), videoFps_, videoFrame_.size(), true);
+        writer_.open(videoFile_->openPath(), cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), videoFps_,
+                     videoFrame_.size(), true);
       } catch (const cv::Exception& e) {
         return fail(ErrorCode::Io, video_ + ": " + e.msg);
       }
@@ -89,15 +97,9 @@ class FileDisplay final : public Display {
     return {};
   }
 
-  Status write(const std::string& path, const cv::Mat& image) {
-    errno = 0;
-    try {
-      if (cv::imwrite(path, image)) return {};
-    } catch (const cv::Exception& e) {
-      return fail(ErrorCode::Io, path + ": " + e.msg);
-    }
-    return fail(ErrorCode::Io, path + ": cannot write PNG: " + files::writeFailureReason(path, errno));
-  }
+  // Each frame a new file renamed over its name, not synced: a crash loses the last frames,
+  // never a whole one, and never writes through a link.
+  Status write(const std::string& path, const cv::Mat& image) { return files::writeImage(path, image, files::Sync::No); }
 
   Lifecycle life_;
   std::string dir_;
@@ -107,6 +109,7 @@ class FileDisplay final : public Display {
   cv::Mat joined_, videoFrame_;
   std::string video_;
   double videoFps_;
+  std::optional<files::NewFile> videoFile_;
   cv::VideoWriter writer_;
 };
 

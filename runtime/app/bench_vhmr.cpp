@@ -14,6 +14,7 @@
 #include "runtime/pipeline/haptic_to_vhmr.hpp"
 #include "runtime/bench/hand_alignment.hpp"
 #include "runtime/core/eye_pair.hpp"
+#include "runtime/core/image_write.hpp"
 #include "runtime/core/lens_model.hpp"
 #include "runtime/core/image_mat.hpp"
 #include "runtime/core/json.hpp"
@@ -391,7 +392,7 @@ Status BenchRun::writeFigures(const StereoFrame& f) {
                                    captioned(finalBgr, "a3 final: tool, hand shifted by S")},
               sheet);
   for (const auto& [name, image] : {std::pair{"/difference.png", diff}, std::pair{"/contact_sheet.png", sheet}})
-    if (!cv::imwrite(args_.out + name, image)) return fail(ErrorCode::Io, args_.out + name + ": cannot write");
+    if (auto s = files::writeImage(args_.out + name, image); !s) return s;
   return {};
 }
 

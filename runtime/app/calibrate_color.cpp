@@ -9,6 +9,7 @@
 
 #include "runtime/calibration/color_calibration.hpp"
 #include "runtime/calibration/color_calibration_live.hpp"
+#include "runtime/core/image_write.hpp"
 #include "runtime/core/json.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/vision/fingertip_finder.hpp"
@@ -126,13 +127,11 @@ int calibrateColor(const CalibrateColorArgs& args) {
         cv::Vec3b& px = shown.at<cv::Vec3b>(y, x);
         if (vision::isKeyReference(px[2], px[1], px[0], p)) px = cv::Vec3b(255, 0, 255);
       }
-    if (!cv::imwrite(args.preview, shown)) return std::cerr << "imp: " << args.preview << ": cannot write\n", kExitFailure;
+    if (auto s = files::writeImage(args.preview, shown); !s) return reportError(s.error(), kExitFailure);
   }
   const std::string yaml = visionYaml(*result, args.write, std::to_string(args.images.size()) + " image(s)");
   if (!args.write.empty()) {
-    std::ofstream out(args.write, std::ios::trunc);
-    out << yaml;
-    if (!out) return std::cerr << "imp: " << args.write << ": cannot write\n", kExitFailure;
+    if (auto s = files::writeAtomically(args.write, yaml); !s) return reportError(s.error(), kExitFailure);
   }
   if (args.json) {
     using json::fixed;

@@ -17,6 +17,7 @@
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/calibration/color_calibration_live.hpp"
 #include "runtime/core/config_files.hpp"
+#include "runtime/core/file_write.hpp"
 
 #ifdef IMP_HAVE_HIGHGUI
 #include <opencv2/highgui.hpp>
@@ -72,9 +73,7 @@ cv::Mat preview(const cv::Mat& bgr, const cv::Mat& mask, const calibration::Live
 
 int save(const calibration::LiveColorCalibration& session, const std::string& path) {
   const std::string yaml = visionYaml(session.evaluation(), path, std::to_string(session.samples()) + " live sample(s)");
-  std::ofstream out(path, std::ios::trunc);
-  out << yaml;
-  if (!out) return std::cerr << "imp: " << path << ": cannot write\n", kExitFailure;
+  if (auto s = files::writeAtomically(path, yaml); !s) return reportError(s.error(), kExitFailure);
   std::printf("%s# written to %s\n", yaml.c_str(), path.c_str());
   return kExitOk;
 }

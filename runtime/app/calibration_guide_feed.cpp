@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "runtime/core/image_mat.hpp"
+#include "runtime/core/image_write.hpp"
 
 namespace imp::app {
 namespace {
@@ -89,7 +90,7 @@ Status CalibrationGuideFeed::snapshot(const ImageView& left, std::size_t point) 
   char name[32];
   std::snprintf(name, sizeof name, "/point_%02zu.png", point + 1);
   const std::string path = snapshotDir_ + name;
-  if (!cv::imwrite(path, toMat(left))) return fail(ErrorCode::Io, path + ": cannot write");
+  if (auto s = files::writeImage(path, toMat(left)); !s) return s;
   snappedPoint_ = point;
   ++snapshots_;
   return {};

@@ -22,6 +22,7 @@
 #include "runtime/app/command.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/core/image_mat.hpp"
+#include "runtime/core/image_write.hpp"
 #include "runtime/ibr/capture_selector.hpp"
 #include "runtime/ibr/coverage_map.hpp"
 #include "runtime/ibr/ibr_config.hpp"
@@ -127,7 +128,7 @@ Status CaptureRun::preview(const StereoFrame& f, const Eigen::Isometry3d& T_camL
   lastPreview_ = ibr::previewSheet(live, *rebuilt, *blend, caption);
   char name[64];
   std::snprintf(name, sizeof name, "/preview/frame_%06llu.png", static_cast<unsigned long long>(tallies_.frames));
-  if (!cv::imwrite(writer_.dir() + name, lastPreview_)) return fail(ErrorCode::Io, writer_.dir() + name + ": cannot write");
+  if (auto s = files::writeImage(writer_.dir() + name, lastPreview_, files::Sync::No); !s) return s;
 #ifdef IMP_HAVE_HIGHGUI
   if (args_.window) {
     cv::imshow("imp capture-scene", lastPreview_);
@@ -158,9 +159,9 @@ Status CaptureRun::finish(double seconds) {
   if (auto s = writer_.finish(); !s) return s;
   const ibr::Coverage coverage = ibr::coverageMap(renderer_->sources(), renderer_->geometry().mesh());
   const std::string dir = writer_.dir();
-  if (!cv::imwrite(dir + "/coverage.png", coverage.image)) return fail(ErrorCode::Io, dir + "/coverage.png: cannot write");
-  if (!lastPreview_.empty() && !cv::imwrite(dir + "/preview.png", lastPreview_))
-    return fail(ErrorCode::Io, dir + "/preview.png: cannot write");
+  if (auto s = files::writeImage(dir + "/coverage.png", coverage.image); !s) return s;
+  if (!lastPreview_.empty())
+    if (auto s = files::writeImage(dir + "/preview.png", lastPreview_); !s) return s;
   const std::size_t vertices = renderer_->geometry().mesh().vertices.size();
   std::FILE* out = args_.report;
   std::fprintf(out, "imp capture-scene: %zu images kept from %llu frames (%llu tracked) in %.1f s (%.1f ms/frame)\n",

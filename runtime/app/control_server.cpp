@@ -36,7 +36,7 @@ Status checkSocketPath(const std::string& path) {
 // One daemon per socket: the lock is held until the process ends or the server goes.
 Result<int> lockSocketPath(const std::string& path) {
   const std::string lock = path + ".lock";
-  const int fd = open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
+  const int fd = open(lock.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0600);
   if (fd < 0) return fail(ErrorCode::Io, lock + ": cannot create the lock file: " + std::strerror(errno));
   if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
     close(fd);

@@ -4,9 +4,11 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "runtime/behavior/fmu_archive.hpp"
 #include "runtime/behavior/fmu_run.hpp"
+#include "runtime/core/file_write.hpp"
 
 namespace imp::app {
 
@@ -67,9 +69,13 @@ int runCommand(const FmuArgs& args) {
   }
   // `--output -` is stdout, as for most tools; no file named "-".
   const bool toFile = !args.output.empty() && args.output != "-";
+  std::optional<files::NewFile> created;  // a new file of our own at the name (file_write.hpp)
   std::ofstream file;
   if (toFile) {
-    file.open(args.output);
+    auto made = files::NewFile::create(args.output);
+    if (!made) return reportError(made.error(), kExitFailure);
+    created.emplace(std::move(*made));
+    file.open(created->openPath());
     if (!file) {
       std::cerr << "imp fmu run: " << args.output << ": cannot open for writing\n";
       return kExitFailure;

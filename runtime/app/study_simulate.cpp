@@ -90,10 +90,11 @@ pid_t launch(const Participant& p) {
   const std::string frames = std::to_string(p.frames);
   std::vector<std::string> args{"imp", "run", "--config", p.baseConfig, "--scenario", p.scenario, "--session", p.session,
                                 "--pace", "fast", "--frames", frames, "--out", p.outDir};
+  auto log = files::NewFile::create(p.outDir + ".log");  // a new file of our own, never through a link
+  if (!log) return -1;
   const pid_t pid = fork();
   if (pid != 0) return pid;
-  const std::string log = p.outDir + ".log";
-  if (std::freopen(log.c_str(), "w", stderr) == nullptr || std::freopen(log.c_str(), "a", stdout) == nullptr) _exit(126);
+  if (::dup2(log->fd(), STDERR_FILENO) < 0 || ::dup2(log->fd(), STDOUT_FILENO) < 0) _exit(126);
   std::string line = "#";
   for (const std::string& a : args) line += " " + a;
   std::fprintf(stderr, "%s\n", line.c_str());

@@ -9,6 +9,8 @@
 #include <set>
 #include <vector>
 
+#include "runtime/core/file_write.hpp"
+
 namespace fs = std::filesystem;
 
 namespace imp::behavior {
@@ -126,9 +128,8 @@ Result<std::unique_ptr<FmuArchive>> FmuArchive::open(const std::string& fmuPath)
     auto data = readMember(zip.get(), static_cast<zip_uint64_t>(i), st, fmuPath, size);
     if (!data) return std::unexpected(data.error());
     fs::create_directories(target.parent_path(), ec);
-    std::ofstream out(target, std::ios::binary);
-    out.write(data->data(), static_cast<std::streamsize>(data->size()));
-    if (!out) return fail(ErrorCode::Io, fmuPath + ": cannot unpack '" + name + "' into " + fmu->dir_);
+    if (auto s = files::writeAtomically(target.string(), std::string_view(data->data(), data->size()), files::Sync::No); !s)
+      return fail(ErrorCode::Io, fmuPath + ": cannot unpack '" + name + "' into " + fmu->dir_ + ": " + s.error().message);
     if (name == "modelDescription.xml") {
       xml = std::move(*data);
       haveXml = true;

@@ -6,6 +6,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "runtime/core/image_write.hpp"
+
 namespace imp::bench {
 namespace {
 
@@ -69,8 +71,7 @@ Status writePlots(const std::string& path, const std::vector<PlotSpec>& plots) {
     cv::Mat panel = img(cv::Rect(0, kHeight * static_cast<int>(i), kWidth, kHeight));
     drawPlot(panel, plots[i]);
   }
-  if (!cv::imwrite(path, img)) return fail(ErrorCode::Io, path + ": cannot write PNG");
-  return {};
+  return files::writeImage(path, img);
 }
 
 }  // namespace imp::bench

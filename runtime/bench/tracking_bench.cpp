@@ -2,13 +2,14 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 #include <opencv2/calib3d.hpp>
 #include <random>
 
 #include "hal/clock.hpp"
 #include "runtime/bench/plot.hpp"
 #include "runtime/bench/pose_bound.hpp"
+#include "runtime/core/file_write.hpp"
 #include "runtime/core/json.hpp"
 #include "runtime/tracking/pose_estimator.hpp"
 
@@ -345,8 +346,7 @@ std::string trackingBenchTable(const TrackingBenchResult& r) {
 
 Status writeTrackingBenchFiles(const TrackingBenchResult& r, const std::string& dir) {
   const std::string csv = dir + "/tracking_bench.csv";
-  std::ofstream out(csv);
-  if (!out) return fail(ErrorCode::Io, csv + ": cannot open for writing");
+  std::ostringstream out;
   out << "distance_m,samples";
   for (const char* name : kMethodNames) out << ",trans_err_mm_" << name << ",rot_err_deg_" << name;
   out << ",ls_bound_trans_mm_mono,ls_bound_trans_mm_stereo\n";
@@ -355,7 +355,7 @@ Status writeTrackingBenchFiles(const TrackingBenchResult& r, const std::string& 
     for (int m = 0; m < kMethods; ++m) out << "," << b.transErrMm[m] << "," << b.rotErrDeg[m];
     out << "," << b.boundTransMm[0] << "," << b.boundTransMm[1] << "\n";
   }
-  if (!out) return fail(ErrorCode::Io, csv + ": write failed");
+  if (auto s = files::writeAtomically(csv, out.str()); !s) return s;
   const unsigned colours[kMethods] = {0x3030e0, 0x0090ff, 0xe06020, 0x20a020, 0x909090};
   auto plot = [&](const char* title, const char* yLabel, bool rotation, std::initializer_list<int> methods,
                   bool withBounds = false) {

@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "runtime/core/file_write.hpp"
 #include "runtime/core/image_mat.hpp"
 #include "runtime/tracking/apriltag_detector.hpp"
 
@@ -199,18 +200,20 @@ Result<StereoResult> calibrateStereo(const std::vector<std::string>& left, const
 }
 
 Status writeMono(const std::string& path, const CameraIntrinsics& intr, double avgReprojectionErrorPx) {
-  try {
-    cv::FileStorage fs(path, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
+  std::string text;
+  try {  // written in memory, then put in place as every file is (file_write.hpp)
+    cv::FileStorage fs(path, cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
     if (!fs.isOpened()) return fail(ErrorCode::Io, path + ": cannot open for writing");
     cv::Mat K, D;
     cv::eigen2cv(intr.K, K);
     cv::eigen2cv(intr.distortion, D);
     fs << "image_width" << intr.width << "image_height" << intr.height << "camera_matrix" << K
        << "distortion_coefficients" << D << "avg_reprojection_error" << avgReprojectionErrorPx;
+    text = fs.releaseAndGetString();
   } catch (const cv::Exception& e) {
     return fail(ErrorCode::Io, path + ": " + e.msg);
   }
-  return {};
+  return files::writeAtomically(path, text);
 }
 
 }  // namespace imp::calibration

@@ -3,8 +3,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <sstream>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
+
+#include "runtime/core/file_write.hpp"
 
 namespace imp::calibration {
 namespace {
@@ -21,8 +24,7 @@ void writeMatrix(std::ostream& out, const char* key, const M& m) {
 
 Status writeFile(const std::string& path, const std::string& name, const CameraIntrinsics& camera,
                  const Eigen::Matrix3d& rectification, const Projection& projection) {
-  std::ofstream out(path);
-  if (!out) return fail(ErrorCode::Io, path + ": cannot open for writing");
+  std::ostringstream out;
   out << std::setprecision(12) << "image_width: " << camera.width << "\nimage_height: " << camera.height
       << "\ncamera_name: " << name << "\n";
   writeMatrix(out, "camera_matrix", camera.K);
@@ -30,8 +32,7 @@ Status writeFile(const std::string& path, const std::string& name, const CameraI
   writeMatrix(out, "distortion_coefficients", Eigen::Matrix<double, 1, 5>(camera.distortion.transpose()));
   writeMatrix(out, "rectification_matrix", rectification);
   writeMatrix(out, "projection_matrix", projection);
-  if (!out.flush()) return fail(ErrorCode::Io, path + ": write failed");
-  return {};
+  return files::writeAtomically(path, out.str());
 }
 
 cv::Mat toCv(const auto& m) {

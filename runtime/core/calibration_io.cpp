@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "runtime/core/config_files.hpp"
+#include "runtime/core/file_write.hpp"
 
 namespace imp::calibration {
 namespace {
@@ -259,8 +260,9 @@ Result<StereoCalibration> readStereo(const std::string& path) {
 Status writeStereo(const std::string& path, const StereoCalibration& calib,
                    double avgReprojectionErrorPx) {
   cv::FileStorage fs;
-  try {
-    if (!fs.open(path, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML))
+  std::string text;
+  try {  // written in memory, then put in place as every file is (file_write.hpp)
+    if (!fs.open(path, cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML))
       return fail(ErrorCode::Io, path + ": cannot open for writing");
     auto put = [&fs](const std::string& key, const auto& eigenMatrix) {
       cv::Mat m;
@@ -275,10 +277,11 @@ Status writeStereo(const std::string& path, const StereoCalibration& calib,
     put("R", calib.R);
     put("T", calib.T);
     if (avgReprojectionErrorPx >= 0) fs << "avg_reprojection_error" << avgReprojectionErrorPx;
+    text = fs.releaseAndGetString();
   } catch (const cv::Exception& e) {
     return fail(ErrorCode::Io, path + ": " + e.msg);
   }
-  return {};
+  return files::writeAtomically(path, text);
 }
 
 }  // namespace imp::calibration

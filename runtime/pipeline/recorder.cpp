@@ -3,11 +3,12 @@
 #include <cerrno>
 #include <cstdio>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
+#include <tuple>
 
 #include "runtime/core/calibration_io.hpp"
 #include "runtime/core/file_write.hpp"
 #include "runtime/core/image_mat.hpp"
+#include "runtime/core/image_write.hpp"
 
 namespace imp::pipeline {
 
@@ -22,11 +23,16 @@ Result<Recorder> Recorder::open(const std::string& dir, const StereoCalibration&
   if (auto s = calibration::writeStereo(dir + "/calibration.yaml", calibration); !s) return std::unexpected(s.error());
   Recorder r;
   r.dir_ = dir;
-  r.index_.open(dir + "/index.csv", std::ios::trunc);
-  if (!r.index_) return fail(ErrorCode::Io, dir + "/index.csv: cannot open for writing");
+  // New files of our own at the names (file_write.hpp): a link planted there is replaced.
+  for (auto [file, stream, name] : {std::tuple{&r.indexFile_, &r.index_, "/index.csv"},
+                                    std::tuple{&r.inputsFile_, &r.inputs_, "/inputs.csv"}}) {
+    auto created = files::NewFile::create(dir + name);
+    if (!created) return std::unexpected(created.error());
+    file->emplace(std::move(*created));
+    stream->open((*file)->openPath(), std::ios::trunc);
+    if (!*stream) return fail(ErrorCode::Io, dir + name + ": cannot open for writing");
+  }
   r.index_ << "sequence,timestamp_left_ns,timestamp_right_ns,dropped_total,left,right\n";
-  r.inputs_.open(dir + "/inputs.csv", std::ios::trunc);
-  if (!r.inputs_) return fail(ErrorCode::Io, dir + "/inputs.csv: cannot open for writing");
   r.inputs_ << kInputsHeader << "\n";
   return r;
 }
@@ -37,9 +43,9 @@ Status Recorder::write(const StereoFrame& frame) {
   char name[32];
   std::snprintf(name, sizeof name, "%06llu.png", static_cast<unsigned long long>(frame.sequence));
   const std::string left = std::string("left/") + name, right = std::string("right/") + name;
-  errno = 0;
-  if (!cv::imwrite(dir_ + "/" + left, toMat(frame.left)) || !cv::imwrite(dir_ + "/" + right, toMat(frame.right)))
-    return fail(ErrorCode::Io, dir_ + ": cannot write frame " + name + ": " + files::writeFailureReason(dir_ + "/" + left, errno));
+  for (const auto& [file, view] : {std::pair{&left, &frame.left}, std::pair{&right, &frame.right}})
+    if (auto s = files::writeImage(dir_ + "/" + *file, toMat(*view), files::Sync::No); !s)
+      return fail(ErrorCode::Io, dir_ + ": cannot write frame " + name + ": " + s.error().message);
   index_ << frame.sequence << ',' << frame.timestampLeft << ',' << frame.timestampRight << ','
          << frame.droppedTotal << ',' << left << ',' << right << '\n';
   index_.flush();  // a crash later in the run keeps what was recorded so far

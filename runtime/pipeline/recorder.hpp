@@ -5,12 +5,14 @@
 // events in DIR/inputs.csv, each with the camera frame it was read in, which the
 // replay switch and encoder (sim_devices/replay_inputs.hpp) hand out again with that frame.
 #include <fstream>
+#include <optional>
 #include <span>
 #include <string>
 
 #include "hal/encoder.hpp"
 #include "hal/stereo_camera.hpp"
 #include "hal/switch.hpp"
+#include "runtime/core/file_write.hpp"
 
 namespace imp::pipeline {
 
@@ -24,6 +26,7 @@ class Recorder {
 
  private:
   std::string dir_;
+  std::optional<files::NewFile> indexFile_, inputsFile_;  // what the streams below write into
   std::ofstream index_, inputs_;
   std::uint64_t count_ = 0;
 };

@@ -3,11 +3,17 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include <optional>
+
+#include "runtime/core/file_write.hpp"
 #include "runtime/core/image_mat.hpp"
 
 namespace imp::study {
 
+// Each eye's file a new one of our own at its name (file_write.hpp), which the writer
+// opens by its /proc/self/fd name: a link planted at left.avi is never written through.
 struct VideoWriters {
+  std::optional<files::NewFile> leftFile, rightFile;
   cv::VideoWriter left, right;
 };
 
@@ -57,9 +63,15 @@ void SessionVideo::offer(const CompositedFrame& frame) {
 
 bool SessionVideo::openWriters(const cv::Size& size) {
   const int fourcc = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+  auto left = files::NewFile::create(dir_ + "/left.avi");
+  if (!left) return stats_.error = left.error().message, false;
+  auto right = files::NewFile::create(dir_ + "/right.avi");
+  if (!right) return stats_.error = right.error().message, false;
+  writers_->leftFile.emplace(std::move(*left));
+  writers_->rightFile.emplace(std::move(*right));
   try {
-    writers_->left.open(dir_ + "/left.avi", cv::CAP_OPENCV_MJPEG, fourcc, fps_, size, true);
-    writers_->right.open(dir_ + "/right.avi", cv::CAP_OPENCV_MJPEG, fourcc, fps_, size, true);
+    writers_->left.open(writers_->leftFile->openPath(), cv::CAP_OPENCV_MJPEG, fourcc, fps_, size, true);
+    writers_->right.open(writers_->rightFile->openPath(), cv::CAP_OPENCV_MJPEG, fourcc, fps_, size, true);
   } catch (const cv::Exception& e) {
     stats_.error = dir_ + ": " + e.msg;
     return false;

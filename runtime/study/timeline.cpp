@@ -43,7 +43,7 @@ std::string isoWallTime(std::int64_t realtimeNs) {
 
 Result<Timeline> Timeline::open(const std::string& path) {
   const std::uint64_t existing = countLines(path);
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) return fail(ErrorCode::Io, path + ": cannot open the timeline: " + std::strerror(errno));
   return Timeline(fd, path, existing);
 }
