@@ -185,6 +185,8 @@ imp_test(long_tier_test SOURCES long_tier_test.cpp LIBS imp_core LABELS long)
 add_dependencies(long_tier_test imp imp_fmus)
 
 # Issue 17's bad inputs, each once: exit 2 naming the key, or the right result.
+imp_test(contact_sheet_test SOURCES contact_sheet_test.cpp ${PROJECT_SOURCE_DIR}/runtime/app/contact_sheet.cpp
+         LIBS imp_hal imp_core opencv_core opencv_imgproc opencv_imgcodecs)
 imp_test(hostile_input_test SOURCES hostile_input_test.cpp)
 add_dependencies(hostile_input_test imp imp_fmus)
 imp_test(sample_series_test SOURCES sample_series_test.cpp LABELS sanitized)

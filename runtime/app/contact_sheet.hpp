@@ -11,18 +11,29 @@
 
 namespace imp::app {
 
+// The tiles are spread over the frames the run really presented, however it ended (a run
+// stopped by Ctrl-C at frame 27 of 300 spread them over 300 and kept one): every
+// `stride_`-th frame is kept; when twice `count` are kept, every other is dropped and the
+// stride doubles. The sheet shows `count` of them, evenly spread.
 class ContactSheet {
  public:
-  // Keeps `count` frames evenly spread over `totalFrames` (0: the first `count`).
-  ContactSheet(std::uint64_t totalFrames, int count = 6);
+  explicit ContactSheet(int count = 6);
   void offer(const CompositedFrame& frame, std::uint64_t index, double timeS);
   Status write(const std::string& path) const;
-  std::size_t size() const { return tiles_.size(); }
+  // The frames the sheet shows.
+  std::size_t size() const { return shown().size(); }
+  std::vector<std::uint64_t> shownFrames() const;
 
  private:
-  std::uint64_t every_;
-  int count_;
-  std::vector<cv::Mat> tiles_;
+  struct Tile {
+    std::uint64_t index;
+    cv::Mat image;
+  };
+  std::vector<const Tile*> shown() const;
+
+  std::size_t count_;
+  std::uint64_t stride_ = 1, offered_ = 0;
+  std::vector<Tile> kept_;
 };
 
 }  // namespace imp::app
