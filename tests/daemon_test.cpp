@@ -362,6 +362,29 @@ TEST_F(DaemonTest, SessionsSurviveReloadsAndSigtermAndRefuseBadNames) {
   EXPECT_TRUE(fs::exists(dir_ / "out" / "run-2"));
 }
 
+// Issue 30: a second start-session p1 / stop-session wrote over out/sessions/p1.json. The
+// participant's second session is refused with the reason, and the first file is kept.
+TEST_F(DaemonTest, AParticipantsSecondSessionIsRefusedAndTheFirstKept) {
+  start();
+  ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_;
+  const int ctl = unixSocket(SOCK_STREAM, (dir_ / "ctl.sock").string(), false);
+  ASSERT_GE(ctl, 0);
+  ASSERT_NE(request(ctl, R"({"cmd": "start-session", "name": "p1"})").find("\"ok\": true"), std::string::npos);
+  ASSERT_NE(request(ctl, R"({"cmd": "stop-session"})").find("\"ok\": true"), std::string::npos);
+  const fs::path kept = dir_ / "out" / "sessions" / "p1.json";
+  std::ifstream in(kept);
+  const std::string first(std::istreambuf_iterator<char>(in), {});
+  ASSERT_FALSE(first.empty());
+  const std::string again = request(ctl, R"({"cmd": "start-session", "name": "p1"})");
+  EXPECT_NE(again.find("\"ok\": false"), std::string::npos) << again;
+  EXPECT_NE(again.find("participant 'p1' already has a session in " + kept.string()), std::string::npos) << again;
+  EXPECT_NE(request(ctl, R"({"cmd": "stop-session"})").find("no session is running"), std::string::npos);
+  std::ifstream after(kept);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(after), {}), first);
+  close(ctl);
+  EXPECT_EQ(stop(), 0);
+}
+
 TEST_F(DaemonTest, AnInvalidPrototypeIsRefusedAndThePipelineGoesOn) {
   start();
   ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_;

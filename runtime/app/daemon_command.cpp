@@ -309,6 +309,11 @@ std::string Daemon::startSession(const json::Json& request) {
     return errorReply("start-session needs \"name\": 1 to 64 bytes, no '/', no control characters, not starting "
                       "with '.' (it names a file)");
   if (!status_.session.empty()) return errorReply("session '" + status_.session + "' is running; stop it first");
+  // A participant's results are never written over (issue 30: a second p1 replaced p1.json).
+  std::error_code ec;
+  if (const std::string kept = args_.out + "/sessions/" + *name + ".json"; std::filesystem::exists(kept, ec))
+    return errorReply("participant '" + *name + "' already has a session in " + kept +
+                      ": give another id, or move that file away");
   status_.session = *name;
   status_.sessionStartFrames = status_.frames;
   status_.sessionStartSwitch = status_.switchEvents;
@@ -328,7 +333,9 @@ std::string Daemon::stopSession(const std::string& ending) {
                         {"switch_events", status_.switchEvents - status_.sessionStartSwitch},
                         {"knob_events", status_.knobEvents - status_.sessionStartKnob}};
   if (!ending.empty()) summary["ended"] = ending;
-  const std::string path = dir + "/" + status_.session + ".json";
+  // Checked at start-session too; a file put there since is kept and this one numbered.
+  std::string path = dir + "/" + status_.session + ".json";
+  for (int n = 2; std::filesystem::exists(path, ec); ++n) path = dir + "/" + status_.session + "." + std::to_string(n) + ".json";
   if (auto s = pipeline::writeTextFile(path, json::formatJson(summary) + "\n"); !s) return errorReply(s.error().message);
   status_.session.clear();
   return okReply({{"summary", path}});
