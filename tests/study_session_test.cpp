@@ -4,6 +4,9 @@
 // timeline that a killed session leaves readable.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -248,6 +251,83 @@ TEST(Timeline, ContinuesAnExistingTimelinesNumbering) {
   EXPECT_EQ(lines[2]["note"], "c");
   EXPECT_EQ(lines[2]["wall"].get<std::string>().size(), 24u);
   EXPECT_FALSE(Timeline::open(dir + "/no/such/dir/t.jsonl")) << "names the path";
+}
+
+// The file size limit (RLIMIT_FSIZE) as the full disk: the kernel cuts a write short and
+// then refuses with EFBIG, as it does with ENOSPC, and lifting it is the disk freed.
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(rlim_t bytes) {
+    std::signal(SIGXFSZ, SIG_IGN);
+    getrlimit(RLIMIT_FSIZE, &saved_);
+    rlimit limit = saved_;
+    limit.rlim_cur = bytes;
+    setrlimit(RLIMIT_FSIZE, &limit);
+  }
+  ~FileSizeLimit() { setrlimit(RLIMIT_FSIZE, &saved_); }
+
+ private:
+  rlimit saved_{};
+};
+
+// Issue 30: on a full disk the timeline stopped with a torn line while every reply said ok.
+// A failed write leaves no torn line, is told by failure() at once, and the next line that
+// goes down after it is preceded by a write_failed line counting what was lost.
+TEST(Timeline, AFailedWriteLeavesNoTornLineAndTheNextSaysWhatWasLost) {
+  const std::string dir = freshDir("full");
+  const std::string path = dir + "/t.jsonl";
+  auto t = Timeline::open(path);
+  ASSERT_TRUE(t);
+  ASSERT_TRUE(t->write(0, 0, "mark", {{"note", "a"}}));
+  {
+    const FileSizeLimit full(static_cast<rlim_t>(fs::file_size(path) + 20));  // room for part of a line
+    auto lost = t->write(1, 30, "mark", {{"note", "b"}});
+    ASSERT_FALSE(lost);
+    EXPECT_NE(lost.error().message.find(path + ": "), std::string::npos) << lost.error().message;
+    ASSERT_TRUE(t->failure().has_value());
+    auto again = t->write(2, 60, "mark", {{"note", "c"}});
+    ASSERT_FALSE(again);
+    EXPECT_NE(again.error().message.find("(2 timeline lines lost so far)"), std::string::npos) << again.error().message;
+    EXPECT_EQ(t->lines(), 1u);
+  }
+  ASSERT_TRUE(t->write(3, 90, "mark", {{"note", "d"}}));
+  EXPECT_FALSE(t->failure().has_value());
+  const auto lines = readLines(path);  // every line parses: no torn one in the middle
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[1]["kind"], "write_failed");
+  EXPECT_EQ(lines[1]["lines_lost"], 2);
+  EXPECT_EQ(lines[1]["seq"], 2);
+  EXPECT_EQ(lines[2]["note"], "d");
+  EXPECT_EQ(lines[2]["seq"], 3);
+  // /dev/full: the failure is named as the disk being full.
+  auto devFull = Timeline::open("/dev/full");
+  ASSERT_TRUE(devFull);
+  auto full = devFull->write(0, 0, "mark");
+  ASSERT_FALSE(full);
+  EXPECT_NE(full.error().message.find("the disk is full"), std::string::npos) << full.error().message;
+}
+
+// The session goes on while its lines are lost: the task's time limit still ends it, its
+// result is kept for session.json, and writeFailure() says why.
+TEST(StudySession, ATimelineThatFailsLosesNoResult) {
+  const std::string dir = freshDir("full_session");
+  Rig rig;
+  auto s = StudySession::begin(dir + "/timeline.jsonl", grillStudy(5.0), 0.0, 0);
+  ASSERT_TRUE(s) << s.error().message;
+  ASSERT_TRUE(s->apply(cmd("next-task"), rig.frame(1.0, 30), rig.sender()));
+  {
+    const FileSizeLimit full(static_cast<rlim_t>(fs::file_size(dir + "/timeline.jsonl")));
+    EXPECT_FALSE(s->apply(cmd("mark", "lost"), rig.frame(2.0, 60), rig.sender()));
+    EXPECT_TRUE(s->writeFailure().has_value());
+    EXPECT_FALSE(s->observe(rig.frame(7.0, 210)));
+  }
+  ASSERT_EQ(s->results().size(), 1u);
+  EXPECT_EQ(s->results()[0].outcome, "timeout");
+  ASSERT_TRUE(s->end("complete", rig.frame(8.0, 240)));
+  EXPECT_FALSE(s->writeFailure().has_value());
+  const auto lines = readLines(dir + "/timeline.jsonl");
+  EXPECT_EQ(ofKind(lines, "write_failed").size(), 1u);
+  EXPECT_EQ(ofKind(lines, "session_end").size(), 1u);
 }
 
 TEST(SessionVideo, WritesOnePlayableVideoPerEye) {

@@ -289,6 +289,8 @@ std::string Daemon::statusReply() {
                        {"session", status_.session.empty() ? json::Json(nullptr) : json::Json(status_.session)},
                        {"config", args_.config}};
   if (!status_.error.empty()) fields["error"] = status_.error;
+  if (runner_)
+    if (auto failing = runner_->writeFailure()) fields["session_error"] = "the timeline is losing lines: " + *failing;
   return okReply(fields);
 }
 

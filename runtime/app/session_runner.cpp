@@ -17,6 +17,9 @@ SessionRunner::~SessionRunner() {
 }
 
 Status SessionRunner::check(const study::OperatorCommand& command) const {
+  if (auto failing = writeFailure())
+    return fail(ErrorCode::Io, "session " + setup_.participant + ": " + command.cmd +
+                                   " not taken: the timeline is losing lines: " + *failing);
   if (command.cmd != "answer") return {};
   return study::checkAnswer(setup_.questionnaires, command.questionnaire, command.item, command.value);
 }
@@ -29,6 +32,11 @@ void SessionRunner::post(study::OperatorCommand command) {
 void SessionRunner::requestEnd(std::string status) {
   std::lock_guard lock(mutex_);
   if (!endRequest_) endRequest_ = std::move(status);
+}
+
+std::optional<std::string> SessionRunner::writeFailure() const {
+  std::lock_guard lock(mutex_);
+  return writeFailure_;
 }
 
 bool SessionRunner::finished() const {
@@ -94,7 +102,20 @@ void SessionRunner::onEvents(const pipeline::FrameEvents& frame, behavior::Behav
   for (const study::OperatorCommand& c : commands)
     if (auto s = session_->apply(c, now, send); !s)
       log::get("study")->warn("session {}: {}", setup_.participant, s.error().message);
-  if (auto s = session_->observe(now); !s) return failWith(s.error()), close("failed", now);
+  if (session_->writeFailure() && now.timeS - lastRetryS_ >= 1.0) {  // a quiet session is told too when it clears
+    lastRetryS_ = now.timeS;
+    (void)session_->retryTimeline(now);
+  }
+  const Status observed = session_->observe(now);
+  {
+    // Told at once - in status and the next reply - and cleared when lines go down again;
+    // the session goes on (issue 30: the disk filled, and every mark still replied ok).
+    std::lock_guard lock(mutex_);
+    if (writeFailure_ != session_->writeFailure() && session_->writeFailure())
+      log::get("study")->error("session {}: the timeline is losing lines: {}", setup_.participant, *session_->writeFailure());
+    writeFailure_ = session_->writeFailure();
+  }
+  if (!observed && !session_->writeFailure()) return failWith(observed.error()), close("failed", now);
   if (end) close(*end, now);
 }
 
@@ -107,6 +128,7 @@ void SessionRunner::close(const std::string& status, const study::SessionFrame& 
   if (session_) {
     if (auto s = session_->end(status, now); !s) failWith(s.error());
     summary = session_->summaryJson(status);
+    if (const auto& failing = session_->writeFailure()) summary["timeline_error"] = *failing;
   }
   if (video_) {
     const study::VideoStats v = video_->close();

@@ -36,6 +36,8 @@ class SessionRunner {
   Status check(const study::OperatorCommand& command) const;
   void requestEnd(std::string status);
   bool finished() const;
+  // Why the session's timeline is losing lines, while it is (a full disk).
+  std::optional<std::string> writeFailure() const;
   // The session's outcome once finished: its summary, or why it failed.
   Result<json::Json> outcome() const;
 
@@ -66,6 +68,8 @@ class SessionRunner {
   std::optional<std::string> endRequest_;
   bool finished_ = false;
   std::optional<Error> error_;
+  std::optional<std::string> writeFailure_;
+  double lastRetryS_ = 0;
   json::Json summary_;
 };
 

@@ -93,35 +93,44 @@ Status StudySession::endTask(const SessionFrame& now, const std::string& outcome
   return timeline_.sync();  // a task's result is what the study is for
 }
 
+// A line that does not go down (a full disk) stops nothing else: the errors are counted,
+// the task checked and its result kept for session.json; the first failure is returned.
 Status StudySession::observe(const SessionFrame& now) {
   if (ended_) return {};
-  if (auto s = logEvents(now); !s) return s;
-  if (auto s = logStates(now); !s) return s;
+  Status first = logEvents(now);
+  auto keep = [&first](Status s) {
+    if (first && !s) first = std::move(s);
+  };
+  keep(logStates(now));
   if (now.trackingMode != nullptr && lastTracking_ != now.trackingMode) {
     lastTracking_ = now.trackingMode;
-    if (auto s = write(now, "tracking", {{"mode", lastTracking_}}); !s) return s;
+    keep(write(now, "tracking", {{"mode", lastTracking_}}));
   }
   if (now.droppedTotal > lastDropped_) {
     const std::uint64_t n = now.droppedTotal - lastDropped_;
     lastDropped_ = now.droppedTotal;
-    if (auto s = write(now, "dropped", {{"frames", n}}); !s) return s;
+    keep(write(now, "dropped", {{"frames", n}}));
   }
-  return checkTask(now);
+  keep(checkTask(now));
+  return first;
 }
 
 Status StudySession::logEvents(const SessionFrame& now) {
   using T = interaction::InteractionEvent::Type;
   const SessionTask* task = running_ ? &setup_.tasks[next_ - 1] : nullptr;
+  Status first;
   for (const interaction::InteractionEvent& ev : now.events) {
     json::Json line = {{"control", std::string(ev.id())}, {"type", eventType(ev.type)}};
     if (ev.type == T::KnobRotated) line["value"] = json::fixed(ev.angleRad * 180.0 / M_PI, 2);
     line["task"] = task ? json::Json(task->id) : json::Json(nullptr);
-    if (auto s = write(now, "user_event", line); !s) return s;
+    Status s = write(now, "user_event", line);
+    if (first && !s) first = std::move(s);
     if (task == nullptr || ev.type != T::ButtonPressed || !task->isError || !task->isError(ev.id())) continue;
     ++taskErrors_;
-    if (auto s = write(now, "error", {{"task", task->id}, {"control", std::string(ev.id())}}); !s) return s;
+    s = write(now, "error", {{"task", task->id}, {"control", std::string(ev.id())}});
+    if (first && !s) first = std::move(s);
   }
-  return {};
+  return first;
 }
 
 bool StudySession::watched(const std::string& name) const {

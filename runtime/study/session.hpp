@@ -87,6 +87,10 @@ class StudySession {
   const std::vector<EndedTask>& results() const { return results_; }
   const SessionSetup& setup() const { return setup_; }
   double startS() const { return startS_; }
+  // Why the timeline is losing lines, while it is (Timeline::failure).
+  const std::optional<std::string>& writeFailure() const { return timeline_.failure(); }
+  // While it fails: tries the timeline again (its write_failed line), whatever else is written.
+  Status retryTimeline(const SessionFrame& now) { return timeline_.retry(now.timeS - startS_, now.frame); }
   json::Json summaryJson(const std::string& status) const;
 
  private:

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <ctime>
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -67,8 +68,28 @@ Timeline::~Timeline() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-Status Timeline::write(double tS, std::uint64_t frame, std::string_view kind, const json::Json& fields) {
-  if (fd_ < 0) return fail(ErrorCode::InvalidState, "the timeline is closed");
+// One write() per line: O_APPEND makes it land whole at the end, never interleaved. A
+// write cut short (the disk filled mid-line) is cut off again, so the file never holds a
+// torn line in its middle.
+Status Timeline::append(const std::string& text) {
+  struct stat before {};
+  const bool sized = ::fstat(fd_, &before) == 0 && S_ISREG(before.st_mode);
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int e = n < 0 ? errno : ENOSPC;
+      const bool torn = done > 0 && (!sized || ::ftruncate(fd_, before.st_size) != 0);
+      return fail(ErrorCode::Io, path_ + ": " + files::writeFailureReason(path_, e) +
+                                     (torn ? " (a torn line is left: the reader names it)" : ""));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  return {};
+}
+
+Status Timeline::writeLine(double tS, std::uint64_t frame, std::string_view kind, const json::Json& fields) {
   json::Json line = {{"seq", seq_ + 1},
                      {"t", json::fixed(tS, 3)},
                      {"frame", frame},
@@ -77,16 +98,31 @@ Status Timeline::write(double tS, std::uint64_t frame, std::string_view kind, co
                      {"kind", std::string(kind)}};
   if (fields.is_object())
     for (const auto& [key, value] : fields.items()) line[key] = value;
-  const std::string text = json::formatJson(line, json::Layout::Wire) + "\n";
-  // One write() per line: O_APPEND makes it land whole at the end, never interleaved.
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) return fail(ErrorCode::Io, path_ + ": " + files::writeFailureReason(path_, errno));
-    done += static_cast<std::size_t>(n);
-  }
+  if (auto s = append(json::formatJson(line, json::Layout::Wire) + "\n"); !s) return s;
   ++seq_;
+  return {};
+}
+
+Status Timeline::retry(double tS, std::uint64_t frame) {
+  if (!failure_) return {};
+  if (auto s = writeLine(tS, frame, "write_failed", {{"lines_lost", lost_}, {"error", *failure_}}); !s) return s;
+  failure_.reset();
+  lost_ = 0;
+  return {};
+}
+
+Status Timeline::write(double tS, std::uint64_t frame, std::string_view kind, const json::Json& fields) {
+  if (fd_ < 0) return fail(ErrorCode::InvalidState, "the timeline is closed");
+  if (failure_)  // first the word that lines were lost, then the line
+    if (auto s = retry(tS, frame); !s) {
+      ++lost_;
+      return fail(ErrorCode::Io, s.error().message + " (" + std::to_string(lost_) + " timeline lines lost so far)");
+    }
+  if (auto s = writeLine(tS, frame, kind, fields); !s) {
+    failure_ = s.error().message;
+    ++lost_;
+    return s;
+  }
   return {};
 }
 
