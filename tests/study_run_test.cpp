@@ -56,7 +56,7 @@ class StudyRun : public ::testing::Test {
     fs::create_directories(dir_);
     std::ofstream(dir_ / "study.yaml")
         << "study: oven-mini\n"
-        << "prototype: " << kConfig << "/prototypes/oven.yaml\n"
+        << "prototype: " << fs::relative(kConfig + "/prototypes/oven.yaml", dir_).string() << "\n"
         << "groups: [{id: A, name: real product}, {id: C, name: mixed reality}]\n"
         << "state_labels: {mode: {0: idle, 1: setting, 2: cooking, 3: paused, 4: done}, function: {0: none, 1: microwave}}\n"
         << "tasks:\n"
@@ -67,11 +67,17 @@ class StudyRun : public ::testing::Test {
         << "    script: [{press: start}, {press: start}]\n    slips: [light]\n"
         << "questionnaires:\n  - {id: satisfaction, when: after, scale: {min: 0, max: 5}, items: [{id: easiness, text: Easiness}]}\n"
         << "simulate:\n  participants_per_group: 2\n  seed: 3\n"
-        << "  run_config: " << kConfig << "/sim/oven-study.yaml\n"
+        << "  run_config: " << fs::relative(kConfig + "/sim/oven-study.yaml", dir_).string() << "\n"
         << "  skills:\n"
         << "    A: {read_s: [2, 0.3], step_s: [1.0, 0.2], slip_p: 0.0, answers: {easiness: [4, 0.5]}}\n"
         << "    C: {read_s: [2, 0.3], step_s: [1.4, 0.2], slip_p: 0.5, answers: {easiness: [3, 0.5]}}\n";
-    simulated_ = runImp("study simulate " + (dir_ / "study.yaml").string() + " --raw --out " + (dir_ / "S").string());
+    // Run from the study's folder with relative paths throughout, and replayed from another
+    // (issue 30: the kept study.yaml's relative prototype and the relative run_config of
+    // the timeline named nothing from there).
+    const fs::path cwd = fs::current_path();
+    fs::current_path(dir_);
+    simulated_ = runImp("study simulate study.yaml --raw --out S");
+    fs::current_path(cwd);
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
@@ -124,6 +130,7 @@ TEST_F(StudyRun, ReplayReproducesASessionsTimeline) {
   const auto replayed = timeline(session / "replay" / "sessions" / "C01" / "timeline.jsonl");
   EXPECT_EQ(count(original, "user_event"), count(replayed, "user_event"));
   EXPECT_EQ(count(original, "error"), count(replayed, "error"));
+  EXPECT_TRUE(fs::path(original.front().value("run_config", "")).is_absolute()) << original.front().dump();
 }
 
 // How many video frames an AVI being written holds so far: its "00dc" chunks.

@@ -5,17 +5,42 @@
 #include "runtime/app/study_setup.hpp"
 #include "runtime/core/config_files.hpp"
 #include "runtime/core/file_write.hpp"
+#include "runtime/core/json.hpp"
+#include "runtime/core/yaml_loader.hpp"
 
 namespace imp::app {
 namespace {
 
 namespace fs = std::filesystem;
 
+// The study's text with its `prototype:` path made absolute: the kept copy lies in another
+// folder, where the relative path named nothing (issue 30: `imp replay` of a session of
+// `imp study simulate` failed). The line the YAML reader puts the value on is rewritten;
+// a path it cannot find on that line is left as it is.
+std::string withAbsolutePrototype(const std::string& studyFile, std::string text) {
+  auto root = config::loadYaml(studyFile);
+  const ParamNode* node = root ? root->find("prototype") : nullptr;
+  auto value = node && node->isScalar() ? node->as<std::string>() : Result<std::string>(std::unexpected(Error{}));
+  if (!value || fs::path(*value).is_absolute() || node->line() < 1) return text;
+  const std::string absolute = config::absolutePath(config::resolveRelative(studyFile, *value));
+  std::size_t start = 0;
+  for (int line = 1; line < node->line(); ++line) {
+    const std::size_t newline = text.find('\n', start);
+    if (newline == std::string::npos) return text;
+    start = newline + 1;
+  }
+  const std::string key = "prototype:";
+  if (text.compare(start, key.size(), key) != 0) return text;
+  const std::size_t end = std::min(text.find('\n', start), text.size());
+  return text.replace(start, end - start, key + " " + json::formatJson(json::Json(absolute), json::Layout::Wire));
+}
+
 // STUDY_DIR/study.yaml: the study the sessions in it ran; a different study file for the
 // same folder is refused, so a report never mixes two studies.
 Status keepStudyFile(const std::string& studyFile, const std::string& studyDir) {
   auto text = config::readTextFile(studyFile);
   if (!text) return std::unexpected(text.error());
+  text = withAbsolutePrototype(studyFile, std::move(*text));
   const std::string kept = studyDir + "/study.yaml";
   if (fs::exists(kept)) {
     auto old = config::readTextFile(kept);
@@ -48,7 +73,8 @@ Result<AttachedSession> prepareSession(const SessionConfig& c, const std::string
                                        const std::string& outDir, const behavior::Behavior* model, double fps) {
   auto setup = loadSessionSetup(c.studyFile, c.participant, c.group, model);
   if (!setup) return withContext(setup.error(), c.where + ": ");
-  setup->runConfig = runConfigPath;
+  // Absolute, so that `imp replay` finds it from any working directory (issue 30).
+  setup->runConfig = config::absolutePath(runConfigPath);
   if (!c.model.empty()) setup->model = c.model;
   AttachedSession a;
   const fs::path dir = c.studyDir.empty() ? fs::path("studies") / setup->study : fs::path(c.studyDir);

@@ -40,6 +40,11 @@ Result<std::string> readTextFile(const std::string& path) {
   return text;
 }
 
+std::string absolutePath(const std::string& path) {
+  if (path.empty() || isEmbedded(path)) return path;
+  return std::filesystem::absolute(path).lexically_normal().string();
+}
+
 std::string resolveRelative(const std::string& base, const std::string& relative) {
   std::filesystem::path rel(relative);
   if (rel.is_absolute() || isEmbedded(relative)) return relative;

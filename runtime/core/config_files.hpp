@@ -19,6 +19,9 @@ inline constexpr std::uintmax_t kMaxTextFileBytes = 4u << 20;
 Result<std::string> readTextFile(const std::string& path);
 // `relative` as seen from the file `base` (an embedded base gives an embedded path).
 std::string resolveRelative(const std::string& base, const std::string& relative);
+// `path` as it names the same file from any working directory: made absolute (and
+// normal), or an embedded path as it is. For paths kept in files read later (issue 30).
+std::string absolutePath(const std::string& path);
 // Paths of the embedded files, e.g. "sim/hot-mixer.yaml".
 std::vector<std::string> embeddedFiles();
 
