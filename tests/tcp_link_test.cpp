@@ -462,6 +462,35 @@ TEST(TcpLinkRobustness, IdleConnectionsDoNotLockTheModelOut) {
   b.stop();
 }
 
+// Issue 30: 16 clients that each sent one byte held every slot for the whole run (a byte
+// made them not idle) and the model was locked out. The model gets a slot at once, and a
+// client stuck mid-frame is dropped after kPartialFrameTimeoutNs; no stray is a model.
+TEST(TcpLinkRobustness, ClientsStuckMidFrameDoNotLockTheModelOut) {
+  const auto cfg = declaredConfig("element: double, byte_order: big");
+  auto link = startedLink(cfg);
+  ASSERT_TRUE(link);
+  TcpBehavior& b = *link;
+  std::vector<int> strays;
+  for (std::size_t k = 0; k < TcpBehavior::kMaxClients; ++k) {
+    strays.push_back(connectRaw(b.port()));
+    ASSERT_EQ(::send(strays.back(), "x", 1, MSG_NOSIGNAL), 1);
+  }
+  ASSERT_TRUE(waitUntil([&] { return b.stats().connections == TcpBehavior::kMaxClients; }));
+  EXPECT_EQ(b.stats().steps, 0u) << "no stray sent a frame: stats.json says model_connected: false";
+  const int model = connectRaw(b.port());
+  sendFrame(model, cfg.tcp.raw, {2, 3, 1, 120});
+  ASSERT_TRUE(waitUntil([&] { return stateOf(b, "OR") == 120.0; })) << "the model was locked out";
+  EXPECT_TRUE(closedByServer(strays.front())) << "the oldest stuck connection made room";
+  const int timeoutMs = static_cast<int>(TcpBehavior::kPartialFrameTimeoutNs / 1'000'000) + 2000;
+  for (std::size_t k = 1; k < strays.size(); ++k)
+    EXPECT_TRUE(closedByServer(strays[k], timeoutMs)) << "stray " << k << " stuck mid-frame is dropped";
+  sendFrame(model, cfg.tcp.raw, {2, 3, 1, 130});
+  EXPECT_TRUE(waitUntil([&] { return stateOf(b, "OR") == 130.0; })) << "the model stays connected";
+  for (int fd : strays) ::close(fd);
+  ::close(model);
+  b.stop();
+}
+
 TEST(TcpLinkRobustness, RandomBytesAreNotTakenAsProductState) {
   const auto cfg = declaredConfig("element: double, byte_order: big");
   auto link = startedLink(cfg);

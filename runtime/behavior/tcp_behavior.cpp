@@ -158,6 +158,7 @@ void TcpBehavior::run() {
       if (re & (POLLIN | POLLHUP | POLLERR)) readClient(clients_[k]);
       if (clients_[k].fd >= 0 && (re & POLLOUT)) writeClient(clients_[k]);
     }
+    dropStalledClients();
     std::erase_if(clients_, [](const Client& c) { return c.fd < 0; });
     if (fds[1].revents & POLLIN) acceptClient();
     flushEvents(false);
@@ -174,19 +175,32 @@ void TcpBehavior::acceptClient() {
   }
   const int one = 1;
   setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);  // small frames: no Nagle delay
-  clients_.push_back({fd, {}, {}, monotonicNowNs(), 0, 0});
+  clients_.push_back({fd, {}, {}, monotonicNowNs(), 0, 0, 0, 0});
   connections_.fetch_add(1);
   linkLog()->info("behaviour link: simulator connected on {}", address());
   setHealth(HealthState::Running, "");
   flushEvents(true);  // the newcomer gets the current event vector at once
 }
 
+void TcpBehavior::dropStalledClients() {
+  const TimestampNs now = monotonicNowNs();
+  for (Client& c : clients_)
+    if (c.fd >= 0 && c.partialSinceNs != 0 && now - c.partialSinceNs > kPartialFrameTimeoutNs)
+      closeClient(c, "it sent " + std::to_string(c.rx.size()) + " bytes of a frame and not the rest within " +
+                         std::to_string(kPartialFrameTimeoutNs / 1'000'000'000) + " s");
+}
+
 bool TcpBehavior::makeRoom() {
+  // Rank: stuck mid-frame (never a whole frame) first, then never a byte; the oldest of a rank.
+  auto rank = [](const Client& c) { return c.framesIn > 0 ? 0 : c.bytesIn > 0 ? 2 : 1; };
   Client* oldest = nullptr;
   for (Client& c : clients_)
-    if (c.fd >= 0 && c.bytesIn == 0 && (oldest == nullptr || c.acceptedNs < oldest->acceptedNs)) oldest = &c;
+    if (c.fd >= 0 && rank(c) > 0 &&
+        (oldest == nullptr || rank(c) > rank(*oldest) || (rank(c) == rank(*oldest) && c.acceptedNs < oldest->acceptedNs)))
+      oldest = &c;
   if (oldest == nullptr) return false;
-  closeClient(*oldest, "an idle connection made room for a new one");
+  closeClient(*oldest, oldest->bytesIn > 0 ? "a connection that sent no whole frame made room for a new one"
+                                           : "an idle connection made room for a new one");
   std::erase_if(clients_, [](const Client& c) { return c.fd < 0; });
   return true;
 }
@@ -256,6 +270,7 @@ void TcpBehavior::readClient(Client& c) {
   }
   const bool open = config_.tcp.format == WireFormat::JsonLines ? consumeJson(c) : consumeRaw(c);
   if (!open) return;
+  c.partialSinceNs = c.rx.empty() ? 0 : c.partialSinceNs != 0 ? c.partialSinceNs : monotonicNowNs();
   if (!peerClosed) return;
   if (c.rx.empty()) closeClient(c, "the simulator closed the connection");
   else if (config_.tcp.format == WireFormat::JsonLines)
@@ -282,7 +297,7 @@ bool TcpBehavior::consumeRaw(Client& c) {
                      "does not send the prototype's layout (" + frameSummary(config_, wireLayout(config_).states) + ")");
       return false;
     }
-    publish(config_.tcp.seqElement ? decoded_.back() : 0.0);
+    publish(c, config_.tcp.seqElement ? decoded_.back() : 0.0);
   }
   c.rx.erase(c.rx.begin(), c.rx.begin() + static_cast<std::ptrdiff_t>(at));
   return true;
@@ -306,7 +321,7 @@ bool TcpBehavior::consumeJson(Client& c) {
     for (const auto& [name, value] : frame->values)
       if (auto k = stateIndex(name)) decoded_[static_cast<std::size_t>(*k)] = value;  // unknown names: ignored
     if (!checkPlausible(c)) continue;
-    publish(frame->seq.value_or(0.0));
+    publish(c, frame->seq.value_or(0.0));
   }
   c.rx.erase(c.rx.begin(), c.rx.begin() + static_cast<std::ptrdiff_t>(at));
   if (c.rx.size() > kMaxJsonLine) {
@@ -317,7 +332,8 @@ bool TcpBehavior::consumeJson(Client& c) {
   return true;
 }
 
-void TcpBehavior::publish(double seq) {
+void TcpBehavior::publish(Client& c, double seq) {
+  ++c.framesIn;
   StateSnapshot& snap = state_.back();
   std::copy(decoded_.begin(), decoded_.begin() + static_cast<std::ptrdiff_t>(snap.values.size()), snap.values.begin());
   snap.step = frames_.fetch_add(1) + 1;

@@ -31,9 +31,12 @@ class TcpBehavior final : public BehaviorBase {
   BehaviorStats stats() const override;
 
   // Simulink's Send and Receive blocks are two clients; room for strays, and when it is
-  // full the oldest client that never sent a byte makes room (idle connections must not
-  // lock the model out).
+  // full the oldest client that never sent a whole frame makes room - one stuck mid-frame
+  // first, then one that never sent a byte (idle connections must not lock the model out).
   static constexpr std::size_t kMaxClients = 16;
+  // A client holding part of a frame this long is dropped: a model sends a frame at once
+  // (issue 30: 16 clients that each sent one byte locked the model out for the whole run).
+  static constexpr TimestampNs kPartialFrameTimeoutNs = 2'000'000'000;
   // State frames from one client that cannot be what the model means, in a row, before
   // that client is dropped: random bytes are not product state.
   static constexpr int kMaxImplausibleInARow = 3;
@@ -45,6 +48,8 @@ class TcpBehavior final : public BehaviorBase {
     TimestampNs acceptedNs = 0;
     std::uint64_t bytesIn = 0;
     int implausibleInARow = 0;
+    std::uint64_t framesIn = 0;       // state frames shown
+    TimestampNs partialSinceNs = 0;   // since when rx holds part of a frame (0: none)
   };
   TcpBehavior() = default;
   void run();
@@ -52,10 +57,11 @@ class TcpBehavior final : public BehaviorBase {
   void readClient(Client& c);
   bool consumeRaw(Client& c);   // false: the connection was closed
   bool consumeJson(Client& c);
-  void publish(double seq);
+  void publish(Client& c, double seq);
   // The state frame just decoded, against what the prototype declares (warned once).
   bool checkPlausible(Client& c);  // false: do not publish this frame
-  bool makeRoom();                 // closes the oldest silent client; false when there is none
+  bool makeRoom();                 // closes the oldest client that sent no frame; false when there is none
+  void dropStalledClients();       // those holding part of a frame past kPartialFrameTimeoutNs
   // Reads of a size no whole number of frames makes suggest another element count.
   void checkBurst(std::size_t bytes);
   void closeClient(Client& c, const std::string& why);

@@ -79,7 +79,9 @@ std::string RunStats::toJson() const {
     if (!behavior.reason.empty()) j["behavior"]["reason"] = behavior.reason;
     if (behavior.kind == "tcp") {
       j["behavior"]["connections"] = behavior.connections;
-      j["behavior"]["model_connected"] = behavior.connections > 0;
+      // A model that talks: one state frame shown at least. A client that connected and
+      // sent a byte is not the model (issue 30: strays made this true).
+      j["behavior"]["model_connected"] = behavior.steps > 0;
       j["behavior"]["frames_rejected"] = behavior.framesRejected;
       j["behavior"]["frames_implausible"] = behavior.framesImplausible;
     }
