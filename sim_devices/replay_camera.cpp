@@ -1,5 +1,7 @@
 #include "sim_devices/replay_camera.hpp"
 
+#include "hal/camera_rate.hpp"
+
 
 #include <opencv2/imgcodecs.hpp>
 #include <thread>
@@ -115,7 +117,8 @@ Result<FrameLease> ReplayCamera::acquire(TimestampNs timeoutNs) {
   if (realtime_) {
     const TimestampNs due = playbackStartNs_ + (r.timestampLeft - frames_.front().timestampLeft);
     const TimestampNs wait = due - monotonicNowNs();
-    if (wait > timeoutNs) return fail(ErrorCode::Timeout, "camera '" + life_.name() + "': no frame within the timeout");
+    if (wait > timeoutNs)
+      return fail(ErrorCode::Timeout, noFrameWithin("camera '" + life_.name() + "'", nsToSeconds(timeoutNs), mode_.fps));
     if (wait > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(wait));
   }
   FramePool::Slot* slot = pool_.take();

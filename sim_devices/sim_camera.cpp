@@ -1,5 +1,7 @@
 #include "sim_devices/sim_camera.hpp"
 
+#include "hal/camera_rate.hpp"
+
 #include <cmath>
 #include <thread>
 
@@ -83,9 +85,8 @@ Result<std::unique_ptr<StereoCamera>> SimCamera::create(const DeviceRequest& req
   if (!render) return std::unexpected(render.error());
   auto faults = parseFaults(p);
   if (!faults) return std::unexpected(faults.error());
-  auto fps = p.getOr<double>("fps", 30.0);
+  auto fps = readCameraFps(p, "fps", 30.0);
   if (!fps) return std::unexpected(fps.error());
-  if (*fps <= 0 || *fps > 240) return p.at("fps").value()->error("must be in (0, 240]");
   auto buffers = p.getOr<int>("buffers", 4);
   if (!buffers) return std::unexpected(buffers.error());
   if (*buffers < 2 || *buffers > 32) return p.at("buffers").value()->error("must be 2..32");
@@ -199,7 +200,8 @@ Result<FrameLease> SimCamera::acquire(TimestampNs timeoutNs) {
       index = due;
     }
     const double wait = index / mode_.fps - clock_->now();
-    if (wait > nsToSeconds(timeoutNs)) return fail(ErrorCode::Timeout, "camera '" + life_.name() + "': no frame within the timeout");
+    if (wait > nsToSeconds(timeoutNs))
+      return fail(ErrorCode::Timeout, noFrameWithin("camera '" + life_.name() + "'", nsToSeconds(timeoutNs), mode_.fps));
     if (wait > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wait));
   }
   for (;; ++index) {

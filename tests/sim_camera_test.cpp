@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
+#include "hal/camera_rate.hpp"
 #include "hal/ground_truth.hpp"
 #include "runtime/tracking/apriltag_detector.hpp"
 #include "sim_devices/register_cameras.hpp"
@@ -201,8 +202,15 @@ TEST(SimCamera, ADroppedEyeGoesOnMonoUntilItIsBack) {
 TEST(SimCamera, BadCameraConfigNamesTheKey) {
   auto cam = openCamera(configWithCamera("    fps: -5\n"));
   ASSERT_FALSE(cam);
-  EXPECT_NE(cam.error().message.find("test:rig:5: devices.camera.fps: must be in (0, 240]"), std::string::npos)
+  EXPECT_NE(cam.error().message.find("test:rig:5: devices.camera.fps: must be within [1, 240] fps"), std::string::npos)
       << cam.error().message;
+  // Issue 30: 0.2 fps passed, and every frame then came after the frame loop's 1 s wait.
+  auto slow = openCamera(configWithCamera("    fps: 0.2\n"));
+  ASSERT_FALSE(slow);
+  EXPECT_NE(slow.error().message.find("devices.camera.fps: must be within [1, 240] fps"), std::string::npos)
+      << slow.error().message;
+  EXPECT_EQ(noFrameWithin("camera 'camera'", 1, 0.2),
+            "camera 'camera': no frame within the timeout of 1 s at 0.2 fps (a frame every 5 s)");
   ParamNode missingCalib = test::withSection(test::loadDefaultConfig(), "rig", "devices:\n  camera:\n    backend: sim\n    calibration: /nonexistent.yaml\n");
   auto c2 = openCamera(missingCalib);
   ASSERT_FALSE(c2);

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "hal/camera_rate.hpp"
+
 namespace imp::drivers {
 
 std::uint32_t fourcc(const std::string& c) {
@@ -140,7 +142,7 @@ Result<CapturedBuffer> V4l2Capture::dequeue(int timeoutMs) {
   const TimestampNs deadline = monotonicNowNs() + static_cast<TimestampNs>(timeoutMs) * 1'000'000;
   for (int waitMs = timeoutMs;; waitMs = static_cast<int>(std::max<TimestampNs>(0, deadline - monotonicNowNs()) / 1'000'000)) {
     const int ready = io_->poll(fd_, waitMs);
-    if (ready == 0) return fail(ErrorCode::Timeout, device_ + ": no frame within " + std::to_string(timeoutMs) + " ms");
+    if (ready == 0) return fail(ErrorCode::Timeout, noFrameWithin(device_, timeoutMs / 1000.0, fps_));
     if (ready < 0) return fail(ErrorCode::Io, device_ + ": poll: " + std::strerror(errno));
     auto got = dequeueOnce();
     if (!got) return std::unexpected(got.error());

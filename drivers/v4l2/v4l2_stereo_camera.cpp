@@ -12,6 +12,7 @@
 #include "drivers/v4l2/stereo_pairer.hpp"
 #include "drivers/v4l2/v4l2_capture.hpp"
 #include "drivers/v4l2/v4l2_eye.hpp"
+#include "hal/camera_rate.hpp"
 #include "runtime/core/calibration_io.hpp"
 #include "runtime/core/config_files.hpp"
 #include "runtime/core/frame_pool.hpp"
@@ -183,7 +184,7 @@ Result<CaptureConfig> captureConfig(const ParamNode& p, const char* eye) {
   if (auto s = (*eyeNode)->checkKeys({"device"}); !s) return std::unexpected(s.error());
   auto device = (*eyeNode)->get<std::string>("device");
   auto w = p.getOr<int>("width", 800), h = p.getOr<int>("height", 600), b = p.getOr<int>("buffers", 4);
-  auto fps = p.getOr<double>("fps", 30.0);
+  auto fps = readCameraFps(p, "fps", 30.0);
   auto format = p.getOr<std::string>("format", "YUYV");
   for (const Error* e : {device ? nullptr : &device.error(), w ? nullptr : &w.error(), h ? nullptr : &h.error(),
                          b ? nullptr : &b.error(), fps ? nullptr : &fps.error(), format ? nullptr : &format.error()})
