@@ -45,6 +45,15 @@ TEST(Json, DuplicateKeysAreRefusedNamingTheKey) {
   EXPECT_TRUE(apart) << apart.error().message;
 }
 
+// Build §2 of issue 30: a text nested past 100 levels is refused, not built.
+TEST(Json, NestingPastTheBoundIsRefused) {
+  auto deep = parseJson(std::string(200000, '[') + std::string(200000, ']'), "request");
+  ASSERT_FALSE(deep);
+  EXPECT_EQ(deep.error().message, "request: nested deeper than 100 levels");
+  auto fine = parseJson(std::string(50, '[') + std::string(50, ']'), "request");
+  EXPECT_TRUE(fine) << fine.error().message;
+}
+
 TEST(Json, ParseKeepsMemberOrderAndGetStringChecksTheType) {
   auto doc = parseJson(R"({"z": "last", "a": 1, "m": null})", "doc");
   ASSERT_TRUE(doc) << doc.error().message;

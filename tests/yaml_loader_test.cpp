@@ -62,6 +62,28 @@ TEST_F(YamlLoader, DuplicateKeysAreRejected) {
   EXPECT_NE(config.error().message.find("dup.yaml:2: duplicate key 'a'"), std::string::npos);
 }
 
+// Build §2 of issue 30: every parser of recursive text bounded in depth and expansion. Nine
+// levels of nine aliases make 387 million values from 300 bytes; 500 levels of nesting
+// are past any config.
+TEST_F(YamlLoader, AliasBombsAndDeepNestingAreRefused) {
+  std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i <= 9; ++i) {
+    const std::string prev = "*a" + std::to_string(i - 1);
+    bomb += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [" + prev;
+    for (int k = 1; k < 9; ++k) bomb += ", " + prev;
+    bomb += "]\n";
+  }
+  auto expanded = config::parseYaml(bomb, "bomb.yaml");
+  ASSERT_FALSE(expanded);
+  EXPECT_NE(expanded.error().message.find("bomb.yaml: more than 1000000 values once its aliases are expanded"),
+            std::string::npos)
+      << expanded.error().message;
+  auto deep = config::parseYaml(std::string(500, '[') + std::string(500, ']'), "deep.yaml");
+  ASSERT_FALSE(deep);
+  EXPECT_NE(deep.error().message.find("deep.yaml"), std::string::npos) << deep.error().message;
+  EXPECT_TRUE(config::parseYaml("a: &x {b: [1, 2]}\nc: *x\n", "alias.yaml")) << "an alias as such is fine";
+}
+
 TEST(EmbeddedConfig, TheDefaultRunAndItsIncludesAreInTheBinary) {
   auto config = config::loadYaml(config::kDefaultConfig);
   ASSERT_TRUE(config) << config.error().message;

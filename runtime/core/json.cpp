@@ -68,12 +68,22 @@ void write(const Json& value, Layout layout, int depth, std::string& out) {
   out += '}';
 }
 
+// Deeper than this no file or request of ours goes: a text nested further (a line of a
+// million '[') is refused, not built - the parser's stack and every recursive reader of
+// the value stay bounded.
+constexpr int kMaxJsonDepth = 100;
+
 // The keys seen so far in each object still open, innermost last: a key met twice in one
-// object is remembered (the first such), for parseJson to refuse the text.
+// object is remembered (the first such), for parseJson to refuse the text. Values nested
+// past kMaxJsonDepth are dropped as they are read and the text refused after.
 class DuplicateKeys {
  public:
-  bool operator()(int, Json::parse_event_t event, Json& parsed) {
+  bool operator()(int depth, Json::parse_event_t event, Json& parsed) {
     using Event = Json::parse_event_t;
+    if (depth > kMaxJsonDepth) {
+      tooDeep_ = true;
+      return false;
+    }
     if (event == Event::object_start) open_.emplace_back();
     if (event == Event::object_end && !open_.empty()) open_.pop_back();
     if (event == Event::key && !open_.empty() && !open_.back().insert(parsed.get<std::string>()).second &&
@@ -82,8 +92,10 @@ class DuplicateKeys {
     return true;
   }
   const std::optional<std::string>& first() const { return first_; }
+  bool tooDeep() const { return tooDeep_; }
 
  private:
+  bool tooDeep_ = false;
   std::vector<std::set<std::string>> open_;
   std::optional<std::string> first_;
 };
@@ -102,6 +114,9 @@ Result<Json> parseJson(std::string_view text, std::string_view what) {
     // first would shut the daemon down (issue 30).
     DuplicateKeys duplicates;
     Json value = Json::parse(text.data(), text.data() + text.size(), std::ref(duplicates));
+    if (duplicates.tooDeep())
+      return fail(ErrorCode::InvalidArgument,
+                  std::string(what) + ": nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
     if (duplicates.first())
       return fail(ErrorCode::InvalidArgument,
                   std::string(what) + ": duplicate key \"" + shortened(*duplicates.first()) + "\" (each key once)");

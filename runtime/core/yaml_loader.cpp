@@ -10,12 +10,32 @@ namespace imp::config {
 namespace {
 
 constexpr int kMaxIncludeDepth = 16;
+// Values after aliases are expanded: an alias copies its anchor's whole value, so nine
+// levels of nine aliases (a "billion laughs" of a few hundred bytes) asked for 387 million
+// nodes. No config of ours has a hundredth of this; nesting past kMaxYamlDepth is refused
+// as well (yaml-cpp stops at its own, deeper limit).
+constexpr std::size_t kMaxYamlValues = 1'000'000;
+constexpr int kMaxYamlDepth = 200;
 
 struct Converter {
   std::vector<std::string> includeStack;
+  std::size_t values = 0;
+  int depth = 0;
 
-  Result<ParamNode> convert(const YAML::Node& node, const std::string& file,
-                            const std::string& path) {
+  Result<ParamNode> convert(const YAML::Node& node, const std::string& file, const std::string& path) {
+    if (++values > kMaxYamlValues)
+      return fail(ErrorCode::InvalidArgument, file + ": more than " + std::to_string(kMaxYamlValues) +
+                                                  " values once its aliases are expanded (an alias bomb?)");
+    if (depth >= kMaxYamlDepth)
+      return fail(ErrorCode::InvalidArgument, file + ":" + std::to_string(node.Mark().line + 1) + ": nested deeper than " +
+                                                  std::to_string(kMaxYamlDepth) + " levels");
+    ++depth;
+    auto converted = convertNode(node, file, path);
+    --depth;
+    return converted;
+  }
+
+  Result<ParamNode> convertNode(const YAML::Node& node, const std::string& file, const std::string& path) {
     const int line = node.Mark().line + 1;
     if (node.Tag() == "!include") return include(node, file, line, path);
     switch (node.Type()) {
