@@ -183,10 +183,15 @@ imp_test(bench_cli_test SOURCES bench_cli_test.cpp LIBS imp_core)
 add_dependencies(bench_cli_test imp)
 imp_test(long_tier_test SOURCES long_tier_test.cpp LIBS imp_core LABELS long)
 add_dependencies(long_tier_test imp imp_fmus)
+# They run only with IMP_LONG_TIER set (the long preset): a plain `ctest` reports them skipped.
+set(long_skip_file ${CMAKE_CURRENT_BINARY_DIR}/long_tier_test_skip.cmake)
+file(WRITE ${long_skip_file} "if(long_tier_test_TESTS)\n  set_tests_properties(\${long_tier_test_TESTS} PROPERTIES SKIP_REGULAR_EXPRESSION \"\\\\[  SKIPPED \\\\]\")\nendif()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${long_skip_file})
 
-# Issue 17's bad inputs, each once: exit 2 naming the key, or the right result.
+# The run's contact sheet, built from runtime/app's source alone.
 imp_test(contact_sheet_test SOURCES contact_sheet_test.cpp ${PROJECT_SOURCE_DIR}/runtime/app/contact_sheet.cpp
          LIBS imp_hal imp_core opencv_core opencv_imgproc opencv_imgcodecs)
+# Issue 17's bad inputs, each once: exit 2 naming the key, or the right result.
 imp_test(hostile_input_test SOURCES hostile_input_test.cpp)
 add_dependencies(hostile_input_test imp imp_fmus)
 imp_test(sample_series_test SOURCES sample_series_test.cpp LABELS sanitized)

@@ -3,6 +3,7 @@
 // never a speed (the figures are the benchmarks' to print, the machines are shared).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -11,6 +12,16 @@
 
 namespace imp::test {
 namespace {
+
+// Only in the long tier (`ctest --preset long` sets IMP_LONG_TIER): a plain `ctest`, which
+// has no label filter, must not start minutes of benchmarks.
+class LongTierOnly : public ::testing::Environment {
+ public:
+  void SetUp() override {
+    if (std::getenv("IMP_LONG_TIER") == nullptr) GTEST_SKIP() << "the long tier: ctest --preset long";
+  }
+};
+const auto* const kLongTierOnly = ::testing::AddGlobalTestEnvironment(new LongTierOnly);
 
 json::Json readJson(const std::filesystem::path& file) {
   std::ifstream in(file);

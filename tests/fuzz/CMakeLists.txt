@@ -34,9 +34,13 @@ function(imp_fuzz name)
   else()
     set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 300)
   endif()
-  add_test(NAME fuzz_long.${name} COMMAND ${target} -max_total_time=${IMP_FUZZ_LONG_SECONDS} ${common} ${found} ${seeds})
+  # Run by the long tier only (IMP_LONG_TIER, set by the fuzz-long preset): a plain `ctest`
+  # in this build skips it rather than fuzzing for 10 minutes.
+  add_test(NAME fuzz_long.${name}
+           COMMAND sh -c "[ -n \"$IMP_LONG_TIER\" ] || { echo 'the long tier: ctest --preset fuzz-long'; exit 77; }; exec \"$0\" \"$@\""
+                   $<TARGET_FILE:${target}> -max_total_time=${IMP_FUZZ_LONG_SECONDS} ${common} ${found} ${seeds})
   math(EXPR long_timeout "${IMP_FUZZ_LONG_SECONDS} + 300")
-  set_tests_properties(fuzz_long.${name} PROPERTIES LABELS "long;fuzz" TIMEOUT ${long_timeout})
+  set_tests_properties(fuzz_long.${name} PROPERTIES LABELS "long;fuzz" TIMEOUT ${long_timeout} SKIP_RETURN_CODE 77)
 endfunction()
 
 imp_fuzz(run_config LIBS imp_app imp_sim imp_core)
