@@ -27,8 +27,10 @@ CLI::App* addBenchBehavior(CLI::App& bench, BenchBehaviorArgs& args) {
   CLI::App* behavior = bench.add_subcommand("behavior", "Event->state latency over the FMU host and the TCP link");
   behavior->add_option("--config", args.config, "Run config whose prototype.behavior is measured")->capture_default_str();
   behavior->add_flag("--json", args.json, "Print the figures as JSON");
-  behavior->add_option("--events", args.options.fmuEvents, "Events timed through the FMU host")->capture_default_str();
-  behavior->add_option("--round-trips", args.options.tcpEvents, "Round trips timed over the TCP link")->capture_default_str();
+  behavior->add_option("--events", args.options.fmuEvents, "Events timed through the FMU host")->capture_default_str()
+      ->check(CLI::Range(1, 1'000'000));
+  behavior->add_option("--round-trips", args.options.tcpEvents, "Round trips timed over the TCP link")->capture_default_str()
+      ->check(CLI::Range(1, 1'000'000));
   return behavior;
 }
 

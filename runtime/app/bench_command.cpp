@@ -61,11 +61,12 @@ int benchDetect(const DetectArgs& args) {
 CLI::App* trackingOptions(CLI::App& bench, TrackingArgs& a) {
   CLI::App* t = bench.add_subcommand("tracking", "Dissertation 3.1.4: mono/stereo x linear/LM pose accuracy and time vs OpenCV");
   t->add_flag("--json", a.json, "Print figures as JSON");
-  t->add_option("--positions", a.options.positions, "Positions on the spiral")->capture_default_str();
-  t->add_option("--runs", a.options.runs, "Noise draws per position")->capture_default_str();
-  t->add_option("--noise", a.options.noisePx, "Corner noise, uniform +- px")->capture_default_str();
-  t->add_option("--marker-size", a.options.markerSizeM, "Marker edge in metres")->capture_default_str();
-  t->add_option("--huber", a.options.huberPx, "LM Huber threshold in px (0 = least squares)")->capture_default_str();
+  t->add_option("--positions", a.options.positions, "Positions on the spiral")->capture_default_str()->check(CLI::Range(1, 100'000));
+  t->add_option("--runs", a.options.runs, "Noise draws per position")->capture_default_str()->check(CLI::Range(1, 10'000));
+  t->add_option("--noise", a.options.noisePx, "Corner noise, uniform +- px")->capture_default_str()->check(finiteWithin(0, 100));
+  t->add_option("--marker-size", a.options.markerSizeM, "Marker edge in metres")->capture_default_str()->check(finiteWithin(0.005, 2));
+  t->add_option("--huber", a.options.huberPx, "LM Huber threshold in px (0 = least squares)")->capture_default_str()
+      ->check(finiteWithin(0, 100));
   t->add_option("--seed", a.options.seed, "Random seed")->capture_default_str();
   t->add_option("--out", a.out, "Directory for the CSV and PNG plots")->capture_default_str();
   return t;
@@ -74,10 +75,11 @@ CLI::App* trackingOptions(CLI::App& bench, TrackingArgs& a) {
 CLI::App* detectOptions(CLI::App& bench, DetectArgs& a) {
   CLI::App* d = bench.add_subcommand("detect", "Tag detection on sim frames: AprilTag full frame vs ROI vs ArUco");
   d->add_flag("--json", a.json, "Print figures as JSON");
-  d->add_option("--frames", a.frames, "Stereo frames of the scenario")->capture_default_str();
-  d->add_option("--decimate", a.detector.decimate, "AprilTag quad decimation")->capture_default_str();
+  d->add_option("--frames", a.frames, "Stereo frames of the scenario")->capture_default_str()->check(CLI::Range(1, 1'000'000));
+  d->add_option("--decimate", a.detector.decimate, "AprilTag quad decimation")->capture_default_str()->check(finiteWithin(1, 8));
   d->add_option("--min-white-black-diff", a.detector.minWhiteBlackDiff,
-                "AprilTag: least local contrast (grey levels) thresholded")->capture_default_str();
+                "AprilTag: least local contrast (grey levels) thresholded")->capture_default_str()
+      ->check(CLI::Range(0, 255));
   d->add_option("--config", a.config, "Run config whose sim camera renders the frames")->capture_default_str();
   return d;
 }

@@ -72,7 +72,8 @@ void printTable(const SoakResult& r) {
 CLI::App* addBenchSoak(CLI::App& bench, BenchSoakArgs& args) {
   CLI::App* s = bench.add_subcommand("soak", "A long run in the daemon's configuration: what grows (memory, fds, threads)");
   s->add_option("--frames", args.frames, "Frames to run")->capture_default_str()->check(CLI::Range(std::uint64_t{1}, kMaxFrames));
-  s->add_option("--warmup", args.warmupFrames, "Frames before the baseline is taken")->capture_default_str();
+  s->add_option("--warmup", args.warmupFrames, "Frames before the baseline is taken")->capture_default_str()
+      ->check(CLI::Range(std::uint64_t{0}, kMaxFrames));
   s->add_option("--config", args.config, "Run config")->capture_default_str();
   s->add_flag("--render", args.render, "Composite every frame (llvmpipe: slow)");
   s->add_flag("--json", args.json, "Print the figures as JSON");

@@ -69,7 +69,7 @@ CLI::App* addCalibrateColor(CLI::App& calibrate, CalibrateColorArgs& args) {
   cmd->add_option("--image", args.images, "Image(s) showing the glove (PNG/JPEG, as the camera sees it)");
   cmd->add_option("--mask", args.masks, "Mask image(s), one per --image: >= 128 glove, 0 background, between: ignored");
   cmd->add_option("--rect", args.rect, "Glove rectangle in every image: x y width height (pixels)")->expected(4);
-  cmd->add_option("--threshold", args.threshold, "Threshold t of the score")->capture_default_str();
+  cmd->add_option("--threshold", args.threshold, "Threshold t of the score")->capture_default_str()->check(finiteWithin(0.001, 1));
   cmd->add_option("--write", args.write, "Write the result as a vision YAML file (keeps its fingertip section)");
   cmd->add_option("--preview", args.preview, "Write the first image with the key region tinted (PNG)");
   cmd->add_flag("--json", args.json, "Print machine-readable figures");

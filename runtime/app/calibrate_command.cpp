@@ -98,7 +98,7 @@ int exportRosFile(const ExportRosArgs& a) {
 
 void targetOptions(CLI::App* cmd, CalibrateArgs& a) {
   cmd->add_option("--chessboard", a.chessboard, "Chessboard inner corners, COLSxROWS (e.g. 9x6)");
-  cmd->add_option("--square", a.square, "Chessboard square edge in metres");
+  cmd->add_option("--square", a.square, "Chessboard square edge in metres")->check(finiteWithin(0.001, 1));
   cmd->add_option("--board", a.board, "Planar AprilTag board YAML instead of a chessboard");
   cmd->add_option("--out", a.out, "Calibration file to write (OpenCV FileStorage YAML)")->required();
   cmd->add_option("--ros-camera-info", a.rosDir, "Also write ROS camera_info YAML into this directory");
