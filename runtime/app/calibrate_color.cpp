@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "runtime/app/command.hpp"
 #include "runtime/calibration/color_calibration.hpp"
 #include "runtime/calibration/color_calibration_live.hpp"
 #include "runtime/core/image_write.hpp"
