@@ -80,9 +80,9 @@ class FileDisplay final : public Display {
     cv::hconcat(left, right, videoFrame_);
     if (videoFrame_.channels() == 1) cv::cvtColor(videoFrame_, videoFrame_, cv::COLOR_GRAY2BGR);
     if (!writer_.isOpened()) {
-      // A new file of our own at the name, which the writer opens by its /proc/self/fd
-      // name: a link planted at frames.avi is replaced, its target never written.
-      auto file = files::NewFile::create(video_);
+      // A new file of our own, which the writer opens at its temporary name (it wants one
+      // ending in .avi) and which then replaces whatever is at frames.avi - a link too.
+      auto file = files::NewFile::createUnplaced(video_);
       if (!file) return std::unexpected(file.error());
       videoFile_.emplace(std::move(*file));
       try {
@@ -92,6 +92,7 @@ class FileDisplay final : public Display {
         return fail(ErrorCode::Io, video_ + ": " + e.msg);
       }
       if (!writer_.isOpened()) return fail(ErrorCode::Io, video_ + ": cannot open for writing (Motion-JPEG AVI)");
+      if (auto s = videoFile_->place(); !s) return writer_.release(), s;
     }
     writer_.write(videoFrame_);
     return {};

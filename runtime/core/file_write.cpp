@@ -17,9 +17,9 @@ namespace {
 // path (the parallel sessions of imp study simulate keeping study.yaml) truncated each
 // other's and the second rename found none ("cannot replace it: No such file or directory").
 // O_EXCL refuses whatever is at the name, a planted link included.
-Result<std::pair<int, std::string>> createTemporary(const std::string& path) {
+Result<std::pair<int, std::string>> createTemporary(const std::string& path, const std::string& extension = "") {
   static std::atomic<unsigned> serial{0};
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(serial++);
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(serial++) + extension;
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) return fail(ErrorCode::Io, path + ": cannot write: " + writeFailureReason(tmp, errno));
   return std::pair{fd, tmp};
@@ -79,19 +79,44 @@ Result<NewFile> NewFile::create(const std::string& path) {
   return NewFile(tmp->first, path);
 }
 
-NewFile::NewFile(NewFile&& other) noexcept : fd_(other.fd_), path_(std::move(other.path_)) { other.fd_ = -1; }
+Result<NewFile> NewFile::createUnplaced(const std::string& path) {
+  auto tmp = createTemporary(path, std::filesystem::path(path).extension().string());
+  if (!tmp) return std::unexpected(tmp.error());
+  return NewFile(tmp->first, path, tmp->second);
+}
+
+Status NewFile::place() {
+  if (temporary_.empty()) return {};
+  // The name the library opened must still be our file, not a link put there since.
+  struct stat ours {}, named {};
+  if (::fstat(fd_, &ours) != 0 || ::lstat(temporary_.c_str(), &named) != 0 || ours.st_ino != named.st_ino ||
+      ours.st_dev != named.st_dev)
+    return fail(ErrorCode::Io, path_ + ": its temporary " + temporary_ + " was replaced while it was opened");
+  auto placed = putInPlace(temporary_, path_);
+  temporary_.clear();
+  return placed;
+}
+
+NewFile::NewFile(NewFile&& other) noexcept
+    : fd_(other.fd_), path_(std::move(other.path_)), temporary_(std::move(other.temporary_)) {
+  other.fd_ = -1;
+  other.temporary_.clear();
+}
 
 NewFile& NewFile::operator=(NewFile&& other) noexcept {
   if (this != &other) {
-    if (fd_ >= 0) ::close(fd_);
+    this->~NewFile();
     fd_ = other.fd_;
     path_ = std::move(other.path_);
+    temporary_ = std::move(other.temporary_);
     other.fd_ = -1;
+    other.temporary_.clear();
   }
   return *this;
 }
 
 NewFile::~NewFile() {
+  if (!temporary_.empty()) ::unlink(temporary_.c_str());  // never placed: no file is left behind
   if (fd_ >= 0) ::close(fd_);
 }
 

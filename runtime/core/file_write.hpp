@@ -23,9 +23,16 @@ Status writeAtomically(const std::string& path, std::string_view text, Sync sync
 // at `path` at once, replacing what was there (a link too, not its target). `openPath()`
 // names the open file for libraries that open by name (OpenCV's writers, std::ofstream):
 // /proc/self/fd/N, which is this very file whatever happens to `path` later.
+//
+// createUnplaced is for a library that opens by a name it checks (OpenCV's AVI writer wants
+// one ending in .avi): the file stays at its temporary name, which ends in `path`'s
+// extension and is what openPath() names, until place() - called once the library has it
+// open - renames it to `path`.
 class NewFile {
  public:
   static Result<NewFile> create(const std::string& path);
+  static Result<NewFile> createUnplaced(const std::string& path);
+  Status place();
   NewFile(NewFile&& other) noexcept;
   NewFile& operator=(NewFile&& other) noexcept;
   NewFile(const NewFile&) = delete;
@@ -34,12 +41,14 @@ class NewFile {
 
   int fd() const { return fd_; }
   const std::string& path() const { return path_; }
-  std::string openPath() const { return "/proc/self/fd/" + std::to_string(fd_); }
+  std::string openPath() const { return temporary_.empty() ? "/proc/self/fd/" + std::to_string(fd_) : temporary_; }
 
  private:
-  NewFile(int fd, std::string path) : fd_(fd), path_(std::move(path)) {}
+  NewFile(int fd, std::string path, std::string temporary = "")
+      : fd_(fd), path_(std::move(path)), temporary_(std::move(temporary)) {}
   int fd_ = -1;
   std::string path_;
+  std::string temporary_;  // while unplaced
 };
 
 // Whether a file can be written at `path` - its folder exists and is writable, and `path`

@@ -10,8 +10,8 @@
 
 namespace imp::study {
 
-// Each eye's file a new one of our own at its name (file_write.hpp), which the writer
-// opens by its /proc/self/fd name: a link planted at left.avi is never written through.
+// Each eye's file a new one of our own (file_write.hpp), which the writer opens at its
+// temporary name and which then replaces what is at left.avi - a link too, not its target.
 struct VideoWriters {
   std::optional<files::NewFile> leftFile, rightFile;
   cv::VideoWriter left, right;
@@ -63,9 +63,9 @@ void SessionVideo::offer(const CompositedFrame& frame) {
 
 bool SessionVideo::openWriters(const cv::Size& size) {
   const int fourcc = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
-  auto left = files::NewFile::create(dir_ + "/left.avi");
+  auto left = files::NewFile::createUnplaced(dir_ + "/left.avi");
   if (!left) return stats_.error = left.error().message, false;
-  auto right = files::NewFile::create(dir_ + "/right.avi");
+  auto right = files::NewFile::createUnplaced(dir_ + "/right.avi");
   if (!right) return stats_.error = right.error().message, false;
   writers_->leftFile.emplace(std::move(*left));
   writers_->rightFile.emplace(std::move(*right));
@@ -76,9 +76,11 @@ bool SessionVideo::openWriters(const cv::Size& size) {
     stats_.error = dir_ + ": " + e.msg;
     return false;
   }
-  if (writers_->left.isOpened() && writers_->right.isOpened()) return true;
-  stats_.error = dir_ + "/left.avi, right.avi: cannot open for writing (Motion-JPEG AVI)";
-  return false;
+  if (!writers_->left.isOpened() || !writers_->right.isOpened())
+    return stats_.error = dir_ + "/left.avi, right.avi: cannot open for writing (Motion-JPEG AVI)", false;
+  for (auto* file : {&writers_->leftFile, &writers_->rightFile})
+    if (auto s = (*file)->place(); !s) return stats_.error = s.error().message, false;
+  return true;
 }
 
 void SessionVideo::encodeLoop() {
