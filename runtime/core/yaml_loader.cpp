@@ -17,15 +17,24 @@ constexpr int kMaxIncludeDepth = 16;
 constexpr std::size_t kMaxYamlValues = 1'000'000;
 constexpr int kMaxYamlDepth = 200;
 
+// The values of `node` once its aliases are expanded, counted up to just past
+// kMaxYamlValues: counted before converting, which costs far more a value (a path each).
+std::size_t countValues(const YAML::Node& node, std::size_t counted, int depth) {
+  if (++counted > kMaxYamlValues || depth > kMaxYamlDepth) return counted;
+  if (!node.IsSequence() && !node.IsMap()) return counted;
+  for (const auto& child : node) {
+    counted = countValues(node.IsMap() ? child.second : child, counted, depth + 1);
+    if (counted > kMaxYamlValues) break;
+  }
+  return counted;
+}
+
 struct Converter {
   std::vector<std::string> includeStack;
   std::size_t values = 0;
   int depth = 0;
 
   Result<ParamNode> convert(const YAML::Node& node, const std::string& file, const std::string& path) {
-    if (++values > kMaxYamlValues)
-      return fail(ErrorCode::InvalidArgument, file + ": more than " + std::to_string(kMaxYamlValues) +
-                                                  " values once its aliases are expanded (an alias bomb?)");
     if (depth >= kMaxYamlDepth)
       return fail(ErrorCode::InvalidArgument, file + ":" + std::to_string(node.Mark().line + 1) + ": nested deeper than " +
                                                   std::to_string(kMaxYamlDepth) + " levels");
@@ -33,6 +42,14 @@ struct Converter {
     auto converted = convertNode(node, file, path);
     --depth;
     return converted;
+  }
+
+  // A file's values, its includes' added, within kMaxYamlValues: checked before converting.
+  Status budget(const YAML::Node& root, const std::string& file) {
+    values += countValues(root, 0, 0);
+    if (values <= kMaxYamlValues) return {};
+    return fail(ErrorCode::InvalidArgument, file + ": more than " + std::to_string(kMaxYamlValues) +
+                                                " values once its aliases are expanded (an alias bomb?)");
   }
 
   Result<ParamNode> convertNode(const YAML::Node& node, const std::string& file, const std::string& path) {
@@ -101,6 +118,7 @@ struct Converter {
                                                   std::to_string(e.mark.column + 1) +
                                                   ": YAML syntax error: " + e.msg);
     }
+    if (auto s = budget(root, file); !s) return std::unexpected(s.error());
     includeStack.push_back(file);
     auto converted = convert(root, file, path);
     includeStack.pop_back();
@@ -120,7 +138,9 @@ Result<ParamNode> parseYaml(const std::string& text, const std::string& fileLabe
     return fail(ErrorCode::InvalidArgument,
                 fileLabel + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
-  return Converter{{fileLabel}}.convert(root, fileLabel, "");
+  Converter converter{{fileLabel}};
+  if (auto s = converter.budget(root, fileLabel); !s) return std::unexpected(s.error());
+  return converter.convert(root, fileLabel, "");
 }
 
 }  // namespace imp::config
