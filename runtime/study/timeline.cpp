@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "runtime/core/file_write.hpp"
@@ -16,6 +17,8 @@ namespace {
 
 // Lines already in an existing timeline: a continued session keeps its numbering.
 std::uint64_t countLines(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return 0;  // a device (/dev/full) reads forever
   std::ifstream in(path);
   std::uint64_t n = 0;
   for (std::string line; std::getline(in, line);)
