@@ -18,8 +18,6 @@
 namespace imp::app {
 namespace {
 
-constexpr int kExitOk = 0, kExitFailure = 1, kExitUsage = 2;
-
 int usage(const std::string& message) {
   std::cerr << "imp calibrate color: " << message << "\n";
   return kExitUsage;
