@@ -93,20 +93,21 @@ TEST(Cli, RunWritesFramesAndStats) {
 }
 
 // Issue 30: links planted inside --out (frames.avi, a frame's PNG, contact_sheet.png) were
-// followed and their targets overwritten. Each is replaced by a file of the run's own.
+// followed and their targets overwritten. Each is replaced by a file of the run's own (the
+// display writes every 5th frame: frame_000000.png is one).
 TEST(Cli, RunNeverWritesThroughALinkInItsOutput) {
   const auto out = std::filesystem::temp_directory_path() / ("imp_cli_links_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);
   std::filesystem::create_directories(out / "frames");
   const auto victim = std::filesystem::temp_directory_path() / ("imp_cli_victim_" + std::to_string(::getpid()));
   std::ofstream(victim) << "keep me";
-  for (const char* name : {"frames.avi", "frames/frame_000001.png", "contact_sheet.png", "stats.json"})
+  for (const char* name : {"frames.avi", "frames/frame_000000.png", "contact_sheet.png", "stats.json"})
     std::filesystem::create_symlink(victim, out / name);
   auto r = runImp("run --pace fast --config " + kConfig + " --frames 4 --out " + out.string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   std::ifstream in(victim);
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "keep me");
-  for (const char* name : {"frames.avi", "frames/frame_000001.png", "contact_sheet.png", "stats.json"}) {
+  for (const char* name : {"frames.avi", "frames/frame_000000.png", "contact_sheet.png", "stats.json"}) {
     EXPECT_FALSE(std::filesystem::is_symlink(out / name)) << name;
     EXPECT_GT(std::filesystem::file_size(out / name), 100u) << name;
   }
