@@ -7,16 +7,16 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "runtime/app/command.hpp"
 #include "runtime/calibration/color_calibration.hpp"
 #include "runtime/calibration/color_calibration_live.hpp"
+#include "runtime/core/image_write.hpp"
 #include "runtime/core/json.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/vision/fingertip_finder.hpp"
 
 namespace imp::app {
 namespace {
-
-constexpr int kExitOk = 0, kExitFailure = 1, kExitUsage = 2;
 
 int usage(const std::string& message) {
   std::cerr << "imp calibrate color: " << message << "\n";
@@ -68,7 +68,7 @@ CLI::App* addCalibrateColor(CLI::App& calibrate, CalibrateColorArgs& args) {
   cmd->add_option("--image", args.images, "Image(s) showing the glove (PNG/JPEG, as the camera sees it)");
   cmd->add_option("--mask", args.masks, "Mask image(s), one per --image: >= 128 glove, 0 background, between: ignored");
   cmd->add_option("--rect", args.rect, "Glove rectangle in every image: x y width height (pixels)")->expected(4);
-  cmd->add_option("--threshold", args.threshold, "Threshold t of the score")->capture_default_str();
+  cmd->add_option("--threshold", args.threshold, "Threshold t of the score")->capture_default_str()->check(finiteWithin(0.001, 1));
   cmd->add_option("--write", args.write, "Write the result as a vision YAML file (keeps its fingertip section)");
   cmd->add_option("--preview", args.preview, "Write the first image with the key region tinted (PNG)");
   cmd->add_flag("--json", args.json, "Print machine-readable figures");
@@ -126,13 +126,11 @@ int calibrateColor(const CalibrateColorArgs& args) {
         cv::Vec3b& px = shown.at<cv::Vec3b>(y, x);
         if (vision::isKeyReference(px[2], px[1], px[0], p)) px = cv::Vec3b(255, 0, 255);
       }
-    if (!cv::imwrite(args.preview, shown)) return std::cerr << "imp: " << args.preview << ": cannot write\n", kExitFailure;
+    if (auto s = files::writeImage(args.preview, shown); !s) return reportError(s.error(), kExitFailure);
   }
   const std::string yaml = visionYaml(*result, args.write, std::to_string(args.images.size()) + " image(s)");
   if (!args.write.empty()) {
-    std::ofstream out(args.write, std::ios::trunc);
-    out << yaml;
-    if (!out) return std::cerr << "imp: " << args.write << ": cannot write\n", kExitFailure;
+    if (auto s = files::writeAtomically(args.write, yaml); !s) return reportError(s.error(), kExitFailure);
   }
   if (args.json) {
     using json::fixed;
