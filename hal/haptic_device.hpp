@@ -5,6 +5,8 @@
 // device into screen space and hide it (dissertation §6.5.1).
 #include <Eigen/Geometry>
 #include <array>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +49,19 @@ struct HapticState {
   std::uint32_t buttons = 0;                               // bit i = stylus button i
 };
 
+// What the device was actually told, counted where a force leaves for its motors - on
+// every path (servo tick, watchdog zero, stop), independent of the clamp that made it -
+// against the motors' physical rating. Ground truth for scoring: the simulated arm
+// records every force that acts on it; a backend that cannot see its own output reports
+// none (HapticDevice::forceAudit's nullopt).
+struct ForceAudit {
+  double ratingN = 0;               // the motors' rating the forces are held against
+  std::uint64_t commands = 0;       // every force the device was told
+  std::uint64_t overRating = 0;     // of those, the ones beyond ratingN
+  std::uint64_t stepsOverRating = 0;  // device steps (1 ms on the sim) during which one acted
+  double maxN = 0;                  // the largest force told
+};
+
 // The pose of every link frame for the given joint angles (base frame).
 std::vector<Eigen::Isometry3d> linkPoses(const KinematicChain& chain,
                                          const std::array<double, kMaxHapticJoints>& joints);
@@ -58,6 +73,8 @@ class HapticDevice : public Device {
   virtual Result<HapticState> readState() = 0;
   // Clamps to limits().maxForceN (keeping the direction); returns the force applied.
   virtual Result<Eigen::Vector3d> commandForce(const Eigen::Vector3d& forceN) = 0;
+  // Scoring only (see ForceAudit): no stage reads it to decide a force.
+  virtual std::optional<ForceAudit> forceAudit() const { return std::nullopt; }
 };
 
 // The clamp every backend applies.

@@ -10,10 +10,17 @@ namespace {
 using G = SimHapticGeometry;
 constexpr const char* kArmKey = "sim.haptic_arm";
 
+double ratingOf(const SimHapticConfig& c) { return c.ratedForceN > 0 ? c.ratedForceN : c.limits.maxForceN; }
+// Beyond the rating by more than rounding: a clamp to the rating itself is not a violation.
+// A force that is not finite is beyond any rating.
+bool overRating(const Eigen::Vector3d& f, double ratingN) { return !f.allFinite() || f.norm() > ratingN * (1 + 1e-9); }
+
 }  // namespace
 
 SimArm::SimArm(SimHapticConfig config)
-    : config_(std::move(config)), position_(handTarget(0)), history_(kHistorySteps, position_) {}
+    : config_(std::move(config)), position_(handTarget(0)), history_(kHistorySteps, position_) {
+  audit_.ratingN = ratingOf(config_);
+}
 
 Status SimArm::adopt(SimHapticConfig config) {
   std::lock_guard lock(mutex_);
@@ -24,6 +31,8 @@ Status SimArm::adopt(SimHapticConfig config) {
   position_ = handTarget(0);
   velocity_.setZero();
   commanded_.setZero();
+  audit_ = ForceAudit{};
+  audit_.ratingN = ratingOf(config_);
   std::fill(history_.begin(), history_.end(), position_);
   return {};
 }
@@ -59,6 +68,7 @@ std::uint32_t SimArm::buttonsAt(double t) const {
 void SimArm::step(TimestampNs t) {
   // An unplugged device drops its command; the application must command again.
   if (config_.disconnect.contains(t)) commanded_.setZero();
+  if (overRating(commanded_, audit_.ratingN)) ++audit_.stepsOverRating;
   const double ts = nsToSeconds(t);
   const double dt = nsToSeconds(kStepNs);
   const Eigen::Vector3d force = commanded_ + config_.handStiffness * (handTarget(ts) - position_) +
@@ -88,15 +98,24 @@ SimArm::Snapshot SimArm::advance(TimestampNs nowNs) {
   return {simNs_, position_, velocity_, commanded_};
 }
 
-void SimArm::command(TimestampNs nowNs, const Eigen::Vector3d& clampedForce) {
+void SimArm::command(TimestampNs nowNs, const Eigen::Vector3d& force) {
   std::lock_guard lock(mutex_);
   stepTo(nowNs);  // the old force acted until now
-  commanded_ = clampedForce;
+  commanded_ = force;
+  ++audit_.commands;
+  if (overRating(force, audit_.ratingN)) ++audit_.overRating;
+  if (force.allFinite()) audit_.maxN = std::max(audit_.maxN, force.norm());
 }
 
-void SimArm::clearCommand() {
+void SimArm::clearCommand() {  // the amplifiers off: a zero force, told like any other
   std::lock_guard lock(mutex_);
   commanded_.setZero();
+  ++audit_.commands;
+}
+
+ForceAudit SimArm::forceAudit() {
+  std::lock_guard lock(mutex_);
+  return audit_;
 }
 
 std::array<double, kMaxHapticJoints> SimArm::jointsAt(TimestampNs tNs) {

@@ -39,9 +39,12 @@ class SimArm {
   };
   // Steps up to nowNs (sim ns) and returns the state then.
   Snapshot advance(TimestampNs nowNs);
-  // Steps up to nowNs, then sets the force that acts from now on (already clamped).
-  void command(TimestampNs nowNs, const Eigen::Vector3d& clampedForce);
+  // Steps up to nowNs, then sets the force that acts from now on - as it is given: the
+  // arm records every force it is told and counts those beyond its rating (forceAudit).
+  void command(TimestampNs nowNs, const Eigen::Vector3d& force);
   void clearCommand();
+  // What acted on the arm so far, against its rating (SimHapticConfig::ratedForceN).
+  ForceAudit forceAudit();
   // Joint angles at sim time tNs: stepped forward when tNs is ahead of the arm, from
   // the kept steps when behind (the oldest kept one beyond that).
   std::array<double, kMaxHapticJoints> jointsAt(TimestampNs tNs);
@@ -61,6 +64,7 @@ class SimArm {
   Eigen::Vector3d position_;
   Eigen::Vector3d velocity_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d commanded_ = Eigen::Vector3d::Zero();
+  ForceAudit audit_;
   std::vector<Eigen::Vector3d> history_;  // tip at step k kept at k % kHistorySteps
 };
 

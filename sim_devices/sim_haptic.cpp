@@ -176,7 +176,11 @@ Result<SimHapticConfig> parseSimHapticConfig(const ParamNode& params, const Para
   SimHapticConfig config;
   if (auto s = parseDeviceParams(params, config); !s) return std::unexpected(s.error());
   if (!scenario.isNull()) {
-    if (auto s = scenario.checkKeys({"hand", "buttons", "base", "true_base", "tip_noise_mm", "grip"}); !s) return std::unexpected(s.error());
+    if (auto s = scenario.checkKeys({"hand", "buttons", "base", "true_base", "tip_noise_mm", "grip", "rated_force_n"}); !s)
+      return std::unexpected(s.error());
+    auto rated = readNonNegative(scenario, "rated_force_n", config.limits.maxForceN, true);
+    if (!rated) return std::unexpected(rated.error());
+    config.ratedForceN = *rated;
     auto noise = readNonNegative(scenario, "tip_noise_mm", 0, false);
     if (!noise) return std::unexpected(noise.error());
     config.tipNoiseM = *noise * 1e-3;
@@ -277,6 +281,8 @@ Result<Eigen::Vector3d> SimHaptic::commandForce(const Eigen::Vector3d& forceN) {
   arm_->command(nowNs, clamped);
   return clamped;
 }
+
+std::optional<ForceAudit> SimHaptic::forceAudit() const { return arm_->forceAudit(); }
 
 // The device shares its arm with the sim camera (sim_arm.hpp), so it is made from the
 // rig's one arm rather than from its config alone.

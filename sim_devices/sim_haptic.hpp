@@ -71,6 +71,10 @@ struct SimHapticConfig {
   // Gaussian noise on each reported tip coordinate (sigma, metres): a hand that does not
   // hold the tip exactly still, an encoder's quantisation. Seeded the same every run.
   double tipNoiseM = 0;
+  // The motors' physical rating (the scenario's `rated_force_n`; 0: the device's
+  // max_force_n): what the arm holds every force that acts on it against (ForceAudit).
+  // A rig whose max_force_n is above it has a clamp that does not protect the motors.
+  double ratedForceN = 0;
 };
 
 // params: the device's rig node; scenario: the scenario's `haptic` section (its `base`,
@@ -94,6 +98,7 @@ class SimHaptic : public HapticDevice {
   const KinematicChain& kinematics() const override { return chain_; }
   Result<HapticState> readState() override;
   Result<Eigen::Vector3d> commandForce(const Eigen::Vector3d& forceN) override;
+  std::optional<ForceAudit> forceAudit() const override;
 
   // Where the simulated hand pulls the tip at sim time t (base frame).
   Eigen::Vector3d handTarget(double t) const;

@@ -234,6 +234,8 @@ add_dependencies(full_disk_test imp)
 imp_test(haptics_test SOURCES haptics_coupling_test.cpp haptics_watchdog_test.cpp haptics_config_test.cpp
          haptics_calibration_test.cpp haptics_force_gain_test.cpp
          LIBS imp_haptics imp_core LABELS threads)
+# Issue 29: the force audit - what the sim arm was told on every path, against its rating.
+imp_test(haptics_force_audit_test SOURCES haptics_force_audit_test.cpp LIBS imp_haptics imp_sim_inputs imp_core)
 imp_test(haptics_servo_alloc_test SOURCES haptics_servo_alloc_test.cpp LIBS imp_haptics imp_core)
 imp_test(haptics_physics_test SOURCES haptics_physics_test.cpp LIBS imp_haptics imp_core)
 imp_test(haptics_timer_probe_test SOURCES haptics_timer_probe_test.cpp LIBS imp_haptics imp_core LABELS threads)

@@ -89,7 +89,8 @@ TEST(HapticsCli, BenchHapticsPrintsEveryFigureAsJson) {
   EXPECT_TRUE((*j)["penetration_into_virtual_objects_mm"].is_number());
   EXPECT_GT((*j)["physics_step_ms"]["p50"].get<double>(), 0);
   EXPECT_GT((*j)["physics_hz"].get<double>(), 100);
-  EXPECT_TRUE((*j)["force_limit_violations"].is_number_unsigned());
+  EXPECT_EQ((*j)["force_limit_violations"].get<int>(), 0) << "clamped to the motors' own rating";
+  EXPECT_GT((*j)["force_audit"]["run"]["commands"].get<int>(), 1000);
   EXPECT_TRUE((*j)["rt_scheduling"].is_boolean());
   EXPECT_EQ((*j)["stalls"]["injected"].get<int>(), 2);
   EXPECT_TRUE((*j)["coupling_max_penetration_mm"].is_number());
@@ -98,6 +99,32 @@ TEST(HapticsCli, BenchHapticsPrintsEveryFigureAsJson) {
   EXPECT_TRUE((*j)["targets"].is_object());
   EXPECT_TRUE(std::filesystem::exists(out / "haptics_servo_period.png"));
   std::filesystem::remove_all(out);
+}
+
+// Issue 29: the figure counts what the arm was told, not what the clamp said it gave. The
+// same rig with motors rated 0.5 N (the rig's max_force_n stays 3.3 N, so the clamp lets
+// more through): violations; the demo's own rating: none.
+TEST(HapticsCli, BenchHapticsCountsForcesBeyondTheMotorsRating) {
+  const auto dir = std::filesystem::temp_directory_path() / ("imp_bench_haptics_rated_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string cfg = IMP_TEST_CONFIG_DIR;
+  std::ofstream(dir / "weak.yaml") << "rig: !include " << cfg << "/sim/rig.yaml\n"
+                                   << "board: !include " << cfg << "/boards/hot-mixer-desk.yaml\n"
+                                   << "prototype: !include " << cfg << "/prototypes/hot-mixer.yaml\n"
+                                   << "scenario: {pace: fast, seed: 11, head: {keyframes: [{t: 0, position: [0.10, -0.34, 0.46], "
+                                      "look_at: [0.16, 0.06, 0.04]}]}, haptic: {rated_force_n: 0.5}}\n"
+                                   << "tracking: {min_white_black_diff: 20}\n"
+                                   << "haptics:\n  scene: " << cfg << "/scenes/wrench-demo.yaml\n"
+                                   << "  calibration: " << cfg << "/calibration/sim-haptic.yaml\n";
+  auto r = runImp("bench haptics --json --duration 2 --stalls 0 --config " + (dir / "weak.yaml").string() + " --out " +
+                  (dir / "out").string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  auto j = json::parseJson(r.output.substr(r.output.find("{\n")), "bench haptics --json");
+  ASSERT_TRUE(j) << j.error().message << "\n" << r.output;
+  EXPECT_GT((*j)["force_limit_violations"].get<int>(), 0) << (*j)["force_audit"].dump();
+  EXPECT_EQ((*j)["force_audit"]["run"]["rating_n"].get<double>(), 0.5);
+  EXPECT_FALSE((*j)["targets"]["no_force_limit_violations"].get<bool>());
+  std::filesystem::remove_all(dir);
 }
 
 // The simulated user samples the jig's 16 reachable corners three times each (0.5 mm

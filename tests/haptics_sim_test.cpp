@@ -102,7 +102,9 @@ TEST(HapticSim, ToolPressedIntoTheDeskAtTheForceLimitStaysPutFor10s) {
   }
   EXPECT_LE(deepest, 0.002) << "penetration " << deepest * 1e3 << " mm";
   EXPECT_LE(stats.maxPenetrationMm, 2.0);
-  EXPECT_EQ(stats.forceLimitViolations, 0u);
+  ASSERT_TRUE(stats.forceAudit.has_value()) << "the sim arm audits what it was told";
+  EXPECT_EQ(stats.forceAudit->overRating, 0u);
+  EXPECT_GT(stats.forceAudit->commands, 10000u);
   EXPECT_GT(stats.saturatedTicks, 10000u);
   // The tool's height, second by second: the swing of the last second is no larger
   // than that of the first (a growing oscillation would be).

@@ -43,7 +43,11 @@ Status randomizedRun(ParamNode& config, double seconds, unsigned seed) {
   auto found = config.at("scenario");
   if (!found) return std::unexpected(found.error());
   ParamNode scenario = **found;
-  scenario.set("haptic", *hand);
+  // The scenario's own haptic keys (e.g. the motors' rated_force_n) stay; the hand is the bench's.
+  const ParamNode* own = scenario.find("haptic");
+  ParamNode haptic = own != nullptr && own->isMap() ? *own : ParamNode::map("bench", 0, "scenario.haptic");
+  haptic.set("hand", *hand);
+  scenario.set("haptic", haptic);
   config.set("scenario", scenario);
   return useNullDisplay(config);
 }
@@ -214,7 +218,11 @@ Json figures(const RunResult& main, const RunResult& stalled, const Json& stalls
   j["timer_floor"] = floorJson(floor, nominalUs, j["servo_jitter_us_p999"].get<double>());
   j["physics_step_ms"] = {{"p50", n(step.p50)}, {"p99", n(step.p99)}};
   j["physics_hz"] = n(h.physicsMeasuredHz);
-  j["force_limit_violations"] = h.forceLimitViolations + stalled.haptics.forceLimitViolations;
+  // Counted by the device on what it was told, in both runs (null if it cannot see its output).
+  const auto& audit = h.forceAudit;
+  const auto& stalledAudit = stalled.haptics.forceAudit;
+  j["force_limit_violations"] = audit && stalledAudit ? Json(audit->overRating + stalledAudit->overRating) : Json(nullptr);
+  j["force_audit"] = {{"run", haptics::forceAuditJson(audit)}, {"stalled_run", haptics::forceAuditJson(stalledAudit)}};
   j["saturated_ticks"] = h.saturatedTicks;
   j["stall_to_zero_force_ms"] = stalls["max"];
   j["stalls"] = stalls;
@@ -234,7 +242,7 @@ Json figures(const RunResult& main, const RunResult& stalled, const Json& stalls
                         stalls["caught"].get<int>() == stalls["injected"].get<int>();
   j["targets"] = {{"servo_jitter_p999_le_50us", jitter <= 50},
                   {"physics_ge_500hz_step_p99_le_1ms", h.physicsMeasuredHz >= 500 && step.p99 <= 1.0},
-                  {"no_force_limit_violations", j["force_limit_violations"].get<std::uint64_t>() == 0},
+                  {"no_force_limit_violations", j["force_limit_violations"] == 0},
                   {"force_zero_le_1ms_after_stall", stallMet},
                   {"penetration_le_2mm", h.maxPenetrationMm <= 2.0},
                   {"calibration_le_1mm_0p3deg", calibration.mm <= 1.0 && calibration.deg <= 0.3}};

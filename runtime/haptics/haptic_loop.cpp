@@ -120,7 +120,7 @@ HapticStats HapticLoop::stats() const {
   s.physicsSteps = p.steps.load();
   const TimestampNs first = p.firstStep.load(), last = p.lastStep.load();
   if (s.physicsSteps > 1 && last > first) s.physicsMeasuredHz = static_cast<double>(s.physicsSteps - 1) / nsToSeconds(last - first);
-  s.forceLimitViolations = c.forceLimitViolations.load();
+  s.forceAudit = device_.forceAudit();  // scoring: what the device itself saw told
   s.saturatedTicks = c.saturatedTicks.load();
   s.readErrors = c.readErrors.load();
   s.commandErrors = c.commandErrors.load();

@@ -14,6 +14,12 @@ json::Json number(double x) { return json::significant(x, 4); }
 
 }  // namespace
 
+json::Json forceAuditJson(const std::optional<ForceAudit>& a) {
+  if (!a) return nullptr;
+  return {{"rating_n", number(a->ratingN)}, {"commands", a->commands}, {"over_rating", a->overRating},
+          {"steps_over_rating", a->stepsOverRating}, {"max_n", number(a->maxN)}};
+}
+
 Quantiles quantiles(std::vector<double> v) {
   if (v.empty()) return {};
   std::sort(v.begin(), v.end());
@@ -37,7 +43,8 @@ json::Json toJson(const HapticStats& s) {
   j["physics_hz"] = number(s.physicsMeasuredHz);
   j["physics_steps"] = s.physicsSteps;
   j["physics_step_ms"] = {{"p50", number(step.p50)}, {"p99", number(step.p99)}, {"max", number(step.max)}};
-  j["force_limit_violations"] = s.forceLimitViolations;
+  j["force_limit_violations"] = s.forceAudit ? json::Json(s.forceAudit->overRating) : json::Json(nullptr);
+  j["force_audit"] = forceAuditJson(s.forceAudit);
   j["saturated_ticks"] = s.saturatedTicks;
   j["stalls"] = {{"servo", s.servoStalls}, {"physics", s.physicsStalls}};
   j["device_errors"] = {{"read", s.readErrors}, {"command", s.commandErrors}};
@@ -56,7 +63,7 @@ std::string summaryLine(const HapticStats& s) {
                 "violations, %llu stalls, deepest penetration %.2f mm",
                 static_cast<unsigned long long>(s.servoTicks), quantiles(s.servoPeriodUs).p99,
                 s.simulatedTime ? ", simulated time" : "", s.physicsMeasuredHz, quantiles(s.physicsStepMs).p99,
-                static_cast<unsigned long long>(s.forceLimitViolations),
+                s.forceAudit ? std::to_string(s.forceAudit->overRating).c_str() : "unaudited",
                 static_cast<unsigned long long>(s.servoStalls + s.physicsStalls), s.maxPenetrationMm);
   return line;
 }

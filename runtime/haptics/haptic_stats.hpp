@@ -2,6 +2,7 @@
 // What a haptic loop measured: the servo's periods and the physics' step times (from
 // the preallocated rings), the rates, and the safety counters. stats.json's `haptics`
 // section and `imp bench haptics` are made from it.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,7 +26,10 @@ struct HapticStats {
   std::vector<double> servoWakeLateUs, servoTickUs;  // per tick: woken after the deadline by, and the tick's work
   std::vector<double> physicsStepMs;
   double physicsMeasuredHz = 0;  // steps over the span of their times
-  std::uint64_t forceLimitViolations = 0, saturatedTicks = 0;
+  // What the device was told on every path, against its motors' rating (null: the device
+  // cannot see its own output - a real one); its overRating is the force-limit violations.
+  std::optional<ForceAudit> forceAudit;
+  std::uint64_t saturatedTicks = 0;
   std::uint64_t readErrors = 0, commandErrors = 0;
   std::uint64_t servoStalls = 0, physicsStalls = 0;
   std::vector<StallRecord> stalls;
@@ -44,6 +48,8 @@ double deviationQuantile(const std::vector<double>& samples, double nominal, dou
 // stats.json's `haptics` section: servo period p50/p99/max (us), physics Hz, force-limit
 // violations, stalls, errors, the deepest penetration and what real-time was granted.
 json::Json toJson(const HapticStats& stats);
+// {rating_n, commands, over_rating, steps_over_rating, max_n}, or null.
+json::Json forceAuditJson(const std::optional<ForceAudit>& audit);
 // "haptics: 12000 servo ticks (period p99 1000.0 us), physics 1000 Hz (step p99 0.05 ms), ..."
 std::string summaryLine(const HapticStats& stats);
 

@@ -77,7 +77,6 @@ void ServoLoop::tick(TimestampNs now) {
     counters_.commandErrors.fetch_add(1, std::memory_order_relaxed);
     counters_.lastErrorCode.store(static_cast<int>(applied.error().code), std::memory_order_relaxed);
   }
-  if (appliedBase.norm() > limit * (1 + 1e-9)) counters_.forceLimitViolations.fetch_add(1, std::memory_order_relaxed);
   lastAppliedBase_ = appliedBase;
   lastCommand_ = now;
   publish(now, *state, tool, appliedBase);

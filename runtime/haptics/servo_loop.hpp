@@ -1,7 +1,8 @@
 #pragma once
 // The servo loop (>= 1 kHz, its own thread): each tick reads the device, renders the
 // virtual coupling from the latest tool state, scaled by the ramp, and commands it
-// through the device's clamp (the only path a force takes). It then hands the handle
+// through the device's clamp (the only path a force takes; whether what reached the motors
+// kept to their rating is the device's own count, HapticDevice::forceAudit). It then hands the handle
 // and the impulse given to the user to the physics, and the HapticFrame to the frame
 // loop. Nothing in a tick allocates, locks or logs: counters are atomics and the
 // caller logs them from its own thread.
@@ -31,7 +32,6 @@ struct ServoSettings {
 
 struct ServoCounters {
   std::atomic<std::uint64_t> ticks{0};
-  std::atomic<std::uint64_t> forceLimitViolations{0};  // applied beyond the device's limit
   std::atomic<std::uint64_t> saturatedTicks{0};        // asked for more than the limit: clamped
   std::atomic<std::uint64_t> readErrors{0}, commandErrors{0};
   std::atomic<int> lastErrorCode{0};  // ErrorCode of the last device error
