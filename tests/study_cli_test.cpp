@@ -37,6 +37,25 @@ TEST(StudyCli, ReportWritesTheFilesAndPrintsJson) {
   fs::remove_all(dir);
 }
 
+// Issue 29: --errors erring is Table 5.1's count (every Min at least 1); a count it does not
+// know is a usage error naming the choices.
+TEST(StudyCli, ReportErrorsErringIsTableFiveOnesCount) {
+  const auto dir = imp::test::freshDir("imp_study_cli_erring");
+  imp::test::writeStudy(dir, imp::test::smallStudy());
+  auto r = runImp("study report " + dir.string() + " --errors erring --json");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << r.output;
+  EXPECT_EQ(j["errors_count"], "erring");
+  for (const auto& task : j["tasks"])
+    for (const auto& g : task["errors"]["groups"]) EXPECT_GE(g["min"].get<double>(), 1) << task["id"];
+  EXPECT_EQ(j["tasks"][0]["errors_all"]["groups"][0]["min"], 0);
+  auto bad = runImp("study report " + dir.string() + " --errors some");
+  EXPECT_EQ(bad.exitCode, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--errors"), std::string::npos) << bad.output;
+  fs::remove_all(dir);
+}
+
 TEST(StudyCli, BadInputExitsTwoNamingFileAndLine) {
   const auto dir = imp::test::freshDir("imp_study_cli_bad");
   auto lines = imp::test::timelineLines({"p1", "A", {{"t1", "success", 20, 0}}, {}});

@@ -11,6 +11,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "runtime/study/box_plot.hpp"
 #include "runtime/study/session_results.hpp"
 #include "tests/study_fixture.hpp"
@@ -314,6 +316,49 @@ TEST_F(SmallStudyReport, PlotsDecodeAndThePageLinksEverySession) {
   const std::string table = reportTable(report_);
   EXPECT_NE(table.find("Between groups"), std::string::npos);
   EXPECT_NE(table.find("Tukey HSD"), std::string::npos);
+}
+
+// Issue 29: Table 5.1 counts errors among the participants who made errors (every Min is
+// 1, N below the group's size); `--errors erring` asks for that count, `all` (the default)
+// for every ended task. The small study's t1 errors are A {0, 1, 2}, B {1, 2, 3}, C {0, 1, 2}.
+TEST(StudyReportErrors, ErringCountsOnlyTheParticipantsWhoMadeErrors) {
+  const fs::path dir = imp::test::freshDir("imp_study_report_erring");
+  imp::test::writeStudy(dir, imp::test::smallStudy());
+  auto results = readStudyResults(dir.string());
+  ASSERT_TRUE(results) << results.error().message;
+  const StudyReport all = analyzeStudy(*results, {}, 0.1);
+  const StudyReport erring = analyzeStudy(*results, {}, 0.1, ErrorCount::Erring);
+  const TaskAnalysis& t1 = erring.tasks[0];
+  ASSERT_EQ(t1.task.id, "t1");
+  const std::vector<std::size_t> erringN{2, 3, 2}, allN{3, 3, 3};
+  for (std::size_t g = 0; g < 3; ++g) {
+    EXPECT_EQ(t1.erringErrors.groups[g].n, erringN[g]) << g;
+    EXPECT_GE(t1.erringErrors.groups[g].min, 1) << g;
+    EXPECT_EQ(t1.errors.groups[g].n, allN[g]) << g;
+  }
+  EXPECT_EQ(t1.errors.groups[0].min, 0);
+  EXPECT_NEAR(t1.erringErrors.groups[1].mean, 2.0, 1e-12);
+  EXPECT_NEAR(t1.erringErrors.total.mean, 12.0 / 7, 1e-12) << "(1 + 2) + (1 + 2 + 3) + (1 + 2) over 7";
+  EXPECT_EQ(&shownErrors(erring, t1), &t1.erringErrors);
+  EXPECT_EQ(&shownErrors(all, all.tasks[0]), &all.tasks[0].errors);
+  // The JSON has both, and says which its "errors" is.
+  const auto j = nlohmann::json::parse(reportJson(erring));
+  EXPECT_EQ(j["errors_count"], "erring");
+  EXPECT_EQ(j["tasks"][0]["errors"]["groups"][0]["n"], 2);
+  EXPECT_EQ(j["tasks"][0]["errors_erring"]["groups"][0]["n"], 2);
+  EXPECT_EQ(j["tasks"][0]["errors_all"]["groups"][0]["n"], 3);
+  EXPECT_EQ(nlohmann::json::parse(reportJson(all))["errors_count"], "all");
+  EXPECT_NE(reportTable(erring).find("errors, the participants who made errors"), std::string::npos);
+  // The CSVs name the count they hold.
+  ASSERT_TRUE(writeReport(erring, dir.string(), (dir / "report").string()));
+  int erringRows = 0, allRows = 0;
+  for (const auto& row : csvRows(dir / "report/descriptives.csv")) {
+    erringRows += row[1] == "errors_erring";
+    allRows += row[1] == "errors";
+  }
+  EXPECT_EQ(erringRows, 2 * 4) << "2 tasks x (3 groups + total)";
+  EXPECT_EQ(allRows, 0);
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // turns the sessions' timelines into the tables of 5.3.4, CSVs, box plots and index.html;
 // `imp study simulate STUDY_FILE` runs a whole study on the simulated rig, then reports it.
 #include <filesystem>
+#include <map>
 #include <iostream>
 
 #include "runtime/app/command.hpp"
@@ -16,9 +17,12 @@ struct ReportArgs {
   double alpha = 0.1;
   std::string out;  // empty: STUDY_DIR/report
   bool json = false;
+  study::ErrorCount errors = study::ErrorCount::All;
 };
 
-int studyReport(const ReportArgs& args) { return reportStudy(args.studyDir, args.out, args.alpha, args.json); }
+int studyReport(const ReportArgs& args) {
+  return reportStudy(args.studyDir, args.out, args.alpha, args.json, args.errors);
+}
 
 CLI::App* reportOptions(CLI::App& study, ReportArgs& a) {
   CLI::App* r =
@@ -29,6 +33,12 @@ CLI::App* reportOptions(CLI::App& study, ReportArgs& a) {
       ->capture_default_str();
   r->add_option("--out", a.out, "Directory for index.html, the CSVs and plots/ (default STUDY_DIR/report)");
   r->add_flag("--json", a.json, "Print the figures as JSON");
+  const std::map<std::string, study::ErrorCount> counts{{"all", study::ErrorCount::All}, {"erring", study::ErrorCount::Erring}};
+  r->add_option("--errors", a.errors,
+                "Errors counted over every ended task (all), or over the participants who made errors "
+                "(erring: Table 5.1's count); the JSON has both")
+      ->transform(CLI::CheckedTransformer(counts, CLI::ignore_case))
+      ->default_str("all");
   return r;
 }
 

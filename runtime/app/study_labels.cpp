@@ -35,14 +35,14 @@ study::ReportLabels reportLabels(const std::string& studyFile, std::string& warn
   return labels;
 }
 
-int reportStudy(const std::string& studyDir, const std::string& outDir, double alpha, bool json) {
+int reportStudy(const std::string& studyDir, const std::string& outDir, double alpha, bool json, study::ErrorCount errors) {
   auto results = study::readStudyResults(studyDir);
   if (!results) return reportError(results.error(), exitCodeFor(results.error()));
   for (const std::string& w : results->warnings) std::cerr << "imp study report: warning: " << w << "\n";
   std::string warning;
   const study::ReportLabels labels = reportLabels(studyDir + "/study.yaml", warning);
   if (!warning.empty()) std::cerr << "imp study report: warning: " << warning << "\n";
-  const study::StudyReport report = study::analyzeStudy(*results, labels, alpha);
+  const study::StudyReport report = study::analyzeStudy(*results, labels, alpha, errors);
   const std::string out = outDir.empty() ? (std::filesystem::path(studyDir) / "report").string() : outDir;
   if (auto s = study::writeReport(report, studyDir, out); !s) return reportError(s.error(), kExitFailure);
   std::cout << (json ? study::reportJson(report) : study::reportTable(report));

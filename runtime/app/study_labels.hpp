@@ -13,6 +13,7 @@ namespace imp::app {
 study::ReportLabels reportLabels(const std::string& studyFile, std::string& warning);
 
 // The report of STUDY_DIR into `out` (default STUDY_DIR/report), the table or JSON on stdout.
-int reportStudy(const std::string& studyDir, const std::string& out, double alpha, bool json);
+int reportStudy(const std::string& studyDir, const std::string& out, double alpha, bool json,
+                study::ErrorCount errors = study::ErrorCount::All);
 
 }  // namespace imp::app

@@ -30,7 +30,8 @@ std::vector<NamedMeasure> measures(const StudyReport& r) {
   std::vector<NamedMeasure> out;
   for (const TaskAnalysis& t : r.tasks) {
     out.push_back({t, "time_s", t.time});
-    out.push_back({t, "errors", t.errors});
+    // Named by their count, so that a spreadsheet cannot take one for the other.
+    out.push_back({t, r.errorCount == ErrorCount::Erring ? "errors_erring" : "errors", shownErrors(r, t)});
   }
   return out;
 }

@@ -73,7 +73,7 @@ std::string taskSection(const StudyReport& r, const TaskAnalysis& t) {
   std::string out = "<h2>Task " + html(t.task.text) + "</h2>\n<h3>Completion time (s), successful tasks only</h3>\n";
   out += "<img src=\"" + plot + "\" alt=\"box plot of the completion time of task " + html(t.task.text) + "\">\n";
   out += measureSection(r, t.time, &t);
-  out += "<h3>Errors (every ended task)</h3>\n" + measureSection(r, t.errors, nullptr);
+  out += "<h3>Errors (" + std::string(describe(r.errorCount)) + ")</h3>\n" + measureSection(r, shownErrors(r, t), nullptr);
   return out;
 }
 
@@ -127,8 +127,8 @@ std::string page(const StudyReport& r, const std::string& sessionsHref) {
   out += "<h1>Study report: " + html(name) + "</h1>\n<p>" + std::to_string(r.sessions.size()) + " sessions in " +
          std::to_string(r.groups.size()) + " groups; one-way ANOVA and Tukey HSD at alpha " + format::exact(r.alpha) +
          " (* = Sig. below alpha). Completion time counts successful tasks only (timeouts and aborted tasks are "
-         "counted per group); errors "
-         "count every ended task.</p>\n";
+         "counted per group); errors count " +
+         std::string(describe(r.errorCount)) + ".</p>\n";
   if (!r.warnings.empty()) {
     out += "<h2>Warnings</h2><ul class=\"warn\">\n";
     for (const std::string& w : r.warnings) out += "<li>" + html(w) + "</li>\n";

@@ -174,15 +174,15 @@ Json sessionJson(const SessionResult& s) {
 
 std::string reportTable(const StudyReport& r) {
   std::string out = line(
-      "%zu sessions, %zu groups, alpha %g. Completion time counts successful tasks only; errors "
-      "count every ended task (success, timeout, aborted).\n",
-      r.sessions.size(), r.groups.size(), r.alpha);
+      "%zu sessions, %zu groups, alpha %g. Completion time counts successful tasks only; errors count %s.\n",
+      r.sessions.size(), r.groups.size(), r.alpha,
+      r.errorCount == ErrorCount::Erring ? describe(r.errorCount) : "every ended task (success, timeout, aborted)");
   for (const TaskAnalysis& t : r.tasks) {
     const std::string name = t.task.text != t.task.id ? t.task.id + " (" + t.task.text + ")" : t.task.id;
     out += "\nTask " + name + ": completion time (s), successful tasks only\n";
     measureBlock(out, r, t.time, &t, 2);
-    out += "Task " + name + ": errors, every ended task\n";
-    measureBlock(out, r, t.errors, nullptr, 2);
+    out += "Task " + name + ": errors, " + describe(r.errorCount) + "\n";
+    measureBlock(out, r, shownErrors(r, t), nullptr, 2);
   }
   for (const ItemAnalysis& item : r.items) itemBlock(out, r, item);
   for (const std::string& w : r.warnings) out += "warning: " + w + "\n";
@@ -196,7 +196,9 @@ std::string reportJson(const StudyReport& r) {
     tasks.push_back({{"id", t.task.id},
                      {"title", t.task.text},
                      {"time", measureJson(r, t.time)},
-                     {"errors", measureJson(r, t.errors)},
+                     {"errors", measureJson(r, shownErrors(r, t))},  // as errors_count says
+                     {"errors_all", measureJson(r, t.errors)},
+                     {"errors_erring", measureJson(r, t.erringErrors)},
                      {"timeouts", perGroup(r, t.timeouts)},
                      {"aborts", perGroup(r, t.aborts)},
                      {"no_result", perGroup(r, t.noResult)}});
@@ -204,7 +206,8 @@ std::string reportJson(const StudyReport& r) {
   for (const SessionResult& s : r.sessions) sessions.push_back(sessionJson(s));
   const Json j = {{"alpha", r.alpha},
                   {"time_counts", "successful tasks only"},
-                  {"errors_count", "every ended task"},
+                  {"errors_count", toString(r.errorCount)},
+                  {"errors_count_means", describe(r.errorCount)},
                   {"groups", groups},
                   {"tasks", tasks},
                   {"questionnaires", items},

@@ -82,8 +82,8 @@ MeasureAnalysis analyze(std::vector<std::vector<double>> samples, double alpha) 
 
 TaskAnalysis analyzeTask(const Label& task, const StudyReport& report, double alpha) {
   const std::size_t n = report.groups.size();
-  TaskAnalysis t{task, {}, {}, std::vector<int>(n), std::vector<int>(n), std::vector<int>(n)};
-  std::vector<std::vector<double>> times(n), errors(n);
+  TaskAnalysis t{task, {}, {}, {}, std::vector<int>(n), std::vector<int>(n), std::vector<int>(n)};
+  std::vector<std::vector<double>> times(n), errors(n), erring(n);
   for (const SessionResult& s : report.sessions) {
     const std::size_t g = groupIndex(report.groups, s.group);
     const TaskResult* r = s.find(task.id);
@@ -92,12 +92,14 @@ TaskAnalysis analyzeTask(const Label& task, const StudyReport& report, double al
       continue;
     }
     errors[g].push_back(r->errors);
+    if (r->errors > 0) erring[g].push_back(r->errors);
     if (r->outcome == TaskOutcome::Success) times[g].push_back(r->timeS);
     if (r->outcome == TaskOutcome::Timeout) ++t.timeouts[g];
     if (r->outcome == TaskOutcome::Aborted) ++t.aborts[g];
   }
   t.time = analyze(std::move(times), alpha);
   t.errors = analyze(std::move(errors), alpha);
+  t.erringErrors = analyze(std::move(erring), alpha);
   return t;
 }
 
@@ -120,10 +122,21 @@ ItemAnalysis analyzeItem(const ItemLabel& item, const StudyReport& report, doubl
 
 }  // namespace
 
-StudyReport analyzeStudy(const StudyResults& results, const ReportLabels& labels, double alpha) {
+const char* toString(ErrorCount count) { return count == ErrorCount::Erring ? "erring" : "all"; }
+
+const char* describe(ErrorCount count) {
+  return count == ErrorCount::Erring ? "the participants who made errors (Table 5.1's count)" : "every ended task";
+}
+
+const MeasureAnalysis& shownErrors(const StudyReport& report, const TaskAnalysis& task) {
+  return report.errorCount == ErrorCount::Erring ? task.erringErrors : task.errors;
+}
+
+StudyReport analyzeStudy(const StudyResults& results, const ReportLabels& labels, double alpha, ErrorCount errorCount) {
   StudyReport report;
   report.studyDir = results.studyDir;
   report.alpha = alpha;
+  report.errorCount = errorCount;
   report.groups = ordered(labels.groups, seenGroups(results));
   report.sessions = results.sessions;
   report.warnings = results.warnings;

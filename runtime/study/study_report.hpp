@@ -37,10 +37,19 @@ struct MeasureAnalysis {
   TukeyHsd tukey;
 };
 
+// Which errors a report's tables count (`imp study report --errors`): every ended task
+// (a participant without an error counts 0), or only the participants who made errors -
+// Table 5.1's count, its N per group below the group's size and every Min at least 1.
+enum class ErrorCount { All, Erring };
+// "all" / "erring"; the words the report prints for each.
+const char* toString(ErrorCount count);
+const char* describe(ErrorCount count);
+
 struct TaskAnalysis {
   Label task;
   MeasureAnalysis time;                         // successful ends only
   MeasureAnalysis errors;                       // every end: success, timeout, aborted
+  MeasureAnalysis erringErrors;                 // the ends with at least one error
   std::vector<int> timeouts, aborts, noResult;  // per group
 };
 
@@ -60,6 +69,7 @@ struct ItemAnalysis {
 struct StudyReport {
   std::string studyDir;
   double alpha = 0.1;
+  ErrorCount errorCount = ErrorCount::All;  // what the tables, CSVs and page show; the JSON has both
   std::vector<Label> groups;
   std::vector<TaskAnalysis> tasks;
   std::vector<ItemAnalysis> items;
@@ -67,7 +77,10 @@ struct StudyReport {
   std::vector<std::string> warnings;
 };
 
-StudyReport analyzeStudy(const StudyResults& results, const ReportLabels& labels, double alpha);
+StudyReport analyzeStudy(const StudyResults& results, const ReportLabels& labels, double alpha,
+                         ErrorCount errorCount = ErrorCount::All);
+// The errors the report shows for a task: its errorCount's.
+const MeasureAnalysis& shownErrors(const StudyReport& report, const TaskAnalysis& task);
 
 std::string reportTable(const StudyReport& report);
 std::string reportJson(const StudyReport& report);
