@@ -70,7 +70,7 @@ TEST(HapticsCli, ABadHapticsSectionNamesTheKey) {
 
 TEST(HapticsCli, BenchHapticsPrintsEveryFigureAsJson) {
   const auto out = std::filesystem::temp_directory_path() / ("imp_bench_haptics_" + std::to_string(::getpid()));
-  auto r = runImp("bench haptics --json --duration 2 --stalls 2 --config " + kDemo + " --out " + out.string());
+  auto r = runImp("bench haptics --json --duration 2 --stalls 2 --repeats 2 --config " + kDemo + " --out " + out.string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const auto at = r.output.find("{\n");
   ASSERT_NE(at, std::string::npos) << r.output;
@@ -97,6 +97,14 @@ TEST(HapticsCli, BenchHapticsPrintsEveryFigureAsJson) {
   EXPECT_LT((*j)["calibration_err_mm"].get<double>(), 1.0);
   EXPECT_LT((*j)["calibration_err_deg"].get<double>(), 0.3);
   EXPECT_TRUE((*j)["targets"].is_object());
+  // The randomized run twice: the spread of what swings with the machine.
+  const json::Json& repeats = (*j)["repeats"];
+  EXPECT_EQ(repeats["runs"].get<int>(), 2);
+  for (const char* figure : {"coupling_max_penetration_mm", "unexpected_stalls", "servo_jitter_us_p999"}) {
+    ASSERT_EQ(repeats[figure]["each"].size(), 2u) << figure;
+    EXPECT_LE(repeats[figure]["min"].get<double>(), repeats[figure]["max"].get<double>()) << figure;
+  }
+  EXPECT_EQ(repeats["coupling_max_penetration_mm"]["each"][0], (*j)["coupling_max_penetration_mm"]);
   EXPECT_TRUE(std::filesystem::exists(out / "haptics_servo_period.png"));
   std::filesystem::remove_all(out);
 }
@@ -116,7 +124,7 @@ TEST(HapticsCli, BenchHapticsCountsForcesBeyondTheMotorsRating) {
                                    << "tracking: {min_white_black_diff: 20}\n"
                                    << "haptics:\n  scene: " << cfg << "/scenes/wrench-demo.yaml\n"
                                    << "  calibration: " << cfg << "/calibration/sim-haptic.yaml\n";
-  auto r = runImp("bench haptics --json --duration 2 --stalls 0 --config " + (dir / "weak.yaml").string() + " --out " +
+  auto r = runImp("bench haptics --json --duration 2 --stalls 0 --repeats 1 --config " + (dir / "weak.yaml").string() + " --out " +
                   (dir / "out").string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   auto j = json::parseJson(r.output.substr(r.output.find("{\n")), "bench haptics --json");

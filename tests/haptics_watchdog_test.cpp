@@ -159,3 +159,59 @@ TEST(Watchdog, AStalledServoTickHasItsForceZeroedAndThenRampsUp) {
 
 }  // namespace
 }  // namespace imp::haptics
+
+namespace imp::haptics {
+namespace {
+
+// Issue 29: `bench haptics` on a loaded machine reported 8 mm of penetration into the desk
+// in one run and 0.2 mm in the next. Found on the way: when the servo stalled, the watchdog
+// zeroed the force within a millisecond, but the servo's next tick counted the force it had
+// last commanded as held all through the stall, and the physics gave the tool that impulse
+// in one step - a 200 ms stall at 3.3 N is 0.66 N s, 6.6 m/s on the 0.1 kg tool. Here, made-up
+// clocks: the tool pressed onto the desk at the force limit, the servo silent for 200 ms, the
+// watchdog tripping 1.9 ms after its last tick; the impulse ends where the force did. (The
+// sphere on the plane takes even the old kick without sinking in; the thin wrench against the
+// box's edge, where the bench saw it, is not reproduced here.)
+TEST(Watchdog, AStalledServoGivesTheToolNoImpulseTheHandNeverGot) {
+  auto device = std::make_unique<test::FakeHaptic>(3.3);
+  ASSERT_TRUE(device->start());
+  const HapticsConfig config = hangingTool();
+  LoopChannels channels;
+  channels.resetSlots();
+  ServoSettings s;
+  s.rampS = 0;
+  s.historySamples = 16;
+  s.toolStaleNs = 2 * kMs;
+  ServoLoop servo(*device, s, channels);
+  auto world = PhysicsWorld::create(config.scene);
+  ASSERT_TRUE(world) << world.error().message;
+  PhysicsLoop physics(std::move(*world), 1000, s.gains, channels, 16);
+  Watchdog dog(*device, channels, {kMs, kMs / 2}, {kMs, 3 * kMs / 4});
+  device->setHandle({0, 0, 0.01});  // the sphere (r 10 mm) resting on the desk
+  auto millisecond = [&](int i, bool servoTicks) {
+    if (servoTicks) servo.tick(i * kMs);
+    physics.step(i * kMs + kMs / 2);
+    dog.check(i * kMs + 9 * kMs / 10);
+  };
+  int t = 1;
+  for (; t <= 300; ++t) millisecond(t, true);
+  device->setHandle({0, 0, -0.03});  // the hand pushes through the desk: 3.3 N on the tool
+  for (; t <= 600; ++t) millisecond(t, true);
+  const double pressed = physics.counters().maxPenetrationM.load();
+  EXPECT_LT(pressed, 0.002) << "pressed at the limit, before the stall";
+  channels.handles.refresh();
+  const Eigen::Vector3d before = channels.handles.front().impulse;
+  for (; t <= 800; ++t) millisecond(t, false);  // the servo stalls for 200 ms
+  ASSERT_EQ(channels.safety.servoStalls.load(), 1u);
+  millisecond(t++, true);
+  channels.handles.refresh();
+  const Eigen::Vector3d kick = channels.handles.front().impulse - before;
+  // The force was held from the last tick (600 ms) to the watchdog's zero (601.9 ms).
+  EXPECT_NEAR(kick.norm(), 3.3 * 1.9e-3, 1e-6) << "not 3.3 N x 200 ms = 0.66 N s";
+  for (int end = t + 500; t <= end; ++t) millisecond(t, true);
+  EXPECT_LT(physics.counters().maxPenetrationM.load(), 0.002)
+      << "the tool went " << physics.counters().maxPenetrationM.load() * 1e3 << " mm into the desk";
+}
+
+}  // namespace
+}  // namespace imp::haptics

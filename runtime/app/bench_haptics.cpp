@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <random>
@@ -38,7 +39,7 @@ Status randomizedRun(ParamNode& config, double seconds, unsigned seed) {
     std::snprintf(item, sizeof item, ", {t: %.3f, position: [%.4f, %.4f, %.4f]}", t, x(rng), y(rng), z(rng));
     targets += item;
   }
-  auto hand = config::parseYaml("hand: {stiffness: 200, damping: 5, targets: " + targets + "]}", "bench:scenario.haptic");
+  auto hand = config::parseYaml("{stiffness: 200, damping: 5, targets: " + targets + "]}", "bench:scenario.haptic.hand");
   if (!hand) return std::unexpected(hand.error());
   auto found = config.at("scenario");
   if (!found) return std::unexpected(found.error());
@@ -294,8 +295,31 @@ std::string table(const Json& j) {
   t += "  penetration_into_virtual_objects_mm " + j["penetration_into_virtual_objects_mm"].dump() + "\n";
   t += "  calibration_err_mm " + j["calibration_err_mm"].dump() + ", _deg " + j["calibration_err_deg"].dump() +
        "  (sim, " + j["calibration"]["points"].dump() + " points x 3 samples, 0.5 mm noise; target <= 1 mm, 0.3 deg)\n";
+  t += "  over " + j["repeats"]["runs"].dump() + " randomized runs (min/median/max): penetration_mm " +
+       j["repeats"]["coupling_max_penetration_mm"].dump() + ", unexpected_stalls " + j["repeats"]["unexpected_stalls"].dump() +
+       "; load " + j["repeats"]["load_average_1min"].dump() + "\n";
   t += "  targets " + j["targets"].dump() + "\n";
   return t;
+}
+
+// The randomized run again, `repeats` times in all (the first is `first`): the spread of the
+// figures that swing with the machine's load, with the load average before and after.
+Result<Json> repeatedFigures(const ParamNode& config, const BenchHapticsArgs& args, const RunResult& first) {
+  std::vector<double> penetration, stalls, jitter;
+  double load[2] = {0, 0};
+  (void)getloadavg(load, 1);
+  for (int i = 0; i < args.repeats; ++i) {
+    auto again = i == 0 ? Result<RunResult>(first) : runBeside(config, args.out, args.durationS, nullptr);
+    if (!again) return std::unexpected(again.error());
+    const haptics::HapticStats& h = again->haptics;
+    penetration.push_back(h.maxPenetrationMm);
+    stalls.push_back(static_cast<double>(h.servoStalls + h.physicsStalls));
+    jitter.push_back(haptics::deviationQuantile(h.servoPeriodUs, 1e6 / h.servoHz, 0.999));
+  }
+  (void)getloadavg(load + 1, 1);
+  return Json{{"runs", args.repeats}, {"coupling_max_penetration_mm", haptics::spreadJson(penetration)},
+              {"unexpected_stalls", haptics::spreadJson(stalls)}, {"servo_jitter_us_p999", haptics::spreadJson(jitter)},
+              {"load_average_1min", {{"before", json::significant(load[0], 3)}, {"after", json::significant(load[1], 3)}}}};
 }
 
 }  // namespace
@@ -318,8 +342,10 @@ int benchHaptics(const BenchHapticsArgs& args) {
   if (!stalled) return reportError(stalled.error(), exitCodeFor(stalled.error()));
   auto calibration = calibrationError(args.out);
   if (!calibration) return reportError(calibration.error(), exitCodeFor(calibration.error()));
-  const Json j =
-      figures(*main, *stalled, stallLatencies(stalled->haptics, injector), args.durationS, *calibration, floor.result);
+  Json j = figures(*main, *stalled, stallLatencies(stalled->haptics, injector), args.durationS, *calibration, floor.result);
+  auto repeats = repeatedFigures(*config, args, *main);
+  if (!repeats) return reportError(repeats.error(), exitCodeFor(repeats.error()));
+  j["repeats"] = *repeats;
   const std::string png = args.out + "/haptics_servo_period.png";
   if (auto s = writeHistogram(main->haptics, png); !s) return reportError(s.error(), kExitFailure);
   std::cout << (args.json ? json::formatJson(j, json::Layout::Block) + "\n" : table(j) + "plot: " + png + "\n");
@@ -333,6 +359,8 @@ CLI::App* addBenchHaptics(CLI::App& bench, BenchHapticsArgs& args) {
   h->add_option("--stalls", args.stalls, "Stalls injected in the second run (servo and physics alternately)")
       ->capture_default_str()->check(CLI::Range(0, 64));
   h->add_option("--seed", args.seed, "Seed of the random hand targets")->capture_default_str();
+  h->add_option("--repeats", args.repeats, "Randomized runs (the same hand): the spread of their figures")
+      ->capture_default_str()->check(CLI::Range(1, 20));
   h->add_flag("--json", args.json, "Print the figures as JSON");
   h->add_option("--out", args.out, "Directory for the servo period histogram (PNG)")->capture_default_str();
   return h;

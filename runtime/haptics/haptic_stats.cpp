@@ -56,10 +56,19 @@ json::Json toJson(const HapticStats& s) {
   return j;
 }
 
+json::Json spreadJson(const std::vector<double>& each) {
+  if (each.empty()) return nullptr;
+  json::Json all = json::Json::array();
+  for (double x : each) all.push_back(number(x));
+  const Quantiles q = quantiles(each);
+  return {{"min", number(*std::min_element(each.begin(), each.end()))}, {"median", number(q.p50)},
+          {"max", number(q.max)}, {"each", all}};
+}
+
 std::string summaryLine(const HapticStats& s) {
   char line[320];
   std::snprintf(line, sizeof line,
-                "haptics: %llu servo ticks (period p99 %.1f us%s), physics %.0f Hz (step p99 %.3f ms), %llu force-limit "
+                "haptics: %llu servo ticks (period p99 %.1f us%s), physics %.0f Hz (step p99 %.3f ms), %s force-limit "
                 "violations, %llu stalls, deepest penetration %.2f mm",
                 static_cast<unsigned long long>(s.servoTicks), quantiles(s.servoPeriodUs).p99,
                 s.simulatedTime ? ", simulated time" : "", s.physicsMeasuredHz, quantiles(s.physicsStepMs).p99,

@@ -50,6 +50,10 @@ double deviationQuantile(const std::vector<double>& samples, double nominal, dou
 json::Json toJson(const HapticStats& stats);
 // {rating_n, commands, over_rating, steps_over_rating, max_n}, or null.
 json::Json forceAuditJson(const std::optional<ForceAudit>& audit);
+// One figure over repeated runs of a bench: {min, median, max, each} (the median by the
+// one quantile rule); null for none.
+json::Json spreadJson(const std::vector<double>& each);
+
 // "haptics: 12000 servo ticks (period p99 1000.0 us), physics 1000 Hz (step p99 0.05 ms), ..."
 std::string summaryLine(const HapticStats& stats);
 

@@ -45,6 +45,10 @@ struct SafetyState {
   std::atomic<bool> stalled{false};       // a loop is stalled now: no force
   std::atomic<std::uint64_t> trips{0};    // stalls seen; the servo ramps up again after each
   std::atomic<std::uint64_t> servoStalls{0}, physicsStalls{0};
+  // When the watchdog last zeroed the force (its clock, stored before `trips` counts the
+  // trip): the force the servo last commanded acted on the user until then, not until the
+  // servo's next tick - the impulse the tool gets back ends there too.
+  std::atomic<TimestampNs> zeroedAt{0};
 };
 
 struct LoopChannels {

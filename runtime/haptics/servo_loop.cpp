@@ -46,8 +46,16 @@ void ServoLoop::tick(TimestampNs now) {
   if (lastTick_ >= 0) periods_.push(static_cast<float>(static_cast<double>(now - lastTick_) * 1e-3));
   lastTick_ = now;
   const std::uint64_t tick = counters_.ticks.fetch_add(1, std::memory_order_relaxed) + 1;
-  // The force held since the last command is the impulse the user got; the tool gets its opposite.
-  if (lastCommand_ >= 0) impulseBoard_ += s_.T_board_base.linear() * lastAppliedBase_ * nsToSeconds(now - lastCommand_);
+  // The force held since the last command is the impulse the user got; the tool gets its
+  // opposite. If the watchdog zeroed the force since (a stall), it was held until then only:
+  // counted to this tick, a 200 ms stall at 3.3 N kicked the tool with 0.66 N s the hand
+  // never got, in one physics step (issue 29).
+  if (lastCommand_ >= 0) {
+    TimestampNs heldUntil = now;
+    if (ch_.safety.trips.load(std::memory_order_acquire) != tripsSeen_)
+      heldUntil = std::clamp(ch_.safety.zeroedAt.load(std::memory_order_relaxed), lastCommand_, now);
+    impulseBoard_ += s_.T_board_base.linear() * lastAppliedBase_ * nsToSeconds(heldUntil - lastCommand_);
+  }
   auto state = device_.readState();
   if (afterRead_) afterRead_(tick);
   if (!state) {

@@ -26,7 +26,8 @@ bool stalledAt(const BeatView& beat, TimestampNs now, const StallRule& rule) {
   return beat.begun && now > stallDeadline(beat, rule);
 }
 
-void Watchdog::trip(bool servo, TimestampNs onset) {
+void Watchdog::trip(bool servo, TimestampNs onset, TimestampNs now) {
+  ch_.safety.zeroedAt.store(now, std::memory_order_relaxed);  // published by the trips' release below
   ch_.safety.stalled.store(true, std::memory_order_release);
   ch_.safety.trips.fetch_add(1, std::memory_order_acq_rel);
   (servo ? ch_.safety.servoStalls : ch_.safety.physicsStalls).fetch_add(1, std::memory_order_relaxed);
@@ -43,7 +44,7 @@ TimestampNs Watchdog::check(TimestampNs now) {
   if ((servoStalled || physicsStalled) && !stalled) {
     const BeatView& b = servoStalled ? servo : physics;
     const StallRule& r = servoStalled ? servo_ : physics_;
-    trip(servoStalled, b.running ? b.lastBegin : b.lastBegin + r.periodNs);
+    trip(servoStalled, b.running ? b.lastBegin : b.lastBegin + r.periodNs, now);
   } else if (!servoStalled && !physicsStalled && stalled) {
     ch_.safety.stalled.store(false, std::memory_order_release);  // the servo ramps up from here
   }

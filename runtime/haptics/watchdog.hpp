@@ -53,7 +53,7 @@ class Watchdog {
   const StallRecord& record(int i) const { return records_[static_cast<std::size_t>(i)]; }
 
  private:
-  void trip(bool servo, TimestampNs onset);
+  void trip(bool servo, TimestampNs onset, TimestampNs now);
 
   HapticDevice& device_;
   LoopChannels& ch_;
