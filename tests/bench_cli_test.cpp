@@ -29,6 +29,9 @@ TEST(BenchCli, DetectComparesTheDetectorsOnTheSameFrames) {
     EXPECT_GT(j["ms_per_frame"][method].get<double>(), 0) << method;
   }
   EXPECT_EQ(j["images"].get<int>(), 24);  // 12 stereo frames, both eyes
+  // Issue 29: no method always first on a cold cache - and the ROI tracker still tracks.
+  EXPECT_NE(j["method_order"].get<std::string>().find("rotated"), std::string::npos);
+  EXPECT_GE(j["detection_rate"]["apriltag_roi"].get<double>(), 0.9) << j.dump();
   EXPECT_GT(j["eligible_tags"].get<int>(), 0);
   EXPECT_GE(j["detection_rate"]["apriltag_full"].get<double>(), 0.9) << j.dump();
   // The ArUco corner remap: its corners land on the same tags (within a few px at p95).

@@ -43,6 +43,9 @@ TEST(VhmrBenchCli, CapturesTheSceneAndPrintsEveryFigureAsJsonAlone) {
     EXPECT_GT((*j)["ibr_ms"][q].get<double>(), 0) << q;
     EXPECT_GT((*j)["cpu_frame_ms"][q].get<double>(), 0) << q;
   }
+  // Issue 29: the IBR's own time per frame (with minus without VHMR), a real p99 of it.
+  EXPECT_GE((*j)["ibr_ms"]["p99"].get<double>(), (*j)["ibr_ms"]["p50"].get<double>());
+  EXPECT_GE((*j)["ibr_ms"]["composite_vhmr_p99"].get<double>(), (*j)["ibr_ms"]["p99"].get<double>());
   for (const char* png : {"difference.png", "contact_sheet.png"}) EXPECT_TRUE(std::filesystem::exists(out / png)) << png;
   std::filesystem::remove_all(out);
 }

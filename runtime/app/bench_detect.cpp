@@ -136,28 +136,27 @@ Result<DetectBenchResult> runDetectBench(const ParamNode& config, int frames, co
     const ImageView view = toView(s.gray, PixelFormat::Gray8);
     const int eye = static_cast<int>(i % 2);
     tracking::RoiTagDetector& roi = eye == 0 ? **roiLeft : **roiRight;
-    TimestampNs t0 = monotonicNowNs();
-    auto a = (*full)->detect(view);
-    scores[0].totalMs += (monotonicNowNs() - t0) / 1e6;
-    if (!a) return std::unexpected(a.error());
-    score(s.tags, **a, scores[0]);
-    t0 = monotonicNowNs();
-    if (tracker) tracker->predictTags(eye, expected[eye]);
-    auto b = roi.detect(view, true, true, expected[eye]);
-    scores[1].totalMs += (monotonicNowNs() - t0) / 1e6;
-    if (!b) return std::unexpected(b.error());
-    score(s.tags, **b, scores[1]);
-    roiFound[eye] = **b;
+    // Each method times itself; the order rotates image by image, so that none is always
+    // the first on a cold cache (or the last on one the others warmed).
+    auto runMethod = [&](int m) -> Status {
+      std::vector<tracking::TagDetection> aruco;
+      const TimestampNs t0 = monotonicNowNs();
+      Result<const std::vector<tracking::TagDetection>*> found = &aruco;
+      if (m == 0) found = (*full)->detect(view);
+      if (m == 1 && tracker) tracker->predictTags(eye, expected[eye]);
+      if (m == 1) found = roi.detect(view, true, true, expected[eye]);
+      if (m == 2) aruco = detectAruco(s.gray, dict, params);
+      if (m == 3) found = (*baseline)->detect(view);
+      scores[m].totalMs += (monotonicNowNs() - t0) / 1e6;
+      if (!found) return std::unexpected(found.error());
+      score(s.tags, **found, scores[m]);
+      if (m == 1) roiFound[eye] = **found;
+      return {};
+    };
+    for (int k = 0; k < kDetectMethods; ++k)
+      if (auto st = runMethod(static_cast<int>((i / 2 + static_cast<std::size_t>(k)) % kDetectMethods)); !st)
+        return std::unexpected(st.error());
     if (tracker && eye == 1) tracker->track(roiFound[0], roiFound[1]);
-    t0 = monotonicNowNs();
-    const auto c = detectAruco(s.gray, dict, params);
-    scores[2].totalMs += (monotonicNowNs() - t0) / 1e6;
-    score(s.tags, c, scores[2]);
-    t0 = monotonicNowNs();
-    auto d = (*baseline)->detect(view);
-    scores[3].totalMs += (monotonicNowNs() - t0) / 1e6;
-    if (!d) return std::unexpected(d.error());
-    score(s.tags, **d, scores[3]);
   }
   DetectBenchResult r;
   r.images = static_cast<int>(samples->size());
@@ -181,7 +180,8 @@ std::string detectBenchJson(const DetectBenchResult& r) {
   };
   const json::Json j = {{"ms_per_frame", obj(r.msPerFrame)}, {"detection_rate", obj(r.detectionRate)},
                         {"corner_err_px_p95", obj(r.cornerErrP95)}, {"images", r.images},
-                        {"eligible_tags", r.eligible}};
+                        {"eligible_tags", r.eligible},
+                        {"method_order", "rotated frame by frame: each method first on a quarter of the frames"}};
   return json::formatJson(j, json::Layout::Block) + "\n";
 }
 

@@ -28,6 +28,7 @@ std::string table(const pipeline::RunStats& s) {
   std::snprintf(line, sizeof line, "imp bench pipeline: %llu stereo frames, budget %.2f ms, renderer %s\n",
                 static_cast<unsigned long long>(s.frames), s.budgetMs, s.renderer.c_str());
   t += line;
+  t += "  CPU stages: the two eyes' tag detection on two threads, the others on the loop's; OpenCV's own threads off\n";
   t += "  stage [ms]           p50       p99       max\n";
   for (const auto& [name, samples] : s.stageMs) row(name.c_str(), pipeline::percentiles(samples));
   row("cpu_frame", pipeline::percentiles(s.cpuFrameMs));
@@ -78,7 +79,9 @@ int benchPipeline(const BenchPipelineArgs& args) {
   std::error_code ec;
   std::filesystem::create_directories(args.out, ec);
   if (ec) return reportError({ErrorCode::Io, args.out + ": cannot create: " + ec.message()}, kExitFailure);
-  cv::setNumThreads(1);  // the CPU stages on one core, as the target says
+  // OpenCV's own worker threads off: the only parallelism is the loop's, as in a run - the two
+  // eyes' tag detection on two threads (EyePair), the other CPU stages on the loop's thread.
+  cv::setNumThreads(1);
   auto prepared = prepareRun(*config, args.out);
   if (!prepared) return reportError(prepared.error(), exitCodeFor(prepared.error()));
   pipeline::LoopOptions& options = (*prepared)->options;

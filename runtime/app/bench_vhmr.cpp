@@ -46,7 +46,7 @@ struct Figures {
   double rightEyeOnWorkerPct = 0;   // frames whose right eye's segmentation and masks ran on the second core
   double sqErrVacated = 0;  // where the camera saw the hand and nothing is drawn now: the IBR's refill
   std::size_t vacated = 0, handAligned = 0;
-  SampleSeries misalignBefore, misalignAfter, ibrMs, plainMs, cpuMs, cpuOneCoreMs, trackMs, segmentMs, masksMs;
+  SampleSeries misalignBefore, misalignAfter, ibrMs, plainMs, ibrOwnMs, cpuMs, cpuOneCoreMs, trackMs, segmentMs, masksMs;
   std::size_t ibrTriangles = 0, proxyVertices = 0, images = 0, handPixels = 0;
   SampleSeries separationMm;  // |S| per scored frame
   bool separationFromHaptics = false;
@@ -352,6 +352,7 @@ Status BenchRun::frame(std::uint64_t index, const StereoFrame& f) {
     figures.cpuOneCoreMs.push_back(trackOneCoreMs + one->wallMs);
     figures.ibrMs.push_back(onMs);
     figures.plainMs.push_back(offMs);
+    figures.ibrOwnMs.push_back(onMs - offMs);  // the same frame with and without: the IBR's own time
   }
   ++figures.trackedFrames;
   return {};
@@ -411,20 +412,23 @@ Json separationJson(const Figures& f) {
 }
 
 Json figuresJson(const Figures& f, const BenchVhmrArgs& args) {
-  const double visible = f.deviceDiffering > 0 ? 100.0 * f.deviceVisible / f.deviceDiffering : 0.0;
-  Json ibrMs = {{"p50", fixed(f.ibrMs.quantile(0.5) - f.plainMs.quantile(0.5), 2)},
-                {"p99", fixed(f.ibrMs.quantile(0.99) - f.plainMs.quantile(0.5), 2)},
+  // null, not 0, where no device pixel was scored: nothing seen is not nothing visible.
+  const Json visible = f.deviceDiffering > 0 ? fixed(100.0 * f.deviceVisible / f.deviceDiffering, 3) : Json(nullptr);
+  Json ibrMs = {{"p50", fixed(f.ibrOwnMs.quantile(0.5), 2)},
+                {"p99", fixed(f.ibrOwnMs.quantile(0.99), 2)},
                 {"composite_vhmr_p50", fixed(f.ibrMs.quantile(0.5), 2)},
                 {"composite_plain_p50", fixed(f.plainMs.quantile(0.5), 2)},
-                {"gpu", "llvmpipe (Mesa software rasteriser): wall time of the compositor with VHMR minus "
-                        "plain video on the same frame, read back; no GPU timer queries"}};
+                {"composite_vhmr_p99", fixed(f.ibrMs.quantile(0.99), 2)},
+                {"gpu", "llvmpipe (Mesa software rasteriser): per frame, the wall time of the compositor with VHMR "
+                        "minus plain video on the same frame, read back (a negative one, noise, counts as 0); its p50 and p99; "
+                        "no GPU timer queries"}};
   return Json{{"frames_scored", f.trackedFrames},
               {"frames_timed", f.cpuMs.size()},  // the scored frames after --warmup
               {"images", f.images},
               {"proxy_vertices", f.proxyVertices},
               {"camouflage_psnr_db", fixed(psnrOf(f.sqErr, 3 * f.scored), 2)},
               {"plain_video_psnr_db", fixed(psnrOf(f.sqErrRaw, 3 * f.scored), 2)},
-              {"device_pixels_visible_pct", fixed(visible, 3)},
+              {"device_pixels_visible_pct", visible},
               {"device_pixels_scored", f.scored},
               {"misalignment_px_p95", fixed(f.misalignAfter.quantile(0.95), 2)},
               {"misalignment_uncompensated_px_p95", fixed(f.misalignBefore.quantile(0.95), 2)},
