@@ -82,8 +82,8 @@ MeasureAnalysis analyze(std::vector<std::vector<double>> samples, double alpha) 
 
 TaskAnalysis analyzeTask(const Label& task, const StudyReport& report, double alpha) {
   const std::size_t n = report.groups.size();
-  TaskAnalysis t{task, {}, {}, std::vector<int>(n), std::vector<int>(n), std::vector<int>(n)};
-  std::vector<std::vector<double>> times(n), errors(n);
+  TaskAnalysis t{task, {}, {}, {}, std::vector<int>(n), std::vector<int>(n), std::vector<int>(n)};
+  std::vector<std::vector<double>> times(n), errors(n), erring(n);
   for (const SessionResult& s : report.sessions) {
     const std::size_t g = groupIndex(report.groups, s.group);
     const TaskResult* r = s.find(task.id);
@@ -92,12 +92,14 @@ TaskAnalysis analyzeTask(const Label& task, const StudyReport& report, double al
       continue;
     }
     errors[g].push_back(r->errors);
+    if (r->errors > 0) erring[g].push_back(r->errors);
     if (r->outcome == TaskOutcome::Success) times[g].push_back(r->timeS);
     if (r->outcome == TaskOutcome::Timeout) ++t.timeouts[g];
     if (r->outcome == TaskOutcome::Aborted) ++t.aborts[g];
   }
   t.time = analyze(std::move(times), alpha);
   t.errors = analyze(std::move(errors), alpha);
+  t.erringErrors = analyze(std::move(erring), alpha);
   return t;
 }
 
@@ -139,10 +141,11 @@ std::string strangerReason(const SessionResult& s, const ReportLabels& labels, s
 }
 
 // The statistics of the sessions that are the study's.
-StudyReport analyzeKnown(const StudyResults& results, const ReportLabels& labels, double alpha) {
+StudyReport analyzeKnown(const StudyResults& results, const ReportLabels& labels, double alpha, ErrorCount errorCount) {
   StudyReport report;
   report.studyDir = results.studyDir;
   report.alpha = alpha;
+  report.errorCount = errorCount;
   report.groups = ordered(labels.groups, seenGroups(results));
   report.sessions = results.sessions;
   report.warnings = results.warnings;
@@ -155,7 +158,17 @@ StudyReport analyzeKnown(const StudyResults& results, const ReportLabels& labels
 
 }  // namespace
 
-StudyReport analyzeStudy(const StudyResults& all, const ReportLabels& labels, double alpha) {
+const char* toString(ErrorCount count) { return count == ErrorCount::Erring ? "erring" : "all"; }
+
+const char* describe(ErrorCount count) {
+  return count == ErrorCount::Erring ? "the participants who made errors (Table 5.1's count)" : "every ended task";
+}
+
+const MeasureAnalysis& shownErrors(const StudyReport& report, const TaskAnalysis& task) {
+  return report.errorCount == ErrorCount::Erring ? task.erringErrors : task.errors;
+}
+
+StudyReport analyzeStudy(const StudyResults& all, const ReportLabels& labels, double alpha, ErrorCount errorCount) {
   StudyResults results = all;
   results.sessions.clear();
   std::set<std::string> seen;
@@ -164,7 +177,7 @@ StudyReport analyzeStudy(const StudyResults& all, const ReportLabels& labels, do
     if (why.empty()) results.sessions.push_back(s);
     else results.warnings.push_back("session " + s.id + ": " + why + ": excluded from the statistics");
   }
-  return analyzeKnown(results, labels, alpha);
+  return analyzeKnown(results, labels, alpha, errorCount);
 }
 
 std::string fileSafe(const std::string& id) {
