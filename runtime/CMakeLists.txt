@@ -19,7 +19,8 @@ target_link_libraries(imp_haptics PUBLIC imp_hal imp_core Threads::Threads PRIVA
 
 add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/loop_run.cpp pipeline/loop_run_setup.cpp
             pipeline/degrade_policy.cpp pipeline/overlay.cpp pipeline/calibration_guide.cpp pipeline/recorder.cpp pipeline/run_stats.cpp
-            pipeline/state_stage.cpp pipeline/haptic_bodies.cpp pipeline/vhmr_stage.cpp pipeline/run_section.cpp)
+            pipeline/state_stage.cpp pipeline/haptic_bodies.cpp pipeline/vhmr_stage.cpp pipeline/run_section.cpp
+            pipeline/frame_source.cpp)
 target_link_libraries(imp_pipeline PUBLIC imp_hal imp_core imp_tracking imp_interaction imp_behavior imp_render imp_haptics
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 
@@ -33,9 +34,15 @@ target_link_libraries(imp_interaction PUBLIC imp_hal imp_core imp_vision)
 add_library(imp_color_calibration STATIC calibration/color_calibration.cpp calibration/color_calibration_live.cpp)
 target_link_libraries(imp_color_calibration PUBLIC imp_hal imp_core imp_vision)
 
-add_library(imp_bench STATIC bench/plot.cpp bench/pose_bound.cpp bench/tracking_bench.cpp bench/hand_alignment.cpp)
-target_link_libraries(imp_bench PUBLIC imp_hal imp_core PRIVATE imp_tracking opencv_core opencv_imgproc opencv_imgcodecs
-                      opencv_calib3d)
+# Benchmark logic above the frame loop (each `imp bench` but the fault matrix): the
+# stages, the loop and the frame source, with the parts only the app can make handed in
+# (bench/composition.hpp).
+add_library(imp_bench STATIC bench/plot.cpp bench/pose_bound.cpp bench/tracking_bench.cpp bench/hand_alignment.cpp
+            bench/detect_bench.cpp bench/vision_bench.cpp bench/vhmr_bench.cpp bench/pipeline_bench.cpp
+            bench/soak_bench.cpp bench/haptics_bench.cpp)
+target_link_libraries(imp_bench PUBLIC imp_hal imp_core imp_pipeline imp_haptics
+                      PRIVATE imp_tracking imp_vision imp_interaction imp_ibr imp_vhmr imp_render opencv_core
+                      opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_aruco)
 
 # Calibration from images (OpenCV calib3d); uses the tag detector for tag boards.
 add_library(imp_calibration_tools STATIC calibration/camera_calibration.cpp calibration/ros_camera_info.cpp)

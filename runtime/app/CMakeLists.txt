@@ -5,10 +5,10 @@ set(IMP_REGISTERED_DRIVERS_CPP ${CMAKE_CURRENT_BINARY_DIR}/registered_drivers.cp
 execute_process(COMMAND ${CMAKE_COMMAND} "-DDRIVERS=${IMP_ENABLED_DRIVERS}" -DOUTPUT=${IMP_REGISTERED_DRIVERS_CPP}
                 -P ${CMAKE_CURRENT_SOURCE_DIR}/registered_drivers.cmake)
 
-add_library(imp_app STATIC rig_builder.cpp bench_detect.cpp run_setup.cpp hardware_probe.cpp haptics_setup.cpp
+add_library(imp_app STATIC rig_builder.cpp run_setup.cpp hardware_probe.cpp haptics_setup.cpp
             ${IMP_REGISTERED_DRIVERS_CPP})
 target_link_libraries(imp_app PUBLIC imp_hal imp_pipeline imp_haptics PRIVATE imp_sim imp_core imp_tracking imp_behavior
-                      opencv_aruco opencv_imgproc)
+                      opencv_imgproc)
 foreach(driver IN LISTS IMP_ENABLED_DRIVERS)
   string(TOUPPER ${driver} upper)
   target_link_libraries(imp_app PRIVATE imp_driver_${driver})
@@ -16,10 +16,10 @@ foreach(driver IN LISTS IMP_ENABLED_DRIVERS)
 endforeach()
 
 add_executable(imp main.cpp command.cpp run_command.cpp devices_command.cpp track_command.cpp
-               bench_command.cpp calibrate_command.cpp bench_vision.cpp calibrate_color.cpp calibrate_color_live.cpp
+               bench_command.cpp bench_composition.cpp calibrate_command.cpp calibrate_color.cpp calibrate_color_live.cpp
                daemon_command.cpp control_server.cpp systemd_protocol.cpp
-               bench_behavior.cpp bench_pipeline.cpp bench_soak.cpp bench_haptics.cpp calibrate_haptic.cpp calibration_guide_feed.cpp contact_sheet.cpp fmu_command.cpp sim_peer_command.cpp behavior_command.cpp
-               capture_scene_command.cpp bench_vhmr.cpp recover_command.cpp bench_faults.cpp fault_loop.cpp fault_loop_cases.cpp
+               calibrate_haptic.cpp calibration_guide_feed.cpp contact_sheet.cpp fmu_command.cpp sim_peer_command.cpp behavior_command.cpp
+               capture_scene_command.cpp recover_command.cpp bench_faults.cpp fault_loop.cpp fault_loop_cases.cpp
                fault_behavior_cases.cpp fault_process_cases.cpp study_command.cpp study_simulate.cpp study_labels.cpp
                session_runner.cpp session_config.cpp session_preview.cpp display_check.cpp study_run.cpp study_setup.cpp
                replay_command.cpp)

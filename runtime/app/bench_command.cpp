@@ -4,16 +4,18 @@
 #include <filesystem>
 #include <iostream>
 
-#include "runtime/app/command.hpp"
-#include "runtime/app/bench_behavior.hpp"
-#include "runtime/app/bench_detect.hpp"
+#include "runtime/app/bench_composition.hpp"
 #include "runtime/app/bench_faults.hpp"
-#include "runtime/app/bench_haptics.hpp"
-#include "runtime/app/bench_pipeline.hpp"
-#include "runtime/app/bench_soak.hpp"
-#include "runtime/app/bench_vhmr.hpp"
-#include "runtime/app/bench_vision.hpp"
+#include "runtime/app/command.hpp"
+#include "runtime/app/run_setup.hpp"
+#include "runtime/behavior/behavior_bench.hpp"
+#include "runtime/bench/detect_bench.hpp"
+#include "runtime/bench/haptics_bench.hpp"
+#include "runtime/bench/pipeline_bench.hpp"
+#include "runtime/bench/soak_bench.hpp"
 #include "runtime/bench/tracking_bench.hpp"
+#include "runtime/bench/vhmr_bench.hpp"
+#include "runtime/bench/vision_bench.hpp"
 #include "runtime/core/config_files.hpp"
 
 namespace imp::app {
@@ -41,21 +43,35 @@ int benchTracking(const TrackingArgs& args) {
   return kExitOk;
 }
 
-struct DetectArgs {
+// A bench's Status as the exit code: 0, or the error on stderr and 2 for a config error, else 1.
+int exitFor(const Status& s) { return s ? kExitOk : reportError(s.error(), exitCodeFor(s.error())); }
+
+// The bench with the composition's parts: the rig, the sim camera, the prepared loop...
+template <class Options, Status (*Run)(const Options&, const bench::Composition&)>
+int runWithParts(const Options& options) {
+  return exitFor(Run(options, benchComposition()));
+}
+
+struct BehaviorArgs {
   std::string config = config::kDefaultConfig;
-  int frames = 150;
   bool json = false;
-  tracking::DetectorSettings detector;
+  behavior::BehaviorBenchOptions options;
 };
 
-int benchDetect(const DetectArgs& args) {
-  auto config = loadConfig(args.config);
-  if (!config) return reportError(config.error(), kExitUsage);
-  setPace(*config, "fast");  // the bench times detection, not the camera's rate
-  auto result = runDetectBench(*config, args.frames, args.detector);
-  if (!result) return reportError(result.error(), exitCodeFor(result.error()));
-  std::cout << (args.json ? detectBenchJson(*result) : detectBenchTable(*result));
-  return kExitOk;
+int benchBehavior(BehaviorArgs& args) {
+  auto bc = loadPrototypeBehavior(args.config);
+  if (!bc) {
+    std::cerr << "imp bench behavior: " << bc.error().message << "\n";
+    return 2;
+  }
+  args.options.progress = [](const std::string& s) { std::fprintf(stderr, "imp bench behavior: %s\n", s.c_str()); };
+  auto result = behavior::runBehaviorBench(*bc, args.options);
+  if (!result) {
+    std::cerr << "imp bench behavior: " << result.error().message << "\n";
+    return 1;
+  }
+  std::cout << (args.json ? result->toJson() : result->table());
+  return 0;
 }
 
 CLI::App* trackingOptions(CLI::App& bench, TrackingArgs& a) {
@@ -71,7 +87,7 @@ CLI::App* trackingOptions(CLI::App& bench, TrackingArgs& a) {
   return t;
 }
 
-CLI::App* detectOptions(CLI::App& bench, DetectArgs& a) {
+CLI::App* detectOptions(CLI::App& bench, bench::DetectBenchOptions& a) {
   CLI::App* d = bench.add_subcommand("detect", "Tag detection on sim frames: AprilTag full frame vs ROI vs ArUco");
   d->add_flag("--json", a.json, "Print figures as JSON");
   d->add_option("--frames", a.frames, "Stereo frames of the scenario")->capture_default_str();
@@ -82,19 +98,88 @@ CLI::App* detectOptions(CLI::App& bench, DetectArgs& a) {
   return d;
 }
 
+CLI::App* visionOptions(CLI::App& bench, bench::VisionBenchOptions& a) {
+  CLI::App* cmd = bench.add_subcommand("vision", "Segmentation, fingertip and press figures on the simulated rig");
+  cmd->add_option("--config", a.config, "Run config YAML with a sim camera, `vision` and `prototype`")
+      ->capture_default_str();
+  cmd->add_option("--frames", a.frames, "Frames of the scenario (default: the config's run.frames)");
+  cmd->add_flag("--json", a.json, "Print machine-readable figures");
+  return cmd;
+}
+
+CLI::App* behaviorOptions(CLI::App& bench, BehaviorArgs& a) {
+  CLI::App* behavior = bench.add_subcommand("behavior", "Event->state latency over the FMU host and the TCP link");
+  behavior->add_option("--config", a.config, "Run config whose prototype.behavior is measured")->capture_default_str();
+  behavior->add_flag("--json", a.json, "Print the figures as JSON");
+  behavior->add_option("--events", a.options.fmuEvents, "Events timed through the FMU host")->capture_default_str();
+  behavior->add_option("--round-trips", a.options.tcpEvents, "Round trips timed over the TCP link")->capture_default_str();
+  return behavior;
+}
+
+CLI::App* pipelineOptions(CLI::App& bench, bench::PipelineBenchOptions& a) {
+  CLI::App* p = bench.add_subcommand("pipeline", "The frame loop on the sim rig: CPU stages vs budget, rendering, latency");
+  p->add_option("--config", a.config, "Run config (its display is replaced by the null one)")->capture_default_str();
+  p->add_option("--frames", a.frames, "Stereo frames")->capture_default_str()->check(CLI::Range(std::uint64_t{1}, kMaxFrames));
+  p->add_option("--budget-hz", a.budgetHz, "Frame budget as a rate (default: the camera's)")
+      ->check(finiteWithin(1, 1000));
+  p->add_flag("--json", a.json, "Print the stats as JSON");
+  p->add_flag("!--no-render", a.render, "No picture at all: the CPU stages alone");
+  p->add_option("--out", a.out, "Directory for the plot and the JSON")->capture_default_str();
+  return p;
+}
+
+CLI::App* soakOptions(CLI::App& bench, bench::SoakBenchOptions& a) {
+  CLI::App* s = bench.add_subcommand("soak", "A long run in the daemon's configuration: what grows (memory, fds, threads)");
+  s->add_option("--frames", a.frames, "Frames to run")->capture_default_str()->check(CLI::Range(std::uint64_t{1}, kMaxFrames));
+  s->add_option("--warmup", a.warmupFrames, "Frames before the baseline is taken")->capture_default_str();
+  s->add_option("--config", a.config, "Run config")->capture_default_str();
+  s->add_flag("--render", a.render, "Composite every frame (llvmpipe: slow)");
+  s->add_flag("--json", a.json, "Print the figures as JSON");
+  return s;
+}
+
+CLI::App* hapticsOptions(CLI::App& bench, bench::HapticsBenchOptions& a) {
+  CLI::App* h = bench.add_subcommand("haptics", "The haptic loop on the sim arm in real time beside the frame loop");
+  h->add_option("--config", a.config, "Run config with a `haptics:` section")->capture_default_str();
+  h->add_option("--duration", a.durationS, "Seconds of the randomized run")->capture_default_str()->check(finiteWithin(1, 3600));
+  h->add_option("--stalls", a.stalls, "Stalls injected in the second run (servo and physics alternately)")
+      ->capture_default_str()->check(CLI::Range(0, 64));
+  h->add_option("--seed", a.seed, "Seed of the random hand targets")->capture_default_str();
+  h->add_flag("--json", a.json, "Print the figures as JSON");
+  h->add_option("--out", a.out, "Directory for the servo period histogram (PNG)")->capture_default_str();
+  return h;
+}
+
+CLI::App* vhmrOptions(CLI::App& bench, bench::VhmrBenchOptions& a) {
+  CLI::App* c = bench.add_subcommand("vhmr", "Issue 14: the haptic device erased by IBR on the sim desk - camouflage "
+                                              "PSNR, visible device pixels, hand misalignment, IBR and CPU cost");
+  c->add_option("--config", a.config, "Run config of the desk (rig, board, scenario, ibr, vhmr)")->capture_default_str();
+  c->add_option("--capture-config", a.captureConfig, "Capture config when no --dataset is given")->capture_default_str();
+  c->add_option("--dataset", a.dataset, "A capture-scene dataset (default: OUT/scene, captured when missing)");
+  c->add_option("--out", a.out, "Folder for the PNGs (and the dataset)")->capture_default_str();
+  c->add_option("--frames", a.frames, "Frames to composite and score")->check(CLI::Range(1, 100000))->capture_default_str();
+  c->add_option("--warmup", a.warmup, "Tracked frames scored but not timed (caches, first allocations)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  c->add_flag("--json", a.json, "Print figures as JSON");
+  return c;
+}
+
 }  // namespace
 
 Command addBenchCommand(CLI::App& app) {
-  CLI::App* bench = app.add_subcommand("bench", "Benchmarks (human table, or --json)");
-  return commandGroup(bench, {addCommand<TrackingArgs>(*bench, trackingOptions, benchTracking),
-                              addCommand<DetectArgs>(*bench, detectOptions, benchDetect),
-                              addCommand<BenchVisionArgs>(*bench, addBenchVision, benchVision),
-                              addCommand<BenchBehaviorArgs>(*bench, addBenchBehavior, benchBehavior),
-                              addCommand<BenchPipelineArgs>(*bench, addBenchPipeline, benchPipeline),
-                              addCommand<BenchSoakArgs>(*bench, addBenchSoak, benchSoak),
-                              addCommand<BenchFaultsArgs>(*bench, addBenchFaults, benchFaults),
-                              addCommand<BenchHapticsArgs>(*bench, addBenchHaptics, benchHaptics),
-                              addCommand<BenchVhmrArgs>(*bench, addBenchVhmr, benchVhmr)});
+  CLI::App* group = app.add_subcommand("bench", "Benchmarks (human table, or --json)");
+  using namespace bench;
+  return commandGroup(
+      group, {addCommand<TrackingArgs>(*group, trackingOptions, benchTracking),
+              addCommand<DetectBenchOptions>(*group, detectOptions, runWithParts<DetectBenchOptions, runDetectBench>),
+              addCommand<VisionBenchOptions>(*group, visionOptions, runWithParts<VisionBenchOptions, runVisionBench>),
+              addCommand<BehaviorArgs>(*group, behaviorOptions, benchBehavior),
+              addCommand<PipelineBenchOptions>(*group, pipelineOptions, runWithParts<PipelineBenchOptions, runPipelineBench>),
+              addCommand<SoakBenchOptions>(*group, soakOptions, runWithParts<SoakBenchOptions, runSoakBench>),
+              addCommand<BenchFaultsArgs>(*group, addBenchFaults, benchFaults),
+              addCommand<HapticsBenchOptions>(*group, hapticsOptions, runWithParts<HapticsBenchOptions, runHapticsBench>),
+              addCommand<VhmrBenchOptions>(*group, vhmrOptions, runWithParts<VhmrBenchOptions, runVhmrBench>)});
 }
 
 }  // namespace imp::app

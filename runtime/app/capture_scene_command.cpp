@@ -18,7 +18,7 @@
 #include <opencv2/highgui.hpp>
 #endif
 
-#include "runtime/app/bench_vhmr.hpp"
+#include "runtime/app/bench_composition.hpp"
 #include "runtime/app/command.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/core/image_mat.hpp"

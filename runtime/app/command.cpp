@@ -8,7 +8,7 @@
 
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/core/config_files.hpp"
-#include "runtime/core/yaml_loader.hpp"
+#include "runtime/core/run_config.hpp"
 
 namespace imp::app {
 
@@ -32,11 +32,7 @@ CLI::Validator finiteWithin(double lo, double hi) {
 
 int exitCodeFor(const Error& e) { return isConfigError(e) ? kExitUsage : kExitFailure; }
 
-Result<ParamNode> loadConfig(const std::string& path) {
-  if (path.rfind(config::kEmbeddedPrefix, 0) != 0 && !std::filesystem::exists(path))
-    return fail(ErrorCode::NotFound, path + ": no such config file");
-  return config::loadYaml(path);
-}
+Result<ParamNode> loadConfig(const std::string& path) { return config::loadRunConfig(path); }
 
 Command commandGroup(CLI::App* group, std::vector<Command> children) {
   group->require_subcommand(1);
@@ -47,10 +43,6 @@ Command commandGroup(CLI::App* group, std::vector<Command> children) {
           }};
 }
 
-void setPace(ParamNode& config, const std::string& pace) {
-  ParamNode scenario = config.has("scenario") ? *config.find("scenario") : ParamNode::map("--pace", 0, "scenario");
-  scenario.set("pace", ParamNode::scalar(pace, "--pace", 0, "scenario.pace"));
-  config.set("scenario", scenario);
-}
+void setPace(ParamNode& config, const std::string& pace) { config::setPace(config, pace); }
 
 }  // namespace imp::app

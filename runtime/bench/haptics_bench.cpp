@@ -1,5 +1,8 @@
-#include "runtime/app/bench_haptics.hpp"
+#include "runtime/bench/haptics_bench.hpp"
 
+#include <algorithm>
+#include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -7,18 +10,14 @@
 #include <random>
 #include <thread>
 
-#include "runtime/app/calibrate_haptic.hpp"
-#include "runtime/app/command.hpp"
-#include "runtime/app/rig_builder.hpp"
-#include "runtime/core/product/product_model.hpp"
-#include "sim_devices/sim_haptic.hpp"
-#include "runtime/app/haptics_setup.hpp"
-#include "runtime/app/run_setup.hpp"
 #include "runtime/bench/plot.hpp"
+#include "runtime/core/json.hpp"
+#include "runtime/core/run_config.hpp"
 #include "runtime/core/yaml_loader.hpp"
+#include "runtime/haptics/haptic_stats.hpp"
 #include "runtime/haptics/timer_probe.hpp"
 
-namespace imp::app {
+namespace imp::bench {
 namespace {
 
 using json::Json;
@@ -28,8 +27,8 @@ constexpr double kStallMs = 20;  // how long an injected stall lasts
 // The run config in real time, the null display, and the hand pulling the stylus to a
 // new random place every 0.3..1 s (base frame: around the workspace, below the desk,
 // into the hot mixer's side) for `seconds`.
-Status randomizedRun(ParamNode& config, double seconds, unsigned seed) {
-  setPace(config, "realtime");
+Status randomizedRun(ParamNode& config, double seconds, unsigned seed, const Composition& c) {
+  config::setPace(config, "realtime");
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> x(-0.09, 0.09), y(-0.30, -0.10), z(-0.05, 0.10), dwell(0.3, 1.0);
   std::string targets = "[{t: 0, position: [0, -0.17, 0.06]}";
@@ -45,7 +44,7 @@ Status randomizedRun(ParamNode& config, double seconds, unsigned seed) {
   ParamNode scenario = **found;
   scenario.set("haptic", *hand);
   config.set("scenario", scenario);
-  return useNullDisplay(config);
+  return c.useNullDisplay(config);
 }
 
 // Stalls injected through the loop's seams: every `everyTicks` servo ticks (from 1 s on)
@@ -90,27 +89,20 @@ struct FloorProbe {
   haptics::TimerProbeResult result;
 };
 
-Result<RunResult> runBeside(const ParamNode& config, const std::string& out, double seconds, StallInjector* stalls,
-                            FloorProbe* floor = nullptr) {
-  auto prepared = prepareRun(config, out);
-  if (!prepared) return std::unexpected(prepared.error());
-  PreparedRun& run = **prepared;
-  if (stalls != nullptr) {  // the same loop, with the seams
-    auto loop = makeHapticLoop(config, run.rig, stalls->seams());
-    if (!loop) return std::unexpected(loop.error());
-    run.options.haptics = std::move(*loop);
-  }
-  if (!run.options.haptics) return fail(ErrorCode::InvalidArgument, "bench haptics: the config runs no haptic loop (no `haptics:` or no haptic device)");
-  const double fps = run.rig.camera->mode().fps > 0 ? run.rig.camera->mode().fps : 30;
-  run.options.limits.frames = static_cast<std::uint64_t>(std::ceil(seconds * fps));
-  run.options.hooks.progress = [seconds](std::uint64_t done, std::uint64_t total) {
+// The frame loop prepared from `config` for `seconds` of camera frames, its haptic loop
+// built with the stall seams when `stalls` is given; the floor probe beside it.
+Result<RunResult> runLoop(pipeline::Rig& rig, pipeline::LoopOptions& options, double seconds, FloorProbe* floor) {
+  if (!options.haptics) return fail(ErrorCode::InvalidArgument, "bench haptics: the config runs no haptic loop (no `haptics:` or no haptic device)");
+  const double fps = rig.camera->mode().fps > 0 ? rig.camera->mode().fps : 30;
+  options.limits.frames = static_cast<std::uint64_t>(std::ceil(seconds * fps));
+  options.hooks.progress = [seconds](std::uint64_t done, std::uint64_t total) {
     if (done % 30 == 0 || done == total)
       std::fprintf(stderr, "\rimp bench haptics: %.0f/%.0f s%s", seconds * static_cast<double>(done) / static_cast<double>(total),
                    seconds, done == total ? "\n" : "");
   };
-  pipeline::FrameLoop loop(run.rig, run.options);
+  pipeline::FrameLoop loop(rig, options);
   if (floor != nullptr) {  // at the loop's own servo rate and real-time settings
-    const haptics::HapticLoop& haptic = *run.options.haptics;
+    const haptics::HapticLoop& haptic = *options.haptics;
     floor->probe.start(haptic.servoHz(), haptic.config().realtime,
                        static_cast<std::size_t>(seconds * haptic.servoHz() * 2) + 1000);
   }
@@ -119,6 +111,22 @@ Result<RunResult> runBeside(const ParamNode& config, const std::string& out, dou
   if (!stats) return std::unexpected(stats.error());
   if (!stats->haptics) return fail(ErrorCode::Internal, "bench haptics: the run reported no haptic statistics");
   return RunResult{*stats, *stats->haptics};
+}
+
+Result<RunResult> runBeside(const Composition& c, const ParamNode& config, const std::string& out, double seconds,
+                            StallInjector* stalls, FloorProbe* floor = nullptr) {
+  Result<RunResult> result = fail(ErrorCode::Internal, "bench haptics: the run was not prepared");
+  auto run = c.withRun(config, out, [&](pipeline::Rig& rig, pipeline::LoopOptions& options) -> Status {
+    if (stalls != nullptr) {  // the same loop, with the seams
+      auto loop = c.hapticLoop(config, rig, stalls->seams());
+      if (!loop) return std::unexpected(loop.error());
+      options.haptics = std::move(*loop);
+    }
+    result = runLoop(rig, options, seconds, floor);
+    return {};
+  });
+  if (!run) return std::unexpected(run.error());
+  return result;
 }
 
 // Per injected stall: from the watchdog's onset of it (when the stalled tick began) to
@@ -147,33 +155,6 @@ Json stallLatencies(const haptics::HapticStats& s, const StallInjector& injected
           {"injected", injected.done.load()}, {"each", latencies}};
 }
 
-struct CalibrationError {
-  double mm = 0, deg = 0;
-  int points = 0;
-  std::string method;
-};
-
-// The haptic calibration on the sim rig (config/sim/haptic-calibration.yaml: 16 corners
-// x 3 samples with 0.5 mm tip noise), scored against the arm's true base pose - ground
-// truth that only this scoring reads.
-Result<CalibrationError> calibrationError(const std::string& out) {
-  auto config = loadConfig(std::string(config::kEmbeddedPrefix) + "sim/haptic-calibration.yaml");
-  if (!config) return std::unexpected(config.error());
-  auto product = product::ProductModel::parse(*config);
-  if (!product) return std::unexpected(product.error());
-  auto rig = buildRig(*config, out);
-  if (!rig) return std::unexpected(rig.error());
-  const auto* arm = dynamic_cast<const sim::SimHaptic*>(rig->haptic.get());
-  if (arm == nullptr || !arm->trueBasePose()) return fail(ErrorCode::Internal, "bench haptics: the calibration rig's arm knows no true base");
-  const Eigen::Isometry3d truth = *arm->trueBasePose();
-  auto outcome = runHapticCalibration(*rig, *product->board, {}, 600, [](const std::string&) {});
-  if (!outcome) return std::unexpected(outcome.error());
-  const Eigen::Isometry3d error = truth.inverse() * outcome->fits.T_board_base;
-  const haptics::FitResult& used = outcome->fits.chosen == "affine" ? outcome->fits.affine : outcome->fits.rigid;
-  return CalibrationError{error.translation().norm() * 1e3, Eigen::AngleAxisd(error.linear()).angle() * 180 / M_PI,
-                          static_cast<int>(used.residualMm.size()), outcome->fits.chosen};
-}
-
 // {p50, p99, p999, max} of `samples`, to 4 significant digits.
 Json quantilesJson(const std::vector<double>& samples) {
   const haptics::Quantiles q = haptics::quantiles(samples);
@@ -196,7 +177,7 @@ Json floorJson(const haptics::TimerProbeResult& floor, double nominalUs, double 
 }
 
 Json figures(const RunResult& main, const RunResult& stalled, const Json& stalls, double seconds,
-             const CalibrationError& calibration, const haptics::TimerProbeResult& floor) {
+             const HapticCalibrationScore& calibration, const haptics::TimerProbeResult& floor) {
   const haptics::HapticStats& h = main.haptics;
   const haptics::Quantiles step = haptics::quantiles(h.physicsStepMs);
   const double nominalUs = 1e6 / h.servoHz;
@@ -246,7 +227,7 @@ Status writeHistogram(const haptics::HapticStats& h, const std::string& path) {
   constexpr double kBinUs = 5;
   const double nominal = 1e6 / h.servoHz;
   const double lo = std::floor(std::max(0.0, nominal - 250) / kBinUs) * kBinUs, hi = nominal + 250;
-  bench::PlotSpec plot;
+  PlotSpec plot;
   plot.title = "Servo period (" + std::to_string(h.servoPeriodUs.size()) + " ticks; outside the plot: pooled at its edges)";
   plot.xLabel = "period [us]";
   plot.yLabel = "ticks";
@@ -260,7 +241,7 @@ Status writeHistogram(const haptics::HapticStats& h, const std::string& path) {
     if (counts[i] == 0) counts[i] = std::nan("");
   }
   plot.series.push_back({"ticks per 5 us", counts, 0x2060ff});
-  return bench::writePlots(path, {plot});
+  return writePlots(path, {plot});
 }
 
 std::string table(const Json& j) {
@@ -292,42 +273,30 @@ std::string table(const Json& j) {
 
 }  // namespace
 
-int benchHaptics(const BenchHapticsArgs& args) {
-  auto config = loadConfig(args.config);
-  if (!config) return reportError(config.error(), kExitUsage);
-  if (!(args.durationS >= 1)) return reportError({ErrorCode::InvalidArgument, "bench haptics: --duration must be >= 1 s"}, kExitUsage);
-  if (auto s = randomizedRun(*config, args.durationS, args.seed); !s) return reportError(s.error(), kExitUsage);
+Status runHapticsBench(const HapticsBenchOptions& args, const Composition& c) {
+  auto config = config::loadRunConfig(args.config);
+  if (!config) return std::unexpected(config.error());
+  if (!(args.durationS >= 1)) return fail(ErrorCode::InvalidArgument, "bench haptics: --duration must be >= 1 s");
+  if (auto s = randomizedRun(*config, args.durationS, args.seed, c); !s) return s;
   std::error_code ec;
   std::filesystem::create_directories(args.out, ec);
-  if (ec) return reportError({ErrorCode::Io, args.out + ": cannot create: " + ec.message()}, kExitFailure);
+  if (ec) return fail(ErrorCode::Io, args.out + ": cannot create: " + ec.message());
   FloorProbe floor;
-  auto main = runBeside(*config, args.out, args.durationS, nullptr, &floor);
-  if (!main) return reportError(main.error(), exitCodeFor(main.error()));
+  auto main = runBeside(c, *config, args.out, args.durationS, nullptr, &floor);
+  if (!main) return std::unexpected(main.error());
   StallInjector injector;
   injector.wanted = std::clamp(args.stalls, 0, 64);
   const double stallSeconds = 1.5 + 0.7 * injector.wanted;
-  auto stalled = runBeside(*config, args.out, stallSeconds, &injector);
-  if (!stalled) return reportError(stalled.error(), exitCodeFor(stalled.error()));
-  auto calibration = calibrationError(args.out);
-  if (!calibration) return reportError(calibration.error(), exitCodeFor(calibration.error()));
+  auto stalled = runBeside(c, *config, args.out, stallSeconds, &injector);
+  if (!stalled) return std::unexpected(stalled.error());
+  auto calibration = c.scoreHapticCalibration(args.out);
+  if (!calibration) return std::unexpected(calibration.error());
   const Json j =
       figures(*main, *stalled, stallLatencies(stalled->haptics, injector), args.durationS, *calibration, floor.result);
   const std::string png = args.out + "/haptics_servo_period.png";
-  if (auto s = writeHistogram(main->haptics, png); !s) return reportError(s.error(), kExitFailure);
+  if (auto s = writeHistogram(main->haptics, png); !s) return s;
   std::cout << (args.json ? json::formatJson(j, json::Layout::Block) + "\n" : table(j) + "plot: " + png + "\n");
-  return kExitOk;
+  return {};
 }
 
-CLI::App* addBenchHaptics(CLI::App& bench, BenchHapticsArgs& args) {
-  CLI::App* h = bench.add_subcommand("haptics", "The haptic loop on the sim arm in real time beside the frame loop");
-  h->add_option("--config", args.config, "Run config with a `haptics:` section")->capture_default_str();
-  h->add_option("--duration", args.durationS, "Seconds of the randomized run")->capture_default_str()->check(finiteWithin(1, 3600));
-  h->add_option("--stalls", args.stalls, "Stalls injected in the second run (servo and physics alternately)")
-      ->capture_default_str()->check(CLI::Range(0, 64));
-  h->add_option("--seed", args.seed, "Seed of the random hand targets")->capture_default_str();
-  h->add_flag("--json", args.json, "Print the figures as JSON");
-  h->add_option("--out", args.out, "Directory for the servo period histogram (PNG)")->capture_default_str();
-  return h;
-}
-
-}  // namespace imp::app
+}  // namespace imp::bench

@@ -4,14 +4,15 @@
 // and what grew meanwhile: resident memory, open descriptors, threads, against the
 // state after a warm-up. Issue 17's targets: RSS growth <= 1 MB over 100k frames, 0
 // events lost.
-#include <CLI/CLI.hpp>
+#include <cstdint>
 #include <string>
 
+#include "runtime/bench/composition.hpp"
 #include "runtime/core/config_files.hpp"
 
-namespace imp::app {
+namespace imp::bench {
 
-struct BenchSoakArgs {
+struct SoakBenchOptions {
   std::string config = config::kDefaultConfig;
   std::uint64_t frames = 100'000;
   std::uint64_t warmupFrames = 2'000;  // allocations that settle (pools, caches) before the baseline
@@ -19,7 +20,7 @@ struct BenchSoakArgs {
   bool json = false;
 };
 
-CLI::App* addBenchSoak(CLI::App& bench, BenchSoakArgs& args);
-int benchSoak(const BenchSoakArgs& args);
+// Runs the soak and prints its figures (table or JSON) on stdout.
+Status runSoakBench(const SoakBenchOptions& options, const Composition& composition);
 
-}  // namespace imp::app
+}  // namespace imp::bench

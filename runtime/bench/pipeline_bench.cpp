@@ -1,22 +1,19 @@
-#include "runtime/app/bench_pipeline.hpp"
+#include "runtime/bench/pipeline_bench.hpp"
 
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <opencv2/core/utility.hpp>
 
-#include "runtime/app/command.hpp"
-#include "runtime/app/run_setup.hpp"
-#include "runtime/app/rig_builder.hpp"
 #include "runtime/bench/plot.hpp"
-#include "runtime/core/yaml_loader.hpp"
+#include "runtime/core/run_config.hpp"
+#include "runtime/pipeline/frame_loop.hpp"
+#include "runtime/pipeline/run_stats.hpp"
 
-namespace imp::app {
+namespace imp::bench {
 namespace {
 
 constexpr double kCpuTargetMs = 5.0;
-
-// The run config with the null display: frames are composited and then dropped.
 
 std::string table(const pipeline::RunStats& s) {
   char line[256];
@@ -49,7 +46,7 @@ std::string table(const pipeline::RunStats& s) {
 }
 
 Status writePlot(const pipeline::RunStats& s, const std::string& path) {
-  bench::PlotSpec plot;
+  PlotSpec plot;
   plot.title = "Frame times (" + std::to_string(s.frames) + " sim frames)";
   plot.xLabel = "frame";
   plot.yLabel = "ms";
@@ -65,23 +62,13 @@ Status writePlot(const pipeline::RunStats& s, const std::string& path) {
   }
   plot.series.push_back({"budget", std::vector<double>(cpu.size(), s.budgetMs), 0x303030});
   plot.logY = true;
-  return bench::writePlots(path, {plot});
+  return writePlots(path, {plot});
 }
 
-}  // namespace
 
-int benchPipeline(const BenchPipelineArgs& args) {
-  auto config = loadConfig(args.config);
-  if (!config) return reportError(config.error(), kExitUsage);
-  setPace(*config, "fast");  // the bench times the loop, not the camera's rate
-  if (auto s = useNullDisplay(*config); !s) return reportError(s.error(), kExitUsage);
-  std::error_code ec;
-  std::filesystem::create_directories(args.out, ec);
-  if (ec) return reportError({ErrorCode::Io, args.out + ": cannot create: " + ec.message()}, kExitFailure);
-  cv::setNumThreads(1);  // the CPU stages on one core, as the target says
-  auto prepared = prepareRun(*config, args.out);
-  if (!prepared) return reportError(prepared.error(), exitCodeFor(prepared.error()));
-  pipeline::LoopOptions& options = (*prepared)->options;
+// The loop prepared as `imp run` prepares it, with the bench's frames, budget and
+// rendering; its stats as a table, JSON, a plot and pipeline_stats.json.
+Status runLoop(const PipelineBenchOptions& args, pipeline::Rig& rig, pipeline::LoopOptions& options) {
   options.stages.drawFrames = args.render;
   if (args.budgetHz > 0) options.limits.budgetMs = 1000.0 / args.budgetHz;
   options.limits.frames = args.frames;
@@ -90,28 +77,30 @@ int benchPipeline(const BenchPipelineArgs& args) {
       std::fprintf(stderr, "\rimp bench pipeline: %llu/%llu frames%s", static_cast<unsigned long long>(done),
                    static_cast<unsigned long long>(total), done == total ? "\n" : "");
   };
-  pipeline::FrameLoop loop((*prepared)->rig, options);
+  pipeline::FrameLoop loop(rig, options);
   auto stats = loop.run();
   if (options.behavior) options.behavior->stop();
-  if (!stats) return reportError(stats.error(), kExitFailure);
+  if (!stats) return std::unexpected(stats.error());
   const std::string png = args.out + "/pipeline_frame_times.png";
-  if (auto s = writePlot(*stats, png); !s) return reportError(s.error(), kExitFailure);
-  if (auto s = pipeline::writeTextFile(args.out + "/pipeline_stats.json", stats->toJson()); !s)
-    return reportError(s.error(), kExitFailure);
+  if (auto s = writePlot(*stats, png); !s) return s;
+  if (auto s = pipeline::writeTextFile(args.out + "/pipeline_stats.json", stats->toJson()); !s) return s;
   std::cout << (args.json ? stats->toJson() : table(*stats) + "plot: " + png + "\n");
-  return kExitOk;
+  return {};
 }
 
-CLI::App* addBenchPipeline(CLI::App& bench, BenchPipelineArgs& args) {
-  CLI::App* p = bench.add_subcommand("pipeline", "The frame loop on the sim rig: CPU stages vs budget, rendering, latency");
-  p->add_option("--config", args.config, "Run config (its display is replaced by the null one)")->capture_default_str();
-  p->add_option("--frames", args.frames, "Stereo frames")->capture_default_str()->check(CLI::Range(std::uint64_t{1}, kMaxFrames));
-  p->add_option("--budget-hz", args.budgetHz, "Frame budget as a rate (default: the camera's)")
-      ->check(finiteWithin(1, 1000));
-  p->add_flag("--json", args.json, "Print the stats as JSON");
-  p->add_flag("!--no-render", args.render, "No picture at all: the CPU stages alone");
-  p->add_option("--out", args.out, "Directory for the plot and the JSON")->capture_default_str();
-  return p;
+}  // namespace
+
+Status runPipelineBench(const PipelineBenchOptions& args, const Composition& c) {
+  auto config = config::loadRunConfig(args.config);
+  if (!config) return std::unexpected(config.error());
+  config::setPace(*config, "fast");  // the bench times the loop, not the camera's rate
+  if (auto s = c.useNullDisplay(*config); !s) return s;
+  std::error_code ec;
+  std::filesystem::create_directories(args.out, ec);
+  if (ec) return fail(ErrorCode::Io, args.out + ": cannot create: " + ec.message());
+  cv::setNumThreads(1);  // the CPU stages on one core, as the target says
+  return c.withRun(*config, args.out,
+                   [&](pipeline::Rig& rig, pipeline::LoopOptions& options) { return runLoop(args, rig, options); });
 }
 
-}  // namespace imp::app
+}  // namespace imp::bench

@@ -5,13 +5,14 @@
 // against the hot mixer and the virtual objects) for the servo's periods, the physics'
 // steps, force-limit violations and penetration; then one with stalls injected into
 // servo ticks and physics steps, for how soon the force is zero after each.
-#include <CLI/CLI.hpp>
+#include <string>
 
+#include "runtime/bench/composition.hpp"
 #include "runtime/core/config_files.hpp"
 
-namespace imp::app {
+namespace imp::bench {
 
-struct BenchHapticsArgs {
+struct HapticsBenchOptions {
   std::string config = std::string(config::kEmbeddedPrefix) + "sim/haptic-demo.yaml";
   double durationS = 60;
   int stalls = 10;  // injected in the second run, half in the servo, half in the physics
@@ -20,7 +21,8 @@ struct BenchHapticsArgs {
   std::string out = "out/bench";
 };
 
-CLI::App* addBenchHaptics(CLI::App& bench, BenchHapticsArgs& args);
-int benchHaptics(const BenchHapticsArgs& args);
+// Both runs and the calibration's score; the figures (table or JSON) on stdout, the
+// servo period histogram in `out`.
+Status runHapticsBench(const HapticsBenchOptions& options, const Composition& composition);
 
-}  // namespace imp::app
+}  // namespace imp::bench

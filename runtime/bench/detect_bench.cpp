@@ -3,24 +3,25 @@
 // last frame's tags and the tracked board's predicted ones), and OpenCV's ArUco
 // (DICT_APRILTAG_36h11, sub-pixel corner refinement) on the same frames, scored
 // against the renderer's ground truth.
-#include "runtime/app/bench_detect.hpp"
+#include "runtime/bench/detect_bench.hpp"
 
 #include <algorithm>
 #include <cstdio>
+#include <iostream>
 #include <optional>
 #include <opencv2/aruco.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "hal/ground_truth.hpp"
 #include "runtime/core/image_mat.hpp"
+#include "runtime/core/run_config.hpp"
+#include "runtime/pipeline/frame_source.hpp"
 #include "runtime/core/json.hpp"
 #include "runtime/core/sample_series.hpp"
 #include "runtime/tracking/roi_tag_detector.hpp"
 #include "runtime/tracking/stereo_tracker.hpp"
-#include "runtime/app/rig_builder.hpp"
-#include "sim_devices/register_cameras.hpp"
 
-namespace imp::app {
+namespace imp::bench {
 namespace {
 
 constexpr double kMatchPx = 3.0;      // a detection farther than this from the truth is a miss
@@ -33,30 +34,27 @@ struct EyeSample {
 };
 
 Result<std::vector<EyeSample>> renderFrames(const ParamNode& config, const product::ProductModel& product, int frames,
-                                            StereoCalibration& calibration) {
-  DeviceRegistry registry;
-  sim::registerSimCameras(registry);
-  RigContext context;
-  provideRigContext(context, config, std::make_shared<const product::ProductModel>(product));
-  auto node = config.atPath({"rig", "devices", "camera"});
-  if (!node) return std::unexpected(node.error());
-  auto cam = registry.create<StereoCamera>({"camera", **node, context});
+                                            const Composition& c, StereoCalibration& calibration) {
+  auto cam = c.openSimCamera(config, std::make_shared<const product::ProductModel>(product));
   if (!cam) return std::unexpected(cam.error());
   if (auto s = (*cam)->start(); !s) return std::unexpected(s.error());
   calibration = (*cam)->calibration();
   std::vector<EyeSample> samples;
-  for (int i = 0; i < frames; ++i) {
-    auto lease = (*cam)->acquire(1'000'000'000);
-    if (!lease) return std::unexpected(lease.error());
-    const StereoFrame& f = **lease;
+  if (frames <= 0) return samples;  // (a source asked for 0 frames would run on)
+  pipeline::FrameSourceOptions source;
+  source.frames = static_cast<std::uint64_t>(std::max(frames, 0));
+  source.endAtRecordingEnd = false;  // the sim camera renders every frame asked for
+  auto pulled = pipeline::pullFrames(**cam, source, [&](std::uint64_t i, const StereoFrame& f) -> Result<pipeline::FrameAction> {
     for (int e = 0; e < 2; ++e) {
       EyeSample s;
       cv::cvtColor(toMat(e == 0 ? f.left : f.right), s.gray, cv::COLOR_BGR2GRAY);
       s.tags = e == 0 ? f.truth->left.tags : f.truth->right.tags;
       samples.push_back(std::move(s));
     }
-    std::fprintf(stderr, "\rbench detect: rendering frame %d/%d", i + 1, frames);
-  }
+    std::fprintf(stderr, "\rbench detect: rendering frame %llu/%d", static_cast<unsigned long long>(i + 1), frames);
+    return pipeline::FrameAction::Next;
+  });
+  if (!pulled) return std::unexpected(pulled.error());
   std::fprintf(stderr, "\n");
   return samples;
 }
@@ -105,11 +103,12 @@ std::vector<tracking::TagDetection> detectAruco(const cv::Mat& gray, const cv::P
 
 }  // namespace
 
-Result<DetectBenchResult> runDetectBench(const ParamNode& config, int frames, const tracking::DetectorSettings& detector) {
+Result<DetectBenchResult> measureDetect(const ParamNode& config, int frames, const tracking::DetectorSettings& detector,
+                                        const Composition& c) {
   auto product = product::ProductModel::parse(config);
   if (!product) return std::unexpected(product.error());
   StereoCalibration calibration;
-  auto samples = renderFrames(config, *product, frames, calibration);
+  auto samples = renderFrames(config, *product, frames, c, calibration);
   if (!samples) return std::unexpected(samples.error());
   // ROI tracking as the frame loop runs it: the tracker's pose predicts where the board's
   // tags not seen in the last frame should be (tracking itself is not timed here).
@@ -204,4 +203,14 @@ std::string detectBenchTable(const DetectBenchResult& r) {
   return s + buf;
 }
 
-}  // namespace imp::app
+Status runDetectBench(const DetectBenchOptions& options, const Composition& c) {
+  auto config = config::loadRunConfig(options.config);
+  if (!config) return std::unexpected(config.error());
+  config::setPace(*config, "fast");  // the bench times detection, not the camera's rate
+  auto result = measureDetect(*config, options.frames, options.detector, c);
+  if (!result) return std::unexpected(result.error());
+  std::cout << (options.json ? detectBenchJson(*result) : detectBenchTable(*result));
+  return {};
+}
+
+}  // namespace imp::bench

@@ -1,4 +1,4 @@
-#include "runtime/app/bench_vhmr.hpp"
+#include "runtime/bench/vhmr_bench.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -8,11 +8,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "hal/ground_truth.hpp"
-#include "runtime/app/command.hpp"
-#include "runtime/app/haptics_setup.hpp"
-#include "runtime/app/rig_builder.hpp"
-#include "runtime/pipeline/haptic_to_vhmr.hpp"
 #include "runtime/bench/hand_alignment.hpp"
+#include "runtime/pipeline/frame_source.hpp"
+#include "runtime/pipeline/haptic_to_vhmr.hpp"
+#include "runtime/core/run_config.hpp"
 #include "runtime/core/eye_pair.hpp"
 #include "runtime/core/lens_model.hpp"
 #include "runtime/core/image_mat.hpp"
@@ -27,7 +26,7 @@
 #include "runtime/vhmr/vhmr_settings.hpp"
 #include "runtime/vision/hsi_segmenter.hpp"
 
-namespace imp::app {
+namespace imp::bench {
 namespace {
 
 using json::Json;
@@ -69,14 +68,14 @@ struct Opened {
 double msSince(TimestampNs t0) { return nsToSeconds(monotonicNowNs() - t0) * 1e3; }
 
 // The dataset: --dataset, or OUT/scene, captured there first when it holds none.
-Result<ibr::SceneDataset> dataset(const BenchVhmrArgs& args) {
+Result<ibr::SceneDataset> dataset(const VhmrBenchOptions& args, const Composition& c) {
   std::string dir = args.dataset;
   if (dir.empty()) {
     dir = args.out + "/scene";
     if (!std::filesystem::exists(dir + "/manifest.yaml")) {
       std::fprintf(stderr, "imp bench vhmr: capturing the background into %s\n", dir.c_str());
-      if (int rc = captureSceneInto(args.captureConfig, dir); rc != kExitOk)
-        return fail(ErrorCode::Io, "the scene capture into " + dir + " failed (exit " + std::to_string(rc) + ")");
+      if (auto s = c.captureScene(args.captureConfig, dir); !s)
+        return fail(ErrorCode::Io, "the scene capture into " + dir + " failed (" + s.error().message + ")");
     }
   }
   return ibr::SceneDataset::load(dir);
@@ -117,15 +116,16 @@ Status openTracking(const ParamNode& config, Opened& o) {
   return {};
 }
 
-Status open(const BenchVhmrArgs& args, const ParamNode& config, const ibr::SceneDataset& ds, Opened& o) {
-  auto rig = buildRig(config, args.out + "/run");
+Status open(const VhmrBenchOptions& args, const Composition& c, const ParamNode& config, const ibr::SceneDataset& ds,
+            Opened& o) {
+  auto rig = c.openRig(config, args.out + "/run");
   if (!rig) return std::unexpected(rig.error());
   o.rig.emplace(std::move(*rig));
   if (auto s = openTracking(config, o); !s) return s;
   if (auto s = openMaskers(config, o); !s) return s;
   // The file display has no GL surface of its own: the compositor draws headless, as in `imp run`.
   if (o.rig->gpu() == nullptr) {
-    auto headless = createHeadlessGpu(args.platform);
+    auto headless = c.headlessGpu(args.platform);
     if (!headless) return std::unexpected(headless.error());
     o.rig->headlessGpu = std::move(*headless);
   }
@@ -139,7 +139,7 @@ Status open(const BenchVhmrArgs& args, const ParamNode& config, const ibr::Scene
   o.ibr = std::move(*ibr);
   if (auto s = o.ibr->addDataset(ds); !s) return s;
   if (auto s = o.compositor->enableVhmr(*o.ibr, o.masker->tool()); !s) return s;
-  auto haptics = makeHapticLoop(config, *o.rig);
+  auto haptics = c.hapticLoop(config, *o.rig, {});
   if (!haptics) return std::unexpected(haptics.error());
   o.haptics = std::move(*haptics);
   if (auto s = o.rig->camera->start(); !s) return s;
@@ -202,7 +202,7 @@ void score(const cv::Mat& finalBgr, const cv::Mat& raw, const EyeTruth& truth, c
 
 class BenchRun {
  public:
-  BenchRun(const BenchVhmrArgs& args, Opened& o) : args_(args), o_(o) {}
+  BenchRun(const VhmrBenchOptions& args, Opened& o) : args_(args), o_(o) {}
   Status frame(std::uint64_t index, const StereoFrame& f);
   Status writeFigures(const StereoFrame& f);
   void finish() {
@@ -218,7 +218,7 @@ class BenchRun {
   };
   Result<EyeTimes> eyeStages(const StereoFrame& f, const vhmr::HapticSample& sample, EyePair& pair, EyeWork* eyes);
 
-  const BenchVhmrArgs& args_;
+  const VhmrBenchOptions& args_;
   Opened& o_;
   EyeWork eyes_[2], oneCoreEyes_[2];
   Eigen::Isometry3d T_cam_board_[2];
@@ -285,7 +285,7 @@ void BenchRun::alignHand(const FrameTruth& truth, int e) {
   const vhmr::EyeMasks& m = eyes_[e].masks;
   const Eigen::Vector2d handle =
       trueHandlePx(truth, eye, o_.rig->haptic->kinematics(), o_.masker->tool(), e == 0 ? cal.left : cal.right);
-  const auto a = bench::handAlignment(eyes_[e].hand, toMat(eye.handMask), vhmr::wholePixels(m.shiftPx),
+  const auto a = handAlignment(eyes_[e].hand, toMat(eye.handMask), vhmr::wholePixels(m.shiftPx),
                                       m.virtualHandlePx, handle);
   if (!a) return;
   figures.misalignBefore.push_back(a->beforePx);
@@ -410,7 +410,7 @@ Json separationJson(const Figures& f) {
           {"mm_max", fixed(f.separationMm.quantile(1.0), 2)}};
 }
 
-Json figuresJson(const Figures& f, const BenchVhmrArgs& args) {
+Json figuresJson(const Figures& f, const VhmrBenchOptions& args) {
   const double visible = f.deviceDiffering > 0 ? 100.0 * f.deviceVisible / f.deviceDiffering : 0.0;
   Json ibrMs = {{"p50", fixed(f.ibrMs.quantile(0.5) - f.plainMs.quantile(0.5), 2)},
                 {"p99", fixed(f.ibrMs.quantile(0.99) - f.plainMs.quantile(0.5), 2)},
@@ -470,53 +470,45 @@ void printTable(const Json& j) {
   std::printf("  PNGs: %s\n", j["pngs"].dump().c_str());
 }
 
-int runBench(const BenchVhmrArgs& args) {
+// Each frame through the bench's stages, the camera's frames scored against its truth.
+Status runFrames(const VhmrBenchOptions& args, Opened& o, BenchRun& run) {
+  pipeline::FrameSourceOptions source;
+  source.frames = static_cast<std::uint64_t>(args.frames);
+  source.endAtRecordingEnd = false;  // the sim camera renders every frame asked for
+  source.needTruth = true;
+  source.tool = "bench vhmr";
+  auto pulled = pipeline::pullFrames(*o.rig->camera, source, [&](std::uint64_t i, const StereoFrame& f) -> Result<pipeline::FrameAction> {
+    if (auto s = run.frame(i, f); !s) return std::unexpected(s.error());
+    if (!args.json) std::fprintf(stderr, "\rimp bench vhmr: frame %llu of %d", static_cast<unsigned long long>(i + 1), args.frames);
+    return pipeline::FrameAction::Next;
+  });
+  if (!args.json) std::fprintf(stderr, "\n");
+  if (!pulled) return std::unexpected(pulled.error());
+  return {};
+}
+
+}  // namespace
+
+Status runVhmrBench(const VhmrBenchOptions& args, const Composition& c) {
   std::filesystem::create_directories(args.out);
-  auto ds = dataset(args);
-  if (!ds) return reportError(ds.error(), exitCodeFor(ds.error()));
-  auto config = loadConfig(args.config);
-  if (!config) return reportError(config.error(), kExitUsage);
-  setPace(*config, "fast");
+  auto ds = dataset(args, c);
+  if (!ds) return std::unexpected(ds.error());
+  auto config = config::loadRunConfig(args.config);
+  if (!config) return std::unexpected(config.error());
+  config::setPace(*config, "fast");
   Opened o;
-  if (auto s = open(args, *config, *ds, o); !s) return reportError(s.error(), exitCodeFor(s.error()));
+  if (auto s = open(args, c, *config, *ds, o); !s) return s;
   BenchRun run(args, o);
   run.figures.images = ds->views.size();
   run.figures.proxyVertices = ds->proxy.vertices.size();
   run.figures.separationFromHaptics = o.haptics != nullptr;
-  for (int i = 0; i < args.frames; ++i) {
-    auto lease = o.rig->camera->acquire(1'000'000'000);
-    if (!lease) return reportError(lease.error(), kExitFailure);
-    if ((*lease)->truth == nullptr) return reportError(Error{ErrorCode::InvalidArgument, "bench vhmr scores against "
-                                                             "the simulator's truth: the camera must be sim"}, kExitUsage);
-    if (auto s = run.frame(static_cast<std::uint64_t>(i), **lease); !s) return reportError(s.error(), kExitFailure);
-    if (!args.json) std::fprintf(stderr, "\rimp bench vhmr: frame %d of %d", i + 1, args.frames);
-  }
-  if (!args.json) std::fprintf(stderr, "\n");
+  if (auto s = runFrames(args, o, run); !s) return s;
   if (o.haptics) o.haptics->stop();
   run.finish();
   const Json j = figuresJson(run.figures, args);
   if (args.json) std::cout << formatJson(j) << "\n";
   else printTable(j);
-  return kExitOk;
+  return {};
 }
 
-}  // namespace
-
-CLI::App* addBenchVhmr(CLI::App& bench, BenchVhmrArgs& a) {
-  CLI::App* c = bench.add_subcommand("vhmr", "Issue 14: the haptic device erased by IBR on the sim desk - camouflage "
-                                              "PSNR, visible device pixels, hand misalignment, IBR and CPU cost");
-  c->add_option("--config", a.config, "Run config of the desk (rig, board, scenario, ibr, vhmr)")->capture_default_str();
-  c->add_option("--capture-config", a.captureConfig, "Capture config when no --dataset is given")->capture_default_str();
-  c->add_option("--dataset", a.dataset, "A capture-scene dataset (default: OUT/scene, captured when missing)");
-  c->add_option("--out", a.out, "Folder for the PNGs (and the dataset)")->capture_default_str();
-  c->add_option("--frames", a.frames, "Frames to composite and score")->check(CLI::Range(1, 100000))->capture_default_str();
-  c->add_option("--warmup", a.warmup, "Tracked frames scored but not timed (caches, first allocations)")
-      ->check(CLI::Range(0, 1000))
-      ->capture_default_str();
-  c->add_flag("--json", a.json, "Print figures as JSON");
-  return c;
-}
-
-int benchVhmr(const BenchVhmrArgs& args) { return runBench(args); }
-
-}  // namespace imp::app
+}  // namespace imp::bench

@@ -1,4 +1,4 @@
-#include "runtime/app/bench_soak.hpp"
+#include "runtime/bench/soak_bench.hpp"
 
 #include <unistd.h>
 
@@ -8,12 +8,11 @@
 #include <iostream>
 #include <string>
 
-#include "runtime/app/command.hpp"
-#include "runtime/app/run_setup.hpp"
 #include "runtime/core/json.hpp"
+#include "runtime/core/run_config.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
 
-namespace imp::app {
+namespace imp::bench {
 namespace {
 
 // What the process holds now, from /proc/self.
@@ -67,27 +66,9 @@ void printTable(const SoakResult& r) {
               static_cast<unsigned long long>(r.eventsLost));
 }
 
-}  // namespace
-
-CLI::App* addBenchSoak(CLI::App& bench, BenchSoakArgs& args) {
-  CLI::App* s = bench.add_subcommand("soak", "A long run in the daemon's configuration: what grows (memory, fds, threads)");
-  s->add_option("--frames", args.frames, "Frames to run")->capture_default_str()->check(CLI::Range(std::uint64_t{1}, kMaxFrames));
-  s->add_option("--warmup", args.warmupFrames, "Frames before the baseline is taken")->capture_default_str();
-  s->add_option("--config", args.config, "Run config")->capture_default_str();
-  s->add_flag("--render", args.render, "Composite every frame (llvmpipe: slow)");
-  s->add_flag("--json", args.json, "Print the figures as JSON");
-  return s;
-}
-
-int benchSoak(const BenchSoakArgs& args) {
-  auto config = loadConfig(args.config);
-  if (!config) return reportError(config.error(), kExitUsage);
-  setPace(*config, "fast");
-  if (auto s = useNullDisplay(*config); !s) return reportError(s.error(), kExitUsage);
-  const std::string out = (std::filesystem::temp_directory_path() / ("imp-soak-" + std::to_string(getpid()))).string();
-  auto prepared = prepareRun(*config, out);
-  if (!prepared) return reportError(prepared.error(), exitCodeFor(prepared.error()));
-  pipeline::LoopOptions& options = (*prepared)->options;
+// The daemon's configuration for `args.frames` frames, a press every 1.5 s, the
+// footprint taken after the warm-up and at the end.
+Result<SoakResult> soak(const SoakBenchOptions& args, pipeline::LoopOptions& options, pipeline::Rig& rig) {
   options.stages.drawFrames = args.render;
   options.limits.frames = 0;  // as the daemon runs: the loop is ended from outside
   SoakResult r;
@@ -101,10 +82,10 @@ int benchSoak(const BenchSoakArgs& args) {
       std::fprintf(stderr, "\rimp bench soak: %llu/%llu frames", static_cast<unsigned long long>(r.frames),
                    static_cast<unsigned long long>(args.frames));
   };
-  pipeline::FrameLoop loop((*prepared)->rig, options);
+  pipeline::FrameLoop loop(rig, options);
   auto stats = loop.run();
   std::fprintf(stderr, "\n");
-  if (!stats) return reportError(stats.error(), kExitFailure);
+  if (!stats) return std::unexpected(stats.error());
   r.end = footprint();
   if (r.frames < args.warmupFrames) r.warm = r.end;
   r.deadlineMisses = stats->deadlineMisses;
@@ -112,11 +93,29 @@ int benchSoak(const BenchSoakArgs& args) {
     const auto b = options.behavior->stats();
     r.eventsSent = b.eventsSent, r.eventsLost = b.eventsLost;
   }
-  std::error_code ec;
-  std::filesystem::remove_all(out, ec);
-  if (args.json) std::printf("%s\n", soakJson(r).c_str());
-  else printTable(r);
-  return kExitOk;
+  return r;
 }
 
-}  // namespace imp::app
+}  // namespace
+
+Status runSoakBench(const SoakBenchOptions& args, const Composition& c) {
+  auto config = config::loadRunConfig(args.config);
+  if (!config) return std::unexpected(config.error());
+  config::setPace(*config, "fast");
+  if (auto s = c.useNullDisplay(*config); !s) return s;
+  const std::string out = (std::filesystem::temp_directory_path() / ("imp-soak-" + std::to_string(getpid()))).string();
+  Result<SoakResult> r = fail(ErrorCode::Internal, "bench soak: the run was not prepared");
+  auto run = c.withRun(*config, out, [&](pipeline::Rig& rig, pipeline::LoopOptions& options) -> Status {
+    r = soak(args, options, rig);
+    if (!r) return std::unexpected(r.error());
+    std::error_code ec;
+    std::filesystem::remove_all(out, ec);
+    return {};
+  });
+  if (!run) return run;
+  if (args.json) std::printf("%s\n", soakJson(*r).c_str());
+  else printTable(*r);
+  return {};
+}
+
+}  // namespace imp::bench

@@ -9,12 +9,13 @@
 // S comes as the frame loop gets it: from the config's haptic loop (`haptics:`, run in
 // lockstep with the simulated camera), whose physics holds the virtual pen on the desk
 // while the too weak device lets the hand sink on; without one, S = 0.
-#include <CLI/CLI.hpp>
 #include <string>
 
-namespace imp::app {
+#include "runtime/bench/composition.hpp"
 
-struct BenchVhmrArgs {
+namespace imp::bench {
+
+struct VhmrBenchOptions {
   std::string config = "embedded:sim/vhmr.yaml";
   std::string captureConfig = "embedded:sim/vhmr-capture.yaml";
   std::string dataset;  // empty: captured into OUT/scene (kept and reused there)
@@ -25,10 +26,7 @@ struct BenchVhmrArgs {
   bool json = false;
 };
 
-CLI::App* addBenchVhmr(CLI::App& bench, BenchVhmrArgs& args);
-int benchVhmr(const BenchVhmrArgs& args);
+// Runs the bench and prints its table (or its figures as JSON) on stdout, the PNGs in `out`.
+Status runVhmrBench(const VhmrBenchOptions& options, const Composition& composition);
 
-// The capture the bench runs when it has no dataset (capture_scene_command.cpp).
-int captureSceneInto(const std::string& config, const std::string& out);
-
-}  // namespace imp::app
+}  // namespace imp::bench

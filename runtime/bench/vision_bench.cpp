@@ -1,5 +1,4 @@
-#include "runtime/app/bench_vision.hpp"
-#include "runtime/app/command.hpp"
+#include "runtime/bench/vision_bench.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,21 +11,22 @@
 #include <opencv2/imgproc.hpp>
 
 #include "hal/ground_truth.hpp"
-#include "runtime/app/rig_builder.hpp"
 #include "runtime/bench/truth_pose_source.hpp"
 #include "runtime/core/config_files.hpp"
+#include "runtime/core/run_config.hpp"
 #include "runtime/core/json.hpp"
 #include "runtime/core/sample_series.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/interaction/hand_stage.hpp"
 #include "runtime/interaction/interaction.hpp"
+#include "runtime/pipeline/frame_source.hpp"
 #include "runtime/pipeline/rig.hpp"
 #include "runtime/pipeline/tracked_pose_source.hpp"
 #include "runtime/tracking/detect_stage.hpp"
 #include "runtime/tracking/pose_stage.hpp"
 #include "runtime/tracking/tracking_config.hpp"
 
-namespace imp::app {
+namespace imp::bench {
 namespace {
 
 constexpr int kNaiveEvery = 10;  // the formula costs ~100x the table: time it on every 10th frame
@@ -83,8 +83,8 @@ struct OpenCvBaseline {
 
 // The run config in fast pace: the bench times the stages, not the camera's rate.
 Result<ParamNode> load(const std::string& path) {
-  auto config = loadConfig(path);
-  if (config) setPace(*config, "fast");
+  auto config = config::loadRunConfig(path);
+  if (config) config::setPace(*config, "fast");
   return config;
 }
 
@@ -197,7 +197,7 @@ class VisionBench {
   tracking::PoseStage pose_;
   std::optional<tracking::PoseOutput> poseOut_;
   pipeline::TrackedPoseSource trackedPoses_;
-  bench::TruthPoseSource truthPoses_;
+  TruthPoseSource truthPoses_;
   interaction::HandStage hand_, truthHand_;
   interaction::Interaction events_, truthEvents_;
   OpenCvBaseline opencv_;
@@ -325,59 +325,71 @@ Result<std::uint64_t> frameCount(const ParamNode& config, std::uint64_t asked) {
   return static_cast<std::uint64_t>(std::max<std::int64_t>(1, *frames));
 }
 
-}  // namespace
+// The settings the bench runs the stages with, read before any device is opened.
+struct VisionSetup {
+  interaction::HandSettings settings;
+  tracking::TrackingConfig tracking;
+  std::uint64_t frames = 0;
+};
 
-CLI::App* addBenchVision(CLI::App& bench, BenchVisionArgs& args) {
-  CLI::App* cmd = bench.add_subcommand("vision", "Segmentation, fingertip and press figures on the simulated rig");
-  args.config = config::kDefaultConfig;
-  cmd->add_option("--config", args.config, "Run config YAML with a sim camera, `vision` and `prototype`")
-      ->capture_default_str();
-  cmd->add_option("--frames", args.frames, "Frames of the scenario (default: the config's run.frames)");
-  cmd->add_flag("--json", args.json, "Print machine-readable figures");
-  return cmd;
+Result<VisionSetup> setup(const ParamNode& config, std::uint64_t asked) {
+  VisionSetup v;
+  auto visionNode = config.at("vision");
+  if (!visionNode) return std::unexpected(visionNode.error());
+  auto settings = interaction::HandSettings::parse(**visionNode);
+  if (!settings) return std::unexpected(settings.error());
+  v.settings = std::move(*settings);
+  if (const ParamNode* node = config.find("tracking")) {
+    auto parsed = tracking::parseTrackingConfig(*node);
+    if (!parsed) return std::unexpected(parsed.error());
+    v.tracking = *parsed;
+  }
+  auto frames = frameCount(config, asked);
+  if (!frames) return std::unexpected(frames.error());
+  v.frames = *frames;
+  return v;
 }
 
-int benchVision(const BenchVisionArgs& args) {
+Status runFrames(pipeline::Rig& rig, VisionBench& bench, std::uint64_t frames) {
+  pipeline::FrameSourceOptions source;
+  source.frames = frames;  // >= 1; a recording's end ends the run early
+  auto pulled = pipeline::pullFrames(*rig.camera, source, [&](std::uint64_t i, const StereoFrame& f) -> Result<pipeline::FrameAction> {
+    if (auto s = bench.frame(f); !s) return std::unexpected(s.error());
+    if ((i + 1) % 30 == 0)
+      std::fprintf(stderr, "\rimp bench vision: %llu/%llu frames", static_cast<unsigned long long>(i + 1),
+                   static_cast<unsigned long long>(frames));
+    return pipeline::FrameAction::Next;
+  });
+  if (!pulled) return std::unexpected(pulled.error());
+  return {};
+}
+
+}  // namespace
+
+Status runVisionBench(const VisionBenchOptions& args, const Composition& c) {
   auto config = load(args.config);
-  if (!config) return reportError(config.error(), exitCodeFor(config.error()));
-  auto visionNode = config->at("vision");
-  if (!visionNode) return reportError(visionNode.error(), kExitUsage);
-  auto settings = interaction::HandSettings::parse(**visionNode);
-  if (!settings) return reportError(settings.error(), kExitUsage);
-  tracking::TrackingConfig trackingConfig;
-  if (const ParamNode* node = config->find("tracking")) {
-    auto parsed = tracking::parseTrackingConfig(*node);
-    if (!parsed) return reportError(parsed.error(), kExitUsage);
-    trackingConfig = *parsed;
-  }
-  auto frames = frameCount(*config, args.frames);
-  if (!frames) return reportError(frames.error(), kExitUsage);
-  auto rig = buildRig(*config, (std::filesystem::temp_directory_path() / "imp-bench").string());
-  if (!rig) return reportError(rig.error(), exitCodeFor(rig.error()));
+  if (!config) return std::unexpected(config.error());
+  auto v = setup(*config, args.frames);
+  if (!v) return std::unexpected(v.error());
+  auto rig = c.openRig(*config, (std::filesystem::temp_directory_path() / "imp-bench").string());
+  if (!rig) return std::unexpected(rig.error());
   const auto* product = rig->context.find<product::ProductModel>(product::kRigContextKey);
   if (product == nullptr || !product->prototype || !product->board)
-    return reportError({ErrorCode::InvalidArgument, config->file() + ": the bench tracks the prototype: it needs "
-                                                    "`prototype:` with tags or a `board:`"}, kExitUsage);
+    return fail(ErrorCode::InvalidArgument, config->file() + ": the bench tracks the prototype: it needs "
+                                            "`prototype:` with tags or a `board:`");
   for (Device* d : std::initializer_list<Device*>{rig->glove.get(), rig->knob.get(), rig->camera.get()})
-    if (auto s = d->start(); !s) return reportError(s.error(), kExitFailure);
+    if (auto s = d->start(); !s) return s;
   cv::setNumThreads(1);  // the targets are per core; OpenCV would otherwise use them all
   std::fprintf(stderr, "imp bench vision: building the RGB tables...\n");
-  auto detect = tracking::DetectStage::create(trackingConfig);
-  if (!detect) return reportError(detect.error(), kExitUsage);
-  VisionBench bench(*rig, *product, *settings, std::move(*detect), trackingConfig);
-  for (std::uint64_t i = 0; i < *frames; ++i) {
-    auto lease = rig->camera->acquire(1'000'000'000);
-    if (!lease && lease.error().code == ErrorCode::NotFound) break;
-    if (!lease) return reportError(lease.error(), kExitFailure);
-    if (auto s = bench.frame(**lease); !s) return reportError(s.error(), kExitFailure);
-    if ((i + 1) % 30 == 0) std::fprintf(stderr, "\rimp bench vision: %llu/%llu frames", static_cast<unsigned long long>(i + 1),
-                                        static_cast<unsigned long long>(*frames));
-  }
+  auto detect = tracking::DetectStage::create(v->tracking);
+  if (!detect) return std::unexpected(detect.error());
+  VisionBench bench(*rig, *product, v->settings, std::move(*detect), v->tracking);
+  if (auto s = runFrames(*rig, bench, v->frames); !s) return s;
   std::fprintf(stderr, "\n");
   const int w = rig->camera->mode().width, h = rig->camera->mode().height;
   if (args.json) std::printf("%s\n", figuresJson(bench.figures(), w, h).c_str());
   else printTable(bench.figures(), w, h);
-  return kExitOk;
+  return {};
 }
 
-}  // namespace imp::app
+}  // namespace imp::bench

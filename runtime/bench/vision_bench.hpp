@@ -3,19 +3,21 @@
 // scripted presses - segmentation (table vs the naive formula vs OpenCV HSV +
 // inRange), fingertip search (window vs full frame), fingertip error against
 // ground truth, and whether every press gave the right button event.
-#include <CLI/CLI.hpp>
+#include <cstdint>
 #include <string>
 
-namespace imp::app {
+#include "runtime/bench/composition.hpp"
+#include "runtime/core/config_files.hpp"
 
-struct BenchVisionArgs {
-  std::string config;
+namespace imp::bench {
+
+struct VisionBenchOptions {
+  std::string config = config::kDefaultConfig;
   std::uint64_t frames = 0;  // 0 = the config's run.frames
   bool json = false;
 };
 
-// Adds `vision` under the `bench` subcommand; `run` is set to the command to call when parsed.
-CLI::App* addBenchVision(CLI::App& bench, BenchVisionArgs& args);
-int benchVision(const BenchVisionArgs& args);
+// Runs the bench on the rig the config names and prints its table (or JSON) on stdout.
+Status runVisionBench(const VisionBenchOptions& options, const Composition& composition);
 
-}  // namespace imp::app
+}  // namespace imp::bench

@@ -1,0 +1,16 @@
+#pragma once
+// The parts the benchmarks (runtime/bench/) get from the composition root: the rig and
+// the simulated camera from the backends built in, the headless GL context, the haptic
+// loop, a prepared frame loop, the scene capture, the haptic calibration's score.
+#include <string>
+
+#include "runtime/bench/composition.hpp"
+
+namespace imp::app {
+
+bench::Composition benchComposition();
+
+// The capture `imp bench vhmr` runs when it has no dataset (capture_scene_command.cpp).
+int captureSceneInto(const std::string& config, const std::string& out);
+
+}  // namespace imp::app
