@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <opencv2/imgproc.hpp>
 
 #include "runtime/app/calibrate_color.hpp"
@@ -17,6 +18,7 @@
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/calibration/color_calibration_live.hpp"
 #include "runtime/core/config_files.hpp"
+#include "runtime/pipeline/frame_source.hpp"
 
 #ifdef IMP_HAVE_HIGHGUI
 #include <opencv2/highgui.hpp>
@@ -99,56 +101,78 @@ void openWindow(const calibration::LiveColorCalibration& session) {
   showTrackbars(calibration::toTrackbars(session.params()));
 }
 
+// The camera image with the key region (the formula itself, not a table: a trackbar
+// move shows at once, without a rebuild) tinted, in the window.
+Status showFrame(const ImageView& img, const calibration::LiveColorCalibration& session,
+                 std::vector<std::uint8_t>& maskPixels) {
+  cv::Mat bgr(img.height, img.width, CV_8UC3, img.data, img.stride);
+  if (img.format == PixelFormat::Rgb8) {
+    cv::Mat converted;
+    cv::cvtColor(bgr, converted, cv::COLOR_RGB2BGR);
+    bgr = converted;
+  }
+  maskPixels.resize(static_cast<std::size_t>(img.width) * img.height);
+  cv::Mat mask(img.height, img.width, CV_8U, maskPixels.data());
+  const ImageView maskView{img.width, img.height, static_cast<std::size_t>(img.width), PixelFormat::Gray8,
+                           maskPixels.data()};
+  if (auto s = vision::segmentWithFormula(img, maskView, session.params()); !s) return s;
+  cv::imshow(kWindow, preview(bgr, mask, session));
+  return {};
+}
+
+// This frame's key: typed, or with --keys one scripted key every few frames ('q' after the last).
+int keyOf(const CalibrateColorArgs& args, int frame, std::size_t& nextKey) {
+  const int typed = cv::waitKey(1);
+  if (args.keys.empty()) return typed;
+  if (frame > 0 && frame % kFramesPerScriptedKey == 0) return nextKey < args.keys.size() ? args.keys[nextKey++] : 'q';
+  return -1;
+}
+
+// What the key did to the session: nullopt to go on, else the exit code (quit, a failed save).
+std::optional<int> act(calibration::LiveColorCalibration& session, int key, const ImageView& img,
+                       const std::string& target, bool& saved) {
+  switch (session.onKey(key & 0xFF, img)) {
+    case calibration::LiveColorCalibration::Action::Sampled:
+      showTrackbars(calibration::toTrackbars(session.params()));
+      std::fprintf(stderr, "imp calibrate color: %s\n", session.statusLine().c_str());
+      break;
+    case calibration::LiveColorCalibration::Action::SampleFailed:
+      std::fprintf(stderr, "imp calibrate color: %s\n", session.statusLine().c_str());
+      break;
+    case calibration::LiveColorCalibration::Action::Save:
+      if (int rc = save(session, target); rc != kExitOk) return rc;
+      saved = true;
+      break;
+    case calibration::LiveColorCalibration::Action::Quit:
+      cv::destroyWindow(kWindow);
+      if (!saved) std::fprintf(stderr, "imp calibrate color: quit without saving (press s to save)\n");
+      return kExitOk;
+    case calibration::LiveColorCalibration::Action::None: break;
+  }
+  return std::nullopt;
+}
+
 // Frames until q/Esc, the window is closed, or the camera fails.
 int previewLoop(StereoCamera& camera, calibration::LiveColorCalibration& session, const CalibrateColorArgs& args,
                 const std::string& target) {
   openWindow(session);
+  pipeline::FrameSourceOptions options;
+  options.timeoutNs = 2'000'000'000;
+  options.endAtRecordingEnd = false;  // a replay's end is a camera failure here too
+  pipeline::FrameSource frames(camera, options);
   std::vector<std::uint8_t> maskPixels;
   std::size_t nextKey = 0;
   bool saved = false;
   for (int frame = 0;; ++frame) {
-    auto lease = camera.acquire(2'000'000'000);
+    auto lease = frames.next();
     if (!lease) return std::cerr << "imp: camera: " << lease.error().message << "\n", kExitFailure;
-    const ImageView& img = (*lease)->left;
-    cv::Mat bgr(img.height, img.width, CV_8UC3, img.data, img.stride);
-    if (img.format == PixelFormat::Rgb8) {
-      cv::Mat converted;
-      cv::cvtColor(bgr, converted, cv::COLOR_RGB2BGR);
-      bgr = converted;
-    }
-    maskPixels.resize(static_cast<std::size_t>(img.width) * img.height);
-    cv::Mat mask(img.height, img.width, CV_8U, maskPixels.data());
-    // The formula itself, not a table: a trackbar move shows at once, without a rebuild.
-    const ImageView maskView{img.width, img.height, static_cast<std::size_t>(img.width), PixelFormat::Gray8,
-                             maskPixels.data()};
-    if (auto s = vision::segmentWithFormula(img, maskView, session.params()); !s)
+    const ImageView& img = (**lease)->left;
+    if (auto s = showFrame(img, session, maskPixels); !s)
       return std::cerr << "imp: " << s.error().message << "\n", kExitFailure;
-    cv::imshow(kWindow, preview(bgr, mask, session));
-    int key = cv::waitKey(1);
-    if (!args.keys.empty()) {
-      key = -1;
-      if (frame > 0 && frame % kFramesPerScriptedKey == 0) key = nextKey < args.keys.size() ? args.keys[nextKey++] : 'q';
-    }
+    const int key = keyOf(args, frame, nextKey);
     if (key < 0 && cv::getWindowProperty(kWindow, cv::WND_PROP_VISIBLE) < 1) break;  // closed by the user
     session.onTrackbars(readTrackbars());
-    switch (session.onKey(key & 0xFF, img)) {
-      case calibration::LiveColorCalibration::Action::Sampled:
-        showTrackbars(calibration::toTrackbars(session.params()));
-        std::fprintf(stderr, "imp calibrate color: %s\n", session.statusLine().c_str());
-        break;
-      case calibration::LiveColorCalibration::Action::SampleFailed:
-        std::fprintf(stderr, "imp calibrate color: %s\n", session.statusLine().c_str());
-        break;
-      case calibration::LiveColorCalibration::Action::Save:
-        if (int rc = save(session, target); rc != kExitOk) return rc;
-        saved = true;
-        break;
-      case calibration::LiveColorCalibration::Action::Quit:
-        cv::destroyWindow(kWindow);
-        if (!saved) std::fprintf(stderr, "imp calibrate color: quit without saving (press s to save)\n");
-        return kExitOk;
-      case calibration::LiveColorCalibration::Action::None: break;
-    }
+    if (auto rc = act(session, key, img, target, saved)) return *rc;
   }
   cv::destroyWindow(kWindow);
   return kExitOk;

@@ -7,7 +7,7 @@
 #include <optional>
 #include <thread>
 
-#include "runtime/app/calibration_guide_feed.hpp"
+#include "runtime/pipeline/calibration_guide_feed.hpp"
 #include "runtime/app/command.hpp"
 #include "runtime/app/haptics_setup.hpp"
 #include "runtime/app/rig_builder.hpp"
@@ -35,7 +35,7 @@ std::string describePoint(const haptics::CalibrationSession& session) {
 // The HMD view, when there is one, is updated after each reading (it takes a frame only
 // when one is due).
 Status drive(HapticDevice& device, const std::shared_ptr<sim::SimClock>& fast, haptics::CalibrationSession& session,
-             double timeoutS, CalibrationGuideFeed* view, const std::function<void(const std::string&)>& say) {
+             double timeoutS, pipeline::CalibrationGuideFeed* view, const std::function<void(const std::string&)>& say) {
   using E = haptics::CalibrationSession::Event;
   const double start = fast ? fast->now() : 0;
   const auto wallStart = std::chrono::steady_clock::now();
@@ -70,7 +70,7 @@ std::string fitLine(const haptics::FitResult& f) {
 Result<HapticCalibrationOutcome> runHapticCalibration(pipeline::Rig& rig, const product::Board& board,
                                                       const haptics::SessionSettings& settings, double timeoutS,
                                                       const std::function<void(const std::string&)>& say,
-                                                      CalibrationGuideFeed* view) {
+                                                      pipeline::CalibrationGuideFeed* view) {
   if (!rig.haptic || !(rig.haptic->limits().maxForceN > 0))
     return fail(ErrorCode::NotFound, "calibrate haptic: the rig has no haptic device (devices.haptic absent or null)");
   haptics::CalibrationSession session(haptics::boardCorners(board), settings);
@@ -210,9 +210,9 @@ int calibrateHaptic(const CalibrateHapticArgs& a) {
   if (!rig) return reportError(rig.error(), exitCodeFor(rig.error()));
   haptics::SessionSettings settings;
   settings.samplesPerPoint = a.samplesPerPoint;
-  std::unique_ptr<CalibrationGuideFeed> view;
+  std::unique_ptr<pipeline::CalibrationGuideFeed> view;
   if (!a.noGuide) {
-    auto opened = CalibrationGuideFeed::open(*rig, *config, board, a.outDir + "/guide", fastSimClock(*rig) != nullptr);
+    auto opened = pipeline::CalibrationGuideFeed::open(*rig, *config, board, a.outDir + "/guide", fastSimClock(*rig) != nullptr);
     if (!opened) return reportError(opened.error(), exitCodeFor(opened.error()));
     view = std::move(*opened);
     std::cerr << "calibrate haptic: the HMD view goes to " << rig->display->describe() << "\n";

@@ -22,6 +22,7 @@
 #include "runtime/core/product/board.hpp"
 #include "runtime/haptics/calibration_session.hpp"
 #include "runtime/haptics/force_gain.hpp"
+#include "runtime/pipeline/calibration_guide_feed.hpp"
 #include "runtime/pipeline/rig.hpp"
 
 namespace imp::app {
@@ -36,11 +37,10 @@ struct HapticCalibrationOutcome {
 // simulated rig in fast pace it moves the simulated clock itself, a millisecond a
 // reading. `say` gets one line per event (the point asked for, a sample taken); `view`
 // (may be null) is updated after every reading.
-class CalibrationGuideFeed;
 Result<HapticCalibrationOutcome> runHapticCalibration(pipeline::Rig& rig, const product::Board& board,
                                                       const haptics::SessionSettings& settings, double timeoutS,
                                                       const std::function<void(const std::string&)>& say,
-                                                      CalibrationGuideFeed* view = nullptr);
+                                                      pipeline::CalibrationGuideFeed* view = nullptr);
 
 // The calibration file: T_board_base, the method and RMS, and as comments every fit and
 // the residual of every point.

@@ -1,6 +1,6 @@
 #pragma once
 // The HMD view of `imp calibrate haptic`: the rig's camera frames as they fall due, the
-// calibration guide drawn on them (pipeline::CalibrationGuide: the asked-for corner as
+// calibration guide drawn on them (CalibrationGuide: the asked-for corner as
 // a flashing red ring), shown on the rig's display - the HMD, a window, or PNG files
 // with the file display. The calibration reads the haptic device a thousand times a
 // second and calls update() each time; a frame is taken only when one is due, so the
@@ -13,9 +13,10 @@
 
 #include "hal/param_tree.hpp"
 #include "runtime/pipeline/calibration_guide.hpp"
+#include "runtime/pipeline/frame_source.hpp"
 #include "runtime/pipeline/rig.hpp"
 
-namespace imp::app {
+namespace imp::pipeline {
 
 class CalibrationGuideFeed {
  public:
@@ -23,7 +24,7 @@ class CalibrationGuideFeed {
   // `fastSim`: the simulated clock moves only with the caller (fast pace), so a frame is
   // waited for as long as it takes to render; else a frame not ready within 2 ms is
   // looked for again on a later reading.
-  static Result<std::unique_ptr<CalibrationGuideFeed>> open(pipeline::Rig& rig, const ParamNode& config,
+  static Result<std::unique_ptr<CalibrationGuideFeed>> open(Rig& rig, const ParamNode& config,
                                                             const product::Board& board, std::string snapshotDir,
                                                             bool fastSim);
   CalibrationGuideFeed(const CalibrationGuideFeed&) = delete;
@@ -38,12 +39,13 @@ class CalibrationGuideFeed {
   std::size_t snapshots() const { return snapshots_; }
 
  private:
-  CalibrationGuideFeed(pipeline::Rig& rig, pipeline::CalibrationGuide guide, std::string snapshotDir, bool fastSim);
+  CalibrationGuideFeed(Rig& rig, CalibrationGuide guide, std::string snapshotDir, bool fastSim);
   Status show(const StereoFrame& frame, double t, const haptics::CalibrationSession& session);
   Status snapshot(const ImageView& left, std::size_t point);
 
-  pipeline::Rig& rig_;
-  pipeline::CalibrationGuide guide_;
+  Rig& rig_;
+  FrameSource frames_;
+  CalibrationGuide guide_;
   std::string snapshotDir_;
   bool fastSim_;
   double periodS_ = 1.0 / 30;
@@ -53,4 +55,4 @@ class CalibrationGuideFeed {
   std::optional<std::size_t> snappedPoint_;  // the last point a snapshot was kept of
 };
 
-}  // namespace imp::app
+}  // namespace imp::pipeline

@@ -1,4 +1,4 @@
-#include "runtime/app/calibration_guide_feed.hpp"
+#include "runtime/pipeline/calibration_guide_feed.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -6,7 +6,7 @@
 
 #include "runtime/core/image_mat.hpp"
 
-namespace imp::app {
+namespace imp::pipeline {
 namespace {
 
 constexpr TimestampNs kFastWaitNs = 2'000'000'000;  // a simulated frame takes as long as it renders
@@ -18,9 +18,18 @@ Result<tracking::TrackingConfig> trackingConfig(const ParamNode& config) {
   return tracking::parseTrackingConfig(*node);
 }
 
+// A replay that ends is an error here, as any other camera failure: the calibration
+// needs the view until its last point.
+FrameSourceOptions sourceOptions() {
+  FrameSourceOptions o;
+  o.endAtRecordingEnd = false;
+  o.tool = "calibrate haptic";
+  return o;
+}
+
 }  // namespace
 
-Result<std::unique_ptr<CalibrationGuideFeed>> CalibrationGuideFeed::open(pipeline::Rig& rig, const ParamNode& config,
+Result<std::unique_ptr<CalibrationGuideFeed>> CalibrationGuideFeed::open(Rig& rig, const ParamNode& config,
                                                                           const product::Board& board,
                                                                           std::string snapshotDir, bool fastSim) {
   if (!rig.camera || !rig.display)
@@ -37,14 +46,15 @@ Result<std::unique_ptr<CalibrationGuideFeed>> CalibrationGuideFeed::open(pipelin
     std::filesystem::create_directories(snapshotDir, ec);
     if (ec) return fail(ErrorCode::Io, snapshotDir + ": cannot create (" + ec.message() + ")");
   }
-  pipeline::CalibrationGuide guide(board, rig.camera->calibration(), *tracking, std::move(*detect));
+  CalibrationGuide guide(board, rig.camera->calibration(), *tracking, std::move(*detect));
   return std::unique_ptr<CalibrationGuideFeed>(
       new CalibrationGuideFeed(rig, std::move(guide), std::move(snapshotDir), fastSim));
 }
 
-CalibrationGuideFeed::CalibrationGuideFeed(pipeline::Rig& rig, pipeline::CalibrationGuide guide,
+CalibrationGuideFeed::CalibrationGuideFeed(Rig& rig, CalibrationGuide guide,
                                            std::string snapshotDir, bool fastSim)
-    : rig_(rig), guide_(std::move(guide)), snapshotDir_(std::move(snapshotDir)), fastSim_(fastSim) {
+    : rig_(rig), frames_(*rig.camera, sourceOptions()), guide_(std::move(guide)), snapshotDir_(std::move(snapshotDir)),
+      fastSim_(fastSim) {
   const double fps = rig_.camera->mode().fps;
   if (fps > 0) periodS_ = 1.0 / fps;
 }
@@ -56,13 +66,13 @@ CalibrationGuideFeed::~CalibrationGuideFeed() {
 
 Status CalibrationGuideFeed::update(double t, const haptics::CalibrationSession& session) {
   while (t >= nextFrameS_) {
-    auto lease = rig_.camera->acquire(fastSim_ ? kFastWaitNs : kLiveWaitNs);
-    if (!lease && (lease.error().code == ErrorCode::Timeout || lease.error().code == ErrorCode::Disconnected)) {
+    auto lease = frames_.nextWithin(fastSim_ ? kFastWaitNs : kLiveWaitNs);
+    if (!lease) return std::unexpected(lease.error());
+    if (!*lease) {
       nextFrameS_ = t + 0.002;  // the camera may come back; the device is read meanwhile
       return {};
     }
-    if (!lease) return std::unexpected(lease.error());
-    if (auto s = show(**lease, t, session); !s) return s;
+    if (auto s = show(***lease, t, session); !s) return s;
     // Live, a slow frame must not make the next ones pile up: due again one period on.
     nextFrameS_ = fastSim_ ? nextFrameS_ + periodS_ : std::max(nextFrameS_ + periodS_, t);
   }
@@ -70,7 +80,7 @@ Status CalibrationGuideFeed::update(double t, const haptics::CalibrationSession&
 }
 
 Status CalibrationGuideFeed::show(const StereoFrame& f, double t, const haptics::CalibrationSession& session) {
-  const pipeline::GuideScene scene{session.points(), session.currentIndex(), t};
+  const GuideScene scene{session.points(), session.currentIndex(), t};
   const std::array<ImageView, 2> eyes = guide_.process(f, scene);
   CompositedFrame out;
   out.left = eyes[0];
@@ -80,7 +90,7 @@ Status CalibrationGuideFeed::show(const StereoFrame& f, double t, const haptics:
   if (auto s = rig_.display->present(out); !s) return s;
   ++shown_;
   const bool fresh = !snappedPoint_ || *snappedPoint_ != scene.asked;
-  if (fresh && !snapshotDir_.empty() && !session.done() && guide_.lastPose() && pipeline::ringLit(t, guide_.settings().flashHz))
+  if (fresh && !snapshotDir_.empty() && !session.done() && guide_.lastPose() && ringLit(t, guide_.settings().flashHz))
     return snapshot(eyes[0], scene.asked);
   return {};
 }
@@ -95,4 +105,4 @@ Status CalibrationGuideFeed::snapshot(const ImageView& left, std::size_t point) 
   return {};
 }
 
-}  // namespace imp::app
+}  // namespace imp::pipeline
