@@ -44,6 +44,14 @@ target_link_libraries(imp_bench PUBLIC imp_hal imp_core imp_pipeline imp_haptics
                       PRIVATE imp_tracking imp_vision imp_interaction imp_ibr imp_vhmr imp_render opencv_core
                       opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_aruco)
 
+# The fault matrix of `imp bench faults` (issue 17): each fault injected on the sim rig
+# through the loop prepared by the composition root, which also hands in the drivers'
+# parts two rows test through a seam (runtime/faults/fault_parts.hpp).
+add_library(imp_faults STATIC faults/fault_matrix.cpp faults/fault_loop.cpp faults/fault_loop_cases.cpp
+            faults/fault_behavior_cases.cpp faults/fault_process_cases.cpp)
+target_link_libraries(imp_faults PUBLIC imp_hal imp_core imp_pipeline imp_behavior
+                      PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+
 # Calibration from images (OpenCV calib3d); uses the tag detector for tag boards.
 add_library(imp_calibration_tools STATIC calibration/camera_calibration.cpp calibration/ros_camera_info.cpp)
 target_link_libraries(imp_calibration_tools PUBLIC imp_hal imp_core imp_tracking

@@ -19,11 +19,10 @@ add_executable(imp main.cpp command.cpp run_command.cpp devices_command.cpp trac
                bench_command.cpp bench_composition.cpp calibrate_command.cpp calibrate_color.cpp calibrate_color_live.cpp
                daemon_command.cpp control_server.cpp systemd_protocol.cpp
                calibrate_haptic.cpp contact_sheet.cpp fmu_command.cpp sim_peer_command.cpp behavior_command.cpp
-               capture_scene_command.cpp recover_command.cpp bench_faults.cpp fault_loop.cpp fault_loop_cases.cpp
-               fault_behavior_cases.cpp fault_process_cases.cpp study_command.cpp study_simulate.cpp study_labels.cpp
+               capture_scene_command.cpp recover_command.cpp study_command.cpp study_simulate.cpp study_labels.cpp
                session_runner.cpp session_config.cpp session_preview.cpp display_check.cpp study_run.cpp study_setup.cpp
                replay_command.cpp)
-target_link_libraries(imp PRIVATE imp_app imp_core imp_tracking imp_bench imp_ibr imp_vhmr imp_render imp_vision imp_sim_camera
+target_link_libraries(imp PRIVATE imp_app imp_core imp_tracking imp_bench imp_faults imp_ibr imp_vhmr imp_render imp_vision imp_sim_camera
                           imp_calibration_tools imp_interaction imp_color_calibration imp_behavior imp_study imp_study_report
                           CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs PkgConfig::IMP_SYSTEMD)
 target_compile_definitions(imp PRIVATE IMP_VERSION="${PROJECT_VERSION}")

@@ -5,7 +5,6 @@
 #include <iostream>
 
 #include "runtime/app/bench_composition.hpp"
-#include "runtime/app/bench_faults.hpp"
 #include "runtime/app/command.hpp"
 #include "runtime/app/run_setup.hpp"
 #include "runtime/behavior/behavior_bench.hpp"
@@ -16,6 +15,7 @@
 #include "runtime/bench/tracking_bench.hpp"
 #include "runtime/bench/vhmr_bench.hpp"
 #include "runtime/bench/vision_bench.hpp"
+#include "runtime/faults/fault_matrix.hpp"
 #include "runtime/core/config_files.hpp"
 
 namespace imp::app {
@@ -138,6 +138,21 @@ CLI::App* soakOptions(CLI::App& bench, bench::SoakBenchOptions& a) {
   return s;
 }
 
+CLI::App* faultsOptions(CLI::App& bench, faults::FaultMatrixOptions& a) {
+  CLI::App* f = bench.add_subcommand("faults", "The fault matrix: faults injected on the sim rig, recovery and events lost");
+  f->add_option("--config", a.config, "Run config (the sim rig)")->capture_default_str();
+  f->add_option("--only", a.only, "Only the faults whose name contains this");
+  f->add_flag("--json", a.json, "Print the figures as JSON");
+  return f;
+}
+
+// 1 when a fault that ran was not recovered.
+int benchFaults(const faults::FaultMatrixOptions& options) {
+  auto recovered = faults::runFaultMatrix(options, faultParts());
+  if (!recovered) return reportError(recovered.error(), kExitUsage);
+  return *recovered ? kExitOk : kExitFailure;
+}
+
 CLI::App* hapticsOptions(CLI::App& bench, bench::HapticsBenchOptions& a) {
   CLI::App* h = bench.add_subcommand("haptics", "The haptic loop on the sim arm in real time beside the frame loop");
   h->add_option("--config", a.config, "Run config with a `haptics:` section")->capture_default_str();
@@ -177,7 +192,7 @@ Command addBenchCommand(CLI::App& app) {
               addCommand<BehaviorArgs>(*group, behaviorOptions, benchBehavior),
               addCommand<PipelineBenchOptions>(*group, pipelineOptions, runWithParts<PipelineBenchOptions, runPipelineBench>),
               addCommand<SoakBenchOptions>(*group, soakOptions, runWithParts<SoakBenchOptions, runSoakBench>),
-              addCommand<BenchFaultsArgs>(*group, addBenchFaults, benchFaults),
+              addCommand<faults::FaultMatrixOptions>(*group, faultsOptions, benchFaults),
               addCommand<HapticsBenchOptions>(*group, hapticsOptions, runWithParts<HapticsBenchOptions, runHapticsBench>),
               addCommand<VhmrBenchOptions>(*group, vhmrOptions, runWithParts<VhmrBenchOptions, runVhmrBench>)});
 }

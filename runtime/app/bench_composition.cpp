@@ -9,6 +9,12 @@
 #include "runtime/app/run_setup.hpp"
 #include "runtime/core/config_files.hpp"
 #include "sim_devices/register_cameras.hpp"
+#ifdef IMP_HAVE_DRIVER_FILE
+#include "drivers/file/avi_recovery.hpp"
+#endif
+#ifdef IMP_HAVE_DRIVER_V4L2
+#include "drivers/v4l2/mjpeg_frame.hpp"
+#endif
 #include "sim_devices/sim_haptic.hpp"
 
 namespace imp::app {
@@ -74,6 +80,25 @@ bench::Composition benchComposition() {
   c.captureScene = captureScene;
   c.scoreHapticCalibration = scoreHapticCalibration;
   return c;
+}
+
+faults::FaultParts faultParts() {
+  faults::FaultParts p;
+  p.withRun = withRun;
+  p.useNullDisplay = useNullDisplay;
+#ifdef IMP_HAVE_DRIVER_FILE
+  p.recoverAvi = [](const std::string& path) -> Result<std::size_t> {
+    auto mended = drivers::recoverAvi(path);
+    if (!mended) return std::unexpected(mended.error());
+    return mended->frames;
+  };
+#endif
+#ifdef IMP_HAVE_DRIVER_V4L2
+  p.decodeMjpeg = [](const std::uint8_t* data, std::size_t bytes, cv::Mat& out) {
+    return static_cast<bool>(drivers::decodeMjpegFrame(data, bytes, out, "/dev/video0"));
+  };
+#endif
+  return p;
 }
 
 }  // namespace imp::app

@@ -5,10 +5,13 @@
 #include <string>
 
 #include "runtime/bench/composition.hpp"
+#include "runtime/faults/fault_parts.hpp"
 
 namespace imp::app {
 
 bench::Composition benchComposition();
+// The same for the fault matrix (runtime/faults/), with the drivers' parts built in.
+faults::FaultParts faultParts();
 
 // The capture `imp bench vhmr` runs when it has no dataset (capture_scene_command.cpp).
 int captureSceneInto(const std::string& config, const std::string& out);

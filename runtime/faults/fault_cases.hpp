@@ -9,8 +9,9 @@
 #include <vector>
 
 #include "hal/param_tree.hpp"
+#include "runtime/faults/fault_parts.hpp"
 
-namespace imp::app {
+namespace imp::faults {
 
 struct FaultRow {
   std::string name;
@@ -24,16 +25,16 @@ struct FaultRow {
 };
 
 // Frame loop faults on the sim rig (`config` is the run config; each case edits a copy).
-FaultRow cameraUnplugReplug(const ParamNode& config);
-FaultRow oneEyeLost(const ParamNode& config);
-FaultRow markerLost(const ParamNode& config);
-FaultRow switchBounce(const ParamNode& config);
-FaultRow tcpPeerRestart(const ParamNode& config);
-FaultRow fmuStepFault(const ParamNode& config, const std::string& kind);  // error, discard, crash
+FaultRow cameraUnplugReplug(const FaultParts& parts, const ParamNode& config);
+FaultRow oneEyeLost(const FaultParts& parts, const ParamNode& config);
+FaultRow markerLost(const FaultParts& parts, const ParamNode& config);
+FaultRow switchBounce(const FaultParts& parts, const ParamNode& config);
+FaultRow tcpPeerRestart(const FaultParts& parts, const ParamNode& config);
+FaultRow fmuStepFault(const FaultParts& parts, const ParamNode& config, const std::string& kind);  // error, discard, crash
 
 // Faults around the disk and the process.
-FaultRow fullDiskWhileRecording(const ParamNode& config);
-FaultRow sigkillDuringRecording(const std::string& configPath);
-FaultRow corruptMjpegFrame();
+FaultRow fullDiskWhileRecording(const FaultParts& parts, const ParamNode& config);
+FaultRow sigkillDuringRecording(const FaultParts& parts, const std::string& configPath);
+FaultRow corruptMjpegFrame(const FaultParts& parts);
 
-}  // namespace imp::app
+}  // namespace imp::faults

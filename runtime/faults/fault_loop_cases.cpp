@@ -2,10 +2,10 @@
 // the switch and the behaviour model, each faulted through its own config keys.
 #include <cstdio>
 
-#include "runtime/app/fault_cases.hpp"
-#include "runtime/app/fault_loop.hpp"
+#include "runtime/faults/fault_cases.hpp"
+#include "runtime/faults/fault_loop.hpp"
 
-namespace imp::app {
+namespace imp::faults {
 namespace {
 
 using tracking::TrackingMode;
@@ -37,12 +37,12 @@ std::uint64_t countFrames(const LoopOutcome& o, double fromS, double toS, Tracki
 
 }  // namespace
 
-FaultRow cameraUnplugReplug(const ParamNode& base) {
+FaultRow cameraUnplugReplug(const FaultParts& parts, const ParamNode& base) {
   constexpr double kUnplug = 2.0, kReplug = 2.5;
   ParamNode config = base;
   FaultRow row = prepared("camera_unplug_replug", config, {"rig", "devices", "camera", "faults"},
                           "{disconnect_at: 2.0, reconnect_at: 2.5}");
-  const LoopOutcome o = runFaultLoop(config, {});
+  const LoopOutcome o = runFaultLoop(parts, config, {});
   if (failedRun(row, o)) return row;
   const double back = firstTrackedAfter(o, kReplug);
   row.recovered = back >= 0 && o.stats.frames == 200;
@@ -54,12 +54,12 @@ FaultRow cameraUnplugReplug(const ParamNode& base) {
   return row;
 }
 
-FaultRow oneEyeLost(const ParamNode& base) {
+FaultRow oneEyeLost(const FaultParts& parts, const ParamNode& base) {
   constexpr double kLost = 2.0;
   ParamNode config = base;
   FaultRow row = prepared("one_eye_lost", config, {"rig", "devices", "camera", "faults"},
                           "{disconnect_at: 2.0, drop_eye: right}");
-  const LoopOutcome o = runFaultLoop(config, {});
+  const LoopOutcome o = runFaultLoop(parts, config, {});
   if (failedRun(row, o)) return row;
   const double end = o.frames.empty() ? 0 : o.frames.back().timeS + 1;
   const std::uint64_t mono = countFrames(o, kLost, end, TrackingMode::MonoLeft);
@@ -75,7 +75,7 @@ FaultRow oneEyeLost(const ParamNode& base) {
   return row;
 }
 
-FaultRow markerLost(const ParamNode& base) {
+FaultRow markerLost(const FaultParts& parts, const ParamNode& base) {
   constexpr double kAway = 2.02, kBack = 2.62;
   ParamNode config = base;
   // The head turns away from the desk for 0.6 s (nothing of the board in view), then back.
@@ -86,7 +86,7 @@ FaultRow markerLost(const ParamNode& base) {
                           " {t: 2.6, position: [0, -0.38, 0.5], look_at: [3.0, -0.38, 0.5]},"
                           " {t: 2.62, position: [0, -0.38, 0.5], look_at: [0, 0.05, 0.08]},"
                           " {t: 9.0, position: [0, -0.38, 0.5], look_at: [0, 0.05, 0.08]}]");
-  const LoopOutcome o = runFaultLoop(config, {});
+  const LoopOutcome o = runFaultLoop(parts, config, {});
   if (failedRun(row, o)) return row;
   std::uint64_t lost = 0, held = 0;
   for (const FrameSeen& f : o.frames)
@@ -100,14 +100,14 @@ FaultRow markerLost(const ParamNode& base) {
   return row;
 }
 
-FaultRow switchBounce(const ParamNode& base) {
+FaultRow switchBounce(const FaultParts& parts, const ParamNode& base) {
   ParamNode config = base;
   FaultRow row = prepared("switch_bounce", config, {"rig", "devices", "switch", "faults"},
                           "{bounce: {count: 4, interval_ms: 0.5}}");  // 4 ms of bounce, inside the 5 ms debounce
   const ParamNode* presses = nullptr;
   if (auto p = config.atPath({"scenario", "switch", "presses"})) presses = *p;
   const std::uint64_t scripted = presses ? 2 * presses->size() : 0;  // the injection plan: a close and an open each
-  const LoopOutcome o = runFaultLoop(config, {});
+  const LoopOutcome o = runFaultLoop(parts, config, {});
   if (failedRun(row, o)) return row;
   row.recovered = scripted > 0 && o.stats.switchEvents == scripted;
   row.eventsLost = o.stats.switchEvents < scripted ? scripted - o.stats.switchEvents : 0;
@@ -119,4 +119,4 @@ FaultRow switchBounce(const ParamNode& base) {
   return row;
 }
 
-}  // namespace imp::app
+}  // namespace imp::faults

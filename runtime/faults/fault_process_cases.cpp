@@ -19,16 +19,10 @@
 #include <thread>
 
 #include "hal/clock.hpp"
-#include "runtime/app/fault_cases.hpp"
-#include "runtime/app/fault_loop.hpp"
-#ifdef IMP_HAVE_DRIVER_FILE
-#include "drivers/file/avi_recovery.hpp"
-#endif
-#ifdef IMP_HAVE_DRIVER_V4L2
-#include "drivers/v4l2/mjpeg_frame.hpp"
-#endif
+#include "runtime/faults/fault_cases.hpp"
+#include "runtime/faults/fault_loop.hpp"
 
-namespace imp::app {
+namespace imp::faults {
 namespace {
 
 namespace fs = std::filesystem;
@@ -63,7 +57,7 @@ int aviFrames(const std::string& path) {
 
 }  // namespace
 
-FaultRow fullDiskWhileRecording(const ParamNode& config) {
+FaultRow fullDiskWhileRecording(const FaultParts& parts, const ParamNode& config) {
   FaultRow row{.name = "full_disk_while_recording"};
   const fs::path disk = scratch("disk");
   fs::create_directories(disk);
@@ -75,7 +69,7 @@ FaultRow fullDiskWhileRecording(const ParamNode& config) {
   }
   LoopPlan plan;
   plan.recordDir = (disk / "rec").string();
-  const LoopOutcome o = runFaultLoop(config, plan);
+  const LoopOutcome o = runFaultLoop(parts, config, plan);
   const auto [indexed, readable] = readableRecording(disk / "rec");
   ::umount(disk.c_str());
   fs::remove_all(disk);
@@ -90,7 +84,7 @@ FaultRow fullDiskWhileRecording(const ParamNode& config) {
   return row;
 }
 
-FaultRow sigkillDuringRecording(const std::string& configPath) {
+FaultRow sigkillDuringRecording(const FaultParts& parts, const std::string& configPath) {
   FaultRow row{.name = "sigkill_during_recording"};
   const fs::path dir = scratch("kill");
   fs::remove_all(dir);
@@ -110,28 +104,32 @@ FaultRow sigkillDuringRecording(const std::string& configPath) {
   ::waitpid(child, nullptr, 0);
   const auto [indexed, readable] = readableRecording(rec);
   std::string video = "no video check (built without the file display)";
-#ifdef IMP_HAVE_DRIVER_FILE
-  const TimestampNs t0 = monotonicNowNs();
-  auto mended = drivers::recoverAvi(out + "/frames.avi");
-  row.recoveryMs = static_cast<double>(monotonicNowNs() - t0) * 1e-6;  // imp recover-video's work
-  row.clock = "wall";
-  const int playable = mended ? aviFrames(out + "/frames.avi") : 0;
-  video = mended ? "imp recover-video kept " + std::to_string(mended->frames) + " video frames, " +
-                       std::to_string(playable) + " play back"
-                 : "the video could not be mended: " + mended.error().message;
-  row.recovered = indexed >= 30 && readable == indexed && playable > 0;
-#else
-  row.recovered = indexed >= 30 && readable == indexed;
-#endif
+  if (parts.recoverAvi) {
+    const TimestampNs t0 = monotonicNowNs();
+    auto mended = parts.recoverAvi(out + "/frames.avi");
+    row.recoveryMs = static_cast<double>(monotonicNowNs() - t0) * 1e-6;  // imp recover-video's work
+    row.clock = "wall";
+    const int playable = mended ? aviFrames(out + "/frames.avi") : 0;
+    video = mended ? "imp recover-video kept " + std::to_string(*mended) + " video frames, " +
+                         std::to_string(playable) + " play back"
+                   : "the video could not be mended: " + mended.error().message;
+    row.recovered = indexed >= 30 && readable == indexed && playable > 0;
+  } else {
+    row.recovered = indexed >= 30 && readable == indexed;
+  }
   row.detail = "killed after " + std::to_string(indexed) + " recorded frames: " + std::to_string(readable) +
                " of them readable; " + video;
   fs::remove_all(dir);
   return row;
 }
 
-FaultRow corruptMjpegFrame() {
+FaultRow corruptMjpegFrame(const FaultParts& parts) {
   FaultRow row{.name = "corrupt_mjpeg_frame", .through = "the V4L2 driver's MJPEG decoder (no camera here)"};
-#ifdef IMP_HAVE_DRIVER_V4L2
+  if (!parts.decodeMjpeg) {
+    row.ran = false;
+    row.detail = "built without the V4L2 driver";
+    return row;
+  }
   cv::Mat image(600, 800, CV_8UC3);
   cv::randu(image, cv::Scalar::all(0), cv::Scalar::all(255));
   cv::GaussianBlur(image, image, {9, 9}, 3);
@@ -143,7 +141,7 @@ FaultRow corruptMjpegFrame() {
   for (auto& b : noise) b = static_cast<std::uint8_t>(rng());
   cv::Mat out(600, 800, CV_8UC3);
   const auto decodes = [&](const std::vector<std::uint8_t>& bytes) {
-    return static_cast<bool>(drivers::decodeMjpegFrame(bytes.data(), bytes.size(), out, "/dev/video0"));
+    return parts.decodeMjpeg(bytes.data(), bytes.size(), out);
   };
   const TimestampNs t0 = monotonicNowNs();
   const bool cutRefused = !decodes(cut), noiseRefused = !decodes(noise);
@@ -154,11 +152,7 @@ FaultRow corruptMjpegFrame() {
   row.detail = std::string("a frame cut at 60 %: ") + (cutRefused ? "refused" : "ACCEPTED") + "; random bytes: " +
                (noiseRefused ? "refused" : "ACCEPTED") + "; the next whole frame " +
                (nextDecodes ? "decodes" : "does NOT decode") + " (a refused frame is a failed acquire: the loop retries)";
-#else
-  row.ran = false;
-  row.detail = "built without the V4L2 driver";
-#endif
   return row;
 }
 
-}  // namespace imp::app
+}  // namespace imp::faults

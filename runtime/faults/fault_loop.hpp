@@ -9,10 +9,11 @@
 
 #include "hal/param_tree.hpp"
 #include "runtime/behavior/behavior.hpp"
+#include "runtime/faults/fault_parts.hpp"
 #include "runtime/pipeline/run_stats.hpp"
 #include "runtime/tracking/stereo_tracker.hpp"
 
-namespace imp::app {
+namespace imp::faults {
 
 // `root` with the value at `path` (maps made where missing) replaced by `yaml`.
 Status setYaml(ParamNode& root, const std::vector<std::string>& path, const std::string& yaml);
@@ -41,9 +42,9 @@ struct LoopPlan {
   std::function<bool(const FrameSeen&, const pipeline::RunStats&, behavior::Behavior*)> onFrame;
 };
 
-LoopOutcome runFaultLoop(ParamNode config, const LoopPlan& plan);
+LoopOutcome runFaultLoop(const FaultParts& parts, ParamNode config, const LoopPlan& plan);
 
 // The first frame at or after `fromS` whose tracking mode is not Lost; < 0 if none.
 double firstTrackedAfter(const LoopOutcome& o, double fromS);
 
-}  // namespace imp::app
+}  // namespace imp::faults

@@ -1,15 +1,14 @@
-#include "runtime/app/fault_loop.hpp"
+#include "runtime/faults/fault_loop.hpp"
 
 #include <unistd.h>
 
 #include <filesystem>
 
-#include "runtime/app/command.hpp"
-#include "runtime/app/run_setup.hpp"
+#include "runtime/core/run_config.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
 
-namespace imp::app {
+namespace imp::faults {
 namespace {
 
 void setAt(ParamNode& node, const std::vector<std::string>& path, std::size_t at, const ParamNode& value) {
@@ -39,19 +38,11 @@ Status setYaml(ParamNode& root, const std::vector<std::string>& path, const std:
 // (StateStage); what can vanish is what the model side drops, which it counts.
 std::uint64_t LoopOutcome::eventsLost() const { return hasBehavior ? behavior.eventsLost : 0; }
 
-LoopOutcome runFaultLoop(ParamNode config, const LoopPlan& plan) {
-  LoopOutcome o;
-  const auto failed = [](const Error& e) {
-    LoopOutcome f;
-    f.error = e.message;
-    return f;
-  };
-  setPace(config, plan.pace);
-  if (auto s = useNullDisplay(config); !s) return failed(s.error());
-  const std::string out = (std::filesystem::temp_directory_path() / ("imp-faults-" + std::to_string(getpid()))).string();
-  auto prepared = prepareRun(config, out);
-  if (!prepared) return failed(prepared.error());
-  pipeline::LoopOptions& options = (*prepared)->options;
+namespace {
+
+// The loop as `imp run` prepares it, with the plan's frames and recording, no pictures,
+// no degrading; every frame's camera time and tracking mode kept.
+Status runPrepared(const LoopPlan& plan, pipeline::Rig& rig, pipeline::LoopOptions& options, LoopOutcome& o) {
   options.stages.drawFrames = false;
   options.stages.recordDir = plan.recordDir;
   options.limits.frames = plan.frames;
@@ -68,7 +59,7 @@ LoopOutcome runFaultLoop(ParamNode config, const LoopPlan& plan) {
     o.frames.push_back(seen);
     if (plan.onFrame && !plan.onFrame(seen, stats, options.behavior.get())) keepGoing = false;
   };
-  pipeline::FrameLoop loop((*prepared)->rig, options);
+  pipeline::FrameLoop loop(rig, options);
   auto stats = loop.run();
   if (!stats) o.error = stats.error().message;
   else o.stats = *stats;
@@ -77,7 +68,25 @@ LoopOutcome runFaultLoop(ParamNode config, const LoopPlan& plan) {
     o.health = options.behavior->health();
     o.behavior = options.behavior->stats();
   }
-  prepared->reset();
+  return {};
+}
+
+}  // namespace
+
+LoopOutcome runFaultLoop(const FaultParts& parts, ParamNode config, const LoopPlan& plan) {
+  LoopOutcome o;
+  const auto failed = [](const Error& e) {
+    LoopOutcome f;
+    f.error = e.message;
+    return f;
+  };
+  config::setPace(config, plan.pace);
+  if (auto s = parts.useNullDisplay(config); !s) return failed(s.error());
+  const std::string out = (std::filesystem::temp_directory_path() / ("imp-faults-" + std::to_string(getpid()))).string();
+  auto prepared = parts.withRun(config, out, [&](pipeline::Rig& rig, pipeline::LoopOptions& options) {
+    return runPrepared(plan, rig, options, o);
+  });
+  if (!prepared) return failed(prepared.error());
   std::error_code ec;
   std::filesystem::remove_all(out, ec);
   return o;
@@ -89,4 +98,4 @@ double firstTrackedAfter(const LoopOutcome& o, double fromS) {
   return -1;
 }
 
-}  // namespace imp::app
+}  // namespace imp::faults

@@ -9,12 +9,12 @@
 #include <chrono>
 #include <thread>
 
-#include "runtime/app/fault_cases.hpp"
-#include "runtime/app/fault_loop.hpp"
+#include "runtime/faults/fault_cases.hpp"
+#include "runtime/faults/fault_loop.hpp"
 #include "runtime/behavior/sim_peer.hpp"
 #include "hal/clock.hpp"
 
-namespace imp::app {
+namespace imp::faults {
 namespace {
 
 double msSince(TimestampNs t) { return static_cast<double>(monotonicNowNs() - t) * 1e-6; }
@@ -36,7 +36,7 @@ int freePort() {
 
 }  // namespace
 
-FaultRow fmuStepFault(const ParamNode& base, const std::string& kind) {
+FaultRow fmuStepFault(const FaultParts& parts, const ParamNode& base, const std::string& kind) {
   constexpr double kAtS = 0.5;
   ParamNode config = base;
   FaultRow row{.name = "fmu_step_" + kind};
@@ -60,7 +60,7 @@ FaultRow fmuStepFault(const ParamNode& base, const std::string& kind) {
     if (seenMs >= 0) ++framesAfter;
     return framesAfter < 150 && msSince(started) < 30e3;  // the loop goes on well past the fault
   };
-  const LoopOutcome o = runFaultLoop(config, plan);
+  const LoopOutcome o = runFaultLoop(parts, config, plan);
   if (!o.error.empty()) return {.name = row.name, .detail = "the run failed: " + o.error};
   const bool ended = o.hasBehavior && o.health.state != behavior::HealthState::Running;
   row.recovered = ended && framesAfter >= 150 && o.eventsLost() == 0;
@@ -73,7 +73,7 @@ FaultRow fmuStepFault(const ParamNode& base, const std::string& kind) {
   return row;
 }
 
-FaultRow tcpPeerRestart(const ParamNode& base) {
+FaultRow tcpPeerRestart(const FaultParts& parts, const ParamNode& base) {
   constexpr double kKillS = 2.8, kRestartS = 3.6;  // camera time; the presses at 3.0 and 3.5 s fall between
   ParamNode config = base;
   const int port = freePort();
@@ -101,7 +101,7 @@ FaultRow tcpPeerRestart(const ParamNode& base) {
     if (restartedAt != 0 && reconnectMs < 0 && model && model->stats().connections >= 2) reconnectMs = msSince(restartedAt);
     return true;
   };
-  const LoopOutcome o = runFaultLoop(config, plan);
+  const LoopOutcome o = runFaultLoop(parts, config, plan);
   stopFirst = stopSecond = true;
   first.join();
   if (second.joinable()) second.join();
@@ -116,4 +116,4 @@ FaultRow tcpPeerRestart(const ParamNode& base) {
   return row;
 }
 
-}  // namespace imp::app
+}  // namespace imp::faults
