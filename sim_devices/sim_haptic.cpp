@@ -287,7 +287,10 @@ Result<std::unique_ptr<HapticDevice>> makeSimHaptic(const DeviceRequest& request
   if (!config) return std::unexpected(config.error());
   auto arm = sharedArm(request, *config);
   if (!arm) return std::unexpected(arm.error());
-  return std::make_unique<SimHaptic>(request.name, std::move(*arm), std::move(*clock));
+  auto device = std::make_unique<SimHaptic>(request.name, std::move(*arm), std::move(*clock));
+  request.context.provide<SimHapticFacts>(kSimHapticKey,
+                                          std::make_shared<const SimHapticFacts>(SimHapticFacts{device->trueBasePose()}));
+  return device;
 }
 
 }  // namespace imp::sim

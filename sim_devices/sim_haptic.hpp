@@ -9,6 +9,7 @@
 // Base frame: origin on the table under the yaw axis, x to the user's right,
 // y away from the user, z up; at zero angles the arm reaches towards the user (-y).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <memory>
 #include <mutex>
@@ -76,6 +77,15 @@ struct SimHapticConfig {
 // params: the device's rig node; scenario: the scenario's `haptic` section (its `base`,
 // where the arm stands on the desk, is the camera's: see scene.hpp).
 Result<SimHapticConfig> parseSimHapticConfig(const ParamNode& params, const ParamNode& scenario);
+
+// What the simulated arm tells the composition root through the rig's context (under
+// kSimHapticKey), so that nothing casts a device to find out: that it is the simulated arm
+// - reading it moves the simulated clock, and in fast pace the haptic loop ticks in
+// lockstep with that clock - and where it truly stands (ground truth: scoring only).
+inline constexpr const char* kSimHapticKey = "sim.haptic";
+struct SimHapticFacts {
+  std::optional<Eigen::Isometry3d> trueBase;
+};
 
 class SimArm;
 

@@ -53,9 +53,9 @@ Result<bench::HapticCalibrationScore> scoreHapticCalibration(const std::string& 
   if (!product) return std::unexpected(product.error());
   auto rig = buildRig(*config, out);
   if (!rig) return std::unexpected(rig.error());
-  const auto* arm = dynamic_cast<const sim::SimHaptic*>(rig->haptic.get());
-  if (arm == nullptr || !arm->trueBasePose()) return fail(ErrorCode::Internal, "bench haptics: the calibration rig's arm knows no true base");
-  const Eigen::Isometry3d truth = *arm->trueBasePose();
+  const auto* arm = rig->context.find<sim::SimHapticFacts>(sim::kSimHapticKey);  // told by the sim arm
+  if (arm == nullptr || !arm->trueBase) return fail(ErrorCode::Internal, "bench haptics: the calibration rig's arm knows no true base");
+  const Eigen::Isometry3d truth = *arm->trueBase;
   auto outcome = runHapticCalibration(*rig, *product->board, {}, 600, [](const std::string&) {});
   if (!outcome) return std::unexpected(outcome.error());
   const Eigen::Isometry3d error = truth.inverse() * outcome->fits.T_board_base;

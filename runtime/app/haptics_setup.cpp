@@ -38,7 +38,8 @@ class SimPacedTime final : public haptics::TimeSource, public sim::SimClock::Fas
 }  // namespace
 
 std::shared_ptr<sim::SimClock> fastSimClock(pipeline::Rig& rig) {
-  if (dynamic_cast<sim::SimHaptic*>(rig.haptic.get()) == nullptr) return nullptr;
+  // The simulated arm says so in the rig's context (sim_haptic.hpp); a real device does not.
+  if (rig.context.find<sim::SimHapticFacts>(sim::kSimHapticKey) == nullptr) return nullptr;
   auto clock = rig.context.shared<sim::SimClock>("sim.clock", []() -> Result<std::shared_ptr<sim::SimClock>> {
     return fail(ErrorCode::NotFound, "no simulated clock");
   });
