@@ -6,6 +6,8 @@
 #   runtime/<stage>/   hal/, runtime/core/, itself and the stages below it, as the
 #                      runtime/<stage>/ rows of docs/architecture.md name them
 #   runtime/app/       anything: the one composition root
+#   tests/             anything but runtime/app/: tests use stage libraries or the CLI
+#                      (but the files in kTestsIncludingApp below, each with its reason)
 # and the stage graph must be a DAG. Fails naming file, line and the include.
 #   cmake -DROOT=<tree> [-DRULES=<architecture.md>] -P check.cmake
 # RULES defaults to this checkout's docs/architecture.md, so a planted tree is checked
@@ -96,7 +98,26 @@ while(remaining)
   endif()
 endwhile()
 
-# "hal", "core", "app", "stage:<name>", "driver:<name>", "sim" or "" (not ruled).
+# The tests that still include app internals, each for a part that has not left the
+# composition root yet; the list only shrinks (a file not named here is held to the rule).
+set(kTestsIncludingApp
+  # buildRig for the simulated calibration rig (runtime/app/rig_builder)
+  tests/calibration_guide_test.cpp
+  # imp devices' probe (runtime/app/hardware_probe)
+  tests/devices_probe_test.cpp
+  # the control server (runtime/app/control_server: the daemon's, moved with it later)
+  tests/fuzz/control_requests.cpp
+  # the run config's sections and stages (runtime/app/run_setup: moved with the run path later)
+  tests/fuzz/run_config.cpp
+  # the haptic loop's lockstep time on the simulated arm (runtime/app/haptics_setup)
+  tests/haptics_sim_test.cpp
+  # the rig and the prepared run the loop tests share (rig_builder, run_setup)
+  tests/loop_fixture.hpp
+  # the prepared run of a study session (run_setup)
+  tests/study_sim_test.cpp
+)
+
+# "hal", "core", "app", "stage:<name>", "driver:<name>", "sim", "tests" or "" (not ruled).
 function(module_of path out)
   set(m "")
   if(path MATCHES "^hal/")
@@ -111,6 +132,8 @@ function(module_of path out)
     set(m "driver:${CMAKE_MATCH_1}")
   elseif(path MATCHES "^sim_devices/")
     set(m "sim")
+  elseif(path MATCHES "^tests/")
+    set(m "tests")
   endif()
   set(${out} "${m}" PARENT_SCOPE)
 endfunction()
@@ -118,6 +141,8 @@ endfunction()
 function(allowed from to out)
   set(ok FALSE)
   if(to STREQUAL from OR from STREQUAL "app" OR to STREQUAL "hal")
+    set(ok TRUE)
+  elseif(from STREQUAL "tests" AND NOT to STREQUAL "app")
     set(ok TRUE)
   elseif(to STREQUAL "core" AND NOT from STREQUAL "hal")
     set(ok TRUE)
@@ -140,6 +165,8 @@ function(rule_text from out)
     set(t "drivers/${CMAKE_MATCH_1}/ includes hal/, runtime/core/ and its own folder only")
   elseif(from STREQUAL "sim")
     set(t "sim_devices/ includes hal/, runtime/core/ and sim_devices/ only")
+  elseif(from STREQUAL "tests")
+    set(t "tests/ includes anything but runtime/app/: tests use the stage libraries or the CLI")
   else()
     string(REGEX REPLACE "^stage:" "" s "${from}")
     string(REPLACE ";" ", " d "${deps_${s}}")
@@ -154,7 +181,8 @@ function(rule_text from out)
   set(${out} "${t}" PARENT_SCOPE)
 endfunction()
 
-file(GLOB_RECURSE sources RELATIVE ${ROOT} ${ROOT}/hal/* ${ROOT}/runtime/* ${ROOT}/drivers/* ${ROOT}/sim_devices/*)
+file(GLOB_RECURSE sources RELATIVE ${ROOT} ${ROOT}/hal/* ${ROOT}/runtime/* ${ROOT}/drivers/* ${ROOT}/sim_devices/*
+     ${ROOT}/tests/*)
 list(FILTER sources INCLUDE REGEX "\\.(c|cc|cpp|h|hpp)$")
 set(violations 0)
 set(checked 0)
@@ -180,6 +208,9 @@ foreach(file IN LISTS sources)
       continue()  # a generated or third-party header
     endif()
     allowed(${from} ${to} ok)
+    if(NOT ok AND from STREQUAL "tests" AND file IN_LIST kTestsIncludingApp)
+      set(ok TRUE)
+    endif()
     if(NOT ok)
       rule_text(${from} why)
       message("${file}:${lineNo}: #include \"${target}\": ${why}")
