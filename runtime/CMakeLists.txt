@@ -31,8 +31,9 @@ target_link_libraries(imp_vision PUBLIC imp_hal imp_core PRIVATE opencv_core ope
 add_library(imp_interaction STATIC interaction/ray_caster.cpp interaction/interaction.cpp interaction/hand_stage.cpp)
 target_link_libraries(imp_interaction PUBLIC imp_hal imp_core imp_vision)
 # Key-colour calibration (imp calibrate color).
-add_library(imp_color_calibration STATIC calibration/color_calibration.cpp calibration/color_calibration_live.cpp)
-target_link_libraries(imp_color_calibration PUBLIC imp_hal imp_core imp_vision)
+add_library(imp_color_calibration STATIC calibration/color_calibration.cpp calibration/color_calibration_live.cpp
+            calibration/color_images.cpp)
+target_link_libraries(imp_color_calibration PUBLIC imp_hal imp_core imp_vision PRIVATE opencv_core opencv_imgcodecs)
 
 # Benchmark logic above the frame loop (each `imp bench` but the fault matrix): the
 # stages, the loop and the frame source, with the parts only the app can make handed in

@@ -29,10 +29,4 @@ CLI::App* addCalibrateColor(CLI::App& calibrate, CalibrateColorArgs& args);
 int calibrateColor(const CalibrateColorArgs& args);
 int calibrateColorLive(const CalibrateColorArgs& args);
 
-// Shared by both modes. The vision YAML for an estimate; `source` says what it came
-// from ("3 image(s)", "2 live sample(s)"). The fingertip section of the file at
-// `keepFingertipOf`, if any, is carried over.
-std::string visionYaml(const calibration::ColorCalibrationResult& r, const std::string& keepFingertipOf,
-                       const std::string& source);
-
 }  // namespace imp::app

@@ -17,6 +17,7 @@
 #include "runtime/app/display_check.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/calibration/color_calibration_live.hpp"
+#include "runtime/calibration/color_images.hpp"
 #include "runtime/core/config_files.hpp"
 #include "runtime/pipeline/frame_source.hpp"
 
@@ -73,7 +74,7 @@ cv::Mat preview(const cv::Mat& bgr, const cv::Mat& mask, const calibration::Live
 }
 
 int save(const calibration::LiveColorCalibration& session, const std::string& path) {
-  const std::string yaml = visionYaml(session.evaluation(), path, std::to_string(session.samples()) + " live sample(s)");
+  const std::string yaml = calibration::visionYaml(session.evaluation(), path, std::to_string(session.samples()) + " live sample(s)");
   std::ofstream out(path, std::ios::trunc);
   out << yaml;
   if (!out) return std::cerr << "imp: " << path << ": cannot write\n", kExitFailure;

@@ -52,31 +52,43 @@ int infoCommand(const FmuArgs& args) {
   return kExitOk;
 }
 
-int runCommand(const FmuArgs& args) {
+// The run's options from the command line; a bad --set is an error naming it.
+Result<behavior::RunOptions> runOptions(const FmuArgs& args) {
   behavior::RunOptions options;
   options.startTime = args.startTime;
   options.stopTime = args.stopTime;
   options.stepSize = args.step;
   for (const auto& s : args.sets) {
     auto spec = behavior::parseSetSpec(s);
-    if (!spec) {
-      std::cerr << "imp fmu run: " << spec.error().message << "\n";
-      return kExitUsage;
-    }
+    if (!spec) return std::unexpected(spec.error());
     options.sets.push_back(*spec);
   }
+  return options;
+}
+
+// What the run did, on stderr: a stop before the stop time, and with --output the table's size.
+void reportRun(const behavior::RunSummary& summary, const FmuArgs& args, bool toFile) {
+  if (!summary.stoppedEarly.empty())
+    std::cerr << "imp fmu run: stopped at t = " << summary.endTime << " s, before the stop time "
+              << summary.stopTime << " s: " << summary.stoppedEarly << "\n";
+  if (toFile)
+    std::cerr << "imp fmu run: " << summary.rows << " rows x " << summary.columns << " columns, t = "
+              << summary.startTime << " .. " << summary.endTime << " s, step " << summary.stepSize << " s -> "
+              << args.output << "\n";
+}
+
+int runCommand(const FmuArgs& args) {
+  auto options = runOptions(args);
+  if (!options) return std::cerr << "imp fmu run: " << options.error().message << "\n", kExitUsage;
   // `--output -` is stdout, as for most tools; no file named "-".
   const bool toFile = !args.output.empty() && args.output != "-";
   std::ofstream file;
   if (toFile) {
     file.open(args.output);
-    if (!file) {
-      std::cerr << "imp fmu run: " << args.output << ": cannot open for writing\n";
-      return kExitFailure;
-    }
+    if (!file) return std::cerr << "imp fmu run: " << args.output << ": cannot open for writing\n", kExitFailure;
   }
   std::ostream& out = toFile ? file : std::cout;
-  auto summary = behavior::runFmuToCsv(args.file, options, out);
+  auto summary = behavior::runFmuToCsv(args.file, *options, out);
   out.flush();
   if (!summary) {
     std::cerr << "imp fmu run: " << summary.error().message << "\n";
@@ -84,13 +96,7 @@ int runCommand(const FmuArgs& args) {
     // A bad FMU, file or argument is a usage error; an FMU failing mid-run is a runtime one.
     return code == ErrorCode::Internal || code == ErrorCode::Io ? kExitFailure : kExitUsage;
   }
-  if (!summary->stoppedEarly.empty())
-    std::cerr << "imp fmu run: stopped at t = " << summary->endTime << " s, before the stop time "
-              << summary->stopTime << " s: " << summary->stoppedEarly << "\n";
-  if (toFile)
-    std::cerr << "imp fmu run: " << summary->rows << " rows x " << summary->columns << " columns, t = "
-              << summary->startTime << " .. " << summary->endTime << " s, step " << summary->stepSize << " s -> "
-              << args.output << "\n";
+  reportRun(*summary, args, toFile);
   return kExitOk;
 }
 
