@@ -19,7 +19,8 @@ target_link_libraries(imp_haptics PUBLIC imp_hal imp_core Threads::Threads PRIVA
 
 add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/loop_run.cpp pipeline/loop_run_setup.cpp
             pipeline/degrade_policy.cpp pipeline/overlay.cpp pipeline/calibration_guide.cpp pipeline/recorder.cpp pipeline/run_stats.cpp
-            pipeline/state_stage.cpp pipeline/haptic_bodies.cpp pipeline/vhmr_stage.cpp pipeline/run_section.cpp)
+            pipeline/state_stage.cpp pipeline/haptic_bodies.cpp pipeline/vhmr_stage.cpp pipeline/run_section.cpp
+            pipeline/frame_source.cpp pipeline/calibration_guide_feed.cpp pipeline/scene_capture.cpp)
 target_link_libraries(imp_pipeline PUBLIC imp_hal imp_core imp_tracking imp_interaction imp_behavior imp_render imp_haptics
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 
@@ -30,12 +31,27 @@ target_link_libraries(imp_vision PUBLIC imp_hal imp_core PRIVATE opencv_core ope
 add_library(imp_interaction STATIC interaction/ray_caster.cpp interaction/interaction.cpp interaction/hand_stage.cpp)
 target_link_libraries(imp_interaction PUBLIC imp_hal imp_core imp_vision)
 # Key-colour calibration (imp calibrate color).
-add_library(imp_color_calibration STATIC calibration/color_calibration.cpp calibration/color_calibration_live.cpp)
-target_link_libraries(imp_color_calibration PUBLIC imp_hal imp_core imp_vision)
+add_library(imp_color_calibration STATIC calibration/color_calibration.cpp calibration/color_calibration_live.cpp
+            calibration/color_images.cpp)
+target_link_libraries(imp_color_calibration PUBLIC imp_hal imp_core imp_vision PRIVATE opencv_core opencv_imgcodecs)
 
-add_library(imp_bench STATIC bench/plot.cpp bench/pose_bound.cpp bench/tracking_bench.cpp bench/hand_alignment.cpp)
-target_link_libraries(imp_bench PUBLIC imp_hal imp_core PRIVATE imp_tracking opencv_core opencv_imgproc opencv_imgcodecs
-                      opencv_calib3d)
+# Benchmark logic above the frame loop (each `imp bench` but the fault matrix): the
+# stages, the loop and the frame source, with the parts only the app can make handed in
+# (bench/composition.hpp).
+add_library(imp_bench STATIC bench/plot.cpp bench/pose_bound.cpp bench/tracking_bench.cpp bench/hand_alignment.cpp
+            bench/detect_bench.cpp bench/vision_bench.cpp bench/vhmr_bench.cpp bench/pipeline_bench.cpp
+            bench/soak_bench.cpp bench/haptics_bench.cpp)
+target_link_libraries(imp_bench PUBLIC imp_hal imp_core imp_pipeline imp_haptics
+                      PRIVATE imp_tracking imp_vision imp_interaction imp_ibr imp_vhmr imp_render opencv_core
+                      opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_aruco)
+
+# The fault matrix of `imp bench faults` (issue 17): each fault injected on the sim rig
+# through the loop prepared by the composition root, which also hands in the drivers'
+# parts two rows test through a seam (runtime/faults/fault_parts.hpp).
+add_library(imp_faults STATIC faults/fault_matrix.cpp faults/fault_loop.cpp faults/fault_loop_cases.cpp
+            faults/fault_behavior_cases.cpp faults/fault_process_cases.cpp)
+target_link_libraries(imp_faults PUBLIC imp_hal imp_core imp_pipeline imp_behavior
+                      PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 
 # Calibration from images (OpenCV calib3d); uses the tag detector for tag boards.
 add_library(imp_calibration_tools STATIC calibration/camera_calibration.cpp calibration/ros_camera_info.cpp)
