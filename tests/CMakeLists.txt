@@ -188,9 +188,8 @@ set(long_skip_file ${CMAKE_CURRENT_BINARY_DIR}/long_tier_test_skip.cmake)
 file(WRITE ${long_skip_file} "if(long_tier_test_TESTS)\n  set_tests_properties(\${long_tier_test_TESTS} PROPERTIES SKIP_REGULAR_EXPRESSION \"\\\\[  SKIPPED \\\\]\")\nendif()\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${long_skip_file})
 
-# The run's contact sheet, built from runtime/app's source alone.
-imp_test(contact_sheet_test SOURCES contact_sheet_test.cpp ${PROJECT_SOURCE_DIR}/runtime/app/contact_sheet.cpp
-         LIBS imp_hal imp_core opencv_core opencv_imgproc opencv_imgcodecs)
+# The run's contact sheet (runtime/pipeline).
+imp_test(contact_sheet_test SOURCES contact_sheet_test.cpp LIBS imp_pipeline)
 # Issue 17's bad inputs, each once: exit 2 naming the key, or the right result.
 imp_test(hostile_input_test SOURCES hostile_input_test.cpp)
 add_dependencies(hostile_input_test imp imp_fmus)

@@ -1,6 +1,6 @@
 // The run's contact sheet: spread over the frames really presented, and written without
 // following a link planted at its name.
-#include "runtime/app/contact_sheet.hpp"
+#include "runtime/pipeline/contact_sheet.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,7 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <vector>
 
-namespace imp::app {
+namespace imp::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -61,4 +61,4 @@ TEST(ContactSheet, ALinkAtItsNameIsReplacedNotFollowed) {
 }
 
 }  // namespace
-}  // namespace imp::app
+}  // namespace imp::pipeline

@@ -6,7 +6,7 @@
 #include <iostream>
 
 #include "runtime/app/command.hpp"
-#include "runtime/app/contact_sheet.hpp"
+#include "runtime/pipeline/contact_sheet.hpp"
 #include "runtime/app/run_setup.hpp"
 #include "runtime/app/session_preview.hpp"
 #include "runtime/app/study_run.hpp"
@@ -133,7 +133,7 @@ int runPipeline(const RunArgs& args) {
   stopOnSignals();
   options.hooks.keepGoing = [] { return !gStopRequested.load(); };
   if (frames == 0) std::cerr << "imp run: running until the camera ends or Ctrl-C\n";
-  ContactSheet sheet;
+  pipeline::ContactSheet sheet;
   options.hooks.onPresented = [&sheet](const CompositedFrame& f, std::uint64_t i, double t) { sheet.offer(f, i, t); };
   auto session = attachRunSession(*config, args, out, setup);  // after the hooks: it chains onto them
   if (!session) return reportError(session.error(), exitCodeFor(session.error()));

@@ -9,7 +9,7 @@
 
 #include "hal/display.hpp"
 
-namespace imp::app {
+namespace imp::pipeline {
 
 // The tiles are spread over the frames the run really presented, however it ended (a run
 // stopped by Ctrl-C at frame 27 of 300 spread them over 300 and kept one): every
@@ -36,4 +36,4 @@ class ContactSheet {
   std::vector<Tile> kept_;
 };
 
-}  // namespace imp::app
+}  // namespace imp::pipeline

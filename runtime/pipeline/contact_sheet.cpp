@@ -1,11 +1,11 @@
-#include "runtime/app/contact_sheet.hpp"
+#include "runtime/pipeline/contact_sheet.hpp"
 
 #include <opencv2/imgproc.hpp>
 
 #include "runtime/core/image_write.hpp"
 #include "runtime/core/image_mat.hpp"
 
-namespace imp::app {
+namespace imp::pipeline {
 
 ContactSheet::ContactSheet(int count) : count_(static_cast<std::size_t>(std::max(count, 1))) {}
 
@@ -58,4 +58,4 @@ Status ContactSheet::write(const std::string& path) const {
   return files::writeImage(path, sheet);
 }
 
-}  // namespace imp::app
+}  // namespace imp::pipeline
