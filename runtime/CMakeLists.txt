@@ -33,8 +33,10 @@ target_link_libraries(imp_interaction PUBLIC imp_hal imp_core imp_vision)
 add_library(imp_color_calibration STATIC calibration/color_calibration.cpp calibration/color_calibration_live.cpp)
 target_link_libraries(imp_color_calibration PUBLIC imp_hal imp_core imp_vision)
 
-add_library(imp_bench STATIC bench/plot.cpp bench/pose_bound.cpp bench/tracking_bench.cpp bench/hand_alignment.cpp)
-target_link_libraries(imp_bench PUBLIC imp_hal imp_core PRIVATE imp_tracking opencv_core opencv_imgproc opencv_imgcodecs
+add_library(imp_bench STATIC bench/plot.cpp bench/pose_bound.cpp bench/tracking_bench.cpp bench/hand_alignment.cpp
+            bench/video_bench.cpp)
+target_link_libraries(imp_bench PUBLIC imp_hal imp_core imp_media PRIVATE imp_tracking opencv_core opencv_imgproc opencv_imgcodecs
+                      opencv_videoio
                       opencv_calib3d)
 
 # Calibration from images (OpenCV calib3d); uses the tag detector for tag boards.
@@ -43,6 +45,7 @@ target_link_libraries(imp_calibration_tools PUBLIC imp_hal imp_core imp_tracking
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d)
 
 add_subdirectory(behavior)
+add_subdirectory(media)
 add_subdirectory(study)
 
 # The compositor (issue 6): OpenGL ES 3 through whatever GpuSurface it is given, GLM
@@ -53,7 +56,7 @@ add_library(imp_render_parts STATIC render/lcd_atlas.cpp render/output_state.cpp
             render/gltf_mesh.cpp)
 target_link_libraries(imp_render_parts PUBLIC imp_hal imp_core imp_behavior
                       PRIVATE TinyGLTF::TinyGLTF opencv_core opencv_imgproc)
-add_library(imp_render STATIC render/product_mesh.cpp render/compositor.cpp render/render_config.cpp
+add_library(imp_render STATIC render/product_mesh.cpp render/compositor.cpp render/frame_readback.cpp render/render_config.cpp
             render/body_buffers.cpp render/vhmr_pass.cpp)
 target_link_libraries(imp_render PUBLIC imp_render_parts imp_hal imp_core imp_core_gl imp_behavior imp_ibr imp_vhmr
                       PkgConfig::IMP_GLES PRIVATE glm::glm opencv_core opencv_imgproc)

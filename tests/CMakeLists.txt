@@ -110,7 +110,7 @@ if(TARGET imp_driver_egl)
   set(egl_display_libs imp_driver_egl imp_core)
   if(TARGET PkgConfig::IMP_X11)
     list(APPEND egl_display_sources egl_display_test.cpp x11_probe.cpp)
-    list(APPEND egl_display_libs PkgConfig::IMP_X11 PkgConfig::IMP_GLES)
+    list(APPEND egl_display_libs PkgConfig::IMP_X11 PkgConfig::IMP_GLES imp_render)
   endif()
   imp_test(egl_display_test SOURCES ${egl_display_sources} LIBS ${egl_display_libs})
 endif()
@@ -246,7 +246,7 @@ imp_test(fuzz_findings_test SOURCES fuzz_findings_test.cpp LIBS imp_core imp_beh
 imp_test(study_session_test PREFIX "study." SOURCES study_session_test.cpp LIBS imp_study imp_study_report imp_core opencv_videoio
          LABELS threads)
 # Issue 16 end to end on the sim rig: imp study simulate, imp replay, a killed session.
-imp_test(study_run_test PREFIX "study." SOURCES study_run_test.cpp LIBS imp_core opencv_videoio)
+imp_test(study_run_test PREFIX "study." SOURCES study_run_test.cpp LIBS imp_core imp_media)
 add_dependencies(study_run_test imp imp_fmus)
 
 # Issue 16 parts 1-2: the study file, success conditions, the knob's detents binding, the
@@ -268,3 +268,6 @@ add_dependencies(study_cli_test imp)
 get_property(sanitized_targets GLOBAL PROPERTY IMP_SANITIZED_TARGETS)
 add_custom_target(sanitized_tier)
 add_dependencies(sanitized_tier ${sanitized_targets})
+
+# Session video (issue 27): the FFmpeg encoder, its thread, the reader, the presented-frame slot.
+imp_test(media_test SOURCES media_test.cpp LIBS imp_media imp_core opencv_imgproc LABELS threads)

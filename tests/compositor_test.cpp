@@ -11,6 +11,7 @@
 #include "runtime/core/image_mat.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/render/compositor.hpp"
+#include "runtime/render/frame_readback.hpp"
 #include "runtime/render/lcd_atlas.hpp"
 #include "runtime/render/product_mesh.hpp"
 #include "headless_gl_test.hpp"
@@ -204,6 +205,101 @@ TEST_F(CompositorTest, OnlyTheHoveredControlIsHighlighted) {
     const bool lit = bgr[2] > 180 && bgr[1] > 150 && bgr[0] < 120;
     EXPECT_EQ(lit, static_cast<int>(i) == index) << c.id << " at " << px.transpose() << " is " << bgr;
   }
+}
+
+}  // namespace
+}  // namespace imp::render
+
+namespace imp::render {
+namespace {
+
+// What the read-back of a display's surface (issue 27) delivers, on llvmpipe: the frame
+// the compositor drew is put into a framebuffer of its own bottom-up, as a window's back
+// buffer holds it; FrameReadback's copy through a pixel-buffer object must give it back
+// row 0 at the top - equal at scale 1, close to an area average at scale 0.5.
+class ReadbackTest : public CompositorTest {};
+
+TEST_F(ReadbackTest, TheAsyncCopyEqualsTheCompositorsOwnRender) {
+  cv::randu(camera_[0], 0, 255);
+  cv::randu(camera_[1], 0, 255);
+  auto compositor = Compositor::create(*surface_, false, calibration_, model_, {});
+  ASSERT_TRUE(compositor) << compositor.error().message;
+  SceneState scene;
+  for (int e = 0; e < 2; ++e) {
+    scene.eyes[e].camera = toView(camera_[e], PixelFormat::Bgr8);
+    scene.eyes[e].productVisible = true;
+    scene.eyes[e].T_cam_prototype = e == 0 ? lookingDown(0.4) : calibration_.T_camR_camL() * lookingDown(0.4);
+  }
+  auto frame = (*compositor)->process(scene, 0, 7);
+  ASSERT_TRUE(frame) << frame.error().message;
+  const int w = frame->left.width, h = frame->left.height;
+  cv::Mat both(h, 2 * w, CV_8UC4, frame->left.data, frame->left.stride), upsideDown;
+  cv::flip(both, upsideDown, 0);
+  GLuint tex = 0, fbo = 0;
+  glGenTextures(1, &tex);
+  glBindTexture(GL_TEXTURE_2D, tex);
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA8, 2 * w, h);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 2 * w, h, GL_RGBA, GL_UNSIGNED_BYTE, upsideDown.data);
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex, 0);
+  ASSERT_EQ(glCheckFramebufferStatus(GL_FRAMEBUFFER), static_cast<GLenum>(GL_FRAMEBUFFER_COMPLETE));
+  for (double scale : {1.0, 0.5}) {
+    auto readback = FrameReadback::create(w, h, scale);
+    ASSERT_TRUE(readback) << readback.error().message;
+    PresentedFrame meta;
+    meta.sequence = 7;
+    ASSERT_TRUE((*readback)->issue(fbo, 2 * w, h, true, meta));
+    auto got = (*readback)->collect(true);
+    ASSERT_TRUE(got) << "scale " << scale;
+    EXPECT_EQ(got->sequence, 7u);
+    ASSERT_EQ(got->left.width, static_cast<int>(w * scale));
+    for (int e = 0; e < 2; ++e) {
+      const ImageView& v = e == 0 ? got->left : got->right;
+      const cv::Mat copy(v.height, v.width, CV_8UC4, v.data, v.stride);
+      cv::Mat source = both(cv::Rect(e * w, 0, w, h)), expected;
+      if (scale == 1.0) {
+        EXPECT_EQ(cv::norm(copy, source, cv::NORM_INF), 0.0) << "eye " << e << ": the very pixels";
+      } else {
+        cv::resize(source, expected, copy.size(), 0, 0, cv::INTER_AREA);
+        EXPECT_GT(cv::PSNR(copy, expected), 25.0) << "eye " << e << " at half size";
+      }
+    }
+    (*readback)->release();
+    EXPECT_EQ((*readback)->stats().delivered, 1u);
+    EXPECT_FALSE((*readback)->collect()) << "one copy issued, one delivered";
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glDeleteFramebuffers(1, &fbo);
+  glDeleteTextures(1, &tex);
+}
+
+// A GPU that never finishes: after kDepth copies in flight the oldest is dropped and
+// counted, the newest kept - issue() never waits.
+TEST_F(ReadbackTest, CopiesInFlightBeyondItsDepthAreDroppedAndCounted) {
+  auto readback = FrameReadback::create(64, 48, 1.0);
+  ASSERT_TRUE(readback) << readback.error().message;
+  GLuint fbo = 0, rb = 0;
+  glGenRenderbuffers(1, &rb);
+  glBindRenderbuffer(GL_RENDERBUFFER, rb);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, 128, 48);
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb);
+  for (std::uint64_t i = 0; i < 5; ++i) {
+    PresentedFrame meta;
+    meta.sequence = i;
+    ASSERT_TRUE((*readback)->issue(fbo, 128, 48, false, meta));  // never collected in between
+  }
+  EXPECT_EQ((*readback)->stats().dropped, 2u);
+  auto oldestKept = (*readback)->collect(true);
+  ASSERT_TRUE(oldestKept);
+  EXPECT_EQ(oldestKept->sequence, 2u);
+  (*readback)->release();
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glDeleteFramebuffers(1, &fbo);
+  glDeleteRenderbuffers(1, &rb);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // reach the window - read back from the X server, as a person would see it. Closing
 // the window and losing the server are errors, never a crash. Skipped without Xvfb.
 #include <EGL/egl.h>
+#include <opencv2/core.hpp>
 #include <GLES3/gl3.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -18,7 +19,11 @@
 
 #include "drivers/egl/egl_headless.hpp"
 #include "drivers/egl/register_egl.hpp"
+#include "runtime/core/calibration_io.hpp"
+#include "runtime/core/image_mat.hpp"
 #include "runtime/core/yaml_loader.hpp"
+#include "runtime/render/compositor.hpp"
+#include "tests/test_config.hpp"
 #include "tests/x11_probe.hpp"
 
 namespace imp {
@@ -243,6 +248,60 @@ TEST_F(EglWindowOnXvfb, LosingTheXServerIsAnErrorNotAnExit) {
   ASSERT_FALSE(s);
   EXPECT_EQ(s.error().code, ErrorCode::Disconnected) << s.error().message;
   EXPECT_NE(s.error().message.find("lost the connection"), std::string::npos) << s.error().message;
+}
+
+
+// Issue 27: a frame the compositor drew on the window's own surface, read back with the
+// pixel-buffer objects, equals what the same compositor renders offscreen (and reads back
+// at once) on a headless context - both on llvmpipe, the sim rig's 800x600 eyes.
+TEST_F(EglWindowOnXvfb, TheReadBackOfTheWindowEqualsTheOffscreenRender) {
+  auto d = openWindow(windowAt(x_, "imp-test-readback", 1600, 600));
+  ASSERT_TRUE(d) << d.error().message;
+  display_ = std::move(*d);
+  ASSERT_TRUE(display_->start());
+  auto calibration = calibration::readStereo(test::configPath("calibration/sim-stereo.yaml"));
+  ASSERT_TRUE(calibration) << calibration.error().message;
+  auto file = config::loadYaml(test::configPath("prototypes/hot-mixer.yaml"));
+  ASSERT_TRUE(file);
+  auto model = product::Prototype::parse(*file);
+  ASSERT_TRUE(model) << model.error().message;
+  cv::Mat camera[2] = {cv::Mat(600, 800, CV_8UC3), cv::Mat(600, 800, CV_8UC3)};
+  render::SceneState scene;
+  for (int e = 0; e < 2; ++e) {
+    cv::randu(camera[e], 0, 255);
+    scene.eyes[e].camera = toView(camera[e], PixelFormat::Bgr8);
+  }
+  GpuSurface* window = display_->gpuSurface();
+  ASSERT_TRUE(window->makeCurrent());
+  ASSERT_EQ(window->size().width, 1600);
+  auto onScreen = render::Compositor::create(*window, true, *calibration, *model, {});
+  ASSERT_TRUE(onScreen) << onScreen.error().message;
+  ASSERT_TRUE((*onScreen)->enableReadback(1.0));
+  auto drawn = (*onScreen)->process(scene, 0, 3);
+  ASSERT_TRUE(drawn && drawn->drawnOnSurface);
+  PresentedFrame meta;
+  meta.sequence = 3;
+  ASSERT_TRUE((*onScreen)->readBackDrawn(meta));
+  ASSERT_TRUE(display_->present(*drawn));
+  auto got = (*onScreen)->readback()->collect(true);
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->sequence, 3u);
+  const cv::Mat readLeft = cv::Mat(600, 800, CV_8UC4, got->left.data, got->left.stride).clone();
+  const cv::Mat readRight = cv::Mat(600, 800, CV_8UC4, got->right.data, got->right.stride).clone();
+  (*onScreen)->readback()->release();
+  onScreen->reset();
+  window->releaseCurrent();
+
+  auto headless = drivers::createHeadlessSurface();
+  ASSERT_TRUE(headless) << headless.error().message;
+  auto offscreen = render::Compositor::create(**headless, false, *calibration, *model, {});
+  ASSERT_TRUE(offscreen) << offscreen.error().message;
+  auto own = (*offscreen)->process(scene, 0, 3);
+  ASSERT_TRUE(own) << own.error().message;
+  const cv::Mat ownLeft(600, 800, CV_8UC4, own->left.data, own->left.stride);
+  const cv::Mat ownRight(600, 800, CV_8UC4, own->right.data, own->right.stride);
+  EXPECT_LE(cv::norm(readLeft, ownLeft, cv::NORM_INF), 1.0) << "left eye";
+  EXPECT_LE(cv::norm(readRight, ownRight, cv::NORM_INF), 1.0) << "right eye";
 }
 
 }  // namespace

@@ -8,10 +8,10 @@
 
 #include <filesystem>
 #include <fstream>
-#include <opencv2/videoio.hpp>
 #include <thread>
 
 #include "runtime/core/json.hpp"
+#include "runtime/media/video_reader.hpp"
 #include "tests/run_imp.hpp"
 
 namespace {
@@ -43,6 +43,14 @@ std::vector<imp::json::Json> timeline(const fs::path& p, bool allowTornLast = fa
 int count(const std::vector<imp::json::Json>& lines, const std::string& kind) {
   int n = 0;
   for (const auto& l : lines) n += l.value("kind", "") == kind;
+  return n;
+}
+
+// The "frames" of every line of one kind, added up (the dropped_video lines).
+int countFrames(const std::vector<imp::json::Json>& lines, const std::string& kind) {
+  int n = 0;
+  for (const auto& l : lines)
+    if (l["kind"] == kind) n += l["frames"].get<int>();
   return n;
 }
 
@@ -101,16 +109,23 @@ TEST_F(StudyRun, SimulateMakesEverySessionAndTheReport) {
     auto summary = imp::json::parseJson(readFile(session / "session.json"), "session.json");
     ASSERT_TRUE(summary) << summary.error().message;
     EXPECT_EQ((*summary)["status"], "complete");
-    for (const char* eye : {"left.avi", "right.avi"}) {
-      cv::VideoCapture video((session / eye).string(), cv::CAP_OPENCV_MJPEG);
-      ASSERT_TRUE(video.isOpened()) << session / eye;
-      EXPECT_GT(video.get(cv::CAP_PROP_FRAME_COUNT), 15) << "a second of video at least";
+    for (const char* eye : {"left.webm", "right.webm"}) {  // video.codec's default, vp8
+      auto video = imp::media::decodeVideo((session / eye).string(), false);
+      ASSERT_TRUE(video) << video.error().message;
+      EXPECT_EQ(video->codec, "vp8");
+      EXPECT_GT(video->timesS.size(), 15u) << "a second of video at least";
+      EXPECT_EQ(video->timesS.size(), (*summary)["video"]["frames"].get<std::size_t>()) << session / eye;
     }
+    const auto& v = (*summary)["video"];
+    EXPECT_EQ(v["frames"].get<std::uint64_t>() + v["dropped"].get<std::uint64_t>(), v["presented"].get<std::uint64_t>())
+        << "video frames = presented frames - counted drops";
+    EXPECT_EQ(static_cast<std::uint64_t>(countFrames(lines, "dropped_video")), v["dropped"].get<std::uint64_t>())
+        << "every drop is on the timeline";
   }
   for (const char* f : {"index.html", "descriptives.csv", "anova.csv", "sessions.csv", "plots/task_t1_time.png"})
     EXPECT_TRUE(fs::exists(s / "report" / f)) << f;
   const std::string html = readFile(s / "report" / "index.html");
-  EXPECT_NE(html.find("sessions/C02/left.avi"), std::string::npos);
+  EXPECT_NE(html.find("sessions/C02/left.webm"), std::string::npos);
   EXPECT_NE(html.find("Warm a cup of milk"), std::string::npos);
 }
 
@@ -126,17 +141,10 @@ TEST_F(StudyRun, ReplayReproducesASessionsTimeline) {
   EXPECT_EQ(count(original, "error"), count(replayed, "error"));
 }
 
-// How many video frames an AVI being written holds so far: its "00dc" chunks.
-int videoChunks(const fs::path& avi) {
-  const std::string bytes = readFile(avi);
-  int n = 0;
-  for (std::size_t at = bytes.find("00dc"); at != std::string::npos; at = bytes.find("00dc", at + 4)) ++n;
-  return n;
-}
-
-// SIGKILL mid-task: every timeline line written is there and reads (but at most a torn
-// last one), and the video is playable after `imp recover-video`, up to the last second.
-TEST_F(StudyRun, AKilledSessionLeavesItsTimelineAndARecoverableVideo) {
+// SIGKILL 2 s into the session's video: every timeline line written is there and reads
+// (but at most a torn last one), and the WebM plays, with no recovery step, to within a
+// second of the kill (its clusters reach the disk every 0.5 s).
+TEST_F(StudyRun, AKilledSessionLeavesItsTimelineAndAPlayableVideo) {
   ASSERT_EQ(simulated_.exitCode, 0) << simulated_.output;
   const fs::path other = dir_ / "killed";
   const std::string imp = std::string(IMP_BINARY_DIR) + "/runtime/app/imp";
@@ -152,16 +160,14 @@ TEST_F(StudyRun, AKilledSessionLeavesItsTimelineAndARecoverableVideo) {
     _exit(127);
   }
   const fs::path tl = other / "sessions" / "A01" / "timeline.jsonl";
+  const fs::path webm = other / "sessions" / "A01" / "left.webm";  // made at the first frame recorded
   bool started = false;
-  for (int i = 0; i < 600 && !started; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    started = readFile(tl).find("task_start") != std::string::npos;
+  for (int i = 0; i < 1200 && !started; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    started = fs::exists(webm) && readFile(tl).find("task_start") != std::string::npos;
   }
-  ASSERT_TRUE(started) << "the task never started";
-  // Killed once 31 frames are in the file (not after a fixed time: a loaded machine writes
-  // fewer frames a second), so that 15 remain after the last second's are given up.
-  const fs::path avi = other / "sessions" / "A01" / "left.avi";
-  for (int i = 0; i < 600 && videoChunks(avi) < 31; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(started) << "the session never started recording";
+  std::this_thread::sleep_for(std::chrono::seconds(2));
   kill(child, SIGKILL);
   waitpid(child, nullptr, 0);
   const auto lines = timeline(tl, true);
@@ -169,13 +175,10 @@ TEST_F(StudyRun, AKilledSessionLeavesItsTimelineAndARecoverableVideo) {
   EXPECT_EQ(count(lines, "task_start"), 1);
   EXPECT_EQ(count(lines, "session_end"), 0) << "it was killed";
   for (std::size_t i = 0; i < lines.size(); ++i) EXPECT_EQ(lines[i]["seq"], i + 1);
-  auto r = runImp("recover-video " + avi.string());
-  ASSERT_EQ(r.exitCode, 0) << r.output;
-  cv::VideoCapture video(avi.string(), cv::CAP_OPENCV_MJPEG);
-  ASSERT_TRUE(video.isOpened());
-  int frames = 0;
-  for (cv::Mat f; video.read(f);) ++frames;
-  EXPECT_GE(frames, 15) << "the 31 frames written, less the last second's at 15 Hz";
+  auto video = imp::media::decodeVideo(webm.string(), false);
+  ASSERT_TRUE(video) << video.error().message;
+  ASSERT_FALSE(video->timesS.empty());
+  EXPECT_GE(video->timesS.back(), 1.0) << "2 s recorded, at most 1 s lost; " << video->timesS.size() << " frames";
 }
 
 // The operator's window: only for a session, and only where a window can open (never on CI).

@@ -13,6 +13,7 @@
 #include "runtime/core/file_watch.hpp"
 #include "runtime/core/json.hpp"
 #include "runtime/study/session.hpp"
+#include "runtime/media/video_reader.hpp"
 #include "runtime/study/session_video.hpp"
 #include "runtime/study/timeline_compare.hpp"
 
@@ -250,28 +251,45 @@ TEST(Timeline, ContinuesAnExistingTimelinesNumbering) {
   EXPECT_FALSE(Timeline::open(dir + "/no/such/dir/t.jsonl")) << "names the path";
 }
 
+// Each codec: one file per eye holding every frame offered that was not counted as
+// dropped (written = presented - dropped), decodable by FFmpeg (WebM) or OpenCV (AVI).
 TEST(SessionVideo, WritesOnePlayableVideoPerEye) {
-  const std::string dir = freshDir("video");
-  cv::Mat left(120, 160, CV_8UC4, cv::Scalar(0, 0, 255, 255)), right(120, 160, CV_8UC4, cv::Scalar(255, 0, 0, 255));
-  SessionVideo video(dir, 30);
-  for (int i = 0; i < 12; ++i) {
-    CompositedFrame f;
-    f.left = ImageView{left.cols, left.rows, left.step, PixelFormat::Rgba8, left.data};
-    f.right = ImageView{right.cols, right.rows, right.step, PixelFormat::Rgba8, right.data};
-    video.offer(f);
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  const VideoStats st = video.close();
-  EXPECT_TRUE(st.error.empty()) << st.error;
-  EXPECT_EQ(st.written + st.skipped, 12u);
-  EXPECT_GT(st.written, 0u);
-  for (const char* eye : {"left", "right"}) {
-    cv::VideoCapture in(dir + "/" + eye + ".avi", cv::CAP_OPENCV_MJPEG);
-    ASSERT_TRUE(in.isOpened()) << eye;
-    cv::Mat frame;
-    std::uint64_t n = 0;
-    while (in.read(frame)) ++n;
-    EXPECT_EQ(n, st.written) << eye;
+  for (media::VideoCodec codec : {media::VideoCodec::Vp8, media::VideoCodec::Mjpeg}) {
+    const std::string dir = freshDir(std::string("video_") + media::toString(codec));
+    cv::Mat left(120, 160, CV_8UC4, cv::Scalar(0, 0, 255, 255)), right(120, 160, CV_8UC4, cv::Scalar(255, 0, 0, 255));
+    media::VideoSettings settings;
+    settings.codec = codec;
+    SessionVideo video(dir, settings, 160, 120);
+    for (int i = 0; i < 12; ++i) {
+      PresentedFrame f;
+      f.left = ImageView{left.cols, left.rows, left.step, PixelFormat::Rgba8, left.data};
+      f.right = ImageView{right.cols, right.rows, right.step, PixelFormat::Rgba8, right.data};
+      f.presentedNs = 1'000'000'000 + i * 33'000'000;
+      f.lostBefore = i == 5 ? 2 : 0;  // two frames the read-back never delivered
+      video.offer(f);
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    const VideoStats st = video.close();
+    EXPECT_TRUE(st.error.empty()) << st.error;
+    EXPECT_EQ(st.presented, 14u);
+    EXPECT_EQ(st.written + st.dropped, st.presented);
+    EXPECT_GE(st.dropped, 2u);
+    EXPECT_GT(st.written, 0u);
+    EXPECT_GT(st.bytes, 0u);
+    for (const char* eye : {"left", "right"}) {
+      const std::string file = dir + "/" + media::streamFileName(codec, eye);
+      std::uint64_t n = 0;
+      if (codec == media::VideoCodec::Mjpeg) {
+        cv::VideoCapture in(file, cv::CAP_OPENCV_MJPEG);
+        ASSERT_TRUE(in.isOpened()) << file;
+        for (cv::Mat frame; in.read(frame);) ++n;
+      } else {
+        auto decoded = media::decodeVideo(file, false);
+        ASSERT_TRUE(decoded) << decoded.error().message;
+        n = decoded->timesS.size();
+      }
+      EXPECT_EQ(n, st.written) << file;
+    }
   }
 }
 

@@ -10,6 +10,7 @@
 #include "runtime/app/bench_faults.hpp"
 #include "runtime/app/bench_haptics.hpp"
 #include "runtime/app/bench_pipeline.hpp"
+#include "runtime/app/bench_video.hpp"
 #include "runtime/app/bench_soak.hpp"
 #include "runtime/app/bench_vhmr.hpp"
 #include "runtime/app/bench_vision.hpp"
@@ -94,7 +95,8 @@ Command addBenchCommand(CLI::App& app) {
                               addCommand<BenchSoakArgs>(*bench, addBenchSoak, benchSoak),
                               addCommand<BenchFaultsArgs>(*bench, addBenchFaults, benchFaults),
                               addCommand<BenchHapticsArgs>(*bench, addBenchHaptics, benchHaptics),
-                              addCommand<BenchVhmrArgs>(*bench, addBenchVhmr, benchVhmr)});
+                              addCommand<BenchVhmrArgs>(*bench, addBenchVhmr, benchVhmr),
+                              addCommand<BenchVideoArgs>(*bench, addBenchVideo, benchVideo)});
 }
 
 }  // namespace imp::app

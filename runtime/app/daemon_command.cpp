@@ -28,6 +28,7 @@
 #include "runtime/core/json.hpp"
 #include "runtime/core/config_files.hpp"
 #include "runtime/core/log.hpp"
+#include "runtime/core/presented_frame_slot.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
 
@@ -113,6 +114,10 @@ class Daemon {
   std::string modelDescription_;                // the running config's model, for the timeline
   std::shared_ptr<behavior::Behavior> model_;  // the running run's, for checking a study against
   double cameraFps_ = 30;
+  SessionVideoSetup video_;  // the current run's `video:` and eye size
+  // The latest frame shown, for the console's live view (issue 27): published by the loop,
+  // copied only while a reader asks (PresentedFrameSlot::latest).
+  std::shared_ptr<PresentedFrameSlot> liveView_ = std::make_shared<PresentedFrameSlot>();
   std::optional<FileWatch> modelWatch_;
   TimestampNs watchdogNs_ = watchdogIntervalNs();
   TimestampNs lastPing_ = 0;
@@ -184,6 +189,7 @@ Status Daemon::runPipelineOnce(bool first) {
     baseFrames = status_.frames, baseSwitch = status_.switchEvents, baseKnob = status_.knobEvents;
     model_ = (*prepared)->options.behavior;
     cameraFps_ = (*prepared)->rig.camera ? (*prepared)->rig.camera->mode().fps : 30.0;
+    video_ = (*prepared)->video;
     currentRun_ = run;
     pipelineRunning_ = true;
   }
@@ -406,7 +412,8 @@ void Daemon::feedSessions(pipeline::LoopOptions& options, int run) {
   options.hooks.onEvents = [current, model](const pipeline::FrameEvents& f) {
     if (auto r = current()) r->onEvents(f, model.get());
   };
-  options.hooks.onPresented = [current](const CompositedFrame& f, std::uint64_t, double) {
+  options.hooks.onPresentedFrame = [current, live = liveView_](const PresentedFrame& f) {
+    live->publish(f);
     if (auto r = current()) r->onPresented(f);
   };
 }
@@ -440,7 +447,7 @@ std::string Daemon::startStudySession(const json::Json& request, const std::stri
   c.group = json::getString(request, "group").value_or("");
   c.where = "start-session";
   std::shared_ptr<behavior::Behavior> model;
-  double fps = 30;
+  SessionVideoSetup video;
   bool modelChanged = false;
   {
     std::lock_guard lock(mutex_);
@@ -448,7 +455,7 @@ std::string Daemon::startStudySession(const json::Json& request, const std::stri
     c.studyFile = json::getString(request, "study").value_or(defaultStudy_);
     c.studyDir = json::getString(request, "dir").value_or(defaultStudyDir_);
     c.model = modelDescription_;
-    model = model_, fps = cameraFps_;
+    model = model_, video = video_;
     modelChanged = modelWatch_ && modelWatch_->changed();
   }
   if (c.studyFile.empty()) return errorReply("start-session: no study (give \"study\", or session.study in the config)");
@@ -465,7 +472,7 @@ std::string Daemon::startStudySession(const json::Json& request, const std::stri
     if (!inside) return errorReply(inside.error().message);
     c.studyDir = *inside;
   }
-  auto a = prepareSession(c, args_.config, args_.out, model.get(), fps);
+  auto a = prepareSession(c, args_.config, args_.out, model.get(), video);
   if (!a) return askedStudy ? unreadable(a.error(), c.studyFile, "not a valid study for this session") : errorReply(a.error().message);
   {
     std::lock_guard lock(mutex_);

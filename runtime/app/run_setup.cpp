@@ -51,11 +51,11 @@ Status checkRunConfig(const ParamNode& config) {
   // background and masks (issue 14); session: a study session (issue 16); daemon: the
   // folders the control socket may name (issue 30, runtime/core/allowed_roots.hpp).
   if (auto s = config.checkKeys({"rig", "board", "prototype", "scenario", "vision", "run", "render", "tracking", "haptics",
-                                 "ibr", "vhmr", "session", "daemon"});
+                                 "ibr", "vhmr", "session", "daemon", "video"});
       !s)
     return s;
   for (const char* section : {"rig", "board", "prototype", "scenario", "vision", "run", "render", "tracking", "haptics",
-                              "ibr", "vhmr", "session", "daemon"})
+                              "ibr", "vhmr", "session", "daemon", "video"})
     if (const ParamNode* node = config.find(section); node != nullptr && !node->isMap())
       return node->error(std::string("`") + section + ":` must be a map");
   // Here, so that every command that runs the loop refuses what `imp run` refuses.
@@ -135,6 +135,15 @@ Result<std::unique_ptr<PreparedRun>> prepareRun(const ParamNode& config, const s
   run->options.haptics = std::move(*haptics);
   if (auto s = configureVhmr(config, run->rig, run->options); !s) return std::unexpected(s.error());
   prepareGpu(run->options, run->rig);
+  auto video = media::parseVideoSection(config);  // the session video's (issue 27)
+  if (!video) return std::unexpected(video.error());
+  run->video = {*video, 0, 0};
+  if (run->rig.camera) {
+    run->video.settings.fps = run->rig.camera->mode().fps > 0 ? run->rig.camera->mode().fps : 30.0;
+    run->video.eyeWidth = run->rig.camera->calibration().left.width;
+    run->video.eyeHeight = run->rig.camera->calibration().left.height;
+  }
+  run->options.stages.presentedFrameScale = video->scale;
   // The product's behaviour runs beside the loop (FMU thread or TCP link). The prototype
   // asks for it, so a model that does not start ends the run before it begins: a run
   // without it would count presses nobody receives.

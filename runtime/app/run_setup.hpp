@@ -10,6 +10,7 @@
 
 #include "hal/param_tree.hpp"
 #include "runtime/core/product/product_model.hpp"
+#include "runtime/media/video_settings.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
 #include "runtime/pipeline/rig.hpp"
 
@@ -42,9 +43,16 @@ Status configureVhmr(const ParamNode& config, const pipeline::Rig& rig, pipeline
 // get the CPU overlay.
 void prepareGpu(const pipeline::LoopOptions& options, pipeline::Rig& rig);
 
+// What a session's video is made with: the config's `video:` and the calibrated eye size.
+struct SessionVideoSetup {
+  media::VideoSettings settings;
+  int eyeWidth = 0, eyeHeight = 0;
+};
+
 struct PreparedRun {
   pipeline::Rig rig;
   pipeline::LoopOptions options;
+  SessionVideoSetup video;  // `video:`, at the camera's rate and eye size
   ~PreparedRun();  // stops the behaviour model
 };
 

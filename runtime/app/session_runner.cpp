@@ -8,9 +8,9 @@
 namespace imp::app {
 
 SessionRunner::SessionRunner(std::string dir, study::SessionSetup setup, std::vector<ScheduledCommand> schedule,
-                             double videoFps, bool video)
-    : dir_(std::move(dir)), setup_(std::move(setup)), schedule_(std::move(schedule)), videoFps_(videoFps),
-      recordVideo_(video) {}
+                             std::optional<media::VideoSettings> video, int eyeW, int eyeH)
+    : dir_(std::move(dir)), setup_(std::move(setup)), schedule_(std::move(schedule)), videoSettings_(video),
+      eyeW_(eyeW), eyeH_(eyeH) {}
 
 SessionRunner::~SessionRunner() {
   if (video_) video_->close();
@@ -51,6 +51,7 @@ study::SessionFrame SessionRunner::sessionFrame(const pipeline::FrameEvents& f, 
   s.stateNames = model ? &model->stateNames() : nullptr;
   s.trackingMode = f.pose ? tracking::toString(f.pose->mode) : nullptr;
   s.droppedTotal = f.droppedTotal;
+  s.droppedVideo = video_ ? video_->dropped() : 0;
   return s;
 }
 
@@ -73,7 +74,7 @@ void SessionRunner::onEvents(const pipeline::FrameEvents& frame, behavior::Behav
     auto s = study::StudySession::begin(dir_ + "/timeline.jsonl", setup_, now.timeS, now.frame);
     if (!s) return failWith(s.error()), close("failed", now);
     session_.emplace(std::move(*s));
-    if (recordVideo_) video_ = std::make_unique<study::SessionVideo>(dir_, videoFps_);
+    if (videoSettings_) video_ = std::make_unique<study::SessionVideo>(dir_, *videoSettings_, eyeW_, eyeH_);
   }
   const study::ModelSender send = [model](std::string_view event) -> Result<std::uint64_t> {
     if (model == nullptr) return fail(ErrorCode::InvalidState, "no behaviour model runs");
@@ -98,7 +99,7 @@ void SessionRunner::onEvents(const pipeline::FrameEvents& frame, behavior::Behav
   if (end) close(*end, now);
 }
 
-void SessionRunner::onPresented(const CompositedFrame& frame) {
+void SessionRunner::onPresented(const PresentedFrame& frame) {
   if (video_ && session_ && !session_->ended()) video_->offer(frame);
 }
 
@@ -110,7 +111,8 @@ void SessionRunner::close(const std::string& status, const study::SessionFrame& 
   }
   if (video_) {
     const study::VideoStats v = video_->close();
-    summary["video"] = {{"frames", v.written}, {"skipped", v.skipped}};
+    summary["video"] = {{"codec", v.codec},     {"frames", v.written}, {"presented", v.presented},
+                        {"dropped", v.dropped}, {"bytes", v.bytes}};
     if (!v.error.empty()) summary["video"]["error"] = v.error;
   }
   if (session_)

@@ -3,7 +3,7 @@
 // start-session): the loop's hooks feed it each frame and each shown frame; the
 // operator's commands reach it from any thread (control socket, scripted operator)
 // and are applied on the loop's thread at the next frame. Writes the session folder
-// of runtime/study/README.md: timeline.jsonl, session.json, left.avi, right.avi.
+// of runtime/study/README.md: timeline.jsonl, session.json, left.webm, right.webm.
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -25,8 +25,10 @@ struct ScheduledCommand {
 
 class SessionRunner {
  public:
-  SessionRunner(std::string dir, study::SessionSetup setup, std::vector<ScheduledCommand> schedule, double videoFps,
-                bool video);
+  // `video`: the session video's settings; nullopt = no video. `eyeW` x `eyeH`: the
+  // calibrated eye (the video's size before video.scale).
+  SessionRunner(std::string dir, study::SessionSetup setup, std::vector<ScheduledCommand> schedule,
+                std::optional<media::VideoSettings> video, int eyeW, int eyeH);
   ~SessionRunner();
 
   // Any thread.
@@ -41,7 +43,7 @@ class SessionRunner {
 
   // The loop's thread: every frame (model events may be sent from here) and every frame shown.
   void onEvents(const pipeline::FrameEvents& frame, behavior::Behavior* model);
-  void onPresented(const CompositedFrame& frame);
+  void onPresented(const PresentedFrame& frame);
   // After the loop: ends a session still open (status "stopped") and closes its files.
   void finish(const std::string& status);
 
@@ -58,8 +60,8 @@ class SessionRunner {
   std::size_t scheduled_ = 0;
   std::optional<study::StudySession> session_;
   std::unique_ptr<study::SessionVideo> video_;
-  double videoFps_;
-  bool recordVideo_;
+  std::optional<media::VideoSettings> videoSettings_;
+  int eyeW_, eyeH_;
   study::SessionFrame last_;
   mutable std::mutex mutex_;
   std::vector<study::OperatorCommand> inbox_;

@@ -33,9 +33,9 @@ void chainHooks(pipeline::LoopHooks& hooks, const std::shared_ptr<SessionRunner>
     if (onEvents) onEvents(f);
     runner->onEvents(f, model.get());
   };
-  auto onPresented = hooks.onPresented;
-  hooks.onPresented = [runner, onPresented](const CompositedFrame& f, std::uint64_t i, double t) {
-    if (onPresented) onPresented(f, i, t);
+  auto onPresentedFrame = hooks.onPresentedFrame;
+  hooks.onPresentedFrame = [runner, onPresentedFrame](const PresentedFrame& f) {
+    if (onPresentedFrame) onPresentedFrame(f);
     runner->onPresented(f);
   };
   auto keepGoing = hooks.keepGoing;
@@ -45,7 +45,8 @@ void chainHooks(pipeline::LoopHooks& hooks, const std::shared_ptr<SessionRunner>
 }  // namespace
 
 Result<AttachedSession> prepareSession(const SessionConfig& c, const std::string& runConfigPath,
-                                       const std::string& outDir, const behavior::Behavior* model, double fps) {
+                                       const std::string& outDir, const behavior::Behavior* model,
+                                       const SessionVideoSetup& video) {
   auto setup = loadSessionSetup(c.studyFile, c.participant, c.group, model);
   if (!setup) return withContext(setup.error(), c.where + ": ");
   setup->runConfig = runConfigPath;
@@ -61,14 +62,15 @@ Result<AttachedSession> prepareSession(const SessionConfig& c, const std::string
   fs::create_directories(a.sessionDir, ec);
   if (ec) return fail(ErrorCode::Io, a.sessionDir + ": cannot create the session folder: " + ec.message());
   if (auto s = keepStudyFile(c.studyFile, a.studyDir); !s) return std::unexpected(s.error());
-  a.runner = std::make_shared<SessionRunner>(a.sessionDir, std::move(*setup), c.schedule, fps > 0 ? fps : 30.0, c.video);
+  auto settings = c.video ? std::optional<media::VideoSettings>(video.settings) : std::nullopt;
+  a.runner = std::make_shared<SessionRunner>(a.sessionDir, std::move(*setup), c.schedule, settings, video.eyeWidth,
+                                             video.eyeHeight);
   return a;
 }
 
 Result<AttachedSession> attachSession(const SessionConfig& c, const std::string& runConfigPath, const std::string& outDir,
                                       PreparedRun& run) {
-  const double fps = run.rig.camera ? run.rig.camera->mode().fps : 30.0;
-  auto a = prepareSession(c, runConfigPath, outDir, run.options.behavior.get(), fps);
+  auto a = prepareSession(c, runConfigPath, outDir, run.options.behavior.get(), run.video);
   if (!a) return a;
   if (c.raw) run.options.stages.recordDir = a->sessionDir + "/raw";
   chainHooks(run.options.hooks, a->runner, run.options.behavior);

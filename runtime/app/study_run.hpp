@@ -20,9 +20,10 @@ struct AttachedSession {
 
 // The session's folder and runner, not yet fed by any loop (the daemon's sessions, which
 // start while its loop runs). `model`: the behaviour the session's tasks are checked
-// against; `fps`: the video's rate.
+// against; `video`: how its video is made (when session.video is on).
 Result<AttachedSession> prepareSession(const SessionConfig& session, const std::string& runConfigPath,
-                                       const std::string& outDir, const behavior::Behavior* model, double fps);
+                                       const std::string& outDir, const behavior::Behavior* model,
+                                       const SessionVideoSetup& video);
 
 // `outDir`: the run's output folder, which a relative session.dir is under.
 Result<AttachedSession> attachSession(const SessionConfig& session, const std::string& runConfigPath,

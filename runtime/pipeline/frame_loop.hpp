@@ -11,6 +11,7 @@
 #include <string>
 
 #include "runtime/behavior/behavior.hpp"
+#include "runtime/core/presented_frame.hpp"
 #include "runtime/core/product/product_model.hpp"
 #include "runtime/haptics/haptic_loop.hpp"
 #include "runtime/interaction/hand_stage.hpp"
@@ -46,6 +47,9 @@ struct StageSettings {
   // frames. For benchmarks of the CPU stages alone, with the null display.
   bool drawFrames = true;
   std::string recordDir;  // empty = no recording
+  // The scale of the eyes read back from a display's own surface for onPresentedFrame
+  // (`video.scale`), in (0, 1].
+  double presentedFrameScale = 1.0;
   // The haptic device erased (issue 14): needs the compositor and a tracked board; the
   // compositor then runs without a prototype too.
   std::optional<vhmr::VhmrSettings> vhmr;
@@ -72,6 +76,11 @@ struct LoopHooks {
   // After each present, with the frame shown (views valid only during the call), its
   // index and its time on the camera's clock since the first frame.
   std::function<void(const CompositedFrame&, std::uint64_t index, double timeS)> onPresented;
+  // Each presented frame's pixels (runtime/core/presented_frame.hpp), for the session video
+  // and the console's live view (PresentedFrameSlot): on a display with its own GPU surface
+  // they come from the compositor's asynchronous read-back, a frame or two late. Set, it
+  // turns that read-back on; the call must not block (consumers copy and drop).
+  std::function<void(const PresentedFrame&)> onPresentedFrame;
   // After the model stage of every frame, on the loop's thread - the model's event queue's
   // one producer - so it may send the model events of its own (a study task's reset).
   std::function<void(const FrameEvents&)> onEvents;

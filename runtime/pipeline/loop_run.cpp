@@ -83,6 +83,10 @@ Status LoopRun::processFrame(const StereoFrame& frame, TimestampNs frameStart) {
   TimestampNs t0 = monotonicNowNs();
   auto out = picture(frame);
   if (!out) return std::unexpected(out.error());
+  if (out->drawnOnSurface && stages_.compositor && stages_.compositor->readback()) {
+    PresentedFrame meta{{}, {}, monotonicNowNs(), frame.timestampLeft, frame.sequence, stats_.frames, now_.timeS};
+    if (auto s = stages_.compositor->readBackDrawn(meta); !s) return s;
+  }
   timer_.add(StageTimer::Render, msSince(t0));
 
   t0 = monotonicNowNs();
@@ -93,6 +97,7 @@ Status LoopRun::processFrame(const StereoFrame& frame, TimestampNs frameStart) {
   if (auto s = rig_.display->present(*out); !s) return s;
   const TimestampNs presented = monotonicNowNs();
   if (o_.hooks.onPresented) o_.hooks.onPresented(*out, stats_.frames, now_.timeS);
+  handOut(*out, frame, presented);
   timer_.add(StageTimer::Present, nsToSeconds(presented - t0) * 1e3);
   account(frame, frameStart, acquired, presented);
   return {};
@@ -368,6 +373,40 @@ void LoopRun::account(const StereoFrame& frame, TimestampNs frameStart, Timestam
   if (o_.hooks.onFrame) o_.hooks.onFrame(stats_, now_.pose ? now_.pose->result : nullptr);
 }
 
+// The frame's pixels to onPresentedFrame: this frame's own when they are in memory, else
+// the oldest finished read-back (never waited for).
+void LoopRun::handOut(const CompositedFrame& out, const StereoFrame& frame, TimestampNs presented) {
+  if (!o_.hooks.onPresentedFrame) return;
+  render::FrameReadback* readback = stages_.compositor ? stages_.compositor->readback() : nullptr;
+  if (!out.drawnOnSurface) {
+    if (out.left.empty()) return;
+    o_.hooks.onPresentedFrame({out.left, out.right, presented, frame.timestampLeft, frame.sequence, stats_.frames,
+                               now_.timeS});
+    return;
+  }
+  if (readback == nullptr) return;
+  auto ready = readback->collect();
+  const std::uint64_t lost = readback->stats().dropped;
+  if (!ready) return;
+  ready->lostBefore = lost - readbackLost_;
+  readbackLost_ = lost;
+  o_.hooks.onPresentedFrame(*ready);
+  readback->release();
+}
+
+// The run is over: the copies still in flight are waited for and handed out, so that the
+// last frames shown are recorded too.
+void LoopRun::drainReadback() {
+  render::FrameReadback* readback = stages_.compositor ? stages_.compositor->readback() : nullptr;
+  if (readback == nullptr || !o_.hooks.onPresentedFrame) return;
+  while (auto ready = readback->collect(true)) {
+    ready->lostBefore = readback->stats().dropped - readbackLost_;
+    readbackLost_ = readback->stats().dropped;
+    o_.hooks.onPresentedFrame(*ready);
+    readback->release();
+  }
+}
+
 void LoopRun::releaseGpu() {
   stages_.vhmr.reset();  // its IBR's GL objects, while the context is still current
   stages_.compositor.reset();
@@ -389,6 +428,7 @@ void LoopRun::finish() {
   // One origin for the whole run: the camera's clock only if every frame's timestamp was on ours.
   if (!stats_.latencyFromCameraTimestamp) stats_.latencyMs = std::move(latencyFromAcquireMs_);
   if (stages_.events) stats_.pressesWithoutControl = stages_.events->stats().pressesWithoutControl;
+  drainReadback();
   releaseGpu();
   if (o_.haptics) {  // before the devices: the servo must not command a stopped device
     o_.haptics->stop();

@@ -84,6 +84,8 @@ class LoopRun {
   bool vhmrScene(render::SceneState& scene);
   Status record(const StereoFrame& frame);
   void stopRecording(const Error& error);
+  void handOut(const CompositedFrame& out, const StereoFrame& frame, TimestampNs presented);
+  void drainReadback();
   void account(const StereoFrame& frame, TimestampNs frameStart, TimestampNs acquired, TimestampNs presented);
   // After a failed acquire: try again, end the run (a replay ended), or fail it.
   enum class CameraVerdict { Retry, End, Fail };
@@ -108,6 +110,7 @@ class LoopRun {
   TimestampNs runStart_ = 0;
   std::optional<TimestampNs> firstTimestamp_;
   SampleSeries latencyFromAcquireMs_;
+  std::uint64_t readbackLost_ = 0;  // read-back drops not yet told to onPresentedFrame
 };
 
 }  // namespace imp::pipeline

@@ -57,6 +57,8 @@ Status LoopRun::setUpCompositor() {
                                                prototype_ != nullptr ? *prototype_ : none, o_.stages.render.compositor);
   if (!compositor) return std::unexpected(compositor.error());
   stages_.compositor = std::move(*compositor);
+  if (own != nullptr && o_.hooks.onPresentedFrame)
+    if (auto s = stages_.compositor->enableReadback(o_.stages.presentedFrameScale); !s) return s;
   if (o_.stages.vhmr) {
     if (!stages_.pose) return fail(ErrorCode::InvalidArgument, "vhmr: the device is erased at the tracked board's pose: the config needs `board:`");
     auto vhmr = VhmrStage::create(*o_.stages.vhmr, rig_.camera->calibration(), *stages_.compositor);

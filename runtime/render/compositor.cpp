@@ -301,6 +301,20 @@ void Compositor::drawEye(int eye, const SceneState& scene, int x, int y, int w, 
   glBindVertexArray(0);
 }
 
+Status Compositor::enableReadback(double scale) {
+  if (!onScreen_) return fail(ErrorCode::InvalidState, "compositor: offscreen frames are read back by process()");
+  auto r = FrameReadback::create(calibration_.left.width, calibration_.left.height, scale);
+  if (!r) return std::unexpected(r.error());
+  readbackAsync_ = std::move(*r);
+  return {};
+}
+
+Status Compositor::readBackDrawn(const PresentedFrame& meta) {
+  if (!readbackAsync_) return fail(ErrorCode::InvalidState, "compositor: read-back not enabled");
+  const SurfaceSize size = surface_.size();
+  return readbackAsync_->issue(0, size.width, size.height, true, meta);
+}
+
 Result<CompositedFrame> Compositor::process(const SceneState& scene, TimestampNs captureTimestamp, std::uint64_t sequence) {
   for (int e = 0; e < 2; ++e)
     if (auto s = upload(e, scene.eyes[e]); !s) return std::unexpected(s.error());

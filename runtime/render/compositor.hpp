@@ -15,6 +15,7 @@
 #include "hal/gpu_surface.hpp"
 #include "hal/stereo_camera.hpp"
 #include "runtime/core/product/prototype.hpp"
+#include "runtime/render/frame_readback.hpp"
 #include "runtime/render/mesh.hpp"
 #include "runtime/render/output_state.hpp"
 #include "runtime/render/vhmr_pass.hpp"
@@ -79,6 +80,14 @@ class Compositor {
   // VhmrEye; `ibr` must outlive the compositor. Offscreen, or on a surface whose eye halves
   // are the camera's size (the IBR draws one camera pixel per framebuffer pixel).
   Status enableVhmr(ibr::IbrRenderer& ibr, const vhmr::ToolModel& tool);
+  // On screen: from now on each process() can be followed by readBackDrawn(), which
+  // queues the asynchronous copy of the frame it drew (FrameReadback, at `scale` of the
+  // calibrated eye size). Offscreen frames are read back by process() itself.
+  Status enableReadback(double scale);
+  // Queues the copy of the frame the last process() drew on screen; `meta` travels with it.
+  Status readBackDrawn(const PresentedFrame& meta);
+  // Null unless enableReadback() was called: where finished copies are collected.
+  FrameReadback* readback() { return readbackAsync_.get(); }
   // What the last process() drew with the IBR, per eye (zero where it did not run).
   const ibr::IbrStats& lastIbrStats(int eye) const { return ibrStats_[eye]; }
 
@@ -107,6 +116,7 @@ class Compositor {
   int knobIndex_ = -1;
   Eigen::Vector3d knobCenter_ = Eigen::Vector3d::Zero(), knobAxis_ = Eigen::Vector3d::UnitZ();
   std::vector<std::uint8_t> readback_;
+  std::unique_ptr<FrameReadback> readbackAsync_;
   bool hasMask_[2] = {false, false};
   std::unique_ptr<BodyBuffers> bodies_;
   std::unique_ptr<VhmrPass> vhmr_;

@@ -8,8 +8,8 @@ add_library(imp_study_plan STATIC study_file.cpp condition.cpp participant_scrip
 target_link_libraries(imp_study_plan PUBLIC imp_hal imp_core)
 
 # Sessions: the task runner and its timeline (runs on the frame loop's thread).
-add_library(imp_study STATIC timeline.cpp session.cpp session_video.cpp)
-target_link_libraries(imp_study PUBLIC imp_hal imp_core imp_behavior imp_interaction imp_study_plan opencv_core
+add_library(imp_study STATIC timeline.cpp session.cpp session_video.cpp mjpeg_video.cpp)
+target_link_libraries(imp_study PUBLIC imp_hal imp_core imp_behavior imp_interaction imp_study_plan imp_media opencv_core
                       PRIVATE opencv_imgproc opencv_videoio)
 
 # `imp study report` (issue 16 part 6): the timelines' results, the statistics of

@@ -111,8 +111,11 @@ std::string sessionsTable(const StudyReport& r, const std::string& sessionsHref)
     for (const std::string& t : s.notEnded) tasks += html(t) + ": not ended<br>";
     const std::string base = html(format::urlPath(sessionsHref)) + "/" + format::urlSegment(s.id) + "/";
     std::string links;
-    for (const char* file : {"left.avi", "right.avi", "timeline.jsonl"})
-      links += "<a href=\"" + base + file + "\">" + file + "</a> ";
+    // The session's video as it was recorded: WebM (browsers play it), MP4, or the AVIs of before.
+    const std::filesystem::path dir = std::filesystem::path(r.studyDir) / "sessions" / s.id;
+    for (const char* file : {"left.webm", "right.webm", "left.mp4", "right.mp4", "left.avi", "right.avi", "timeline.jsonl"})
+      if (std::string_view(file) == "timeline.jsonl" || std::filesystem::exists(dir / file))
+        links += "<a href=\"" + base + file + "\">" + file + "</a> ";
     out += cells({html(s.id), html(s.participant), html(s.group),
                   html(s.endStatus.value_or("no session_end (killed?)")), tasks, links});
   }

@@ -106,6 +106,11 @@ Status StudySession::observe(const SessionFrame& now) {
     lastDropped_ = now.droppedTotal;
     if (auto s = write(now, "dropped", {{"frames", n}}); !s) return s;
   }
+  if (now.droppedVideo > lastDroppedVideo_) {  // frames shown but not in the video (the encoder was behind)
+    const std::uint64_t n = now.droppedVideo - lastDroppedVideo_;
+    lastDroppedVideo_ = now.droppedVideo;
+    if (auto s = write(now, "dropped_video", {{"frames", n}}); !s) return s;
+  }
   return checkTask(now);
 }
 

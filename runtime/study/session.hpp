@@ -53,6 +53,7 @@ struct SessionFrame {
   const std::vector<std::string>* stateNames = nullptr;
   const char* trackingMode = nullptr;  // null: nothing tracked
   std::uint64_t droppedTotal = 0;
+  std::uint64_t droppedVideo = 0;  // presented frames the session video could not take, so far
 };
 
 struct OperatorCommand {
@@ -114,7 +115,7 @@ class StudySession {
   std::vector<EndedTask> results_;
   std::vector<double> lastValues_;
   std::string lastTracking_;
-  std::uint64_t lastDropped_ = 0;
+  std::uint64_t lastDropped_ = 0, lastDroppedVideo_ = 0;
 };
 
 }  // namespace imp::study

@@ -1,103 +1,82 @@
 #include "runtime/study/session_video.hpp"
 
-#include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
+#include <cmath>
+#include <filesystem>
 
-#include "runtime/core/image_mat.hpp"
+#include "runtime/media/encoder_thread.hpp"
+#include "runtime/study/mjpeg_video.hpp"
 
 namespace imp::study {
+namespace {
 
-struct VideoWriters {
-  cv::VideoWriter left, right;
-};
+int evenScaled(int size, double scale) { return std::max(2, static_cast<int>(std::lround(size * scale / 2.0)) * 2); }
 
-SessionVideo::SessionVideo(std::string dir, double fps)
-    : dir_(std::move(dir)), fps_(fps), writers_(std::make_unique<VideoWriters>()) {
-  encoder_ = std::thread([this] { encodeLoop(); });
+}  // namespace
+
+SessionVideo::SessionVideo(std::string dir, const media::VideoSettings& settings, int eyeWidth, int eyeHeight)
+    : dir_(std::move(dir)), settings_(settings), width_(evenScaled(eyeWidth, settings.scale)),
+      height_(evenScaled(eyeHeight, settings.scale)) {
+  stats_.codec = media::toString(settings.codec);
+  if (settings_.codec == media::VideoCodec::Mjpeg) mjpeg_ = std::make_unique<MjpegVideo>(dir_, settings_.fps);
 }
 
 SessionVideo::~SessionVideo() { close(); }
 
-namespace {
-
-// The eye as 8-bit BGR, which the MJPEG writer takes, into `out` (reused).
-bool toBgr(const ImageView& view, cv::Mat& out) {
-  if (view.empty()) return false;
-  const cv::Mat src = toMat(view);
-  switch (view.format) {
-    case PixelFormat::Rgba8: cv::cvtColor(src, out, cv::COLOR_RGBA2BGR); return true;
-    case PixelFormat::Rgb8: cv::cvtColor(src, out, cv::COLOR_RGB2BGR); return true;
-    case PixelFormat::Gray8: cv::cvtColor(src, out, cv::COLOR_GRAY2BGR); return true;
-    case PixelFormat::Bgr8: src.copyTo(out); return true;
-    default: return false;
-  }
-}
-
-}  // namespace
-
-void SessionVideo::offer(const CompositedFrame& frame) {
-  std::unique_lock lock(mutex_);
-  if (closing_ || !stats_.error.empty()) return;
-  Slot& slot = slots_[static_cast<std::size_t>(head_)];
-  if (slot.full) {
-    ++stats_.skipped;
-    return;
-  }
-  lock.unlock();  // the encoder never touches a slot that is not full
-  const bool ok = toBgr(frame.left, slot.left) && toBgr(frame.right, slot.right);
-  lock.lock();
-  if (!ok) {
-    ++stats_.skipped;  // a frame drawn on the display's surface only: no pixels to record
-    return;
-  }
-  slot.full = true;
-  head_ = (head_ + 1) % kSlots;
-  wake_.notify_one();
-}
-
-bool SessionVideo::openWriters(const cv::Size& size) {
-  const int fourcc = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
-  try {
-    writers_->left.open(dir_ + "/left.avi", cv::CAP_OPENCV_MJPEG, fourcc, fps_, size, true);
-    writers_->right.open(dir_ + "/right.avi", cv::CAP_OPENCV_MJPEG, fourcc, fps_, size, true);
-  } catch (const cv::Exception& e) {
-    stats_.error = dir_ + ": " + e.msg;
-    return false;
-  }
-  if (writers_->left.isOpened() && writers_->right.isOpened()) return true;
-  stats_.error = dir_ + "/left.avi, right.avi: cannot open for writing (Motion-JPEG AVI)";
-  return false;
-}
-
-void SessionVideo::encodeLoop() {
-  std::unique_lock lock(mutex_);
-  for (;;) {
-    wake_.wait(lock, [&] { return closing_ || slots_[static_cast<std::size_t>(tail_)].full; });
-    Slot& slot = slots_[static_cast<std::size_t>(tail_)];
-    if (!slot.full) return;  // closing, and everything queued is written
-    lock.unlock();
-    bool ok = writers_->left.isOpened() || openWriters(slot.left.size());
-    if (ok) {
-      writers_->left.write(slot.left);
-      writers_->right.write(slot.right);
+bool SessionVideo::openStreams(const PresentedFrame& first) {
+  opened_ = true;
+  // Without a calibrated size (a test's frames): the first frame's.
+  if (width_ <= 2 || height_ <= 2) width_ = evenScaled(first.left.width, 1), height_ = evenScaled(first.left.height, 1);
+  const char* names[2] = {"left", "right"};
+  for (int e = 0; e < 2; ++e) {
+    auto t = media::EncoderThread::start(dir_ + "/" + media::streamFileName(settings_.codec, names[e]), settings_,
+                                         width_, height_);
+    if (!t) {
+      stats_.error = t.error().message;
+      return false;
     }
-    lock.lock();
-    if (ok) ++stats_.written;
-    slot.full = false;
-    tail_ = (tail_ + 1) % kSlots;
+    streams_[e] = std::move(*t);
   }
+  return true;
+}
+
+bool SessionVideo::offer(const PresentedFrame& frame) {
+  if (closed_) return false;
+  stats_.presented += 1 + frame.lostBefore;
+  stats_.dropped += frame.lostBefore;
+  bool taken = false;
+  if (frame.left.empty() || frame.right.empty()) {
+    // an eye missing: not recorded (the compositor always draws both; a CPU overlay may not)
+  } else if (mjpeg_) {
+    taken = mjpeg_->offer(frame);
+  } else if (stats_.error.empty() && (opened_ || openStreams(frame)) && streams_[0]->ready() && streams_[1]->ready()) {
+    // Both have a free buffer, and only this thread takes them: both offers succeed.
+    taken = streams_[0]->offer(frame.left, frame.presentedNs);
+    taken = streams_[1]->offer(frame.right, frame.presentedNs) && taken;
+  }
+  if (!taken) ++stats_.dropped;
+  return taken;
 }
 
 VideoStats SessionVideo::close() {
-  {
-    std::lock_guard lock(mutex_);
-    if (closing_ && !encoder_.joinable()) return stats_;
-    closing_ = true;
+  if (closed_) return stats_;
+  closed_ = true;
+  if (mjpeg_) {
+    const MjpegStats m = mjpeg_->close();
+    stats_.written = m.written;
+    if (stats_.error.empty()) stats_.error = m.error;
+    for (const char* f : {"/left.avi", "/right.avi"}) {
+      std::error_code ec;
+      stats_.bytes += std::filesystem::file_size(dir_ + f, ec);
+    }
+    return stats_;
   }
-  wake_.notify_one();
-  if (encoder_.joinable()) encoder_.join();
-  writers_->left.release();
-  writers_->right.release();
+  for (auto& s : streams_) {
+    if (!s) continue;
+    const media::StreamStats st = s->close();
+    stats_.written = st.written;
+    stats_.bytes += st.bytes;
+    if (stats_.error.empty()) stats_.error = st.error;
+  }
   return stats_;
 }
 

@@ -1,63 +1,62 @@
 #pragma once
 // The session's first-person video (dissertation 5.3.3: "the use of a video camera
-// allowed us to re-examine each single test"): what each eye was shown, one
-// Motion-JPEG AVI per eye (left.avi, right.avi) that ordinary players open. OpenCV's
-// own MJPEG writer, which hands its data to the disk as it goes, so a killed session
-// leaves a file that `imp recover-video` closes.
+// allowed us to re-examine each single test"): what each eye was shown, one file per
+// eye in the session folder. By `video.codec` (runtime/media/video_settings.hpp): VP8 or
+// VP9 in WebM (left.webm, right.webm; the default), H.264 in fragmented MP4, each eye on
+// an encoder thread of its own (media::EncoderThread), readable after a kill up to the
+// last cluster; or the Motion-JPEG AVIs of before (MjpegVideo, `imp recover-video`).
 //
-// Encoding runs on a thread of its own: the frame loop only copies the two images into
-// one of a few recycled slots. With every slot still being encoded the frame is not
-// recorded, and counted - the loop never waits for the disk.
-#include <array>
-#include <condition_variable>
+// offer() runs on the frame loop's thread and never waits: a frame either stream has no
+// free buffer for is dropped whole (both eyes), and counted, so every stream holds the
+// same frames and written = presented - dropped.
 #include <memory>
-#include <mutex>
-#include <opencv2/core.hpp>
 #include <string>
-#include <thread>
 
-#include "hal/display.hpp"
 #include "hal/result.hpp"
+#include "runtime/core/presented_frame.hpp"
+#include "runtime/media/video_settings.hpp"
+
+namespace imp::media {
+class EncoderThread;
+}
 
 namespace imp::study {
 
+class MjpegVideo;
+
 struct VideoStats {
-  std::uint64_t written = 0, skipped = 0;  // skipped: the encoder was behind
-  std::string error;                       // the first write failure (recording then stops)
+  std::string codec;
+  std::uint64_t presented = 0;  // frames shown while recording (those lost to the read-back too)
+  std::uint64_t written = 0;    // frames in each eye's file
+  std::uint64_t dropped = 0;    // presented - written: the encoder or the read-back was behind
+  std::uint64_t bytes = 0;      // both files
+  std::string error;            // the first failure (recording then stops)
 };
 
 class SessionVideo {
  public:
-  // Files `dir`/left.avi and `dir`/right.avi, opened at the first frame (its size).
-  SessionVideo(std::string dir, double fps);
+  // `eyeWidth` x `eyeHeight`: the calibrated eye, scaled by settings.scale for the files.
+  SessionVideo(std::string dir, const media::VideoSettings& settings, int eyeWidth, int eyeHeight);
   ~SessionVideo();
   SessionVideo(const SessionVideo&) = delete;
   SessionVideo& operator=(const SessionVideo&) = delete;
 
-  // From the frame loop: copies the frame's eyes (RGBA, BGR or grey) into a free slot.
-  void offer(const CompositedFrame& frame);
-  // Waits for the queued frames and closes both files (their index written).
+  // From the frame loop. False: this frame is not recorded (counted in dropped()).
+  bool offer(const PresentedFrame& frame);
+  std::uint64_t dropped() const { return stats_.dropped; }
+  // Encodes what is queued and closes the files.
   VideoStats close();
 
  private:
-  static constexpr int kSlots = 4;
-  struct Slot {
-    cv::Mat left, right;
-    bool full = false;
-  };
-  void encodeLoop();
-  bool openWriters(const cv::Size& size);
+  bool openStreams(const PresentedFrame& first);
 
   std::string dir_;
-  double fps_;
-  std::array<Slot, kSlots> slots_;
-  int head_ = 0, tail_ = 0;  // the loop fills head_, the encoder drains tail_
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  bool closing_ = false;
+  media::VideoSettings settings_;
+  int width_, height_;
+  std::unique_ptr<media::EncoderThread> streams_[2];
+  std::unique_ptr<MjpegVideo> mjpeg_;
   VideoStats stats_;
-  std::unique_ptr<struct VideoWriters> writers_;
-  std::thread encoder_;
+  bool opened_ = false, closed_ = false;
 };
 
 }  // namespace imp::study

@@ -1,0 +1,173 @@
+#include "runtime/app/bench_video.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <opencv2/imgproc.hpp>
+
+#include "runtime/app/command.hpp"
+#include "runtime/app/run_setup.hpp"
+#include "runtime/bench/video_bench.hpp"
+#include "runtime/core/sample_series.hpp"
+#include "runtime/study/session_video.hpp"
+
+namespace imp::app {
+namespace {
+
+constexpr std::uint64_t kMaxBenchFrames = 100'000;
+
+struct LoopCost {
+  std::vector<double> cpuMs[2], frameMs[2];  // [0] recording off, [1] on
+  std::uint64_t written = 0, dropped = 0;
+};
+
+Result<std::unique_ptr<PreparedRun>> prepare(const BenchVideoArgs& args, const std::string& pace, const std::string& out) {
+  auto config = loadConfig(args.config);
+  if (!config) return std::unexpected(config.error());
+  setPace(*config, pace);
+  if (auto s = useNullDisplay(*config); !s) return std::unexpected(s.error());
+  return prepareRun(*config, out);
+}
+
+cv::Mat toBgr(const ImageView& v) {
+  cv::Mat src(v.height, v.width, v.format == PixelFormat::Rgba8 ? CV_8UC4 : CV_8UC3, v.data, v.stride), bgr;
+  if (v.format == PixelFormat::Rgba8) cv::cvtColor(src, bgr, cv::COLOR_RGBA2BGR);
+  else bgr = src.clone();
+  return bgr;
+}
+
+// The presented frames of one fast run, kept in memory (BGR), with their camera times.
+Result<bench::RecordedFrames> recordFrames(const BenchVideoArgs& args) {
+  auto run = prepare(args, "fast", args.out);
+  if (!run) return std::unexpected(run.error());
+  bench::RecordedFrames frames;
+  pipeline::LoopOptions& o = (*run)->options;
+  o.limits.frames = args.frames;
+  o.hooks.onPresentedFrame = [&frames](const PresentedFrame& f) {
+    frames.left.push_back(toBgr(f.left));
+    frames.right.push_back(toBgr(f.right));
+    frames.times.push_back(f.captureNs);
+  };
+  pipeline::FrameLoop loop((*run)->rig, o);
+  auto stats = loop.run();
+  if (o.behavior) o.behavior->stop();
+  if (!stats) return std::unexpected(stats.error());
+  return frames;
+}
+
+// One run at the camera's pace, recording (VP8, the default) or not.
+Status loopRun(const BenchVideoArgs& args, bool recording, int block, LoopCost& cost) {
+  auto run = prepare(args, "realtime", args.out);
+  if (!run) return std::unexpected(run.error());
+  pipeline::LoopOptions& o = (*run)->options;
+  o.limits.frames = args.loopFrames;
+  std::unique_ptr<study::SessionVideo> video;
+  if (recording) {
+    const std::string dir = args.out + "/loop-" + std::to_string(block);
+    std::filesystem::create_directories(dir);
+    video = std::make_unique<study::SessionVideo>(dir, (*run)->video.settings, (*run)->video.eyeWidth,
+                                                  (*run)->video.eyeHeight);
+    o.hooks.onPresentedFrame = [&video](const PresentedFrame& f) { video->offer(f); };
+  }
+  pipeline::FrameLoop loop((*run)->rig, o);
+  auto stats = loop.run();
+  if (o.behavior) o.behavior->stop();
+  if (!stats) return std::unexpected(stats.error());
+  const auto cpu = stats->cpuFrameMs.series(), frame = stats->frameMs.series();
+  cost.cpuMs[recording].insert(cost.cpuMs[recording].end(), cpu.begin(), cpu.end());
+  cost.frameMs[recording].insert(cost.frameMs[recording].end(), frame.begin(), frame.end());
+  if (video) {
+    const study::VideoStats v = video->close();
+    cost.written += v.written, cost.dropped += v.dropped;
+  }
+  return {};
+}
+
+json::Json loopJson(const LoopCost& c) {
+  auto p99 = [](const std::vector<double>& v) { return json::fixed(quantile(v, 0.99), 3); };
+  const double delta = quantile(c.cpuMs[1], 0.99) - quantile(c.cpuMs[0], 0.99);
+  return {{"cpu_frame_ms", {{"off", {{"p99", p99(c.cpuMs[0])}}}, {"on", {{"p99", p99(c.cpuMs[1])}}}}},
+          {"frame_ms", {{"off", {{"p99", p99(c.frameMs[0])}}}, {"on", {{"p99", p99(c.frameMs[1])}}}}},
+          {"recording_cost_cpu_p99_ms", json::fixed(delta, 3)},
+          {"recording_cost_target_ms", 0.5},
+          {"video_frames", c.written},
+          {"video_dropped", c.dropped}};
+}
+
+Result<json::Json> codecsJson(const bench::RecordedFrames& frames, const media::VideoSettings& base, const std::string& out) {
+  json::Json codecs = json::Json::array();
+  std::optional<bench::CodecFigures> mjpeg;
+  for (media::VideoCodec c : {media::VideoCodec::Mjpeg, media::VideoCodec::Vp8, media::VideoCodec::Vp9, media::VideoCodec::H264}) {
+    media::VideoSettings s = base;
+    s.codec = c;
+    if (c == media::VideoCodec::H264) s.crf = 23;
+    const std::string dir = out + "/" + media::toString(c);
+    std::filesystem::create_directories(dir);
+    std::fprintf(stderr, "imp bench video: encoding %zu frames with %s\n", frames.left.size(), media::toString(c));
+    auto f = bench::benchCodec(frames, s, dir);
+    if (!f) return std::unexpected(f.error());
+    json::Json j = bench::toJson(*f);
+    if (!mjpeg) mjpeg = *f;
+    j["bytes_vs_mjpeg"] = json::fixed(f->bytesPerMinute / std::max(1.0, mjpeg->bytesPerMinute), 4);
+    j["psnr_vs_mjpeg_db"] = json::fixed(f->psnrDb - mjpeg->psnrDb, 2);
+    codecs.push_back(j);
+  }
+  return codecs;
+}
+
+std::string table(const json::Json& r) {
+  std::string t = "imp bench video: " + std::to_string(r["frames"].get<std::uint64_t>()) + " stereo frames " +
+                  r["size"].get<std::string>() + "\n  codec   encode p50 / p99 [ms]  MB/min   vs mjpeg   PSNR dB (vs mjpeg)\n";
+  char line[200];
+  for (const json::Json& c : r["codecs"]) {
+    std::snprintf(line, sizeof line, "  %-6s %8.2f / %6.2f       %7.1f   %6.3f    %6.2f (%+.2f)\n",
+                  c["codec"].get<std::string>().c_str(), c["encode_ms"]["p50"].get<double>(),
+                  c["encode_ms"]["p99"].get<double>(), c["bytes_per_minute"].get<double>() / 1e6,
+                  c["bytes_vs_mjpeg"].get<double>(), c["psnr_db"].get<double>(), c["psnr_vs_mjpeg_db"].get<double>());
+    t += line;
+  }
+  const json::Json& l = r["loop"];
+  std::snprintf(line, sizeof line, "loop cpu_frame_ms.p99: off %.3f, on %.3f (cost %.3f ms, target <= 0.5); frame_ms.p99 off %.3f, on %.3f\n",
+                l["cpu_frame_ms"]["off"]["p99"].get<double>(), l["cpu_frame_ms"]["on"]["p99"].get<double>(),
+                l["recording_cost_cpu_p99_ms"].get<double>(), l["frame_ms"]["off"]["p99"].get<double>(),
+                l["frame_ms"]["on"]["p99"].get<double>());
+  return t + line;
+}
+
+}  // namespace
+
+int benchVideo(const BenchVideoArgs& args) {
+  std::error_code ec;
+  std::filesystem::create_directories(args.out, ec);
+  if (ec) return reportError({ErrorCode::Io, args.out + ": cannot create: " + ec.message()}, kExitFailure);
+  auto frames = recordFrames(args);
+  if (!frames) return reportError(frames.error(), exitCodeFor(frames.error()));
+  if (frames->left.empty()) return reportError({ErrorCode::InvalidArgument, "bench video: the run presented no frames"}, kExitFailure);
+  media::VideoSettings base;
+  base.fps = frames->times.size() / std::max(1e-9, frames->durationS());
+  auto codecs = codecsJson(*frames, base, args.out);
+  if (!codecs) return reportError(codecs.error(), kExitFailure);
+  LoopCost cost;
+  for (int block = 0; block < 4; ++block)  // off, on, off, on: drift on the machine hits both alike
+    if (auto s = loopRun(args, block % 2 == 1, block, cost); !s) return reportError(s.error(), kExitFailure);
+  const cv::Size size = frames->left.front().size();
+  json::Json result = {{"frames", frames->left.size()},
+                       {"size", std::to_string(size.width) + "x" + std::to_string(size.height)},
+                       {"codecs", *codecs},
+                       {"loop", loopJson(cost)}};
+  std::cout << (args.json ? json::formatJson(result, json::Layout::Block) + "\n" : table(result));
+  return kExitOk;
+}
+
+CLI::App* addBenchVideo(CLI::App& bench, BenchVideoArgs& args) {
+  CLI::App* v = bench.add_subcommand("video", "Session video codecs vs Motion-JPEG on the sim rig's frames; recording's cost to the loop");
+  v->add_option("--config", args.config, "Run config (its display is replaced by the null one)")->capture_default_str();
+  v->add_option("--frames", args.frames, "Stereo frames to encode")->capture_default_str()->check(CLI::Range(std::uint64_t{2}, kMaxBenchFrames));
+  v->add_option("--loop-frames", args.loopFrames, "Frames per loop run (4 runs)")->capture_default_str()->check(CLI::Range(std::uint64_t{2}, kMaxBenchFrames));
+  v->add_flag("--json", args.json, "Print the figures as JSON");
+  v->add_option("--out", args.out, "Directory for the encoded files")->capture_default_str();
+  return v;
+}
+
+}  // namespace imp::app

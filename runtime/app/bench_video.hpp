@@ -1,0 +1,24 @@
+#pragma once
+// `imp bench video [--frames N] [--json]` (issue 27): the session video's codecs on the
+// same presented frames of the simulated rig (both eyes, the calibrated 800x600), against
+// the Motion-JPEG writer at its default quality, in the same run (runtime/bench/
+// video_bench.hpp); then the frame loop's CPU time per frame with recording on and off,
+// runs interleaved, at the camera's own pace.
+#include <CLI/CLI.hpp>
+
+#include "runtime/core/config_files.hpp"
+
+namespace imp::app {
+
+struct BenchVideoArgs {
+  std::string config = config::kDefaultConfig;
+  std::uint64_t frames = 150;      // recorded and encoded by every codec (held in memory: 1.4 MB an eye)
+  std::uint64_t loopFrames = 300;  // per loop run; 2 runs with recording, 2 without
+  bool json = false;
+  std::string out = "out/bench-video";
+};
+
+CLI::App* addBenchVideo(CLI::App& bench, BenchVideoArgs& args);
+int benchVideo(const BenchVideoArgs& args);
+
+}  // namespace imp::app

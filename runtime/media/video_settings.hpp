@@ -1,0 +1,42 @@
+#pragma once
+// The run config's `video:` section: how the session video is encoded (issue 27).
+//
+//   video:
+//     codec: vp8        # vp8 | vp9 (WebM), h264 (fragmented MP4), mjpeg (the old AVI writer)
+//     scale: 1.0        # of each eye's calibrated size, in (0, 1]
+//     crf: 10           # quality for vp8/vp9 (4..63) and h264 (0..51): lower is better
+//     bitrate_kbps: 1500 # vp8/vp9's ceiling per eye (their crf is a constrained quality)
+//     cluster_s: 0.5    # the container flushes to disk this often: what a kill can lose
+//     queue: 8          # frames waiting per stream before the next one is dropped
+//
+// VP8 is the default: every Chromium build plays WebM/VP8 (H.264 needs the proprietary
+// codecs build), libvpx's realtime mode encodes an 800x600 eye within the frame, and a
+// WebM that libavformat writes cluster by cluster is readable up to its last cluster when
+// the process is killed (docs/video.md).
+#include <string>
+
+#include "hal/param_tree.hpp"
+#include "hal/result.hpp"
+
+namespace imp::media {
+
+enum class VideoCodec { Vp8, Vp9, H264, Mjpeg };
+
+const char* toString(VideoCodec codec);
+// "left.webm" / "left.mp4" / "left.avi" for an eye's stream.
+std::string streamFileName(VideoCodec codec, const std::string& stream);
+
+struct VideoSettings {
+  VideoCodec codec = VideoCodec::Vp8;
+  double scale = 1.0;
+  int crf = 10;
+  int bitrateKbps = 1500;
+  double clusterS = 0.5;
+  int queue = 8;
+  double fps = 30;  // the camera's rate: a hint for rate control (timestamps are the frames' own)
+};
+
+// The config's `video:` (defaults when absent); every error names the file, line and key.
+Result<VideoSettings> parseVideoSection(const ParamNode& config);
+
+}  // namespace imp::media
