@@ -12,6 +12,7 @@
 #include "runtime/bench/haptics_bench.hpp"
 #include "runtime/bench/pipeline_bench.hpp"
 #include "runtime/bench/soak_bench.hpp"
+#include "runtime/app/bench_video.hpp"
 #include "runtime/bench/tracking_bench.hpp"
 #include "runtime/bench/vhmr_bench.hpp"
 #include "runtime/bench/vision_bench.hpp"
@@ -201,7 +202,8 @@ Command addBenchCommand(CLI::App& app) {
               addCommand<SoakBenchOptions>(*group, soakOptions, runWithParts<SoakBenchOptions, runSoakBench>),
               addCommand<faults::FaultMatrixOptions>(*group, faultsOptions, benchFaults),
               addCommand<HapticsBenchOptions>(*group, hapticsOptions, runWithParts<HapticsBenchOptions, runHapticsBench>),
-              addCommand<VhmrBenchOptions>(*group, vhmrOptions, runWithParts<VhmrBenchOptions, runVhmrBench>)});
+              addCommand<VhmrBenchOptions>(*group, vhmrOptions, runWithParts<VhmrBenchOptions, runVhmrBench>),
+              addCommand<BenchVideoArgs>(*group, addBenchVideo, benchVideo)});
 }
 
 }  // namespace imp::app

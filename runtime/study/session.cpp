@@ -111,6 +111,11 @@ Status StudySession::observe(const SessionFrame& now) {
     lastDropped_ = now.droppedTotal;
     keep(write(now, "dropped", {{"frames", n}}));
   }
+  if (now.droppedVideo > lastDroppedVideo_) {  // frames shown but not in the video (the encoder was behind)
+    const std::uint64_t n = now.droppedVideo - lastDroppedVideo_;
+    lastDroppedVideo_ = now.droppedVideo;
+    keep(write(now, "dropped_video", {{"frames", n}}));
+  }
   keep(checkTask(now));
   return first;
 }
