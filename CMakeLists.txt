@@ -34,6 +34,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IMP_GLES REQUIRED IMPORTED_TARGET glesv2)
 # sd_notify, the watchdog and socket activation for `imp daemon` (runtime/app only).
 pkg_check_modules(IMP_SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+# The daemon's web console (runtime/app only): HTTP, server-sent events, multipart JPEG.
+pkg_check_modules(IMP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(glm REQUIRED)
 # The haptic loop's physics (runtime/haptics): rigid bodies, contact, the tool.
 pkg_check_modules(IMP_BULLET REQUIRED IMPORTED_TARGET bullet)

@@ -72,3 +72,21 @@ target_link_libraries(imp_ibr PUBLIC imp_hal imp_core imp_core_gl PkgConfig::IMP
 add_library(imp_vhmr STATIC vhmr/capsule_raster.cpp vhmr/device_mask.cpp vhmr/mask_algebra.cpp vhmr/hand_shift.cpp
             vhmr/tool_model.cpp vhmr/eye_masks.cpp vhmr/vhmr_settings.cpp)
 target_link_libraries(imp_vhmr PUBLIC imp_hal imp_core opencv_core PRIVATE opencv_imgproc)
+
+# The control protocol's client side and its table of requests (issue 28): `imp ctl` and the
+# web console's request checks. On hal/ and core only.
+add_library(imp_control STATIC control/requests.cpp control/control_client.cpp)
+target_link_libraries(imp_control PUBLIC imp_hal imp_core)
+
+# The web console's parts apart from HTTP (issue 28): the live view's latest-value slot and
+# its JPEG, the followed timeline, the operator token and rate limits, the API's request
+# checks, the session pages. The HTTP server (cpp-httplib) is runtime/app's.
+add_library(imp_console STATIC console/live_view.cpp console/timeline_feed.cpp console/access.cpp
+            console/console_api.cpp console/session_pages.cpp)
+target_link_libraries(imp_console PUBLIC imp_hal imp_core imp_control PRIVATE imp_study_plan opencv_core opencv_imgproc
+                      opencv_imgcodecs)
+
+# `imp bench console` (issue 28): observers of the web console over HTTP (cpp-httplib's
+# client), apart from imp_bench so that only this bench links the HTTP library.
+add_library(imp_console_bench STATIC bench/console_bench.cpp)
+target_link_libraries(imp_console_bench PUBLIC imp_hal imp_core PRIVATE PkgConfig::IMP_HTTPLIB Threads::Threads)

@@ -268,3 +268,24 @@ add_dependencies(study_cli_test imp)
 get_property(sanitized_targets GLOBAL PROPERTY IMP_SANITIZED_TARGETS)
 add_custom_target(sanitized_tier)
 add_dependencies(sanitized_tier ${sanitized_targets})
+
+# `imp ctl` (issue 28): the request table and the client alone, then against a real daemon.
+imp_test(ctl_test SOURCES ctl_test.cpp LIBS imp_control imp_core LABELS threads)
+add_dependencies(ctl_test imp)
+
+# The web console (issue 28): its HTTP surface, and the operator's and an observer's pages in
+# headless chromium (chromium-driver, python3-selenium); the screenshot is left in the build dir.
+# Debian's python3 (python3-selenium is installed for it), not one a version manager put first.
+find_program(IMP_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(IMP_PYTHON3)
+  add_test(NAME console_http COMMAND ${IMP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/console/http_test.py
+           --imp $<TARGET_FILE:imp> --config-dir ${PROJECT_SOURCE_DIR}/config --web-root ${PROJECT_SOURCE_DIR}/console)
+  add_test(NAME console_browser COMMAND ${IMP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/console/browser_test.py
+           --imp $<TARGET_FILE:imp> --config-dir ${PROJECT_SOURCE_DIR}/config --artefacts ${PROJECT_BINARY_DIR}/artefacts)
+  # `imp run --preview`'s keys pressed under Xvfb with xdotool (skipped without them or highgui).
+  add_test(NAME preview_keys COMMAND ${IMP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/console/preview_keys_test.py
+           --imp $<TARGET_FILE:imp> --config-dir ${PROJECT_SOURCE_DIR}/config)
+  set_tests_properties(console_http console_browser preview_keys PROPERTIES TIMEOUT 180)
+  set_tests_properties(preview_keys PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+imp_test(console_test SOURCES console_test.cpp LIBS imp_console imp_core opencv_core opencv_imgcodecs LABELS threads)

@@ -111,5 +111,45 @@ TEST(StudyFile, TaskControlsEventsAndStatesMustBeThePrototypes) {
   EXPECT_NE(loadEdited("prototype: ../prototypes/oven.yaml", "prototype: nowhere.yaml").find("prototype: "), std::string::npos);
 }
 
+// Issue 28: the marker types and the scale labels.
+TEST(StudyMarkers, TheOvenStudyHasItsMarkerTypesAndScaleLabels) {
+  auto study = loadStudy(kStudy);
+  ASSERT_TRUE(study) << study.error().message;
+  ASSERT_EQ(study->markers.size(), 4u);
+  const MarkerType* slip = findMarkerType(study->markers, "slip");
+  ASSERT_NE(slip, nullptr);
+  EXPECT_EQ(slip->label, "Slip");
+  EXPECT_EQ(slip->colour, "#e0a030");
+  EXPECT_EQ(slip->severity, 2);
+  EXPECT_EQ(findMarkerType(study->markers, "nosuch"), nullptr);
+  const Questionnaire& satisfaction = study->questionnaires[1];
+  ASSERT_EQ(satisfaction.scaleLabels.size(), 2u);
+  EXPECT_EQ(satisfaction.scaleLabels.at(0), "low");
+  EXPECT_EQ(satisfaction.scaleLabels.at(5), "high");
+}
+
+TEST(StudyMarkers, EachBadMarkerOrLabelIsNamedWithFileLineAndKey) {
+  const std::string slip = R"({id: slip, label: "Slip", colour: "#e0a030", severity: 2})";
+  struct Case {
+    std::string to, expected;
+  };
+  for (const Case& c : std::vector<Case>{
+           {R"({id: slip, label: "Slip", colour: "#e0a030", severity: 5})", "markers[0].severity"},
+           {R"({id: slip, label: "Slip", colour: "#e0a030", severity: 0})", "1 (minor) to 4 (critical)"},
+           {R"({id: slip, label: "Slip", colour: "orange", severity: 2})", "markers[0].colour"},
+           {R"({id: slip, label: "Slip", colour: "#e0a03g", severity: 2})", "six hex digits"},
+           {R"({id: "a b", label: "Slip", colour: "#e0a030", severity: 2})", "markers[0].id"},
+           {R"({id: slip, label: "Slip", colour: "#e0a030"})", "severity"},
+           {R"({id: slip, label: "Slip", colour: "#e0a030", severity: 2, shape: star})", "shape"},
+           {R"({id: help, label: "Slip", colour: "#e0a030", severity: 2})", "duplicate marker type id 'help'"},
+       })
+    EXPECT_NE(loadEdited(slip, c.to).find(c.expected), std::string::npos) << c.to << ": " << loadEdited(slip, c.to);
+  const std::string labels = "labels: {0: low, 5: high}";
+  EXPECT_NE(loadEdited(labels, "labels: {0: low, 6: high}").find("'6' is not a value on the scale"), std::string::npos);
+  EXPECT_NE(loadEdited(labels, "labels: {0: low, x: high}").find("labels.x"), std::string::npos)
+      << loadEdited(labels, "labels: {0: low, x: high}");
+  EXPECT_NE(loadEdited(labels, "labels: [low, high]").find("scale value -> label"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace imp::study

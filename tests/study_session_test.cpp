@@ -187,6 +187,46 @@ TEST(StudySession, TimeLimitAbortNextTaskAndMarks) {
   EXPECT_EQ(ofKind(lines, "task_end").size(), 2u);
 }
 
+// Issue 28: a typed mark carries its type's label and severity and the task it fell in; a
+// correction of its note is a line of its own, and the mark's line is never rewritten.
+TEST(StudySession, TypedMarksAndTheirCorrections) {
+  const std::string dir = freshDir("marks");
+  Rig rig;
+  rig.state = {1, 0, 0, 0, {0, 0, 20}};
+  SessionSetup setup = grillStudy();
+  setup.markers = {{"slip", "Slip", "#e0a030", 2}, {"help", "Calls for help", "#d04040", 3}};
+  auto s = StudySession::begin(dir + "/timeline.jsonl", setup, 0.0, 0);
+  ASSERT_TRUE(s);
+  OperatorCommand outside = cmd("mark", "before any task");
+  outside.mark = 0;
+  ASSERT_TRUE(s->apply(outside, rig.frame(0.5, 15), rig.sender()));
+  ASSERT_TRUE(s->apply(cmd("next-task"), rig.frame(1.0, 30), rig.sender()));
+  OperatorCommand slip = cmd("mark", "pressed light");
+  slip.type = "slip", slip.mark = 1;
+  ASSERT_TRUE(s->apply(slip, rig.frame(2.0, 60), rig.sender()));
+  OperatorCommand fix = cmd("edit-mark", "pressed light twice");
+  fix.mark = 1;
+  ASSERT_TRUE(s->apply(fix, rig.frame(3.0, 90), rig.sender()));
+  ASSERT_TRUE(s->end("complete", rig.frame(4.0, 120)));
+  const auto lines = readLines(dir + "/timeline.jsonl");
+  const auto marks = ofKind(lines, "mark");
+  ASSERT_EQ(marks.size(), 2u);
+  EXPECT_EQ(marks[0]["mark"], 0);
+  EXPECT_TRUE(marks[0]["task"].is_null());
+  EXPECT_FALSE(marks[0].contains("type"));
+  EXPECT_EQ(marks[1]["mark"], 1);
+  EXPECT_EQ(marks[1]["type"], "slip");
+  EXPECT_EQ(marks[1]["label"], "Slip");
+  EXPECT_EQ(marks[1]["severity"], 2);
+  EXPECT_EQ(marks[1]["task"], "grill");
+  EXPECT_EQ(marks[1]["note"], "pressed light") << "the mark's line stays as written";
+  const auto notes = ofKind(lines, "mark_note");
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_EQ(notes[0]["mark"], 1);
+  EXPECT_EQ(notes[0]["note"], "pressed light twice");
+  EXPECT_GT(notes[0]["seq"].get<int>(), marks[1]["seq"].get<int>());
+}
+
 // Commands arriving from another thread while frames go on: the timeline stays one
 // ordered sequence (seq without gaps, time never backwards), whatever the load.
 TEST(StudySession, TimelineStaysOrderedUnderLoad) {

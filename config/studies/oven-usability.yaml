@@ -66,6 +66,11 @@ tasks:
       - {turn: timer_knob, detents: 90}
       - {press: start}
     slips: [light, power_up, power_down]  # hot air alone has no microwave power
+markers:                         # what observers mark (5.3.3: mistakes, comments, calls for help, expressions)
+  - {id: slip, label: "Slip", colour: "#e0a030", severity: 2}
+  - {id: help, label: "Calls for help", colour: "#d04040", severity: 3}
+  - {id: comment, label: "Comment", colour: "#4070c0", severity: 1}
+  - {id: expression, label: "Expression", colour: "#8050a0", severity: 1}
 questionnaires:
   - id: profile                  # 5.3.3: knowledge of technology and of the product
     when: before
@@ -76,7 +81,7 @@ questionnaires:
       - {id: oven_use, text: "Experience in using electric ovens"}
   - id: satisfaction             # Tables 5.2 and 5.3 (0 = low, 5 = high)
     when: after
-    scale: {min: 0, max: 5}
+    scale: {min: 0, max: 5, labels: {0: low, 5: high}}
     items:
       - {id: easiness, text: "Easiness of task"}
       - {id: agreeable, text: "How agreeable the product was"}

@@ -22,11 +22,11 @@ add_executable(imp main.cpp command.cpp run_command.cpp devices_command.cpp trac
                capture_scene_command.cpp bench_vhmr.cpp recover_command.cpp bench_faults.cpp fault_loop.cpp fault_loop_cases.cpp
                fault_behavior_cases.cpp fault_process_cases.cpp study_command.cpp study_simulate.cpp study_labels.cpp
                session_runner.cpp session_config.cpp session_preview.cpp display_check.cpp study_run.cpp study_setup.cpp
-               replay_command.cpp)
+               replay_command.cpp ctl_command.cpp console_server.cpp console_routes.cpp daemon_health.cpp bench_console.cpp)
 target_link_libraries(imp PRIVATE imp_app imp_core imp_tracking imp_bench imp_ibr imp_vhmr imp_render imp_vision imp_sim_camera
-                          imp_calibration_tools imp_interaction imp_color_calibration imp_behavior imp_study imp_study_report
+                          imp_calibration_tools imp_interaction imp_color_calibration imp_behavior imp_study imp_study_report imp_control imp_console imp_console_bench PkgConfig::IMP_HTTPLIB
                           CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs PkgConfig::IMP_SYSTEMD)
-target_compile_definitions(imp PRIVATE IMP_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(imp PRIVATE IMP_VERSION="${PROJECT_VERSION}" IMP_CONSOLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}/console")
 # The live preview of `imp calibrate color --live` (a window with trackbars): only
 # this binary links highgui; without it --live says so and points at the headless mode.
 find_package(OpenCV 4 QUIET COMPONENTS highgui)
@@ -37,3 +37,4 @@ else()
   message(STATUS "imp: no OpenCV highgui - `imp calibrate color --live` is not available")
 endif()
 install(TARGETS imp RUNTIME DESTINATION bin)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/console/ DESTINATION share/imp/console)

@@ -6,6 +6,7 @@
 
 #include "runtime/app/command.hpp"
 #include "runtime/app/bench_behavior.hpp"
+#include "runtime/app/bench_console.hpp"
 #include "runtime/app/bench_detect.hpp"
 #include "runtime/app/bench_faults.hpp"
 #include "runtime/app/bench_haptics.hpp"
@@ -94,7 +95,8 @@ Command addBenchCommand(CLI::App& app) {
                               addCommand<BenchSoakArgs>(*bench, addBenchSoak, benchSoak),
                               addCommand<BenchFaultsArgs>(*bench, addBenchFaults, benchFaults),
                               addCommand<BenchHapticsArgs>(*bench, addBenchHaptics, benchHaptics),
-                              addCommand<BenchVhmrArgs>(*bench, addBenchVhmr, benchVhmr)});
+                              addCommand<BenchVhmrArgs>(*bench, addBenchVhmr, benchVhmr),
+                              addCommand<BenchConsoleArgs>(*bench, addBenchConsole, benchConsole)});
 }
 
 }  // namespace imp::app

@@ -62,5 +62,6 @@ Command addCaptureSceneCommand(CLI::App& app);
 Command addRecoverCommand(CLI::App& app);
 Command addReplayCommand(CLI::App& app);
 Command addStudyCommand(CLI::App& app);
+Command addCtlCommand(CLI::App& app);
 
 }  // namespace imp::app

@@ -17,13 +17,16 @@
 #include <thread>
 
 #include "runtime/app/command.hpp"
+#include "runtime/app/console_server.hpp"
 #include "runtime/app/control_server.hpp"
+#include "runtime/app/daemon_health.hpp"
 #include "runtime/app/run_setup.hpp"
 #include "runtime/app/session_config.hpp"
 #include "runtime/app/study_run.hpp"
 #include "runtime/core/file_watch.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/app/systemd_protocol.hpp"
+#include "runtime/control/control_client.hpp"
 #include "runtime/core/allowed_roots.hpp"
 #include "runtime/core/json.hpp"
 #include "runtime/core/config_files.hpp"
@@ -46,6 +49,8 @@ struct DaemonArgs {
   std::string config;
   std::string socket;  // empty: defaultSocketPath()
   std::string out = "out";
+  std::string console = "127.0.0.1:8470";  // the web console's address:port, or "off"
+  std::string consoleWeb;                  // its pages (default: consolePagesDir())
 };
 
 struct Status {
@@ -61,6 +66,7 @@ struct Status {
   std::uint64_t sessionStartFrames = 0, sessionStartSwitch = 0, sessionStartKnob = 0;
   std::uint64_t switchEvents = 0, knobEvents = 0;
   TimestampNs sessionStartNs = 0;
+  LoopHealth health;  // of the pipeline run now going
 };
 
 class Daemon {
@@ -114,26 +120,12 @@ class Daemon {
   std::shared_ptr<behavior::Behavior> model_;  // the running run's, for checking a study against
   double cameraFps_ = 30;
   std::optional<FileWatch> modelWatch_;
+  // The console's live view, fed by every run's onPresented; the console reads it.
+  std::shared_ptr<console::FrameSlotLiveView> liveView_ = std::make_shared<console::FrameSlotLiveView>();
+  std::unique_ptr<ConsoleServer> startConsole();
   TimestampNs watchdogNs_ = watchdogIntervalNs();
   TimestampNs lastPing_ = 0;
 };
-
-// Where the control socket goes when systemd passes none and --socket is not given: the
-// user's runtime directory, or /run/imp for root (a user may not create folders there).
-Result<std::string> defaultSocketPath() {
-  std::string dir;
-  if (const char* xdg = std::getenv("XDG_RUNTIME_DIR"); xdg != nullptr && xdg[0] != '\0')
-    dir = std::string(xdg) + "/imp";
-  else if (geteuid() == 0)
-    dir = "/run/imp";
-  else
-    return fail(ErrorCode::InvalidArgument,
-                "no place for the control socket: XDG_RUNTIME_DIR is not set and this is not root; pass --socket PATH");
-  // 0700: only this user reaches the socket through the folder.
-  if (mkdir(dir.c_str(), 0700) != 0 && errno != EEXIST)
-    return fail(ErrorCode::Io, dir + ": cannot create the control socket's folder: " + std::strerror(errno));
-  return dir + "/control.sock";
-}
 
 Result<ParamNode> Daemon::loadConfig() const {
   auto config = app::loadConfig(args_.config);
@@ -196,7 +188,7 @@ Status Daemon::runPipelineOnce(bool first) {
   pipeline::LoopOptions& options = (*prepared)->options;
   const TimestampNs start = monotonicNowNs();
   options.hooks.keepGoing = [this] { return !stopping() && !reloading(); };
-  options.hooks.onFrame = [this, start, first, &ready, baseFrames, baseSwitch, baseKnob](
+  options.hooks.onFrame = [this, start, first, &ready, baseFrames, baseSwitch, baseKnob, &options](
                               const pipeline::RunStats& stats, const tracking::TrackingResult* pose) {
     if (!ready) {
       sdNotify(first ? "READY=1\nSTATUS=running" : "READY=1\nSTATUS=running (reloaded)");
@@ -209,6 +201,7 @@ Status Daemon::runPipelineOnce(bool first) {
       status_.knobEvents = baseKnob + stats.encoderEvents;
       status_.fps = stats.frames / std::max(1e-9, nsToSeconds(monotonicNowNs() - start));
       status_.tracking = pose ? tracking::toString(pose->mode) : "none";
+      updateHealth(status_.health, stats, options);
     }
     pingWatchdog();
   };
@@ -244,11 +237,12 @@ int Daemon::run() {
   sigaction(SIGHUP, &sa, nullptr);
   auto handler = [this](const json::Json& r) { return handle(r); };
   const std::vector<int> passed = listenFds();
-  auto path = !passed.empty() || !args_.socket.empty() ? Result<std::string>(args_.socket) : defaultSocketPath();
+  auto path = !passed.empty() || !args_.socket.empty() ? Result<std::string>(args_.socket) : control::defaultSocketPath(true);
   if (!path) return reportError(path.error(), kExitUsage);
   auto server = passed.empty() ? ControlServer::listenAt(*path, handler) : ControlServer::adopt(passed[0], handler);
   if (!server) return reportError(server.error(), exitCodeFor(server.error()));
   log->info("control socket {}", passed.empty() ? *path : "from systemd");
+  const std::unique_ptr<ConsoleServer> consoleServer = startConsole();
   for (bool first = true; !stopping(); first = false) {
     const Status outcome = runPipelineOnce(first);
     if (first && outcome.state == "error") {
@@ -280,6 +274,28 @@ int Daemon::run() {
   return kExitOk;
 }
 
+// The console beside the control socket, on the same dispatcher. A console that cannot
+// start (its port taken) is a warning: the station runs, the control socket works.
+std::unique_ptr<ConsoleServer> Daemon::startConsole() {
+  if (args_.console == "off") return nullptr;
+  ConsoleOptions o;
+  const auto colon = args_.console.rfind(':');
+  o.address = args_.console.substr(0, colon);
+  o.port = colon == std::string::npos ? -1 : std::atoi(args_.console.c_str() + colon + 1);
+  o.webRoot = args_.consoleWeb.empty() ? consolePagesDir() : args_.consoleWeb;
+  o.outDir = args_.out;
+  if (o.address.empty() || o.port < 0 || o.port > 65535) {
+    log::get("console")->warn("--console '{}': expected ADDRESS:PORT or off; no console", args_.console);
+    return nullptr;
+  }
+  auto server = ConsoleServer::start(o, [this](const json::Json& r) { return handle(r); }, liveView_);
+  if (!server) {
+    log::get("console")->warn("{}; the daemon runs without its console", server.error().message);
+    return nullptr;
+  }
+  return std::move(*server);
+}
+
 std::string Daemon::statusReply() {
   std::lock_guard lock(mutex_);
   json::Json fields = {{"state", status_.state},
@@ -289,6 +305,10 @@ std::string Daemon::statusReply() {
                        {"session", status_.session.empty() ? json::Json(nullptr) : json::Json(status_.session)},
                        {"config", args_.config}};
   if (!status_.error.empty()) fields["error"] = status_.error;
+  fields["session_dir"] = runner_ ? json::Json(runner_->dir()) : json::Json(nullptr);
+  fields["study"] = runner_ ? json::Json(runner_->studyFile()) : defaultStudy_.empty() ? json::Json(nullptr) : json::Json(defaultStudy_);
+  fields["run"] = currentRun_;  // the pipeline run: a reload starts the next, and its health anew
+  fields.update(healthJson(status_.health, args_.out));
   return okReply(fields);
 }
 
@@ -406,7 +426,8 @@ void Daemon::feedSessions(pipeline::LoopOptions& options, int run) {
   options.hooks.onEvents = [current, model](const pipeline::FrameEvents& f) {
     if (auto r = current()) r->onEvents(f, model.get());
   };
-  options.hooks.onPresented = [current](const CompositedFrame& f, std::uint64_t, double) {
+  options.hooks.onPresented = [current, live = liveView_](const CompositedFrame& f, std::uint64_t, double) {
+    live->offer(f);
     if (auto r = current()) r->onPresented(f);
   };
 }
@@ -491,11 +512,20 @@ std::string Daemon::sessionOperator(const std::string& cmd, const json::Json& re
       return errorReply("answer needs \"questionnaire\", \"item\" and a number \"value\"");
     c.questionnaire = *q, c.item = *item, c.value = v->get<double>();
   }
+  c.type = json::getString(request, "type").value_or("");
+  if (cmd == "edit-mark") {
+    const auto m = request.find("mark");
+    if (m == request.end() || !m->is_number_integer() || c.note.empty())
+      return errorReply("edit-mark needs \"mark\" (a mark's number) and \"note\"");
+    c.mark = m->get<std::int64_t>();
+  }
   std::lock_guard lock(mutex_);
   if (!runner_) return errorReply(cmd + ": no study session is running");
   if (auto s = runner_->check(c); !s) return errorReply(s.error().message);
-  runner_->post(c);
-  return okReply({{"queued", cmd}});  // applied at the next frame, on the loop's thread
+  const std::int64_t mark = runner_->post(c);
+  json::Json reply = {{"queued", cmd}};  // applied at the next frame, on the loop's thread
+  if (mark >= 0) reply["mark"] = mark;
+  return okReply(reply);
 }
 
 std::string Daemon::stopStudySession(const std::string& status) {
@@ -529,17 +559,18 @@ std::string Daemon::stopStudySession(const std::string& status) {
 
 std::string Daemon::handle(const json::Json& request) {
   const auto cmd = json::getString(request, "cmd");
-  if (!cmd) return errorReply("a request needs \"cmd\" (status, load-prototype, start-session, next-task, mark, abort-task, answer, stop-session, reload, shutdown)");
+  if (!cmd) return errorReply("a request needs \"cmd\" (status, load-prototype, start-session, next-task, mark, edit-mark, abort-task, answer, stop-session, reload, shutdown)");
   if (*cmd == "status") return statusReply();
   if (*cmd == "start-session") return sessionCommand(true, request);
   if (*cmd == "stop-session") return sessionCommand(false, request);
-  if (*cmd == "next-task" || *cmd == "abort-task" || *cmd == "mark" || *cmd == "answer") return sessionOperator(*cmd, request);
+  if (*cmd == "next-task" || *cmd == "abort-task" || *cmd == "mark" || *cmd == "answer" || *cmd == "edit-mark")
+    return sessionOperator(*cmd, request);
   if ((*cmd == "reload" || *cmd == "load-prototype") && studyRunning())
     return errorReply("session '" + currentSession() + "' is running: stop it first (a session runs on one prototype and model)");
   if (*cmd == "reload") return reload_ = true, okReply({{"reloading", true}});
   if (*cmd == "shutdown") return stop_ = true, okReply({{"stopping", true}});
   if (*cmd == "load-prototype") return loadPrototype(request);
-  return errorReply("unknown command '" + *cmd + "' (status, load-prototype, start-session, next-task, mark, abort-task, answer, stop-session, reload, shutdown)");
+  return errorReply("unknown command '" + *cmd + "' (status, load-prototype, start-session, next-task, mark, edit-mark, abort-task, answer, stop-session, reload, shutdown)");
 }
 
 }  // namespace
@@ -552,6 +583,11 @@ Command addDaemonCommand(CLI::App& app) {
                   "Control socket path when not socket-activated (default: $XDG_RUNTIME_DIR/imp/control.sock, "
                   "or /run/imp/control.sock as root)");
   cmd->add_option("--out", args->out, "Output directory (sessions, frames)")->capture_default_str();
+  cmd->add_option("--console", args->console,
+                  "The web console's ADDRESS:PORT (port 0: any free one), or off; another address than loopback "
+                  "needs the operator token for every request")
+      ->capture_default_str();
+  cmd->add_option("--console-web", args->consoleWeb, "The console's pages (default: the installed or source console/)");
   return {cmd, [args] {
             log::useJournaldFormat();
             Daemon daemon(*args);

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
                               addCalibrateCommand(app), addDaemonCommand(app),
                               addFmuCommand(app), addSimPeerCommand(app), addBehaviorCommand(app),
                               addCaptureSceneCommand(app), addRecoverCommand(app), addReplayCommand(app),
-                              addStudyCommand(app)};
+                              addStudyCommand(app), addCtlCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

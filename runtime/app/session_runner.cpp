@@ -17,13 +17,44 @@ SessionRunner::~SessionRunner() {
 }
 
 Status SessionRunner::check(const study::OperatorCommand& command) const {
+  if (command.cmd == "mark" && !command.type.empty() && !study::findMarkerType(setup_.markers, command.type)) {
+    std::string ids;
+    for (const study::MarkerType& m : setup_.markers) ids += (ids.empty() ? "" : ", ") + m.id;
+    return fail(ErrorCode::InvalidArgument, "mark: no marker type '" + command.type + "' in the study (" +
+                                                (ids.empty() ? "it has no markers:" : ids) + ")");
+  }
+  if (command.cmd == "next-task" || command.cmd == "abort-task") return checkTaskFlow(command.cmd);
+  if (command.cmd == "edit-mark") {
+    std::lock_guard lock(mutex_);
+    if (command.mark < 0 || command.mark >= nextMark_)
+      return fail(ErrorCode::InvalidArgument, "edit-mark: no mark " + std::to_string(command.mark) + " in this session");
+  }
   if (command.cmd != "answer") return {};
   return study::checkAnswer(setup_.questionnaires, command.questionnaire, command.item, command.value);
 }
 
-void SessionRunner::post(study::OperatorCommand command) {
+// What the session will be once the commands queued before this one are applied: a refusal
+// here is the one the loop's thread would log (a task may still end by itself meanwhile).
+Status SessionRunner::checkTaskFlow(const std::string& cmd) const {
   std::lock_guard lock(mutex_);
+  bool running = taskRunning_;
+  std::size_t next = nextTask_;
+  for (const study::OperatorCommand& c : inbox_) {
+    if (c.cmd == "next-task" && next < setup_.tasks.size()) running = true, ++next;
+    if (c.cmd == "abort-task") running = false;
+  }
+  if (cmd == "abort-task" && !running) return fail(ErrorCode::InvalidState, "abort-task: no task is running");
+  if (cmd == "next-task" && next >= setup_.tasks.size())
+    return fail(ErrorCode::InvalidState, "next-task: all " + std::to_string(setup_.tasks.size()) + " tasks are done");
+  return {};
+}
+
+std::int64_t SessionRunner::post(study::OperatorCommand command) {
+  std::lock_guard lock(mutex_);
+  if (command.cmd == "mark") command.mark = nextMark_++;
+  const std::int64_t mark = command.mark;
   inbox_.push_back(std::move(command));
+  return mark;
 }
 
 void SessionRunner::requestEnd(std::string status) {
@@ -79,22 +110,38 @@ void SessionRunner::onEvents(const pipeline::FrameEvents& frame, behavior::Behav
     if (model == nullptr) return fail(ErrorCode::InvalidState, "no behaviour model runs");
     return model->send(event);
   };
+  // Copied, and taken off the inbox only with the state they lead to: check() always sees
+  // either the queued command or its effect.
   std::vector<study::OperatorCommand> commands;
   std::optional<std::string> end;
   {
     std::lock_guard lock(mutex_);
-    commands.swap(inbox_);
+    commands = inbox_;
     end = endRequest_;
   }
+  const std::size_t posted = commands.size();
   const double sessionT = now.timeS - session_->startS();
   for (; scheduled_ < schedule_.size() && schedule_[scheduled_].atS <= sessionT; ++scheduled_) {
-    if (schedule_[scheduled_].stopSession) end = end.value_or("complete");
-    else commands.push_back(schedule_[scheduled_].command);
+    if (schedule_[scheduled_].stopSession) {
+      end = end.value_or("complete");
+      continue;
+    }
+    commands.push_back(schedule_[scheduled_].command);
+    if (commands.back().cmd == "mark" && commands.back().mark < 0) {
+      std::lock_guard lock(mutex_);
+      commands.back().mark = nextMark_++;
+    }
   }
   for (const study::OperatorCommand& c : commands)
     if (auto s = session_->apply(c, now, send); !s)
       log::get("study")->warn("session {}: {}", setup_.participant, s.error().message);
   if (auto s = session_->observe(now); !s) return failWith(s.error()), close("failed", now);
+  {
+    std::lock_guard lock(mutex_);
+    inbox_.erase(inbox_.begin(), inbox_.begin() + static_cast<std::ptrdiff_t>(posted));
+    taskRunning_ = session_->taskRunning();
+    nextTask_ = session_->nextTaskIndex();
+  }
   if (end) close(*end, now);
 }
 

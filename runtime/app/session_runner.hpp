@@ -29,8 +29,9 @@ class SessionRunner {
                 bool video);
   ~SessionRunner();
 
-  // Any thread.
-  void post(study::OperatorCommand command);
+  // Any thread. A mark is numbered here (the number it returns; -1 for other commands), so
+  // that the reply to it names the mark a later edit-mark corrects.
+  std::int64_t post(study::OperatorCommand command);
   // Whether the session would take `command` (an answer on its study's questionnaires), so
   // that a reply of "queued" means it will be applied.
   Status check(const study::OperatorCommand& command) const;
@@ -46,11 +47,13 @@ class SessionRunner {
   void finish(const std::string& status);
 
   const std::string& dir() const { return dir_; }
+  const std::string& studyFile() const { return setup_.studyFile; }
 
  private:
   study::SessionFrame sessionFrame(const pipeline::FrameEvents& frame, behavior::Behavior* model) const;
   void close(const std::string& status, const study::SessionFrame& now);
   void failWith(const Error& error);
+  Status checkTaskFlow(const std::string& cmd) const;
 
   std::string dir_;
   study::SessionSetup setup_;
@@ -63,6 +66,9 @@ class SessionRunner {
   study::SessionFrame last_;
   mutable std::mutex mutex_;
   std::vector<study::OperatorCommand> inbox_;
+  std::int64_t nextMark_ = 0;
+  bool taskRunning_ = false;  // the session's, as of the last frame
+  std::size_t nextTask_ = 0;
   std::optional<std::string> endRequest_;
   bool finished_ = false;
   std::optional<Error> error_;

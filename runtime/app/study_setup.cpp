@@ -58,12 +58,14 @@ Result<study::SessionSetup> loadSessionSetup(const std::string& studyFile, const
   }
   study::SessionSetup s;
   s.study = st->name;
+  s.studyFile = studyFile;
   s.participant = participant;
   s.group = group;
   s.prototype = st->prototypeFile;
   s.model = model ? "running (" + std::to_string(model->stateNames().size()) + " states)" : "none";
   s.labels = st->stateLabels;
   s.questionnaires = st->questionnaires;
+  s.markers = st->markers;
   for (const study::Task& task : st->tasks) {
     if (model)
       if (auto c = checkAgainstModel(task, *model); !c) return std::unexpected(c.error());

@@ -4,7 +4,7 @@
 
 # The study file with its success conditions, and the scripted participant of the
 # simulated rig (issue 16 parts 1-2): on the product model of runtime/core.
-add_library(imp_study_plan STATIC study_file.cpp condition.cpp participant_script.cpp)
+add_library(imp_study_plan STATIC study_file.cpp condition.cpp participant_script.cpp marker_types.cpp)
 target_link_libraries(imp_study_plan PUBLIC imp_hal imp_core)
 
 # Sessions: the task runner and its timeline (runs on the frame loop's thread).
@@ -16,6 +16,6 @@ target_link_libraries(imp_study PUBLIC imp_hal imp_core imp_behavior imp_interac
 # dissertation 5.3.4 and the report's files. Boost.Math (header-only) for the F, t,
 # normal and chi-squared distributions; OpenCV to draw the box plots.
 add_library(imp_study_report STATIC statistics.cpp studentized_range.cpp session_results.cpp study_report.cpp
-            report_text.cpp report_csv.cpp report_html.cpp report_format.cpp box_plot.cpp timeline_compare.cpp)
+            report_text.cpp report_csv.cpp report_marks.cpp report_html.cpp report_format.cpp box_plot.cpp timeline_compare.cpp)
 target_link_libraries(imp_study_report PUBLIC imp_hal imp_core PRIVATE Boost::headers opencv_core opencv_imgproc
                       opencv_imgcodecs)

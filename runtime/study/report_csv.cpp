@@ -120,7 +120,8 @@ Status writeReportCsvs(const StudyReport& r, const std::string& outDir) {
                                                        {"anova.csv", anovaCsv(r)},
                                                        {"tukey.csv", tukeyCsv(r)},
                                                        {"questionnaires.csv", questionnairesCsv(r)},
-                                                       {"sessions.csv", sessionsCsv(r)}};
+                                                       {"sessions.csv", sessionsCsv(r)},
+                                                       {"marks.csv", marksCsv(r)}};
   for (const auto& [name, text] : files)
     if (auto s = files::writeAtomically(outDir + "/" + name, text); !s) return s;
   return {};

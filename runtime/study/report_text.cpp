@@ -185,6 +185,7 @@ std::string reportTable(const StudyReport& r) {
     measureBlock(out, r, t.errors, nullptr, 2);
   }
   for (const ItemAnalysis& item : r.items) itemBlock(out, r, item);
+  out += marksTable(r);
   for (const std::string& w : r.warnings) out += "warning: " + w + "\n";
   return out;
 }
@@ -209,6 +210,7 @@ std::string reportJson(const StudyReport& r) {
                   {"tasks", tasks},
                   {"questionnaires", items},
                   {"sessions", sessions},
+                  {"marks", marksJson(r)},
                   {"warnings", r.warnings}};
   return json::formatJson(j, json::Layout::Block) + "\n";
 }

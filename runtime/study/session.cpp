@@ -47,16 +47,32 @@ Status StudySession::apply(const OperatorCommand& c, const SessionFrame& now, co
   json::Json line = {{"cmd", c.cmd}};
   if (!c.note.empty()) line["note"] = c.note;
   if (c.cmd == "answer") line.update({{"questionnaire", c.questionnaire}, {"item", c.item}, {"value", json::number(c.value)}});
+  if (!c.type.empty()) line["type"] = c.type;
+  if (c.mark >= 0) line["mark"] = c.mark;
   if (auto s = write(now, "operator", line); !s) return s;
   if (c.cmd == "next-task") return nextTask(now, send);
   if (c.cmd == "abort-task") {
     if (!running_) return fail(ErrorCode::InvalidState, "abort-task: no task is running");
     return endTask(now, "aborted");
   }
-  if (c.cmd == "mark") return write(now, "mark", {{"note", c.note}});
+  if (c.cmd == "mark") return write(now, "mark", markLine(c));
+  // A note is never rewritten: its correction is a line of its own, naming the mark.
+  if (c.cmd == "edit-mark") return write(now, "mark_note", {{"mark", c.mark}, {"note", c.note}});
   if (c.cmd == "answer")
     return write(now, "answer", {{"questionnaire", c.questionnaire}, {"item", c.item}, {"value", json::number(c.value)}});
-  return fail(ErrorCode::InvalidArgument, "unknown session command '" + c.cmd + "' (next-task, abort-task, mark, answer)");
+  return fail(ErrorCode::InvalidArgument, "unknown session command '" + c.cmd + "' (next-task, abort-task, mark, edit-mark, answer)");
+}
+
+// A mark with its type's label and severity copied in, so the timeline reads alone; the
+// task it falls in, for the report's counts per task.
+json::Json StudySession::markLine(const OperatorCommand& c) const {
+  json::Json line = json::Json::object();
+  if (c.mark >= 0) line["mark"] = c.mark;
+  if (const MarkerType* m = findMarkerType(setup_.markers, c.type))
+    line.update({{"type", m->id}, {"label", m->label}, {"severity", m->severity}});
+  line["task"] = running_ ? json::Json(setup_.tasks[next_ - 1].id) : json::Json(nullptr);
+  line["note"] = c.note;
+  return line;
 }
 
 // A task still running when the operator moves on ends as aborted: the operator decided.

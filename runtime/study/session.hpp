@@ -42,6 +42,8 @@ struct SessionSetup {
   std::vector<SessionTask> tasks;
   StateLabels labels;
   std::vector<Questionnaire> questionnaires;  // what an answer is checked against
+  std::vector<MarkerType> markers;            // what a mark's type is checked against
+  std::string studyFile;                      // the study file it was set up from
 };
 
 // What one frame brings the session.
@@ -56,10 +58,12 @@ struct SessionFrame {
 };
 
 struct OperatorCommand {
-  std::string cmd;  // next-task, abort-task, mark, answer
+  std::string cmd;  // next-task, abort-task, mark, edit-mark, answer
   std::string note;
   std::string questionnaire, item;
   double value = 0;
+  std::string type;      // mark: a marker type of the study (empty: none)
+  std::int64_t mark = -1;  // mark: its number (given by whoever queues it); edit-mark: the one corrected
 };
 
 // Sends one event to the model by name; its sequence number or why not.
@@ -100,6 +104,7 @@ class StudySession {
   Status checkTask(const SessionFrame& now);
   bool watched(const std::string& name) const;
   json::Json stateLine(const std::string& name, double value) const;
+  json::Json markLine(const OperatorCommand& c) const;
 
   Timeline timeline_;
   SessionSetup setup_;

@@ -163,6 +163,13 @@ Status TimelineReader::line(const Json& j, const std::string& where) {
   }
   if (*kind == "task_end") return taskEnd(j, where);
   if (*kind == "answer") return answer(j, where);
+  if (*kind == "mark" && j.contains("type") && j["type"].is_string()) {
+    const auto task = j.find("task");
+    const auto severity = j.find("severity");
+    session_.marks.push_back({j["type"].get<std::string>(), task != j.end() && task->is_string() ? task->get<std::string>() : "",
+                              severity != j.end() && severity->is_number_integer() ? severity->get<int>() : 0});
+    return {};
+  }
   if (*kind == "session_end") {
     auto status = stringAt(j, "status", where);
     if (!status) return std::unexpected(status.error());

@@ -28,6 +28,12 @@ struct Answer {
   double value = 0;
 };
 
+// A typed mark (the study file's markers:), the task it fell in ("" outside tasks).
+struct MarkResult {
+  std::string type, task;
+  int severity = 0;
+};
+
 struct SessionResult {
   std::string id;  // the session's folder under sessions/
   std::string timelinePath;
@@ -35,6 +41,7 @@ struct SessionResult {
   std::vector<TaskResult> tasks;         // ended tasks, in the order they ended
   std::vector<std::string> notEnded;     // started, never ended: no result
   std::vector<Answer> answers;           // the last answer per item
+  std::vector<MarkResult> marks;         // typed marks, in timeline order
   std::optional<std::string> endStatus;  // session_end's status; none after a kill
 
   const TaskResult* find(const std::string& task) const;

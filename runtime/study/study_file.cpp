@@ -208,6 +208,25 @@ Status parseTasks(const ParamNode& root, Study& study) {
   return {};
 }
 
+// Labels of points on the scale (the console shows them beside the choices): numbers
+// within [min, max].
+Status parseScaleLabels(const ParamNode& scale, Questionnaire& q) {
+  const ParamNode* labels = scale.find("labels");
+  if (labels == nullptr || labels->isNull()) return {};
+  if (!labels->isMap()) return labels->error("expected a map of scale value -> label");
+  for (const auto& [key, label] : labels->members()) {
+    double value = 0;
+    const auto [ptr, ec] = std::from_chars(key.data(), key.data() + key.size(), value);
+    if (ec != std::errc() || ptr != key.data() + key.size() || !(value >= q.scaleMin && value <= q.scaleMax))
+      return label.error("'" + key + "' is not a value on the scale");
+    auto text = label.as<std::string>();
+    if (!text) return std::unexpected(text.error());
+    if (text->empty() || text->size() > 64) return label.error("a label is 1 to 64 bytes");
+    q.scaleLabels[value] = *text;
+  }
+  return {};
+}
+
 Result<Questionnaire> parseQuestionnaire(const ParamNode& n, std::set<std::string>& itemIds) {
   if (auto s = n.checkKeys({"id", "when", "scale", "items"}); !s) return std::unexpected(s.error());
   Questionnaire q;
@@ -219,7 +238,7 @@ Result<Questionnaire> parseQuestionnaire(const ParamNode& n, std::set<std::strin
   q.id = *id;
   q.when = *when == "before" ? Questionnaire::When::Before : Questionnaire::When::After;
   if (const ParamNode* scale = n.find("scale")) {
-    if (auto s = scale->checkKeys({"min", "max"}); !s) return std::unexpected(s.error());
+    if (auto s = scale->checkKeys({"min", "max", "labels"}); !s) return std::unexpected(s.error());
     auto lo = scale->get<double>("min");
     auto hi = scale->get<double>("max");
     if (!lo) return std::unexpected(lo.error());
@@ -229,6 +248,7 @@ Result<Questionnaire> parseQuestionnaire(const ParamNode& n, std::set<std::strin
     if (!(std::fabs(*lo) <= 1e6 && std::fabs(*hi) <= 1e6)) return scale->error("expected min and max within [-1e6, 1e6]");
     q.scaleMin = *lo;
     q.scaleMax = *hi;
+    if (auto s = parseScaleLabels(*scale, q); !s) return std::unexpected(s.error());
   }
   auto items = n.at("items");
   if (!items) return std::unexpected(items.error());
@@ -427,7 +447,7 @@ std::optional<std::string> Study::label(std::string_view state, double value) co
 Result<Study> parseStudy(const ParamNode& root) {
   if (!root.isMap()) return root.error("expected a study map (study, prototype, groups, tasks, ...)");
   if (auto s = root.checkKeys({"study", "prototype", "groups", "participants", "state_labels", "tasks", "questionnaires",
-                               "simulate"});
+                               "markers", "simulate"});
       !s)
     return std::unexpected(s.error());
   Study study;
@@ -437,6 +457,9 @@ Result<Study> parseStudy(const ParamNode& root) {
   study.name = *name;
   for (auto* step : {&parseGroups, &parseParticipants, &parseStateLabels, &parseTasks, &parseQuestionnaires, &parseSimulation})
     if (auto s = (*step)(root, study); !s) return std::unexpected(s.error());
+  auto markers = parseMarkerTypes(root);
+  if (!markers) return std::unexpected(markers.error());
+  study.markers = std::move(*markers);
   if (auto s = checkAgainstPrototype(root, study); !s) return std::unexpected(s.error());
   return study;
 }

@@ -22,8 +22,9 @@
 //         - {turn: timer_knob, detents: 33} # a knob, signed detents (+ clockwise)
 //         - {press: start}
 //       slips: [light, power_up]            # buttons a simulated participant may press by mistake
+//   markers: [{id: slip, label: Slip, colour: "#e0a030", severity: 2}]   # marker_types.hpp
 //   questionnaires:
-//     - {id: satisfaction, when: after, scale: {min: 0, max: 5},   # when: before | after the tasks
+//     - {id: satisfaction, when: after, scale: {min: 0, max: 5, labels: {0: poor, 5: excellent}},   # when: before | after
 //        items: [{id: easiness, text: "Easiness of task"}]}       # item ids unique in the study
 //   simulate:                               # optional: the scripted participants (participant_script.hpp)
 //     run_config: ../sim/oven-study.yaml    # the sim rig, board, vision each one runs on (`imp study simulate`)
@@ -45,6 +46,7 @@
 #include "hal/param_tree.hpp"
 #include "runtime/core/product/prototype.hpp"
 #include "runtime/study/condition.hpp"
+#include "runtime/study/marker_types.hpp"
 
 namespace imp::study {
 
@@ -84,6 +86,7 @@ struct Questionnaire {
   enum class When { Before, After } when = When::After;
   std::string id;
   double scaleMin = 0, scaleMax = 5;
+  std::map<double, std::string> scaleLabels;  // scale: {labels: {0: "never", 5: "always"}}: points on the scale
   std::vector<QuestionItem> items;
 };
 
@@ -119,6 +122,7 @@ struct Study {
   StateLabels stateLabels;
   std::vector<Task> tasks;
   std::vector<Questionnaire> questionnaires;
+  std::vector<MarkerType> markers;
   std::optional<Simulation> simulate;
 
   const Task* task(std::string_view id) const;

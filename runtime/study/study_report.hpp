@@ -69,6 +69,17 @@ struct StudyReport {
 
 StudyReport analyzeStudy(const StudyResults& results, const ReportLabels& labels, double alpha);
 
+// Typed marks counted per group, task, type and severity (report_marks.cpp).
+struct MarkCount {
+  std::string group, task, type;
+  int severity = 0;
+  int count = 0;
+};
+std::vector<MarkCount> markCounts(const StudyReport& report);
+std::string marksTable(const StudyReport& report);
+json::Json marksJson(const StudyReport& report);
+std::string marksCsv(const StudyReport& report);
+
 std::string reportTable(const StudyReport& report);
 std::string reportJson(const StudyReport& report);
 

@@ -1,0 +1,176 @@
+// The console's routes (docs/console.md): the API, the two streams (server-sent events of
+// the timeline, the live view as multipart JPEG), the session pages, the static pages; and
+// what every request passes first: the operator token off loopback, the rate limits, the
+// size limit, JSON errors naming the field, the Content-Security-Policy.
+#include <httplib.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+
+#include "runtime/app/console_server.hpp"
+#include "runtime/console/session_pages.hpp"
+#include "runtime/core/log.hpp"
+
+namespace imp::app {
+namespace {
+
+constexpr const char* kCsp =
+    "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self'; media-src 'self'; connect-src 'self'; "
+    "base-uri 'none'; form-action 'none'; frame-ancestors 'none'";
+
+using console::apiError;
+
+void jsonReply(httplib::Response& res, int status, const std::string& body) {
+  res.status = status;
+  res.set_content(body, "application/json");
+}
+
+bool presentsToken(const httplib::Request& req, const console::OperatorToken& token) {
+  const std::string header(console::kTokenHeader);
+  return req.has_header(header.c_str()) && token.matches(req.get_header_value(header.c_str()));
+}
+
+std::string errorText(int status) {
+  switch (status) {
+    case 413: return "request body over " + std::to_string(ConsoleServer::kMaxBody) + " bytes";
+    case 404: return "no such page or API";
+    case 405: return "method not allowed here";
+    default: return "bad request (HTTP " + std::to_string(status) + ")";
+  }
+}
+
+const char* fieldOfStatus(int status) {
+  return status == 413 ? "body" : status == 404 || status == 405 ? "path" : "request";
+}
+
+// A stream holds one of the server's threads while it lasts: counted, and refused past the limit.
+struct StreamSlot {
+  std::atomic<std::size_t>& count;
+  bool taken = false;
+  StreamSlot(std::atomic<std::size_t>& c, std::size_t limit) : count(c) { taken = ++count <= limit || (--count, false); }
+};
+
+}  // namespace
+
+void ConsoleServer::routes() {
+  httplib::Server& s = *http_;
+  s.new_task_queue = [] { return new httplib::ThreadPool(kMaxStreams + 8); };
+  s.set_payload_max_length(kMaxBody);
+  s.set_read_timeout(5, 0);
+  s.set_default_headers({{"Content-Security-Policy", kCsp},
+                         {"X-Content-Type-Options", "nosniff"},
+                         {"Referrer-Policy", "no-referrer"},
+                         {"X-Frame-Options", "DENY"},
+                         {"Cache-Control", "no-store"}});
+  s.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+    if (res.body.empty())
+      jsonReply(res, res.status, apiError(errorText(res.status), fieldOfStatus(res.status)));
+  });
+  s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    if (!console::isLoopback(req.remote_addr) && !presentsToken(req, token_)) {
+      jsonReply(res, 401, apiError("the console answers another host only with the operator's token", "X-IMP-Token"));
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    console::RateLimiter& limit = req.method == "POST" ? commands_ : requests_;
+    if (!limit.allow(req.remote_addr, monotonicNowNs())) {
+      jsonReply(res, 429, apiError("too many requests from " + req.remote_addr + "; slow down", "request"));
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  s.Get("/api/status", [this](const httplib::Request&, httplib::Response& res) {
+    jsonReply(res, 200, dispatch_({{"cmd", "status"}}));
+  });
+  s.Get("/api/whoami", [this](const httplib::Request& req, httplib::Response& res) {
+    jsonReply(res, 200, json::formatJson({{"operator", presentsToken(req, token_)}}));
+  });
+  s.Get("/api/study", [this](const httplib::Request&, httplib::Response& res) {
+    auto status = json::parseJson(dispatch_({{"cmd", "status"}}), "status");
+    const std::string file = status ? json::getString(*status, "study").value_or("") : "";
+    if (file.empty()) return jsonReply(res, 404, apiError("the daemon runs no study (session.study in its config)", "study"));
+    auto study = console::studyForPage(file);
+    if (!study) return jsonReply(res, 500, apiError("the study file does not read; see the daemon's log", "study"));
+    jsonReply(res, 200, json::formatJson(*study));
+  });
+  s.Post("/api/request", [this](const httplib::Request& req, httplib::Response& res) {
+    // Not a form's type: a page elsewhere cannot post here without a CORS preflight, which this refuses.
+    if (req.get_header_value("Content-Type").rfind("application/json", 0) != 0)
+      return jsonReply(res, 415, apiError("a request is sent as application/json", "Content-Type"));
+    const console::ApiReply r = console::postRequest(req.body, presentsToken(req, token_), dispatch_);
+    jsonReply(res, r.status, r.body);
+  });
+  sessionRoutes();
+  streamRoutes();
+  if (!s.set_mount_point("/", options_.webRoot)) log::get("console")->error("console: cannot serve {}", options_.webRoot);
+}
+
+void ConsoleServer::sessionRoutes() {
+  httplib::Server& s = *http_;
+  s.Get("/api/sessions", [this](const httplib::Request&, httplib::Response& res) {
+    jsonReply(res, 200, json::formatJson(console::listSessions(options_.outDir)));
+  });
+  s.Get("/api/session", [this](const httplib::Request& req, httplib::Response& res) {
+    auto page = console::sessionPage(options_.outDir, req.get_param_value("study"), req.get_param_value("participant"));
+    if (!page) return jsonReply(res, page.error().code == ErrorCode::NotFound ? 404 : 400,
+                                apiError(page.error().message, page.error().message.substr(1, page.error().message.find('"', 1) - 1)));
+    jsonReply(res, 200, json::formatJson(*page));
+  });
+  s.Get("/api/video", [this](const httplib::Request& req, httplib::Response& res) {
+    auto path = console::sessionVideo(options_.outDir, req.get_param_value("study"), req.get_param_value("participant"),
+                                      req.get_param_value("file"));
+    if (!path) return jsonReply(res, path.error().code == ErrorCode::NotFound ? 404 : 400, apiError(path.error().message, "file"));
+    auto file = std::make_shared<std::ifstream>(*path, std::ios::binary);
+    file->seekg(0, std::ios::end);
+    const auto size = static_cast<std::size_t>(file->tellg());
+    res.set_content_provider(size, "video/webm", [file](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+      std::vector<char> chunk(std::min<std::size_t>(length, 1 << 16));
+      file->seekg(static_cast<std::streamoff>(offset));
+      file->read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+      return file->gcount() > 0 && sink.write(chunk.data(), static_cast<std::size_t>(file->gcount()));
+    });
+  });
+}
+
+void ConsoleServer::streamRoutes() {
+  httplib::Server& s = *http_;
+  s.Get("/api/events", [this](const httplib::Request& req, httplib::Response& res) {
+    auto slot = std::make_shared<StreamSlot>(streams_, kMaxStreams);
+    if (!slot->taken) return jsonReply(res, 503, apiError("too many open pages", "request"));
+    std::uint64_t after = feed_.sessionStart();
+    if (req.has_header("Last-Event-ID")) after = std::strtoull(req.get_header_value("Last-Event-ID").c_str(), nullptr, 10);
+    res.set_chunked_content_provider("text/event-stream", [this, after, slot](std::size_t, httplib::DataSink& sink) mutable {
+      if (stopping_) return false;
+      const auto entries = feed_.since(after, std::chrono::milliseconds(1000));
+      std::string out = entries.empty() ? ": still here\n\n" : "";
+      for (const console::FeedEntry& e : entries) {
+        out += "id: " + std::to_string(e.index) + "\nevent: " + (e.kind == console::FeedEntry::Kind::Session ? "session" : "line") +
+               "\ndata: " + e.text + "\n\n";
+        after = e.index;
+      }
+      return sink.write(out.data(), out.size());
+    }, [slot](bool) { if (slot->taken) --slot->count; });
+  });
+  s.Get("/api/live.mjpg", [this](const httplib::Request&, httplib::Response& res) {
+    auto slot = std::make_shared<StreamSlot>(streams_, kMaxStreams);
+    if (!slot->taken) return jsonReply(res, 503, apiError("too many live views", "request"));
+    std::uint64_t seen = 0;
+    res.set_chunked_content_provider("multipart/x-mixed-replace; boundary=impframe",
+                                     [this, seen, slot](std::size_t, httplib::DataSink& sink) mutable {
+      if (stopping_) return false;
+      auto jpeg = live_->next(seen, std::chrono::milliseconds(1000));
+      if (!jpeg) return sink.is_writable();
+      seen = jpeg->seq;
+      const std::string head = "--impframe\r\nContent-Type: image/jpeg\r\nContent-Length: " + std::to_string(jpeg->bytes->size()) +
+                               "\r\nX-Frame: " + std::to_string(jpeg->seq) + "\r\n\r\n";
+      return sink.write(head.data(), head.size()) && sink.write(jpeg->bytes->data(), jpeg->bytes->size()) && sink.write("\r\n", 2);
+    }, [slot](bool) { if (slot->taken) --slot->count; });
+  });
+  s.Get("/api/live.jpg", [this](const httplib::Request&, httplib::Response& res) {
+    auto jpeg = live_->next(0, std::chrono::milliseconds(2000));
+    if (!jpeg) return jsonReply(res, 503, apiError("no frame yet: the frame loop is not running", "request"));
+    res.set_content(*jpeg->bytes, "image/jpeg");
+  });
+}
+
+}  // namespace imp::app
