@@ -17,7 +17,7 @@ async function send(request) {
   const res = await fetch('/api/request', { method: 'POST', headers, body: JSON.stringify(request) });
   const reply = await res.json();
   if (reply.ok) show(request.cmd + ': done', true);
-  else show(request.cmd + ': ' + reply.error, false);
+  else show(reply.error.startsWith(request.cmd) ? reply.error : request.cmd + ': ' + reply.error, false);
   return reply;
 }
 
@@ -126,6 +126,21 @@ function markEditor(li, line) {
   li.append(' ', input, save);
 }
 
+// Scrolled to the newest line once a frame, not per line: a page that opens late gets
+// hundreds of lines at once, and a layout per line would keep it behind the session.
+let scrollPending = false;
+function followEnd() {
+  if (scrollPending) return;
+  scrollPending = true;
+  requestAnimationFrame(() => {
+    scrollPending = false;
+    const ol = $('timeline');
+    // Not while someone corrects a note in it: the line would move away under the cursor.
+    if (ol.contains(document.activeElement)) return;
+    ol.scrollTop = ol.scrollHeight;
+  });
+}
+
 function onLine(line) {
   const li = document.createElement('li');
   li.className = line.kind;
@@ -134,7 +149,7 @@ function onLine(line) {
   li.textContent = line.t.toFixed(2) + ' ' + line.kind + ' ' + describe(line);
   if (line.kind === 'mark' && line.mark !== undefined) markEditor(li, line);
   $('timeline').appendChild(li);
-  li.scrollIntoView({ block: 'nearest' });
+  followEnd();
   if (line.kind === 'task_start') {
     state.task = { started: Date.parse(line.wall) };
     state.errors = 0;

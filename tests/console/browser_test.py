@@ -41,7 +41,9 @@ def message(driver):
 
 
 def timeline_items(driver):
-    return [(li.get_attribute("data-kind"), li.text) for li in driver.find_elements(By.CSS_SELECTOR, "#timeline li")]
+    # One round trip for the whole list: a WebDriver call per line is slower than the session.
+    return [tuple(x) for x in driver.execute_script(
+        "return [...document.querySelectorAll('#timeline li')].map(li => [li.dataset.kind, li.textContent]);")]
 
 
 def has_line(driver, kind, text=""):
@@ -91,6 +93,7 @@ def operator_marks_answers_stops(page):
     wait_for(page, "the typed mark", lambda d: has_line(d, "mark", "slip"))
     mark = [li for li in page.find_elements(By.CSS_SELECTOR, "#timeline li.mark") if "slip" in li.text][-1]
     editor = mark.find_element(By.CSS_SELECTOR, "input.mark-edit")
+    editor.click()  # focused: the page stops following the newest line while the note is corrected
     editor.clear()
     editor.send_keys("pressed light twice, meant grill")
     mark.find_element(By.CSS_SELECTOR, "button.mark-save").click()

@@ -12,6 +12,7 @@ import urllib.request
 
 class ConsoleDaemon:
     def __init__(self, imp, config_dir, console="127.0.0.1:0", name="console"):
+        config_dir = os.path.abspath(config_dir)
         self.dir = tempfile.mkdtemp(prefix="imp_%s_" % name)
         self.out = os.path.join(self.dir, "out")
         self.socket = os.path.join(self.dir, "ctl.sock")
@@ -47,9 +48,14 @@ class ConsoleDaemon:
 
     def _wait_running(self):
         for _ in range(600):
-            with urllib.request.urlopen(self.url + "api/status", timeout=5) as r:
-                if json.load(r).get("state") == "running":
-                    return
+            if self.proc.poll() is not None:
+                raise RuntimeError("the daemon exited (%d): %s" % (self.proc.returncode, self.daemon_log()))
+            try:
+                with urllib.request.urlopen(self.url + "api/status", timeout=5) as r:
+                    if json.load(r).get("state") == "running":
+                        return
+            except OSError:
+                pass  # not listening yet, or the machine is slow: the daemon's state decides
             time.sleep(0.1)
         raise RuntimeError("the pipeline never ran: " + self.daemon_log())
 
