@@ -14,13 +14,23 @@ import time
 
 
 def xvfb():
-    r, w = os.pipe()
-    proc = subprocess.Popen(["Xvfb", "-displayfd", str(w), "-screen", "0", "1280x1024x24", "-nolisten", "tcp"],
-                            pass_fds=(w,), stderr=subprocess.DEVNULL)
-    os.close(w)
-    display = os.read(r, 16).decode().strip()
-    os.close(r)
-    return proc, ":" + display
+    """A display number of its own (not -displayfd, which may pick a number whose socket is
+    gone), ready once its socket exists - as cli_test's PrivateXvfb."""
+    for n in range(300 + os.getpid() % 100, 500):
+        sock = "/tmp/.X11-unix/X%d" % n
+        if os.path.exists(sock) or os.path.exists("/tmp/.X%d-lock" % n):
+            continue
+        proc = subprocess.Popen(["Xvfb", ":%d" % n, "-screen", "0", "1280x1024x24", "-nolisten", "tcp"],
+                                stderr=subprocess.DEVNULL)
+        for _ in range(1000):
+            if os.path.exists(sock) or proc.poll() is not None:
+                break
+            time.sleep(0.01)
+        if os.path.exists(sock):
+            return proc, ":%d" % n
+        proc.kill()
+        proc.wait()
+    raise RuntimeError("no free X display")
 
 
 def run_xdotool(env, *args):
@@ -87,8 +97,7 @@ def main():
                           ("m", lambda l: any(x["kind"] == "mark" and "key m" in x.get("note", "") for x in l)),
                           ("a", lambda l: any(x["kind"] == "task_end" and x["outcome"] == "aborted" for x in l)),
                           ("q", lambda l: any(x["kind"] == "session_end" for x in l))):
-            run_xdotool(env, "key", "--window", window, key)
-            run_xdotool(env, "key", key)
+            run_xdotool(env, "key", key)  # to the focused window, as typed
             wait_for(out, done)
         kinds = [x["kind"] for x in timeline(out) if x["kind"] in ("task_start", "mark", "task_end", "session_end")]
         assert kinds[:4] == ["task_start", "mark", "task_end", "session_end"], kinds
