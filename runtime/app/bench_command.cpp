@@ -13,6 +13,7 @@
 #include "runtime/bench/pipeline_bench.hpp"
 #include "runtime/bench/soak_bench.hpp"
 #include "runtime/app/bench_video.hpp"
+#include "runtime/app/bench_console.hpp"
 #include "runtime/bench/tracking_bench.hpp"
 #include "runtime/bench/vhmr_bench.hpp"
 #include "runtime/bench/vision_bench.hpp"
@@ -203,7 +204,8 @@ Command addBenchCommand(CLI::App& app) {
               addCommand<faults::FaultMatrixOptions>(*group, faultsOptions, benchFaults),
               addCommand<HapticsBenchOptions>(*group, hapticsOptions, runWithParts<HapticsBenchOptions, runHapticsBench>),
               addCommand<VhmrBenchOptions>(*group, vhmrOptions, runWithParts<VhmrBenchOptions, runVhmrBench>),
-              addCommand<BenchVideoArgs>(*group, addBenchVideo, benchVideo)});
+              addCommand<BenchVideoArgs>(*group, addBenchVideo, benchVideo),
+              addCommand<BenchConsoleArgs>(*group, addBenchConsole, benchConsole)});
 }
 
 }  // namespace imp::app

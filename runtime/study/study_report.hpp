@@ -87,6 +87,17 @@ StudyReport analyzeStudy(const StudyResults& results, const ReportLabels& labels
 // The errors the report shows for a task: its errorCount's.
 const MeasureAnalysis& shownErrors(const StudyReport& report, const TaskAnalysis& task);
 
+// Typed marks counted per group, task, type and severity (report_marks.cpp).
+struct MarkCount {
+  std::string group, task, type;
+  int severity = 0;
+  int count = 0;
+};
+std::vector<MarkCount> markCounts(const StudyReport& report);
+std::string marksTable(const StudyReport& report);
+json::Json marksJson(const StudyReport& report);
+std::string marksCsv(const StudyReport& report);
+
 std::string reportTable(const StudyReport& report);
 std::string reportJson(const StudyReport& report);
 
