@@ -106,6 +106,9 @@ void SessionRunner::onPresented(const PresentedFrame& frame) {
 void SessionRunner::close(const std::string& status, const study::SessionFrame& now) {
   json::Json summary = json::Json::object();
   if (session_) {
+    study::SessionFrame last = now;
+    last.droppedVideo = video_ ? video_->dropped() : 0;
+    if (auto s = session_->logVideoDrops(last); !s) failWith(s.error());
     if (auto s = session_->end(status, now); !s) failWith(s.error());
     summary = session_->summaryJson(status);
   }

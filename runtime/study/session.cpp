@@ -106,12 +106,16 @@ Status StudySession::observe(const SessionFrame& now) {
     lastDropped_ = now.droppedTotal;
     if (auto s = write(now, "dropped", {{"frames", n}}); !s) return s;
   }
-  if (now.droppedVideo > lastDroppedVideo_) {  // frames shown but not in the video (the encoder was behind)
-    const std::uint64_t n = now.droppedVideo - lastDroppedVideo_;
-    lastDroppedVideo_ = now.droppedVideo;
-    if (auto s = write(now, "dropped_video", {{"frames", n}}); !s) return s;
-  }
+  if (auto s = logVideoDrops(now); !s) return s;
   return checkTask(now);
+}
+
+// Frames shown but not in the video (the encoder or the read-back was behind).
+Status StudySession::logVideoDrops(const SessionFrame& now) {
+  if (ended_ || now.droppedVideo <= lastDroppedVideo_) return {};
+  const std::uint64_t n = now.droppedVideo - lastDroppedVideo_;
+  lastDroppedVideo_ = now.droppedVideo;
+  return write(now, "dropped_video", {{"frames", n}});
 }
 
 Status StudySession::logEvents(const SessionFrame& now) {

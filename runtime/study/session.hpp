@@ -79,6 +79,9 @@ class StudySession {
 
   Status apply(const OperatorCommand& command, const SessionFrame& now, const ModelSender& send);
   Status observe(const SessionFrame& now);
+  // The session video's drops up to `now.droppedVideo` not yet on the timeline (observe()
+  // does this every frame; the runner once more as the session ends).
+  Status logVideoDrops(const SessionFrame& now);
   // Ends a running task as aborted and writes session_end; nothing after it.
   Status end(const std::string& status, const SessionFrame& now);
 
