@@ -127,13 +127,17 @@ Status StudySession::observe(const SessionFrame& now) {
     lastDropped_ = now.droppedTotal;
     keep(write(now, "dropped", {{"frames", n}}));
   }
-  if (now.droppedVideo > lastDroppedVideo_) {  // frames shown but not in the video (the encoder was behind)
-    const std::uint64_t n = now.droppedVideo - lastDroppedVideo_;
-    lastDroppedVideo_ = now.droppedVideo;
-    keep(write(now, "dropped_video", {{"frames", n}}));
-  }
+  keep(logVideoDrops(now));
   keep(checkTask(now));
   return first;
+}
+
+// Frames shown but not in the video (the encoder or the read-back was behind).
+Status StudySession::logVideoDrops(const SessionFrame& now) {
+  if (ended_ || now.droppedVideo <= lastDroppedVideo_) return {};
+  const std::uint64_t n = now.droppedVideo - lastDroppedVideo_;
+  lastDroppedVideo_ = now.droppedVideo;
+  return write(now, "dropped_video", {{"frames", n}});
 }
 
 Status StudySession::logEvents(const SessionFrame& now) {
