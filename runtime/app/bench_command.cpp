@@ -138,7 +138,7 @@ CLI::App* soakOptions(CLI::App& bench, bench::SoakBenchOptions& a) {
   CLI::App* s = bench.add_subcommand("soak", "A long run in the daemon's configuration: what grows (memory, fds, threads)");
   s->add_option("--frames", a.frames, "Frames to run")->capture_default_str()->check(CLI::Range(std::uint64_t{1}, kMaxFrames));
   s->add_option("--warmup", a.warmupFrames, "Frames before the baseline is taken")->capture_default_str()
-      ->check(CLI::Range(std::uint64_t{0}, bench::kMaxSoakFrames));
+      ->check(CLI::Range(std::uint64_t{0}, kMaxFrames));
   s->add_option("--config", a.config, "Run config")->capture_default_str();
   s->add_flag("--render", a.render, "Composite every frame (llvmpipe: slow)");
   s->add_flag("--json", a.json, "Print the figures as JSON");
