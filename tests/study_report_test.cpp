@@ -360,9 +360,13 @@ TEST_F(SmallStudyReport, PlotsDecodeAndThePageLinksEverySession) {
   }
   const std::string html = readAll(out_ / "index.html");
   EXPECT_NE(html.find("<img src=\"plots/task_t1_time.png\""), std::string::npos);
-  for (const FixtureSession& s : sessions_)
-    for (const char* file : {"left.avi", "right.avi", "timeline.jsonl"})
-      EXPECT_NE(html.find("href=\"../sessions/" + s.id + "/" + file + "\""), std::string::npos) << s.id << file;
+  // Every session's timeline is linked; its video only where it was recorded (the fixture's
+  // sessions have none, so no link may point at a file that is not there).
+  for (const FixtureSession& s : sessions_) {
+    EXPECT_NE(html.find("href=\"../sessions/" + s.id + "/timeline.jsonl\""), std::string::npos) << s.id;
+    for (const char* file : {"left.webm", "left.avi"})
+      EXPECT_EQ(html.find("href=\"../sessions/" + s.id + "/" + file + "\""), std::string::npos) << s.id << file;
+  }
   EXPECT_NE(html.find("successful tasks only"), std::string::npos);
   const std::string table = reportTable(report_);
   EXPECT_NE(table.find("Between groups"), std::string::npos);
