@@ -10,6 +10,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgproc.hpp>
 #include <thread>
 
@@ -85,6 +86,25 @@ TEST_P(EveryCodec, DecodesToTheFramesEncoded) {
 
 INSTANTIATE_TEST_SUITE_P(Video, EveryCodec, ::testing::Values(VideoCodec::Vp8, VideoCodec::Vp9, VideoCodec::H264),
                          [](const auto& info) { return std::string(toString(info.param)); });
+
+// Issue 30's rule for every file the station writes: a link planted at the video's name is
+// replaced by the new file, and what it pointed at is left as it was.
+TEST(StreamEncoder, ALinkAtTheNameIsReplacedNotWrittenThrough) {
+  const fs::path dir = freshDir("link");
+  const fs::path target = dir / "precious.txt", path = dir / "left.webm";
+  std::ofstream(target) << "keep";
+  fs::create_symlink(target, path);
+  auto enc = StreamEncoder::open(path.string(), VideoSettings{}, 320, 240);
+  ASSERT_TRUE(enc) << enc.error().message;
+  cv::Mat frame = sceneFrame(0, 320, 240);
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE((*enc)->encode(viewOf(frame), 1'000'000'000 + i * kFrameNs));
+  ASSERT_TRUE((*enc)->close());
+  EXPECT_FALSE(fs::is_symlink(path));
+  EXPECT_GT(fs::file_size(path), 0u);
+  std::ifstream in(target);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "keep");
+}
 
 // A child records in real time and is killed 2 s in; the file, as it is on disk, decodes
 // to within a second of the kill (clusters of 0.5 s), with no recovery step.

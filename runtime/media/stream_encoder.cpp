@@ -9,6 +9,9 @@ extern "C" {
 }
 
 #include <filesystem>
+#include <optional>
+
+#include "runtime/core/file_write.hpp"
 
 namespace imp::media {
 
@@ -19,6 +22,9 @@ std::string avError(int code) {
 }
 
 struct StreamEncoder::Av {
+  // The file a new one of our own, put at the name at once (a link there is replaced, never
+  // written through: file_write.hpp); FFmpeg writes it through /proc/self/fd/N.
+  std::optional<files::NewFile> file;
   AVFormatContext* format = nullptr;
   AVCodecContext* codec = nullptr;
   AVStream* stream = nullptr;
@@ -144,7 +150,10 @@ Status StreamEncoder::openContainer() {
   av_->stream->time_base = av_->codec->time_base;
   if (int r = avcodec_parameters_from_context(av_->stream->codecpar, av_->codec); r < 0)
     return fail(ErrorCode::Io, path_ + ": " + avError(r));
-  if (int r = avio_open(&av_->format->pb, path_.c_str(), AVIO_FLAG_WRITE); r < 0)
+  auto file = files::NewFile::create(path_);
+  if (!file) return std::unexpected(file.error());
+  av_->file.emplace(std::move(*file));
+  if (int r = avio_open(&av_->format->pb, av_->file->openPath().c_str(), AVIO_FLAG_WRITE); r < 0)
     return fail(ErrorCode::Io, path_ + ": cannot open for writing: " + avError(r));
   // Every packet's bytes go to the file as the muxer lets go of them (not 32 KiB later).
   av_->format->flags |= AVFMT_FLAG_FLUSH_PACKETS;
