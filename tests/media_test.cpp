@@ -14,7 +14,7 @@
 #include <opencv2/imgproc.hpp>
 #include <thread>
 
-#include "runtime/core/presented_frame_slot.hpp"
+#include "runtime/core/presented_frame.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/media/encoder_thread.hpp"
 #include "runtime/media/stream_encoder.hpp"
@@ -164,56 +164,6 @@ TEST(EncoderThread, NamesAFileItCannotWrite) {
   auto t = EncoderThread::start("/proc/no/such/left.webm", VideoSettings{}, 320, 240);
   ASSERT_FALSE(t);
   EXPECT_NE(t.error().message.find("/proc/no/such/left.webm"), std::string::npos) << t.error().message;
-}
-
-// Frames of one value each: a reader that ever saw two values in one frame read a torn copy.
-TEST(PresentedFrameSlot, ReadersSeeWholeFramesOnly) {
-  PresentedFrameSlot slot;
-  PresentedFrameCopy none;
-  cv::Mat unseen(60, 80, CV_8UC4, cv::Scalar::all(9));
-  PresentedFrame early;
-  early.left = early.right = ImageView{80, 60, unseen.step, PixelFormat::Rgba8, unseen.data};
-  slot.publish(early);
-  EXPECT_EQ(slot.published(), 0u) << "no reader has asked: nothing is copied";
-  EXPECT_FALSE(slot.latest(none)) << "nothing published yet";
-  std::atomic<bool> done{false};
-  std::atomic<int> torn{0}, seen{0};
-  auto reader = [&] {
-    PresentedFrameCopy copy;
-    std::uint64_t last = UINT64_MAX;
-    while (!done.load()) {
-      if (!slot.latest(copy, last)) continue;
-      last = copy.index;
-      ++seen;
-      const std::uint8_t v = copy.leftBytes.front();
-      for (std::uint8_t b : copy.leftBytes) torn += b != v;
-      for (std::uint8_t b : copy.rightBytes) torn += b != static_cast<std::uint8_t>(v + 1);
-      if (copy.sequence != v) ++torn;
-    }
-  };
-  std::thread r1(reader), r2(reader);
-  cv::Mat left(60, 80, CV_8UC4), right(60, 80, CV_8UC4);
-  for (int i = 0; i < 2000; ++i) {
-    left.setTo(cv::Scalar::all(i % 250));
-    right.setTo(cv::Scalar::all(i % 250 + 1));
-    PresentedFrame f;
-    f.left = ImageView{80, 60, left.step, PixelFormat::Rgba8, left.data};
-    f.right = ImageView{80, 60, right.step, PixelFormat::Rgba8, right.data};
-    f.index = static_cast<std::uint64_t>(i);
-    f.sequence = static_cast<std::uint64_t>(i % 250);
-    slot.publish(f);
-  }
-  done = true;
-  r1.join();
-  r2.join();
-  EXPECT_EQ(torn.load(), 0);
-  EXPECT_GT(seen.load(), 0);
-  EXPECT_EQ(slot.published(), 2000u);
-  PresentedFrameCopy last;
-  ASSERT_TRUE(slot.latest(last));
-  EXPECT_EQ(last.index, 1999u) << "the newest frame";
-  EXPECT_EQ(last.left().width, 80);
-  EXPECT_FALSE(slot.latest(last, 1999)) << "nothing newer than what the reader has";
 }
 
 TEST(VideoSection, ErrorsNameTheKey) {

@@ -77,7 +77,7 @@ struct LoopHooks {
   // index and its time on the camera's clock since the first frame.
   std::function<void(const CompositedFrame&, std::uint64_t index, double timeS)> onPresented;
   // Each presented frame's pixels (runtime/core/presented_frame.hpp), for the session video
-  // and the console's live view (PresentedFrameSlot): on a display with its own GPU surface
+  // and the console's live view (console::FrameSlotLiveView): on a display with its own GPU surface
   // they come from the compositor's asynchronous read-back, a frame or two late. Set, it
   // turns that read-back on; the call must not block (consumers copy and drop).
   std::function<void(const PresentedFrame&)> onPresentedFrame;
