@@ -44,9 +44,20 @@ async function health() {
     table.replaceChildren();
     for (const [k, v] of rows) { const tr = table.insertRow(); cell(tr, k); cell(tr, String(v)); }
     $('session').textContent = s.session || 'none';
+    taskProgress(s.task);
     if (s.study && (!state.study || state.study.file !== s.study)) loadStudy();
   } catch (e) { show('the daemon does not answer', false); }
   if (state.task) $('task-elapsed').textContent = ((Date.now() - state.task.started) / 1000).toFixed(1);
+}
+
+// The daemon judges the condition on the model's state every frame; the page shows its
+// last verdict and the values it read ("waiting": the model has not yet taken the task's
+// reset events, so the state is still the last task's).
+function taskProgress(task) {
+  $('task-condition').textContent = task ? (task.condition || 'none') : '-';
+  $('task-success').textContent = task ? task.success_now : '-';
+  $('task-success').className = task && task.success_now === 'yes' ? 'ok' : '';
+  $('task-states').textContent = task ? Object.entries(task.states).map(([k, v]) => k + '=' + v).join(' ') : '';
 }
 
 async function loadStudy() {

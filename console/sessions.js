@@ -26,9 +26,10 @@ async function open(study, participant) {
   $('session-title').textContent = study + ' / ' + participant;
   const videos = $('videos');
   videos.replaceChildren();
-  let video = null;
+  const players = [];
   for (const file of page.videos) {
-    video = document.createElement('video');
+    const video = document.createElement('video');
+    players.push(video);
     video.controls = true;
     video.src = '/api/video?' + new URLSearchParams({ study, participant, file });
     videos.appendChild(video);
@@ -41,9 +42,9 @@ async function open(study, participant) {
     const what = line.kind + ' ' + (line.task || '') + ' ' + (line.label || line.type || '') + ' ' + (line.note || '') +
       (line.control ? ' ' + line.control : '') + (line.outcome ? ' ' + line.outcome : '');
     li.textContent = line.t.toFixed(2) + ' s  ' + what;
-    if (video) {
-      const target = video;
-      li.addEventListener('click', () => { target.currentTime = line.t; target.play(); });
+    if (players.length) {
+      // Every eye to the same moment: they share the session's clock.
+      li.addEventListener('click', () => { for (const v of players) { v.currentTime = line.t; v.play(); } });
       li.style.cursor = 'pointer';
     }
     ol.appendChild(li);

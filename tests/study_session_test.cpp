@@ -126,13 +126,23 @@ TEST(StudySession, SuccessEndsTheTaskOnlyOnAStateThatSawTheReset) {
   EXPECT_EQ(rig.sent, (std::vector<std::string>{"stop", "stop"}));
   ASSERT_TRUE(s->observe(rig.frame(11.1, 333)));
   EXPECT_TRUE(s->taskRunning()) << "the old state predates the reset";
+  ASSERT_TRUE(s->progress());
+  EXPECT_EQ(s->progress()->successNow, "waiting") << "the console must not say 'yes' on the last task's state";
   rig.state = {2, 0.01, 0, 2, {0, 0, 21.5}};  // the reset applied: idle
   ASSERT_TRUE(s->observe(rig.frame(11.5, 345)));
+  ASSERT_TRUE(s->progress());
+  EXPECT_EQ(s->progress()->task, "grill");
+  EXPECT_EQ(s->progress()->successNow, "no");
+  EXPECT_NEAR(s->progress()->elapsedS, 0.5, 1e-9);
+  const std::vector<std::pair<std::string, double>> idle{{"mode", 0}, {"function", 0}};
+  EXPECT_EQ(s->progress()->watched, idle) << "the states the condition reads, as the model has them now";
   const std::array<interaction::InteractionEvent, 1> wrong{press("microwave", 1)};
   ASSERT_TRUE(s->observe(rig.frame(12.0, 360, wrong)));
+  EXPECT_EQ(s->progress()->errors, 1);
   rig.state = {3, 0.02, 0, 3, {2, 2, 22.0}};
   ASSERT_TRUE(s->observe(rig.frame(14.5, 435)));
   EXPECT_FALSE(s->taskRunning());
+  EXPECT_FALSE(s->progress()) << "no task runs: nothing to judge";
   ASSERT_EQ(s->results().size(), 1u);
   EXPECT_EQ(s->results()[0].outcome, "success");
   EXPECT_NEAR(s->results()[0].timeS, 3.5, 1e-9);

@@ -312,6 +312,7 @@ std::string Daemon::statusReply() {
   if (runner_)
     if (auto failing = runner_->writeFailure()) fields["session_error"] = "the timeline is losing lines: " + *failing;
   fields["session_dir"] = runner_ ? json::Json(runner_->dir()) : json::Json(nullptr);
+  fields["task"] = runner_ ? runner_->progressJson() : json::Json(nullptr);
   fields["study"] = runner_ ? json::Json(runner_->studyFile()) : defaultStudy_.empty() ? json::Json(nullptr) : json::Json(defaultStudy_);
   fields["run"] = currentRun_;  // the pipeline run: a reload starts the next, and its health anew
   fields.update(healthJson(status_.health, args_.out));

@@ -159,6 +159,7 @@ void SessionRunner::onEvents(const pipeline::FrameEvents& frame, behavior::Behav
     inbox_.erase(inbox_.begin(), inbox_.begin() + static_cast<std::ptrdiff_t>(posted));
     taskRunning_ = session_->taskRunning();
     nextTask_ = session_->nextTaskIndex();
+    progress_ = session_->progress();
   }
   if (!observed && !session_->writeFailure()) return failWith(observed.error()), close("failed", now);
   if (end) close(*end, now);
@@ -189,7 +190,13 @@ void SessionRunner::close(const std::string& status, const study::SessionFrame& 
       failWith(s.error());
   std::lock_guard lock(mutex_);
   summary_ = summary;
+  progress_.reset();
   finished_ = true;
+}
+
+json::Json SessionRunner::progressJson() const {
+  std::lock_guard lock(mutex_);
+  return progress_ ? study::taskProgressJson(*progress_) : json::Json(nullptr);
 }
 
 void SessionRunner::finish(const std::string& status) {

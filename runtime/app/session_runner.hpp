@@ -41,6 +41,8 @@ class SessionRunner {
   bool finished() const;
   // Why the session's timeline is losing lines, while it is (a full disk).
   std::optional<std::string> writeFailure() const;
+  // Any thread: the running task as of the last frame (null between tasks), for status.
+  json::Json progressJson() const;
   // The session's outcome once finished: its summary, or why it failed.
   Result<json::Json> outcome() const;
 
@@ -77,6 +79,7 @@ class SessionRunner {
   bool finished_ = false;
   std::optional<Error> error_;
   std::optional<std::string> writeFailure_;
+  std::optional<study::TaskProgress> progress_;
   double lastRetryS_ = 0;
   json::Json summary_;
 };

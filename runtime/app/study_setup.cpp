@@ -38,6 +38,7 @@ study::SessionTask sessionTask(const study::Task& task) {
     const study::Condition condition = task.success;
     t.success = [condition](const study::StateLookup& lookup) { return condition.evaluate(lookup); };
     t.watchedStates = condition.variables();
+    t.successText = condition.text();
   }
   t.timeLimitS = task.timeLimitS;
   const study::ErrorRule rule = task.errors;

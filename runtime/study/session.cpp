@@ -100,6 +100,7 @@ Status StudySession::nextTask(const SessionFrame& now, const ModelSender& send) 
 Status StudySession::endTask(const SessionFrame& now, const std::string& outcome) {
   const SessionTask& task = setup_.tasks[next_ - 1];
   running_ = false;
+  progress_.reset();
   EndedTask r{task.id, outcome, now.timeS - taskStartS_, taskErrors_};
   results_.push_back(r);
   if (auto s = write(now, "task_end",
@@ -193,6 +194,7 @@ Status StudySession::logStates(const SessionFrame& now) {
 Status StudySession::checkTask(const SessionFrame& now) {
   if (!running_) return {};
   const SessionTask& task = setup_.tasks[next_ - 1];
+  std::string verdict = task.success ? "waiting" : "none";
   if (task.success && now.state != nullptr && now.stateNames != nullptr && now.state->lastEventSeq >= resetSeq_) {
     const StateLookup lookup = [&](std::string_view name) -> std::optional<double> {
       for (std::size_t i = 0; i < now.stateNames->size() && i < now.state->values.size(); ++i)
@@ -200,6 +202,7 @@ Status StudySession::checkTask(const SessionFrame& now) {
       return std::nullopt;
     };
     auto done = task.success(lookup);
+    verdict = !done ? "error: " + done.error().message : *done ? "yes" : "no";
     if (done && *done) return endTask(now, "success");
     if (!done && !conditionErrorLogged_) {
       conditionErrorLogged_ = true;
@@ -207,7 +210,31 @@ Status StudySession::checkTask(const SessionFrame& now) {
     }
   }
   if (task.timeLimitS > 0 && now.timeS - taskStartS_ >= task.timeLimitS) return endTask(now, "timeout");
+  noteProgress(task, now, std::move(verdict));
   return {};
+}
+
+json::Json taskProgressJson(const TaskProgress& p) {
+  json::Json states = json::Json::object();
+  for (const auto& [name, value] : p.watched) states[name] = json::fixed(value, 3);
+  return {{"task", p.task},
+          {"instruction", p.instruction},
+          {"condition", p.condition.empty() ? json::Json(nullptr) : json::Json(p.condition)},
+          {"elapsed_s", json::fixed(p.elapsedS, 1)},
+          {"time_limit_s", p.timeLimitS > 0 ? json::fixed(p.timeLimitS, 1) : json::Json(nullptr)},
+          {"errors", p.errors},
+          {"success_now", p.successNow},
+          {"states", states}};
+}
+
+void StudySession::noteProgress(const SessionTask& task, const SessionFrame& now, std::string verdict) {
+  TaskProgress p{task.id, task.instruction, task.successText, now.timeS - taskStartS_, task.timeLimitS, taskErrors_,
+                 std::move(verdict), {}};
+  if (now.state != nullptr && now.stateNames != nullptr)
+    for (const std::string& name : task.watchedStates)
+      for (std::size_t i = 0; i < now.stateNames->size() && i < now.state->values.size(); ++i)
+        if ((*now.stateNames)[i] == name) p.watched.emplace_back(name, now.state->values[i]);
+  progress_ = std::move(p);
 }
 
 Status StudySession::end(const std::string& status, const SessionFrame& now) {

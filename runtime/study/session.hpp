@@ -32,6 +32,7 @@ struct SessionTask {
   // True when the task is done; an error value ends nothing but is logged once.
   std::function<Result<bool>(const StateLookup&)> success;
   std::vector<std::string> watchedStates;  // what success reads: logged on the timeline when it changes
+  std::string successText;                 // the condition as the study file wrote it (shown live)
   double timeLimitS = 0;                   // 0: none
   std::function<bool(std::string_view control)> isError;  // presses that count as errors
 };
@@ -70,6 +71,21 @@ struct OperatorCommand {
 // Sends one event to the model by name; its sequence number or why not.
 using ModelSender = std::function<Result<std::uint64_t>(std::string_view event)>;
 
+// The running task as of the last frame, for the operator's console (issue 28: "whether its
+// success condition holds now"): the condition, its last verdict and the states it reads.
+struct TaskProgress {
+  std::string task, instruction, condition;
+  double elapsedS = 0, timeLimitS = 0;
+  int errors = 0;
+  // "no", "yes", "waiting" (the model has not yet seen the task's reset events, so the
+  // state is the last task's), "none" (no condition) or "error: why".
+  std::string successNow = "none";
+  std::vector<std::pair<std::string, double>> watched;  // the states the condition reads, now
+};
+
+// {task, instruction, condition, elapsed_s, time_limit_s, errors, success_now, states:{name: value}}
+json::Json taskProgressJson(const TaskProgress& p);
+
 struct EndedTask {
   std::string task, outcome;  // success, timeout, aborted
   double timeS = 0;
@@ -95,6 +111,8 @@ class StudySession {
   const std::vector<EndedTask>& results() const { return results_; }
   const SessionSetup& setup() const { return setup_; }
   double startS() const { return startS_; }
+  // The running task as of the last observe(); nullopt between tasks.
+  const std::optional<TaskProgress>& progress() const { return progress_; }
   // Why the timeline is losing lines, while it is (Timeline::failure).
   const std::optional<std::string>& writeFailure() const { return timeline_.failure(); }
   // While it fails: tries the timeline again (its write_failed line), whatever else is written.
@@ -110,6 +128,7 @@ class StudySession {
   Status logEvents(const SessionFrame& now);
   Status logStates(const SessionFrame& now);
   Status checkTask(const SessionFrame& now);
+  void noteProgress(const SessionTask& task, const SessionFrame& now, std::string verdict);
   bool watched(const std::string& name) const;
   json::Json stateLine(const std::string& name, double value) const;
   json::Json markLine(const OperatorCommand& c) const;
@@ -125,6 +144,7 @@ class StudySession {
   std::uint64_t resetSeq_ = 0;  // success is judged only on states that saw the reset
   bool conditionErrorLogged_ = false;
   std::vector<EndedTask> results_;
+  std::optional<TaskProgress> progress_;
   std::vector<double> lastValues_;
   std::string lastTracking_;
   std::uint64_t lastDropped_ = 0, lastDroppedVideo_ = 0;

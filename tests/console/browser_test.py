@@ -67,6 +67,12 @@ def operator_setup(page, daemon):
     click(page, "next")
     wait_for(page, "task_start on the page", lambda d: has_line(d, "task_start"))
     assert page.find_element(By.ID, "task-instruction").text, "the task's instruction is shown"
+    # The daemon's verdict on the success condition, as of its last frame: the participant
+    # has done nothing yet, so it cannot hold.
+    wait_for(page, "the success condition's verdict", lambda d: d.find_element(By.ID, "task-success").text in ("no", "waiting"))
+    condition = page.find_element(By.ID, "task-condition").text
+    assert condition not in ("", "-", "none"), "the task's condition is shown: %r" % condition
+    assert "=" in page.find_element(By.ID, "task-states").text, "the states the condition reads are shown"
 
 
 def observer_cannot_drive(observer, daemon):
@@ -130,13 +136,33 @@ def check_timeline(daemon, page):
     assert shown == file_kinds, "the page showed %r, the file has %r" % (shown, file_kinds)
 
 
+def session_video_plays(page, daemon):
+    """After the session: its page plays the eyes' WebM in the browser, and a task start in
+    the list seeks the video to it."""
+    page.get(daemon.url + "sessions.html")
+    link = WebDriverWait(page, 30).until(lambda d: d.find_element(By.LINK_TEXT, "oven-usability / A01"))
+    link.click()
+    wait_for(page, "a video element per eye", lambda d: len(d.find_elements(By.CSS_SELECTOR, "#videos video")) == 2)
+    state = "const v = document.querySelector('#videos video'); return [v.readyState, v.duration, v.videoWidth, v.error && v.error.code];"
+    wait_for(page, "the video decoded", lambda d: d.execute_script(state)[0] >= 2, seconds=30)
+    ready, duration, width, error = page.execute_script(state)
+    assert error is None and width > 0, "the browser decodes the session video: %r" % [ready, duration, width, error]
+    starts = [li for li in page.find_elements(By.CSS_SELECTOR, "#events li.task_start")]
+    assert starts, "the session page lists the task start"
+    t = float(starts[0].text.split()[0])
+    starts[0].click()
+    where = "return [...document.querySelectorAll('#videos video')].map(v => v.currentTime);"
+    wait_for(page, "both eyes' videos seeked to the task start", lambda d: all(abs(x - t) < 1.0 for x in d.execute_script(where)))
+    return duration
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--imp", required=True)
     ap.add_argument("--config-dir", required=True)
     ap.add_argument("--artefacts", required=True)
     args = ap.parse_args()
-    daemon = ConsoleDaemon(args.imp, args.config_dir, name="browser")
+    daemon = ConsoleDaemon(args.imp, args.config_dir, name="browser", render=True)
     operator = observer = None
     try:
         operator, observer = browser(), browser()
@@ -149,6 +175,9 @@ def main():
         shot = os.path.join(args.artefacts, "console_browser.png")
         operator.save_screenshot(shot)
         print("screenshot:", shot)
+        duration = session_video_plays(observer, daemon)
+        observer.save_screenshot(os.path.join(args.artefacts, "console_session_page.png"))
+        print("session video plays in the browser, %.1f s" % duration)
     except Exception:
         print(daemon.daemon_log(), file=sys.stderr)
         raise

@@ -11,7 +11,8 @@ import urllib.request
 
 
 class ConsoleDaemon:
-    def __init__(self, imp, config_dir, console="127.0.0.1:0", name="console"):
+    # render: draw the frames (llvmpipe, 10 Hz), so that each session records its video.
+    def __init__(self, imp, config_dir, console="127.0.0.1:0", name="console", render=False):
         config_dir = os.path.abspath(config_dir)
         self.dir = tempfile.mkdtemp(prefix="imp_%s_" % name)
         self.out = os.path.join(self.dir, "out")
@@ -22,7 +23,7 @@ class ConsoleDaemon:
             f.write("board: !include %s/boards/hot-mixer-desk.yaml\n" % config_dir)
             f.write("prototype: !include %s/prototypes/oven.yaml\n" % config_dir)
             f.write("scenario: !include %s/sim/scenarios/oven-demo.yaml\n" % config_dir)
-            f.write("render: {enabled: false}\n")
+            f.write("render: {enabled: %s}\n" % ("true" if render else "false"))
             f.write("session: {study: %s/studies/oven-usability.yaml}\n" % config_dir)
         self.log = open(os.path.join(self.dir, "daemon.log"), "w")
         self.proc = subprocess.Popen([imp, "daemon", "--config", run, "--out", self.out, "--socket", self.socket,
