@@ -63,7 +63,8 @@ Result<std::pair<bench::ConsolePhase, bench::ConsolePhase>> runPhases(bench::Con
   std::cerr << "bench console: phase 1/2, no observers, " << args.seconds << " s\n";
   auto none = bench::runConsolePhase(o, 0, "bench-none");
   if (!none) return std::unexpected(none.error());
-  std::cerr << "bench console: phase 2/2, " << args.observers << " observers, " << args.seconds << " s\n";
+  if (args.watchSeconds > 0) o.phaseS = args.watchSeconds;
+  std::cerr << "bench console: phase 2/2, " << args.observers << " observers, " << o.phaseS << " s\n";
   auto watched = bench::runConsolePhase(o, args.observers, "bench-observed");
   if (!watched) return std::unexpected(watched.error());
   return std::make_pair(*none, *watched);
@@ -77,6 +78,9 @@ CLI::App* addBenchConsole(CLI::App& bench, BenchConsoleArgs& a) {
   c->add_option("--config", a.config, "Run config with a session.study (default: the oven study, 30 Hz sim rig)");
   c->add_option("--observers", a.observers, "Observers in the second phase")->check(CLI::Range(1, 20))->capture_default_str();
   c->add_option("--seconds", a.seconds, "Length of each phase")->check(CLI::Range(2.0, 3600.0))->capture_default_str();
+  c->add_option("--watch-seconds", a.watchSeconds,
+                 "Length of the observed phase (default: --seconds); 3600 answers the RSS target of an hour")
+      ->check(CLI::Range(2.0, 7200.0));
   c->add_option("--out", a.out, "Folder for the daemon's files")->capture_default_str();
   return c;
 }
@@ -88,6 +92,7 @@ int benchConsole(const BenchConsoleArgs& args) {
   if (ec) return reportError({ErrorCode::Io, args.out + ": cannot create: " + ec.message()}, kExitFailure);
   const pid_t daemon = startDaemon(args.config.empty() ? writeDefaultConfig(args.out) : args.config, args.out);
   auto options = waitForConsole(args.out, daemon);
+  if (options) options->daemonPid = daemon;
   auto phases = options ? runPhases(*options, args) : Result<std::pair<bench::ConsolePhase, bench::ConsolePhase>>(std::unexpected(options.error()));
   kill(daemon, SIGTERM);
   waitpid(daemon, nullptr, 0);

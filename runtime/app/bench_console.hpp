@@ -12,6 +12,7 @@ struct BenchConsoleArgs {
   std::string out = "out/bench/console";
   int observers = 5;
   double seconds = 20;
+  double watchSeconds = 0;  // the observed phase's length; 0: --seconds
   bool json = false;
 };
 

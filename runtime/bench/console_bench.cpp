@@ -11,6 +11,7 @@
 
 #include "hal/clock.hpp"
 #include "runtime/core/json.hpp"
+#include "runtime/core/sample_series.hpp"
 
 namespace imp::bench {
 namespace {
@@ -34,10 +35,24 @@ struct Api {
   }
 };
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(q * static_cast<double>(v.size()))))];
+// VmRSS of /proc/PID/status in kB; 0 when it cannot be read (the daemon gone).
+long residentKb(int pid) {
+  std::FILE* f = std::fopen(("/proc/" + std::to_string(pid) + "/status").c_str(), "r");
+  if (f == nullptr) return 0;
+  char line[256];
+  long kb = 0;
+  while (std::fgets(line, sizeof line, f) != nullptr)
+    if (std::sscanf(line, "VmRSS: %ld kB", &kb) == 1) break;
+  std::fclose(f);
+  return kb;
+}
+
+void sampleRss(const ConsoleBenchOptions& o, double sinceStartS, RssFigures& r) {
+  if (o.daemonPid <= 0) return;
+  const long kb = residentKb(o.daemonPid);
+  r.maxKb = std::max(r.maxKb, kb);
+  if (sinceStartS >= std::min(o.rssWarmupS, o.phaseS / 2) && r.afterWarmupKb == 0) r.afterWarmupKb = kb;
+  r.endKb = kb;
 }
 
 // One observer: the live view counted frame by frame (its part boundaries), the event
@@ -128,9 +143,16 @@ Result<ConsolePhase> runConsolePhase(const ConsoleBenchOptions& o, int observers
   // Connected before the first mark: a line a page gets as backlog is no measure of the push.
   std::this_thread::sleep_for(std::chrono::seconds(1));
   const TimestampNs start = monotonicNowNs();
+  TimestampNs lastReport = start;
   while (nsToSeconds(monotonicNowNs() - start) < o.phaseS) {
     if (api.post({{"cmd", "mark"}, {"note", "bench " + std::to_string(phase.marksPut)}})) ++phase.marksPut;
     std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(o.markEveryS * 1000)));
+    sampleRss(o, nsToSeconds(monotonicNowNs() - start), phase.rss);
+    if (nsToSeconds(monotonicNowNs() - lastReport) >= 60) {  // an hour's phase says how far it is
+      lastReport = monotonicNowNs();
+      std::fprintf(stderr, "bench console: %.0f of %.0f s, daemon RSS %ld kB\n", nsToSeconds(lastReport - start), o.phaseS,
+                   phase.rss.endKb);
+    }
   }
   phase.seconds = nsToSeconds(monotonicNowNs() - start);
   auto status = api.get("/api/status");
@@ -159,7 +181,9 @@ json::Json phaseJson(const ConsolePhase& p) {
                                             {"max", json::fixed(c.latencyMaxMs, 1)}}}});
   return {{"observers", p.observers},     {"seconds", json::fixed(p.seconds, 2)}, {"frames", p.frames},
           {"fps", json::fixed(p.fps, 2)}, {"deadline_misses", p.deadlineMisses},  {"frame_deadline_misses", p.frameDeadlineMisses},
-          {"cpu_frame_ms_p99", json::fixed(p.cpuP99Ms, 3)}, {"marks_put", p.marksPut}, {"clients", clients}};
+          {"cpu_frame_ms_p99", json::fixed(p.cpuP99Ms, 3)}, {"marks_put", p.marksPut}, {"clients", clients},
+          {"rss_kb", {{"after_warmup", p.rss.afterWarmupKb}, {"end", p.rss.endKb}, {"max", p.rss.maxKb},
+                      {"growth", p.rss.growthKb()}}}};
 }
 
 struct Verdict {
@@ -194,7 +218,10 @@ std::string consoleBenchJson(const ConsolePhase& none, const ConsolePhase& watch
                   {"every_mark_on_every_page", v.allMarksSeen},
                   {"targets", {{"cpu_p99_within_0_3_ms", std::fabs(v.cpuP99DeltaMs) <= 0.3},
                                {"live_fps_at_least_10", v.minFps >= 10},
-                               {"line_latency_at_most_200_ms", v.allMarksSeen && v.maxLatencyMs <= 200}}}};
+                               {"line_latency_at_most_200_ms", v.allMarksSeen && v.maxLatencyMs <= 200},
+                               // Only an hour's phase answers the target; a shorter one says so.
+                               {"rss_growth_at_most_1_mb_over_an_hour",
+                                watched.seconds >= 3600 ? json::Json(watched.rss.growthKb() <= 1024) : json::Json(nullptr)}}}};
   return json::formatJson(j, json::Layout::Block) + "\n";
 }
 
@@ -202,15 +229,17 @@ std::string consoleBenchTable(const ConsolePhase& none, const ConsolePhase& watc
   const Verdict v = verdictOf(none, watched);
   char buf[1024];
   std::snprintf(buf, sizeof buf,
-                "bench console: %d observers (live view + events) vs none, %.0f s each, same daemon\n"
+                "bench console: %d observers (live view + events) for %.0f s vs none for %.0f s, same daemon\n"
                 "  %-22s %12s %12s\n  %-22s %12.3f %12.3f  (delta %+.3f ms, target +-0.3)\n"
                 "  %-22s %12llu %12llu  (delta %+lld)\n  %-22s %12.2f %12.2f\n"
                 "  live view fps, slowest observer: %.2f (target >= 10)\n"
-                "  timeline line latency, worst page: %.1f ms (target <= 200)%s\n",
-                watched.observers, watched.seconds, "", "none", "observers", "CPU frame p99 ms", none.cpuP99Ms,
+                "  timeline line latency, worst page: %.1f ms (target <= 200)%s\n"
+                "  daemon RSS growth after warm-up, observed phase: %+ld kB over %.0f s (target <= 1024 kB over an hour)\n",
+                watched.observers, watched.seconds, none.seconds, "", "none", "observers", "CPU frame p99 ms", none.cpuP99Ms,
                 watched.cpuP99Ms, v.cpuP99DeltaMs, "deadline misses", static_cast<unsigned long long>(none.deadlineMisses),
                 static_cast<unsigned long long>(watched.deadlineMisses), static_cast<long long>(v.missesDelta), "fps",
-                none.fps, watched.fps, v.minFps, v.maxLatencyMs, v.allMarksSeen ? "" : "; SOME MARKS NEVER ARRIVED");
+                none.fps, watched.fps, v.minFps, v.maxLatencyMs, v.allMarksSeen ? "" : "; SOME MARKS NEVER ARRIVED",
+                watched.rss.growthKb(), watched.seconds);
   return buf;
 }
 

@@ -5,7 +5,9 @@
 // timeline's event stream, for phaseS seconds on a freshly reloaded pipeline; the figures of
 // a phase without observers and one with them, from the same daemon in the same run, are
 // compared. Targets: deadline misses and CPU p99 unchanged (+-0.3 ms), >= 10 fps of live
-// view to every observer, every timeline line on every page <= 200 ms after it was written.
+// view to every observer, every timeline line on every page <= 200 ms after it was written;
+// and, over a long observed phase (an hour: --watch-seconds 3600), the daemon's RSS grows
+// <= 1 MB after its warm-up.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -20,6 +22,14 @@ struct ConsoleBenchOptions {
   std::string token;  // the operator's: the bench drives the session
   double phaseS = 20;
   double markEveryS = 0.5;
+  int daemonPid = 0;      // whose resident memory is sampled (0: none)
+  double rssWarmupS = 30;  // RSS growth counts from this far into a phase (buffers, caches filled)
+};
+
+// The daemon's resident memory over a phase (/proc/PID/status VmRSS, kB).
+struct RssFigures {
+  long afterWarmupKb = 0, endKb = 0, maxKb = 0;
+  long growthKb() const { return endKb - afterWarmupKb; }
 };
 
 struct ObserverFigures {
@@ -36,6 +46,7 @@ struct ConsolePhase {
   double cpuP99Ms = 0, fps = 0;
   std::uint64_t marksPut = 0;
   std::vector<ObserverFigures> clients;
+  RssFigures rss;
 };
 
 // One phase: reload, wait for the new pipeline, start the session `participant` and its
