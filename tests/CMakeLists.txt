@@ -34,6 +34,9 @@ function(imp_test name)
   if("sanitized" IN_LIST T_LABELS)
     set_property(GLOBAL APPEND PROPERTY IMP_SANITIZED_TARGETS ${name})
   endif()
+  if("threads" IN_LIST T_LABELS)
+    set_property(GLOBAL APPEND PROPERTY IMP_THREADS_TARGETS ${name})
+  endif()
 endfunction()
 
 imp_test(hal_test SOURCES hal_lifecycle_test.cpp hal_registry_test.cpp param_tree_test.cpp
@@ -300,3 +303,9 @@ if(IMP_PYTHON3)
   set_tests_properties(preview_keys PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 imp_test(console_test SOURCES console_test.cpp LIBS imp_console imp_core opencv_core opencv_imgcodecs LABELS threads)
+
+# The TSan tier (`ctest --preset tsan`, label threads) needs only the threaded parts' tests
+# (and what they start, the imp binary): tsan_tier builds exactly them, a third of the tree.
+get_property(threads_targets GLOBAL PROPERTY IMP_THREADS_TARGETS)
+add_custom_target(tsan_tier)
+add_dependencies(tsan_tier ${threads_targets})
