@@ -87,6 +87,45 @@ TEST_P(EveryCodec, DecodesToTheFramesEncoded) {
 INSTANTIATE_TEST_SUITE_P(Video, EveryCodec, ::testing::Values(VideoCodec::Vp8, VideoCodec::Vp9, VideoCodec::H264),
                          [](const auto& info) { return std::string(toString(info.param)); });
 
+// video.chroma 444 (issue 27's PSNR target): colour planes at full size, so the sharp colour
+// edges of a rendered product survive where 4:2:0 halves them - at the same quality target
+// the decoded frames are measurably closer to the source. MJPEG and 4:2:0 codecs stop near
+// 41 dB on the sim rig's frames however many bytes they spend (docs/video.md).
+class FullChroma : public ::testing::TestWithParam<VideoCodec> {};
+
+double meanPsnr(VideoCodec codec, bool full, const fs::path& dir) {
+  VideoSettings s;
+  s.codec = codec;
+  s.chroma444 = full;
+  s.crf = codec == VideoCodec::H264 ? 12 : 4;
+  s.bitrateKbps = 20000;
+  const std::string path = (dir / streamFileName(codec, full ? "full" : "half")).string();
+  auto enc = StreamEncoder::open(path, s, 320, 240);
+  EXPECT_TRUE(enc) << enc.error().message;
+  if (!enc) return 0;
+  std::vector<cv::Mat> source;
+  for (int i = 0; i < 10; ++i) {
+    source.push_back(sceneFrame(i, 320, 240));
+    EXPECT_TRUE((*enc)->encode(viewOf(source.back()), 1'000'000'000 + i * kFrameNs));
+  }
+  EXPECT_TRUE((*enc)->close());
+  auto video = decodeVideo(path, true);
+  EXPECT_TRUE(video && video->frames.size() == source.size());
+  if (!video || video->frames.size() != source.size()) return 0;
+  double sum = 0;
+  for (std::size_t i = 0; i < source.size(); ++i) sum += cv::PSNR(video->frames[i], source[i]);
+  return sum / static_cast<double>(source.size());
+}
+
+TEST_P(FullChroma, KeepsColourEdgesThatHalfSizeChromaBlurs) {
+  const fs::path dir = freshDir(std::string("chroma_") + toString(GetParam()));
+  const double half = meanPsnr(GetParam(), false, dir), full = meanPsnr(GetParam(), true, dir);
+  EXPECT_GT(full, half + 1.0) << "4:4:4 " << full << " dB against 4:2:0 " << half << " dB";
+}
+
+INSTANTIATE_TEST_SUITE_P(Video, FullChroma, ::testing::Values(VideoCodec::Vp9, VideoCodec::H264),
+                         [](const auto& info) { return std::string(toString(info.param)); });
+
 // Issue 30's rule for every file the station writes: a link planted at the video's name is
 // replaced by the new file, and what it pointed at is left as it was.
 TEST(StreamEncoder, ALinkAtTheNameIsReplacedNotWrittenThrough) {
@@ -179,8 +218,16 @@ TEST(VideoSection, ErrorsNameTheKey) {
   ASSERT_TRUE(h);
   EXPECT_EQ(h->codec, VideoCodec::H264);
   EXPECT_EQ(h->crf, 23);
+  EXPECT_EQ(parse("video: {codec: vp9}\n")->crf, defaultCrf(VideoCodec::Vp9)) << "each codec's own default crf";
+  EXPECT_EQ(parse("video: {codec: h264}\n")->crf, defaultCrf(VideoCodec::H264));
+  EXPECT_FALSE(parse("video: {codec: vp9}\n")->chroma444) << "4:2:0 unless asked";
+  EXPECT_TRUE(parse("video: {codec: vp9, chroma: 444}\n")->chroma444);
+  auto vp8full = parse("video: {codec: vp8, chroma: 444}\n");
+  ASSERT_FALSE(vp8full) << "VP8 has no 4:4:4";
+  EXPECT_NE(vp8full.error().message.find("video.chroma"), std::string::npos) << vp8full.error().message;
   for (const char* bad : {"video: {codec: theora}\n", "video: {scale: 0}\n", "video: {cluster_s: 60}\n",
-                          "video: {queue: 0}\n", "video: {codecs: vp8}\n", "video: vp8\n"}) {
+                          "video: {queue: 0}\n", "video: {codecs: vp8}\n", "video: vp8\n",
+                          "video: {codec: vp9, chroma: 422}\n", "video: {codec: h264, crf: 52}\n"}) {
     auto r = parse(bad);
     ASSERT_FALSE(r) << bad;
     EXPECT_NE(r.error().message.find("run.yaml:1"), std::string::npos) << r.error().message;

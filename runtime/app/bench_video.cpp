@@ -95,13 +95,17 @@ json::Json loopJson(const LoopCost& c) {
           {"video_dropped", c.dropped}};
 }
 
-Result<json::Json> codecsJson(const bench::RecordedFrames& frames, const media::VideoSettings& base, const std::string& out) {
+Result<json::Json> codecsJson(const bench::RecordedFrames& frames, const media::VideoSettings& base, const BenchVideoArgs& args) {
+  const std::string& out = args.out;
   json::Json codecs = json::Json::array();
   std::optional<bench::CodecFigures> mjpeg;
   for (media::VideoCodec c : {media::VideoCodec::Mjpeg, media::VideoCodec::Vp8, media::VideoCodec::Vp9, media::VideoCodec::H264}) {
     media::VideoSettings s = base;
     s.codec = c;
-    if (c == media::VideoCodec::H264) s.crf = 23;
+    // Each codec at the quality the station would record with (its default crf), unless told.
+    s.chroma444 = args.chroma == 444 && (c == media::VideoCodec::Vp9 || c == media::VideoCodec::H264);
+    s.crf = c == media::VideoCodec::H264 ? (args.h264Crf >= 0 ? args.h264Crf : media::defaultCrf(c))
+                                         : (args.crf >= 0 ? args.crf : media::defaultCrf(c));
     const std::string dir = out + "/" + media::toString(c);
     std::filesystem::create_directories(dir);
     std::fprintf(stderr, "imp bench video: encoding %zu frames with %s\n", frames.left.size(), media::toString(c));
@@ -146,7 +150,8 @@ int benchVideo(const BenchVideoArgs& args) {
   if (frames->left.empty()) return reportError({ErrorCode::InvalidArgument, "bench video: the run presented no frames"}, kExitFailure);
   media::VideoSettings base;
   base.fps = frames->times.size() / std::max(1e-9, frames->durationS());
-  auto codecs = codecsJson(*frames, base, args.out);
+  if (args.bitrateKbps >= 0) base.bitrateKbps = args.bitrateKbps;
+  auto codecs = codecsJson(*frames, base, args);
   if (!codecs) return reportError(codecs.error(), kExitFailure);
   LoopCost cost;
   for (int block = 0; block < 4; ++block)  // off, on, off, on: drift on the machine hits both alike
@@ -166,6 +171,13 @@ CLI::App* addBenchVideo(CLI::App& bench, BenchVideoArgs& args) {
   v->add_option("--frames", args.frames, "Stereo frames to encode")->capture_default_str()->check(CLI::Range(std::uint64_t{2}, kMaxBenchFrames));
   v->add_option("--loop-frames", args.loopFrames, "Frames per loop run (4 runs)")->capture_default_str()->check(CLI::Range(std::uint64_t{2}, kMaxBenchFrames));
   v->add_flag("--json", args.json, "Print the figures as JSON");
+  v->add_option("--crf", args.crf, "vp8/vp9 quality target (default: the station's video.crf)")->check(CLI::Range(media::kVpxCrfMin, media::kVpxCrfMax));
+  v->add_option("--chroma", args.chroma, "vp9 and h264 colour planes: 420 (half size) or 444 (full size)")
+      ->check(CLI::IsMember({420, 444}))->capture_default_str();
+  v->add_option("--h264-crf", args.h264Crf, "h264 quality target (default: the station's video.crf for h264)")
+      ->check(CLI::Range(media::kH264CrfMin, media::kH264CrfMax));
+  v->add_option("--bitrate-kbps", args.bitrateKbps, "vp8/vp9 bit-rate ceiling per eye (default: the station's video.bitrate_kbps)")
+      ->check(CLI::Range(media::kBitrateKbpsMin, media::kBitrateKbpsMax));
   v->add_option("--out", args.out, "Directory for the encoded files")->capture_default_str();
   return v;
 }

@@ -125,7 +125,7 @@ Status StreamEncoder::openCodec(int width, int height) {
   if (c == nullptr || av_->frame == nullptr || av_->packet == nullptr) return fail(ErrorCode::Io, path_ + ": out of memory");
   c->width = width;
   c->height = height;
-  c->pix_fmt = AV_PIX_FMT_YUV420P;
+  c->pix_fmt = settings_.chroma444 ? AV_PIX_FMT_YUV444P : AV_PIX_FMT_YUV420P;
   c->time_base = AVRational{1, 1000};  // milliseconds: the frames keep their own times
   c->framerate = av_d2q(settings_.fps, 1000);
   c->gop_size = std::max(1, static_cast<int>(settings_.fps));  // a key frame a second: seeking, and a damaged file heals
@@ -180,8 +180,8 @@ Status StreamEncoder::convert(const ImageView& image) {
   if (from == AV_PIX_FMT_NONE || image.empty()) return fail(ErrorCode::InvalidArgument, path_ + ": no image to encode");
   if (av_->sws == nullptr || av_->swsW != image.width || av_->swsH != image.height || av_->swsFrom != from) {
     sws_freeContext(av_->sws);
-    av_->sws = sws_getContext(image.width, image.height, from, av_->codec->width, av_->codec->height, AV_PIX_FMT_YUV420P,
-                              SWS_BILINEAR, nullptr, nullptr, nullptr);
+    av_->sws = sws_getContext(image.width, image.height, from, av_->codec->width, av_->codec->height, av_->codec->pix_fmt,
+                              SWS_BILINEAR | SWS_ACCURATE_RND, nullptr, nullptr, nullptr);
     if (av_->sws == nullptr) return fail(ErrorCode::Unsupported, path_ + ": no conversion from the frame's pixels");
     av_->swsW = image.width, av_->swsH = image.height, av_->swsFrom = from;
   }

@@ -53,6 +53,11 @@ Status openReader(Reader& r, const std::string& path, DecodedVideo& out) {
   return {};
 }
 
+// Chroma brought back to full size by interpolation, as a browser's video renderer does, not
+// by repeating each sample (SWS_POINT): what the decoded frame is compared with is the picture
+// people see, and point sampling alone cost 4:2:0 video some dB of PSNR against the source.
+constexpr int kToBgrFlags = SWS_BILINEAR | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT;
+
 void takeFrame(Reader& r, DecodedVideo& out, bool keep) {
   const AVRational tb = r.format->streams[r.stream]->time_base;
   const std::int64_t pts = r.frame->best_effort_timestamp;
@@ -60,7 +65,7 @@ void takeFrame(Reader& r, DecodedVideo& out, bool keep) {
   if (!keep) return;
   cv::Mat bgr(r.frame->height, r.frame->width, CV_8UC3);
   r.sws = sws_getCachedContext(r.sws, r.frame->width, r.frame->height, static_cast<AVPixelFormat>(r.frame->format),
-                               bgr.cols, bgr.rows, AV_PIX_FMT_BGR24, SWS_POINT, nullptr, nullptr, nullptr);
+                               bgr.cols, bgr.rows, AV_PIX_FMT_BGR24, kToBgrFlags, nullptr, nullptr, nullptr);
   std::uint8_t* dst[1] = {bgr.data};
   const int dstStride[1] = {static_cast<int>(bgr.step)};
   sws_scale(r.sws, r.frame->data, r.frame->linesize, 0, r.frame->height, dst, dstStride);

@@ -2,6 +2,11 @@
 
 namespace imp::media {
 
+// vp8/vp9: libvpx's constrained quality under video.bitrate_kbps. h264: x264's crf at
+// ultrafast, chosen with imp bench video (docs/video.md): TBD.
+constexpr int kVpxDefaultCrf = 10;
+constexpr int kH264DefaultCrf = 23;
+
 const char* toString(VideoCodec codec) {
   switch (codec) {
     case VideoCodec::Vp8: return "vp8";
@@ -32,6 +37,17 @@ Result<VideoCodec> parseCodec(const ParamNode& video) {
   return video.find("codec")->error("video.codec: expected vp8, vp9, h264 or mjpeg, got '" + *name + "'");
 }
 
+// VP8 and the MJPEG writer have 4:2:0 only; VP9 has it as profile 1, x264 as High 4:4:4.
+Result<bool> parseChroma(const ParamNode& video, VideoCodec codec) {
+  const ParamNode* chroma = video.find("chroma");
+  if (chroma == nullptr) return false;
+  auto v = chroma->as<int>();
+  if (!v || (*v != 420 && *v != 444)) return chroma->error("video.chroma: expected 420 or 444");
+  if (*v == 444 && codec != VideoCodec::Vp9 && codec != VideoCodec::H264)
+    return chroma->error(std::string("video.chroma: 444 needs codec vp9 or h264; ") + toString(codec) + " has 4:2:0 only");
+  return *v == 444;
+}
+
 template <class T>
 Status inRange(const ParamNode& video, const char* key, T& value, T lo, T hi, const std::string& unit) {
   auto v = video.getOr<T>(key, value);
@@ -45,21 +61,27 @@ Status inRange(const ParamNode& video, const char* key, T& value, T lo, T hi, co
 
 }  // namespace
 
+int defaultCrf(VideoCodec codec) { return codec == VideoCodec::H264 ? kH264DefaultCrf : kVpxDefaultCrf; }
+
 Result<VideoSettings> parseVideoSection(const ParamNode& config) {
   VideoSettings v;
   const ParamNode* video = config.find("video");
   if (video == nullptr || video->isNull()) return v;
-  if (!video->isMap()) return video->error("video: a map {codec, scale, crf, bitrate_kbps, cluster_s, queue}");
-  if (auto s = video->checkKeys({"codec", "scale", "crf", "bitrate_kbps", "cluster_s", "queue"}); !s)
+  if (!video->isMap()) return video->error("video: a map {codec, scale, chroma, crf, bitrate_kbps, cluster_s, queue}");
+  if (auto s = video->checkKeys({"codec", "scale", "chroma", "crf", "bitrate_kbps", "cluster_s", "queue"}); !s)
     return std::unexpected(s.error());
   auto codec = parseCodec(*video);
   if (!codec) return std::unexpected(codec.error());
   v.codec = *codec;
+  v.crf = defaultCrf(v.codec);
+  auto chroma = parseChroma(*video, v.codec);
+  if (!chroma) return std::unexpected(chroma.error());
+  v.chroma444 = *chroma;
   if (auto s = inRange(*video, "scale", v.scale, 0.05, 1.0, " (of the eye's size)"); !s) return std::unexpected(s.error());
-  const int maxCrf = v.codec == VideoCodec::H264 ? 51 : 63;
-  if (auto s = inRange(*video, "crf", v.crf, v.codec == VideoCodec::H264 ? 0 : 4, maxCrf, ""); !s)
+  const bool h264 = v.codec == VideoCodec::H264;
+  if (auto s = inRange(*video, "crf", v.crf, h264 ? kH264CrfMin : kVpxCrfMin, h264 ? kH264CrfMax : kVpxCrfMax, ""); !s)
     return std::unexpected(s.error());
-  if (auto s = inRange(*video, "bitrate_kbps", v.bitrateKbps, 50, 100000, " kbit/s"); !s) return std::unexpected(s.error());
+  if (auto s = inRange(*video, "bitrate_kbps", v.bitrateKbps, kBitrateKbpsMin, kBitrateKbpsMax, " kbit/s"); !s) return std::unexpected(s.error());
   if (auto s = inRange(*video, "cluster_s", v.clusterS, 0.1, 10.0, " s"); !s) return std::unexpected(s.error());
   if (auto s = inRange(*video, "queue", v.queue, 1, 120, " frames"); !s) return std::unexpected(s.error());
   return v;

@@ -4,6 +4,7 @@
 //   video:
 //     codec: vp8        # vp8 | vp9 (WebM), h264 (fragmented MP4), mjpeg (the old AVI writer)
 //     scale: 1.0        # of each eye's calibrated size, in (0, 1]
+//     chroma: 420       # 420 | 444 (vp9 profile 1, h264 High 4:4:4): colour at half or full size
 //     crf: 10           # quality for vp8/vp9 (4..63) and h264 (0..51): lower is better
 //     bitrate_kbps: 1500 # vp8/vp9's ceiling per eye (their crf is a constrained quality)
 //     cluster_s: 0.5    # the container flushes to disk this often: what a kill can lose
@@ -26,10 +27,20 @@ const char* toString(VideoCodec codec);
 // "left.webm" / "left.mp4" / "left.avi" for an eye's stream.
 std::string streamFileName(VideoCodec codec, const std::string& stream);
 
+// The ranges `video:` checks, also those of the options that override it (imp bench video).
+constexpr int kVpxCrfMin = 4, kVpxCrfMax = 63;
+constexpr int kH264CrfMin = 0, kH264CrfMax = 51;
+constexpr int kBitrateKbpsMin = 50, kBitrateKbpsMax = 100000;
+
+// `video.crf` when the config leaves it out: each codec's own scale (docs/video.md says how
+// they were chosen against imp bench video).
+int defaultCrf(VideoCodec codec);
+
 struct VideoSettings {
   VideoCodec codec = VideoCodec::Vp8;
   double scale = 1.0;
   int crf = 10;
+  bool chroma444 = false;  // full-size colour planes (4:4:4) instead of half-size (4:2:0)
   int bitrateKbps = 1500;
   double clusterS = 0.5;
   int queue = 8;
