@@ -63,6 +63,20 @@ TEST(LiveView, NothingIsCopiedWhileNobodyWatchesAndANewerFrameOverwritesAnUntake
   EXPECT_EQ(again->bytes, jpeg->bytes) << "encoded once for every page";
 }
 
+TEST(LiveView, AScaledViewIsEncodedSmallerOnTheReadersSide) {
+  FrameSlotLiveView live(1000, 75, 0.5);
+  Eyes eyes;
+  (void)live.next(0, 1ms);  // a page asks
+  live.offer(eyes.frame(200));
+  auto jpeg = live.next(0, 100ms);
+  ASSERT_TRUE(jpeg);
+  const cv::Mat both = cv::imdecode(std::vector<std::uint8_t>(jpeg->bytes->begin(), jpeg->bytes->end()), cv::IMREAD_COLOR);
+  EXPECT_EQ(both.cols, 64) << "two 32-pixel eyes";
+  EXPECT_EQ(both.rows, 24);
+  EXPECT_NEAR(both.at<cv::Vec3b>(12, 5)[0], 200, 3);
+  EXPECT_NEAR(both.at<cv::Vec3b>(12, 50)[0], 55, 3);
+}
+
 TEST(LiveView, TheRateCapSkipsFramesAndTheLoopNeverWaits) {
   FrameSlotLiveView live(10);  // at most every 90 ms
   Eyes eyes;

@@ -181,6 +181,12 @@ TEST_F(DaemonTest, NotifiesServesTheControlSocketReloadsAndStopsOnSigterm) {
   EXPECT_NE(status.find("\"state\": \"running\""), std::string::npos) << status;
   EXPECT_NE(request(ctl, "{not json").find("malformed request: byte 2: syntax error"), std::string::npos);
   EXPECT_NE(request(ctl, R"({"cmd": "dance"})").find("unknown command 'dance'"), std::string::npos);
+  // Issue 30, second pass: a mistyped field was taken (the note lost), and a request after a
+  // NUL was dropped unread; both are refused naming what is wrong.
+  const std::string typo = request(ctl, R"({"cmd": "mark", "notes": "pressed grill twice"})");
+  EXPECT_NE(typo.find(R"(\"notes\": not a field of this request)"), std::string::npos) << typo;
+  EXPECT_NE(request(ctl, std::string("{\"cmd\": \"status\"}\0{\"cmd\": \"shutdown\"}", 37)).find("a NUL byte"),
+            std::string::npos);
   EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": "p01"})").find("\"ok\": true"), std::string::npos);
   EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": "p02"})").find("is running"), std::string::npos);
   std::this_thread::sleep_for(scaled(std::chrono::milliseconds(300)));
@@ -425,7 +431,8 @@ TEST_F(DaemonTest, SocketPathsAreConfinedAndErrorsNeverQuoteTheFile) {
   const int ctl = unixSocket(SOCK_STREAM, (dir_ / "ctl.sock").string(), false);
   ASSERT_GE(ctl, 0);
   auto ask = [&](const std::string& cmd, const std::string& key, const fs::path& path) {
-    return request(ctl, R"({"cmd": ")" + cmd + R"(", ")" + key + R"(": ")" + path.string() + R"(", "name": "p1", "group": "A"})");
+    const std::string who = cmd == "start-session" ? R"(, "name": "p1", "group": "A")" : "";
+    return request(ctl, R"({"cmd": ")" + cmd + R"(", ")" + key + R"(": ")" + path.string() + "\"" + who + "}");
   };
   for (const fs::path& outside : {dir_ / "shadow", out / "link.yaml", out / ".." / "shadow"}) {
     const std::string r = ask("load-prototype", "path", outside);
@@ -481,7 +488,8 @@ TEST_F(DaemonTest, StudySessionsRunTheirTasksAndPickUpAReexportedModelBetweenPar
   EXPECT_NE(request(ctl, R"({"cmd": "reload"})").find("stop it first"), std::string::npos);
   EXPECT_NE(request(ctl, R"({"cmd": "next-task"})").find("\"ok\": true"), std::string::npos);
   EXPECT_NE(request(ctl, R"({"cmd": "mark", "note": "looks for the start button"})").find("\"ok\": true"), std::string::npos);
-  EXPECT_NE(request(ctl, R"({"cmd": "answer", "questionnaire": "satisfaction", "item": "easiness"})").find("number"),
+  EXPECT_NE(request(ctl, R"({"cmd": "answer", "questionnaire": "satisfaction", "item": "easiness"})")
+                .find(R"(answer: \"value\": missing)"),
             std::string::npos);
   // Issue 30: checked against the study before "queued" - the scale, the ids.
   for (const char* bad : {R"("questionnaire": "satisfaction", "item": "easiness", "value": 99)",

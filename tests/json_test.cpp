@@ -45,6 +45,19 @@ TEST(Json, DuplicateKeysAreRefusedNamingTheKey) {
   EXPECT_TRUE(apart) << apart.error().message;
 }
 
+// Issue 30, second pass: the lexer ended the input at a NUL, so a request smuggled after one
+// was dropped without a word. A NUL anywhere is refused with its offset.
+TEST(Json, ANulByteIsRefusedNotTakenForTheEnd) {
+  using namespace std::string_literals;
+  auto smuggled = parseJson("{\"cmd\":\"mark\",\"note\":\"first\"}\0{\"cmd\":\"stop-session\"}"s, "request");
+  ASSERT_FALSE(smuggled);
+  EXPECT_EQ(smuggled.error().message, "request: byte 29: a NUL byte");
+  auto inString = parseJson("{\"note\":\"a\0b\"}"s, "request");
+  ASSERT_FALSE(inString);
+  EXPECT_NE(inString.error().message.find("byte 10"), std::string::npos) << inString.error().message;
+  EXPECT_TRUE(parseJson(R"({"note":"a\u0000b"})", "request")) << "an escaped NUL is a string's business";
+}
+
 // Build §2 of issue 30: a text nested past 100 levels is refused, not built.
 TEST(Json, NestingPastTheBoundIsRefused) {
   auto deep = parseJson(std::string(200000, '[') + std::string(200000, ']'), "request");

@@ -2,7 +2,10 @@
 // the timeline, the live view as multipart JPEG), the session pages, the static pages; and
 // what every request passes first: the operator token off loopback, the rate limits, the
 // size limit, JSON errors naming the field, the Content-Security-Policy.
+#include <fcntl.h>
 #include <httplib.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -72,6 +75,12 @@ void ConsoleServer::routes() {
       jsonReply(res, 401, apiError("the console answers another host only with the operator's token", "X-IMP-Token"));
       return httplib::Server::HandlerResponse::Handled;
     }
+    // cpp-httplib (0.11) holds a chunked body to no size limit: 30 MB went onto the timeline
+    // past the 16 KiB one (issue 30, second pass). The console's pages always send a length.
+    if (req.has_header("Transfer-Encoding")) {
+      jsonReply(res, 411, apiError("a request body is sent with Content-Length, not Transfer-Encoding", "Transfer-Encoding"));
+      return httplib::Server::HandlerResponse::Handled;
+    }
     console::RateLimiter& limit = req.method == "POST" ? commands_ : requests_;
     if (!limit.allow(req.remote_addr, monotonicNowNs())) {
       jsonReply(res, 429, apiError("too many requests from " + req.remote_addr + "; slow down", "request"));
@@ -95,8 +104,10 @@ void ConsoleServer::routes() {
   });
   s.Post("/api/request", [this](const httplib::Request& req, httplib::Response& res) {
     // Not a form's type: a page elsewhere cannot post here without a CORS preflight, which this refuses.
-    if (req.get_header_value("Content-Type").rfind("application/json", 0) != 0)
+    const std::string type = req.get_header_value("Content-Type");
+    if (type.rfind("application/json", 0) != 0 || (type.size() > 16 && type[16] != ';' && type[16] != ' '))
       return jsonReply(res, 415, apiError("a request is sent as application/json", "Content-Type"));
+    if (req.body.size() > kMaxBody) return jsonReply(res, 413, apiError(errorText(413), "body"));
     const console::ApiReply r = console::postRequest(req.body, presentsToken(req, token_), dispatch_);
     jsonReply(res, r.status, r.body);
   });
@@ -120,15 +131,19 @@ void ConsoleServer::sessionRoutes() {
     auto path = console::sessionVideo(options_.outDir, req.get_param_value("study"), req.get_param_value("participant"),
                                       req.get_param_value("file"));
     if (!path) return jsonReply(res, path.error().code == ErrorCode::NotFound ? 404 : 400, apiError(path.error().message, "file"));
-    auto file = std::make_shared<std::ifstream>(*path, std::ios::binary);
-    file->seekg(0, std::ios::end);
-    const auto size = static_cast<std::size_t>(file->tellg());
-    res.set_content_provider(size, "video/webm", [file](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
-      std::vector<char> chunk(std::min<std::size_t>(length, 1 << 16));
-      file->seekg(static_cast<std::streamoff>(offset));
-      file->read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
-      return file->gcount() > 0 && sink.write(chunk.data(), static_cast<std::size_t>(file->gcount()));
-    });
+    const int fd = ::open(path->c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    struct stat st{};
+    if (fd < 0 || ::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+      if (fd >= 0) ::close(fd);
+      return jsonReply(res, 404, apiError("\"file\": no such video in the session", "file"));
+    }
+    auto file = std::shared_ptr<int>(new int(fd), [](int* f) { ::close(*f), delete f; });
+    res.set_content_provider(static_cast<std::size_t>(st.st_size), "video/webm",
+                             [file](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+                               std::vector<char> chunk(std::min<std::size_t>(length, 1 << 16));
+                               const ssize_t n = ::pread(*file, chunk.data(), chunk.size(), static_cast<off_t>(offset));
+                               return n > 0 && sink.write(chunk.data(), static_cast<std::size_t>(n));
+                             });
   });
 }
 

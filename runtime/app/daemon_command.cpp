@@ -28,6 +28,7 @@
 #include "runtime/app/systemd_protocol.hpp"
 #include "runtime/control/control_client.hpp"
 #include "runtime/core/allowed_roots.hpp"
+#include "runtime/control/requests.hpp"
 #include "runtime/core/json.hpp"
 #include "runtime/core/config_files.hpp"
 #include "runtime/core/log.hpp"
@@ -52,6 +53,7 @@ struct DaemonArgs {
   std::string out = "out";
   std::string console = "127.0.0.1:8470";  // the web console's address:port, or "off"
   std::string consoleWeb;                  // its pages (default: consolePagesDir())
+  double liveScale = 0.5;                  // of each eye in the live view's JPEG
 };
 
 struct Status {
@@ -124,7 +126,7 @@ class Daemon {
   std::optional<FileWatch> modelWatch_;
   // The console's live view, fed by every run's presented frames (the compositor's read-back
   // where it draws on a display's surface); copied only while a page watches.
-  std::shared_ptr<console::FrameSlotLiveView> liveView_ = std::make_shared<console::FrameSlotLiveView>();
+  std::shared_ptr<console::FrameSlotLiveView> liveView_ = std::make_shared<console::FrameSlotLiveView>(15, 75, args_.liveScale);
   std::unique_ptr<ConsoleServer> startConsole();
   TimestampNs watchdogNs_ = watchdogIntervalNs();
   TimestampNs lastPing_ = 0;
@@ -574,6 +576,10 @@ std::string Daemon::stopStudySession(const std::string& status) {
 std::string Daemon::handle(const json::Json& request) {
   const auto cmd = json::getString(request, "cmd");
   if (!cmd) return errorReply("a request needs \"cmd\" (status, load-prototype, start-session, next-task, mark, edit-mark, abort-task, answer, stop-session, reload, shutdown)");
+  // The socket checks a request's fields as the console does (issue 30: {"cmd":"mark",
+  // "notes":"..."} was taken and the note lost): a field it does not know is refused.
+  if (control::findRequest(*cmd) != nullptr)
+    if (auto s = control::checkRequest(request); !s) return errorReply(s.error().message);
   if (*cmd == "status") return statusReply();
   if (*cmd == "start-session") return sessionCommand(true, request);
   if (*cmd == "stop-session") return sessionCommand(false, request);
@@ -602,6 +608,10 @@ Command addDaemonCommand(CLI::App& app) {
                   "needs the operator token for every request")
       ->capture_default_str();
   cmd->add_option("--console-web", args->consoleWeb, "The console's pages (default: the installed or source console/)");
+  cmd->add_option("--live-scale", args->liveScale,
+                  "Size of each eye in the console's live view, of the calibrated eye (its JPEG is encoded off the loop)")
+      ->check(CLI::Range(0.05, 1.0))
+      ->capture_default_str();
   return {cmd, [args] {
             log::useJournaldFormat();
             Daemon daemon(*args);

@@ -4,6 +4,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <thread>
 
@@ -34,8 +35,8 @@ cv::Mat asBgr(const std::vector<std::uint8_t>& px, int w, int h, PixelFormat f) 
 
 }  // namespace
 
-FrameSlotLiveView::FrameSlotLiveView(double maxFps, int jpegQuality)
-    : minIntervalNs_(static_cast<TimestampNs>(1e9 / maxFps)), quality_(jpegQuality) {}
+FrameSlotLiveView::FrameSlotLiveView(double maxFps, int jpegQuality, double scale)
+    : minIntervalNs_(static_cast<TimestampNs>(1e9 / maxFps)), quality_(jpegQuality), scale_(std::clamp(scale, 0.05, 1.0)) {}
 
 void FrameSlotLiveView::offer(const CompositedFrame& frame) {
   offered_.fetch_add(1, std::memory_order_relaxed);
@@ -62,8 +63,13 @@ std::optional<LiveJpeg> FrameSlotLiveView::encodeNewest() {
   if (slot_.refresh()) {
     const Picture& p = slot_.front();
     if (p.seq != encoded_.seq && !p.left.empty()) {
+      cv::Mat left = asBgr(p.left, p.width, p.height, p.format), right = asBgr(p.right, p.width, p.height, p.format);
+      if (scale_ < 1.0) {
+        cv::resize(left, left, {}, scale_, scale_, cv::INTER_AREA);
+        cv::resize(right, right, {}, scale_, scale_, cv::INTER_AREA);
+      }
       cv::Mat both;
-      cv::hconcat(asBgr(p.left, p.width, p.height, p.format), asBgr(p.right, p.width, p.height, p.format), both);
+      cv::hconcat(left, right, both);
       std::vector<std::uint8_t> jpeg;
       cv::imencode(".jpg", both, jpeg, {cv::IMWRITE_JPEG_QUALITY, quality_});
       encoded_ = {std::make_shared<const std::string>(jpeg.begin(), jpeg.end()), p.seq};

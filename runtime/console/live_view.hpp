@@ -37,7 +37,9 @@ class LiveViewSource {
 
 class FrameSlotLiveView : public LiveViewSource {
  public:
-  explicit FrameSlotLiveView(double maxFps = 15, int jpegQuality = 75);
+  // `scale` (0, 1]: of each eye's size in the JPEG, applied on the HTTP thread as it encodes -
+  // the loop copies the frame as it is; half size costs that thread a quarter of the encoding.
+  explicit FrameSlotLiveView(double maxFps = 15, int jpegQuality = 75, double scale = 1.0);
   // The frame loop's thread: copies the frame in when wanted, else returns at once.
   void offer(const CompositedFrame& frame);
   std::optional<LiveJpeg> next(std::uint64_t after, std::chrono::milliseconds wait) override;
@@ -56,6 +58,7 @@ class FrameSlotLiveView : public LiveViewSource {
 
   const TimestampNs minIntervalNs_;
   const int quality_;
+  const double scale_;
   TripleBuffer<Picture> slot_;
   std::atomic<std::uint64_t> published_{0};  // seq of the newest frame in the slot
   std::atomic<TimestampNs> wantedAt_{0};     // when a page last asked

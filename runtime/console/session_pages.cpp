@@ -19,7 +19,8 @@ Result<fs::path> sessionDir(const std::string& outDir, const std::string& study,
   if (!plainName(participant)) return fail(ErrorCode::InvalidArgument, "\"participant\": not a participant id");
   const fs::path dir = fs::path(outDir) / "studies" / study / "sessions" / participant;
   std::error_code ec;
-  if (!fs::is_regular_file(dir / "timeline.jsonl", ec))
+  // symlink_status: a link planted in --out is not followed to what the daemon may read.
+  if (!fs::is_regular_file(fs::symlink_status(dir / "timeline.jsonl", ec)))
     return fail(ErrorCode::NotFound, "\"participant\": no session of '" + participant + "' in study '" + study + "'");
   return dir;
 }
@@ -71,7 +72,10 @@ Result<std::string> sessionVideo(const std::string& outDir, const std::string& s
   if (!plainName(file) || fs::path(file).extension() != ".webm")
     return fail(ErrorCode::InvalidArgument, "\"file\": not a WebM video of the session");
   std::error_code ec;
-  if (!fs::is_regular_file(*dir / file, ec)) return fail(ErrorCode::NotFound, "\"file\": no such video in the session");
+  // Not through a link (issue 30, second pass: left.webm linked to a 0600 file served it to
+  // any observer); the route opens it with O_NOFOLLOW too, so a link put there meanwhile fails.
+  if (!fs::is_regular_file(fs::symlink_status(*dir / file, ec)))
+    return fail(ErrorCode::NotFound, "\"file\": no such video in the session");
   return (*dir / file).string();
 }
 

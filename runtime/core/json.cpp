@@ -108,6 +108,11 @@ std::string shortened(std::string text) {
 }  // namespace
 
 Result<Json> parseJson(std::string_view text, std::string_view what) {
+  // nlohmann's lexer takes a NUL byte for the end of the input and ignores what follows:
+  // {"cmd":"mark"}\0{"cmd":"stop-session"} was read as the mark alone (issue 30). A NUL is
+  // never valid JSON text (inside a string it would be an unescaped control character).
+  if (const auto nul = text.find('\0'); nul != std::string_view::npos)
+    return fail(ErrorCode::InvalidArgument, std::string(what) + ": byte " + std::to_string(nul) + ": a NUL byte");
   try {
     // Duplicate keys are refused, not resolved (nlohmann keeps the last): on the control
     // socket {"cmd":"status","cmd":"shutdown"} read as status by a reader that keeps the

@@ -65,6 +65,42 @@ def pages_and_headers(port, web_root):
     error_field(*request("127.0.0.1", port, "GET", "/nosuch")[::2], 404, "path", "unknown path")
 
 
+def chunked_post(port, body):
+    """A POST whose body comes as chunks (no Content-Length): status and body of the reply."""
+    c = http.client.HTTPConnection("127.0.0.1", port, timeout=10)
+    c.putrequest("POST", "/api/request")
+    c.putheader("Content-Type", "application/json")
+    c.putheader("Transfer-Encoding", "chunked")
+    c.endheaders()
+    try:
+        for at in range(0, len(body), 8192):
+            piece = body[at:at + 8192]
+            c.send(b"%x\r\n%s\r\n" % (len(piece), piece))
+        c.send(b"0\r\n\r\n")
+    except OSError:
+        pass  # the server may answer and close before the whole body is sent
+    r = c.getresponse()
+    data = r.read()
+    c.close()
+    return r.status, data
+
+
+def linked_video_refused(port, daemon):
+    """A session video that is a link (to a file only the daemon's user may read) is not served."""
+    session = os.path.join(daemon.out, "studies", "evil", "sessions", "p1")
+    os.makedirs(session)
+    with open(os.path.join(session, "timeline.jsonl"), "w") as f:
+        f.write('{"seq":1,"t":0,"kind":"session_start"}\n')
+    secret = os.path.join(daemon.dir, "secret.txt")
+    with open(secret, "w") as f:
+        f.write("root-only secret")
+    os.chmod(secret, 0o600)
+    os.symlink(secret, os.path.join(session, "left.webm"))
+    status, _, data = request("127.0.0.1", port, "GET", "/api/video?study=evil&participant=p1&file=left.webm")
+    check(b"secret" not in data, "a linked video's target is never served: %r" % data[:100])
+    error_field(status, data, 404, "file", "a linked video")
+
+
 def bad_requests(port, token):
     error_field(*post(port, "{not json")[::2], 400, "body", "malformed JSON")
     error_field(*post(port, "[1]")[::2], 400, "body", "not an object")
@@ -75,6 +111,11 @@ def bad_requests(port, token):
     error_field(*post(port, '{"cmd": "answer", "questionnaire": "q", "item": "i"}')[::2], 400, "value", "missing value")
     error_field(*post(port, '{"cmd": "status"}', content_type="text/plain")[::2], 415, "Content-Type", "form type")
     error_field(*post(port, b'{"cmd": "mark", "note": "' + b"x" * 20000 + b'"}')[::2], 413, "body", "over 16 KiB")
+    # Issue 30, second pass: a chunked body went past the size limit; a NUL hid a second
+    # request; application/jsonp passed for JSON.
+    error_field(*chunked_post(port, b'{"cmd": "mark", "note": "' + b"y" * 40000 + b'"}'), 411, "Transfer-Encoding", "a chunked body")
+    error_field(*post(port, b'{"cmd": "mark", "note": "x"}\0{"cmd": "mark", "note": "z"}')[::2], 400, "body", "a NUL byte")
+    error_field(*post(port, '{"cmd": "status"}', content_type="application/jsonp")[::2], 415, "Content-Type", "jsonp")
     error_field(*request("127.0.0.1", port, "GET", "/api/session?study=..&participant=x")[::2], 400, "study", "a path as study")
     error_field(*post(port, '{"cmd": "next-task"}')[::2], 403, "X-IMP-Token", "next-task without the token")
     error_field(*post(port, '{"cmd": "shutdown"}', token="0" * 32)[::2], 403, "X-IMP-Token", "a wrong token")
@@ -150,6 +191,7 @@ def main():
         port = int(daemon.url.rsplit(":", 1)[1].strip("/"))
         pages_and_headers(port, args.web_root)
         bad_requests(port, daemon.token)
+        linked_video_refused(port, daemon)
         token_file(daemon)
         live_and_events(port)
         rate_limit(port)
