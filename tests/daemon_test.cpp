@@ -187,6 +187,13 @@ TEST_F(DaemonTest, NotifiesServesTheControlSocketReloadsAndStopsOnSigterm) {
   EXPECT_NE(typo.find(R"(\"notes\": not a field of this request)"), std::string::npos) << typo;
   EXPECT_NE(request(ctl, std::string("{\"cmd\": \"status\"}\0{\"cmd\": \"shutdown\"}", 37)).find("a NUL byte"),
             std::string::npos);
+  {  // a line over the limit that ends within the read taking it past: refused, the client closed
+    const int big = unixSocket(SOCK_STREAM, (dir_ / "ctl.sock").string(), false);
+    ASSERT_GE(big, 0);
+    const std::string longLine = R"({"cmd": "mark", "note": ")" + std::string(5000, 'x') + R"("})";
+    EXPECT_NE(request(big, longLine).find("request longer than 4096 bytes"), std::string::npos);
+    close(big);
+  }
   EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": "p01"})").find("\"ok\": true"), std::string::npos);
   EXPECT_NE(request(ctl, R"({"cmd": "start-session", "name": "p02"})").find("is running"), std::string::npos);
   std::this_thread::sleep_for(scaled(std::chrono::milliseconds(300)));

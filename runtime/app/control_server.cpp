@@ -205,6 +205,9 @@ bool ControlServer::flush(Client& c) {
 
 Framing answerRequests(std::string& in, std::string& out, const ControlServer::Handler& handler) {
   for (std::size_t nl; (nl = in.find('\n')) != std::string::npos;) {
+    // A line is measured whole, not per read: one that ends within the read that took it past
+    // the limit was answered before (issue 30, second pass).
+    if (nl > ControlServer::kMaxLine) return Framing::Oversized;
     std::string line = in.substr(0, nl);
     in.erase(0, nl + 1);
     if (!line.empty() && line.back() == '\r') line.pop_back();
