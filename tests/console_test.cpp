@@ -88,6 +88,30 @@ TEST(LiveView, TheRateCapSkipsFramesAndTheLoopNeverWaits) {
   EXPECT_EQ(live.copied(), 1u);
 }
 
+// Issue 28: a console open for an hour of session grew the daemon by 1.5 MB, the feed's 4096
+// kept lines. What it keeps is bounded in bytes too; the newest lines are the ones kept.
+TEST(TimelineFeed, KeepsTheNewestLinesWithinItsByteBound) {
+  const fs::path d = freshDir("feed_bound");
+  TimelineFeed feed;
+  feed.follow((d / "A01").string(), (d / "A01.jsonl").string());
+  const std::string note(300, 'n');
+  constexpr int kLines = 3000;  // 3000 x ~320 bytes: well past the bound, under kMaxLines
+  {
+    std::ofstream out(d / "A01.jsonl");
+    for (int i = 1; i <= kLines; ++i) out << "{\"seq\": " << i << ", \"note\": \"" << note << "\"}\n";
+  }
+  feed.poll();
+  const auto kept = feed.since(feed.sessionStart(), 0ms);
+  ASSERT_FALSE(kept.empty());
+  std::size_t bytes = 0;
+  for (const FeedEntry& e : kept) bytes += e.text.size();
+  EXPECT_LE(bytes, TimelineFeed::kMaxKeptBytes);
+  EXPECT_GT(bytes, TimelineFeed::kMaxKeptBytes - 400) << "as many as fit";
+  EXPECT_LT(kept.size(), static_cast<std::size_t>(kLines));
+  EXPECT_EQ(kept.back().text.rfind("{\"seq\": 3000,", 0), 0u) << "the newest line is kept";
+  EXPECT_EQ(feed.lastIndex(), kept.back().index);
+}
+
 TEST(TimelineFeed, FollowsTheFileLineByLineAndStartsAnewWithEachSession) {
   const fs::path d = freshDir("feed");
   TimelineFeed feed;

@@ -8,8 +8,12 @@
 namespace imp::console {
 
 void TimelineFeed::push(FeedEntry::Kind kind, std::string text) {
+  keptBytes_ += text.size();
   entries_.push_back({kind, next_++, std::move(text)});
-  while (entries_.size() > kMaxLines) entries_.pop_front();
+  while (entries_.size() > 1 && (entries_.size() > kMaxLines || keptBytes_ > kMaxKeptBytes)) {
+    keptBytes_ -= entries_.front().text.size();
+    entries_.pop_front();
+  }
 }
 
 void TimelineFeed::follow(const std::string& sessionDir, const std::string& timelinePath) {

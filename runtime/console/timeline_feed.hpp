@@ -1,6 +1,8 @@
 #pragma once
 // The live timeline of the console (issue 28): the running session's timeline.jsonl followed
-// as it grows, its lines kept (the newest kMaxLines) for every page's server-sent events. The
+// as it grows, its newest lines kept (at most kMaxLines and kMaxKeptBytes of text: an hour's
+// session must not grow the daemon by more than 1 MB, issue 28) for every page's server-sent
+// events; a page that opens later gets the newest of them, the session page has all. The
 // file is what pages see - the same lines in the same order the session wrote, nothing
 // rebuilt - and following it costs the frame loop nothing.
 #include <chrono>
@@ -22,6 +24,7 @@ struct FeedEntry {
 class TimelineFeed {
  public:
   static constexpr std::size_t kMaxLines = 4096;
+  static constexpr std::size_t kMaxKeptBytes = 256 * 1024;
   static constexpr std::size_t kMaxLineBytes = 64 * 1024;  // a longer line is not the session's
 
   // Starts with a Session entry of no session: every page hears first which session runs.
@@ -47,6 +50,7 @@ class TimelineFeed {
   mutable std::mutex mutex_;
   mutable std::condition_variable grew_;
   std::deque<FeedEntry> entries_;
+  std::size_t keptBytes_ = 0;  // text of entries_
   std::uint64_t next_ = 1;
   std::string dir_, path_;
   std::uint64_t offset_ = 0;  // bytes of path_ read
