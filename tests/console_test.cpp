@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -204,7 +205,7 @@ TEST(ConsoleApi, ChecksBeforeTheDaemonAndPassesItsRefusalOn) {
   ASSERT_EQ(seen.size(), 2u);
 }
 
-TEST(SessionPages, ListsASessionsLinesAndOnlyItsOwnWebmFiles) {
+TEST(SessionPages, ListsASessionsLinesAndOnlyItsOwnBrowserVideos) {
   const fs::path out = freshDir("pages");
   const fs::path s = out / "studies" / "oven" / "sessions" / "A01";
   fs::create_directories(s);
@@ -213,10 +214,14 @@ TEST(SessionPages, ListsASessionsLinesAndOnlyItsOwnWebmFiles) {
                                       << R"({"seq": 3, "t": 2, "kind": "mark", "note": "x"})" "\n{\"seq\": 4, \"t";
   std::ofstream(s / "left.webm") << "webm";
   std::ofstream(s / "left.avi") << "avi";
+  std::ofstream(s / "right.mp4") << "mp4";
   auto page = sessionPage(out.string(), "oven", "A01");
   ASSERT_TRUE(page) << page.error().message;
   ASSERT_EQ((*page)["events"].size(), 2u) << "no state lines, no torn line";
-  EXPECT_EQ((*page)["videos"], json::Json::array({"left.webm"}));
+  auto videos = (*page)["videos"].get<std::vector<std::string>>();
+  std::sort(videos.begin(), videos.end());
+  EXPECT_EQ(videos, (std::vector<std::string>{"left.webm", "right.mp4"})) << "WebM and MP4, not the AVI";
+  EXPECT_TRUE(sessionVideo(out.string(), "oven", "A01", "right.mp4"));
   EXPECT_EQ(listSessions(out.string()).size(), 1u);
   EXPECT_TRUE(sessionVideo(out.string(), "oven", "A01", "left.webm"));
   for (const auto& [study, participant, file] : std::vector<std::array<std::string, 3>>{

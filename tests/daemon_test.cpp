@@ -527,7 +527,7 @@ TEST_F(DaemonTest, StudySessionsRunTheirTasksAndPickUpAReexportedModelBetweenPar
   for (const char* k : {"session_start", "operator", "task_start", "mark", "task_end", "session_end"})
     EXPECT_NE(std::find(kinds.begin(), kinds.end(), k), kinds.end()) << k;
   EXPECT_TRUE(fs::exists(session / "session.json"));
-  EXPECT_TRUE(fs::exists(session / "left.webm")) << "the session's video, VP8 in WebM by default";
+  EXPECT_TRUE(fs::exists(session / "left.mp4")) << "the session's video, H.264 in MP4 by default";
 
   seen_.clear();
   const std::string next = request(ctl, R"({"cmd": "start-session", "name": "A02", "group": "A"})");

@@ -115,10 +115,10 @@ TEST_F(StudyRun, SimulateMakesEverySessionAndTheReport) {
     auto summary = imp::json::parseJson(readFile(session / "session.json"), "session.json");
     ASSERT_TRUE(summary) << summary.error().message;
     EXPECT_EQ((*summary)["status"], "complete");
-    for (const char* eye : {"left.webm", "right.webm"}) {  // video.codec's default, vp8
+    for (const char* eye : {"left.mp4", "right.mp4"}) {  // video.codec's default, h264
       auto video = imp::media::decodeVideo((session / eye).string(), false);
       ASSERT_TRUE(video) << video.error().message;
-      EXPECT_EQ(video->codec, "vp8");
+      EXPECT_EQ(video->codec, "h264");
       EXPECT_GT(video->timesS.size(), 15u) << "a second of video at least";
       EXPECT_EQ(video->timesS.size(), (*summary)["video"]["frames"].get<std::size_t>()) << session / eye;
     }
@@ -131,7 +131,7 @@ TEST_F(StudyRun, SimulateMakesEverySessionAndTheReport) {
   for (const char* f : {"index.html", "descriptives.csv", "anova.csv", "sessions.csv", "plots/task_t1_time.png"})
     EXPECT_TRUE(fs::exists(s / "report" / f)) << f;
   const std::string html = readFile(s / "report" / "index.html");
-  EXPECT_NE(html.find("sessions/C02/left.webm"), std::string::npos);
+  EXPECT_NE(html.find("sessions/C02/left.mp4"), std::string::npos);
   EXPECT_NE(html.find("Warm a cup of milk"), std::string::npos);
 }
 
@@ -167,7 +167,7 @@ TEST_F(StudyRun, AKilledSessionLeavesItsTimelineAndAPlayableVideo) {
     _exit(127);
   }
   const fs::path tl = other / "sessions" / "A01" / "timeline.jsonl";
-  const fs::path webm = other / "sessions" / "A01" / "left.webm";  // made at the first frame recorded
+  const fs::path webm = other / "sessions" / "A01" / "left.mp4";  // made at the first frame recorded
   bool started = false;
   for (int i = 0; i < 1200 && !started; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(25));

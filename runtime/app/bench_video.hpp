@@ -18,7 +18,7 @@ struct BenchVideoArgs {
   std::string out = "out/bench-video";
   int crf = -1;          // vp8/vp9's quality target; -1: the station's default (video.crf)
   int h264Crf = -1;      // h264's; -1: the station's default
-  int chroma = 420;      // vp9's and h264's colour planes: 420 or 444 (vp8 and mjpeg: 420 always)
+  int chroma = 444;      // vp9's and h264's colour planes: 444 (the station's default) or 420
   int bitrateKbps = -1;  // vp8/vp9's ceiling per eye; -1: the station's default (video.bitrate_kbps)
 };
 

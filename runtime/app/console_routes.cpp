@@ -138,7 +138,8 @@ void ConsoleServer::sessionRoutes() {
       return jsonReply(res, 404, apiError("\"file\": no such video in the session", "file"));
     }
     auto file = std::shared_ptr<int>(new int(fd), [](int* f) { ::close(*f), delete f; });
-    res.set_content_provider(static_cast<std::size_t>(st.st_size), "video/webm",
+    const char* type = path->size() > 4 && path->compare(path->size() - 4, 4, ".mp4") == 0 ? "video/mp4" : "video/webm";
+    res.set_content_provider(static_cast<std::size_t>(st.st_size), type,
                              [file](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
                                std::vector<char> chunk(std::min<std::size_t>(length, 1 << 16));
                                const ssize_t n = ::pread(*file, chunk.data(), chunk.size(), static_cast<off_t>(offset));

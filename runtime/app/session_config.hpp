@@ -8,7 +8,7 @@
 //     participant: A01
 //     group: A
 //     dir: studies/oven-usability              # STUDY_DIR (relative: to the run's --out); default: the study's name
-//     video: true                              # left.webm, right.webm (the run config's `video:` says how)
+//     video: true                              # left.mp4, right.mp4 (the run config's `video:` says how)
 //     raw: false                               # also raw/ (frames + inputs) for `imp replay`
 //     operator:                                # at session seconds; cmd: next-task, abort-task, mark, answer, stop-session
 //       - {at: 1.0, cmd: next-task}

@@ -3,7 +3,7 @@
 // start-session): the loop's hooks feed it each frame and each shown frame; the
 // operator's commands reach it from any thread (control socket, scripted operator)
 // and are applied on the loop's thread at the next frame. Writes the session folder
-// of runtime/study/README.md: timeline.jsonl, session.json, left.webm, right.webm.
+// of runtime/study/README.md: timeline.jsonl, session.json, left.mp4, right.mp4 (or .webm).
 #include <memory>
 #include <mutex>
 #include <optional>

@@ -171,7 +171,7 @@ CLI::App* simulateOptions(CLI::App& group, SimulateArgs& a) {
   cmd->add_option("--jobs", a.jobs, "Sessions run at a time")->capture_default_str()->check(CLI::Range(1, 64));
   cmd->add_option("--alpha", a.alpha, "Significance level of the report")->capture_default_str()->check(finiteWithin(1e-6, 0.5));
   cmd->add_flag("--raw", a.raw, "Also record each session's raw frames and inputs (for imp replay)");
-  cmd->add_flag("--no-video", a.noVideo, "No session video (left.webm/right.webm) per session");
+  cmd->add_flag("--no-video", a.noVideo, "No session video (left.mp4/right.mp4) per session");
   cmd->add_flag("--json", a.json, "The report as JSON on stdout");
   return cmd;
 }

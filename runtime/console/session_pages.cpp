@@ -25,6 +25,9 @@ Result<fs::path> sessionDir(const std::string& outDir, const std::string& study,
   return dir;
 }
 
+// What a browser plays: WebM (vp8, vp9) and MP4 (h264); not the MJPEG AVIs.
+bool browserVideo(const fs::path& file) { return file.extension() == ".webm" || file.extension() == ".mp4"; }
+
 const std::set<std::string, std::less<>> kListed = {"session_start", "task_start", "task_end", "error", "mark",
                                                     "mark_note", "answer", "session_end"};
 
@@ -61,7 +64,7 @@ Result<json::Json> sessionPage(const std::string& outDir, const std::string& stu
   }
   std::error_code ec;
   for (const auto& f : fs::directory_iterator(*dir, ec))
-    if (f.path().extension() == ".webm") videos.push_back(f.path().filename().string());
+    if (browserVideo(f.path())) videos.push_back(f.path().filename().string());
   return json::Json{{"study", study}, {"participant", participant}, {"events", events}, {"videos", videos}};
 }
 
@@ -69,8 +72,8 @@ Result<std::string> sessionVideo(const std::string& outDir, const std::string& s
                                  const std::string& file) {
   auto dir = sessionDir(outDir, study, participant);
   if (!dir) return std::unexpected(dir.error());
-  if (!plainName(file) || fs::path(file).extension() != ".webm")
-    return fail(ErrorCode::InvalidArgument, "\"file\": not a WebM video of the session");
+  if (!plainName(file) || !browserVideo(file))
+    return fail(ErrorCode::InvalidArgument, "\"file\": not a WebM or MP4 video of the session");
   std::error_code ec;
   // Not through a link (issue 30, second pass: left.webm linked to a 0600 file served it to
   // any observer); the route opens it with O_NOFOLLOW too, so a link put there meanwhile fails.

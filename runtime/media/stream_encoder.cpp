@@ -125,7 +125,9 @@ Status StreamEncoder::openCodec(int width, int height) {
   if (c == nullptr || av_->frame == nullptr || av_->packet == nullptr) return fail(ErrorCode::Io, path_ + ": out of memory");
   c->width = width;
   c->height = height;
-  c->pix_fmt = settings_.chroma444 ? AV_PIX_FMT_YUV444P : AV_PIX_FMT_YUV420P;
+  // VP8 has 4:2:0 only (the config refuses 444 for it; settings built in code get 4:2:0).
+  const bool full = settings_.chroma444 && settings_.codec != VideoCodec::Vp8;
+  c->pix_fmt = full ? AV_PIX_FMT_YUV444P : AV_PIX_FMT_YUV420P;
   c->time_base = AVRational{1, 1000};  // milliseconds: the frames keep their own times
   c->framerate = av_d2q(settings_.fps, 1000);
   c->gop_size = std::max(1, static_cast<int>(settings_.fps));  // a key frame a second: seeking, and a damaged file heals

@@ -3,7 +3,8 @@
 namespace imp::media {
 
 // vp8/vp9: libvpx's constrained quality under video.bitrate_kbps. h264: x264's crf at
-// ultrafast, chosen with imp bench video (docs/video.md): TBD.
+// ultrafast with 4:4:4, chosen with imp bench video (docs/video.md): crf 23 is 40.5 dB at
+// 0.06 of MJPEG's bytes; crf 17 buys 0.3 dB for three times the bytes.
 constexpr int kVpxDefaultCrf = 10;
 constexpr int kH264DefaultCrf = 23;
 
@@ -30,20 +31,22 @@ std::string streamFileName(VideoCodec codec, const std::string& stream) {
 namespace {
 
 Result<VideoCodec> parseCodec(const ParamNode& video) {
-  auto name = video.getOr<std::string>("codec", "vp8");
+  auto name = video.getOr<std::string>("codec", "h264");
   if (!name) return std::unexpected(name.error());
   for (VideoCodec c : {VideoCodec::Vp8, VideoCodec::Vp9, VideoCodec::H264, VideoCodec::Mjpeg})
     if (*name == toString(c)) return c;
   return video.find("codec")->error("video.codec: expected vp8, vp9, h264 or mjpeg, got '" + *name + "'");
 }
 
-// VP8 and the MJPEG writer have 4:2:0 only; VP9 has it as profile 1, x264 as High 4:4:4.
+// VP8 and the MJPEG writer have 4:2:0 only; VP9 has 4:4:4 as profile 1, x264 as High 4:4:4,
+// and those two use it unless told otherwise.
 Result<bool> parseChroma(const ParamNode& video, VideoCodec codec) {
+  const bool full = codec == VideoCodec::Vp9 || codec == VideoCodec::H264;
   const ParamNode* chroma = video.find("chroma");
-  if (chroma == nullptr) return false;
+  if (chroma == nullptr) return full;
   auto v = chroma->as<int>();
   if (!v || (*v != 420 && *v != 444)) return chroma->error("video.chroma: expected 420 or 444");
-  if (*v == 444 && codec != VideoCodec::Vp9 && codec != VideoCodec::H264)
+  if (*v == 444 && !full)
     return chroma->error(std::string("video.chroma: 444 needs codec vp9 or h264; ") + toString(codec) + " has 4:2:0 only");
   return *v == 444;
 }

@@ -2,18 +2,19 @@
 // The run config's `video:` section: how the session video is encoded (issue 27).
 //
 //   video:
-//     codec: vp8        # vp8 | vp9 (WebM), h264 (fragmented MP4), mjpeg (the old AVI writer)
+//     codec: h264       # h264 (fragmented MP4), vp8 | vp9 (WebM), mjpeg (the old AVI writer)
 //     scale: 1.0        # of each eye's calibrated size, in (0, 1]
-//     chroma: 420       # 420 | 444 (vp9 profile 1, h264 High 4:4:4): colour at half or full size
+//     chroma: 444       # 444 (vp9 profile 1, h264 High 4:4:4; their default) | 420 (vp8: always)
 //     crf: 10           # quality for vp8/vp9 (4..63) and h264 (0..51): lower is better
 //     bitrate_kbps: 1500 # vp8/vp9's ceiling per eye (their crf is a constrained quality)
 //     cluster_s: 0.5    # the container flushes to disk this often: what a kill can lose
 //     queue: 8          # frames waiting per stream before the next one is dropped
 //
-// VP8 is the default: every Chromium build plays WebM/VP8 (H.264 needs the proprietary
-// codecs build), libvpx's realtime mode encodes an 800x600 eye within the frame, and a
-// WebM that libavformat writes cluster by cluster is readable up to its last cluster when
-// the process is killed (docs/video.md).
+// H.264 with full-size chroma is the default: on the sim rig's frames it keeps within 1 dB
+// of the MJPEG writer at a sixteenth of its bytes and encodes fastest (x264 ultrafast), where
+// no 4:2:0 codec comes within 1 dB (4:2:0 itself costs that much); Debian's chromium plays it
+// (the console's browser test checks), and fragmented MP4 is readable up to its last fragment
+// after a kill. VP8 is the choice for a Chromium without H.264 (docs/video.md).
 #include <string>
 
 #include "hal/param_tree.hpp"
@@ -37,10 +38,10 @@ constexpr int kBitrateKbpsMin = 50, kBitrateKbpsMax = 100000;
 int defaultCrf(VideoCodec codec);
 
 struct VideoSettings {
-  VideoCodec codec = VideoCodec::Vp8;
+  VideoCodec codec = VideoCodec::H264;
   double scale = 1.0;
-  int crf = 10;
-  bool chroma444 = false;  // full-size colour planes (4:4:4) instead of half-size (4:2:0)
+  int crf = 23;            // defaultCrf(codec)
+  bool chroma444 = true;   // full-size colour planes (4:4:4) instead of half-size (4:2:0)
   int bitrateKbps = 1500;
   double clusterS = 0.5;
   int queue = 8;

@@ -1,10 +1,10 @@
 #pragma once
 // The session's first-person video (dissertation 5.3.3: "the use of a video camera
 // allowed us to re-examine each single test"): what each eye was shown, one file per
-// eye in the session folder. By `video.codec` (runtime/media/video_settings.hpp): VP8 or
-// VP9 in WebM (left.webm, right.webm; the default), H.264 in fragmented MP4, each eye on
-// an encoder thread of its own (media::EncoderThread), readable after a kill up to the
-// last cluster; or the Motion-JPEG AVIs of before (MjpegVideo, `imp recover-video`).
+// eye in the session folder. By `video.codec` (runtime/media/video_settings.hpp): H.264 in
+// fragmented MP4 (left.mp4, right.mp4; the default), VP8 or VP9 in WebM, each eye on an
+// encoder thread of its own (media::EncoderThread), readable after a kill up to the last
+// fragment or cluster; or the Motion-JPEG AVIs of before (MjpegVideo, `imp recover-video`).
 //
 // offer() runs on the frame loop's thread and never waits: a frame either stream has no
 // free buffer for is dropped whole (both eyes), and counted, so every stream holds the
