@@ -18,8 +18,9 @@ add_library(imp_haptics STATIC haptics/coupling.cpp haptics/tick_clock.cpp hapti
 target_link_libraries(imp_haptics PUBLIC imp_hal imp_core Threads::Threads PRIVATE PkgConfig::IMP_BULLET)
 
 add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/loop_run.cpp pipeline/loop_run_setup.cpp
-            pipeline/degrade_policy.cpp pipeline/overlay.cpp pipeline/calibration_guide.cpp pipeline/recorder.cpp pipeline/run_stats.cpp
-            pipeline/state_stage.cpp pipeline/haptic_bodies.cpp pipeline/vhmr_stage.cpp pipeline/run_section.cpp
+            pipeline/degrade_policy.cpp pipeline/overlay.cpp pipeline/calibration_guide.cpp pipeline/recorder.cpp
+            pipeline/raw_recording.cpp pipeline/run_stats.cpp pipeline/state_stage.cpp pipeline/haptic_bodies.cpp
+            pipeline/vhmr_stage.cpp pipeline/run_section.cpp
             pipeline/frame_source.cpp pipeline/calibration_guide_feed.cpp pipeline/scene_capture.cpp pipeline/contact_sheet.cpp)
 target_link_libraries(imp_pipeline PUBLIC imp_hal imp_core imp_tracking imp_interaction imp_behavior imp_render imp_haptics
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "runtime/pipeline/raw_recording.hpp"
 #include "runtime/pipeline/recorder.hpp"
 #include "sim_devices/register_cameras.hpp"
 #include "sim_devices/register_inputs.hpp"
@@ -28,32 +29,37 @@ class RecordReplay : public ::testing::Test {
     dir_ = (std::filesystem::temp_directory_path() / ("imp_rec_" + std::to_string(::getpid()))).string();
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
+  // The default config's simulated camera, started (its context lives with the fixture).
+  std::unique_ptr<StereoCamera> startedSim() {
+    const ParamNode config = test::loadDefaultConfig();
+    sim::registerSimCameras(registry_);
+    auto sim = registry_.create<StereoCamera>({"camera", *config.atPath({"rig", "devices", "camera"}).value(), test::withRunConfig(context_, config)});
+    if (!sim || !(*sim)->start()) return nullptr;
+    return std::move(*sim);
+  }
   std::string dir_;
+  DeviceRegistry registry_;
+  RigContext context_;
 };
 
 TEST_F(RecordReplay, RoundTripKeepsPixelsTimestampsAndSequences) {
-  const ParamNode config = test::loadDefaultConfig();
-  DeviceRegistry registry;
-  sim::registerSimCameras(registry);
-  RigContext context;
-  auto sim = registry.create<StereoCamera>({"camera", *config.atPath({"rig", "devices", "camera"}).value(), test::withRunConfig(context, config)});
-  ASSERT_TRUE(sim) << sim.error().message;
-  ASSERT_TRUE((*sim)->start());
-  auto recorder = pipeline::Recorder::open(dir_, (*sim)->calibration());
+  auto sim = startedSim();
+  ASSERT_TRUE(sim);
+  auto recorder = pipeline::Recorder::open(dir_, sim->calibration());
   ASSERT_TRUE(recorder) << recorder.error().message;
 
   // Keep the originals: record 4 frames while holding their buffers.
   std::vector<FrameLease> originals;
   for (int i = 0; i < 4; ++i) {
-    auto lease = (*sim)->acquire(1'000'000'000);
+    auto lease = sim->acquire(1'000'000'000);
     ASSERT_TRUE(lease);
     ASSERT_TRUE(recorder->write(**lease));
     originals.push_back(std::move(*lease));
   }
   auto replay = sim::ReplayCamera::open("camera", dir_, false, false, 4);
   ASSERT_TRUE(replay) << replay.error().message;
-  EXPECT_EQ((*replay)->calibration().T, (*sim)->calibration().T);
-  EXPECT_EQ((*replay)->calibration().left.K, (*sim)->calibration().left.K);
+  EXPECT_EQ((*replay)->calibration().T, sim->calibration().T);
+  EXPECT_EQ((*replay)->calibration().left.K, sim->calibration().left.K);
   ASSERT_TRUE((*replay)->start());
   for (const FrameLease& original : originals) {
     auto played = (*replay)->acquire(1'000'000'000);
@@ -147,6 +153,43 @@ TEST_F(RecordReplay, InputsComeBackWithTheirFrames) {
   auto bad = sim::readRecordedInputs(dir_);
   ASSERT_FALSE(bad);
   EXPECT_NE(bad.error().message.find("inputs.csv:5:"), std::string::npos) << bad.error().message;
+}
+
+// A session's raw/ (issue 27): made at the session's first frame, not before, in the
+// layout the replay reads; a folder it cannot make stops it with the reason, never the run.
+TEST_F(RecordReplay, ARawRecordingStartsAtItsFirstFrameAndStopsWithItsFailure) {
+  auto sim = startedSim();
+  ASSERT_TRUE(sim);
+  pipeline::RawRecording raw(dir_ + "/raw");
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/raw")) << "nothing before the first frame";
+  const std::vector<SwitchEvent> press{{1000, true, 1}};
+  std::vector<std::uint64_t> sequences;
+  for (int i = 0; i < 3; ++i) {
+    auto lease = sim->acquire(1'000'000'000);
+    ASSERT_TRUE(lease);
+    sequences.push_back((*lease)->sequence);
+    const std::span<const SwitchEvent> presses = i == 1 ? std::span<const SwitchEvent>(press) : std::span<const SwitchEvent>();
+    EXPECT_TRUE(raw.add({**lease, presses, {}, sim->calibration()}));
+  }
+  EXPECT_EQ(raw.frames(), 3u);
+  EXPECT_FALSE(raw.failure());
+  auto frames = sim::readRecordingIndex(dir_ + "/raw");
+  ASSERT_TRUE(frames) << frames.error().message;
+  ASSERT_EQ(frames->size(), 3u);
+  EXPECT_EQ(frames->front().sequence, sequences.front());
+  auto inputs = sim::readRecordedInputs(dir_ + "/raw");
+  ASSERT_TRUE(inputs) << inputs.error().message;
+  ASSERT_EQ(inputs->size(), 1u);
+  EXPECT_EQ(inputs->front().frame, sequences[1]);
+
+  std::ofstream(dir_ + "/file") << "x";  // a folder cannot be made under a file
+  pipeline::RawRecording blocked(dir_ + "/file/raw");
+  auto lease = sim->acquire(1'000'000'000);
+  ASSERT_TRUE(lease);
+  EXPECT_FALSE(blocked.add({**lease, {}, {}, sim->calibration()}));
+  ASSERT_TRUE(blocked.failure());
+  EXPECT_NE(blocked.failure()->find(dir_ + "/file/raw"), std::string::npos) << *blocked.failure();
+  EXPECT_TRUE(blocked.add({**lease, {}, {}, sim->calibration()})) << "told once, by the call that stopped it";
 }
 
 }  // namespace

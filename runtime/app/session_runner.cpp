@@ -1,6 +1,7 @@
 #include "runtime/app/session_runner.hpp"
 
 #include <filesystem>
+#include <utility>
 
 #include "runtime/core/file_write.hpp"
 #include "runtime/core/log.hpp"
@@ -103,6 +104,7 @@ void SessionRunner::failWith(const Error& error) {
 // The session's own failures (a full disk) end the session, never the run: the
 // participant's station keeps working while the operator is told.
 void SessionRunner::onEvents(const pipeline::FrameEvents& frame, behavior::Behavior* model) {
+  rawDue_ = false;
   if (finished()) return;
   const study::SessionFrame now = sessionFrame(frame, model);
   last_ = now;
@@ -161,6 +163,8 @@ void SessionRunner::onEvents(const pipeline::FrameEvents& frame, behavior::Behav
     nextTask_ = session_->nextTaskIndex();
   }
   if (!observed && !session_->writeFailure()) return failWith(observed.error()), close("failed", now);
+  rawDue_ = true;  // the frame it ends in too: its events are on the timeline
+  if (end && raw_) rawPending_ = true;
   if (end) close(*end, now);
 }
 
@@ -178,6 +182,7 @@ void SessionRunner::close(const std::string& status, const study::SessionFrame& 
     summary = session_->summaryJson(status);
     if (const auto& failing = session_->writeFailure()) summary["timeline_error"] = *failing;
   }
+  if (auto failing = rawFailure()) summary["raw_error"] = *failing;
   if (video_) {
     const study::VideoStats v = video_->close();
     summary["video"] = {{"codec", v.codec},     {"frames", v.written}, {"presented", v.presented},
@@ -194,6 +199,35 @@ void SessionRunner::close(const std::string& status, const study::SessionFrame& 
 
 void SessionRunner::finish(const std::string& status) {
   if (!finished()) close(status, last_);
+}
+
+void SessionRunner::recordRaw(std::string dir) { raw_ = std::make_unique<pipeline::RawRecording>(std::move(dir)); }
+
+std::optional<std::string> SessionRunner::rawFailure() const {
+  std::lock_guard lock(mutex_);
+  return rawFailure_;
+}
+
+// A recording that stops is told like the timeline's failures - in status and the replies
+// (rawFailure) - and put on the timeline as a mark, where the replay's end is explained.
+void SessionRunner::onCameraFrame(const pipeline::CameraFrame& frame) {
+  if (!raw_ || !std::exchange(rawDue_, false)) return;
+  const bool added = raw_->add(frame);
+  rawPending_ = false;
+  if (added) return;
+  const std::string why = "raw recording stopped after " + std::to_string(raw_->frames()) + " frames: " + *raw_->failure();
+  log::get("study")->error("session {}: {}", setup_.participant, why);
+  {
+    std::lock_guard lock(mutex_);
+    rawFailure_ = why;
+  }
+  if (!session_ || session_->ended()) return;
+  study::SessionFrame now = last_;
+  now.events = {};  // onEvents logged this frame's
+  const study::ModelSender none = [](std::string_view) -> Result<std::uint64_t> {
+    return fail(ErrorCode::InvalidState, "a mark sends nothing");
+  };
+  (void)session_->apply({.cmd = "mark", .note = why}, now, none);
 }
 
 }  // namespace imp::app

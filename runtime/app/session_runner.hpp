@@ -3,7 +3,9 @@
 // start-session): the loop's hooks feed it each frame and each shown frame; the
 // operator's commands reach it from any thread (control socket, scripted operator)
 // and are applied on the loop's thread at the next frame. Writes the session folder
-// of runtime/study/README.md: timeline.jsonl, session.json, left.webm, right.webm.
+// of runtime/study/README.md: timeline.jsonl, session.json, left.webm, right.webm, and
+// raw/ when asked (recordRaw).
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -11,6 +13,7 @@
 #include <vector>
 
 #include "runtime/pipeline/frame_loop.hpp"
+#include "runtime/pipeline/raw_recording.hpp"
 #include "runtime/study/session.hpp"
 #include "runtime/study/session_video.hpp"
 
@@ -50,6 +53,17 @@ class SessionRunner {
   // After the loop: ends a session still open (status "stopped") and closes its files.
   void finish(const std::string& status);
 
+  // Records the session's camera frames and input events into `dir` (raw/, which `imp
+  // replay` plays back) from its first frame to its last. Before any loop feeds it.
+  void recordRaw(std::string dir);
+  // The loop's thread, after onEvents of the same frame (LoopHooks::onCameraFrame).
+  void onCameraFrame(const pipeline::CameraFrame& frame);
+  // Why the raw recording stopped, once it has; the session goes on without it.
+  std::optional<std::string> rawFailure() const;
+  // False from the frame the session ends in until that frame is recorded too: what a
+  // stop-session waits for, so that raw/ is whole when its reply comes.
+  bool rawSettled() const { return !rawPending_; }
+
   const std::string& dir() const { return dir_; }
   const std::string& studyFile() const { return setup_.studyFile; }
 
@@ -79,6 +93,10 @@ class SessionRunner {
   std::optional<std::string> writeFailure_;
   double lastRetryS_ = 0;
   json::Json summary_;
+  std::unique_ptr<pipeline::RawRecording> raw_;
+  bool rawDue_ = false;  // this frame is the session's: onEvents ran with it open
+  std::atomic<bool> rawPending_{false};
+  std::optional<std::string> rawFailure_;
 };
 
 }  // namespace imp::app

@@ -63,6 +63,11 @@ void chainHooks(pipeline::LoopHooks& hooks, const std::shared_ptr<SessionRunner>
     if (onPresentedFrame) onPresentedFrame(f);
     runner->onPresented(f);
   };
+  auto onCameraFrame = hooks.onCameraFrame;
+  hooks.onCameraFrame = [runner, onCameraFrame](const pipeline::CameraFrame& f) {
+    if (onCameraFrame) onCameraFrame(f);
+    runner->onCameraFrame(f);
+  };
   auto keepGoing = hooks.keepGoing;
   hooks.keepGoing = [runner, keepGoing] { return (!keepGoing || keepGoing()) && !runner->finished(); };
 }
@@ -91,6 +96,9 @@ Result<AttachedSession> prepareSession(const SessionConfig& c, const std::string
   auto settings = c.video ? std::optional<media::VideoSettings>(video.settings) : std::nullopt;
   a.runner = std::make_shared<SessionRunner>(a.sessionDir, std::move(*setup), c.schedule, settings, video.eyeWidth,
                                              video.eyeHeight);
+  // The runner's own recording, not the run's (stages.recordDir): a daemon's session starts
+  // and ends while its loop runs on.
+  if (c.raw) a.runner->recordRaw(a.sessionDir + "/raw");
   return a;
 }
 
@@ -98,7 +106,6 @@ Result<AttachedSession> attachSession(const SessionConfig& c, const std::string&
                                       PreparedRun& run) {
   auto a = prepareSession(c, runConfigPath, outDir, run.options.behavior.get(), run.video);
   if (!a) return a;
-  if (c.raw) run.options.stages.recordDir = a->sessionDir + "/raw";
   chainHooks(run.options.hooks, a->runner, run.options.behavior);
   return a;
 }

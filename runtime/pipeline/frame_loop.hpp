@@ -66,6 +66,16 @@ struct FrameEvents {
   std::uint64_t droppedTotal = 0;
 };
 
+// A camera frame as acquired, with the glove's and the knob's events read in it and the
+// calibration it was taken with (LoopHooks::onCameraFrame): what a Recorder writes, valid
+// only during the call.
+struct CameraFrame {
+  const StereoFrame& frame;
+  std::span<const SwitchEvent> presses;
+  std::span<const EncoderEvent> turns;
+  const StereoCalibration& calibration;
+};
+
 // What the caller hears of a run, and when it may end it.
 struct LoopHooks {
   std::function<void(std::uint64_t done, std::uint64_t total)> progress;
@@ -84,6 +94,11 @@ struct LoopHooks {
   // After the model stage of every frame, on the loop's thread - the model's event queue's
   // one producer - so it may send the model events of its own (a study task's reset).
   std::function<void(const FrameEvents&)> onEvents;
+  // Every camera frame, after onEvents and before the present, on the loop's thread: a
+  // study session records its raw/ folder from here, so that it starts and stops with the
+  // session while the loop runs on (stages.recordDir records the whole run instead). Its
+  // time counts as the frame's record stage.
+  std::function<void(const CameraFrame&)> onCameraFrame;
   // Tests: called as each stage starts ("detect", "hand", ...), e.g. to make one slow.
   std::function<void(const char* stage)> stageHook;
 };

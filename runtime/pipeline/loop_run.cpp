@@ -337,6 +337,8 @@ void LoopRun::placeBodies(render::SceneState& scene, const tracking::TrackingRes
 Status LoopRun::record(const StereoFrame& frame) {
   const bool mono = frame.left.empty() || frame.right.empty();
   if (mono) ++stats_.eyeMissing[frame.left.empty() ? 0 : 1];
+  if (o_.hooks.onCameraFrame)
+    o_.hooks.onCameraFrame({frame, now_.switchEvents, now_.encoderEvents, rig_.camera->calibration()});
   if (!recorder_) return {};
   // A recording that cannot go on (a full disk) stops with its error; the run goes on.
   if (auto s = recorder_->writeInputs(frame.sequence, now_.switchEvents, now_.encoderEvents); !s)
