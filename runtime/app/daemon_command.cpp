@@ -4,6 +4,7 @@
 // lines control socket (status, load-prototype, start-session, next-task, mark,
 // abort-task, answer, stop-session, reload, shutdown), passed by systemd or else at --socket, $XDG_RUNTIME_DIR/imp/control.sock or
 // (as root) /run/imp/control.sock; SIGTERM stops cleanly, SIGHUP reloads the config.
+// The sessions those requests start and stop: daemon_sessions.cpp.
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -19,6 +20,7 @@
 #include "runtime/app/command.hpp"
 #include "runtime/app/console_server.hpp"
 #include "runtime/app/control_server.hpp"
+#include "runtime/app/daemon.hpp"
 #include "runtime/app/daemon_health.hpp"
 #include "runtime/app/run_setup.hpp"
 #include "runtime/app/session_config.hpp"
@@ -46,89 +48,10 @@ extern "C" void onDaemonSignal(int sig) {
     gStopSignal = 1;
 }
 
-struct DaemonArgs {
-  std::string config;
-  std::string socket;  // empty: defaultSocketPath()
-  std::string out = "out";
-  std::string console = "127.0.0.1:8470";  // the web console's address:port, or "off"
-  std::string consoleWeb;                  // its pages (default: consolePagesDir())
-};
+}  // namespace
 
-struct Status {
-  std::string state = "starting";  // starting, running, idle, error
-  std::string error;
-  int exitCode = kExitFailure;  // of a failed first start: 2 for a config error
-  // Counted over the daemon's life, across reloads, so a session's differences never
-  // wrap when a reload restarts the pipeline's own counts.
-  std::uint64_t frames = 0;
-  double fps = 0;
-  std::string tracking = "none";
-  std::string session;
-  std::uint64_t sessionStartFrames = 0, sessionStartSwitch = 0, sessionStartKnob = 0;
-  std::uint64_t switchEvents = 0, knobEvents = 0;
-  TimestampNs sessionStartNs = 0;
-  LoopHealth health;  // of the pipeline run now going
-};
-
-class Daemon {
- public:
-  explicit Daemon(DaemonArgs args) : args_(std::move(args)) {}
-  int run();
-
- private:
-  std::string handle(const json::Json& request);
-  std::string statusReply();
-  std::string sessionCommand(bool start, const json::Json& request);
-  std::string startSession(const json::Json& request);
-  std::string stopSession(const std::string& ending);
-  std::string startStudySession(const json::Json& request, const std::string& participant);
-  std::string sessionOperator(const std::string& cmd, const json::Json& request);
-  std::string stopStudySession(const std::string& status);
-  void feedSessions(pipeline::LoopOptions& options, int run);
-  void watchModel(const ParamNode& config);
-  bool studyRunning() const {
-    std::lock_guard lock(mutex_);
-    return runner_ != nullptr;
-  }
-  std::string currentSession() const {
-    std::lock_guard lock(mutex_);
-    return status_.session;
-  }
-  std::string loadPrototype(const json::Json& request);
-  Result<std::string> confined(const std::string& path, std::string_view what, bool mustExist) const;
-  std::string unreadable(const Error& e, const std::string& path, std::string_view expected) const;
-  std::string nextRunDir();
-  Result<ParamNode> loadConfig() const;
-  Status runPipelineOnce(bool first);
-  void idle();  // until stop or reload, pinging the watchdog
-  bool stopping() const { return stop_ || gStopSignal; }
-  bool reloading() const { return reload_ || gReloadSignal; }
-  void pingWatchdog(bool force = false);
-
-  DaemonArgs args_;
-  std::atomic<bool> stop_{false}, reload_{false};
-  mutable std::mutex mutex_;
-  Status status_;
-  std::optional<std::string> prototypeOverride_;
-  int runs_ = 0;  // pipeline runs so far: each writes into a folder of its own
-  // The study session (issue 16), fed by the loop of run `runnerRun_` on: a session whose
-  // model changed on disk starts with the next run, on the new model.
-  std::shared_ptr<SessionRunner> runner_;
-  int runnerRun_ = 0, currentRun_ = 0;
-  bool pipelineRunning_ = false;
-  std::string defaultStudy_, defaultStudyDir_;  // the config's session.study and session.dir
-  std::string modelDescription_;                // the running config's model, for the timeline
-  std::shared_ptr<behavior::Behavior> model_;  // the running run's, for checking a study against
-  double cameraFps_ = 30;
-  SessionVideoSetup video_;  // the current run's `video:` and eye size
-  std::optional<FileWatch> modelWatch_;
-  // The console's live view, fed by every run's presented frames (the compositor's read-back
-  // where it draws on a display's surface); copied only while a page watches.
-  std::shared_ptr<console::FrameSlotLiveView> liveView_ = std::make_shared<console::FrameSlotLiveView>();
-  std::unique_ptr<ConsoleServer> startConsole();
-  TimestampNs watchdogNs_ = watchdogIntervalNs();
-  TimestampNs lastPing_ = 0;
-};
+bool Daemon::stopping() const { return stop_ || gStopSignal; }
+bool Daemon::reloading() const { return reload_ || gReloadSignal; }
 
 Result<ParamNode> Daemon::loadConfig() const {
   auto config = app::loadConfig(args_.config);
@@ -155,9 +78,9 @@ void Daemon::pingWatchdog(bool force) {
   sdNotify(status);
 }
 
-Status Daemon::runPipelineOnce(bool first) {
+DaemonStatus Daemon::runPipelineOnce(bool first) {
   auto log = log::get("daemon");
-  Status result;
+  DaemonStatus result;
   auto config = loadConfig();
   if (config) watchModel(*config);  // before the model is read: a change from here on is news
   const std::string runDir = nextRunDir();
@@ -248,7 +171,7 @@ int Daemon::run() {
   log->info("control socket {}", passed.empty() ? *path : "from systemd");
   const std::unique_ptr<ConsoleServer> consoleServer = startConsole();
   for (bool first = true; !stopping(); first = false) {
-    const Status outcome = runPipelineOnce(first);
+    const DaemonStatus outcome = runPipelineOnce(first);
     if (first && outcome.state == "error") {
       sdNotify("STATUS=failed: " + outcome.error);
       return reportError({ErrorCode::InvalidArgument, outcome.error}, outcome.exitCode);
@@ -329,63 +252,6 @@ std::string Daemon::nextRunDir() {
   return dir;
 }
 
-std::string Daemon::startSession(const json::Json& request) {
-  const auto name = json::getString(request, "name");
-  if (!name || !validParticipantId(*name))
-    return errorReply("start-session needs \"name\": 1 to 64 bytes, no '/', no control characters, not starting "
-                      "with '.' (it names a file)");
-  if (!status_.session.empty()) return errorReply("session '" + status_.session + "' is running; stop it first");
-  // A participant's results are never written over (issue 30: a second p1 replaced p1.json).
-  std::error_code ec;
-  if (const std::string kept = args_.out + "/sessions/" + *name + ".json"; std::filesystem::exists(kept, ec))
-    return errorReply("participant '" + *name + "' already has a session in " + kept +
-                      ": give another id, or move that file away");
-  status_.session = *name;
-  status_.sessionStartFrames = status_.frames;
-  status_.sessionStartSwitch = status_.switchEvents;
-  status_.sessionStartKnob = status_.knobEvents;
-  status_.sessionStartNs = monotonicNowNs();
-  return okReply({{"session", *name}});
-}
-
-// With the lock held. `ending` says why it ended when not by stop-session.
-std::string Daemon::stopSession(const std::string& ending) {
-  const std::string dir = args_.out + "/sessions";
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  json::Json summary = {{"session", status_.session},
-                        {"duration_s", json::fixed(nsToSeconds(monotonicNowNs() - status_.sessionStartNs), 3)},
-                        {"frames", status_.frames - status_.sessionStartFrames},
-                        {"switch_events", status_.switchEvents - status_.sessionStartSwitch},
-                        {"knob_events", status_.knobEvents - status_.sessionStartKnob}};
-  if (!ending.empty()) summary["ended"] = ending;
-  // Checked at start-session too; a file put there since is kept and this one numbered.
-  std::string path = dir + "/" + status_.session + ".json";
-  for (int n = 2; std::filesystem::exists(path, ec); ++n) path = dir + "/" + status_.session + "." + std::to_string(n) + ".json";
-  if (auto s = pipeline::writeTextFile(path, json::formatJson(summary) + "\n"); !s) return errorReply(s.error().message);
-  status_.session.clear();
-  return okReply({{"summary", path}});
-}
-
-std::string Daemon::sessionCommand(bool start, const json::Json& request) {
-  {
-    std::unique_lock lock(mutex_);
-    if (!runner_) {
-      if (start) {
-        const auto name = json::getString(request, "name").value_or(json::getString(request, "participant").value_or(""));
-        const bool study = request.contains("study") || request.contains("group") || !defaultStudy_.empty();
-        if (!study || !validParticipantId(name) || !status_.session.empty()) return startSession(request);
-        lock.unlock();  // a study session reads files: never with the loop's lock held
-        return startStudySession(request, name);
-      }
-      if (status_.session.empty()) return errorReply("no session is running");
-      return stopSession("");
-    }
-    if (start) return errorReply("session '" + status_.session + "' is running; stop it first");
-  }
-  return stopStudySession("stopped");
-}
-
 // The new prototype is checked as the run would read it before anything is torn down:
 // an invalid one is refused and the running pipeline goes on.
 std::string Daemon::loadPrototype(const json::Json& request) {
@@ -428,23 +294,6 @@ std::string Daemon::unreadable(const Error& e, const std::string& path, std::str
   return errorReply(config::withoutFileContent(e, path, expected).message);
 }
 
-// Study sessions (issue 16). The loop feeds the runner of the run it belongs to; the
-// control thread only posts to it, and ends it itself only when no loop runs.
-void Daemon::feedSessions(pipeline::LoopOptions& options, int run) {
-  std::shared_ptr<behavior::Behavior> model = options.behavior;
-  auto current = [this, run]() -> std::shared_ptr<SessionRunner> {
-    std::lock_guard lock(mutex_);
-    return runner_ && runnerRun_ <= run ? runner_ : nullptr;
-  };
-  options.hooks.onEvents = [current, model](const pipeline::FrameEvents& f) {
-    if (auto r = current()) r->onEvents(f, model.get());
-  };
-  options.hooks.onPresentedFrame = [current, live = liveView_](const PresentedFrame& f) {
-    live->offer(CompositedFrame{f.left, f.right, false, f.captureNs, f.sequence});
-    if (auto r = current()) r->onPresented(f);
-  };
-}
-
 // The FMU the config runs, watched from before it is loaded: a re-export is news at the
 // next session start.
 void Daemon::watchModel(const ParamNode& config) {
@@ -468,108 +317,6 @@ void Daemon::watchModel(const ParamNode& config) {
   else modelWatch_.reset();
 }
 
-std::string Daemon::startStudySession(const json::Json& request, const std::string& participant) {
-  SessionConfig c;
-  c.participant = participant;
-  c.group = json::getString(request, "group").value_or("");
-  c.where = "start-session";
-  std::shared_ptr<behavior::Behavior> model;
-  SessionVideoSetup video;
-  bool modelChanged = false;
-  {
-    std::lock_guard lock(mutex_);
-    if (runner_) return errorReply("session '" + status_.session + "' is running; stop it first");
-    c.studyFile = json::getString(request, "study").value_or(defaultStudy_);
-    c.studyDir = json::getString(request, "dir").value_or(defaultStudyDir_);
-    c.model = modelDescription_;
-    model = model_, video = video_;
-    modelChanged = modelWatch_ && modelWatch_->changed();
-  }
-  if (c.studyFile.empty()) return errorReply("start-session: no study (give \"study\", or session.study in the config)");
-  if (c.group.empty()) return errorReply("start-session with a study needs \"group\"");
-  const bool askedStudy = request.contains("study");
-  if (askedStudy) {
-    auto study = confined(c.studyFile, "start-session \"study\"", true);
-    if (!study) return errorReply(study.error().message);
-    c.studyFile = *study;
-  }
-  if (request.contains("dir")) {  // written to: relative to --out, as prepareSession takes it
-    const std::filesystem::path dir(c.studyDir);
-    auto inside = confined(dir.is_absolute() ? c.studyDir : args_.out + "/" + c.studyDir, "start-session \"dir\"", false);
-    if (!inside) return errorReply(inside.error().message);
-    c.studyDir = *inside;
-  }
-  auto a = prepareSession(c, args_.config, args_.out, model.get(), video);
-  if (!a) return askedStudy ? unreadable(a.error(), c.studyFile, "not a valid study for this session") : errorReply(a.error().message);
-  {
-    std::lock_guard lock(mutex_);
-    runner_ = a->runner;
-    runnerRun_ = modelChanged ? currentRun_ + 1 : currentRun_;
-    status_.session = participant;
-  }
-  if (modelChanged) {
-    log::get("daemon")->info("the model changed on disk: session '{}' starts on it after a reload", participant);
-    reload_ = true;
-  }
-  return okReply({{"session", participant}, {"dir", a->sessionDir}, {"model_reloaded", modelChanged}});
-}
-
-std::string Daemon::sessionOperator(const std::string& cmd, const json::Json& request) {
-  study::OperatorCommand c;
-  c.cmd = cmd;
-  c.note = json::getString(request, "note").value_or("");
-  if (cmd == "answer") {
-    const auto q = json::getString(request, "questionnaire"), item = json::getString(request, "item");
-    const auto v = request.find("value");
-    if (!q || !item || v == request.end() || !v->is_number())
-      return errorReply("answer needs \"questionnaire\", \"item\" and a number \"value\"");
-    c.questionnaire = *q, c.item = *item, c.value = v->get<double>();
-  }
-  c.type = json::getString(request, "type").value_or("");
-  if (cmd == "edit-mark") {
-    const auto m = request.find("mark");
-    if (m == request.end() || !m->is_number_integer() || c.note.empty())
-      return errorReply("edit-mark needs \"mark\" (a mark's number) and \"note\"");
-    c.mark = m->get<std::int64_t>();
-  }
-  std::lock_guard lock(mutex_);
-  if (!runner_) return errorReply(cmd + ": no study session is running");
-  if (auto s = runner_->check(c); !s) return errorReply(s.error().message);
-  const std::int64_t mark = runner_->post(c);
-  json::Json reply = {{"queued", cmd}};  // applied at the next frame, on the loop's thread
-  if (mark >= 0) reply["mark"] = mark;
-  return okReply(reply);
-}
-
-std::string Daemon::stopStudySession(const std::string& status) {
-  std::shared_ptr<SessionRunner> runner;
-  {
-    std::lock_guard lock(mutex_);
-    runner = runner_;
-  }
-  if (!runner) return errorReply("no session is running");
-  runner->requestEnd(status);
-  for (int i = 0; i < 500 && !runner->finished(); ++i) {
-    bool fed = false;
-    {
-      std::lock_guard lock(mutex_);
-      fed = pipelineRunning_ && runnerRun_ <= currentRun_;
-    }
-    if (!fed) {
-      runner->finish(status);  // no loop feeds it: ended here
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  if (!runner->finished()) return errorReply("the session did not end within 5 s: it ends with the next frame");
-  auto outcome = runner->outcome();
-  std::lock_guard lock(mutex_);
-  runner_.reset();
-  status_.session.clear();
-  if (!outcome) return errorReply(outcome.error().message);
-  return okReply({{"summary", runner->dir() + "/session.json"}, {"tasks", (*outcome)["tasks"]}});
-}
-
 std::string Daemon::handle(const json::Json& request) {
   const auto cmd = json::getString(request, "cmd");
   if (!cmd) return errorReply("a request needs \"cmd\" (status, load-prototype, start-session, next-task, mark, edit-mark, abort-task, answer, stop-session, reload, shutdown)");
@@ -585,8 +332,6 @@ std::string Daemon::handle(const json::Json& request) {
   if (*cmd == "load-prototype") return loadPrototype(request);
   return errorReply("unknown command '" + *cmd + "' (status, load-prototype, start-session, next-task, mark, edit-mark, abort-task, answer, stop-session, reload, shutdown)");
 }
-
-}  // namespace
 
 Command addDaemonCommand(CLI::App& app) {
   auto args = std::make_shared<DaemonArgs>();

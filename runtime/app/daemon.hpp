@@ -1,0 +1,107 @@
+#pragma once
+// `imp daemon`'s parts (runtime/app/daemon_command.cpp): the station as a service - its
+// pipeline runs, reloads, status and control requests - and, in daemon_sessions.cpp, the
+// sessions the operator starts and stops over the control socket while the pipeline runs.
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "runtime/app/command.hpp"
+#include "runtime/app/console_server.hpp"
+#include "runtime/app/daemon_health.hpp"
+#include "runtime/app/run_setup.hpp"
+#include "runtime/app/session_runner.hpp"
+#include "runtime/app/systemd_protocol.hpp"
+#include "runtime/core/file_watch.hpp"
+#include "runtime/core/json.hpp"
+#include "runtime/pipeline/frame_loop.hpp"
+
+namespace imp::app {
+
+struct DaemonArgs {
+  std::string config;
+  std::string socket;  // empty: defaultSocketPath()
+  std::string out = "out";
+  std::string console = "127.0.0.1:8470";  // the web console's address:port, or "off"
+  std::string consoleWeb;                  // its pages (default: consolePagesDir())
+};
+
+struct DaemonStatus {
+  std::string state = "starting";  // starting, running, idle, error
+  std::string error;
+  int exitCode = kExitFailure;  // of a failed first start: 2 for a config error
+  // Counted over the daemon's life, across reloads, so a session's differences never
+  // wrap when a reload restarts the pipeline's own counts.
+  std::uint64_t frames = 0;
+  double fps = 0;
+  std::string tracking = "none";
+  std::string session;
+  std::uint64_t sessionStartFrames = 0, sessionStartSwitch = 0, sessionStartKnob = 0;
+  std::uint64_t switchEvents = 0, knobEvents = 0;
+  TimestampNs sessionStartNs = 0;
+  LoopHealth health;  // of the pipeline run now going
+};
+
+class Daemon {
+ public:
+  explicit Daemon(DaemonArgs args) : args_(std::move(args)) {}
+  int run();
+
+ private:
+  std::string handle(const json::Json& request);
+  std::string statusReply();
+  std::string sessionCommand(bool start, const json::Json& request);
+  std::string startSession(const json::Json& request);
+  std::string stopSession(const std::string& ending);
+  std::string startStudySession(const json::Json& request, const std::string& participant);
+  std::string sessionOperator(const std::string& cmd, const json::Json& request);
+  std::string stopStudySession(const std::string& status);
+  void feedSessions(pipeline::LoopOptions& options, int run);
+  void watchModel(const ParamNode& config);
+  bool studyRunning() const {
+    std::lock_guard lock(mutex_);
+    return runner_ != nullptr;
+  }
+  std::string currentSession() const {
+    std::lock_guard lock(mutex_);
+    return status_.session;
+  }
+  std::string loadPrototype(const json::Json& request);
+  Result<std::string> confined(const std::string& path, std::string_view what, bool mustExist) const;
+  std::string unreadable(const Error& e, const std::string& path, std::string_view expected) const;
+  std::string nextRunDir();
+  Result<ParamNode> loadConfig() const;
+  DaemonStatus runPipelineOnce(bool first);
+  void idle();  // until stop or reload, pinging the watchdog
+  bool stopping() const;  // shutdown, SIGTERM or SIGINT
+  bool reloading() const;  // reload, load-prototype or SIGHUP
+  void pingWatchdog(bool force = false);
+
+  DaemonArgs args_;
+  std::atomic<bool> stop_{false}, reload_{false};
+  mutable std::mutex mutex_;
+  DaemonStatus status_;
+  std::optional<std::string> prototypeOverride_;
+  int runs_ = 0;  // pipeline runs so far: each writes into a folder of its own
+  // The study session (issue 16), fed by the loop of run `runnerRun_` on: a session whose
+  // model changed on disk starts with the next run, on the new model.
+  std::shared_ptr<SessionRunner> runner_;
+  int runnerRun_ = 0, currentRun_ = 0;
+  bool pipelineRunning_ = false;
+  std::string defaultStudy_, defaultStudyDir_;  // the config's session.study and session.dir
+  std::string modelDescription_;                // the running config's model, for the timeline
+  std::shared_ptr<behavior::Behavior> model_;  // the running run's, for checking a study against
+  double cameraFps_ = 30;
+  SessionVideoSetup video_;  // the current run's `video:` and eye size
+  std::optional<FileWatch> modelWatch_;
+  // The console's live view, fed by every run's presented frames (the compositor's read-back
+  // where it draws on a display's surface); copied only while a page watches.
+  std::shared_ptr<console::FrameSlotLiveView> liveView_ = std::make_shared<console::FrameSlotLiveView>();
+  std::unique_ptr<ConsoleServer> startConsole();
+  TimestampNs watchdogNs_ = watchdogIntervalNs();
+  TimestampNs lastPing_ = 0;
+};
+
+}  // namespace imp::app

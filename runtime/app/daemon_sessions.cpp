@@ -1,0 +1,193 @@
+// The daemon's sessions (docs/service.md): start-session and stop-session - a plain one that
+// counts frames and input events into out/sessions/NAME.json, or a study session (issue 16)
+// whose runner the frame loop feeds - and the operator's commands to it. Apart from
+// daemon_command.cpp, where the pipeline runs: a session starts and ends while it runs on.
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "runtime/app/control_server.hpp"
+#include "runtime/app/daemon.hpp"
+#include "runtime/app/session_config.hpp"
+#include "runtime/app/study_run.hpp"
+#include "runtime/core/log.hpp"
+#include "runtime/pipeline/run_stats.hpp"
+
+namespace imp::app {
+std::string Daemon::startSession(const json::Json& request) {
+  const auto name = json::getString(request, "name");
+  if (!name || !validParticipantId(*name))
+    return errorReply("start-session needs \"name\": 1 to 64 bytes, no '/', no control characters, not starting "
+                      "with '.' (it names a file)");
+  if (!status_.session.empty()) return errorReply("session '" + status_.session + "' is running; stop it first");
+  // A participant's results are never written over (issue 30: a second p1 replaced p1.json).
+  std::error_code ec;
+  if (const std::string kept = args_.out + "/sessions/" + *name + ".json"; std::filesystem::exists(kept, ec))
+    return errorReply("participant '" + *name + "' already has a session in " + kept +
+                      ": give another id, or move that file away");
+  status_.session = *name;
+  status_.sessionStartFrames = status_.frames;
+  status_.sessionStartSwitch = status_.switchEvents;
+  status_.sessionStartKnob = status_.knobEvents;
+  status_.sessionStartNs = monotonicNowNs();
+  return okReply({{"session", *name}});
+}
+
+// With the lock held. `ending` says why it ended when not by stop-session.
+std::string Daemon::stopSession(const std::string& ending) {
+  const std::string dir = args_.out + "/sessions";
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  json::Json summary = {{"session", status_.session},
+                        {"duration_s", json::fixed(nsToSeconds(monotonicNowNs() - status_.sessionStartNs), 3)},
+                        {"frames", status_.frames - status_.sessionStartFrames},
+                        {"switch_events", status_.switchEvents - status_.sessionStartSwitch},
+                        {"knob_events", status_.knobEvents - status_.sessionStartKnob}};
+  if (!ending.empty()) summary["ended"] = ending;
+  // Checked at start-session too; a file put there since is kept and this one numbered.
+  std::string path = dir + "/" + status_.session + ".json";
+  for (int n = 2; std::filesystem::exists(path, ec); ++n) path = dir + "/" + status_.session + "." + std::to_string(n) + ".json";
+  if (auto s = pipeline::writeTextFile(path, json::formatJson(summary) + "\n"); !s) return errorReply(s.error().message);
+  status_.session.clear();
+  return okReply({{"summary", path}});
+}
+
+std::string Daemon::sessionCommand(bool start, const json::Json& request) {
+  {
+    std::unique_lock lock(mutex_);
+    if (!runner_) {
+      if (start) {
+        const auto name = json::getString(request, "name").value_or(json::getString(request, "participant").value_or(""));
+        const bool study = request.contains("study") || request.contains("group") || !defaultStudy_.empty();
+        if (!study || !validParticipantId(name) || !status_.session.empty()) return startSession(request);
+        lock.unlock();  // a study session reads files: never with the loop's lock held
+        return startStudySession(request, name);
+      }
+      if (status_.session.empty()) return errorReply("no session is running");
+      return stopSession("");
+    }
+    if (start) return errorReply("session '" + status_.session + "' is running; stop it first");
+  }
+  return stopStudySession("stopped");
+}
+
+// Study sessions (issue 16). The loop feeds the runner of the run it belongs to; the
+// control thread only posts to it, and ends it itself only when no loop runs.
+void Daemon::feedSessions(pipeline::LoopOptions& options, int run) {
+  std::shared_ptr<behavior::Behavior> model = options.behavior;
+  auto current = [this, run]() -> std::shared_ptr<SessionRunner> {
+    std::lock_guard lock(mutex_);
+    return runner_ && runnerRun_ <= run ? runner_ : nullptr;
+  };
+  options.hooks.onEvents = [current, model](const pipeline::FrameEvents& f) {
+    if (auto r = current()) r->onEvents(f, model.get());
+  };
+  options.hooks.onPresentedFrame = [current, live = liveView_](const PresentedFrame& f) {
+    live->offer(CompositedFrame{f.left, f.right, false, f.captureNs, f.sequence});
+    if (auto r = current()) r->onPresented(f);
+  };
+}
+
+std::string Daemon::startStudySession(const json::Json& request, const std::string& participant) {
+  SessionConfig c;
+  c.participant = participant;
+  c.group = json::getString(request, "group").value_or("");
+  c.where = "start-session";
+  std::shared_ptr<behavior::Behavior> model;
+  SessionVideoSetup video;
+  bool modelChanged = false;
+  {
+    std::lock_guard lock(mutex_);
+    if (runner_) return errorReply("session '" + status_.session + "' is running; stop it first");
+    c.studyFile = json::getString(request, "study").value_or(defaultStudy_);
+    c.studyDir = json::getString(request, "dir").value_or(defaultStudyDir_);
+    c.model = modelDescription_;
+    model = model_, video = video_;
+    modelChanged = modelWatch_ && modelWatch_->changed();
+  }
+  if (c.studyFile.empty()) return errorReply("start-session: no study (give \"study\", or session.study in the config)");
+  if (c.group.empty()) return errorReply("start-session with a study needs \"group\"");
+  const bool askedStudy = request.contains("study");
+  if (askedStudy) {
+    auto study = confined(c.studyFile, "start-session \"study\"", true);
+    if (!study) return errorReply(study.error().message);
+    c.studyFile = *study;
+  }
+  if (request.contains("dir")) {  // written to: relative to --out, as prepareSession takes it
+    const std::filesystem::path dir(c.studyDir);
+    auto inside = confined(dir.is_absolute() ? c.studyDir : args_.out + "/" + c.studyDir, "start-session \"dir\"", false);
+    if (!inside) return errorReply(inside.error().message);
+    c.studyDir = *inside;
+  }
+  auto a = prepareSession(c, args_.config, args_.out, model.get(), video);
+  if (!a) return askedStudy ? unreadable(a.error(), c.studyFile, "not a valid study for this session") : errorReply(a.error().message);
+  {
+    std::lock_guard lock(mutex_);
+    runner_ = a->runner;
+    runnerRun_ = modelChanged ? currentRun_ + 1 : currentRun_;
+    status_.session = participant;
+  }
+  if (modelChanged) {
+    log::get("daemon")->info("the model changed on disk: session '{}' starts on it after a reload", participant);
+    reload_ = true;
+  }
+  return okReply({{"session", participant}, {"dir", a->sessionDir}, {"model_reloaded", modelChanged}});
+}
+
+std::string Daemon::sessionOperator(const std::string& cmd, const json::Json& request) {
+  study::OperatorCommand c;
+  c.cmd = cmd;
+  c.note = json::getString(request, "note").value_or("");
+  if (cmd == "answer") {
+    const auto q = json::getString(request, "questionnaire"), item = json::getString(request, "item");
+    const auto v = request.find("value");
+    if (!q || !item || v == request.end() || !v->is_number())
+      return errorReply("answer needs \"questionnaire\", \"item\" and a number \"value\"");
+    c.questionnaire = *q, c.item = *item, c.value = v->get<double>();
+  }
+  c.type = json::getString(request, "type").value_or("");
+  if (cmd == "edit-mark") {
+    const auto m = request.find("mark");
+    if (m == request.end() || !m->is_number_integer() || c.note.empty())
+      return errorReply("edit-mark needs \"mark\" (a mark's number) and \"note\"");
+    c.mark = m->get<std::int64_t>();
+  }
+  std::lock_guard lock(mutex_);
+  if (!runner_) return errorReply(cmd + ": no study session is running");
+  if (auto s = runner_->check(c); !s) return errorReply(s.error().message);
+  const std::int64_t mark = runner_->post(c);
+  json::Json reply = {{"queued", cmd}};  // applied at the next frame, on the loop's thread
+  if (mark >= 0) reply["mark"] = mark;
+  return okReply(reply);
+}
+
+std::string Daemon::stopStudySession(const std::string& status) {
+  std::shared_ptr<SessionRunner> runner;
+  {
+    std::lock_guard lock(mutex_);
+    runner = runner_;
+  }
+  if (!runner) return errorReply("no session is running");
+  runner->requestEnd(status);
+  for (int i = 0; i < 500 && !runner->finished(); ++i) {
+    bool fed = false;
+    {
+      std::lock_guard lock(mutex_);
+      fed = pipelineRunning_ && runnerRun_ <= currentRun_;
+    }
+    if (!fed) {
+      runner->finish(status);  // no loop feeds it: ended here
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (!runner->finished()) return errorReply("the session did not end within 5 s: it ends with the next frame");
+  auto outcome = runner->outcome();
+  std::lock_guard lock(mutex_);
+  runner_.reset();
+  status_.session.clear();
+  if (!outcome) return errorReply(outcome.error().message);
+  return okReply({{"summary", runner->dir() + "/session.json"}, {"tasks", (*outcome)["tasks"]}});
+}
+
+}  // namespace imp::app
