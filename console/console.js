@@ -189,7 +189,9 @@ function wire() {
   });
   $('start-form').addEventListener('submit', (e) => {
     e.preventDefault();
-    send({ cmd: 'start-session', name: $('participant').value.trim(), group: $('group').value });
+    // raw only when ticked: unticked leaves the daemon's session.raw to decide.
+    const raw = $('raw').checked ? { raw: true } : {};
+    send({ cmd: 'start-session', name: $('participant').value.trim(), group: $('group').value, ...raw });
   });
   $('next').addEventListener('click', () => send({ cmd: 'next-task' }));
   $('abort').addEventListener('click', () => send({ cmd: 'abort-task' }));

@@ -49,6 +49,11 @@ Command addCtlCommand(CLI::App& app) {
     sub->fallthrough();  // --socket and --json after the request too
     for (const control::RequestField& f : kind.fields) {
       const std::string cmd(kind.cmd), field(f.name);
+      if (f.kind == control::RequestField::Kind::Flag) {
+        sub->add_flag_function("--" + std::string(f.option),
+                               [args, cmd, field](std::int64_t) { args->values[cmd][field] = "true"; }, std::string(f.help));
+        continue;
+      }
       auto* o = sub->add_option_function<std::string>(
           "--" + std::string(f.option), [args, cmd, field](const std::string& v) { args->values[cmd][field] = v; },
           std::string(f.help));

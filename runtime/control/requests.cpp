@@ -14,7 +14,8 @@ constexpr std::array kStartSession{
     RequestField{K::Text, "name", "participant", true, "participant id (a folder name)"},
     RequestField{K::Text, "study", "study", false, "study file (default: the config's session.study)"},
     RequestField{K::Text, "group", "group", false, "the participant's group (needed with a study)"},
-    RequestField{K::Text, "dir", "dir", false, "where the study's sessions go, under --out"}};
+    RequestField{K::Text, "dir", "dir", false, "where the study's sessions go, under --out"},
+    RequestField{K::Flag, "raw", "raw", false, "also record raw/ (frames and input events) for imp replay"}};
 constexpr std::array kMark{RequestField{K::Text, "type", "type", false, "a marker type of the study file (markers:)"},
                            RequestField{K::Text, "note", "note", false, "what the observer saw"}};
 constexpr std::array kEditMark{RequestField{K::Integer, "mark", "mark", true, "the mark's number (the reply to mark)"},
@@ -41,6 +42,11 @@ const std::array kRequests{
 Result<json::Json> parseValue(const RequestField& f, std::string_view cmd, std::string_view text) {
   const std::string where = std::string(cmd) + ": \"" + std::string(f.name) + "\": ";
   if (f.kind == K::Text) return json::Json(std::string(text));
+  if (f.kind == K::Flag) {
+    if (text != "true" && text != "false")
+      return fail(ErrorCode::InvalidArgument, where + "expected true or false, not '" + std::string(text) + "'");
+    return json::Json(text == "true");
+  }
   if (f.kind == K::Integer) {
     long long v = 0;
     auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
@@ -57,10 +63,14 @@ Result<json::Json> parseValue(const RequestField& f, std::string_view cmd, std::
 
 Status checkKind(const RequestField& f, std::string_view cmd, const json::Json& v) {
   const bool ok = f.kind == K::Text      ? v.is_string()
+                  : f.kind == K::Flag    ? v.is_boolean()
                   : f.kind == K::Integer ? v.is_number_integer() && v.get<long long>() >= 0
                                          : v.is_number() && std::isfinite(v.get<double>());
   if (ok) return {};
-  const char* expected = f.kind == K::Text ? "a string" : f.kind == K::Integer ? "a whole number >= 0" : "a number";
+  const char* expected = f.kind == K::Text      ? "a string"
+                         : f.kind == K::Flag    ? "true or false"
+                         : f.kind == K::Integer ? "a whole number >= 0"
+                                                : "a number";
   return fail(ErrorCode::InvalidArgument,
               std::string(cmd) + ": \"" + std::string(f.name) + "\": expected " + expected + ", not " + json::kindOf(v));
 }

@@ -14,7 +14,7 @@
 namespace imp::control {
 
 struct RequestField {
-  enum class Kind { Text, Number, Integer } kind = Kind::Text;
+  enum class Kind { Text, Number, Integer, Flag } kind = Kind::Text;  // Flag: true or false, `--option` alone
   std::string_view name;    // the JSON member
   std::string_view option;  // `imp ctl`'s option (without "--")
   bool required = false;
