@@ -283,6 +283,9 @@ imp_test(media_test SOURCES media_test.cpp LIBS imp_media imp_core opencv_imgpro
 # `imp ctl` (issue 28): the request table and the client alone, then against a real daemon.
 imp_test(ctl_test SOURCES ctl_test.cpp LIBS imp_control imp_core LABELS threads)
 add_dependencies(ctl_test imp)
+# Raw recording in daemon sessions (issue 27): a session with --raw replayed by `imp replay`.
+imp_test(daemon_replay_test SOURCES daemon_replay_test.cpp LIBS imp_core)
+add_dependencies(daemon_replay_test imp)
 
 # The web console (issue 28): its HTTP surface, and the operator's and an observer's pages in
 # headless chromium (chromium-driver, python3-selenium); the screenshot is left in the build dir.

@@ -91,6 +91,7 @@ class Daemon {
   int runnerRun_ = 0, currentRun_ = 0;
   bool pipelineRunning_ = false;
   std::string defaultStudy_, defaultStudyDir_;  // the config's session.study and session.dir
+  bool defaultRaw_ = false;                     // and session.raw
   std::string modelDescription_;                // the running config's model, for the timeline
   std::shared_ptr<behavior::Behavior> model_;  // the running run's, for checking a study against
   double cameraFps_ = 30;

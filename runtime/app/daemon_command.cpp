@@ -234,6 +234,8 @@ std::string Daemon::statusReply() {
   if (!status_.error.empty()) fields["error"] = status_.error;
   if (runner_)
     if (auto failing = runner_->writeFailure()) fields["session_error"] = "the timeline is losing lines: " + *failing;
+  if (runner_ && !fields.contains("session_error"))
+    if (auto failing = runner_->rawFailure()) fields["session_error"] = *failing;
   fields["session_dir"] = runner_ ? json::Json(runner_->dir()) : json::Json(nullptr);
   fields["study"] = runner_ ? json::Json(runner_->studyFile()) : defaultStudy_.empty() ? json::Json(nullptr) : json::Json(defaultStudy_);
   fields["run"] = currentRun_;  // the pipeline run: a reload starts the next, and its health anew
@@ -304,6 +306,7 @@ void Daemon::watchModel(const ParamNode& config) {
   if (const ParamNode* study = config.find("session")) {
     if (auto f = study->get<std::string>("study"); f) defaultStudy_ = config::resolveRelative(study->file(), *f);
     if (auto d = study->get<std::string>("dir"); d) defaultStudyDir_ = *d;
+    defaultRaw_ = study->getOr<bool>("raw", false).value_or(false);
   }
   modelDescription_ = modelOf(config);
   if (path.empty()) return modelWatch_.reset();

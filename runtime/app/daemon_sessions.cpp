@@ -4,7 +4,10 @@
 // daemon_command.cpp, where the pipeline runs: a session starts and ends while it runs on.
 #include <chrono>
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <thread>
+#include <utility>
 
 #include "runtime/app/control_server.hpp"
 #include "runtime/app/daemon.hpp"
@@ -14,12 +17,27 @@
 #include "runtime/pipeline/run_stats.hpp"
 
 namespace imp::app {
+namespace {
+
+// start-session's "raw": true or false, else `byDefault` (the config's session.raw); nullopt
+// when it is something else.
+std::optional<bool> rawAsked(const json::Json& request, bool byDefault) {
+  const auto it = request.find("raw");
+  if (it == request.end()) return byDefault;
+  if (!it->is_boolean()) return std::nullopt;
+  return it->get<bool>();
+}
+
+}  // namespace
+
 std::string Daemon::startSession(const json::Json& request) {
   const auto name = json::getString(request, "name");
   if (!name || !validParticipantId(*name))
     return errorReply("start-session needs \"name\": 1 to 64 bytes, no '/', no control characters, not starting "
                       "with '.' (it names a file)");
   if (!status_.session.empty()) return errorReply("session '" + status_.session + "' is running; stop it first");
+  if (rawAsked(request, false) != false)  // `imp replay` needs a study's timeline to compare
+    return errorReply("start-session: \"raw\" records a study session: give \"study\" and \"group\"");
   // A participant's results are never written over (issue 30: a second p1 replaced p1.json).
   std::error_code ec;
   if (const std::string kept = args_.out + "/sessions/" + *name + ".json"; std::filesystem::exists(kept, ec))
@@ -79,12 +97,19 @@ void Daemon::feedSessions(pipeline::LoopOptions& options, int run) {
     std::lock_guard lock(mutex_);
     return runner_ && runnerRun_ <= run ? runner_ : nullptr;
   };
-  options.hooks.onEvents = [current, model](const pipeline::FrameEvents& f) {
-    if (auto r = current()) r->onEvents(f, model.get());
+  // The runner this frame's onEvents fed gets its camera frame, even where a stop-session
+  // let go of it in between (both on the loop's thread).
+  auto fed = std::make_shared<std::shared_ptr<SessionRunner>>();
+  options.hooks.onEvents = [current, model, fed](const pipeline::FrameEvents& f) {
+    *fed = current();
+    if (*fed) (*fed)->onEvents(f, model.get());
   };
   options.hooks.onPresentedFrame = [current, live = liveView_](const PresentedFrame& f) {
     live->offer(CompositedFrame{f.left, f.right, false, f.captureNs, f.sequence});
     if (auto r = current()) r->onPresented(f);
+  };
+  options.hooks.onCameraFrame = [fed](const pipeline::CameraFrame& f) {
+    if (auto r = std::exchange(*fed, nullptr)) r->onCameraFrame(f);
   };
 }
 
@@ -101,6 +126,15 @@ std::string Daemon::startStudySession(const json::Json& request, const std::stri
     if (runner_) return errorReply("session '" + status_.session + "' is running; stop it first");
     c.studyFile = json::getString(request, "study").value_or(defaultStudy_);
     c.studyDir = json::getString(request, "dir").value_or(defaultStudyDir_);
+    const std::optional<bool> raw = rawAsked(request, defaultRaw_);
+    if (!raw) return errorReply("start-session: \"raw\": expected true or false");
+    c.raw = *raw;
+    // `imp replay` rebuilds the pipeline from the run config the timeline names: one that
+    // load-prototype overrides would replay another prototype.
+    if (c.raw && prototypeOverride_)
+      return errorReply("start-session: raw: the prototype load-prototype gave (" + *prototypeOverride_ +
+                        ") is not the one " + args_.config + " names, so imp replay could not rebuild this " +
+                        "session's pipeline: put it in the config and reload, or start without raw");
     c.model = modelDescription_;
     model = model_, video = video_;
     modelChanged = modelWatch_ && modelWatch_->changed();
@@ -158,6 +192,7 @@ std::string Daemon::sessionOperator(const std::string& cmd, const json::Json& re
   const std::int64_t mark = runner_->post(c);
   json::Json reply = {{"queued", cmd}};  // applied at the next frame, on the loop's thread
   if (mark >= 0) reply["mark"] = mark;
+  if (auto failing = runner_->rawFailure()) reply["session_error"] = *failing;  // the session goes on
   return okReply(reply);
 }
 
@@ -169,7 +204,7 @@ std::string Daemon::stopStudySession(const std::string& status) {
   }
   if (!runner) return errorReply("no session is running");
   runner->requestEnd(status);
-  for (int i = 0; i < 500 && !runner->finished(); ++i) {
+  for (int i = 0; i < 500 && !(runner->finished() && runner->rawSettled()); ++i) {
     bool fed = false;
     {
       std::lock_guard lock(mutex_);
@@ -187,7 +222,9 @@ std::string Daemon::stopStudySession(const std::string& status) {
   runner_.reset();
   status_.session.clear();
   if (!outcome) return errorReply(outcome.error().message);
-  return okReply({{"summary", runner->dir() + "/session.json"}, {"tasks", (*outcome)["tasks"]}});
+  json::Json reply = {{"summary", runner->dir() + "/session.json"}, {"tasks", (*outcome)["tasks"]}};
+  if (auto failing = runner->rawFailure()) reply["session_error"] = *failing;
+  return okReply(reply);
 }
 
 }  // namespace imp::app
