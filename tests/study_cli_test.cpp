@@ -72,6 +72,34 @@ TEST(StudyCli, BadInputExitsTwoNamingFileAndLine) {
   fs::remove_all(dir);
 }
 
+// Issue 30 (D5): the report reads the timelines against STUDY_DIR/study.yaml - an answer off
+// its scale exits 2 naming file:line, a task or item the study lacks is a warning and is
+// left out of the tables.
+TEST(StudyCli, ReportChecksTheTimelinesAgainstTheStudyFile) {
+  const auto dir = imp::test::freshDir("imp_study_cli_scope");
+  std::ofstream(dir / "study.yaml") << "study: s\ntasks:\n  - {id: t1, title: One}\n"
+                                       "questionnaires:\n  - id: sus\n    scale: {min: 0, max: 5}\n"
+                                       "    items:\n      - {id: q1, text: Easy}\n";
+  auto lines = imp::test::timelineLines({"p1", "A", {{"t1", "success", 20, 0}, {"t9", "success", 3, 0}},
+                                         {{"q1", 4}, {"nosuch", 3}}});
+  imp::test::writeTimeline(dir, "p1", lines);
+  auto r = runImp("study report " + dir.string() + " --json");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("timeline.jsonl:5: task 't9' is not in the study (t1)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("timeline.jsonl:9: answer: questionnaire 'sus' has no item 'nosuch'"), std::string::npos);
+  std::ifstream csv(dir / "report/questionnaires.csv");
+  const std::string text((std::istreambuf_iterator<char>(csv)), {});
+  EXPECT_EQ(text.find("nosuch"), std::string::npos) << text;
+  EXPECT_NE(text.find("q1"), std::string::npos) << text;
+  lines[7] = R"({"seq": 8, "kind": "answer", "questionnaire": "sus", "item": "q1", "value": 99})";
+  imp::test::writeTimeline(dir, "p1", lines);
+  auto bad = runImp("study report " + dir.string());
+  EXPECT_EQ(bad.exitCode, 2) << bad.output;
+  EXPECT_NE(bad.output.find("timeline.jsonl:8: answer: value 99 is outside the scale 0..5 of sus.q1"),
+            std::string::npos) << bad.output;
+  fs::remove_all(dir);
+}
+
 TEST(StudyCli, UnwritableOutExitsOne) {
   const auto dir = imp::test::freshDir("imp_study_cli_out");
   imp::test::writeStudy(dir, imp::test::smallStudy());

@@ -194,6 +194,42 @@ TEST(StudyReport, SessionsThatAreNotTheStudysAreExcludedByName) {
   fs::remove_all(dir);
 }
 
+// Issue 30 (D5): an answer of 99 on a 0..5 scale, a task and an item the study does not
+// have all entered the tables. Off the scale is an error naming file:line; the unknown task
+// and item are warnings naming file:line, and their lines are left out.
+TEST(TimelineReader, AnswersOffTheScaleAndIdsNotInTheStudyAreCaught) {
+  const auto dir = imp::test::freshDir("imp_study_scope");
+  const std::string path = (dir / "sessions/p1/timeline.jsonl").string();
+  StudyScope scope;
+  scope.tasks = std::vector<std::string>{"t1"};
+  Questionnaire sus;
+  sus.id = "sus";
+  sus.items = {{"q1", "easy"}};
+  scope.questionnaires = std::vector<Questionnaire>{sus};
+  auto lines = imp::test::timelineLines({"p1", "A", {{"t1", "success", 20, 0}, {"t9", "success", 3, 0}},
+                                         {{"q1", 4}, {"nosuch", 3}}});
+  imp::test::writeTimeline(dir, "p1", lines);
+  std::vector<std::string> warnings;
+  auto r = readTimeline(path, warnings, scope);
+  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_EQ(r->tasks.size(), 1u);
+  EXPECT_EQ(r->tasks[0].task, "t1");
+  ASSERT_EQ(r->answers.size(), 1u);
+  EXPECT_EQ(r->answers[0].item, "q1");
+  EXPECT_TRUE(mentions(warnings, path + ":5: task 't9' is not in the study (t1): left out")) << warnings.size();
+  EXPECT_TRUE(mentions(warnings, path + ":7: task 't9' is not in the study"));
+  EXPECT_TRUE(mentions(warnings, path + ":9: answer: questionnaire 'sus' has no item 'nosuch': left out"));
+  EXPECT_TRUE(r->notEnded.empty());
+  lines[7] = R"({"seq": 8, "kind": "answer", "questionnaire": "sus", "item": "q1", "value": 99})";
+  imp::test::writeTimeline(dir, "p1", lines);
+  r = readTimeline(path, warnings, scope);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().message, path + ":8: answer: value 99 is outside the scale 0..5 of sus.q1");
+  auto unchecked = readTimeline(path, warnings);
+  EXPECT_TRUE(unchecked) << "without a study nothing is checked against one";
+  fs::remove_all(dir);
+}
+
 TEST(TimelineReader, AStudyDirWithoutSessionsIsAnError) {
   const auto dir = imp::test::freshDir("imp_study_none");
   auto r = readStudyResults(dir.string());

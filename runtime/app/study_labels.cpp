@@ -26,8 +26,17 @@ study::ReportLabels reportLabels(const std::string& studyFile, std::string& warn
   }
   if (const ParamNode* groups = root->find("groups"); groups && groups->isList())
     for (const ParamNode& g : groups->items()) labels.groups.push_back({text(g, "id"), text(g, "name")});
-  if (const ParamNode* tasks = root->find("tasks"); tasks && tasks->isList())
-    for (const ParamNode& t : tasks->items()) labels.tasks.push_back({text(t, "id"), text(t, "title")});
+  if (const ParamNode* tasks = root->find("tasks"); tasks && tasks->isList()) {
+    labels.scope.tasks.emplace();
+    for (const ParamNode& t : tasks->items()) {
+      labels.tasks.push_back({text(t, "id"), text(t, "title")});
+      labels.scope.tasks->push_back(labels.tasks.back().id);
+    }
+  }
+  if (auto questionnaires = study::parseQuestionnaireSection(*root))
+    labels.scope.questionnaires = std::move(*questionnaires);
+  else
+    warning = questionnaires.error().message + " (answers are not checked against the study)";
   if (const ParamNode* ps = root->find("participants"); ps && ps->isMap())
     for (const auto& [group, list] : ps->members())
       if (list.isList())
@@ -41,12 +50,12 @@ study::ReportLabels reportLabels(const std::string& studyFile, std::string& warn
 }
 
 int reportStudy(const std::string& studyDir, const std::string& outDir, double alpha, bool json, study::ErrorCount errors) {
-  auto results = study::readStudyResults(studyDir);
-  if (!results) return reportError(results.error(), exitCodeFor(results.error()));
-  for (const std::string& w : results->warnings) std::cerr << "imp study report: warning: " << w << "\n";
   std::string warning;
   const study::ReportLabels labels = reportLabels(studyDir + "/study.yaml", warning);
   if (!warning.empty()) std::cerr << "imp study report: warning: " << warning << "\n";
+  auto results = study::readStudyResults(studyDir, labels.scope);
+  if (!results) return reportError(results.error(), exitCodeFor(results.error()));
+  for (const std::string& w : results->warnings) std::cerr << "imp study report: warning: " << w << "\n";
   const study::StudyReport report = study::analyzeStudy(*results, labels, alpha, errors);
   const std::string out = outDir.empty() ? (std::filesystem::path(studyDir) / "report").string() : outDir;
   if (auto s = study::writeReport(report, studyDir, out); !s) return reportError(s.error(), kExitFailure);

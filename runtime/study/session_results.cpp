@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 // Reads one timeline line by line; `where` is "file:line: " of the line at hand.
 class TimelineReader {
  public:
-  TimelineReader(const std::string& path, std::vector<std::string>& warnings) : warnings_(warnings) {
+  TimelineReader(const std::string& path, std::vector<std::string>& warnings, const StudyScope& scope)
+      : warnings_(warnings), scope_(scope) {
     session_.timelinePath = path;
     session_.id = fs::path(path).parent_path().filename().string();
   }
@@ -31,10 +32,15 @@ class TimelineReader {
   Status sequence(const Json& j, const std::string& where);
   Status sessionStart(const Json& j, const std::string& where);
   Status taskEnd(const Json& j, const std::string& where);
+  Status taskStart(const Json& j, const std::string& where);
   Status answer(const Json& j, const std::string& where);
+  bool outOfStudy(const std::string& task, const std::string& where);
+  Result<bool> answerInStudy(const std::string& questionnaire, const std::string& item, double value,
+                             const std::string& where);
 
   SessionResult session_;
   std::vector<std::string>& warnings_;
+  const StudyScope& scope_;
   bool started_ = false;
   std::optional<std::int64_t> lastSeq_;  // the seq of the line before, when it had one
   std::map<std::string, int> running_;  // task -> index: started, not ended yet
@@ -104,10 +110,49 @@ Status TimelineReader::sessionStart(const Json& j, const std::string& where) {
   return {};
 }
 
+// A task the study does not have (a timeline of another study, or edited by hand): its
+// lines are said and left out, as analyzeStudy leaves out a session of a group it lacks.
+bool TimelineReader::outOfStudy(const std::string& task, const std::string& where) {
+  if (!scope_.tasks || std::find(scope_.tasks->begin(), scope_.tasks->end(), task) != scope_.tasks->end())
+    return false;
+  std::string ids;
+  for (const std::string& id : *scope_.tasks) ids += (ids.empty() ? "" : ", ") + id;
+  warnings_.push_back(where + "task '" + task + "' is not in the study (" + ids + "): left out of the statistics");
+  return true;
+}
+
+Status TimelineReader::taskStart(const Json& j, const std::string& where) {
+  auto task = stringAt(j, "task", where);
+  if (!task) return std::unexpected(task.error());
+  const auto index = j.find("index");
+  if (index != j.end() && !(index->is_number_integer() && index->get<std::int64_t>() >= 0 &&
+                            index->get<std::int64_t>() <= kMaxTimelineNumber))
+    return keyError(j, "index", "a whole number in [0, 1e6]", where);
+  if (outOfStudy(*task, where)) return {};
+  indexOf_[*task] = index != j.end() ? index->get<int>() : 0;
+  running_[*task] = indexOf_[*task];
+  return {};
+}
+
+// Whether an answer counts: false (with a warning) for an item the study does not have; a
+// value off the item's scale is an error, the same check the daemon makes before it queues one.
+Result<bool> TimelineReader::answerInStudy(const std::string& questionnaire, const std::string& item, double value,
+                                           const std::string& where) {
+  if (!scope_.questionnaires) return true;
+  auto q = answeredQuestionnaire(*scope_.questionnaires, questionnaire, item);
+  if (!q) {
+    warnings_.push_back(where + q.error().message + ": left out of the statistics");
+    return false;
+  }
+  if (auto s = checkOnScale(**q, item, value); !s) return fail(ErrorCode::InvalidArgument, where + s.error().message);
+  return true;
+}
+
 Status TimelineReader::taskEnd(const Json& j, const std::string& where) {
   auto text = stringsAt(j, {"task", "outcome"}, where);
   if (!text) return std::unexpected(text.error());
   const std::string& task = (*text)[0];
+  if (outOfStudy(task, where)) return {};
   // An end with no start before it has no time to stand on (issue 30: it was counted, and
   // the task's later start then warned "not ended").
   if (!indexOf_.count(task))
@@ -144,6 +189,9 @@ Status TimelineReader::answer(const Json& j, const std::string& where) {
   if (!(std::fabs(value->get<double>()) <= kMaxTimelineNumber))
     return fail(ErrorCode::InvalidArgument, where + "answer to " + questionnaire + "/" + item +
                                                 ": \"value\" is out of range, a number in [-1e6, 1e6] expected");
+  auto inStudy = answerInStudy(questionnaire, item, value->get<double>(), where);
+  if (!inStudy) return std::unexpected(inStudy.error());
+  if (!*inStudy) return {};
   auto same = [&](const Answer& a) { return a.questionnaire == questionnaire && a.item == item; };
   if (auto it = std::find_if(session_.answers.begin(), session_.answers.end(), same); it != session_.answers.end()) {
     warnings_.push_back(where + "item " + questionnaire + "/" + item + " answered again: the last answer counts");
@@ -176,17 +224,7 @@ Status TimelineReader::line(const Json& j, const std::string& where) {
   if (!kind) return std::unexpected(kind.error());
   if (*kind == "session_start") return sessionStart(j, where);
   if (!started_) return fail(ErrorCode::InvalidArgument, where + *kind + " before the session_start line");
-  if (*kind == "task_start") {
-    auto task = stringAt(j, "task", where);
-    if (!task) return std::unexpected(task.error());
-    const auto index = j.find("index");
-    if (index != j.end() && !(index->is_number_integer() && index->get<std::int64_t>() >= 0 &&
-                              index->get<std::int64_t>() <= kMaxTimelineNumber))
-      return keyError(j, "index", "a whole number in [0, 1e6]", where);
-    indexOf_[*task] = index != j.end() ? index->get<int>() : 0;
-    running_[*task] = indexOf_[*task];
-    return {};
-  }
+  if (*kind == "task_start") return taskStart(j, where);
   if (*kind == "task_end") return taskEnd(j, where);
   if (*kind == "answer") return answer(j, where);
   if (*kind == "mark" && j.contains("type") && j["type"].is_string()) {
@@ -261,10 +299,11 @@ Result<TimelineLines> readTimelineLines(const std::string& path) {
   return t;
 }
 
-Result<SessionResult> readTimeline(const std::string& path, std::vector<std::string>& warnings) {
+Result<SessionResult> readTimeline(const std::string& path, std::vector<std::string>& warnings,
+                                   const StudyScope& scope) {
   auto t = readTimelineLines(path);
   if (!t) return std::unexpected(t.error());
-  TimelineReader reader(path, warnings);
+  TimelineReader reader(path, warnings, scope);
   for (std::size_t i = 0; i < t->lines.size(); ++i)
     if (auto s = reader.line(t->lines[i], path + ":" + std::to_string(t->numbers[i]) + ": "); !s)
       return std::unexpected(s.error());
@@ -274,7 +313,7 @@ Result<SessionResult> readTimeline(const std::string& path, std::vector<std::str
   return reader.finish(path);
 }
 
-Result<StudyResults> readStudyResults(const std::string& studyDir) {
+Result<StudyResults> readStudyResults(const std::string& studyDir, const StudyScope& scope) {
   const fs::path sessions = fs::path(studyDir) / "sessions";
   std::error_code ec;
   if (!fs::is_directory(sessions, ec))
@@ -292,7 +331,7 @@ Result<StudyResults> readStudyResults(const std::string& studyDir) {
       study.warnings.push_back(folder.string() + ": no timeline.jsonl: not a session, skipped");
       continue;
     }
-    auto session = readTimeline(timeline.string(), study.warnings);
+    auto session = readTimeline(timeline.string(), study.warnings, scope);
     if (!session) return std::unexpected(session.error());
     study.sessions.push_back(std::move(*session));
   }

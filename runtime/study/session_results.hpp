@@ -9,6 +9,7 @@
 
 #include "hal/result.hpp"
 #include "runtime/core/json.hpp"
+#include "runtime/study/study_file.hpp"
 
 namespace imp::study {
 
@@ -53,6 +54,16 @@ struct StudyResults {
   std::vector<std::string> warnings;    // "file:line: ..." or "session X: ..."
 };
 
+// What the study defines, that each timeline line is checked against where it is read:
+// a task or a questionnaire item the study does not have is a warning naming file:line and
+// the line is left out of the statistics (as a session of a group the study lacks is);
+// an answer off its item's scale is an error naming file:line. Unset: not checked (a study
+// folder without a readable study.yaml).
+struct StudyScope {
+  std::optional<std::vector<std::string>> tasks;
+  std::optional<std::vector<Questionnaire>> questionnaires;
+};
+
 // A timeline's JSON lines with their line numbers (blank lines left out). Lines are appended
 // one by one, so only the last can be cut by a kill: a torn last line is left out, its parse
 // error in `tornLastLine`; a line that does not parse anywhere else is an error naming file:line.
@@ -65,9 +76,10 @@ struct TimelineLines {
 Result<TimelineLines> readTimelineLines(const std::string& path);
 
 // One timeline. `warnings` gets what was skipped (a torn last line, a repeated answer).
-Result<SessionResult> readTimeline(const std::string& path, std::vector<std::string>& warnings);
+Result<SessionResult> readTimeline(const std::string& path, std::vector<std::string>& warnings,
+                                   const StudyScope& scope = {});
 // Every STUDY_DIR/sessions/*/timeline.jsonl; a session folder without one is a warning.
 // The tasks some sessions ended and others did not are reported as warnings too.
-Result<StudyResults> readStudyResults(const std::string& studyDir);
+Result<StudyResults> readStudyResults(const std::string& studyDir, const StudyScope& scope = {});
 
 }  // namespace imp::study

@@ -464,22 +464,37 @@ Result<Study> parseStudy(const ParamNode& root) {
   return study;
 }
 
-Status checkAnswer(const std::vector<Questionnaire>& questionnaires, const std::string& questionnaire,
-                   const std::string& item, double value) {
+Result<const Questionnaire*> answeredQuestionnaire(const std::vector<Questionnaire>& questionnaires,
+                                                   const std::string& questionnaire, const std::string& item) {
   std::string ids;
   for (const Questionnaire& q : questionnaires) {
     ids += (ids.empty() ? "" : ", ") + q.id;
     if (q.id != questionnaire) continue;
     if (std::none_of(q.items.begin(), q.items.end(), [&](const QuestionItem& i) { return i.id == item; }))
-      return fail(ErrorCode::InvalidArgument, "answer: questionnaire '" + q.id + "' has no item '" + item + "'");
-    if (!(value >= q.scaleMin && value <= q.scaleMax)) {
-      char range[64];
-      std::snprintf(range, sizeof range, "[%g, %g]", q.scaleMin, q.scaleMax);
-      return fail(ErrorCode::InvalidArgument, "answer: the value must lie on " + q.id + "'s scale " + range);
-    }
-    return {};
+      return fail(ErrorCode::NotFound, "answer: questionnaire '" + q.id + "' has no item '" + item + "'");
+    return &q;
   }
-  return fail(ErrorCode::InvalidArgument, "answer: no questionnaire '" + questionnaire + "' in the study (" + ids + ")");
+  return fail(ErrorCode::NotFound, "answer: no questionnaire '" + questionnaire + "' in the study (" + ids + ")");
+}
+
+Status checkOnScale(const Questionnaire& q, const std::string& item, double value) {
+  if (value >= q.scaleMin && value <= q.scaleMax) return {};
+  char text[160];
+  std::snprintf(text, sizeof text, "answer: value %g is outside the scale %g..%g of ", value, q.scaleMin, q.scaleMax);
+  return fail(ErrorCode::InvalidArgument, text + q.id + "." + item);
+}
+
+Status checkAnswer(const std::vector<Questionnaire>& questionnaires, const std::string& questionnaire,
+                   const std::string& item, double value) {
+  auto q = answeredQuestionnaire(questionnaires, questionnaire, item);
+  if (!q) return fail(ErrorCode::InvalidArgument, q.error().message);
+  return checkOnScale(**q, item, value);
+}
+
+Result<std::vector<Questionnaire>> parseQuestionnaireSection(const ParamNode& root) {
+  Study study;
+  if (auto s = parseQuestionnaires(root, study); !s) return std::unexpected(s.error());
+  return std::move(study.questionnaires);
 }
 
 Result<Study> loadStudy(const std::string& path) {

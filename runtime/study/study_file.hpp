@@ -134,8 +134,17 @@ struct Study {
 Result<Study> loadStudy(const std::string& path);
 // An answer as a session may take it: a questionnaire and item of the study, a value on
 // the questionnaire's scale (issue 30: the daemon queued 99, -1e308 and unknown ids).
+// The daemon refuses any of them; the report (session_results.cpp) leaves an answer to an
+// unknown item out with a warning but stops at a value off the scale, hence the two parts.
+Result<const Questionnaire*> answeredQuestionnaire(const std::vector<Questionnaire>& questionnaires,
+                                                   const std::string& questionnaire, const std::string& item);
+// "answer: value 99 is outside the scale 0..5 of satisfaction.easiness"
+Status checkOnScale(const Questionnaire& q, const std::string& item, double value);
 Status checkAnswer(const std::vector<Questionnaire>& questionnaires, const std::string& questionnaire,
                    const std::string& item, double value);
+// The questionnaires: section alone, as parseStudy checks it: what `imp study report` reads
+// of STUDY_DIR/study.yaml, a copy whose prototype path need not resolve where it lies.
+Result<std::vector<Questionnaire>> parseQuestionnaireSection(const ParamNode& root);
 // `root` is a loaded study file; its prototype path resolves against root.file().
 Result<Study> parseStudy(const ParamNode& root);
 

@@ -31,6 +31,8 @@ struct ReportLabels {
   // given, a session of another group, or of a participant not listed for its group, or a
   // participant's second session, is excluded from the statistics with a warning naming it.
   std::map<std::string, std::vector<std::string>> participants;
+  // The tasks and questionnaires the timelines are read against (readStudyResults).
+  StudyScope scope;
 };
 
 // One measure (completion time, errors, an item's answers) over the groups.
