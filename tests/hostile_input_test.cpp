@@ -149,6 +149,27 @@ TEST(HostileInput, CalibrationSizesAndBaselineAreChecked) {
   expectUsageError(e.run(), "T: the baseline between the cameras is 0");
 }
 
+// Issue 30 (D6): the file display's dir: and video: wrote wherever they pointed (/etc, ../..),
+// though the docs put both under --out. Each is refused naming its key.
+TEST(HostileInput, TheFileDisplaysPathsStayUnderOut) {
+  const fs::path outside = fs::temp_directory_path() / ("imp_hostile_outside_" + std::to_string(::getpid()));
+  RunDir d;
+  d.replace("rig.yaml", "dir: frames", "dir: " + outside.string());
+  expectUsageError(d.run(), "rig.devices.display.dir: '" + outside.string() + "' is not relative");
+  RunDir e;
+  e.replace("rig.yaml", "video: frames.avi", "video: ../../outside.avi");
+  expectUsageError(e.run(), "rig.devices.display.video: '../../outside.avi' has a '..' component");
+  RunDir f;
+  fs::create_directories(outside);
+  fs::create_directories(f.dir / "out");
+  fs::create_directory_symlink(outside, f.dir / "out/frames");
+  const Outcome linked = f.run();
+  EXPECT_NE(linked.exitCode, 0) << linked.output;
+  EXPECT_NE(linked.output.find("outside --out"), std::string::npos) << linked.output;
+  EXPECT_TRUE(fs::is_empty(outside)) << "a frame was written through the link";
+  fs::remove_all(outside);
+}
+
 TEST(HostileInput, AModelFileThatIsADirectoryNamesTheKey) {
   RunDir d;
   d.writeRun("render: {model: {file: " + d.dir.string() + "}}\n");

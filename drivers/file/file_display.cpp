@@ -11,21 +11,29 @@
 #include "runtime/core/file_write.hpp"
 #include "runtime/core/image_write.hpp"
 #include "runtime/core/image_mat.hpp"
+#include "runtime/core/out_path.hpp"
 
 namespace imp::drivers {
 namespace {
 
 class FileDisplay final : public Display {
  public:
-  FileDisplay(std::string name, std::string dir, int every, bool sideBySide, std::string video, double videoFps)
-      : life_(std::move(name)), dir_(std::move(dir)), every_(every), sideBySide_(sideBySide), video_(std::move(video)),
-        videoFps_(videoFps) {}
+  FileDisplay(std::string name, std::string outDir, std::string dir, int every, bool sideBySide, std::string video,
+              double videoFps)
+      : life_(std::move(name)), outDir_(std::move(outDir)), dir_(std::move(dir)), every_(every), sideBySide_(sideBySide),
+        video_(std::move(video)), videoFps_(videoFps) {}
 
   DeviceState state() const override { return life_.state(); }
   Status start() override {
     std::error_code ec;
     std::filesystem::create_directories(dir_, ec);
     if (ec) return fail(ErrorCode::Io, "display '" + life_.name() + "': cannot create " + dir_ + ": " + ec.message());
+    const std::string what = "display '" + life_.name() + "'";
+    if (auto s = files::checkResolvesUnder(outDir_, dir_, what + " dir"); !s) return s;
+    if (!video_.empty())
+      if (auto s = files::checkResolvesUnder(outDir_, std::filesystem::path(video_).parent_path().string(), what + " video");
+          !s)
+        return s;
     return life_.toRunning();
   }
   Status stop() override {
@@ -103,6 +111,7 @@ class FileDisplay final : public Display {
   Status write(const std::string& path, const cv::Mat& image) { return files::writeImage(path, image, files::Sync::No); }
 
   Lifecycle life_;
+  std::string outDir_;
   std::string dir_;
   int every_;
   bool sideBySide_;
@@ -134,13 +143,14 @@ Result<std::unique_ptr<Display>> createFileDisplay(const DeviceRequest& request)
   if (*every < 1) return p.at("every").value()->error("must be >= 1");
   if (*layout != "side_by_side" && *layout != "per_eye")
     return p.at("layout").value()->error("expected 'side_by_side' or 'per_eye'");
-  const std::filesystem::path path(*dir);
-  const std::string resolved = path.is_absolute() ? *dir : (std::filesystem::path(request.context.outputDir) / path).string();
-  std::string videoPath;
+  // Both under --out, as the docs say (issue 30: `dir: /etc`, `video: ../../x.avi` wrote outside it).
+  const std::string& out = request.context.outputDir;
+  if (const std::string why = files::notUnderOut(*dir); !why.empty()) return p.at("dir").value()->error(why);
   if (!video->empty())
-    videoPath = std::filesystem::path(*video).is_absolute() ? *video
-                                                            : (std::filesystem::path(request.context.outputDir) / *video).string();
-  return std::make_unique<FileDisplay>(request.name, resolved, *every, *layout == "side_by_side", videoPath, *fps);
+    if (const std::string why = files::notUnderOut(*video); !why.empty()) return p.at("video").value()->error(why);
+  const std::string videoPath = video->empty() ? "" : files::underOut(out, *video);
+  return std::make_unique<FileDisplay>(request.name, out.empty() ? "." : out, files::underOut(out, *dir), *every,
+                                       *layout == "side_by_side", videoPath, *fps);
 }
 
 }  // namespace

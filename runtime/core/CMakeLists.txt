@@ -12,7 +12,7 @@ add_custom_command(
 
 add_library(imp_core STATIC
   log.cpp json.cpp file_write.cpp image_write.cpp file_watch.cpp
-  config_files.cpp yaml_loader.cpp run_config.cpp geometry_params.cpp allowed_roots.cpp csv_file.cpp ${IMP_EMBEDDED_CPP}
+  config_files.cpp yaml_loader.cpp run_config.cpp geometry_params.cpp allowed_roots.cpp csv_file.cpp out_path.cpp ${IMP_EMBEDDED_CPP}
   calibration_io.cpp
   raw_format.cpp behavior_config.cpp
   product/board.cpp product/prototype.cpp product/control_hit.cpp product/product_model.cpp)
