@@ -4,7 +4,9 @@
 
 
 #include <opencv2/imgcodecs.hpp>
+#include <cstdio>
 #include <thread>
+#include <tuple>
 
 #include "runtime/core/calibration_io.hpp"
 #include "runtime/core/config_files.hpp"
@@ -14,6 +16,41 @@ namespace imp::sim {
 namespace {
 
 constexpr const char* kIndexHeader = "sequence,timestamp_left_ns,timestamp_right_ns,dropped_total,left,right";
+
+// The longest pause between two recorded frames a replay takes: far above any camera's
+// period or a reopened camera's gap (seconds), far below what a flipped bit or a spliced
+// row gives (issue 30: 1e17 ns, 3 years, played as "no frame within the timeout ... 4.9e-07
+// fps", naming neither the file nor the line).
+constexpr TimestampNs kMaxFrameGapNs = 60'000'000'000;
+
+std::string duration(double s) {
+  char text[48];
+  if (s < 120) std::snprintf(text, sizeof text, "%.3g s", s);
+  else if (s < 2 * 86400) std::snprintf(text, sizeof text, "%.3g h", s / 3600);
+  else if (s < 2 * 365.25 * 86400) std::snprintf(text, sizeof text, "%.3g days", s / 86400);
+  else std::snprintf(text, sizeof text, "%.3g years", s / (365.25 * 86400));
+  return text;
+}
+
+// Each eye's timestamps grow from row to row, by at most kMaxFrameGapNs.
+Status checkFollows(const RecordedFrame& before, const RecordedFrame& r, const std::string& where) {
+  for (const auto& [name, then, now] : {std::tuple{"timestamp_left_ns", before.timestampLeft, r.timestampLeft},
+                                        std::tuple{"timestamp_right_ns", before.timestampRight, r.timestampRight}}) {
+    if (now <= then)
+      return fail(ErrorCode::InvalidArgument, where + name + " " + std::to_string(now) + " is not after " +
+                                                  std::to_string(then) + " of the row before: timestamps must increase");
+    // Unsigned: the difference of two int64 far apart (a negative row) does not overflow.
+    const std::uint64_t step = static_cast<std::uint64_t>(now) - static_cast<std::uint64_t>(then);
+    if (step > static_cast<std::uint64_t>(kMaxFrameGapNs)) {
+      char gap[48];
+      std::snprintf(gap, sizeof gap, "%g", static_cast<double>(step));
+      return fail(ErrorCode::InvalidArgument, where + name + " jumps by " + gap + " ns (" +
+                                                  duration(static_cast<double>(step) * 1e-9) +
+                                                  ") from the row before; frames more than 60 s apart are refused");
+    }
+  }
+  return {};
+}
 
 }  // namespace
 
@@ -31,6 +68,10 @@ Result<std::vector<RecordedFrame>> readRecordingIndex(const std::string& dir) {
                                                   ": expected 4 integers and 2 file names");
     r.leftFile = f[4];
     r.rightFile = f[5];
+    r.line = row.line;
+    if (!frames.empty())
+      if (auto s = checkFollows(frames.back(), r, path + ":" + std::to_string(row.line) + ": "); !s)
+        return std::unexpected(s.error());
     frames.push_back(std::move(r));
   }
   if (frames.empty()) return fail(ErrorCode::InvalidArgument, path + ": the recording has no frames");
@@ -117,8 +158,10 @@ Result<FrameLease> ReplayCamera::acquire(TimestampNs timeoutNs) {
   if (realtime_) {
     const TimestampNs due = playbackStartNs_ + (r.timestampLeft - frames_.front().timestampLeft);
     const TimestampNs wait = due - monotonicNowNs();
-    if (wait > timeoutNs)
-      return fail(ErrorCode::Timeout, noFrameWithin("camera '" + life_.name() + "'", nsToSeconds(timeoutNs), mode_.fps));
+    if (wait > timeoutNs)  // a pause in the recording (up to a minute): say which row
+      return fail(ErrorCode::Timeout, noFrameWithin("camera '" + life_.name() + "'", nsToSeconds(timeoutNs), mode_.fps) +
+                                          ": " + dir_ + "/index.csv:" + std::to_string(r.line) + " is due in " +
+                                          duration(nsToSeconds(wait)) + " at the recorded pace");
     if (wait > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(wait));
   }
   FramePool::Slot* slot = pool_.take();

@@ -19,9 +19,11 @@ struct RecordedFrame {
   TimestampNs timestampRight = 0;
   std::uint64_t droppedTotal = 0;
   std::string leftFile, rightFile;  // relative to the recording directory
+  int line = 0;                     // in index.csv, for errors
 };
 
-// Parses DIR/index.csv; errors name the file and line.
+// Parses DIR/index.csv; errors name the file and line: a row that does not parse, and
+// timestamps that do not increase or jump by more than a minute (a corrupt row).
 Result<std::vector<RecordedFrame>> readRecordingIndex(const std::string& dir);
 
 class ReplayCamera final : public StereoCamera {

@@ -82,6 +82,29 @@ TEST_F(RecordReplay, CorruptIndexNamesFileAndLine) {
   EXPECT_NE(missing.error().message.find("index.csv"), std::string::npos);
 }
 
+// Issue 30 (D7): 1e17 ns added to a row's timestamps played as "no frame within the
+// timeout ... 4.9e-07 fps", naming neither file nor line; timestamps running backwards passed.
+TEST_F(RecordReplay, TimestampsThatJumpOrGoBackAreRefusedNamingTheLine) {
+  std::filesystem::create_directories(dir_);
+  const std::string header = "sequence,timestamp_left_ns,timestamp_right_ns,dropped_total,left,right\n";
+  std::ofstream(dir_ + "/index.csv") << header << "0,1000000000,1000000100,0,left/0.png,right/0.png\n"
+                                     << "1,1033333333,1033333433,0,left/1.png,right/1.png\n"
+                                     << "2,100000001066666666,100000001066666766,0,left/2.png,right/2.png\n";
+  auto jump = sim::ReplayCamera::open("camera", dir_, false, true, 4);
+  ASSERT_FALSE(jump);
+  EXPECT_EQ(jump.error().message, dir_ + "/index.csv:4: timestamp_left_ns jumps by 1e+17 ns (3.17 years) from the "
+                                         "row before; frames more than 60 s apart are refused");
+  std::ofstream(dir_ + "/index.csv") << header << "0,1000000000,1000000100,0,left/0.png,right/0.png\n"
+                                     << "1,900000000,1033333433,0,left/1.png,right/1.png\n";
+  auto back = sim::readRecordingIndex(dir_);
+  ASSERT_FALSE(back);
+  EXPECT_EQ(back.error().message, dir_ + "/index.csv:3: timestamp_left_ns 900000000 is not after 1000000000 of the "
+                                         "row before: timestamps must increase");
+  std::ofstream(dir_ + "/index.csv") << header << "0,1000000000,1000000100,0,left/0.png,right/0.png\n"
+                                     << "1,60000000000,60000000100,0,left/1.png,right/1.png\n";
+  EXPECT_TRUE(sim::readRecordingIndex(dir_)) << "a pause of 59 s is a recording's, not a corrupt row";
+}
+
 // The glove's presses and the knob's turns come back in the frames they were read in:
 // what a replayed study session needs to press the same controls at the same moments.
 TEST_F(RecordReplay, InputsComeBackWithTheirFrames) {
