@@ -149,6 +149,23 @@ TEST(HostileInput, CalibrationSizesAndBaselineAreChecked) {
   expectUsageError(e.run(), "T: the baseline between the cameras is 0");
 }
 
+// Issue 30 (D8): a baseline in millimetres (-64 for -0.064) or 1e300 was read: stereo
+// tracking failed silently and export-ros wrote Tx = -35839. Every reader refuses it.
+TEST(HostileInput, ABaselineOutsideAnHmdsIsRefused) {
+  for (const char* value : {"-64.", "1e300", "0.005"}) {
+    RunDir d;
+    d.replace("sim-stereo.yaml", "data: [ -0.064, 0., 0. ]", std::string("data: [ ") + value + ", 0., 0. ]");
+    expectUsageError(d.run(), "sim-stereo.yaml: T: the baseline between the cameras is ");
+    expectUsageError(d.run(), "expected |T| in (0.01, 0.5] m");
+    const Outcome ros = runImp("calibrate export-ros --calib " + (d.dir / "sim-stereo.yaml").string() + " --out " +
+                               (d.dir / "ros").string());
+    expectUsageError(ros, "T: the baseline between the cameras is ");
+    EXPECT_FALSE(fs::exists(d.dir / "ros/right.yaml")) << value;
+  }
+  RunDir ok;
+  EXPECT_EQ(ok.run().exitCode, 0) << "the sim rig's 64 mm is an HMD's";
+}
+
 // Issue 30 (D6): the file display's dir: and video: wrote wherever they pointed (/etc, ../..),
 // though the docs put both under --out. Each is refused naming its key.
 TEST(HostileInput, TheFileDisplaysPathsStayUnderOut) {

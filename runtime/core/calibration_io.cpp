@@ -5,6 +5,7 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cstdio>
 #include <sstream>
 
 #include "runtime/core/config_files.hpp"
@@ -212,6 +213,24 @@ Result<StereoCalibration> readMono(const cv::FileStorage& fs, const std::string&
 
 namespace {
 
+// The baseline of an HMD's two cameras: they sit about an eye distance apart (54-74 mm for
+// adults; the sim rig's 64 mm), so (10, 500] mm takes any head-mounted pair with room on
+// both sides. A zero baseline makes every stereo solve singular (each frame lost); one in
+// millimetres typed where metres belong (-64 for -0.064, issue 30) is 1000 times too wide, so
+// stereo tracking failed silently and `calibrate export-ros` wrote Tx = -35839.
+constexpr double kMinBaselineM = 0.01, kMaxBaselineM = 0.5;
+
+Status checkBaseline(const Eigen::Vector3d& T, const std::string& path) {
+  const double b = T.norm();
+  if (b > kMinBaselineM && b <= kMaxBaselineM) return {};
+  char text[200];
+  std::snprintf(text, sizeof text,
+                ": T: the baseline between the cameras is %g mm; expected |T| in (%g, %g] m for an HMD's "
+                "cameras (T is in metres: 0.064 for 64 mm)",
+                b * 1e3, kMinBaselineM, kMaxBaselineM);
+  return fail(ErrorCode::InvalidArgument, path + text);
+}
+
 Result<StereoCalibration> readStereoFrom(const cv::FileStorage& fs, const std::string& path) {
   auto width = readPositiveInt(fs, path, "image_width");
   if (!width) return std::unexpected(width.error());
@@ -230,10 +249,7 @@ Result<StereoCalibration> readStereoFrom(const cv::FileStorage& fs, const std::s
     return fail(ErrorCode::InvalidArgument, path + ": R: not a rotation matrix");
   auto T = readMatrix<3, 1>(fs, path, "T");
   if (!T) return std::unexpected(T.error());
-  // A zero baseline makes every stereo solve singular: the tracker would call each frame lost.
-  if (!(T->norm() > 1e-4))
-    return fail(ErrorCode::InvalidArgument, path + ": T: the baseline between the cameras is " +
-                                                std::to_string(T->norm() * 1e3) + " mm; a stereo rig needs one");
+  if (auto s = checkBaseline(*T, path); !s) return std::unexpected(s.error());
   calib.R = *R;
   calib.T = *T;
   return calib;
