@@ -14,12 +14,12 @@ namespace {
 
 using Bytes = std::vector<std::uint8_t>;
 
-std::uint32_t u32(const Bytes& b, std::size_t at) {
-  return static_cast<std::uint32_t>(b[at]) | static_cast<std::uint32_t>(b[at + 1]) << 8 |
-         static_cast<std::uint32_t>(b[at + 2]) << 16 | static_cast<std::uint32_t>(b[at + 3]) << 24;
-}
 void put32(Bytes& b, std::size_t at, std::uint32_t v) {
   for (int k = 0; k < 4; ++k) b[at + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(v >> (8 * k));
+}
+void append32(Bytes& b, std::uint32_t v) {
+  b.resize(b.size() + 4);
+  put32(b, b.size() - 4, v);
 }
 bool is(const Bytes& b, std::size_t at, const char* fourcc) {
   return at + 4 <= b.size() && std::memcmp(b.data() + at, fourcc, 4) == 0;
@@ -53,9 +53,7 @@ Result<Layout> findLayout(const Bytes& b, const std::string& path) {
   return l;
 }
 
-}  // namespace
-
-Result<AviRecovery> recoverAvi(const std::string& path) {
+Result<Bytes> readRegularFile(const std::string& path) {
   // Reading a folder through a filebuf throws (ios_failure, "Is a directory") instead of
   // failing the stream; a FIFO would block: only a regular file is read (issue 30).
   std::error_code ec;
@@ -65,43 +63,64 @@ Result<AviRecovery> recoverAvi(const std::string& path) {
     return fail(ErrorCode::InvalidArgument, path + ": not a regular file (an AVI file is expected)");
   std::ifstream in(path, std::ios::binary);
   if (!in) return fail(ErrorCode::NotFound, path + ": cannot open");
-  Bytes b((std::istreambuf_iterator<char>(in)), {});
-  auto layout = findLayout(b, path);
+  return Bytes((std::istreambuf_iterator<char>(in)), {});
+}
+
+// The header as it was, then the kept chunks one after another, then their index; the
+// sizes and frame counts the header lacks filled in.
+Bytes rebuilt(const Bytes& b, const Layout& layout, const AviWalk& walk) {
+  Bytes out(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(layout.movi + 4));
+  Bytes index;
+  for (const AviChunk& c : walk.chunks) {
+    // idx1: per frame its id, keyframe flag (every MJPEG frame is one), offset from 'movi', size.
+    index.insert(index.end(), c.id, c.id + 4);
+    append32(index, 0x10);
+    append32(index, static_cast<std::uint32_t>(out.size() - layout.movi));
+    append32(index, c.size);
+    out.insert(out.end(), c.id, c.id + 4);
+    append32(out, c.size);
+    out.insert(out.end(), b.begin() + static_cast<std::ptrdiff_t>(c.data),
+               b.begin() + static_cast<std::ptrdiff_t>(c.data + c.size));
+    if (c.size & 1) out.push_back(0);
+  }
+  put32(out, layout.movi - 4, static_cast<std::uint32_t>(out.size() - layout.movi));  // the 'movi' list
+  out.insert(out.end(), {'i', 'd', 'x', '1'});
+  append32(out, static_cast<std::uint32_t>(index.size()));
+  out.insert(out.end(), index.begin(), index.end());
+  put32(out, 4, static_cast<std::uint32_t>(out.size() - 8));  // RIFF
+  const auto frames = static_cast<std::uint32_t>(walk.chunks.size());
+  if (layout.avih) put32(out, layout.avih + 16, frames);  // dwTotalFrames
+  if (layout.strh) put32(out, layout.strh + 32, frames);  // dwLength
+  if (layout.dmlh) put32(out, layout.dmlh, frames);
+  return out;
+}
+
+}  // namespace
+
+std::string recoveredPath(const std::string& path) {
+  std::filesystem::path p(path);
+  return (p.parent_path() / (p.stem().string() + ".recovered.avi")).string();
+}
+
+Result<AviRecovery> recoverAvi(const std::string& path) {
+  auto b = readRegularFile(path);
+  if (!b) return std::unexpected(b.error());
+  auto layout = findLayout(*b, path);
   if (!layout) return std::unexpected(layout.error());
+  const AviWalk walk = walkAviChunks(*b, layout->movi + 4);
   AviRecovery r;
-  // Walk the frame chunks after 'movi' while they are whole.
-  std::vector<std::pair<std::size_t, std::uint32_t>> chunks;  // offset of the chunk id, data size
-  std::size_t at = layout->movi + 4;
-  while (at + 8 <= b.size()) {
-    if (is(b, at, "idx1")) return r.wasFinalized = true, r;  // closed properly: leave it
-    const std::uint32_t size = u32(b, at + 4);
-    const std::size_t next = at + 8 + size + (size & 1);
-    if (next > b.size() || b[at + 2] != 'd') break;  // cut mid-chunk, or not a video chunk
-    chunks.emplace_back(at, size);
-    at = next;
-  }
-  r.frames = chunks.size();
-  r.bytesCut = b.size() - at;
-  b.resize(at);
-  // idx1: per frame its id, keyframe flag (every MJPEG frame is one), offset from 'movi', size.
-  Bytes index(8 + 16 * chunks.size());
-  std::memcpy(index.data(), "idx1", 4);
-  put32(index, 4, static_cast<std::uint32_t>(16 * chunks.size()));
-  for (std::size_t k = 0; k < chunks.size(); ++k) {
-    std::memcpy(index.data() + 8 + 16 * k, b.data() + chunks[k].first, 4);
-    put32(index, 8 + 16 * k + 4, 0x10);
-    put32(index, 8 + 16 * k + 8, static_cast<std::uint32_t>(chunks[k].first - layout->movi));
-    put32(index, 8 + 16 * k + 12, chunks[k].second);
-  }
-  put32(b, layout->movi - 4, static_cast<std::uint32_t>(b.size() - layout->movi));  // the 'movi' list
-  b.insert(b.end(), index.begin(), index.end());
-  put32(b, 4, static_cast<std::uint32_t>(b.size() - 8));  // RIFF
-  const auto frames = static_cast<std::uint32_t>(chunks.size());
-  if (layout->avih) put32(b, layout->avih + 16, frames);  // dwTotalFrames
-  if (layout->strh) put32(b, layout->strh + 32, frames);  // dwLength
-  if (layout->dmlh) put32(b, layout->dmlh, frames);
-  if (auto s = files::writeAtomically(path, std::string_view(reinterpret_cast<const char*>(b.data()), b.size())); !s)
-    return fail(ErrorCode::Io, path + ": cannot write the mended file: " + s.error().message);
+  r.wasFinalized = walk.finalized;
+  if (walk.finalized) return r;  // closed properly: leave it
+  r.frames = walk.chunks.size();
+  r.bytesCut = walk.tornBytes;
+  r.skipped = walk.skipped;
+  r.unresynced = walk.unresynced;
+  if (r.frames == 0 && !r.skipped.empty()) return r;  // nothing to keep, the original as it was
+  r.writtenTo = r.skipped.empty() ? path : recoveredPath(path);
+  const Bytes out = rebuilt(*b, *layout, walk);
+  if (auto s = files::writeAtomically(r.writtenTo, std::string_view(reinterpret_cast<const char*>(out.data()), out.size()));
+      !s)
+    return fail(ErrorCode::Io, r.writtenTo + ": cannot write the mended file: " + s.error().message);
   return r;
 }
 
