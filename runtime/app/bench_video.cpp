@@ -103,7 +103,7 @@ Result<json::Json> codecsJson(const bench::RecordedFrames& frames, const media::
     media::VideoSettings s = base;
     s.codec = c;
     // Each codec at the quality the station would record with (its default crf), unless told.
-    s.chroma444 = args.chroma == 444 && (c == media::VideoCodec::Vp9 || c == media::VideoCodec::H264);
+    s.chroma444 = args.chroma == 444 && media::hasFullChroma(c);
     s.crf = c == media::VideoCodec::H264 ? (args.h264Crf >= 0 ? args.h264Crf : media::defaultCrf(c))
                                          : (args.crf >= 0 ? args.crf : media::defaultCrf(c));
     const std::string dir = out + "/" + media::toString(c);

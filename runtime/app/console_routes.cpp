@@ -104,8 +104,10 @@ void ConsoleServer::routes() {
   });
   s.Post("/api/request", [this](const httplib::Request& req, httplib::Response& res) {
     // Not a form's type: a page elsewhere cannot post here without a CORS preflight, which this refuses.
+    // application/json, alone or with parameters ("; charset=utf-8"), not application/jsonp.
+    constexpr std::string_view kJson = "application/json";
     const std::string type = req.get_header_value("Content-Type");
-    if (type.rfind("application/json", 0) != 0 || (type.size() > 16 && type[16] != ';' && type[16] != ' '))
+    if (type.rfind(kJson, 0) != 0 || (type.size() > kJson.size() && type[kJson.size()] != ';' && type[kJson.size()] != ' '))
       return jsonReply(res, 415, apiError("a request is sent as application/json", "Content-Type"));
     if (req.body.size() > kMaxBody) return jsonReply(res, 413, apiError(errorText(413), "body"));
     const console::ApiReply r = console::postRequest(req.body, presentsToken(req, token_), dispatch_);
@@ -138,8 +140,7 @@ void ConsoleServer::sessionRoutes() {
       return jsonReply(res, 404, apiError("\"file\": no such video in the session", "file"));
     }
     auto file = std::shared_ptr<int>(new int(fd), [](int* f) { ::close(*f), delete f; });
-    const char* type = path->size() > 4 && path->compare(path->size() - 4, 4, ".mp4") == 0 ? "video/mp4" : "video/webm";
-    res.set_content_provider(static_cast<std::size_t>(st.st_size), type,
+    res.set_content_provider(static_cast<std::size_t>(st.st_size), console::videoMimeType(*path),
                              [file](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
                                std::vector<char> chunk(std::min<std::size_t>(length, 1 << 16));
                                const ssize_t n = ::pread(*file, chunk.data(), chunk.size(), static_cast<off_t>(offset));

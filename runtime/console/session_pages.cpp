@@ -25,13 +25,17 @@ Result<fs::path> sessionDir(const std::string& outDir, const std::string& study,
   return dir;
 }
 
-// What a browser plays: WebM (vp8, vp9) and MP4 (h264); not the MJPEG AVIs.
-bool browserVideo(const fs::path& file) { return file.extension() == ".webm" || file.extension() == ".mp4"; }
+bool browserVideo(const fs::path& file) { return videoMimeType(file.string()) != nullptr; }
 
 const std::set<std::string, std::less<>> kListed = {"session_start", "task_start", "task_end", "error", "mark",
                                                     "mark_note", "answer", "session_end"};
 
 }  // namespace
+
+const char* videoMimeType(const std::string& file) {
+  const fs::path ext = fs::path(file).extension();
+  return ext == ".webm" ? "video/webm" : ext == ".mp4" ? "video/mp4" : nullptr;
+}
 
 json::Json listSessions(const std::string& outDir) {
   std::vector<std::pair<fs::file_time_type, json::Json>> found;

@@ -15,7 +15,11 @@ namespace imp::console {
 json::Json listSessions(const std::string& outDir);
 // {study, participant, events: [timeline lines of the kinds above], videos: [file names]}.
 Result<json::Json> sessionPage(const std::string& outDir, const std::string& study, const std::string& participant);
-// The path of a session's video `file` (a *.webm in its folder), or why not.
+// The path of a session's video `file` (a *.webm or *.mp4 in its folder), or why not.
+// The media type a browser plays a session video as: WebM (vp8, vp9), MP4 (h264); null for
+// anything else (the MJPEG AVIs).
+const char* videoMimeType(const std::string& file);
+
 Result<std::string> sessionVideo(const std::string& outDir, const std::string& study, const std::string& participant,
                                  const std::string& file);
 

@@ -125,8 +125,8 @@ Status StreamEncoder::openCodec(int width, int height) {
   if (c == nullptr || av_->frame == nullptr || av_->packet == nullptr) return fail(ErrorCode::Io, path_ + ": out of memory");
   c->width = width;
   c->height = height;
-  // VP8 has 4:2:0 only (the config refuses 444 for it; settings built in code get 4:2:0).
-  const bool full = settings_.chroma444 && settings_.codec != VideoCodec::Vp8;
+  // The config refuses 444 for a codec without it; settings built in code get 4:2:0 there.
+  const bool full = settings_.chroma444 && hasFullChroma(settings_.codec);
   c->pix_fmt = full ? AV_PIX_FMT_YUV444P : AV_PIX_FMT_YUV420P;
   c->time_base = AVRational{1, 1000};  // milliseconds: the frames keep their own times
   c->framerate = av_d2q(settings_.fps, 1000);

@@ -38,10 +38,8 @@ Result<VideoCodec> parseCodec(const ParamNode& video) {
   return video.find("codec")->error("video.codec: expected vp8, vp9, h264 or mjpeg, got '" + *name + "'");
 }
 
-// VP8 and the MJPEG writer have 4:2:0 only; VP9 has 4:4:4 as profile 1, x264 as High 4:4:4,
-// and those two use it unless told otherwise.
 Result<bool> parseChroma(const ParamNode& video, VideoCodec codec) {
-  const bool full = codec == VideoCodec::Vp9 || codec == VideoCodec::H264;
+  const bool full = hasFullChroma(codec);
   const ParamNode* chroma = video.find("chroma");
   if (chroma == nullptr) return full;
   auto v = chroma->as<int>();
@@ -63,6 +61,8 @@ Status inRange(const ParamNode& video, const char* key, T& value, T lo, T hi, co
 }
 
 }  // namespace
+
+bool hasFullChroma(VideoCodec codec) { return codec == VideoCodec::Vp9 || codec == VideoCodec::H264; }
 
 int defaultCrf(VideoCodec codec) { return codec == VideoCodec::H264 ? kH264DefaultCrf : kVpxDefaultCrf; }
 

@@ -36,6 +36,9 @@ constexpr int kBitrateKbpsMin = 50, kBitrateKbpsMax = 100000;
 // `video.crf` when the config leaves it out: each codec's own scale (docs/video.md says how
 // they were chosen against imp bench video).
 int defaultCrf(VideoCodec codec);
+// Whether the codec has full-size chroma (4:4:4): VP9 (profile 1) and H.264 (High 4:4:4);
+// VP8 and the MJPEG writer have 4:2:0 only. Where it has, it is `video.chroma`'s default.
+bool hasFullChroma(VideoCodec codec);
 
 struct VideoSettings {
   VideoCodec codec = VideoCodec::H264;

@@ -227,14 +227,20 @@ json::Json taskProgressJson(const TaskProgress& p) {
           {"states", states}};
 }
 
+// Every frame on the loop's thread: the task's texts are copied once, as the task starts; each
+// frame only the figures and the verdict change, in buffers kept from the last frame.
 void StudySession::noteProgress(const SessionTask& task, const SessionFrame& now, std::string verdict) {
-  TaskProgress p{task.id, task.instruction, task.successText, now.timeS - taskStartS_, task.timeLimitS, taskErrors_,
-                 std::move(verdict), {}};
+  if (!progress_ || progress_->task != task.id)
+    progress_ = TaskProgress{task.id, task.instruction, task.successText, 0, task.timeLimitS, 0, {}, {}};
+  TaskProgress& p = *progress_;
+  p.elapsedS = now.timeS - taskStartS_;
+  p.errors = taskErrors_;
+  p.successNow = std::move(verdict);
+  p.watched.clear();
   if (now.state != nullptr && now.stateNames != nullptr)
     for (const std::string& name : task.watchedStates)
       for (std::size_t i = 0; i < now.stateNames->size() && i < now.state->values.size(); ++i)
         if ((*now.stateNames)[i] == name) p.watched.emplace_back(name, now.state->values[i]);
-  progress_ = std::move(p);
 }
 
 Status StudySession::end(const std::string& status, const SessionFrame& now) {
