@@ -21,8 +21,9 @@ add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/loop_run.cpp pi
             pipeline/degrade_policy.cpp pipeline/overlay.cpp pipeline/calibration_guide.cpp pipeline/recorder.cpp
             pipeline/raw_recording.cpp pipeline/run_stats.cpp pipeline/state_stage.cpp pipeline/haptic_bodies.cpp
             pipeline/vhmr_stage.cpp pipeline/run_section.cpp
-            pipeline/frame_source.cpp pipeline/calibration_guide_feed.cpp pipeline/scene_capture.cpp pipeline/contact_sheet.cpp)
-target_link_libraries(imp_pipeline PUBLIC imp_hal imp_core imp_tracking imp_interaction imp_behavior imp_render imp_haptics
+            pipeline/frame_source.cpp pipeline/calibration_guide_feed.cpp pipeline/scene_capture.cpp pipeline/contact_sheet.cpp
+            pipeline/session_feed.cpp pipeline/haptic_calibration_run.cpp)
+target_link_libraries(imp_pipeline PUBLIC imp_hal imp_core imp_tracking imp_interaction imp_behavior imp_render imp_haptics imp_study
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 
 # Hand-based interaction (issue 4): key-colour segmentation and fingertip ...
@@ -41,8 +42,8 @@ target_link_libraries(imp_color_calibration PUBLIC imp_hal imp_core imp_vision P
 # (bench/composition.hpp).
 add_library(imp_bench STATIC bench/plot.cpp bench/pose_bound.cpp bench/tracking_bench.cpp bench/hand_alignment.cpp
             bench/detect_bench.cpp bench/vision_bench.cpp bench/vhmr_bench.cpp bench/pipeline_bench.cpp
-            bench/soak_bench.cpp bench/haptics_bench.cpp bench/video_bench.cpp)
-target_link_libraries(imp_bench PUBLIC imp_hal imp_core imp_pipeline imp_haptics imp_media
+            bench/soak_bench.cpp bench/haptics_bench.cpp bench/video_bench.cpp bench/video_bench_run.cpp)
+target_link_libraries(imp_bench PUBLIC imp_hal imp_core imp_pipeline imp_haptics imp_media imp_study
                       PRIVATE imp_tracking imp_vision imp_interaction imp_ibr imp_vhmr imp_render opencv_core
                       opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d opencv_aruco)
 
@@ -106,5 +107,7 @@ target_link_libraries(imp_console PUBLIC imp_hal imp_core imp_control PRIVATE im
 
 # `imp bench console` (issue 28): observers of the web console over HTTP (cpp-httplib's
 # client), apart from imp_bench so that only this bench links the HTTP library.
-add_library(imp_console_bench STATIC bench/console_bench.cpp)
+add_library(imp_console_bench STATIC bench/console_bench.cpp bench/console_bench_run.cpp)
 target_link_libraries(imp_console_bench PUBLIC imp_hal imp_core PRIVATE PkgConfig::IMP_HTTPLIB Threads::Threads)
+# The default run config of the bench: the source tree's config/ (the oven study).
+target_compile_definitions(imp_console_bench PRIVATE IMP_CONSOLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}/console")

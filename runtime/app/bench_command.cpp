@@ -204,8 +204,8 @@ Command addBenchCommand(CLI::App& app) {
               addCommand<faults::FaultMatrixOptions>(*group, faultsOptions, benchFaults),
               addCommand<HapticsBenchOptions>(*group, hapticsOptions, runWithParts<HapticsBenchOptions, runHapticsBench>),
               addCommand<VhmrBenchOptions>(*group, vhmrOptions, runWithParts<VhmrBenchOptions, runVhmrBench>),
-              addCommand<BenchVideoArgs>(*group, addBenchVideo, benchVideo),
-              addCommand<BenchConsoleArgs>(*group, addBenchConsole, benchConsole)});
+              addCommand<VideoBenchOptions>(*group, addBenchVideo, runWithParts<VideoBenchOptions, runVideoBench>),
+              addCommand<ConsoleBenchRun>(*group, addBenchConsole, [](const ConsoleBenchRun& o) { return exitFor(runConsoleBench(o)); })});
 }
 
 }  // namespace imp::app

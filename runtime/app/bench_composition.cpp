@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "runtime/app/calibrate_haptic.hpp"
 #include "runtime/app/command.hpp"
 #include "runtime/app/haptics_setup.hpp"
 #include "runtime/app/rig_builder.hpp"
@@ -56,7 +55,7 @@ Result<bench::HapticCalibrationScore> scoreHapticCalibration(const std::string& 
   const auto* arm = rig->context.find<sim::SimHapticFacts>(sim::kSimHapticKey);  // told by the sim arm
   if (arm == nullptr || !arm->trueBase) return fail(ErrorCode::Internal, "bench haptics: the calibration rig's arm knows no true base");
   const Eigen::Isometry3d truth = *arm->trueBase;
-  auto outcome = runHapticCalibration(*rig, *product->board, {}, 600, [](const std::string&) {});
+  auto outcome = pipeline::runHapticCalibration(*rig, *product->board, {}, 600, [](const std::string&) {}, nullptr, simPace(*rig));
   if (!outcome) return std::unexpected(outcome.error());
   const Eigen::Isometry3d error = truth.inverse() * outcome->fits.T_board_base;
   const haptics::FitResult& used = outcome->fits.chosen == "affine" ? outcome->fits.affine : outcome->fits.rigid;

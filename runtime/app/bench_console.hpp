@@ -1,22 +1,11 @@
 #pragma once
-// `imp bench console [--observers 5] [--seconds 20] [--json]`: an `imp daemon` with its web
-// console started on the sim rig, a phase without observers and one with them on the same
-// daemon (runtime/bench/console_bench.hpp), the figures side by side.
+// `imp bench console`'s options (runtime/bench/console_bench_run.hpp runs it).
 #include <CLI/CLI.hpp>
-#include <string>
+
+#include "runtime/bench/console_bench_run.hpp"
 
 namespace imp::app {
 
-struct BenchConsoleArgs {
-  std::string config;  // empty: the oven study on the 30 Hz sim rig, rendering off
-  std::string out = "out/bench/console";
-  int observers = 5;
-  double seconds = 20;
-  double watchSeconds = 0;  // the observed phase's length; 0: --seconds
-  bool json = false;
-};
-
-CLI::App* addBenchConsole(CLI::App& bench, BenchConsoleArgs& args);
-int benchConsole(const BenchConsoleArgs& args);
+CLI::App* addBenchConsole(CLI::App& bench, bench::ConsoleBenchRun& args);
 
 }  // namespace imp::app

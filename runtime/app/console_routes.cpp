@@ -56,6 +56,26 @@ struct StreamSlot {
 
 }  // namespace
 
+// Before any route: another host only with the token, no chunked bodies, the rate limits.
+bool ConsoleServer::admit(const httplib::Request& req, httplib::Response& res) {
+  if (!console::isLoopback(req.remote_addr) && !presentsToken(req, token_)) {
+    jsonReply(res, 401, apiError("the console answers another host only with the operator's token", "X-IMP-Token"));
+    return false;
+  }
+  // cpp-httplib (0.11) holds a chunked body to no size limit: 30 MB went onto the timeline
+  // past the 16 KiB one (issue 30, second pass). The console's pages always send a length.
+  if (req.has_header("Transfer-Encoding")) {
+    jsonReply(res, 411, apiError("a request body is sent with Content-Length, not Transfer-Encoding", "Transfer-Encoding"));
+    return false;
+  }
+  console::RateLimiter& limit = req.method == "POST" ? commands_ : requests_;
+  if (!limit.allow(req.remote_addr, monotonicNowNs())) {
+    jsonReply(res, 429, apiError("too many requests from " + req.remote_addr + "; slow down", "request"));
+    return false;
+  }
+  return true;
+}
+
 void ConsoleServer::routes() {
   httplib::Server& s = *http_;
   s.new_task_queue = [] { return new httplib::ThreadPool(kMaxStreams + 8); };
@@ -71,23 +91,16 @@ void ConsoleServer::routes() {
       jsonReply(res, res.status, apiError(errorText(res.status), fieldOfStatus(res.status)));
   });
   s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
-    if (!console::isLoopback(req.remote_addr) && !presentsToken(req, token_)) {
-      jsonReply(res, 401, apiError("the console answers another host only with the operator's token", "X-IMP-Token"));
-      return httplib::Server::HandlerResponse::Handled;
-    }
-    // cpp-httplib (0.11) holds a chunked body to no size limit: 30 MB went onto the timeline
-    // past the 16 KiB one (issue 30, second pass). The console's pages always send a length.
-    if (req.has_header("Transfer-Encoding")) {
-      jsonReply(res, 411, apiError("a request body is sent with Content-Length, not Transfer-Encoding", "Transfer-Encoding"));
-      return httplib::Server::HandlerResponse::Handled;
-    }
-    console::RateLimiter& limit = req.method == "POST" ? commands_ : requests_;
-    if (!limit.allow(req.remote_addr, monotonicNowNs())) {
-      jsonReply(res, 429, apiError("too many requests from " + req.remote_addr + "; slow down", "request"));
-      return httplib::Server::HandlerResponse::Handled;
-    }
-    return httplib::Server::HandlerResponse::Unhandled;
+    return admit(req, res) ? httplib::Server::HandlerResponse::Unhandled : httplib::Server::HandlerResponse::Handled;
   });
+  apiRoutes();
+  sessionRoutes();
+  streamRoutes();
+  if (!s.set_mount_point("/", options_.webRoot)) log::get("console")->error("console: cannot serve {}", options_.webRoot);
+}
+
+void ConsoleServer::apiRoutes() {
+  httplib::Server& s = *http_;
   s.Get("/api/status", [this](const httplib::Request&, httplib::Response& res) {
     jsonReply(res, 200, dispatch_({{"cmd", "status"}}));
   });
@@ -113,9 +126,6 @@ void ConsoleServer::routes() {
     const console::ApiReply r = console::postRequest(req.body, presentsToken(req, token_), dispatch_);
     jsonReply(res, r.status, r.body);
   });
-  sessionRoutes();
-  streamRoutes();
-  if (!s.set_mount_point("/", options_.webRoot)) log::get("console")->error("console: cannot serve {}", options_.webRoot);
 }
 
 void ConsoleServer::sessionRoutes() {

@@ -27,19 +27,24 @@ Result<std::unique_ptr<ConsoleServer>> ConsoleServer::start(ConsoleOptions optio
   if (!token) return std::unexpected(token.error());
   std::unique_ptr<ConsoleServer> s(new ConsoleServer(std::move(options), std::move(dispatch), std::move(live), std::move(*token)));
   s->routes();
-  const ConsoleOptions& o = s->options_;
-  s->port_ = o.port == 0 ? s->http_->bind_to_any_port(o.address.c_str()) : (s->http_->bind_to_port(o.address.c_str(), o.port) ? o.port : -1);
-  if (s->port_ <= 0) return fail(ErrorCode::Io, "console: cannot listen on " + o.address + ":" + std::to_string(o.port));
-  const json::Json where = {{"url", "http://" + o.address + ":" + std::to_string(s->port_) + "/"},
-                            {"token_file", s->token_.path()}};
-  if (auto w = files::writeAtomically(o.outDir + "/console.json", json::formatJson(where) + "\n"); !w)
-    return std::unexpected(w.error());
-  s->serve_ = std::thread([srv = s.get()] { srv->http_->listen_after_bind(); });
-  // stop() ends a server that runs: one stopped before it ran would never return.
-  for (int i = 0; i < 2000 && !s->http_->is_running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  s->follow_ = std::thread([srv = s.get()] { srv->followSessions(); });
-  log::get("console")->info("console at {} (operator token in {})", where["url"].get<std::string>(), s->token_.path());
+  if (auto listening = s->listen(); !listening) return std::unexpected(listening.error());
   return s;
+}
+
+// Bound to the address, its URL and token file in OUT/console.json (how `imp bench console`
+// and the operator find it), then served and the sessions followed on threads of their own.
+Status ConsoleServer::listen() {
+  const ConsoleOptions& o = options_;
+  port_ = o.port == 0 ? http_->bind_to_any_port(o.address.c_str()) : (http_->bind_to_port(o.address.c_str(), o.port) ? o.port : -1);
+  if (port_ <= 0) return fail(ErrorCode::Io, "console: cannot listen on " + o.address + ":" + std::to_string(o.port));
+  const json::Json where = {{"url", "http://" + o.address + ":" + std::to_string(port_) + "/"}, {"token_file", token_.path()}};
+  if (auto w = files::writeAtomically(o.outDir + "/console.json", json::formatJson(where) + "\n"); !w) return w;
+  serve_ = std::thread([this] { http_->listen_after_bind(); });
+  // stop() ends a server that runs: one stopped before it ran would never return.
+  for (int i = 0; i < 2000 && !http_->is_running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  follow_ = std::thread([this] { followSessions(); });
+  log::get("console")->info("console at {} (operator token in {})", where["url"].get<std::string>(), token_.path());
+  return {};
 }
 
 ConsoleServer::ConsoleServer(ConsoleOptions options, console::Dispatcher dispatch,

@@ -17,6 +17,8 @@
 
 namespace httplib {
 class Server;
+struct Request;
+struct Response;
 }
 
 namespace imp::app {
@@ -49,6 +51,9 @@ class ConsoleServer {
   ConsoleServer(ConsoleOptions options, console::Dispatcher dispatch, std::shared_ptr<console::LiveViewSource> live,
                 console::OperatorToken token);
   void routes();
+  void apiRoutes();
+  bool admit(const httplib::Request& req, httplib::Response& res);  // false: answered here
+  Status listen();
   void sessionRoutes();
   void streamRoutes();
   void followSessions();  // the feed thread

@@ -12,7 +12,9 @@
 #include "runtime/app/console_server.hpp"
 #include "runtime/app/daemon_health.hpp"
 #include "runtime/app/run_setup.hpp"
-#include "runtime/app/session_runner.hpp"
+#include "runtime/pipeline/session_feed.hpp"
+#include "runtime/study/session_config.hpp"
+#include "runtime/study/session_runner.hpp"
 #include "runtime/app/systemd_protocol.hpp"
 #include "runtime/core/file_watch.hpp"
 #include "runtime/core/json.hpp"
@@ -56,7 +58,15 @@ class Daemon {
   std::string sessionCommand(bool start, const json::Json& request);
   std::string startSession(const json::Json& request);
   std::string stopSession(const std::string& ending);
+  struct StudyStart {
+    study::SessionConfig config;
+    std::shared_ptr<behavior::Behavior> model;
+    study::SessionVideoSetup video;
+    bool modelChanged = false;
+  };
+  Result<StudyStart> studyStartOf(const json::Json& request, const std::string& participant);
   std::string startStudySession(const json::Json& request, const std::string& participant);
+  Status confineStudyPaths(const json::Json& request, study::SessionConfig& c) const;
   std::string sessionOperator(const std::string& cmd, const json::Json& request);
   std::string stopStudySession(const std::string& status);
   void feedSessions(pipeline::LoopOptions& options, int run);
@@ -74,7 +84,11 @@ class Daemon {
   std::string unreadable(const Error& e, const std::string& path, std::string_view expected) const;
   std::string nextRunDir();
   Result<ParamNode> loadConfig() const;
+  struct RunBase;
+  RunBase beginRun(PreparedRun& prepared, int run);
+  void followRun(pipeline::LoopOptions& options, bool first, bool& ready, const RunBase& base);
   DaemonStatus runPipelineOnce(bool first);
+  void afterRun(const DaemonStatus& outcome);
   void idle();  // until stop or reload, pinging the watchdog
   bool stopping() const;  // shutdown, SIGTERM or SIGINT
   bool reloading() const;  // reload, load-prototype or SIGHUP
@@ -88,7 +102,8 @@ class Daemon {
   int runs_ = 0;  // pipeline runs so far: each writes into a folder of its own
   // The study session (issue 16), fed by the loop of run `runnerRun_` on: a session whose
   // model changed on disk starts with the next run, on the new model.
-  std::shared_ptr<SessionRunner> runner_;
+  std::shared_ptr<study::SessionRunner> runner_;
+  std::shared_ptr<pipeline::SessionFeed> feed_;  // runner_'s, for the loop
   int runnerRun_ = 0, currentRun_ = 0;
   bool pipelineRunning_ = false;
   std::string defaultStudy_, defaultStudyDir_;  // the config's session.study and session.dir
@@ -96,7 +111,7 @@ class Daemon {
   std::string modelDescription_;                // the running config's model, for the timeline
   std::shared_ptr<behavior::Behavior> model_;  // the running run's, for checking a study against
   double cameraFps_ = 30;
-  SessionVideoSetup video_;  // the current run's `video:` and eye size
+  study::SessionVideoSetup video_;  // the current run's `video:` and eye size
   std::optional<FileWatch> modelWatch_;
   // The console's live view, fed by every run's presented frames (the compositor's read-back
   // where it draws on a display's surface); copied only while a page watches.

@@ -23,8 +23,7 @@
 #include "runtime/app/daemon.hpp"
 #include "runtime/app/daemon_health.hpp"
 #include "runtime/app/run_setup.hpp"
-#include "runtime/app/session_config.hpp"
-#include "runtime/app/study_run.hpp"
+#include "runtime/study/session_config.hpp"
 #include "runtime/core/file_watch.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/app/systemd_protocol.hpp"
@@ -79,12 +78,55 @@ void Daemon::pingWatchdog(bool force) {
   sdNotify(status);
 }
 
+// The status counts of the runs before this one, which its own counts add to.
+struct Daemon::RunBase {
+  std::uint64_t frames = 0, switchEvents = 0, knobEvents = 0;
+  TimestampNs startNs = 0;
+};
+
+Daemon::RunBase Daemon::beginRun(PreparedRun& prepared, int run) {
+  std::lock_guard lock(mutex_);
+  status_.state = "running";
+  status_.error.clear();
+  model_ = prepared.options.behavior;
+  cameraFps_ = prepared.rig.camera ? prepared.rig.camera->mode().fps : 30.0;
+  video_ = prepared.video;
+  currentRun_ = run;
+  pipelineRunning_ = true;
+  return {status_.frames, status_.switchEvents, status_.knobEvents, monotonicNowNs()};
+}
+
+// The status, READY=1 and the watchdog from the loop's frames. READY=1 comes with the first
+// frame: the devices are open and the stages built (the colour table and the compositor
+// take a while), so a stop right after READY is quick.
+void Daemon::followRun(pipeline::LoopOptions& options, bool first, bool& ready, const RunBase& base) {
+  options.hooks.keepGoing = [this] { return !stopping() && !reloading(); };
+  options.hooks.onFrame = [this, first, &ready, base, &options](const pipeline::RunStats& stats,
+                                                                const tracking::TrackingResult* pose) {
+    if (!ready) {
+      sdNotify(first ? "READY=1\nSTATUS=running" : "READY=1\nSTATUS=running (reloaded)");
+      ready = true;
+    }
+    {
+      std::lock_guard lock(mutex_);
+      status_.frames = base.frames + stats.frames;
+      status_.switchEvents = base.switchEvents + stats.switchEvents;
+      status_.knobEvents = base.knobEvents + stats.encoderEvents;
+      status_.fps = stats.frames / std::max(1e-9, nsToSeconds(monotonicNowNs() - base.startNs));
+      status_.tracking = pose ? tracking::toString(pose->mode) : "none";
+      updateHealth(status_.health, stats, options);
+    }
+    pingWatchdog();
+  };
+}
+
 DaemonStatus Daemon::runPipelineOnce(bool first) {
   auto log = log::get("daemon");
   DaemonStatus result;
   auto config = loadConfig();
   if (config) watchModel(*config);  // before the model is read: a change from here on is news
   const std::string runDir = nextRunDir();
+  // The behaviour model is (re)started with the rig, so a reload picks up a changed model.
   Result<std::unique_ptr<PreparedRun>> prepared =
       config ? prepareRun(*config, runDir) : Result<std::unique_ptr<PreparedRun>>(std::unexpected(config.error()));
   if (!prepared) {
@@ -94,53 +136,18 @@ DaemonStatus Daemon::runPipelineOnce(bool first) {
     log->error("{}", prepared.error().message);
     return result;
   }
-  std::uint64_t baseFrames = 0, baseSwitch = 0, baseKnob = 0;
   const int run = runs_;
-  {
-    std::lock_guard lock(mutex_);
-    status_.state = "running";
-    status_.error.clear();
-    baseFrames = status_.frames, baseSwitch = status_.switchEvents, baseKnob = status_.knobEvents;
-    model_ = (*prepared)->options.behavior;
-    cameraFps_ = (*prepared)->rig.camera ? (*prepared)->rig.camera->mode().fps : 30.0;
-    video_ = (*prepared)->video;
-    currentRun_ = run;
-    pipelineRunning_ = true;
-  }
+  const RunBase base = beginRun(**prepared, run);
   feedSessions((*prepared)->options, run);
-  // READY=1 comes with the first frame: the devices are open and the stages built (the
-  // colour table and the compositor take a while), so a stop right after READY is quick.
   bool ready = false;
   log->info("devices open, pipeline running ({})", args_.config);
-  // The behaviour model is (re)started with the rig, so a reload picks up a changed model.
-  pipeline::LoopOptions& options = (*prepared)->options;
-  const TimestampNs start = monotonicNowNs();
-  options.hooks.keepGoing = [this] { return !stopping() && !reloading(); };
-  options.hooks.onFrame = [this, start, first, &ready, baseFrames, baseSwitch, baseKnob, &options](
-                              const pipeline::RunStats& stats, const tracking::TrackingResult* pose) {
-    if (!ready) {
-      sdNotify(first ? "READY=1\nSTATUS=running" : "READY=1\nSTATUS=running (reloaded)");
-      ready = true;
-    }
-    {
-      std::lock_guard lock(mutex_);
-      status_.frames = baseFrames + stats.frames;
-      status_.switchEvents = baseSwitch + stats.switchEvents;
-      status_.knobEvents = baseKnob + stats.encoderEvents;
-      status_.fps = stats.frames / std::max(1e-9, nsToSeconds(monotonicNowNs() - start));
-      status_.tracking = pose ? tracking::toString(pose->mode) : "none";
-      updateHealth(status_.health, stats, options);
-    }
-    pingWatchdog();
-  };
-  pipeline::FrameLoop loop((*prepared)->rig, options);
-  auto stats = loop.run();
+  followRun((*prepared)->options, first, ready, base);
+  auto stats = runPrepared(**prepared);
   {
     std::lock_guard lock(mutex_);
     pipelineRunning_ = false;  // from here no frame feeds a session
     model_.reset();
   }
-  if (options.behavior) options.behavior->stop();
   result.state = stats ? "idle" : "error";
   if (!stats) result.error = stats.error().message, log->error("pipeline stopped: {}", result.error);
   // A reload whose pipeline never ran still ends the reload for the service manager.
@@ -155,14 +162,41 @@ void Daemon::idle() {
   }
 }
 
-int Daemon::run() {
-  auto log = log::get("daemon");
+namespace {
+
+void catchDaemonSignals() {
   struct sigaction sa{};
   sa.sa_handler = onDaemonSignal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGTERM, &sa, nullptr);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGHUP, &sa, nullptr);
+}
+
+}  // namespace
+
+// After a run: the idle wait where it did not end for a reload (the camera ended, failed, or
+// a reload failed: a command is waited for), then the reload's notice.
+void Daemon::afterRun(const DaemonStatus& outcome) {
+  if (!reloading()) {
+    {
+      std::lock_guard lock(mutex_);
+      status_.state = outcome.state;
+      status_.error = outcome.error;
+    }
+    idle();
+  }
+  if (reloading()) {
+    reload_ = false;
+    gReloadSignal = 0;
+    sdNotify("RELOADING=1");
+    log::get("daemon")->info("reloading {}", args_.config);
+  }
+}
+
+int Daemon::run() {
+  auto log = log::get("daemon");
+  catchDaemonSignals();
   auto handler = [this](const json::Json& r) { return handle(r); };
   const std::vector<int> passed = listenFds();
   auto path = !passed.empty() || !args_.socket.empty() ? Result<std::string>(args_.socket) : control::defaultSocketPath(true);
@@ -177,20 +211,7 @@ int Daemon::run() {
       sdNotify("STATUS=failed: " + outcome.error);
       return reportError({ErrorCode::InvalidArgument, outcome.error}, outcome.exitCode);
     }
-    if (!reloading()) {
-      {
-        std::lock_guard lock(mutex_);
-        status_.state = outcome.state;
-        status_.error = outcome.error;
-      }
-      idle();  // the camera ended, failed, or a reload failed: wait for a command
-    }
-    if (reloading()) {
-      reload_ = false;
-      gReloadSignal = 0;
-      sdNotify("RELOADING=1");
-      log->info("reloading {}", args_.config);
-    }
+    afterRun(outcome);
   }
   sdNotify("STOPPING=1");
   {
@@ -310,7 +331,7 @@ void Daemon::watchModel(const ParamNode& config) {
     if (auto d = study->get<std::string>("dir"); d) defaultStudyDir_ = *d;
     defaultRaw_ = study->getOr<bool>("raw", false).value_or(false);
   }
-  modelDescription_ = modelOf(config);
+  modelDescription_ = study::modelOf(config);
   if (path.empty()) return modelWatch_.reset();
   if (modelWatch_ && modelWatch_->path() == std::filesystem::absolute(path).string()) {
     modelWatch_->changed();  // drained: this run loads what is on disk now

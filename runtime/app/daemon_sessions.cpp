@@ -11,8 +11,9 @@
 
 #include "runtime/app/control_server.hpp"
 #include "runtime/app/daemon.hpp"
-#include "runtime/app/session_config.hpp"
-#include "runtime/app/study_run.hpp"
+#include "runtime/pipeline/session_feed.hpp"
+#include "runtime/study/session_config.hpp"
+#include "runtime/study/session_start.hpp"
 #include "runtime/core/log.hpp"
 #include "runtime/pipeline/run_stats.hpp"
 
@@ -32,7 +33,7 @@ std::optional<bool> rawAsked(const json::Json& request, bool byDefault) {
 
 std::string Daemon::startSession(const json::Json& request) {
   const auto name = json::getString(request, "name");
-  if (!name || !validParticipantId(*name))
+  if (!name || !study::validParticipantId(*name))
     return errorReply("start-session needs \"name\": 1 to 64 bytes, no '/', no control characters, not starting "
                       "with '.' (it names a file)");
   if (!status_.session.empty()) return errorReply("session '" + status_.session + "' is running; stop it first");
@@ -76,8 +77,8 @@ std::string Daemon::sessionCommand(bool start, const json::Json& request) {
     if (!runner_) {
       if (start) {
         const auto name = json::getString(request, "name").value_or(json::getString(request, "participant").value_or(""));
-        const bool study = request.contains("study") || request.contains("group") || !defaultStudy_.empty();
-        if (!study || !validParticipantId(name) || !status_.session.empty()) return startSession(request);
+        const bool isStudy = request.contains("study") || request.contains("group") || !defaultStudy_.empty();
+        if (!isStudy || !study::validParticipantId(name) || !status_.session.empty()) return startSession(request);
         lock.unlock();  // a study session reads files: never with the loop's lock held
         return startStudySession(request, name);
       }
@@ -93,13 +94,13 @@ std::string Daemon::sessionCommand(bool start, const json::Json& request) {
 // control thread only posts to it, and ends it itself only when no loop runs.
 void Daemon::feedSessions(pipeline::LoopOptions& options, int run) {
   std::shared_ptr<behavior::Behavior> model = options.behavior;
-  auto current = [this, run]() -> std::shared_ptr<SessionRunner> {
+  auto current = [this, run]() -> std::shared_ptr<pipeline::SessionFeed> {
     std::lock_guard lock(mutex_);
-    return runner_ && runnerRun_ <= run ? runner_ : nullptr;
+    return feed_ && runnerRun_ <= run ? feed_ : nullptr;
   };
-  // The runner this frame's onEvents fed gets its camera frame, even where a stop-session
+  // The session this frame's onEvents fed gets its camera frame, even where a stop-session
   // let go of it in between (both on the loop's thread).
-  auto fed = std::make_shared<std::shared_ptr<SessionRunner>>();
+  auto fed = std::make_shared<std::shared_ptr<pipeline::SessionFeed>>();
   options.hooks.onEvents = [current, model, fed](const pipeline::FrameEvents& f) {
     *fed = current();
     if (*fed) (*fed)->onEvents(f, model.get());
@@ -113,59 +114,73 @@ void Daemon::feedSessions(pipeline::LoopOptions& options, int run) {
   };
 }
 
-std::string Daemon::startStudySession(const json::Json& request, const std::string& participant) {
-  SessionConfig c;
+// The request's own "study" and "dir" kept inside the daemon's folders (a session's
+// defaults from the config are the operator's, not a client's).
+Status Daemon::confineStudyPaths(const json::Json& request, study::SessionConfig& c) const {
+  if (request.contains("study")) {
+    auto studyFile = confined(c.studyFile, "start-session \"study\"", true);
+    if (!studyFile) return std::unexpected(studyFile.error());
+    c.studyFile = *studyFile;
+  }
+  if (request.contains("dir")) {  // written to: relative to --out, as study::startSession takes it
+    const std::filesystem::path dir(c.studyDir);
+    auto inside = confined(dir.is_absolute() ? c.studyDir : args_.out + "/" + c.studyDir, "start-session \"dir\"", false);
+    if (!inside) return std::unexpected(inside.error());
+    c.studyDir = *inside;
+  }
+  return {};
+}
+
+// A study session's start from the request and the running run (under the lock: the model,
+// the video, whether the model changed on disk since).
+Result<Daemon::StudyStart> Daemon::studyStartOf(const json::Json& request, const std::string& participant) {
+  StudyStart st;
+  study::SessionConfig& c = st.config;
   c.participant = participant;
   c.group = json::getString(request, "group").value_or("");
   c.where = "start-session";
-  std::shared_ptr<behavior::Behavior> model;
-  SessionVideoSetup video;
-  bool modelChanged = false;
-  {
-    std::lock_guard lock(mutex_);
-    if (runner_) return errorReply("session '" + status_.session + "' is running; stop it first");
-    c.studyFile = json::getString(request, "study").value_or(defaultStudy_);
-    c.studyDir = json::getString(request, "dir").value_or(defaultStudyDir_);
-    const std::optional<bool> raw = rawAsked(request, defaultRaw_);
-    if (!raw) return errorReply("start-session: \"raw\": expected true or false");
-    c.raw = *raw;
-    // `imp replay` rebuilds the pipeline from the run config the timeline names: one that
-    // load-prototype overrides would replay another prototype.
-    if (c.raw && prototypeOverride_)
-      return errorReply("start-session: raw: the prototype load-prototype gave (" + *prototypeOverride_ +
-                        ") is not the one " + args_.config + " names, so imp replay could not rebuild this " +
-                        "session's pipeline: put it in the config and reload, or start without raw");
-    c.model = modelDescription_;
-    model = model_, video = video_;
-    modelChanged = modelWatch_ && modelWatch_->changed();
-  }
+  std::lock_guard lock(mutex_);
+  if (runner_) return fail(ErrorCode::InvalidState, "session '" + status_.session + "' is running; stop it first");
+  c.studyFile = json::getString(request, "study").value_or(defaultStudy_);
+  c.studyDir = json::getString(request, "dir").value_or(defaultStudyDir_);
+  const std::optional<bool> raw = rawAsked(request, defaultRaw_);
+  if (!raw) return fail(ErrorCode::InvalidArgument, "start-session: \"raw\": expected true or false");
+  c.raw = *raw;
+  // `imp replay` rebuilds the pipeline from the run config the timeline names: one that
+  // load-prototype overrides would replay another prototype.
+  if (c.raw && prototypeOverride_)
+    return fail(ErrorCode::InvalidArgument, "start-session: raw: the prototype load-prototype gave (" + *prototypeOverride_ +
+                                                ") is not the one " + args_.config + " names, so imp replay could not rebuild this " +
+                                                "session's pipeline: put it in the config and reload, or start without raw");
+  c.model = modelDescription_;
+  st.model = model_, st.video = video_;
+  st.modelChanged = modelWatch_ && modelWatch_->changed();
+  return st;
+}
+
+std::string Daemon::startStudySession(const json::Json& request, const std::string& participant) {
+  auto st = studyStartOf(request, participant);
+  if (!st) return errorReply(st.error().message);
+  study::SessionConfig& c = st->config;
   if (c.studyFile.empty()) return errorReply("start-session: no study (give \"study\", or session.study in the config)");
   if (c.group.empty()) return errorReply("start-session with a study needs \"group\"");
-  const bool askedStudy = request.contains("study");
-  if (askedStudy) {
-    auto study = confined(c.studyFile, "start-session \"study\"", true);
-    if (!study) return errorReply(study.error().message);
-    c.studyFile = *study;
-  }
-  if (request.contains("dir")) {  // written to: relative to --out, as prepareSession takes it
-    const std::filesystem::path dir(c.studyDir);
-    auto inside = confined(dir.is_absolute() ? c.studyDir : args_.out + "/" + c.studyDir, "start-session \"dir\"", false);
-    if (!inside) return errorReply(inside.error().message);
-    c.studyDir = *inside;
-  }
-  auto a = prepareSession(c, args_.config, args_.out, model.get(), video);
-  if (!a) return askedStudy ? unreadable(a.error(), c.studyFile, "not a valid study for this session") : errorReply(a.error().message);
+  if (auto s = confineStudyPaths(request, c); !s) return errorReply(s.error().message);
+  auto a = study::startSession(c, args_.config, args_.out, st->model.get(), st->video);
+  if (!a)
+    return request.contains("study") ? unreadable(a.error(), c.studyFile, "not a valid study for this session")
+                                     : errorReply(a.error().message);
   {
     std::lock_guard lock(mutex_);
     runner_ = a->runner;
-    runnerRun_ = modelChanged ? currentRun_ + 1 : currentRun_;
+    feed_ = std::make_shared<pipeline::SessionFeed>(a->runner, a->rawDir);
+    runnerRun_ = st->modelChanged ? currentRun_ + 1 : currentRun_;
     status_.session = participant;
   }
-  if (modelChanged) {
+  if (st->modelChanged) {
     log::get("daemon")->info("the model changed on disk: session '{}' starts on it after a reload", participant);
     reload_ = true;
   }
-  return okReply({{"session", participant}, {"dir", a->sessionDir}, {"model_reloaded", modelChanged}});
+  return okReply({{"session", participant}, {"dir", a->sessionDir}, {"model_reloaded", st->modelChanged}});
 }
 
 std::string Daemon::sessionOperator(const std::string& cmd, const json::Json& request) {
@@ -197,7 +212,7 @@ std::string Daemon::sessionOperator(const std::string& cmd, const json::Json& re
 }
 
 std::string Daemon::stopStudySession(const std::string& status) {
-  std::shared_ptr<SessionRunner> runner;
+  std::shared_ptr<study::SessionRunner> runner;
   {
     std::lock_guard lock(mutex_);
     runner = runner_;
@@ -220,6 +235,7 @@ std::string Daemon::stopStudySession(const std::string& status) {
   auto outcome = runner->outcome();
   std::lock_guard lock(mutex_);
   runner_.reset();
+  feed_.reset();
   status_.session.clear();
   if (!outcome) return errorReply(outcome.error().message);
   json::Json reply = {{"summary", runner->dir() + "/session.json"}, {"tasks", (*outcome)["tasks"]}};

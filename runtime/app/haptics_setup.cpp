@@ -1,6 +1,7 @@
 #include "runtime/app/haptics_setup.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include "runtime/core/log.hpp"
 #include "runtime/haptics/lockstep_time.hpp"
@@ -45,6 +46,16 @@ std::shared_ptr<sim::SimClock> fastSimClock(pipeline::Rig& rig) {
   });
   if (!clock || (*clock)->realtime()) return nullptr;
   return *clock;
+}
+
+pipeline::PaceTo simPace(pipeline::Rig& rig) {
+  auto clock = fastSimClock(rig);
+  if (!clock) return {};
+  // From where the clock stands at the first read (t = 0).
+  return [clock, start = std::optional<double>()](double sinceStartS) mutable {
+    if (!start) start = clock->now();
+    clock->advanceTo(*start + sinceStartS);
+  };
 }
 
 std::shared_ptr<haptics::TimeSource> hapticTime(pipeline::Rig& rig) {

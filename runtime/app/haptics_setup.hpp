@@ -7,6 +7,7 @@
 
 #include "hal/param_tree.hpp"
 #include "runtime/haptics/haptic_loop.hpp"
+#include "runtime/pipeline/haptic_calibration_run.hpp"
 #include "runtime/pipeline/rig.hpp"
 
 namespace imp::sim {
@@ -23,6 +24,10 @@ Result<std::shared_ptr<haptics::HapticLoop>> makeHapticLoop(const ParamNode& con
 // The simulated clock when the rig's haptic device is the simulated arm in fast pace
 // (whoever reads the device then moves the time on); else null.
 std::shared_ptr<sim::SimClock> fastSimClock(pipeline::Rig& rig);
+
+// How a tool's reads of the rig's haptic device are paced (haptic_calibration_run.hpp):
+// moving the simulated clock itself where fastSimClock is set, else on the wall clock.
+pipeline::PaceTo simPace(pipeline::Rig& rig);
 
 // The time a haptic loop on this rig ticks on (see above).
 std::shared_ptr<haptics::TimeSource> hapticTime(pipeline::Rig& rig);

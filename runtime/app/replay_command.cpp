@@ -7,7 +7,6 @@
 
 #include "runtime/app/command.hpp"
 #include "runtime/app/run_setup.hpp"
-#include "runtime/app/study_run.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/study/timeline_compare.hpp"
 
@@ -23,11 +22,11 @@ struct ReplayArgs {
 };
 
 // The operator's commands as the timeline has them, and the session's end.
-std::vector<ScheduledCommand> operatorSchedule(const std::vector<json::Json>& lines) {
-  std::vector<ScheduledCommand> schedule;
+std::vector<study::ScheduledCommand> operatorSchedule(const std::vector<json::Json>& lines) {
+  std::vector<study::ScheduledCommand> schedule;
   for (const json::Json& l : lines) {
     const std::string kind = l.value("kind", "");
-    ScheduledCommand c;
+    study::ScheduledCommand c;
     c.atS = l.value("t", 0.0);
     if (kind == "session_end") {
       c.stopSession = true;
@@ -112,7 +111,7 @@ int replaySession(const ReplayArgs& args) {
   fs::remove_all(out);
   auto prepared = prepareRun(*config, out);
   if (!prepared) return reportError(prepared.error(), exitCodeFor(prepared.error()));
-  SessionConfig c;
+  study::SessionConfig c;
   c.studyFile = fs::path(session).parent_path().parent_path().string() + "/study.yaml";
   c.participant = recorded->start.value("participant", "");
   c.group = recorded->start.value("group", "");
@@ -120,12 +119,11 @@ int replaySession(const ReplayArgs& args) {
   c.video = false;
   c.schedule = operatorSchedule(recorded->lines);
   c.where = session + "/timeline.jsonl";
-  c.model = modelOf(*config);
+  c.model = study::modelOf(*config);
   auto attached = attachSession(c, runConfig, out, **prepared);
   if (!attached) return reportError(attached.error(), exitCodeFor(attached.error()));
   std::cerr << "imp replay: " << session << " (" << (args.fast ? "fast" : "at the recorded pace") << ")\n";
-  pipeline::FrameLoop loop((*prepared)->rig, (*prepared)->options);
-  auto stats = loop.run();
+  auto stats = runPrepared(**prepared);
   attached->runner->finish("stopped");
   if (!stats) return reportError(stats.error(), kExitFailure);
   const std::string replayed = attached->sessionDir + "/timeline.jsonl";

@@ -9,7 +9,6 @@
 #include "runtime/pipeline/contact_sheet.hpp"
 #include "runtime/app/run_setup.hpp"
 #include "runtime/app/session_preview.hpp"
-#include "runtime/app/study_run.hpp"
 #include "runtime/core/config_files.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
@@ -45,11 +44,11 @@ Status replaceSections(ParamNode& config, const RunArgs& args) {
 }
 
 // The session of this run: the config's `session:`, with the command line's choices over it.
-Result<std::optional<SessionConfig>> sessionOf(const ParamNode& config, const RunArgs& args) {
-  auto session = readSessionConfig(config);
+Result<std::optional<study::SessionConfig>> sessionOf(const ParamNode& config, const RunArgs& args) {
+  auto session = study::readSessionConfig(config);
   if (!session) return session;
   if (args.study.empty() && args.participant.empty() && args.group.empty() && args.studyDir.empty()) return session;
-  SessionConfig c = session->value_or(SessionConfig{});
+  study::SessionConfig c = session->value_or(study::SessionConfig{});
   if (!args.study.empty()) c.studyFile = args.study;
   if (!args.participant.empty()) c.participant = args.participant;
   if (!args.group.empty()) c.group = args.group;
@@ -57,9 +56,9 @@ Result<std::optional<SessionConfig>> sessionOf(const ParamNode& config, const Ru
   if (c.where.empty()) c.where = "imp run --study";
   if (c.studyFile.empty() || c.participant.empty() || c.group.empty())
     return fail(ErrorCode::InvalidArgument, "imp run: a session needs --study, --participant and --group (or a session: section)");
-  if (!validParticipantId(c.participant))
+  if (!study::validParticipantId(c.participant))
     return fail(ErrorCode::InvalidArgument, "--participant: 1 to 64 bytes, no '/', no control characters, not starting with '.'");
-  return std::optional<SessionConfig>(std::move(c));
+  return std::optional<study::SessionConfig>(std::move(c));
 }
 
 // Ctrl-C or SIGTERM: the run ends as if it reached its last frame - stats.json written,
@@ -75,20 +74,20 @@ void stopOnSignals() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-Result<std::optional<AttachedSession>> attachRunSession(const ParamNode& config, const RunArgs& args, const std::string& out,
+Result<std::optional<study::StartedSession>> attachRunSession(const ParamNode& config, const RunArgs& args, const std::string& out,
                                                         PreparedRun& setup) {
   auto sessionConfig = sessionOf(config, args);
   if (!sessionConfig) return std::unexpected(sessionConfig.error());
-  if (!*sessionConfig) return std::optional<AttachedSession>{};
-  (*sessionConfig)->model = modelOf(config);
+  if (!*sessionConfig) return std::optional<study::StartedSession>{};
+  (*sessionConfig)->model = study::modelOf(config);
   auto attached = attachSession(**sessionConfig, args.config, out, setup);
   if (!attached) return std::unexpected(attached.error());
   std::cerr << "imp run: session of participant " << (*sessionConfig)->participant << " into " << attached->sessionDir << "\n";
-  return std::optional<AttachedSession>(std::move(*attached));
+  return std::optional<study::StartedSession>(std::move(*attached));
 }
 
 // --preview: the operator's window, fed each shown frame after the session has had it.
-Result<std::unique_ptr<SessionPreview>> openPreview(const RunArgs& args, const std::optional<AttachedSession>& session,
+Result<std::unique_ptr<SessionPreview>> openPreview(const RunArgs& args, const std::optional<study::StartedSession>& session,
                                                     pipeline::LoopHooks& hooks) {
   if (!args.preview) return std::unique_ptr<SessionPreview>{};
   if (!session) return fail(ErrorCode::InvalidArgument, "--preview is the operator's window of a session: give --study too");
@@ -109,6 +108,42 @@ void printProgress(std::uint64_t done, std::uint64_t total) {
                static_cast<unsigned long long>(total), 100.0 * done / total, done == total ? "\n" : "");
 }
 
+// The run's frame count, output folder (made) and loop settings from the command line over
+// the config's `run:`.
+Result<std::unique_ptr<PreparedRun>> prepareFromArgs(const ParamNode& config, const RunArgs& args,
+                                                     const pipeline::RunSection& run, std::string& out) {
+  out = !args.out.empty() ? args.out : run.out.empty() ? std::string("out") : run.out;
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) return fail(ErrorCode::Io, out + ": cannot create the output directory: " + ec.message());
+  auto prepared = prepareRun(config, out);
+  if (!prepared) return prepared;
+  pipeline::LoopOptions& options = (*prepared)->options;
+  options.limits.frames = args.frames != 0 ? args.frames : run.frames;
+  if (args.noDegrade) options.limits.degrade = false;
+  options.stages.recordDir = args.record;
+  options.hooks.progress = printProgress;
+  stopOnSignals();
+  options.hooks.keepGoing = [] { return !gStopRequested.load(); };
+  if (options.limits.frames == 0) std::cerr << "imp run: running until the camera ends or Ctrl-C\n";
+  return prepared;
+}
+
+// What the run leaves in OUT: stats.json, the contact sheet; and its summary lines.
+int finishRun(const pipeline::RunStats& stats, const pipeline::ContactSheet& sheet, const std::string& out) {
+  if (gStopRequested) std::cerr << "\nimp run: stopped by a signal after " << stats.frames << " frames\n";
+  const std::string statsPath = out + "/stats.json";
+  if (auto s = pipeline::writeTextFile(statsPath, stats.toJson()); !s) return reportError(s.error(), kExitFailure);
+  std::cout << "imp run: " << stats.summaryLine() << "; stats in " << statsPath << "\n";
+  if (stats.haptics) std::cout << "imp run: " << haptics::summaryLine(*stats.haptics) << "\n";
+  if (sheet.size() > 0) {
+    const std::string sheetPath = out + "/contact_sheet.png";
+    if (auto s = sheet.write(sheetPath); !s) return reportError(s.error(), kExitFailure);
+    std::cout << "imp run: " << sheet.size() << " composited frames in " << sheetPath << "\n";
+  }
+  return kExitOk;
+}
+
 int runPipeline(const RunArgs& args) {
   auto config = loadConfig(args.config);
   if (!config) return reportError(config.error(), kExitUsage);
@@ -116,51 +151,24 @@ int runPipeline(const RunArgs& args) {
   if (!args.pace.empty()) setPace(*config, args.pace);
   auto run = pipeline::parseRunSection(*config);
   if (!run) return reportError(run.error(), kExitUsage);
-  const std::uint64_t frames = args.frames != 0 ? args.frames : run->frames;
-  const std::string out = !args.out.empty() ? args.out : run->out.empty() ? std::string("out") : run->out;
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec) return reportError({ErrorCode::Io, out + ": cannot create the output directory: " + ec.message()}, kExitFailure);
-
-  auto prepared = prepareRun(*config, out);
+  std::string out;
+  auto prepared = prepareFromArgs(*config, args, *run, out);
   if (!prepared) return reportError(prepared.error(), exitCodeFor(prepared.error()));
   PreparedRun& setup = **prepared;
-  pipeline::LoopOptions& options = setup.options;
-  options.limits.frames = frames;
-  if (args.noDegrade) options.limits.degrade = false;
-  options.stages.recordDir = args.record;
-  options.hooks.progress = printProgress;
-  stopOnSignals();
-  options.hooks.keepGoing = [] { return !gStopRequested.load(); };
-  if (frames == 0) std::cerr << "imp run: running until the camera ends or Ctrl-C\n";
   pipeline::ContactSheet sheet;
-  options.hooks.onPresented = [&sheet](const CompositedFrame& f, std::uint64_t i, double t) { sheet.offer(f, i, t); };
+  setup.options.hooks.onPresented = [&sheet](const CompositedFrame& f, std::uint64_t i, double t) { sheet.offer(f, i, t); };
   auto session = attachRunSession(*config, args, out, setup);  // after the hooks: it chains onto them
   if (!session) return reportError(session.error(), exitCodeFor(session.error()));
-  auto preview = openPreview(args, *session, options.hooks);
+  auto preview = openPreview(args, *session, setup.options.hooks);
   if (!preview) return reportError(preview.error(), kExitUsage);
-  pipeline::FrameLoop loop(setup.rig, options);
-  auto stats = loop.run();
+  auto stats = runPrepared(setup);
   if (*session) {
     (*session)->runner->finish("stopped");
-    std::cout << "imp run: " << sessionSummaryLine(**session) << "\n";
+    std::cout << "imp run: " << study::sessionSummaryLine(**session) << "\n";
   }
-  if (options.behavior) {
-    options.behavior->stop();
-    std::cout << "imp run: " << behaviorSummary(*options.behavior) << "\n";
-  }
+  if (setup.options.behavior) std::cout << "imp run: " << behaviorSummary(*setup.options.behavior) << "\n";
   if (!stats) return reportError(stats.error(), kExitFailure);
-  if (gStopRequested) std::cerr << "\nimp run: stopped by a signal after " << stats->frames << " frames\n";
-  const std::string statsPath = out + "/stats.json";
-  if (auto s = pipeline::writeTextFile(statsPath, stats->toJson()); !s) return reportError(s.error(), kExitFailure);
-  std::cout << "imp run: " << stats->summaryLine() << "; stats in " << statsPath << "\n";
-  if (stats->haptics) std::cout << "imp run: " << haptics::summaryLine(*stats->haptics) << "\n";
-  if (sheet.size() > 0) {
-    const std::string sheetPath = out + "/contact_sheet.png";
-    if (auto s = sheet.write(sheetPath); !s) return reportError(s.error(), kExitFailure);
-    std::cout << "imp run: " << sheet.size() << " composited frames in " << sheetPath << "\n";
-  }
-  return kExitOk;
+  return finishRun(*stats, sheet, out);
 }
 
 CLI::App* runOptions(CLI::App& app, RunArgs& a) {

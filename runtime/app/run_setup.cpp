@@ -5,6 +5,7 @@
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/behavior/create_behavior.hpp"
 #include "runtime/core/log.hpp"
+#include "runtime/pipeline/session_feed.hpp"
 #include "runtime/pipeline/run_section.hpp"
 #include "runtime/vhmr/vhmr_settings.hpp"
 
@@ -135,15 +136,10 @@ Result<std::unique_ptr<PreparedRun>> prepareRun(const ParamNode& config, const s
   run->options.haptics = std::move(*haptics);
   if (auto s = configureVhmr(config, run->rig, run->options); !s) return std::unexpected(s.error());
   prepareGpu(run->options, run->rig);
-  auto video = media::parseVideoSection(config);  // the session video's (issue 27)
+  auto video = study::sessionVideoSetup(config, run->rig.camera.get());
   if (!video) return std::unexpected(video.error());
-  run->video = {*video, 0, 0};
-  if (run->rig.camera) {
-    run->video.settings.fps = run->rig.camera->mode().fps > 0 ? run->rig.camera->mode().fps : 30.0;
-    run->video.eyeWidth = run->rig.camera->calibration().left.width;
-    run->video.eyeHeight = run->rig.camera->calibration().left.height;
-  }
-  run->options.stages.presentedFrameScale = video->scale;
+  run->video = *video;
+  run->options.stages.presentedFrameScale = video->settings.scale;
   // The product's behaviour runs beside the loop (FMU thread or TCP link). The prototype
   // asks for it, so a model that does not start ends the run before it begins: a run
   // without it would count presses nobody receives.
@@ -184,6 +180,22 @@ std::string behaviorSummary(const behavior::Behavior& b) {
   line += ", " + std::to_string(st.steps) + " steps, " + std::to_string(st.eventsSent) + " events sent, " +
           std::to_string(st.eventsLost) + " lost";
   return line;
+}
+
+Result<pipeline::RunStats> runPrepared(PreparedRun& run) {
+  pipeline::FrameLoop loop(run.rig, run.options);
+  auto stats = loop.run();
+  if (run.options.behavior) run.options.behavior->stop();
+  return stats;
+}
+
+Result<study::StartedSession> attachSession(const study::SessionConfig& c, const std::string& runConfigPath,
+                                            const std::string& outDir, PreparedRun& run) {
+  auto started = study::startSession(c, runConfigPath, outDir, run.options.behavior.get(), run.video);
+  if (!started) return started;
+  pipeline::chainSessionHooks(run.options.hooks, std::make_shared<pipeline::SessionFeed>(started->runner, started->rawDir),
+                              run.options.behavior);
+  return started;
 }
 
 }  // namespace imp::app

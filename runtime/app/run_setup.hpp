@@ -13,6 +13,8 @@
 #include "runtime/media/video_settings.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
 #include "runtime/pipeline/rig.hpp"
+#include "runtime/study/session_start.hpp"
+#include "runtime/study/session_video.hpp"
 
 namespace imp::app {
 
@@ -43,20 +45,24 @@ Status configureVhmr(const ParamNode& config, const pipeline::Rig& rig, pipeline
 // get the CPU overlay.
 void prepareGpu(const pipeline::LoopOptions& options, pipeline::Rig& rig);
 
-// What a session's video is made with: the config's `video:` and the calibrated eye size.
-struct SessionVideoSetup {
-  media::VideoSettings settings;
-  int eyeWidth = 0, eyeHeight = 0;
-};
-
 struct PreparedRun {
   pipeline::Rig rig;
   pipeline::LoopOptions options;
-  SessionVideoSetup video;  // `video:`, at the camera's rate and eye size
+  study::SessionVideoSetup video;  // `video:`, at the camera's rate and eye size
   ~PreparedRun();  // stops the behaviour model
 };
 
 Result<std::unique_ptr<PreparedRun>> prepareRun(const ParamNode& config, const std::string& outputDir);
+
+// The one run path of `imp run`, `imp replay` and each run of the daemon: the prepared
+// run's frame loop on the calling thread until it ends (its hooks say when), then its
+// behaviour model stopped - its summary (behaviorSummary) is final from here.
+Result<pipeline::RunStats> runPrepared(PreparedRun& run);
+
+// A study session started for this run (runtime/study/session_start.hpp) and fed by its
+// loop: the feed's hooks chained after those already set; the run ends when the session does.
+Result<study::StartedSession> attachSession(const study::SessionConfig& session, const std::string& runConfigPath,
+                                            const std::string& outDir, PreparedRun& run);
 
 // For the benchmarks: the run config's display replaced by the null one (frames are
 // made and dropped).

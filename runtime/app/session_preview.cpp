@@ -31,7 +31,7 @@ PreviewKey previewKey(int key) {
   return k;
 }
 
-Result<std::unique_ptr<SessionPreview>> SessionPreview::open(std::shared_ptr<SessionRunner> runner) {
+Result<std::unique_ptr<SessionPreview>> SessionPreview::open(std::shared_ptr<study::SessionRunner> runner) {
 #ifndef IMP_HAVE_HIGHGUI
   (void)runner;
   return fail(ErrorCode::Unsupported, "--preview: this build has no OpenCV highgui (libopencv-highgui-dev)");

@@ -7,7 +7,8 @@
 #include <memory>
 #include <optional>
 
-#include "runtime/app/session_runner.hpp"
+#include "hal/display.hpp"
+#include "runtime/study/session_runner.hpp"
 
 namespace imp::app {
 
@@ -21,13 +22,13 @@ PreviewKey previewKey(int key);
 class SessionPreview {
  public:
   // Fails, saying why, without highgui or a display.
-  static Result<std::unique_ptr<SessionPreview>> open(std::shared_ptr<SessionRunner> runner);
+  static Result<std::unique_ptr<SessionPreview>> open(std::shared_ptr<study::SessionRunner> runner);
   ~SessionPreview();
   void show(const CompositedFrame& frame, double timeS);
 
  private:
-  explicit SessionPreview(std::shared_ptr<SessionRunner> runner) : runner_(std::move(runner)) {}
-  std::shared_ptr<SessionRunner> runner_;
+  explicit SessionPreview(std::shared_ptr<study::SessionRunner> runner) : runner_(std::move(runner)) {}
+  std::shared_ptr<study::SessionRunner> runner_;
   int marks_ = 0;
 };
 

@@ -3,7 +3,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -11,10 +10,8 @@
 
 #include "hal/clock.hpp"
 #include "runtime/core/file_write.hpp"
-#include "runtime/core/json.hpp"
-#include "runtime/study/participant_script.hpp"
-#include "runtime/study/study_file.hpp"
 #include "runtime/app/study_labels.hpp"
+#include "runtime/study/simulation_plan.hpp"
 
 namespace imp::app {
 namespace {
@@ -30,63 +27,9 @@ struct SimulateArgs {
   double alpha = 0.1;
 };
 
-struct Participant {
-  std::string id, group, baseConfig, scenario, session, outDir;
-  double simulatedS = 0;
-  std::uint64_t frames = 0;  // a bound: the session's stop ends the run before
-};
-
-json::Json operatorJson(const std::vector<study::OperatorAction>& actions) {
-  json::Json list = json::Json::array();
-  for (const study::OperatorAction& a : actions) {
-    json::Json c = {{"at", json::fixed(a.atS, 3)}, {"cmd", a.cmd}};
-    if (!a.note.empty()) c["note"] = a.note;
-    if (a.cmd == "answer") c.update({{"questionnaire", a.questionnaire}, {"item", a.item}, {"value", json::number(a.value)}});
-    list.push_back(c);
-  }
-  return list;
-}
-
-// One participant's session: the operator's plan, the study, the folders.
-std::string sessionText(const study::Study& st, const Participant& p, const study::ParticipantPlan& plan,
-                        const SimulateArgs& args, const std::string& studyDir) {
-  const json::Json session = {{"study", fs::absolute(st.file).string()}, {"participant", p.id}, {"group", p.group},
-                              {"dir", studyDir}, {"video", !args.noVideo}, {"raw", args.raw},
-                              {"operator", operatorJson(plan.operatorActions)}};
-  return "# imp study simulate: participant " + p.id + " of group " + p.group + "\n" +
-         json::formatJson(session, json::Layout::Block) + "\n";
-}
-
-Result<std::vector<Participant>> planAll(const study::Study& st, const SimulateArgs& args, const std::string& studyDir) {
-  const study::Simulation& sim = *st.simulate;
-  const int perGroup = args.perGroup > 0 ? args.perGroup : sim.participantsPerGroup;
-  std::vector<Participant> all;
-  std::uint64_t index = 0;
-  for (const study::Group& g : st.groups) {
-    const auto skill = sim.skills.find(g.id);
-    if (skill == sim.skills.end())
-      return fail(ErrorCode::InvalidArgument, st.file + ": simulate.skills has no skill for group '" + g.id + "'");
-    for (int i = 1; i <= perGroup; ++i, ++index) {
-      char id[80];
-      std::snprintf(id, sizeof id, "%s%02d", g.id.c_str(), i);
-      const std::string base = studyDir + "/sim/" + id;
-      Participant p{id, g.id, sim.runConfig, base + ".scenario.yaml", base + ".session.yaml", base, 0, 0};
-      auto plan = study::planParticipant(st, st.prototype, skill->second, sim.seed * 1000 + index);
-      if (!plan) return withContext(plan.error(), "participant " + p.id + ": ");
-      p.simulatedS = plan->durationS;
-      p.frames = static_cast<std::uint64_t>(std::ceil((plan->durationS + 10.0) * 60.0));  // above any camera's rate
-      if (auto s = files::writeAtomically(p.scenario, plan->scenarioYaml); !s) return std::unexpected(s.error());
-      if (auto s = files::writeAtomically(p.session, sessionText(st, p, *plan, args, studyDir)); !s)
-        return std::unexpected(s.error());
-      all.push_back(std::move(p));
-    }
-  }
-  return all;
-}
-
 // `imp run` of one participant, its output in <id>.log: the same command runs the
 // session again by hand (the log's first line says it).
-pid_t launch(const Participant& p) {
+pid_t launch(const study::SimulatedParticipant& p) {
   const std::string frames = std::to_string(p.frames);
   std::vector<std::string> args{"imp", "run", "--config", p.baseConfig, "--scenario", p.scenario, "--session", p.session,
                                 "--pace", "fast", "--frames", frames, "--out", p.outDir};
@@ -106,8 +49,8 @@ pid_t launch(const Participant& p) {
 }
 
 // Every participant's session, `jobs` at a time; a failed one is reported and the rest go on.
-std::vector<std::string> runAll(const std::vector<Participant>& all, int jobs) {
-  std::map<pid_t, const Participant*> running;
+std::vector<std::string> runAll(const std::vector<study::SimulatedParticipant>& all, int jobs) {
+  std::map<pid_t, const study::SimulatedParticipant*> running;
   std::vector<std::string> failures;
   std::size_t next = 0, done = 0;
   const TimestampNs t0 = monotonicNowNs();
@@ -124,7 +67,7 @@ std::vector<std::string> runAll(const std::vector<Participant>& all, int jobs) {
     if (pid < 0) break;
     const auto it = running.find(pid);
     if (it == running.end()) continue;
-    const Participant& p = *it->second;
+    const study::SimulatedParticipant& p = *it->second;
     running.erase(it);
     ++done;
     const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
@@ -150,10 +93,10 @@ int simulate(const SimulateArgs& args) {
   std::error_code ec;
   fs::create_directories(studyDir + "/sim", ec);
   if (ec) return reportError({ErrorCode::Io, studyDir + "/sim: " + ec.message()}, kExitFailure);
-  auto all = planAll(*st, args, studyDir);
+  auto all = study::planSimulation(*st, {.perGroup = args.perGroup, .raw = args.raw, .video = !args.noVideo}, studyDir);
   if (!all) return reportError(all.error(), exitCodeFor(all.error()));
   double simulated = 0;
-  for (const Participant& p : *all) simulated += p.simulatedS;
+  for (const study::SimulatedParticipant& p : *all) simulated += p.simulatedS;
   std::fprintf(stderr, "imp study simulate: %zu participants, %.0f s of sessions, %d at a time, into %s\n", all->size(),
                simulated, args.jobs, studyDir.c_str());
   const std::vector<std::string> failures = runAll(*all, std::max(1, args.jobs));

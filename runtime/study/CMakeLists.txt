@@ -7,8 +7,10 @@
 add_library(imp_study_plan STATIC study_file.cpp condition.cpp participant_script.cpp marker_types.cpp)
 target_link_libraries(imp_study_plan PUBLIC imp_hal imp_core)
 
-# Sessions: the task runner and its timeline (runs on the frame loop's thread).
-add_library(imp_study STATIC timeline.cpp session.cpp session_video.cpp mjpeg_video.cpp)
+# Sessions: the task runner and its timeline (runs on the frame loop's thread), the
+# session's start from the run config's `session:` (or the daemon's start-session).
+add_library(imp_study STATIC timeline.cpp session.cpp session_video.cpp mjpeg_video.cpp session_runner.cpp
+            session_config.cpp session_setup_load.cpp session_start.cpp simulation_plan.cpp)
 target_link_libraries(imp_study PUBLIC imp_hal imp_core imp_behavior imp_interaction imp_study_plan imp_media opencv_core
                       PRIVATE opencv_imgproc opencv_videoio)
 

@@ -80,4 +80,16 @@ VideoStats SessionVideo::close() {
   return stats_;
 }
 
+Result<SessionVideoSetup> sessionVideoSetup(const ParamNode& runConfig, const StereoCamera* camera) {
+  auto settings = media::parseVideoSection(runConfig);  // the session video's (issue 27)
+  if (!settings) return std::unexpected(settings.error());
+  SessionVideoSetup video{*settings, 0, 0};
+  if (camera != nullptr) {
+    video.settings.fps = camera->mode().fps > 0 ? camera->mode().fps : 30.0;
+    video.eyeWidth = camera->calibration().left.width;
+    video.eyeHeight = camera->calibration().left.height;
+  }
+  return video;
+}
+
 }  // namespace imp::study

@@ -12,7 +12,9 @@
 #include <memory>
 #include <string>
 
+#include "hal/param_tree.hpp"
 #include "hal/result.hpp"
+#include "hal/stereo_camera.hpp"
 #include "runtime/core/presented_frame.hpp"
 #include "runtime/media/video_settings.hpp"
 
@@ -32,6 +34,16 @@ struct VideoStats {
   std::uint64_t bytes = 0;      // both files
   std::string error;            // the first failure (recording then stops)
 };
+
+// What a session's video is made with: the config's `video:` and the calibrated eye size.
+struct SessionVideoSetup {
+  media::VideoSettings settings;
+  int eyeWidth = 0, eyeHeight = 0;
+};
+
+// A run config's `video:` at its camera's rate and calibrated eye size (null camera: the
+// section alone, at 0 x 0).
+Result<SessionVideoSetup> sessionVideoSetup(const ParamNode& runConfig, const StereoCamera* camera);
 
 class SessionVideo {
  public:

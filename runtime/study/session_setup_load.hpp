@@ -7,11 +7,11 @@
 #include "runtime/behavior/behavior.hpp"
 #include "runtime/study/session.hpp"
 
-namespace imp::app {
+namespace imp::study {
 
 // `model` may be null (no behaviour: tasks end by time limit or the operator only);
 // `group` must be one of the study's groups.
-Result<study::SessionSetup> loadSessionSetup(const std::string& studyFile, const std::string& participant,
+Result<SessionSetup> loadSessionSetup(const std::string& studyFile, const std::string& participant,
                                              const std::string& group, const behavior::Behavior* model);
 
-}  // namespace imp::app
+}  // namespace imp::study

@@ -1,9 +1,9 @@
-#include "runtime/app/session_config.hpp"
+#include "runtime/study/session_config.hpp"
 
 #include "runtime/core/behavior_config.hpp"
 #include "runtime/core/config_files.hpp"
 
-namespace imp::app {
+namespace imp::study {
 namespace {
 
 Result<ScheduledCommand> readCommand(const ParamNode& node) {
@@ -91,4 +91,4 @@ Result<std::optional<SessionConfig>> readSessionConfig(const ParamNode& runConfi
   return std::optional<SessionConfig>(std::move(c));
 }
 
-}  // namespace imp::app
+}  // namespace imp::study

@@ -1,14 +1,14 @@
-#include "runtime/app/study_run.hpp"
+#include "runtime/study/session_start.hpp"
 
 #include <filesystem>
 
-#include "runtime/app/study_setup.hpp"
 #include "runtime/core/config_files.hpp"
 #include "runtime/core/file_write.hpp"
 #include "runtime/core/json.hpp"
 #include "runtime/core/yaml_loader.hpp"
+#include "runtime/study/session_setup_load.hpp"
 
-namespace imp::app {
+namespace imp::study {
 namespace {
 
 namespace fs = std::filesystem;
@@ -51,38 +51,17 @@ Status keepStudyFile(const std::string& studyFile, const std::string& studyDir) 
   return files::writeAtomically(kept, *text);
 }
 
-void chainHooks(pipeline::LoopHooks& hooks, const std::shared_ptr<SessionRunner>& runner,
-                std::shared_ptr<behavior::Behavior> model) {
-  auto onEvents = hooks.onEvents;
-  hooks.onEvents = [runner, model, onEvents](const pipeline::FrameEvents& f) {
-    if (onEvents) onEvents(f);
-    runner->onEvents(f, model.get());
-  };
-  auto onPresentedFrame = hooks.onPresentedFrame;
-  hooks.onPresentedFrame = [runner, onPresentedFrame](const PresentedFrame& f) {
-    if (onPresentedFrame) onPresentedFrame(f);
-    runner->onPresented(f);
-  };
-  auto onCameraFrame = hooks.onCameraFrame;
-  hooks.onCameraFrame = [runner, onCameraFrame](const pipeline::CameraFrame& f) {
-    if (onCameraFrame) onCameraFrame(f);
-    runner->onCameraFrame(f);
-  };
-  auto keepGoing = hooks.keepGoing;
-  hooks.keepGoing = [runner, keepGoing] { return (!keepGoing || keepGoing()) && !runner->finished(); };
-}
-
 }  // namespace
 
-Result<AttachedSession> prepareSession(const SessionConfig& c, const std::string& runConfigPath,
-                                       const std::string& outDir, const behavior::Behavior* model,
-                                       const SessionVideoSetup& video) {
+Result<StartedSession> startSession(const SessionConfig& c, const std::string& runConfigPath,
+                                    const std::string& outDir, const behavior::Behavior* model,
+                                    const SessionVideoSetup& video) {
   auto setup = loadSessionSetup(c.studyFile, c.participant, c.group, model);
   if (!setup) return withContext(setup.error(), c.where + ": ");
   // Absolute, so that `imp replay` finds it from any working directory (issue 30).
   setup->runConfig = config::absolutePath(runConfigPath);
   if (!c.model.empty()) setup->model = c.model;
-  AttachedSession a;
+  StartedSession a;
   const fs::path dir = c.studyDir.empty() ? fs::path("studies") / setup->study : fs::path(c.studyDir);
   a.studyDir = (dir.is_absolute() ? dir : fs::path(outDir) / dir).lexically_normal().string();
   a.sessionDir = a.studyDir + "/sessions/" + c.participant;
@@ -98,19 +77,14 @@ Result<AttachedSession> prepareSession(const SessionConfig& c, const std::string
                                              video.eyeHeight);
   // The runner's own recording, not the run's (stages.recordDir): a daemon's session starts
   // and ends while its loop runs on.
-  if (c.raw) a.runner->recordRaw(a.sessionDir + "/raw");
+  if (c.raw) {
+    a.rawDir = a.sessionDir + "/raw";
+    a.runner->expectRaw();
+  }
   return a;
 }
 
-Result<AttachedSession> attachSession(const SessionConfig& c, const std::string& runConfigPath, const std::string& outDir,
-                                      PreparedRun& run) {
-  auto a = prepareSession(c, runConfigPath, outDir, run.options.behavior.get(), run.video);
-  if (!a) return a;
-  chainHooks(run.options.hooks, a->runner, run.options.behavior);
-  return a;
-}
-
-std::string sessionSummaryLine(const AttachedSession& a) {
+std::string sessionSummaryLine(const StartedSession& a) {
   auto outcome = a.runner->outcome();
   if (!outcome) return "session failed: " + outcome.error().message;
   const json::Json& s = *outcome;
@@ -121,4 +95,4 @@ std::string sessionSummaryLine(const AttachedSession& a) {
          std::to_string(other) + " timed out or aborted; timeline in " + a.sessionDir + "/timeline.jsonl";
 }
 
-}  // namespace imp::app
+}  // namespace imp::study

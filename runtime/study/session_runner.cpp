@@ -1,4 +1,4 @@
-#include "runtime/app/session_runner.hpp"
+#include "runtime/study/session_runner.hpp"
 
 #include <filesystem>
 #include <utility>
@@ -6,9 +6,9 @@
 #include "runtime/core/file_write.hpp"
 #include "runtime/core/log.hpp"
 
-namespace imp::app {
+namespace imp::study {
 
-SessionRunner::SessionRunner(std::string dir, study::SessionSetup setup, std::vector<ScheduledCommand> schedule,
+SessionRunner::SessionRunner(std::string dir, SessionSetup setup, std::vector<ScheduledCommand> schedule,
                              std::optional<media::VideoSettings> video, int eyeW, int eyeH)
     : dir_(std::move(dir)), setup_(std::move(setup)), schedule_(std::move(schedule)), videoSettings_(video),
       eyeW_(eyeW), eyeH_(eyeH) {}
@@ -17,13 +17,13 @@ SessionRunner::~SessionRunner() {
   if (video_) video_->close();
 }
 
-Status SessionRunner::check(const study::OperatorCommand& command) const {
+Status SessionRunner::check(const OperatorCommand& command) const {
   if (auto failing = writeFailure())
     return fail(ErrorCode::Io, "session " + setup_.participant + ": " + command.cmd +
                                    " not taken: the timeline is losing lines: " + *failing);
-  if (command.cmd == "mark" && !command.type.empty() && !study::findMarkerType(setup_.markers, command.type)) {
+  if (command.cmd == "mark" && !command.type.empty() && !findMarkerType(setup_.markers, command.type)) {
     std::string ids;
-    for (const study::MarkerType& m : setup_.markers) ids += (ids.empty() ? "" : ", ") + m.id;
+    for (const MarkerType& m : setup_.markers) ids += (ids.empty() ? "" : ", ") + m.id;
     return fail(ErrorCode::InvalidArgument, "mark: no marker type '" + command.type + "' in the study (" +
                                                 (ids.empty() ? "it has no markers:" : ids) + ")");
   }
@@ -34,7 +34,7 @@ Status SessionRunner::check(const study::OperatorCommand& command) const {
       return fail(ErrorCode::InvalidArgument, "edit-mark: no mark " + std::to_string(command.mark) + " in this session");
   }
   if (command.cmd != "answer") return {};
-  return study::checkAnswer(setup_.questionnaires, command.questionnaire, command.item, command.value);
+  return checkAnswer(setup_.questionnaires, command.questionnaire, command.item, command.value);
 }
 
 // What the session will be once the commands queued before this one are applied: a refusal
@@ -43,7 +43,7 @@ Status SessionRunner::checkTaskFlow(const std::string& cmd) const {
   std::lock_guard lock(mutex_);
   bool running = taskRunning_;
   std::size_t next = nextTask_;
-  for (const study::OperatorCommand& c : inbox_) {
+  for (const OperatorCommand& c : inbox_) {
     if (c.cmd == "next-task" && next < setup_.tasks.size()) running = true, ++next;
     if (c.cmd == "abort-task") running = false;
   }
@@ -53,7 +53,7 @@ Status SessionRunner::checkTaskFlow(const std::string& cmd) const {
   return {};
 }
 
-std::int64_t SessionRunner::post(study::OperatorCommand command) {
+std::int64_t SessionRunner::post(OperatorCommand command) {
   std::lock_guard lock(mutex_);
   if (command.cmd == "mark") command.mark = nextMark_++;
   const std::int64_t mark = command.mark;
@@ -82,19 +82,6 @@ Result<json::Json> SessionRunner::outcome() const {
   return summary_;
 }
 
-study::SessionFrame SessionRunner::sessionFrame(const pipeline::FrameEvents& f, behavior::Behavior* model) const {
-  study::SessionFrame s;
-  s.timeS = f.timeS;
-  s.frame = f.index;
-  s.events = f.events;
-  s.state = f.state;
-  s.stateNames = model ? &model->stateNames() : nullptr;
-  s.trackingMode = f.pose ? tracking::toString(f.pose->mode) : nullptr;
-  s.droppedTotal = f.droppedTotal;
-  s.droppedVideo = video_ ? video_->dropped() : 0;
-  return s;
-}
-
 void SessionRunner::failWith(const Error& error) {
   log::get("study")->error("session {}: {}", setup_.participant, error.message);
   std::lock_guard lock(mutex_);
@@ -103,27 +90,23 @@ void SessionRunner::failWith(const Error& error) {
 
 // The session's own failures (a full disk) end the session, never the run: the
 // participant's station keeps working while the operator is told.
-void SessionRunner::onEvents(const pipeline::FrameEvents& frame, behavior::Behavior* model) {
+void SessionRunner::onFrame(SessionFrame now, const ModelSender& send) {
   rawDue_ = false;
   if (finished()) return;
-  const study::SessionFrame now = sessionFrame(frame, model);
+  now.droppedVideo = video_ ? video_->dropped() : 0;
   last_ = now;
   if (!session_) {
     std::error_code ec;
     std::filesystem::create_directories(dir_, ec);
     if (ec) return failWith({ErrorCode::Io, dir_ + ": " + ec.message()}), close("failed", now);
-    auto s = study::StudySession::begin(dir_ + "/timeline.jsonl", setup_, now.timeS, now.frame);
+    auto s = StudySession::begin(dir_ + "/timeline.jsonl", setup_, now.timeS, now.frame);
     if (!s) return failWith(s.error()), close("failed", now);
     session_.emplace(std::move(*s));
-    if (videoSettings_) video_ = std::make_unique<study::SessionVideo>(dir_, *videoSettings_, eyeW_, eyeH_);
+    if (videoSettings_) video_ = std::make_unique<SessionVideo>(dir_, *videoSettings_, eyeW_, eyeH_);
   }
-  const study::ModelSender send = [model](std::string_view event) -> Result<std::uint64_t> {
-    if (model == nullptr) return fail(ErrorCode::InvalidState, "no behaviour model runs");
-    return model->send(event);
-  };
   // Copied, and taken off the inbox only with the state they lead to: check() always sees
   // either the queued command or its effect.
-  std::vector<study::OperatorCommand> commands;
+  std::vector<OperatorCommand> commands;
   std::optional<std::string> end;
   {
     std::lock_guard lock(mutex_);
@@ -143,7 +126,7 @@ void SessionRunner::onEvents(const pipeline::FrameEvents& frame, behavior::Behav
       commands.back().mark = nextMark_++;
     }
   }
-  for (const study::OperatorCommand& c : commands)
+  for (const OperatorCommand& c : commands)
     if (auto s = session_->apply(c, now, send); !s)
       log::get("study")->warn("session {}: {}", setup_.participant, s.error().message);
   if (session_->writeFailure() && now.timeS - lastRetryS_ >= 1.0) {  // a quiet session is told too when it clears
@@ -165,7 +148,7 @@ void SessionRunner::onEvents(const pipeline::FrameEvents& frame, behavior::Behav
   }
   if (!observed && !session_->writeFailure()) return failWith(observed.error()), close("failed", now);
   rawDue_ = true;  // the frame it ends in too: its events are on the timeline
-  if (end && raw_) rawPending_ = true;
+  if (end && expectsRaw_) rawPending_ = true;
   if (end) close(*end, now);
 }
 
@@ -173,10 +156,10 @@ void SessionRunner::onPresented(const PresentedFrame& frame) {
   if (video_ && session_ && !session_->ended()) video_->offer(frame);
 }
 
-void SessionRunner::close(const std::string& status, const study::SessionFrame& now) {
+void SessionRunner::close(const std::string& status, const SessionFrame& now) {
   json::Json summary = json::Json::object();
   if (session_) {
-    study::SessionFrame last = now;
+    SessionFrame last = now;
     last.droppedVideo = video_ ? video_->dropped() : 0;
     if (auto s = session_->logVideoDrops(last); !s) failWith(s.error());
     if (auto s = session_->end(status, now); !s) failWith(s.error());
@@ -185,7 +168,7 @@ void SessionRunner::close(const std::string& status, const study::SessionFrame& 
   }
   if (auto failing = rawFailure()) summary["raw_error"] = *failing;
   if (video_) {
-    const study::VideoStats v = video_->close();
+    const VideoStats v = video_->close();
     summary["video"] = {{"codec", v.codec},     {"frames", v.written}, {"presented", v.presented},
                         {"dropped", v.dropped}, {"bytes", v.bytes}};
     if (!v.error.empty()) summary["video"]["error"] = v.error;
@@ -201,14 +184,12 @@ void SessionRunner::close(const std::string& status, const study::SessionFrame& 
 
 json::Json SessionRunner::progressJson() const {
   std::lock_guard lock(mutex_);
-  return progress_ ? study::taskProgressJson(*progress_) : json::Json(nullptr);
+  return progress_ ? taskProgressJson(*progress_) : json::Json(nullptr);
 }
 
 void SessionRunner::finish(const std::string& status) {
   if (!finished()) close(status, last_);
 }
-
-void SessionRunner::recordRaw(std::string dir) { raw_ = std::make_unique<pipeline::RawRecording>(std::move(dir)); }
 
 std::optional<std::string> SessionRunner::rawFailure() const {
   std::lock_guard lock(mutex_);
@@ -217,24 +198,22 @@ std::optional<std::string> SessionRunner::rawFailure() const {
 
 // A recording that stops is told like the timeline's failures - in status and the replies
 // (rawFailure) - and put on the timeline as a mark, where the replay's end is explained.
-void SessionRunner::onCameraFrame(const pipeline::CameraFrame& frame) {
-  if (!raw_ || !std::exchange(rawDue_, false)) return;
-  const bool added = raw_->add(frame);
+void SessionRunner::rawFrameWritten(const std::optional<std::string>& stopped) {
   rawPending_ = false;
-  if (added) return;
-  const std::string why = "raw recording stopped after " + std::to_string(raw_->frames()) + " frames: " + *raw_->failure();
+  if (!stopped) return;
+  const std::string& why = *stopped;
   log::get("study")->error("session {}: {}", setup_.participant, why);
   {
     std::lock_guard lock(mutex_);
     rawFailure_ = why;
   }
   if (!session_ || session_->ended()) return;
-  study::SessionFrame now = last_;
+  SessionFrame now = last_;
   now.events = {};  // onEvents logged this frame's
-  const study::ModelSender none = [](std::string_view) -> Result<std::uint64_t> {
+  const ModelSender none = [](std::string_view) -> Result<std::uint64_t> {
     return fail(ErrorCode::InvalidState, "a mark sends nothing");
   };
   (void)session_->apply({.cmd = "mark", .note = why}, now, none);
 }
 
-}  // namespace imp::app
+}  // namespace imp::study

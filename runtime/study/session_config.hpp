@@ -20,9 +20,9 @@
 #include <vector>
 
 #include "hal/param_tree.hpp"
-#include "runtime/app/session_runner.hpp"
+#include "runtime/study/session_runner.hpp"
 
-namespace imp::app {
+namespace imp::study {
 
 struct SessionConfig {
   std::string studyFile;  // resolved
@@ -43,4 +43,4 @@ std::string modelOf(const ParamNode& runConfig);
 // A participant id becomes a folder name: 1 to 64 bytes, no '/', no control characters, not hidden.
 bool validParticipantId(const std::string& id);
 
-}  // namespace imp::app
+}  // namespace imp::study

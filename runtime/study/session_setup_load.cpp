@@ -1,10 +1,10 @@
-#include "runtime/app/study_setup.hpp"
+#include "runtime/study/session_setup_load.hpp"
 
 #include <algorithm>
 
 #include "runtime/study/study_file.hpp"
 
-namespace imp::app {
+namespace imp::study {
 namespace {
 
 bool contains(const std::vector<std::string>& names, const std::string& name) {
@@ -18,7 +18,7 @@ std::string joined(const std::vector<std::string>& names) {
 }
 
 // What the running model lacks of a task: a state its condition reads, an event its reset sends.
-Status checkAgainstModel(const study::Task& task, const behavior::Behavior& model) {
+Status checkAgainstModel(const Task& task, const behavior::Behavior& model) {
   for (const std::string& v : task.success.variables())
     if (!contains(model.stateNames(), v))
       return fail(ErrorCode::InvalidArgument, task.where + ".success: the model has no state '" + v + "' (it has " +
@@ -29,35 +29,35 @@ Status checkAgainstModel(const study::Task& task, const behavior::Behavior& mode
   return {};
 }
 
-study::SessionTask sessionTask(const study::Task& task) {
-  study::SessionTask t;
+SessionTask sessionTask(const Task& task) {
+  SessionTask t;
   t.id = task.id;
   t.instruction = task.instruction;
   t.resetEvents = task.reset;
   if (!task.success.empty()) {
-    const study::Condition condition = task.success;
-    t.success = [condition](const study::StateLookup& lookup) { return condition.evaluate(lookup); };
+    const Condition condition = task.success;
+    t.success = [condition](const StateLookup& lookup) { return condition.evaluate(lookup); };
     t.watchedStates = condition.variables();
     t.successText = condition.text();
   }
   t.timeLimitS = task.timeLimitS;
-  const study::ErrorRule rule = task.errors;
+  const ErrorRule rule = task.errors;
   t.isError = [rule](std::string_view control) { return rule.isError(control); };
   return t;
 }
 
 }  // namespace
 
-Result<study::SessionSetup> loadSessionSetup(const std::string& studyFile, const std::string& participant,
+Result<SessionSetup> loadSessionSetup(const std::string& studyFile, const std::string& participant,
                                              const std::string& group, const behavior::Behavior* model) {
-  auto st = study::loadStudy(studyFile);
+  auto st = loadStudy(studyFile);
   if (!st) return std::unexpected(st.error());
   if (st->group(group) == nullptr) {
     std::vector<std::string> ids;
-    for (const study::Group& g : st->groups) ids.push_back(g.id);
+    for (const Group& g : st->groups) ids.push_back(g.id);
     return fail(ErrorCode::InvalidArgument, studyFile + ": group '" + group + "' is not one of the study's (" + joined(ids) + ")");
   }
-  study::SessionSetup s;
+  SessionSetup s;
   s.study = st->name;
   s.studyFile = studyFile;
   s.participant = participant;
@@ -67,7 +67,7 @@ Result<study::SessionSetup> loadSessionSetup(const std::string& studyFile, const
   s.labels = st->stateLabels;
   s.questionnaires = st->questionnaires;
   s.markers = st->markers;
-  for (const study::Task& task : st->tasks) {
+  for (const Task& task : st->tasks) {
     if (model)
       if (auto c = checkAgainstModel(task, *model); !c) return std::unexpected(c.error());
     s.tasks.push_back(sessionTask(task));
@@ -75,4 +75,4 @@ Result<study::SessionSetup> loadSessionSetup(const std::string& studyFile, const
   return s;
 }
 
-}  // namespace imp::app
+}  // namespace imp::study
