@@ -92,18 +92,24 @@ add_library(imp_vhmr STATIC vhmr/capsule_raster.cpp vhmr/device_mask.cpp vhmr/ma
             vhmr/tool_model.cpp vhmr/eye_masks.cpp vhmr/vhmr_settings.cpp)
 target_link_libraries(imp_vhmr PUBLIC imp_hal imp_core opencv_core PRIVATE opencv_imgproc)
 
-# The control protocol's client side and its table of requests (issue 28): `imp ctl` and the
-# web console's request checks. On hal/ and core only.
-add_library(imp_control STATIC control/requests.cpp control/control_client.cpp)
-target_link_libraries(imp_control PUBLIC imp_hal imp_core)
+# The control protocol (issue 28): the daemon's socket server, the client of `imp ctl`, the
+# table of requests the web console checks. On hal/ and core only.
+add_library(imp_control STATIC control/requests.cpp control/control_client.cpp control/control_server.cpp)
+target_link_libraries(imp_control PUBLIC imp_hal imp_core Threads::Threads)
 
 # The web console's parts apart from HTTP (issue 28): the live view's latest-value slot and
 # its JPEG, the followed timeline, the operator token and rate limits, the API's request
-# checks, the session pages. The HTTP server (cpp-httplib) is runtime/app's.
+# checks, the session pages.
 add_library(imp_console STATIC console/live_view.cpp console/timeline_feed.cpp console/access.cpp
             console/console_api.cpp console/session_pages.cpp)
 target_link_libraries(imp_console PUBLIC imp_hal imp_core imp_control PRIVATE imp_study_plan opencv_core opencv_imgproc
                       opencv_imgcodecs)
+# Its HTTP server (cpp-httplib, linked here and by the console bench only): the routes, the
+# live view's multipart stream, the events; its pages from console/ (IMP_CONSOLE_SOURCE_DIR
+# when not installed).
+add_library(imp_console_http STATIC console/console_server.cpp console/console_routes.cpp)
+target_link_libraries(imp_console_http PUBLIC imp_console PRIVATE PkgConfig::IMP_HTTPLIB Threads::Threads)
+target_compile_definitions(imp_console_http PRIVATE IMP_CONSOLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}/console")
 
 # `imp bench console` (issue 28): observers of the web console over HTTP (cpp-httplib's
 # client), apart from imp_bench so that only this bench links the HTTP library.

@@ -97,7 +97,7 @@ Status KmsDisplay::openGl() {
   return attach(std::move(context), surface, params_.vsync);
 }
 
-Result<KmsParams> parseParams(const ParamNode& p) {
+Result<KmsParams> parseKmsParams(const ParamNode& p) {
   if (auto s = p.checkKeys({"backend", "required", "device", "connector", "mode", "vsync"}); !s)
     return std::unexpected(s.error());
   KmsParams params;
@@ -117,7 +117,7 @@ Result<KmsParams> parseParams(const ParamNode& p) {
 }  // namespace
 
 Result<std::unique_ptr<Display>> createKmsDisplay(const DeviceRequest& request, std::unique_ptr<KmsIo> io) {
-  auto params = parseParams(request.params);
+  auto params = parseKmsParams(request.params);
   if (!params) return std::unexpected(params.error());
   if (!io) return fail(ErrorCode::Unsupported, "egl-kms: this build has no DRM/KMS support (libdrm and libgbm were missing)");
   auto display = std::make_unique<KmsDisplay>(request.name, std::move(*params), std::move(io));

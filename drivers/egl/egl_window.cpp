@@ -201,7 +201,7 @@ Status WindowDisplay::createWindow(EGLint visualId) {
   return {};
 }
 
-Result<WindowParams> parseParams(const ParamNode& p) {
+Result<WindowParams> parseWindowParams(const ParamNode& p) {
   if (auto s = p.checkKeys({"backend", "required", "width", "height", "fullscreen", "title", "vsync", "x11_display"}); !s)
     return std::unexpected(s.error());
   WindowParams params;
@@ -226,7 +226,7 @@ Result<WindowParams> parseParams(const ParamNode& p) {
 }  // namespace
 
 Result<std::unique_ptr<Display>> createWindowDisplay(const DeviceRequest& request) {
-  auto params = parseParams(request.params);
+  auto params = parseWindowParams(request.params);
   if (!params) return std::unexpected(params.error());
   auto display = std::make_unique<WindowDisplay>(request.name, std::move(*params));
   if (auto s = display->open(request.params); !s) return std::unexpected(s.error());

@@ -17,16 +17,16 @@ endforeach()
 
 add_executable(imp main.cpp command.cpp run_command.cpp devices_command.cpp track_command.cpp
                bench_command.cpp bench_composition.cpp calibrate_command.cpp calibrate_color.cpp calibrate_color_live.cpp
-               daemon_command.cpp daemon_sessions.cpp control_server.cpp systemd_protocol.cpp
+               daemon_command.cpp daemon_sessions.cpp systemd_protocol.cpp
                bench_video.cpp calibrate_haptic.cpp fmu_command.cpp sim_peer_command.cpp behavior_command.cpp
                capture_scene_command.cpp recover_command.cpp study_command.cpp study_simulate.cpp study_labels.cpp
                session_preview.cpp display_check.cpp
-               replay_command.cpp ctl_command.cpp console_server.cpp console_routes.cpp daemon_health.cpp bench_console.cpp)
+               replay_command.cpp ctl_command.cpp daemon_health.cpp bench_console.cpp)
 target_link_libraries(imp PRIVATE imp_app imp_core imp_tracking imp_bench imp_faults imp_ibr imp_vhmr imp_render imp_vision imp_sim_camera
                           imp_calibration_tools imp_interaction imp_color_calibration imp_behavior imp_study imp_study_report
-                          imp_control imp_console imp_console_bench PkgConfig::IMP_HTTPLIB
+                          imp_control imp_console imp_console_http imp_console_bench
                           CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs PkgConfig::IMP_SYSTEMD)
-target_compile_definitions(imp PRIVATE IMP_VERSION="${PROJECT_VERSION}" IMP_CONSOLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}/console")
+target_compile_definitions(imp PRIVATE IMP_VERSION="${PROJECT_VERSION}")
 # The live preview of `imp calibrate color --live` (a window with trackbars): only
 # this binary links highgui; without it --live says so and points at the headless mode.
 find_package(OpenCV 4 QUIET COMPONENTS highgui)

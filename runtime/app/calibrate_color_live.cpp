@@ -152,28 +152,28 @@ std::optional<int> act(calibration::LiveColorCalibration& session, int key, cons
   return std::nullopt;
 }
 
-// Frames until q/Esc, the window is closed, or the camera fails.
+// Frames until q/Esc, the window is closed, or the camera fails (the frame source's hook).
 int previewLoop(StereoCamera& camera, calibration::LiveColorCalibration& session, const CalibrateColorArgs& args,
                 const std::string& target) {
   openWindow(session);
   pipeline::FrameSourceOptions options;
   options.timeoutNs = 2'000'000'000;
   options.endAtRecordingEnd = false;  // a replay's end is a camera failure here too
-  pipeline::FrameSource frames(camera, options);
   std::vector<std::uint8_t> maskPixels;
   std::size_t nextKey = 0;
   bool saved = false;
-  for (int frame = 0;; ++frame) {
-    auto lease = frames.next();
-    if (!lease) return std::cerr << "imp: camera: " << lease.error().message << "\n", kExitFailure;
-    const ImageView& img = (**lease)->left;
-    if (auto s = showFrame(img, session, maskPixels); !s)
-      return std::cerr << "imp: " << s.error().message << "\n", kExitFailure;
-    const int key = keyOf(args, frame, nextKey);
-    if (key < 0 && cv::getWindowProperty(kWindow, cv::WND_PROP_VISIBLE) < 1) break;  // closed by the user
+  std::optional<int> rc;
+  auto shown = pipeline::pullFrames(camera, options, [&](std::uint64_t frame, const StereoFrame& f) -> Result<pipeline::FrameAction> {
+    const ImageView& img = f.left;
+    if (auto s = showFrame(img, session, maskPixels); !s) return std::unexpected(s.error());
+    const int key = keyOf(args, static_cast<int>(frame), nextKey);
+    if (key < 0 && cv::getWindowProperty(kWindow, cv::WND_PROP_VISIBLE) < 1) return pipeline::FrameAction::Stop;  // closed
     session.onTrackbars(readTrackbars());
-    if (auto rc = act(session, key, img, target, saved)) return *rc;
-  }
+    rc = act(session, key, img, target, saved);
+    return rc ? pipeline::FrameAction::Stop : pipeline::FrameAction::Next;
+  });
+  if (!shown) return std::cerr << "imp: " << shown.error().message << "\n", kExitFailure;
+  if (rc) return *rc;
   cv::destroyWindow(kWindow);
   return kExitOk;
 }

@@ -9,18 +9,23 @@
 #include <string>
 
 #include "runtime/app/command.hpp"
-#include "runtime/app/console_server.hpp"
+#include "runtime/console/console_server.hpp"
 #include "runtime/app/daemon_health.hpp"
 #include "runtime/app/run_setup.hpp"
 #include "runtime/pipeline/session_feed.hpp"
 #include "runtime/study/session_config.hpp"
 #include "runtime/study/session_runner.hpp"
 #include "runtime/app/systemd_protocol.hpp"
+#include "runtime/control/control_server.hpp"
 #include "runtime/core/file_watch.hpp"
 #include "runtime/core/json.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
 
 namespace imp::app {
+
+// The daemon's replies are the control protocol's two shapes.
+using control::errorReply;
+using control::okReply;
 
 struct DaemonArgs {
   std::string config;
@@ -116,7 +121,7 @@ class Daemon {
   // The console's live view, fed by every run's presented frames (the compositor's read-back
   // where it draws on a display's surface); copied only while a page watches.
   std::shared_ptr<console::FrameSlotLiveView> liveView_ = std::make_shared<console::FrameSlotLiveView>(15, 75, args_.liveScale);
-  std::unique_ptr<ConsoleServer> startConsole();
+  std::unique_ptr<console::ConsoleServer> startConsole();
   TimestampNs watchdogNs_ = watchdogIntervalNs();
   TimestampNs lastPing_ = 0;
 };

@@ -18,8 +18,8 @@
 #include <thread>
 
 #include "runtime/app/command.hpp"
-#include "runtime/app/console_server.hpp"
-#include "runtime/app/control_server.hpp"
+#include "runtime/console/console_server.hpp"
+#include "runtime/control/control_server.hpp"
 #include "runtime/app/daemon.hpp"
 #include "runtime/app/daemon_health.hpp"
 #include "runtime/app/run_setup.hpp"
@@ -201,10 +201,10 @@ int Daemon::run() {
   const std::vector<int> passed = listenFds();
   auto path = !passed.empty() || !args_.socket.empty() ? Result<std::string>(args_.socket) : control::defaultSocketPath(true);
   if (!path) return reportError(path.error(), kExitUsage);
-  auto server = passed.empty() ? ControlServer::listenAt(*path, handler) : ControlServer::adopt(passed[0], handler);
+  auto server = passed.empty() ? control::ControlServer::listenAt(*path, handler) : control::ControlServer::adopt(passed[0], handler);
   if (!server) return reportError(server.error(), exitCodeFor(server.error()));
   log->info("control socket {}", passed.empty() ? *path : "from systemd");
-  const std::unique_ptr<ConsoleServer> consoleServer = startConsole();
+  const std::unique_ptr<console::ConsoleServer> consoleServer = startConsole();
   for (bool first = true; !stopping(); first = false) {
     const DaemonStatus outcome = runPipelineOnce(first);
     if (first && outcome.state == "error") {
@@ -225,19 +225,19 @@ int Daemon::run() {
 
 // The console beside the control socket, on the same dispatcher. A console that cannot
 // start (its port taken) is a warning: the station runs, the control socket works.
-std::unique_ptr<ConsoleServer> Daemon::startConsole() {
+std::unique_ptr<console::ConsoleServer> Daemon::startConsole() {
   if (args_.console == "off") return nullptr;
-  ConsoleOptions o;
+  console::ConsoleOptions o;
   const auto colon = args_.console.rfind(':');
   o.address = args_.console.substr(0, colon);
   o.port = colon == std::string::npos ? -1 : std::atoi(args_.console.c_str() + colon + 1);
-  o.webRoot = args_.consoleWeb.empty() ? consolePagesDir() : args_.consoleWeb;
+  o.webRoot = args_.consoleWeb.empty() ? console::consolePagesDir() : args_.consoleWeb;
   o.outDir = args_.out;
   if (o.address.empty() || o.port < 0 || o.port > 65535) {
     log::get("console")->warn("--console '{}': expected ADDRESS:PORT or off; no console", args_.console);
     return nullptr;
   }
-  auto server = ConsoleServer::start(o, [this](const json::Json& r) { return handle(r); }, liveView_);
+  auto server = console::ConsoleServer::start(o, [this](const json::Json& r) { return handle(r); }, liveView_);
   if (!server) {
     log::get("console")->warn("{}; the daemon runs without its console", server.error().message);
     return nullptr;

@@ -9,7 +9,7 @@
 #include <thread>
 #include <utility>
 
-#include "runtime/app/control_server.hpp"
+#include "runtime/control/control_server.hpp"
 #include "runtime/app/daemon.hpp"
 #include "runtime/pipeline/session_feed.hpp"
 #include "runtime/study/session_config.hpp"

@@ -39,7 +39,7 @@ using json::formatJson;
 // counted as a visible device pixel (the sim's noise is 2 grey levels per channel).
 constexpr int kVisibleDiff = 24;
 
-struct Figures {
+struct VhmrFigures {
   double sqErr = 0, sqErrRaw = 0;  // over the scored device pixels: the composite, and plain video
   std::size_t scored = 0, deviceDiffering = 0, deviceVisible = 0, truthDevice = 0, trackedFrames = 0;
   std::size_t baselineDiffers = 0;  // poses or masks of the one-core run unlike the two-core run's
@@ -171,7 +171,7 @@ double squaredError(const cv::Vec3b& a, const cv::Vec3b& b) {
 
 // Against the truth, after the fact: the device pixels that should show background, and
 // the pixels the hand was seen on before it was moved by S (the holes the IBR refills).
-void score(const cv::Mat& finalBgr, const cv::Mat& raw, const EyeTruth& truth, const cv::Mat& overlay, Figures& f) {
+void score(const cv::Mat& finalBgr, const cv::Mat& raw, const EyeTruth& truth, const cv::Mat& overlay, VhmrFigures& f) {
   const cv::Mat device = toMat(truth.deviceMask), background = toMat(truth.background);
   const cv::Mat hand = toMat(truth.handMask);
   for (int y = 0; y < finalBgr.rows; ++y)
@@ -209,7 +209,7 @@ class BenchRun {
   void finish() {
     if (twoCoreRuns_ > 0) figures.rightEyeOnWorkerPct = 100.0 * twoCores_.rightEyesOnWorker() / twoCoreRuns_;
   }
-  Figures figures;
+  VhmrFigures figures;
 
  private:
   Result<CompositedFrame> composite(const StereoFrame& f, bool vhmr, double& ms);
@@ -405,14 +405,14 @@ double psnrOf(double sqErr, std::size_t values) {
 
 Json quantiles(const SampleSeries& s) { return {{"p50", fixed(s.quantile(0.5), 2)}, {"p99", fixed(s.quantile(0.99), 2)}}; }
 
-Json separationJson(const Figures& f) {
+Json separationJson(const VhmrFigures& f) {
   return {{"source", f.separationFromHaptics ? "the haptic loop's physics (haptics: in the config)"
                                              : "none: no haptics: in the config, S = 0"},
           {"mm_p50", fixed(f.separationMm.quantile(0.5), 2)},
           {"mm_max", fixed(f.separationMm.quantile(1.0), 2)}};
 }
 
-Json figuresJson(const Figures& f, const VhmrBenchOptions& args) {
+Json figuresJson(const VhmrFigures& f, const VhmrBenchOptions& args) {
   // null, not 0, where no device pixel was scored: nothing seen is not nothing visible.
   const Json visible = f.deviceDiffering > 0 ? fixed(100.0 * f.deviceVisible / f.deviceDiffering, 3) : Json(nullptr);
   Json ibrMs = {{"p50", fixed(f.ibrOwnMs.quantile(0.5), 2)},

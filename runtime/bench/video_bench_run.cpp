@@ -125,7 +125,7 @@ Result<json::Json> codecsJson(const RecordedFrames& frames, const media::VideoSe
   return codecs;
 }
 
-std::string table(const json::Json& r) {
+std::string videoBenchTable(const json::Json& r) {
   std::string t = "imp bench video: " + std::to_string(r["frames"].get<std::uint64_t>()) + " stereo frames " +
                   r["size"].get<std::string>() + "\n  codec   encode p50 / p99 [ms]  MB/min   vs mjpeg   PSNR dB (vs mjpeg)\n";
   char line[200];
@@ -166,7 +166,7 @@ Status runVideoBench(const VideoBenchOptions& args, const Composition& c) {
                        {"size", std::to_string(size.width) + "x" + std::to_string(size.height)},
                        {"codecs", *codecs},
                        {"loop", loopJson(cost)}};
-  std::cout << (args.json ? json::formatJson(result, json::Layout::Block) + "\n" : table(result));
+  std::cout << (args.json ? json::formatJson(result, json::Layout::Block) + "\n" : videoBenchTable(result));
   return {};
 }
 

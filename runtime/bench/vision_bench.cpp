@@ -95,7 +95,7 @@ struct PressScore {
   std::string expected;
 };
 
-struct Figures {
+struct VisionFigures {
   Sample segLut, segNaive, segOpenCv;
   // Fingertip, microseconds: the search alone, window and full frame timed on the same
   // frames (those the window found the tip in); the refinement; search + refinement.
@@ -109,7 +109,7 @@ struct Figures {
 
 // The figures for --json: times in milliseconds (segmentation) and microseconds
 // (fingertip), medians over the frames; ratios are full-frame (or naive) over ours.
-std::string figuresJson(const Figures& fig, int w, int h) {
+std::string figuresJson(const VisionFigures& fig, int w, int h) {
   using json::fixed;
   const double lutMs = median(fig.segLut.wall), naiveMs = median(fig.segNaive.wall), cvMs = median(fig.segOpenCv.wall);
   const double windowUs = median(fig.tipWindow), fullUs = median(fig.tipFull);
@@ -142,7 +142,7 @@ std::string figuresJson(const Figures& fig, int w, int h) {
   return json::formatJson(j, json::Layout::Block);
 }
 
-void printTable(const Figures& fig, int w, int h) {
+void printTable(const VisionFigures& fig, int w, int h) {
   const double lutMs = median(fig.segLut.wall), naiveMs = median(fig.segNaive.wall), cvMs = median(fig.segOpenCv.wall);
   const double windowUs = median(fig.tipWindow), fullUs = median(fig.tipFull), refineUs = median(fig.tipRefine);
   const double windowStepUs = median(fig.tipWindowStep), fullStepUs = median(fig.tipFullStep);
@@ -182,7 +182,7 @@ class VisionBench {
   VisionBench(pipeline::Rig& rig, const product::ProductModel& product, const interaction::HandSettings& settings,
               tracking::DetectStage detect, const tracking::TrackingConfig& tracking);
   Status frame(const StereoFrame& f);
-  const Figures& figures() const { return fig_; }
+  const VisionFigures& figures() const { return fig_; }
 
  private:
   void timeSegmentation(const ImageView& img);
@@ -205,7 +205,7 @@ class VisionBench {
   std::vector<std::uint8_t> lutMask_, refMask_;
   std::vector<SwitchEvent> switchEvents_;
   std::vector<EncoderEvent> encoderEvents_;
-  Figures fig_;
+  VisionFigures fig_;
 };
 
 VisionBench::VisionBench(pipeline::Rig& rig, const product::ProductModel& product,

@@ -14,7 +14,7 @@ namespace {
 const cv::Scalar kRed(0, 0, 255), kGreen(60, 220, 60), kGrey(150, 150, 150), kWhite(255, 255, 255);
 constexpr double kMinDepthM = 0.05;  // marks closer than this (or behind the camera) are not drawn
 
-cv::Point2d pt(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
+cv::Point2d guidePoint(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
 
 void caption(cv::Mat& img, const std::string& s, const cv::Scalar& colour) {
   cv::rectangle(img, cv::Rect(0, 0, img.cols, 26), cv::Scalar(30, 30, 30), cv::FILLED);
@@ -66,7 +66,7 @@ void drawCalibrationGuide(cv::Mat& img, const CameraIntrinsics& intr, const Eige
     const haptics::CalibrationPoint& p = scene.points[i];
     const Eigen::Vector3d inCam = T_cam_board * p.board;
     if (inCam.z() <= kMinDepthM) continue;
-    const cv::Point2d c = pt(calibration::projectDistorted(intr, inCam));
+    const cv::Point2d c = guidePoint(calibration::projectDistorted(intr, inCam));
     if (i == scene.asked)
       drawAsked(img, c, std::max(settings.minRadiusPx, focal * settings.ringRadiusM / inCam.z()),
                 ringLit(scene.timeS, settings.flashHz));

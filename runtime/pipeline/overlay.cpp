@@ -9,7 +9,7 @@
 namespace imp::pipeline {
 namespace {
 
-cv::Point2d pt(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
+cv::Point2d overlayPoint(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
 
 void text(cv::Mat& img, const std::string& s, cv::Point at, const cv::Scalar& colour) {
   cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
@@ -19,12 +19,12 @@ void text(cv::Mat& img, const std::string& s, cv::Point at, const cv::Scalar& co
 void drawAxes(cv::Mat& img, const OverlayInfo& info) {
   const Eigen::Vector3d origin = info.T_cam_board.translation();
   if (origin.z() <= 0.05) return;
-  const cv::Point2d o = pt(calibration::projectDistorted(*info.intrinsics, origin));
+  const cv::Point2d o = overlayPoint(calibration::projectDistorted(*info.intrinsics, origin));
   const cv::Scalar colours[3] = {{40, 40, 255}, {40, 220, 40}, {255, 90, 40}};
   for (int a = 0; a < 3; ++a) {
     const Eigen::Vector3d tip = info.T_cam_board * (0.05 * Eigen::Vector3d::Unit(a));
     if (tip.z() <= 0.05) continue;
-    cv::line(img, o, pt(calibration::projectDistorted(*info.intrinsics, tip)), colours[a], 3, cv::LINE_AA);
+    cv::line(img, o, overlayPoint(calibration::projectDistorted(*info.intrinsics, tip)), colours[a], 3, cv::LINE_AA);
   }
 }
 
@@ -37,17 +37,17 @@ void drawOverlay(cv::Mat& img, const OverlayInfo& info) {
     tagCount = info.tags->size();
     for (const auto& d : *info.tags) {
       for (int c = 0; c < 4; ++c)
-        cv::line(img, pt(d.cornersPx[c]), pt(d.cornersPx[(c + 1) % 4]), green, 2, cv::LINE_AA);
-      cv::circle(img, pt(d.cornersPx[0]), 4, magenta, cv::FILLED, cv::LINE_AA);  // corner 0: order check
+        cv::line(img, overlayPoint(d.cornersPx[c]), overlayPoint(d.cornersPx[(c + 1) % 4]), green, 2, cv::LINE_AA);
+      cv::circle(img, overlayPoint(d.cornersPx[0]), 4, magenta, cv::FILLED, cv::LINE_AA);  // corner 0: order check
       const Eigen::Vector2d centre = (d.cornersPx[0] + d.cornersPx[2]) / 2;
       text(img, std::to_string(d.id), cv::Point(static_cast<int>(centre.x()) - 6, static_cast<int>(centre.y()) + 5), green);
     }
   }
   if (info.tipFound) {
     const cv::Scalar cyan(255, 255, 0);
-    cv::circle(img, pt(info.tipPx), 7, cyan, 2, cv::LINE_AA);
+    cv::circle(img, overlayPoint(info.tipPx), 7, cyan, 2, cv::LINE_AA);
     if (!info.pointedControl.empty())
-      text(img, info.pointedControl, pt(info.tipPx) + cv::Point2d(12, 18), cyan);
+      text(img, info.pointedControl, overlayPoint(info.tipPx) + cv::Point2d(12, 18), cyan);
   }
   if (info.trackingMode != nullptr && info.intrinsics != nullptr) drawAxes(img, info);
   char status[200];

@@ -50,7 +50,7 @@ imp_fuzz(fmu_archive SANITIZED LIBS imp_behavior)
 imp_fuzz(tcp_raw_frames SANITIZED LIBS imp_behavior)
 imp_fuzz(tcp_json_lines SANITIZED LIBS imp_behavior)
 # The server lives in the imp binary; its framing is compiled in here directly.
-imp_fuzz(control_requests SANITIZED SOURCES ${PROJECT_SOURCE_DIR}/runtime/app/control_server.cpp LIBS imp_core imp_hal)
+imp_fuzz(control_requests SANITIZED SOURCES ${PROJECT_SOURCE_DIR}/runtime/control/control_server.cpp LIBS imp_core imp_hal)
 imp_fuzz(gltf SANITIZED LIBS imp_render_parts)
 if(TARGET imp_driver_v4l2)
   imp_fuzz(camera_frames SANITIZED LIBS imp_driver_v4l2 opencv_core)

@@ -1,7 +1,7 @@
 // Bytes from a client of the daemon's control socket, as the server frames and parses them.
 // The handler answers as the daemon's does - echoing what the client sent in its replies -
 // and every reply must come back as one line holding one JSON object with "ok".
-#include "runtime/app/control_server.hpp"
+#include "runtime/control/control_server.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
 
 namespace {
@@ -10,11 +10,11 @@ using imp::json::Json;
 
 std::string answer(const Json& request) {
   const auto cmd = imp::json::getString(request, "cmd");
-  if (!cmd) return imp::app::errorReply("a request needs \"cmd\"");
-  if (*cmd == "status") return imp::app::okReply({{"state", "running"}, {"session", request.value("name", Json())}});
+  if (!cmd) return imp::control::errorReply("a request needs \"cmd\"");
+  if (*cmd == "status") return imp::control::okReply({{"state", "running"}, {"session", request.value("name", Json())}});
   if (*cmd == "start-session")
-    return imp::app::okReply({{"session", imp::json::getString(request, "name").value_or("")}});
-  return imp::app::errorReply("unknown command '" + *cmd + "'");
+    return imp::control::okReply({{"session", imp::json::getString(request, "name").value_or("")}});
+  return imp::control::errorReply("unknown command '" + *cmd + "'");
 }
 
 void checkReplies(const std::string& out) {
@@ -34,9 +34,9 @@ IMP_FUZZ_ENTRY {
   const std::size_t cut = data[0] % size;
   std::string in, out;
   in.append(reinterpret_cast<const char*>(data) + 1, cut > 0 ? cut - 1 : 0);
-  if (imp::app::answerRequests(in, out, answer) == imp::app::Framing::Ok) {
+  if (imp::control::answerRequests(in, out, answer) == imp::control::Framing::Ok) {
     in.append(reinterpret_cast<const char*>(data) + std::max<std::size_t>(cut, 1), size - std::max<std::size_t>(cut, 1));
-    (void)imp::app::answerRequests(in, out, answer);
+    (void)imp::control::answerRequests(in, out, answer);
   }
   checkReplies(out);
   return 0;

@@ -105,8 +105,6 @@ set(kTestsIncludingApp
   tests/calibration_guide_test.cpp
   # imp devices' probe (runtime/app/hardware_probe)
   tests/devices_probe_test.cpp
-  # the control server (runtime/app/control_server: the daemon's, moved with it later)
-  tests/fuzz/control_requests.cpp
   # the run config's sections and stages (runtime/app/run_setup: moved with the run path later)
   tests/fuzz/run_config.cpp
   # the haptic loop's lockstep time on the simulated arm (runtime/app/haptics_setup)

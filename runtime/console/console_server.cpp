@@ -1,4 +1,4 @@
-#include "runtime/app/console_server.hpp"
+#include "runtime/console/console_server.hpp"
 
 #include <httplib.h>
 
@@ -7,7 +7,7 @@
 #include "runtime/core/file_write.hpp"
 #include "runtime/core/log.hpp"
 
-namespace imp::app {
+namespace imp::console {
 
 std::string consolePagesDir() {
   std::error_code ec;
@@ -73,4 +73,4 @@ void ConsoleServer::followSessions() {
   }
 }
 
-}  // namespace imp::app
+}  // namespace imp::console

@@ -16,7 +16,7 @@
 #include "hal/result.hpp"
 #include "runtime/core/json.hpp"
 
-namespace imp::app {
+namespace imp::control {
 
 // The two reply shapes, one line each: {"ok": true, <fields>} and {"ok": false, "error": ...}.
 std::string okReply(const json::Json& fields = json::Json::object());
@@ -71,4 +71,4 @@ class ControlServer {
 // framing is tested and fuzzed on bytes alone.
 Framing answerRequests(std::string& in, std::string& out, const ControlServer::Handler& handler);
 
-}  // namespace imp::app
+}  // namespace imp::control

@@ -21,7 +21,7 @@ struct Request;
 struct Response;
 }
 
-namespace imp::app {
+namespace imp::console {
 
 struct ConsoleOptions {
   std::string address = "127.0.0.1";  // another than loopback: every request needs the token
@@ -71,4 +71,4 @@ class ConsoleServer {
   std::thread serve_, follow_;
 };
 
-}  // namespace imp::app
+}  // namespace imp::console

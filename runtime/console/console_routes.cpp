@@ -11,11 +11,11 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "runtime/app/console_server.hpp"
+#include "runtime/console/console_server.hpp"
 #include "runtime/console/session_pages.hpp"
 #include "runtime/core/log.hpp"
 
-namespace imp::app {
+namespace imp::console {
 namespace {
 
 constexpr const char* kCsp =
@@ -200,4 +200,4 @@ void ConsoleServer::streamRoutes() {
   });
 }
 
-}  // namespace imp::app
+}  // namespace imp::console

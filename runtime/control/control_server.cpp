@@ -1,4 +1,4 @@
-#include "runtime/app/control_server.hpp"
+#include "runtime/control/control_server.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -15,7 +15,7 @@
 #include "hal/clock.hpp"
 #include "runtime/core/log.hpp"
 
-namespace imp::app {
+namespace imp::control {
 namespace {
 
 // Best effort, for the one line to a client refused at accept.
@@ -218,4 +218,4 @@ Framing answerRequests(std::string& in, std::string& out, const ControlServer::H
   return in.size() > ControlServer::kMaxLine ? Framing::Oversized : Framing::Ok;
 }
 
-}  // namespace imp::app
+}  // namespace imp::control
