@@ -17,6 +17,7 @@ option(IMP_FUZZ "Instrument for libFuzzer (clang) and build the harnesses of tes
 option(IMP_TSAN "Build with ThreadSanitizer" OFF)
 include(cmake/sanitizers.cmake)
 include(cmake/precompiled_headers.cmake)
+include(cmake/unity_build.cmake)
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 # --- Dependencies: Debian 12 packages (scripts/setup installs them) -------------

@@ -7,8 +7,10 @@ add_custom_target(imp_fmus ALL)
 function(imp_fmu id)
   cmake_parse_arguments(F "TEST_ONLY" "DESCRIPTION" "SOURCES;RESOURCES" ${ARGN})
   add_library(${id} MODULE ${F_SOURCES} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common/fmi2_model.c)
+  # Never a unity build: fmi2_model.c defines FMI2_DECLARE_EXPORTS before it includes fmi2.h;
+  # in one unity file the model's include of fmi2.h came first and no fmi2* was exported.
   set_target_properties(${id} PROPERTIES PREFIX "" OUTPUT_NAME ${id} C_VISIBILITY_PRESET hidden
-                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${id}_lib)
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${id}_lib UNITY_BUILD OFF)
   target_include_directories(${id} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${id} PRIVATE m)
   set(stage ${CMAKE_CURRENT_BINARY_DIR}/${id}_fmu)
