@@ -22,7 +22,7 @@ add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/loop_run.cpp pi
             pipeline/raw_recording.cpp pipeline/run_stats.cpp pipeline/state_stage.cpp pipeline/haptic_bodies.cpp
             pipeline/vhmr_stage.cpp pipeline/run_section.cpp
             pipeline/frame_source.cpp pipeline/calibration_guide_feed.cpp pipeline/scene_capture.cpp pipeline/contact_sheet.cpp
-            pipeline/session_feed.cpp pipeline/haptic_calibration_run.cpp)
+            pipeline/session_feed.cpp pipeline/haptic_calibration_run.cpp pipeline/run_config_stages.cpp pipeline/rig_open.cpp pipeline/loop_health.cpp)
 target_link_libraries(imp_pipeline PUBLIC imp_hal imp_core imp_tracking imp_interaction imp_behavior imp_render imp_haptics imp_study
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 

@@ -121,12 +121,12 @@ if(TARGET imp_driver_egl)
   imp_test(compositor_test SOURCES compositor_test.cpp
            LIBS imp_render imp_driver_egl imp_core opencv_core opencv_imgproc opencv_imgcodecs)
 endif()
-imp_test(frame_loop_test SOURCES frame_loop_test.cpp LIBS imp_app imp_behavior imp_core LABELS threads)
+imp_test(frame_loop_test SOURCES frame_loop_test.cpp LIBS imp_app imp_pipeline imp_sim imp_behavior imp_core LABELS threads)
 # VHMR in the frame loop: the device erased on tracked frames, plain video when it would overrun.
-imp_test(vhmr_frame_loop_test SOURCES vhmr_frame_loop_test.cpp LIBS imp_app imp_ibr imp_sim_camera imp_core)
+imp_test(vhmr_frame_loop_test SOURCES vhmr_frame_loop_test.cpp LIBS imp_app imp_pipeline imp_sim imp_ibr imp_sim_camera imp_core)
 imp_test(devices_probe_test SOURCES devices_probe_test.cpp LIBS imp_app)
 # The AR guidance of `imp calibrate haptic`: the red ring on the asked-for corner.
-imp_test(calibration_guide_test SOURCES calibration_guide_test.cpp LIBS imp_app imp_pipeline imp_core opencv_imgproc)
+imp_test(calibration_guide_test SOURCES calibration_guide_test.cpp LIBS imp_app imp_pipeline imp_sim imp_core opencv_imgproc)
 add_dependencies(frame_loop_test faulty_fmu)
 imp_test(render_parts_test SOURCES render_parts_test.cpp LIBS imp_render_parts LABELS sanitized)
 imp_test(product_model_test SOURCES product_model_test.cpp LIBS imp_core LABELS sanitized)

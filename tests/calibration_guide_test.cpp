@@ -6,11 +6,13 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "runtime/app/rig_builder.hpp"
 #include "runtime/core/image_mat.hpp"
 #include "runtime/core/lens_model.hpp"
 #include "runtime/core/yaml_loader.hpp"
+#include "runtime/core/run_config.hpp"
 #include "runtime/pipeline/calibration_guide.hpp"
+#include "runtime/pipeline/run_config_stages.hpp"
+#include "tests/sim_rig.hpp"
 #include "tests/test_config.hpp"
 
 #include "hal/ground_truth.hpp"
@@ -104,15 +106,16 @@ TEST(CalibrationGuide, SkippedPointsAreGreyAndAnUntrackedBoardGetsNoMarks) {
 TEST(CalibrationGuide, OnTheSimRigTheRingIsOnTheCornersTrueProjection) {
   auto config = config::loadYaml(configPath("sim/haptic-calibration.yaml"));
   ASSERT_TRUE(config) << config.error().message;
-  auto product = product::ProductModel::parse(*config);
-  ASSERT_TRUE(product && product->board);
-  auto rig = app::buildRig(*config, ::testing::TempDir() + "/calibration_guide");
+  ASSERT_TRUE(config::useNullDisplay(*config));  // the camera is what the guide reads
+  auto product = pipeline::loadProduct(*config);
+  ASSERT_TRUE(product && (*product)->board);
+  auto rig = test::openSimRig(*config, *product, ::testing::TempDir() + "/calibration_guide");
   ASSERT_TRUE(rig) << rig.error().message;
   ASSERT_TRUE(rig->camera->start());
   auto detect = tracking::DetectStage::create({});
   ASSERT_TRUE(detect);
-  pipeline::CalibrationGuide guide(*product->board, rig->camera->calibration(), {}, std::move(*detect));
-  const std::vector<haptics::CalibrationPoint> points = haptics::boardCorners(*product->board);
+  pipeline::CalibrationGuide guide(*(*product)->board, rig->camera->calibration(), {}, std::move(*detect));
+  const std::vector<haptics::CalibrationPoint> points = haptics::boardCorners(*(*product)->board);
   for (std::size_t asked : {std::size_t{0}, std::size_t{9}}) {
     auto lease = rig->camera->acquire(2'000'000'000);
     ASSERT_TRUE(lease) << lease.error().message;

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "runtime/app/run_setup.hpp"
+#include "runtime/core/run_config.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/study/participant_script.hpp"
 
@@ -30,7 +31,7 @@ ParamNode forTest(ParamNode config) {
   ParamNode scenario = **config.at("scenario");
   scenario.set("pace", ParamNode::scalar("fast", "test", 0, "scenario.pace"));
   config.set("scenario", scenario);
-  EXPECT_TRUE(app::useNullDisplay(config));
+  EXPECT_TRUE(config::useNullDisplay(config));
   return config;
 }
 

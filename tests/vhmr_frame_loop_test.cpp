@@ -118,17 +118,17 @@ TEST(VhmrFrameLoop, VisionWithoutAPrototypeKeysTheHandOfTheCamouflage) {
                                  "test:vision");
   ASSERT_TRUE(glove);
   config.set("vision", *glove);
-  auto product = app::loadProduct(config);
+  auto product = pipeline::loadProduct(config);
   ASSERT_TRUE(product) << product.error().message;
   LoopOptions options;
-  auto configured = app::configureStages(config, *product, options);
+  auto configured = pipeline::configureStages(config, *product, options);
   ASSERT_TRUE(configured) << configured.error().message;
   EXPECT_FALSE(options.stages.hand) << "nothing to point at";
   EXPECT_DOUBLE_EQ(options.stages.handKey.hue, 0.33);
   ParamNode noVhmr = ParamNode::map("test", 0, "");
   for (const auto& [key, value] : config.members())
     if (key != "vhmr") noVhmr.add(key, value);
-  auto noDesk = app::configureStages(noVhmr, *product, options);
+  auto noDesk = pipeline::configureStages(noVhmr, *product, options);
   ASSERT_FALSE(noDesk);
   EXPECT_NE(noDesk.error().message.find("prototype"), std::string::npos) << noDesk.error().message;
 }

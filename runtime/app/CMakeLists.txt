@@ -21,7 +21,7 @@ add_executable(imp main.cpp command.cpp run_command.cpp devices_command.cpp trac
                bench_video.cpp calibrate_haptic.cpp fmu_command.cpp sim_peer_command.cpp behavior_command.cpp
                capture_scene_command.cpp recover_command.cpp study_command.cpp study_simulate.cpp study_labels.cpp
                session_preview.cpp display_check.cpp
-               replay_command.cpp ctl_command.cpp daemon_health.cpp bench_console.cpp)
+               replay_command.cpp ctl_command.cpp bench_console.cpp)
 target_link_libraries(imp PRIVATE imp_app imp_core imp_tracking imp_bench imp_faults imp_ibr imp_vhmr imp_render imp_vision imp_sim_camera
                           imp_calibration_tools imp_interaction imp_color_calibration imp_behavior imp_study imp_study_report
                           imp_control imp_console imp_console_http imp_console_bench

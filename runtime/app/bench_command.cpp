@@ -19,6 +19,7 @@
 #include "runtime/bench/vision_bench.hpp"
 #include "runtime/faults/fault_matrix.hpp"
 #include "runtime/core/config_files.hpp"
+#include "runtime/behavior/create_behavior.hpp"
 
 namespace imp::app {
 namespace {
@@ -61,7 +62,7 @@ struct BehaviorArgs {
 };
 
 int benchBehavior(BehaviorArgs& args) {
-  auto bc = loadPrototypeBehavior(args.config);
+  auto bc = behavior::loadPrototypeBehavior(args.config);
   if (!bc) {
     std::cerr << "imp bench behavior: " << bc.error().message << "\n";
     return 2;

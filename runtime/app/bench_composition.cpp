@@ -74,7 +74,6 @@ bench::Composition benchComposition() {
   c.hapticLoop = [](const ParamNode& config, pipeline::Rig& rig, haptics::LoopSeams seams) {
     return makeHapticLoop(config, rig, std::move(seams));
   };
-  c.useNullDisplay = useNullDisplay;
   c.withRun = withRun;
   c.captureScene = captureScene;
   c.scoreHapticCalibration = scoreHapticCalibration;
@@ -84,7 +83,6 @@ bench::Composition benchComposition() {
 faults::FaultParts faultParts() {
   faults::FaultParts p;
   p.withRun = withRun;
-  p.useNullDisplay = useNullDisplay;
 #ifdef IMP_HAVE_DRIVER_FILE
   p.recoverAvi = [](const std::string& path) -> Result<std::size_t> {
     auto mended = drivers::recoverAvi(path);

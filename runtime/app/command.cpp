@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "runtime/app/rig_builder.hpp"
+#include "runtime/pipeline/rig_open.hpp"
 #include "runtime/core/config_files.hpp"
 #include "runtime/core/run_config.hpp"
 
@@ -30,7 +31,7 @@ CLI::Validator finiteWithin(double lo, double hi) {
       "FINITE in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]");
 }
 
-int exitCodeFor(const Error& e) { return isConfigError(e) ? kExitUsage : kExitFailure; }
+int exitCodeFor(const Error& e) { return pipeline::isConfigError(e) ? kExitUsage : kExitFailure; }
 
 Result<ParamNode> loadConfig(const std::string& path) { return config::loadRunConfig(path); }
 

@@ -10,7 +10,7 @@
 
 #include "runtime/app/command.hpp"
 #include "runtime/console/console_server.hpp"
-#include "runtime/app/daemon_health.hpp"
+#include "runtime/pipeline/loop_health.hpp"
 #include "runtime/app/run_setup.hpp"
 #include "runtime/pipeline/session_feed.hpp"
 #include "runtime/study/session_config.hpp"
@@ -49,7 +49,7 @@ struct DaemonStatus {
   std::uint64_t sessionStartFrames = 0, sessionStartSwitch = 0, sessionStartKnob = 0;
   std::uint64_t switchEvents = 0, knobEvents = 0;
   TimestampNs sessionStartNs = 0;
-  LoopHealth health;  // of the pipeline run now going
+  pipeline::LoopHealth health;  // of the pipeline run now going
 };
 
 class Daemon {

@@ -21,7 +21,7 @@
 #include "runtime/console/console_server.hpp"
 #include "runtime/control/control_server.hpp"
 #include "runtime/app/daemon.hpp"
-#include "runtime/app/daemon_health.hpp"
+#include "runtime/pipeline/loop_health.hpp"
 #include "runtime/app/run_setup.hpp"
 #include "runtime/study/session_config.hpp"
 #include "runtime/core/file_watch.hpp"
@@ -36,6 +36,7 @@
 #include "runtime/core/presented_frame.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
+#include "runtime/pipeline/run_config_stages.hpp"
 
 namespace imp::app {
 namespace {
@@ -114,7 +115,7 @@ void Daemon::followRun(pipeline::LoopOptions& options, bool first, bool& ready, 
       status_.knobEvents = base.knobEvents + stats.encoderEvents;
       status_.fps = stats.frames / std::max(1e-9, nsToSeconds(monotonicNowNs() - base.startNs));
       status_.tracking = pose ? tracking::toString(pose->mode) : "none";
-      updateHealth(status_.health, stats, options);
+      pipeline::updateHealth(status_.health, stats, options);
     }
     pingWatchdog();
   };
@@ -262,7 +263,7 @@ std::string Daemon::statusReply() {
   fields["task"] = runner_ ? runner_->progressJson() : json::Json(nullptr);
   fields["study"] = runner_ ? json::Json(runner_->studyFile()) : defaultStudy_.empty() ? json::Json(nullptr) : json::Json(defaultStudy_);
   fields["run"] = currentRun_;  // the pipeline run: a reload starts the next, and its health anew
-  fields.update(healthJson(status_.health, args_.out));
+  fields.update(pipeline::healthJson(status_.health, args_.out));
   return okReply(fields);
 }
 
@@ -290,11 +291,11 @@ std::string Daemon::loadPrototype(const json::Json& request) {
   auto prototype = config::loadYaml(*path);
   if (!prototype) return unreadable(prototype.error(), *path, kExpected);
   config->set("prototype", *prototype);
-  if (auto s = checkRunConfig(*config); !s) return unreadable(s.error(), *path, kExpected);
-  auto product = loadProduct(*config);
+  if (auto s = pipeline::checkRunConfig(*config); !s) return unreadable(s.error(), *path, kExpected);
+  auto product = pipeline::loadProduct(*config);
   if (!product) return unreadable(product.error(), *path, kExpected);
   pipeline::LoopOptions probe;
-  if (auto s = configureStages(*config, *product, probe); !s) return unreadable(s.error(), *path, kExpected);
+  if (auto s = pipeline::configureStages(*config, *product, probe); !s) return unreadable(s.error(), *path, kExpected);
   {
     std::lock_guard lock(mutex_);
     prototypeOverride_ = *path;

@@ -7,7 +7,8 @@
 
 #include "runtime/app/command.hpp"
 #include "runtime/app/run_setup.hpp"
-#include "runtime/core/yaml_loader.hpp"
+#include "runtime/core/run_config.hpp"
+#include "runtime/study/session_replay.hpp"
 #include "runtime/study/timeline_compare.hpp"
 
 namespace imp::app {
@@ -20,65 +21,6 @@ struct ReplayArgs {
   bool fast = false;
   bool json = false;
 };
-
-// The operator's commands as the timeline has them, and the session's end.
-std::vector<study::ScheduledCommand> operatorSchedule(const std::vector<json::Json>& lines) {
-  std::vector<study::ScheduledCommand> schedule;
-  for (const json::Json& l : lines) {
-    const std::string kind = l.value("kind", "");
-    study::ScheduledCommand c;
-    c.atS = l.value("t", 0.0);
-    if (kind == "session_end") {
-      c.stopSession = true;
-      schedule.push_back(c);
-    }
-    if (kind != "operator") continue;
-    c.command.cmd = l.value("cmd", "");
-    c.command.note = l.value("note", "");
-    c.command.questionnaire = l.value("questionnaire", "");
-    c.command.item = l.value("item", "");
-    c.command.value = l.value("value", 0.0);
-    schedule.push_back(c);
-  }
-  return schedule;
-}
-
-// The run config with the replay's devices: frames, switch and knob from raw/, no
-// haptic device, nothing displayed.
-Status useRecordedDevices(ParamNode& config, const std::string& raw, bool realtime) {
-  auto rigNode = config.at("rig");
-  if (!rigNode) return std::unexpected(rigNode.error());
-  ParamNode rig = **rigNode;
-  int counts = 96;  // the knob's counts per revolution as recorded, so its angle comes back the same
-  if (auto c = rig.atPath({"devices", "encoder", "counts_per_revolution"}); c)
-    if (auto v = (*c)->as<int>(); v) counts = *v;
-  const std::string dir = json::formatJson(json::Json(raw), json::Layout::Wire);
-  const std::string yaml = "camera: {backend: replay, dir: " + dir + ", pace: " + (realtime ? "realtime" : "fast") +
-                           "}\nswitch: {backend: replay, dir: " + dir + "}\nencoder: {backend: replay, dir: " + dir +
-                           ", counts_per_revolution: " + std::to_string(counts) + "}\ndisplay: {backend: null}\n";
-  auto devices = config::parseYaml(yaml, "imp replay:devices");
-  if (!devices) return std::unexpected(devices.error());
-  rig.set("devices", *devices);
-  config.set("rig", rig);
-  return {};
-}
-
-struct Recorded {
-  std::vector<json::Json> lines;
-  json::Json start;
-};
-
-Result<Recorded> readRecorded(const std::string& session) {
-  auto t = study::readTimelineLines(session + "/timeline.jsonl");
-  if (!t) return std::unexpected(t.error());
-  Recorded r{std::move(t->lines), nullptr};
-  for (const json::Json& l : r.lines)
-    if (l.value("kind", "") == "session_start") r.start = l;
-  if (r.start.is_null()) return fail(ErrorCode::InvalidArgument, session + "/timeline.jsonl: no session_start line");
-  if (!fs::exists(session + "/raw/index.csv"))
-    return fail(ErrorCode::NotFound, session + "/raw: the session was recorded without its raw frames (session.raw: true)");
-  return r;
-}
 
 int printComparison(const study::TimelineComparison& c, const std::string& replayed, bool asJson) {
   if (asJson) {
@@ -100,12 +42,12 @@ int printComparison(const study::TimelineComparison& c, const std::string& repla
 
 int replaySession(const ReplayArgs& args) {
   const std::string session = fs::path(args.session).lexically_normal().string();
-  auto recorded = readRecorded(session);
+  auto recorded = study::readRecordedSession(session);
   if (!recorded) return reportError(recorded.error(), kExitUsage);
   const std::string runConfig = recorded->start.value("run_config", "");
   auto config = loadConfig(runConfig);
   if (!config) return reportError(withContext(config.error(), "the session's run config: ").error(), kExitUsage);
-  if (auto s = useRecordedDevices(*config, fs::absolute(session + "/raw").string(), !args.fast); !s)
+  if (auto s = config::useRecordedDevices(*config, fs::absolute(session + "/raw").string(), !args.fast); !s)
     return reportError(s.error(), kExitUsage);
   const std::string out = session + "/replay";
   fs::remove_all(out);
@@ -117,7 +59,7 @@ int replaySession(const ReplayArgs& args) {
   c.group = recorded->start.value("group", "");
   c.studyDir = fs::absolute(out).string();
   c.video = false;
-  c.schedule = operatorSchedule(recorded->lines);
+  c.schedule = study::operatorSchedule(recorded->lines);
   c.where = session + "/timeline.jsonl";
   c.model = study::modelOf(*config);
   auto attached = attachSession(c, runConfig, out, **prepared);

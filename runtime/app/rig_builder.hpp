@@ -1,7 +1,6 @@
 #pragma once
-// Opens the devices a run config names under `rig.devices:`, through the registry.
-// Every backend gets its own config node and the rig's context, which the composition
-// root fills first with what backends share: the product model and the scenario.
+// The rig of a run config (runtime/pipeline/rig_open.hpp) with every backend built into this
+// binary, its context filled with what backends share: the product model and the scenario.
 #include <memory>
 #include <string>
 #include <vector>
@@ -49,7 +48,5 @@ std::vector<DeviceReport> probeDevices(const ParamNode& config, const DeviceRegi
 // Unsupported when the egl driver is not built.
 Result<std::unique_ptr<GpuSurface>> createHeadlessGpu(const std::string& platform, const std::string& device = "");
 
-// True when the error is about the config itself (unknown key/backend, bad value).
-bool isConfigError(const Error& error);
 
 }  // namespace imp::app

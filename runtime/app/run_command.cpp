@@ -13,6 +13,7 @@
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/pipeline/frame_loop.hpp"
 #include "runtime/pipeline/run_section.hpp"
+#include "runtime/behavior/create_behavior.hpp"
 
 namespace imp::app {
 namespace {
@@ -166,7 +167,7 @@ int runPipeline(const RunArgs& args) {
     (*session)->runner->finish("stopped");
     std::cout << "imp run: " << study::sessionSummaryLine(**session) << "\n";
   }
-  if (setup.options.behavior) std::cout << "imp run: " << behaviorSummary(*setup.options.behavior) << "\n";
+  if (setup.options.behavior) std::cout << "imp run: " << behavior::behaviorSummary(*setup.options.behavior) << "\n";
   if (!stats) return reportError(stats.error(), kExitFailure);
   return finishRun(*stats, sheet, out);
 }

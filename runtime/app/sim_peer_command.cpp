@@ -7,6 +7,7 @@
 #include "runtime/app/run_setup.hpp"
 #include "runtime/behavior/sim_peer.hpp"
 #include "runtime/core/config_files.hpp"
+#include "runtime/behavior/create_behavior.hpp"
 
 namespace imp::app {
 
@@ -21,7 +22,7 @@ struct PeerArgs {
 };
 
 int runPeer(const PeerArgs& args) {
-  auto bc = loadPrototypeBehavior(args.config);
+  auto bc = behavior::loadPrototypeBehavior(args.config);
   if (!bc) {
     std::cerr << "imp sim-peer: " << bc.error().message << "\n";
     return 2;

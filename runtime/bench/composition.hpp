@@ -40,8 +40,6 @@ struct Composition {
   std::function<Result<std::shared_ptr<haptics::HapticLoop>>(const ParamNode& config, pipeline::Rig& rig,
                                                              haptics::LoopSeams seams)>
       hapticLoop;
-  // The run config's display replaced by the null one (frames made and dropped).
-  std::function<Status(ParamNode& config)> useNullDisplay;
   // A frame loop's rig and options prepared from `config` as `imp run` prepares them,
   // handed to `body`; the behaviour model is stopped when it returns.
   using RunBody = std::function<Status(pipeline::Rig& rig, pipeline::LoopOptions& options)>;

@@ -49,7 +49,7 @@ Status randomizedRun(ParamNode& config, double seconds, unsigned seed, const Com
   haptic.set("hand", *hand);
   scenario.set("haptic", haptic);
   config.set("scenario", scenario);
-  return c.useNullDisplay(config);
+  return config::useNullDisplay(config);
 }
 
 // Stalls injected through the loop's seams: every `everyTicks` servo ticks (from 1 s on)

@@ -95,7 +95,7 @@ Status runPipelineBench(const PipelineBenchOptions& args, const Composition& c) 
   auto config = config::loadRunConfig(args.config);
   if (!config) return std::unexpected(config.error());
   config::setPace(*config, "fast");  // the bench times the loop, not the camera's rate
-  if (auto s = c.useNullDisplay(*config); !s) return s;
+  if (auto s = config::useNullDisplay(*config); !s) return s;
   std::error_code ec;
   std::filesystem::create_directories(args.out, ec);
   if (ec) return fail(ErrorCode::Io, args.out + ": cannot create: " + ec.message());

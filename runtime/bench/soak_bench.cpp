@@ -102,7 +102,7 @@ Status runSoakBench(const SoakBenchOptions& args, const Composition& c) {
   auto config = config::loadRunConfig(args.config);
   if (!config) return std::unexpected(config.error());
   config::setPace(*config, "fast");
-  if (auto s = c.useNullDisplay(*config); !s) return s;
+  if (auto s = config::useNullDisplay(*config); !s) return s;
   const std::string out = (std::filesystem::temp_directory_path() / ("imp-soak-" + std::to_string(getpid()))).string();
   Result<SoakResult> r = fail(ErrorCode::Internal, "bench soak: the run was not prepared");
   auto run = c.withRun(*config, out, [&](pipeline::Rig& rig, pipeline::LoopOptions& options) -> Status {

@@ -24,7 +24,7 @@ Status withRunAt(const VideoBenchOptions& args, const Composition& c, const std:
   auto config = config::loadRunConfig(args.config);
   if (!config) return std::unexpected(config.error());
   config::setPace(*config, pace);
-  if (auto s = c.useNullDisplay(*config); !s) return s;
+  if (auto s = config::useNullDisplay(*config); !s) return s;
   return c.withRun(*config, args.out, body);
 }
 

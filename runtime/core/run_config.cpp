@@ -19,4 +19,37 @@ void setPace(ParamNode& config, const std::string& pace) {
   config.set("scenario", scenario);
 }
 
+Status useNullDisplay(ParamNode& config) {
+  auto rigNode = config.at("rig");
+  if (!rigNode) return std::unexpected(rigNode.error());
+  ParamNode rig = **rigNode;
+  auto devicesNode = rig.at("devices");
+  if (!devicesNode) return std::unexpected(devicesNode.error());
+  ParamNode devices = **devicesNode;
+  auto display = parseYaml("backend: null", "bench:devices.display");
+  if (!display) return std::unexpected(display.error());
+  devices.set("display", *display);
+  rig.set("devices", devices);
+  config.set("rig", rig);
+  return {};
+}
+
+Status useRecordedDevices(ParamNode& config, const std::string& raw, bool realtime) {
+  auto rigNode = config.at("rig");
+  if (!rigNode) return std::unexpected(rigNode.error());
+  ParamNode rig = **rigNode;
+  int counts = 96;  // the knob's counts per revolution as recorded, so its angle comes back the same
+  if (auto c = rig.atPath({"devices", "encoder", "counts_per_revolution"}); c)
+    if (auto v = (*c)->as<int>(); v) counts = *v;
+  const std::string dir = json::formatJson(json::Json(raw), json::Layout::Wire);
+  const std::string yaml = "camera: {backend: replay, dir: " + dir + ", pace: " + (realtime ? "realtime" : "fast") +
+                           "}\nswitch: {backend: replay, dir: " + dir + "}\nencoder: {backend: replay, dir: " + dir +
+                           ", counts_per_revolution: " + std::to_string(counts) + "}\ndisplay: {backend: null}\n";
+  auto devices = parseYaml(yaml, "imp replay:devices");
+  if (!devices) return std::unexpected(devices.error());
+  rig.set("devices", *devices);
+  config.set("rig", rig);
+  return {};
+}
+
 }  // namespace imp::config

@@ -14,4 +14,12 @@ Result<ParamNode> loadRunConfig(const std::string& path);
 // Sets scenario.pace ("fast" or "realtime") of a run config: the simulated rig's clock.
 void setPace(ParamNode& config, const std::string& pace);
 
+// The run config's display replaced by the null one (frames are made and dropped): for
+// the benchmarks and the tests that time the loop, not a screen.
+Status useNullDisplay(ParamNode& config);
+
+// The run config with a replay's devices (`imp replay`): frames, switch and knob from the
+// recording in `raw` (at the camera's pace when `realtime`), no haptic device, nothing displayed.
+Status useRecordedDevices(ParamNode& config, const std::string& raw, bool realtime);
+
 }  // namespace imp::config

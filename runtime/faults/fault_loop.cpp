@@ -81,7 +81,7 @@ LoopOutcome runFaultLoop(const FaultParts& parts, ParamNode config, const LoopPl
     return f;
   };
   config::setPace(config, plan.pace);
-  if (auto s = parts.useNullDisplay(config); !s) return failed(s.error());
+  if (auto s = config::useNullDisplay(config); !s) return failed(s.error());
   const std::string out = (std::filesystem::temp_directory_path() / ("imp-faults-" + std::to_string(getpid()))).string();
   auto prepared = parts.withRun(config, out, [&](pipeline::Rig& rig, pipeline::LoopOptions& options) {
     return runPrepared(plan, rig, options, o);

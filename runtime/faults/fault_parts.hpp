@@ -19,8 +19,6 @@ struct FaultParts {
   using RunBody = std::function<Status(pipeline::Rig& rig, pipeline::LoopOptions& options)>;
   // The loop's rig and options from `config`, handed to `body`; released when it returns.
   std::function<Status(const ParamNode& config, const std::string& outDir, const RunBody& body)> withRun;
-  // The run config's display replaced by the null one.
-  std::function<Status(ParamNode& config)> useNullDisplay;
   // `imp recover-video` on an AVI: the video frames kept. Empty: no file display built.
   std::function<Result<std::size_t>(const std::string& path)> recoverAvi;
   // One MJPEG frame decoded into `out` (the camera's size): false when refused. Empty: no V4L2 driver.

@@ -90,6 +90,49 @@ void SessionRunner::failWith(const Error& error) {
 
 // The session's own failures (a full disk) end the session, never the run: the
 // participant's station keeps working while the operator is told.
+// This frame's commands: those posted (copied, and taken off the inbox only with the state
+// they lead to, by publish: check() always sees either the queued command or its effect),
+// then the schedule's that are due; `end` the session's end, asked or scheduled; `posted`
+// how many came from the inbox.
+std::vector<OperatorCommand> SessionRunner::takeCommands(const SessionFrame& now, std::optional<std::string>& end,
+                                                       std::size_t& posted) {
+  std::vector<OperatorCommand> commands;
+  {
+    std::lock_guard lock(mutex_);
+    commands = inbox_;
+    end = endRequest_;
+  }
+  posted = commands.size();
+  const double sessionT = now.timeS - session_->startS();
+  for (; scheduled_ < schedule_.size() && schedule_[scheduled_].atS <= sessionT; ++scheduled_) {
+    if (schedule_[scheduled_].stopSession) {
+      end = end.value_or("complete");
+      continue;
+    }
+    commands.push_back(schedule_[scheduled_].command);
+    if (commands.back().cmd == "mark" && commands.back().mark < 0) {
+      std::lock_guard lock(mutex_);
+      commands.back().mark = nextMark_++;
+    }
+  }
+  return commands;
+}
+
+// The session's state as of this frame, for the other threads; the `posted` commands off
+// the inbox. A failing timeline is told at once - in status and the next reply - and cleared
+// when lines go down again; the session goes on (issue 30: the disk filled, and every mark
+// still replied ok).
+void SessionRunner::publish(std::size_t posted) {
+  std::lock_guard lock(mutex_);
+  if (writeFailure_ != session_->writeFailure() && session_->writeFailure())
+    log::get("study")->error("session {}: the timeline is losing lines: {}", setup_.participant, *session_->writeFailure());
+  writeFailure_ = session_->writeFailure();
+  inbox_.erase(inbox_.begin(), inbox_.begin() + static_cast<std::ptrdiff_t>(posted));
+  taskRunning_ = session_->taskRunning();
+  nextTask_ = session_->nextTaskIndex();
+  progress_ = session_->progress();
+}
+
 void SessionRunner::onFrame(SessionFrame now, const ModelSender& send) {
   rawDue_ = false;
   if (finished()) return;
@@ -104,28 +147,9 @@ void SessionRunner::onFrame(SessionFrame now, const ModelSender& send) {
     session_.emplace(std::move(*s));
     if (videoSettings_) video_ = std::make_unique<SessionVideo>(dir_, *videoSettings_, eyeW_, eyeH_);
   }
-  // Copied, and taken off the inbox only with the state they lead to: check() always sees
-  // either the queued command or its effect.
-  std::vector<OperatorCommand> commands;
   std::optional<std::string> end;
-  {
-    std::lock_guard lock(mutex_);
-    commands = inbox_;
-    end = endRequest_;
-  }
-  const std::size_t posted = commands.size();
-  const double sessionT = now.timeS - session_->startS();
-  for (; scheduled_ < schedule_.size() && schedule_[scheduled_].atS <= sessionT; ++scheduled_) {
-    if (schedule_[scheduled_].stopSession) {
-      end = end.value_or("complete");
-      continue;
-    }
-    commands.push_back(schedule_[scheduled_].command);
-    if (commands.back().cmd == "mark" && commands.back().mark < 0) {
-      std::lock_guard lock(mutex_);
-      commands.back().mark = nextMark_++;
-    }
-  }
+  std::size_t posted = 0;
+  const std::vector<OperatorCommand> commands = takeCommands(now, end, posted);
   for (const OperatorCommand& c : commands)
     if (auto s = session_->apply(c, now, send); !s)
       log::get("study")->warn("session {}: {}", setup_.participant, s.error().message);
@@ -134,18 +158,7 @@ void SessionRunner::onFrame(SessionFrame now, const ModelSender& send) {
     (void)session_->retryTimeline(now);
   }
   const Status observed = session_->observe(now);
-  {
-    // Told at once - in status and the next reply - and cleared when lines go down again;
-    // the session goes on (issue 30: the disk filled, and every mark still replied ok).
-    std::lock_guard lock(mutex_);
-    if (writeFailure_ != session_->writeFailure() && session_->writeFailure())
-      log::get("study")->error("session {}: the timeline is losing lines: {}", setup_.participant, *session_->writeFailure());
-    writeFailure_ = session_->writeFailure();
-    inbox_.erase(inbox_.begin(), inbox_.begin() + static_cast<std::ptrdiff_t>(posted));
-    taskRunning_ = session_->taskRunning();
-    nextTask_ = session_->nextTaskIndex();
-    progress_ = session_->progress();
-  }
+  publish(posted);
   if (!observed && !session_->writeFailure()) return failWith(observed.error()), close("failed", now);
   rawDue_ = true;  // the frame it ends in too: its events are on the timeline
   if (end && expectsRaw_) rawPending_ = true;

@@ -74,6 +74,8 @@ class SessionRunner {
   const std::string& studyFile() const { return setup_.studyFile; }
 
  private:
+  std::vector<OperatorCommand> takeCommands(const SessionFrame& now, std::optional<std::string>& end, std::size_t& posted);
+  void publish(std::size_t posted);
   void close(const std::string& status, const SessionFrame& now);
   void failWith(const Error& error);
   Status checkTaskFlow(const std::string& cmd) const;

@@ -43,7 +43,7 @@ function(imp_fuzz name)
   set_tests_properties(fuzz_long.${name} PROPERTIES LABELS "long;fuzz" TIMEOUT ${long_timeout} SKIP_RETURN_CODE 77)
 endfunction()
 
-imp_fuzz(run_config LIBS imp_app imp_sim imp_core)
+imp_fuzz(run_config LIBS imp_pipeline imp_sim imp_core)
 imp_fuzz(calibration SANITIZED LIBS imp_core)
 imp_fuzz(model_description SANITIZED LIBS imp_behavior)
 imp_fuzz(fmu_archive SANITIZED LIBS imp_behavior)

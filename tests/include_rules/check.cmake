@@ -101,16 +101,10 @@ endwhile()
 # The tests that still include app internals, each for a part that has not left the
 # composition root yet; the list only shrinks (a file not named here is held to the rule).
 set(kTestsIncludingApp
-  # buildRig for the simulated calibration rig (runtime/app/rig_builder)
-  tests/calibration_guide_test.cpp
   # imp devices' probe (runtime/app/hardware_probe)
   tests/devices_probe_test.cpp
-  # the run config's sections and stages (runtime/app/run_setup: moved with the run path later)
-  tests/fuzz/run_config.cpp
   # the haptic loop's lockstep time on the simulated arm (runtime/app/haptics_setup)
   tests/haptics_sim_test.cpp
-  # the rig and the prepared run the loop tests share (rig_builder, run_setup)
-  tests/loop_fixture.hpp
   # the prepared run of a study session (run_setup)
   tests/study_sim_test.cpp
 )

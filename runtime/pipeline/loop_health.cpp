@@ -1,18 +1,18 @@
-#include "runtime/app/daemon_health.hpp"
+#include "runtime/pipeline/loop_health.hpp"
 
 #include <sys/statvfs.h>
 
 #include "runtime/haptics/haptic_loop.hpp"
 
-namespace imp::app {
+namespace imp::pipeline {
 
-void updateHealth(LoopHealth& h, const pipeline::RunStats& stats, const pipeline::LoopOptions& options) {
+void updateHealth(LoopHealth& h, const RunStats& stats, const LoopOptions& options) {
   h.frames = stats.frames;
   h.deadlineMisses = stats.deadlineMisses;
   h.frameDeadlineMisses = stats.frameDeadlineMisses;
   h.budgetMs = stats.budgetMs;
   if (stats.frames % 15 != 1) return;
-  h.cpuP99Ms = pipeline::percentiles(stats.cpuFrameMs).p99;
+  h.cpuP99Ms = percentiles(stats.cpuFrameMs).p99;
   h.model = options.behavior ? behavior::toString(options.behavior->health().state) : "none";
   h.haptics = options.haptics ? (options.haptics->running() ? "running" : "stopped") : "none";
 }
@@ -32,4 +32,4 @@ json::Json healthJson(const LoopHealth& h, const std::string& outDir) {
   return j;
 }
 
-}  // namespace imp::app
+}  // namespace imp::pipeline
