@@ -16,6 +16,14 @@ option(IMP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(IMP_FUZZ "Instrument for libFuzzer (clang) and build the harnesses of tests/fuzz" OFF)
 option(IMP_TSAN "Build with ThreadSanitizer" OFF)
 include(cmake/sanitizers.cmake)
+# The build's speed-ups (precompiled headers, unity builds) are on by default for GCC only:
+# the clang builds (fuzz, tsan) compile file by file, as the check that every file includes
+# what it uses.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(imp_gcc_default ON)
+else()
+  set(imp_gcc_default OFF)
+endif()
 include(cmake/precompiled_headers.cmake)
 include(cmake/unity_build.cmake)
 add_compile_options(-Wall -Wextra -Wpedantic)

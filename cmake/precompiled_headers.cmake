@@ -5,12 +5,7 @@
 # targets with the same flags is built once and reused (REUSE_FROM).
 # Clang builds (fuzz, tsan) compile without them: clang refuses a PCH whose command-line
 # macros differ, and those builds double as the check that every file includes what it uses.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set(imp_pch_default ON)
-else()
-  set(imp_pch_default OFF)
-endif()
-option(IMP_PRECOMPILE_HEADERS "Precompile the common heavy headers (GCC)" ${imp_pch_default})
+option(IMP_PRECOMPILE_HEADERS "Precompile the common heavy headers (GCC)" ${imp_gcc_default})
 
 set(IMP_PCH_COMMON_HEADERS
     <algorithm> <array> <chrono> <cmath> <cstdint> <cstdio> <cstring> <expected> <filesystem> <fstream>

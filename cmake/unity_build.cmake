@@ -5,12 +5,7 @@
 # must then differ across a target's files; the FMU models never build this way
 # (runtime/behavior/models). Clang builds (fuzz, tsan) compile file by file: they are the
 # check that every file includes what it uses, which a unity file would hide.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set(imp_unity_default ON)
-else()
-  set(imp_unity_default OFF)
-endif()
-option(IMP_UNITY_BUILD "Compile each target's files in batches (GCC)" ${imp_unity_default})
+option(IMP_UNITY_BUILD "Compile each target's files in batches (GCC)" ${imp_gcc_default})
 if(IMP_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)
   set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
