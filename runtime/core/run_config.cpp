@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "runtime/core/config_files.hpp"
+#include "runtime/core/json.hpp"
 #include "runtime/core/yaml_loader.hpp"
 
 namespace imp::config {
