@@ -264,7 +264,7 @@ add_dependencies(study_run_test imp imp_fmus)
 # scripted participant; and the oven on the sim rig (the demo run, one planned task).
 imp_test(study_plan_test SOURCES study_condition_test.cpp study_file_test.cpp detent_binding_test.cpp
          participant_script_test.cpp study_sim_test.cpp
-         LIBS imp_study_plan imp_app imp_behavior imp_core PREFIX study.)
+         LIBS imp_study_plan imp_app imp_pipeline imp_sim imp_behavior imp_core PREFIX study.)
 add_dependencies(study_plan_test imp_fmus)
 
 # The study report (issue 16 part 6): the statistics against Tables 5.1-5.4 and tabulated

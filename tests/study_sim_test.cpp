@@ -14,10 +14,10 @@
 #include <sstream>
 #include <thread>
 
-#include "runtime/app/run_setup.hpp"
 #include "runtime/core/run_config.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/study/participant_script.hpp"
+#include "tests/loop_fixture.hpp"
 
 namespace imp::study {
 namespace {
@@ -51,13 +51,12 @@ struct FinalState {
 // `onFrame` (optional) sees each frame's model state, by name.
 using StateSeen = std::function<void(const Condition::Lookup&)>;
 std::optional<FinalState> runOnSimRig(const ParamNode& config, std::uint64_t frames, StateSeen onFrame = {}) {
-  auto run = app::prepareRun(config, (fs::path(::testing::TempDir()) / ("study-sim-" + std::to_string(::getpid()))).string());
-  EXPECT_TRUE(run) << run.error().message;
-  if (!run) return std::nullopt;
-  (*run)->options.limits.frames = frames;
-  const std::vector<std::string> names = (*run)->options.behavior->stateNames();
+  test::LoopFixture run(config);
+  if (!run.rig || !run.startModel()) return std::nullopt;
+  run.options.limits.frames = frames;
+  const std::vector<std::string> names = run.options.behavior->stateNames();
   if (onFrame)
-    (*run)->options.hooks.onEvents = [&](const pipeline::FrameEvents& f) {
+    run.options.hooks.onEvents = [&](const pipeline::FrameEvents& f) {
       if (f.state == nullptr) return;
       onFrame([&](std::string_view name) -> std::optional<double> {
         for (std::size_t i = 0; i < names.size() && i < f.state->values.size(); ++i)
@@ -65,7 +64,7 @@ std::optional<FinalState> runOnSimRig(const ParamNode& config, std::uint64_t fra
         return std::nullopt;
       });
     };
-  pipeline::FrameLoop loop((*run)->rig, (*run)->options);
+  pipeline::FrameLoop loop(*run.rig, run.options);
   const auto t0 = std::chrono::steady_clock::now();
   auto stats = loop.run();
   EXPECT_TRUE(stats) << stats.error().message;
@@ -73,7 +72,7 @@ std::optional<FinalState> runOnSimRig(const ParamNode& config, std::uint64_t fra
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("%llu frames in %.1f s: %.1f fps\n", static_cast<unsigned long long>(stats->frames), wall,
               static_cast<double>(stats->frames) / wall);
-  auto& model = *(*run)->options.behavior;
+  auto& model = *run.options.behavior;
   FinalState out{model.stateNames(), {}, {}};
   behavior::StateSnapshot snap;
   for (int i = 0; i < 100; ++i) {  // up to 1 s for the last events' step

@@ -105,8 +105,6 @@ set(kTestsIncludingApp
   tests/devices_probe_test.cpp
   # the haptic loop's lockstep time on the simulated arm (runtime/app/haptics_setup)
   tests/haptics_sim_test.cpp
-  # the prepared run of a study session (run_setup)
-  tests/study_sim_test.cpp
 )
 
 # "hal", "core", "app", "stage:<name>", "driver:<name>", "sim", "tests" or "" (not ruled).
