@@ -76,9 +76,11 @@ class Daemon {
   std::string stopStudySession(const std::string& status);
   void feedSessions(pipeline::LoopOptions& options, int run);
   void watchModel(const ParamNode& config);
+  // The study session's runner (null: none); with mutex_ held.
+  study::SessionRunner* runner() const { return feed_ ? feed_->runner().get() : nullptr; }
   bool studyRunning() const {
     std::lock_guard lock(mutex_);
-    return runner_ != nullptr;
+    return feed_ != nullptr;
   }
   std::string currentSession() const {
     std::lock_guard lock(mutex_);
@@ -107,8 +109,7 @@ class Daemon {
   int runs_ = 0;  // pipeline runs so far: each writes into a folder of its own
   // The study session (issue 16), fed by the loop of run `runnerRun_` on: a session whose
   // model changed on disk starts with the next run, on the new model.
-  std::shared_ptr<study::SessionRunner> runner_;
-  std::shared_ptr<pipeline::SessionFeed> feed_;  // runner_'s, for the loop
+  std::shared_ptr<pipeline::SessionFeed> feed_;  // its runner, and what the loop feeds it with
   int runnerRun_ = 0, currentRun_ = 0;
   bool pipelineRunning_ = false;
   std::string defaultStudy_, defaultStudyDir_;  // the config's session.study and session.dir

@@ -217,9 +217,9 @@ int Daemon::run() {
   sdNotify("STOPPING=1");
   {
     std::lock_guard lock(mutex_);
-    if (!runner_ && !status_.session.empty()) log->info("{}", stopSession("the daemon stopped"));
+    if (!feed_ && !status_.session.empty()) log->info("{}", stopSession("the daemon stopped"));
   }
-  if (runner_) log->info("{}", stopStudySession("stopped"));
+  if (studyRunning()) log->info("{}", stopStudySession("stopped"));
   log->info("stopped");
   return kExitOk;
 }
@@ -255,13 +255,14 @@ std::string Daemon::statusReply() {
                        {"session", status_.session.empty() ? json::Json(nullptr) : json::Json(status_.session)},
                        {"config", args_.config}};
   if (!status_.error.empty()) fields["error"] = status_.error;
-  if (runner_)
-    if (auto failing = runner_->writeFailure()) fields["session_error"] = "the timeline is losing lines: " + *failing;
-  if (runner_ && !fields.contains("session_error"))
-    if (auto failing = runner_->rawFailure()) fields["session_error"] = *failing;
-  fields["session_dir"] = runner_ ? json::Json(runner_->dir()) : json::Json(nullptr);
-  fields["task"] = runner_ ? runner_->progressJson() : json::Json(nullptr);
-  fields["study"] = runner_ ? json::Json(runner_->studyFile()) : defaultStudy_.empty() ? json::Json(nullptr) : json::Json(defaultStudy_);
+  const study::SessionRunner* r = runner();
+  if (r != nullptr) {
+    if (auto failing = r->writeFailure()) fields["session_error"] = "the timeline is losing lines: " + *failing;
+    else if (auto raw = r->rawFailure()) fields["session_error"] = *raw;
+  }
+  fields["session_dir"] = r ? json::Json(r->dir()) : json::Json(nullptr);
+  fields["task"] = r ? r->progressJson() : json::Json(nullptr);
+  fields["study"] = r ? json::Json(r->studyFile()) : defaultStudy_.empty() ? json::Json(nullptr) : json::Json(defaultStudy_);
   fields["run"] = currentRun_;  // the pipeline run: a reload starts the next, and its health anew
   fields.update(pipeline::healthJson(status_.health, args_.out));
   return okReply(fields);

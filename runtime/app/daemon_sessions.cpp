@@ -74,7 +74,7 @@ std::string Daemon::stopSession(const std::string& ending) {
 std::string Daemon::sessionCommand(bool start, const json::Json& request) {
   {
     std::unique_lock lock(mutex_);
-    if (!runner_) {
+    if (!feed_) {
       if (start) {
         const auto name = json::getString(request, "name").value_or(json::getString(request, "participant").value_or(""));
         const bool isStudy = request.contains("study") || request.contains("group") || !defaultStudy_.empty();
@@ -140,7 +140,7 @@ Result<Daemon::StudyStart> Daemon::studyStartOf(const json::Json& request, const
   c.group = json::getString(request, "group").value_or("");
   c.where = "start-session";
   std::lock_guard lock(mutex_);
-  if (runner_) return fail(ErrorCode::InvalidState, "session '" + status_.session + "' is running; stop it first");
+  if (feed_) return fail(ErrorCode::InvalidState, "session '" + status_.session + "' is running; stop it first");
   c.studyFile = json::getString(request, "study").value_or(defaultStudy_);
   c.studyDir = json::getString(request, "dir").value_or(defaultStudyDir_);
   const std::optional<bool> raw = rawAsked(request, defaultRaw_);
@@ -171,7 +171,6 @@ std::string Daemon::startStudySession(const json::Json& request, const std::stri
                                      : errorReply(a.error().message);
   {
     std::lock_guard lock(mutex_);
-    runner_ = a->runner;
     feed_ = std::make_shared<pipeline::SessionFeed>(a->runner, a->rawDir);
     runnerRun_ = st->modelChanged ? currentRun_ + 1 : currentRun_;
     status_.session = participant;
@@ -202,12 +201,13 @@ std::string Daemon::sessionOperator(const std::string& cmd, const json::Json& re
     c.mark = m->get<std::int64_t>();
   }
   std::lock_guard lock(mutex_);
-  if (!runner_) return errorReply(cmd + ": no study session is running");
-  if (auto s = runner_->check(c); !s) return errorReply(s.error().message);
-  const std::int64_t mark = runner_->post(c);
+  study::SessionRunner* r = runner();
+  if (r == nullptr) return errorReply(cmd + ": no study session is running");
+  if (auto s = r->check(c); !s) return errorReply(s.error().message);
+  const std::int64_t mark = r->post(c);
   json::Json reply = {{"queued", cmd}};  // applied at the next frame, on the loop's thread
   if (mark >= 0) reply["mark"] = mark;
-  if (auto failing = runner_->rawFailure()) reply["session_error"] = *failing;  // the session goes on
+  if (auto failing = r->rawFailure()) reply["session_error"] = *failing;  // the session goes on
   return okReply(reply);
 }
 
@@ -215,7 +215,7 @@ std::string Daemon::stopStudySession(const std::string& status) {
   std::shared_ptr<study::SessionRunner> runner;
   {
     std::lock_guard lock(mutex_);
-    runner = runner_;
+    if (feed_) runner = feed_->runner();
   }
   if (!runner) return errorReply("no session is running");
   runner->requestEnd(status);
@@ -234,7 +234,6 @@ std::string Daemon::stopStudySession(const std::string& status) {
   if (!runner->finished()) return errorReply("the session did not end within 5 s: it ends with the next frame");
   auto outcome = runner->outcome();
   std::lock_guard lock(mutex_);
-  runner_.reset();
   feed_.reset();
   status_.session.clear();
   if (!outcome) return errorReply(outcome.error().message);

@@ -46,9 +46,9 @@ void provideRigContext(RigContext& context, const ParamNode& config,
 
 Result<pipeline::Rig> buildRig(const ParamNode& config, std::shared_ptr<const product::ProductModel> product,
                                const DeviceRegistry& registry, const std::string& outputDir) {
-  return pipeline::openRig(config, std::move(product), registry, outputDir, [&](RigContext& context) {
-    if (const ParamNode* scenario = config.find("scenario")) sim::provideScenario(context, *scenario);
-  });
+  // The product model goes in through openRig; the rest of the context as provideRigContext says.
+  return pipeline::openRig(config, std::move(product), registry, outputDir,
+                           [&](RigContext& context) { provideRigContext(context, config, nullptr); });
 }
 
 Result<pipeline::Rig> buildRig(const ParamNode& config, const std::string& outputDir) {

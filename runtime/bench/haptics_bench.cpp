@@ -28,7 +28,7 @@ constexpr double kStallMs = 20;  // how long an injected stall lasts
 // The run config in real time, the null display, and the hand pulling the stylus to a
 // new random place every 0.3..1 s (base frame: around the workspace, below the desk,
 // into the hot mixer's side) for `seconds`.
-Status randomizedRun(ParamNode& config, double seconds, unsigned seed, const Composition& c) {
+Status randomizedRun(ParamNode& config, double seconds, unsigned seed) {
   config::setPace(config, "realtime");
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> x(-0.09, 0.09), y(-0.30, -0.10), z(-0.05, 0.10), dwell(0.3, 1.0);
@@ -310,7 +310,7 @@ Status runHapticsBench(const HapticsBenchOptions& args, const Composition& c) {
   auto config = config::loadRunConfig(args.config);
   if (!config) return std::unexpected(config.error());
   if (!(args.durationS >= 1)) return fail(ErrorCode::InvalidArgument, "bench haptics: --duration must be >= 1 s");
-  if (auto s = randomizedRun(*config, args.durationS, args.seed, c); !s) return s;
+  if (auto s = randomizedRun(*config, args.durationS, args.seed); !s) return s;
   std::error_code ec;
   std::filesystem::create_directories(args.out, ec);
   if (ec) return fail(ErrorCode::Io, args.out + ": cannot create: " + ec.message());

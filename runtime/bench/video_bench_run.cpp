@@ -19,13 +19,16 @@ struct LoopCost {
   std::uint64_t written = 0, dropped = 0;
 };
 
-// The run config at `pace` with the null display, prepared as `imp run` prepares it.
-Status withRunAt(const VideoBenchOptions& args, const Composition& c, const std::string& pace, const Composition::RunBody& body) {
+// The run config at `pace` with the null display, prepared as `imp run` prepares it; `body`
+// gets the config too.
+using ConfigRunBody = std::function<Status(const ParamNode& config, pipeline::Rig& rig, pipeline::LoopOptions& options)>;
+Status withRunAt(const VideoBenchOptions& args, const Composition& c, const std::string& pace, const ConfigRunBody& body) {
   auto config = config::loadRunConfig(args.config);
   if (!config) return std::unexpected(config.error());
   config::setPace(*config, pace);
   if (auto s = config::useNullDisplay(*config); !s) return s;
-  return c.withRun(*config, args.out, body);
+  return c.withRun(*config, args.out,
+                   [&](pipeline::Rig& rig, pipeline::LoopOptions& options) { return body(*config, rig, options); });
 }
 
 cv::Mat toBgr(const ImageView& v) {
@@ -38,7 +41,7 @@ cv::Mat toBgr(const ImageView& v) {
 // The presented frames of one fast run, kept in memory (BGR), with their camera times.
 Result<RecordedFrames> recordFrames(const VideoBenchOptions& args, const Composition& c) {
   RecordedFrames frames;
-  auto run = withRunAt(args, c, "fast", [&](pipeline::Rig& rig, pipeline::LoopOptions& o) -> Status {
+  auto run = withRunAt(args, c, "fast", [&](const ParamNode&, pipeline::Rig& rig, pipeline::LoopOptions& o) -> Status {
     o.limits.frames = args.frames;
     o.hooks.onPresentedFrame = [&frames](const PresentedFrame& f) {
       frames.left.push_back(toBgr(f.left));
@@ -54,7 +57,7 @@ Result<RecordedFrames> recordFrames(const VideoBenchOptions& args, const Composi
   return frames;
 }
 
-// Its frames' CPU and wall times, with recording (`video` non-null) or without.
+// A run's frames' CPU and wall times, into the recording or the non-recording side.
 void addCost(const pipeline::RunStats& stats, bool recording, LoopCost& cost) {
   const auto cpu = stats.cpuFrameMs.series(), frame = stats.frameMs.series();
   cost.cpuMs[recording].insert(cost.cpuMs[recording].end(), cpu.begin(), cpu.end());
@@ -63,13 +66,11 @@ void addCost(const pipeline::RunStats& stats, bool recording, LoopCost& cost) {
 
 // One run at the camera's pace, recording (the station's codec) or not.
 Status loopRun(const VideoBenchOptions& args, const Composition& c, bool recording, int block, LoopCost& cost) {
-  return withRunAt(args, c, "realtime", [&](pipeline::Rig& rig, pipeline::LoopOptions& o) -> Status {
+  return withRunAt(args, c, "realtime", [&](const ParamNode& config, pipeline::Rig& rig, pipeline::LoopOptions& o) -> Status {
     o.limits.frames = args.loopFrames;
     std::unique_ptr<study::SessionVideo> video;
     if (recording) {
-      auto config = config::loadRunConfig(args.config);
-      if (!config) return std::unexpected(config.error());
-      auto setup = study::sessionVideoSetup(*config, rig.camera.get());
+      auto setup = study::sessionVideoSetup(config, rig.camera.get());
       if (!setup) return std::unexpected(setup.error());
       const std::string dir = args.out + "/loop-" + std::to_string(block);
       std::filesystem::create_directories(dir);

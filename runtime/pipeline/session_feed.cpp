@@ -50,7 +50,7 @@ void chainSessionHooks(LoopHooks& hooks, const std::shared_ptr<SessionFeed>& fee
     feed->onCameraFrame(f);
   };
   auto keepGoing = hooks.keepGoing;
-  hooks.keepGoing = [feed, keepGoing] { return (!keepGoing || keepGoing()) && !feed->runner().finished(); };
+  hooks.keepGoing = [feed, keepGoing] { return (!keepGoing || keepGoing()) && !feed->runner()->finished(); };
 }
 
 }  // namespace imp::pipeline

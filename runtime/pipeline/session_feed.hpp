@@ -25,7 +25,7 @@ class SessionFeed {
   void onPresented(const PresentedFrame& frame) { runner_->onPresented(frame); }
   void onCameraFrame(const CameraFrame& frame);
 
-  study::SessionRunner& runner() { return *runner_; }
+  const std::shared_ptr<study::SessionRunner>& runner() const { return runner_; }
 
  private:
   std::shared_ptr<study::SessionRunner> runner_;
