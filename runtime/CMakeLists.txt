@@ -14,7 +14,7 @@ add_library(imp_haptics STATIC haptics/coupling.cpp haptics/tick_clock.cpp hapti
             haptics/realtime.cpp haptics/scene_config.cpp haptics/haptic_calibration.cpp haptics/haptics_config.cpp
             haptics/physics_world.cpp haptics/servo_loop.cpp haptics/physics_loop.cpp haptics/watchdog.cpp
             haptics/haptic_stats.cpp haptics/haptic_loop.cpp haptics/calibration_fit.cpp haptics/calibration_session.cpp haptics/timer_probe.cpp
-            haptics/force_gain.cpp)
+            haptics/force_gain.cpp haptics/stepped_time.cpp)
 target_link_libraries(imp_haptics PUBLIC imp_hal imp_core Threads::Threads PRIVATE PkgConfig::IMP_BULLET)
 
 add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/loop_run.cpp pipeline/loop_run_setup.cpp
@@ -22,7 +22,8 @@ add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/loop_run.cpp pi
             pipeline/raw_recording.cpp pipeline/run_stats.cpp pipeline/state_stage.cpp pipeline/haptic_bodies.cpp
             pipeline/vhmr_stage.cpp pipeline/run_section.cpp
             pipeline/frame_source.cpp pipeline/calibration_guide_feed.cpp pipeline/scene_capture.cpp pipeline/contact_sheet.cpp
-            pipeline/session_feed.cpp pipeline/haptic_calibration_run.cpp pipeline/run_config_stages.cpp pipeline/rig_open.cpp pipeline/loop_health.cpp)
+            pipeline/session_feed.cpp pipeline/haptic_calibration_run.cpp pipeline/run_config_stages.cpp pipeline/rig_open.cpp pipeline/loop_health.cpp
+            pipeline/haptic_setup.cpp)
 target_link_libraries(imp_pipeline PUBLIC imp_hal imp_core imp_tracking imp_interaction imp_behavior imp_render imp_haptics imp_study
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 

@@ -5,18 +5,19 @@
 // CLOCK_MONOTONIC from start. Either way every timestamp a sim device emits is
 // CLOCK_MONOTONIC nanoseconds: base + simulated seconds.
 //
-// A fast-mode follower (the haptic servo and physics loops, which must see every
-// millisecond, not camera-frame jumps) takes over advanceTo(): it moves time in its own
-// steps with moveTo() and returns once its threads have caught up, so a fast run with a
-// haptic loop stays deterministic.
+// In fast mode it is the rig's stepped clock (hal/stepped_clock.hpp): a follower (the
+// haptic servo and physics loops, which must see every millisecond, not camera-frame
+// jumps) takes over advanceTo(), moves time in its own steps with moveTo() and returns once
+// its threads have caught up, so a fast run with a haptic loop stays deterministic.
 #include <atomic>
 #include <mutex>
 
 #include "hal/clock.hpp"
+#include "hal/stepped_clock.hpp"
 
 namespace imp::sim {
 
-class SimClock {
+class SimClock final : public SteppedClock {
  public:
   explicit SimClock(bool realtime = false) : realtime_(realtime) {}
 
@@ -32,26 +33,19 @@ class SimClock {
   }
 
   // Simulated seconds since start.
-  double now() const {
+  double now() const override {
     if (realtime_ && started_) return nsToSeconds(monotonicNowNs() - baseNs_);
     return nowS_.load();
   }
 
-  class FastFollower {
-   public:
-    virtual ~FastFollower() = default;
-    virtual void advance(SimClock& clock, double toS) = 0;
-  };
-  // Set before the devices run and cleared after (null: none).
-  void setFollower(FastFollower* follower) { follower_.store(follower); }
+  void setFollower(Follower* follower) override { follower_.store(follower); }
 
-  // Moves fast-mode time forward (never backwards), through the follower if one is set.
-  void advanceTo(double simS) {
-    if (FastFollower* f = follower_.load(); f != nullptr && !realtime_) return f->advance(*this, simS);
+  // In realtime mode the follower is never called: time is the monotonic clock's.
+  void advanceTo(double simS) override {
+    if (Follower* f = follower_.load(); f != nullptr && !realtime_) return f->advance(*this, simS);
     moveTo(simS);
   }
-  // Moves fast-mode time forward directly: the follower's step.
-  void moveTo(double simS) {
+  void moveTo(double simS) override {
     double current = nowS_.load();
     while (simS > current && !nowS_.compare_exchange_weak(current, simS)) {
     }
@@ -66,7 +60,7 @@ class SimClock {
   bool started_ = false;
   TimestampNs baseNs_ = 0;
   std::atomic<double> nowS_{0.0};
-  std::atomic<FastFollower*> follower_{nullptr};
+  std::atomic<Follower*> follower_{nullptr};
 };
 
 }  // namespace imp::sim

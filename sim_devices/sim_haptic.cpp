@@ -293,9 +293,16 @@ Result<std::unique_ptr<HapticDevice>> makeSimHaptic(const DeviceRequest& request
   if (!config) return std::unexpected(config.error());
   auto arm = sharedArm(request, *config);
   if (!arm) return std::unexpected(arm.error());
-  auto device = std::make_unique<SimHaptic>(request.name, std::move(*arm), std::move(*clock));
+  auto device = std::make_unique<SimHaptic>(request.name, std::move(*arm), *clock);
   request.context.provide<SimHapticFacts>(kSimHapticKey,
                                           std::make_shared<const SimHapticFacts>(SimHapticFacts{device->trueBasePose()}));
+  // In fast pace, reading the arm is what moves the simulated time: whoever paces the reads
+  // (a haptic loop, a calibration) moves the clock itself (hal/stepped_clock.hpp).
+  if (!(*clock)->realtime()) {
+    std::shared_ptr<SteppedClock> stepped = *clock;
+    auto offered = request.context.shared<SteppedClock>(kHapticSteppedClockKey, [&]() -> Result<std::shared_ptr<SteppedClock>> { return stepped; });
+    if (!offered) return std::unexpected(offered.error());
+  }
   return device;
 }
 

@@ -83,9 +83,9 @@ struct SimHapticConfig {
 Result<SimHapticConfig> parseSimHapticConfig(const ParamNode& params, const ParamNode& scenario);
 
 // What the simulated arm tells the composition root through the rig's context (under
-// kSimHapticKey), so that nothing casts a device to find out: that it is the simulated arm
-// - reading it moves the simulated clock, and in fast pace the haptic loop ticks in
-// lockstep with that clock - and where it truly stands (ground truth: scoring only).
+// kSimHapticKey), so that nothing casts a device to find out: where it truly stands
+// (ground truth: scoring only). In fast pace it also offers the simulated clock as the
+// haptic reads' stepped clock (hal/stepped_clock.hpp): reading it moves that time.
 inline constexpr const char* kSimHapticKey = "sim.haptic";
 struct SimHapticFacts {
   std::optional<Eigen::Isometry3d> trueBase;

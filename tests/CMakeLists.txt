@@ -101,6 +101,9 @@ add_dependencies(behavior_test faulty_fmu)
 # that one builds without the imp binary, for the sanitized tier).
 imp_test(fmu_cli_test SOURCES fmu_cli_test.cpp fmu_errors_test.cpp LIBS imp_behavior imp_core PkgConfig::LIBZIP)
 add_dependencies(fmu_cli_test imp imp_fmus)
+if(TARGET imp_driver_v4l2 AND TARGET imp_driver_hidapi AND TARGET imp_driver_gpiod)
+  imp_test(devices_probe_test SOURCES devices_probe_test.cpp LIBS imp_driver_v4l2 imp_driver_hidapi imp_driver_gpiod imp_core)
+endif()
 if(TARGET imp_driver_v4l2)
   imp_test(v4l2_driver_test SOURCES v4l2_driver_test.cpp fake_uvcvideo.cpp LIBS imp_driver_v4l2 imp_core opencv_core opencv_imgcodecs
            LABELS threads sanitized)
@@ -124,7 +127,6 @@ endif()
 imp_test(frame_loop_test SOURCES frame_loop_test.cpp LIBS imp_app imp_pipeline imp_sim imp_behavior imp_core LABELS threads)
 # VHMR in the frame loop: the device erased on tracked frames, plain video when it would overrun.
 imp_test(vhmr_frame_loop_test SOURCES vhmr_frame_loop_test.cpp LIBS imp_app imp_pipeline imp_sim imp_ibr imp_sim_camera imp_core)
-imp_test(devices_probe_test SOURCES devices_probe_test.cpp LIBS imp_app)
 # The AR guidance of `imp calibrate haptic`: the red ring on the asked-for corner.
 imp_test(calibration_guide_test SOURCES calibration_guide_test.cpp LIBS imp_app imp_pipeline imp_sim imp_core opencv_imgproc)
 add_dependencies(frame_loop_test faulty_fmu)
@@ -248,7 +250,7 @@ imp_test(haptics_force_audit_test SOURCES haptics_force_audit_test.cpp LIBS imp_
 imp_test(haptics_servo_alloc_test SOURCES haptics_servo_alloc_test.cpp LIBS imp_haptics imp_core)
 imp_test(haptics_physics_test SOURCES haptics_physics_test.cpp LIBS imp_haptics imp_core)
 imp_test(haptics_timer_probe_test SOURCES haptics_timer_probe_test.cpp LIBS imp_haptics imp_core LABELS threads)
-imp_test(haptics_sim_test SOURCES haptics_sim_test.cpp LIBS imp_app imp_haptics imp_sim_inputs imp_core
+imp_test(haptics_sim_test SOURCES haptics_sim_test.cpp LIBS imp_pipeline imp_haptics imp_sim_inputs imp_core
          LABELS threads)
 imp_test(haptics_cli_test SOURCES haptics_cli_test.cpp LIBS imp_haptics imp_core)
 add_dependencies(haptics_cli_test imp)

@@ -1,28 +1,57 @@
-// `imp devices`' probe output from made-up findings: the text groups a camera's nodes
-// like v4l2-ctl and shows what a rig config needs; the JSON carries the same.
+// `imp devices`' probe output from made-up findings, as each driver formats its own and
+// the sections put them together (runtime/core/probe_section.hpp): the text groups a
+// camera's nodes like v4l2-ctl and shows what a rig config needs; the JSON carries the same.
 #include <gtest/gtest.h>
 
-#include "runtime/app/hardware_probe.hpp"
+#include "drivers/gpiod/gpio_probe.hpp"
+#include "drivers/hidapi/hid_probe.hpp"
+#include "drivers/v4l2/v4l2_probe.hpp"
+#include "runtime/core/probe_section.hpp"
 
-namespace imp::app {
+namespace imp::drivers {
 namespace {
+
+struct HardwareProbe {
+  ProbeSection<VideoDeviceInfo> video;
+  ProbeSection<HidDeviceInfo> hid;
+  ProbeSection<GpioChipInfo> gpio;
+};
+
+constexpr ProbeFormat<VideoDeviceInfo> kVideo{videoDevicesText, videoDeviceJson};
+constexpr ProbeFormat<HidDeviceInfo> kHid{hidDevicesText, hidDeviceJson};
+constexpr ProbeFormat<GpioChipInfo> kGpio{gpioChipsText, gpioChipJson};
+
+// Each section as `imp devices` writes it (runtime/app/hardware_probe.cpp puts them in a row).
+std::string probeText(const HardwareProbe& p) {
+  std::string out = probeSectionText("Video devices (V4L2)", p.video, "v4l2", kVideo);
+  out += probeSectionText("HID devices (hidapi)", p.hid, "hidapi", kHid);
+  return out + probeSectionText("GPIO chips (libgpiod)", p.gpio, "gpiod", kGpio);
+}
+
+json::Json probeJson(const HardwareProbe& p) {
+  json::Json out;
+  out["video"] = probeSectionJson(p.video, "devices", kVideo);
+  out["hid"] = probeSectionJson(p.hid, "devices", kHid);
+  out["gpio"] = probeSectionJson(p.gpio, "chips", kGpio);
+  return out;
+}
 
 HardwareProbe sample() {
   HardwareProbe p;
   p.video.built = p.hid.built = p.gpio.built = true;
-  drivers::VideoDeviceInfo cam{"/dev/video0", {"/dev/v4l/by-id/usb-HMD_Left-video-index0"}, "uvcvideo", "HMD Left",
+  VideoDeviceInfo cam{"/dev/video0", {"/dev/v4l/by-id/usb-HMD_Left-video-index0"}, "uvcvideo", "HMD Left",
                                "usb-0000:00:14.0-1", true, "video capture", "", {}, {}};
-  drivers::VideoFrameSize discrete{800, 600, 0, 0, 0, 0, {30, 7.5}, 0, 0};
-  drivers::VideoFrameSize stepwise{160, 120, 1920, 1080, 16, 8, {}, 0, 0};
+  VideoFrameSize discrete{800, 600, 0, 0, 0, 0, {30, 7.5}, 0, 0};
+  VideoFrameSize stepwise{160, 120, 1920, 1080, 16, 8, {}, 0, 0};
   cam.formats = {{"YUYV", "YUYV 4:2:2", false, {discrete}}, {"MJPG", "Motion-JPEG", true, {stepwise}}};
-  drivers::VideoDeviceInfo meta{"/dev/video1", {}, "uvcvideo", "HMD Left", "usb-0000:00:14.0-1", false,
+  VideoDeviceInfo meta{"/dev/video1", {}, "uvcvideo", "HMD Left", "usb-0000:00:14.0-1", false,
                                 "metadata capture", "", {}, {}};
-  drivers::VideoDeviceInfo denied{"/dev/video2", {}, "", "", "", false, "", "cannot open: Permission denied", {}, {}};
+  VideoDeviceInfo denied{"/dev/video2", {}, "", "", "", false, "", "cannot open: Permission denied", {}, {}};
   cam.controls = {{"exposure", "100 us", 3, 2047, 1, 250, 250, "on"}, {"saturation", "", 0, 255, 1, 128, 180, ""}};
   p.video.found = {cam, meta, denied};
-  drivers::HidDeviceInfo knob{"/dev/hidraw1", 0x077d, 0x0410, 0x0400, "PM-0042", "Griffin", "PowerMate", {{1, 1}}, 0, "usb"};
+  HidDeviceInfo knob{"/dev/hidraw1", 0x077d, 0x0410, 0x0400, "PM-0042", "Griffin", "PowerMate", {{1, 1}}, 0, "usb"};
   p.hid.found = {knob};
-  drivers::GpioChipInfo chip{"gpiochip0", "pinctrl-bcm2711", 2, {{0, "GPIO17", "", false, false, false}, {1, "", "", false, false, false}}, ""};
+  GpioChipInfo chip{"gpiochip0", "pinctrl-bcm2711", 2, {{0, "GPIO17", "", false, false, false}, {1, "", "", false, false, false}}, ""};
   p.gpio.found = {chip};
   return p;
 }
@@ -71,4 +100,4 @@ TEST(DevicesProbe, JsonCarriesTheSameFindings) {
 }
 
 }  // namespace
-}  // namespace imp::app
+}  // namespace imp::drivers

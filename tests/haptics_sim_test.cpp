@@ -8,9 +8,9 @@
 #include <numbers>
 #include <vector>
 
-#include "runtime/app/haptics_setup.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/haptics/haptic_loop.hpp"
+#include "runtime/pipeline/haptic_setup.hpp"
 #include "sim_devices/register_inputs.hpp"
 #include "sim_devices/sim_context.hpp"
 #include "sim_devices/sim_haptic.hpp"
@@ -68,7 +68,7 @@ const char* kPressTargets =
 // each tick's frame to `see`.
 template <class See>
 HapticStats runFor(SimArm& arm, HapticsConfig config, double seconds, See see) {
-  auto loop = HapticLoop::create(*arm.rig.haptic, std::move(config), app::hapticTime(arm.rig));
+  auto loop = HapticLoop::create(*arm.rig.haptic, std::move(config), pipeline::hapticTime(arm.rig));
   EXPECT_TRUE(loop) << loop.error().message;
   if (!loop) return {};
   EXPECT_TRUE(arm.rig.haptic->start());

@@ -132,8 +132,12 @@ TEST_F(RecordReplay, InputsComeBackWithTheirFrames) {
     ASSERT_TRUE(lease);
     ASSERT_TRUE(recorder->write(**lease));
     const std::uint64_t seq = (*lease)->sequence;
-    if (i == 1) ASSERT_TRUE(recorder->writeInputs(seq, press, turn));
-    if (i == 2) ASSERT_TRUE(recorder->writeInputs(seq, release, {}));
+    if (i == 1) {
+      ASSERT_TRUE(recorder->writeInputs(seq, press, turn));
+    }
+    if (i == 2) {
+      ASSERT_TRUE(recorder->writeInputs(seq, release, {}));
+    }
   }
   recorder.reset();  // flushed and closed
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "hal/result.hpp"
+#include "runtime/core/json.hpp"
 
 namespace imp::drivers {
 
@@ -40,5 +41,11 @@ std::unique_ptr<GpioChips> libgpiodChips();
 
 // Every chip in chip-number order; one that cannot be read is listed with its error.
 std::vector<GpioChipInfo> probeGpioChips(GpioChips& chips);
+
+// `imp devices`' lines for them (gpio_probe_report.cpp): each chip's label and line count,
+// and its lines worth a look (named or taken) with who holds them.
+std::string gpioChipsText(const std::vector<GpioChipInfo>& found);
+// One chip: {"name", "label", "lines", "line_info"}, or {"name", "error"}.
+json::Json gpioChipJson(const GpioChipInfo& chip);
 
 }  // namespace imp::drivers

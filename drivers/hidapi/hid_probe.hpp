@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "hal/result.hpp"
+#include "runtime/core/json.hpp"
 
 namespace imp::drivers {
 
@@ -42,5 +43,11 @@ Result<std::vector<HidDeviceInfo>> probeHidDevices(const HidEnumerator& enumerat
 
 // "077d:0410", as lsusb prints it and the rig config takes it.
 std::string hexUsbId(std::uint16_t vendorId, std::uint16_t productId);
+
+// `imp devices`' lines for them (hid_probe_report.cpp): id, names, serial, then the node
+// with its usages, interface and bus.
+std::string hidDevicesText(const std::vector<HidDeviceInfo>& found);
+// One device: {"path", "id", "manufacturer", "product", "serial", "interface", "bus", "usages"}.
+json::Json hidDeviceJson(const HidDeviceInfo& device);
 
 }  // namespace imp::drivers

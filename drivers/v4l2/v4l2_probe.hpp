@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "drivers/v4l2/v4l2_io.hpp"
+#include "runtime/core/json.hpp"
 
 namespace imp::drivers {
 
@@ -50,5 +51,11 @@ struct VideoDeviceInfo {
 // Opens each node read-only in effect (no format is set, nothing streams), in the
 // nodes' numeric order. A node that cannot be opened is listed with its error.
 std::vector<VideoDeviceInfo> probeVideoDevices(V4l2Io& io);
+
+// `imp devices`' lines for them (v4l2_probe_report.cpp): grouped per camera like v4l2-ctl,
+// each node with its links, formats, sizes, rates and controls.
+std::string videoDevicesText(const std::vector<VideoDeviceInfo>& found);
+// One node: {"path", "links", "driver", "card", "bus", "kind", "capture", "formats", "controls"}.
+json::Json videoDeviceJson(const VideoDeviceInfo& device);
 
 }  // namespace imp::drivers

@@ -5,7 +5,7 @@ set(IMP_REGISTERED_DRIVERS_CPP ${CMAKE_CURRENT_BINARY_DIR}/registered_drivers.cp
 execute_process(COMMAND ${CMAKE_COMMAND} "-DDRIVERS=${IMP_ENABLED_DRIVERS}" -DOUTPUT=${IMP_REGISTERED_DRIVERS_CPP}
                 -P ${CMAKE_CURRENT_SOURCE_DIR}/registered_drivers.cmake)
 
-add_library(imp_app STATIC rig_builder.cpp run_setup.cpp hardware_probe.cpp haptics_setup.cpp
+add_library(imp_app STATIC rig_builder.cpp run_setup.cpp hardware_probe.cpp
             ${IMP_REGISTERED_DRIVERS_CPP})
 target_link_libraries(imp_app PUBLIC imp_hal imp_pipeline imp_haptics imp_media PRIVATE imp_sim imp_core imp_tracking imp_behavior
                       opencv_imgproc)

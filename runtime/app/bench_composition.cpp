@@ -3,10 +3,10 @@
 #include <cmath>
 
 #include "runtime/app/command.hpp"
-#include "runtime/app/haptics_setup.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/app/run_setup.hpp"
 #include "runtime/core/config_files.hpp"
+#include "runtime/pipeline/haptic_calibration_run.hpp"
 #include "sim_devices/register_cameras.hpp"
 #ifdef IMP_HAVE_DRIVER_FILE
 #include "drivers/file/avi_recovery.hpp"
@@ -55,7 +55,7 @@ Result<bench::HapticCalibrationScore> scoreHapticCalibration(const std::string& 
   const auto* arm = rig->context.find<sim::SimHapticFacts>(sim::kSimHapticKey);  // told by the sim arm
   if (arm == nullptr || !arm->trueBase) return fail(ErrorCode::Internal, "bench haptics: the calibration rig's arm knows no true base");
   const Eigen::Isometry3d truth = *arm->trueBase;
-  auto outcome = pipeline::runHapticCalibration(*rig, *product->board, {}, 600, [](const std::string&) {}, nullptr, simPace(*rig));
+  auto outcome = pipeline::runHapticCalibration(*rig, *product->board, {}, 600, [](const std::string&) {}, nullptr);
   if (!outcome) return std::unexpected(outcome.error());
   const Eigen::Isometry3d error = truth.inverse() * outcome->fits.T_board_base;
   const haptics::FitResult& used = outcome->fits.chosen == "affine" ? outcome->fits.affine : outcome->fits.rigid;
@@ -71,9 +71,6 @@ bench::Composition benchComposition() {
   c.openRig = [](const ParamNode& config, const std::string& out) { return buildRig(config, out); };
   c.openSimCamera = openSimCamera;
   c.headlessGpu = [](const std::string& platform) { return createHeadlessGpu(platform); };
-  c.hapticLoop = [](const ParamNode& config, pipeline::Rig& rig, haptics::LoopSeams seams) {
-    return makeHapticLoop(config, rig, std::move(seams));
-  };
   c.withRun = withRun;
   c.captureScene = captureScene;
   c.scoreHapticCalibration = scoreHapticCalibration;

@@ -3,10 +3,10 @@
 #include <iostream>
 
 #include "runtime/app/command.hpp"
-#include "runtime/app/haptics_setup.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/core/file_write.hpp"
 #include "runtime/core/product/product_model.hpp"
+#include "runtime/pipeline/haptic_calibration_run.hpp"
 
 namespace imp::app {
 namespace {
@@ -19,7 +19,7 @@ int calibrateForceGain(const CalibrateHapticArgs& a, const ParamNode& config) {
   haptics::ForceGainSettings settings;
   settings.loadN = a.forceGainKg > 0 ? a.forceGainKg * haptics::kStandardGravity : a.forceGainN;
   settings.stiffnessNpm = a.forceGainStiffness;
-  auto result = pipeline::runForceGain(*rig, settings, a.timeoutS, say, simPace(*rig));
+  auto result = pipeline::runForceGain(*rig, settings, a.timeoutS, say);
   if (!result) return reportError(result.error(), exitCodeFor(result.error()));
   const std::string text = pipeline::forceGainText(*result, config, rig->haptic->describe());
   if (auto s = files::writeAtomically(a.out, text); !s) return reportError(s.error(), kExitFailure);
@@ -45,12 +45,12 @@ int calibrateHaptic(const CalibrateHapticArgs& a) {
   settings.samplesPerPoint = a.samplesPerPoint;
   std::unique_ptr<pipeline::CalibrationGuideFeed> view;
   if (!a.noGuide) {
-    auto opened = pipeline::CalibrationGuideFeed::open(*rig, *config, board, a.outDir + "/guide", fastSimClock(*rig) != nullptr);
+    auto opened = pipeline::CalibrationGuideFeed::open(*rig, *config, board, a.outDir + "/guide", pipeline::steppedHapticClock(*rig) != nullptr);
     if (!opened) return reportError(opened.error(), exitCodeFor(opened.error()));
     view = std::move(*opened);
     std::cerr << "calibrate haptic: the HMD view goes to " << rig->display->describe() << "\n";
   }
-  auto outcome = pipeline::runHapticCalibration(*rig, board, settings, a.timeoutS, say, view.get(), simPace(*rig));
+  auto outcome = pipeline::runHapticCalibration(*rig, board, settings, a.timeoutS, say, view.get());
   if (!outcome) return reportError(outcome.error(), exitCodeFor(outcome.error()));
   if (view)
     std::cerr << "calibrate haptic: HMD view " << view->framesShown() << " frames (board tracked in "

@@ -2,23 +2,17 @@
 // `imp devices`' probe: what is plugged in, whatever the rig config says - the video
 // devices with their formats, HID devices, GPIO chips - through each driver built into
 // this binary, so that a user can fill in a rig config (like `v4l2-ctl --list-devices`).
-// The drivers' probe headers are plain structs, so this compiles with any driver off.
+// Each driver lists and formats its own findings; the probe headers are plain structs, so
+// this compiles with any driver off.
 #include <string>
-#include <vector>
 
 #include "drivers/gpiod/gpio_probe.hpp"
 #include "drivers/hidapi/hid_probe.hpp"
 #include "drivers/v4l2/v4l2_probe.hpp"
 #include "runtime/core/json.hpp"
+#include "runtime/core/probe_section.hpp"
 
 namespace imp::app {
-
-template <class T>
-struct ProbeSection {
-  bool built = false;  // the driver is in this binary (IMP_DRIVER_<NAME>)
-  std::string error;   // the listing itself failed (one device's failure is in its entry)
-  std::vector<T> found;
-};
 
 struct HardwareProbe {
   ProbeSection<drivers::VideoDeviceInfo> video;

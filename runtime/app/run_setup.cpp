@@ -1,8 +1,8 @@
 #include "runtime/app/run_setup.hpp"
 
-#include "runtime/app/haptics_setup.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/core/log.hpp"
+#include "runtime/pipeline/haptic_setup.hpp"
 #include "runtime/pipeline/rig_open.hpp"
 #include "runtime/pipeline/run_config_stages.hpp"
 #include "runtime/pipeline/session_feed.hpp"
@@ -24,7 +24,7 @@ Result<std::unique_ptr<PreparedRun>> prepareRun(const ParamNode& config, const s
   run->rig = std::move(*rig);
   if (auto s = pipeline::configureStages(config, *product, run->options); !s) return std::unexpected(s.error());
   // The haptic loop (`haptics:`) on the rig's haptic device; it starts with the frames.
-  auto haptics = makeHapticLoop(config, run->rig);
+  auto haptics = pipeline::makeHapticLoop(config, run->rig);
   if (!haptics) return std::unexpected(haptics.error());
   run->options.haptics = std::move(*haptics);
   if (auto s = pipeline::configureVhmr(config, run->rig, run->options); !s) return std::unexpected(s.error());

@@ -36,10 +36,6 @@ struct Composition {
       openSimCamera;
   // A headless OpenGL ES context (render.headless_platform's values).
   std::function<Result<std::unique_ptr<GpuSurface>>(const std::string& platform)> headlessGpu;
-  // `config`'s `haptics:` loop on the rig's haptic device (null: none configured).
-  std::function<Result<std::shared_ptr<haptics::HapticLoop>>(const ParamNode& config, pipeline::Rig& rig,
-                                                             haptics::LoopSeams seams)>
-      hapticLoop;
   // A frame loop's rig and options prepared from `config` as `imp run` prepares them,
   // handed to `body`; the behaviour model is stopped when it returns.
   using RunBody = std::function<Status(pipeline::Rig& rig, pipeline::LoopOptions& options)>;

@@ -17,6 +17,7 @@
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/haptics/haptic_stats.hpp"
 #include "runtime/haptics/timer_probe.hpp"
+#include "runtime/pipeline/haptic_setup.hpp"
 
 namespace imp::bench {
 namespace {
@@ -123,7 +124,7 @@ Result<RunResult> runBeside(const Composition& c, const ParamNode& config, const
   Result<RunResult> result = fail(ErrorCode::Internal, "bench haptics: the run was not prepared");
   auto run = c.withRun(config, out, [&](pipeline::Rig& rig, pipeline::LoopOptions& options) -> Status {
     if (stalls != nullptr) {  // the same loop, with the seams
-      auto loop = c.hapticLoop(config, rig, stalls->seams());
+      auto loop = pipeline::makeHapticLoop(config, rig, stalls->seams());
       if (!loop) return std::unexpected(loop.error());
       options.haptics = std::move(*loop);
     }

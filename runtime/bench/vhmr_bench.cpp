@@ -10,6 +10,7 @@
 #include "hal/ground_truth.hpp"
 #include "runtime/bench/hand_alignment.hpp"
 #include "runtime/pipeline/frame_source.hpp"
+#include "runtime/pipeline/haptic_setup.hpp"
 #include "runtime/pipeline/haptic_to_vhmr.hpp"
 #include "runtime/core/run_config.hpp"
 #include "runtime/core/eye_pair.hpp"
@@ -140,7 +141,7 @@ Status open(const VhmrBenchOptions& args, const Composition& c, const ParamNode&
   o.ibr = std::move(*ibr);
   if (auto s = o.ibr->addDataset(ds); !s) return s;
   if (auto s = o.compositor->enableVhmr(*o.ibr, o.masker->tool()); !s) return s;
-  auto haptics = c.hapticLoop(config, *o.rig, {});
+  auto haptics = pipeline::makeHapticLoop(config, *o.rig, {});
   if (!haptics) return std::unexpected(haptics.error());
   o.haptics = std::move(*haptics);
   if (auto s = o.rig->camera->start(); !s) return s;

@@ -105,14 +105,14 @@ Status driveForceGain(HapticDevice& device, const PaceTo& pace, haptics::ForceGa
 
 Result<HapticCalibrationOutcome> runHapticCalibration(Rig& rig, const product::Board& board,
                                                       const haptics::SessionSettings& settings, double timeoutS,
-                                                      const Say& say, CalibrationGuideFeed* view, const PaceTo& pace) {
+                                                      const Say& say, CalibrationGuideFeed* view) {
   if (!rig.haptic || !(rig.haptic->limits().maxForceN > 0))
     return fail(ErrorCode::NotFound, "calibrate haptic: the rig has no haptic device (devices.haptic absent or null)");
   haptics::CalibrationSession session(haptics::boardCorners(board), settings);
   if (session.points().empty()) return fail(ErrorCode::InvalidArgument, "calibrate haptic: the board has no tags");
   if (auto s = rig.haptic->start(); !s) return std::unexpected(s.error());
   (void)rig.haptic->commandForce(Eigen::Vector3d::Zero());  // no force while the user is asked to move
-  const Status driven = drive(*rig.haptic, pace, session, timeoutS, view, say);
+  const Status driven = drive(*rig.haptic, hapticPace(rig), session, timeoutS, view, say);
   (void)rig.haptic->stop();
   if (!driven) return std::unexpected(driven.error());
   auto fits = haptics::fitCalibration(session.pairs());
@@ -145,13 +145,13 @@ std::string calibrationFileText(const HapticCalibrationOutcome& o) {
 }
 
 Result<haptics::ForceGainResult> runForceGain(Rig& rig, haptics::ForceGainSettings settings, double timeoutS,
-                                              const Say& say, const PaceTo& pace) {
+                                              const Say& say) {
   if (!rig.haptic || !(rig.haptic->limits().maxForceN > 0))
     return fail(ErrorCode::NotFound, "calibrate haptic: the rig has no haptic device (devices.haptic absent or null)");
   settings.maxForceN = rig.haptic->limits().maxForceN;
   haptics::ForceGainSession session(settings);
   if (auto s = rig.haptic->start(); !s) return std::unexpected(s.error());
-  const Status driven = driveForceGain(*rig.haptic, pace, session, timeoutS, say);
+  const Status driven = driveForceGain(*rig.haptic, hapticPace(rig), session, timeoutS, say);
   (void)rig.haptic->commandForce(Eigen::Vector3d::Zero());
   (void)rig.haptic->stop();
   if (!driven) return std::unexpected(driven.error());

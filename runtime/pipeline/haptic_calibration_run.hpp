@@ -9,8 +9,9 @@
 // newtons it makes per newton asked, and for a backend with a gain key (the Falcon's
 // counts_per_nm) the value that makes the forces right.
 //
-// Both read the device once a millisecond: on the wall clock, or - the simulated rig in fast
-// pace - by moving the simulated clock themselves (`PaceTo`, from the composition root).
+// Both read the device once a millisecond: on the wall clock, or - where the device's time
+// is a stepped clock (the simulated arm in fast pace) - by moving that clock themselves
+// (hapticPace, haptic_setup.hpp).
 #include <functional>
 #include <optional>
 #include <string>
@@ -21,13 +22,11 @@
 #include "runtime/haptics/calibration_session.hpp"
 #include "runtime/haptics/force_gain.hpp"
 #include "runtime/pipeline/calibration_guide_feed.hpp"
+#include "runtime/pipeline/haptic_setup.hpp"
 #include "runtime/pipeline/rig.hpp"
 
 namespace imp::pipeline {
 
-// Moves a simulated clock to `sinceStartS` seconds after the session's start; empty: the
-// reads wait for the wall clock instead.
-using PaceTo = std::function<void(double sinceStartS)>;
 using Say = std::function<void(const std::string&)>;
 
 struct HapticCalibrationOutcome {
@@ -41,7 +40,7 @@ struct HapticCalibrationOutcome {
 // after every reading.
 Result<HapticCalibrationOutcome> runHapticCalibration(Rig& rig, const product::Board& board,
                                                       const haptics::SessionSettings& settings, double timeoutS,
-                                                      const Say& say, CalibrationGuideFeed* view, const PaceTo& pace);
+                                                      const Say& say, CalibrationGuideFeed* view);
 
 // The calibration file: T_board_base, the method and RMS, and as comments every fit and
 // the residual of every point.
@@ -49,7 +48,7 @@ std::string calibrationFileText(const HapticCalibrationOutcome& outcome);
 
 // The force-gain step on the rig's haptic device (started here, stopped before returning).
 Result<haptics::ForceGainResult> runForceGain(Rig& rig, haptics::ForceGainSettings settings, double timeoutS,
-                                              const Say& say, const PaceTo& pace);
+                                              const Say& say);
 
 // Its file: the ratio and what it was measured with, and - where the run config's haptic
 // backend has a gain key (`runConfig`'s rig.devices.haptic) - the corrected gain.

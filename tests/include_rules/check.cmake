@@ -7,7 +7,6 @@
 #                      runtime/<stage>/ rows of docs/architecture.md name them
 #   runtime/app/       anything: the one composition root
 #   tests/             anything but runtime/app/: tests use stage libraries or the CLI
-#                      (but the files in kTestsIncludingApp below, each with its reason)
 # and the stage graph must be a DAG. Fails naming file, line and the include.
 #   cmake -DROOT=<tree> [-DRULES=<architecture.md>] -P check.cmake
 # RULES defaults to this checkout's docs/architecture.md, so a planted tree is checked
@@ -97,15 +96,6 @@ while(remaining)
     message(FATAL_ERROR "include_rules: the stage graph has a cycle among: ${remaining}")
   endif()
 endwhile()
-
-# The tests that still include app internals, each for a part that has not left the
-# composition root yet; the list only shrinks (a file not named here is held to the rule).
-set(kTestsIncludingApp
-  # imp devices' probe (runtime/app/hardware_probe)
-  tests/devices_probe_test.cpp
-  # the haptic loop's lockstep time on the simulated arm (runtime/app/haptics_setup)
-  tests/haptics_sim_test.cpp
-)
 
 # "hal", "core", "app", "stage:<name>", "driver:<name>", "sim", "tests" or "" (not ruled).
 function(module_of path out)
@@ -198,9 +188,6 @@ foreach(file IN LISTS sources)
       continue()  # a generated or third-party header
     endif()
     allowed(${from} ${to} ok)
-    if(NOT ok AND from STREQUAL "tests" AND file IN_LIST kTestsIncludingApp)
-      set(ok TRUE)
-    endif()
     if(NOT ok)
       rule_text(${from} why)
       message("${file}:${lineNo}: #include \"${target}\": ${why}")
