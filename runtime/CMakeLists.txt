@@ -23,8 +23,8 @@ add_library(imp_pipeline STATIC pipeline/frame_loop.cpp pipeline/loop_run.cpp pi
             pipeline/vhmr_stage.cpp pipeline/run_section.cpp
             pipeline/frame_source.cpp pipeline/calibration_guide_feed.cpp pipeline/scene_capture.cpp pipeline/contact_sheet.cpp
             pipeline/session_feed.cpp pipeline/haptic_calibration_run.cpp pipeline/run_config_stages.cpp pipeline/rig_open.cpp pipeline/loop_health.cpp
-            pipeline/haptic_setup.cpp)
-target_link_libraries(imp_pipeline PUBLIC imp_hal imp_core imp_tracking imp_interaction imp_behavior imp_render imp_haptics imp_study
+            pipeline/haptic_setup.cpp pipeline/session_desk.cpp)
+target_link_libraries(imp_pipeline PUBLIC imp_hal imp_core imp_tracking imp_interaction imp_behavior imp_render imp_haptics imp_study imp_control
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 
 # Hand-based interaction (issue 4): key-colour segmentation and fingertip ...

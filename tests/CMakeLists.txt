@@ -195,6 +195,7 @@ set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${long_skip_file})
 
 # The run's contact sheet (runtime/pipeline).
 imp_test(contact_sheet_test SOURCES contact_sheet_test.cpp LIBS imp_pipeline)
+imp_test(session_desk_test SOURCES session_desk_test.cpp LIBS imp_pipeline)
 # Issue 17's bad inputs, each once: exit 2 naming the key, or the right result.
 imp_test(hostile_input_test SOURCES hostile_input_test.cpp)
 add_dependencies(hostile_input_test imp imp_fmus)

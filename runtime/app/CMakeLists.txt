@@ -17,7 +17,7 @@ endforeach()
 
 add_executable(imp main.cpp command.cpp run_command.cpp devices_command.cpp track_command.cpp
                bench_command.cpp bench_composition.cpp calibrate_command.cpp calibrate_color.cpp calibrate_color_live.cpp
-               daemon_command.cpp daemon_sessions.cpp systemd_protocol.cpp
+               daemon_command.cpp systemd_protocol.cpp
                bench_video.cpp calibrate_haptic.cpp fmu_command.cpp sim_peer_command.cpp behavior_command.cpp
                capture_scene_command.cpp recover_command.cpp study_command.cpp study_simulate.cpp study_labels.cpp
                session_preview.cpp display_check.cpp

@@ -4,7 +4,7 @@
 // lines control socket (status, load-prototype, start-session, next-task, mark,
 // abort-task, answer, stop-session, reload, shutdown), passed by systemd or else at --socket, $XDG_RUNTIME_DIR/imp/control.sock or
 // (as root) /run/imp/control.sock; SIGTERM stops cleanly, SIGHUP reloads the config.
-// The sessions those requests start and stop: daemon_sessions.cpp.
+// The sessions those requests start and stop: runtime/pipeline/session_desk.hpp.
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -23,8 +23,6 @@
 #include "runtime/app/daemon.hpp"
 #include "runtime/pipeline/loop_health.hpp"
 #include "runtime/app/run_setup.hpp"
-#include "runtime/study/session_config.hpp"
-#include "runtime/core/file_watch.hpp"
 #include "runtime/app/rig_builder.hpp"
 #include "runtime/app/systemd_protocol.hpp"
 #include "runtime/control/control_client.hpp"
@@ -68,11 +66,11 @@ void Daemon::pingWatchdog(bool force) {
   if (watchdogNs_ == 0 || (!force && now - lastPing_ < watchdogNs_ / 2)) return;
   lastPing_ = now;
   char status[160];
+  const std::string session = desk_.session();
   {
     std::lock_guard lock(mutex_);
     std::snprintf(status, sizeof status, "WATCHDOG=1\nSTATUS=%s, %.1f fps, tracking %s%s%s", status_.state.c_str(),
-                  status_.fps, status_.tracking.c_str(), status_.session.empty() ? "" : ", session ",
-                  status_.session.c_str());
+                  status_.fps, status_.tracking.c_str(), session.empty() ? "" : ", session ", session.c_str());
   }
   // Sent without the lock: sd_notify blocks while the manager's queue is full (10 datagrams),
   // and the control thread must still answer meanwhile (found by the TSan run of the daemon test).
@@ -86,14 +84,17 @@ struct Daemon::RunBase {
 };
 
 Daemon::RunBase Daemon::beginRun(PreparedRun& prepared, int run) {
+  desk_.beginRun(run, prepared.options.behavior, prepared.video);
+  // Every run's presented frames go to the console's live view; a study session's too.
+  prepared.options.hooks.onPresentedFrame = [live = liveView_, before = prepared.options.hooks.onPresentedFrame](const PresentedFrame& f) {
+    if (before) before(f);
+    live->offer(CompositedFrame{f.left, f.right, false, f.captureNs, f.sequence});
+  };
+  desk_.feed(prepared.options, run);
   std::lock_guard lock(mutex_);
   status_.state = "running";
   status_.error.clear();
-  model_ = prepared.options.behavior;
-  cameraFps_ = prepared.rig.camera ? prepared.rig.camera->mode().fps : 30.0;
-  video_ = prepared.video;
   currentRun_ = run;
-  pipelineRunning_ = true;
   return {status_.frames, status_.switchEvents, status_.knobEvents, monotonicNowNs()};
 }
 
@@ -108,6 +109,7 @@ void Daemon::followRun(pipeline::LoopOptions& options, bool first, bool& ready, 
       sdNotify(first ? "READY=1\nSTATUS=running" : "READY=1\nSTATUS=running (reloaded)");
       ready = true;
     }
+    desk_.count(base.frames + stats.frames, base.switchEvents + stats.switchEvents, base.knobEvents + stats.encoderEvents);
     {
       std::lock_guard lock(mutex_);
       status_.frames = base.frames + stats.frames;
@@ -125,7 +127,7 @@ DaemonStatus Daemon::runPipelineOnce(bool first) {
   auto log = log::get("daemon");
   DaemonStatus result;
   auto config = loadConfig();
-  if (config) watchModel(*config);  // before the model is read: a change from here on is news
+  if (config) desk_.readConfig(*config);  // before the model is read: a change from here on is news
   const std::string runDir = nextRunDir();
   // The behaviour model is (re)started with the rig, so a reload picks up a changed model.
   Result<std::unique_ptr<PreparedRun>> prepared =
@@ -139,16 +141,11 @@ DaemonStatus Daemon::runPipelineOnce(bool first) {
   }
   const int run = runs_;
   const RunBase base = beginRun(**prepared, run);
-  feedSessions((*prepared)->options, run);
   bool ready = false;
   log->info("devices open, pipeline running ({})", args_.config);
   followRun((*prepared)->options, first, ready, base);
   auto stats = runPrepared(**prepared);
-  {
-    std::lock_guard lock(mutex_);
-    pipelineRunning_ = false;  // from here no frame feeds a session
-    model_.reset();
-  }
+  desk_.endRun();  // from here no frame feeds a session
   result.state = stats ? "idle" : "error";
   if (!stats) result.error = stats.error().message, log->error("pipeline stopped: {}", result.error);
   // A reload whose pipeline never ran still ends the reload for the service manager.
@@ -215,11 +212,7 @@ int Daemon::run() {
     afterRun(outcome);
   }
   sdNotify("STOPPING=1");
-  {
-    std::lock_guard lock(mutex_);
-    if (!feed_ && !status_.session.empty()) log->info("{}", stopSession("the daemon stopped"));
-  }
-  if (studyRunning()) log->info("{}", stopStudySession("stopped"));
+  if (const std::string ended = desk_.close(); !ended.empty()) log->info("{}", ended);
   log->info("stopped");
   return kExitOk;
 }
@@ -251,18 +244,10 @@ std::string Daemon::statusReply() {
   json::Json fields = {{"state", status_.state},
                        {"frames", status_.frames},
                        {"fps", json::fixed(status_.fps, 2)},
-                       {"tracking", status_.tracking},
-                       {"session", status_.session.empty() ? json::Json(nullptr) : json::Json(status_.session)},
-                       {"config", args_.config}};
+                       {"tracking", status_.tracking}};
+  desk_.statusFields(fields);  // session, session_error, session_dir, task, study
+  fields["config"] = args_.config;
   if (!status_.error.empty()) fields["error"] = status_.error;
-  const study::SessionRunner* r = runner();
-  if (r != nullptr) {
-    if (auto failing = r->writeFailure()) fields["session_error"] = "the timeline is losing lines: " + *failing;
-    else if (auto raw = r->rawFailure()) fields["session_error"] = *raw;
-  }
-  fields["session_dir"] = r ? json::Json(r->dir()) : json::Json(nullptr);
-  fields["task"] = r ? r->progressJson() : json::Json(nullptr);
-  fields["study"] = r ? json::Json(r->studyFile()) : defaultStudy_.empty() ? json::Json(nullptr) : json::Json(defaultStudy_);
   fields["run"] = currentRun_;  // the pipeline run: a reload starts the next, and its health anew
   fields.update(pipeline::healthJson(status_.health, args_.out));
   return okReply(fields);
@@ -286,63 +271,24 @@ std::string Daemon::loadPrototype(const json::Json& request) {
   if (!asked) return errorReply("load-prototype needs \"path\"");
   auto config = app::loadConfig(args_.config);
   if (!config) return errorReply(config.error().message);
-  auto path = confined(*asked, "load-prototype \"path\"", true);
+  auto path = config::confineToConfigRoots(*asked, args_.config, args_.out, "load-prototype \"path\"", true);
   if (!path) return errorReply(path.error().message);
   constexpr std::string_view kExpected = "not a valid prototype file";
   auto prototype = config::loadYaml(*path);
-  if (!prototype) return unreadable(prototype.error(), *path, kExpected);
+  if (!prototype) return control::unreadableReply(prototype.error(), *path, kExpected);
   config->set("prototype", *prototype);
-  if (auto s = pipeline::checkRunConfig(*config); !s) return unreadable(s.error(), *path, kExpected);
+  if (auto s = pipeline::checkRunConfig(*config); !s) return control::unreadableReply(s.error(), *path, kExpected);
   auto product = pipeline::loadProduct(*config);
-  if (!product) return unreadable(product.error(), *path, kExpected);
+  if (!product) return control::unreadableReply(product.error(), *path, kExpected);
   pipeline::LoopOptions probe;
-  if (auto s = pipeline::configureStages(*config, *product, probe); !s) return unreadable(s.error(), *path, kExpected);
+  if (auto s = pipeline::configureStages(*config, *product, probe); !s) return control::unreadableReply(s.error(), *path, kExpected);
   {
     std::lock_guard lock(mutex_);
     prototypeOverride_ = *path;
   }
+  desk_.setPrototypeOverride(*path);
   reload_ = true;
   return okReply({{"prototype", *path}, {"reloading", true}});
-}
-
-// A path named over the socket, resolved and inside the config's daemon.allowed_roots.
-Result<std::string> Daemon::confined(const std::string& path, std::string_view what, bool mustExist) const {
-  auto config = app::loadConfig(args_.config);
-  if (!config) return std::unexpected(config.error());
-  auto roots = config::allowedRoots(*config, args_.config, args_.out);
-  if (!roots) return std::unexpected(roots.error());
-  return config::confinePath(path, *roots, what, mustExist);
-}
-
-// The reply to a file named over the socket that did not read: where and what, never the
-// text (the log, which only the station's admins read, has the whole error).
-std::string Daemon::unreadable(const Error& e, const std::string& path, std::string_view expected) const {
-  log::get("daemon")->warn("{}", e.message);
-  return errorReply(config::withoutFileContent(e, path, expected).message);
-}
-
-// The FMU the config runs, watched from before it is loaded: a re-export is news at the
-// next session start.
-void Daemon::watchModel(const ParamNode& config) {
-  std::string path;
-  if (auto section = config.atPath({"prototype", "behavior"}); section)
-    if (auto b = behavior::parseBehaviorConfig(**section); b && b->kind == "fmu") path = b->fmuPath;
-  std::lock_guard lock(mutex_);
-  if (const ParamNode* study = config.find("session")) {
-    if (auto f = study->get<std::string>("study"); f) defaultStudy_ = config::resolveRelative(study->file(), *f);
-    if (auto d = study->get<std::string>("dir"); d) defaultStudyDir_ = *d;
-    defaultRaw_ = study->getOr<bool>("raw", false).value_or(false);
-  }
-  modelDescription_ = study::modelOf(config);
-  if (path.empty()) return modelWatch_.reset();
-  if (modelWatch_ && modelWatch_->path() == std::filesystem::absolute(path).string()) {
-    modelWatch_->changed();  // drained: this run loads what is on disk now
-    return;
-  }
-  auto watch = FileWatch::watch(path);
-  if (!watch) log::get("daemon")->warn("{} (a re-exported model is then picked up by reload only)", watch.error().message);
-  if (watch) modelWatch_.emplace(std::move(*watch));
-  else modelWatch_.reset();
 }
 
 std::string Daemon::handle(const json::Json& request) {
@@ -353,12 +299,12 @@ std::string Daemon::handle(const json::Json& request) {
   if (control::findRequest(*cmd) != nullptr)
     if (auto s = control::checkRequest(request); !s) return errorReply(s.error().message);
   if (*cmd == "status") return statusReply();
-  if (*cmd == "start-session") return sessionCommand(true, request);
-  if (*cmd == "stop-session") return sessionCommand(false, request);
+  if (*cmd == "start-session") return desk_.start(request);
+  if (*cmd == "stop-session") return desk_.stop();
   if (*cmd == "next-task" || *cmd == "abort-task" || *cmd == "mark" || *cmd == "answer" || *cmd == "edit-mark")
-    return sessionOperator(*cmd, request);
-  if ((*cmd == "reload" || *cmd == "load-prototype") && studyRunning())
-    return errorReply("session '" + currentSession() + "' is running: stop it first (a session runs on one prototype and model)");
+    return desk_.command(*cmd, request);
+  if ((*cmd == "reload" || *cmd == "load-prototype") && desk_.studyRunning())
+    return errorReply("session '" + desk_.session() + "' is running: stop it first (a session runs on one prototype and model)");
   if (*cmd == "reload") return reload_ = true, okReply({{"reloading", true}});
   if (*cmd == "shutdown") return stop_ = true, okReply({{"stopping", true}});
   if (*cmd == "load-prototype") return loadPrototype(request);

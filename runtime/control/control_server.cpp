@@ -13,6 +13,7 @@
 #include <cstring>
 
 #include "hal/clock.hpp"
+#include "runtime/core/allowed_roots.hpp"
 #include "runtime/core/log.hpp"
 
 namespace imp::control {
@@ -63,6 +64,11 @@ std::string okReply(const json::Json& fields) {
 
 std::string errorReply(std::string_view message) {
   return json::formatJson({{"ok", false}, {"error", std::string(message)}});
+}
+
+std::string unreadableReply(const Error& e, const std::string& path, std::string_view expected) {
+  log::get("daemon")->warn("{}", e.message);
+  return errorReply(config::withoutFileContent(e, path, expected).message);
 }
 
 Result<std::unique_ptr<ControlServer>> ControlServer::listenAt(const std::string& path, Handler handler) {

@@ -21,6 +21,10 @@ namespace imp::control {
 // The two reply shapes, one line each: {"ok": true, <fields>} and {"ok": false, "error": ...}.
 std::string okReply(const json::Json& fields = json::Json::object());
 std::string errorReply(std::string_view message);
+// The reply to a file named in a request that did not read: where and what was `expected`,
+// never its text (config::withoutFileContent); the whole error goes to the log, which only
+// the station's admins read.
+std::string unreadableReply(const Error& e, const std::string& path, std::string_view expected);
 
 class ControlServer;
 

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "runtime/core/config_files.hpp"
+#include "runtime/core/run_config.hpp"
 
 namespace imp::config {
 namespace {
@@ -90,6 +91,15 @@ Result<std::string> confinePath(const std::string& path, const std::vector<std::
 Error withoutFileContent(const Error& error, const std::string& path, std::string_view expected) {
   return {error.code, locationIn(error.message, path) + ": " + std::string(expected) +
                           " (the details are in the daemon's log: an error sent over the socket never quotes a file)"};
+}
+
+Result<std::string> confineToConfigRoots(const std::string& path, const std::string& configPath,
+                                         const std::string& outDir, std::string_view what, bool mustExist) {
+  auto config = loadRunConfig(configPath);
+  if (!config) return std::unexpected(config.error());
+  auto roots = allowedRoots(*config, configPath, outDir);
+  if (!roots) return std::unexpected(roots.error());
+  return confinePath(path, *roots, what, mustExist);
 }
 
 }  // namespace imp::config

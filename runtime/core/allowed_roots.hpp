@@ -30,6 +30,11 @@ Result<std::vector<std::string>> allowedRoots(const ParamNode& config, const std
 Result<std::string> confinePath(const std::string& path, const std::vector<std::string>& roots, std::string_view what,
                                 bool mustExist);
 
+// `path` confined to the roots of the run config at `configPath` as it reads now (read
+// again: an edit of its allowed_roots counts from the next request).
+Result<std::string> confineToConfigRoots(const std::string& path, const std::string& configPath,
+                                         const std::string& outDir, std::string_view what, bool mustExist);
+
 // An error of reading the file `path`, told without its content: the file, the line and
 // column the error gives (when it is about `path` itself), and what was `expected`.
 Error withoutFileContent(const Error& error, const std::string& path, std::string_view expected);
