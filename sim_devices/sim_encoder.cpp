@@ -127,12 +127,8 @@ std::string SimEncoder::describe() const {
 }
 
 Result<std::size_t> SimEncoder::poll(std::vector<EncoderEvent>& out) {
-  if (auto s = lifecycle_.require(DeviceState::Running, "poll"); !s)
-    return std::unexpected(s.error());
   const TimestampNs nowNs = secondsToNs(clock_->now());
-  if (config_.disconnect.contains(nowNs))
-    return fail(ErrorCode::Disconnected,
-                "device '" + lifecycle_.name() + "': simulated disconnect (faults.disconnect_at)");
+  if (auto s = checkPollable(lifecycle_, config_.disconnect, nowNs); !s) return std::unexpected(s.error());
   std::size_t emitted = 0;
   for (; next_ < transitions_.size() && transitions_[next_].simNs <= nowNs; ++next_) {
     const Transition& t = transitions_[next_];

@@ -78,6 +78,13 @@ std::string DisconnectWindow::describe() const {
   return ", disconnect " + formatSeconds(beginNs) + "-" + formatSeconds(endNs) + " s";
 }
 
+Status checkPollable(const Lifecycle& lifecycle, const DisconnectWindow& window, TimestampNs nowNs) {
+  if (auto s = lifecycle.require(DeviceState::Running, "poll"); !s) return s;
+  if (window.contains(nowNs))
+    return fail(ErrorCode::Disconnected, "device '" + lifecycle.name() + "': simulated disconnect (faults.disconnect_at)");
+  return {};
+}
+
 Result<DisconnectWindow> parseDisconnectWindow(const ParamNode& faults) {
   DisconnectWindow window;
   if (faults.isNull()) return window;
@@ -188,12 +195,8 @@ std::size_t SimSwitch::publish(std::optional<SwitchEvent> event, std::vector<Swi
 }
 
 Result<std::size_t> SimSwitch::poll(std::vector<SwitchEvent>& out) {
-  if (auto s = lifecycle_.require(DeviceState::Running, "poll"); !s)
-    return std::unexpected(s.error());
   const TimestampNs nowNs = secondsToNs(clock_->now());
-  if (config_.disconnect.contains(nowNs))
-    return fail(ErrorCode::Disconnected,
-                "device '" + lifecycle_.name() + "': simulated disconnect (faults.disconnect_at)");
+  if (auto s = checkPollable(lifecycle_, config_.disconnect, nowNs); !s) return std::unexpected(s.error());
   std::size_t count = 0;
   for (; nextEdge_ < edges_.size() && edges_[nextEdge_].simNs <= nowNs; ++nextEdge_) {
     const RawEdge& edge = edges_[nextEdge_];

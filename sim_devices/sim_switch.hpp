@@ -30,6 +30,10 @@ struct DisconnectWindow {
 // Reads disconnect_at / reconnect_at from a `faults` map (which may be null).
 Result<DisconnectWindow> parseDisconnectWindow(const ParamNode& faults);
 
+// What a scripted input's poll checks first: the device runs, and its fault window does not
+// hold the sim time `nowNs` (then Disconnected, as the real backends say an unplugged device).
+Status checkPollable(const Lifecycle& lifecycle, const DisconnectWindow& window, TimestampNs nowNs);
+
 struct SimSwitchConfig {
   TimestampNs debounceNs = 5'000'000;
   int bounceCount = 0;  // bounces per edge; each is an away-and-back pair of raw edges

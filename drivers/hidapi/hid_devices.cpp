@@ -35,23 +35,44 @@ class HidReportPump {
   std::vector<HidInputReport> incoming_;
 };
 
+// What a glove's switch and knob share: the lifecycle that polls, and a subscription of
+// its own to the device's reports (both read the one hidraw node).
+struct HidReports {
+  HidReports(std::string name, std::shared_ptr<HidReportPump> reportPump, HidReportLayout reportLayout)
+      : life(std::move(name)), pump(std::move(reportPump)), reader(pump->subscribe()), layout(reportLayout) {}
+  // The reports since this reader's last poll (the device must run).
+  Result<const std::vector<HidInputReport>*> poll() {
+    if (auto s = life.require(DeviceState::Running, "poll"); !s) return std::unexpected(s.error());
+    if (auto s = pump->take(reader, reports); !s) return std::unexpected(s.error());
+    return &reports;
+  }
+
+  Lifecycle life;
+  std::shared_ptr<HidReportPump> pump;
+  int reader;
+  HidReportLayout layout;
+  std::vector<HidInputReport> reports;
+};
+
 class HidSwitch final : public Switch {
  public:
   HidSwitch(std::string name, std::shared_ptr<HidReportPump> pump, HidReportLayout layout, TimestampNs debounceNs)
-      : life_(std::move(name)), pump_(std::move(pump)), reader_(pump_->subscribe()), layout_(layout),
-        debounceNs_(debounceNs), debouncer_(debounceNs) {}
-  DeviceState state() const override { return life_.state(); }
-  Status start() override { return life_.toRunning(); }
-  Status stop() override { return life_.toStopped(); }
-  std::string describe() const override { return "HID switch (byte " + std::to_string(layout_.switchByte) + " bit " + std::to_string(layout_.switchBit) + ") on " + pump_->describe(); }
+      : in_(std::move(name), std::move(pump), layout), debounceNs_(debounceNs), debouncer_(debounceNs) {}
+  DeviceState state() const override { return in_.life.state(); }
+  Status start() override { return in_.life.toRunning(); }
+  Status stop() override { return in_.life.toStopped(); }
+  std::string describe() const override {
+    return "HID switch (byte " + std::to_string(in_.layout.switchByte) + " bit " + std::to_string(in_.layout.switchBit) +
+           ") on " + in_.pump->describe();
+  }
   SwitchInfo info() const override { return {debounceNs_}; }
   bool pressed() const override { return debouncer_.pressed(); }
   Result<std::size_t> poll(std::vector<SwitchEvent>& out) override {
-    if (auto s = life_.require(DeviceState::Running, "poll"); !s) return std::unexpected(s.error());
-    if (auto s = pump_->take(reader_, reports_); !s) return std::unexpected(s.error());
+    auto reports = in_.poll();
+    if (!reports) return std::unexpected(reports.error());
     std::size_t added = 0;
-    for (const HidInputReport& r : reports_) {
-      const auto reading = parseHidReport(r.bytes, layout_);
+    for (const HidInputReport& r : **reports) {
+      const auto reading = parseHidReport(r.bytes, in_.layout);
       if (!reading || !reading->pressed) continue;
       if (auto ev = debouncer_.onRawEdge(r.timestamp, *reading->pressed)) out.push_back(*ev), ++added;
     }
@@ -60,31 +81,30 @@ class HidSwitch final : public Switch {
   }
 
  private:
-  Lifecycle life_;
-  std::shared_ptr<HidReportPump> pump_;
-  int reader_;
-  HidReportLayout layout_;
+  HidReports in_;
   TimestampNs debounceNs_;
   SwitchDebouncer debouncer_;
-  std::vector<HidInputReport> reports_;
 };
 
 class HidKnob final : public Encoder {
  public:
   HidKnob(std::string name, std::shared_ptr<HidReportPump> pump, HidReportLayout layout, int cpr)
-      : life_(std::move(name)), pump_(std::move(pump)), reader_(pump_->subscribe()), layout_(layout), cpr_(cpr), counter_(cpr) {}
-  DeviceState state() const override { return life_.state(); }
-  Status start() override { return life_.toRunning(); }
-  Status stop() override { return life_.toStopped(); }
-  std::string describe() const override { return "HID knob (dial byte " + std::to_string(layout_.dialByte) + ", " + std::to_string(cpr_) + " counts/rev) on " + pump_->describe(); }
+      : in_(std::move(name), std::move(pump), layout), cpr_(cpr), counter_(cpr) {}
+  DeviceState state() const override { return in_.life.state(); }
+  Status start() override { return in_.life.toRunning(); }
+  Status stop() override { return in_.life.toStopped(); }
+  std::string describe() const override {
+    return "HID knob (dial byte " + std::to_string(in_.layout.dialByte) + ", " + std::to_string(cpr_) + " counts/rev) on " +
+           in_.pump->describe();
+  }
   EncoderInfo info() const override { return {cpr_}; }
   std::int64_t count() const override { return counter_.count(); }
   Result<std::size_t> poll(std::vector<EncoderEvent>& out) override {
-    if (auto s = life_.require(DeviceState::Running, "poll"); !s) return std::unexpected(s.error());
-    if (auto s = pump_->take(reader_, reports_); !s) return std::unexpected(s.error());
+    auto reports = in_.poll();
+    if (!reports) return std::unexpected(reports.error());
     std::size_t added = 0;
-    for (const HidInputReport& r : reports_) {
-      const auto reading = parseHidReport(r.bytes, layout_);
+    for (const HidInputReport& r : **reports) {
+      const auto reading = parseHidReport(r.bytes, in_.layout);
       if (!reading || reading->dialDelta == 0) continue;
       out.push_back(counter_.step(r.timestamp, reading->dialDelta));
       ++added;
@@ -93,13 +113,9 @@ class HidKnob final : public Encoder {
   }
 
  private:
-  Lifecycle life_;
-  std::shared_ptr<HidReportPump> pump_;
-  int reader_;
-  HidReportLayout layout_;
+  HidReports in_;
   int cpr_;
   EncoderCounter counter_;
-  std::vector<HidInputReport> reports_;
 };
 
 // A USB id, always hexadecimal as lsusb prints it: 077d, 0x077d or "077d".
