@@ -26,6 +26,13 @@ else()
 endif()
 include(cmake/precompiled_headers.cmake)
 include(cmake/unity_build.cmake)
+# GCC builds link with lld where it is installed (scripts/setup installs it): GNU ld took
+# about a second for each of the ~80 binaries, lld about a sixth of that (issue 26).
+find_program(IMP_LD_LLD ld.lld)
+option(IMP_USE_LLD "Link with lld (GCC builds)" ${imp_gcc_default})
+if(IMP_USE_LLD AND IMP_LD_LLD)
+  add_link_options(-fuse-ld=lld)
+endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 # --- Dependencies: Debian 12 packages (scripts/setup installs them) -------------

@@ -23,14 +23,15 @@ function(imp_use_pch target from)
   endif()
 endfunction()
 
-# imp_pch_target(NAME HEADERS... LIBS... DEFINES...): an object library whose only job is
-# to build the PCH of HEADERS with the usage requirements of LIBS and DEFINES - the
-# macros and flags of the targets that reuse it (a PCH whose macros differ is not used).
+# imp_pch_target(NAME HEADERS... LIBS... DEFINES... OPTIONS...): an object library whose
+# only job is to build the PCH of HEADERS with the usage requirements of LIBS, DEFINES and
+# compile OPTIONS - the macros and flags of the targets that reuse it (a PCH whose macros
+# or optimization level differ is not used).
 function(imp_pch_target name)
   if(NOT IMP_PRECOMPILE_HEADERS)
     return()
   endif()
-  cmake_parse_arguments(P "" "" "HEADERS;LIBS;DEFINES" ${ARGN})
+  cmake_parse_arguments(P "" "" "HEADERS;LIBS;DEFINES;OPTIONS" ${ARGN})
   set(anchor ${CMAKE_CURRENT_BINARY_DIR}/${name}_anchor.cpp)
   if(NOT EXISTS ${anchor})
     file(WRITE ${anchor} "// The translation unit that builds ${name}'s precompiled headers.\n")
@@ -38,6 +39,7 @@ function(imp_pch_target name)
   add_library(${name}_usage INTERFACE)
   target_link_libraries(${name}_usage INTERFACE ${P_LIBS})
   target_compile_definitions(${name}_usage INTERFACE ${P_DEFINES})
+  target_compile_options(${name}_usage INTERFACE ${P_OPTIONS})
   add_library(${name} OBJECT ${anchor})
   target_link_libraries(${name} PRIVATE ${name}_usage)
   target_precompile_headers(${name} PRIVATE ${P_HEADERS})

@@ -9,17 +9,26 @@ include(GoogleTest)
 # Label "sanitized": the sanitized tier of scripts/test (`ctest --preset sanitized`): the tests of
 # the libraries that read outside input, which build without the imp binary; the target
 # sanitized_tier builds exactly them (and the fuzz harnesses), so the tier fits the CI budget.
-# The tests' precompiled headers: the runtime's and gtest, with the tests' macros.
+# The tests' own code is compiled without optimization in a GCC release build (issue 26: the
+# 96 test files were 416 of the clean build's 1035 CPU-seconds, and -O0 compiles one in 0.58 of
+# -O3's time); the libraries they test keep the build type's -O3, and so do the benchmarks.
+# Clang builds (fuzz, tsan) keep their own flags.
+if(imp_gcc_default AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  set(IMP_TEST_OPTIONS -O0)
+endif()
+# The tests' precompiled headers: the runtime's and gtest, with the tests' macros and flags.
 imp_pch_target(imp_test_pch HEADERS ${IMP_PCH_COMMON_HEADERS} <gtest/gtest.h>
                LIBS GTest::gtest imp_hal spdlog::spdlog opencv_core opencv_imgproc nlohmann_json::nlohmann_json Eigen3::Eigen
                DEFINES IMP_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
-                       IMP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+                       IMP_BINARY_DIR="${PROJECT_BINARY_DIR}"
+               OPTIONS ${IMP_TEST_OPTIONS})
 
 function(imp_test name)
   cmake_parse_arguments(T "" "PREFIX" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest_main ${T_LIBS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${IMP_TEST_OPTIONS})
   imp_use_pch(${name} imp_test_pch)
   target_compile_definitions(${name} PRIVATE IMP_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                                              IMP_BINARY_DIR="${PROJECT_BINARY_DIR}")
