@@ -228,6 +228,8 @@ imp_test(vhmr_test SOURCES vhmr_test.cpp LIBS imp_vhmr imp_core opencv_core open
 imp_test(eye_pair_test SOURCES eye_pair_test.cpp LIBS imp_core Threads::Threads LABELS threads)
 # The bench's hand-on-handle misalignment from masks.
 imp_test(hand_alignment_test SOURCES hand_alignment_test.cpp LIBS imp_bench opencv_core opencv_imgproc)
+# bench soak's in-loop samples and their slope.
+imp_test(soak_samples_test SOURCES soak_samples_test.cpp LIBS imp_bench)
 if(TARGET imp_driver_egl)
   # The compositor's VHMR passes on llvmpipe against the sim's true view without the device.
   imp_test(vhmr_compositor_test SOURCES vhmr_compositor_test.cpp

@@ -75,5 +75,26 @@ TEST(BenchCli, FaultRowsRecoverAndAreSelectedByName) {
   EXPECT_NE(none.output.find("no fault by that name"), std::string::npos) << none.output;
 }
 
+// A short soak with a daemon session beside the loop: sampled in the running loop, the
+// session counted every frame, the status client answered, every press delivered.
+TEST(BenchCli, SoakWithASessionSamplesTheRunningLoopAndCountsTheSession) {
+  auto r = runImp("bench soak --json --session --frames 600 --warmup 100");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  auto j = json::parseJson(r.output.substr(r.output.find('{')), "bench soak --json");
+  ASSERT_TRUE(j) << r.output;
+  EXPECT_EQ((*j)["frames"].get<int>(), 600);
+  EXPECT_GE((*j)["samples"].get<int>(), 6) << j->dump();
+  EXPECT_FALSE((*j)["rss_slope_mb_per_100k_frames"].is_null());
+  EXPECT_EQ((*j)["events_unaccounted"].get<int>(), 0) << j->dump();
+  // The model's events are the soak's presses and the sim rig's own glove events.
+  EXPECT_EQ((*j)["events_delivered"].get<int>(), (*j)["events_sent"].get<int>()) << j->dump();
+  EXPECT_GE((*j)["events_sent"].get<int>(), (*j)["model_presses"].get<int>()) << j->dump();
+  const json::Json& s = (*j)["session"];
+  ASSERT_TRUE(s.is_object()) << j->dump();
+  EXPECT_EQ(s["session_frames"].get<int>(), 600) << "started before the first frame, stopped after the last";
+  EXPECT_GT(s["status_replies"].get<int>(), 0);
+  EXPECT_EQ(s["status_errors"].get<int>(), 0);
+}
+
 }  // namespace
 }  // namespace imp::test

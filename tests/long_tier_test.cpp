@@ -66,7 +66,8 @@ TEST(LongTier, BenchBehaviorLosesNoEventAcrossADisconnect) {
 }
 
 // The daemon's configuration for 20k frames (the 100k is `imp bench soak`'s
-// default): nothing grows after the warm-up and no event is lost.
+// default), sampled while the loop runs: nothing grows after the warm-up, and every press
+// sent is delivered (none refused, lost or unaccounted).
 TEST(LongTier, SoakHoldsMemoryDescriptorsAndThreads) {
   auto r = runImp("bench soak --json --frames 20000");
   ASSERT_EQ(r.exitCode, 0) << r.output;
@@ -77,6 +78,12 @@ TEST(LongTier, SoakHoldsMemoryDescriptorsAndThreads) {
   EXPECT_EQ((*j)["fd_growth"].get<int>(), 0) << j->dump();
   EXPECT_EQ((*j)["threads_growth"].get<int>(), 0) << j->dump();
   EXPECT_EQ((*j)["events_lost"].get<int>(), 0) << j->dump();
+  EXPECT_EQ((*j)["events_unaccounted"].get<int>(), 0) << j->dump();
+  EXPECT_EQ((*j)["presses_refused"].get<int>(), 0) << j->dump();
+  // The model's events are the soak's presses and the sim rig's own glove events.
+  EXPECT_EQ((*j)["events_delivered"].get<int>(), (*j)["events_sent"].get<int>()) << j->dump();
+  EXPECT_GE((*j)["events_sent"].get<int>(), (*j)["model_presses"].get<int>()) << j->dump();
+  EXPECT_GE((*j)["samples"].get<int>(), 50) << "sampled in the running loop: " << j->dump();
   EXPECT_GT((*j)["model_presses"].get<int>(), 100) << j->dump();
 }
 

@@ -142,6 +142,9 @@ CLI::App* soakOptions(CLI::App& bench, bench::SoakBenchOptions& a) {
       ->check(CLI::Range(std::uint64_t{0}, kMaxFrames));
   s->add_option("--config", a.config, "Run config")->capture_default_str();
   s->add_flag("--render", a.render, "Composite every frame (llvmpipe: slow)");
+  s->add_flag("--session", a.session,
+              "Run a daemon session beside the loop: the session desk, its control socket and a client asking "
+              "the status every 100 ms");
   s->add_flag("--json", a.json, "Print the figures as JSON");
   return s;
 }

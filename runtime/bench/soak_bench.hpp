@@ -2,8 +2,9 @@
 // `imp bench soak [--frames N] [--json]`: the sim rig in the daemon's configuration - no
 // frame count, the behaviour model running and presses flowing into it - for N frames,
 // and what grew meanwhile: resident memory, open descriptors, threads, against the
-// state after a warm-up. Issue 17's targets: RSS growth <= 1 MB over 100k frames, 0
-// events lost.
+// state after a warm-up, sampled while the loop runs. With `session`, what the daemon
+// runs beside its loop too (soak_session.hpp). Issue 17's targets: RSS growth <= 1 MB over
+// 100k frames, 0 events lost.
 #include <cstdint>
 #include <string>
 
@@ -17,6 +18,7 @@ struct SoakBenchOptions {
   std::uint64_t frames = 100'000;
   std::uint64_t warmupFrames = 2'000;  // allocations that settle (pools, caches) before the baseline
   bool render = false;                 // llvmpipe would take ~30 ms a frame here
+  bool session = false;                // the daemon's session desk, control server and a polling client too
   bool json = false;
 };
 
