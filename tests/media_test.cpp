@@ -219,7 +219,7 @@ TEST(VideoSection, ErrorsNameTheKey) {
   auto h = parse("video: {codec: h264, crf: 23}\n");
   ASSERT_TRUE(h);
   EXPECT_EQ(h->codec, VideoCodec::H264);
-  EXPECT_EQ(h->crf, 23);
+  EXPECT_EQ(h->crf, 23);  // as written, not the default (25)
   EXPECT_EQ(parse("video: {codec: vp9}\n")->crf, defaultCrf(VideoCodec::Vp9)) << "each codec's own default crf";
   EXPECT_EQ(parse("video: {codec: h264}\n")->crf, defaultCrf(VideoCodec::H264));
   EXPECT_TRUE(parse("video: {codec: vp9}\n")->chroma444) << "4:4:4 where the codec has it";

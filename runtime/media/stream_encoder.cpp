@@ -71,13 +71,16 @@ const char* encoderName(VideoCodec c) {
 
 // Realtime settings, one thread per stream (the streams run side by side): libvpx's
 // realtime deadline with its fastest speed that still uses the quality target; x264's
-// ultrafast preset with zero latency (no frames held back).
+// ultrafast preset with zero latency (no frames held back), but with CABAC, which ultrafast
+// turns off: on the sim rig's frames 13 % fewer bytes at the same PSNR for about 0.15 ms
+// more a frame (imp bench video, docs/video.md).
 void setCodecOptions(AVCodecContext* c, const VideoSettings& s) {
   const std::string crf = std::to_string(s.crf);
   if (s.codec == VideoCodec::H264) {
     av_opt_set(c->priv_data, "preset", "ultrafast", 0);
     av_opt_set(c->priv_data, "tune", "zerolatency", 0);
     av_opt_set(c->priv_data, "crf", crf.c_str(), 0);
+    av_opt_set(c->priv_data, "x264-params", "cabac=1", 0);
     return;
   }
   av_opt_set(c->priv_data, "deadline", "realtime", 0);

@@ -2,11 +2,6 @@
 
 namespace imp::media {
 
-// vp8/vp9: libvpx's constrained quality under video.bitrate_kbps. h264: x264's crf at
-// ultrafast with 4:4:4, chosen with imp bench video (docs/video.md): crf 23 is 40.5 dB at
-// 0.06 of MJPEG's bytes; crf 17 buys 0.3 dB for three times the bytes.
-constexpr int kVpxDefaultCrf = 10;
-constexpr int kH264DefaultCrf = 23;
 
 const char* toString(VideoCodec codec) {
   switch (codec) {

@@ -33,8 +33,15 @@ constexpr int kVpxCrfMin = 4, kVpxCrfMax = 63;
 constexpr int kH264CrfMin = 0, kH264CrfMax = 51;
 constexpr int kBitrateKbpsMin = 50, kBitrateKbpsMax = 100000;
 
-// `video.crf` when the config leaves it out: each codec's own scale (docs/video.md says how
-// they were chosen against imp bench video).
+// vp8/vp9: libvpx's constrained quality under video.bitrate_kbps. h264: x264's crf at
+// ultrafast with 4:4:4 and CABAC, chosen with imp bench video (docs/video.md): crf 25 is
+// 40.1 dB, 0.83 below MJPEG, at 0.046 of its bytes (crf 23 without CABAC: 40.5 dB at 0.064;
+// the simulated oven study wrote 709 MB of video with that, 612 MB with CABAC at crf 23 and
+// 446 MB at crf 25, against issue 27's 600); crf 17 buys 0.3 dB for three times the bytes.
+inline constexpr int kVpxDefaultCrf = 10;
+inline constexpr int kH264DefaultCrf = 25;
+// `video.crf` when the config leaves it out, or leaves out `video:` itself: each codec's
+// own scale (docs/video.md says how they were chosen against imp bench video).
 int defaultCrf(VideoCodec codec);
 // Whether the codec has full-size chroma (4:4:4): VP9 (profile 1) and H.264 (High 4:4:4);
 // VP8 and the MJPEG writer have 4:2:0 only. Where it has, it is `video.chroma`'s default.
@@ -43,7 +50,7 @@ bool hasFullChroma(VideoCodec codec);
 struct VideoSettings {
   VideoCodec codec = VideoCodec::H264;
   double scale = 1.0;
-  int crf = 23;            // defaultCrf(codec)
+  int crf = kH264DefaultCrf;  // defaultCrf(codec): a config without `video:` gets it too
   bool chroma444 = true;   // full-size colour planes (4:4:4) instead of half-size (4:2:0)
   int bitrateKbps = 1500;
   double clusterS = 0.5;
