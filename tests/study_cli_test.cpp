@@ -100,6 +100,38 @@ TEST(StudyCli, ReportChecksTheTimelinesAgainstTheStudyFile) {
   fs::remove_all(dir);
 }
 
+// Issue 30, hostile pass 3, case 17: a member of the wrong type on a line `imp replay` reads
+// ("t":"3" on an operator line) aborted it with an uncaught type_error. Each exits 2 naming
+// timeline.jsonl:LINE and the key, before anything is run.
+TEST(StudyCli, ReplayOfAWrongTypedTimelineMemberExitsTwoNamingLineAndKey) {
+  const auto dir = imp::test::freshDir("imp_replay_cli_types");
+  fs::create_directories(dir / "sessions/p1/raw");
+  std::ofstream(dir / "sessions/p1/raw/index.csv") << "frame,t_ns,left,right\n";
+  const std::string start = R"({"seq": 1, "t": 0, "kind": "session_start", "participant": "p1", "group": "A", )"
+                            R"("run_config": "/nonexistent/run.yaml"})";
+  const std::pair<std::string, std::string> cases[] = {
+      {R"({"seq": 2, "t": "3", "kind": "operator", "cmd": "next-task"})", ":2: operator: \"t\" is a string"},
+      {R"({"seq": 2, "t": 3, "kind": "operator", "cmd": "answer", "value": "4"})", ":2: operator: \"value\" is a string"},
+      {R"({"seq": 2, "t": 3, "kind": "operator", "cmd": 1})", ":2: operator: \"cmd\" is a number, a string expected"},
+      {R"({"seq": 2, "t": 3, "kind": "operator", "cmd": "mark", "note": 5})", ":2: operator: \"note\" is a number"},
+      {R"({"seq": 2, "t": 3, "kind": "operator", "cmd": "edit-mark", "mark": -1})", ":2: operator: \"mark\" is out of range"},
+      {R"({"seq": 2, "t": 3, "kind": "task_end", "task": "t1", "time_s": "6.8"})", ":2: task_end: \"time_s\" is a string"},
+      {R"({"seq": "2", "t": 3, "kind": "mark"})", ":2: mark: \"seq\" is a string"},
+      {R"({"seq": 2, "t": 3, "kind": 5})", ":2: \"kind\" is a number, a string expected"}};
+  for (const auto& [line, message] : cases) {
+    imp::test::writeTimeline(dir, "p1", {start, line});
+    auto r = runImp("replay " + (dir / "sessions/p1").string() + " --fast");
+    EXPECT_EQ(r.exitCode, 2) << line << "\n" << r.output;
+    EXPECT_NE(r.output.find("sessions/p1/timeline.jsonl" + message), std::string::npos) << line << "\n" << r.output;
+  }
+  imp::test::writeTimeline(dir, "p1", {R"({"seq": 1, "t": 0, "kind": "session_start", "participant": 7, "group": "A"})"});
+  auto r = runImp("replay " + (dir / "sessions/p1").string() + " --fast");
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("timeline.jsonl:1: session_start: \"participant\" is a number, a string expected"),
+            std::string::npos) << r.output;
+  fs::remove_all(dir);
+}
+
 TEST(StudyCli, UnwritableOutExitsOne) {
   const auto dir = imp::test::freshDir("imp_study_cli_out");
   imp::test::writeStudy(dir, imp::test::smallStudy());

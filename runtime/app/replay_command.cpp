@@ -44,7 +44,9 @@ int replaySession(const ReplayArgs& args) {
   const std::string session = fs::path(args.session).lexically_normal().string();
   auto recorded = study::readRecordedSession(session);
   if (!recorded) return reportError(recorded.error(), kExitUsage);
-  const std::string runConfig = recorded->start.value("run_config", "");
+  auto schedule = study::operatorSchedule(*recorded);
+  if (!schedule) return reportError(schedule.error(), kExitUsage);
+  const std::string& runConfig = recorded->runConfig;
   auto config = loadConfig(runConfig);
   if (!config) return reportError(withContext(config.error(), "the session's run config: ").error(), kExitUsage);
   if (auto s = config::useRecordedDevices(*config, fs::absolute(session + "/raw").string(), !args.fast); !s)
@@ -55,11 +57,11 @@ int replaySession(const ReplayArgs& args) {
   if (!prepared) return reportError(prepared.error(), exitCodeFor(prepared.error()));
   study::SessionConfig c;
   c.studyFile = fs::path(session).parent_path().parent_path().string() + "/study.yaml";
-  c.participant = recorded->start.value("participant", "");
-  c.group = recorded->start.value("group", "");
+  c.participant = recorded->participant;
+  c.group = recorded->group;
   c.studyDir = fs::absolute(out).string();
   c.video = false;
-  c.schedule = study::operatorSchedule(recorded->lines);
+  c.schedule = std::move(*schedule);
   c.where = session + "/timeline.jsonl";
   c.model = study::modelOf(*config);
   auto attached = attachSession(c, runConfig, out, **prepared);

@@ -64,7 +64,7 @@ Result<json::Json> sessionPage(const std::string& outDir, const std::string& stu
   for (std::string line; std::getline(in, line);) {
     auto j = json::parseJson(line, "timeline");
     if (!j || !j->is_object()) continue;  // a torn last line
-    if (kListed.count(j->value("kind", std::string()))) events.push_back(std::move(*j));
+    if (kListed.count(json::getString(*j, "kind").value_or(""))) events.push_back(std::move(*j));
   }
   std::error_code ec;
   for (const auto& f : fs::directory_iterator(*dir, ec))

@@ -20,6 +20,6 @@ target_link_libraries(imp_study PUBLIC imp_hal imp_core imp_behavior imp_interac
 # questionnaires (imp_study_plan): the timelines' answers are checked on their scales.
 add_library(imp_study_report STATIC statistics.cpp studentized_range.cpp session_results.cpp study_report.cpp
             report_text.cpp report_csv.cpp report_marks.cpp report_html.cpp report_format.cpp box_plot.cpp timeline_compare.cpp
-            session_replay.cpp)
+            session_replay.cpp timeline_fields.cpp)
 target_link_libraries(imp_study_report PUBLIC imp_hal imp_core imp_study_plan PRIVATE Boost::headers opencv_core opencv_imgproc
                       opencv_imgcodecs)

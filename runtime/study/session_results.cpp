@@ -9,6 +9,7 @@
 #include <set>
 
 #include "runtime/core/json.hpp"
+#include "runtime/study/timeline_fields.hpp"
 
 namespace imp::study {
 namespace {
@@ -46,36 +47,6 @@ class TimelineReader {
   std::map<std::string, int> running_;  // task -> index: started, not ended yet
   std::map<std::string, int> indexOf_;  // task -> index of its task_start
 };
-
-// "file:7: task_end: \"time_s\" missing, a number in [0, 1e6] expected"
-std::unexpected<Error> keyError(const Json& j, const char* key, const std::string& expected, const std::string& where) {
-  const std::string kind = json::getString(j, "kind").value_or("");
-  const auto it = j.find(key);
-  return fail(ErrorCode::InvalidArgument, where + (kind.empty() ? "" : kind + ": ") + "\"" + key + "\" " +
-                                              (it == j.end()        ? "missing"
-                                               : it->is_number() ? "is out of range"
-                                                                 : "is " + json::kindOf(*it)) + ", " +
-                                              expected + " expected");
-}
-
-Result<std::string> stringAt(const Json& j, const char* key, const std::string& where) {
-  const auto it = j.find(key);
-  if (it == j.end() || !it->is_string()) return keyError(j, key, "a string", where);
-  return it->get<std::string>();
-}
-
-// Bounds of what a timeline's numbers may be: a task's time within a few times the study
-// file's longest limit (86400 s), errors and answers of any scale people use. Past them
-// the statistics' sums of squares overflow to infinity and Boost.Math's distributions
-// throw (issue 30: "time_s": 1e200, an answer of 1e300).
-constexpr double kMaxTimelineNumber = 1e6;
-
-Result<double> numberAt(const Json& j, const char* key, const std::string& where) {
-  const auto it = j.find(key);
-  if (it == j.end() || !it->is_number() || !(it->get<double>() >= 0 && it->get<double>() <= kMaxTimelineNumber))
-    return keyError(j, key, "a number in [0, 1e6]", where);
-  return it->get<double>();
-}
 
 // The string members `keys` of a line, in their order, or the error of the first that is not.
 Result<std::vector<std::string>> stringsAt(const Json& j, std::initializer_list<const char*> keys,
@@ -124,12 +95,10 @@ bool TimelineReader::outOfStudy(const std::string& task, const std::string& wher
 Status TimelineReader::taskStart(const Json& j, const std::string& where) {
   auto task = stringAt(j, "task", where);
   if (!task) return std::unexpected(task.error());
-  const auto index = j.find("index");
-  if (index != j.end() && !(index->is_number_integer() && index->get<std::int64_t>() >= 0 &&
-                            index->get<std::int64_t>() <= kMaxTimelineNumber))
-    return keyError(j, "index", "a whole number in [0, 1e6]", where);
+  auto index = optionalCountAt(j, "index", where);
+  if (!index) return std::unexpected(index.error());
   if (outOfStudy(*task, where)) return {};
-  indexOf_[*task] = index != j.end() ? index->get<int>() : 0;
+  indexOf_[*task] = *index >= 0 ? static_cast<int>(*index) : 0;
   running_[*task] = indexOf_[*task];
   return {};
 }

@@ -16,6 +16,18 @@ std::string str(const json::Json& line, const char* key) {
   return it->is_string() ? it->get<std::string>() : it->dump();
 }
 
+// `imp replay` reads the recorded lines type-checked (session_replay.cpp); these two stay
+// total, for a replayed line of another shape.
+std::uint64_t seqOf(const json::Json& line) {
+  const auto it = line.find("seq");
+  return it != line.end() && it->is_number_unsigned() ? it->get<std::uint64_t>() : 0;
+}
+
+double timeOf(const json::Json& line) {
+  const auto it = line.find("time_s");
+  return it != line.end() && it->is_number() ? it->get<double>() : 0.0;
+}
+
 // The lines a replay must reproduce, as text, in two streams compared apart: the user's
 // events (frames and inputs decide them) and what the session made of them (tasks, errors,
 // answers). Their interleaving is not compared: the model steps on its own clock, so a task
@@ -28,7 +40,7 @@ KeyStreams keyLines(const std::vector<json::Json>& lines, std::vector<double>& t
   KeyStreams keys;
   for (const json::Json& l : lines) {
     const std::string kind = str(l, "kind");
-    const Key key{"", l.value("seq", std::uint64_t{0})};
+    const Key key{"", seqOf(l)};
     if (kind == "user_event") {
       keys.events.push_back({"user_event " + str(l, "control") + " " + str(l, "type"), key.seq});
       continue;
@@ -39,7 +51,7 @@ KeyStreams keyLines(const std::vector<json::Json>& lines, std::vector<double>& t
     else if (kind == "error") text = "error " + str(l, "task") + " " + str(l, "control");
     else if (kind == "answer") text = "answer " + str(l, "questionnaire") + " " + str(l, "item") + " " + str(l, "value");
     else continue;
-    if (kind == "task_end") taskTimes.push_back(l.value("time_s", 0.0));
+    if (kind == "task_end") taskTimes.push_back(timeOf(l));
     keys.session.push_back({text, key.seq});
   }
   return keys;
