@@ -132,6 +132,32 @@ TEST(StudyCli, ReplayOfAWrongTypedTimelineMemberExitsTwoNamingLineAndKey) {
   fs::remove_all(dir);
 }
 
+// Issue 30, hostile pass 3, case 4: a task_end of 5000 s for a task of 120 s, 6.8 s after its
+// task_start on the timeline, entered Table 5.4 without a word. The report warns naming
+// file:line and leaves such a task out: past its time limit, or off the timeline's clock.
+TEST(StudyCli, ReportLeavesOutATaskTimeTheStudyOrTheTimelineRefutes) {
+  const auto dir = imp::test::freshDir("imp_study_cli_times");
+  std::ofstream(dir / "study.yaml") << "study: s\ntasks:\n  - {id: t1, title: One, time_limit_s: 120}\n";
+  imp::test::writeTimeline(dir, "p1", imp::test::timelineLines({"p1", "A", {{"t1", "success", 20, 0}}, {}}));
+  imp::test::writeTimeline(dir, "p2", imp::test::timelineLines({"p2", "A", {{"t1", "success", 25, 0}}, {}}));
+  imp::test::writeTimeline(dir, "p3", imp::test::timelineLines({"p3", "A", {{"t1", "success", 5000, 0}}, {}}));
+  auto edited = imp::test::timelineLines({"p4", "A", {{"t1", "success", 6.8, 0}}, {}});
+  edited[3].replace(edited[3].find("6.800000"), 8, "5.5");  // the clock still says 6.8 s
+  imp::test::writeTimeline(dir, "p4", edited);
+  auto r = imp::test::runImpSplit("study report " + dir.string() + " --json");
+  ASSERT_EQ(r.exitCode, 0) << r.stderrText;
+  EXPECT_NE(r.stderrText.find("p3/timeline.jsonl:4: task 't1': time_s 5000 s is beyond the task's time limit of "
+                              "120 s: left out of the statistics"),
+            std::string::npos) << r.stderrText;
+  EXPECT_NE(r.stderrText.find("p4/timeline.jsonl:4: task 't1': time_s 5.5 s disagrees with the timeline's clock"),
+            std::string::npos) << r.stderrText;
+  const auto j = nlohmann::json::parse(r.stdoutText, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << r.stdoutText;
+  EXPECT_EQ(j["tasks"][0]["time"]["groups"][0]["n"], 2) << j["tasks"][0]["time"].dump();
+  EXPECT_DOUBLE_EQ(j["tasks"][0]["time"]["groups"][0]["mean"].get<double>(), 22.5);
+  fs::remove_all(dir);
+}
+
 TEST(StudyCli, UnwritableOutExitsOne) {
   const auto dir = imp::test::freshDir("imp_study_cli_out");
   imp::test::writeStudy(dir, imp::test::smallStudy());

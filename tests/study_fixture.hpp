@@ -35,8 +35,10 @@ inline std::filesystem::path freshDir(const std::string& name) {
 inline std::vector<std::string> timelineLines(const FixtureSession& s) {
   std::vector<std::string> lines;
   double t = 0;
-  auto add = [&](const std::string& kind, const std::string& rest) {
-    t += 1.5;
+  // `after`: seconds after the line before (a task_end lies its time_s after its task_start,
+  // as the report checks).
+  auto add = [&](const std::string& kind, const std::string& rest, double after = 1.5) {
+    t += after;
     lines.push_back("{\"seq\": " + std::to_string(lines.size() + 1) + ", \"t\": " + std::to_string(t) +
                     ", \"mono_ns\": 1000, \"wall\": \"2026-12-16T13:40:00.123Z\", \"kind\": \"" + kind + "\"" + rest +
                     "}");
@@ -47,9 +49,11 @@ inline std::vector<std::string> timelineLines(const FixtureSession& s) {
   for (const FixtureTask& task : s.tasks) {
     add("task_start", ", \"task\": \"" + task.task + "\", \"index\": " + std::to_string(++index) +
                           ", \"instruction\": \"Set the timer\"");
-    add("user_event", ", \"control\": \"knob\", \"type\": \"knob\", \"value\": 30, \"task\": \"" + task.task + "\"");
+    add("user_event", ", \"control\": \"knob\", \"type\": \"knob\", \"value\": 30, \"task\": \"" + task.task + "\"",
+        task.timeS / 2);
     add("task_end", ", \"task\": \"" + task.task + "\", \"outcome\": \"" + task.outcome + "\", \"time_s\": " +
-                        std::to_string(task.timeS) + ", \"errors\": " + std::to_string(task.errors));
+                        std::to_string(task.timeS) + ", \"errors\": " + std::to_string(task.errors),
+        task.timeS - task.timeS / 2);
   }
   for (const auto& [item, value] : s.answers)
     add("answer", ", \"questionnaire\": \"sus\", \"item\": \"" + item + "\", \"value\": " + std::to_string(value));

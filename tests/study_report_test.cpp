@@ -230,6 +230,39 @@ TEST(TimelineReader, AnswersOffTheScaleAndIdsNotInTheStudyAreCaught) {
   fs::remove_all(dir);
 }
 
+// Issue 30, hostile pass 3, case 4: a success after 5000 s of a 120 s task, its task_start
+// and task_end lines 6.8 s apart on the timeline, was counted without a word. A time past
+// the task's limit (by more than a frame's slack) or off the timeline's own clock is a
+// warning naming file:line, and the task is left out of the statistics - not "never started".
+TEST(TimelineReader, ATaskTimePastItsLimitOrOffTheTimelinesClockIsLeftOut) {
+  const auto dir = imp::test::freshDir("imp_study_times");
+  StudyScope scope;
+  scope.timeLimits["t1"] = 120;
+  imp::test::writeTimeline(dir, "p2", imp::test::timelineLines({"p2", "A", {{"t1", "success", 124, 0},
+                                                                          {"t2", "success", 30, 0}}, {}}));
+  auto lines = imp::test::timelineLines({"p1", "A", {{"t1", "success", 200, 0}, {"t2", "success", 30, 0}}, {}});
+  lines[6].replace(lines[6].find("30.000000"), 9, "5000");  // t2's task_end; its t stays 30 s after the start
+  imp::test::writeTimeline(dir, "p1", lines);
+  auto r = readStudyResults(dir.string(), scope);
+  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_EQ(r->sessions.size(), 2u);
+  EXPECT_TRUE(r->sessions[0].tasks.empty());
+  ASSERT_EQ(r->sessions[1].tasks.size(), 2u) << "124 s of a 120 s task is within a frame's slack";
+  const std::string path = (dir / "sessions/p1/timeline.jsonl").string();
+  EXPECT_TRUE(mentions(r->warnings, path + ":4: task 't1': time_s 200 s is beyond the task's time limit of 120 s: "
+                                           "left out of the statistics"));
+  EXPECT_TRUE(mentions(r->warnings, path + ":7: task 't2': time_s 5000 s disagrees with the timeline's clock: its "
+                                           "task_start (line 5, t 204.5 s) is 30 s before this task_end: left out"));
+  EXPECT_FALSE(mentions(r->warnings, "never started"));
+  EXPECT_FALSE(mentions(r->warnings, "not ended"));
+  lines[3].replace(lines[3].find("\"t\": "), 5, "\"t\": \"x\", \"was\": ");
+  imp::test::writeTimeline(dir, "p1", lines);
+  auto bad = readStudyResults(dir.string(), scope);
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error().message, path + ":4: task_end: \"t\" is a string, a number in [0, 1e6] expected");
+  fs::remove_all(dir);
+}
+
 TEST(TimelineReader, AStudyDirWithoutSessionsIsAnError) {
   const auto dir = imp::test::freshDir("imp_study_none");
   auto r = readStudyResults(dir.string());

@@ -31,6 +31,8 @@ study::ReportLabels reportLabels(const std::string& studyFile, std::string& warn
     for (const ParamNode& t : tasks->items()) {
       labels.tasks.push_back({text(t, "id"), text(t, "title")});
       labels.scope.tasks->push_back(labels.tasks.back().id);
+      if (auto limit = t.getOr<double>("time_limit_s", 0.0); limit && *limit > 0)
+        labels.scope.timeLimits[labels.tasks.back().id] = *limit;
     }
   }
   if (auto questionnaires = study::parseQuestionnaireSection(*root))

@@ -36,6 +36,7 @@ class TimelineReader {
   Status taskStart(const Json& j, const std::string& where);
   Status answer(const Json& j, const std::string& where);
   bool outOfStudy(const std::string& task, const std::string& where);
+  std::optional<std::string> implausibleTime(const std::string& task, double timeS, const Json& end) const;
   Result<bool> answerInStudy(const std::string& questionnaire, const std::string& item, double value,
                              const std::string& where);
 
@@ -46,6 +47,7 @@ class TimelineReader {
   std::optional<std::int64_t> lastSeq_;  // the seq of the line before, when it had one
   std::map<std::string, int> running_;  // task -> index: started, not ended yet
   std::map<std::string, int> indexOf_;  // task -> index of its task_start
+  std::map<std::string, std::pair<double, std::string>> startT_;  // task -> t of its task_start, and where
 };
 
 // The string members `keys` of a line, in their order, or the error of the first that is not.
@@ -100,7 +102,27 @@ Status TimelineReader::taskStart(const Json& j, const std::string& where) {
   if (outOfStudy(*task, where)) return {};
   indexOf_[*task] = *index >= 0 ? static_cast<int>(*index) : 0;
   running_[*task] = indexOf_[*task];
+  startT_.erase(*task);
+  // "line 45" of where's "file:45: ", for the message of a task_end it disagrees with.
+  const std::size_t colon = where.rfind(':', where.size() - 3);
+  if (j.contains("t")) startT_[*task] = {j["t"].get<double>(), "line " + where.substr(colon + 1, where.size() - colon - 3)};
   return {};
+}
+
+// Why a task's time cannot be what the line says (issue 30, hostile pass 3, case 4: a
+// success after 5000 s of a 120 s task, its lines 6.8 s apart), or nothing.
+std::optional<std::string> TimelineReader::implausibleTime(const std::string& task, double timeS,
+                                                           const Json& end) const {
+  auto seconds = [](double s) { return json::formatJson(json::fixed(s, 3)) + " s"; };
+  if (const auto limit = scope_.timeLimits.find(task);
+      limit != scope_.timeLimits.end() && timeS > limit->second + kTimeLimitSlackS)
+    return "time_s " + seconds(timeS) + " is beyond the task's time limit of " + seconds(limit->second);
+  const auto start = startT_.find(task);
+  if (start == startT_.end() || !end.contains("t")) return std::nullopt;
+  const double span = end["t"].get<double>() - start->second.first;
+  if (std::fabs(timeS - span) <= kClockSlackS) return std::nullopt;
+  return "time_s " + seconds(timeS) + " disagrees with the timeline's clock: its task_start (" + start->second.second +
+         ", t " + seconds(start->second.first) + ") is " + seconds(span) + " before this task_end";
 }
 
 // Whether an answer counts: false (with a warning) for an item the study does not have; a
@@ -134,8 +156,13 @@ Status TimelineReader::taskEnd(const Json& j, const std::string& where) {
   if (!errors) return std::unexpected(errors.error());
   if (*errors != std::floor(*errors))
     return fail(ErrorCode::InvalidArgument, where + "task_end: \"errors\" is not a whole number");
-  const TaskResult result{task, indexOf_[task], *outcome, *time, static_cast<int>(*errors)};
   running_.erase(task);
+  if (auto why = implausibleTime(task, *time, j)) {
+    warnings_.push_back(where + "task '" + task + "': " + *why + ": left out of the statistics");
+    session_.implausible.push_back(task);
+    return {};
+  }
+  const TaskResult result{task, indexOf_[task], *outcome, *time, static_cast<int>(*errors)};
   auto same = [&](const TaskResult& r) { return r.task == task; };
   if (auto it = std::find_if(session_.tasks.begin(), session_.tasks.end(), same); it != session_.tasks.end()) {
     warnings_.push_back(where + "task '" + task + "' ended a second time: the last end counts");
@@ -191,6 +218,8 @@ Status TimelineReader::line(const Json& j, const std::string& where) {
   if (auto s = sequence(j, where); !s) return s;
   auto kind = stringAt(j, "kind", where);
   if (!kind) return std::unexpected(kind.error());
+  if (j.contains("t"))  // the session's clock, that a task's time is checked against
+    if (auto t = numberAt(j, "t", where); !t) return std::unexpected(t.error());
   if (*kind == "session_start") return sessionStart(j, where);
   if (!started_) return fail(ErrorCode::InvalidArgument, where + *kind + " before the session_start line");
   if (*kind == "task_start") return taskStart(j, where);
@@ -226,7 +255,8 @@ void reportMissingTasks(StudyResults& study) {
     for (const std::string& t : s.notEnded)
       study.warnings.push_back("session " + s.id + ": task '" + t + "' started but not ended: no result");
     for (const std::string& t : tasks)
-      if (!s.find(t) && std::find(s.notEnded.begin(), s.notEnded.end(), t) == s.notEnded.end())
+      if (!s.find(t) && std::find(s.notEnded.begin(), s.notEnded.end(), t) == s.notEnded.end() &&
+          std::find(s.implausible.begin(), s.implausible.end(), t) == s.implausible.end())
         study.warnings.push_back("session " + s.id + ": task '" + t + "' never started: no result");
   }
 }

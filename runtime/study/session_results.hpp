@@ -3,6 +3,7 @@
 // per session the participant and group of its session_start, its task_end lines and its
 // questionnaire answers. A torn last line (a killed session) is skipped with a warning;
 // any other line that is not a timeline line is an error naming "file:line".
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,6 +42,7 @@ struct SessionResult {
   std::string participant, group;
   std::vector<TaskResult> tasks;         // ended tasks, in the order they ended
   std::vector<std::string> notEnded;     // started, never ended: no result
+  std::vector<std::string> implausible;  // ended with a time the timeline refutes: warned, no result
   std::vector<Answer> answers;           // the last answer per item
   std::vector<MarkResult> marks;         // typed marks, in timeline order
   std::optional<std::string> endStatus;  // session_end's status; none after a kill
@@ -59,10 +61,21 @@ struct StudyResults {
 // the line is left out of the statistics (as a session of a group the study lacks is);
 // an answer off its item's scale is an error naming file:line. Unset: not checked (a study
 // folder without a readable study.yaml).
+// A task_end's time_s is checked against the study and the timeline itself: past the task's
+// time limit (`timeLimits`, by task id) by more than kTimeLimitSlackS, or more than
+// kClockSlackS apart from the `t` span of its task_start and task_end lines, it is a warning
+// naming file:line and the task is left out of the statistics.
 struct StudyScope {
   std::optional<std::vector<std::string>> tasks;
+  std::map<std::string, double> timeLimits;
   std::optional<std::vector<Questionnaire>> questionnaires;
 };
+
+// A timeout ends a task at the first frame at or past its limit, so its time may pass the
+// limit by one frame: 5 s is a frame at 0.2 fps.
+inline constexpr double kTimeLimitSlackS = 5;
+// time_s and t are both written with 3 decimals from the same clock.
+inline constexpr double kClockSlackS = 0.01;
 
 // A timeline's JSON lines with their line numbers (blank lines left out). Lines are appended
 // one by one, so only the last can be cut by a kill: a torn last line is left out, its parse
