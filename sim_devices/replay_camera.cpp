@@ -4,7 +4,9 @@
 
 
 #include <opencv2/imgcodecs.hpp>
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <thread>
 #include <tuple>
 
@@ -52,12 +54,35 @@ Status checkFollows(const RecordedFrame& before, const RecordedFrame& r, const s
   return {};
 }
 
+// A frame's file as its row names it: a file inside the recording's folder, there now
+// (issue 30, hostile pass 3, case 15: `../outside_secret.png` was read from outside the
+// recording without a word, and a missing file was found only while playing). `root` is the
+// folder's canonical path: a link in the recording that leads out of it is refused too.
+Status checkFrameFile(const std::filesystem::path& root, const std::string& file, const char* column,
+                      const std::string& where) {
+  namespace fs = std::filesystem;
+  const fs::path relative(file);
+  const std::string named = where + column + " '" + file + "'";
+  if (relative.is_absolute() || std::any_of(relative.begin(), relative.end(), [](const fs::path& c) { return c == ".."; }))
+    return fail(ErrorCode::InvalidArgument, named + ": not a path inside the recording (absolute, or with '..')");
+  std::error_code ec;
+  const fs::path real = fs::canonical(root / relative, ec);
+  if (ec) return fail(ErrorCode::NotFound, named + ": no such file in the recording");
+  if (std::mismatch(root.begin(), root.end(), real.begin(), real.end()).first != root.end())
+    return fail(ErrorCode::InvalidArgument, named + ": a link that leads out of the recording");
+  if (!fs::is_regular_file(real, ec)) return fail(ErrorCode::InvalidArgument, named + ": not a regular file");
+  return {};
+}
+
 }  // namespace
 
 Result<std::vector<RecordedFrame>> readRecordingIndex(const std::string& dir) {
   const std::string path = dir + "/index.csv";
   auto rows = readCsvFile(path, kIndexHeader, "cannot open the recording index");
   if (!rows) return std::unexpected(rows.error());
+  std::error_code ec;
+  const std::filesystem::path root = std::filesystem::canonical(dir, ec);
+  if (ec) return fail(ErrorCode::NotFound, dir + ": " + ec.message());
   std::vector<RecordedFrame> frames;
   for (const CsvRow& row : *rows) {
     const std::vector<std::string>& f = row.fields;
@@ -69,9 +94,11 @@ Result<std::vector<RecordedFrame>> readRecordingIndex(const std::string& dir) {
     r.leftFile = f[4];
     r.rightFile = f[5];
     r.line = row.line;
+    const std::string where = path + ":" + std::to_string(row.line) + ": ";
     if (!frames.empty())
-      if (auto s = checkFollows(frames.back(), r, path + ":" + std::to_string(row.line) + ": "); !s)
-        return std::unexpected(s.error());
+      if (auto s = checkFollows(frames.back(), r, where); !s) return std::unexpected(s.error());
+    for (auto [file, column] : {std::pair{&r.leftFile, "left"}, {&r.rightFile, "right"}})
+      if (auto s = checkFrameFile(root, *file, column, where); !s) return std::unexpected(s.error());
     frames.push_back(std::move(r));
   }
   if (frames.empty()) return fail(ErrorCode::InvalidArgument, path + ": the recording has no frames");

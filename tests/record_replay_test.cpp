@@ -37,6 +37,14 @@ class RecordReplay : public ::testing::Test {
     if (!sim || !(*sim)->start()) return nullptr;
     return std::move(*sim);
   }
+  // Empty left/N.png and right/N.png for N < n: the rows' files are there (their pixels are
+  // read only as the replay plays).
+  void touchFrames(int n) {
+    for (const char* eye : {"left", "right"}) {
+      std::filesystem::create_directories(dir_ + "/" + eye);
+      for (int i = 0; i < n; ++i) std::ofstream(dir_ + "/" + eye + "/" + std::to_string(i) + ".png");
+    }
+  }
   std::string dir_;
   DeviceRegistry registry_;
   RigContext context_;
@@ -76,7 +84,7 @@ TEST_F(RecordReplay, RoundTripKeepsPixelsTimestampsAndSequences) {
 }
 
 TEST_F(RecordReplay, CorruptIndexNamesFileAndLine) {
-  std::filesystem::create_directories(dir_);
+  touchFrames(2);
   std::ofstream(dir_ + "/index.csv") << "sequence,timestamp_left_ns,timestamp_right_ns,dropped_total,left,right\n"
                                      << "0,100,100,0,left/0.png,right/0.png\n"
                                      << "1,abc,200,0,left/1.png,right/1.png\n";
@@ -91,7 +99,7 @@ TEST_F(RecordReplay, CorruptIndexNamesFileAndLine) {
 // Issue 30 (D7): 1e17 ns added to a row's timestamps played as "no frame within the
 // timeout ... 4.9e-07 fps", naming neither file nor line; timestamps running backwards passed.
 TEST_F(RecordReplay, TimestampsThatJumpOrGoBackAreRefusedNamingTheLine) {
-  std::filesystem::create_directories(dir_);
+  touchFrames(3);
   const std::string header = "sequence,timestamp_left_ns,timestamp_right_ns,dropped_total,left,right\n";
   std::ofstream(dir_ + "/index.csv") << header << "0,1000000000,1000000100,0,left/0.png,right/0.png\n"
                                      << "1,1033333333,1033333433,0,left/1.png,right/1.png\n"
@@ -109,6 +117,35 @@ TEST_F(RecordReplay, TimestampsThatJumpOrGoBackAreRefusedNamingTheLine) {
   std::ofstream(dir_ + "/index.csv") << header << "0,1000000000,1000000100,0,left/0.png,right/0.png\n"
                                      << "1,60000000000,60000000100,0,left/1.png,right/1.png\n";
   EXPECT_TRUE(sim::readRecordingIndex(dir_)) << "a pause of 59 s is a recording's, not a corrupt row";
+}
+
+// Issue 30, hostile pass 3, case 15: a row's `left` of `../outside_secret.png` was read from
+// outside the recording without a word, an absolute path and a missing file only failed
+// (as a runtime warning) once played. Each is refused as index.csv is read, naming its line.
+TEST_F(RecordReplay, FramePathsOutsideTheRecordingOrMissingAreRefusedNamingTheLine) {
+  touchFrames(2);
+  const std::string outside = dir_ + "_outside.png";
+  std::ofstream(outside) << "secret";
+  std::filesystem::create_symlink(outside, dir_ + "/left/link.png");
+  const std::string header = "sequence,timestamp_left_ns,timestamp_right_ns,dropped_total,left,right\n";
+  const std::string first = "0,1000000000,1000000100,0,left/0.png,right/0.png\n";
+  const std::pair<std::string, std::string> rows[] = {
+      {"1,1033333333,1033333433,0,../" + std::filesystem::path(outside).filename().string() + ",right/1.png",
+       ":3: left '../" + std::filesystem::path(outside).filename().string() +
+           "': not a path inside the recording (absolute, or with '..')"},
+      {"1,1033333333,1033333433,0,left/1.png," + outside, ":3: right '" + outside + "': not a path inside the recording (absolute, or with '..')"},
+      {"1,1033333333,1033333433,0,left/link.png,right/1.png", ":3: left 'left/link.png': a link that leads out of the recording"},
+      {"1,1033333333,1033333433,0,left/7.png,right/1.png", ":3: left 'left/7.png': no such file in the recording"},
+      {"1,1033333333,1033333433,0,left,right/1.png", ":3: left 'left': not a regular file"}};
+  for (const auto& [row, message] : rows) {
+    std::ofstream(dir_ + "/index.csv") << header << first << row << "\n";
+    auto frames = sim::readRecordingIndex(dir_);
+    ASSERT_FALSE(frames) << row;
+    EXPECT_EQ(frames.error().message, dir_ + "/index.csv" + message);
+  }
+  std::ofstream(dir_ + "/index.csv") << header << first << "1,1033333333,1033333433,0,left/1.png,right/./1.png\n";
+  EXPECT_TRUE(sim::readRecordingIndex(dir_));
+  std::filesystem::remove(outside);
 }
 
 // The glove's presses and the knob's turns come back in the frames they were read in:
