@@ -121,5 +121,24 @@ TEST_F(CaptureSceneCli, BadInputsAreNamed) {
   }
 }
 
+// Issue 30, hostile pass 3, case 19: links to files under --out were replaced, but a link
+// planted as OUT/images or OUT/preview (to a folder outside --out) was written through. Each
+// is refused before anything is written, as imp run's display refuses one (exit 2).
+TEST_F(CaptureSceneCli, AFolderLinkUnderOutIsNotWrittenThrough) {
+  const std::string outside = root_ + "/outside";
+  fs::create_directories(outside);
+  for (const char* folder : {"images", "preview"}) {
+    const std::string ds = root_ + "/" + folder + "_ds";
+    fs::create_directories(ds);
+    fs::create_directory_symlink(outside, ds + "/" + folder);
+    const test::Outcome r = test::runImp("capture-scene --config " + config() + " --frames 4 --preview-every 1 --out " + ds);
+    EXPECT_EQ(r.exitCode, 2) << folder << ": " << r.output;
+    EXPECT_NE(r.output.find(std::string("scene capture ") + folder + "/: " + ds + "/" + folder + " resolves to " +
+                            outside + ", outside --out"),
+              std::string::npos) << r.output;
+    EXPECT_TRUE(fs::is_empty(outside)) << folder;
+  }
+}
+
 }  // namespace
 }  // namespace imp

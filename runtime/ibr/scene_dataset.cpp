@@ -11,6 +11,7 @@
 #include "runtime/core/csv_file.hpp"
 #include "runtime/core/file_write.hpp"
 #include "runtime/core/image_mat.hpp"
+#include "runtime/core/out_path.hpp"
 #include "runtime/core/yaml_loader.hpp"
 
 namespace imp::ibr {
@@ -150,6 +151,10 @@ Result<DatasetWriter> DatasetWriter::create(const std::string& dir, const Stereo
   std::error_code ec;
   fs::create_directories(dir + "/images", ec);
   if (ec) return fail(ErrorCode::Io, dir + ": cannot create the dataset folder: " + ec.message());
+  // The images go where the folder resolves: a link planted as images/ is not followed out
+  // of the capture (issue 30, hostile pass 3, case 19), the check imp run's display makes.
+  if (auto s = files::checkResolvesUnder(dir, dir + "/images", "scene capture images/"); !s)
+    return std::unexpected(s.error());
   if (auto s = calibration::writeStereo(dir + "/calibration.yaml", calibration); !s) return std::unexpected(s.error());
   if (auto s = files::writeAtomically(dir + "/proxy.yaml", proxy.toYaml()); !s) return std::unexpected(s.error());
   DatasetWriter w;

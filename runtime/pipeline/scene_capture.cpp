@@ -6,6 +6,7 @@
 
 #include "runtime/core/image_mat.hpp"
 #include "runtime/core/image_write.hpp"
+#include "runtime/core/out_path.hpp"
 #include "runtime/core/product/product_model.hpp"
 #include "runtime/ibr/coverage_map.hpp"
 #include "runtime/ibr/ibr_figures.hpp"
@@ -60,10 +61,15 @@ Result<std::unique_ptr<SceneCapture>> SceneCapture::create(ScenePlan plan, const
   if (!detect) return std::unexpected(detect.error());
   auto renderer = ibr::IbrRenderer::create(calibration, plan.ibr.proxy, plan.ibr.capture.maxImages);
   if (!renderer) return std::unexpected(renderer.error());
-  auto writer = ibr::DatasetWriter::create(output.dir, calibration, plan.ibr.proxy, output.source);
-  if (!writer) return std::unexpected(writer.error());
+  // preview/ first, so that a link planted there (issue 30, hostile pass 3, case 19) is
+  // refused before anything is written.
   std::error_code ec;
   std::filesystem::create_directories(output.dir + "/preview", ec);
+  if (ec) return fail(ErrorCode::Io, output.dir + "/preview: cannot create: " + ec.message());
+  if (auto s = files::checkResolvesUnder(output.dir, output.dir + "/preview", "scene capture preview/"); !s)
+    return std::unexpected(s.error());
+  auto writer = ibr::DatasetWriter::create(output.dir, calibration, plan.ibr.proxy, output.source);
+  if (!writer) return std::unexpected(writer.error());
   return std::unique_ptr<SceneCapture>(new SceneCapture(std::move(plan), std::move(*detect), std::move(*writer),
                                                         std::move(*renderer), calibration, std::move(output)));
 }
