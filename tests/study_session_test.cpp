@@ -16,6 +16,7 @@
 #include "runtime/core/file_watch.hpp"
 #include "runtime/core/json.hpp"
 #include "runtime/study/session.hpp"
+#include "runtime/study/session_start.hpp"
 #include "runtime/media/video_reader.hpp"
 #include "runtime/study/session_video.hpp"
 #include "runtime/study/timeline_compare.hpp"
@@ -383,6 +384,44 @@ TEST(StudySession, ATimelineThatFailsLosesNoResult) {
 
 // Each codec: one file per eye holding every frame offered that was not counted as
 // dropped (written = presented - dropped), decodable by FFmpeg (WebM) or OpenCV (AVI).
+// Issue 30, hostile pass 3, case 24: a link planted as OUT/studies/<study>/sessions/P27 took
+// the daemon's session (timeline, videos, session.json) into the link's target. The session
+// folder is made without following a link: one there, or higher up under --out, is refused
+// naming it, and nothing is written through it.
+TEST(SessionStart, ALinkOnTheWayToTheSessionFolderIsRefusedNotFollowed) {
+  const fs::path out = fs::temp_directory_path() / ("imp_session_link_" + std::to_string(::getpid()));
+  const fs::path outside = out.string() + "_outside";
+  fs::remove_all(out);
+  fs::remove_all(outside);
+  fs::create_directories(out / "studies/oven-usability/sessions");
+  fs::create_directories(outside);
+  fs::create_directory_symlink(outside, out / "studies/oven-usability/sessions/P27");
+  SessionConfig c;
+  c.studyFile = std::string(IMP_TEST_CONFIG_DIR) + "/studies/oven-usability.yaml";
+  c.participant = "P27";
+  c.group = "A";
+  c.video = false;
+  c.where = "start-session";
+  auto a = startSession(c, "run.yaml", out.string(), nullptr, {});
+  ASSERT_FALSE(a);
+  EXPECT_EQ(a.error().message, "start-session: the session folder: " + out.string() +
+                                   "/studies/oven-usability/sessions/P27: is a link; a folder the station writes "
+                                   "into is never reached through one");
+  fs::remove(out / "studies/oven-usability/sessions/P27");
+  fs::remove_all(out / "studies");
+  fs::create_directory_symlink(outside, out / "studies");
+  a = startSession(c, "run.yaml", out.string(), nullptr, {});
+  ASSERT_FALSE(a);
+  EXPECT_NE(a.error().message.find(out.string() + "/studies: is a link"), std::string::npos) << a.error().message;
+  EXPECT_TRUE(fs::is_empty(outside));
+  fs::remove(out / "studies");
+  a = startSession(c, "run.yaml", out.string(), nullptr, {});
+  ASSERT_TRUE(a) << a.error().message;
+  EXPECT_TRUE(fs::is_directory(out / "studies/oven-usability/sessions/P27"));
+  fs::remove_all(out);
+  fs::remove_all(outside);
+}
+
 TEST(SessionVideo, WritesOnePlayableVideoPerEye) {
   for (media::VideoCodec codec : {media::VideoCodec::Vp8, media::VideoCodec::Mjpeg}) {
     const std::string dir = freshDir(std::string("video_") + media::toString(codec));

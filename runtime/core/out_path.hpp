@@ -20,4 +20,10 @@ std::string underOut(const std::string& outDir, const std::string& path);
 // --out (frames -> /etc) is not followed out of it. `what` names the key for the error.
 Status checkResolvesUnder(const std::string& outDir, const std::string& dir, const std::string& what);
 
+// `base`/`relative` made folder by folder (base itself with its parents as it is: the
+// --out that was named), each folder below it opened with O_NOFOLLOW: one that is a link
+// is refused, never followed, naming it (issue 30, hostile pass 3, case 24: a link planted
+// as a session's folder took its timeline and videos out of --out). A ".." is refused.
+Status createFoldersNoFollow(const std::string& base, const std::string& relative);
+
 }  // namespace imp::files

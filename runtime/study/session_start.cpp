@@ -5,6 +5,7 @@
 #include "runtime/core/config_files.hpp"
 #include "runtime/core/file_write.hpp"
 #include "runtime/core/json.hpp"
+#include "runtime/core/out_path.hpp"
 #include "runtime/core/yaml_loader.hpp"
 #include "runtime/study/session_setup_load.hpp"
 
@@ -68,9 +69,11 @@ Result<StartedSession> startSession(const SessionConfig& c, const std::string& r
   if (fs::exists(a.sessionDir + "/timeline.jsonl"))
     return fail(ErrorCode::InvalidArgument, c.where + ": participant '" + c.participant + "' already has a session in " +
                                                 a.sessionDir + ": give another id, or move that folder away");
-  std::error_code ec;
-  fs::create_directories(a.sessionDir, ec);
-  if (ec) return fail(ErrorCode::Io, a.sessionDir + ": cannot create the session folder: " + ec.message());
+  // Below --out (or below a study folder named elsewhere) no folder is a link followed.
+  const bool underOut = files::notUnderOut(dir.string()).empty();
+  const fs::path below = (underOut ? dir : fs::path()) / "sessions" / c.participant;
+  if (auto s = files::createFoldersNoFollow(underOut ? (outDir.empty() ? "." : outDir) : a.studyDir, below.string()); !s)
+    return withContext(s.error(), c.where + ": the session folder: ");
   if (auto s = keepStudyFile(c.studyFile, a.studyDir); !s) return std::unexpected(s.error());
   auto settings = c.video ? std::optional<media::VideoSettings>(video.settings) : std::nullopt;
   a.runner = std::make_shared<SessionRunner>(a.sessionDir, std::move(*setup), c.schedule, settings, video.eyeWidth,
