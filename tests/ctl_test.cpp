@@ -1,11 +1,19 @@
 // `imp ctl` (issue 28): the request table's checks on their own, then every request and
 // every refusal against a real daemon on the simulated rig, as a shell would send them.
 #include <gtest/gtest.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
 
+#include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "runtime/control/control_client.hpp"
+#include "runtime/control/control_server.hpp"
 #include "runtime/control/requests.hpp"
 #include "runtime/core/json.hpp"
 #include "tests/daemon_process.hpp"
@@ -67,6 +75,61 @@ TEST(ControlClient, AnOkReplyIsKeyValueLinesAndARefusalIsTheDaemonsReason) {
   auto asJson = imp::control::presentReply(Json{{"ok", false}, {"error", "x"}}, true);
   EXPECT_EQ(asJson.exitCode, 1);
   EXPECT_EQ(asJson.out, "{\"ok\": false, \"error\": \"x\"}\n");
+}
+
+// A raw client of a control socket: what a careless or hostile one does, byte by byte.
+int connectTo(const std::string& path) {
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::memcpy(addr.sun_path, path.c_str(), path.size());
+  EXPECT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0) << std::strerror(errno);
+  return fd;
+}
+
+void sendText(int fd, const std::string& text) { ASSERT_EQ(::send(fd, text.data(), text.size(), MSG_NOSIGNAL), ssize_t(text.size())); }
+
+// One reply line (without its newline), or what came before EOF or `timeoutMs`.
+std::string readLine(int fd, int timeoutMs) {
+  std::string line;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeoutMs);
+  for (char c = 0; std::chrono::steady_clock::now() < until;) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 50) <= 0) continue;
+    if (::recv(fd, &c, 1, 0) != 1 || c == '\n') break;
+    line += c;
+  }
+  return line;
+}
+
+// Issue 30, hostile pass 3, case 22: 16 clients that each sent `{"cmd":` and waited held
+// every place, and every status after them got "too many control connections" for as long
+// as they stayed. A newcomer now takes the longest-idle client's place (told why), and a
+// request not whole within kRequestTimeoutMs is closed; a client idle after its answers is not.
+TEST(ControlServerSocket, IdleAndHalfSentClientsNeverLockTheOperatorOut) {
+  using imp::control::ControlServer;
+  const std::string path = (fs::temp_directory_path() / ("imp_ctl_idle_" + std::to_string(::getpid()) + ".sock")).string();
+  auto server = ControlServer::listenAt(path, [](const imp::json::Json&) { return imp::control::okReply({{"state", "running"}}); });
+  ASSERT_TRUE(server) << server.error().message;
+  std::vector<int> idle;
+  for (std::size_t i = 0; i < ControlServer::kMaxClients; ++i) {
+    idle.push_back(connectTo(path));
+    sendText(idle.back(), "{\"cmd\":");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // idle[0] is the longest idle
+  }
+  const int op = connectTo(path);
+  sendText(op, "{\"cmd\": \"status\"}\n");
+  EXPECT_EQ(readLine(op, 2000), "{\"ok\": true, \"state\": \"running\"}");
+  EXPECT_EQ(readLine(idle[0], 2000),
+            "{\"ok\": false, \"error\": \"closing the longest-idle of 16 control connections, to let a new one in\"}");
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(readLine(idle[1], ControlServer::kRequestTimeoutMs + 2000),
+            "{\"ok\": false, \"error\": \"no whole request within 5 s (one JSON object a line); closing\"}");
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(ControlServer::kRequestTimeoutMs + 1000));
+  sendText(op, "{\"cmd\": \"status\"}\n");
+  EXPECT_EQ(readLine(op, 2000), "{\"ok\": true, \"state\": \"running\"}") << "idle after its answers, it stays";
+  for (int fd : idle) ::close(fd);
+  ::close(op);
 }
 
 class CtlTest : public ::testing::Test {

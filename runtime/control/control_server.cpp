@@ -8,6 +8,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstddef>
 #include <cstring>
@@ -129,12 +130,34 @@ struct ControlServer::Client {
   int fd = -1;
   std::string in, out;       // bytes after the last request line; replies not yet sent
   TimestampNs stalledSince = 0;  // when `out` last failed to drain fully (0: it did)
+  // Since when a request is awaited whole: its first byte, or the connection's start for a
+  // client that has sent nothing yet (0: none is pending - all it sent is answered).
+  TimestampNs pendingSince = 0;
+  TimestampNs lastActive = 0;  // its last byte in or its connection: for the longest-idle
 };
+
+// A newcomer always gets in: when every place is taken, the longest-idle client is closed
+// (told why) to make room, since a client that holds a place without asking anything is
+// worth less than an operator who has a request to make.
+void ControlServer::admit(std::vector<Client>& clients, int fd) {
+  const TimestampNs now = monotonicNowNs();
+  if (clients.size() >= kMaxClients) {
+    auto idlest = std::min_element(clients.begin(), clients.end(),
+                                   [](const Client& a, const Client& b) { return a.lastActive < b.lastActive; });
+    log::get("control")->warn("control socket: all {} places taken; closing the longest-idle client", kMaxClients);
+    sendLine(idlest->fd, errorReply("closing the longest-idle of " + std::to_string(kMaxClients) +
+                                    " control connections, to let a new one in"));
+    close(idlest->fd);
+    clients.erase(idlest);
+  }
+  clients.push_back({fd, {}, {}, 0, now, now});
+}
 
 void ControlServer::run() {
   auto log = log::get("control");
   std::vector<Client> clients;
   std::vector<pollfd> fds;
+  constexpr TimestampNs requestTimeoutNs = TimestampNs{kRequestTimeoutMs} * 1'000'000;
   for (;;) {
     fds.assign({{wakePipe_[0], POLLIN, 0}, {listenFd_, POLLIN, 0}});
     for (const Client& c : clients) fds.push_back({c.fd, static_cast<short>(POLLIN | (c.out.empty() ? 0 : POLLOUT)), 0});
@@ -150,6 +173,11 @@ void ControlServer::run() {
       bool keep = true;
       if (re & (POLLIN | POLLHUP | POLLERR)) keep = serve(c);
       if (keep) keep = flush(c);
+      if (keep && c.pendingSince != 0 && monotonicNowNs() - c.pendingSince > requestTimeoutNs) {
+        sendLine(c.fd, errorReply("no whole request within " + std::to_string(kRequestTimeoutMs / 1000) +
+                                  " s (one JSON object a line); closing"));
+        keep = false;
+      }
       if (!keep) {
         close(c.fd);
         clients.erase(clients.begin() + static_cast<std::ptrdiff_t>(i));
@@ -157,12 +185,7 @@ void ControlServer::run() {
     }
     if (fds[1].revents & POLLIN) {
       const int fd = accept4(listenFd_, nullptr, nullptr, SOCK_CLOEXEC | SOCK_NONBLOCK);
-      if (fd >= 0 && clients.size() >= kMaxClients) {
-        sendLine(fd, errorReply("too many control connections"));
-        close(fd);
-      } else if (fd >= 0) {
-        clients.push_back({fd, {}, {}, 0});
-      }
+      if (fd >= 0) admit(clients, fd);
     }
   }
   for (const Client& c : clients) close(c.fd);
@@ -173,9 +196,12 @@ bool ControlServer::serve(Client& c) {
   const ssize_t n = recv(c.fd, chunk, sizeof chunk, 0);
   if (n < 0 && (errno == EAGAIN || errno == EINTR)) return true;
   if (n <= 0) return false;
+  c.lastActive = monotonicNowNs();
+  if (c.in.empty() && c.pendingSince == 0) c.pendingSince = c.lastActive;
   c.in.append(chunk, static_cast<std::size_t>(n));
   switch (answerRequests(c.in, c.out, handler_)) {
     case Framing::Ok:
+      if (c.in.empty()) c.pendingSince = 0;  // all it sent is answered: idle, not late
       return true;
     case Framing::Unread:
       log::get("control")->warn("control socket: dropping a client that does not read its replies");

@@ -4,7 +4,11 @@
 // thread; a malformed or oversized request gets an error reply, never a crash. Each
 // client has its own output buffer and is written without blocking: a client that does
 // not read its replies is dropped (its buffer over kMaxPending, or nothing drained for
-// kWriteTimeoutMs), and never holds up other clients or a shutdown.
+// kWriteTimeoutMs), and never holds up other clients or a shutdown. A request must be whole
+// within kRequestTimeoutMs of its first byte (or of the connection, for a client that sends
+// nothing), or the client is closed; and when all kMaxClients places are taken, a newcomer
+// takes the place of the longest-idle client - so idle or half-sent connections never lock
+// the operator out (issue 30, hostile pass 3, case 22).
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -41,6 +45,7 @@ class ControlServer {
   static constexpr std::size_t kMaxClients = 16;
   static constexpr std::size_t kMaxPending = 64 * 1024;
   static constexpr int kWriteTimeoutMs = 2000;
+  static constexpr int kRequestTimeoutMs = 5000;
 
   // Creates the socket at `path` (mode 0660), replacing a stale one. Refuses a path that
   // is something else than a socket (it would be deleted) and one that another daemon
@@ -59,6 +64,7 @@ class ControlServer {
   struct Client;
   void run();
   bool serve(Client& c);  // false: close this client
+  void admit(std::vector<Client>& clients, int fd);
   bool flush(Client& c);  // false: close this client
 
   int listenFd_;
