@@ -23,6 +23,7 @@
 #include "runtime/core/json.hpp"
 #include "tests/run_imp.hpp"
 #include "tests/time_scale.hpp"
+#include "tests/yaml_bomb.hpp"
 
 namespace {
 
@@ -419,6 +420,56 @@ TEST_F(DaemonTest, AnInvalidPrototypeIsRefusedAndThePipelineGoesOn) {
   std::this_thread::sleep_for(scaled(std::chrono::milliseconds(300)));
   const std::string status = request(ctl, R"({"cmd": "status"})");
   EXPECT_NE(status.find("\"state\": \"running\""), std::string::npos) << status;
+  close(ctl);
+  EXPECT_EQ(stop(), 0);
+}
+
+// Issue 30, hostile pass 3, case 30: `reload` of a run config that does not load (an alias
+// bomb, a careless edit) replied ok, tore the running pipeline down and left the station in
+// state error, still showing the last run's fps. The config is now checked as a run checks
+// it before the pipeline is given up: a broken one is refused (over the socket and on
+// SIGHUP) and the pipeline runs on; a station in error shows no frame rate.
+TEST_F(DaemonTest, AReloadOfABrokenConfigIsRefusedAndTheStationRunsOn) {
+  const std::string cfg = IMP_TEST_CONFIG_DIR;
+  const std::string parts = "board: !include " + cfg + "/boards/hot-mixer-desk.yaml\nprototype: !include " + cfg +
+                            "/prototypes/hot-mixer.yaml\nscenario: !include " + cfg + "/sim/scenarios/hot-mixer-press.yaml\n";
+  const fs::path config = dir_ / "run.yaml";
+  std::ofstream(config) << "rig: !include " << cfg << "/sim/rig.yaml\n" << parts << "render: {enabled: false}\n";
+  Launch how;
+  how.config = config.string();
+  start(how);
+  ASSERT_TRUE(waitNotify("READY=1", 60)) << seen_;
+  std::ofstream(config) << imp::test::yamlAliasBomb(8) << "rig: !include " << cfg << "/sim/rig.yaml\n" << parts
+                        << "render: {enabled: false, bomb: *a8}\n";
+  const int ctl = unixSocket(SOCK_STREAM, (dir_ / "ctl.sock").string(), false);
+  const std::string refused = request(ctl, R"({"cmd": "reload"})");
+  EXPECT_NE(refused.find("\"ok\": false"), std::string::npos) << refused;
+  EXPECT_NE(refused.find(config.string() + ": not a valid run config; the running pipeline goes on"), std::string::npos)
+      << refused;
+  kill(child_, SIGHUP);
+  std::this_thread::sleep_for(scaled(std::chrono::milliseconds(500)));
+  const auto status = imp::json::parseJson(request(ctl, R"({"cmd": "status"})"), "status");
+  ASSERT_TRUE(status);
+  EXPECT_EQ((*status)["state"], "running") << status->dump();
+  EXPECT_EQ((*status)["run"], 1) << "neither reload gave the pipeline up";
+  EXPECT_GT((*status)["fps"].get<double>(), 0);
+  EXPECT_NE(daemonLog().find("alias bomb"), std::string::npos) << "the whole error is in the log";
+  // A config that passes but whose camera does not open: the station is in error, no fps.
+  std::ofstream(config) << "rig: {devices: {camera: {backend: replay, dir: " << (dir_ / "none").string()
+                        << "}, switch: {backend: \"null\"}, encoder: {backend: \"null\"}, display: {backend: \"null\"}}}\n"
+                        << parts << "render: {enabled: false}\n";
+  EXPECT_NE(request(ctl, R"({"cmd": "reload"})").find("\"ok\": true"), std::string::npos);
+  std::string state;
+  for (int i = 0; i < 50 && state != "error"; ++i) {
+    std::this_thread::sleep_for(scaled(std::chrono::milliseconds(100)));
+    const auto s = imp::json::parseJson(request(ctl, R"({"cmd": "status"})"), "status");
+    ASSERT_TRUE(s);
+    state = (*s)["state"].get<std::string>();
+    if (state == "error") {
+      EXPECT_EQ((*s)["fps"], 0) << s->dump();
+    }
+  }
+  EXPECT_EQ(state, "error");
   close(ctl);
   EXPECT_EQ(stop(), 0);
 }

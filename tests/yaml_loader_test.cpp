@@ -5,6 +5,7 @@
 
 #include "runtime/core/config_files.hpp"
 #include "runtime/core/yaml_loader.hpp"
+#include "tests/yaml_bomb.hpp"
 
 namespace imp {
 namespace {
@@ -66,13 +67,7 @@ TEST_F(YamlLoader, DuplicateKeysAreRejected) {
 // levels of nine aliases make 387 million values from 300 bytes; 500 levels of nesting
 // are past any config.
 TEST_F(YamlLoader, AliasBombsAndDeepNestingAreRefused) {
-  std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x]\n";
-  for (int i = 1; i <= 9; ++i) {
-    const std::string prev = "*a" + std::to_string(i - 1);
-    bomb += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [" + prev;
-    for (int k = 1; k < 9; ++k) bomb += ", " + prev;
-    bomb += "]\n";
-  }
+  const std::string bomb = imp::test::yamlAliasBomb(9);
   auto expanded = config::parseYaml(bomb, "bomb.yaml");
   ASSERT_FALSE(expanded);
   EXPECT_NE(expanded.error().message.find("bomb.yaml: more than 1000000 values once its aliases are expanded"),

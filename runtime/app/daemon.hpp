@@ -56,6 +56,9 @@ class Daemon {
   std::string handle(const json::Json& request);
   std::string statusReply();
   std::string loadPrototype(const json::Json& request);
+  Status checkReloadConfig() const;
+  std::string reloadRequest();
+  bool takeReloadSignal();  // the loop's: a SIGHUP's reload, if its config passes
   std::string nextRunDir();
   Result<ParamNode> loadConfig() const;
   struct RunBase;

@@ -102,7 +102,7 @@ Daemon::RunBase Daemon::beginRun(PreparedRun& prepared, int run) {
 // frame: the devices are open and the stages built (the colour table and the compositor
 // take a while), so a stop right after READY is quick.
 void Daemon::followRun(pipeline::LoopOptions& options, bool first, bool& ready, const RunBase& base) {
-  options.hooks.keepGoing = [this] { return !stopping() && !reloading(); };
+  options.hooks.keepGoing = [this] { return !stopping() && !takeReloadSignal(); };
   options.hooks.onFrame = [this, first, &ready, base, &options](const pipeline::RunStats& stats,
                                                                 const tracking::TrackingResult* pose) {
     if (!ready) {
@@ -181,6 +181,7 @@ void Daemon::afterRun(const DaemonStatus& outcome) {
       std::lock_guard lock(mutex_);
       status_.state = outcome.state;
       status_.error = outcome.error;
+      status_.fps = 0;  // no frames come while idle or in error: the last run's rate is not now's
     }
     idle();
   }
@@ -277,11 +278,7 @@ std::string Daemon::loadPrototype(const json::Json& request) {
   auto prototype = config::loadYaml(*path);
   if (!prototype) return control::unreadableReply(prototype.error(), *path, kExpected);
   config->set("prototype", *prototype);
-  if (auto s = pipeline::checkRunConfig(*config); !s) return control::unreadableReply(s.error(), *path, kExpected);
-  auto product = pipeline::loadProduct(*config);
-  if (!product) return control::unreadableReply(product.error(), *path, kExpected);
-  pipeline::LoopOptions probe;
-  if (auto s = pipeline::configureStages(*config, *product, probe); !s) return control::unreadableReply(s.error(), *path, kExpected);
+  if (auto s = pipeline::validateRunConfig(*config); !s) return control::unreadableReply(s.error(), *path, kExpected);
   {
     std::lock_guard lock(mutex_);
     prototypeOverride_ = *path;
@@ -289,6 +286,38 @@ std::string Daemon::loadPrototype(const json::Json& request) {
   desk_.setPrototypeOverride(*path);
   reload_ = true;
   return okReply({{"prototype", *path}, {"reloading", true}});
+}
+
+// The config a reload would run, loaded and checked as a run checks it before it opens the
+// devices (issue 30, hostile pass 3, case 30: an alias bomb replied ok and then the
+// station stopped): a broken one is refused and the running pipeline goes on.
+Status Daemon::checkReloadConfig() const {
+  auto config = loadConfig();
+  if (!config) return std::unexpected(config.error());
+  return pipeline::validateRunConfig(*config);
+}
+
+// The error is told as load-prototype tells one: where, never what the file holds (the
+// config may include files a socket client chose); the whole message goes to the log.
+std::string Daemon::reloadRequest() {
+  if (auto s = checkReloadConfig(); !s)
+    return control::unreadableReply(s.error(), args_.config, "not a valid run config; the running pipeline goes on");
+  reload_ = true;
+  return okReply({{"reloading", true}});
+}
+
+// SIGHUP asks what the socket's reload asks, from the loop's thread: taken only for a
+// config that passes, else said in the log and the service's STATUS=.
+bool Daemon::takeReloadSignal() {
+  if (!gReloadSignal) return reload_;
+  gReloadSignal = 0;
+  if (auto s = checkReloadConfig(); !s) {
+    log::get("daemon")->error("SIGHUP: the config does not pass, the running pipeline goes on: {}", s.error().message);
+    sdNotify("STATUS=reload refused: " + s.error().message);
+    return reload_;
+  }
+  reload_ = true;
+  return true;
 }
 
 std::string Daemon::handle(const json::Json& request) {
@@ -305,7 +334,7 @@ std::string Daemon::handle(const json::Json& request) {
     return desk_.command(*cmd, request);
   if ((*cmd == "reload" || *cmd == "load-prototype") && desk_.studyRunning())
     return errorReply("session '" + desk_.session() + "' is running: stop it first (a session runs on one prototype and model)");
-  if (*cmd == "reload") return reload_ = true, okReply({{"reloading", true}});
+  if (*cmd == "reload") return reloadRequest();
   if (*cmd == "shutdown") return stop_ = true, okReply({{"stopping", true}});
   if (*cmd == "load-prototype") return loadPrototype(request);
   return errorReply("unknown command '" + *cmd + "' (status, load-prototype, start-session, next-task, mark, edit-mark, abort-task, answer, stop-session, reload, shutdown)");

@@ -41,6 +41,14 @@ Result<std::shared_ptr<const product::ProductModel>> loadProduct(const ParamNode
   return std::make_shared<const product::ProductModel>(std::move(*product));
 }
 
+Status validateRunConfig(const ParamNode& config) {
+  if (auto s = checkRunConfig(config); !s) return s;
+  auto product = loadProduct(config);
+  if (!product) return std::unexpected(product.error());
+  LoopOptions probe;
+  return configureStages(config, *product, probe);
+}
+
 Status configureStages(const ParamNode& config, std::shared_ptr<const product::ProductModel> product,
                        LoopOptions& options) {
   options.product = std::move(product);

@@ -28,6 +28,11 @@ Result<std::shared_ptr<const product::ProductModel>> loadProduct(const ParamNode
 Status configureStages(const ParamNode& config, std::shared_ptr<const product::ProductModel> product,
                        LoopOptions& options);
 
+// Every check a run config gets before a run opens its devices: the sections, the product
+// model, the stages' settings. What the daemon's reload and load-prototype ask of a config
+// before they give the running pipeline up for it (the devices stay with the running one).
+Status validateRunConfig(const ParamNode& config);
+
 // `vhmr:` (issue 14) with a `dataset`: the device erased, modelled on the rig's haptic
 // device's kinematic chain (a rig without one is an error). Without a dataset the
 // section is only the bench's: a warning, and the run shows plain video.
