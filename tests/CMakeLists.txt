@@ -1,8 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# imp_test(NAME SOURCES... LIBS ... LABELS ... [PREFIX P]): one gtest binary, its tests discovered by
-# ctest (named P<Suite>.<Test>: a prefix lets `ctest -R` pick a binary's tests by one word).
+# imp_test(NAME SOURCES... LIBS ... LABELS ... RUNS ... [PREFIX P]): one gtest binary, its tests
+# discovered by ctest (named P<Suite>.<Test>: a prefix lets `ctest -R` pick a binary's tests by
+# one word). RUNS names the targets its tests run or load (the imp binary, FMUs, a fake
+# library): the build of all and of the tiers builds them, but the binary's own files do not
+# wait for them to compile - an add_dependencies would hold them until imp is linked, at the
+# end of the build.
 # Label "long": the long tier only. Label "threads": the threaded parts (behaviour thread, control
 # server, V4L2 reopen, the frame loop's threads, the haptic loop's servo, physics and watchdog
 # threads, a session's video encoder) that `ctest --preset tsan` runs under ThreadSanitizer.
@@ -24,7 +28,7 @@ imp_pch_target(imp_test_pch HEADERS ${IMP_PCH_COMMON_HEADERS} <gtest/gtest.h>
                OPTIONS ${IMP_TEST_OPTIONS})
 
 function(imp_test name)
-  cmake_parse_arguments(T "" "PREFIX" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "PREFIX" "SOURCES;LIBS;LABELS;RUNS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest_main ${T_LIBS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
@@ -40,6 +44,7 @@ function(imp_test name)
     file(WRITE ${labels_file} "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\nendif()\n")
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
   endif()
+  set_property(TARGET ${name} PROPERTY IMP_TEST_RUNS ${T_RUNS})
   if("sanitized" IN_LIST T_LABELS)
     set_property(GLOBAL APPEND PROPERTY IMP_SANITIZED_TARGETS ${name})
   endif()
@@ -48,30 +53,146 @@ function(imp_test name)
   endif()
 endfunction()
 
-imp_test(hal_test SOURCES hal_lifecycle_test.cpp hal_registry_test.cpp param_tree_test.cpp
-         switch_debouncer_test.cpp LIBS imp_hal LABELS sanitized)
-imp_test(sim_inputs_test SOURCES sim_switch_test.cpp sim_encoder_test.cpp sim_haptic_test.cpp
-         null_devices_test.cpp LIBS imp_sim_inputs imp_core)
-imp_test(config_test SOURCES yaml_loader_test.cpp file_write_test.cpp LIBS imp_core LABELS sanitized)
-imp_test(json_test SOURCES json_test.cpp LIBS imp_core LABELS sanitized)
-imp_test(sim_camera_test SOURCES sim_camera_test.cpp record_replay_test.cpp
-         LIBS imp_sim_camera imp_sim_inputs imp_tracking imp_pipeline imp_core opencv_core opencv_imgproc)
-imp_test(cli_test SOURCES cli_test.cpp)
-add_dependencies(cli_test imp)
-imp_test(tracking_test SOURCES tracking_test.cpp
-         LIBS imp_tracking imp_sim_camera imp_core opencv_core opencv_imgproc)
-imp_test(tracking_bench_test SOURCES tracking_bench_test.cpp LIBS imp_bench)
-imp_test(calibration_test SOURCES calibration_test.cpp
-         LIBS imp_calibration_tools imp_core imp_sim_camera imp_core opencv_core opencv_imgcodecs)
-imp_test(ros_camera_info_test SOURCES ros_camera_info_test.cpp LIBS imp_calibration_tools imp_core)
-add_dependencies(ros_camera_info_test imp)
-imp_test(pose_filter_test SOURCES pose_filter_test.cpp LIBS imp_tracking imp_core)
-imp_test(daemon_test SOURCES daemon_test.cpp LIBS imp_hal imp_core LABELS threads)
-add_dependencies(daemon_test imp)
-imp_test(vision_test SOURCES vision_test.cpp LIBS imp_vision)
-imp_test(interaction_test SOURCES interaction_test.cpp LIBS imp_interaction imp_core Threads::Threads)
-imp_test(hand_sim_test SOURCES hand_sim_test.cpp
-         LIBS imp_interaction imp_color_calibration imp_sim_camera imp_sim_inputs imp_core)
+# The test binaries are few and each holds many files (issue 26): a translation unit costs
+# about 1.5 s before its first line - the precompiled headers' deferred template work - and
+# each binary a link and a test discovery, so the files that need the same labels and the
+# same built targets share a binary. A binary waits for what it depends on (the imp binary,
+# the FMUs) before it compiles, so the tests that run `imp` are binaries of their own.
+
+# The libraries that read outside input, built without the imp binary (label sanitized): the
+# HAL and its parameter tree, the config loader, JSON, the product model, glTF and the render
+# parts, the fuzzers' findings, the sample series.
+imp_test(sanitized_test
+         SOURCES hal_lifecycle_test.cpp hal_registry_test.cpp param_tree_test.cpp switch_debouncer_test.cpp
+                 yaml_loader_test.cpp file_write_test.cpp json_test.cpp product_model_test.cpp
+                 render_parts_test.cpp fuzz_findings_test.cpp sample_series_test.cpp
+         LIBS imp_hal imp_core imp_behavior imp_render_parts LABELS sanitized)
+
+# The same, threaded (labels threads and sanitized): the FMU host, its crash guard and the TCP
+# links; the V4L2 driver against the fake uvcvideo.
+set(sanitized_threads_sources hot_mixer_fmu_test.cpp behavior_link_test.cpp tcp_link_test.cpp
+    oven_fmu_test.cpp model_crash_test.cpp)
+set(sanitized_threads_libs imp_behavior imp_core PkgConfig::LIBZIP)
+if(TARGET imp_driver_v4l2)
+  list(APPEND sanitized_threads_sources v4l2_driver_test.cpp fake_uvcvideo.cpp)
+  list(APPEND sanitized_threads_libs imp_driver_v4l2 opencv_core opencv_imgcodecs)
+endif()
+imp_test(sanitized_threads_test SOURCES ${sanitized_threads_sources} LIBS ${sanitized_threads_libs}
+         LABELS threads sanitized RUNS faulty_fmu)
+imp_fmu(faulty SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fmus/faulty.c DESCRIPTION ${CMAKE_CURRENT_SOURCE_DIR}/fmus/faulty.xml
+        TEST_ONLY)
+
+# The threaded parts (label threads, run under TSan by `ctest --preset tsan`): the stereo
+# pair's slot, the haptic loop (coupling, watchdog, config, calibration, force gain, the timer
+# probe, the loop closed on the sim arm), the session video encoder, the web console, the GPIO
+# driver.
+set(threads_sources eye_pair_test.cpp haptics_coupling_test.cpp haptics_watchdog_test.cpp
+    haptics_config_test.cpp haptics_calibration_test.cpp haptics_force_gain_test.cpp
+    haptics_timer_probe_test.cpp haptics_sim_test.cpp media_test.cpp console_test.cpp)
+set(threads_libs imp_haptics imp_pipeline imp_sim_inputs imp_media imp_console imp_core opencv_core opencv_imgproc
+    opencv_imgcodecs Threads::Threads)
+if(TARGET imp_driver_gpiod)
+  list(APPEND threads_sources gpiod_driver_test.cpp gpiod_merge_test.cpp)
+  list(APPEND threads_libs imp_driver_gpiod)
+endif()
+imp_test(threads_test SOURCES ${threads_sources} LIBS ${threads_libs} LABELS threads)
+
+# The unit tests of the stages and drivers (no label): simulated inputs and camera,
+# record/replay, tracking, calibration, vision, interaction, the contact sheet, the daemon's
+# session desk, the sim haptic desk, IBR and VHMR masks, the bench's helpers, the haptic
+# physics, the device drivers against their fakes.
+set(unit_sources sim_switch_test.cpp sim_encoder_test.cpp sim_haptic_test.cpp null_devices_test.cpp
+    sim_camera_test.cpp record_replay_test.cpp tracking_test.cpp tracking_bench_test.cpp pose_filter_test.cpp
+    calibration_test.cpp vision_test.cpp interaction_test.cpp hand_sim_test.cpp contact_sheet_test.cpp
+    session_desk_test.cpp sim_haptic_desk_test.cpp ibr_test.cpp scene_dataset_test.cpp vhmr_test.cpp
+    hand_alignment_test.cpp soak_samples_test.cpp haptics_force_audit_test.cpp haptics_servo_alloc_test.cpp
+    haptics_physics_test.cpp sample_driver_test.cpp)
+set(unit_libs imp_sim_inputs imp_sim_camera imp_tracking imp_pipeline imp_bench imp_calibration_tools imp_vision
+    imp_interaction imp_color_calibration imp_ibr imp_vhmr imp_haptics imp_driver_sample imp_core
+    opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads ${CMAKE_DL_LIBS})
+foreach(driver falcon evdev hidapi)
+  if(TARGET imp_driver_${driver})
+    list(APPEND unit_sources ${driver}_driver_test.cpp)
+    list(APPEND unit_libs imp_driver_${driver})
+  endif()
+endforeach()
+if(TARGET imp_driver_falcon)
+  list(APPEND unit_sources falcon_reference_test.cpp)
+endif()
+if(TARGET imp_driver_v4l2 AND TARGET imp_driver_hidapi AND TARGET imp_driver_gpiod)
+  list(APPEND unit_sources devices_probe_test.cpp)
+  list(APPEND unit_libs imp_driver_v4l2 imp_driver_gpiod)
+endif()
+if(TARGET imp_driver_openhaptics)
+  list(APPEND unit_sources openhaptics_driver_test.cpp)
+  list(APPEND unit_libs imp_driver_openhaptics)
+endif()
+imp_test(unit_test SOURCES ${unit_sources} LIBS ${unit_libs})
+if(TARGET imp_driver_openhaptics)
+  # The fake libHD is loaded by path, as the real one would be, never linked.
+  add_library(fake_hd SHARED fake_libhd/fake_hd.cpp)
+  target_link_libraries(fake_hd PRIVATE Threads::Threads)
+  target_compile_definitions(unit_test PRIVATE IMP_FAKE_LIBHD="$<TARGET_FILE:fake_hd>")
+  set_property(TARGET unit_test APPEND PROPERTY IMP_TEST_RUNS fake_hd)
+endif()
+
+# The GLES parts on llvmpipe: the headless context, the displays (egl-kms against a fake
+# KmsIo always; egl-window on Xvfb where the driver has X11 - skipped when Xvfb is not
+# installed), the compositor, the IBR renderer, the compositor's VHMR passes against the
+# sim's true view without the device.
+if(TARGET imp_driver_egl)
+  set(gl_sources egl_headless_test.cpp egl_kms_test.cpp compositor_test.cpp ibr_render_test.cpp
+      vhmr_compositor_test.cpp)
+  set(gl_libs imp_driver_egl imp_render imp_ibr imp_vhmr imp_sim_camera imp_core PkgConfig::IMP_GLES
+      opencv_core opencv_imgproc opencv_imgcodecs)
+  if(TARGET PkgConfig::IMP_X11)
+    list(APPEND gl_sources egl_display_test.cpp x11_probe.cpp)
+    list(APPEND gl_libs PkgConfig::IMP_X11)
+  endif()
+  imp_test(gl_test SOURCES ${gl_sources} LIBS ${gl_libs})
+endif()
+
+# The frame loop with the app's composition: its threads (label threads); VHMR in the loop
+# (the device erased on tracked frames, plain video when it would overrun) and the AR
+# guidance of `imp calibrate haptic` (the red ring on the asked-for corner).
+imp_test(frame_loop_test SOURCES frame_loop_test.cpp LIBS imp_app imp_pipeline imp_sim imp_behavior imp_core LABELS threads
+         RUNS faulty_fmu)
+imp_test(app_loop_test SOURCES vhmr_frame_loop_test.cpp calibration_guide_test.cpp
+         LIBS imp_app imp_pipeline imp_sim imp_ibr imp_sim_camera imp_core opencv_imgproc)
+
+# The command lines, each run as a user would run `imp`: the CLI, `imp export-ros`, `imp fmu`
+# on bad archives and the FMI 2.0 host's conformance, the benchmarks on small inputs, issue
+# 17's bad inputs (exit 2 naming the key, or the right result), `imp capture-scene` live and
+# from a recording, `imp recover-video`, a full disk, `imp haptics`, the daemon's raw sessions
+# replayed by `imp replay`.
+set(cli_sources cli_test.cpp ros_camera_info_test.cpp fmu_cli_test.cpp fmu_errors_test.cpp
+    fmi_conformance_test.cpp bench_cli_test.cpp hostile_input_test.cpp capture_scene_cli_test.cpp
+    vhmr_bench_cli_test.cpp full_disk_test.cpp haptics_cli_test.cpp daemon_replay_test.cpp)
+set(cli_libs imp_calibration_tools imp_behavior imp_ibr imp_sim_camera imp_haptics imp_core PkgConfig::LIBZIP
+    opencv_core opencv_imgproc)
+if(TARGET imp_driver_file)
+  list(APPEND cli_sources avi_recovery_test.cpp)
+  list(APPEND cli_libs imp_driver_file opencv_videoio)
+endif()
+imp_test(cli_test SOURCES ${cli_sources} LIBS ${cli_libs}
+         RUNS imp imp_fmus conformance_fmu conformance_fixed_fmu conformance_nostatus_fmu)
+# The daemon and `imp ctl` against a real daemon (label threads).
+imp_test(daemon_test SOURCES daemon_test.cpp ctl_test.cpp LIBS imp_control imp_hal imp_core LABELS threads RUNS imp)
+
+# The study (issue 16), its tests named study.*: the study file, success conditions, the knob's
+# detents binding, the scripted participant and the oven on the sim rig; the statistics against
+# Tables 5.1-5.4 and tabulated studentized range values, the timeline reader, the report of a
+# synthetic study; end to end on the sim rig (`imp study simulate`, `imp replay`, a killed
+# session) and `imp study` from the command line. The session's threads are a binary of their own.
+imp_test(study_test PREFIX "study."
+         SOURCES study_condition_test.cpp study_file_test.cpp detent_binding_test.cpp participant_script_test.cpp
+                 study_sim_test.cpp study_statistics_test.cpp study_report_test.cpp study_run_test.cpp study_cli_test.cpp
+         LIBS imp_study_plan imp_study_report imp_app imp_pipeline imp_sim imp_behavior imp_media imp_core
+              opencv_core opencv_imgcodecs Boost::headers
+         RUNS imp imp_fmus)
+imp_test(study_session_test PREFIX "study." SOURCES study_session_test.cpp LIBS imp_study imp_study_report imp_core opencv_videoio
+         LABELS threads)
+
 add_test(NAME systemd_units COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_units_check.sh ${PROJECT_SOURCE_DIR}
          $<TARGET_FILE:imp>)
 # The DeviceAllow check can fail: a planted unit with the directory form is refused.
@@ -80,68 +201,6 @@ add_test(NAME systemd_units_device_allow_planted
                  ${CMAKE_CURRENT_SOURCE_DIR}/systemd_planted/dri-directory.service)
 set_tests_properties(systemd_units_device_allow_planted PROPERTIES
                      PASS_REGULAR_EXPRESSION "DeviceAllow=/dev/dri is neither a char-/block- class nor a device node")
-if(TARGET imp_driver_gpiod)
-  imp_test(gpiod_driver_test SOURCES gpiod_driver_test.cpp gpiod_merge_test.cpp LIBS imp_driver_gpiod imp_core LABELS threads)
-endif()
-if(TARGET imp_driver_falcon)
-  imp_test(falcon_driver_test SOURCES falcon_driver_test.cpp falcon_reference_test.cpp LIBS imp_driver_falcon imp_core)
-endif()
-if(TARGET imp_driver_openhaptics)
-  # The fake libHD is loaded by path, as the real one would be, never linked.
-  add_library(fake_hd SHARED fake_libhd/fake_hd.cpp)
-  target_link_libraries(fake_hd PRIVATE Threads::Threads)
-  imp_test(openhaptics_driver_test SOURCES openhaptics_driver_test.cpp LIBS imp_driver_openhaptics imp_core ${CMAKE_DL_LIBS})
-  target_compile_definitions(openhaptics_driver_test PRIVATE IMP_FAKE_LIBHD="$<TARGET_FILE:fake_hd>")
-  add_dependencies(openhaptics_driver_test fake_hd)
-endif()
-if(TARGET imp_driver_evdev)
-  imp_test(evdev_driver_test SOURCES evdev_driver_test.cpp LIBS imp_driver_evdev imp_core)
-endif()
-if(TARGET imp_driver_hidapi)
-  imp_test(hidapi_driver_test SOURCES hidapi_driver_test.cpp LIBS imp_driver_hidapi imp_core)
-endif()
-imp_test(behavior_test SOURCES hot_mixer_fmu_test.cpp behavior_link_test.cpp
-         tcp_link_test.cpp oven_fmu_test.cpp model_crash_test.cpp
-         LIBS imp_behavior imp_core PkgConfig::LIBZIP LABELS threads sanitized)
-imp_fmu(faulty SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fmus/faulty.c DESCRIPTION ${CMAKE_CURRENT_SOURCE_DIR}/fmus/faulty.xml
-        TEST_ONLY)
-add_dependencies(behavior_test faulty_fmu)
-# The bad archives through the host and through `imp fmu` (which is why they are not in behavior_test:
-# that one builds without the imp binary, for the sanitized tier).
-imp_test(fmu_cli_test SOURCES fmu_cli_test.cpp fmu_errors_test.cpp LIBS imp_behavior imp_core PkgConfig::LIBZIP)
-add_dependencies(fmu_cli_test imp imp_fmus)
-if(TARGET imp_driver_v4l2 AND TARGET imp_driver_hidapi AND TARGET imp_driver_gpiod)
-  imp_test(devices_probe_test SOURCES devices_probe_test.cpp LIBS imp_driver_v4l2 imp_driver_hidapi imp_driver_gpiod imp_core)
-endif()
-if(TARGET imp_driver_v4l2)
-  imp_test(v4l2_driver_test SOURCES v4l2_driver_test.cpp fake_uvcvideo.cpp LIBS imp_driver_v4l2 imp_core opencv_core opencv_imgcodecs
-           LABELS threads sanitized)
-endif()
-if(TARGET imp_driver_egl)
-  imp_test(egl_driver_test SOURCES egl_headless_test.cpp LIBS imp_driver_egl PkgConfig::IMP_GLES)
-  # The displays: egl-kms against a fake KmsIo always; egl-window on Xvfb where the
-  # driver has X11 (the tests skip when Xvfb is not installed).
-  set(egl_display_sources egl_kms_test.cpp)
-  set(egl_display_libs imp_driver_egl imp_core)
-  if(TARGET PkgConfig::IMP_X11)
-    list(APPEND egl_display_sources egl_display_test.cpp x11_probe.cpp)
-    list(APPEND egl_display_libs PkgConfig::IMP_X11 PkgConfig::IMP_GLES imp_render)
-  endif()
-  imp_test(egl_display_test SOURCES ${egl_display_sources} LIBS ${egl_display_libs})
-endif()
-if(TARGET imp_driver_egl)
-  imp_test(compositor_test SOURCES compositor_test.cpp
-           LIBS imp_render imp_driver_egl imp_core opencv_core opencv_imgproc opencv_imgcodecs)
-endif()
-imp_test(frame_loop_test SOURCES frame_loop_test.cpp LIBS imp_app imp_pipeline imp_sim imp_behavior imp_core LABELS threads)
-# VHMR in the frame loop: the device erased on tracked frames, plain video when it would overrun.
-imp_test(vhmr_frame_loop_test SOURCES vhmr_frame_loop_test.cpp LIBS imp_app imp_pipeline imp_sim imp_ibr imp_sim_camera imp_core)
-# The AR guidance of `imp calibrate haptic`: the red ring on the asked-for corner.
-imp_test(calibration_guide_test SOURCES calibration_guide_test.cpp LIBS imp_app imp_pipeline imp_sim imp_core opencv_imgproc)
-add_dependencies(frame_loop_test faulty_fmu)
-imp_test(render_parts_test SOURCES render_parts_test.cpp LIBS imp_render_parts LABELS sanitized)
-imp_test(product_model_test SOURCES product_model_test.cpp LIBS imp_core LABELS sanitized)
-imp_test(sample_driver_test SOURCES sample_driver_test.cpp LIBS imp_driver_sample imp_core)
 
 # The layering of DESIGN.md, read off the #include lines; and the check itself, which
 # must fail on a planted violation and name its file and line.
@@ -188,121 +247,16 @@ endforeach()
 target_compile_definitions(conformance_fixed PRIVATE CONFORMANCE_FIXED_STEP)
 target_link_options(conformance_nostatus PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/fmus/nostatus.map)
 set_property(TARGET conformance_nostatus APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fmus/nostatus.map)
-imp_test(fmi_conformance_test SOURCES fmi_conformance_test.cpp LIBS imp_behavior imp_core PkgConfig::LIBZIP)
-add_dependencies(fmi_conformance_test imp conformance_fmu conformance_fixed_fmu conformance_nostatus_fmu)
 
-# The benchmark command lines on small inputs (the default tier) and on their full runs
-# (the long tier: `ctest --preset long`, about 5 minutes on a 2-core machine).
-imp_test(bench_cli_test SOURCES bench_cli_test.cpp LIBS imp_core)
-add_dependencies(bench_cli_test imp)
-imp_test(long_tier_test SOURCES long_tier_test.cpp LIBS imp_core LABELS long)
-add_dependencies(long_tier_test imp imp_fmus)
+# The benchmark command lines on their full runs (the long tier: `ctest --preset long`, about
+# 5 minutes on a 2-core machine; cli_test runs them on small inputs).
+imp_test(long_tier_test SOURCES long_tier_test.cpp LIBS imp_core LABELS long RUNS imp imp_fmus)
 # They run only with IMP_LONG_TIER set (the long preset): a plain `ctest` reports them skipped.
 set(long_skip_file ${CMAKE_CURRENT_BINARY_DIR}/long_tier_test_skip.cmake)
 file(WRITE ${long_skip_file} "if(long_tier_test_TESTS)\n  set_tests_properties(\${long_tier_test_TESTS} PROPERTIES SKIP_REGULAR_EXPRESSION \"\\\\[  SKIPPED \\\\]\")\nendif()\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${long_skip_file})
 
-# The run's contact sheet (runtime/pipeline).
-imp_test(contact_sheet_test SOURCES contact_sheet_test.cpp LIBS imp_pipeline)
-imp_test(session_desk_test SOURCES session_desk_test.cpp LIBS imp_pipeline)
-# Issue 17's bad inputs, each once: exit 2 naming the key, or the right result.
-imp_test(hostile_input_test SOURCES hostile_input_test.cpp)
-add_dependencies(hostile_input_test imp imp_fmus)
-imp_test(sample_series_test SOURCES sample_series_test.cpp LABELS sanitized)
-
-# Issue 14: the simulated visuo-haptic desk (the arm drawn from the shared sim arm, the
-# room, the device truth).
-imp_test(sim_haptic_desk_test SOURCES sim_haptic_desk_test.cpp
-         LIBS imp_sim_camera imp_sim_inputs imp_vhmr imp_vision imp_core opencv_core opencv_imgproc)
-
-# The image-based background (proxy, blend field, IBR subset, dataset, GLES renderer).
-imp_test(ibr_test SOURCES ibr_test.cpp scene_dataset_test.cpp
-         LIBS imp_ibr imp_core opencv_core opencv_imgproc opencv_imgcodecs)
-if(TARGET imp_driver_egl)
-  imp_test(ibr_render_test SOURCES ibr_render_test.cpp
-           LIBS imp_ibr imp_driver_egl imp_sim_camera imp_core opencv_core opencv_imgproc opencv_imgcodecs)
-endif()
-
-# The visuo-haptic masks (D, R, O, B, the hand's shift by S) on hand-made inputs.
-imp_test(vhmr_test SOURCES vhmr_test.cpp LIBS imp_vhmr imp_core opencv_core opencv_imgproc)
-imp_test(eye_pair_test SOURCES eye_pair_test.cpp LIBS imp_core Threads::Threads LABELS threads)
-# The bench's hand-on-handle misalignment from masks.
-imp_test(hand_alignment_test SOURCES hand_alignment_test.cpp LIBS imp_bench opencv_core opencv_imgproc)
-# bench soak's in-loop samples and their slope.
-imp_test(soak_samples_test SOURCES soak_samples_test.cpp LIBS imp_bench)
-if(TARGET imp_driver_egl)
-  # The compositor's VHMR passes on llvmpipe against the sim's true view without the device.
-  imp_test(vhmr_compositor_test SOURCES vhmr_compositor_test.cpp
-           LIBS imp_render imp_ibr imp_vhmr imp_driver_egl imp_sim_camera imp_core opencv_core opencv_imgproc
-                opencv_imgcodecs)
-endif()
-
-# `imp capture-scene`, live and headless from a recording.
-imp_test(capture_scene_cli_test SOURCES capture_scene_cli_test.cpp LIBS imp_ibr imp_sim_camera imp_core)
-add_dependencies(capture_scene_cli_test imp)
-imp_test(vhmr_bench_cli_test SOURCES vhmr_bench_cli_test.cpp LIBS imp_core)
-add_dependencies(vhmr_bench_cli_test imp)
-if(TARGET imp_driver_file)
-  imp_test(avi_recovery_test SOURCES avi_recovery_test.cpp LIBS imp_driver_file opencv_videoio opencv_imgproc)
-  add_dependencies(avi_recovery_test imp)
-endif()
-imp_test(full_disk_test SOURCES full_disk_test.cpp LIBS imp_ibr imp_core opencv_core)
-add_dependencies(full_disk_test imp)
-
-# The haptic loop (issue 13): the coupling against hand-computed cases, the clamp over
-# random commands, the ramp, the watchdog on a stalled tick, the allocation-free servo
-# tick, the scene/calibration/`haptics:` files naming their keys; the loop closed on the
-# simulated arm in lockstep (contact at the force limit, the HapticFrame and S); the
-# demo run and the bench from the command line.
-imp_test(haptics_test SOURCES haptics_coupling_test.cpp haptics_watchdog_test.cpp haptics_config_test.cpp
-         haptics_calibration_test.cpp haptics_force_gain_test.cpp
-         LIBS imp_haptics imp_core LABELS threads)
-# Issue 29: the force audit - what the sim arm was told on every path, against its rating.
-imp_test(haptics_force_audit_test SOURCES haptics_force_audit_test.cpp LIBS imp_haptics imp_sim_inputs imp_core)
-imp_test(haptics_servo_alloc_test SOURCES haptics_servo_alloc_test.cpp LIBS imp_haptics imp_core)
-imp_test(haptics_physics_test SOURCES haptics_physics_test.cpp LIBS imp_haptics imp_core)
-imp_test(haptics_timer_probe_test SOURCES haptics_timer_probe_test.cpp LIBS imp_haptics imp_core LABELS threads)
-imp_test(haptics_sim_test SOURCES haptics_sim_test.cpp LIBS imp_pipeline imp_haptics imp_sim_inputs imp_core
-         LABELS threads)
-imp_test(haptics_cli_test SOURCES haptics_cli_test.cpp LIBS imp_haptics imp_core)
-add_dependencies(haptics_cli_test imp)
 add_subdirectory(fuzz)
-imp_test(fuzz_findings_test SOURCES fuzz_findings_test.cpp LIBS imp_core imp_behavior imp_render_parts LABELS sanitized)
-imp_test(study_session_test PREFIX "study." SOURCES study_session_test.cpp LIBS imp_study imp_study_report imp_core opencv_videoio
-         LABELS threads)
-# Issue 16 end to end on the sim rig: imp study simulate, imp replay, a killed session.
-imp_test(study_run_test PREFIX "study." SOURCES study_run_test.cpp LIBS imp_core imp_media)
-add_dependencies(study_run_test imp imp_fmus)
-
-# Issue 16 parts 1-2: the study file, success conditions, the knob's detents binding, the
-# scripted participant; and the oven on the sim rig (the demo run, one planned task).
-imp_test(study_plan_test SOURCES study_condition_test.cpp study_file_test.cpp detent_binding_test.cpp
-         participant_script_test.cpp study_sim_test.cpp
-         LIBS imp_study_plan imp_app imp_pipeline imp_sim imp_behavior imp_core PREFIX study.)
-add_dependencies(study_plan_test imp_fmus)
-
-# The study report (issue 16 part 6): the statistics against Tables 5.1-5.4 and tabulated
-# studentized range values, the timeline reader, the report of a synthetic study, and
-# `imp study report` from the command line.
-imp_test(study_report_test PREFIX "study." SOURCES study_statistics_test.cpp study_report_test.cpp
-         LIBS imp_study_report imp_core opencv_core opencv_imgcodecs)
-target_link_libraries(study_report_test PRIVATE Boost::headers)
-imp_test(study_cli_test PREFIX "study." SOURCES study_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
-add_dependencies(study_cli_test imp)
-
-get_property(sanitized_targets GLOBAL PROPERTY IMP_SANITIZED_TARGETS)
-add_custom_target(sanitized_tier)
-add_dependencies(sanitized_tier ${sanitized_targets})
-
-# Session video (issue 27): the FFmpeg encoder, its thread, the reader, the presented-frame slot.
-imp_test(media_test SOURCES media_test.cpp LIBS imp_media imp_core opencv_imgproc LABELS threads)
-
-# `imp ctl` (issue 28): the request table and the client alone, then against a real daemon.
-imp_test(ctl_test SOURCES ctl_test.cpp LIBS imp_control imp_core LABELS threads)
-add_dependencies(ctl_test imp)
-# Raw recording in daemon sessions (issue 27): a session with --raw replayed by `imp replay`.
-imp_test(daemon_replay_test SOURCES daemon_replay_test.cpp LIBS imp_core)
-add_dependencies(daemon_replay_test imp)
 
 # The web console (issue 28): its HTTP surface, and the operator's and an observer's pages in
 # headless chromium (chromium-driver, python3-selenium); the screenshot is left in the build dir.
@@ -319,10 +273,25 @@ if(IMP_PYTHON3)
   set_tests_properties(console_http console_browser preview_keys PROPERTIES TIMEOUT 180)
   set_tests_properties(preview_keys PROPERTIES SKIP_RETURN_CODE 77)
 endif()
-imp_test(console_test SOURCES console_test.cpp LIBS imp_console imp_core opencv_core opencv_imgcodecs LABELS threads)
+
+get_property(sanitized_targets GLOBAL PROPERTY IMP_SANITIZED_TARGETS)
+add_custom_target(sanitized_tier)
+add_dependencies(sanitized_tier ${sanitized_targets})
+foreach(t ${sanitized_targets})
+  get_property(runs TARGET ${t} PROPERTY IMP_TEST_RUNS)
+  if(runs)
+    add_dependencies(sanitized_tier ${runs})
+  endif()
+endforeach()
 
 # The TSan tier (`ctest --preset tsan`, label threads) needs only the threaded parts' tests
 # (and what they start, the imp binary): tsan_tier builds exactly them, a third of the tree.
 get_property(threads_targets GLOBAL PROPERTY IMP_THREADS_TARGETS)
 add_custom_target(tsan_tier)
 add_dependencies(tsan_tier ${threads_targets})
+foreach(t ${threads_targets})
+  get_property(runs TARGET ${t} PROPERTY IMP_TEST_RUNS)
+  if(runs)
+    add_dependencies(tsan_tier ${runs})
+  endif()
+endforeach()

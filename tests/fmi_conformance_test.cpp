@@ -30,7 +30,7 @@ using imp::test::runImp;
 namespace {
 
 std::string fmuPath(const std::string& id) { return std::string(IMP_BINARY_DIR) + "/fmus/" + id + ".fmu"; }
-const std::string kFmu = fmuPath("conformance");
+const std::string kConformanceFmu = fmuPath("conformance");
 
 // One CSV record, quotes as RFC 4180 writes them.
 std::vector<std::string> csvRecord(const std::string& line) {
@@ -97,7 +97,7 @@ class FmiConformance : public ::testing::Test {
     std::string messages;
     Csv csv;
   };
-  Run run(const std::string& args, const std::string& fmu = kFmu) {
+  Run run(const std::string& args, const std::string& fmu = kConformanceFmu) {
     const std::string out = (dir_ / "out.csv").string();
     fs::remove(out);
     auto r = runImp("fmu run " + fmu + " " + args + " --output " + out);
@@ -108,7 +108,7 @@ class FmiConformance : public ::testing::Test {
   }
 
   // `imp fmu run ARGS` refused with `code`, saying `why`, before a row is written.
-  void expectRefused(const std::string& args, const std::string& why, int code = 2, const std::string& fmu = kFmu) {
+  void expectRefused(const std::string& args, const std::string& why, int code = 2, const std::string& fmu = kConformanceFmu) {
     auto r = run(args, fmu);
     EXPECT_EQ(r.exitCode, code) << args << "\n" << r.messages;
     EXPECT_NE(r.messages.find(why), std::string::npos) << args << "\n" << r.messages;
@@ -169,7 +169,7 @@ TEST_F(FmiConformance, ADiscardFromAnFmuWithoutStatusFunctionsIsReportedWithoutG
 }
 
 imp::Result<BehaviorConfig> behaviorConfig(const std::string& extra) {
-  auto node = imp::config::parseYaml("behavior:\n  fmu: " + kFmu + "\n  step: 0.01\n  events:\n" + extra,
+  auto node = imp::config::parseYaml("behavior:\n  fmu: " + kConformanceFmu + "\n  step: 0.01\n  events:\n" + extra,
                                      "test:conformance.yaml");
   if (!node) return std::unexpected(node.error());
   return parseBehaviorConfig(**node->at("behavior"));
@@ -216,7 +216,7 @@ TEST_F(FmiConformance, InTheRuntimeADiscardMarksTheModelStoppedWithTheReasonNotF
 std::unique_ptr<FmuSimulation> openWith(const std::vector<std::pair<std::string, std::string>>& texts) {
   FmuOptions o;
   o.initialTexts = texts;
-  auto sim = FmuSimulation::open(kFmu, o);
+  auto sim = FmuSimulation::open(kConformanceFmu, o);
   EXPECT_TRUE(sim) << (sim ? "" : sim.error().message);
   return sim ? std::move(*sim) : nullptr;
 }
@@ -344,7 +344,7 @@ TEST_F(FmiConformance, AFixedStepFmuOffTheGridIsRefusedBeforeItRuns) {
 TEST_F(FmiConformance, TheHostNeverStepsPastTheStopTimeItGaveTheFmu) {
   FmuOptions o;
   o.stopTime = 0.25;
-  auto sim = FmuSimulation::open(kFmu, o);
+  auto sim = FmuSimulation::open(kConformanceFmu, o);
   ASSERT_TRUE(sim) << sim.error().message;
   ASSERT_TRUE((*sim)->step(0.1));
   ASSERT_TRUE((*sim)->step(0.1));
@@ -381,7 +381,7 @@ TEST_F(FmiConformance, AResourceFolderWithPercentSpaceAndHashReachesTheFmu) {
     const char* old = std::getenv("TMPDIR");
     const std::optional<std::string> saved = old ? std::optional<std::string>(old) : std::nullopt;
     ::setenv("TMPDIR", tmp.c_str(), 1);
-    auto archive = FmuArchive::open(kFmu);
+    auto archive = FmuArchive::open(kConformanceFmu);
     if (saved) ::setenv("TMPDIR", saved->c_str(), 1);
     else ::unsetenv("TMPDIR");
     ASSERT_TRUE(archive) << archive.error().message;
@@ -396,7 +396,7 @@ TEST_F(FmiConformance, AResourceFolderWithPercentSpaceAndHashReachesTheFmu) {
     EXPECT_EQ(*text, "hello from resources");
   }
   EXPECT_TRUE(fs::is_empty(tmp)) << "the unpack folder is removed";
-  auto r = runImpWithTmp(tmp, "fmu run " + kFmu + " --stop-time 0.1 --step 0.1");
+  auto r = runImpWithTmp(tmp, "fmu run " + kConformanceFmu + " --stop-time 0.1 --step 0.1");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const Csv csv = parseCsv(r.output);
   ASSERT_EQ(csv.rows.size(), 2u) << r.output;
@@ -497,7 +497,7 @@ TEST_F(FmiConformance, NonFiniteOrNonPositiveTimesAreUsageErrorsNamingTheOption)
 TEST_F(FmiConformance, OutputDashIsStandardOutput) {
   const fs::path dash = fs::current_path() / "-";
   ASSERT_FALSE(fs::exists(dash));
-  auto r = runImp("fmu run " + kFmu + " --stop-time 0.2 --step 0.1 --output -");
+  auto r = runImp("fmu run " + kConformanceFmu + " --stop-time 0.2 --step 0.1 --output -");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_FALSE(fs::exists(dash)) << "no file named '-'";
   const Csv csv = parseCsv(r.output);
