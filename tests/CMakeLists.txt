@@ -30,6 +30,8 @@ imp_pch_target(imp_test_pch HEADERS ${IMP_PCH_COMMON_HEADERS} <gtest/gtest.h>
 function(imp_test name)
   cmake_parse_arguments(T "" "PREFIX" "SOURCES;LIBS;LABELS;RUNS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
+  # Eight files to a unit, not the libraries' sixteen: an edited test recompiles its batch.
+  set_target_properties(${name} PROPERTIES UNITY_BUILD_BATCH_SIZE 8)
   target_link_libraries(${name} PRIVATE GTest::gtest_main ${T_LIBS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE ${IMP_TEST_OPTIONS})

@@ -14,7 +14,7 @@ namespace {
 
 constexpr int kHeight = 480, kMarginLeft = 90, kMarginRight = 30, kMarginTop = 56, kMarginBottom = 78;
 constexpr int kSlotWidth = 150, kMinPlotWidth = 420;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kNoSample = std::numeric_limits<double>::quiet_NaN();
 
 const cv::Scalar kInk(40, 40, 40), kGrid(225, 225, 225), kBox(235, 200, 150), kBoxEdge(150, 90, 30),
     kMedian(20, 20, 180), kMean(30, 140, 30), kOutlier(60, 60, 200);
@@ -115,7 +115,7 @@ void drawBox(cv::Mat& img, const Frame& f, int centre, const BoxGroup& g) {
 }  // namespace
 
 BoxStats boxStats(std::vector<double> samples) {
-  if (samples.empty()) return {kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, {}};
+  if (samples.empty()) return {kNoSample, kNoSample, kNoSample, kNoSample, kNoSample, kNoSample, {}};
   std::sort(samples.begin(), samples.end());
   BoxStats s{quantileOfSorted(samples, 0.25), quantileOfSorted(samples, 0.5), quantileOfSorted(samples, 0.75), 0, 0, 0, {}};
   const double reach = 1.5 * (s.q3 - s.q1);
