@@ -43,7 +43,7 @@ target_link_libraries(imp_color_calibration PUBLIC imp_hal imp_core imp_vision P
 # (bench/composition.hpp).
 add_library(imp_bench STATIC bench/plot.cpp bench/pose_bound.cpp bench/tracking_bench.cpp bench/hand_alignment.cpp
             bench/detect_bench.cpp bench/vision_bench.cpp bench/vhmr_bench.cpp bench/pipeline_bench.cpp
-            bench/soak_bench.cpp bench/soak_samples.cpp bench/soak_session.cpp bench/haptics_bench.cpp bench/video_bench.cpp bench/video_bench_run.cpp)
+            bench/soak_bench.cpp bench/soak_samples.cpp bench/soak_session.cpp bench/haptics_bench.cpp bench/timer_floor.cpp bench/video_bench.cpp bench/video_bench_run.cpp)
 target_link_libraries(imp_bench PUBLIC imp_hal imp_core imp_pipeline imp_haptics imp_media imp_study imp_control
                       PRIVATE imp_tracking imp_vision imp_interaction imp_ibr imp_vhmr imp_render opencv_core
                       opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d opencv_aruco)

@@ -82,9 +82,14 @@ TEST(HapticsCli, BenchHapticsPrintsEveryFigureAsJson) {
   for (const char* q : {"p50", "p99", "p999", "max"}) {
     EXPECT_GE((*j)["servo_wake_late_us"][q].get<double>(), 0) << q;
     EXPECT_GT((*j)["servo_tick_us"][q].get<double>(), 0) << q;
-    EXPECT_GT((*j)["timer_floor"]["period_us"][q].get<double>(), 0) << q;
+    EXPECT_GT((*j)["timer_floor"]["probe_alone"]["period_us"][q].get<double>(), 0) << q;
+    EXPECT_GT((*j)["timer_floor"]["servo_alone"]["period_us"][q].get<double>(), 0) << q;
   }
-  EXPECT_TRUE((*j)["timer_floor"]["jitter_us_p999"].is_number());
+  // Three phases of each, never together: each phase's p99.9 jitter, for the bare timer and the servo.
+  EXPECT_EQ((*j)["timer_floor"]["phases"].get<int>(), 3);
+  EXPECT_EQ((*j)["timer_floor"]["probe_alone"]["jitter_us_p999"]["each"].size(), 3u);
+  EXPECT_EQ((*j)["timer_floor"]["servo_alone"]["jitter_us_p999"]["each"].size(), 3u);
+  EXPECT_TRUE((*j)["timer_floor"]["servo_jitter_over_floor"].is_number());
   EXPECT_TRUE((*j)["timer_floor"]["rt_scheduling"].is_boolean());
   EXPECT_TRUE((*j)["penetration_into_virtual_objects_mm"].is_number());
   EXPECT_GT((*j)["physics_step_ms"]["p50"].get<double>(), 0);

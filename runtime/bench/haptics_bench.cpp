@@ -7,11 +7,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <random>
 #include <thread>
 
 #include "runtime/bench/plot.hpp"
+#include "runtime/bench/timer_floor.hpp"
 #include "runtime/core/json.hpp"
 #include "runtime/core/run_config.hpp"
 #include "runtime/core/yaml_loader.hpp"
@@ -86,53 +88,92 @@ struct RunResult {
   haptics::HapticStats haptics;
 };
 
-// The baseline of the servo's timing, measured in the same run: beside the haptic loop, a
-// bare thread at the servo's rate and priority that only sleeps to its deadlines
-// (haptics::TimerProbe). The machine is shared and its latency comes and goes; only a
-// floor taken over the same seconds, under the same load, tells the servo's own part.
-struct FloorProbe {
-  haptics::TimerProbe probe;
-  haptics::TimerProbeResult result;
-};
-
-// The frame loop prepared from `config` for `seconds` of camera frames, its haptic loop
-// built with the stall seams when `stalls` is given; the floor probe beside it.
-Result<RunResult> runLoop(pipeline::Rig& rig, pipeline::LoopOptions& options, double seconds, FloorProbe* floor) {
-  if (!options.haptics) return fail(ErrorCode::InvalidArgument, "bench haptics: the config runs no haptic loop (no `haptics:` or no haptic device)");
+// The frame loop prepared from `config` for `seconds` of camera frames; `eachFrame` (if set)
+// hears every frame done, as the progress line does.
+Result<pipeline::RunStats> runFrames(pipeline::Rig& rig, pipeline::LoopOptions& options, double seconds,
+                                     const std::function<void(std::uint64_t, std::uint64_t)>& eachFrame = {}) {
   const double fps = rig.camera->mode().fps > 0 ? rig.camera->mode().fps : 30;
   options.limits.frames = static_cast<std::uint64_t>(std::ceil(seconds * fps));
-  options.hooks.progress = [seconds](std::uint64_t done, std::uint64_t total) {
+  options.hooks.progress = [seconds, eachFrame](std::uint64_t done, std::uint64_t total) {
+    if (eachFrame) eachFrame(done, total);
     if (done % 30 == 0 || done == total)
       std::fprintf(stderr, "\rimp bench haptics: %.0f/%.0f s%s", seconds * static_cast<double>(done) / static_cast<double>(total),
                    seconds, done == total ? "\n" : "");
   };
   pipeline::FrameLoop loop(rig, options);
-  if (floor != nullptr) {  // at the loop's own servo rate and real-time settings
-    const haptics::HapticLoop& haptic = *options.haptics;
-    floor->probe.start(haptic.servoHz(), haptic.config().realtime,
-                       static_cast<std::size_t>(seconds * haptic.servoHz() * 2) + 1000);
-  }
-  auto stats = loop.run();
-  if (floor != nullptr) floor->result = floor->probe.stop();
+  return loop.run();
+}
+
+// The frames with the haptic loop: its statistics.
+Result<RunResult> runLoop(pipeline::Rig& rig, pipeline::LoopOptions& options, double seconds) {
+  if (!options.haptics) return fail(ErrorCode::InvalidArgument, "bench haptics: the config runs no haptic loop (no `haptics:` or no haptic device)");
+  auto stats = runFrames(rig, options, seconds);
   if (!stats) return std::unexpected(stats.error());
   if (!stats->haptics) return fail(ErrorCode::Internal, "bench haptics: the run reported no haptic statistics");
   return RunResult{*stats, *stats->haptics};
 }
 
+// A probe phase of the timer floor (timer_floor.hpp): the same frames with a bare timer thread
+// in the haptic loop's place, at its servo rate and real-time settings, from the first frame
+// to the last.
+Status runProbePhase(pipeline::Rig& rig, pipeline::LoopOptions& options, double seconds, TimerFloorPhases& into) {
+  if (!options.haptics) return fail(ErrorCode::InvalidArgument, "bench haptics: the config runs no haptic loop (no `haptics:` or no haptic device)");
+  const double hz = options.haptics->servoHz();
+  const haptics::RealtimeSettings realtime = options.haptics->config().realtime;
+  options.haptics = nullptr;
+  haptics::TimerProbe probe;
+  haptics::TimerProbeResult measured;
+  auto frames = runFrames(rig, options, seconds, [&](std::uint64_t done, std::uint64_t total) {
+    if (done == 1) probe.start(hz, realtime, static_cast<std::size_t>(seconds * hz * 2) + 1000);
+    if (done == total) measured = probe.stop();
+  });
+  if (measured.periodsUs.empty()) measured = probe.stop();  // a run that ended early
+  if (!frames) return std::unexpected(frames.error());
+  into.probeUs.push_back(std::move(measured.periodsUs));
+  into.realtime = measured.realtime;
+  into.detail = measured.detail;
+  return {};
+}
+
+// One run of the config: with the haptic loop (built with the stall seams when `stalls` is
+// given), or - `probeInto` given - as a probe phase of the timer floor.
 Result<RunResult> runBeside(const Composition& c, const ParamNode& config, const std::string& out, double seconds,
-                            StallInjector* stalls, FloorProbe* floor = nullptr) {
+                            StallInjector* stalls, TimerFloorPhases* probeInto = nullptr) {
   Result<RunResult> result = fail(ErrorCode::Internal, "bench haptics: the run was not prepared");
   auto run = c.withRun(config, out, [&](pipeline::Rig& rig, pipeline::LoopOptions& options) -> Status {
+    if (probeInto != nullptr) {
+      if (auto s = runProbePhase(rig, options, seconds, *probeInto); !s) return s;
+      result = RunResult{};
+      return {};
+    }
     if (stalls != nullptr) {  // the same loop, with the seams
       auto loop = pipeline::makeHapticLoop(config, rig, stalls->seams());
       if (!loop) return std::unexpected(loop.error());
       options.haptics = std::move(*loop);
     }
-    result = runLoop(rig, options, seconds, floor);
+    result = runLoop(rig, options, seconds);
     return {};
   });
   if (!run) return std::unexpected(run.error());
   return result;
+}
+
+// The timer floor's phases (timer_floor.hpp): 3 of each, a sixth of the run's seconds each
+// (1 to 5 s).
+Result<TimerFloorPhases> floorPhases(const Composition& c, const ParamNode& config, const HapticsBenchOptions& args) {
+  const double seconds = std::clamp(args.durationS / 6, 1.0, 5.0);
+  FloorPhaseRunners run;
+  run.probe = [&](TimerFloorPhases& into) -> Status {
+    auto r = runBeside(c, config, args.out, seconds, nullptr, &into);
+    return r ? Status{} : std::unexpected(r.error());
+  };
+  run.servo = [&](TimerFloorPhases& into) -> Status {
+    auto r = runBeside(c, config, args.out, seconds, nullptr);
+    if (!r) return std::unexpected(r.error());
+    into.servoUs.push_back(r->haptics.servoPeriodUs);
+    return {};
+  };
+  return alternateFloorPhases(3, run);
 }
 
 // Per injected stall: from the watchdog's onset of it (when the stalled tick began) to
@@ -168,22 +209,8 @@ Json quantilesJson(const std::vector<double>& samples) {
   return {{"p50", n(q.p50)}, {"p99", n(q.p99)}, {"p999", n(q.p999)}, {"max", n(q.max)}};
 }
 
-// The bare timer's periods beside the servo's: what the machine alone costs a thread at
-// that rate, and how much of the servo's jitter is its own.
-Json floorJson(const haptics::TimerProbeResult& floor, double nominalUs, double servoJitterUs) {
-  auto n = [](double x) { return json::significant(x, 4); };
-  if (floor.periodsUs.empty()) return nullptr;
-  const double jitter = haptics::deviationQuantile(floor.periodsUs, nominalUs, 0.999);
-  Json j = {{"period_us", quantilesJson(floor.periodsUs)},
-            {"jitter_us_p999", n(jitter)},
-            {"rt_scheduling", floor.realtime},
-            {"servo_jitter_over_floor", jitter > 0 ? n(servoJitterUs / jitter) : Json(nullptr)}};
-  if (!floor.detail.empty()) j["rt_detail"] = floor.detail;
-  return j;
-}
-
 Json figures(const RunResult& main, const RunResult& stalled, const Json& stalls, double seconds,
-             const HapticCalibrationScore& calibration, const haptics::TimerProbeResult& floor) {
+             const HapticCalibrationScore& calibration, const TimerFloorPhases& floor) {
   const haptics::HapticStats& h = main.haptics;
   const haptics::Quantiles step = haptics::quantiles(h.physicsStepMs);
   const double nominalUs = 1e6 / h.servoHz;
@@ -197,8 +224,8 @@ Json figures(const RunResult& main, const RunResult& stalled, const Json& stalls
   // Where long periods come from: waking late (the scheduler) or a long tick (its work).
   j["servo_wake_late_us"] = quantilesJson(h.servoWakeLateUs);
   j["servo_tick_us"] = quantilesJson(h.servoTickUs);
-  // The baseline: a bare thread at the servo's rate and priority beside it, the same seconds.
-  j["timer_floor"] = floorJson(floor, nominalUs, j["servo_jitter_us_p999"].get<double>());
+  // The baseline: a bare thread at the servo's rate and priority in its place, phases alternating.
+  j["timer_floor"] = timerFloorJson(floor, nominalUs);
   j["physics_step_ms"] = {{"p50", n(step.p50)}, {"p99", n(step.p99)}};
   j["physics_hz"] = n(h.physicsMeasuredHz);
   // Counted by the device on what it was told, in both runs (null if it cannot see its output).
@@ -264,9 +291,13 @@ std::string table(const Json& j) {
   t += "  servo_wake_late_us    " + j["servo_wake_late_us"].dump() + "\n";
   t += "  servo_tick_us         " + j["servo_tick_us"].dump() + "\n";
   if (!j["timer_floor"].is_null())
-    t += "  timer floor (a bare thread beside the servo, same rate and priority): jitter_us_p999 " +
-         j["timer_floor"]["jitter_us_p999"].dump() + ", period_us " + j["timer_floor"]["period_us"].dump() +
-         "; servo/floor " + j["timer_floor"]["servo_jitter_over_floor"].dump() + "\n";
+    t += "  timer floor (" + j["timer_floor"]["phases"].dump() +
+         " phases each, alternating: a bare thread at the servo's rate and priority in its place, then the servo):\n"
+         "    bare timer jitter_us_p999 " + j["timer_floor"]["probe_alone"]["jitter_us_p999"].dump() + ", period_us " +
+         j["timer_floor"]["probe_alone"]["period_us"].dump() + "\n    servo      jitter_us_p999 " +
+         j["timer_floor"]["servo_alone"]["jitter_us_p999"].dump() + ", period_us " +
+         j["timer_floor"]["servo_alone"]["period_us"].dump() + "\n    servo/floor " +
+         j["timer_floor"]["servo_jitter_over_floor"].dump() + "\n";
   t += "  physics_step_ms       " + j["physics_step_ms"].dump() + "  physics_hz " + j["physics_hz"].dump() +
        "  (target >= 500 Hz, p99 <= 1 ms)\n";
   t += "  force_limit_violations " + j["force_limit_violations"].dump() + "  (target 0)\n";
@@ -315,9 +346,10 @@ Status runHapticsBench(const HapticsBenchOptions& args, const Composition& c) {
   std::error_code ec;
   std::filesystem::create_directories(args.out, ec);
   if (ec) return fail(ErrorCode::Io, args.out + ": cannot create: " + ec.message());
-  FloorProbe floor;
-  auto main = runBeside(c, *config, args.out, args.durationS, nullptr, &floor);
+  auto main = runBeside(c, *config, args.out, args.durationS, nullptr);
   if (!main) return std::unexpected(main.error());
+  auto floor = floorPhases(c, *config, args);
+  if (!floor) return std::unexpected(floor.error());
   StallInjector injector;
   injector.wanted = std::clamp(args.stalls, 0, 64);
   const double stallSeconds = 1.5 + 0.7 * injector.wanted;
@@ -325,7 +357,7 @@ Status runHapticsBench(const HapticsBenchOptions& args, const Composition& c) {
   if (!stalled) return std::unexpected(stalled.error());
   auto calibration = c.scoreHapticCalibration(args.out);
   if (!calibration) return std::unexpected(calibration.error());
-  Json j = figures(*main, *stalled, stallLatencies(stalled->haptics, injector), args.durationS, *calibration, floor.result);
+  Json j = figures(*main, *stalled, stallLatencies(stalled->haptics, injector), args.durationS, *calibration, *floor);
   auto repeats = repeatedFigures(c, *config, args, *main);
   if (!repeats) return std::unexpected(repeats.error());
   j["repeats"] = *repeats;
