@@ -107,10 +107,10 @@ set(unit_sources sim_switch_test.cpp sim_encoder_test.cpp sim_haptic_test.cpp nu
     sim_camera_test.cpp record_replay_test.cpp tracking_test.cpp tracking_bench_test.cpp pose_filter_test.cpp
     calibration_test.cpp vision_test.cpp interaction_test.cpp hand_sim_test.cpp contact_sheet_test.cpp
     session_desk_test.cpp sim_haptic_desk_test.cpp ibr_test.cpp scene_dataset_test.cpp vhmr_test.cpp
-    hand_alignment_test.cpp soak_samples_test.cpp timer_floor_test.cpp haptics_force_audit_test.cpp haptics_servo_alloc_test.cpp
+    hand_alignment_test.cpp soak_samples_test.cpp timer_floor_test.cpp fault_rows_test.cpp haptics_force_audit_test.cpp haptics_servo_alloc_test.cpp
     haptics_physics_test.cpp sample_driver_test.cpp)
 set(unit_libs imp_sim_inputs imp_sim_camera imp_tracking imp_pipeline imp_bench imp_calibration_tools imp_vision
-    imp_interaction imp_color_calibration imp_ibr imp_vhmr imp_haptics imp_driver_sample imp_core
+    imp_interaction imp_color_calibration imp_ibr imp_vhmr imp_haptics imp_faults imp_driver_sample imp_core
     opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads ${CMAKE_DL_LIBS})
 foreach(driver falcon evdev hidapi)
   if(TARGET imp_driver_${driver})

@@ -242,6 +242,7 @@ Result<SimPeerStats> SimPeer::run() {
     if (!served) return std::unexpected(served.error());
     if (!expired()) log_->info("sim-peer: disconnected; reconnecting");
   }
+  stats_.lastEventSeq = static_cast<std::uint64_t>(lastSeq_);
   return stats_;
 }
 

@@ -23,6 +23,9 @@ struct SimPeerOptions {
 
 struct SimPeerStats {
   std::uint64_t steps = 0, eventFrames = 0, stateFrames = 0, connections = 0;
+  // The sequence number of the last event the peer applied (0: none, or the wire carries none -
+  // raw frames without `seq_element`): what it received, counted on its side of the socket.
+  std::uint64_t lastEventSeq = 0;
 };
 
 // Runs until `stop`, `duration` or a fatal error (FMU failure, bad mapping).

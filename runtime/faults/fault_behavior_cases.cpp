@@ -5,6 +5,7 @@
 #include <netinet/in.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <thread>
@@ -81,12 +82,19 @@ FaultRow tcpPeerRestart(const FaultParts& parts, const ParamNode& base) {
   if (auto s = setYaml(config, {"prototype", "behavior", "kind"}, "tcp"); !s) return {.name = row.name, .detail = s.error().message};
   if (auto s = setYaml(config, {"prototype", "behavior", "tcp", "port"}, std::to_string(port)); !s)
     return {.name = row.name, .detail = s.error().message};
+  // Each frame carries the last event's sequence number, so the peer counts what reached it.
+  if (auto s = setYaml(config, {"prototype", "behavior", "tcp", "seq_element"}, "true"); !s)
+    return {.name = row.name, .detail = s.error().message};
   auto section = config.atPath({"prototype", "behavior"});
   auto link = section ? behavior::parseBehaviorConfig(**section) : Result<behavior::BehaviorConfig>(std::unexpected(section.error()));
   if (!link) return {.name = row.name, .detail = link.error().message};
 
   std::atomic<bool> stopFirst{false}, stopSecond{false};
-  std::thread first([&] { (void)behavior::runSimPeer(*link, {}, stopFirst); }), second;
+  std::uint64_t peerSeq[2] = {0, 0};  // the last event each peer applied, on its side of the socket
+  auto peer = [&](std::atomic<bool>& stop, std::uint64_t& seq) {
+    if (auto st = behavior::runSimPeer(*link, {}, stop)) seq = st->lastEventSeq;
+  };
+  std::thread first([&] { peer(stopFirst, peerSeq[0]); }), second;
   TimestampNs restartedAt = 0;
   double reconnectMs = -1;
   LoopPlan plan;
@@ -96,7 +104,7 @@ FaultRow tcpPeerRestart(const FaultParts& parts, const ParamNode& base) {
     if (f.timeS >= kKillS && !stopFirst) stopFirst = true;
     if (f.timeS >= kRestartS && !second.joinable()) {
       restartedAt = monotonicNowNs();
-      second = std::thread([&] { (void)behavior::runSimPeer(*link, {}, stopSecond); });
+      second = std::thread([&] { peer(stopSecond, peerSeq[1]); });
     }
     if (restartedAt != 0 && reconnectMs < 0 && model && model->stats().connections >= 2) reconnectMs = msSince(restartedAt);
     return true;
@@ -106,13 +114,17 @@ FaultRow tcpPeerRestart(const FaultParts& parts, const ParamNode& base) {
   first.join();
   if (second.joinable()) second.join();
   if (!o.error.empty()) return {.name = row.name, .detail = "the run failed: " + o.error};
-  row.recovered = reconnectMs >= 0 && o.behavior.eventsLost == 0 && o.behavior.eventsDelivered == o.behavior.eventsSent;
+  // Delivered means received: the restarted peer applied the last event the loop sent.
+  const std::uint64_t peerSeen = std::max(peerSeq[0], peerSeq[1]);
+  row.recovered = reconnectMs >= 0 && o.behavior.eventsLost == 0 && o.behavior.eventsSent > 0 &&
+                  peerSeen == o.behavior.eventsSent;
   row.recoveryMs = reconnectMs >= 0 ? reconnectMs : 0;
   row.clock = "wall";
   row.eventsLost = o.eventsLost();
   row.detail = "peer killed at 2.8 s, started again at 3.6 s: " + std::to_string(o.behavior.connections) +
                " connections, " + std::to_string(o.behavior.eventsSent) + " events sent, " +
-               std::to_string(o.behavior.eventsDelivered) + " delivered to the model";
+               std::to_string(o.behavior.eventsDelivered) + " written to the socket, the peer applied events up to #" +
+               std::to_string(peerSeen);
   return row;
 }
 

@@ -23,9 +23,11 @@ bool failedRun(FaultRow& row, const LoopOutcome& o) {
   return true;
 }
 
+// The row with its fault written into `config`; a fault that could not be written fails the row
+// (`detail` says why), and the row must not run: unfaulted, the run would pass it.
 FaultRow prepared(const char* name, ParamNode& config, const std::vector<std::string>& path, const std::string& yaml) {
   FaultRow row{.name = name};
-  if (auto s = setYaml(config, path, yaml); !s) row.detail = s.error().message;
+  if (auto s = setYaml(config, path, yaml); !s) row.detail = "the fault was not set: " + s.error().message;
   return row;
 }
 
@@ -42,10 +44,12 @@ FaultRow cameraUnplugReplug(const FaultParts& parts, const ParamNode& base) {
   ParamNode config = base;
   FaultRow row = prepared("camera_unplug_replug", config, {"rig", "devices", "camera", "faults"},
                           "{disconnect_at: 2.0, reconnect_at: 2.5}");
+  if (!row.detail.empty()) return row;
   const LoopOutcome o = runFaultLoop(parts, config, {});
   if (failedRun(row, o)) return row;
   const double back = firstTrackedAfter(o, kReplug);
-  row.recovered = back >= 0 && o.stats.frames == 200;
+  // Recovered from an unplug that happened: acquires failed while it was out.
+  row.recovered = o.stats.cameraErrors > 0 && back >= 0 && o.stats.frames == 200;
   row.recoveryMs = back >= 0 ? (back - kReplug) * 1e3 : 0;
   row.eventsLost = o.eventsLost();
   row.detail = fmt("unplugged at %.1f s, back at %.1f s: ", kUnplug, kReplug) + std::to_string(o.stats.cameraErrors) +
@@ -59,6 +63,7 @@ FaultRow oneEyeLost(const FaultParts& parts, const ParamNode& base) {
   ParamNode config = base;
   FaultRow row = prepared("one_eye_lost", config, {"rig", "devices", "camera", "faults"},
                           "{disconnect_at: 2.0, drop_eye: right}");
+  if (!row.detail.empty()) return row;
   const LoopOutcome o = runFaultLoop(parts, config, {});
   if (failedRun(row, o)) return row;
   const double end = o.frames.empty() ? 0 : o.frames.back().timeS + 1;
@@ -86,6 +91,7 @@ FaultRow markerLost(const FaultParts& parts, const ParamNode& base) {
                           " {t: 2.6, position: [0, -0.38, 0.5], look_at: [3.0, -0.38, 0.5]},"
                           " {t: 2.62, position: [0, -0.38, 0.5], look_at: [0, 0.05, 0.08]},"
                           " {t: 9.0, position: [0, -0.38, 0.5], look_at: [0, 0.05, 0.08]}]");
+  if (!row.detail.empty()) return row;
   const LoopOutcome o = runFaultLoop(parts, config, {});
   if (failedRun(row, o)) return row;
   std::uint64_t lost = 0, held = 0;
@@ -103,7 +109,8 @@ FaultRow markerLost(const FaultParts& parts, const ParamNode& base) {
 FaultRow switchBounce(const FaultParts& parts, const ParamNode& base) {
   ParamNode config = base;
   FaultRow row = prepared("switch_bounce", config, {"rig", "devices", "switch", "faults"},
-                          "{bounce: {count: 4, interval_ms: 0.5}}");  // 4 ms of bounce, inside the 5 ms debounce
+                          "{bounce: {count: 4, interval_ms: 0.5}}");
+  if (!row.detail.empty()) return row;  // 4 ms of bounce, inside the 5 ms debounce
   const ParamNode* presses = nullptr;
   if (auto p = config.atPath({"scenario", "switch", "presses"})) presses = *p;
   const std::uint64_t scripted = presses ? 2 * presses->size() : 0;  // the injection plan: a close and an open each
