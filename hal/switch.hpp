@@ -1,6 +1,7 @@
 #pragma once
 // The glove's fingertip micro-switch: debounced, timestamped press/release edges.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "hal/clock.hpp"
@@ -24,6 +25,9 @@ class Switch : public Device {
   // Appends every event since the last poll to `out`; returns how many (needs running).
   virtual Result<std::size_t> poll(std::vector<SwitchEvent>& out) = 0;
   virtual bool pressed() const = 0;
+  // Raw edges the debounce rule made no event of (hal/switch_debouncer.hpp), for a backend
+  // that sees raw edges; nullopt for one that does not. Read from the polling thread.
+  virtual std::optional<std::uint64_t> ignoredEdges() const { return std::nullopt; }
 };
 
 }  // namespace imp

@@ -18,8 +18,10 @@ class SwitchDebouncer {
   // Returns the event to publish for a raw level change, or nothing for bounce.
   std::optional<SwitchEvent> onRawEdge(TimestampNs t, bool pressed) {
     raw_ = pressed;
-    if (pressed == state_) return std::nullopt;
-    if (accepted_ && t - lastAccepted_ < intervalNs_) return std::nullopt;
+    if (pressed == state_ || (accepted_ && t - lastAccepted_ < intervalNs_)) {
+      ++ignored_;
+      return std::nullopt;
+    }
     state_ = pressed;
     accepted_ = true;
     lastAccepted_ = t;
@@ -35,6 +37,8 @@ class SwitchDebouncer {
   }
 
   bool pressed() const { return state_; }
+  // Raw edges that made no event: bounce within the interval, or a level already held.
+  std::uint64_t ignoredEdges() const { return ignored_; }
 
  private:
   TimestampNs intervalNs_;
@@ -43,6 +47,7 @@ class SwitchDebouncer {
   bool state_ = false;
   bool raw_ = false;
   std::uint64_t sequence_ = 0;
+  std::uint64_t ignored_ = 0;
 };
 
 }  // namespace imp

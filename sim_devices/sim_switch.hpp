@@ -61,6 +61,7 @@ class SimSwitch : public Switch {
   SwitchInfo info() const override { return SwitchInfo{config_.debounceNs}; }
   Result<std::size_t> poll(std::vector<SwitchEvent>& out) override;
   bool pressed() const override { return debouncer_.pressed(); }
+  std::optional<std::uint64_t> ignoredEdges() const override { return debouncer_.ignoredEdges(); }
 
  private:
   struct RawEdge {

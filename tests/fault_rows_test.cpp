@@ -52,5 +52,16 @@ TEST(FaultRows, CameraUnplugRecoversOnlyFromAnUnplugThatHappened) {
   EXPECT_NE(unfaulted.detail.find(" 0 failed acquires"), std::string::npos) << unfaulted.detail;
 }
 
+TEST(FaultRows, SwitchBounceRecoversOnlyWhenTheContactBounced) {
+  const ParamNode config = hotMixer();
+  const FaultRow faulted = switchBounce(simParts(), config);
+  EXPECT_TRUE(faulted.recovered) << faulted.detail;
+  const FaultRow unfaulted = switchBounce(simParts([](ParamNode& c) {
+    ASSERT_TRUE(setYaml(c, {"rig", "devices", "switch", "faults"}, "{}"));
+  }), config);
+  EXPECT_FALSE(unfaulted.recovered) << "the same edges with no bounce to filter: " << unfaulted.detail;
+  EXPECT_NE(unfaulted.detail.find(", 0 raw edges taken for bounce"), std::string::npos) << unfaulted.detail;
+}
+
 }  // namespace
 }  // namespace imp::faults

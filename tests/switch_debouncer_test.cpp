@@ -38,6 +38,18 @@ TEST(SwitchDebouncer, ZeroIntervalPassesEveryChange) {
   int events = 0;
   for (int i = 0; i < 6; ++i) events += d.onRawEdge(i * ms, i % 2 == 0) ? 1 : 0;
   EXPECT_EQ(events, 6);
+  EXPECT_EQ(d.ignoredEdges(), 0u);
+}
+
+// What bench faults' switch_bounce row checks its bounce by: the raw edges that made no event.
+TEST(SwitchDebouncer, CountsTheEdgesItTookForBounce) {
+  SwitchDebouncer d(5 * ms);
+  ASSERT_TRUE(d.onRawEdge(100 * ms, true));
+  EXPECT_FALSE(d.onRawEdge(101 * ms, false));  // bounce
+  EXPECT_FALSE(d.onRawEdge(102 * ms, true));   // the level it already holds
+  EXPECT_EQ(d.ignoredEdges(), 2u);
+  ASSERT_TRUE(d.onRawEdge(300 * ms, false));
+  EXPECT_EQ(d.ignoredEdges(), 2u);
 }
 
 }  // namespace

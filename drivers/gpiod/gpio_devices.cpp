@@ -56,6 +56,7 @@ class GpioSwitch final : public Switch {
   }
   SwitchInfo info() const override { return {debounceNs_}; }
   bool pressed() const override { return debouncer_.pressed(); }
+  std::optional<std::uint64_t> ignoredEdges() const override { return debouncer_.ignoredEdges(); }
 
   Result<std::size_t> poll(std::vector<SwitchEvent>& out) override {
     if (auto s = run_.take("poll", edges_); !s) return std::unexpected(s.error());

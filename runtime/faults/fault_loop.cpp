@@ -63,6 +63,7 @@ Status runPrepared(const LoopPlan& plan, pipeline::Rig& rig, pipeline::LoopOptio
   auto stats = loop.run();
   if (!stats) o.error = stats.error().message;
   else o.stats = *stats;
+  if (rig.glove) o.switchEdgesIgnored = rig.glove->ignoredEdges();
   if (options.behavior) {
     o.hasBehavior = true;
     o.health = options.behavior->health();

@@ -4,6 +4,7 @@
 // mode) kept for the row to judge.
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,7 @@ struct LoopOutcome {
   bool hasBehavior = false;
   behavior::Health health;
   behavior::BehaviorStats behavior;
+  std::optional<std::uint64_t> switchEdgesIgnored;  // the glove's debounce, as its backend counted it
   std::uint64_t eventsLost() const;  // user events the model side dropped (counted there)
 };
 

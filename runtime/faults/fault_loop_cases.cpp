@@ -116,12 +116,15 @@ FaultRow switchBounce(const FaultParts& parts, const ParamNode& base) {
   const std::uint64_t scripted = presses ? 2 * presses->size() : 0;  // the injection plan: a close and an open each
   const LoopOutcome o = runFaultLoop(parts, config, {});
   if (failedRun(row, o)) return row;
-  row.recovered = scripted > 0 && o.stats.switchEvents == scripted;
+  // The bounce happened - the debounce took edges for bounce - and none of it reached the loop.
+  const std::uint64_t ignored = o.switchEdgesIgnored.value_or(0);
+  row.recovered = scripted > 0 && o.stats.switchEvents == scripted && ignored > 0;
   row.eventsLost = o.stats.switchEvents < scripted ? scripted - o.stats.switchEvents : 0;
   row.eventsLost += o.eventsLost();
   row.detail = std::to_string(scripted / 2) + " presses, each edge bouncing 8 times in 4 ms: " +
                std::to_string(o.stats.switchEvents) + " switch edges reached the loop (" + std::to_string(scripted) +
-               " expected); the debounce is the only delay";
+               " expected), " + (o.switchEdgesIgnored ? std::to_string(ignored) : std::string("an uncounted number of")) +
+               " raw edges taken for bounce; the debounce is the only delay";
   row.clock = "none";
   return row;
 }
