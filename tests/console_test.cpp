@@ -16,6 +16,7 @@
 #include "runtime/console/live_view.hpp"
 #include "runtime/console/session_pages.hpp"
 #include "runtime/console/timeline_feed.hpp"
+#include "tests/scratch_dir.hpp"
 
 namespace imp::console {
 namespace {
@@ -23,12 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("imp_console_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path freshDir(const std::string& name) { return test::scratchDir("imp_console_" + name); }
 
 struct Eyes {
   std::vector<std::uint8_t> left, right;

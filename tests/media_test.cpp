@@ -19,6 +19,7 @@
 #include "runtime/media/encoder_thread.hpp"
 #include "runtime/media/stream_encoder.hpp"
 #include "runtime/media/video_reader.hpp"
+#include "tests/scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace imp;
@@ -26,12 +27,7 @@ using namespace imp::media;
 
 namespace {
 
-fs::path freshDir(const std::string& name) {
-  const auto dir = fs::temp_directory_path() / ("video_media_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path freshDir(const std::string& name) { return test::scratchDir("video_media_" + name); }
 
 // A desk-like picture that moves: a gradient, a few boxes, a circle sliding across, and
 // the frame's number as text - enough texture that a wrong frame shows in the PSNR.

@@ -20,18 +20,14 @@
 #include "runtime/media/video_reader.hpp"
 #include "runtime/study/session_video.hpp"
 #include "runtime/study/timeline_compare.hpp"
+#include "tests/scratch_dir.hpp"
 
 namespace imp::study {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string freshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("imp_study_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
-}
+std::string freshDir(const std::string& name) { return test::scratchDir("imp_study_" + name).string(); }
 
 std::vector<json::Json> readLines(const std::string& path) {
   std::ifstream in(path);

@@ -17,14 +17,14 @@
 #include "runtime/pipeline/haptic_to_vhmr.hpp"
 #include "sim_devices/eye_renderer.hpp"
 #include "test_config.hpp"
+#include "tests/scratch_dir.hpp"
 
 namespace imp::pipeline {
 namespace {
 
 // Five views of the room without the device, from the participant's side of the desk.
 std::string writeCapture(const ParamNode& config) {
-  const std::string dir = ::testing::TempDir() + "vhmr_loop_scene_" + std::to_string(::getpid());
-  std::filesystem::remove_all(dir);
+  const std::string dir = test::scratchDir("vhmr_loop_scene").string();
   auto calibration = calibration::readStereo(test::configPath("calibration/sim-stereo.yaml"));
   auto product = product::ProductModel::parse(config);
   auto proxy = ibr::ProxyMesh::load(test::configPath("scenes/haptic-desk-proxy.yaml"));
