@@ -173,6 +173,21 @@ TEST(HapticsCli, CalibrateHapticRecoversTheSimArmsTrueBasePose) {
   std::filesystem::remove_all(dir);
 }
 
+// A link planted as guide/ under --out-dir is refused, not followed: the snapshots would
+// land where it led (issue 30, hostile pass 4, case 23).
+TEST(HapticsCli, CalibrateHapticRefusesAFolderLinkAtGuide) {
+  const auto dir = std::filesystem::temp_directory_path() / ("imp_haptic_calib_link_" + std::to_string(::getpid()));
+  const auto outside = dir / "elsewhere";
+  std::filesystem::create_directories(outside);
+  std::filesystem::create_directory_symlink(outside, dir / "guide");
+  auto r = runImp("calibrate haptic --config " + std::string(IMP_TEST_CONFIG_DIR) + "/sim/haptic-calibration.yaml --out " +
+                  (dir / "haptic.yaml").string() + " --out-dir " + dir.string());
+  EXPECT_NE(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find((dir / "guide").string() + ": is a link"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::is_empty(outside));
+  std::filesystem::remove_all(dir);
+}
+
 // --no-guide: the console alone names the corners; no camera frame is taken.
 TEST(HapticsCli, CalibrateHapticWithoutTheHmdView) {
   const auto dir = std::filesystem::temp_directory_path() / ("imp_haptic_calib_console_" + std::to_string(::getpid()));

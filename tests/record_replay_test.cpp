@@ -148,6 +148,22 @@ TEST_F(RecordReplay, FramePathsOutsideTheRecordingOrMissingAreRefusedNamingTheLi
   std::filesystem::remove(outside);
 }
 
+// A link planted as left/ is refused, not followed: the frames would land outside the
+// recording (issue 30, hostile pass 4, case 28).
+TEST_F(RecordReplay, RecorderRefusesAFolderLinkAtLeft) {
+  auto sim = startedSim();
+  ASSERT_TRUE(sim);
+  const std::string outside = dir_ + "_elsewhere";
+  std::filesystem::create_directories(outside);
+  std::filesystem::create_directories(dir_);
+  std::filesystem::create_directory_symlink(outside, dir_ + "/left");
+  auto recorder = pipeline::Recorder::open(dir_, sim->calibration());
+  ASSERT_FALSE(recorder);
+  EXPECT_NE(recorder.error().message.find(dir_ + "/left: is a link"), std::string::npos) << recorder.error().message;
+  EXPECT_TRUE(std::filesystem::is_empty(outside));
+  std::filesystem::remove_all(outside);
+}
+
 // The glove's presses and the knob's turns come back in the frames they were read in:
 // what a replayed study session needs to press the same controls at the same moments.
 TEST_F(RecordReplay, InputsComeBackWithTheirFrames) {

@@ -354,6 +354,19 @@ class SmallStudyReport : public ::testing::Test {
   StudyReport report_;
 };
 
+// A link planted as plots/ under --out is refused, not followed: the PNGs would land where
+// it led (issue 30, hostile pass 4, case 18).
+TEST_F(SmallStudyReport, RefusesAFolderLinkAtPlots) {
+  const fs::path out = dir_ / "linked", outside = dir_ / "elsewhere";
+  fs::create_directories(out);
+  fs::create_directories(outside);
+  fs::create_directory_symlink(outside, out / "plots");
+  auto s = writeReport(report_, dir_.string(), out.string());
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find((out / "plots").string() + ": is a link"), std::string::npos) << s.error().message;
+  EXPECT_TRUE(fs::is_empty(outside));
+}
+
 TEST_F(SmallStudyReport, DescriptivesCsvHoldsTheSessionsFigures) {
   const Expected e = expectedOf(sessions_);
   int checked = 0;

@@ -10,6 +10,7 @@
 
 #include "hal/clock.hpp"
 #include "runtime/core/file_write.hpp"
+#include "runtime/core/out_path.hpp"
 #include "runtime/app/study_labels.hpp"
 #include "runtime/study/simulation_plan.hpp"
 
@@ -90,9 +91,8 @@ int simulate(const SimulateArgs& args) {
   const std::string studyDir = fs::absolute(args.out.empty() ? "studies/" + st->name : args.out).lexically_normal().string();
   if (fs::exists(studyDir + "/sessions"))
     return reportError({ErrorCode::InvalidArgument, studyDir + " already holds sessions: give --out another folder"}, kExitUsage);
-  std::error_code ec;
-  fs::create_directories(studyDir + "/sim", ec);
-  if (ec) return reportError({ErrorCode::Io, studyDir + "/sim: " + ec.message()}, kExitFailure);
+  // Not through a link planted as sim/ (issue 30, hostile pass 4, the same gap as case 18).
+  if (auto s = files::createFoldersNoFollow(studyDir, "sim"); !s) return reportError(s.error(), kExitFailure);
   auto all = study::planSimulation(*st, {.perGroup = args.perGroup, .raw = args.raw, .video = !args.noVideo}, studyDir);
   if (!all) return reportError(all.error(), exitCodeFor(all.error()));
   double simulated = 0;

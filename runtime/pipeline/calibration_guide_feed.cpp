@@ -6,6 +6,7 @@
 
 #include "runtime/core/image_mat.hpp"
 #include "runtime/core/image_write.hpp"
+#include "runtime/core/out_path.hpp"
 
 namespace imp::pipeline {
 namespace {
@@ -43,9 +44,11 @@ Result<std::unique_ptr<CalibrationGuideFeed>> CalibrationGuideFeed::open(Rig& ri
     return fail(s.error().code, s.error().message + " (calibrate haptic --no-guide works without the HMD view)");
   if (auto s = rig.display->start(); !s) return std::unexpected(s.error());
   if (!snapshotDir.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(snapshotDir, ec);
-    if (ec) return fail(ErrorCode::Io, snapshotDir + ": cannot create (" + ec.message() + ")");
+    // The snapshot folder itself (guide/ under --out-dir) is made without following a link
+    // planted there (issue 30, hostile pass 4, case 23); its parent is the folder that was named.
+    const std::filesystem::path dir = std::filesystem::path(snapshotDir).lexically_normal();
+    const std::string parent = dir.has_parent_path() ? dir.parent_path().string() : ".";
+    if (auto s = files::createFoldersNoFollow(parent, dir.filename().string()); !s) return std::unexpected(s.error());
   }
   CalibrationGuide guide(board, rig.camera->calibration(), *tracking, std::move(*detect));
   return std::unique_ptr<CalibrationGuideFeed>(

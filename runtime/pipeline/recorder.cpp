@@ -9,6 +9,7 @@
 #include "runtime/core/file_write.hpp"
 #include "runtime/core/image_mat.hpp"
 #include "runtime/core/image_write.hpp"
+#include "runtime/core/out_path.hpp"
 
 namespace imp::pipeline {
 
@@ -17,9 +18,10 @@ namespace {
 constexpr const char* kInputsHeader = "frame,device,timestamp_ns,pressed,delta,count,angle_rad,sequence";
 }  // namespace
 Result<Recorder> Recorder::open(const std::string& dir, const StereoCalibration& calibration) {
-  std::error_code ec;
-  for (const char* sub : {"left", "right"}) std::filesystem::create_directories(dir + "/" + sub, ec);
-  if (ec) return fail(ErrorCode::Io, dir + ": cannot create the recording directory: " + ec.message());
+  // left/ and right/ are made without following a link planted there: the frames would land
+  // outside the recording, which replay then refuses (issue 30, hostile pass 4, case 28).
+  for (const char* sub : {"left", "right"})
+    if (auto s = files::createFoldersNoFollow(dir, sub); !s) return std::unexpected(s.error());
   if (auto s = calibration::writeStereo(dir + "/calibration.yaml", calibration); !s) return std::unexpected(s.error());
   Recorder r;
   r.dir_ = dir;

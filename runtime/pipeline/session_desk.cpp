@@ -10,6 +10,7 @@
 #include "runtime/core/behavior_config.hpp"
 #include "runtime/core/config_files.hpp"
 #include "runtime/core/log.hpp"
+#include "runtime/core/out_path.hpp"
 #include "runtime/pipeline/run_stats.hpp"
 #include "runtime/study/session_start.hpp"
 
@@ -78,8 +79,9 @@ std::string SessionDesk::startPlain(const json::Json& request) {
 // With the lock held. `ending` says why it ended when not by stop-session.
 std::string SessionDesk::stopPlain(const std::string& ending) {
   const std::string dir = setup_.outDir + "/sessions";
+  // Not through a link planted as sessions/ (issue 30, hostile pass 4, the same gap as case 18).
+  if (auto s = files::createFoldersNoFollow(setup_.outDir, "sessions"); !s) return errorReply(s.error().message);
   std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
   json::Json summary = {{"session", session_},
                         {"duration_s", json::fixed(nsToSeconds(monotonicNowNs() - sessionStartNs_), 3)},
                         {"frames", counts_.frames - sessionStart_.frames},

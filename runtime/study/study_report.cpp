@@ -9,6 +9,7 @@
 #include <set>
 
 #include "runtime/core/file_write.hpp"
+#include "runtime/core/out_path.hpp"
 #include "runtime/study/box_plot.hpp"
 
 namespace imp::study {
@@ -202,9 +203,10 @@ Status writeReportPlots(const StudyReport& report, const std::string& outDir) {
 
 Status writeReport(const StudyReport& report, const std::string& studyDir, const std::string& outDir) {
   namespace fs = std::filesystem;
+  // plots/ is made without following a link planted there: the PNGs would land wherever it led
+  // (issue 30, hostile pass 4, case 18).
+  if (auto s = files::createFoldersNoFollow(outDir.empty() ? "." : outDir, "plots"); !s) return s;
   std::error_code ec;
-  fs::create_directories(fs::path(outDir) / "plots", ec);
-  if (ec) return fail(ErrorCode::Io, outDir + ": cannot create: " + ec.message());
   // The page links the videos and timelines where they are, relative when it can, so
   // that the study folder can be moved or served as a whole.
   const fs::path sessions = fs::weakly_canonical(fs::path(studyDir) / "sessions", ec);
