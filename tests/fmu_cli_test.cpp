@@ -87,6 +87,28 @@ TEST(FmuCli, BadFmuOrArgumentsExitTwoWithTheReason) {
   EXPECT_NE(late.output.find("below the resolution of the start time"), std::string::npos) << late.output;
 }
 
+// A refused run leaves the --output file it was given as it was: the table is put at the name
+// only once the run succeeded (issue 30, hostile pass 4, case 6: a typo in --set emptied it).
+TEST(FmuCli, RefusedRunLeavesTheOutputFileAlone) {
+  const auto csv = std::filesystem::temp_directory_path() / ("imp_fmu_keep_" + std::to_string(::getpid()) + ".csv");
+  std::ofstream(csv) << "a,b\n1,2\n";
+  auto r = runImp("fmu run " + kFmu + " --set nosuch=1 --output " + csv.string());
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  std::stringstream kept;
+  kept << std::ifstream(csv).rdbuf();
+  EXPECT_EQ(kept.str(), "a,b\n1,2\n");
+  std::size_t files = 0;  // and no temporary is left beside it
+  for (const auto& e : std::filesystem::directory_iterator(csv.parent_path()))
+    files += e.path().filename().string().find(csv.stem().string()) != std::string::npos;
+  EXPECT_EQ(files, 1u);
+  auto ok = runImp("fmu run " + kFmu + " --stop-time 0.2 --step 0.1 --output " + csv.string());
+  ASSERT_EQ(ok.exitCode, 0) << ok.output;
+  std::string header;
+  std::getline(std::ifstream(csv) >> std::ws, header);
+  EXPECT_EQ(header.rfind("time,", 0), 0u) << header;
+  std::filesystem::remove(csv);
+}
+
 }  // namespace
 
 namespace {

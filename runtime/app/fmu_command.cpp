@@ -84,10 +84,13 @@ int runCommand(const FmuArgs& args) {
   if (!options) return std::cerr << "imp fmu run: " << options.error().message << "\n", kExitUsage;
   // `--output -` is stdout, as for most tools; no file named "-".
   const bool toFile = !args.output.empty() && args.output != "-";
-  std::optional<files::NewFile> created;  // a new file of our own at the name (file_write.hpp)
+  // A new file of our own (file_write.hpp), put at the name only once the run succeeded: a
+  // refused run (a typo in --set) leaves earlier results as they were (issue 30, hostile
+  // pass 4, case 6).
+  std::optional<files::NewFile> created;
   std::ofstream file;
   if (toFile) {
-    auto made = files::NewFile::create(args.output);
+    auto made = files::NewFile::createUnplaced(args.output);
     if (!made) return reportError(made.error(), kExitFailure);
     created.emplace(std::move(*made));
     file.open(created->openPath());
@@ -101,6 +104,11 @@ int runCommand(const FmuArgs& args) {
     const auto code = summary.error().code;
     // A bad FMU, file or argument is a usage error; an FMU failing mid-run is a runtime one.
     return code == ErrorCode::Internal || code == ErrorCode::Io ? kExitFailure : kExitUsage;
+  }
+  if (toFile) {
+    file.close();
+    if (!file) return std::cerr << "imp fmu run: " << args.output << ": the write failed\n", kExitFailure;
+    if (auto placed = created->place(); !placed) return reportError(placed.error(), kExitFailure);
   }
   reportRun(*summary, args, toFile);
   return kExitOk;
