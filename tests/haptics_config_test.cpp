@@ -215,6 +215,12 @@ TEST_F(HapticsSection, BadSettingsNameTheKey) {
       {"  scene: scene.yaml\n  calibration: calibration.yaml\n  realtime: {priority: 99}\n", "haptics.realtime.priority: must be in 11..94"},
       {"  scene: scene.yaml\n  calibration: calibration.yaml\n  watchdog: {servo_stall_ms: 0}\n", "haptics.watchdog.servo_stall_ms: must be > 0"},
       {"  scene: scene.yaml\n  calibration: calibration.yaml\n  physics: 1\n", "haptics.physics: unknown key"},
+      // Issue 30, hostile pass 4, case 24: these were taken, so the watchdog never fired and the
+      // forces never came in.
+      {"  scene: scene.yaml\n  calibration: calibration.yaml\n  watchdog: {servo_stall_ms: 1e300}\n", "haptics.watchdog.servo_stall_ms: must be <= 100"},
+      {"  scene: scene.yaml\n  calibration: calibration.yaml\n  watchdog: {physics_stall_ms: 1e300}\n", "haptics.watchdog.physics_stall_ms: must be <= 100"},
+      {"  scene: scene.yaml\n  calibration: calibration.yaml\n  ramp_s: 1e300\n", "haptics.ramp_s: must be <= 10"},
+      {"  scene: scene.yaml\n  calibration: calibration.yaml\n  coupling: {orientation: {damping_ratio: 1e308}}\n", "haptics.coupling.orientation.damping_ratio: must be <= 2"},
       {"  calibration: calibration.yaml\n", "haptics: missing required key 'scene'"},
       {"  scene: absent.yaml\n  calibration: calibration.yaml\n", "haptics.scene: "},
   };

@@ -1,5 +1,7 @@
 #include "runtime/haptics/haptics_config.hpp"
 
+#include <cstdio>
+
 #include "hal/servo_rate.hpp"
 #include "runtime/core/config_files.hpp"
 
@@ -13,11 +15,22 @@ Result<double> positiveOr(const ParamNode& node, std::string_view key, double fa
   return v;
 }
 
+// An upper bound for a key positiveOr read: a typo such as 1e300 would otherwise be taken, and
+// a stall limit, a ramp or a damping that never takes effect turns the safety off with no word
+// (issue 30, hostile pass 4, case 24). `why` says what the bound keeps.
+Result<double> atMost(const ParamNode& node, std::string_view key, Result<double> v, double most, const char* why) {
+  if (!v || *v <= most) return v;
+  char bound[32];
+  std::snprintf(bound, sizeof bound, "%g", most);
+  return node.find(key)->error(std::string("must be <= ") + bound + " (" + why + ")");
+}
+
 Status parseOrientation(const ParamNode& node, CouplingGains& gains) {
   if (!node.isMap()) return node.error("expected a map {frequency_hz, damping_ratio}");
   if (auto s = node.checkKeys({"frequency_hz", "damping_ratio"}); !s) return s;
   auto hz = positiveOr(node, "frequency_hz", gains.orientationHz, true);
-  auto zeta = positiveOr(node, "damping_ratio", gains.orientationDampingRatio, true);
+  auto zeta = atMost(node, "damping_ratio", positiveOr(node, "damping_ratio", gains.orientationDampingRatio, true), 2,
+                     "1 is critical damping; more only slows the tool's turn");
   if (!hz) return std::unexpected(hz.error());
   if (!zeta) return std::unexpected(zeta.error());
   gains.orientationHz = *hz;
@@ -41,8 +54,10 @@ Status parseCoupling(const ParamNode& node, CouplingGains& gains) {
 Status parseWatchdog(const ParamNode& node, WatchdogSettings& w) {
   if (!node.isMap()) return node.error("expected a map {servo_stall_ms, physics_stall_ms}");
   if (auto s = node.checkKeys({"servo_stall_ms", "physics_stall_ms"}); !s) return s;
-  auto servo = positiveOr(node, "servo_stall_ms", w.servoStallMs);
-  auto physics = positiveOr(node, "physics_stall_ms", w.physicsStallMs);
+  auto servo = atMost(node, "servo_stall_ms", positiveOr(node, "servo_stall_ms", w.servoStallMs), 100,
+                      "a longer stall keeps the force on a stalled loop");
+  auto physics = atMost(node, "physics_stall_ms", positiveOr(node, "physics_stall_ms", w.physicsStallMs), 100,
+                        "a longer stall keeps the force on a stalled loop");
   if (!servo) return std::unexpected(servo.error());
   if (!physics) return std::unexpected(physics.error());
   w.servoStallMs = *servo;
@@ -77,7 +92,8 @@ Result<T> loadNamed(const ParamNode& section, std::string_view key, Load load) {
 Status parseRates(const ParamNode& section, HapticsConfig& c) {
   auto servo = readServoHz(section, "servo_hz", c.servoHz, true);
   auto physics = positiveOr(section, "physics_hz", c.physicsHz);
-  auto ramp = positiveOr(section, "ramp_s", c.rampS, true);
+  auto ramp = atMost(section, "ramp_s", positiveOr(section, "ramp_s", c.rampS, true), 10,
+                     "forces ramp in at the start and after a stall");
   auto history = positiveOr(section, "history_s", c.historyS);
   for (const auto* r : {&servo, &physics, &ramp, &history})
     if (!*r) return std::unexpected(r->error());
