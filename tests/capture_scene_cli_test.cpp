@@ -121,6 +121,26 @@ TEST_F(CaptureSceneCli, BadInputsAreNamed) {
   }
 }
 
+// The config's run.frames is checked as imp run checks it: -5 was clamped to 1 frame and the
+// capture exited 0 (issue 30, hostile pass 4, case 2).
+TEST_F(CaptureSceneCli, TheConfigsRunFramesIsCheckedAsImpRunChecksIt) {
+  std::ifstream in(config());
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string dir = fs::path(config()).parent_path().string() + "/";
+  for (std::size_t at = 0; (at = yaml.find("!include ", at)) != std::string::npos; at += 9) yaml.insert(at + 9, dir);
+  const std::size_t frames = yaml.find("frames: 285");
+  ASSERT_NE(frames, std::string::npos);
+  yaml.replace(frames, 11, "frames: -5");
+  const std::string bad = root_ + "/capture-neg.yaml";
+  std::ofstream(bad) << yaml;
+  const test::Outcome r = test::runImp("capture-scene --config " + bad + " --out " + root_ + "/neg");
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("capture-neg.yaml:12: run.frames: must be within [1, 1000000000]"), std::string::npos)
+      << r.output;
+}
+
 // Issue 30, hostile pass 3, case 19: links to files under --out were replaced, but a link
 // planted as OUT/images or OUT/preview (to a folder outside --out) was written through. Each
 // is refused before anything is written, as imp run's display refuses one (exit 2).

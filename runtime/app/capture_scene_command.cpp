@@ -14,6 +14,7 @@
 #include "runtime/app/bench_composition.hpp"
 #include "runtime/app/command.hpp"
 #include "runtime/app/rig_builder.hpp"
+#include "runtime/pipeline/run_section.hpp"
 #include "runtime/pipeline/scene_capture.hpp"
 #include "sim_devices/replay_camera.hpp"
 
@@ -54,10 +55,11 @@ Status openCamera(const CaptureArgs& args, const ParamNode& config, Opened& o) {
     if (!rig) return std::unexpected(rig.error());
     o.rig.emplace(std::move(*rig));
     o.camera = o.rig->camera.get();
-    const ParamNode* run = config.find("run");
-    auto frames = run != nullptr ? run->getOr<std::int64_t>("frames", 300) : Result<std::int64_t>(300);
-    if (!frames) return std::unexpected(frames.error());
-    o.frames = args.frames > 0 ? args.frames : static_cast<std::uint64_t>(std::max<std::int64_t>(1, *frames));
+    // run: is read by imp run's own check, not a looser one that clamped run.frames: -5 to 1
+    // (issue 30, hostile pass 4, case 2); left out, 300 frames, as a live camera never ends.
+    auto run = pipeline::parseRunSection(config);
+    if (!run) return std::unexpected(run.error());
+    o.frames = args.frames > 0 ? args.frames : (run->frames > 0 ? run->frames : 300);
   }
   return o.camera->start();
 }
