@@ -154,6 +154,23 @@ TEST_F(FmuErrors, WrongPlatformNamesWhatTheFmuHas) {
   EXPECT_NE(openError(notElf).find("notelf.fmu: cannot load binaries/linux64/hot_mixer.so"), std::string::npos);
 }
 
+// Two members of one name: the last one won in silence (issue 30, hostile pass 4, case 8).
+// libzip writes no such archive, so a second member's name is patched to the first's (same
+// length, in the local header and the central directory alike).
+TEST_F(FmuErrors, AMemberNamedTwiceIsRefused) {
+  const std::string xml = mixerXml();
+  const std::string p = makeZip("dup.fmu", {{"modelDescription.xml", xml},
+                                            {"zzzzzDescription.xml", xml},
+                                            {"binaries/linux64/hot_mixer.so", mixerSo()}});
+  std::string bytes = read(p);
+  for (std::size_t at = 0; (at = bytes.find("zzzzzDescription.xml", at)) != std::string::npos;) bytes.replace(at, 5, "model");
+  std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes;
+  auto fmu = FmuArchive::open(p);
+  ASSERT_FALSE(fmu);
+  EXPECT_NE(fmu.error().message.find("dup.fmu: member 'modelDescription.xml' is in the archive twice"), std::string::npos)
+      << fmu.error().message;
+}
+
 TEST_F(FmuErrors, BadModelDescriptionGivesFileAndLine) {
   const std::string so = (mixerXml(), mixerSo());
   struct Case {

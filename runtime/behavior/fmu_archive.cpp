@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <string_view>
 #include <vector>
 
 #include "runtime/core/file_write.hpp"
@@ -62,6 +63,23 @@ Result<std::string> readMember(zip_t* zip, zip_uint64_t index, const zip_stat_t&
   return data;
 }
 
+// Each member name once: with two modelDescription.xml the last one won in silence, so this
+// station could run another model than other tools show for the same file (issue 30, hostile
+// pass 4, case 8). Checked before anything is unpacked; names are compared as paths
+// ("a//b" is "a/b"); folder entries ("x/") are skipped, they unpack to nothing.
+Status checkNamesOnce(zip_t* zip, const std::string& fmuPath) {
+  std::set<std::string> seen;
+  const zip_int64_t count = zip_get_num_entries(zip, 0);
+  for (zip_int64_t i = 0; i < count; ++i) {
+    const char* name = zip_get_name(zip, static_cast<zip_uint64_t>(i), 0);
+    if (name == nullptr || *name == '\0' || std::string_view(name).back() == '/') continue;
+    if (!seen.insert(fs::path(name).lexically_normal().generic_string()).second)
+      return fail(ErrorCode::InvalidArgument, fmuPath + ": member '" + name +
+                                                  "' is in the archive twice: which one is meant is not known");
+  }
+  return {};
+}
+
 // RFC 3986 file URI: every byte but the unreserved ones and '/' percent-encoded, so a path
 // with '%', ' ' or '#' reaches the FMU as the same path.
 std::string fileUri(const std::string& absolutePath) {
@@ -98,6 +116,7 @@ Result<std::unique_ptr<FmuArchive>> FmuArchive::open(const std::string& fmuPath)
     return fail(ErrorCode::InvalidArgument, fmuPath + ": not a valid FMU zip archive (" + why + ")");
   }
 
+  if (auto s = checkNamesOnce(zip.get(), fmuPath); !s) return std::unexpected(s.error());
   std::unique_ptr<FmuArchive> fmu(new FmuArchive());
   fmu->fmuPath_ = fmuPath;
   fmu->label_ = label;
