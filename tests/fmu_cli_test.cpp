@@ -87,6 +87,18 @@ TEST(FmuCli, BadFmuOrArgumentsExitTwoWithTheReason) {
   EXPECT_NE(late.output.find("below the resolution of the start time"), std::string::npos) << late.output;
 }
 
+// A stop time before the start says where it came from: here the FMU's DefaultExperiment,
+// not a --stop-time that was never given (issue 30, hostile pass 4, case 5).
+TEST(FmuCli, StopTimeBeforeStartNamesWhereItCameFrom) {
+  auto r = runImp("fmu run " + kFmu + " --start-time 200");
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("hot_mixer.fmu: modelDescription.xml DefaultExperiment stopTime 10 is before the start time 200 "
+                          "(--start-time)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("--stop-time"), std::string::npos) << r.output;
+}
+
 // A refused run leaves the --output file it was given as it was: the table is put at the name
 // only once the run succeeded (issue 30, hostile pass 4, case 6: a typo in --set emptied it).
 TEST(FmuCli, RefusedRunLeavesTheOutputFileAlone) {

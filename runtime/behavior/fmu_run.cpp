@@ -225,6 +225,20 @@ Result<SetSpec> parseSetSpec(const std::string& text) {
   return spec;
 }
 
+namespace {
+
+// Where a time the run uses came from, for an error that names it: the option, the FMU's own
+// DefaultExperiment, or the built-in default. Blaming --stop-time when it was never given left
+// the user looking for an option (issue 30, hostile pass 4, case 5).
+std::string timeSource(const std::optional<double>& option, const std::optional<double>& fmu, const char* optionName,
+                       const char* attribute, const std::string& fmuPath) {
+  if (option) return optionName;
+  if (fmu) return fmuPath + ": modelDescription.xml DefaultExperiment " + attribute;
+  return std::string("the default ") + attribute + " (no " + optionName + ", none in the FMU)";
+}
+
+}  // namespace
+
 Result<RunSummary> runFmuToCsv(const std::string& fmuPath, const RunOptions& options, std::ostream& out) {
   if (auto s = checkTimes(options); !s) return std::unexpected(s.error());
   auto archive = FmuArchive::open(fmuPath);
@@ -239,8 +253,10 @@ Result<RunSummary> runFmuToCsv(const std::string& fmuPath, const RunOptions& opt
     return fail(ErrorCode::InvalidArgument, fmuPath + ": DefaultExperiment stepSize " + fmtNum(summary.stepSize) +
                                                 " is not > 0: give --step");
   if (summary.stopTime < summary.startTime)
-    return fail(ErrorCode::InvalidArgument, "--stop-time " + fmtNum(summary.stopTime) + " is before the start time " +
-                                                fmtNum(summary.startTime));
+    return fail(ErrorCode::InvalidArgument, timeSource(options.stopTime, de.stopTime, "--stop-time", "stopTime", fmuPath) +
+                                                " " + fmtNum(summary.stopTime) + " is before the start time " +
+                                                fmtNum(summary.startTime) + " (" +
+                                                timeSource(options.startTime, de.startTime, "--start-time", "startTime", fmuPath) + ")");
   auto grid = makeGrid(summary.startTime, summary.stopTime, summary.stepSize, md, fmuPath);
   if (!grid) return std::unexpected(grid.error());
 
