@@ -47,6 +47,23 @@ const char* fieldOfStatus(int status) {
   return status == 413 ? "body" : status == 404 || status == 405 ? "path" : "request";
 }
 
+// The byte ranges asked of a video of `size` bytes, put right before cpp-httplib 0.11 applies
+// them: it takes a start past the end as given and answers 206 with an underflowed
+// Content-Length (issue 30, hostile pass 4, case 16). A range that starts past the end is
+// dropped and a last byte past it is the end (RFC 9110 §14.1.2); false when none is left,
+// for a 416 (§14.4, §15.5.17). The Request is httplib's own non-const object, handed to the
+// handler as const; its ranges are what it applies to the reply, so they are edited there.
+bool satisfiableRanges(const httplib::Request& req, std::size_t size) {
+  auto& ranges = const_cast<httplib::Request&>(req).ranges;
+  if (ranges.empty()) return true;
+  std::erase_if(ranges, [size](const httplib::Range& r) {
+    return (r.first >= 0 && static_cast<std::size_t>(r.first) >= size) || (r.first < 0 && (r.second <= 0 || size == 0));
+  });
+  for (httplib::Range& r : ranges)
+    if (r.first >= 0 && r.second >= 0 && static_cast<std::size_t>(r.second) >= size) r.second = -1;
+  return !ranges.empty();
+}
+
 // A stream holds one of the server's threads while it lasts: counted, and refused past the limit.
 struct StreamSlot {
   std::atomic<std::size_t>& count;
@@ -150,7 +167,12 @@ void ConsoleServer::sessionRoutes() {
       return jsonReply(res, 404, apiError("\"file\": no such video in the session", "file"));
     }
     auto file = std::shared_ptr<int>(new int(fd), [](int* f) { ::close(*f), delete f; });
-    res.set_content_provider(static_cast<std::size_t>(st.st_size), console::videoMimeType(*path),
+    const auto size = static_cast<std::size_t>(st.st_size);
+    if (!satisfiableRanges(req, size)) {
+      res.set_header("Content-Range", "bytes */" + std::to_string(size));
+      return jsonReply(res, 416, apiError("Range: no byte of it lies in the video's " + std::to_string(size) + " bytes", "Range"));
+    }
+    res.set_content_provider(size, console::videoMimeType(*path),
                              [file](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
                                std::vector<char> chunk(std::min<std::size_t>(length, 1 << 16));
                                const ssize_t n = ::pread(*file, chunk.data(), chunk.size(), static_cast<off_t>(offset));

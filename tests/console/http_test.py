@@ -101,6 +101,27 @@ def linked_video_refused(port, daemon):
     error_field(status, data, 404, "file", "a linked video")
 
 
+def video_ranges(port, daemon):
+    """A Range past the end of a video is 416, not a 206 with an underflowed Content-Length
+    (issue 30, hostile pass 4, case 16); a last byte past the end is the end."""
+    session = os.path.join(daemon.out, "studies", "ranged", "sessions", "p1")
+    os.makedirs(session)
+    with open(os.path.join(session, "timeline.jsonl"), "w") as f:
+        f.write('{"seq":1,"t":0,"kind":"session_start"}\n')
+    with open(os.path.join(session, "left.webm"), "wb") as f:
+        f.write(bytes(range(100)) * 10)
+    path = "/api/video?study=ranged&participant=p1&file=left.webm"
+    for past in ("bytes=999999999999-", "bytes=1000-", "bytes=-0"):
+        status, headers, data = request("127.0.0.1", port, "GET", path, headers={"Range": past})
+        check(headers.get("content-range") == "bytes */1000", "%s: Content-Range %r" % (past, headers.get("content-range")))
+        error_field(status, data, 416, "Range", "a range past the end (%s)" % past)
+    status, headers, data = request("127.0.0.1", port, "GET", path, headers={"Range": "bytes=10-19"})
+    check(status == 206 and data == bytes(range(10, 20)), "bytes=10-19: %d %r" % (status, data[:40]))
+    status, headers, data = request("127.0.0.1", port, "GET", path, headers={"Range": "bytes=990-5000"})
+    check(status == 206 and data == bytes(range(90, 100)) and headers.get("content-range") == "bytes 990-999/1000",
+          "bytes=990-5000: %d %r %r" % (status, headers.get("content-range"), data[:40]))
+
+
 def bad_requests(port, token):
     error_field(*post(port, "{not json")[::2], 400, "body", "malformed JSON")
     error_field(*post(port, "[1]")[::2], 400, "body", "not an object")
@@ -192,6 +213,7 @@ def main():
         pages_and_headers(port, args.web_root)
         bad_requests(port, daemon.token)
         linked_video_refused(port, daemon)
+        video_ranges(port, daemon)
         token_file(daemon)
         live_and_events(port)
         rate_limit(port)
