@@ -229,11 +229,12 @@ namespace {
 
 // Where a time the run uses came from, for an error that names it: the option, the FMU's own
 // DefaultExperiment, or the built-in default. Blaming --stop-time when it was never given left
-// the user looking for an option (issue 30, hostile pass 4, case 5).
+// the user looking for an option (issue 30, hostile pass 4, case 5). An empty `fmuPath` leaves
+// the file's name out, for the second time of one message.
 std::string timeSource(const std::optional<double>& option, const std::optional<double>& fmu, const char* optionName,
                        const char* attribute, const std::string& fmuPath) {
   if (option) return optionName;
-  if (fmu) return fmuPath + ": modelDescription.xml DefaultExperiment " + attribute;
+  if (fmu) return (fmuPath.empty() ? "" : fmuPath + ": ") + "modelDescription.xml DefaultExperiment " + attribute;
   return std::string("the default ") + attribute + " (no " + optionName + ", none in the FMU)";
 }
 
@@ -256,7 +257,7 @@ Result<RunSummary> runFmuToCsv(const std::string& fmuPath, const RunOptions& opt
     return fail(ErrorCode::InvalidArgument, timeSource(options.stopTime, de.stopTime, "--stop-time", "stopTime", fmuPath) +
                                                 " " + fmtNum(summary.stopTime) + " is before the start time " +
                                                 fmtNum(summary.startTime) + " (" +
-                                                timeSource(options.startTime, de.startTime, "--start-time", "startTime", fmuPath) + ")");
+                                                timeSource(options.startTime, de.startTime, "--start-time", "startTime", "") + ")");
   auto grid = makeGrid(summary.startTime, summary.stopTime, summary.stepSize, md, fmuPath);
   if (!grid) return std::unexpected(grid.error());
 
