@@ -79,14 +79,21 @@ void reportRun(const behavior::RunSummary& summary, const FmuArgs& args, bool to
               << args.output << "\n";
 }
 
+// The CSV closed and put at its name; an error that names the file when either fails.
+Status placeOutput(std::ofstream& file, files::NewFile& created, const std::string& name) {
+  file.close();
+  if (!file) return fail(ErrorCode::Io, name + ": the write failed");
+  return created.place();
+}
+
 int runCommand(const FmuArgs& args) {
   auto options = runOptions(args);
   if (!options) return std::cerr << "imp fmu run: " << options.error().message << "\n", kExitUsage;
   // `--output -` is stdout, as for most tools; no file named "-".
   const bool toFile = !args.output.empty() && args.output != "-";
-  // A new file of our own (file_write.hpp), put at the name only once the run succeeded: a
-  // refused run (a typo in --set) leaves earlier results as they were (issue 30, hostile
-  // pass 4, case 6).
+  // A new file of our own (file_write.hpp), put at the name only once the run ran: a refused
+  // run (a typo in --set) leaves earlier results as they were (issue 30, hostile pass 4, case
+  // 6), and the rows up to a model's failure mid-run are kept.
   std::optional<files::NewFile> created;
   std::ofstream file;
   if (toFile) {
@@ -103,13 +110,13 @@ int runCommand(const FmuArgs& args) {
     std::cerr << "imp fmu run: " << summary.error().message << "\n";
     const auto code = summary.error().code;
     // A bad FMU, file or argument is a usage error; an FMU failing mid-run is a runtime one.
-    return code == ErrorCode::Internal || code == ErrorCode::Io ? kExitFailure : kExitUsage;
+    const bool ran = code == ErrorCode::Internal || code == ErrorCode::Io;
+    if (toFile && ran)
+      if (auto placed = placeOutput(file, *created, args.output); !placed) return reportError(placed.error(), kExitFailure);
+    return ran ? kExitFailure : kExitUsage;
   }
-  if (toFile) {
-    file.close();
-    if (!file) return std::cerr << "imp fmu run: " << args.output << ": the write failed\n", kExitFailure;
-    if (auto placed = created->place(); !placed) return reportError(placed.error(), kExitFailure);
-  }
+  if (toFile)
+    if (auto placed = placeOutput(file, *created, args.output); !placed) return reportError(placed.error(), kExitFailure);
   reportRun(*summary, args, toFile);
   return kExitOk;
 }
