@@ -179,7 +179,7 @@ endif()
 imp_test(cli_test SOURCES ${cli_sources} LIBS ${cli_libs}
          RUNS imp imp_fmus conformance_fmu conformance_fixed_fmu conformance_nostatus_fmu)
 # The daemon and `imp ctl` against a real daemon (label threads).
-imp_test(daemon_test SOURCES daemon_test.cpp ctl_test.cpp LIBS imp_control imp_hal imp_core LABELS threads RUNS imp)
+imp_test(daemon_test SOURCES daemon_test.cpp daemon_sessions_test.cpp ctl_test.cpp LIBS imp_control imp_hal imp_core LABELS threads RUNS imp)
 
 # The study (issue 16), its tests named study.*: the study file, success conditions, the knob's
 # detents binding, the scripted participant and the oven on the sim rig; the statistics against
