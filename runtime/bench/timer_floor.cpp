@@ -41,8 +41,8 @@ Result<TimerFloorPhases> alternateFloorPhases(int phases, const FloorPhaseRunner
 Json timerFloorJson(const TimerFloorPhases& phases, double nominalUs) {
   const std::vector<double> floorEach = jitterOfEach(phases.probeUs, nominalUs),
                             servoEach = jitterOfEach(phases.servoUs, nominalUs);
-  const double floor = floorEach.empty() ? 0 : haptics::quantiles(floorEach).p50;
-  if (pooled(phases.probeUs).empty()) return nullptr;
+  if (floorEach.empty()) return nullptr;  // no probe phase measured a period
+  const double floor = haptics::quantiles(floorEach).p50;
   const double servo = servoEach.empty() ? 0 : haptics::quantiles(servoEach).p50;
   Json j = {{"phases", phases.probeUs.size()},
             {"order", "alternating, the bare timer first; never both at once"},
